@@ -1,0 +1,111 @@
+"""The named errors (bad input, exit code 2) and the search outcomes (statuses, not exceptions).
+
+Every error a user can cause derives from :class:`StlctlError`; the CLI turns any of them into
+one message on stderr and exit code 2, never a traceback.  Search outcomes (a planner budget
+spent, IPOPT failing, a time limit reached) are :class:`Status` values with a :class:`Reason`.
+"""
+
+from __future__ import annotations
+
+from enum import StrEnum
+
+
+class StlctlWarning(UserWarning):
+    """Something accepted but worth telling the user (rounded bound, region outside workspace)."""
+
+
+class StlctlError(Exception):
+    """Base of all bad-input errors: the CLI prints ``str(err)`` and exits with code 2."""
+
+
+class MissionError(StlctlError):
+    """A mission file or dictionary that does not follow DESIGN §1.
+
+    ``path`` is the key path (``"robot.start[2]"``), ``file`` the file name when known and
+    ``line`` the 1-based line where the YAML parser knows it.
+    """
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        path: str = "",
+        file: str | None = None,
+        line: int | None = None,
+        column: int | None = None,
+    ) -> None:
+        self.message = message
+        self.path = path
+        self.file = file
+        self.line = line
+        self.column = column
+        super().__init__(self._render())
+
+    def _render(self) -> str:
+        where = self.file or "mission"
+        if self.line is not None:
+            where += f":{self.line}"
+            if self.column is not None:
+                where += f":{self.column}"
+        key = f" at '{self.path}'" if self.path else ""
+        return f"{where}{key}: {self.message}"
+
+    def located(self, file: str | None, line: int | None = None) -> MissionError:
+        """The same error with the file (and line) filled in where they were unknown."""
+        return MissionError(
+            self.message,
+            path=self.path,
+            file=self.file or file,
+            line=self.line if self.line is not None else line,
+            column=self.column,
+        )
+
+
+class SpecSyntaxError(StlctlError):
+    """An STL spec that does not parse; ``column`` is 1-based, the message shows a caret."""
+
+    def __init__(self, message: str, text: str, offset: int) -> None:
+        self.message = message
+        self.text = text
+        self.offset = max(0, min(offset, len(text)))
+        self.column = self.offset + 1
+        line = text.replace("\n", " ").replace("\t", " ")
+        super().__init__(
+            f"STL syntax error at column {self.column}: {message}\n  {line}\n  "
+            + " " * self.offset
+            + "^"
+        )
+
+
+class SpecError(StlctlError):
+    """A spec that parses but is wrong: unknown region, empty interval, bad time bound."""
+
+
+class FragmentError(StlctlError):
+    """A spec outside the planning fragment (eq. 4) or breaking Assumption 2; names the sub-task."""
+
+
+class TrajectoryError(StlctlError):
+    """A trajectory file (JSON or CSV) given to ``check`` that cannot be read."""
+
+
+class Status(StrEnum):
+    """The outcome of ``solve`` (DESIGN §4 ``report.json`` ``status``)."""
+
+    SOLVED = "solved"
+    INFEASIBLE = "infeasible"
+    ERROR = "error"
+    INTERRUPTED = "interrupted"
+
+
+class Reason(StrEnum):
+    """Why a run did not end ``solved``: which budget or which solver gave out."""
+
+    NONE = "none"
+    PLANNER_BUDGET = "planner_budget"
+    TIME_LIMIT = "time_limit"
+    OPTIMISER_FAILED = "optimiser_failed"
+    SELF_CHECK_FAILED = "self_check_failed"
+    STOPPED_EARLY = "stopped_early"
+    BAD_INPUT = "bad_input"
+    CRASH = "crash"

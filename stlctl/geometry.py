@@ -1,0 +1,241 @@
+"""Shapes, the region algebra R(phi), signed distances and convex pieces (shapely 2).
+
+A :class:`Shape` is a box, polygon or circle as a mission file gives it.  Circles are kept
+exactly for distances and approximated by polygons for set algebra: ``inner`` (inscribed,
+for regions that must be reached) and ``outer(grow)`` (circumscribed, for obstacles), so that
+the approximations are always on the safe side.  Arrays of points have shape ``(N, 2)``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+import shapely
+from shapely.geometry import LineString, Polygon, box
+from shapely.geometry.base import BaseGeometry
+
+CIRCLE_SEGMENTS = 64  # polygon sides used for a circle in set algebra
+_QUAD_SEGS = CIRCLE_SEGMENTS // 4
+
+
+@dataclass(frozen=True, eq=False)
+class Shape:
+    """A box, polygon or circle; ``geom`` is the exact polygon (inscribed for a circle)."""
+
+    kind: Literal["box", "polygon", "circle"]
+    geom: Polygon
+    center: tuple[float, float] | None = None
+    radius: float | None = None
+
+    @staticmethod
+    def make_box(xmin: float, ymin: float, xmax: float, ymax: float) -> Shape:
+        return Shape("box", box(xmin, ymin, xmax, ymax))
+
+    @staticmethod
+    def make_polygon(points: list[tuple[float, float]]) -> Shape:
+        return Shape("polygon", shapely.normalize(Polygon(points)))
+
+    @staticmethod
+    def make_circle(cx: float, cy: float, r: float) -> Shape:
+        return Shape("circle", circle_polygon(cx, cy, r, inscribed=True), (cx, cy), r)
+
+    def to_dict(self) -> dict[str, object]:
+        """The mission-file form of the shape."""
+        if self.kind == "circle":
+            assert self.center is not None
+            return {"circle": {"center": list(self.center), "radius": self.radius}}
+        if self.kind == "box":
+            return {"box": list(self.geom.bounds)}
+        coords = list(self.geom.exterior.coords)[:-1]
+        return {"polygon": [list(c) for c in coords]}
+
+    @property
+    def inner(self) -> Polygon:
+        """A polygon inside the shape (the shape itself, or an inscribed polygon)."""
+        return self.geom
+
+    def outer(self, grow: float = 0.0) -> BaseGeometry:
+        """A polygon containing the shape grown by ``grow`` (Minkowski sum with a disc)."""
+        if self.kind == "circle":
+            assert self.center is not None and self.radius is not None
+            return circle_polygon(*self.center, self.radius + grow, inscribed=False)
+        return grow_polygon(self.geom, grow)
+
+    def signed_distance(self, xy: np.ndarray) -> np.ndarray:
+        """Signed distance of points ``(N, 2)`` to the boundary: positive inside, eq. (1)."""
+        xy = np.asarray(xy, dtype=float).reshape(-1, 2)
+        if self.kind == "circle":
+            assert self.center is not None and self.radius is not None
+            return self.radius - np.hypot(xy[:, 0] - self.center[0], xy[:, 1] - self.center[1])
+        return polygon_signed_distance(self.geom, xy)
+
+    def segment_distance(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """Distance from segments ``a[i] -> b[i]`` (each ``(N, 2)``) to the shape (0 if touching)."""
+        a = np.asarray(a, dtype=float).reshape(-1, 2)
+        b = np.asarray(b, dtype=float).reshape(-1, 2)
+        if self.kind == "circle":
+            assert self.center is not None and self.radius is not None
+            c = np.asarray(self.center)
+            d = b - a
+            L2 = np.einsum("ij,ij->i", d, d)
+            s = np.where(L2 > 0, np.einsum("ij,ij->i", c - a, d) / np.where(L2 > 0, L2, 1), 0)
+            s = np.clip(s, 0.0, 1.0)
+            closest = a + s[:, None] * d
+            return np.maximum(np.hypot(*(closest - c).T) - self.radius, 0.0)
+        lines = segments(a, b)
+        return shapely.distance(self.geom, lines)
+
+
+def circle_polygon(cx: float, cy: float, r: float, *, inscribed: bool) -> Polygon:
+    """A regular polygon inscribed in (or circumscribing) the circle."""
+    n = CIRCLE_SEGMENTS
+    rr = r if inscribed else r / math.cos(math.pi / n)
+    ang = np.linspace(0.0, 2.0 * math.pi, n, endpoint=False)
+    return Polygon(np.c_[cx + rr * np.cos(ang), cy + rr * np.sin(ang)])
+
+
+def grow_polygon(geom: BaseGeometry, grow: float) -> BaseGeometry:
+    """``geom`` grown by ``grow`` with rounded corners; the arcs' polygon lies outside the arc."""
+    if grow <= 0.0:
+        return geom
+    factor = 1.0 / math.cos(math.pi / (4 * _QUAD_SEGS))
+    return geom.buffer(grow * factor, quad_segs=_QUAD_SEGS)
+
+
+def shrink_polygon(geom: BaseGeometry, by: float) -> BaseGeometry:
+    """``geom`` with every point within ``by`` of its boundary removed (may be empty)."""
+    if by <= 0.0:
+        return geom
+    return geom.buffer(-by, quad_segs=_QUAD_SEGS, join_style="mitre")
+
+
+def segments(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Shapely LineStrings for the segments ``a[i] -> b[i]``."""
+    coords = np.stack([a, b], axis=1)
+    return shapely.linestrings(coords)
+
+
+def polygon_signed_distance(geom: BaseGeometry, xy: np.ndarray) -> np.ndarray:
+    """Signed distance to the boundary of a (multi)polygon: positive inside, 0 on it."""
+    pts = shapely.points(xy)
+    d = shapely.distance(geom.boundary, pts)
+    inside = shapely.intersects_xy(geom, xy[:, 0], xy[:, 1])
+    return np.where(inside, d, -d)
+
+
+def covers_xy(geom: BaseGeometry, xy: np.ndarray, tol: float = 1e-9) -> np.ndarray:
+    """Points ``(N, 2)`` in the closed set ``geom`` (within ``tol``)."""
+    xy = np.asarray(xy, dtype=float).reshape(-1, 2)
+    inside = shapely.intersects_xy(geom, xy[:, 0], xy[:, 1])
+    if tol > 0 and not inside.all():
+        near = shapely.distance(geom, shapely.points(xy[~inside])) <= tol
+        inside = inside.copy()
+        inside[~inside] = near
+    return inside
+
+
+def convex_pieces(geom: BaseGeometry) -> list[Polygon]:
+    """Convex polygons whose union is ``geom`` (triangulation merged greedily)."""
+    polys = [g for g in getattr(geom, "geoms", [geom]) if isinstance(g, Polygon) and not g.is_empty]
+    out: list[Polygon] = []
+    for p in polys:
+        if p.area <= 0:
+            continue
+        hull = p.convex_hull
+        if p.interiors == [] and len(p.interiors) == 0 and abs(hull.area - p.area) <= 1e-9 * max(
+            1.0, hull.area
+        ):
+            out.append(shapely.normalize(hull))
+            continue
+        tris = [t for t in shapely.constrained_delaunay_triangles(p).geoms if t.area > 0]
+        out.extend(_merge_convex(tris))
+    return out
+
+
+def _merge_convex(tris: list[Polygon]) -> list[Polygon]:
+    """Greedily merge adjacent triangles while the union stays convex."""
+    pieces = list(tris)
+    merged = True
+    while merged:
+        merged = False
+        for i in range(len(pieces)):
+            for j in range(i + 1, len(pieces)):
+                a, b = pieces[i], pieces[j]
+                if a.intersection(b).length <= 1e-12:
+                    continue
+                u = a.union(b)
+                if isinstance(u, Polygon) and abs(u.convex_hull.area - u.area) <= 1e-9 * u.area:
+                    pieces[i] = shapely.normalize(u.convex_hull)
+                    del pieces[j]
+                    merged = True
+                    break
+            if merged:
+                break
+    return pieces
+
+
+def halfspaces(poly: Polygon) -> tuple[np.ndarray, np.ndarray]:
+    """``(A, b)`` with ``A @ p <= b`` exactly for points of the convex polygon ``poly``.
+
+    ``A`` has shape ``(m, 2)`` with unit rows, ``b`` shape ``(m,)``.
+    """
+    ring = shapely.normalize(poly.convex_hull).exterior  # clockwise after normalize
+    pts = np.asarray(ring.coords)[:-1]
+    if shapely.is_ccw(ring):
+        pts = pts[::-1]
+    # clockwise order: interior is on the right of each edge
+    nxt = np.roll(pts, -1, axis=0)
+    d = nxt - pts
+    normal = np.c_[-d[:, 1], d[:, 0]]  # left normal; for clockwise rings it points outwards
+    norm = np.hypot(normal[:, 0], normal[:, 1])
+    keep = norm > 1e-12
+    A = normal[keep] / norm[keep, None]
+    b = np.einsum("ij,ij->i", A, pts[keep])
+    return A, b
+
+
+def segment_clear(
+    obstacles: BaseGeometry | None, a: np.ndarray, b: np.ndarray
+) -> np.ndarray:
+    """For segments ``a[i] -> b[i]``: True where the segment misses ``obstacles``."""
+    if obstacles is None or obstacles.is_empty:
+        return np.ones(len(np.atleast_2d(a)), dtype=bool)
+    return ~shapely.intersects(obstacles, segments(np.atleast_2d(a), np.atleast_2d(b)))
+
+
+def segment_inside(region: BaseGeometry, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """For segments ``a[i] -> b[i]``: True where the whole segment lies in ``region``."""
+    a = np.atleast_2d(a)
+    b = np.atleast_2d(b)
+    same = np.all(np.isclose(a, b, atol=0.0, rtol=0.0), axis=1)
+    out = np.empty(len(a), dtype=bool)
+    if (~same).any():
+        out[~same] = shapely.covers(region, segments(a[~same], b[~same]))
+    if same.any():
+        out[same] = covers_xy(region, a[same], tol=0.0)
+    return out
+
+
+def bounds_of(geom: BaseGeometry) -> tuple[float, float, float, float]:
+    xmin, ymin, xmax, ymax = geom.bounds
+    return float(xmin), float(ymin), float(xmax), float(ymax)
+
+
+__all__ = [
+    "LineString",
+    "Shape",
+    "bounds_of",
+    "circle_polygon",
+    "convex_pieces",
+    "covers_xy",
+    "grow_polygon",
+    "halfspaces",
+    "polygon_signed_distance",
+    "segment_clear",
+    "segment_inside",
+    "segments",
+    "shrink_polygon",
+]

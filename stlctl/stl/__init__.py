@@ -1,0 +1,1 @@
+"""STL: typed AST, parser, quantitative semantics and the planning fragment."""
