@@ -1,0 +1,47 @@
+"""Local-to-global (eq. 21): local waypoint sequences -> global waypoints Γ and pairs Υ."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from shapely.geometry.base import BaseGeometry
+
+from stlctl.stl.ast import Formula
+
+
+@dataclass(frozen=True, eq=False)
+class SatisfactionPair:
+    """A satisfaction pair ``(k, R(phi))`` (Definition 3.4): position ``p_k`` must lie in R(phi).
+
+    ``region`` is R(phi) exactly (not shrunk by the margin); ``formula`` the state formula phi.
+    """
+
+    k: int
+    formula: Formula
+    region: BaseGeometry
+
+    @property
+    def label(self) -> str:
+        return str(self.formula)
+
+
+@dataclass(frozen=True, eq=False)
+class GlobalPlan:
+    """Γ and Υ of eq. (21).
+
+    ``waypoints``: ``(K+1, 3)`` rows ``[t, x, y]`` from ``t = 0`` at the mission's tau.
+    ``pairs``: the satisfaction pairs, sorted by ``k``.
+    """
+
+    waypoints: np.ndarray
+    pairs: tuple[SatisfactionPair, ...]
+
+    @property
+    def K(self) -> int:
+        return len(self.waypoints) - 1
+
+    @property
+    def positions(self) -> np.ndarray:
+        """``(K+1, 2)`` positions of Γ."""
+        return self.waypoints[:, 1:3]
