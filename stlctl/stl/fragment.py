@@ -1,0 +1,191 @@
+"""The planning fragment (eq. 4): an STL formula -> sub-tasks F, G, F G, G F over state formulas.
+
+Times are kept in integer steps of the sampling period ``tau`` (Assumption 1 has been applied
+by the parser), so that the decomposition (§3.1) is exact arithmetic.  ``phi`` is a state
+formula in negation normal form (negations only in front of atoms).  ``φ1 U[a,b] φ2`` is planned
+as ``G[0,b] φ1 ∧ F[a,b] φ2``: with ``a = 0`` this is the paper's ``G_I φ1 ∧ F_I φ2``; with
+``a > 0`` the ``G`` must start at 0, because §2.1 requires φ1 on the whole of ``[0, t1]``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import StrEnum
+
+from stlctl.errors import FragmentError
+from stlctl.stl.ast import (
+    Always,
+    And,
+    Atom,
+    Const,
+    Eventually,
+    Formula,
+    Interval,
+    Not,
+    Or,
+    Until,
+    fmt_time,
+    format_formula,
+    is_state_formula,
+)
+
+
+class Kind(StrEnum):
+    """The four local sub-task forms of eq. (16)."""
+
+    F = "F"
+    G = "G"
+    FG = "FG"
+    GF = "GF"
+
+
+def steps(x: float, tau: float) -> int:
+    """Seconds -> whole steps (the parser already made bounds multiples of tau)."""
+    return round(x / tau)
+
+
+@dataclass(frozen=True)
+class SubTask:
+    """One sub-task ψ of eq. (4) (or a local sub-task of eq. 16), times in steps of ``tau``.
+
+    ``I = (a, b)`` is the outer interval ``I`` / ``I1``; ``I2`` the inner one for ``F G`` and
+    ``G F``; ``source`` the top-level conjunct it came from, as the user wrote it.
+    """
+
+    kind: Kind
+    I: tuple[int, int]  # noqa: E741 - the paper's name
+    phi: Formula
+    tau: float
+    I2: tuple[int, int] | None = None
+    source: str = ""
+
+    @property
+    def nested(self) -> bool:
+        return self.kind in (Kind.FG, Kind.GF)
+
+    @property
+    def ati(self) -> tuple[int, int]:
+        """Application time interval: I, or I1 ⊕ I2 for nested sub-tasks (§2.2)."""
+        if self.I2 is None:
+            return self.I
+        return (self.I[0] + self.I2[0], self.I[1] + self.I2[1])
+
+    def with_interval(self, lo: int, hi: int) -> SubTask:
+        """The same sub-task restricted to the local ATI ``[lo, hi]`` (eqs. 12-13)."""
+        return SubTask(self.kind, (lo, hi), self.phi, self.tau, self.I2, self.source)
+
+    def _iv(self, iv: tuple[int, int]) -> str:
+        return f"[{fmt_time(round(iv[0] * self.tau, 12))},{fmt_time(round(iv[1] * self.tau, 12))}]"
+
+    def __str__(self) -> str:
+        phi = format_formula(self.phi)
+        if not isinstance(self.phi, Atom | Not | Const):
+            phi = f"({phi})"
+        if self.kind in (Kind.F, Kind.G):
+            return f"{self.kind.value}{self._iv(self.I)} {phi}"
+        assert self.I2 is not None
+        outer, inner = ("F", "G") if self.kind == Kind.FG else ("G", "F")
+        return f"{outer}{self._iv(self.I)} {inner}{self._iv(self.I2)} {phi}"
+
+
+def nnf(f: Formula, negate: bool = False) -> Formula:
+    """Negation normal form of a state formula (negations only on atoms)."""
+    match f:
+        case Const(value=v):
+            return Const(v != negate, f.pos)
+        case Atom():
+            return Not(f, f.pos) if negate else f
+        case Not(child=c):
+            return nnf(c, not negate)
+        case And(children=cs):
+            kids = tuple(nnf(c, negate) for c in cs)
+            return Or(kids, f.pos) if negate else And(kids, f.pos)
+        case Or(children=cs):
+            kids = tuple(nnf(c, negate) for c in cs)
+            return And(kids, f.pos) if negate else Or(kids, f.pos)
+    raise TypeError("nnf expects a state formula")
+
+
+def push_negation(f: Formula) -> Formula:
+    """Push ``!`` through temporal operators: ``!F φ = G !φ``, ``!G φ = F !φ`` (DESIGN §2)."""
+    match f:
+        case Not(child=Not(child=c)):
+            return push_negation(c)
+        case Not(child=Eventually(interval=i, child=c)):
+            return Always(i, push_negation(Not(c, f.pos)), f.pos)
+        case Not(child=Always(interval=i, child=c)):
+            return Eventually(i, push_negation(Not(c, f.pos)), f.pos)
+        case Eventually(interval=i, child=c):
+            return Eventually(i, push_negation(c), f.pos)
+        case Always(interval=i, child=c):
+            return Always(i, push_negation(c), f.pos)
+    return f
+
+
+def conjuncts(f: Formula) -> list[Formula]:
+    """The top-level conjuncts of a formula."""
+    if isinstance(f, And):
+        out: list[Formula] = []
+        for c in f.children:
+            out.extend(conjuncts(c))
+        return out
+    return [f]
+
+
+def _iv(i: Interval, tau: float) -> tuple[int, int]:
+    return (steps(i.a, tau), steps(i.b, tau))
+
+
+def subtasks(formula: Formula, tau: float) -> list[SubTask]:
+    """The sub-tasks of eq. (4c); raises FragmentError naming a conjunct outside the fragment."""
+    out: list[SubTask] = []
+    for raw in conjuncts(formula):
+        src = format_formula(raw)
+        c = push_negation(raw)
+        match c:
+            case Const(value=True):
+                continue
+            case Const(value=False):
+                raise FragmentError(f"sub-task 'false' can never be satisfied (in {src!r})")
+            case _ if is_state_formula(c):
+                out.append(SubTask(Kind.G, (0, 0), nnf(c), tau, None, src))
+            case Eventually(interval=i, child=phi) if is_state_formula(phi):
+                out.append(SubTask(Kind.F, _iv(i, tau), nnf(phi), tau, None, src))
+            case Always(interval=i, child=phi) if is_state_formula(phi):
+                out.append(SubTask(Kind.G, _iv(i, tau), nnf(phi), tau, None, src))
+            case Eventually(interval=i1, child=Always(interval=i2, child=phi)) if is_state_formula(
+                phi
+            ):
+                out.append(SubTask(Kind.FG, _iv(i1, tau), nnf(phi), tau, _iv(i2, tau), src))
+            case Always(interval=i1, child=Eventually(interval=i2, child=phi)) if is_state_formula(
+                phi
+            ):
+                out.append(SubTask(Kind.GF, _iv(i1, tau), nnf(phi), tau, _iv(i2, tau), src))
+            case Until(interval=i, left=p1, right=p2) if is_state_formula(p1) and is_state_formula(
+                p2
+            ):
+                a, b = _iv(i, tau)
+                out.append(SubTask(Kind.G, (0, b), nnf(p1), tau, None, src))
+                out.append(SubTask(Kind.F, (a, b), nnf(p2), tau, None, src))
+            case _:
+                raise FragmentError(
+                    f"sub-task {src!r} is outside the planning fragment: solve needs a conjunction "
+                    "of F[a,b] φ, G[a,b] φ, φ1 U[a,b] φ2, F[a,b] G[c,d] φ and G[a,b] F[c,d] φ with "
+                    "φ a state formula (regions combined with ! & |); check can still monitor it"
+                )
+    if not out:
+        raise FragmentError("the spec has no sub-task to plan (it is 'true')")
+    nested = [s for s in out if s.nested]
+    for i, s1 in enumerate(nested):
+        for s2 in nested[i + 1 :]:
+            lo = max(s1.ati[0], s2.ati[0])
+            hi = min(s1.ati[1], s2.ati[1])
+            if lo < hi:
+                raise FragmentError(
+                    f"Assumption 2 broken: nested sub-tasks {s1.source!r} (ATI "
+                    f"{s1._iv(s1.ati)}) and {s2.source!r} (ATI {s2._iv(s2.ati)}) overlap in time"
+                )
+    return out
+
+
+__all__ = ["Kind", "SubTask", "conjuncts", "nnf", "push_negation", "steps", "subtasks"]
