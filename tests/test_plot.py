@@ -1,0 +1,345 @@
+"""Tests for stlctl.plot: the three figures of the paper's Fig. 3 (DESIGN §4)."""
+
+from __future__ import annotations
+
+import math
+import struct
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from shapely.geometry import MultiPolygon, Polygon, box
+
+from stlctl.errors import StlctlError, TrajectoryError
+from stlctl.geometry import Shape
+from stlctl.mission import Mission, Robot
+from stlctl.plot import (
+    controls_figure,
+    plan_figure,
+    plot_controls,
+    plot_plan,
+    plot_trajectory,
+    trajectory_figure,
+)
+from stlctl.stl.ast import Atom
+
+PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
+
+
+def make_mission(radius: float = 0.0, workspace: Shape | None = None) -> Mission:
+    return Mission(
+        name="demo",
+        workspace=workspace or Shape.make_box(0, 0, 10, 6),
+        tau=0.1,
+        robot=Robot(start=(0.5, 0.5, math.pi / 3), radius=radius),
+        obstacles=(
+            Shape.make_box(2, 1.5, 3, 4.5),
+            Shape.make_polygon([(7, 1), (8.5, 2.5), (7.5, 3.5)]),
+            Shape.make_circle(4.5, 4.5, 0.8),
+        ),
+        regions={"a": Shape.make_box(0.5, 4, 2, 5.5), "goal": Shape.make_circle(8.5, 5, 0.7)},
+        spec="F[0,10] a & F[0,20] goal",
+        formula=Atom("a"),
+    )
+
+
+def synthetic(K: int, tau: float = 0.1) -> dict[str, np.ndarray]:
+    """A smooth path start -> a -> goal: waypoints, states, controls consistent with eq. (23)."""
+    t = np.arange(K + 1) * tau
+    s = np.linspace(0.0, 1.0, K + 1)
+    x = 0.5 + 8.0 * s
+    y = 0.5 + 4.5 * np.sin(np.pi * s * 0.6)
+    d = np.diff(np.c_[x, y], axis=0)
+    th = np.unwrap(np.r_[math.pi / 3, np.arctan2(d[:, 1], d[:, 0])])
+    controls = np.c_[np.hypot(*d.T) / tau, np.clip(np.diff(th) / tau, -1, 1)]
+    return {
+        "t": t,
+        "waypoints": np.c_[t, x, y],
+        "states": np.c_[x, y, th],
+        "controls": controls,
+    }
+
+
+def cells_along(xy: np.ndarray, grow: float = 0.3) -> list[Polygon]:
+    lo = np.minimum(xy[:-1], xy[1:]) - grow
+    hi = np.maximum(xy[:-1], xy[1:]) + grow
+    return [box(*lo[k], *hi[k]) for k in range(len(lo))]
+
+
+def png_size(path: Path) -> tuple[int, int]:
+    data = path.read_bytes()
+    assert data[:8] == PNG_MAGIC
+    assert data[12:16] == b"IHDR"
+    w, h = struct.unpack(">II", data[16:24])
+    return w, h
+
+
+def legend_labels(fig) -> list[str]:
+    return [t.get_text() for leg in fig.legends for t in leg.get_texts()]
+
+
+# --------------------------------------------------------------------------- PNG files
+
+
+def test_three_pngs_are_written(tmp_path: Path) -> None:
+    m = make_mission(radius=0.1)
+    K = 600
+    d = synthetic(K)
+    pairs = [(100, "a"), (250, "a & goal"), (K, "goal")]
+    files = {n: tmp_path / f"{n}.png" for n in ("plan", "controls", "trajectory")}
+    plot_plan(m, d["waypoints"], pairs, cells_along(d["waypoints"][:, 1:]), files["plan"])
+    plot_controls(m, d["t"][:-1], d["controls"], files["controls"])
+    plot_trajectory(m, d["t"], d["states"], files["trajectory"], pairs=pairs)
+    for name, f in files.items():
+        w, h = png_size(f)
+        assert 600 <= w <= 2500 and 300 <= h <= 2500, (name, w, h)
+        assert f.stat().st_size > 20_000, name
+    # dpi ~150 on a 7.5 in wide map figure
+    assert png_size(files["plan"])[0] == pytest.approx(7.5 * 150, abs=2)
+
+
+def test_plot_is_lazy_and_never_touches_pyplot(tmp_path: Path) -> None:
+    code = f"""
+import sys
+import numpy as np
+import stlctl.plot
+assert "matplotlib" not in sys.modules, "matplotlib imported at module level"
+sys.path.insert(0, {str(Path(__file__).parent)!r})
+from test_plot import make_mission, synthetic
+from pathlib import Path
+m = make_mission()
+d = synthetic(20)
+out = Path({str(tmp_path)!r})
+stlctl.plot.plot_plan(m, d["waypoints"], [(5, "a")], None, out / "p.png")
+stlctl.plot.plot_controls(m, d["t"][:-1], d["controls"], out / "c.png")
+stlctl.plot.plot_trajectory(m, d["t"], d["states"], out / "t.png")
+assert "matplotlib" in sys.modules
+assert "matplotlib.pyplot" not in sys.modules, "pyplot was imported"
+print("ok")
+"""
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip() == "ok"
+    for n in ("p", "c", "t"):
+        assert (tmp_path / f"{n}.png").read_bytes()[:8] == PNG_MAGIC
+
+
+def test_large_K_is_fast(tmp_path: Path) -> None:
+    """K = 6000 (tau = 0.01) stays cheap: collections, not one artist per step."""
+    m = make_mission()
+    K = 6000
+    d = synthetic(K, tau=0.01)
+    pairs = [(k, "a") for k in range(1000, 1400)] + [(K, "goal")]
+    t0 = time.perf_counter()
+    plot_plan(m, d["waypoints"], pairs, cells_along(d["waypoints"][:, 1:]), tmp_path / "p.png")
+    plot_controls(m, d["t"][:-1], d["controls"], tmp_path / "c.png")
+    plot_trajectory(m, d["t"], d["states"], tmp_path / "t.png", pairs=pairs)
+    assert time.perf_counter() - t0 < 10.0  # about 1 s measured; a per-step loop takes far longer
+
+
+def _red_pixels(path: Path) -> int:
+    from matplotlib.image import imread
+
+    img = imread(path)[..., :3]
+    r, g, b = img[..., 0], img[..., 1], img[..., 2]
+    return int(np.count_nonzero((r - g > 0.3) & (np.abs(g - b) < 0.1)))
+
+
+def test_corridor_cells_are_drawn_red(tmp_path: Path) -> None:
+    m = make_mission()  # regions are blue and orange: red comes from the cells only
+    d = synthetic(60)
+    xy = d["waypoints"][:, 1:]
+    plot_plan(m, d["waypoints"], [], None, tmp_path / "none.png")
+    plot_plan(m, d["waypoints"], [], cells_along(xy), tmp_path / "cells.png")
+    without, with_cells = _red_pixels(tmp_path / "none.png"), _red_pixels(tmp_path / "cells.png")
+    assert without < 50
+    assert with_cells > without + 2000
+
+
+def test_unwritable_path_is_a_named_error(tmp_path: Path) -> None:
+    m = make_mission()
+    d = synthetic(10)
+    with pytest.raises(StlctlError, match="cannot write plot"):
+        plot_controls(m, d["t"][:-1], d["controls"], tmp_path / "missing" / "dir" / "c.png")
+
+
+# --------------------------------------------------------------------------- figure contents
+
+
+def test_plan_figure_contents() -> None:
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.patches import Circle
+
+    m = make_mission(radius=0.2)
+    d = synthetic(80)
+    pairs = [(10, "a"), (20, "a"), (40, "a & goal"), (80, "goal")]
+    fig = plan_figure(m, d["waypoints"], pairs, cells_along(d["waypoints"][:, 1:]))
+    ax = fig.axes[0]
+    assert ax.get_title() == "demo: plan"
+    assert ax.get_aspect() == 1.0
+    assert ax.get_xlabel() == "x (m)" and ax.get_ylabel() == "y (m)"
+    labels = legend_labels(fig)
+    assert {"pair: a", "pair: a & goal", "pair: goal", "corridor cells", "obstacle"} <= set(labels)
+    assert any("grown by radius 0.2" in s for s in labels)
+    assert labels.count("pair: a") == 1  # one entry per label, not per pair
+    # colourbar "t (s)" spans the waypoint times
+    cbar_axes = [a for a in fig.axes if a.get_ylabel() == "t (s)"]
+    assert len(cbar_axes) == 1
+    # the waypoints are one scatter coloured by time
+    scat = [c for c in ax.collections if c.get_label() == "global waypoints Γ"]
+    assert len(scat) == 1
+    np.testing.assert_allclose(scat[0].get_offsets(), d["waypoints"][:, 1:])
+    np.testing.assert_allclose(scat[0].get_array(), d["waypoints"][:, 0])
+    # pair markers sit at Γ(k)
+    pa = next(c for c in ax.collections if c.get_label() == "pair: a")
+    np.testing.assert_allclose(pa.get_offsets(), d["waypoints"][[10, 20], 1:])
+    # circles are true circles: the obstacle, its grown outline, the goal region
+    radii = sorted(round(p.get_radius(), 6) for p in ax.patches if isinstance(p, Circle))
+    assert 0.8 in radii and 1.0 in radii and 0.7 in radii
+    # region names are written on the map
+    texts = {t.get_text() for t in ax.texts}
+    assert {"a", "goal"} <= texts
+    # the legend sits outside (below) the map
+    FigureCanvasAgg(fig).draw()
+    leg = fig.legends[0].get_window_extent()
+    axb = ax.get_window_extent()
+    assert leg.y1 <= axb.y0 + 1
+
+
+def test_plan_figure_without_cells_or_pairs() -> None:
+    m = make_mission()
+    d = synthetic(30)
+    fig = plan_figure(m, d["waypoints"], [], None)
+    labels = legend_labels(fig)
+    assert "corridor cells" not in labels
+    assert not any(s.startswith("pair:") for s in labels)
+    assert not any("grown" in s for s in labels)  # radius 0: no grown outline
+
+
+def test_plan_cells_with_holes_multipolygons_and_empties() -> None:
+    from matplotlib.collections import PathCollection
+    from matplotlib.path import Path as MplPath
+
+    m = make_mission()
+    d = synthetic(10)
+    holed = Polygon([(0, 0), (4, 0), (4, 4), (0, 4)], [[(1, 1), (2, 1), (2, 2), (1, 2)]])
+    multi = MultiPolygon([box(5, 0, 6, 1), box(7, 0, 8, 1)])
+    fig = plan_figure(m, d["waypoints"], [], [holed, multi, Polygon()])
+    ax = fig.axes[0]
+    coll = [c for c in ax.collections if c.get_label() == "corridor cells"]
+    assert len(coll) == 1 and isinstance(coll[0], PathCollection)
+    paths = coll[0].get_paths()
+    assert len(paths) == 2  # the empty cell is skipped
+    assert [int(np.sum(p.codes == MplPath.MOVETO)) for p in paths] == [2, 2]
+
+
+def test_polygon_workspace() -> None:
+    ws = Shape.make_polygon([(0, 0), (10, 0), (10, 6), (3, 6), (0, 3)])
+    m = make_mission(workspace=ws)
+    d = synthetic(20)
+    fig = trajectory_figure(m, d["t"], d["states"])
+    ax = fig.axes[0]
+    assert ax.get_xlim()[0] < 0 < 10 < ax.get_xlim()[1]
+
+
+def test_controls_figure_contents() -> None:
+    from matplotlib.patches import StepPatch
+
+    m = make_mission()
+    K = 50
+    d = synthetic(K)
+    fig = controls_figure(m, d["t"][:-1], d["controls"])
+    ax_v, ax_w = fig.axes[:2]
+    assert ax_v.get_ylabel() == "v (m/s)" and ax_w.get_ylabel() == "ω (rad/s)"
+    assert ax_w.get_xlabel() == "t (s)"
+    assert ax_v.get_shared_x_axes().joined(ax_v, ax_w)
+    assert ax_w.get_xlim() == pytest.approx((0.0, K * m.tau))
+    for ax, col, bounds in ((ax_v, 0, m.robot.v), (ax_w, 1, m.robot.omega)):
+        steps = [p for p in ax.patches if isinstance(p, StepPatch)]
+        assert len(steps) == 1
+        vals, edges, _ = steps[0].get_data()
+        np.testing.assert_allclose(vals, d["controls"][:, col])
+        np.testing.assert_allclose(edges[:-1], d["t"][:-1])
+        dashed = sorted(
+            line.get_ydata()[0] for line in ax.get_lines() if line.get_linestyle() == "--"
+        )
+        assert dashed == pytest.approx(sorted(bounds))
+        lo, hi = ax.get_ylim()
+        assert lo < bounds[0] and hi > bounds[1]
+
+
+def test_trajectory_figure_contents() -> None:
+    from matplotlib.collections import LineCollection
+    from matplotlib.patches import Polygon as MplPolygon
+    from matplotlib.quiver import Quiver
+
+    m = make_mission()
+    K = 100
+    d = synthetic(K)
+    fig = trajectory_figure(m, d["t"], d["states"], pairs=[(30, "a"), (K, "goal")])
+    ax = fig.axes[0]
+    assert ax.get_title() == "demo: trajectory"
+    (lc,) = [c for c in ax.collections if isinstance(c, LineCollection)]
+    assert len(lc.get_segments()) == K
+    np.testing.assert_allclose(lc.get_array(), 0.5 * (d["t"][:-1] + d["t"][1:]))
+    assert lc.get_clim() == pytest.approx((0.0, K * m.tau))
+    assert any(a.get_ylabel() == "t (s)" for a in fig.axes)
+    # start triangle points along the start heading
+    (tri,) = [
+        p for p in ax.patches if isinstance(p, MplPolygon) and p.get_label().startswith("start")
+    ]
+    xy = tri.get_xy()[:3]
+    tip = xy[np.argmax(np.hypot(*(xy - xy.mean(axis=0)).T))]
+    direction = tip - d["states"][0, :2]
+    th0 = d["states"][0, 2]
+    assert math.atan2(direction[1], direction[0]) == pytest.approx(th0, abs=1e-6)
+    # heading arrows follow theta
+    (q,) = [c for c in ax.collections if isinstance(c, Quiver)]
+    assert 3 <= len(q.U) <= 12
+    idx = [int(np.argmin(np.hypot(*(d["states"][:, :2] - o).T))) for o in q.get_offsets()]
+    np.testing.assert_allclose(np.arctan2(q.V, q.U), np.angle(np.exp(1j * d["states"][idx, 2])))
+    labels = legend_labels(fig)
+    assert {"trajectory", "end", "start (heading)", "heading θ", "pair: a", "pair: goal"} <= set(
+        labels
+    )
+    end = next(line for line in ax.get_lines() if line.get_label() == "end")
+    np.testing.assert_allclose(np.c_[end.get_xdata(), end.get_ydata()][0], d["states"][-1, :2])
+
+
+def test_single_state_trajectory() -> None:
+    m = make_mission()
+    fig = trajectory_figure(m, np.array([0.0]), np.array([[0.5, 0.5, 0.0]]))
+    assert "end" in legend_labels(fig)
+
+
+# --------------------------------------------------------------------------- bad input
+
+
+@pytest.mark.parametrize(
+    ("call", "match"),
+    [
+        (lambda m, d: plan_figure(m, d["waypoints"][:, 1:], [], None), r"waypoints.*\(N, 3\)"),
+        (lambda m, d: plan_figure(m, d["waypoints"], [(11, "a")], None), r"pairs\[0\].*k=11"),
+        (lambda m, d: plan_figure(m, d["waypoints"], [(-1, "a")], None), r"pairs\[0\]"),
+        (lambda m, d: plan_figure(m, d["waypoints"], [(1.5, "a")], None), r"integer"),
+        (lambda m, d: plan_figure(m, d["waypoints"], [(1,)], None), r"\(k, label\)"),
+        (lambda m, d: plan_figure(m, "abc", [], None), r"waypoints"),
+        (lambda m, d: controls_figure(m, d["t"], d["controls"]), r"t has 11.*controls has 10"),
+        (lambda m, d: controls_figure(m, d["t"][:-1], d["controls"][:, :1]), r"controls"),
+        (lambda m, d: trajectory_figure(m, d["t"][:-1], d["states"]), r"states has 11"),
+        (lambda m, d: trajectory_figure(m, d["t"], d["states"][:, :2]), r"states.*\(N, 3\)"),
+        (
+            lambda m, d: trajectory_figure(m, d["t"], np.where(d["states"] > 3, np.nan, 1.0)),
+            r"states: non-finite",
+        ),
+        (lambda m, d: trajectory_figure(m, np.array([]), np.zeros((0, 3))), r"empty"),
+    ],
+)
+def test_bad_input_raises_named_error(call, match: str) -> None:
+    m = make_mission()
+    d = synthetic(10)
+    with pytest.raises(TrajectoryError, match=match):
+        call(m, d)
