@@ -33,6 +33,9 @@ if TYPE_CHECKING:  # pragma: no cover - typing only
     from matplotlib.figure import Figure
 
 DPI = 150
+MAP_WIDTH = 5.75  # inches of map for a wide workspace
+MAP_HEIGHT = 7.0  # inches of map for a tall one
+MAX_CELLS = 1000  # corridor cells drawn at most (evenly spaced; more only saturate the band)
 CMAP = "viridis"
 # Region fills (tab10 without grey) and pair-marker colours for compound labels (Dark2).
 _REGION_COLOURS = (
@@ -285,12 +288,7 @@ def _map_figure(mission: Mission) -> tuple[Figure, Axes]:
     """A figure sized to the workspace's aspect ratio with one equal-aspect axes."""
     from matplotlib.figure import Figure
 
-    xmin, ymin, xmax, ymax = mission.workspace.geom.bounds
-    w = max(xmax - xmin, 1e-9)
-    h = max(ymax - ymin, 1e-9)
-    width = 7.5
-    height = min(max(width * h / w * 0.9 + 1.6, 3.5), 10.0)
-    fig = Figure(figsize=(width, height), layout="constrained")
+    fig = Figure(figsize=(7.5, 5.5), layout="constrained")  # resized in _finish_map
     ax = fig.add_subplot()
     ax.set_aspect("equal", adjustable="box")
     return fig, ax
@@ -423,9 +421,17 @@ def _draw_map(ax: Axes, mission: Mission) -> list[Any]:
 
 
 def _draw_cells(ax: Axes, cells: Sequence[BaseGeometry]) -> Any:
-    """The corridor cells (Alg. 3) as red translucent outlines, one collection."""
+    """The corridor cells (Alg. 3) as red translucent outlines, one collection.
+
+    At most :data:`MAX_CELLS` evenly spaced cells are drawn: consecutive cells of a fine
+    discretisation nearly coincide, and thousands of overlapping outlines only saturate.
+    """
     from matplotlib.collections import PathCollection
 
+    cells = list(cells)
+    if len(cells) > MAX_CELLS:
+        keep = np.unique(np.linspace(0, len(cells) - 1, MAX_CELLS).round().astype(int))
+        cells = [cells[i] for i in keep]
     paths = [p for p in (_mpl_path(c) for c in cells) if p is not None]
     n = max(len(paths), 1)
     alpha = float(np.clip(4.0 / math.sqrt(n), 0.06, 0.6))
@@ -457,7 +463,7 @@ def _draw_pairs(
         h = ax.scatter(
             xy[ks, 0],
             xy[ks, 1],
-            s=60,
+            s=60 if len(ks) <= 60 else 30,
             facecolors="none",
             edgecolors=colours[label],
             linewidths=1.6,
@@ -474,7 +480,7 @@ def _draw_start(ax: Axes, mission: Mission, pose: Sequence[float]) -> Any:
 
     x0, y0 = float(pose[0]), float(pose[1])
     th = float(pose[2]) if len(pose) > 2 else 0.0
-    size = 0.03 * _extent(mission)
+    size = 0.025 * _extent(mission)
     c, s = math.cos(th), math.sin(th)
     local = np.array([[1.0, 0.0], [-0.6, 0.55], [-0.6, -0.55]]) * size
     rot = np.array([[c, -s], [s, c]])
@@ -553,15 +559,17 @@ def _finish_map(fig: Figure, ax: Axes, mission: Mission, handles: list[Any], tit
     ax.set_ylabel("y (m)")
     ax.set_title(title)
     ax.tick_params(direction="in", top=True, right=True)
-    # Size the figure to the map: equal aspect leaves no slack, so fit the height to the
-    # map's aspect plus the title, x label and legend rows (constrained layout does the rest).
-    width = fig.get_figwidth()
+    # Size the figure to the map: equal aspect leaves no slack, so fit the figure to the map's
+    # aspect (at most 5.75 in wide, 7 in tall) plus colourbar, labels and legend rows.
     w = max(xmax - xmin + 2 * pad, 1e-9)
     h = max(ymax - ymin + 2 * pad, 1e-9)
-    ncol = min(len(handles), 4) if handles else 1
+    map_w, map_h = MAP_WIDTH, MAP_WIDTH * h / w
+    if map_h > MAP_HEIGHT:
+        map_w, map_h = MAP_HEIGHT * w / h, MAP_HEIGHT
+    width = max(map_w + 1.75, 6.0)
+    ncol = max(1, min(len(handles), 4, int(width // 1.9)))
     rows = math.ceil(len(handles) / ncol) if handles else 0
-    map_h = (width - 1.75) * h / w
-    fig.set_size_inches(width, min(max(map_h + 1.0 + 0.2 * rows, 3.0), 12.0))
+    fig.set_size_inches(width, max(map_h + 1.0 + 0.2 * rows, 3.0))
     if handles:
         fig.legend(
             handles=handles,

@@ -343,3 +343,18 @@ def test_bad_input_raises_named_error(call, match: str) -> None:
     d = synthetic(10)
     with pytest.raises(TrajectoryError, match=match):
         call(m, d)
+
+
+def test_many_cells_are_thinned_evenly() -> None:
+    from stlctl.plot import MAX_CELLS
+
+    m = make_mission()
+    K = 3 * MAX_CELLS
+    d = synthetic(K, tau=0.01)
+    cells = cells_along(d["waypoints"][:, 1:])
+    fig = plan_figure(m, d["waypoints"], [], cells)
+    (coll,) = [c for c in fig.axes[0].collections if c.get_label() == "corridor cells"]
+    paths = coll.get_paths()
+    assert MAX_CELLS * 0.9 <= len(paths) <= MAX_CELLS
+    np.testing.assert_allclose(paths[0].vertices[:-1], np.asarray(cells[0].exterior.coords)[:-1])
+    np.testing.assert_allclose(paths[-1].vertices[:-1], np.asarray(cells[-1].exterior.coords)[:-1])
