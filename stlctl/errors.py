@@ -61,6 +61,21 @@ class MissionError(StlctlError):
         )
 
 
+_CARET_WIDTH = 100
+
+
+def _caret(text: str, offset: int) -> str:
+    """The spec on one line with a caret under the 0-based ``offset`` (long specs cut)."""
+    line = text.replace("\n", " ").replace("\t", " ").replace("\r", " ")
+    if len(line) > _CARET_WIDTH:
+        lo = max(0, min(offset - _CARET_WIDTH // 2, len(line) - _CARET_WIDTH))
+        hi = lo + _CARET_WIDTH
+        head, tail = ("..." if lo > 0 else ""), ("..." if hi < len(line) else "")
+        line = head + line[lo:hi] + tail
+        offset = offset - lo + len(head)
+    return f"\n  {line}\n  " + " " * offset + "^"
+
+
 class SpecSyntaxError(StlctlError):
     """An STL spec that does not parse; ``column`` is 1-based, the message shows a caret."""
 
@@ -69,16 +84,31 @@ class SpecSyntaxError(StlctlError):
         self.text = text
         self.offset = max(0, min(offset, len(text)))
         self.column = self.offset + 1
-        line = text.replace("\n", " ").replace("\t", " ")
         super().__init__(
-            f"STL syntax error at column {self.column}: {message}\n  {line}\n  "
-            + " " * self.offset
-            + "^"
+            f"STL syntax error at column {self.column}: {message}" + _caret(text, self.offset)
         )
 
 
 class SpecError(StlctlError):
-    """A spec that parses but is wrong: unknown region, empty interval, bad time bound."""
+    """A spec that parses but is wrong: unknown region, empty interval, bad time bound.
+
+    With ``text`` and ``offset`` (0-based) the message shows the spec and a caret, like
+    :class:`SpecSyntaxError`; ``column`` is then 1-based, else ``None``.
+    """
+
+    def __init__(self, message: str, text: str | None = None, offset: int | None = None) -> None:
+        self.message = message
+        self.text = text
+        self.offset: int | None = None
+        self.column: int | None = None
+        if text is not None and offset is not None:
+            self.offset = max(0, min(offset, len(text)))
+            self.column = self.offset + 1
+            super().__init__(
+                f"STL error at column {self.column}: {message}" + _caret(text, self.offset)
+            )
+        else:
+            super().__init__(message)
 
 
 class FragmentError(StlctlError):
@@ -96,6 +126,7 @@ class Status(StrEnum):
     INFEASIBLE = "infeasible"
     ERROR = "error"
     INTERRUPTED = "interrupted"
+    STOPPED = "stopped"  # --stop-after: ended at the requested stage
 
 
 class Reason(StrEnum):

@@ -109,7 +109,7 @@ def shrink_polygon(geom: BaseGeometry, by: float) -> BaseGeometry:
     """``geom`` with every point within ``by`` of its boundary removed (may be empty)."""
     if by <= 0.0:
         return geom
-    return geom.buffer(-by, quad_segs=_QUAD_SEGS, join_style="mitre")
+    return geom.buffer(-by / math.cos(math.pi / (4 * _QUAD_SEGS)), quad_segs=_QUAD_SEGS)
 
 
 def segments(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -145,8 +145,10 @@ def convex_pieces(geom: BaseGeometry) -> list[Polygon]:
         if p.area <= 0:
             continue
         hull = p.convex_hull
-        if p.interiors == [] and len(p.interiors) == 0 and abs(hull.area - p.area) <= 1e-9 * max(
-            1.0, hull.area
+        if (
+            p.interiors == []
+            and len(p.interiors) == 0
+            and abs(hull.area - p.area) <= 1e-9 * max(1.0, hull.area)
         ):
             out.append(shapely.normalize(hull))
             continue
@@ -197,9 +199,7 @@ def halfspaces(poly: Polygon) -> tuple[np.ndarray, np.ndarray]:
     return A, b
 
 
-def segment_clear(
-    obstacles: BaseGeometry | None, a: np.ndarray, b: np.ndarray
-) -> np.ndarray:
+def segment_clear(obstacles: BaseGeometry | None, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """For segments ``a[i] -> b[i]``: True where the segment misses ``obstacles``."""
     if obstacles is None or obstacles.is_empty:
         return np.ones(len(np.atleast_2d(a)), dtype=bool)

@@ -45,3 +45,27 @@ class GlobalPlan:
     def positions(self) -> np.ndarray:
         """``(K+1, 2)`` positions of Γ."""
         return self.waypoints[:, 1:3]
+
+
+def stitch(
+    start: np.ndarray, tau: float, locals_: list[tuple[np.ndarray, tuple[SatisfactionPair, ...]]]
+) -> GlobalPlan:
+    """Eq. (21): Γ = {(p0, 0)} ∪ local waypoints j = 1..N_ı of each local task; Υ = ∪ Υ_ı.
+
+    ``locals_`` holds, per local task in time order, its points ``(N_ı+1, 2)`` (the first one
+    is the previous task's last) and its pairs.  Pairs repeated at the same step with the same
+    formula are kept once.
+    """
+    pts = [np.asarray(start, dtype=float).reshape(1, 2)] + [p[1:] for p, _ in locals_]
+    xy = np.vstack(pts)
+    t = np.round(np.arange(len(xy)) * tau, 12)
+    seen: set[tuple[int, str]] = set()
+    pairs: list[SatisfactionPair] = []
+    for _, ps in locals_:
+        for pr in ps:
+            key = (pr.k, pr.label)
+            if key not in seen:
+                seen.add(key)
+                pairs.append(pr)
+    pairs.sort(key=lambda p: (p.k, p.label))
+    return GlobalPlan(np.c_[t, xy], tuple(pairs))

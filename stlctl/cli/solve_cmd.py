@@ -1,0 +1,98 @@
+"""``stlctl solve M.yaml``: the whole pipeline, outputs per DESIGN §4, exit 0/1/2/130."""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from stlctl.cli.app import EXIT_FAIL, EXIT_OK, app, guarded, stderr, stdout
+from stlctl.pipeline import STAGES
+
+
+def _stage(value: str | None) -> str | None:
+    if value is not None and value not in STAGES:
+        raise typer.BadParameter(f"expected one of {', '.join(STAGES)}")
+    return value
+
+
+@app.command("solve")
+@guarded
+def solve_cmd(
+    mission_file: Annotated[Path, typer.Argument(help="Mission YAML file.")],
+    out: Annotated[
+        Path | None, typer.Option("-o", "--out", help="Output folder (default out/<name>).")
+    ] = None,
+    seed: Annotated[
+        int | None, typer.Option("--seed", help="Random seed (default: planner.seed, else 0).")
+    ] = None,
+    time_limit: Annotated[
+        float | None,
+        typer.Option("--time-limit", min=0.0, help="Wall-clock limit in seconds."),
+    ] = None,
+    stop_after: Annotated[
+        str | None,
+        typer.Option(
+            "--stop-after", callback=_stage, help=f"Stop after a stage: {', '.join(STAGES)}."
+        ),
+    ] = None,
+    no_plots: Annotated[bool, typer.Option("--no-plots", help="Do not draw PNGs.")] = False,
+    as_json: Annotated[bool, typer.Option("--json", help="Print report.json on stdout.")] = False,
+    quiet: Annotated[bool, typer.Option("-q", "--quiet", help="No progress display.")] = False,
+) -> None:
+    """Plan, optimise and verify a trajectory for a mission (paper §3, DESIGN §3)."""
+    from stlctl.errors import Status
+    from stlctl.mission import load_mission_file
+    from stlctl.outputs import write_result
+    from stlctl.pipeline import solve
+
+    mission = load_mission_file(mission_file)
+    out_dir = out if out is not None else Path("out") / mission.name
+    show = not quiet and not as_json
+    t0 = time.perf_counter()
+
+    def progress(stage: str, msg: str) -> None:
+        if show:
+            stderr.print(
+                f"[dim]{time.perf_counter() - t0:6.2f}s[/dim] [cyan]{stage:<9}[/cyan] {msg}",
+                markup=True,
+                highlight=False,
+            )
+
+    result = solve(
+        mission, seed=seed, time_limit=time_limit, stop_after=stop_after, progress=progress
+    )
+    where = write_result(result, out_dir, plots=not no_plots)
+    report = result.report()
+    if as_json:
+        stdout.print_json(json.dumps(report))
+    elif not quiet:
+        if result.status == Status.SOLVED:
+            stderr.print(
+                f"[bold green]solved[/bold green] {mission.name}: robustness "
+                f"{result.check.robustness:+.4f}, path {result.path_length:.2f} m, "
+                f"{time.perf_counter() - t0:.2f} s -> {out_dir}/",
+                markup=True,
+                highlight=False,
+            )
+        elif result.status == Status.STOPPED:
+            stderr.print(f"{result.message} -> {out_dir}/", markup=False, highlight=False)
+        else:
+            stderr.print(
+                f"[bold red]{result.status.value}[/bold red] ({result.reason.value}): ",
+                end="",
+                markup=True,
+            )
+            stderr.print(f"{result.message} -> {where}", markup=False, highlight=False)
+            if result.failed_subtasks:
+                stderr.print(
+                    "failed sub-tasks: " + ", ".join(result.failed_subtasks),
+                    markup=False,
+                    highlight=False,
+                )
+    if result.status not in (Status.SOLVED, Status.STOPPED):
+        raise typer.Exit(EXIT_FAIL)
+    raise typer.Exit(EXIT_OK)

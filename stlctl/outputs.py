@@ -1,0 +1,178 @@
+"""Output files of DESIGN §4, written whole or not at all.
+
+Everything goes into a hidden staging folder next to the destination, then one rename puts it
+in place; a complete folder always holds ``report.json``.  An earlier *solved* result is never
+replaced by a failed run: the failure's report is written beside it as ``last-failure.json``.
+An interrupted run leaves the destination untouched.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import tempfile
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from stlctl.errors import StlctlError
+from stlctl.pipeline import Result
+
+TRAJECTORY_FORMAT = "stlctl.trajectory/1"
+
+
+def _json(obj: Any) -> str:
+    return json.dumps(obj, indent=1, allow_nan=False) + "\n"
+
+
+def _rows(a: np.ndarray, nd: int = 9) -> list[list[float]]:
+    return [[round(float(x), nd) for x in row] for row in np.asarray(a)]
+
+
+def trajectory_dict(result: Result) -> dict[str, Any]:
+    """``trajectory.json`` (DESIGN §4)."""
+    from stlctl.mission import mission_to_dict
+
+    assert result.states is not None and result.controls is not None and result.t is not None
+    return {
+        "format": TRAJECTORY_FORMAT,
+        "tau": result.mission.tau,
+        "t": [round(float(x), 12) for x in result.t],
+        "states": [[float(x) for x in row] for row in result.states],
+        "controls": [[float(x) for x in row] for row in result.controls],
+        "mission": mission_to_dict(result.mission),
+    }
+
+
+def plan_dict(result: Result) -> dict[str, Any]:
+    """``plan.json``: Γ, Υ, the local tasks and the corridor cells."""
+    out: dict[str, Any] = {"format": "stlctl.plan/1"}
+    plan = result.plan
+    if plan is not None:
+        out["waypoints"] = _rows(plan.waypoints)
+        out["pairs"] = [[p.k, p.label] for p in plan.pairs]
+    if result.decomposition is not None:
+        out["local_tasks"] = result.decomposition.to_dict()["local_tasks"]
+    if result.corridor is not None:
+        out["corridor"] = result.corridor.to_json()
+    if result.pair_rows is not None:
+        out["pair_constraints"] = result.pair_rows.to_json()
+    return out
+
+
+def files_for(result: Result, *, plots: bool = True) -> dict[str, str | bytes | None]:
+    """File name -> contents (``None`` for a figure to draw) of one result."""
+    from stlctl.mission import mission_to_dict
+
+    files: dict[str, str | bytes | None] = {
+        "mission.yaml": yaml.safe_dump(mission_to_dict(result.mission), sort_keys=False),
+    }
+    if result.decomposition is not None:
+        files["decomposition.json"] = _json(result.decomposition.to_dict())
+    if result.plan is not None:
+        files["plan.json"] = _json(plan_dict(result))
+        if plots:
+            files["plan.png"] = None
+    if result.states is not None and result.controls is not None:
+        files["trajectory.json"] = _json(trajectory_dict(result))
+        if plots:
+            files["controls.png"] = None
+            files["trajectory.png"] = None
+    files["report.json"] = _json(result.report())
+    return files
+
+
+def _draw(result: Result, name: str, path: Path) -> None:
+    from stlctl import plot
+
+    m = result.mission
+    pairs = [(p.k, p.label) for p in result.plan.pairs] if result.plan is not None else []
+    if name == "plan.png":
+        assert result.plan is not None
+        cells = list(result.corridor.polygons) if result.corridor is not None else None
+        plot.plot_plan(m, result.plan.waypoints, pairs, cells, path)
+    elif name == "controls.png":
+        assert result.t is not None and result.controls is not None
+        plot.plot_controls(m, result.t[:-1], result.controls, path)
+    elif name == "trajectory.png":
+        assert result.t is not None and result.states is not None
+        plot.plot_trajectory(m, result.t, result.states, path, pairs=pairs)
+
+
+def _complete_solved(folder: Path) -> bool:
+    try:
+        rep = json.loads((folder / "report.json").read_text())
+    except (OSError, ValueError):
+        return False
+    return isinstance(rep, dict) and rep.get("status") == "solved"
+
+
+def write_result(result: Result, out_dir: Path, *, plots: bool = True) -> Path:
+    """Write ``result`` to ``out_dir`` atomically; returns where the report went."""
+    out_dir = Path(out_dir)
+    parent = out_dir.parent if str(out_dir.parent) else Path(".")
+    try:
+        parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise StlctlError(f"cannot create output folder {parent}: {exc.strerror}") from None
+    files = files_for(result, plots=plots)
+    if not result.solved and _complete_solved(out_dir):
+        # keep the earlier verified result; put this run's report beside it
+        target = out_dir / "last-failure.json"
+        _atomic_file(target, str(files["report.json"]))
+        return target
+    stage = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", suffix=".partial", dir=parent))
+    try:
+        for name, content in files.items():
+            if name == "report.json":
+                continue
+            path = stage / name
+            if content is None:
+                _draw(result, name, path)
+            elif isinstance(content, bytes):
+                path.write_bytes(content)
+            else:
+                path.write_text(content)
+        (stage / "report.json").write_text(str(files["report.json"]))
+        _swap_in(stage, out_dir)
+    except BaseException:
+        shutil.rmtree(stage, ignore_errors=True)
+        raise
+    return out_dir / "report.json"
+
+
+def _swap_in(stage: Path, out_dir: Path) -> None:
+    """Replace ``out_dir`` by ``stage`` with renames (old folder removed only after)."""
+    old: Path | None = None
+    if out_dir.exists():
+        if not out_dir.is_dir():
+            raise StlctlError(f"output path {out_dir} exists and is not a folder")
+        old = out_dir.with_name(f".{out_dir.name}.old-{os.getpid()}")
+        if old.exists():
+            shutil.rmtree(old)
+        os.rename(out_dir, old)
+    try:
+        os.rename(stage, out_dir)
+    except BaseException:
+        if old is not None and not out_dir.exists():
+            os.rename(old, out_dir)
+        raise
+    if old is not None:
+        shutil.rmtree(old, ignore_errors=True)
+
+
+def _atomic_file(path: Path, text: str) -> None:
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+__all__ = ["TRAJECTORY_FORMAT", "files_for", "plan_dict", "trajectory_dict", "write_result"]

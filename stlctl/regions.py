@@ -1,0 +1,122 @@
+"""R(phi) for state formulas (DESIGN §2) and uniform sampling in planar sets.
+
+``region_of`` computes R(phi) exactly with shapely (``&`` intersection, ``|`` union, ``!``
+workspace minus), choosing for circles the inscribed polygon where a point must be inside and
+the circumscribed one where it must be outside, so the polygonal set always lies inside the
+true R(phi).  :class:`PointSampler` draws uniform points from a polygon by area-weighted
+triangles (``rand`` of §3.2's Sample).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import shapely
+from shapely.geometry import Polygon
+from shapely.geometry.base import BaseGeometry
+
+from stlctl.geometry import Shape, shrink_polygon
+from stlctl.stl.ast import And, Atom, Const, Formula, Not, Or
+from stlctl.stl.fragment import nnf
+
+
+def region_of(phi: Formula, regions: dict[str, Shape], workspace: BaseGeometry) -> BaseGeometry:
+    """R(phi) of a state formula, inside ``workspace`` (negation normal form taken first)."""
+    f = nnf(phi)
+
+    def go(g: Formula) -> BaseGeometry:
+        match g:
+            case Const(value=v):
+                return workspace if v else Polygon()
+            case Atom(name=n):
+                return regions[n].inner.intersection(workspace)
+            case Not(child=Atom(name=n)):
+                return workspace.difference(regions[n].outer(0.0))
+            case And(children=cs):
+                out = go(cs[0])
+                for c in cs[1:]:
+                    out = out.intersection(go(c))
+                return out
+            case Or(children=cs):
+                return shapely.union_all([go(c) for c in cs])
+        raise TypeError(f"not a state formula in NNF: {g}")
+
+    return _polygonal(go(f))
+
+
+def _polygonal(g: BaseGeometry) -> BaseGeometry:
+    """Drop lines and points that set operations may leave behind."""
+    if g.is_empty or g.geom_type in ("Polygon", "MultiPolygon"):
+        return g
+    parts = [p for p in getattr(g, "geoms", [g]) if p.geom_type in ("Polygon", "MultiPolygon")]
+    return shapely.union_all(parts) if parts else Polygon()
+
+
+@dataclass(frozen=True, eq=False)
+class PlanRegion:
+    """A region as the planner uses it: exact R(phi), and shrunk by the margin (prepared)."""
+
+    label: str
+    exact: BaseGeometry
+    shrunk: BaseGeometry
+    sampler: PointSampler | None = field(default=None)
+
+    def contains(self, xy: np.ndarray) -> np.ndarray:
+        """Points ``(N, 2)`` inside the shrunk region."""
+        xy = np.atleast_2d(xy)
+        if self.shrunk.is_empty:
+            return np.zeros(len(xy), dtype=bool)
+        return shapely.intersects_xy(self.shrunk, xy[:, 0], xy[:, 1])
+
+    def distance(self, p: np.ndarray) -> float:
+        if self.shrunk.is_empty:
+            return float("inf")
+        return float(shapely.distance(self.shrunk, shapely.points(p)))
+
+
+def plan_region(label: str, exact: BaseGeometry, margin: float) -> PlanRegion:
+    shrunk = shrink_polygon(exact, margin * 1.05 + 1e-9) if margin > 0 else exact
+    shrunk = _polygonal(shrunk)
+    if not shrunk.is_empty:
+        shapely.prepare(shrunk)
+    sampler = PointSampler.of(shrunk) if not shrunk.is_empty and shrunk.area > 0 else None
+    return PlanRegion(label, exact, shrunk, sampler)
+
+
+@dataclass(frozen=True, eq=False)
+class PointSampler:
+    """Uniform points in a polygonal set: triangles ``(T, 3, 2)`` picked by area."""
+
+    triangles: np.ndarray
+    cumulative: np.ndarray
+
+    @staticmethod
+    def of(geom: BaseGeometry) -> PointSampler:
+        polys = [g for g in getattr(geom, "geoms", [geom]) if g.geom_type == "Polygon"]
+        tris: list[np.ndarray] = []
+        for p in polys:
+            for t in shapely.constrained_delaunay_triangles(p).geoms:
+                if t.area > 0:
+                    tris.append(np.asarray(t.exterior.coords)[:3])
+        arr = np.asarray(tris, dtype=float).reshape(-1, 3, 2)
+        a = arr[:, 1] - arr[:, 0]
+        b = arr[:, 2] - arr[:, 0]
+        area = 0.5 * np.abs(a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0])
+        cum = np.cumsum(area)
+        return PointSampler(arr, cum / cum[-1])
+
+    def sample(self, rng: np.random.Generator, n: int = 1) -> np.ndarray:
+        """``(n, 2)`` uniform points."""
+        idx = np.searchsorted(self.cumulative, rng.random(n), side="right")
+        idx = np.minimum(idx, len(self.triangles) - 1)
+        t = self.triangles[idx]
+        r1 = rng.random(n)
+        r2 = rng.random(n)
+        flip = r1 + r2 > 1
+        r1 = np.where(flip, 1 - r1, r1)
+        r2 = np.where(flip, 1 - r2, r2)
+        return t[:, 0] + r1[:, None] * (t[:, 1] - t[:, 0]) + r2[:, None] * (t[:, 2] - t[:, 0])
+
+
+__all__ = ["PlanRegion", "PointSampler", "plan_region", "region_of"]
