@@ -1,0 +1,94 @@
+"""``stlctl validate M.yaml`` and ``stlctl schema`` (DESIGN §1, §5)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+from rich.text import Text
+
+from stlctl.cli.app import app, guarded, stdout
+from stlctl.geometry import Shape
+from stlctl.mission import Mission, load_mission_file, mission_schema, mission_to_dict
+from stlctl.stl.ast import fmt_time
+
+
+def _num(x: float) -> str:
+    return f"{x:.6g}"
+
+
+def _shape_text(s: Shape) -> str:
+    if s.kind == "box":
+        return "box [" + ", ".join(_num(v) for v in s.geom.bounds) + "]"
+    if s.kind == "circle":
+        assert s.center is not None and s.radius is not None
+        return f"circle at ({_num(s.center[0])}, {_num(s.center[1])}), radius {_num(s.radius)}"
+    n = len(s.geom.exterior.coords) - 1
+    lo = s.geom.bounds
+    return f"polygon of {n} corners within [" + ", ".join(_num(v) for v in lo) + "]"
+
+
+def summary(m: Mission) -> dict[str, Any]:
+    """The facts ``validate`` shows, as one JSON-friendly object."""
+    return {
+        "valid": True,
+        "file": m.source,
+        "name": m.name,
+        "workspace": _shape_text(m.workspace),
+        "tau": m.tau,
+        "horizon": m.horizon,
+        "K": m.K,
+        "obstacles": len(m.obstacles),
+        "regions": list(m.regions),
+        "spec": str(m.formula),
+        "mission": mission_to_dict(m),
+    }
+
+
+def _print_summary(m: Mission) -> None:
+    r = m.robot
+    rows = [
+        ("workspace", _shape_text(m.workspace)),
+        ("tau", f"{_num(m.tau)} s"),
+        ("horizon", f"{fmt_time(m.horizon)} s, K = {m.K} steps"),
+        (
+            "robot",
+            f"{r.model}, start ({_num(r.start[0])}, {_num(r.start[1])}, {_num(r.start[2])}), "
+            f"v [{_num(r.v[0])}, {_num(r.v[1])}], omega [{_num(r.omega[0])}, "
+            f"{_num(r.omega[1])}], radius {_num(r.radius)}",
+        ),
+        ("obstacles", str(len(m.obstacles))),
+        ("regions", f"{len(m.regions)}" + (f": {', '.join(m.regions)}" if m.regions else "")),
+        ("spec", str(m.formula)),
+    ]
+    head = Text.assemble(("ok ", "bold green"), (m.name, "bold"))
+    if m.source:
+        head.append(f"  ({m.source})", style="dim")
+    stdout.print(head)
+    for key, value in rows:  # one line each, never wrapped (soft_wrap console)
+        stdout.print(Text.assemble((f"  {key:<10} ", "bold"), value))
+
+
+@app.command()
+@guarded
+def validate(
+    mission: Annotated[Path, typer.Argument(help="Mission YAML file.", show_default=False)],
+    as_json: Annotated[
+        bool, typer.Option("--json", help="Print one JSON object (with the normalised mission).")
+    ] = False,
+) -> None:
+    """Check a mission file and show a short summary (exit 2 when it is not valid)."""
+    m = load_mission_file(mission)
+    if as_json:
+        typer.echo(json.dumps(summary(m), indent=2))
+    else:
+        _print_summary(m)
+
+
+@app.command()
+@guarded
+def schema() -> None:
+    """Print the JSON Schema (draft 2020-12) of mission files on stdout."""
+    typer.echo(json.dumps(mission_schema(), indent=2, ensure_ascii=False))
