@@ -260,10 +260,37 @@ def gen_tree(
                     out.append((P[j].copy(), int(Kt[j])))
                     j = int(parent[j])
                 out.reverse()
+                out = shortcut(space, (p_start, k_start), out, cons)
                 if hold_to > k_new:
                     out.append((p_new.copy(), hold_to))
                 return out
     return None
+
+
+def shortcut(
+    space: PlanningSpace,
+    root: tuple[np.ndarray, int],
+    path: list[tuple[np.ndarray, int]],
+    cons: Sequence[Constraint],
+) -> list[tuple[np.ndarray, int]]:
+    """Greedy shortcutting of a tree path, keeping the vertices' times.
+
+    A direct edge between two vertices of a path is never faster than the path between them
+    (triangle inequality), so only free space and the active G sub-tasks need checking.
+    """
+    pts = [root, *path]
+    out: list[tuple[np.ndarray, int]] = []
+    i = 0
+    while i < len(pts) - 1:
+        j = len(pts) - 1
+        while j > i + 1:
+            (pa, ka), (pb, kb) = pts[i], pts[j]
+            if space.edge_free(pa, pb) and _points_ok(cons, pa, ka, pb, kb):
+                break
+            j -= 1
+        out.append(pts[j])
+        i = j
+    return out
 
 
 # ----------------------------------------------------------------------------- Alg. 2
@@ -394,7 +421,7 @@ def _attempt(
             r.done = True
         else:  # G F
             assert st.I2 is not None
-            lo, hi = st.ati
+            hi = st.ati[1]
             e = st.I2[1] - st.I2[0]
             r.last_hit = k
             stay = min(hi - e, k + e)
