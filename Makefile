@@ -23,7 +23,7 @@ test: $(STAMP)
 	$(BIN)/python -m pytest
 
 demo: $(STAMP)
-	$(BIN)/stlctl decompose missions/paper-scenario-1.yaml
+	$(BIN)/stlctl solve missions/paper-scenario-1.yaml
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run.py
