@@ -544,12 +544,8 @@ def _embedded_mission(data: Any, name: str) -> Mission:
     where = f"{name} (embedded 'mission')"
     if not isinstance(data, dict):
         raise TrajectoryError(f"{name} at 'mission': expected a mission object, got {_what(data)}")
-    try:
-        from stlctl.mission import load_mission
-    except ImportError:  # pragma: no cover - only while the loader is being written
-        raise TrajectoryError(
-            f"{name}: cannot read the embedded mission here; pass --mission M.yaml"
-        ) from None
+    from stlctl.mission import load_mission
+
     try:
         return load_mission(data, source=where)
     except MissionError as exc:

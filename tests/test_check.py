@@ -452,9 +452,6 @@ def test_unreadable_files(tmp_path: Path) -> None:
 
 
 def test_embedded_mission(tmp_path: Path) -> None:
-    mission_mod = pytest.importorskip("stlctl.mission")
-    if not hasattr(mission_mod, "load_mission"):  # pragma: no cover - until the loader exists
-        pytest.skip("stlctl.mission.load_mission not written yet")
     embedded = {
         "name": "embedded",
         "workspace": {"box": [0, 0, 10, 6]},

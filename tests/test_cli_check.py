@@ -11,15 +11,9 @@ import pytest
 from click.testing import Result
 from typer.testing import CliRunner
 
-import stlctl.mission
 from stlctl.cli import app
 
 runner = CliRunner()
-
-HAS_LOADER = hasattr(stlctl.mission, "load_mission") and hasattr(
-    stlctl.mission, "load_mission_file"
-)
-needs_loader = pytest.mark.skipif(not HAS_LOADER, reason="mission loader not written yet")
 
 MISSION = {
     "name": "cli-check",
@@ -80,7 +74,6 @@ def no_traceback(result: Result) -> None:
     assert result.exception is None or isinstance(result.exception, SystemExit)
 
 
-@needs_loader
 def test_satisfied_table_exit_0(tmp_path: Path) -> None:
     p = write(tmp_path, "trajectory.json", rollout(2.0))
     result = run(p)
@@ -91,7 +84,6 @@ def test_satisfied_table_exit_0(tmp_path: Path) -> None:
     assert "collisions: none" in out
 
 
-@needs_loader
 def test_satisfied_json_exit_0(tmp_path: Path) -> None:
     p = write(tmp_path, "trajectory.json", rollout(2.0))
     result = run(p, "--json")
@@ -104,7 +96,6 @@ def test_satisfied_json_exit_0(tmp_path: Path) -> None:
     assert data["mission"] == "cli-check"
 
 
-@needs_loader
 def test_violation_exit_1(tmp_path: Path) -> None:
     p = write(tmp_path, "trajectory.json", rollout(1.0))  # stops at x = 3.5
     result = run(p, "--json")
@@ -115,7 +106,6 @@ def test_violation_exit_1(tmp_path: Path) -> None:
     assert table.exit_code == 1 and "NOT satisfied" in table.stdout
 
 
-@needs_loader
 def test_collision_and_bounds_and_dynamics_exit_1(tmp_path: Path) -> None:
     traj = rollout(2.0)
     # a straight line at y = 3 crossing the obstacle between samples
@@ -135,7 +125,6 @@ def test_collision_and_bounds_and_dynamics_exit_1(tmp_path: Path) -> None:
     assert "input bounds" in table.stdout and "eq. (23) broken" in table.stdout
 
 
-@needs_loader
 def test_csv_with_mission_file(tmp_path: Path) -> None:
     m = write(tmp_path, "m.yaml", MISSION_YAML)
     csv = "t,x,y\n" + "".join(f"{0.5 * k},{0.5 + k},1\n" for k in range(7))
@@ -149,7 +138,6 @@ def test_csv_with_mission_file(tmp_path: Path) -> None:
     assert "before the spec's horizon" in result.stderr
 
 
-@needs_loader
 def test_json_rows_with_mission_and_override(tmp_path: Path) -> None:
     m = write(tmp_path, "m.yaml", MISSION_YAML.replace("F[0,3] goal", "F[0,3] hazard"))
     rows = [{"t": 0.5 * k, "x": 0.5 + k, "y": 1.0} for k in range(7)]
@@ -191,7 +179,6 @@ def test_bad_input_exit_2(
         no_traceback(result)
 
 
-@needs_loader
 def test_bad_embedded_mission_and_bad_mission_file_exit_2(tmp_path: Path) -> None:
     traj = rollout(2.0)
     traj["mission"] = {**MISSION, "spec": "F[0,3] goall"}
