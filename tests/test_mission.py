@@ -602,20 +602,16 @@ def test_yaml_unsafe_tags_and_bad_values(tmp_path: Path) -> None:
 
 def test_yaml_anchors_and_merge_keys_work(tmp_path: Path) -> None:
     text = GOOD.replace(
-        "regions:\n  p1: {box: [1, 1, 2, 2]}", "regions:\n  p1: &sq {box: [1, 1, 2, 2]}\n  p2: *sq"
+        "regions:\n  p1: {box: [1, 1, 2, 2]}",
+        "regions:\n  p1: &sq {box: [1, 1, 2, 2]}\n  p2: *sq\n  p3: {<<: *sq}",
     )
-    text = text.replace("robot:\n", "defaults: &d {v: [-2, 2]}\nrobot:\n  <<: *d\n")
-    err = file_error(tmp_path, text)  # 'defaults' is not a mission key
-    assert err.path == "defaults" and err.line == 3
-    m = load_mission_file(
-        write(
-            tmp_path,
-            text.replace("defaults", "x-defaults")
-            .replace("x-defaults: &d {v: [-2, 2]}\n", "")
-            .replace("  <<: *d\n", ""),
-        )
-    )
+    m = load_mission_file(write(tmp_path, text))
     assert m.regions["p2"].geom.equals(m.regions["p1"].geom)
+    assert m.regions["p3"].geom.equals(m.regions["p1"].geom)
+    # an error inside a merged mapping is reported at the mapping's line
+    bad = text.replace("&sq {box: [1, 1, 2, 2]}", "&sq {box: [2, 1, 1, 2]}")
+    err = file_error(tmp_path, bad)
+    assert err.path == "regions.p1.box" and err.line == 7 and "xmin < xmax" in str(err)
 
 
 def test_missing_file_and_directory(tmp_path: Path) -> None:
