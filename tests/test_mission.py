@@ -435,6 +435,13 @@ def test_spec_unknown_region_is_a_spec_error() -> None:
     assert str(err).startswith("mission at 'spec': ")
 
 
+@pytest.mark.parametrize("spec", ["F[0,10] p1 & \u00b9", "F[0,\u0663] p1"])
+def test_spec_with_unicode_digits_is_a_named_error(spec: str) -> None:
+    """'\u00b9'.isdigit() is True in Python: the tokenizer must still refuse it cleanly."""
+    with pytest.raises(SpecSyntaxError, match="at 'spec'"):
+        load_mission(with_("spec", spec))
+
+
 def test_spec_bound_rounding_warns_with_the_file() -> None:
     with pytest.warns(StlctlWarning, match=r"m\.yaml: .*rounded to \[0,10\]"):
         m = load_mission(with_("spec", "F[0,10.05] p1"), source="m.yaml")
