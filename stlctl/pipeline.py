@@ -279,7 +279,7 @@ def solve(
             )
         last_reason, last_msg = (
             Reason.SELF_CHECK_FAILED,
-            "self-check failed: " + "; ".join(chk.notes) if chk.notes else "self-check failed",
+            "self-check failed: " + ("; ".join(chk.reasons) or "robustness < 0"),
         )
     secs["total"] = time.monotonic() - t_start
     return replace(

@@ -144,22 +144,25 @@ def stlsat(q: np.ndarray, k0: int, st: SubTask, region: PlanRegion) -> tuple[boo
             if ok[w - a].all():
                 return True, [int(k) for k in w]
         return False, []
-    # G F: hits every e steps over the ATI (Alg. 1, last case)
+    # G F (Alg. 1, last case): every patrol window [s, s+e], s in [lo, hi-e], holds a hit.
+    # Windows hold e+1 samples, so consecutive hits may be e+1 steps apart (the paper's
+    # continuous-time "gap <= e" is one step stricter than the discrete semantics of §2.1).
     e = st.I2[1] - st.I2[0]
     hits = idx[inside]
-    if len(hits) == 0 or hits[0] - lo > e or hi - hits[-1] > e or (np.diff(hits) > e).any():
+    if len(hits) == 0:
+        return False, []
+    count = np.r_[0, np.cumsum(inside)]  # hits in idx[:j] = count[j]
+    starts = np.arange(lo, hi - e + 1) - a
+    if (count[starts + e + 1] - count[starts] <= 0).any():
         return False, []
     chosen: list[int] = []
-    prev = lo - 0  # the first hit must come within e of the ATI's start
     limit = lo + e
     while True:
-        cand = hits[(hits <= limit) & (hits >= (chosen[-1] + 1 if chosen else lo))]
-        h = int(cand[-1])
+        h = int(hits[hits <= limit][-1])
         chosen.append(h)
-        prev = h
-        if prev >= hi - e:
+        if h >= hi - e:
             break
-        limit = prev + e
+        limit = h + e + 1
     return True, chosen
 
 
@@ -319,7 +322,7 @@ class _Req:
         e = st.I2[1] - st.I2[0]
         if self.last_hit is None:
             return (lo, lo + e)
-        return (self.last_hit + 1, self.last_hit + e)
+        return (self.last_hit + 1, self.last_hit + e + 1)
 
 
 @dataclass(frozen=True)
@@ -392,8 +395,11 @@ def _attempt(
         r = min(pending, key=laxity)
         early, late = r.window()
         early = max(early, now())
-        if late < now():
+        if late < now() or r.region.sampler is None:
             return None, str(r.st)
+        gap = r.region.distance(pos())
+        if gap > 0 and gap > space.v_cap * space.tau * (late - now()):
+            return None, str(r.st)  # out of reach at the planner's speed: no tree can help
         inside = bool(r.region.contains(pos())[0])
         if (inside and (r.st.kind == Kind.G or r.st.kind == Kind.FG or early == now())) or (
             inside and early > now() and hold(early)
@@ -424,7 +430,7 @@ def _attempt(
             hi = st.ati[1]
             e = st.I2[1] - st.I2[0]
             r.last_hit = k
-            stay = min(hi - e, k + e)
+            stay = min(hi - e, k + e + 1)
             for other in pending:
                 if other is r:
                     continue
@@ -568,7 +574,7 @@ def sample(
             tuple(tries),
             backtracks,
             f"local task {i + 1} {decomp.describe_interval(task.interval)} failed after "
-            f"{tries[i]} attempts and {backtracks} backtracks",
+            f"{tries[i]} attempts and {backtracks} backtracks; failing: {', '.join(failed)}",
         )
     return SampleResult(True, tuple(done), attempts=tuple(tries), backtracks=backtracks)
 

@@ -1,0 +1,151 @@
+"""End to end through the CLI: solve every mission, then check agrees (issue 4)."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from typer.testing import CliRunner
+
+from stlctl.cli import app
+
+from .conftest import DATA, MISSIONS, ROOT
+
+runner = CliRunner()
+
+
+@pytest.mark.parametrize("path", MISSIONS, ids=lambda p: p.stem)
+def test_solve_then_check(path, tmp_path):
+    out = tmp_path / "out"
+    r = runner.invoke(app, ["solve", str(path), "-o", str(out), "--no-plots", "-q", "--seed", "1"])
+    assert r.exit_code == 0, r.output
+    report = json.loads((out / "report.json").read_text())
+    assert report["status"] == "solved" and report["robustness"] >= 0
+    assert report["seed"] == 1 and report["path_length"] > 0
+    for name in ("mission.yaml", "decomposition.json", "plan.json", "trajectory.json"):
+        assert (out / name).is_file()
+    traj = json.loads((out / "trajectory.json").read_text())
+    assert traj["format"] == "stlctl.trajectory/1"
+    K = report["K"]
+    assert len(traj["t"]) == len(traj["states"]) == K + 1 and len(traj["controls"]) == K
+    r = runner.invoke(app, ["check", str(out / "trajectory.json"), "--json"])
+    assert r.exit_code == 0, r.output
+    verdict = json.loads(r.stdout)
+    assert verdict["satisfied"] is True and verdict["collisions"] == []
+    assert abs(verdict["robustness"] - report["robustness"]) < 1e-6
+
+
+def test_demo_mission_with_plots_and_json(tmp_path):
+    out = tmp_path / "s1"
+    r = runner.invoke(
+        app, ["solve", str(ROOT / "missions" / "paper-scenario-1.yaml"), "-o", str(out), "--json"]
+    )
+    assert r.exit_code == 0, r.output
+    report = json.loads(r.stdout)
+    assert report["status"] == "solved"
+    assert set(report["seconds"]) >= {"decompose", "sample", "stitch", "corridor", "optimise"}
+    for png in ("plan.png", "controls.png", "trajectory.png"):
+        assert (out / png).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    plan = json.loads((out / "plan.json").read_text())
+    assert len(plan["waypoints"]) == 601 and plan["waypoints"][0][0] == 0
+    assert all(len(p) == 2 and isinstance(p[0], int) for p in plan["pairs"])
+
+
+def test_stop_after_stitch(tmp_path):
+    out = tmp_path / "st"
+    r = runner.invoke(
+        app,
+        [
+            "solve",
+            str(ROOT / "missions" / "paper-scenario-3.yaml"),
+            "-o",
+            str(out),
+            "--stop-after",
+            "stitch",
+            "-q",
+        ],
+    )
+    assert r.exit_code == 0, r.output
+    names = {p.name for p in out.iterdir()}
+    assert {"decomposition.json", "report.json", "plan.json", "plan.png"} <= names
+    assert "trajectory.json" not in names
+    plan = json.loads((out / "plan.json").read_text())
+    assert len(plan["waypoints"]) == 501 and plan["local_tasks"]
+    assert json.loads((out / "report.json").read_text())["stopped_after"] == "stitch"
+
+
+def test_infeasible_exit_1_names_the_local_task(tmp_path):
+    out = tmp_path / "inf"
+    r = runner.invoke(
+        app,
+        ["solve", str(DATA / "infeasible-out-of-reach.yaml"), "-o", str(out), "--time-limit", "5"],
+    )
+    assert r.exit_code == 1
+    report = json.loads((out / "report.json").read_text())
+    assert report["status"] == "infeasible" and report["reason"] == "planner_budget"
+    assert report["failed_local_task"] == 1 and report["failed_subtasks"] == ["F[0,2] goal"]
+    assert "local task 1" in r.output
+
+
+def test_failed_run_keeps_an_earlier_solved_result(tmp_path):
+    out = tmp_path / "keep"
+    ok = runner.invoke(
+        app,
+        [
+            "solve",
+            str(ROOT / "missions" / "paper-scenario-3.yaml"),
+            "-o",
+            str(out),
+            "--no-plots",
+            "-q",
+        ],
+    )
+    assert ok.exit_code == 0
+    before = (out / "trajectory.json").read_bytes()
+    bad = runner.invoke(
+        app, ["solve", str(DATA / "infeasible-out-of-reach.yaml"), "-o", str(out), "-q"]
+    )
+    assert bad.exit_code == 1
+    assert (out / "trajectory.json").read_bytes() == before
+    assert json.loads((out / "report.json").read_text())["status"] == "solved"
+    assert json.loads((out / "last-failure.json").read_text())["status"] == "infeasible"
+
+
+def test_same_seed_byte_identical_trajectory(tmp_path):
+    m = str(ROOT / "missions" / "paper-scenario-2.yaml")
+    for d in ("a", "b"):
+        r = runner.invoke(
+            app, ["solve", m, "-o", str(tmp_path / d), "--no-plots", "-q", "--seed", "5"]
+        )
+        assert r.exit_code == 0
+    a = (tmp_path / "a" / "trajectory.json").read_bytes()
+    assert a == (tmp_path / "b" / "trajectory.json").read_bytes()
+
+
+def test_bad_stage_and_bad_file_exit_2(tmp_path):
+    r = runner.invoke(app, ["solve", str(MISSIONS[0]), "--stop-after", "nope"])
+    assert r.exit_code == 2
+    r = runner.invoke(app, ["solve", str(tmp_path / "missing.yaml")])
+    assert r.exit_code == 2 and "Traceback" not in r.output
+
+
+def test_decompose_json_and_table():
+    path = str(ROOT / "missions" / "paper-scenario-1.yaml")
+    r = runner.invoke(app, ["decompose", path, "--json"])
+    assert r.exit_code == 0
+    d = json.loads(r.stdout)
+    assert d["breakpoints"] == [0, 20, 30, 50, 60] and d["K"] == 600 and d["horizon"] == 60
+    assert [lt["interval"] for lt in d["local_tasks"]] == [[0, 20], [20, 30], [30, 50], [50, 60]]
+    assert d["local_tasks"][1]["subtasks"] == ["G[20,30] !p4", "F[20,30] p3"]
+    r = runner.invoke(app, ["decompose", path])
+    assert r.exit_code == 0 and "local tasks" in r.stdout and "G[30,46] F[0,4] p5" in r.stdout
+
+
+def test_decompose_refuses_outside_fragment(tmp_path):
+    src = (ROOT / "missions" / "paper-scenario-3.yaml").read_text()
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(src.replace('spec: "', 'spec: "F[0,5] (p1 & G[0,2] p2) & ', 1))
+    r = runner.invoke(app, ["decompose", str(bad)])
+    assert r.exit_code == 2 and "outside the planning fragment" in r.output
+    r = runner.invoke(app, ["solve", str(bad), "-q", "-o", str(tmp_path / "o")])
+    assert r.exit_code == 2

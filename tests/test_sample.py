@@ -1,0 +1,133 @@
+"""Sampling stage (§3.2): STLSat against the monitor, feasible edges, Alg. 2, budgets."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from stlctl.decompose import decompose
+from stlctl.errors import Reason
+from stlctl.geometry import Shape
+from stlctl.mission import load_mission_file
+from stlctl.regions import plan_region, region_of
+from stlctl.sample import planning_space, sample, stlsat
+from stlctl.stitch import stitch
+from stlctl.stl.fragment import Kind, SubTask
+from stlctl.stl.parser import parse
+from stlctl.stl.robustness import atom_signals_from_regions, robustness
+
+from .conftest import DATA, MISSIONS
+
+TAU = 1.0
+BOX = Shape.make_box(0.0, 0.0, 1.0, 1.0)
+WS = Shape.make_box(-5, -5, 5, 5).geom
+
+
+@st.composite
+def local_subtask(draw):
+    kind = draw(st.sampled_from(list(Kind)))
+    a = draw(st.integers(0, 6))
+    b = draw(st.integers(a, 10))
+    if kind in (Kind.F, Kind.G):
+        return kind, (a, b), None
+    a2 = draw(st.integers(0, 3))
+    b2 = draw(st.integers(a2, 5))
+    return kind, (a, b), (a2, b2)
+
+
+def _text(kind, I, I2):  # noqa: E741
+    if kind == Kind.F:
+        return f"F[{I[0]},{I[1]}] r"
+    if kind == Kind.G:
+        return f"G[{I[0]},{I[1]}] r"
+    o, i = ("F", "G") if kind == Kind.FG else ("G", "F")
+    return f"{o}[{I[0]},{I[1]}] {i}[{I2[0]},{I2[1]}] r"
+
+
+@settings(max_examples=300, deadline=None)
+@given(local_subtask(), st.lists(st.booleans(), min_size=16, max_size=16), st.data())
+def test_stlsat_agrees_with_the_monitor(sub, inside, data):
+    """STLSat true <=> the sub-task's robustness on the same points is >= 0 (margin 0)."""
+    kind, I, I2 = sub  # noqa: E741
+    pts = np.array([[0.5, 0.5] if b else [2.0, 0.5] for b in inside])
+    # some points exactly on the boundary count as inside (eq. 1)
+    if data.draw(st.booleans()):
+        pts[inside.index(True) if True in inside else 0] = [1.0, 0.3]
+    task = SubTask(kind, I, parse("r", regions=["r"]), TAU, I2, "")
+    if task.ati[1] >= len(pts):
+        return
+    region = plan_region("r", region_of(task.phi, {"r": BOX}, WS), 0.0)
+    sat, ks = stlsat(pts, 0, task, region)
+    rho = robustness(
+        parse(_text(kind, I, I2), regions=["r"]),
+        atom_signals_from_regions({"r": BOX}, pts),
+        len(pts),
+        TAU,
+    )
+    assert sat == (rho >= 0), (_text(kind, I, I2), inside, ks)
+    if sat:  # every satisfaction pair lies in the region (Definition 3.4)
+        assert all(region.contains(pts[k])[0] for k in ks)
+
+
+def test_patrol_pairs_are_a_thin_subset():
+    task = SubTask(Kind.GF, (0, 10), parse("r", regions=["r"]), TAU, (0, 4), "")
+    pts = np.tile([0.5, 0.5], (15, 1))
+    region = plan_region("r", BOX.geom, 0.0)
+    sat, ks = stlsat(pts, 0, task, region)
+    assert sat and ks == [4, 9, 14]  # one hit in every window of 5 samples
+
+
+@pytest.mark.parametrize("path", MISSIONS, ids=lambda p: p.stem)
+def test_global_waypoints_satisfy_the_spec(path):
+    """Issue 3: Γ satisfies the spec by the monitor, avoids obstacles, never exceeds v_max."""
+    from stlctl.check import check_trajectory
+
+    m = load_mission_file(path)
+    d = decompose(__import__("stlctl.stl.fragment", fromlist=["x"]).subtasks(m.formula, m.tau))
+    space = planning_space(m)
+    for seed in range(3):
+        res = sample(space, d, np.random.default_rng(seed), deadline=time.monotonic() + 30)
+        assert res.ok, res.message
+        plan = stitch(np.array(m.robot.start[:2]), m.tau, [(r.points, r.pairs) for r in res.local])
+        assert plan.K == d.K and plan.waypoints[0, 0] == 0
+        chk = check_trajectory(m, plan.waypoints[:, 0], plan.positions)
+        assert chk.satisfied, (seed, chk.to_dict())
+        speed = np.hypot(*np.diff(plan.positions, axis=0).T) / m.tau
+        assert speed.max() <= m.robot.v_max
+        assert all(0 <= p.k <= plan.K for p in plan.pairs)
+
+
+def test_same_seed_same_waypoints(scenario1):
+    from stlctl.stl.fragment import subtasks
+
+    d = decompose(subtasks(scenario1.formula, scenario1.tau))
+    space = planning_space(scenario1)
+    runs = [
+        sample(space, d, np.random.default_rng(7), deadline=time.monotonic() + 30) for _ in range(2)
+    ]
+    assert all(r.ok for r in runs)
+    for a, b in zip(runs[0].local, runs[1].local, strict=True):
+        assert np.array_equal(a.points, b.points)
+
+
+def test_out_of_reach_is_a_budget_status_naming_the_task():
+    from stlctl.stl.fragment import subtasks
+
+    m = load_mission_file(DATA / "infeasible-out-of-reach.yaml")
+    d = decompose(subtasks(m.formula, m.tau))
+    res = sample(planning_space(m), d, np.random.default_rng(0), deadline=time.monotonic() + 5)
+    assert not res.ok and res.reason == Reason.PLANNER_BUDGET
+    assert res.failed_task == 1 and res.failed_subtasks == ("F[0,2] goal",)
+    assert "local task 1" in res.message
+
+
+def test_time_limit_is_a_status(scenario1):
+    from stlctl.stl.fragment import subtasks
+
+    d = decompose(subtasks(scenario1.formula, scenario1.tau))
+    res = sample(planning_space(scenario1), d, np.random.default_rng(0), deadline=0.0)
+    assert not res.ok and res.reason == Reason.TIME_LIMIT
