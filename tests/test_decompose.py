@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 from stlctl.decompose import breakpoints, decompose
 from stlctl.stl.fragment import subtasks
 from stlctl.stl.parser import parse
@@ -76,7 +78,7 @@ def test_local_uatis_partition_the_uati():
     d = dec("F[3,7] p1 & G[2,9] p2 & F[1,4] G[0,2] p3 & G[10,12] F[0,1] p4", tau=0.5)
     bps = d.breakpoints
     assert bps[0] == 0 and bps[-1] == d.K
-    assert [lt.interval for lt in d.local_tasks] == list(zip(bps[:-1], bps[1:], strict=True))
+    assert [lt.interval for lt in d.local_tasks] == list(itertools.pairwise(bps))
     for lt in d.local_tasks:
         for s in lt.subtasks:
             assert lt.interval[0] <= s.ati[0] <= s.ati[1] <= lt.interval[1]
