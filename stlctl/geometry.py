@@ -73,7 +73,7 @@ class Shape:
         return polygon_signed_distance(self.geom, xy)
 
     def segment_distance(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-        """Distance from segments ``a[i] -> b[i]`` (each ``(N, 2)``) to the shape (0 if touching)."""
+        """Distance from segments ``a[i] -> b[i]`` (each ``(N, 2)``) to the shape (0 on contact)."""
         a = np.asarray(a, dtype=float).reshape(-1, 2)
         b = np.asarray(b, dtype=float).reshape(-1, 2)
         if self.kind == "circle":
