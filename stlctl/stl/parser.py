@@ -61,6 +61,9 @@ _UNARY_TEMPORAL = {"F": "F", "eventually": "F", "G": "G", "always": "G"}
 _WORD_OPS = {"not": "!", "and": "&", "or": "|", "until": "U"}
 
 
+_DIGITS = frozenset("0123456789")  # ASCII only: str.isdigit() admits '¹' and friends
+
+
 @dataclass(frozen=True)
 class Token:
     """One token: ``kind`` is ``ident``, ``num``, ``kw``, a symbol character, or ``eof``."""
@@ -86,7 +89,7 @@ def tokenize(text: str) -> list[Token]:
             out.append(Token("kw" if word in KEYWORDS else "ident", word, i))
             i = m.end()
             continue
-        if c.isdigit() or (c == "." and i + 1 < n and text[i + 1].isdigit()):
+        if c in _DIGITS or (c == "." and i + 1 < n and text[i + 1] in _DIGITS):
             m = _NUMBER.match(text, i)
             assert m is not None
             j = m.end()
