@@ -1,0 +1,262 @@
+"""Tests for stlctl.optimise: problem (22) on small synthetic problems (K <= 200)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import shapely
+from shapely.geometry import box
+
+from stlctl.corridor import build_corridor, pair_constraints
+from stlctl.errors import MissionError
+from stlctl.geometry import Shape
+from stlctl.optimise import (
+    OptimiseProblem,
+    OptimiseResult,
+    cost_22a,
+    dynamics_residual,
+    linear_rows,
+    nlp_functions,
+    optimise,
+    simulate,
+    split_rows,
+    warm_start,
+)
+from stlctl.stitch import SatisfactionPair
+from stlctl.stl.ast import Atom
+
+MARGIN = 0.05
+V = (-4.0, 4.0)
+W = (-math.pi / 3, math.pi / 3)
+
+
+def polyline(points: list[tuple[float, float]], n: int) -> np.ndarray:
+    pts = np.asarray(points, dtype=float)
+    s = np.r_[0.0, np.cumsum(np.hypot(*np.diff(pts, axis=0).T))]
+    t = np.linspace(0.0, s[-1], n + 1)
+    return np.c_[np.interp(t, s, pts[:, 0]), np.interp(t, s, pts[:, 1])]
+
+
+def problem(P, obstacles, ws, pairs=(), start_heading=0.0, tau=0.1, **kw) -> OptimiseProblem:
+    cor = build_corridor(P, obstacles, ws)
+    pc = pair_constraints(list(pairs), P, ws, MARGIN)
+    return OptimiseProblem(
+        tau=tau,
+        start=np.array([P[0, 0], P[0, 1], start_heading]),
+        waypoints=P,
+        corridor=cor,
+        pairs=pc,
+        v_bounds=V,
+        omega_bounds=W,
+        **kw,
+    )
+
+
+def assert_valid(res: OptimiseResult, prob: OptimiseProblem) -> None:
+    """A solved result: follows eq. (23) exactly, respects bounds, corridor and pairs."""
+    K = prob.K
+    assert res.success, res.message
+    assert res.return_status in ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+    assert res.states.shape == (K + 1, 3) and res.controls.shape == (K, 2)
+    assert np.array_equal(res.states, simulate(prob.start, res.controls, prob.tau))
+    assert dynamics_residual(res.states, res.controls, prob.tau) <= 1e-12
+    assert np.array_equal(res.states[0], prob.start)
+    v, w = res.controls.T
+    assert v.min() >= V[0] and v.max() <= V[1] and w.min() >= W[0] and w.max() <= W[1]
+    assert prob.corridor.violation(res.states[:, :2]) <= 1e-5
+    assert prob.pairs.violation(res.states[:, :2]) <= 1e-5
+    assert res.violation <= 1e-5
+    assert res.cost == pytest.approx(cost_22a(res.states, res.controls, prob.Q, prob.R))
+    assert res.iterations > 0 and res.seconds >= res.solve_seconds > 0
+
+
+def test_straight_run_in_a_free_box() -> None:
+    ws = box(0, 0, 6, 2)
+    P = polyline([(1, 1), (4, 1)], 40)
+    prob = problem(P, None, ws)
+    res = optimise(prob)
+    assert_valid(res, prob)
+    # the cheapest way is straight along y = 1 with a steady speed
+    assert np.abs(res.states[:, 1] - 1.0).max() < 1e-3
+    assert np.abs(res.states[:, 2]).max() < 1e-3
+
+
+def test_detour_around_an_obstacle_with_pairs() -> None:
+    ws = box(0, 0, 6, 4)
+    raw = Shape.make_box(2.5, 0, 3.5, 2.5)
+    grown = raw.outer(MARGIN)
+    P = polyline([(0.5, 0.5), (1.5, 3.2), (4.5, 3.2), (4.5, 1.0)], 120)
+    assert not shapely.intersects(grown, shapely.linestrings(P))
+    goal = box(4.0, 0.5, 5.0, 1.5)
+    via = box(*(P[60] - 0.3), *(P[60] + 0.3))
+    pairs = [SatisfactionPair(60, Atom("via"), via), SatisfactionPair(120, Atom("goal"), goal)]
+    prob = problem(P, grown, ws, pairs, start_heading=math.pi / 2)
+    assert prob.pairs.problems == ()
+    res = optimise(prob)
+    assert_valid(res, prob)
+    xy = res.states[:, :2]
+    d = raw.segment_distance(xy[:-1], xy[1:])
+    assert d.min() >= MARGIN - 1e-5  # whole segments clear of the obstacle (decision 3)
+    assert shapely.contains_xy(shapely.buffer(goal, -MARGIN + 1e-5), *xy[120])
+    assert shapely.contains_xy(shapely.buffer(via, -MARGIN + 1e-5), *xy[60])
+    assert shapely.contains_xy(ws, xy[:, 0], xy[:, 1]).all()
+
+
+def test_infeasible_pair_far_away_at_k1_in_the_same_cell() -> None:
+    ws = box(0, 0, 10, 10)
+    P = polyline([(1, 1), (2, 1)], 20)
+    far = box(8, 8, 9, 9)
+    fake = P.copy()
+    fake[1] = (8.5, 8.5)  # rows are built where Γ(1) would be inside the far region
+    pc = pair_constraints([SatisfactionPair(1, Atom("far"), far)], fake, ws, MARGIN)
+    cor = build_corridor(P, None, ws, max_half_size=20.0)  # one cell holds both
+    prob = OptimiseProblem(
+        tau=0.1,
+        start=np.array([1.0, 1.0, 0.0]),
+        waypoints=P,
+        corridor=cor,
+        pairs=pc,
+        v_bounds=V,
+        omega_bounds=W,
+        max_iter=200,
+    )
+    res = optimise(prob)
+    assert not res.success
+    assert res.return_status not in ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+    assert "IPOPT ended with" in res.message
+    assert res.states.shape == (21, 3) and res.controls.shape == (20, 2)
+
+
+def test_infeasible_pair_outside_its_cell_is_caught_before_ipopt() -> None:
+    ws = box(0, 0, 10, 10)
+    P = polyline([(1, 1), (2, 1)], 20)
+    fake = P.copy()
+    fake[1] = (8.5, 8.5)
+    pc = pair_constraints([SatisfactionPair(1, Atom("far"), box(8, 8, 9, 9))], fake, ws, MARGIN)
+    cor = build_corridor(P, None, ws, max_half_size=1.0)
+    prob = OptimiseProblem(0.1, np.array([1.0, 1.0, 0.0]), P, cor, pc, V, W)
+    res = optimise(prob)
+    assert not res.success and res.return_status == "Infeasible_Bounds"
+    assert "step 1" in res.message and res.iterations == 0
+
+
+def test_unmet_start_pair_fails() -> None:
+    ws = box(0, 0, 6, 2)
+    P = polyline([(1, 1), (4, 1)], 30)
+    fake = P.copy()
+    fake[0] = (5.5, 1.0)
+    pc = pair_constraints([SatisfactionPair(0, Atom("g"), box(5, 0.5, 6, 1.5))], fake, ws, 0)
+    prob = OptimiseProblem(0.1, np.array([1.0, 1.0, 0.0]), P, build_corridor(P, None, ws), pc, V, W)
+    res = optimise(prob)
+    assert not res.success and res.violation > 1.0
+
+
+def test_solver_failure_is_a_status() -> None:
+    ws = box(0, 0, 6, 2)
+    P = polyline([(1, 1), (4, 1)], 40)
+    res = optimise(problem(P, None, ws, ipopt_options={"max_iter": 1}))
+    assert not res.success and res.return_status == "Maximum_Iterations_Exceeded"
+    assert "Maximum_Iterations_Exceeded" in res.message
+
+
+def test_bad_ipopt_option_is_a_mission_error() -> None:
+    ws = box(0, 0, 6, 2)
+    P = polyline([(1, 1), (2, 1)], 10)
+    with pytest.raises(MissionError, match=r"optimizer\.ipopt.*no_such_option"):
+        optimise(problem(P, None, ws, ipopt_options={"no_such_option": 1}))
+
+
+def test_warm_start_headings_and_speeds() -> None:
+    ang = np.linspace(0, 4 * math.pi, 81)  # twice round a circle of radius 1
+    P = np.c_[np.cos(ang), np.sin(ang)] + 3.0
+    P = np.vstack([P[:10], P[9:10], P[10:]])  # a zero-length step at k = 9
+    prob = OptimiseProblem(
+        tau=0.1,
+        start=np.array([P[0, 0], P[0, 1], 1.5]),
+        waypoints=P,
+        corridor=build_corridor(P, None, box(0, 0, 6, 6)),
+        pairs=pair_constraints([], P, box(0, 0, 6, 6), MARGIN),
+        v_bounds=(0.0, 1.0),
+        omega_bounds=(-2.0, 2.0),
+    )
+    X, U = warm_start(prob)
+    assert X.shape == (len(P), 3) and U.shape == (len(P) - 1, 2)
+    assert X[0, 2] == 1.5 and np.array_equal(X[1:, :2], P[1:])
+    assert X[-1, 2] > 4 * math.pi  # unwrapped: it keeps turning
+    assert X[9, 2] == X[8, 2]  # heading carried over the zero-length segment 9
+    assert np.all(np.diff(X[1:, 2]) >= -1e-12)
+    assert U[:, 0].min() >= 0.0 and U[:, 0].max() <= 1.0
+    assert np.abs(U[:, 1]).max() <= 2.0
+
+
+def test_hand_derivatives_match_casadi_ad() -> None:
+    import casadi as ca
+
+    ws = box(0, 0, 6, 4)
+    P = polyline([(0.5, 0.5), (1.5, 3.2), (4.5, 3.2)], 12)
+    R = Shape.make_circle(*P[6], 0.5).geom  # a 64-gon: general (not axis-aligned) rows
+    prob = problem(P, None, ws, [SatisfactionPair(6, Atom("c"), R)], Q=(0.7, 1.3), R=(2, 3, 4))
+    split = split_rows(linear_rows(prob), prob.K)
+    assert len(split.j) == 64
+    fn = nlp_functions(prob, split)
+    x, f, g = fn["x"], fn["f"], fn["g"]
+    lam_f = ca.SX.sym("lf")
+    lam_g = ca.SX.sym("lg", g.shape[0])
+    ref_J = ca.Function("J", [x], [ca.jacobian(g, x)])
+    ref_H = ca.Function(
+        "H", [x, lam_f, lam_g], [ca.triu(ca.hessian(lam_f * f + ca.dot(lam_g, g), x)[0])]
+    )
+    ref_gf = ca.Function("gf", [x], [ca.gradient(f, x)])
+    rng = np.random.default_rng(3)
+    for _ in range(3):
+        xv = rng.normal(size=x.shape[0])
+        lg = rng.normal(size=g.shape[0])
+        _, J = fn["jac_g"](xv, [])
+        assert np.allclose(np.array(ca.densify(J)), np.array(ca.densify(ref_J(xv))), atol=1e-12)
+        H = fn["hess_lag"](xv, [], 0.8, lg)
+        assert np.allclose(
+            np.array(ca.densify(H)), np.array(ca.densify(ref_H(xv, 0.8, lg))), atol=1e-12
+        )
+        _, gf = fn["grad_f"](xv, [])
+        assert np.allclose(np.array(gf), np.array(ref_gf(xv)), atol=1e-12)
+
+
+def test_split_rows_turns_boxes_into_bounds() -> None:
+    ws = box(0, 0, 6, 2)
+    P = polyline([(1, 1), (4, 1)], 10)
+    goal = box(3.5, 0.5, 4.5, 1.5)
+    prob = problem(P, None, ws, [SatisfactionPair(10, Atom("g"), goal)])
+    split = split_rows(linear_rows(prob), prob.K)
+    assert len(split.j) == 0
+    assert split.lo[10, 0] == pytest.approx(3.55) and split.hi[10, 0] == pytest.approx(4.45)
+    assert np.isinf(split.lo[0]).all()  # p_0 is fixed, not bounded
+    assert (split.lo[1:] <= P[1:] + 1e-9).all() and (P[1:] <= split.hi[1:] + 1e-9).all()
+
+
+def test_for_mission_takes_robot_and_optimizer_options() -> None:
+    from stlctl.mission import Mission, OptimizerOptions, Robot
+    from stlctl.stl.ast import Const
+
+    mission = Mission(
+        name="m",
+        workspace=Shape.make_box(0, 0, 6, 2),
+        tau=0.1,
+        robot=Robot(start=(1.0, 1.0, 0.3), v=(-1.0, 2.0), omega=(-0.5, 0.5)),
+        obstacles=(),
+        regions={},
+        spec="true",
+        formula=Const(True),
+        optimizer=OptimizerOptions(Q=(2.0, 3.0), R=(4.0, 5.0, 6.0), max_iter=77, ipopt={"a": 1}),
+    )
+    P = polyline([(1, 1), (2, 1)], 10)
+    gamma = np.c_[np.arange(11) * 0.1, P]  # rows [t, x, y] as GlobalPlan.waypoints
+    ws = mission.workspace.geom
+    prob = OptimiseProblem.for_mission(
+        mission, gamma, build_corridor(P, None, ws), pair_constraints([], P, ws, MARGIN)
+    )
+    assert np.array_equal(prob.waypoints, P) and np.array_equal(prob.start, [1.0, 1.0, 0.3])
+    assert prob.v_bounds == (-1.0, 2.0) and prob.omega_bounds == (-0.5, 0.5)
+    assert prob.Q == (2.0, 3.0) and prob.R == (4.0, 5.0, 6.0) and prob.max_iter == 77
+    assert prob.ipopt_options == {"a": 1} and prob.tau == 0.1
