@@ -211,15 +211,21 @@ def gen_tree(
     cons: Sequence[Constraint],
     rng: np.random.Generator,
     clock: _Clock,
+    *,
+    best_effort: bool = False,
 ) -> list[tuple[np.ndarray, int]] | None:
     """GenTree: grow a goal-biased space-time RRT from ``(p_start, k_start)`` until a vertex is
     in ``target`` at a step in ``[k_early, k_late]`` (arriving early and holding is allowed).
 
     Returns the path's vertices after the root, or None when the budget or clock runs out.
+    With ``best_effort`` the budget is a quarter and, when no vertex reaches the target, the
+    path to the vertex closest to it that can hold until ``k_late`` is returned instead.
     """
     if k_late <= k_start or target.sampler is None:
         return None
-    cap = space.tree_budget + 1
+    budget = space.tree_budget // 4 if best_effort else space.tree_budget
+    best_d, best_i = (target.distance(p_start), 0) if best_effort else (np.inf, -1)
+    cap = budget + 1
     P = np.empty((cap, 2))
     Kt = np.empty(cap, dtype=np.int64)
     parent = np.empty(cap, dtype=np.int64)
@@ -229,11 +235,28 @@ def gen_tree(
     n = 1
     k_hi = k_late
     tau, v_cap, step, dk = space.tau, space.v_cap, space.step, space.dk
-    for it in range(space.tree_budget * 4):
+
+    def path_to(j: int) -> list[tuple[np.ndarray, int]]:
+        out: list[tuple[np.ndarray, int]] = []
+        while j > 0:
+            out.append((P[j].copy(), int(Kt[j])))
+            j = int(parent[j])
+        out.reverse()
+        return shortcut(space, (p_start, k_start), out, cons)
+
+    def best() -> list[tuple[np.ndarray, int]] | None:
+        if best_i <= 0:
+            return None
+        out = path_to(best_i)
+        if Kt[best_i] < k_late:
+            out.append((P[best_i].copy(), k_late))
+        return out
+
+    for it in range(budget * 4):
         if n >= cap:
             break
         if it % 64 == 0 and clock.expired():
-            return None
+            return best()
         if rng.random() < space.goal_bias:
             ps = target.sampler.sample(rng)[0]
         else:
@@ -257,17 +280,15 @@ def gen_tree(
         if target.contains(p_new)[0]:
             hold_to = max(k_new, k_early)
             if hold_to <= k_late and _points_ok(cons, p_new, k_new, p_new, hold_to):
-                out: list[tuple[np.ndarray, int]] = []
-                j = n - 1
-                while j > 0:
-                    out.append((P[j].copy(), int(Kt[j])))
-                    j = int(parent[j])
-                out.reverse()
-                out = shortcut(space, (p_start, k_start), out, cons)
+                out = path_to(n - 1)
                 if hold_to > k_new:
                     out.append((p_new.copy(), hold_to))
                 return out
-    return None
+        elif best_effort:
+            d = target.distance(p_new)
+            if d < best_d and _points_ok(cons, p_new, k_new, p_new, k_late):
+                best_d, best_i = d, n - 1
+    return best()
 
 
 def shortcut(
@@ -352,8 +373,14 @@ def _attempt(
     p0: np.ndarray,
     rng: np.random.Generator,
     clock: _Clock,
+    next_subs: Sequence[SubTask] = (),
 ) -> tuple[np.ndarray | None, str]:
-    """One pass of Alg. 2 lines 4-11 + Con: the local points, or None and a reason."""
+    """One pass of Alg. 2 lines 4-11 + Con: the local points, or None and a reason.
+
+    When every local sub-task is met before the local task ends, the robot heads for the most
+    urgent target of the next local task (``next_subs``) instead of waiting — the paper's
+    sampling horizon ξ_ı + λ1 serves the same purpose.
+    """
     k0, k1 = task.interval
     reqs: list[_Req] = []
     for st in subs:
@@ -377,7 +404,16 @@ def _attempt(
         path.append((pos().copy(), until))
         return True
 
+    def activate(r: _Req) -> None:
+        cons.append(Constraint(min(now(), r.st.I[0]), r.st.I[1], r.region))
+        r.done = True
+
     while True:
+        for r in reqs:  # a G sub-task whose interval has begun constrains from now on
+            if not r.done and r.st.kind == Kind.G and r.st.I[0] <= now():
+                if not r.region.contains(pos())[0]:
+                    return None, str(r.st)
+                activate(r)
         pending = [r for r in reqs if not r.done]
         if not pending:
             break
@@ -417,8 +453,7 @@ def _attempt(
         if st.kind == Kind.F:
             r.done = True
         elif st.kind == Kind.G:
-            cons.append(Constraint(min(k, st.I[0]), st.I[1], r.region))
-            r.done = True
+            activate(r)
         elif st.kind == Kind.FG:
             assert st.I2 is not None
             t1 = max(st.I[0], k - st.I2[0])
@@ -440,6 +475,17 @@ def _attempt(
                 r.last_hit = stay
             if r.last_hit >= hi - e:
                 r.done = True
+    if next_subs and now() < k1:
+        ahead = [_Req(st, space.region(st)) for st in next_subs]
+        ahead = [r for r in ahead if r.region.sampler is not None]
+        if ahead:
+            r = min(ahead, key=lambda r: r.window()[1] - _travel_steps(space, pos(), r.region))
+            if not r.region.contains(pos())[0]:
+                seg = gen_tree(
+                    space, pos(), now(), r.region, now(), k1, cons, rng, clock, best_effort=True
+                )
+                if seg:
+                    path.extend(seg)
     if not hold(k1):
         return None, "hold until the local task's end"
     ks = np.array([k for _, k in path], dtype=float)
@@ -496,6 +542,7 @@ def plan_local(
     rng: np.random.Generator,
     clock: _Clock,
     attempts: int,
+    next_subs: Sequence[SubTask] = (),
 ) -> tuple[LocalResult | None, int, str]:
     """Algorithm 2 for one local task, from the last waypoint of ``gamma`` (steps ``0..k0``)."""
     k0, k1 = task.interval
@@ -506,7 +553,7 @@ def plan_local(
     for attempt in range(1, attempts + 1):
         if clock.expired():
             return None, attempt - 1, "time limit"
-        q, why = _attempt(space, task, subs, p0, rng, clock)
+        q, why = _attempt(space, task, subs, p0, rng, clock, next_subs)
         if q is None:
             continue
         # speed and free-space guarantees of the discretised points (decision 2)
@@ -542,7 +589,8 @@ def sample(
     while i < len(decomp.local_tasks):
         task = decomp.local_tasks[i]
         gamma = np.vstack([start[None, :]] + [lr.points[1:] for lr in done])
-        res, used, why = plan_local(space, decomp, task, gamma, rng, clock, po.attempts)
+        nxt = decomp.local_tasks[i + 1].subtasks if i + 1 < len(decomp.local_tasks) else ()
+        res, used, why = plan_local(space, decomp, task, gamma, rng, clock, po.attempts, nxt)
         tries[i] += used
         if res is not None:
             done.append(res)
