@@ -1,0 +1,273 @@
+"""``stlctl batch PATHS...``: many missions x seeds for CI and sweeps (DESIGN §5).
+
+A process pool (``-j N``) or an existing Dask cluster (``--scheduler ADDRESS``) runs the
+pipeline of DESIGN §3 once per mission and seed; a live table on stderr while it runs, a
+summary at the end, one ``solve``-style folder per run (``OUT/<mission>/seed-<n>/``), JUnit XML
+(``--junit``) and one JSON object on stdout (``--json``).  Exit 0 when every run is solved, 1
+when any is not, 2 for a bad command line, 130 on Ctrl-C.  Plots are off unless ``--plots``.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated
+
+import typer
+from rich.table import Table
+from rich.text import Text
+
+from stlctl.cli.app import EXIT_FAIL, EXIT_OK, app, guarded, stderr, stdout
+from stlctl.errors import Status
+
+if TYPE_CHECKING:  # pragma: no cover - typing only
+    from stlctl.batch import Batch, Outcome
+
+LIVE_ROWS = 20  # rows of the live table (running runs first, then the latest finished)
+SUMMARY_ROWS = 50  # a final table longer than this lists only the runs that did not solve
+
+_STYLE = {
+    Status.SOLVED: "green",
+    Status.INFEASIBLE: "yellow",
+    Status.ERROR: "bold red",
+}
+
+
+def _num(x: float | str | None, fmt: str) -> str:
+    if x is None:
+        return "-"
+    if isinstance(x, str):
+        return x
+    return format(x, fmt)
+
+
+def _status_text(o: Outcome) -> Text:
+    label = o.status.value + (" (resumed)" if o.resumed else "")
+    return Text(label, style=_STYLE.get(o.status, ""))
+
+
+def _note(o: Outcome) -> str:
+    if o.solved:
+        return str(o.output) if o.output is not None else ""
+    first = o.message.split("\n")[0]
+    return f"{o.reason}: {first}" if o.reason not in ("none", "") else first
+
+
+def _table(rows: list[tuple[int, Outcome | None]], batch: Batch, running: set[int]) -> Table:
+    table = Table(box=None, pad_edge=False, show_edge=False, header_style="bold", expand=True)
+    table.add_column("mission", no_wrap=True)
+    for col in ("seed", "status", "time", "length", "robustness"):
+        table.add_column(col, justify="left" if col == "status" else "right", no_wrap=True)
+    table.add_column("", no_wrap=True, overflow="ellipsis", ratio=1)  # output or why not
+    for i, o in rows:
+        run = batch.runs[i]
+        seed = "-" if run.seed is None else str(run.seed)
+        if o is None:
+            state = Text("running", style="cyan") if i in running else Text("queued", style="dim")
+            table.add_row(run.name, seed, state, "", "", "", "")
+            continue
+        table.add_row(
+            run.name,
+            seed,
+            _status_text(o),
+            _num(o.seconds, ".2f") + (" s" if o.seconds is not None else ""),
+            _num(o.length, ".2f"),
+            _num(o.robustness, "+.4f"),
+            Text(_note(o), style="dim" if o.solved else ""),
+        )
+    return table
+
+
+def _counts(outcomes: list[Outcome]) -> str:
+    parts = []
+    for status in (Status.SOLVED, Status.INFEASIBLE, Status.ERROR):
+        n = sum(o.status == status for o in outcomes)
+        if n or status == Status.SOLVED:
+            parts.append(f"[{_STYLE[status]}]{n} {status.value}[/{_STYLE[status]}]")
+    resumed = sum(o.resumed for o in outcomes)
+    if resumed:
+        parts.append(f"{resumed} resumed")
+    return ", ".join(parts)
+
+
+class _Board:
+    """The live view: a progress line and the running and latest runs (rich renderable)."""
+
+    def __init__(self, batch: Batch, engine: str) -> None:
+        self.batch = batch
+        self.engine = engine
+        self.finished: list[int] = []
+
+    def done(self, o: Outcome) -> None:
+        self.finished.append(o.run.index)
+
+    def __rich__(self) -> Table:
+        b = self.batch
+        running = b.running()
+        outs = [o for o in b.outcomes if o is not None]
+        pending = [i for i, o in enumerate(b.outcomes) if o is None]
+        pending.sort(key=lambda i: i not in running)
+        show = pending[: LIVE_ROWS // 2]
+        latest = self.finished[-(LIVE_ROWS - len(show)) :]
+        rows = [(i, b.outcomes[i]) for i in latest] + [(i, None) for i in show]
+        grid = Table.grid()
+        grid.add_row(
+            Text.from_markup(
+                f"[bold]batch[/bold] {len(outs)}/{len(b.runs)} done on {self.engine}: "
+                f"{_counts(outs)}  [dim]{b.seconds:.1f} s[/dim]"
+            )
+        )
+        grid.add_row(_table(rows, b, running))
+        if len(pending) > len(show):
+            grid.add_row(Text(f"... and {len(pending) - len(show)} more to run", style="dim"))
+        return grid
+
+
+def _line(o: Outcome) -> None:
+    """One finished run as one line (stderr is not a terminal: CI logs)."""
+    stderr.print(_status_text(o), end=" ")
+    secs = "" if o.seconds is None else f" {o.seconds:.2f} s"
+    stderr.print(f"{o.run.label}{secs}: {_note(o)}", markup=False, highlight=False)
+
+
+def _summary(
+    batch: Batch, outcomes: list[Outcome], engine: str, out: Path, *, details: bool
+) -> None:
+    rows = [(o.run.index, o) for o in outcomes]
+    if len(rows) > SUMMARY_ROWS:
+        rows = [(i, o) for i, o in rows if not o.solved]
+    if rows:
+        stderr.print(_table(rows, batch, set()))
+    if details:  # the table cuts messages; the lines mode printed them whole already
+        for o in outcomes:
+            if not o.solved:
+                stderr.print(_status_text(o), end=" ")
+                stderr.print(f"{o.run.label}: {_note(o)}", markup=False, highlight=False)
+    stderr.print(
+        f"[bold]{len(outcomes)} runs[/bold]: {_counts(outcomes)} in {batch.seconds:.1f} s "
+        f"({engine})",
+        markup=True,
+        highlight=False,
+        end="",
+    )
+    stderr.print(f" -> {out}/", markup=False, highlight=False)
+
+
+@app.command("batch")
+@guarded
+def batch_cmd(
+    paths: Annotated[
+        list[Path],
+        typer.Argument(help="Mission files and folders (searched recursively for *.yaml)."),
+    ],
+    jobs: Annotated[
+        int | None,
+        typer.Option(
+            "-j", "--jobs", min=1, help="Worker processes (default: the number of cores)."
+        ),
+    ] = None,
+    out: Annotated[
+        Path, typer.Option("-o", "--out", help="Output folder: OUT/<mission>/seed-<n>/.")
+    ] = Path("out/batch"),
+    junit: Annotated[
+        Path | None, typer.Option("--junit", help="Write JUnit XML here (one testcase per run).")
+    ] = None,
+    as_json: Annotated[
+        bool, typer.Option("--json", help="Print one JSON object (runs, summary) on stdout.")
+    ] = False,
+    seeds: Annotated[
+        str | None,
+        typer.Option(
+            "--seeds", help="Seeds A..B (inclusive), N or a comma list; default: planner.seed."
+        ),
+    ] = None,
+    resume: Annotated[
+        bool,
+        typer.Option("--resume", help="Skip runs whose folder holds a verified solved result."),
+    ] = False,
+    time_limit: Annotated[
+        float | None,
+        typer.Option("--time-limit", min=0.0, help="Wall-clock limit per run in seconds."),
+    ] = None,
+    plots: Annotated[
+        bool, typer.Option("--plots/--no-plots", help="Draw the PNG figures (default: off).")
+    ] = False,
+    scheduler: Annotated[
+        str | None,
+        typer.Option(
+            "--scheduler",
+            help="Run on an existing Dask cluster at ADDRESS (tcp://host:port); -j is ignored.",
+        ),
+    ] = None,
+    quiet: Annotated[bool, typer.Option("-q", "--quiet", help="No table or summary.")] = False,
+) -> None:
+    """Solve many missions x seeds in parallel; summary table, JUnit XML, JSON (DESIGN §5)."""
+    from stlctl.batch import (
+        Batch,
+        BatchError,
+        DaskEngine,
+        LocalEngine,
+        batch_json,
+        default_jobs,
+        exit_code,
+        find_missions,
+        junit_xml,
+        parse_seeds,
+        plan_runs,
+        write_text_atomic,
+    )
+
+    seed_list = parse_seeds(seeds) if seeds is not None else None
+    files = find_missions(paths, exclude=out)
+    if junit is not None and junit.is_dir():
+        raise BatchError(f"--junit: {junit} is a folder; expected a file name")
+    runs = plan_runs(files, seed_list, out)
+    shown: set[str] = set()
+    for run in runs:
+        for w in run.warnings:
+            if w not in shown:
+                shown.add(w)
+                stderr.print("[yellow]warning:[/yellow] ", end="", markup=True)
+                stderr.print(w, markup=False, highlight=False)
+    workers = jobs or default_jobs()
+    engine = DaskEngine(scheduler) if scheduler else LocalEngine(workers)
+    engine_label = f"Dask at {scheduler}" if scheduler else f"{workers} local workers"
+    batch = Batch(runs, engine, time_limit=time_limit, plots=plots, resume=resume)
+    board = _Board(batch, engine_label)
+    show = not quiet
+    live_mode = show and stderr.is_terminal
+
+    def on_done(o: Outcome) -> None:
+        board.done(o)
+        if show and not live_mode:
+            _line(o)
+
+    t0 = time.perf_counter()
+    try:
+        if live_mode:
+            from rich.live import Live
+
+            with Live(board, console=stderr, refresh_per_second=4, transient=True):
+                outcomes = batch.run(on_done)
+        else:
+            outcomes = batch.run(on_done)
+    except KeyboardInterrupt:
+        done = sum(o is not None for o in batch.outcomes)
+        stderr.print(
+            f"interrupted after {done} of {len(runs)} runs; finished runs are in {out}/ "
+            "(run again with --resume to skip them)",
+            markup=False,
+            highlight=False,
+        )
+        raise
+    seconds = time.perf_counter() - t0
+    if junit is not None:
+        write_text_atomic(junit, junit_xml(outcomes, seconds=seconds))
+    if as_json:
+        obj = batch_json(outcomes, seconds=seconds, engine=engine.name)
+        obj["output"] = str(out)
+        stdout.print_json(json.dumps(obj, allow_nan=False))
+    if show:
+        _summary(batch, outcomes, engine_label, out, details=live_mode)
+    raise typer.Exit(EXIT_OK if exit_code(outcomes) == 0 else EXIT_FAIL)
