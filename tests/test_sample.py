@@ -131,3 +131,16 @@ def test_time_limit_is_a_status(scenario1):
     d = decompose(subtasks(scenario1.formula, scenario1.tau))
     res = sample(planning_space(scenario1), d, np.random.default_rng(0), deadline=0.0)
     assert not res.ok and res.reason == Reason.TIME_LIMIT
+
+
+@pytest.mark.parametrize(
+    "path", sorted((DATA / "planner").glob("*.yaml")), ids=lambda p: p.stem
+)
+def test_regression_missions_plan_and_solve(path):
+    from stlctl.pipeline import solve
+
+    m = load_mission_file(path)
+    for seed in range(2):
+        r = solve(m, seed=seed)
+        assert r.solved, (seed, r.message)
+        assert r.check.robustness >= m.optimizer.margin - 1e-6
