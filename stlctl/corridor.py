@@ -40,7 +40,7 @@ class _Blocked:
             shapely.prepare(self.geom)
 
     def hits(self, poly: Polygon) -> bool:
-        return self.geom is not None and bool(self.geom.intersects(poly))
+        return self.geom is not None and bool(shapely.intersects(self.geom, poly))
 
     def hit_coords(self, poly: Polygon) -> np.ndarray:
         """Vertices of ``blocked ∩ poly`` (the extreme points of the part that blocks)."""
@@ -90,7 +90,7 @@ def _grow_box(
                 s_lo[axis], s_hi[axis] = cur, new
             else:
                 s_lo[axis], s_hi[axis] = new, cur
-            strip = Polygon(_rect(origin, frame, s_lo, s_hi))
+            strip = shapely.polygons(_rect(origin, frame, s_lo, s_hi))
             if not blocked.hits(strip):
                 if up:
                     hi[axis] = new
@@ -232,7 +232,7 @@ def build_corridor(
         cell = len(A_cells)
         A_cells.append(A)
         b_cells.append(b)
-        polys.append(Polygon(_rect(origin, frame, lo, hi)))
+        polys.append(shapely.polygons(_rect(origin, frame, lo, hi)))
         # Alg. 3's reuse: the following segments keep this cell while both ends stay inside
         inside = np.all(P[k + 1 :] @ A.T <= b + INSIDE_TOL, axis=1)
         out = np.flatnonzero(~inside)
@@ -273,7 +273,7 @@ def _seed_oriented(a: np.ndarray, c: np.ndarray, blocked: _Blocked, grow: float)
         frame = np.array([[u[0], -u[1]], [u[1], u[0]]])
     lo = np.array([-SEED, -SEED])
     hi = np.array([L + SEED, SEED])
-    ok = not blocked.hits(Polygon(_rect(a, frame, lo, hi)))
+    ok = not blocked.hits(shapely.polygons(_rect(a, frame, lo, hi)))
     if not ok:  # the segment itself touches an obstacle: a flat cell that holds just it
         lo = np.array([-INSIDE_TOL, -INSIDE_TOL]) * 0.5
         hi = np.array([L + INSIDE_TOL * 0.5, INSIDE_TOL * 0.5])
@@ -431,6 +431,7 @@ def pair_constraints(
     """
     P = np.asarray(positions, dtype=float).reshape(-1, 2)
     cache: dict[bytes, _RegionRows] = {}
+    keys: dict[int, bytes] = {}  # id(region) -> normalised WKB (pairs often share one region)
     seen: set[tuple[int, bytes]] = set()
     ks: list[int] = []
     labels: list[str] = []
@@ -449,7 +450,9 @@ def pair_constraints(
                 PairProblem(index, k, label, f"step {k} is outside Γ (0..{len(P) - 1})")
             )
             continue
-        key = shapely.to_wkb(shapely.normalize(pair.region))
+        key = keys.get(id(pair.region))
+        if key is None:
+            key = keys[id(pair.region)] = shapely.to_wkb(shapely.normalize(pair.region))
         if (k, key) in seen:
             continue
         seen.add((k, key))

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -260,3 +261,21 @@ def test_for_mission_takes_robot_and_optimizer_options() -> None:
     assert prob.v_bounds == (-1.0, 2.0) and prob.omega_bounds == (-0.5, 0.5)
     assert prob.Q == (2.0, 3.0) and prob.R == (4.0, 5.0, 6.0) and prob.max_iter == 77
     assert prob.ipopt_options == {"a": 1} and prob.tau == 0.1
+
+
+def test_reverse_warm_start_drives_backwards_through_a_u_turn() -> None:
+    P = polyline([(1, 1), (3, 1), (1, 1)], 40)
+    ws = box(0, 0.6, 6, 1.4)
+    far_end = SatisfactionPair(20, Atom("end"), box(2.6, 0.6, 3.4, 1.4))
+    prob = problem(P, None, ws, [far_end])
+    X, U = warm_start(prob, reverse=True)
+    assert np.abs(X[:, 2]).max() < 1e-9  # facing +x all along
+    assert (U[:19, 0] > 0).all() and (U[21:, 0] < 0).all()
+    Xf, Uf = warm_start(prob)
+    assert Xf[-1, 2] == pytest.approx(math.pi) and (Uf[:, 0] >= 0).all()
+    forward_only = dataclasses.replace(prob, v_bounds=(0.0, 4.0))  # no reversing allowed
+    Xo, Uo = warm_start(forward_only, reverse=True)
+    assert (Uo[:, 0] >= 0).all() and Xo[-1, 2] == pytest.approx(math.pi)
+    res = optimise(prob)
+    assert_valid(res, prob)
+    assert res.states[20, 0] >= 2.65 - 1e-6  # it did go out to the far end
