@@ -1,0 +1,189 @@
+"""Profiling of one whole ``stlctl solve --no-plots -q`` process (issue 5 item 3).
+
+- ``python -X importtime``: import cost per heavy top-level package (cumulative time of the
+  package's first import) and the total of all top-level imports;
+- pyinstrument (1 ms sampling) of the whole CLI run: every sample's self time is put in the
+  category of its deepest recognised frame (a pipeline stage, CasADi graph build, IPOPT
+  solve, output writing, or ``import <package>`` for module bodies being executed);
+- repeated ``repeats`` times, medians reported; the last pyinstrument tree is kept as text.
+"""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+import tempfile
+from collections import defaultdict
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from bench_common import RESULTS, SCENARIO_1, machine_info, median, say
+
+HEAVY = ("numpy", "shapely", "casadi", "typer", "click", "rich", "yaml", "pydantic", "matplotlib")
+
+_LINE = re.compile(r"^import time:\s+(\d+)\s+\|\s+(\d+)\s+\|(\s*)(\S+)\s*$")
+
+
+def _cli_code(mission: Path, out: Path) -> str:
+    argv = ["stlctl", "solve", str(mission), "--no-plots", "-q", "-o", str(out)]
+    return (
+        f"import sys; sys.argv = {argv!r}\n"
+        "from stlctl.cli import main\n"
+        "try:\n    main()\nexcept SystemExit:\n    pass\n"
+    )
+
+
+def parse_importtime(text: str) -> dict[str, Any]:
+    """``-X importtime`` stderr -> total top-level import seconds and per-package seconds.
+
+    A package's figure is the cumulative time of its first (outermost) import line, so
+    ``numpy`` pulled in by ``shapely`` counts for numpy, not for shapely.  ``stlctl`` is the
+    sum of the *self* times of its own modules.
+    """
+    total_us = 0
+    pkg_us: dict[str, int] = {}
+    own_us = 0
+    for line in text.splitlines():
+        m = _LINE.match(line)
+        if not m:
+            continue
+        self_us, cum_us, indent, name = int(m[1]), int(m[2]), len(m[3]), m[4]
+        if indent <= 1:
+            total_us += cum_us
+        top = name.split(".")[0]
+        if top == "stlctl":
+            own_us += self_us
+        elif name == top and top in HEAVY and top not in pkg_us:
+            pkg_us[top] = cum_us
+    out = {k: v / 1e6 for k, v in pkg_us.items()}
+    out["stlctl (own modules)"] = own_us / 1e6
+    return {"total_s": total_us / 1e6, "packages_s": out}
+
+
+def importtime(mission: Path, repeats: int) -> dict[str, Any]:
+    """Median ``-X importtime`` figures over ``repeats`` whole solves."""
+    runs = []
+    with tempfile.TemporaryDirectory(prefix="stlctl-prof-") as tmp:
+        for i in range(repeats):
+            code = _cli_code(mission, Path(tmp) / f"o{i}")
+            p = subprocess.run(
+                [sys.executable, "-X", "importtime", "-c", code], capture_output=True, text=True
+            )
+            runs.append(parse_importtime(p.stderr))
+    names = sorted({k for r in runs for k in r["packages_s"]})
+    return {
+        "total_s": median(r["total_s"] for r in runs),
+        "packages_s": {k: median(r["packages_s"].get(k, 0.0) for r in runs) for k in names},
+    }
+
+
+def _in(frame: Any, path_part: str, *functions: str) -> bool:
+    fp = frame.file_path or ""
+    return path_part in fp.replace("\\", "/") and (not functions or frame.function in functions)
+
+
+# (category, test(frame, current category)); the deepest matching frame names a sample.
+RULES: list[tuple[str, Callable[[Any, str], bool]]] = [
+    ("cli / typer", lambda f, c: _in(f, "stlctl/cli/__init__.py", "main")),
+    ("load mission", lambda f, c: _in(f, "stlctl/mission.py", "load_mission_file")),
+    ("decompose", lambda f, c: _in(f, "stlctl/decompose.py", "decompose")),
+    ("sample", lambda f, c: _in(f, "stlctl/sample.py", "sample", "planning_space")),
+    ("stitch", lambda f, c: _in(f, "stlctl/stitch.py", "stitch")),
+    ("corridor", lambda f, c: _in(f, "stlctl/corridor.py", "build_corridor", "pair_constraints")),
+    ("optimise: setup", lambda f, c: _in(f, "stlctl/optimise.py", "optimise", "for_mission")),
+    (
+        "optimise: CasADi build",
+        lambda f, c: _in(f, "stlctl/optimise.py", "_build", "nlp_functions"),
+    ),
+    (
+        "optimise: IPOPT solve",
+        lambda f, c: c == "optimise: setup" and _in(f, "casadi/casadi.py", "__call__"),
+    ),
+    ("check", lambda f, c: _in(f, "stlctl/check.py", "check_trajectory")),
+    ("outputs", lambda f, c: _in(f, "stlctl/outputs.py", "write_result")),
+]
+
+
+def _module_package(frame: Any) -> str | None:
+    if frame.function != "<module>" or not frame.file_path:
+        return None
+    fp = frame.file_path.replace("\\", "/")
+    if "/site-packages/" in fp:
+        return fp.split("/site-packages/", 1)[1].split("/")[0].removesuffix(".py")
+    if "/stlctl/" in fp:
+        return "stlctl"
+    return "stdlib"
+
+
+def categorise(root: Any) -> dict[str, float]:
+    """Self time of every frame under ``root`` summed by category (see :data:`RULES`)."""
+    acc: dict[str, float] = defaultdict(float)
+    stack = [(root, "other")]
+    while stack:
+        frame, cat = stack.pop()
+        pkg = _module_package(frame)
+        if pkg is not None:
+            cat = f"import {pkg}"
+        else:
+            for name, test in RULES:
+                if test(frame, cat):
+                    cat = name
+                    break
+        acc[cat] += frame.total_self_time
+        # synthetic "[self]" children are already in total_self_time
+        stack.extend((ch, cat) for ch in frame.children if not ch.is_synthetic)
+    return dict(acc)
+
+
+def pyinstrument_profile(mission: Path, repeats: int) -> dict[str, Any]:
+    """Median seconds per category over ``repeats`` profiled solves; keeps the last tree."""
+    from pyinstrument.renderers import ConsoleRenderer
+    from pyinstrument.session import Session
+
+    cats: list[dict[str, float]] = []
+    durations = []
+    text = ""
+    with tempfile.TemporaryDirectory(prefix="stlctl-prof-") as tmp:
+        for i in range(repeats):
+            sess_file = Path(tmp) / f"s{i}.pyisession"
+            code = _cli_code(mission, Path(tmp) / f"o{i}")
+            subprocess.run(
+                [
+                    *(sys.executable, "-m", "pyinstrument", "-i", "0.001"),
+                    *("-r", "pyisession", "-o", str(sess_file), "-c", code),
+                ],
+                capture_output=True,
+                check=True,
+            )
+            session = Session.load(sess_file)
+            root = session.root_frame()
+            durations.append(session.duration)
+            cats.append(categorise(root) if root is not None else {})
+            if i == repeats - 1:
+                text = ConsoleRenderer(unicode=True, color=False, short_mode=True).render(session)
+    names = sorted({k for c in cats for k in c})
+    per = {k: median(c.get(k, 0.0) for c in cats) for k in names}
+    return {
+        "duration_s": median(durations),
+        "categories_s": dict(sorted(per.items(), key=lambda kv: -(kv[1] or 0.0))),
+        "tree_text": text,
+    }
+
+
+def run(repeats: int = 3, mission: Path = SCENARIO_1) -> dict[str, Any]:
+    """Both profiles of ``mission``; the pyinstrument tree goes to ``results/profile-*.txt``."""
+    say(f"profile: -X importtime x{repeats}")
+    imp = importtime(mission, repeats)
+    say(f"profile: pyinstrument x{repeats}")
+    prof = pyinstrument_profile(mission, repeats)
+    RESULTS.mkdir(parents=True, exist_ok=True)
+    tree = RESULTS / f"profile-{mission.stem}.txt"
+    tree.write_text(prof.pop("tree_text"))
+    return {
+        "meta": machine_info(part="profile", repeats=repeats, mission=mission.stem),
+        "importtime": imp,
+        "pyinstrument": prof,
+        "tree_file": str(tree.relative_to(RESULTS.parent.parent)),
+    }

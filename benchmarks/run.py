@@ -1,0 +1,118 @@
+"""``make bench``: measure stlctl (issue 5, benchmark parts of issues 3 and 4).
+
+Parts (``--only`` picks some; the README section is rebuilt from whatever results exist):
+
+- ``whole``: every mission x ``--seeds`` whole ``stlctl solve --no-plots -q`` processes
+  (wall time, peak memory, stage seconds, success, path length, ``stlctl check``);
+- ``success``: every mission x ``--success-seeds`` in-process solves: planner-only waypoints
+  (issue 3) and full solves;
+- ``scaling``: Scenario 1 swept over tau (K), horizon, obstacle count and sub-task count;
+- ``profile``: ``-X importtime`` and pyinstrument of one Scenario 1 solve.
+
+Writes ``benchmarks/results/{whole,success,scaling,profile}.json``, ``scaling.png``,
+``profile-paper-scenario-1.txt`` and README.md's benchmark section.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import bench_common as common
+import bench_report as report
+
+PARTS = ("whole", "success", "scaling", "profile")
+
+
+def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
+    """Command-line options (``--quick`` shrinks every part to a smoke run)."""
+    p = argparse.ArgumentParser(prog="benchmarks/run.py", description=__doc__.split("\n")[0])
+    p.add_argument("--seeds", type=int, default=None, help="whole-process seeds (20; quick 3)")
+    p.add_argument(
+        "--success-seeds", type=int, default=None, help="in-process seeds (100; quick 10)"
+    )
+    p.add_argument("--scaling-seeds", type=int, default=None, help="seeds per point (3; quick 1)")
+    p.add_argument("--profile-repeats", type=int, default=None, help="profiles (3; quick 1)")
+    p.add_argument("--quick", action="store_true", help="a few seeds, short sweeps (~2 min)")
+    p.add_argument(
+        "--only",
+        action="append",
+        choices=PARTS,
+        help="run only this part (repeatable); others keep their last results",
+    )
+    p.add_argument(
+        "--mission", action="append", help="only this mission stem (repeatable; whole/success)"
+    )
+    p.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1, help="success workers")
+    p.add_argument("--no-readme", action="store_true", help="do not rewrite README.md")
+    a = p.parse_args(argv)
+    a.seeds = a.seeds if a.seeds is not None else (3 if a.quick else 20)
+    a.success_seeds = a.success_seeds if a.success_seeds is not None else (10 if a.quick else 100)
+    a.scaling_seeds = a.scaling_seeds if a.scaling_seeds is not None else (1 if a.quick else 3)
+    a.profile_repeats = (
+        a.profile_repeats if a.profile_repeats is not None else (1 if a.quick else 3)
+    )
+    for name in ("seeds", "success_seeds", "scaling_seeds", "profile_repeats", "jobs"):
+        if getattr(a, name) < 1:
+            p.error(f"--{name.replace('_', '-')} must be at least 1")
+    return a
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the chosen parts, write the results, rebuild the README section."""
+    args = parse_args(argv)
+    parts = args.only or list(PARTS)
+    missions = common.mission_files(args.mission)
+    t0 = time.perf_counter()
+    if "whole" in parts:
+        import bench_whole
+
+        data = bench_whole.run(missions, args.seeds)
+        data["meta"]["quick"] = args.quick
+        common.say(f"wrote {common.write_json('whole', data)}")
+    if "success" in parts:
+        import bench_success
+
+        data = bench_success.run(missions, args.success_seeds, args.jobs)
+        data["meta"]["quick"] = args.quick
+        common.say(f"wrote {common.write_json('success', data)}")
+    if "scaling" in parts:
+        import bench_scaling
+
+        data = bench_scaling.run(args.quick, args.scaling_seeds)
+        common.say(f"wrote {common.write_json('scaling', data)}")
+    if "profile" in parts:
+        import bench_profile
+
+        data = bench_profile.run(args.profile_repeats)
+        data["meta"]["quick"] = args.quick
+        common.say(f"wrote {common.write_json('profile', data)}")
+
+    res = {name: common.read_json(name) for name in PARTS}
+    if res["scaling"]:
+        common.say(f"wrote {report.plot_scaling(res['scaling'])}")
+    text = report.render(res["whole"], res["success"], res["scaling"], res["profile"])
+    if not args.no_readme:
+        if report.update_readme(text):
+            common.say("updated README.md (benchmark section)")
+        else:
+            common.say("README.md has no bench markers; section not written")
+        prof_text = report.render_profile(res["profile"], res["whole"])
+        bench_readme = common.ROOT / "benchmarks" / "README.md"
+        if bench_readme.exists() and report.update_between(
+            bench_readme, prof_text, report.PROFILE_START, report.PROFILE_END
+        ):
+            common.say("updated benchmarks/README.md (profile tables)")
+    for target, measured, ok in report.targets(res["whole"], res["success"], res["scaling"]):
+        common.say(f"{report._mark(ok):8} {target}: {measured}")
+    common.say(f"benchmarks done in {time.perf_counter() - t0:.0f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

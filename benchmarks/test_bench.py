@@ -1,0 +1,185 @@
+"""Tests of the benchmark helpers (run with ``.venv/bin/pytest benchmarks/test_bench.py``)."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import shapely
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import bench_common
+import bench_profile
+import bench_report
+import bench_scaling
+import bench_success
+import bench_whole
+
+
+def test_median_and_percentile() -> None:
+    assert bench_common.median([3.0, 1.0, 2.0]) == 2.0
+    assert bench_common.median([4.0, 1.0, 2.0, 3.0]) == 2.5
+    assert bench_common.median([]) is None
+    assert bench_common.median([float("nan"), 1.0]) == 1.0
+    assert bench_common.percentile(list(range(11)), 90) == pytest.approx(9.0)
+    assert bench_common.percentile([1.0, 2.0], 50) == pytest.approx(1.5)
+
+
+def test_scale_spec_times_scales_every_interval_only() -> None:
+    spec = "G[0,10] F[0,10] (p1 & p2) & (!p4 U[0,30] p3) & G[30,46] F[0, 4] p5 & F[0,60] p6"
+    out = bench_scaling.scale_spec_times(spec, 2)
+    assert out == (
+        "G[0,20] F[0,20] (p1 & p2) & (!p4 U[0,60] p3) & G[60,92] F[0,8] p5 & F[0,120] p6"
+    )
+    assert bench_scaling.scale_spec_times("F[0.5,1.5] p1", 4) == "F[2,6] p1"
+
+
+def test_scaled_scenario_1_has_scaled_horizon() -> None:
+    from stlctl.mission import load_mission
+
+    base = bench_scaling.base_dict()
+    m1 = load_mission(base)
+    m4 = load_mission(bench_scaling.with_horizon(base, 4))
+    assert m4.K == 4 * m1.K
+    assert load_mission(bench_scaling.with_tau(base, 0.01)).K == 10 * m1.K
+
+
+@pytest.mark.parametrize("n", [1, 2, 7, 12])
+def test_subtask_spec_loads_and_has_n_subtasks(n: int) -> None:
+    from stlctl.mission import load_mission
+    from stlctl.stl.fragment import subtasks
+
+    d = bench_scaling.with_subtasks(bench_scaling.base_dict(), n)
+    m = load_mission(d)
+    assert len(subtasks(m.formula, m.tau)) == n
+    assert m.K == 600
+    assert d["spec"].count("&") == n - 1
+
+
+def test_random_boxes_respect_gaps_and_keep_out() -> None:
+    rng = np.random.default_rng(3)
+    keep = [shapely.box(0, 0, 2, 2)]
+    boxes = bench_scaling.random_boxes(40, rng, (0, 0, 10, 6), keep, gap=0.25)
+    assert len(boxes) == 40
+    geoms = [shapely.box(*b) for b in boxes]
+    for i, g in enumerate(geoms):
+        assert g.distance(keep[0]) >= 0.25 - 1e-9
+        assert shapely.box(0, 0, 10, 6).buffer(-0.25 + 1e-9).contains(g)
+        for h in geoms[i + 1 :]:
+            assert g.distance(h) >= 0.25 - 1e-3  # boxes are rounded to 1e-4
+    # a full map gives up and returns fewer boxes
+    assert len(bench_scaling.random_boxes(500, rng, (0, 0, 2, 2), [], tries=300)) < 500
+
+
+def test_with_obstacles_replaces_obstacles_and_loads() -> None:
+    from stlctl.mission import load_mission
+
+    m = load_mission(bench_scaling.with_obstacles(bench_scaling.base_dict(), 30, seed=1))
+    assert len(m.obstacles) == 30
+    for o in m.obstacles:
+        assert not any(o.geom.intersects(r.geom) for r in m.regions.values())
+
+
+def test_check_waypoints_flags_speed_collision_and_spec() -> None:
+    from stlctl.mission import load_mission
+
+    d = {
+        "workspace": {"box": [0, 0, 10, 6]},
+        "tau": 1.0,
+        "robot": {"start": [0.5, 0.5, 0.0], "v": [-1, 1]},
+        "obstacles": [{"box": [4, 0, 5, 1]}],
+        "regions": {"goal": {"box": [8, 0, 9, 1]}},
+        "spec": "F[0,10] goal",
+    }
+    m = load_mission(d)
+    t = np.arange(11.0)
+    # straight through the obstacle at 0.8 m/s, reaching goal at t = 10
+    line = np.column_stack([t, 0.5 + 0.8 * t, np.full_like(t, 0.5)])
+    r = bench_success.check_waypoints(m, line)
+    assert r["collisions"] > 0 and r["speed_ok"] and r["spec_ok"] and not r["ok"]
+    # over the obstacle (y = 2), too fast in one step, never reaching the goal
+    fast = np.column_stack([t, np.r_[0.5, 2.5, np.full(9, 3.0)], np.full_like(t, 2.0)])
+    fast[0, 2] = 0.5
+    r = bench_success.check_waypoints(m, fast)
+    assert not r["speed_ok"] and not r["spec_ok"] and r["max_speed"] > 1.0 and not r["ok"]
+
+
+def test_parse_importtime() -> None:
+    text = "\n".join(
+        [
+            "import time: self [us] | cumulative | imported package",
+            "import time:       100 |        100 |     _io",
+            "import time:      2000 |      50000 |   numpy",
+            "import time:       300 |        300 |       shapely.lib",
+            "import time:      1000 |       8000 |   shapely",
+            "import time:       700 |        700 |     numpy",
+            "import time:      1500 |      60000 | stlctl.geometry",
+            "import time:       500 |        500 | stlctl.cli",
+        ]
+    )
+    out = bench_profile.parse_importtime(text)
+    assert out["packages_s"]["numpy"] == pytest.approx(0.05)
+    assert out["packages_s"]["shapely"] == pytest.approx(0.008)
+    assert out["packages_s"]["stlctl (own modules)"] == pytest.approx(0.002)
+    assert out["total_s"] == pytest.approx(0.0605)
+
+
+def test_read_usage(tmp_path: Path) -> None:
+    f = tmp_path / "u"
+    f.write_text("Command exited with non-zero status 1\n204800 0.50 0.25\n")
+    assert bench_whole.read_usage(f) == (200.0, pytest.approx(0.75))
+    assert bench_whole.read_usage(tmp_path / "missing") == (None, None)
+
+
+def test_readme_markers(tmp_path: Path) -> None:
+    f = tmp_path / "README.md"
+    f.write_text(f"head\n{bench_report.START}\nold\n{bench_report.END}\ntail\n")
+    assert bench_report.update_readme("new text\n", f)
+    assert f.read_text() == f"head\n{bench_report.START}\nnew text\n{bench_report.END}\ntail\n"
+    g = tmp_path / "other.md"
+    g.write_text("no markers\n")
+    assert not bench_report.update_readme("x\n", g)
+    assert g.read_text() == "no markers\n"
+
+
+def _scaling(t600: float, t6000: float) -> dict:
+    def pt(tau: float, k: int, s: float) -> dict:
+        return {"value": tau, "K": k, "seconds_median": s, "cpu_median_s": s}
+
+    return {"sweeps": {"tau": [pt(0.1, 600, t600), pt(0.01, 6000, t6000)]}}
+
+
+def test_targets_marks() -> None:
+    whole = {
+        "summary": {
+            "paper-scenario-1": {
+                "K": 600,
+                "runs": 20,
+                "wall_median_s": 0.8,
+                "wall_p90_s": 0.9,
+                "cpu_median_s": 0.7,
+                "peak_mb_median": 90.0,
+                "peak_mb_max": 320.0,
+            }
+        }
+    }
+    success = {
+        "meta": {"seeds": 100},
+        "summary": {
+            "a": {"seeds": 100, "planner_ok": 100, "full_seeds": 100, "full_ok": 98},
+            "b": {"seeds": 100, "planner_ok": 99, "full_seeds": 100, "full_ok": 100},
+        },
+    }
+    marks = [ok for _, _, ok in bench_report.targets(whole, success, _scaling(0.3, 2.7))]
+    assert marks == [True, False, True, False, True]
+    marks = [ok for _, _, ok in bench_report.targets(None, None, _scaling(0.3, 3.3))]
+    assert marks == [False]
+
+
+def test_solve_command_measures_one_process(tmp_path: Path) -> None:
+    cmd = bench_whole.solve_command(Path("m.yaml"), tmp_path / "o", 3, tmp_path / "rss")
+    assert "--seed" in cmd and "3" in cmd and "--no-plots" in cmd and "-q" in cmd
+    assert cmd[-8:-6] == ["solve", "m.yaml"]
