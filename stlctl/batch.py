@@ -559,7 +559,8 @@ def _exc_text(exc: BaseException | None) -> str:
 @dataclass
 class Outcome:
     """How one run ended (one row of the table, one ``runs`` item of ``--json``, one JUnit
-    testcase)."""
+    testcase).  ``output`` is the run's folder, or its ``last-failure.json`` when a failed run
+    kept an earlier solved result there; ``None`` when nothing was written."""
 
     run: Run
     status: Status
@@ -674,19 +675,19 @@ class Batch:
         self.started = time.monotonic()
         jobs: list[dict[str, Any]] = []
         self._job_runs = []
-        for run in self.runs:
-            if run.mission is None:
-                self._finish(_load_failed(run), done)
-                continue
-            if self.resume and run.out_dir is not None:
-                report = completed(run.out_dir, run.mission, run.seed)
-                if report is not None:
-                    self._finish(_resumed(run, report), done)
-                    continue
-            jobs.append(make_job(run, time_limit=self.time_limit, plots=self.plots))
-            self._job_runs.append(run.index)
         ok = False
         try:
+            for run in self.runs:
+                if run.mission is None:
+                    self._finish(_load_failed(run), done)
+                    continue
+                if self.resume and run.out_dir is not None:
+                    report = completed(run.out_dir, run.mission, run.seed)
+                    if report is not None:
+                        self._finish(_resumed(run, report), done)
+                        continue
+                jobs.append(make_job(run, time_limit=self.time_limit, plots=self.plots))
+                self._job_runs.append(run.index)
             for j, res in self.engine.results(jobs):
                 run = self.runs[self._job_runs[j]]
                 self._finish(_from_result(run, res), done)
