@@ -397,7 +397,7 @@ def _casadi_reason(exc: Exception) -> str:
 def optimise(problem: OptimiseProblem) -> OptimiseResult:
     """Solve problem (22) with IPOPT, warm-started from Γ; never raises for a solver failure.
 
-    Raises :class:`MissionError` only for IPOPT options CasADi does not accept.
+    Raises :class:`MissionError` only for IPOPT options CasADi or IPOPT do not accept.
     """
     t0 = time.perf_counter()
     K, tau = problem.K, problem.tau
@@ -436,7 +436,11 @@ def optimise(problem: OptimiseProblem) -> OptimiseResult:
         return _failed(problem, X0, U0, "Exception", f"CasADi/IPOPT raised: {exc}", 0, t0, t1)
     w_opt = np.asarray(sol["x"], dtype=float).reshape(-1)
     status = str(stats.get("return_status", "unknown"))
-    iters = int(stats.get("iter_count", 0))
+    if status == "Invalid_Option":  # e.g. a linear solver this IPOPT build does not have
+        raise MissionError(
+            "IPOPT rejected an option value (see optimizer.ipopt)", path="optimizer.ipopt"
+        )
+    iters = max(0, int(stats.get("iter_count", 0)))  # garbage when IPOPT did not start
     X = w_opt[:nX].reshape(K + 1, 3)
     U = w_opt[nX:].reshape(K, 2)
     if status not in SUCCESS_STATUSES:

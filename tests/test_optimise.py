@@ -167,6 +167,8 @@ def test_bad_ipopt_option_is_a_mission_error() -> None:
     P = polyline([(1, 1), (2, 1)], 10)
     with pytest.raises(MissionError, match=r"optimizer\.ipopt.*no_such_option"):
         optimise(problem(P, None, ws, ipopt_options={"no_such_option": 1}))
+    with pytest.raises(MissionError, match=r"optimizer\.ipopt"):
+        optimise(problem(P, None, ws, ipopt_options={"linear_solver": "no_such_solver"}))
 
 
 def test_warm_start_headings_and_speeds() -> None:
