@@ -47,7 +47,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any, Protocol
 
-from stlctl.errors import Reason, Status, StlctlError, StlctlWarning
+from stlctl.errors import FragmentError, Reason, Status, StlctlError, StlctlWarning
 
 JOB_FORMAT = "stlctl.batch.job/1"
 RESULT_FORMAT = "stlctl.batch.result/1"
@@ -282,6 +282,9 @@ def run_one(job: dict[str, Any]) -> dict[str, Any]:
         warnings.simplefilter("always")
         try:
             out = _run_one(job)
+        except FragmentError as exc:  # the spec loaded but solve refuses it (eq. 4, Asm. 2)
+            where = f"{job.get('source') or 'mission'} at 'spec': "
+            out = _error_result(job, Reason.BAD_INPUT, where + str(exc))
         except StlctlError as exc:
             out = _error_result(job, Reason.BAD_INPUT, str(exc))
         except Exception as exc:
