@@ -8,10 +8,14 @@ An interrupted run leaves the destination untouched.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import shutil
+import signal
 import tempfile
+import threading
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -102,6 +106,39 @@ def _draw(result: Result, name: str, path: Path) -> None:
         plot.plot_trajectory(m, result.t, result.states, path, pairs=pairs)
 
 
+def _is_result(folder: Path) -> bool:
+    """Whether ``folder`` is a result folder stlctl wrote (it holds an stlctl ``report.json``)."""
+    try:
+        rep = json.loads((folder / "report.json").read_text())
+    except (OSError, ValueError):
+        return False
+    return isinstance(rep, dict) and str(rep.get("format", "")).startswith("stlctl.report/")
+
+
+def check_out_dir(out_dir: Path | str) -> Path:
+    """The output folder to write, refused (:class:`StlctlError`) when replacing it would
+    destroy something stlctl did not write: a file, or a non-empty folder without an stlctl
+    ``report.json``.  ``.`` and ``..`` become absolute paths; ``/`` is refused."""
+    p = Path(out_dir)
+    if p.name in ("", ".", ".."):
+        p = Path(os.path.abspath(p))
+    if not p.name:
+        raise StlctlError(f"cannot write a result folder at {out_dir}; choose a folder below it")
+    if p.exists() or p.is_symlink():
+        if not p.is_dir():
+            raise StlctlError(f"output path {out_dir} exists and is not a folder")
+        try:
+            empty = not any(p.iterdir())
+        except OSError as exc:
+            raise StlctlError(f"cannot read output folder {out_dir}: {exc.strerror}") from None
+        if not empty and not _is_result(p):
+            raise StlctlError(
+                f"output folder {out_dir} already holds files that stlctl did not write "
+                "(no stlctl report.json); refusing to replace it: choose another -o or empty it"
+            )
+    return p
+
+
 def _complete_solved(folder: Path) -> bool:
     try:
         rep = json.loads((folder / "report.json").read_text())
@@ -111,8 +148,11 @@ def _complete_solved(folder: Path) -> bool:
 
 
 def write_result(result: Result, out_dir: Path, *, plots: bool = True) -> Path:
-    """Write ``result`` to ``out_dir`` atomically; returns where the report went."""
-    out_dir = Path(out_dir)
+    """Write ``result`` to ``out_dir`` atomically; returns where the report went.
+
+    Refuses (:func:`check_out_dir`) to replace a file or a folder stlctl did not write.
+    """
+    out_dir = check_out_dir(out_dir)
     parent = out_dir.parent if str(out_dir.parent) else Path(".")
     try:
         parent.mkdir(parents=True, exist_ok=True)
@@ -144,8 +184,37 @@ def write_result(result: Result, out_dir: Path, *, plots: bool = True) -> Path:
     return out_dir / "report.json"
 
 
+@contextlib.contextmanager
+def _sigint_held() -> Iterator[None]:
+    """Hold Ctrl-C during the renames that swap a folder in; raise it right after.
+
+    Without this a SIGINT between the two renames of :func:`_swap_in` could leave the
+    earlier result renamed aside and nothing in its place.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    old = signal.getsignal(signal.SIGINT)
+    if old is None or old is signal.SIG_IGN:
+        yield
+        return
+    hit: list[int] = []
+    signal.signal(signal.SIGINT, lambda signum, frame: hit.append(signum))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, old)
+    if hit:
+        raise KeyboardInterrupt
+
+
 def _swap_in(stage: Path, out_dir: Path) -> None:
     """Replace ``out_dir`` by ``stage`` with renames (old folder removed only after)."""
+    with _sigint_held():
+        _swap(stage, out_dir)
+
+
+def _swap(stage: Path, out_dir: Path) -> None:
     old: Path | None = None
     if out_dir.exists():
         if not out_dir.is_dir():
@@ -175,4 +244,11 @@ def _atomic_file(path: Path, text: str) -> None:
         raise
 
 
-__all__ = ["TRAJECTORY_FORMAT", "files_for", "plan_dict", "trajectory_dict", "write_result"]
+__all__ = [
+    "TRAJECTORY_FORMAT",
+    "check_out_dir",
+    "files_for",
+    "plan_dict",
+    "trajectory_dict",
+    "write_result",
+]

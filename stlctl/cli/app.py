@@ -9,14 +9,16 @@ message on stderr and exit code 2, Ctrl-C becomes exit code 130, and warnings ar
 from __future__ import annotations
 
 import functools
+import os
 import warnings
 from collections.abc import Callable
 from typing import Any, TypeVar
 
+import click
 import typer
 from rich.console import Console
 
-from stlctl.errors import StlctlError, StlctlWarning
+from stlctl.errors import FragmentError, StlctlError, StlctlWarning
 
 app = typer.Typer(
     name="stlctl",
@@ -35,7 +37,8 @@ F = TypeVar("F", bound=Callable[..., Any])
 
 
 def _show_warning(message: Warning | str, category: type[Warning], *args: Any, **kw: Any) -> None:
-    stderr.print(f"[yellow]warning:[/yellow] {message}", markup=True, highlight=False)
+    stderr.print("[yellow]warning:[/yellow] ", end="", markup=True)
+    stderr.print(str(message), markup=False, highlight=False)
 
 
 def error(message: str) -> None:
@@ -44,8 +47,22 @@ def error(message: str) -> None:
     stderr.print(message, markup=False, highlight=False)
 
 
+def fragment_check(mission: Any, file: Any) -> list[Any]:
+    """The sub-tasks of eq. (4c); a :class:`FragmentError` gets the file and key in front."""
+    from stlctl.stl.fragment import subtasks
+
+    try:
+        return subtasks(mission.formula, mission.tau)
+    except FragmentError as exc:
+        raise FragmentError(f"{file} at 'spec': {exc}") from None
+
+
 def guarded(fn: F) -> F:
-    """Run a command body with named errors -> exit 2 and Ctrl-C -> exit 130."""
+    """Run a command body with named errors -> exit 2 and Ctrl-C -> exit 130.
+
+    Anything else is a bug in stlctl: one ``internal error`` line and exit 1, no traceback
+    (``STLCTL_DEBUG=1`` re-raises it to show the traceback).
+    """
 
     @functools.wraps(fn)
     def wrapper(*args: Any, **kwargs: Any) -> Any:
@@ -61,6 +78,18 @@ def guarded(fn: F) -> F:
             except KeyboardInterrupt:
                 error("interrupted")
                 raise typer.Exit(EXIT_INTERRUPTED) from None
+            except (typer.Exit, typer.Abort, click.exceptions.Exit, click.exceptions.Abort):
+                raise
+            except click.ClickException:  # usage errors: click prints them, exit 2
+                raise
+            except Exception as exc:
+                if os.environ.get("STLCTL_DEBUG"):
+                    raise
+                error(
+                    f"internal error: {type(exc).__name__}: {exc}\n"
+                    "this is a bug in stlctl; set STLCTL_DEBUG=1 to see the traceback"
+                )
+                raise typer.Exit(EXIT_FAIL) from None
             finally:
                 warnings.showwarning = old
 

@@ -9,7 +9,7 @@ from typing import Annotated
 import typer
 from rich.table import Table
 
-from stlctl.cli.app import app, guarded, stdout
+from stlctl.cli.app import app, fragment_check, guarded, stdout
 
 
 @app.command("decompose")
@@ -21,10 +21,9 @@ def decompose_cmd(
     """Decompose the mission's STL task along time into local tasks (paper §3.1)."""
     from stlctl.decompose import decompose
     from stlctl.mission import load_mission_file
-    from stlctl.stl.fragment import subtasks
 
     mission = load_mission_file(mission_file)
-    d = decompose(subtasks(mission.formula, mission.tau))
+    d = decompose(fragment_check(mission, mission_file))
     if as_json:
         out = {"mission": mission.name, "spec": str(mission.formula), **d.to_dict()}
         stdout.print_json(json.dumps(out))
