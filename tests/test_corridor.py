@@ -242,3 +242,24 @@ def test_duplicates_count_once_and_boxes_are_reused() -> None:
 def test_no_pairs() -> None:
     pc = pair_constraints([], np.zeros((3, 2)), WS, MARGIN)
     assert pc.P == 0 and pc.rows_A.shape == (0, 2) and pc.violation(np.zeros((3, 2))) == 0.0
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_random_layouts(seed: int) -> None:
+    """Random paths with random boxes and circles packed up to them: every cell is still free,
+    inside the workspace, and holds both ends of its segments."""
+    rng = np.random.default_rng(seed)
+    ws = box(0, 0, 10, 6)
+    P = polyline([tuple(p) for p in rng.uniform([0.5, 0.5], [9.5, 5.5], size=(6, 2))], 150)
+    keep_off = LineString(P).buffer(0.01)
+    shapes = []
+    for _ in range(40):
+        c = rng.uniform([0, 0], [10, 6])
+        s = rng.uniform(0.1, 0.8)
+        shape = Point(c).buffer(s, quad_segs=16) if rng.random() < 0.5 else box(*(c - s), *(c + s))
+        if not shape.intersects(keep_off):
+            shapes.append(shape)
+    obstacles = shapely.union_all(shapes) if shapes else None
+    cor = build_corridor(P, obstacles, ws)
+    assert cor.unsafe_segments == ()
+    check_cells(cor, P, obstacles, ws)
