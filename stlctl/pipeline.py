@@ -94,6 +94,11 @@ class Result:
             "failed_local_task": self.failed_task,
             "failed_subtasks": list(self.failed_subtasks),
             "optimiser": self.optimiser,
+            "pairs_without_margin": (
+                []
+                if self.pair_rows is None
+                else [int(self.pair_rows.k[i]) for i in self.pair_rows.relaxed]
+            ),
             "versions": versions(),
         }
         if chk is not None:
@@ -213,8 +218,13 @@ def solve(
         res = replace(res, corridor=corridor, pair_rows=rows)
         if stop_after == "corridor":
             return stopped(res, "corridor")
-        if rows.problems:
-            last_reason, last_msg = Reason.PLANNER_BUDGET, rows.problems[0].message
+        if rows.problems or corridor.unsafe_segments:
+            last_reason = Reason.PLANNER_BUDGET
+            last_msg = (
+                rows.problems[0].message
+                if rows.problems
+                else f"segment {corridor.unsafe_segments[0]} of the plan has no safe cell"
+            )
             continue
 
         if time.monotonic() > deadline:

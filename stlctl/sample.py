@@ -58,7 +58,25 @@ class PlanningSpace:
     free: BaseGeometry  # workspace shrunk by margin minus grown obstacles (prepared)
     free_sampler: PointSampler
     margin: float
+    start: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    omega_max: float = 1.0
+    reverse: bool = True  # the robot may drive backwards (v_min < 0)
     regions: dict[str, PlanRegion] = field(default_factory=dict)
+
+    def start_reach(self, p_from: np.ndarray, direction: np.ndarray, k_to: int) -> float:
+        """Longest edge from the start position towards ``direction`` that still leaves time to
+        turn from the start heading (|Δθ| / ω_max, half-turns saved by reversing); ``inf`` for
+        edges that do not leave the start position."""
+        if p_from[0] != self.start[0] or p_from[1] != self.start[1]:
+            return math.inf
+        norm = math.hypot(direction[0], direction[1])
+        if norm == 0.0:
+            return math.inf
+        ang = abs(math.atan2(direction[1], direction[0]) - self.start[2]) % (2 * math.pi)
+        ang = min(ang, 2 * math.pi - ang)
+        if self.reverse:
+            ang = min(ang, math.pi - ang)
+        return self.v_cap * (k_to * self.tau - ang / self.omega_max)
 
     def region(self, st: SubTask) -> PlanRegion:
         """R(phi) of a sub-task's state formula, cached by its text."""
@@ -106,6 +124,9 @@ def planning_space(mission: Mission) -> PlanningSpace:
         free=free,
         free_sampler=PointSampler.of(free),
         margin=margin,
+        start=tuple(float(x) for x in mission.robot.start),  # type: ignore[arg-type]
+        omega_max=max(abs(mission.robot.omega[0]), abs(mission.robot.omega[1])),
+        reverse=mission.robot.v[0] < 0,
     )
 
 
@@ -269,10 +290,12 @@ def gen_tree(
             continue
         pn, kn = P[i], int(Kt[i])
         dkk = min(dk, ks - kn)
-        reach = min(step, v_cap * dkk * tau)
+        k_new = kn + dkk
+        reach = min(step, v_cap * dkk * tau, space.start_reach(pn, ps - pn, k_new))
+        if reach <= 0.0:
+            continue
         dist = math.sqrt(d2[i])
         p_new = ps if dist <= reach else pn + (ps - pn) * (reach / dist)
-        k_new = kn + dkk
         if not space.edge_free(pn, p_new) or not _points_ok(cons, pn, kn, p_new, k_new):
             continue
         P[n], Kt[n], parent[n] = p_new, k_new, i
@@ -309,7 +332,11 @@ def shortcut(
         j = len(pts) - 1
         while j > i + 1:
             (pa, ka), (pb, kb) = pts[i], pts[j]
-            if space.edge_free(pa, pb) and _points_ok(cons, pa, ka, pb, kb):
+            if (
+                space.edge_free(pa, pb)
+                and _points_ok(cons, pa, ka, pb, kb)
+                and math.dist(pa, pb) <= space.start_reach(pa, pb - pa, kb)
+            ):
                 break
             j -= 1
         out.append(pts[j])
