@@ -236,7 +236,7 @@ def solve(
             )
         t0 = time.perf_counter()
         problem = OptimiseProblem.for_mission(mission, plan.positions, corridor, rows)
-        remaining = max(1.0, deadline - time.monotonic())
+        remaining = max(0.05, deadline - time.monotonic())
         opts = dict(problem.ipopt_options)
         opts.setdefault("max_wall_time", remaining)
         problem = replace(problem, ipopt_options=opts)
