@@ -23,6 +23,7 @@ test: $(STAMP)
 	$(BIN)/python -m pytest
 
 demo: $(STAMP)
+	$(BIN)/stlctl decompose missions/paper-scenario-1.yaml
 	$(BIN)/stlctl solve missions/paper-scenario-1.yaml
 
 bench: $(STAMP)
