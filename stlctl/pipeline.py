@@ -11,8 +11,9 @@ from __future__ import annotations
 
 import platform
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -126,7 +127,7 @@ def versions() -> dict[str, str]:
 
 
 def solve(
-    mission: Mission,
+    mission: Mission | str | Path | Mapping[str, Any],
     *,
     seed: int | None = None,
     time_limit: float | None = None,
@@ -135,9 +136,17 @@ def solve(
 ) -> Result:
     """The whole pipeline for one mission (the Python API behind ``stlctl solve``).
 
+    ``mission`` is a :class:`Mission`, a mission file's path or a mission mapping;
     ``seed`` defaults to ``mission.planner.seed``; ``time_limit`` (s) to
     ``mission.planner.time_limit``; ``stop_after`` is one of :data:`STAGES`.
     """
+    if not isinstance(mission, Mission):
+        from stlctl.mission import load_mission, load_mission_file
+
+        if isinstance(mission, str | Path):
+            mission = load_mission_file(mission)
+        else:
+            mission = load_mission(mission)
     from stlctl.check import check_trajectory
     from stlctl.corridor import build_corridor, pair_constraints
     from stlctl.optimise import OptimiseProblem, optimise

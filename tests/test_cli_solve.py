@@ -149,3 +149,14 @@ def test_decompose_refuses_outside_fragment(tmp_path):
     assert r.exit_code == 2 and "outside the planning fragment" in r.output
     r = runner.invoke(app, ["solve", str(bad), "-q", "-o", str(tmp_path / "o")])
     assert r.exit_code == 2
+
+
+def test_python_api_returns_values():
+    import stlctl
+
+    r = stlctl.solve(ROOT / "missions" / "paper-scenario-3.yaml", seed=3)
+    assert r.solved and r.states.shape == (501, 3) and r.controls.shape == (500, 2)
+    assert r.check.satisfied and r.report()["status"] == "solved"
+    m = stlctl.load_mission_file(ROOT / "missions" / "paper-scenario-3.yaml")
+    again = stlctl.solve(m, seed=3)
+    assert (again.states == r.states).all()
