@@ -615,7 +615,10 @@ def _read_csv(text: str, name: str) -> tuple[np.ndarray, np.ndarray]:
                 records.append((line, fields))
     except csv.Error as exc:
         raise TrajectoryError(f"{name}:{reader.line_num}: malformed CSV: {exc}") from None
-    assert header is not None  # the text is not blank
+    if header is None:  # only blank fields and comments
+        raise TrajectoryError(
+            f"{name}: no header row; expected a CSV with a header t, x, y[, theta] and data rows"
+        )
     if any(_is_number(h) for h in header):
         raise TrajectoryError(
             f"{name}:{header_line}: expected a header row naming the columns t, x, y[, theta], "
