@@ -516,3 +516,72 @@ def test_default_seed_is_the_missions_planner_seed(tmp_path: Path) -> None:
     assert a == (tmp_path / "b" / "trajectory.json").read_bytes()
     assert json.loads((tmp_path / "a" / "report.json").read_text())["seed"] == 11
     assert re.search(rb'"format": "stlctl.trajectory/1"', a)
+
+
+# --------------------------------------------------------------------------------------------
+# bugs in files this suite may not touch (pipeline.py, sample.py, optimise.py): strict xfails
+
+
+def _api_mission(spec_text: str) -> Any:
+    from stlctl.mission import load_mission
+
+    return load_mission(
+        {
+            "workspace": {"box": [0, 0, 10, 6]},
+            "tau": 0.1,
+            "robot": {"start": [0.5, 0.5, 0.0]},
+            "regions": {"p1": {"box": [1, 4, 2, 5]}},
+            "spec": spec_text,
+        }
+    )
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="pipeline/sample: a horizon of 1e12 s (K = 1e13 steps) makes sample.py allocate "
+    "np.arange(K) -> MemoryError; solve() should refuse K beyond a limit with a named error "
+    "(the CLI does, see MAX_STEPS in solve_cmd.py) or end with a status",
+)
+def test_python_api_solve_huge_horizon_is_a_named_error_or_status() -> None:
+    from stlctl.errors import StlctlError
+    from stlctl.pipeline import solve
+
+    try:
+        res = solve(_api_mission("F[0,1e12] p1"), time_limit=2)
+    except StlctlError:
+        return
+    assert res.status.value in ("infeasible", "error")
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="pipeline/optimise: the wall-clock limit ignores the time to build problem (22) and "
+    "gives IPOPT at least 1 s (max_wall_time = max(1.0, remaining)); K = 20000 with "
+    "--time-limit 1 takes ~4 s, K = 1e6 minutes",
+)
+def test_python_api_time_limit_holds_for_long_horizons() -> None:
+    import time
+
+    from stlctl.pipeline import solve
+
+    m = _api_mission("F[0,2000] p1")  # K = 20000
+    t0 = time.monotonic()
+    res = solve(m, time_limit=1.0)
+    elapsed = time.monotonic() - t0
+    assert res.status.value == "solved" or res.reason.value == "time_limit"
+    assert elapsed < 2.0, f"{elapsed:.2f} s for a 1 s limit"
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="sample.py: a time limit reached while planning reports failed_subtasks = "
+    "['time limit'] instead of the sub-tasks of the local task being planned (DESIGN "
+    "decision 1: name the local task and the sub-tasks that failed)",
+)
+def test_time_limit_names_the_subtasks_of_the_local_task(tmp_path: Path) -> None:
+    code, rep, _ = _solve(ROOT / "missions" / "paper-scenario-1.yaml", tmp_path / "o",
+                          "--time-limit", "0")  # fmt: skip
+    assert code == 1 and rep["reason"] == "time_limit"
+    decomposition = json.loads((tmp_path / "o" / "decomposition.json").read_text())
+    task = decomposition["local_tasks"][rep["failed_local_task"] - 1]
+    assert rep["failed_subtasks"] and set(rep["failed_subtasks"]) <= set(task["subtasks"])
