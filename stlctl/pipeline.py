@@ -126,6 +126,11 @@ def versions() -> dict[str, str]:
     }
 
 
+def slower(space: Any, factor: float = 0.5) -> Any:
+    """The same planning space with RRT edges limited to ``factor`` of the speed (decision 2)."""
+    return replace(space, v_cap=space.v_cap * factor)
+
+
 def solve(
     mission: Mission | str | Path | Mapping[str, Any],
     *,
@@ -190,12 +195,17 @@ def solve(
     tries_sample: list[int] = []
     last_reason, last_msg = Reason.NONE, ""
     opt_info: dict[str, Any] = {}
+    full_speed = space
     for plans in range(1, mission.optimizer.retries + 2):
         t0 = time.perf_counter()
         sres = sample(space, decomp, rng, deadline=deadline)
         tick("sample", t0)
         tries_sample.append(sum(sres.attempts))
         attempts = {"plans": plans, "sample": tries_sample, "backtracks": sres.backtracks}
+        if not sres.ok and space is not full_speed and sres.reason != Reason.TIME_LIMIT:
+            space = full_speed  # the slower plan did not fit the deadlines: back to full speed
+            last_reason, last_msg = sres.reason, sres.message
+            continue
         if not sres.ok:
             return replace(
                 res,
@@ -261,6 +271,8 @@ def solve(
         say("optimise", f"IPOPT {ores.return_status} in {ores.iterations} iterations")
         res = replace(res, optimiser=opt_info)
         if not ores.success:
+            # the unicycle could not follow the plan in time: plan slower, leaving time to turn
+            space = slower(space)
             last_reason = Reason.OPTIMISER_FAILED
             last_msg = f"IPOPT: {ores.return_status}" + (
                 f" ({ores.message})" if ores.message else ""
