@@ -482,40 +482,31 @@ def test_a_crash_is_one_line_exit_1_and_a_report(
 
 
 def test_same_seed_byte_identical_across_processes(tmp_path: Path) -> None:
-    """Separate processes (different hash seeds) with the same seed: identical bytes."""
-    m = ROOT / "missions" / "paper-scenario-3.yaml"
+    """Separate processes (different hash seeds) with the same seed — once from the mission's
+    planner.seed, once from --seed — give identical bytes; another seed another trajectory."""
+    text = (ROOT / "missions" / "paper-scenario-3.yaml").read_text()
+    (tmp_path / "m.yaml").write_text(text + "planner: {seed: 7}\n")
     runs = {}
-    for name, seed, hashseed in (("a", "7", "1"), ("b", "7", "2"), ("c", "8", "1")):
+    for name, seed, hashseed in (("a", None, "1"), ("b", "7", "2"), ("c", "8", "1")):
         e = {**env(), "PYTHONHASHSEED": hashseed}
+        args = [str(STLCTL), "solve", "m.yaml", "-o", name, "--no-plots", "-q"]
         r = subprocess.run(
-            [str(STLCTL), "solve", str(m), "-o", name, "--no-plots", "-q", "--seed", seed],
+            args + ([] if seed is None else ["--seed", seed]),
             cwd=tmp_path, capture_output=True, text=True, timeout=120, env=e,
         )  # fmt: skip
         assert r.returncode == 0, r.stderr
         runs[name] = tmp_path / name
     for f in ("trajectory.json", "plan.json", "decomposition.json", "mission.yaml"):
         assert (runs["a"] / f).read_bytes() == (runs["b"] / f).read_bytes(), f
-    assert (runs["a"] / "trajectory.json").read_bytes() != (
-        runs["c"] / "trajectory.json"
-    ).read_bytes()
+    traj = (runs["a"] / "trajectory.json").read_bytes()
+    assert traj != (runs["c"] / "trajectory.json").read_bytes()
+    assert re.search(rb'"format": "stlctl.trajectory/1"', traj)
     ra, rb = (json.loads((runs[n] / "report.json").read_text()) for n in "ab")
     for rep in (ra, rb):
         rep.pop("seconds")
         rep["optimiser"].pop("build_seconds")
         rep["optimiser"].pop("solve_seconds")
     assert ra == rb and ra["seed"] == 7
-
-
-def test_default_seed_is_the_missions_planner_seed(tmp_path: Path) -> None:
-    """Without --seed the run uses planner.seed; giving that seed explicitly is the same run."""
-    (tmp_path / "m.yaml").write_text(BASE + "planner: {seed: 11}\n")
-    r1 = stlctl("solve", "m.yaml", "-o", "a", "--no-plots", "-q", cwd=tmp_path)
-    r2 = stlctl("solve", "m.yaml", "-o", "b", "--no-plots", "-q", "--seed", "11", cwd=tmp_path)
-    assert r1.returncode == r2.returncode == 0, r1.stderr + r2.stderr
-    a = (tmp_path / "a" / "trajectory.json").read_bytes()
-    assert a == (tmp_path / "b" / "trajectory.json").read_bytes()
-    assert json.loads((tmp_path / "a" / "report.json").read_text())["seed"] == 11
-    assert re.search(rb'"format": "stlctl.trajectory/1"', a)
 
 
 # --------------------------------------------------------------------------------------------
@@ -556,20 +547,20 @@ def test_python_api_solve_huge_horizon_is_a_named_error_or_status() -> None:
 @pytest.mark.xfail(
     strict=True,
     reason="pipeline/optimise: the wall-clock limit ignores the time to build problem (22) and "
-    "gives IPOPT at least 1 s (max_wall_time = max(1.0, remaining)); K = 20000 with "
-    "--time-limit 1 takes ~4 s, K = 1e6 minutes",
+    "gives IPOPT at least 1 s (max_wall_time = max(1.0, remaining)); K = 10000 with "
+    "--time-limit 1 takes ~2.2 s, K = 1e5 with 5 s ~27 s, K = 1e6 minutes",
 )
 def test_python_api_time_limit_holds_for_long_horizons() -> None:
     import time
 
     from stlctl.pipeline import solve
 
-    m = _api_mission("F[0,2000] p1")  # K = 20000
+    m = _api_mission("F[0,1000] p1")  # K = 10000
     t0 = time.monotonic()
     res = solve(m, time_limit=1.0)
     elapsed = time.monotonic() - t0
     assert res.status.value == "solved" or res.reason.value == "time_limit"
-    assert elapsed < 2.0, f"{elapsed:.2f} s for a 1 s limit"
+    assert elapsed < 1.6, f"{elapsed:.2f} s for a 1 s limit"
 
 
 @pytest.mark.xfail(
