@@ -27,6 +27,8 @@ import csv
 import io
 import json
 import math
+import os
+import stat
 import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
@@ -428,10 +430,22 @@ def load_trajectory(path: Path | str, mission: Mission | None = None) -> Loaded:
     )
 
 
+MAX_FILE_BYTES = 1 << 30
+"""Largest trajectory file ``check`` reads (1 GiB): ``/dev/zero`` must not eat the memory."""
+
+
 def _read_text(path: Path) -> str:
     name = str(path)
     try:
-        raw = path.read_bytes()
+        with path.open("rb") as fh:
+            mode = os.fstat(fh.fileno()).st_mode
+            if stat.S_ISCHR(mode) or stat.S_ISBLK(mode):
+                raise TrajectoryError(f"{name}: is a device; expected a trajectory file")
+            raw = fh.read(MAX_FILE_BYTES + 1)
+        if len(raw) > MAX_FILE_BYTES:
+            raise TrajectoryError(
+                f"{name}: larger than {MAX_FILE_BYTES >> 20} MiB; expected a trajectory file"
+            )
     except FileNotFoundError:
         raise TrajectoryError(f"{name}: no such file; expected a trajectory file") from None
     except IsADirectoryError:

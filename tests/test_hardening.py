@@ -200,6 +200,9 @@ CASES = [
          "'tau'", "> 0"),
     case("check-missing-trajectory", "check nope.csv --mission {m}", BASE,
          "nope.csv", "no such file"),
+    case("check-device", "check /dev/zero --mission {m}", BASE, "/dev/zero", "is a device"),
+    case("check-only-commas", "check commas.csv --mission {m}", BASE,
+         "commas.csv", "no header row"),
     # output folders that must not be replaced
     case("out-is-a-file", "solve {m} -o {t}", BASE, "is not a folder"),
     case("out-holds-foreign-files", "solve {m} -o foreign", BASE, "foreign", "did not write"),
@@ -216,6 +219,7 @@ def _run_case(c: Case, root: Path) -> subprocess.CompletedProcess:
     if c.text is not None:
         (d / "m.yaml").write_text(c.text, encoding="utf-8")
     (d / "t.csv").write_text("t,x,y\n0,0.5,0.5\n0.1,0.6,0.5\n")
+    (d / "commas.csv").write_text(",,\n,\n")
     (d / "foreign").mkdir()
     (d / "foreign" / "thesis.txt").write_text("not an stlctl result\n")
     args = [a.format(m="m.yaml", t="t.csv") for a in c.args]
@@ -576,3 +580,29 @@ def test_time_limit_names_the_subtasks_of_the_local_task(tmp_path: Path) -> None
     decomposition = json.loads((tmp_path / "o" / "decomposition.json").read_text())
     task = decomposition["local_tasks"][rep["failed_local_task"] - 1]
     assert rep["failed_subtasks"] and set(rep["failed_subtasks"]) <= set(task["subtasks"])
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="mission.py: load_mission_file reads a device such as /dev/zero to the end "
+    "(Path.read_text) until memory runs out; it should refuse non-regular files (and files "
+    "far larger than any mission) with a MissionError",
+)
+def test_mission_file_that_is_a_device_is_refused() -> None:
+    """In a subprocess with a 2 GiB address-space limit, so the bug cannot eat the machine."""
+    script = (
+        "import resource, sys\n"
+        "resource.setrlimit(resource.RLIMIT_AS, (2 << 30, 2 << 30))\n"
+        "from stlctl.errors import MissionError\n"
+        "from stlctl.mission import load_mission_file\n"
+        "try:\n"
+        "    load_mission_file('/dev/zero')\n"
+        "except MissionError as exc:\n"
+        "    print('named:', exc)\n"
+        "    sys.exit(0)\n"
+        "except MemoryError:\n"
+        "    print('MemoryError')\n"
+        "    sys.exit(3)\n"
+    )
+    r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0 and "/dev/zero" in r.stdout, r.stdout + r.stderr[-500:]
