@@ -210,6 +210,7 @@ CASES = [
     case("bad-stage", "solve {m} --stop-after nope", BASE, "stop-after", usage=True),
     case("negative-time-limit", "solve {m} --time-limit -1", BASE, "time-limit", usage=True),
     case("seed-not-a-number", "solve {m} --seed abc", BASE, "seed", usage=True),
+    case("seed-negative", "solve {m} --seed -1", BASE, "--seed", usage=True),
 ]  # fmt: skip
 
 

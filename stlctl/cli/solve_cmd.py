@@ -74,7 +74,8 @@ def solve_cmd(
         Path | None, typer.Option("-o", "--out", help="Output folder (default out/<name>).")
     ] = None,
     seed: Annotated[
-        int | None, typer.Option("--seed", help="Random seed (default: planner.seed, else 0).")
+        int | None,
+        typer.Option("--seed", min=0, help="Random seed (default: planner.seed, else 0)."),
     ] = None,
     time_limit: Annotated[
         float | None,
