@@ -14,6 +14,7 @@ import platform
 import shutil
 import subprocess
 import sys
+import tempfile
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
@@ -23,6 +24,7 @@ MISSIONS = ROOT / "missions"
 RESULTS = ROOT / "benchmarks" / "results"
 SCENARIO_1 = MISSIONS / "paper-scenario-1.yaml"
 TIME_TOOL = "/usr/bin/time"
+PYCACHE = Path(tempfile.gettempdir()) / "stlctl-bench-pycache"
 
 # Pan, Fang & Ren, Table 1: (seconds, path length in m); MILP None where the paper gives "-".
 PAPER_TABLE_1: dict[str, dict[str, tuple[float, float] | None]] = {
@@ -30,6 +32,21 @@ PAPER_TABLE_1: dict[str, dict[str, tuple[float, float] | None]] = {
     "paper-scenario-2": {"ours": (3.93, 20.50), "milp": (1.85, 23.77)},
     "paper-scenario-3": {"ours": (3.44, 14.97), "milp": (10.66, 20.50)},
 }
+
+
+def child_env(bytecode_cache: bool = True) -> dict[str, str]:
+    """Environment of measured subprocesses.
+
+    With ``bytecode_cache`` (the default) Python may write and reuse ``.pyc`` files, as an
+    installed tool does; they go to :data:`PYCACHE` (``PYTHONPYCACHEPREFIX``), not into the
+    source tree.  Without it, ``PYTHONDONTWRITEBYTECODE`` is left as the caller has it (set in
+    some sandboxes, where every run then compiles stlctl's own sources again).
+    """
+    env = dict(os.environ)
+    if bytecode_cache:
+        env.pop("PYTHONDONTWRITEBYTECODE", None)
+        env["PYTHONPYCACHEPREFIX"] = str(PYCACHE)
+    return env
 
 
 def stlctl_exe() -> Path:
@@ -56,7 +73,7 @@ def _git(*args: str) -> str:
         )
     except (OSError, subprocess.SubprocessError):
         return ""
-    return out.stdout.strip()
+    return out.stdout.rstrip("\n")
 
 
 def git_state() -> dict[str, Any]:
@@ -64,7 +81,7 @@ def git_state() -> dict[str, Any]:
     dirty = [
         line[3:] for line in _git("status", "--porcelain", "--", "stlctl", "missions").splitlines()
     ]
-    return {"commit": _git("rev-parse", "HEAD"), "dirty_files": dirty}
+    return {"commit": _git("rev-parse", "HEAD").strip(), "dirty_files": dirty}
 
 
 def _cpu_model() -> str:
@@ -98,6 +115,8 @@ def machine_info(**extra: Any) -> dict[str, Any]:
         "versions": {p: _dist_version(p) for p in pkgs},
         "git": git_state(),
         "load_average": [round(x, 2) for x in os.getloadavg()],
+        "bytecode_cache": f"PYTHONPYCACHEPREFIX={PYCACHE}",
+        "caller_PYTHONDONTWRITEBYTECODE": os.environ.get("PYTHONDONTWRITEBYTECODE"),
         "memory_tool": TIME_TOOL if shutil.which(TIME_TOOL) else "ru_maxrss wrapper",
         **extra,
     }

@@ -1,10 +1,11 @@
 """Profiling of one whole ``stlctl solve --no-plots -q`` process (issue 5 item 3).
 
-- ``python -X importtime``: import cost per heavy top-level package (cumulative time of the
-  package's first import) and the total of all top-level imports;
+- ``python -X importtime``: import cost per package group (sum of its modules' self times)
+  and the total of all top-level imports;
 - pyinstrument (1 ms sampling) of the whole CLI run: every sample's self time is put in the
   category of its deepest recognised frame (a pipeline stage, CasADi graph build, IPOPT
-  solve, output writing, or ``import <package>`` for module bodies being executed);
+  solve, output writing, or ``imports``: finding, reading, unmarshalling, loading extension
+  modules and running module bodies, wherever the import happens);
 - repeated ``repeats`` times, medians reported; the last pyinstrument tree is kept as text.
 """
 
@@ -19,9 +20,29 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from bench_common import RESULTS, SCENARIO_1, machine_info, median, say
+from bench_common import RESULTS, SCENARIO_1, child_env, machine_info, median, say
 
-HEAVY = ("numpy", "shapely", "casadi", "typer", "click", "rich", "yaml", "pydantic", "matplotlib")
+# top-level module -> the group its import time is reported under
+GROUPS = {
+    "numpy": "numpy",
+    "shapely": "shapely",
+    "casadi": "casadi",
+    "typer": "typer",
+    "click": "typer",
+    "rich": "rich",
+    "pygments": "rich",
+    "markdown_it": "rich",
+    "mdurl": "rich",
+    "yaml": "yaml",
+    "_yaml": "yaml",
+    "pydantic": "pydantic (typer's adapters)",
+    "pydantic_core": "pydantic (typer's adapters)",
+    "annotated_types": "pydantic (typer's adapters)",
+    "typing_inspection": "pydantic (typer's adapters)",
+    "matplotlib": "matplotlib",
+    "stlctl": "stlctl (own modules)",
+}
+OTHER = "stdlib and the rest"
 
 _LINE = re.compile(r"^import time:\s+(\d+)\s+\|\s+(\d+)\s+\|(\s*)(\S+)\s*$")
 
@@ -36,15 +57,13 @@ def _cli_code(mission: Path, out: Path) -> str:
 
 
 def parse_importtime(text: str) -> dict[str, Any]:
-    """``-X importtime`` stderr -> total top-level import seconds and per-package seconds.
+    """``-X importtime`` stderr -> total top-level import seconds and seconds per group.
 
-    A package's figure is the cumulative time of its first (outermost) import line, so
-    ``numpy`` pulled in by ``shapely`` counts for numpy, not for shapely.  ``stlctl`` is the
-    sum of the *self* times of its own modules.
+    A group's figure is the sum of the *self* times of its modules (:data:`GROUPS`; modules
+    of other packages they import count for those), so the groups add up to the total.
     """
     total_us = 0
-    pkg_us: dict[str, int] = {}
-    own_us = 0
+    group_us: dict[str, int] = {}
     for line in text.splitlines():
         m = _LINE.match(line)
         if not m:
@@ -52,14 +71,9 @@ def parse_importtime(text: str) -> dict[str, Any]:
         self_us, cum_us, indent, name = int(m[1]), int(m[2]), len(m[3]), m[4]
         if indent <= 1:
             total_us += cum_us
-        top = name.split(".")[0]
-        if top == "stlctl":
-            own_us += self_us
-        elif name == top and top in HEAVY and top not in pkg_us:
-            pkg_us[top] = cum_us
-    out = {k: v / 1e6 for k, v in pkg_us.items()}
-    out["stlctl (own modules)"] = own_us / 1e6
-    return {"total_s": total_us / 1e6, "packages_s": out}
+        group = GROUPS.get(name.split(".")[0], OTHER)
+        group_us[group] = group_us.get(group, 0) + self_us
+    return {"total_s": total_us / 1e6, "packages_s": {k: v / 1e6 for k, v in group_us.items()}}
 
 
 def importtime(mission: Path, repeats: int) -> dict[str, Any]:
@@ -69,7 +83,10 @@ def importtime(mission: Path, repeats: int) -> dict[str, Any]:
         for i in range(repeats):
             code = _cli_code(mission, Path(tmp) / f"o{i}")
             p = subprocess.run(
-                [sys.executable, "-X", "importtime", "-c", code], capture_output=True, text=True
+                [sys.executable, "-X", "importtime", "-c", code],
+                capture_output=True,
+                text=True,
+                env=child_env(),
             )
             runs.append(parse_importtime(p.stderr))
     names = sorted({k for r in runs for k in r["packages_s"]})
@@ -87,6 +104,13 @@ def _in(frame: Any, path_part: str, *functions: str) -> bool:
 # (category, test(frame, current category)); the deepest matching frame names a sample.
 RULES: list[tuple[str, Callable[[Any, str], bool]]] = [
     ("cli / typer", lambda f, c: _in(f, "stlctl/cli/__init__.py", "main")),
+    ("pipeline (own code)", lambda f, c: _in(f, "stlctl/pipeline.py", "solve")),
+    (
+        "imports",
+        lambda f, c: (
+            _in(f, "importlib._bootstrap", "_find_and_load") or f.function == "_gcd_import"
+        ),
+    ),
     ("load mission", lambda f, c: _in(f, "stlctl/mission.py", "load_mission_file")),
     ("decompose", lambda f, c: _in(f, "stlctl/decompose.py", "decompose")),
     ("sample", lambda f, c: _in(f, "stlctl/sample.py", "sample", "planning_space")),
@@ -106,26 +130,14 @@ RULES: list[tuple[str, Callable[[Any, str], bool]]] = [
 ]
 
 
-def _module_package(frame: Any) -> str | None:
-    if frame.function != "<module>" or not frame.file_path:
-        return None
-    fp = frame.file_path.replace("\\", "/")
-    if "/site-packages/" in fp:
-        return fp.split("/site-packages/", 1)[1].split("/")[0].removesuffix(".py")
-    if "/stlctl/" in fp:
-        return "stlctl"
-    return "stdlib"
-
-
 def categorise(root: Any) -> dict[str, float]:
     """Self time of every frame under ``root`` summed by category (see :data:`RULES`)."""
     acc: dict[str, float] = defaultdict(float)
     stack = [(root, "other")]
     while stack:
         frame, cat = stack.pop()
-        pkg = _module_package(frame)
-        if pkg is not None:
-            cat = f"import {pkg}"
+        if frame.function == "<module>" and cat != "other":
+            cat = "imports"
         else:
             for name, test in RULES:
                 if test(frame, cat):
@@ -156,6 +168,7 @@ def pyinstrument_profile(mission: Path, repeats: int) -> dict[str, Any]:
                 ],
                 capture_output=True,
                 check=True,
+                env=child_env(),
             )
             session = Session.load(sess_file)
             root = session.root_frame()
@@ -174,6 +187,9 @@ def pyinstrument_profile(mission: Path, repeats: int) -> dict[str, Any]:
 
 def run(repeats: int = 3, mission: Path = SCENARIO_1) -> dict[str, Any]:
     """Both profiles of ``mission``; the pyinstrument tree goes to ``results/profile-*.txt``."""
+    with tempfile.TemporaryDirectory(prefix="stlctl-prof-") as tmp:  # byte-compile first
+        code = _cli_code(mission, Path(tmp) / "w")
+        subprocess.run([sys.executable, "-c", code], check=False, env=child_env())
     say(f"profile: -X importtime x{repeats}")
     imp = importtime(mission, repeats)
     say(f"profile: pyinstrument x{repeats}")

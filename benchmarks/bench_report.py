@@ -37,6 +37,13 @@ def _fails(d: dict[str, int]) -> str:
     return ", ".join(f"{k}: {v}" for k, v in sorted(d.items())) or "–"
 
 
+def _seeds(seeds: list[int] | None, most: int = 8) -> str:
+    if not seeds:
+        return ""
+    more = f", … ({len(seeds)})" if len(seeds) > most else ""
+    return " (seeds " + ", ".join(map(str, seeds[:most])) + more + ")"
+
+
 def _point(sweep: list[dict[str, Any]], value: float) -> dict[str, Any] | None:
     return next((p for p in sweep if abs(p["value"] - value) < 1e-12), None)
 
@@ -53,6 +60,14 @@ def k_ratio(
     if not lo or not hi or not lo.get(key) or hi.get(key) is None:
         return None, None, None
     return lo[key], hi[key], hi[key] / lo[key]
+
+
+def _worst(rates: dict[str, float]) -> str:
+    lo = min(rates.values())
+    names = [k for k, v in rates.items() if v == lo]
+    if len(names) == len(rates):
+        return f"{lo:.0%} on every mission"
+    return f"worst {lo:.0%} ({', '.join(names)})"
 
 
 def targets(
@@ -83,12 +98,24 @@ def targets(
         )
     lo, hi, r = k_ratio(scaling)
     if r is not None:
-        _, _, rc = k_ratio(scaling, "cpu_median_s")
-        cpu = f"; CPU time {rc:.1f}x" if rc is not None else ""
+        clo, chi, rc = k_ratio(scaling, "cpu_median_s")
+        cpu = (
+            f"; CPU time {rc:.1f}x ({_s(chi)} s vs {_s(clo)} s: at large K the linear algebra "
+            "runs on both cores, so CPU > wall)"
+            if rc is not None
+            else ""
+        )
+        cli = {p["value"]: p for p in scaling.get("tau_cli", [])}
+        c600, c6000 = cli.get(0.1, {}).get("wall_median_s"), cli.get(0.01, {}).get("wall_median_s")
+        whole_ratio = (
+            f"; whole `stlctl solve` process {c6000 / c600:.1f}x ({_s(c6000)} s vs {_s(c600)} s)"
+            if c600 and c6000
+            else ""
+        )
         out.append(
             (
                 f"K = 6000 within {TARGET_K_RATIO:g}x of K = 600 (in-process solve, wall)",
-                f"{r:.1f}x ({_s(hi)} s vs {_s(lo)} s){cpu}",
+                f"{r:.1f}x ({_s(hi)} s vs {_s(lo)} s){cpu}{whole_ratio}",
                 r <= TARGET_K_RATIO,
             )
         )
@@ -98,21 +125,19 @@ def targets(
         full = {k: v["full_ok"] / max(1, v["full_seeds"]) for k, v in summ.items()}
         plan = {k: v["planner_ok"] / max(1, v["seeds"]) for k, v in summ.items()}
         if full:
-            worst = min(full, key=full.__getitem__)
             out.append(
                 (
                     f"≥ {TARGET_SUCCESS:.0%} full-solve success over {n} seeds, every mission",
-                    f"worst {full[worst]:.0%} ({worst}); "
-                    f"{sum(v['full_ok'] for v in summ.values())}/"
+                    _worst(full) + f"; {sum(v['full_ok'] for v in summ.values())}/"
                     f"{sum(v['full_seeds'] for v in summ.values())} overall",
                     all(v >= TARGET_SUCCESS for v in full.values()),
                 )
             )
-        worst = min(plan, key=plan.__getitem__)
         out.append(
             (
-                f"issue 3: planner waypoints valid on ≥ 99 of 100 seeds, every mission ({n} run)",
-                f"worst {plan[worst]:.0%} ({worst})",
+                "issue 3: planner waypoints valid on ≥ 99 of 100 seeds, every mission "
+                f"({n} seeds run)",
+                _worst(plan),
                 all(v >= TARGET_SUCCESS for v in plan.values()),
             )
         )
@@ -160,7 +185,14 @@ def render(
         ["target", "measured", ""],
         [[a, b, _mark(c)] for a, b, c in targets(whole, success, scaling)],
     )
-    lines.append("")
+    lines += [
+        "",
+        "Wall times come from a shared 2-core machine (other jobs ran meanwhile: see the load "
+        "averages above). The in-process K = 600 solve is only ~0.15 s, so the K = 6000 / "
+        "K = 600 ratio moves by a few x between runs; where that time goes and what would "
+        "shorten it: [benchmarks/README.md](benchmarks/README.md).",
+        "",
+    ]
 
     if whole:
         n = whole["meta"]["seeds"]
@@ -237,10 +269,10 @@ def render(
                     name,
                     f"{s['planner_ok']}/{s['seeds']}",
                     _s(vmax),
-                    _fails(s["planner_failures"]),
+                    _fails(s["planner_failures"]) + _seeds(s.get("planner_failed_seeds")),
                     f"{s['full_ok']}/{s['full_seeds']}",
                     str(s["retried_plans"]),
-                    _fails(s["full_failures"]),
+                    _fails(s["full_failures"]) + _seeds(s.get("full_failed_seeds")),
                 ]
             )
         lines += _table(
@@ -262,7 +294,9 @@ def render(
             "**Paper comparison** (Table 1 of the paper: MATLAB, their machine). The paper "
             "prints no coordinates for regions and obstacles; ours are our own designs that fit "
             "its descriptions (`missions/paper-scenario-*.yaml`), so path lengths compare in "
-            "kind, not exactly. Our seconds are the whole `stlctl solve` process (median).",
+            "kind, not exactly. Our seconds are the whole `stlctl solve --no-plots` process "
+            "(interpreter start-up, imports, solve, output files; median) and, beside them, "
+            "the solve alone (`report.json` total, median).",
             "",
         ]
         rows = []
@@ -274,6 +308,7 @@ def render(
                 [
                     name,
                     _s(s["wall_median_s"]) if s else "–",
+                    _s(s["stage_median_s"].get("total")) if s else "–",
                     _s(s["path_length_median"]) if s else "–",
                     f"{ours[0]:.2f}" if ours else "–",
                     f"{ours[1]:.2f}" if ours else "–",
@@ -282,7 +317,17 @@ def render(
                 ]
             )
         lines += _table(
-            ["scenario", "stlctl s", "stlctl m", "paper s", "paper m", "MILP s", "MILP m"], rows
+            [
+                "scenario",
+                "stlctl s (process)",
+                "stlctl s (solve)",
+                "stlctl m",
+                "paper s",
+                "paper m",
+                "MILP s",
+                "MILP m",
+            ],
+            rows,
         )
         lines.append("")
 
@@ -400,6 +445,10 @@ def render_profile(profile: dict[str, Any] | None, whole: dict[str, Any] | None)
             [
                 ["`python -c pass` (interpreter start-up)", _s(base.get("python_startup_s"), 3)],
                 ["`stlctl --help` (start-up + CLI imports)", _s(base.get("stlctl_help_s"), 3)],
+                [
+                    "`stlctl --help` without a bytecode cache (`PYTHONDONTWRITEBYTECODE=1`)",
+                    _s(base.get("stlctl_help_no_pyc_s"), 3),
+                ],
                 [f"`stlctl solve {meta['mission']}` wall, median", _s(s1.get("wall_median_s"), 3)],
                 [
                     "  of which `pipeline.solve` (report.json total)",
@@ -407,11 +456,19 @@ def render_profile(profile: dict[str, Any] | None, whole: dict[str, Any] | None)
                 ],
                 ["  of which CasADi graph + nlpsol build", _s(s1.get("ipopt_build_median_s"), 3)],
                 ["  of which IPOPT solve", _s(s1.get("ipopt_solve_median_s"), 3)],
+                [
+                    "the same solve without a bytecode cache, median",
+                    _s((whole.get("no_bytecode_cache") or {}).get("wall_median_s"), 3),
+                ],
             ],
         )
         lines.append("")
     pk = sorted(imp["packages_s"].items(), key=lambda kv: -(kv[1] or 0.0))
-    lines += ["`python -X importtime` (cumulative seconds of each package's first import):", ""]
+    lines += [
+        "`python -X importtime` of the same solve (seconds; each group is the sum of its "
+        "modules' self times, so the groups add up to the total):",
+        "",
+    ]
     lines += _table(
         ["package", "s"],
         [[k, _s(v, 3)] for k, v in pk] + [["**all top-level imports**", _s(imp["total_s"], 3)]],
@@ -420,8 +477,9 @@ def render_profile(profile: dict[str, Any] | None, whole: dict[str, Any] | None)
         "",
         f"pyinstrument, 1 ms sampling, whole CLI run inside the interpreter "
         f"({_s(prof['duration_s'], 3)} s profiled; profiling slows it down): self time by "
-        "the deepest recognised frame (`import X` = executing module bodies of package X, "
-        "wherever the import happens).",
+        "the deepest recognised frame (`imports` = finding, reading, unmarshalling, "
+        "loading extension modules and running module bodies, wherever the import happens; "
+        "`cli / typer` = Typer's own work outside the command).",
         "",
     ]
     cats = [(k, v) for k, v in prof["categories_s"].items() if v and v >= 0.0005]
@@ -436,7 +494,7 @@ def render_profile(profile: dict[str, Any] | None, whole: dict[str, Any] | None)
 def _k_ticks(ax: Any, sweeps: dict[str, Any]) -> None:
     from matplotlib.ticker import NullFormatter
 
-    ks = sorted({p["K"] for key in ("tau", "horizon") for p in sweeps[key]})
+    ks = sorted({p["K"] for p in sweeps["tau"]})  # the horizon sweep's 2400 would crowd 3000
     ax.set_xticks(ks, [str(k) for k in ks])
     ax.xaxis.set_minor_formatter(NullFormatter())
 

@@ -6,7 +6,8 @@
 - ``subtasks``: N generated ``F`` / ``F G`` sub-tasks (eq. 4) on Scenario 1's regions.
 
 Each point is solved in-process (``stlctl.pipeline.solve``) after a warm-up solve, so the
-seconds exclude interpreter start and imports; the ``tau`` sweep is also run as whole
+seconds exclude interpreter start and imports; seeds are the outer loop, so load bursts on
+a shared machine hit all points of a sweep alike.  The ``tau`` sweep is also run as whole
 ``stlctl solve`` processes (wall time and peak memory, as in part 1).
 """
 
@@ -164,6 +165,10 @@ def solve_point(d: dict[str, Any], seed: int, time_limit: float) -> dict[str, An
     }
 
 
+def _why(row: dict[str, Any]) -> str:
+    return "check failed" if row["status"] == "solved" else f"{row['status']} ({row['reason']})"
+
+
 def _point_summary(value: float, rows: list[dict[str, Any]]) -> dict[str, Any]:
     ok = [r for r in rows if r["verified"]]
     stages = sorted({s for r in rows for s in r["stages"]} - {"parse", "total"})
@@ -177,7 +182,10 @@ def _point_summary(value: float, rows: list[dict[str, Any]]) -> dict[str, Any]:
         "cpu_median_s": median(r["cpu_s"] for r in rows),
         "seconds_median_verified": median(r["seconds"] for r in ok),
         "stage_median_s": {s: median(r["stages"].get(s) for r in rows) for s in stages},
-        "failures": sorted({f"{r['status']} ({r['reason']})" for r in rows if not r["verified"]}),
+        "failures": [
+            f"{why}: seed(s) " + ", ".join(str(r["seed"]) for r in rows if _why(r) == why)
+            for why in sorted({_why(r) for r in rows if not r["verified"]})
+        ],
         "runs": rows,
     }
 
@@ -189,11 +197,18 @@ def sweep(
     seeds: int,
     time_limit: float,
 ) -> list[dict[str, Any]]:
-    """Solve ``make(value, seed)`` for every value and seed; one summary per value."""
+    """Solve ``make(value, seed)`` for every value and seed; one summary per value.
+
+    Seeds run in the outer loop and values in the inner one, so a burst of load on the
+    (shared) machine hits every value alike instead of one point of the sweep.
+    """
+    rows: dict[float, list[dict[str, Any]]] = {v: [] for v in values}
+    for s in range(seeds):
+        for v in values:
+            rows[v].append(solve_point(make(v, s), s, time_limit))
     out = []
     for v in values:
-        rows = [solve_point(make(v, s), s, time_limit) for s in range(seeds)]
-        p = _point_summary(v, rows)
+        p = _point_summary(v, rows[v])
         say(
             f"scaling {name}={v:g}: K={p['K']} median {p['seconds_median']:.2f}s "
             f"verified {p['verified']}/{seeds}"
@@ -209,11 +224,17 @@ def tau_cli(base: dict[str, Any], taus: Sequence[float], seeds: int) -> list[dic
     out = []
     with tempfile.TemporaryDirectory(prefix="stlctl-bench-tau-") as tmp:
         work = Path(tmp)
+        paths = {}
         for tau in taus:
             d = with_tau(base, tau)
-            path = work / f"{d['name']}.yaml"
-            path.write_text(yaml.safe_dump(d, sort_keys=False))
-            rows = [run_one(path, s, work) for s in range(seeds)]
+            paths[tau] = work / f"{d['name']}.yaml"
+            paths[tau].write_text(yaml.safe_dump(d, sort_keys=False))
+        runs: dict[float, list[dict[str, Any]]] = {tau: [] for tau in taus}
+        for s in range(seeds):  # seeds outer, as in sweep()
+            for tau in taus:
+                runs[tau].append(run_one(paths[tau], s, work))
+        for tau in taus:
+            rows = runs[tau]
             ok = [r for r in rows if r["check_exit"] == 0]
             out.append(
                 {

@@ -123,6 +123,8 @@ def summarise(rows: list[dict[str, Any]]) -> dict[str, Any]:
                 if not r["full_ok"]
             )
         ),
+        "planner_failed_seeds": [r["seed"] for r in rows if not r["planner"]["ok"]],
+        "full_failed_seeds": [r["seed"] for r in full if not r["full_ok"]],
         "retried_plans": sum(1 for r in full if (r.get("plans") or 1) > 1),
         "solve_median_s": median(r["solve_s"] for r in full),
     }

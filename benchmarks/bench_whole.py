@@ -22,7 +22,7 @@ from collections import Counter
 from pathlib import Path
 from typing import Any
 
-from bench_common import TIME_TOOL, machine_info, median, percentile, say, stlctl_exe
+from bench_common import TIME_TOOL, child_env, machine_info, median, percentile, say, stlctl_exe
 
 # Runs the CLI in this process and writes "ru_maxrss(KiB) user_s sys_s" to the file in argv[1].
 _RSS_WRAPPER = """
@@ -73,14 +73,17 @@ def read_usage(path: Path) -> tuple[float | None, float | None]:
     return None, None
 
 
-def run_one(mission: Path, seed: int, work: Path, timeout: float = 300.0) -> dict[str, Any]:
+def run_one(
+    mission: Path, seed: int, work: Path, timeout: float = 300.0, bytecode_cache: bool = True
+) -> dict[str, Any]:
     """One whole-process solve plus an independent ``stlctl check`` of its trajectory."""
+    env = child_env(bytecode_cache)
     out = work / f"{mission.stem}-{seed}"
     rss_file = work / f"{mission.stem}-{seed}.rss"
     cmd = solve_command(mission, out, seed, rss_file)
     t0 = time.perf_counter()
     try:
-        proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+        proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, env=env)
         code, err = proc.returncode, proc.stderr
     except subprocess.TimeoutExpired:
         code, err = -1, f"timeout after {timeout:g} s"
@@ -117,6 +120,7 @@ def run_one(mission: Path, seed: int, work: Path, timeout: float = 300.0) -> dic
             capture_output=True,
             text=True,
             timeout=timeout,
+            env=env,
         )
         row["check_exit"] = chk.returncode
         try:
@@ -174,16 +178,19 @@ def summarise(rows: list[dict[str, Any]]) -> dict[str, Any]:
 
 
 def baseline_seconds(repeats: int = 5) -> dict[str, float | None]:
-    """Wall time of ``python -c pass`` and ``stlctl --help`` (start-up floor of every solve)."""
+    """Wall time of ``python -c pass`` and ``stlctl --help`` (start-up floor of every solve),
+    the latter also without a bytecode cache."""
     out: dict[str, float | None] = {}
-    for name, cmd in (
-        ("python_startup_s", [sys.executable, "-c", "pass"]),
-        ("stlctl_help_s", [str(stlctl_exe()), "--help"]),
+    for name, cmd, cache in (
+        ("python_startup_s", [sys.executable, "-c", "pass"], True),
+        ("stlctl_help_s", [str(stlctl_exe()), "--help"], True),
+        ("stlctl_help_no_pyc_s", [str(stlctl_exe()), "--help"], False),
     ):
+        env = child_env(cache)
         ts = []
         for _ in range(repeats):
             t0 = time.perf_counter()
-            subprocess.run(cmd, capture_output=True, check=False)
+            subprocess.run(cmd, capture_output=True, check=False, env=env)
             ts.append(time.perf_counter() - t0)
         out[name] = median(ts)
     return out
@@ -209,10 +216,17 @@ def run(missions: list[Path], seeds: int) -> dict[str, Any]:
                 + " ".join(f"{r['mission']}={r['wall_s']:.2f}s/{r['status']}" for r in last)
             )
         total = time.perf_counter() - t_all
+        no_pyc = [
+            run_one(m, s, work, bytecode_cache=False)
+            for s in range(min(5, seeds))
+            for m in missions
+            if m.stem == "paper-scenario-1"
+        ]
     return {
         "meta": machine_info(part="whole-process", seeds=seeds),
         "baseline": base,
         "bench_seconds": round(total, 1),
         "summary": {name: summarise(rs) for name, rs in rows.items()},
+        "no_bytecode_cache": summarise(no_pyc) if no_pyc else None,
         "runs": rows,
     }

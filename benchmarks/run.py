@@ -36,7 +36,7 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument(
         "--success-seeds", type=int, default=None, help="in-process seeds (100; quick 10)"
     )
-    p.add_argument("--scaling-seeds", type=int, default=None, help="seeds per point (3; quick 1)")
+    p.add_argument("--scaling-seeds", type=int, default=None, help="seeds per point (5; quick 1)")
     p.add_argument("--profile-repeats", type=int, default=None, help="profiles (3; quick 1)")
     p.add_argument("--quick", action="store_true", help="a few seeds, short sweeps (~2 min)")
     p.add_argument(
@@ -50,10 +50,15 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     )
     p.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1, help="success workers")
     p.add_argument("--no-readme", action="store_true", help="do not rewrite README.md")
+    p.add_argument(
+        "--report-only",
+        action="store_true",
+        help="measure nothing; rebuild the README sections and scaling.png from results/",
+    )
     a = p.parse_args(argv)
     a.seeds = a.seeds if a.seeds is not None else (3 if a.quick else 20)
     a.success_seeds = a.success_seeds if a.success_seeds is not None else (10 if a.quick else 100)
-    a.scaling_seeds = a.scaling_seeds if a.scaling_seeds is not None else (1 if a.quick else 3)
+    a.scaling_seeds = a.scaling_seeds if a.scaling_seeds is not None else (1 if a.quick else 5)
     a.profile_repeats = (
         a.profile_repeats if a.profile_repeats is not None else (1 if a.quick else 3)
     )
@@ -66,7 +71,7 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
 def main(argv: list[str] | None = None) -> int:
     """Run the chosen parts, write the results, rebuild the README section."""
     args = parse_args(argv)
-    parts = args.only or list(PARTS)
+    parts = [] if args.report_only else (args.only or list(PARTS))
     missions = common.mission_files(args.mission)
     t0 = time.perf_counter()
     if "whole" in parts:

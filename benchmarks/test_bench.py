@@ -121,10 +121,13 @@ def test_parse_importtime() -> None:
         ]
     )
     out = bench_profile.parse_importtime(text)
-    assert out["packages_s"]["numpy"] == pytest.approx(0.05)
-    assert out["packages_s"]["shapely"] == pytest.approx(0.008)
-    assert out["packages_s"]["stlctl (own modules)"] == pytest.approx(0.002)
+    pk = out["packages_s"]
+    assert pk["numpy"] == pytest.approx(0.0027)
+    assert pk["shapely"] == pytest.approx(0.0013)
+    assert pk["stlctl (own modules)"] == pytest.approx(0.002)
+    assert pk[bench_profile.OTHER] == pytest.approx(0.0001)
     assert out["total_s"] == pytest.approx(0.0605)
+    assert sum(pk.values()) == pytest.approx(0.0061)
 
 
 def test_read_usage(tmp_path: Path) -> None:
