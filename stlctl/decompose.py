@@ -10,6 +10,7 @@ is already satisfied by the waypoints planned before.
 
 from __future__ import annotations
 
+import bisect
 from dataclasses import dataclass
 from typing import Any
 
@@ -115,11 +116,10 @@ def breakpoints(subtasks: list[SubTask] | tuple[SubTask, ...]) -> tuple[int, ...
 
 
 def _containing(bps: tuple[int, ...], lo: int, hi: int) -> int:
-    """The (first) local UATI index ı with ``[lo, hi] ⊆ [ξ_{ı-1}, ξ_ı]``."""
-    for i in range(1, len(bps)):
-        if bps[i - 1] <= lo and hi <= bps[i]:
-            return i - 1
-    raise AssertionError(f"no local UATI contains [{lo},{hi}] in {bps}")  # by eqs. (8), (11)
+    """The (first) local UATI index ı with ``[lo, hi] ⊆ [ξ_{ı-1}, ξ_ı]`` (bisection)."""
+    i = max(1, bisect.bisect_left(bps, hi, lo=1))
+    assert bps[i - 1] <= lo and hi <= bps[i], (lo, hi, bps)  # by eqs. (8), (11)
+    return i - 1
 
 
 def decompose(subtasks: list[SubTask] | tuple[SubTask, ...]) -> Decomposition:
@@ -138,7 +138,8 @@ def decompose(subtasks: list[SubTask] | tuple[SubTask, ...]) -> Decomposition:
         if s.nested:
             buckets[_containing(bps, lo, hi)].append(s)
             continue
-        eta = sorted({x for x in bps if lo < x < hi} | {lo, hi})  # eqs. (9)-(10)
+        inner = bps[bisect.bisect_right(bps, lo) : bisect.bisect_left(bps, hi)]
+        eta = [lo, *inner, hi] if hi > lo else [lo]  # eqs. (9)-(10)
         pieces = [(eta[j - 1], eta[j]) for j in range(1, len(eta))] or [(lo, hi)]  # eq. (11)
         if len(pieces) == 1:
             buckets[_containing(bps, lo, hi)].append(s)

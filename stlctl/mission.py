@@ -16,6 +16,7 @@ import datetime
 import difflib
 import math
 import re
+import stat
 import warnings
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
@@ -730,11 +731,24 @@ def _parse_spec(
 # files
 
 
+MAX_FILE_BYTES = 16 * 2**20  # far beyond any real mission; refuses runaway inputs
+
+
 def load_mission_file(path: str | Path) -> Mission:
     """Read a YAML mission file (``yaml.safe_load`` semantics) with ``file:line`` in errors."""
     name = str(path)
     p = Path(path)
     try:
+        if p.exists() and not p.is_dir():
+            st = p.stat()
+            if not stat.S_ISREG(st.st_mode):
+                raise MissionError("is not a regular file; expected a mission YAML file", file=name)
+            if st.st_size > MAX_FILE_BYTES:
+                raise MissionError(
+                    f"is {st.st_size / 2**20:.0f} MiB; a mission file is at most "
+                    f"{MAX_FILE_BYTES // 2**20} MiB",
+                    file=name,
+                )
         text = p.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise MissionError("no such file; expected a mission YAML file", file=name) from None

@@ -9,9 +9,12 @@ exceptions; only bad input raises (a :class:`~stlctl.errors.StlctlError`).
 
 from __future__ import annotations
 
+import contextlib
 import platform
+import signal
+import threading
 import time
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -21,7 +24,7 @@ import shapely
 
 from stlctl import __version__
 from stlctl.decompose import Decomposition, decompose
-from stlctl.errors import Reason, Status
+from stlctl.errors import MissionError, Reason, Status
 from stlctl.geometry import shrink_polygon
 from stlctl.mission import Mission
 from stlctl.stitch import GlobalPlan, stitch
@@ -126,6 +129,42 @@ def versions() -> dict[str, str]:
     }
 
 
+MAX_STEPS = 100_000
+"""Largest K = horizon / tau that ``solve`` plans; beyond it memory and time explode."""
+
+BUILD_SECONDS_PER_STEP = 1.0e-4  # measured cost of building problem (22), see benchmarks/
+
+
+@contextlib.contextmanager
+def _ctrl_c_survives() -> Iterator[list[int]]:
+    """Record SIGINT while IPOPT runs: CasADi catches the ``KeyboardInterrupt`` raised in its
+    callbacks and returns a status, so the caller re-raises when the list is not empty."""
+    hit: list[int] = []
+    try:
+        old = signal.getsignal(signal.SIGINT)
+    except ValueError:  # pragma: no cover - not the main thread
+        old = None
+    if (
+        old is None
+        or old is signal.SIG_IGN
+        or threading.current_thread() is not (threading.main_thread())
+    ):
+        yield hit
+        return
+
+    def handler(signum: int, frame: Any) -> None:
+        hit.append(signum)
+        if callable(old) and old is not signal.default_int_handler:
+            old(signum, frame)
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGINT, handler)
+    try:
+        yield hit
+    finally:
+        signal.signal(signal.SIGINT, old)
+
+
 def slower(space: Any, factor: float = 0.5) -> Any:
     """The same planning space with RRT edges limited to ``factor`` of the speed (decision 2)."""
     return replace(space, v_cap=space.v_cap * factor)
@@ -180,6 +219,14 @@ def solve(
     t0 = time.perf_counter()
     decomp = decompose(subtasks(mission.formula, mission.tau))
     tick("decompose", t0)
+    if decomp.K > MAX_STEPS and stop_after != "decompose":
+        raise MissionError(
+            f"the spec's horizon {decomp.horizon:g} s at tau = {mission.tau:g} s gives "
+            f"K = {decomp.K} steps; solve plans at most {MAX_STEPS} (use a larger tau or "
+            "shorter intervals)",
+            path="spec",
+            file=mission.source,
+        )
     say("decompose", f"{len(decomp.local_tasks)} local tasks, K = {decomp.K}")
     res = replace(base, decomposition=decomp)
     if stop_after == "decompose":
@@ -253,13 +300,24 @@ def solve(
                 reason=Reason.TIME_LIMIT,
                 message=f"time limit of {limit:g} s reached before optimising",
             )
+        remaining = deadline - time.monotonic() - BUILD_SECONDS_PER_STEP * plan.K
+        if remaining <= 0.0:
+            return replace(
+                res,
+                status=Status.INFEASIBLE,
+                reason=Reason.TIME_LIMIT,
+                message=f"time limit of {limit:g} s too short to build and solve problem (22) "
+                f"with K = {plan.K}",
+            )
         t0 = time.perf_counter()
         problem = OptimiseProblem.for_mission(mission, plan.positions, corridor, rows)
-        remaining = max(0.05, deadline - time.monotonic())
         opts = dict(problem.ipopt_options)
-        opts.setdefault("max_wall_time", remaining)
+        opts.setdefault("max_wall_time", max(0.05, remaining))
         problem = replace(problem, ipopt_options=opts)
-        ores = optimise(problem)
+        with _ctrl_c_survives() as hit:
+            ores = optimise(problem)
+        if hit:
+            raise KeyboardInterrupt
         tick("optimise", t0)
         opt_info = {
             "return_status": ores.return_status,

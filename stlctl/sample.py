@@ -623,7 +623,8 @@ def sample(
             done.append(res)
             i += 1
             continue
-        failed = tuple(str(s) for s in task.subtasks) if not why else (why,)
+        named = {str(s) for s in task.subtasks}
+        failed = (why,) if why in named else tuple(str(s) for s in task.subtasks)
         if clock.expired():
             return SampleResult(
                 False,

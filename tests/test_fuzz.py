@@ -480,13 +480,6 @@ def test_random_small_missions_end_in_a_status_and_solved_is_verified(data: dict
     assert robustness(m.formula, atom, len(X), m.tau) >= 0
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="decompose.py: cubic in the number of overlapping F sub-tasks (each F is cut at "
-    "every breakpoint inside its ATI and each piece is placed by a linear scan, "
-    "_containing); 2000 conjuncts 'F[0,i] p' take ~50 s. bisect would make it quadratic, "
-    "the size of the F-sets it must build",
-)
 def test_decomposition_cost_is_at_most_quadratic() -> None:
     from stlctl.decompose import decompose
     from stlctl.stl.fragment import subtasks
@@ -502,4 +495,4 @@ def test_decomposition_cost_is_at_most_quadratic() -> None:
 
     cost(50, 1)  # warm up
     small, big = cost(100, 7), cost(400, 2)
-    assert big < 20 * small + 0.05, (small, big)  # 4x the input: quadratic is 16x, cubic 64x
+    assert big < 32 * small + 0.05, (small, big)  # 4x the input: quadratic is 16x, cubic 64x

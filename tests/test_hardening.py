@@ -532,12 +532,6 @@ def _api_mission(spec_text: str) -> Any:
     )
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="pipeline/sample: a horizon of 1e12 s (K = 1e13 steps) makes sample.py allocate "
-    "np.arange(K) -> MemoryError; solve() should refuse K beyond a limit with a named error "
-    "(the CLI does, see MAX_STEPS in solve_cmd.py) or end with a status",
-)
 def test_python_api_solve_huge_horizon_is_a_named_error_or_status() -> None:
     from stlctl.errors import StlctlError
     from stlctl.pipeline import solve
@@ -549,12 +543,6 @@ def test_python_api_solve_huge_horizon_is_a_named_error_or_status() -> None:
     assert res.status.value in ("infeasible", "error")
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="pipeline/optimise: the wall-clock limit ignores the time to build problem (22) and "
-    "gives IPOPT at least 1 s (max_wall_time = max(1.0, remaining)); K = 10000 with "
-    "--time-limit 1 takes ~2.2 s, K = 1e5 with 5 s ~27 s, K = 1e6 minutes",
-)
 def test_python_api_time_limit_holds_for_long_horizons() -> None:
     import time
 
@@ -568,12 +556,6 @@ def test_python_api_time_limit_holds_for_long_horizons() -> None:
     assert elapsed < 1.6, f"{elapsed:.2f} s for a 1 s limit"
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="sample.py: a time limit reached while planning reports failed_subtasks = "
-    "['time limit'] instead of the sub-tasks of the local task being planned (DESIGN "
-    "decision 1: name the local task and the sub-tasks that failed)",
-)
 def test_time_limit_names_the_subtasks_of_the_local_task(tmp_path: Path) -> None:
     code, rep, _ = _solve(ROOT / "missions" / "paper-scenario-1.yaml", tmp_path / "o",
                           "--time-limit", "0")  # fmt: skip
@@ -583,12 +565,6 @@ def test_time_limit_names_the_subtasks_of_the_local_task(tmp_path: Path) -> None
     assert rep["failed_subtasks"] and set(rep["failed_subtasks"]) <= set(task["subtasks"])
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="mission.py: load_mission_file reads a device such as /dev/zero to the end "
-    "(Path.read_text) until memory runs out; it should refuse non-regular files (and files "
-    "far larger than any mission) with a MissionError",
-)
 def test_mission_file_that_is_a_device_is_refused() -> None:
     """In a subprocess with a 2 GiB address-space limit, so the bug cannot eat the machine."""
     script = (

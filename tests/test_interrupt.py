@@ -381,12 +381,6 @@ def test_swallowed_interrupt_still_ends_with_130(
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # handler restored
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="pipeline.solve/optimise: CasADi swallows the KeyboardInterrupt raised inside "
-    "IPOPT (status NonIpopt_Exception_Thrown) and the pipeline treats it as an IPOPT failure "
-    "(retry / infeasible) instead of re-raising KeyboardInterrupt",
-)
 def test_python_api_solve_reraises_ctrl_c_during_ipopt(work: Path) -> None:
     script = (
         "import sys, yaml\n"

@@ -44,7 +44,7 @@ def steps(x: float, tau: float) -> int:
     return round(x / tau)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class SubTask:
     """One sub-task ψ of eq. (4) (or a local sub-task of eq. 16), times in steps of ``tau``.
 
