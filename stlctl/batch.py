@@ -32,7 +32,6 @@ import json
 import multiprocessing
 import os
 import re
-import shutil
 import signal
 import tempfile
 import time
@@ -47,7 +46,14 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any, Protocol
 
-from stlctl.errors import FragmentError, Reason, Status, StlctlError, StlctlWarning
+from stlctl.errors import (
+    BatchError,
+    FragmentError,
+    Reason,
+    Status,
+    StlctlError,
+    StlctlWarning,
+)
 
 JOB_FORMAT = "stlctl.batch.job/1"
 RESULT_FORMAT = "stlctl.batch.result/1"
@@ -66,11 +72,6 @@ _PRELOAD = [
     "casadi",
 ]
 _SEED_ITEM = re.compile(r"\s*(\d+)\s*(?:\.\.\s*(\d+)\s*)?\Z")
-
-
-class BatchError(StlctlError):
-    """A batch command line that cannot run: no missions, a missing path, bad ``--seeds``,
-    no Dask or no scheduler at the address (exit 2)."""
 
 
 # --------------------------------------------------------------------------------------------
@@ -116,7 +117,8 @@ def _is_within(path: Path, folder: Path) -> bool:
 def find_missions(paths: Sequence[Path | str], *, exclude: Path | None = None) -> list[Path]:
     """Mission files: given files as they are, folders searched recursively for ``*.yaml``.
 
-    Hidden folders and anything under ``exclude`` (the output folder) are skipped; the same
+    Hidden folders, anything under ``exclude`` (the output folder) and the ``mission.yaml``
+    copies inside earlier result folders are skipped; the same
     file is returned once.  A path that does not exist or a search that finds nothing raises
     :class:`BatchError`.
     """
@@ -142,6 +144,8 @@ def find_missions(paths: Sequence[Path | str], *, exclude: Path | None = None) -
                     continue
                 if skip is not None and _is_within(f.resolve(), skip):
                     continue
+                if (f.parent / "report.json").is_file() and f.name == "mission.yaml":
+                    continue  # the copy inside an earlier result folder, not a mission
                 if f.is_file():
                     hits.append(f)
             if not hits:
@@ -337,52 +341,11 @@ def _worker_init() -> None:
 # writing a folder from data (the parent)
 
 
-def _complete_solved(folder: Path) -> bool:
-    try:
-        rep = json.loads((folder / "report.json").read_text())
-    except (OSError, ValueError):
-        return False
-    return isinstance(rep, dict) and rep.get("status") == Status.SOLVED.value
-
-
 def write_files(out_dir: Path | str, files: dict[str, str | bytes], *, solved: bool) -> Path:
-    """Write one run's folder from its file contents, whole or not at all (DESIGN §4).
+    """Write one run's folder from its file contents (:func:`stlctl.outputs.write_folder`)."""
+    from stlctl.outputs import write_folder
 
-    Same scheme as :func:`stlctl.outputs.write_result`: a staging folder beside ``out_dir``,
-    ``report.json`` written last, one rename; an earlier *solved* folder is kept when this run
-    failed (its report goes to ``last-failure.json`` beside it).  Returns where the report went.
-    """
-    from stlctl.outputs import _atomic_file, _swap_in
-
-    out_dir = Path(out_dir)
-    if "report.json" not in files:
-        raise ValueError("a result folder needs report.json")
-    parent = out_dir.parent if str(out_dir.parent) else Path(".")
-    try:
-        parent.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise StlctlError(f"cannot create output folder {parent}: {exc.strerror}") from None
-    if not solved and _complete_solved(out_dir):
-        target = out_dir / "last-failure.json"
-        _atomic_file(target, str(files["report.json"]))
-        return target
-    stage = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", suffix=".partial", dir=parent))
-    try:
-        for name, content in files.items():
-            if name == "report.json":
-                continue
-            if "/" in name or name.startswith("."):
-                raise ValueError(f"bad output file name {name!r}")
-            if isinstance(content, bytes):
-                (stage / name).write_bytes(content)
-            else:
-                (stage / name).write_text(content)
-        (stage / "report.json").write_text(str(files["report.json"]))
-        _swap_in(stage, out_dir)
-    except BaseException:
-        shutil.rmtree(stage, ignore_errors=True)
-        raise
-    return out_dir / "report.json"
+    return write_folder(out_dir, files, solved=solved)
 
 
 def completed(out_dir: Path | str, mission: dict[str, Any], seed: int | None) -> dict | None:

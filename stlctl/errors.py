@@ -115,6 +115,11 @@ class FragmentError(StlctlError):
     """A spec outside the planning fragment (eq. 4) or breaking Assumption 2; names the sub-task."""
 
 
+class BatchError(StlctlError):
+    """A batch command line that cannot run: no missions, a missing path, bad ``--seeds``,
+    no Dask or no scheduler at the address (exit 2)."""
+
+
 class TrajectoryError(StlctlError):
     """A trajectory file (JSON or CSV) given to ``check`` that cannot be read."""
 

@@ -9,13 +9,14 @@ An interrupted run leaves the destination untouched.
 from __future__ import annotations
 
 import contextlib
+import functools
 import json
 import os
 import shutil
 import signal
 import tempfile
 import threading
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -72,7 +73,9 @@ def files_for(result: Result, *, plots: bool = True) -> dict[str, str | bytes | 
     from stlctl.mission import mission_to_dict
 
     files: dict[str, str | bytes | None] = {
-        "mission.yaml": yaml.safe_dump(mission_to_dict(result.mission), sort_keys=False),
+        "mission.yaml": yaml.safe_dump(
+            mission_to_dict(result.mission), sort_keys=False, default_flow_style=None
+        ),
     }
     if result.decomposition is not None:
         files["decomposition.json"] = _json(result.decomposition.to_dict())
@@ -147,41 +150,65 @@ def _complete_solved(folder: Path) -> bool:
     return isinstance(rep, dict) and rep.get("status") == "solved"
 
 
-def write_result(result: Result, out_dir: Path, *, plots: bool = True) -> Path:
-    """Write ``result`` to ``out_dir`` atomically; returns where the report went.
+Content = str | bytes | Callable[[Path], None]
+"""A file's text, its bytes, or a function that writes it (a figure) to the given path."""
 
-    Refuses (:func:`check_out_dir`) to replace a file or a folder stlctl did not write.
+
+def write_folder(out_dir: Path | str, files: Mapping[str, Content], *, solved: bool) -> Path:
+    """Write one result folder from its files, whole or not at all (DESIGN §4).
+
+    A staging folder beside ``out_dir`` receives every file, ``report.json`` last, then one
+    rename puts it in place.  When this run did not solve and ``out_dir`` holds an earlier
+    solved result, that result is kept and this run's report goes to ``last-failure.json``
+    beside it.  Returns where the report went.
     """
-    out_dir = check_out_dir(out_dir)
+    out_dir = Path(out_dir)
+    if "report.json" not in files:
+        raise ValueError("a result folder needs report.json")
     parent = out_dir.parent if str(out_dir.parent) else Path(".")
     try:
         parent.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise StlctlError(f"cannot create output folder {parent}: {exc.strerror}") from None
-    files = files_for(result, plots=plots)
-    if not result.solved and _complete_solved(out_dir):
-        # keep the earlier verified result; put this run's report beside it
+    report = files["report.json"]
+    assert isinstance(report, str)
+    if not solved and _complete_solved(out_dir):
         target = out_dir / "last-failure.json"
-        _atomic_file(target, str(files["report.json"]))
+        _atomic_file(target, report)
         return target
     stage = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", suffix=".partial", dir=parent))
     try:
         for name, content in files.items():
             if name == "report.json":
                 continue
+            if "/" in name or name.startswith("."):
+                raise ValueError(f"bad output file name {name!r}")
             path = stage / name
-            if content is None:
-                _draw(result, name, path)
-            elif isinstance(content, bytes):
+            if isinstance(content, bytes):
                 path.write_bytes(content)
-            else:
+            elif isinstance(content, str):
                 path.write_text(content)
-        (stage / "report.json").write_text(str(files["report.json"]))
+            else:
+                content(path)
+        (stage / "report.json").write_text(report)
         _swap_in(stage, out_dir)
     except BaseException:
         shutil.rmtree(stage, ignore_errors=True)
         raise
     return out_dir / "report.json"
+
+
+def write_result(result: Result, out_dir: Path, *, plots: bool = True) -> Path:
+    """Write ``result`` to ``out_dir`` atomically; returns where the report went.
+
+    Refuses (:func:`check_out_dir`) to replace a file or a folder stlctl did not write.
+    """
+    out_dir = check_out_dir(out_dir)
+    files: dict[str, Content] = {
+        name: (functools.partial(_draw, result, name) if content is None else content)
+        for name, content in files_for(result, plots=plots).items()
+    }
+    return write_folder(out_dir, files, solved=result.solved)
 
 
 @contextlib.contextmanager
