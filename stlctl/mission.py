@@ -248,8 +248,16 @@ def _fail(path: str, message: str) -> MissionError:
     return MissionError(message, path=path)
 
 
+_SCIENTIFIC = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)[eE][-+]?\d+$")
+
+
 def _number(v: Any, path: str, expected: str = "a number") -> float:
-    """A finite float from an int or float (never a bool)."""
+    """A finite float from an int or float (never a bool).
+
+    YAML 1.1 reads ``1e-3`` (no dot) as a string; such scientific notation is accepted.
+    """
+    if isinstance(v, str) and _SCIENTIFIC.match(v.strip()):
+        v = float(v)
     if isinstance(v, bool) or not isinstance(v, int | float):
         raise _fail(path, f"expected {expected}, got {_what(v)}")
     try:

@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from stlctl.errors import StlctlError
+from stlctl.errors import Status, StlctlError
 from stlctl.pipeline import Result
 
 TRAJECTORY_FORMAT = "stlctl.trajectory/1"
@@ -84,7 +84,11 @@ def files_for(result: Result, *, plots: bool = True) -> dict[str, str | bytes | 
         if plots:
             files["plan.png"] = None
     if result.states is not None and result.controls is not None:
-        files["trajectory.json"] = _json(trajectory_dict(result))
+        # a trajectory that failed its self-check (decision 7) is kept for debugging, but
+        # never under the name of a result
+        rejected = result.status not in (Status.SOLVED, Status.STOPPED)
+        name = "rejected-trajectory.json" if rejected else "trajectory.json"
+        files[name] = _json(trajectory_dict(result))
         if plots:
             files["controls.png"] = None
             files["trajectory.png"] = None

@@ -1,0 +1,15 @@
+"""The console-script entry point: Ctrl-C is exit 130 even while the commands import."""
+
+from __future__ import annotations
+
+import sys
+
+
+def main() -> None:
+    """Run the ``stlctl`` command line (DESIGN §5)."""
+    try:
+        from stlctl.cli import app
+
+        app()
+    except KeyboardInterrupt:  # outside a command body (a body turns it into exit 130 itself)
+        sys.exit(130)
