@@ -2,62 +2,16 @@
 
 from __future__ import annotations
 
-import contextlib
 import json
-import signal
 import time
-from collections.abc import Iterator
 from pathlib import Path
-from typing import Annotated, Any
+from typing import Annotated
 
 import typer
 from rich.markup import escape
 
 from stlctl.cli.app import EXIT_FAIL, EXIT_OK, app, fragment_check, guarded, stderr, stdout
-from stlctl.errors import MissionError
 from stlctl.pipeline import STAGES
-
-MAX_STEPS = 100_000
-"""Largest K = horizon / tau that ``solve`` plans; beyond it memory and time explode."""
-
-
-class _Interrupt:
-    """Ctrl-C that cannot be lost: SIGINT sets :attr:`hit` and raises ``KeyboardInterrupt``.
-
-    CasADi catches the ``KeyboardInterrupt`` raised inside IPOPT's callbacks and returns a
-    status instead (``NonIpopt_Exception_Thrown``); the flag survives that, so the run still
-    ends with exit 130 (:meth:`check` at the next stage boundary) instead of retrying.
-    """
-
-    def __init__(self) -> None:
-        self.hit = False
-
-    def _handler(self, signum: int, frame: Any) -> None:
-        self.hit = True
-        raise KeyboardInterrupt
-
-    def check(self) -> None:
-        if self.hit:
-            raise KeyboardInterrupt
-
-    @contextlib.contextmanager
-    def installed(self) -> Iterator[_Interrupt]:
-        try:
-            old = signal.getsignal(signal.SIGINT)
-        except ValueError:  # pragma: no cover - not the main thread
-            old = None
-        if old is None or old is signal.SIG_IGN:  # ignored by the parent: keep ignoring
-            yield self
-            return
-        try:
-            signal.signal(signal.SIGINT, self._handler)
-        except ValueError:  # pragma: no cover - not the main thread
-            yield self
-            return
-        try:
-            yield self
-        finally:
-            signal.signal(signal.SIGINT, old)
 
 
 def _stage(value: str | None) -> str | None:
@@ -98,24 +52,14 @@ def solve_cmd(
     from stlctl.pipeline import Result, solve
 
     mission = load_mission_file(mission_file)
-    if mission.K > MAX_STEPS and stop_after not in ("parse", "decompose"):
-        raise MissionError(
-            f"the spec's horizon {mission.horizon:g} s at tau = {mission.tau:g} s gives "
-            f"K = {mission.K} steps; solve plans at most {MAX_STEPS} (use a larger tau or "
-            "shorter intervals)",
-            path="spec",
-            file=str(mission_file),
-        )
     if stop_after != "parse":
         fragment_check(mission, mission_file)
     out_dir = out if out is not None else Path("out") / mission.name
     check_out_dir(out_dir)  # refuse before the work, not after
     show = not quiet and not as_json
     t0 = time.perf_counter()
-    interrupt = _Interrupt()
 
     def progress(stage: str, msg: str) -> None:
-        interrupt.check()
         if show:
             stderr.print(
                 f"[dim]{time.perf_counter() - t0:6.2f}s[/dim] [cyan]{stage:<9}[/cyan] {msg}",
@@ -123,26 +67,23 @@ def solve_cmd(
                 highlight=False,
             )
 
-    with interrupt.installed():
-        try:
-            result = solve(
-                mission, seed=seed, time_limit=time_limit, stop_after=stop_after, progress=progress
-            )
-        except (StlctlError, KeyboardInterrupt):
-            raise
-        except Exception as exc:  # a bug: still leave report.json saying why (DESIGN §4)
-            interrupt.check()
-            crashed = Result(
-                mission,
-                Status.ERROR,
-                Reason.CRASH,
-                f"internal error: {type(exc).__name__}: {exc}",
-                mission.planner.seed if seed is None else seed,
-            )
-            write_result(crashed, out_dir, plots=False)
-            raise
-        interrupt.check()
-        where = write_result(result, out_dir, plots=not no_plots)
+    try:  # solve() re-raises a Ctrl-C that CasADi swallowed inside IPOPT
+        result = solve(
+            mission, seed=seed, time_limit=time_limit, stop_after=stop_after, progress=progress
+        )
+    except (StlctlError, KeyboardInterrupt):
+        raise
+    except Exception as exc:  # a bug: still leave report.json saying why (DESIGN §4)
+        crashed = Result(
+            mission,
+            Status.ERROR,
+            Reason.CRASH,
+            f"internal error: {type(exc).__name__}: {exc}",
+            mission.planner.seed if seed is None else seed,
+        )
+        write_result(crashed, out_dir, plots=False)
+        raise
+    where = write_result(result, out_dir, plots=not no_plots)
     report = result.report()
     if as_json:
         stdout.print_json(json.dumps(report))
