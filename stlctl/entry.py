@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import os
 import sys
 
 
 def main() -> None:
     """Run the ``stlctl`` command line (DESIGN §5)."""
+    # one BLAS thread: the arrays here are small, and thread start-up costs more than it saves
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     try:
         from stlctl.cli import app
 

@@ -168,6 +168,12 @@ def warm_start(problem: OptimiseProblem, *, reverse: bool = False) -> tuple[np.n
     return X, np.c_[v, w]
 
 
+def _unique(a: np.ndarray) -> np.ndarray:
+    """Sorted distinct values (``np.unique`` without its lazy ``numpy.ma`` import, ~25 ms)."""
+    a = np.sort(a, kind="stable")
+    return a[np.r_[True, a[1:] != a[:-1]]] if len(a) else a
+
+
 def linear_rows(problem: OptimiseProblem) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """All rows of (22c) and (22d) as ``(point index (N,), A (N, 2), b (N,))``.
 
@@ -180,7 +186,7 @@ def linear_rows(problem: OptimiseProblem) -> tuple[np.ndarray, np.ndarray, np.nd
         cell = np.asarray(cor.segment_cell, dtype=np.int64)
         j = np.r_[seg, seg + 1]
         c = np.r_[cell, cell]
-        key = np.unique(j * max(cor.M, 1) + c)
+        key = _unique(j * max(cor.M, 1) + c)
         j, c = key // max(cor.M, 1), key % max(cor.M, 1)
         cj = np.repeat(j, 4)
         cA = cor.A[c].reshape(-1, 2)
@@ -269,8 +275,10 @@ def _cost_hessian(problem: OptimiseProblem) -> tuple[np.ndarray, np.ndarray, np.
             vals.append(np.full(len(a), 2.0 * weight * sign))
     r, c, v = np.concatenate(rows), np.concatenate(cols), np.concatenate(vals)
     nw = nX + 2 * K
-    key, inv = np.unique(r * nw + c, return_inverse=True)
-    return key // nw, key % nw, np.bincount(inv, weights=v)
+    flat = r * nw + c
+    key = _unique(flat)
+    inv = np.searchsorted(key, flat)
+    return key // nw, key % nw, np.bincount(inv, weights=v, minlength=len(key))
 
 
 def _sx_sparse(ca: Any, shape: tuple[int, int], r: np.ndarray, c: np.ndarray, nz: Any) -> Any:

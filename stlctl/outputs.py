@@ -29,8 +29,13 @@ from stlctl.pipeline import Result
 TRAJECTORY_FORMAT = "stlctl.trajectory/1"
 
 
-def _json(obj: Any) -> str:
-    return json.dumps(obj, indent=1, allow_nan=False) + "\n"
+def _json(obj: Any, *, compact: bool = False) -> str:
+    """Indented JSON; ``compact``: one top-level key per line, each value on it (the long
+    arrays of ``trajectory.json`` and ``plan.json``, fast at K = 6000)."""
+    if not compact or not isinstance(obj, dict):
+        return json.dumps(obj, indent=1, allow_nan=False) + "\n"
+    body = ",\n".join(f" {json.dumps(k)}: {json.dumps(v, allow_nan=False)}" for k, v in obj.items())
+    return "{\n" + body + "\n}\n"
 
 
 def _rows(a: np.ndarray, nd: int = 9) -> list[list[float]]:
@@ -80,7 +85,7 @@ def files_for(result: Result, *, plots: bool = True) -> dict[str, str | bytes | 
     if result.decomposition is not None:
         files["decomposition.json"] = _json(result.decomposition.to_dict())
     if result.plan is not None:
-        files["plan.json"] = _json(plan_dict(result))
+        files["plan.json"] = _json(plan_dict(result), compact=True)
         if plots:
             files["plan.png"] = None
     if result.states is not None and result.controls is not None:
@@ -88,7 +93,7 @@ def files_for(result: Result, *, plots: bool = True) -> dict[str, str | bytes | 
         # never under the name of a result
         rejected = result.status not in (Status.SOLVED, Status.STOPPED)
         name = "rejected-trajectory.json" if rejected else "trajectory.json"
-        files[name] = _json(trajectory_dict(result))
+        files[name] = _json(trajectory_dict(result), compact=True)
         if plots:
             files["controls.png"] = None
             files["trajectory.png"] = None
