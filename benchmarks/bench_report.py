@@ -107,15 +107,20 @@ def targets(
         )
         cli = {p["value"]: p for p in scaling.get("tau_cli", [])}
         c600, c6000 = cli.get(0.1, {}).get("wall_median_s"), cli.get(0.01, {}).get("wall_median_s")
-        whole_ratio = (
-            f"; whole `stlctl solve` process {c6000 / c600:.1f}x ({_s(c6000)} s vs {_s(c600)} s)"
-            if c600 and c6000
-            else ""
-        )
+        if c600 and c6000:
+            out.append(
+                (
+                    f"K = 6000 within {TARGET_K_RATIO:g}x of K = 600 (whole `stlctl solve "
+                    "--no-plots -q` process, wall, as issue 5 times it)",
+                    f"{c6000 / c600:.1f}x ({_s(c6000)} s vs {_s(c600)} s)",
+                    c6000 / c600 <= TARGET_K_RATIO,
+                )
+            )
         out.append(
             (
-                f"K = 6000 within {TARGET_K_RATIO:g}x of K = 600 (in-process solve, wall)",
-                f"{r:.1f}x ({_s(hi)} s vs {_s(lo)} s){cpu}{whole_ratio}",
+                f"K = 6000 within {TARGET_K_RATIO:g}x of K = 600 (in-process solve only, wall; "
+                "stricter: no start-up cost to share)",
+                f"{r:.1f}x ({_s(hi)} s vs {_s(lo)} s){cpu}",
                 r <= TARGET_K_RATIO,
             )
         )
