@@ -447,6 +447,9 @@ def _draw_cells(ax: Axes, cells: Sequence[BaseGeometry]) -> Any:
     return _proxy_line("corridor cells", color=(0.85, 0.1, 0.1, 0.8), linewidth=1.0)
 
 
+MAX_PAIR_RINGS = 40  # rings drawn per pair label; denser sets are thinned
+
+
 def _draw_pairs(
     ax: Axes, mission: Mission, xy: np.ndarray, pairs: Sequence[tuple[int, str]]
 ) -> list[Any]:
@@ -460,15 +463,19 @@ def _draw_pairs(
     handles = []
     for label in sorted(by_label):
         ks = np.asarray(by_label[label], dtype=int)
+        dense = len(ks) > MAX_PAIR_RINGS  # a G sub-task pins every step: draw a thinned run
+        every = int(np.ceil(len(ks) / MAX_PAIR_RINGS)) if dense else 1
+        shown = ks[::every]
         h = ax.scatter(
-            xy[ks, 0],
-            xy[ks, 1],
-            s=60 if len(ks) <= 60 else 30,
+            xy[shown, 0],
+            xy[shown, 1],
+            s=60 if not dense else 14,
             facecolors="none",
             edgecolors=colours[label],
-            linewidths=1.6,
+            linewidths=1.6 if not dense else 0.9,
             zorder=7,
-            label=f"pair: {label}",
+            label=f"pair: {label}"
+            + (f" ({len(ks)} steps, every {every}th shown)" if dense else ""),
         )
         handles.append(h)
     return handles
