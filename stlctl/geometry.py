@@ -14,7 +14,7 @@ from typing import Literal
 
 import numpy as np
 import shapely
-from shapely.geometry import LineString, Polygon, box
+from shapely.geometry import Polygon, box
 from shapely.geometry.base import BaseGeometry
 
 CIRCLE_SEGMENTS = 64  # polygon sides used for a circle in set algebra
@@ -137,48 +137,6 @@ def covers_xy(geom: BaseGeometry, xy: np.ndarray, tol: float = 1e-9) -> np.ndarr
     return inside
 
 
-def convex_pieces(geom: BaseGeometry) -> list[Polygon]:
-    """Convex polygons whose union is ``geom`` (triangulation merged greedily)."""
-    polys = [g for g in getattr(geom, "geoms", [geom]) if isinstance(g, Polygon) and not g.is_empty]
-    out: list[Polygon] = []
-    for p in polys:
-        if p.area <= 0:
-            continue
-        hull = p.convex_hull
-        if (
-            p.interiors == []
-            and len(p.interiors) == 0
-            and abs(hull.area - p.area) <= 1e-9 * max(1.0, hull.area)
-        ):
-            out.append(shapely.normalize(hull))
-            continue
-        tris = [t for t in shapely.constrained_delaunay_triangles(p).geoms if t.area > 0]
-        out.extend(_merge_convex(tris))
-    return out
-
-
-def _merge_convex(tris: list[Polygon]) -> list[Polygon]:
-    """Greedily merge adjacent triangles while the union stays convex."""
-    pieces = list(tris)
-    merged = True
-    while merged:
-        merged = False
-        for i in range(len(pieces)):
-            for j in range(i + 1, len(pieces)):
-                a, b = pieces[i], pieces[j]
-                if a.intersection(b).length <= 1e-12:
-                    continue
-                u = a.union(b)
-                if isinstance(u, Polygon) and abs(u.convex_hull.area - u.area) <= 1e-9 * u.area:
-                    pieces[i] = shapely.normalize(u.convex_hull)
-                    del pieces[j]
-                    merged = True
-                    break
-            if merged:
-                break
-    return pieces
-
-
 def halfspaces(poly: Polygon) -> tuple[np.ndarray, np.ndarray]:
     """``(A, b)`` with ``A @ p <= b`` exactly for points of the convex polygon ``poly``.
 
@@ -199,13 +157,6 @@ def halfspaces(poly: Polygon) -> tuple[np.ndarray, np.ndarray]:
     return A, b
 
 
-def segment_clear(obstacles: BaseGeometry | None, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """For segments ``a[i] -> b[i]``: True where the segment misses ``obstacles``."""
-    if obstacles is None or obstacles.is_empty:
-        return np.ones(len(np.atleast_2d(a)), dtype=bool)
-    return ~shapely.intersects(obstacles, segments(np.atleast_2d(a), np.atleast_2d(b)))
-
-
 def segment_inside(region: BaseGeometry, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """For segments ``a[i] -> b[i]``: True where the whole segment lies in ``region``."""
     a = np.atleast_2d(a)
@@ -219,22 +170,13 @@ def segment_inside(region: BaseGeometry, a: np.ndarray, b: np.ndarray) -> np.nda
     return out
 
 
-def bounds_of(geom: BaseGeometry) -> tuple[float, float, float, float]:
-    xmin, ymin, xmax, ymax = geom.bounds
-    return float(xmin), float(ymin), float(xmax), float(ymax)
-
-
 __all__ = [
-    "LineString",
     "Shape",
-    "bounds_of",
     "circle_polygon",
-    "convex_pieces",
     "covers_xy",
     "grow_polygon",
     "halfspaces",
     "polygon_signed_distance",
-    "segment_clear",
     "segment_inside",
     "segments",
     "shrink_polygon",

@@ -30,7 +30,7 @@ from shapely.geometry.base import BaseGeometry
 
 from stlctl.decompose import Decomposition, LocalTask
 from stlctl.errors import Reason
-from stlctl.geometry import grow_polygon, polygon_signed_distance, shrink_polygon
+from stlctl.geometry import polygon_signed_distance, shrink_polygon
 from stlctl.mission import Mission
 from stlctl.regions import PlanRegion, PointSampler, plan_region, region_of
 from stlctl.stitch import SatisfactionPair
@@ -655,19 +655,12 @@ def sample(
     return SampleResult(True, tuple(done), attempts=tuple(tries), backtracks=backtracks)
 
 
-def grow_obstacles(mission: Mission, by: float) -> BaseGeometry:
-    """Union of the mission's obstacles grown by ``by`` (m)."""
-    return shapely.union_all([o.outer(by) for o in mission.obstacles])
-
-
 __all__ = [
     "Constraint",
     "LocalResult",
     "PlanningSpace",
     "SampleResult",
     "gen_tree",
-    "grow_obstacles",
-    "grow_polygon",
     "plan_local",
     "planning_space",
     "sample",
