@@ -465,6 +465,40 @@ def optimise(problem: OptimiseProblem) -> OptimiseResult:
     return _finish(problem, None, U, status, iters, t0, t1)
 
 
+def _result(
+    problem: OptimiseProblem,
+    X: np.ndarray,
+    U: np.ndarray,
+    status: str,
+    iters: int,
+    t0: float,
+    t1: float,
+    *,
+    ok: bool | None,
+    message: str = "",
+) -> OptimiseResult:
+    """An OptimiseResult for states ``X`` and controls ``U``; ``ok=None`` means: success when
+    (22c)-(22d) hold on ``X`` to RESIM_TOL."""
+    viol = max(problem.corridor.violation(X[:, :2]), problem.pairs.violation(X[:, :2]))
+    t2 = time.perf_counter()
+    if ok is None:
+        ok = viol <= RESIM_TOL
+        message = "" if ok else f"re-simulated trajectory breaks a constraint by {viol:.3g}"
+    return OptimiseResult(
+        success=ok,
+        return_status=status,
+        states=X,
+        controls=U,
+        cost=cost_22a(X, U, problem.Q, problem.R),
+        iterations=iters,
+        seconds=t2 - t0,
+        build_seconds=t1 - t0,
+        solve_seconds=t2 - t1,
+        violation=viol,
+        message=message,
+    )
+
+
 def _finish(
     problem: OptimiseProblem,
     states: np.ndarray | None,
@@ -483,22 +517,7 @@ def _finish(
         if states is None
         else states
     )
-    viol = max(problem.corridor.violation(X[:, :2]), problem.pairs.violation(X[:, :2]))
-    t2 = time.perf_counter()
-    ok = viol <= RESIM_TOL
-    return OptimiseResult(
-        success=ok,
-        return_status=status,
-        states=X,
-        controls=U,
-        cost=cost_22a(X, U, problem.Q, problem.R),
-        iterations=iters,
-        seconds=t2 - t0,
-        build_seconds=t1 - t0,
-        solve_seconds=t2 - t1,
-        violation=viol,
-        message="" if ok else f"re-simulated trajectory breaks a constraint by {viol:.3g}",
-    )
+    return _result(problem, X, U, status, iters, t0, t1, ok=None)
 
 
 def _failed(
@@ -512,22 +531,8 @@ def _failed(
     t1: float,
 ) -> OptimiseResult:
     """A failed solve: IPOPT's last iterate as is, with the reason."""
-    t2 = time.perf_counter()
     X, U = np.asarray(states, dtype=float), np.asarray(controls, dtype=float)
-    viol = max(problem.corridor.violation(X[:, :2]), problem.pairs.violation(X[:, :2]))
-    return OptimiseResult(
-        success=False,
-        return_status=status,
-        states=X,
-        controls=U,
-        cost=cost_22a(X, U, problem.Q, problem.R),
-        iterations=iters,
-        seconds=t2 - t0,
-        build_seconds=t1 - t0,
-        solve_seconds=t2 - t1,
-        violation=viol,
-        message=message,
-    )
+    return _result(problem, X, U, status, iters, t0, t1, ok=False, message=message)
 
 
 __all__ = [

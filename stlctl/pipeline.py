@@ -210,6 +210,14 @@ def solve(
     def tick(stage: str, t0: float) -> None:
         secs[stage] = secs.get(stage, 0.0) + time.perf_counter() - t0
 
+    def out_of_time(res: Result, what: str) -> Result:
+        return replace(
+            res,
+            status=Status.INFEASIBLE,
+            reason=Reason.TIME_LIMIT,
+            message=f"time limit of {limit:g} s {what}",
+        )
+
     def stopped(res: Result, stage: str) -> Result:
         return replace(res, stopped_after=stage, message=f"stopped after stage '{stage}'")
 
@@ -293,22 +301,9 @@ def solve(
             )
             continue
 
-        if time.monotonic() > deadline:
-            return replace(
-                res,
-                status=Status.INFEASIBLE,
-                reason=Reason.TIME_LIMIT,
-                message=f"time limit of {limit:g} s reached before optimising",
-            )
         remaining = deadline - time.monotonic() - BUILD_SECONDS_PER_STEP * plan.K
         if remaining <= 0.0:
-            return replace(
-                res,
-                status=Status.INFEASIBLE,
-                reason=Reason.TIME_LIMIT,
-                message=f"time limit of {limit:g} s too short to build and solve problem (22) "
-                f"with K = {plan.K}",
-            )
+            return out_of_time(res, f"too short to build and solve problem (22) with K = {plan.K}")
         t0 = time.perf_counter()
         problem = OptimiseProblem.for_mission(mission, plan.positions, corridor, rows)
         opts = dict(problem.ipopt_options)
@@ -336,12 +331,7 @@ def solve(
                 f" ({ores.message})" if ores.message else ""
             )
             if time.monotonic() > deadline:
-                return replace(
-                    res,
-                    status=Status.INFEASIBLE,
-                    reason=Reason.TIME_LIMIT,
-                    message=f"time limit of {limit:g} s reached; last: {last_msg}",
-                )
+                return out_of_time(res, f"reached; last: {last_msg}")
             continue
         t = np.round(np.arange(plan.K + 1) * mission.tau, 12)
         res = replace(res, t=t, states=ores.states, controls=ores.controls)
