@@ -14,10 +14,14 @@ imported lazily.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import re
+import signal
+import threading
 import time
-from dataclasses import dataclass, field
+from collections.abc import Iterator
+from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -105,6 +109,8 @@ class OptimiseResult:
     solve_seconds: float = 0.0
     violation: float = 0.0
     message: str = ""
+    runs: int = 1
+    coarse: dict[str, Any] = field(default_factory=dict)
 
 
 # --------------------------------------------------------------------------- numpy helpers
@@ -141,7 +147,9 @@ def cost_22a(
     return float((dU**2 @ np.asarray(Q, dtype=float)).sum() + (dX**2 @ np.asarray(R)).sum())
 
 
-def warm_start(problem: OptimiseProblem, *, reverse: bool = False) -> tuple[np.ndarray, np.ndarray]:
+def warm_start(
+    problem: OptimiseProblem, *, reverse: bool = False, steps: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray]:
     """States ``(K+1, 3)`` and controls ``(K, 2)`` guessed from Γ.
 
     Positions are Γ; the heading of step k follows segment k (kept over zero-length steps,
@@ -149,9 +157,11 @@ def warm_start(problem: OptimiseProblem, *, reverse: bool = False) -> tuple[np.n
     on the heading, turn rates the heading changes over tau, both clipped to the bounds.
     With ``reverse`` (and a negative speed bound) headings are unwrapped modulo pi instead:
     a turn sharper than 90 degrees becomes driving backwards, as a unicycle may.
+    ``steps`` ``(K,)`` are the steps' durations when they are not all tau (a coarse grid).
     """
     P = np.asarray(problem.waypoints, dtype=float)
-    K, tau = problem.K, problem.tau
+    K = problem.K
+    tau = problem.tau if steps is None else np.asarray(steps, dtype=float)
     d = np.diff(P, axis=0)
     L = np.hypot(d[:, 0], d[:, 1])
     ang = np.arctan2(d[:, 1], d[:, 0])
@@ -281,113 +291,284 @@ def _cost_hessian(problem: OptimiseProblem) -> tuple[np.ndarray, np.ndarray, np.
     return key // nw, key % nw, np.bincount(inv, weights=v, minlength=len(key))
 
 
-def _sx_sparse(ca: Any, shape: tuple[int, int], r: np.ndarray, c: np.ndarray, nz: Any) -> Any:
-    """An SX matrix from unique triplets; ``nz`` is an SX column in the triplets' order."""
-    order = np.lexsort((r, c))  # CasADi stores nonzeros column by column
-    sp = ca.Sparsity.triplet(shape[0], shape[1], r[order].tolist(), c[order].tolist())
-    return ca.SX(sp, nz[order.tolist()])
+def _colind(cols: np.ndarray, ncol: int) -> list[int]:
+    """Compressed column starts of column-sorted entries (CasADi's CCS layout)."""
+    return np.r_[0, np.cumsum(np.bincount(cols, minlength=ncol))].astype(np.int64).tolist()
 
 
-def nlp_functions(problem: OptimiseProblem, split: _Split) -> dict[str, Any]:
-    """Problem (22) as CasADi SX expressions plus hand-derived derivative functions.
+class NLPOracle:
+    """Problem (22) in numpy, over all steps at once, with hand-derived derivatives.
 
-    Returns ``x``, ``f``, ``g`` and the Functions ``grad_f`` (x, p) -> (f, ∇f), ``jac_g``
-    (x, p) -> (g, ∂g/∂x) and ``hess_lag`` (x, p, lam_f, lam_g) -> triu ∇²L, the signatures
-    CasADi's nlpsol expects.  Everything is built over all steps at once: eq. (23)'s Jacobian
-    has 11 nonzeros per step and its Hessian 2 (θθ and θv); the cost (22a) is quadratic with
-    a constant Hessian; the corridor/pair rows are one constant sparse matrix.  Writing the
-    derivatives out keeps building linear in K and cheap (no symbolic AD, no colouring).
+    The variables are ``w = (x_0, ..., x_K, u_0, ..., u_{K-1})`` (``3(K+1) + 2K``), the
+    constraints ``g = (eq. 23 residuals, interleaved per step (3K), general rows (n))``.
+    ``steps`` ``(K,)`` are the steps' durations (all tau except on a coarse grid).  Eq. (23)'s
+    Jacobian has 11 nonzeros per step and its Hessian 2 (θθ and θv); the cost (22a) is
+    quadratic with a constant Hessian; the general rows are constant.  Sparse outputs are
+    given as nonzeros in CasADi's column-major order (``jac_sparsity``, ``hess_sparsity``).
+    """
+
+    def __init__(self, problem: OptimiseProblem, split: _Split, steps: np.ndarray) -> None:
+        K = problem.K
+        self.K, self.tau = K, np.asarray(steps, dtype=float).reshape(K)
+        self.R, self.Q = np.asarray(problem.R, dtype=float), np.asarray(problem.Q, dtype=float)
+        self.nX = 3 * (K + 1)
+        self.n_w = self.nX + 2 * K
+        self.gj, self.gA = split.j, split.A
+        self.n_g = 3 * K + len(split.j)
+        k = np.arange(K)
+        nX = self.nX
+        r0, r1, r2 = 3 * k, 3 * k + 1, 3 * k + 2
+        jr = [r0, r0, r0, r0, r1, r1, r1, r1, r2, r2, r2]
+        jc = [3 * k + 3, 3 * k, 3 * k + 2, nX + 2 * k]  # d/d(px_{k+1}, px_k, th_k, v_k)
+        jc += [3 * k + 4, 3 * k + 1, 3 * k + 2, nX + 2 * k]  # d/d(py_{k+1}, py_k, th_k, v_k)
+        jc += [3 * k + 5, 3 * k + 2, nX + 2 * k + 1]  # d/d(th_{k+1}, th_k, omega_k)
+        n = len(split.j)
+        gv = split.A.reshape(-1)
+        nz = gv != 0.0
+        self._g_vals = gv[nz]
+        self.jac_rows = np.concatenate([*jr, (3 * K + np.repeat(np.arange(n), 2))[nz]])
+        self.jac_cols = np.concatenate([*jc, np.c_[3 * split.j, 3 * split.j + 1].reshape(-1)[nz]])
+        self._jac_order = np.lexsort((self.jac_rows, self.jac_cols))
+        hr, hc, hv = _cost_hessian(problem)
+        up = hr <= hc  # the upper triangle, as nlpsol's hess_lag
+        hr, hc = hr[up], hc[up]
+        self._h_cost = hv[up]
+        r = np.r_[hr, 3 * k + 2, 3 * k + 2]
+        c = np.r_[hc, 3 * k + 2, nX + 2 * k]  # (θ_k, θ_k) and (θ_k, v_k)
+        key = c * self.n_w + r
+        ukey = _unique(key)
+        self._h_inv = np.searchsorted(ukey, key)
+        self.hess_rows, self.hess_cols = ukey % self.n_w, ukey // self.n_w
+
+    def _parts(self, w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return w[: self.nX].reshape(self.K + 1, 3), w[self.nX :].reshape(self.K, 2)
+
+    def f(self, w: np.ndarray) -> float:
+        """Eq. (22a), squared norms."""
+        X, U = self._parts(w)
+        return float(
+            (np.diff(X, axis=0) ** 2 @ self.R).sum() + (np.diff(U, axis=0) ** 2 @ self.Q).sum()
+        )
+
+    def g(self, w: np.ndarray, out: np.ndarray) -> None:
+        """Eq. (23) residuals, then the general rows ``A @ p_j``, into ``out`` ``(n_g,)``."""
+        X, U = self._parts(w)
+        K, tau = self.K, self.tau
+        dyn = out[: 3 * K].reshape(K, 3)
+        dyn[:] = X[1:] - X[:-1]
+        th, v = X[:-1, 2], U[:, 0]
+        dyn[:, 0] -= tau * v * np.cos(th)
+        dyn[:, 1] -= tau * v * np.sin(th)
+        dyn[:, 2] -= tau * U[:, 1]
+        if len(self.gj):
+            out[3 * K :] = np.einsum("ij,ij->i", self.gA, X[self.gj, :2])
+
+    def grad_f(self, w: np.ndarray, out: np.ndarray) -> None:
+        """∇f into ``out`` ``(n_w,)``."""
+        X, U = self._parts(w)
+        dX = np.diff(X, axis=0) * (2.0 * self.R)
+        dU = np.diff(U, axis=0) * (2.0 * self.Q)
+        gX = out[: self.nX].reshape(self.K + 1, 3)
+        gU = out[self.nX :].reshape(self.K, 2)
+        gX[:] = 0.0
+        gU[:] = 0.0
+        gX[1:] += dX
+        gX[:-1] -= dX
+        gU[1:] += dU
+        gU[:-1] -= dU
+
+    def _jac_triplet_values(self, w: np.ndarray) -> np.ndarray:
+        X, U = self._parts(w)
+        tau, th, v = self.tau, X[:-1, 2], U[:, 0]
+        c, s = np.cos(th), np.sin(th)
+        one = np.ones(self.K)
+        return np.concatenate(
+            [
+                *(one, -one, tau * v * s, -tau * c),
+                *(one, -one, -tau * v * c, -tau * s),
+                *(one, -one, -tau),
+                self._g_vals,
+            ]
+        )
+
+    def jac_g(self, w: np.ndarray, out: np.ndarray) -> None:
+        """∂g/∂w's nonzeros (column-major) into ``out``."""
+        out[:] = self._jac_triplet_values(w)[self._jac_order]
+
+    def hess_lag(self, w: np.ndarray, lam_f: float, lam_g: np.ndarray, out: np.ndarray) -> None:
+        """The upper triangle of ∇²(lam_f f + lam_g·g)'s nonzeros (column-major) into ``out``."""
+        X, U = self._parts(w)
+        tau, th, v = self.tau, X[:-1, 2], U[:, 0]
+        c, s = np.cos(th), np.sin(th)
+        K = self.K
+        lx, ly = lam_g[0 : 3 * K : 3], lam_g[1 : 3 * K : 3]
+        vals = np.r_[lam_f * self._h_cost, tau * v * (lx * c + ly * s), tau * (lx * s - ly * c)]
+        out[:] = np.bincount(self._h_inv, weights=vals, minlength=len(self.hess_rows))
+
+    def vjp(self, w: np.ndarray, f_bar: float, g_bar: np.ndarray, out: np.ndarray) -> None:
+        """``f_bar ∇f + (∂g/∂w)ᵀ g_bar`` into ``out`` (nlpsol's reverse mode, for multipliers)."""
+        self.grad_f(w, out)
+        out *= f_bar
+        vals = self._jac_triplet_values(w) * g_bar[self.jac_rows]
+        out += np.bincount(self.jac_cols, weights=vals, minlength=self.n_w)
+
+
+_CALLBACK: Any = None
+
+
+def _callback_type() -> Any:
+    """A CasADi ``Callback`` evaluating numpy code on CasADi's buffers (defined on first use,
+    so that importing this module does not import CasADi)."""
+    global _CALLBACK
+    if _CALLBACK is not None:
+        return _CALLBACK
+    import casadi as ca
+
+    class NumpyFunction(ca.Callback):  # type: ignore[misc]
+        """``fn(inputs, outputs)`` on numpy views of the nonzeros; ``rev`` the same for the
+        reverse derivative (inputs, outputs, output seeds) -> input sensitivities."""
+
+        def __init__(
+            self,
+            name: str,
+            sp_in: list[Any],
+            sp_out: list[Any],
+            fn: Any,
+            rev: Any = None,
+            stop: list[bool] | None = None,
+        ):
+            ca.Callback.__init__(self)
+            self._sp_in, self._sp_out, self._fn, self._rev = sp_in, sp_out, fn, rev
+            self._stop = stop if stop is not None else []
+            self._keep: list[Any] = []
+            self.construct(name, {})
+
+        def get_n_in(self) -> int:
+            return len(self._sp_in)
+
+        def get_n_out(self) -> int:
+            return len(self._sp_out)
+
+        def get_sparsity_in(self, i: int) -> Any:
+            return self._sp_in[i]
+
+        def get_sparsity_out(self, i: int) -> Any:
+            return self._sp_out[i]
+
+        def has_eval_buffer(self) -> bool:
+            return True
+
+        def eval_buffer(self, arg: list[Any], res: list[Any]) -> int:
+            ins = [
+                np.frombuffer(a, dtype=np.float64) if a is not None else np.zeros(sp.nnz())
+                for a, sp in zip(arg, self._sp_in, strict=True)
+            ]
+            outs = [
+                np.frombuffer(r, dtype=np.float64) if r is not None else np.empty(sp.nnz())
+                for r, sp in zip(res, self._sp_out, strict=True)
+            ]
+            if self._stop:
+                return 1
+            try:
+                with np.errstate(all="ignore"):  # IPOPT itself rejects non-finite values
+                    self._fn(ins, outs)
+            except KeyboardInterrupt:  # a Ctrl-C handler raised in here: stop IPOPT too
+                self._stop.append(True)
+                return 1
+            return 0
+
+        def has_reverse(self, nadj: int) -> bool:
+            return self._rev is not None and nadj == 1
+
+        def get_reverse(self, nadj: int, name: str, inames: Any, onames: Any, opts: Any) -> Any:
+            sp = [*self._sp_in, *self._sp_out, *self._sp_out]
+            fn = NumpyFunction(name, sp, list(self._sp_in), self._rev, stop=self._stop)
+            self._keep.append(fn)  # CasADi holds the C++ side only
+            return fn
+
+    _CALLBACK = NumpyFunction
+    return _CALLBACK
+
+
+def nlp_functions(
+    problem: OptimiseProblem, split: _Split, steps: np.ndarray | None = None
+) -> dict[str, Any]:
+    """Problem (22) as CasADi Functions evaluated by an :class:`NLPOracle`.
+
+    Returns ``fg`` (x) -> (f, g) (with a reverse derivative), and ``grad_f`` (x, p) -> (f, ∇f),
+    ``jac_g`` (x, p) -> (g, ∂g/∂x) and ``hess_lag`` (x, p, lam_f, lam_g) -> triu ∇²L, the
+    signatures nlpsol expects, plus the ``oracle`` and ``interrupted``, a list that is not
+    empty once a Ctrl-C arrived in a callback (every later evaluation then fails, which
+    stops IPOPT: ``eval_errors_fatal``).  Nothing is symbolic: building is a few
+    numpy index computations, linear in K, and evaluations are vectorised numpy.
     """
     import casadi as ca
 
-    K, tau = problem.K, problem.tau
-    nX, nU = 3 * (K + 1), 2 * K
-    nw = nX + nU
-    w = ca.SX.sym("w", nw)
-    k = np.arange(K)
-    px, py, th = (w[(3 * k + i).tolist()] for i in range(3))
-    pxn, pyn, thn = (w[(3 * k + 3 + i).tolist()] for i in range(3))
-    v, om = w[(nX + 2 * k).tolist()], w[(nX + 2 * k + 1).tolist()]
-    cos, sin = ca.cos(th), ca.sin(th)
-    # eq. (23) residuals, interleaved per step: row 3k+i is component i of step k
-    dyn = ca.reshape(
-        ca.horzcat(pxn - px - tau * v * cos, pyn - py - tau * v * sin, thn - th - tau * om).T,
-        3 * K,
-        1,
+    K = problem.K
+    o = NLPOracle(problem, split, np.full(K, problem.tau) if steps is None else steps)
+    cb = _callback_type()
+    dense = ca.Sparsity.dense
+    x_sp, p_sp, s_sp, g_sp = dense(o.n_w, 1), ca.Sparsity(0, 1), dense(1, 1), dense(o.n_g, 1)
+    order = o._jac_order
+    jac_sp = ca.Sparsity(
+        o.n_g, o.n_w, _colind(o.jac_cols[order], o.n_w), o.jac_rows[order].tolist()
     )
-    n = len(split.j)
-    gr = np.repeat(np.arange(n), 2)
-    gc = np.c_[3 * split.j, 3 * split.j + 1].reshape(-1)
-    gv = split.A.reshape(-1)
-    nzg = gv != 0.0
-    G = ca.DM.triplet(gr[nzg].tolist(), gc[nzg].tolist(), ca.DM(gv[nzg]), n, nw)
-    g = ca.vertcat(dyn, ca.mtimes(G, w)) if n else dyn
+    hess_sp = ca.Sparsity(o.n_w, o.n_w, _colind(o.hess_cols, o.n_w), o.hess_rows.tolist())
 
-    one = ca.SX(ca.DM.ones(K))
-    r0, r1, r2 = 3 * k, 3 * k + 1, 3 * k + 2
-    jr = np.concatenate([r0, r0, r0, r0, r1, r1, r1, r1, r2, r2, r2])
-    jc = np.concatenate(
-        [
-            *(3 * k + 3, 3 * k, 3 * k + 2, nX + 2 * k),  # d/d(px_{k+1}, px_k, th_k, v_k)
-            *(3 * k + 4, 3 * k + 1, 3 * k + 2, nX + 2 * k),  # d/d(py_{k+1}, py_k, th_k, v_k)
-            *(3 * k + 5, 3 * k + 2, nX + 2 * k + 1),  # d/d(th_{k+1}, th_k, omega_k)
-        ]
-    )
-    jnz = ca.vertcat(
-        *(one, -one, tau * v * sin, -tau * cos),
-        *(one, -one, -tau * v * cos, -tau * sin),
-        *(one, -one, -tau * one),
-    )
-    J = _sx_sparse(ca, (3 * K, nw), jr, jc, jnz)
-    if n:
-        J = ca.vertcat(J, ca.SX(G))
+    def fg(i: list[np.ndarray], r: list[np.ndarray]) -> None:
+        r[0][0] = o.f(i[0])
+        o.g(i[0], r[1])
 
-    hr, hc, hv = _cost_hessian(problem)
-    H_cost = ca.DM.triplet(hr.tolist(), hc.tolist(), ca.DM(hv), nw, nw)
-    dX = (pxn - px, pyn - py, thn - th)
-    dU = (v[1:] - v[:-1], om[1:] - om[:-1]) if K > 1 else ()
-    f = ca.SX(0)
-    for weight, d in zip((*problem.R, *problem.Q), (*dX, *dU), strict=False):
-        f += weight * ca.sumsqr(d)  # eq. (22a), squared norms
+    def fg_rev(i: list[np.ndarray], r: list[np.ndarray]) -> None:
+        o.vjp(i[0], float(i[3][0]), i[4], r[0])
 
-    lam_f = ca.SX.sym("lam_f")
-    lam_g = ca.SX.sym("lam_g", g.shape[0])
-    lx, ly = lam_g[r0.tolist()], lam_g[r1.tolist()]
-    hd = _sx_sparse(
-        ca,
-        (nw, nw),
-        np.r_[3 * k + 2, 3 * k + 2],
-        np.r_[3 * k + 2, nX + 2 * k],
-        ca.vertcat(tau * v * (lx * cos + ly * sin), tau * (lx * sin - ly * cos)),
-    )
-    H = lam_f * ca.SX(ca.triu(H_cost)) + hd
-    p = ca.SX.sym("p", 0, 1)
+    def grad_f(i: list[np.ndarray], r: list[np.ndarray]) -> None:
+        r[0][0] = o.f(i[0])
+        o.grad_f(i[0], r[1])
+
+    def jac_g(i: list[np.ndarray], r: list[np.ndarray]) -> None:
+        o.g(i[0], r[0])
+        o.jac_g(i[0], r[1])
+
+    def hess_lag(i: list[np.ndarray], r: list[np.ndarray]) -> None:
+        o.hess_lag(i[0], float(i[2][0]), i[3], r[0])
+
+    stop: list[bool] = []  # not empty once a Ctrl-C was caught in a callback
     return {
-        "x": w,
-        "f": f,
-        "g": g,
-        "grad_f": ca.Function("grad_f", [w, p], [f, ca.mtimes(H_cost, w)]),
-        "jac_g": ca.Function("jac_g", [w, p], [g, J]),
-        "hess_lag": ca.Function("hess_lag", [w, p, lam_f, lam_g], [H]),
+        "oracle": o,
+        "interrupted": stop,
+        "fg": cb("fg_22", [x_sp], [s_sp, g_sp], fg, fg_rev, stop=stop),
+        "grad_f": cb("grad_f", [x_sp, p_sp], [s_sp, x_sp], grad_f, stop=stop),
+        "jac_g": cb("jac_g", [x_sp, p_sp], [g_sp, jac_sp], jac_g, stop=stop),
+        "hess_lag": cb("hess_lag", [x_sp, p_sp, s_sp, g_sp], [hess_sp], hess_lag, stop=stop),
     }
 
 
-def _build(problem: OptimiseProblem, split: _Split) -> Any:
-    """The IPOPT solver of problem (22) with the hand-derived derivatives."""
+@dataclass(frozen=True, eq=False)
+class _Solver:
+    """An nlpsol instance and the Python callbacks it calls (they must outlive it)."""
+
+    nlpsol: Any
+    functions: dict[str, Any]
+
+
+def _build(
+    problem: OptimiseProblem,
+    split: _Split,
+    steps: np.ndarray | None = None,
+    overrides: dict[str, Any] | None = None,
+) -> _Solver:
+    """The IPOPT solver of problem (22) on the oracle's callbacks."""
     import casadi as ca
 
-    fn = nlp_functions(problem, split)
-    opts = _ipopt_options(problem)
+    fn = nlp_functions(problem, split, steps)
+    opts = {**_ipopt_options(problem), "eval_errors_fatal": True, **(overrides or {})}
     for name in ("grad_f", "jac_g", "hess_lag"):
         opts.setdefault(name, fn[name])
-    # f and g as one SX function called from a thin MX graph: nlpsol's own helper (the
-    # gradient of the Lagrangian, for the multipliers) is then cheap to generate
-    fg = ca.Function("fg_22", [fn["x"]], [fn["f"], fn["g"]])
-    x = ca.MX.sym("w", fn["x"].shape[0])
-    f, g = fg(x)
-    nlp = {"x": x, "f": f, "g": g}
+    x = ca.MX.sym("w", fn["oracle"].n_w)
+    f, g = fn["fg"](x)
     try:
-        return ca.nlpsol("stlctl_22", "ipopt", nlp, opts)
+        return _Solver(ca.nlpsol("stlctl_22", "ipopt", {"x": x, "f": f, "g": g}, opts), fn)
     except RuntimeError as exc:
         msg = f"IPOPT/CasADi refused the options: {_casadi_reason(exc)}"
         raise MissionError(msg, path="optimizer.ipopt") from exc
@@ -402,9 +583,167 @@ def _casadi_reason(exc: Exception) -> str:
     return lines[-1] if lines else type(exc).__name__
 
 
+COARSE_MIN_K = 2000  # below this a direct solve is as fast (benchmarks/README.md)
+COARSE_STRIDE = 10  # fine steps per coarse step
+FINE_MU_INIT = 1e-5  # barrier start of the fine solve warm-started from the coarse one
+
+
+@contextlib.contextmanager
+def _sigint_stops(stop: list[bool]) -> Iterator[None]:
+    """While IPOPT runs, Ctrl-C only appends to ``stop``: the next callback then fails, which
+    ends IPOPT (``eval_errors_fatal``), and the caller raises ``KeyboardInterrupt``.  (Raised
+    inside a callback, CasADi would log it as a failed evaluation and IPOPT would go on.)"""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    try:
+        old = signal.getsignal(signal.SIGINT)
+    except ValueError:  # pragma: no cover - embedded interpreters
+        old = None
+    if old is None or old is signal.SIG_IGN:
+        yield
+        return
+    signal.signal(signal.SIGINT, lambda signum, frame: stop.append(True))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, old)
+    if stop and callable(old) and old is not signal.default_int_handler:
+        old(signal.SIGINT, None)  # let an outer handler record it too
+
+
+@dataclass(frozen=True, eq=False)
+class _Run:
+    """One IPOPT run: status, iterations, final states ``(K+1, 3)`` and controls ``(K, 2)``,
+    seconds spent building the solver and in IPOPT."""
+
+    status: str
+    iterations: int
+    states: np.ndarray
+    controls: np.ndarray
+    build_seconds: float = 0.0
+    solve_seconds: float = 0.0
+    message: str = ""
+
+    @property
+    def converged(self) -> bool:
+        return self.status in SUCCESS_STATUSES and not self.message
+
+
+def _run(
+    problem: OptimiseProblem,
+    split: _Split,
+    X0: np.ndarray,
+    U0: np.ndarray,
+    *,
+    steps: np.ndarray | None = None,
+    overrides: dict[str, Any] | None = None,
+) -> _Run:
+    """Solve problem (22) on ``split``'s rows once with IPOPT from ``(X0, U0)``."""
+    t0 = time.perf_counter()
+    K = problem.K
+    vlo, vhi = problem.v_bounds
+    wlo, whi = problem.omega_bounds
+    lo, hi = split.lo, np.maximum(split.hi, split.lo)
+    solver = _build(problem, split, steps, overrides)
+    lbx = np.r_[np.c_[lo, np.full(K + 1, -np.inf)].reshape(-1), np.tile([vlo, wlo], K)]
+    ubx = np.r_[np.c_[hi, np.full(K + 1, np.inf)].reshape(-1), np.tile([vhi, whi], K)]
+    lbx[:3] = ubx[:3] = problem.start  # x_0 = start
+    lbg = np.r_[np.zeros(3 * K), np.full(len(split.j), -np.inf)]
+    ubg = np.r_[np.zeros(3 * K), split.b]
+    w0 = np.r_[X0.reshape(-1), U0.reshape(-1)]
+    t1 = time.perf_counter()
+    stop = solver.functions["interrupted"]
+    try:
+        with _sigint_stops(stop):
+            sol = solver.nlpsol(x0=w0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
+            stats = solver.nlpsol.stats()
+    except RuntimeError as exc:  # an evaluation error inside IPOPT
+        if stop:
+            raise KeyboardInterrupt from None
+        t2 = time.perf_counter()
+        return _Run("Exception", 0, X0, U0, t1 - t0, t2 - t1, f"CasADi/IPOPT raised: {exc}")
+    if stop:
+        raise KeyboardInterrupt
+    t2 = time.perf_counter()
+    w = np.asarray(sol["x"], dtype=float).reshape(-1)
+    status = str(stats.get("return_status", "unknown"))
+    if status == "Invalid_Option":  # e.g. a linear solver this IPOPT build does not have
+        raise MissionError(
+            "IPOPT rejected an option value (see optimizer.ipopt)", path="optimizer.ipopt"
+        )
+    iters = max(0, int(stats.get("iter_count", 0)))  # garbage when IPOPT did not start
+    nX = 3 * (K + 1)
+    X, U = w[:nX].reshape(K + 1, 3), w[nX:].reshape(K, 2)
+    return _Run(status, iters, X, U, t1 - t0, t2 - t1)
+
+
+def coarse_grid(K: int, stride: int) -> np.ndarray:
+    """Fine step index of each coarse point: ``0, s, 2s, ..., K`` (the last step may be short)."""
+    return np.unique(np.r_[np.arange(0, K + 1, max(1, stride)), K])
+
+
+def coarse_rows(
+    problem: OptimiseProblem, grid: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The rows of (22c)-(22d) on the coarse points ``grid``, laid out as ``linear_rows``'.
+
+    A corridor row stays when its point is a coarse point (the cells of the two fine segments
+    that meet there); a pair row moves to the nearest coarse point.  Only the fine problem's
+    warm start is solved on these rows, never the answer.
+    """
+    j, A, b = linear_rows(problem)
+    n_cor = len(j) - len(problem.pairs.rows_k)
+    at = np.full(problem.K + 1, -1)
+    at[grid] = np.arange(len(grid))
+    keep = at[j[:n_cor]] >= 0
+    pj = j[n_cor:]
+    right = np.clip(np.searchsorted(grid, pj), 0, len(grid) - 1)
+    left = np.maximum(right - 1, 0)
+    near = np.where(np.abs(grid[left] - pj) <= np.abs(grid[right] - pj), left, right)
+    return (
+        np.r_[at[j[:n_cor][keep]], near],
+        np.vstack([A[:n_cor][keep], A[n_cor:]]),
+        np.r_[b[:n_cor][keep], b[n_cor:]],
+    )
+
+
+def refine(
+    grid: np.ndarray, states: np.ndarray, controls: np.ndarray, K: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """Coarse states ``(M+1, 3)`` and controls ``(M, 2)`` on ``grid`` onto all ``K`` steps:
+    states interpolated linearly, each control held over its coarse step."""
+    k = np.arange(K + 1)
+    X = np.stack([np.interp(k, grid, states[:, i]) for i in range(3)], axis=1)
+    return X, controls[np.searchsorted(grid, np.arange(K), side="right") - 1]
+
+
+def _coarse_run(problem: OptimiseProblem, stride: int) -> tuple[_Run, np.ndarray] | None:
+    """Problem (22) on every ``stride``-th step (None when its moved pair rows clash)."""
+    grid = coarse_grid(problem.K, stride)
+    coarse = replace(problem, waypoints=np.asarray(problem.waypoints)[grid])
+    steps = np.diff(grid) * problem.tau
+    split = split_rows(coarse_rows(problem, grid), coarse.K)
+    if np.any(split.lo > split.hi + 1e-12):
+        return None
+    X0, U0 = warm_start(coarse, reverse=True, steps=steps)
+    return _run(coarse, split, X0, U0, steps=steps), grid
+
+
+def _time_left(budget: Any, t0: float) -> dict[str, Any]:
+    if budget is None:
+        return {}
+    return {"ipopt.max_wall_time": max(0.05, float(budget) - (time.perf_counter() - t0))}
+
+
 def optimise(problem: OptimiseProblem) -> OptimiseResult:
     """Solve problem (22) with IPOPT, warm-started from Γ; never raises for a solver failure.
 
+    From ``COARSE_MIN_K`` steps on, the warm start is first improved coarse-to-fine: the same
+    problem solved on every ``COARSE_STRIDE``-th step (:func:`coarse_rows`), its states
+    interpolated and controls held (:func:`refine`), and the fine solve started with a small
+    barrier parameter.  That takes about a third of the fine iterations a start from Γ takes.
+    Should the coarse or that fine solve fail, the fine problem is solved from Γ after all.
     Raises :class:`MissionError` only for IPOPT options CasADi or IPOPT do not accept.
     """
     t0 = time.perf_counter()
@@ -418,41 +757,34 @@ def optimise(problem: OptimiseProblem) -> OptimiseResult:
     X0, U0 = warm_start(problem, reverse=True)
     rows = linear_rows(problem)
     if K == 0:
-        return _finish(problem, start[None, :], np.empty((0, 2)), "Solve_Succeeded", 0, t0, t0)
+        return _finish(problem, start[None, :], np.empty((0, 2)), "Solve_Succeeded", [], t0)
     split = split_rows(rows, K)
-    lo, hi = split.lo, split.hi
-    clash = np.flatnonzero(np.any(lo > hi + 1e-12, axis=1))
+    clash = np.flatnonzero(np.any(split.lo > split.hi + 1e-12, axis=1))
     if len(clash):
-        t1 = time.perf_counter()
         msg = f"the corridor and pair constraints at step {int(clash[0])} leave no room"
-        return _failed(problem, X0, U0, "Infeasible_Bounds", msg, 0, t0, t1)
-    hi = np.maximum(hi, lo)
-    solver = _build(problem, split)
-    nX = 3 * (K + 1)
-    lbx = np.r_[np.c_[lo, np.full(K + 1, -np.inf)].reshape(-1), np.tile([vlo, wlo], K)]
-    ubx = np.r_[np.c_[hi, np.full(K + 1, np.inf)].reshape(-1), np.tile([vhi, whi], K)]
-    lbx[:3] = ubx[:3] = start  # x_0 = start
-    n_dyn = 3 * K
-    lbg = np.r_[np.zeros(n_dyn), np.full(len(split.j), -np.inf)]
-    ubg = np.r_[np.zeros(n_dyn), split.b]
-    w0 = np.r_[X0.reshape(-1), U0.reshape(-1)]
-    t1 = time.perf_counter()
-    try:
-        sol = solver(x0=w0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
-        stats = solver.stats()
-    except RuntimeError as exc:  # an evaluation error inside IPOPT
-        return _failed(problem, X0, U0, "Exception", f"CasADi/IPOPT raised: {exc}", 0, t0, t1)
-    w_opt = np.asarray(sol["x"], dtype=float).reshape(-1)
-    status = str(stats.get("return_status", "unknown"))
-    if status == "Invalid_Option":  # e.g. a linear solver this IPOPT build does not have
-        raise MissionError(
-            "IPOPT rejected an option value (see optimizer.ipopt)", path="optimizer.ipopt"
-        )
-    iters = max(0, int(stats.get("iter_count", 0)))  # garbage when IPOPT did not start
-    X = w_opt[:nX].reshape(K + 1, 3)
-    U = w_opt[nX:].reshape(K, 2)
-    if status not in SUCCESS_STATUSES:
-        return _failed(problem, X, U, status, f"IPOPT ended with {status}", iters, t0, t1)
+        return _failed(problem, X0, U0, "Infeasible_Bounds", msg, [], t0)
+    budget = _ipopt_options(problem).get("ipopt.max_wall_time")
+    runs: list[_Run] = []
+    coarse: dict[str, Any] = {}
+    if K >= COARSE_MIN_K and COARSE_STRIDE > 1:
+        first = _coarse_run(problem, COARSE_STRIDE)
+        if first is not None:
+            crun, grid = first
+            runs.append(crun)
+            coarse = {"steps": len(grid) - 1, "status": crun.status, "iterations": crun.iterations}
+            if crun.converged:
+                Xc, Uc = refine(grid, crun.states, crun.controls, K)
+                fine = _time_left(budget, t0)
+                if not any(key.endswith("mu_init") for key in problem.ipopt_options):
+                    fine["ipopt.mu_init"] = FINE_MU_INIT
+                runs.append(_run(problem, split, Xc, Uc, overrides=fine))
+    if not runs or not runs[-1].converged or len(runs) == 1:
+        runs.append(_run(problem, split, X0, U0, overrides=_time_left(budget, t0)))
+    run = runs[-1]
+    X, U, status = run.states, run.controls, run.status
+    if run.message or not run.converged:
+        msg = run.message or f"IPOPT ended with {status}"
+        return _failed(problem, X, U, status, msg, runs, t0, coarse)
     j, A, b = rows
     own = max(
         dynamics_residual(X, U, tau),
@@ -461,8 +793,8 @@ def optimise(problem: OptimiseProblem) -> OptimiseResult:
     )
     if own > FEAS_TOL:
         msg = f"IPOPT said {status} but a constraint is off by {own:.3g}"
-        return _failed(problem, X, U, status, msg, iters, t0, t1)
-    return _finish(problem, None, U, status, iters, t0, t1)
+        return _failed(problem, X, U, status, msg, runs, t0, coarse)
+    return _finish(problem, None, U, status, runs, t0, coarse)
 
 
 def _result(
@@ -470,9 +802,9 @@ def _result(
     X: np.ndarray,
     U: np.ndarray,
     status: str,
-    iters: int,
+    runs: list[_Run],
     t0: float,
-    t1: float,
+    coarse: dict[str, Any] | None,
     *,
     ok: bool | None,
     message: str = "",
@@ -484,18 +816,21 @@ def _result(
     if ok is None:
         ok = viol <= RESIM_TOL
         message = "" if ok else f"re-simulated trajectory breaks a constraint by {viol:.3g}"
+    build = sum(r.build_seconds for r in runs)
     return OptimiseResult(
         success=ok,
         return_status=status,
         states=X,
         controls=U,
         cost=cost_22a(X, U, problem.Q, problem.R),
-        iterations=iters,
+        iterations=runs[-1].iterations if runs else 0,
         seconds=t2 - t0,
-        build_seconds=t1 - t0,
-        solve_seconds=t2 - t1,
+        build_seconds=build,
+        solve_seconds=t2 - t0 - build,
         violation=viol,
         message=message,
+        runs=len(runs),
+        coarse=dict(coarse or {}),
     )
 
 
@@ -504,9 +839,9 @@ def _finish(
     states: np.ndarray | None,
     controls: np.ndarray,
     status: str,
-    iters: int,
+    runs: list[_Run],
     t0: float,
-    t1: float,
+    coarse: dict[str, Any] | None = None,
 ) -> OptimiseResult:
     """Re-simulate eq. (23) under the clipped controls and check (22c)-(22d) once more."""
     U = np.c_[
@@ -517,7 +852,7 @@ def _finish(
         if states is None
         else states
     )
-    return _result(problem, X, U, status, iters, t0, t1, ok=None)
+    return _result(problem, X, U, status, runs, t0, coarse, ok=None)
 
 
 def _failed(
@@ -526,22 +861,30 @@ def _failed(
     controls: np.ndarray,
     status: str,
     message: str,
-    iters: int,
+    runs: list[_Run],
     t0: float,
-    t1: float,
+    coarse: dict[str, Any] | None = None,
 ) -> OptimiseResult:
     """A failed solve: IPOPT's last iterate as is, with the reason."""
     X, U = np.asarray(states, dtype=float), np.asarray(controls, dtype=float)
-    return _result(problem, X, U, status, iters, t0, t1, ok=False, message=message)
+    return _result(problem, X, U, status, runs, t0, coarse, ok=False, message=message)
 
 
 __all__ = [
+    "COARSE_MIN_K",
+    "COARSE_STRIDE",
+    "NLPOracle",
     "OptimiseProblem",
     "OptimiseResult",
+    "coarse_grid",
+    "coarse_rows",
     "cost_22a",
     "dynamics_residual",
     "linear_rows",
+    "nlp_functions",
     "optimise",
+    "refine",
     "simulate",
+    "split_rows",
     "warm_start",
 ]

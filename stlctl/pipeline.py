@@ -320,7 +320,10 @@ def solve(
             "cost": _num(ores.cost),
             "build_seconds": round(ores.build_seconds, 6),
             "solve_seconds": round(ores.solve_seconds, 6),
+            "runs": ores.runs,
         }
+        if ores.coarse:
+            opt_info["coarse"] = ores.coarse
         say("optimise", f"IPOPT {ores.return_status} in {ores.iterations} iterations")
         res = replace(res, optimiser=opt_info)
         if not ores.success:

@@ -133,9 +133,7 @@ def test_time_limit_is_a_status(scenario1):
     assert not res.ok and res.reason == Reason.TIME_LIMIT
 
 
-@pytest.mark.parametrize(
-    "path", sorted((DATA / "planner").glob("*.yaml")), ids=lambda p: p.stem
-)
+@pytest.mark.parametrize("path", sorted((DATA / "planner").glob("*.yaml")), ids=lambda p: p.stem)
 def test_regression_missions_plan_and_solve(path):
     from stlctl.pipeline import solve
 

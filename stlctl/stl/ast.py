@@ -128,11 +128,11 @@ def format_formula(f: Formula) -> str:
         case Not(child=c):
             return "!" + _wrap(c, _UNARY)
         case And(children=cs):
-            return " & ".join(_wrap(c, _AND + 1) if isinstance(c, And) else _wrap(c, _AND)
-                              for c in cs)
+            return " & ".join(
+                _wrap(c, _AND + 1) if isinstance(c, And) else _wrap(c, _AND) for c in cs
+            )
         case Or(children=cs):
-            return " | ".join(_wrap(c, _OR + 1) if isinstance(c, Or) else _wrap(c, _OR)
-                              for c in cs)
+            return " | ".join(_wrap(c, _OR + 1) if isinstance(c, Or) else _wrap(c, _OR) for c in cs)
         case Eventually(interval=i, child=c):
             return f"F{i} " + _wrap(c, _UNARY)
         case Always(interval=i, child=c):
