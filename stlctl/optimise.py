@@ -585,7 +585,7 @@ def _casadi_reason(exc: Exception) -> str:
 
 COARSE_MIN_K = 2000  # below this a direct solve is as fast (benchmarks/README.md)
 COARSE_STRIDE = 10  # fine steps per coarse step
-FINE_MU_INIT = 1e-5  # barrier start of the fine solve warm-started from the coarse one
+FINE_MU_INIT = 1e-5
 
 
 @contextlib.contextmanager
@@ -689,8 +689,8 @@ def coarse_rows(
     """The rows of (22c)-(22d) on the coarse points ``grid``, laid out as ``linear_rows``'.
 
     A corridor row stays when its point is a coarse point (the cells of the two fine segments
-    that meet there); a pair row moves to the nearest coarse point.  Only the fine problem's
-    warm start is solved on these rows, never the answer.
+    that meet there); a pair row moves to the nearest coarse point (repeated rows once).  Only
+    the fine problem's warm start is solved on these rows, never the answer.
     """
     j, A, b = linear_rows(problem)
     n_cor = len(j) - len(problem.pairs.rows_k)
@@ -701,21 +701,27 @@ def coarse_rows(
     right = np.clip(np.searchsorted(grid, pj), 0, len(grid) - 1)
     left = np.maximum(right - 1, 0)
     near = np.where(np.abs(grid[left] - pj) <= np.abs(grid[right] - pj), left, right)
-    return (
+    rows = np.c_[
         np.r_[at[j[:n_cor][keep]], near],
         np.vstack([A[:n_cor][keep], A[n_cor:]]),
         np.r_[b[:n_cor][keep], b[n_cor:]],
-    )
+    ]
+    # a G sub-task pins every fine step: its rows land s times on each coarse point
+    order = np.lexsort(rows.T[::-1])
+    rows = rows[order]
+    rows = rows[np.r_[True, np.any(rows[1:] != rows[:-1], axis=1)]] if len(rows) else rows
+    return rows[:, 0].astype(np.int64), rows[:, 1:3], rows[:, 3]
 
 
 def refine(
     grid: np.ndarray, states: np.ndarray, controls: np.ndarray, K: int
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Coarse states ``(M+1, 3)`` and controls ``(M, 2)`` on ``grid`` onto all ``K`` steps:
-    states interpolated linearly, each control held over its coarse step."""
+    """Coarse states ``(M+1, 3)`` and controls ``(M, 2)`` on ``grid`` onto all ``K`` steps,
+    interpolated linearly (a control between the middles of its coarse steps)."""
     k = np.arange(K + 1)
     X = np.stack([np.interp(k, grid, states[:, i]) for i in range(3)], axis=1)
-    return X, controls[np.searchsorted(grid, np.arange(K), side="right") - 1]
+    mid, c = (grid[1:] + grid[:-1]) / 2.0, k[:-1] + 0.5
+    return X, np.stack([np.interp(c, mid, controls[:, i]) for i in range(2)], axis=1)
 
 
 def _coarse_run(problem: OptimiseProblem, stride: int) -> tuple[_Run, np.ndarray] | None:

@@ -132,7 +132,7 @@ def versions() -> dict[str, str]:
 MAX_STEPS = 100_000
 """Largest K = horizon / tau that ``solve`` plans; beyond it memory and time explode."""
 
-BUILD_SECONDS_PER_STEP = 1.0e-4  # measured cost of building problem (22), see benchmarks/
+BUILD_SECONDS_PER_STEP = 2.0e-5  # building problem (22), coarse and fine: ~1e-5 s per step
 
 
 @contextlib.contextmanager

@@ -16,11 +16,14 @@ from stlctl.geometry import Shape
 from stlctl.optimise import (
     OptimiseProblem,
     OptimiseResult,
+    coarse_grid,
+    coarse_rows,
     cost_22a,
     dynamics_residual,
     linear_rows,
     nlp_functions,
     optimise,
+    refine,
     simulate,
     split_rows,
     warm_start,
@@ -324,3 +327,94 @@ def test_reverse_warm_start_drives_backwards_through_a_u_turn() -> None:
     res = optimise(prob)
     assert_valid(res, prob)
     assert res.states[20, 0] >= 2.65 - 1e-6  # it did go out to the far end
+
+
+# --------------------------------------------------------------------- coarse-to-fine start
+def test_coarse_grid_ends_on_the_last_step() -> None:
+    assert coarse_grid(20, 10).tolist() == [0, 10, 20]
+    assert coarse_grid(25, 10).tolist() == [0, 10, 20, 25]
+    assert coarse_grid(3, 1).tolist() == [0, 1, 2, 3]
+
+
+def test_coarse_rows_keep_corridor_rows_on_coarse_points_and_move_pairs() -> None:
+    ws = box(0, 0, 6, 2)
+    P = polyline([(1, 1), (4, 1)], 40)
+    stay = box(1.5, 0.5, 3.0, 1.5)
+    pairs = [SatisfactionPair(k, Atom("stay"), stay) for k in range(8, 19)]  # a G sub-task
+    pairs.append(SatisfactionPair(33, Atom("end"), box(3.0, 0.5, 4.5, 1.5)))
+    prob = problem(P, None, ws, pairs)
+    grid = coarse_grid(prob.K, 10)
+    j, A, b = coarse_rows(prob, grid)
+    fj, fA, fb = linear_rows(prob)
+    n_cor = len(fj) - len(prob.pairs.rows_k)
+    # every corridor row of a fine point on the grid is there, on that point's coarse index
+    want = {
+        (int(np.flatnonzero(grid == jj)[0]), *A_, b_)
+        for jj, A_, b_ in zip(fj[:n_cor], fA[:n_cor], fb[:n_cor], strict=True)
+        if jj in grid
+    }
+    have = {(int(jj), *A_, b_) for jj, A_, b_ in zip(j, A, b, strict=True)}
+    assert want <= have
+    # the G rows of steps 8..18 land on coarse points 1 (step 10) and 2 (step 20), once each
+    stay_rows = prob.pairs.rows_pair == 0
+    n_stay = int(np.sum(prob.pairs.rows_k[stay_rows] == 8))
+    pair_have = have - want
+    assert {jj for jj, *_ in pair_have} == {1, 2, 3}  # 33 -> 30 (index 3)
+    assert len(pair_have) <= 2 * n_stay + int(np.sum(~stay_rows))
+    assert len(set(map(tuple, np.c_[j, A, b]))) == len(j)  # no row twice
+
+
+def test_refine_reproduces_linear_motion() -> None:
+    grid = coarse_grid(25, 10)
+    t = grid.astype(float)
+    X = np.c_[0.1 * t, 2.0 - 0.05 * t, 0.01 * t]
+    U = np.c_[np.full(3, 1.5), np.full(3, 0.2)]
+    Xf, Uf = refine(grid, X, U, 25)
+    k = np.arange(26.0)
+    assert np.allclose(Xf, np.c_[0.1 * k, 2.0 - 0.05 * k, 0.01 * k])
+    assert Uf.shape == (25, 2) and np.allclose(Uf, [1.5, 0.2])
+
+
+def _detour(K: int = 300) -> OptimiseProblem:
+    ws = box(0, 0, 6, 4)
+    grown = Shape.make_box(2.5, 0, 3.5, 2.5).outer(MARGIN)
+    P = polyline([(0.5, 0.5), (1.5, 3.2), (4.5, 3.2), (4.5, 1.0)], K)
+    via = box(*(P[K // 2] - 0.3), *(P[K // 2] + 0.3))
+    pairs = [SatisfactionPair(K // 2, Atom("via"), via)]
+    pairs.append(SatisfactionPair(K, Atom("goal"), box(4.0, 0.5, 5.0, 1.5)))
+    return problem(P, grown, ws, pairs, start_heading=math.pi / 2, tau=0.04)
+
+
+def test_coarse_to_fine_gives_a_valid_solution(monkeypatch: pytest.MonkeyPatch) -> None:
+    prob = _detour()
+    direct = optimise(prob)
+    assert_valid(direct, prob)
+    assert direct.runs == 1 and direct.coarse == {}
+    monkeypatch.setattr("stlctl.optimise.COARSE_MIN_K", 100)
+    res = optimise(prob)
+    assert_valid(res, prob)
+    assert res.runs == 2
+    assert res.coarse["steps"] == 30 and res.coarse["status"] == "Solve_Succeeded"
+    assert res.coarse["iterations"] > 0
+    assert res.cost <= 1.05 * direct.cost  # the same kind of optimum, not a worse one
+
+
+def test_a_failed_coarse_solve_falls_back_to_the_plan(monkeypatch: pytest.MonkeyPatch) -> None:
+    import stlctl.optimise as opt
+
+    prob = _detour()
+    monkeypatch.setattr(opt, "COARSE_MIN_K", 100)
+    real_run = opt._run
+    calls: list[int] = []
+
+    def failing_coarse(problem, split, X0, U0, **kw):  # the coarse run gives up at once
+        calls.append(problem.K)
+        if problem.K < prob.K:
+            return opt._Run("Maximum_Iterations_Exceeded", 3, X0, U0)
+        return real_run(problem, split, X0, U0, **kw)
+
+    monkeypatch.setattr(opt, "_run", failing_coarse)
+    res = optimise(prob)
+    assert_valid(res, prob)
+    assert calls == [30, prob.K] and res.runs == 2
+    assert res.coarse == {"steps": 30, "status": "Maximum_Iterations_Exceeded", "iterations": 3}
