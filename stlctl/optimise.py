@@ -242,7 +242,8 @@ class _Split:
     """Rows of (22c)-(22d) on ``p_1..p_K``: axis-aligned ones as position bounds, others kept.
 
     ``lo``/``hi`` ``(K+1, 2)`` bound ``(px, py)`` per step (row 0 unused: ``p_0`` is fixed);
-    ``j, A, b`` are the remaining general rows ``A[i] @ p_{j[i]} <= b[i]``.
+    the remaining general rows read ``A[i] @ p_{j[i]} + A2[i] @ p_{j2[i]} <= b[i]`` (``A2``
+    is zero but on a coarse grid, where a row may hold between two points).
     """
 
     lo: np.ndarray
@@ -250,24 +251,36 @@ class _Split:
     j: np.ndarray
     A: np.ndarray
     b: np.ndarray
+    j2: np.ndarray
+    A2: np.ndarray
 
 
-def split_rows(rows: tuple[np.ndarray, np.ndarray, np.ndarray], K: int) -> _Split:
-    """Axis-aligned rows become variable bounds, which IPOPT treats far more cheaply."""
+def split_rows(
+    rows: tuple[np.ndarray, np.ndarray, np.ndarray],
+    K: int,
+    second: tuple[np.ndarray, np.ndarray] | None = None,
+) -> _Split:
+    """Axis-aligned rows become variable bounds, which IPOPT treats far more cheaply.
+
+    ``second`` ``(j2 (N,), A2 (N, 2))`` adds a second point to each row (zeros for none).
+    """
     j, A, b = rows
-    free = j > 0  # p_0 is fixed; its rows are checked in numpy
-    j, A, b = j[free], A[free], b[free]
+    j2, A2 = second if second is not None else (j, np.zeros_like(A))
+    one = ~np.any(A2 != 0.0, axis=1)
+    free = (j > 0) | ~one  # p_0 is fixed; its one-point rows are checked in numpy
+    j, A, b, j2, A2, one = j[free], A[free], b[free], j2[free], A2[free], one[free]
     lo = np.full((K + 1, 2), -np.inf)
     hi = np.full((K + 1, 2), np.inf)
     general = np.ones(len(j), dtype=bool)
     for axis in (0, 1):
-        on = (np.abs(A[:, 1 - axis]) <= 1e-12) & (np.abs(np.abs(A[:, axis]) - 1.0) <= 1e-12)
+        on = one & (np.abs(A[:, 1 - axis]) <= 1e-12) & (np.abs(np.abs(A[:, axis]) - 1.0) <= 1e-12)
         up = on & (A[:, axis] > 0)
         down = on & (A[:, axis] < 0)
         np.minimum.at(hi[:, axis], j[up], b[up] / A[up, axis])
         np.maximum.at(lo[:, axis], j[down], b[down] / A[down, axis])
         general &= ~on
-    return _Split(lo=lo, hi=hi, j=j[general], A=A[general], b=b[general])
+    g = general
+    return _Split(lo=lo, hi=hi, j=j[g], A=A[g], b=b[g], j2=j2[g], A2=A2[g])
 
 
 def _cost_hessian(problem: OptimiseProblem) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -313,7 +326,8 @@ class NLPOracle:
         self.R, self.Q = np.asarray(problem.R, dtype=float), np.asarray(problem.Q, dtype=float)
         self.nX = 3 * (K + 1)
         self.n_w = self.nX + 2 * K
-        self.gj, self.gA = split.j, split.A
+        self.gj, self.gA, self.gj2, self.gA2 = split.j, split.A, split.j2, split.A2
+        self._two = bool(np.any(split.A2 != 0.0))
         self.n_g = 3 * K + len(split.j)
         k = np.arange(K)
         nX = self.nX
@@ -323,11 +337,19 @@ class NLPOracle:
         jc += [3 * k + 4, 3 * k + 1, 3 * k + 2, nX + 2 * k]  # d/d(py_{k+1}, py_k, th_k, v_k)
         jc += [3 * k + 5, 3 * k + 2, nX + 2 * k + 1]  # d/d(th_{k+1}, th_k, omega_k)
         n = len(split.j)
-        gv = split.A.reshape(-1)
+        gv = np.c_[split.A, split.A2].reshape(-1)
+        gc = np.c_[3 * split.j, 3 * split.j + 1, 3 * split.j2, 3 * split.j2 + 1].reshape(-1)
+        gr = 3 * K + np.repeat(np.arange(n), 4)
         nz = gv != 0.0
-        self._g_vals = gv[nz]
-        self.jac_rows = np.concatenate([*jr, (3 * K + np.repeat(np.arange(n), 2))[nz]])
-        self.jac_cols = np.concatenate([*jc, np.c_[3 * split.j, 3 * split.j + 1].reshape(-1)[nz]])
+        gr, gc, gv = gr[nz], gc[nz], gv[nz]
+        if len(gv):  # a row's two points may be one: sum such entries
+            key = _unique(gr * self.n_w + gc)
+            at = np.searchsorted(key, gr * self.n_w + gc)
+            gv = np.bincount(at, weights=gv, minlength=len(key))
+            gr, gc = key // self.n_w, key % self.n_w
+        self._g_vals = gv
+        self.jac_rows = np.concatenate([*jr, gr])
+        self.jac_cols = np.concatenate([*jc, gc])
         self._jac_order = np.lexsort((self.jac_rows, self.jac_cols))
         hr, hc, hv = _cost_hessian(problem)
         up = hr <= hc  # the upper triangle, as nlpsol's hess_lag
@@ -362,6 +384,8 @@ class NLPOracle:
         dyn[:, 2] -= tau * U[:, 1]
         if len(self.gj):
             out[3 * K :] = np.einsum("ij,ij->i", self.gA, X[self.gj, :2])
+            if self._two:
+                out[3 * K :] += np.einsum("ij,ij->i", self.gA2, X[self.gj2, :2])
 
     def grad_f(self, w: np.ndarray, out: np.ndarray) -> None:
         """∇f into ``out`` ``(n_w,)``."""
@@ -680,37 +704,76 @@ def _run(
 
 def coarse_grid(K: int, stride: int) -> np.ndarray:
     """Fine step index of each coarse point: ``0, s, 2s, ..., K`` (the last step may be short)."""
-    return np.unique(np.r_[np.arange(0, K + 1, max(1, stride)), K])
+    return _unique(np.r_[np.arange(0, K + 1, max(1, stride)), K])
+
+
+def _row_ids(A: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The same id for equal rows ``(A[i], b[i])``, ids ``0..n-1`` in sorted order."""
+    if len(b) == 0:
+        return np.empty(0, dtype=np.int64)
+    order = np.lexsort((b, A[:, 1], A[:, 0]))
+    M = np.c_[A, b][order]
+    ids = np.empty(len(b), dtype=np.int64)
+    ids[order] = np.cumsum(np.r_[True, np.any(M[1:] != M[:-1], axis=1)]) - 1
+    return ids
+
+
+def _first_of_each(keys: np.ndarray) -> np.ndarray:
+    """Indices of the first occurrence of each distinct value of sorted ``keys``."""
+    return np.flatnonzero(np.r_[True, keys[1:] != keys[:-1]]) if len(keys) else keys
 
 
 def coarse_rows(
     problem: OptimiseProblem, grid: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The rows of (22c)-(22d) on the coarse points ``grid``, laid out as ``linear_rows``'.
+) -> tuple[tuple[np.ndarray, np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]:
+    """The rows of (22c)-(22d) for the coarse points ``grid``, as ``(j, A, b), (j2, A2)``
+    for :func:`split_rows`.
 
     A corridor row stays when its point is a coarse point (the cells of the two fine segments
-    that meet there); a pair row moves to the nearest coarse point (repeated rows once).  Only
-    the fine problem's warm start is solved on these rows, never the answer.
+    that meet there).  A pair row of fine step ``k`` between coarse points ``m`` and ``m+1``
+    holds on the interpolated point ``(1-α) P_m + α P_{m+1}`` that :func:`refine` puts
+    there, so the pairs hold exactly on the refined start.  The row is linear in α: per coarse
+    step only its smallest and largest α are kept, and none when the row already holds at
+    both ends (a ``G`` sub-task pins every step).  Only the fine problem's warm start is
+    solved on these rows, never the answer.
     """
     j, A, b = linear_rows(problem)
     n_cor = len(j) - len(problem.pairs.rows_k)
+    M = len(grid) - 1
     at = np.full(problem.K + 1, -1)
-    at[grid] = np.arange(len(grid))
+    at[grid] = np.arange(M + 1)
     keep = at[j[:n_cor]] >= 0
-    pj = j[n_cor:]
-    right = np.clip(np.searchsorted(grid, pj), 0, len(grid) - 1)
-    left = np.maximum(right - 1, 0)
-    near = np.where(np.abs(grid[left] - pj) <= np.abs(grid[right] - pj), left, right)
-    rows = np.c_[
-        np.r_[at[j[:n_cor][keep]], near],
-        np.vstack([A[:n_cor][keep], A[n_cor:]]),
-        np.r_[b[:n_cor][keep], b[n_cor:]],
-    ]
-    # a G sub-task pins every fine step: its rows land s times on each coarse point
-    order = np.lexsort(rows.T[::-1])
-    rows = rows[order]
-    rows = rows[np.r_[True, np.any(rows[1:] != rows[:-1], axis=1)]] if len(rows) else rows
-    return rows[:, 0].astype(np.int64), rows[:, 1:3], rows[:, 3]
+    cj, cA, cb = at[j[:n_cor][keep]], A[:n_cor][keep], b[:n_cor][keep]
+    pk, pA, pb = j[n_cor:], A[n_cor:], b[n_cor:]
+    ids = _row_ids(pA, pb)
+    n_id = int(ids.max()) + 1 if len(ids) else 1
+    on = at[pk] >= 0
+    held = np.sort(at[pk[on]] * n_id + ids[on])  # (coarse point, row) pairs that hold
+    m = np.clip(np.searchsorted(grid, pk, side="right") - 1, 0, max(M - 1, 0))
+    alpha = (pk - grid[m]) / np.maximum(grid[np.minimum(m + 1, M)] - grid[m], 1)
+
+    def holds(key: np.ndarray) -> np.ndarray:
+        i = np.clip(np.searchsorted(held, key), 0, max(len(held) - 1, 0))
+        return held[i] == key if len(held) else np.zeros(len(key), dtype=bool)
+
+    two = ~on & ~(holds(m * n_id + ids) & holds((m + 1) * n_id + ids))
+    t = np.flatnonzero(two)
+    key = m[t] * n_id + ids[t]
+    order = np.lexsort((alpha[t], key))
+    t, key = t[order], key[order]
+    first = _first_of_each(key)
+    last = np.r_[first[1:] - 1, len(t) - 1] if len(t) else first
+    t = t[_unique(np.r_[first, last])] if len(t) else t
+    one_j = np.r_[cj, at[pk[on]]]
+    one = np.c_[one_j, np.vstack([cA, pA[on]]), np.r_[cb, pb[on]]]
+    one = one[np.lexsort(one.T[::-1])] if len(one) else one
+    one = one[np.r_[True, np.any(one[1:] != one[:-1], axis=1)]] if len(one) else one
+    a_t = alpha[t][:, None]
+    j_all = np.r_[one[:, 0].astype(np.int64), m[t]]
+    A_all = np.vstack([one[:, 1:3], (1.0 - a_t) * pA[t]])
+    j2_all = np.r_[one[:, 0].astype(np.int64), m[t] + 1]
+    A2_all = np.vstack([np.zeros((len(one), 2)), a_t * pA[t]])
+    return (j_all, A_all, np.r_[one[:, 3], pb[t]]), (j2_all, A2_all)
 
 
 def refine(
@@ -729,7 +792,8 @@ def _coarse_run(problem: OptimiseProblem, stride: int) -> tuple[_Run, np.ndarray
     grid = coarse_grid(problem.K, stride)
     coarse = replace(problem, waypoints=np.asarray(problem.waypoints)[grid])
     steps = np.diff(grid) * problem.tau
-    split = split_rows(coarse_rows(problem, grid), coarse.K)
+    rows, second = coarse_rows(problem, grid)
+    split = split_rows(rows, coarse.K, second)
     if np.any(split.lo > split.hi + 1e-12):
         return None
     X0, U0 = warm_start(coarse, reverse=True, steps=steps)

@@ -336,32 +336,36 @@ def test_coarse_grid_ends_on_the_last_step() -> None:
     assert coarse_grid(3, 1).tolist() == [0, 1, 2, 3]
 
 
-def test_coarse_rows_keep_corridor_rows_on_coarse_points_and_move_pairs() -> None:
+def test_coarse_rows_are_the_fine_rows_on_the_refined_points() -> None:
+    """On any coarse positions, the coarse rows hold exactly when every fine pair row holds on
+    the interpolated positions and every fine corridor row on the coarse points."""
     ws = box(0, 0, 6, 2)
     P = polyline([(1, 1), (4, 1)], 40)
     stay = box(1.5, 0.5, 3.0, 1.5)
     pairs = [SatisfactionPair(k, Atom("stay"), stay) for k in range(8, 19)]  # a G sub-task
-    pairs.append(SatisfactionPair(33, Atom("end"), box(3.0, 0.5, 4.5, 1.5)))
+    disc = Shape.make_circle(*P[33], 0.4).geom  # general rows
+    pairs.append(SatisfactionPair(33, Atom("end"), disc))
     prob = problem(P, None, ws, pairs)
     grid = coarse_grid(prob.K, 10)
-    j, A, b = coarse_rows(prob, grid)
+    (j, A, b), (j2, A2) = coarse_rows(prob, grid)
     fj, fA, fb = linear_rows(prob)
     n_cor = len(fj) - len(prob.pairs.rows_k)
-    # every corridor row of a fine point on the grid is there, on that point's coarse index
-    want = {
-        (int(np.flatnonzero(grid == jj)[0]), *A_, b_)
-        for jj, A_, b_ in zip(fj[:n_cor], fA[:n_cor], fb[:n_cor], strict=True)
-        if jj in grid
-    }
-    have = {(int(jj), *A_, b_) for jj, A_, b_ in zip(j, A, b, strict=True)}
-    assert want <= have
-    # the G rows of steps 8..18 land on coarse points 1 (step 10) and 2 (step 20), once each
-    stay_rows = prob.pairs.rows_pair == 0
-    n_stay = int(np.sum(prob.pairs.rows_k[stay_rows] == 8))
-    pair_have = have - want
-    assert {jj for jj, *_ in pair_have} == {1, 2, 3}  # 33 -> 30 (index 3)
-    assert len(pair_have) <= 2 * n_stay + int(np.sum(~stay_rows))
-    assert len(set(map(tuple, np.c_[j, A, b]))) == len(j)  # no row twice
+    on_grid = np.isin(fj[:n_cor], grid)
+    at = {int(k): i for i, k in enumerate(grid)}
+    assert len({(*r,) for r in np.c_[j, A, j2, A2, b]}) == len(j)  # no row twice
+    # the G rows: two-point rows only where a coarse step is not pinned at both ends
+    two = np.any(A2 != 0, axis=1)
+    assert set(zip(j[two].tolist(), j2[two].tolist(), strict=True)) == {(0, 1), (1, 2), (3, 4)}
+    rng = np.random.default_rng(0)
+    for _ in range(50):
+        Pc = P[grid] + rng.normal(scale=0.3, size=(len(grid), 2))
+        coarse = np.max(np.einsum("ij,ij->i", A, Pc[j]) + np.einsum("ij,ij->i", A2, Pc[j2]) - b)
+        Xf, _ = refine(grid, np.c_[Pc, np.zeros(len(grid))], np.zeros((len(grid) - 1, 2)), 40)
+        pj, pA, pb = fj[n_cor:], fA[n_cor:], fb[n_cor:]
+        fine_pairs = np.max(np.einsum("ij,ij->i", pA, Xf[pj, :2]) - pb)
+        cj = np.array([at[int(k)] for k in fj[:n_cor][on_grid]])
+        cor = np.max(np.einsum("ij,ij->i", fA[:n_cor][on_grid], Pc[cj]) - fb[:n_cor][on_grid])
+        assert coarse == pytest.approx(max(fine_pairs, cor), abs=1e-12)
 
 
 def test_refine_reproduces_linear_motion() -> None:
