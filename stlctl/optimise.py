@@ -5,11 +5,15 @@ Decision variables are the states ``x_k = (px, py, theta)``, ``k = 0..K``, and t
 The cost is eq. (22a) with squared weighted norms (DESIGN decision 6), the input bounds of
 (5b)-(5e) are variable bounds, the heading is free.  The corridor (22c: both ends of every
 segment in its cell, decision 3) and the pairs (22d) are linear rows on the positions:
-axis-aligned rows become variable bounds, the others one constant sparse matrix times the
-variable vector.  Derivatives are written out by hand over all steps at once, so building
-is linear in K.  The result's states are re-simulated from the returned controls so they
-follow eq. (23) exactly, and every constraint is checked again in numpy.  CasADi is
-imported lazily.
+axis-aligned rows become variable bounds, the others one constant sparse matrix.
+
+IPOPT calls back into numpy (:class:`NLPOracle`): f, g and their derivatives are written
+out by hand over all steps at once, so building is a few index computations (linear in K,
+no symbolic graph) and every evaluation is vectorised.  From ``COARSE_MIN_K`` steps on, the
+warm start comes from the same problem solved on a grid ``COARSE_STRIDE`` times coarser
+(coarse-to-fine), which saves about two thirds of the fine IPOPT iterations.  The result's
+states are re-simulated from the returned controls so they follow eq. (23) exactly, and
+every constraint is checked again in numpy.  CasADi is imported lazily.
 """
 
 from __future__ import annotations
@@ -800,6 +804,11 @@ def _coarse_run(problem: OptimiseProblem, stride: int) -> tuple[_Run, np.ndarray
     return _run(coarse, split, X0, U0, steps=steps), grid
 
 
+def _set(problem: OptimiseProblem, prefix: str) -> bool:
+    """Whether the mission sets an IPOPT option whose name starts with ``prefix``."""
+    return any(key.split(".")[-1].startswith(prefix) for key in problem.ipopt_options)
+
+
 def _time_left(budget: Any, t0: float) -> dict[str, Any]:
     if budget is None:
         return {}
@@ -845,11 +854,16 @@ def optimise(problem: OptimiseProblem) -> OptimiseResult:
             if crun.converged:
                 Xc, Uc = refine(grid, crun.states, crun.controls, K)
                 fine = _time_left(budget, t0)
-                if not any(key.endswith("mu_init") for key in problem.ipopt_options):
+                if not _set(problem, "mu_init"):
                     fine["ipopt.mu_init"] = FINE_MU_INIT
                 runs.append(_run(problem, split, Xc, Uc, overrides=fine))
     if not runs or not runs[-1].converged or len(runs) == 1:
-        runs.append(_run(problem, split, X0, U0, overrides=_time_left(budget, t0)))
+        left = _time_left(budget, t0)
+        if coarse.get("status") == "Infeasible_Problem_Detected" and not _set(problem, "expect_"):
+            # measured: IPOPT's infeasibility heuristics then give up on an infeasible plan in
+            # ~40 % fewer iterations, and cost a feasible one (the coarse grid misled) nothing
+            left["ipopt.expect_infeasible_problem"] = "yes"
+        runs.append(_run(problem, split, X0, U0, overrides=left))
     run = runs[-1]
     X, U, status = run.states, run.controls, run.status
     if run.message or not run.converged:

@@ -137,8 +137,9 @@ BUILD_SECONDS_PER_STEP = 2.0e-5  # building problem (22), coarse and fine: ~1e-5
 
 @contextlib.contextmanager
 def _ctrl_c_survives() -> Iterator[list[int]]:
-    """Record SIGINT while IPOPT runs: CasADi catches the ``KeyboardInterrupt`` raised in its
-    callbacks and returns a status, so the caller re-raises when the list is not empty."""
+    """Record SIGINT while IPOPT runs, so the caller re-raises when the list is not empty
+    even if IPOPT swallowed the ``KeyboardInterrupt`` (``optimise`` itself stops IPOPT and
+    raises it; this is the second line of defence)."""
     hit: list[int] = []
     try:
         old = signal.getsignal(signal.SIGINT)

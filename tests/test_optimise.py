@@ -403,22 +403,31 @@ def test_coarse_to_fine_gives_a_valid_solution(monkeypatch: pytest.MonkeyPatch) 
     assert res.cost <= 1.05 * direct.cost  # the same kind of optimum, not a worse one
 
 
-def test_a_failed_coarse_solve_falls_back_to_the_plan(monkeypatch: pytest.MonkeyPatch) -> None:
+@pytest.mark.parametrize(
+    "coarse_status", ["Maximum_Iterations_Exceeded", "Infeasible_Problem_Detected"]
+)
+def test_a_failed_coarse_solve_falls_back_to_the_plan(
+    monkeypatch: pytest.MonkeyPatch, coarse_status: str
+) -> None:
     import stlctl.optimise as opt
 
     prob = _detour()
     monkeypatch.setattr(opt, "COARSE_MIN_K", 100)
     real_run = opt._run
-    calls: list[int] = []
+    calls: list[tuple[int, dict]] = []
 
     def failing_coarse(problem, split, X0, U0, **kw):  # the coarse run gives up at once
-        calls.append(problem.K)
+        calls.append((problem.K, dict(kw.get("overrides") or {})))
         if problem.K < prob.K:
-            return opt._Run("Maximum_Iterations_Exceeded", 3, X0, U0)
+            return opt._Run(coarse_status, 3, X0, U0)
         return real_run(problem, split, X0, U0, **kw)
 
     monkeypatch.setattr(opt, "_run", failing_coarse)
     res = optimise(prob)
     assert_valid(res, prob)
-    assert calls == [30, prob.K] and res.runs == 2
-    assert res.coarse == {"steps": 30, "status": "Maximum_Iterations_Exceeded", "iterations": 3}
+    assert [k for k, _ in calls] == [30, prob.K] and res.runs == 2
+    assert res.coarse == {"steps": 30, "status": coarse_status, "iterations": 3}
+    # from Γ, not from the failed coarse run; told to expect infeasibility when it said so
+    expect = calls[1][1].get("ipopt.expect_infeasible_problem")
+    assert expect == ("yes" if coarse_status == "Infeasible_Problem_Detected" else None)
+    assert "ipopt.mu_init" not in calls[1][1]
