@@ -3,7 +3,7 @@
 - ``python -X importtime``: import cost per package group (sum of its modules' self times)
   and the total of all top-level imports;
 - pyinstrument (1 ms sampling) of the whole CLI run: every sample's self time is put in the
-  category of its deepest recognised frame (a pipeline stage, CasADi graph build, IPOPT
+  category of its deepest recognised frame (a pipeline stage, building problem (22), IPOPT
   solve, output writing, or ``imports``: finding, reading, unmarshalling, loading extension
   modules and running module bodies, wherever the import happens);
 - repeated ``repeats`` times, medians reported; the last pyinstrument tree is kept as text.
@@ -118,7 +118,7 @@ RULES: list[tuple[str, Callable[[Any, str], bool]]] = [
     ("corridor", lambda f, c: _in(f, "stlctl/corridor.py", "build_corridor", "pair_constraints")),
     ("optimise: setup", lambda f, c: _in(f, "stlctl/optimise.py", "optimise", "for_mission")),
     (
-        "optimise: CasADi build",
+        "optimise: build (22)",
         lambda f, c: _in(f, "stlctl/optimise.py", "_build", "nlp_functions"),
     ),
     (

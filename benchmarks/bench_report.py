@@ -193,9 +193,9 @@ def render(
     lines += [
         "",
         "Wall times come from a shared 2-core machine (other jobs ran meanwhile: see the load "
-        "averages above). The in-process K = 600 solve is only ~0.15 s, so the K = 6000 / "
-        "K = 600 ratio moves by a few x between runs; where that time goes and what would "
-        "shorten it: [benchmarks/README.md](benchmarks/README.md).",
+        "averages above). The in-process K = 600 solve is only ~0.1 s, so a few hundredths of "
+        "a second of noise there move the K = 6000 / K = 600 ratio by 1-2x between runs; where "
+        "the time goes: [benchmarks/README.md](benchmarks/README.md).",
         "",
     ]
 
@@ -459,7 +459,7 @@ def render_profile(profile: dict[str, Any] | None, whole: dict[str, Any] | None)
                     "  of which `pipeline.solve` (report.json total)",
                     _s((s1.get("stage_median_s") or {}).get("total"), 3),
                 ],
-                ["  of which CasADi graph + nlpsol build", _s(s1.get("ipopt_build_median_s"), 3)],
+                ["  of which building problem (22) (numpy oracle + nlpsol)", _s(s1.get("ipopt_build_median_s"), 3)],
                 ["  of which IPOPT solve", _s(s1.get("ipopt_solve_median_s"), 3)],
                 [
                     "the same solve without a bytecode cache, median",
