@@ -459,7 +459,10 @@ def render_profile(profile: dict[str, Any] | None, whole: dict[str, Any] | None)
                     "  of which `pipeline.solve` (report.json total)",
                     _s((s1.get("stage_median_s") or {}).get("total"), 3),
                 ],
-                ["  of which building problem (22) (numpy oracle + nlpsol)", _s(s1.get("ipopt_build_median_s"), 3)],
+                [
+                    "  of which building problem (22) (numpy oracle + nlpsol)",
+                    _s(s1.get("ipopt_build_median_s"), 3),
+                ],
                 ["  of which IPOPT solve", _s(s1.get("ipopt_solve_median_s"), 3)],
                 [
                     "the same solve without a bytecode cache, median",
