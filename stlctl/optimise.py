@@ -39,6 +39,9 @@ if TYPE_CHECKING:
 SUCCESS_STATUSES = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
 FEAS_TOL = 1e-6  # constraint tolerance for IPOPT's own solution
 RESIM_TOL = 1e-5  # corridor / pair tolerance on the re-simulated states
+COARSE_MIN_K = 2000  # from here on the coarse-to-fine start pays (benchmarks/README.md)
+COARSE_STRIDE = 10  # fine steps per coarse step
+FINE_MU_INIT = 1e-5  # IPOPT's first barrier parameter when started from the coarse solution
 
 _CASADI_KEYS = {"expand", "print_time", "error_on_fail", "record_time", "verbose", "jit"}
 
@@ -609,11 +612,6 @@ def _casadi_reason(exc: Exception) -> str:
         return found.group(1)
     lines = [ln.split(": ", 1)[-1].strip() for ln in str(exc).splitlines() if ln.strip()]
     return lines[-1] if lines else type(exc).__name__
-
-
-COARSE_MIN_K = 2000  # below this a direct solve is as fast (benchmarks/README.md)
-COARSE_STRIDE = 10  # fine steps per coarse step
-FINE_MU_INIT = 1e-5
 
 
 @contextlib.contextmanager
