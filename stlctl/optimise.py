@@ -323,8 +323,9 @@ class NLPOracle:
     constraints ``g = (eq. 23 residuals, interleaved per step (3K), general rows (n))``.
     ``steps`` ``(K,)`` are the steps' durations (all tau except on a coarse grid).  Eq. (23)'s
     Jacobian has 11 nonzeros per step and its Hessian 2 (θθ and θv); the cost (22a) is
-    quadratic with a constant Hessian; the general rows are constant.  Sparse outputs are
-    given as nonzeros in CasADi's column-major order (``jac_sparsity``, ``hess_sparsity``).
+    quadratic with a constant Hessian; the general rows are constant.  The sparsity patterns
+    are ``jac_rows``/``jac_cols`` and ``hess_rows``/``hess_cols`` (upper triangle); values
+    are written as nonzeros in CasADi's column-major order.
     """
 
     def __init__(self, problem: OptimiseProblem, split: _Split, steps: np.ndarray) -> None:
@@ -380,7 +381,7 @@ class NLPOracle:
         )
 
     def g(self, w: np.ndarray, out: np.ndarray) -> None:
-        """Eq. (23) residuals, then the general rows ``A @ p_j``, into ``out`` ``(n_g,)``."""
+        """Eq. (23) residuals, then the general rows ``A p_j + A2 p_j2``, into ``out`` (n_g,)."""
         X, U = self._parts(w)
         K, tau = self.K, self.tau
         dyn = out[: 3 * K].reshape(K, 3)
