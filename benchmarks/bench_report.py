@@ -410,6 +410,32 @@ def render(
                 rows,
             )
             lines.append("")
+        fine = scaling.get("finer") or {}
+        if fine.get("missions"):
+            f = fine["factor"]
+            lines += [
+                f"**Every mission at tau / {f}** (K x {f}; in-process, median over {n} seed(s); "
+                "coarse = runs whose coarse-to-fine start converged).",
+                "",
+            ]
+            rows = [
+                [
+                    p["mission"],
+                    str(p["K"]),
+                    f"{p['verified']}/{p['seeds']}",
+                    _s(p["seconds_median"]),
+                    _s(p.get("seconds_max")),
+                    _s(p["stage_median_s"].get("optimise"), 3),
+                    f"{p.get('coarse_converged', 0)}/{p['seeds']}",
+                    ", ".join(p["failures"]) or "–",
+                ]
+                for p in fine["missions"]
+            ]
+            lines += _table(
+                ["mission", "K", "verified", "solve s", "max s", "optimise", "coarse", "failures"],
+                rows,
+            )
+            lines.append("")
         lines += ["![scaling](benchmarks/results/scaling.png)", ""]
     return "\n".join(lines).rstrip() + "\n"
 

@@ -8,7 +8,8 @@
 Each point is solved in-process (``stlctl.pipeline.solve``) after a warm-up solve, so the
 seconds exclude interpreter start and imports; seeds are the outer loop, so load bursts on
 a shared machine hit all points of a sweep alike.  The ``tau`` sweep is also run as whole
-``stlctl solve`` processes (wall time and peak memory, as in part 1).
+``stlctl solve`` processes (wall time and peak memory, as in part 1).  Last, every mission
+of ``missions/`` is solved at tau / ``FINER`` (K x 10: what a user trying tau = 0.01 meets).
 """
 
 from __future__ import annotations
@@ -29,6 +30,7 @@ _INTERVAL = re.compile(r"\[\s*([-+0-9.eE]+)\s*,\s*([-+0-9.eE]+)\s*\]")
 
 # Scenario 1's regions in a visiting order whose consecutive regions are a few metres apart.
 SUBTASK_REGIONS = ("p1", "p6", "p3", "p5", "p4", "p2")
+FINER = 10  # every mission is also solved at tau / FINER
 
 
 def _fmt(x: float) -> str:
@@ -161,6 +163,7 @@ def solve_point(d: dict[str, Any], seed: int, time_limit: float) -> dict[str, An
         "verified": bool(r.solved and r.check is not None and r.check.satisfied),
         "plans": r.attempts.get("plans"),
         "iterations": r.optimiser.get("iterations"),
+        "coarse": (r.optimiser.get("coarse") or {}).get("status"),
         "path_length": r.path_length,
     }
 
@@ -252,6 +255,40 @@ def tau_cli(base: dict[str, Any], taus: Sequence[float], seeds: int) -> list[dic
     return out
 
 
+def finer(path: Path, factor: int) -> dict[str, Any]:
+    """A mission file sampled ``factor`` times finer (tau / factor, K x factor)."""
+    from stlctl.mission import load_mission_file, mission_to_dict
+
+    d = mission_to_dict(load_mission_file(path))
+    return {**d, "tau": d["tau"] / factor, "name": f"{d['name']}-tau-over-{factor}"}
+
+
+def every_mission_finer(
+    factor: int, seeds: int, time_limit: float, missions: Sequence[Path] | None = None
+) -> list[dict[str, Any]]:
+    """Every ``missions/*.yaml`` at tau / ``factor`` (in-process, seeds outer)."""
+    from bench_common import mission_files
+
+    files = list(missions) if missions is not None else mission_files()
+    rows: dict[str, list[dict[str, Any]]] = {f.stem: [] for f in files}
+    dicts = {f.stem: finer(f, factor) for f in files}
+    for s in range(seeds):
+        for stem, d in dicts.items():
+            rows[stem].append(solve_point(d, s, time_limit))
+    out = []
+    for stem, rs in rows.items():
+        p = _point_summary(factor, rs)
+        p["mission"] = stem
+        p["seconds_max"] = max(r["seconds"] for r in rs)
+        p["coarse_converged"] = sum(r.get("coarse") == "Solve_Succeeded" for r in rs)
+        say(
+            f"scaling {stem} at tau/{factor}: K={p['K']} median {p['seconds_median']:.2f}s "
+            f"verified {p['verified']}/{len(rs)}"
+        )
+        out.append(p)
+    return out
+
+
 def run(quick: bool, seeds: int, time_limit: float = 60.0) -> dict[str, Any]:
     """All four sweeps (smaller ones with ``quick``)."""
     base = base_dict()
@@ -273,11 +310,13 @@ def run(quick: bool, seeds: int, time_limit: float = 60.0) -> dict[str, Any]:
         ),
     }
     cli = tau_cli(base, taus, seeds)
+    fine = every_mission_finer(FINER, seeds, time_limit)
     return {
         "meta": machine_info(part="scaling", seeds=seeds, quick=quick, time_limit=time_limit),
         "bench_seconds": round(time.perf_counter() - t0, 1),
         "sweeps": res,
         "tau_cli": cli,
+        "finer": {"factor": FINER, "missions": fine},
         "specs": {
             "horizon": {f"x{f:g}": scale_spec_times(base["spec"], f) for f in factors},
             "subtasks": {str(n): subtask_spec(n) for n in n_sub},

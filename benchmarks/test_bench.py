@@ -186,3 +186,42 @@ def test_solve_command_measures_one_process(tmp_path: Path) -> None:
     cmd = bench_whole.solve_command(Path("m.yaml"), tmp_path / "o", 3, tmp_path / "rss")
     assert "--seed" in cmd and "3" in cmd and "--no-plots" in cmd and "-q" in cmd
     assert cmd[-8:-6] == ["solve", "m.yaml"]
+
+
+def test_finer_missions_have_ten_times_the_steps() -> None:
+    from stlctl.mission import load_mission, load_mission_file
+
+    for path in bench_common.mission_files():
+        m = load_mission_file(path)
+        fine = load_mission(bench_scaling.finer(path, bench_scaling.FINER))
+        assert fine.K == bench_scaling.FINER * m.K and fine.spec == m.spec
+
+
+def test_report_lists_every_finer_mission() -> None:
+    row = {
+        "mission": "either-or",
+        "K": 4000,
+        "seeds": 2,
+        "verified": 1,
+        "seconds_median": 0.5,
+        "seconds_max": 0.7,
+        "stage_median_s": {"optimise": 0.4},
+        "coarse_converged": 2,
+        "failures": ["infeasible (optimiser_failed): seed(s) 1"],
+    }
+    scaling = {
+        "meta": {
+            "seeds": 2,
+            "date": "d",
+            "cpu_count": 2,
+            "cpu_model": "cpu",
+            "python": "3.11",
+            "versions": {"casadi": "3.8"},
+        },
+        "sweeps": {"tau": [], "horizon": [], "obstacles": [], "subtasks": []},
+        "finer": {"factor": 10, "missions": [row]},
+    }
+    text = bench_report.render(None, None, scaling, None)
+    assert "**Every mission at tau / 10**" in text
+    line = next(ln for ln in text.splitlines() if ln.startswith("| either-or"))
+    assert "| 4000 | 1/2 |" in line and "| 2/2 |" in line and "seed(s) 1" in line
