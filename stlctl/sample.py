@@ -561,6 +561,25 @@ def _fset_drops(
     return drops, pairs
 
 
+def _speed_hint(space: PlanningSpace, subs: Sequence[SubTask], p0: np.ndarray, k0: int) -> str:
+    """Why a target is hopeless when only the planner's speed cap makes it so (else "")."""
+    v_max = space.mission.robot.v_max
+    for st in subs:
+        if st.kind not in (Kind.F, Kind.FG):
+            continue
+        region = space.region(st)
+        late = _Req(st, region).window()[1]
+        d, T = region.distance(p0), (late - k0) * space.tau
+        if T > 0 and space.v_cap * T < d <= v_max * T:
+            return (
+                f"{st} needs {d:.2f} m in {T:g} s ({d / T:.2f} m/s), more than the planner's "
+                f"speed cap planner.speed_margin x v_max = {space.v_cap:.2f} m/s allows but "
+                f"within v_max = {v_max:g} m/s: raise planner.speed_margin (now "
+                f"{space.mission.planner.speed_margin:g}) or widen the window"
+            )
+    return ""
+
+
 def plan_local(
     space: PlanningSpace,
     decomp: Decomposition,
@@ -641,6 +660,7 @@ def sample(
             done.pop()
             i -= 1
             continue
+        hint = _speed_hint(space, task.subtasks, gamma[-1], task.interval[0])
         return SampleResult(
             False,
             tuple(done),
@@ -650,7 +670,8 @@ def sample(
             tuple(tries),
             backtracks,
             f"local task {i + 1} {decomp.describe_interval(task.interval)} failed after "
-            f"{tries[i]} attempts and {backtracks} backtracks; failing: {', '.join(failed)}",
+            f"{tries[i]} attempts and {backtracks} backtracks; failing: {', '.join(failed)}"
+            + (f" ({hint})" if hint else ""),
         )
     return SampleResult(True, tuple(done), attempts=tuple(tries), backtracks=backtracks)
 

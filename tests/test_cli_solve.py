@@ -106,6 +106,7 @@ def test_failed_run_keeps_an_earlier_solved_result(tmp_path):
         app, ["solve", str(DATA / "infeasible-out-of-reach.yaml"), "-o", str(out), "-q"]
     )
     assert bad.exit_code == 1
+    assert "infeasible" in bad.stderr and "->" in bad.stderr  # -q still says why it failed
     assert (out / "trajectory.json").read_bytes() == before
     assert json.loads((out / "report.json").read_text())["status"] == "solved"
     assert json.loads((out / "last-failure.json").read_text())["status"] == "infeasible"

@@ -142,3 +142,23 @@ def test_regression_missions_plan_and_solve(path):
         r = solve(m, seed=seed)
         assert r.solved, (seed, r.message)
         assert r.check.robustness >= m.optimizer.margin - 1e-6
+
+
+def test_a_target_only_the_speed_cap_keeps_out_of_reach_says_so() -> None:
+    from stlctl.pipeline import solve
+
+    mission = {
+        "workspace": {"box": [0, 0, 40, 3]},
+        "tau": 0.1,
+        "robot": {"start": [1.0, 1.5, 0.0], "v": [-3, 3], "omega": [-1, 1]},
+        "regions": {"goal": {"box": [37.5, 0.8, 39.5, 2.2]}},
+        "spec": "F[0,20] goal",  # ~36.5 m in 20 s: 1.83 m/s, the cap is 0.6 x 3 = 1.8 m/s
+    }
+    res = solve(mission, seed=0)
+    assert res.status.value == "infeasible" and res.reason.value == "planner_budget"
+    assert "raise planner.speed_margin (now 0.6)" in res.message
+    assert "1.80 m/s" in res.message
+    faster = solve({**mission, "planner": {"speed_margin": 0.9}}, seed=0)
+    assert faster.solved
+    far = solve({**mission, "spec": "F[0,10] goal"}, seed=0)  # beyond v_max too: no hint
+    assert far.reason.value == "planner_budget" and "speed_margin" not in far.message

@@ -43,7 +43,14 @@ def solve_cmd(
     ] = None,
     no_plots: Annotated[bool, typer.Option("--no-plots", help="Do not draw PNGs.")] = False,
     as_json: Annotated[bool, typer.Option("--json", help="Print report.json on stdout.")] = False,
-    quiet: Annotated[bool, typer.Option("-q", "--quiet", help="No progress display.")] = False,
+    quiet: Annotated[
+        bool,
+        typer.Option(
+            "-q",
+            "--quiet",
+            help="No progress display and no success line (failures still say why).",
+        ),
+    ] = False,
 ) -> None:
     """Plan, optimise and verify a trajectory for a mission (paper §3, DESIGN §3)."""
     from stlctl.errors import Reason, Status, StlctlError
@@ -87,7 +94,7 @@ def solve_cmd(
     report = result.report()
     if as_json:
         stdout.print_json(json.dumps(report))
-    elif not quiet:
+    elif not quiet or result.status not in (Status.SOLVED, Status.STOPPED):
         if result.status == Status.SOLVED:
             stderr.print(
                 f"[bold green]solved[/bold green] {escape(mission.name)}: robustness "

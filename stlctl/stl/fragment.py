@@ -183,7 +183,8 @@ def subtasks(formula: Formula, tau: float) -> list[SubTask]:
             if lo < hi:
                 raise FragmentError(
                     f"Assumption 2 broken: nested sub-tasks {s1.source!r} (ATI "
-                    f"{s1._iv(s1.ati)}) and {s2.source!r} (ATI {s2._iv(s2.ati)}) overlap in time"
+                    f"{s1._iv(s1.ati)}) and {s2.source!r} (ATI {s2._iv(s2.ati)}) overlap in time; "
+                    "give them windows that follow each other, or write one as separate F visits"
                 )
     return out
 
