@@ -150,8 +150,15 @@ def controls_figure(mission: Mission, t: np.ndarray, controls: np.ndarray) -> Fi
         (u[:, 1], robot.omega, "ω (rad/s)", "#d62728"),
     )
     for ax, (vals, bounds, label, colour) in zip(axes, rows, strict=True):
-        if len(vals):
-            ax.stairs(vals, t_edge, baseline=None, color=colour, linewidth=1.2, label="input")
+        if len(vals):  # a steps-post line: as stairs() draws it, ~100x faster at K = 6000
+            ax.plot(
+                t_edge,
+                np.append(vals, vals[-1]),
+                drawstyle="steps-post",
+                color=colour,
+                linewidth=1.2,
+                label="input",
+            )
         lo, hi = float(bounds[0]), float(bounds[1])
         for b in (lo, hi):
             ax.axhline(b, color="0.35", linestyle="--", linewidth=0.9)

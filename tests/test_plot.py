@@ -246,8 +246,6 @@ def test_polygon_workspace() -> None:
 
 
 def test_controls_figure_contents() -> None:
-    from matplotlib.patches import StepPatch
-
     m = make_mission()
     K = 50
     d = synthetic(K)
@@ -258,11 +256,13 @@ def test_controls_figure_contents() -> None:
     assert ax_v.get_shared_x_axes().joined(ax_v, ax_w)
     assert ax_w.get_xlim() == pytest.approx((0.0, K * m.tau))
     for ax, col, bounds in ((ax_v, 0, m.robot.v), (ax_w, 1, m.robot.omega)):
-        steps = [p for p in ax.patches if isinstance(p, StepPatch)]
-        assert len(steps) == 1
-        vals, edges, _ = steps[0].get_data()
-        np.testing.assert_allclose(vals, d["controls"][:, col])
+        steps = [line for line in ax.get_lines() if line.get_label() == "input"]
+        assert len(steps) == 1 and steps[0].get_drawstyle() == "steps-post"
+        edges, vals = steps[0].get_xdata(), steps[0].get_ydata()
+        np.testing.assert_allclose(vals[:-1], d["controls"][:, col])
+        assert vals[-1] == vals[-2]  # the last input is held for one period
         np.testing.assert_allclose(edges[:-1], d["t"][:-1])
+        assert edges[-1] == pytest.approx(d["t"][-2] + m.tau)
         dashed = sorted(
             line.get_ydata()[0] for line in ax.get_lines() if line.get_linestyle() == "--"
         )
