@@ -594,7 +594,7 @@ def _build(
     import casadi as ca
 
     fn = nlp_functions(problem, split, steps)
-    opts = {**_ipopt_options(problem), "eval_errors_fatal": True, **(overrides or {})}
+    opts = {"eval_errors_fatal": True, **_ipopt_options(problem), **(overrides or {})}
     for name in ("grad_f", "jac_g", "hess_lag"):
         opts.setdefault(name, fn[name])
     x = ca.MX.sym("w", fn["oracle"].n_w)
