@@ -118,6 +118,7 @@ class OptimiseResult:
     message: str = ""
     runs: int = 1
     coarse: dict[str, Any] = field(default_factory=dict)
+    history: tuple[dict[str, Any], ...] = ()
 
 
 # --------------------------------------------------------------------------- numpy helpers
@@ -635,8 +636,8 @@ def _sigint_stops(stop: list[bool]) -> Iterator[None]:
         yield
     finally:
         signal.signal(signal.SIGINT, old)
-    if stop and callable(old) and old is not signal.default_int_handler:
-        old(signal.SIGINT, None)  # let an outer handler record it too
+        if stop and callable(old) and old is not signal.default_int_handler:
+            old(signal.SIGINT, None)  # let an outer handler record it too
 
 
 @dataclass(frozen=True, eq=False)
@@ -651,6 +652,19 @@ class _Run:
     build_seconds: float = 0.0
     solve_seconds: float = 0.0
     message: str = ""
+    start: str = "plan"  # what the run started from: "plan" (Γ) or "coarse" (a coarse solution)
+
+    @property
+    def steps(self) -> int:
+        return len(self.controls)
+
+    def summary(self) -> dict[str, Any]:
+        return {
+            "steps": self.steps,
+            "start": self.start,
+            "status": self.status,
+            "iterations": self.iterations,
+        }
 
     @property
     def converged(self) -> bool:
@@ -665,8 +679,10 @@ def _run(
     *,
     steps: np.ndarray | None = None,
     overrides: dict[str, Any] | None = None,
+    start: str = "plan",
 ) -> _Run:
-    """Solve problem (22) on ``split``'s rows once with IPOPT from ``(X0, U0)``."""
+    """Solve problem (22) on ``split``'s rows once with IPOPT from ``(X0, U0)`` (``start``
+    says what they are, for the report)."""
     t0 = time.perf_counter()
     K = problem.K
     vlo, vhi = problem.v_bounds
@@ -689,7 +705,8 @@ def _run(
         if stop:
             raise KeyboardInterrupt from None
         t2 = time.perf_counter()
-        return _Run("Exception", 0, X0, U0, t1 - t0, t2 - t1, f"CasADi/IPOPT raised: {exc}")
+        msg = f"CasADi/IPOPT raised: {exc}"
+        return _Run("Exception", 0, X0, U0, t1 - t0, t2 - t1, msg, start)
     if stop:
         raise KeyboardInterrupt
     t2 = time.perf_counter()
@@ -702,7 +719,7 @@ def _run(
     iters = max(0, int(stats.get("iter_count", 0)))  # garbage when IPOPT did not start
     nX = 3 * (K + 1)
     X, U = w[:nX].reshape(K + 1, 3), w[nX:].reshape(K, 2)
-    return _Run(status, iters, X, U, t1 - t0, t2 - t1)
+    return _Run(status, iters, X, U, t1 - t0, t2 - t1, start=start)
 
 
 def coarse_grid(K: int, stride: int) -> np.ndarray:
@@ -790,7 +807,9 @@ def refine(
     return X, np.stack([np.interp(c, mid, controls[:, i]) for i in range(2)], axis=1)
 
 
-def _coarse_run(problem: OptimiseProblem, stride: int) -> tuple[_Run, np.ndarray] | None:
+def _coarse_run(
+    problem: OptimiseProblem, stride: int, overrides: dict[str, Any] | None = None
+) -> tuple[_Run, np.ndarray] | None:
     """Problem (22) on every ``stride``-th step (None when its moved pair rows clash)."""
     grid = coarse_grid(problem.K, stride)
     coarse = replace(problem, waypoints=np.asarray(problem.waypoints)[grid])
@@ -800,12 +819,16 @@ def _coarse_run(problem: OptimiseProblem, stride: int) -> tuple[_Run, np.ndarray
     if np.any(split.lo > split.hi + 1e-12):
         return None
     X0, U0 = warm_start(coarse, reverse=True, steps=steps)
-    return _run(coarse, split, X0, U0, steps=steps), grid
+    return _run(coarse, split, X0, U0, steps=steps, overrides=overrides, start="plan"), grid
 
 
 def _set(problem: OptimiseProblem, prefix: str) -> bool:
     """Whether the mission sets an IPOPT option whose name starts with ``prefix``."""
     return any(key.split(".")[-1].startswith(prefix) for key in problem.ipopt_options)
+
+
+def _no_time(budget: Any, t0: float) -> bool:
+    return budget is not None and float(budget) - (time.perf_counter() - t0) < 0.05
 
 
 def _time_left(budget: Any, t0: float) -> dict[str, Any]:
@@ -818,17 +841,17 @@ def optimise(problem: OptimiseProblem) -> OptimiseResult:
     """Solve problem (22) with IPOPT, warm-started from Γ; never raises for a solver failure.
 
     From ``COARSE_MIN_K`` steps on, the warm start is first improved coarse-to-fine: the same
-    problem solved on every ``COARSE_STRIDE``-th step (:func:`coarse_rows`), its states
-    interpolated and controls held (:func:`refine`), and the fine solve started with a small
-    barrier parameter.  That takes about a third of the fine iterations a start from Γ takes.
-    Should the coarse or that fine solve fail, the fine problem is solved from Γ after all.
+    problem solved on every ``COARSE_STRIDE``-th step (:func:`coarse_rows`), interpolated onto
+    all steps (:func:`refine`), and the fine solve started with a small barrier parameter.
+    That takes about a third of the fine iterations a start from Γ takes.  Should the coarse
+    run fail, or the fine one not give an answer every check accepts, the fine problem is
+    solved from Γ after all (unless the time budget, ``max_wall_time``, is spent; the coarse
+    run gets at most half of it).
     Raises :class:`MissionError` only for IPOPT options CasADi or IPOPT do not accept.
     """
     t0 = time.perf_counter()
-    K, tau = problem.K, problem.tau
+    K = problem.K
     start = np.asarray(problem.start, dtype=float).reshape(3)
-    vlo, vhi = problem.v_bounds
-    wlo, whi = problem.omega_bounds
     # reverse-aware headings: over 7 missions x 15 seeds this never lost a solve against the
     # forward-only guess, rescued U-turn plans IPOPT otherwise called infeasible, and often
     # found a cheaper local optimum
@@ -845,7 +868,8 @@ def optimise(problem: OptimiseProblem) -> OptimiseResult:
     runs: list[_Run] = []
     coarse: dict[str, Any] = {}
     if K >= COARSE_MIN_K and COARSE_STRIDE > 1:
-        first = _coarse_run(problem, COARSE_STRIDE)
+        half = None if budget is None else 0.5 * float(budget)  # leave time for the fine run
+        first = _coarse_run(problem, COARSE_STRIDE, _time_left(half, t0))
         if first is not None:
             crun, grid = first
             runs.append(crun)
@@ -855,8 +879,13 @@ def optimise(problem: OptimiseProblem) -> OptimiseResult:
                 fine = _time_left(budget, t0)
                 if not _set(problem, "mu_init"):
                     fine["ipopt.mu_init"] = FINE_MU_INIT
-                runs.append(_run(problem, split, Xc, Uc, overrides=fine))
-    if not runs or not runs[-1].converged or len(runs) == 1:
+                runs.append(_run(problem, split, Xc, Uc, overrides=fine, start="coarse"))
+                if _acceptable(problem, rows, runs[-1]):
+                    return _finish(
+                        problem, None, runs[-1].controls, runs[-1].status, runs, t0, coarse
+                    )
+    timed_out = bool(runs) and runs[-1].status == "Maximum_WallTime_Exceeded"
+    if not runs or not (timed_out or _no_time(budget, t0)):
         left = _time_left(budget, t0)
         if coarse.get("status") == "Infeasible_Problem_Detected" and not _set(problem, "expect_"):
             # measured: IPOPT's infeasibility heuristics then give up on an infeasible plan in
@@ -868,16 +897,41 @@ def optimise(problem: OptimiseProblem) -> OptimiseResult:
     if run.message or not run.converged:
         msg = run.message or f"IPOPT ended with {status}"
         return _failed(problem, X, U, status, msg, runs, t0, coarse)
-    j, A, b = rows
-    own = max(
-        dynamics_residual(X, U, tau),
-        float(np.max(np.r_[U[:, 0] - vhi, vlo - U[:, 0], U[:, 1] - whi, wlo - U[:, 1], 0.0])),
-        float(np.max(np.r_[np.einsum("ij,ij->i", A, X[j, :2]) - b, 0.0])),
-    )
+    own = _own_violation(problem, rows, run)
     if own > FEAS_TOL:
         msg = f"IPOPT said {status} but a constraint is off by {own:.3g}"
         return _failed(problem, X, U, status, msg, runs, t0, coarse)
     return _finish(problem, None, U, status, runs, t0, coarse)
+
+
+def _own_violation(
+    problem: OptimiseProblem, rows: tuple[np.ndarray, np.ndarray, np.ndarray], run: _Run
+) -> float:
+    """The largest breach of eq. (23), the input bounds and (22c)-(22d) by IPOPT's iterate."""
+    X, U = run.states, run.controls
+    vlo, vhi = problem.v_bounds
+    wlo, whi = problem.omega_bounds
+    j, A, b = rows
+    return max(
+        dynamics_residual(X, U, problem.tau),
+        float(np.max(np.r_[U[:, 0] - vhi, vlo - U[:, 0], U[:, 1] - whi, wlo - U[:, 1], 0.0])),
+        float(np.max(np.r_[np.einsum("ij,ij->i", A, X[j, :2]) - b, 0.0])),
+    )
+
+
+def _acceptable(
+    problem: OptimiseProblem, rows: tuple[np.ndarray, np.ndarray, np.ndarray], run: _Run
+) -> bool:
+    """Whether ``run`` is an answer: converged, every constraint holds on its iterate and on
+    the states re-simulated from its (clipped) controls."""
+    if not run.converged or _own_violation(problem, rows, run) > FEAS_TOL:
+        return False
+    U = np.c_[
+        np.clip(run.controls[:, 0], *problem.v_bounds),
+        np.clip(run.controls[:, 1], *problem.omega_bounds),
+    ]
+    X = simulate(np.asarray(problem.start, dtype=float), U, problem.tau)
+    return max(problem.corridor.violation(X[:, :2]), problem.pairs.violation(X[:, :2])) <= RESIM_TOL
 
 
 def _result(
@@ -914,6 +968,7 @@ def _result(
         message=message,
         runs=len(runs),
         coarse=dict(coarse or {}),
+        history=tuple(r.summary() for r in runs),
     )
 
 

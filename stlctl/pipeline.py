@@ -325,6 +325,8 @@ def solve(
         }
         if ores.coarse:
             opt_info["coarse"] = ores.coarse
+        if ores.runs > 1:
+            opt_info["history"] = list(ores.history)
         say("optimise", f"IPOPT {ores.return_status} in {ores.iterations} iterations")
         res = replace(res, optimiser=opt_info)
         if not ores.success:

@@ -431,3 +431,53 @@ def test_a_failed_coarse_solve_falls_back_to_the_plan(
     expect = calls[1][1].get("ipopt.expect_infeasible_problem")
     assert expect == ("yes" if coarse_status == "Infeasible_Problem_Detected" else None)
     assert "ipopt.mu_init" not in calls[1][1]
+
+
+def _recording_run(monkeypatch: pytest.MonkeyPatch, fine_from_coarse):
+    """Patch ``_run``: the coarse and plan runs are real, the fine run from the coarse start is
+    ``fine_from_coarse(real run)``; returns the list of (steps, start, overrides) calls."""
+    import stlctl.optimise as opt
+
+    monkeypatch.setattr(opt, "COARSE_MIN_K", 100)
+    real_run = opt._run
+    calls: list[tuple[int, str, dict]] = []
+
+    def run(problem, split, X0, U0, **kw):
+        calls.append((problem.K, kw.get("start", "plan"), dict(kw.get("overrides") or {})))
+        r = real_run(problem, split, X0, U0, **kw)
+        return fine_from_coarse(r) if kw.get("start") == "coarse" else r
+
+    monkeypatch.setattr(opt, "_run", run)
+    return calls
+
+
+def test_a_fine_run_that_breaks_a_constraint_falls_back(monkeypatch: pytest.MonkeyPatch) -> None:
+    import stlctl.optimise as opt
+
+    def broken(r):  # says it converged, but its states are off the corridor
+        return dataclasses.replace(r, states=r.states + np.array([5.0, 5.0, 0.0]))
+
+    calls = _recording_run(monkeypatch, broken)
+    prob = _detour()
+    res = opt.optimise(prob)
+    assert_valid(res, prob)
+    assert [(k, s) for k, s, _ in calls] == [(30, "plan"), (prob.K, "coarse"), (prob.K, "plan")]
+    assert [h["start"] for h in res.history] == ["plan", "coarse", "plan"]
+    assert [h["steps"] for h in res.history] == [30, prob.K, prob.K] and res.runs == 3
+
+
+def test_no_fallback_once_the_time_budget_is_spent(monkeypatch: pytest.MonkeyPatch) -> None:
+    import stlctl.optimise as opt
+
+    def timed_out(r):
+        return dataclasses.replace(r, status="Maximum_WallTime_Exceeded")
+
+    calls = _recording_run(monkeypatch, timed_out)
+    prob = dataclasses.replace(_detour(), ipopt_options={"max_wall_time": 30.0})
+    res = opt.optimise(prob)
+    assert not res.success and res.return_status == "Maximum_WallTime_Exceeded"
+    assert [s for _, s, _ in calls] == ["plan", "coarse"]  # no third run from the plan
+    coarse_wall = calls[0][2]["ipopt.max_wall_time"]
+    assert 0.05 <= coarse_wall <= 15.0  # the coarse run gets at most half of the budget
+    assert calls[1][2]["ipopt.max_wall_time"] <= 30.0
+    assert res.history[-1]["status"] == "Maximum_WallTime_Exceeded"
