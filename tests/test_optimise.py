@@ -218,8 +218,8 @@ def _reference_sx(prob: OptimiseProblem, split, steps: np.ndarray):
         v, om, th = U[k][0], U[k][1], X[k][2]
         step = np.array([v * ca.cos(th), v * ca.sin(th), om], dtype=object) * steps[k]
         g += [X[k + 1][i] - X[k][i] - step[i] for i in range(3)]
-    for j, A in zip(split.j, split.A, strict=True):
-        g.append(A[0] * X[j][0] + A[1] * X[j][1])
+    for j, A, j2, A2 in zip(split.j, split.A, split.j2, split.A2, strict=True):
+        g.append(A[0] * X[j][0] + A[1] * X[j][1] + A2[0] * X[j2][0] + A2[1] * X[j2][1])
     return x, f, ca.vertcat(*g)
 
 
@@ -270,6 +270,47 @@ def test_hand_derivatives_match_casadi_ad(uneven: bool) -> None:
         assert float(fv2) == pytest.approx(float(rf), rel=1e-12)
         assert np.allclose(np.array(gf), np.array(ref_gf(xv)), atol=1e-12)
         assert np.allclose(np.array(adj(xv, 0.8, lg)), np.array(ref_adj(xv, 0.8, lg)), atol=1e-11)
+
+
+@pytest.mark.parametrize("K", [1, 2, 9])
+def test_two_point_rows_have_the_right_derivatives(K: int) -> None:
+    """Rows on two points (coarse grids): the same point twice, coefficients that cancel,
+    zero coefficients, a row on p_0; the Jacobian has no duplicate entries."""
+    import casadi as ca
+
+    from stlctl.optimise import _Split
+
+    rng = np.random.default_rng(K)
+    prob = problem(polyline([(1, 1), (4, 1.5)], K), None, box(0, 0, 6, 4), Q=(0.7, 1.3))
+    n = 6
+    j, j2 = rng.integers(0, K + 1, n), rng.integers(0, K + 1, n)
+    j2[:2] = j[:2]  # two rows whose two points coincide
+    A, A2 = rng.normal(size=(n, 2)), rng.normal(size=(n, 2))
+    A2[1] = -A[1]  # ... and cancel exactly
+    A2[2] = 0.0  # a one-point row
+    A[3] = (0.0, 1.5)
+    j[4] = 0  # on the fixed start point
+    inf = np.full((K + 1, 2), np.inf)
+    split = _Split(lo=-inf, hi=inf, j=j, A=A, b=np.ones(n), j2=j2, A2=A2)
+    steps = rng.uniform(0.05, 0.4, K)
+    fn = nlp_functions(prob, split, steps)
+    x, f, g = _reference_sx(prob, split, steps)
+    ref_fg = ca.Function("fg", [x], [f, g])
+    ref_J = ca.Function("J", [x], [ca.jacobian(g, x)])
+    o = fn["oracle"]
+    key = o.jac_cols * o.n_g + o.jac_rows
+    assert len(np.unique(key)) == len(key)
+    xm, lgm = ca.MX.sym("x", x.shape[0]), ca.MX.sym("lg", g.shape[0])
+    _, gm = fn["fg"](xm)
+    adj = ca.Function("adj", [xm, lgm], [ca.gradient(ca.dot(lgm, gm), xm)])
+    lgs = ca.SX.sym("lg", g.shape[0])
+    ref_adj = ca.Function("adj", [x, lgs], [ca.gradient(ca.dot(lgs, g), x)])
+    for _ in range(3):
+        xv, lg = rng.normal(size=x.shape[0]), rng.normal(size=g.shape[0])
+        assert np.allclose(np.array(fn["fg"](xv)[1]), np.array(ref_fg(xv)[1]), atol=1e-12)
+        _, J = fn["jac_g"](xv, [])
+        assert np.allclose(np.array(ca.densify(J)), np.array(ca.densify(ref_J(xv))), atol=1e-12)
+        assert np.allclose(np.array(adj(xv, lg)), np.array(ref_adj(xv, lg)), atol=1e-11)
 
 
 def test_split_rows_turns_boxes_into_bounds() -> None:
