@@ -744,7 +744,9 @@ def _first_of_each(keys: np.ndarray) -> np.ndarray:
 
 
 def coarse_rows(
-    problem: OptimiseProblem, grid: np.ndarray
+    problem: OptimiseProblem,
+    grid: np.ndarray,
+    rows: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
 ) -> tuple[tuple[np.ndarray, np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]:
     """The rows of (22c)-(22d) for the coarse points ``grid``, as ``(j, A, b), (j2, A2)``
     for :func:`split_rows`.
@@ -755,9 +757,10 @@ def coarse_rows(
     there, so the pairs hold exactly on the refined start.  The row is linear in α: per coarse
     step only its smallest and largest α are kept, and none when the row already holds at
     both ends (a ``G`` sub-task pins every step).  Only the fine problem's warm start is
-    solved on these rows, never the answer.
+    solved on these rows, never the answer.  ``rows`` are ``linear_rows(problem)`` when the
+    caller has them already.
     """
-    j, A, b = linear_rows(problem)
+    j, A, b = rows if rows is not None else linear_rows(problem)
     n_cor = len(j) - len(problem.pairs.rows_k)
     M = len(grid) - 1
     at = np.full(problem.K + 1, -1)
@@ -808,13 +811,16 @@ def refine(
 
 
 def _coarse_run(
-    problem: OptimiseProblem, stride: int, overrides: dict[str, Any] | None = None
+    problem: OptimiseProblem,
+    stride: int,
+    fine_rows: tuple[np.ndarray, np.ndarray, np.ndarray],
+    overrides: dict[str, Any] | None = None,
 ) -> tuple[_Run, np.ndarray] | None:
-    """Problem (22) on every ``stride``-th step (None when its moved pair rows clash)."""
+    """Problem (22) on every ``stride``-th step (None when its coarse rows clash)."""
     grid = coarse_grid(problem.K, stride)
     coarse = replace(problem, waypoints=np.asarray(problem.waypoints)[grid])
     steps = np.diff(grid) * problem.tau
-    rows, second = coarse_rows(problem, grid)
+    rows, second = coarse_rows(problem, grid, fine_rows)
     split = split_rows(rows, coarse.K, second)
     if np.any(split.lo > split.hi + 1e-12):
         return None
@@ -869,7 +875,7 @@ def optimise(problem: OptimiseProblem) -> OptimiseResult:
     coarse: dict[str, Any] = {}
     if K >= COARSE_MIN_K and COARSE_STRIDE > 1:
         half = None if budget is None else 0.5 * float(budget)  # leave time for the fine run
-        first = _coarse_run(problem, COARSE_STRIDE, _time_left(half, t0))
+        first = _coarse_run(problem, COARSE_STRIDE, rows, _time_left(half, t0))
         if first is not None:
             crun, grid = first
             runs.append(crun)
@@ -880,10 +886,13 @@ def optimise(problem: OptimiseProblem) -> OptimiseResult:
                 if not _set(problem, "mu_init"):
                     fine["ipopt.mu_init"] = FINE_MU_INIT
                 runs.append(_run(problem, split, Xc, Uc, overrides=fine, start="coarse"))
-                if _acceptable(problem, rows, runs[-1]):
-                    return _finish(
-                        problem, None, runs[-1].controls, runs[-1].status, runs, t0, coarse
+                fine_run = runs[-1]
+                if fine_run.converged and _own_violation(problem, rows, fine_run) <= FEAS_TOL:
+                    res = _finish(
+                        problem, None, fine_run.controls, fine_run.status, runs, t0, coarse
                     )
+                    if res.success:  # else the plan's turn: re-simulation broke a constraint
+                        return res
     timed_out = bool(runs) and runs[-1].status == "Maximum_WallTime_Exceeded"
     if not runs or not (timed_out or _no_time(budget, t0)):
         left = _time_left(budget, t0)
@@ -917,21 +926,6 @@ def _own_violation(
         float(np.max(np.r_[U[:, 0] - vhi, vlo - U[:, 0], U[:, 1] - whi, wlo - U[:, 1], 0.0])),
         float(np.max(np.r_[np.einsum("ij,ij->i", A, X[j, :2]) - b, 0.0])),
     )
-
-
-def _acceptable(
-    problem: OptimiseProblem, rows: tuple[np.ndarray, np.ndarray, np.ndarray], run: _Run
-) -> bool:
-    """Whether ``run`` is an answer: converged, every constraint holds on its iterate and on
-    the states re-simulated from its (clipped) controls."""
-    if not run.converged or _own_violation(problem, rows, run) > FEAS_TOL:
-        return False
-    U = np.c_[
-        np.clip(run.controls[:, 0], *problem.v_bounds),
-        np.clip(run.controls[:, 1], *problem.omega_bounds),
-    ]
-    X = simulate(np.asarray(problem.start, dtype=float), U, problem.tau)
-    return max(problem.corridor.violation(X[:, :2]), problem.pairs.violation(X[:, :2])) <= RESIM_TOL
 
 
 def _result(
