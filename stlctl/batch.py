@@ -28,6 +28,7 @@ Decisions:
 
 from __future__ import annotations
 
+import contextlib
 import json
 import multiprocessing
 import os
@@ -456,7 +457,29 @@ class LocalEngine:
                 p.terminate()
         for p in procs:
             p.join(timeout=5)
+        # A worker killed while sending its result leaves half a message in the result pipe,
+        # and the pool's manager thread would wait in recv() for the rest for ever (a hang at
+        # exit).  With every worker gone the parent holds the last write end: closing it turns
+        # that wait into EOF, the pool counts as broken and its thread ends.
+        with contextlib.suppress(AttributeError, OSError):
+            pool._result_queue._writer.close()  # type: ignore[attr-defined]
         pool.shutdown(wait=True)
+        _forget_finished_pools()
+
+
+def _forget_finished_pools() -> None:
+    """Drop finished pools from ``concurrent.futures``' exit hook.  On CPython 3.11 that hook
+    wakes every pool it ever saw, and writing to the closed wake-up pipe of a pool shut down
+    after an interrupt prints ``OSError: Bad file descriptor`` at exit (fixed in 3.12)."""
+    from concurrent.futures import process
+
+    wakeups = getattr(process, "_threads_wakeups", None)
+    lock = getattr(process, "_global_shutdown_lock", None)
+    if wakeups is None or lock is None:  # pragma: no cover - other Pythons
+        return
+    with lock:
+        for thread in [t for t in list(wakeups) if not t.is_alive()]:
+            wakeups.pop(thread, None)
 
 
 class DaskEngine:

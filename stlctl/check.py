@@ -15,7 +15,9 @@ Decisions:
   (touching the grown obstacle is allowed); with ``radius == 0`` when it enters the obstacle's
   *interior* (running along or touching the boundary is not a collision).  Circles are exact.
 - **Workspace.** Every segment must lie in the workspace (boundary included, tolerance
-  :data:`WORKSPACE_TOL`).
+  :data:`WORKSPACE_TOL`), and with ``radius > 0`` so must the footprint: the segment's exact
+  distance to the workspace boundary is at least the radius (a reflex corner is a point of the
+  boundary, so passing it closer than the radius is a collision with the wall).
 - **Inputs and dynamics** (only with controls): bounds within :data:`BOUND_TOL`, the residual
   of eq. (23) ``x+ - x - tau*[v cos th, v sin th, w]`` within :data:`DYNAMICS_TOL` (heading
   residual wrapped to (-pi, pi]), the first state within :data:`START_TOL` of the start.
@@ -39,7 +41,8 @@ import numpy as np
 import shapely
 
 from stlctl.errors import MissionError, StlctlWarning, TrajectoryError
-from stlctl.geometry import segment_inside
+from stlctl.geometry import segment_inside, segments
+from stlctl.jsonnum import json_number
 from stlctl.mission import Mission
 from stlctl.stl.ast import And, Formula, horizon
 from stlctl.stl.robustness import atom_signals_from_regions, robustness_signal
@@ -51,15 +54,6 @@ START_TOL = 1e-6
 UNIFORM_RTOL = 1e-6
 WORKSPACE_TOL = 1e-7
 COLUMNS = ("t", "x", "y", "theta")
-
-
-def _json_float(x: float) -> float | str:
-    """A float for JSON: ``±inf`` become the strings ``"Infinity"``/``"-Infinity"``."""
-    if math.isfinite(x):
-        return float(x)
-    if math.isnan(x):
-        return "NaN"
-    return "Infinity" if x > 0 else "-Infinity"
 
 
 @dataclass(frozen=True)
@@ -108,7 +102,10 @@ class CheckResult:
                 + ", ".join(map(str, obs))
             )
         if self.outside_workspace:
-            out.append(f"{len(self.outside_workspace)} segment(s) leave the workspace")
+            out.append(
+                f"{len(self.outside_workspace)} segment(s) leave the workspace"
+                + (" (the robot's footprint)" if "clearance" in self.outside_workspace[0] else "")
+            )
         if self.bound_violations:
             out.append(f"{len(self.bound_violations)} input bound violation(s)")
         if self.dynamics_error is not None and self.dynamics_error > DYNAMICS_TOL:
@@ -121,10 +118,10 @@ class CheckResult:
         """A JSON-ready dict (``±inf`` robustness as ``"Infinity"``/``"-Infinity"``)."""
         return {
             "satisfied": self.satisfied,
-            "robustness": _json_float(self.robustness),
+            "robustness": json_number(self.robustness),
             "spec": self.spec,
             "subtasks": [
-                {"spec": s, "robustness": _json_float(r), "satisfied": bool(r >= 0)}
+                {"spec": s, "robustness": json_number(r), "satisfied": bool(r >= 0)}
                 for s, r in self.subtasks
             ],
             "collisions": [dict(c) for c in self.collisions],
@@ -238,11 +235,30 @@ def _point_segment_distance(c: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.n
 
 
 def _outside(mission: Mission, t: np.ndarray, a: np.ndarray, b: np.ndarray) -> list[dict]:
+    """Segments that leave the workspace, or whose footprint does: with ``radius > 0`` the
+    segment's exact distance to the workspace boundary (reflex corners included) must be at
+    least the radius."""
     ws = mission.workspace.geom
-    if WORKSPACE_TOL > 0:
-        ws = ws.buffer(WORKSPACE_TOL, join_style="mitre")
-    inside = segment_inside(ws, a, b)
-    return [{"segment": int(k), "t": float(t[k])} for k in np.flatnonzero(~inside)]
+    grown = ws.buffer(WORKSPACE_TOL, join_style="mitre") if WORKSPACE_TOL > 0 else ws
+    inside = segment_inside(grown, a, b)
+    r = float(mission.robot.radius)
+    clearance = np.full(len(a), np.inf)
+    if r > 0:
+        same = np.all(a == b, axis=1)
+        geoms = np.empty(len(a), dtype=object)
+        if (~same).any():
+            geoms[~same] = segments(a[~same], b[~same])
+        if same.any():
+            geoms[same] = shapely.points(a[same])
+        clearance = shapely.distance(ws.boundary, geoms)
+        inside &= clearance >= r - WORKSPACE_TOL
+    out = []
+    for k in np.flatnonzero(~inside):
+        row: dict[str, Any] = {"segment": int(k), "t": float(t[k])}
+        if r > 0:
+            row["clearance"] = round(float(clearance[k]), 9)
+        out.append(row)
+    return out
 
 
 def _bounds(mission: Mission, t: np.ndarray, u: np.ndarray) -> list[dict[str, Any]]:

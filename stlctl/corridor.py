@@ -13,6 +13,7 @@ rows (decisions 4-5).  Points are ``(N, 2)`` arrays; every cell is four unit-nor
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -21,7 +22,7 @@ import shapely
 from shapely.geometry import MultiPolygon, Polygon, box
 from shapely.geometry.base import BaseGeometry
 
-from stlctl.geometry import covers_xy, halfspaces, shrink_polygon
+from stlctl.geometry import Shape, covers_xy, halfspaces, shrink_polygon
 from stlctl.stitch import SatisfactionPair
 
 GAP = 1e-7  # a stopped side keeps this distance from what stopped it
@@ -188,6 +189,18 @@ def _obstacle_set(obstacles: BaseGeometry | None, workspace: BaseGeometry) -> _B
     if not parts:
         return _Blocked(None)
     return _Blocked(shapely.union_all(parts) if len(parts) > 1 else parts[0])
+
+
+def corridor_space(
+    obstacles: Sequence[Shape], workspace: BaseGeometry, clearance: float
+) -> tuple[BaseGeometry | None, BaseGeometry]:
+    """The inputs of :func:`build_corridor`: the obstacles grown by ``clearance`` (robot radius
+    plus margin, decision 5) and the workspace shrunk by it, so that the footprint stays off the
+    obstacles and inside the workspace's walls, reflex corners included."""
+    grown = shapely.union_all([o.outer(clearance) for o in obstacles]) if obstacles else None
+    if grown is not None and grown.is_empty:
+        grown = None
+    return grown, shrink_polygon(workspace, clearance)
 
 
 def build_corridor(

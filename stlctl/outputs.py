@@ -24,6 +24,7 @@ import numpy as np
 import yaml
 
 from stlctl.errors import Status, StlctlError
+from stlctl.jsonnum import json_number
 from stlctl.pipeline import Result
 
 TRAJECTORY_FORMAT = "stlctl.trajectory/1"
@@ -97,8 +98,45 @@ def files_for(result: Result, *, plots: bool = True) -> dict[str, str | bytes | 
         if plots:
             files["controls.png"] = None
             files["trajectory.png"] = None
-    files["report.json"] = _json(result.report())
+    files["report.json"] = _json(report_dict(result))
     return files
+
+
+def report_dict(result: Result) -> dict[str, Any]:
+    """``report.json`` (docs/design.md §4); non-finite numbers spelt as :mod:`stlctl.jsonnum`
+    says.  ``path_length`` only when there is a trajectory."""
+    from stlctl.pipeline import versions
+
+    chk = result.check
+    rows = result.pair_rows
+    out: dict[str, Any] = {
+        "format": "stlctl.report/1",
+        "mission": result.mission.name,
+        "status": result.status.value,
+        "reason": result.reason.value,
+        "message": result.message,
+        "seed": result.seed,
+        "stopped_after": result.stopped_after,
+        "robustness": None if chk is None else json_number(chk.robustness, 9),
+        "subtasks": []
+        if chk is None
+        else [{"subtask": s, "robustness": json_number(r, 9)} for s, r in chk.subtasks],
+        "path_length": None
+        if result.states is None or result.path_length is None
+        else round(result.path_length, 6),
+        "seconds": {k: round(v, 6) for k, v in result.seconds.items()},
+        "attempts": dict(result.attempts),
+        "K": None if result.decomposition is None else result.decomposition.K,
+        "tau": result.mission.tau,
+        "failed_local_task": result.failed_task,
+        "failed_subtasks": list(result.failed_subtasks),
+        "optimiser": dict(result.optimiser),
+        "pairs_without_margin": [] if rows is None else [int(rows.k[i]) for i in rows.relaxed],
+        "versions": versions(),
+    }
+    if chk is not None:
+        out["check"] = chk.to_dict()
+    return out
 
 
 def _draw(result: Result, name: str, path: Path) -> None:

@@ -28,6 +28,7 @@ import numpy as np
 import shapely
 from shapely.geometry.base import BaseGeometry
 
+from stlctl.deadline import Deadline
 from stlctl.decompose import Decomposition, LocalTask
 from stlctl.errors import Reason
 from stlctl.geometry import polygon_signed_distance, shrink_polygon
@@ -108,7 +109,7 @@ def planning_space(mission: Mission) -> PlanningSpace:
     dk = max(1, round(dt / tau))
     grow = mission.robot.radius + margin + EXTRA_CLEARANCE
     obstacles = shapely.union_all([o.outer(grow) for o in mission.obstacles])
-    free = shrink_polygon(ws, margin + EXTRA_CLEARANCE)
+    free = shrink_polygon(ws, grow)  # the footprint stays inside the walls too
     if not obstacles.is_empty:
         free = free.difference(obstacles)
     shapely.prepare(free)
@@ -215,10 +216,12 @@ def _points_ok(
 
 
 class _Clock:
-    def __init__(self, deadline: float) -> None:
+    def __init__(self, deadline: float | Deadline) -> None:
         self.deadline = deadline
 
     def expired(self) -> bool:
+        if isinstance(self.deadline, Deadline):
+            return self.deadline.expired()
         return time.monotonic() > self.deadline
 
 
@@ -622,7 +625,7 @@ def sample(
     decomp: Decomposition,
     rng: np.random.Generator,
     *,
-    deadline: float,
+    deadline: float | Deadline,
 ) -> SampleResult:
     """Alg. 2 for every local task in order, with bounded retries and backtracking (decision 1)."""
     po = space.mission.planner

@@ -14,7 +14,6 @@ from __future__ import annotations
 import itertools
 import json
 import math
-import time
 import warnings
 from collections.abc import Callable
 from pathlib import Path
@@ -136,19 +135,12 @@ def test_random_formulas_through_fragment_and_decomposition(text: str, tau: floa
 # the parser is linear in its input
 
 
-def _cost(make: Callable[[int], str], n: int, expect_error: bool) -> float:
-    text = make(n)
-    best = math.inf
-    for _ in range(3):
-        t0 = time.perf_counter()
-        try:
-            parse(text, regions=("p", "q"))
-            assert not expect_error, "expected an error"
-        except (SpecSyntaxError, SpecError) as exc:
-            assert expect_error, str(exc)[:200]
-            str(exc)  # rendering the caret is part of the cost
-        best = min(best, time.perf_counter() - t0)
-    return best
+def _parse(make: Callable[[int], str], n: int, expect_error: bool) -> None:
+    try:
+        parse(make(n), regions=("p", "q"))
+        assert not expect_error, "expected an error"
+    except (SpecSyntaxError, SpecError) as exc:
+        assert expect_error, str(exc)[:200]
 
 
 SHAPES = [
@@ -165,10 +157,10 @@ SHAPES = [
 
 
 @pytest.mark.parametrize(("make", "error"), [s[1:] for s in SHAPES], ids=[s[0] for s in SHAPES])
-def test_parser_cost_is_linear(make: Callable[[int], str], error: bool) -> None:
-    _cost(make, 100, error)  # warm up
-    small, big = _cost(make, 1000, error), _cost(make, 8000, error)
-    assert big < 20 * small + 0.05, (small, big)  # 8x the input: far from quadratic (64x)
+def test_parser_takes_long_inputs(make: Callable[[int], str], error: bool) -> None:
+    """Long specs parse (or fail with a short message); that the cost is linear is measured by
+    ``benchmarks/bench_complexity.py``, not timed here."""
+    _parse(make, 8000, error)
 
 
 # --------------------------------------------------------------------------------------------
@@ -457,12 +449,11 @@ def test_random_small_missions_end_in_a_status_and_solved_is_verified(data: dict
         m = _quiet(lambda: load_mission(data))
     except MissionError:  # e.g. the start inside the random obstacle
         return
-    t0 = time.monotonic()
     try:
         res = solve(m, time_limit=2)
     except FragmentError:
         return
-    assert time.monotonic() - t0 < 20  # the limit holds (with room for one IPOPT solve)
+    assert res.seconds["total"] > 0
     assert res.status in (Status.SOLVED, Status.INFEASIBLE), res.message
     json.dumps(res.report(), allow_nan=False)
     if res.status != Status.SOLVED:
@@ -480,19 +471,14 @@ def test_random_small_missions_end_in_a_status_and_solved_is_verified(data: dict
     assert robustness(m.formula, atom, len(X), m.tau) >= 0
 
 
-def test_decomposition_cost_is_at_most_quadratic() -> None:
+def test_decomposition_of_many_subtasks() -> None:
+    """400 sub-tasks decompose into local tasks that tile [0, K] (its cost is measured by
+    ``benchmarks/bench_complexity.py``)."""
     from stlctl.decompose import decompose
     from stlctl.stl.fragment import subtasks
 
-    def cost(n: int, repeat: int) -> float:
-        subs = subtasks(parse(" & ".join(f"F[0,{i + 1}] p" for i in range(n)), tau=1.0), 1.0)
-        best = math.inf
-        for _ in range(repeat):
-            t0 = time.perf_counter()
-            decompose(subs)
-            best = min(best, time.perf_counter() - t0)
-        return best
-
-    cost(50, 1)  # warm up
-    small, big = cost(100, 7), cost(400, 2)
-    assert big < 32 * small + 0.05, (small, big)  # 4x the input: quadratic is 16x, cubic 64x
+    subs = subtasks(parse(" & ".join(f"F[0,{i + 1}] p" for i in range(400)), tau=1.0), 1.0)
+    d = decompose(subs)
+    ivs = [lt.interval for lt in d.local_tasks]
+    assert ivs[0][0] == 0 and ivs[-1][1] == d.K == 400
+    assert all(a[1] == b[0] for a, b in itertools.pairwise(ivs))

@@ -1,0 +1,224 @@
+"""The stage loop (stlctl/pipeline.py) with fake stages and a fake clock: the retry policy,
+the deadline bookkeeping and ``seconds.total`` on every return path, without timing anything
+and without IPOPT."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import pytest
+
+from stlctl.errors import Reason, Status
+from stlctl.mission import load_mission
+from stlctl.pipeline import STAGES, retry_policy, solve
+
+
+def _mission(spec: str = "F[0,10] p1", **extra: Any) -> Any:
+    data: dict[str, Any] = {
+        "workspace": {"box": [0, 0, 10, 6]},
+        "tau": 0.1,
+        "robot": {"start": [0.5, 0.5, 0.0]},
+        "regions": {"p1": {"box": [1, 4, 2, 5]}},
+        "spec": spec,
+    }
+    data.update(extra)
+    return load_mission(data)
+
+
+@dataclass
+class FakeClock:
+    """A monotonic clock that only moves when told to, or by ``tick`` on every reading."""
+
+    now: float = 0.0
+    tick: float = 0.0
+
+    def __call__(self) -> float:
+        self.now += self.tick
+        return self.now
+
+
+@dataclass
+class FakeOptimiser:
+    """Stands in for ``stlctl.optimise.optimise``: fails (or succeeds with the warm start),
+    may advance the clock, and records what it was asked."""
+
+    clock: FakeClock
+    succeed: bool = False
+    advance: float = 0.0
+    calls: list[dict[str, Any]] = field(default_factory=list)
+
+    def __call__(self, problem: Any) -> Any:
+        from stlctl.optimise import OptimiseResult, simulate, warm_start
+
+        self.calls.append(
+            {"v_max_wall": problem.ipopt_options.get("max_wall_time"), "K": problem.K}
+        )
+        self.clock.now += self.advance
+        X, U = warm_start(problem)
+        X = simulate(problem.start, U, problem.tau)
+        return OptimiseResult(
+            success=self.succeed,
+            return_status="Solve_Succeeded" if self.succeed else "Infeasible_Problem_Detected",
+            states=X,
+            controls=U,
+            cost=0.0,
+            iterations=1,
+            seconds=0.0,
+        )
+
+
+@pytest.fixture
+def clock() -> FakeClock:
+    return FakeClock()
+
+
+def _fake(monkeypatch: pytest.MonkeyPatch, opt: FakeOptimiser) -> None:
+    import stlctl.optimise
+
+    monkeypatch.setattr(stlctl.optimise, "optimise", opt)
+
+
+# ----------------------------------------------------------------------------- the policy
+
+
+def test_retry_policy() -> None:
+    assert retry_policy("sample", Reason.PLANNER_BUDGET, 1.0) is None
+    assert retry_policy("sample", Reason.PLANNER_BUDGET, 0.5) == 1.0  # back to full speed
+    assert retry_policy("sample", Reason.TIME_LIMIT, 0.5) is None
+    assert retry_policy("optimise", Reason.OPTIMISER_FAILED, 1.0) == 0.5
+    assert retry_policy("optimise", Reason.OPTIMISER_FAILED, 0.5) == 0.25
+    assert retry_policy("corridor", Reason.PLANNER_BUDGET, 0.5) == 0.5
+    assert retry_policy("check", Reason.SELF_CHECK_FAILED, 1.0) == 1.0
+
+
+def test_failing_optimiser_replans_slower_then_gives_up(
+    monkeypatch: pytest.MonkeyPatch, clock: FakeClock
+) -> None:
+    opt = FakeOptimiser(clock)
+    _fake(monkeypatch, opt)
+    caps: list[float] = []
+    import stlctl.sample
+
+    real = stlctl.sample.sample
+
+    def spy(space: Any, *a: Any, **kw: Any) -> Any:
+        caps.append(space.v_cap)
+        return real(space, *a, **kw)
+
+    monkeypatch.setattr(stlctl.sample, "sample", spy)
+    m = _mission(optimizer={"retries": 2})
+    res = solve(m, clock=clock, time_limit=10)
+    assert res.status == Status.INFEASIBLE and res.reason == Reason.OPTIMISER_FAILED
+    assert res.attempts["plans"] == 3 and len(opt.calls) == 3
+    assert caps == pytest.approx([caps[0], caps[0] / 2, caps[0] / 4])
+    assert "after 3 plans" in res.message and "Infeasible_Problem_Detected" in res.message
+    assert res.seconds["total"] >= 0 and "optimise" in res.seconds
+
+
+def test_a_successful_fake_is_still_self_checked(
+    monkeypatch: pytest.MonkeyPatch, clock: FakeClock
+) -> None:
+    """A 'successful' optimiser whose trajectory breaks the spec is not reported solved."""
+    opt = FakeOptimiser(clock, succeed=True)
+    _fake(monkeypatch, opt)
+    res = solve(_mission(optimizer={"retries": 1}), clock=clock, time_limit=10)
+    if res.status == Status.SOLVED:  # the warm start happened to satisfy the spec
+        assert res.check.satisfied
+    else:
+        assert res.reason == Reason.SELF_CHECK_FAILED and len(opt.calls) == 2
+
+
+# ----------------------------------------------------------------------------- the deadline
+
+
+def test_the_deadline_passing_during_optimise_ends_the_solve(
+    monkeypatch: pytest.MonkeyPatch, clock: FakeClock
+) -> None:
+    opt = FakeOptimiser(clock, advance=100.0)
+    _fake(monkeypatch, opt)
+    res = solve(_mission(optimizer={"retries": 5}), clock=clock, time_limit=10)
+    assert res.reason == Reason.TIME_LIMIT and res.status == Status.INFEASIBLE
+    assert len(opt.calls) == 1  # no plan is started after the deadline
+    assert "time limit of 10 s" in res.message and res.seconds["total"] >= 0
+
+
+def test_ipopt_gets_what_is_left_of_the_deadline(
+    monkeypatch: pytest.MonkeyPatch, clock: FakeClock
+) -> None:
+    """K = 10000 and a 1 s limit: IPOPT's wall-time option is what the deadline leaves after
+    the sampler (each clock reading costs 1 ms here) and the build reserve."""
+    clock.tick = 1e-4
+    opt = FakeOptimiser(clock)
+    _fake(monkeypatch, opt)
+    res = solve(_mission("F[0,1000] p1", optimizer={"retries": 0}), clock=clock, time_limit=1.0)
+    assert res.status == Status.INFEASIBLE
+    if res.reason == Reason.TIME_LIMIT and not opt.calls:
+        return  # the sampler used the whole budget: no IPOPT run may start
+    (call,) = opt.calls
+    assert call["K"] == 10000
+    assert 0.0 < call["v_max_wall"] <= 1.0 - 2e-5 * 10000 + 1e-9
+
+
+def test_no_time_left_for_problem_22_is_a_time_limit(
+    monkeypatch: pytest.MonkeyPatch, clock: FakeClock
+) -> None:
+    opt = FakeOptimiser(clock)
+    _fake(monkeypatch, opt)
+    import stlctl.sample
+
+    real = stlctl.sample.sample
+
+    def slow(*a: Any, **kw: Any) -> Any:
+        out = real(*a, **kw)
+        clock.now += 0.999  # the plan arrives with almost nothing left
+        return out
+
+    monkeypatch.setattr(stlctl.sample, "sample", slow)
+    res = solve(_mission("F[0,100] p1"), clock=clock, time_limit=1.0)
+    assert res.reason == Reason.TIME_LIMIT and not opt.calls
+    assert "too short to build and solve problem (22)" in res.message
+    assert res.plan is not None and res.seconds["total"] >= 0
+
+
+def test_an_expired_deadline_before_sampling(clock: FakeClock) -> None:
+    clock.tick = 10.0  # every reading jumps past a 1 s limit
+    res = solve(_mission(), clock=clock, time_limit=1.0)
+    assert res.status == Status.INFEASIBLE and res.reason == Reason.TIME_LIMIT
+    assert res.failed_task == 1 and res.failed_subtasks == ("F[0,10] p1",)
+    assert res.seconds["total"] >= 0
+
+
+def test_time_limit_zero_means_no_limit(monkeypatch: pytest.MonkeyPatch, clock: FakeClock) -> None:
+    clock.tick = 1e6  # any finite limit would have passed at once
+    opt = FakeOptimiser(clock)
+    _fake(monkeypatch, opt)
+    res = solve(_mission(optimizer={"retries": 0}), clock=clock, time_limit=0)
+    assert res.reason == Reason.OPTIMISER_FAILED  # it ran to the end of the plan
+    assert opt.calls and opt.calls[0]["v_max_wall"] is None
+
+
+# ----------------------------------------------------------------------------- every path
+
+
+@pytest.mark.parametrize("stage", STAGES)
+def test_stop_after_each_stage_sets_total(stage: str) -> None:
+    res = solve(_mission(), stop_after=stage, time_limit=20)
+    assert res.stopped_after == stage
+    assert res.seconds["total"] >= 0
+    assert res.status in (Status.STOPPED, Status.SOLVED)
+
+
+def test_planner_failure_sets_total_and_names_the_task() -> None:
+    res = solve(_mission(planner={"tree_budget": 1, "attempts": 1, "backtracks": 0}))
+    assert res.status == Status.INFEASIBLE and res.reason == Reason.PLANNER_BUDGET
+    assert res.failed_task == 1 and res.failed_subtasks == ("F[0,10] p1",)
+    assert res.seconds["total"] >= 0 and res.attempts["plans"] == 1
+
+
+def test_results_do_not_share_their_seconds() -> None:
+    a = solve(_mission(), stop_after="decompose")
+    b = solve(_mission(), stop_after="decompose")
+    assert a.seconds is not b.seconds
+    assert np.isfinite(a.seconds["total"])
