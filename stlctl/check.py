@@ -1,7 +1,7 @@
 """Judging a trajectory: STL robustness, collisions, workspace, input bounds, dynamics (eq. 23).
 
 :func:`check_trajectory` works on arrays (the pipeline's self-check, DESIGN decision 7);
-:func:`load_trajectory` reads the files ``stlctl check`` accepts (DESIGN §4): a
+:func:`load_trajectory` (in :mod:`stlctl.trajio`) reads the files ``stlctl check`` accepts: a
 ``trajectory.json`` (``format: "stlctl.trajectory/1"``), a JSON list of ``t, x, y[, theta]``
 rows, or a CSV with that header.
 
@@ -23,22 +23,15 @@ Decisions:
 
 from __future__ import annotations
 
-import csv
-import io
-import json
 import math
-import os
-import stat
-import warnings
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 import shapely
 
-from stlctl.errors import MissionError, StlctlWarning, TrajectoryError
+from stlctl.errors import TrajectoryError
 from stlctl.geometry import segment_inside
 from stlctl.mission import Mission
 from stlctl.stl.ast import And, Formula, horizon
@@ -390,306 +383,15 @@ def check_trajectory(
 
 
 # --------------------------------------------------------------------------------------------
-# files
+# files: the readers live in stlctl.trajio (imported on first use: trajio imports this module)
 
 
-Loaded = tuple[Mission, np.ndarray, np.ndarray, np.ndarray | None]
+def __getattr__(name: str) -> object:
+    if name in ("Loaded", "load_trajectory"):
+        from stlctl import trajio
 
-
-def load_trajectory(path: Path | str, mission: Mission | None = None) -> Loaded:
-    """Read a trajectory file -> ``(mission, t (N,), states (N,2|3), controls (N-1,2) | None)``.
-
-    Accepts ``trajectory.json`` (``format: "stlctl.trajectory/1"``, mission embedded unless
-    ``mission`` is given, which overrides it), a JSON list of rows (``{"t", "x", "y"[,
-    "theta"]}`` dicts or ``[t, x, y(, theta)]`` lists) or a CSV with a ``t,x,y[,theta]``
-    header (any column order, extra columns ignored with a warning); those two need
-    ``mission``.  Every malformed file raises :class:`TrajectoryError` naming the file, the
-    row/key/column and what was expected.
-    """
-    path = Path(path)
-    name = str(path)
-    text = _read_text(path)
-    if not text.strip():
-        raise TrajectoryError(f"{name}: the file is empty; expected a trajectory (JSON or CSV)")
-    suffix = path.suffix.lower()
-    is_json = suffix == ".json" or (suffix != ".csv" and text.lstrip()[:1] in ("{", "["))
-    if not is_json:
-        t, states = _read_csv(text, name)
-        return _need_mission(mission, name, "a CSV file"), t, states, None
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise TrajectoryError(f"{name}:{exc.lineno}:{exc.colno}: invalid JSON: {exc.msg}") from None
-    if isinstance(data, list):
-        t, states = _read_rows(data, name)
-        return _need_mission(mission, name, "a JSON list of rows"), t, states, None
-    if isinstance(data, dict):
-        return _read_trajectory_object(data, name, mission)
-    raise TrajectoryError(
-        f"{name}: expected a JSON object (stlctl.trajectory/1) or a list of rows, got {_what(data)}"
-    )
-
-
-MAX_FILE_BYTES = 1 << 30
-"""Largest trajectory file ``check`` reads (1 GiB): ``/dev/zero`` must not eat the memory."""
-
-
-def _read_text(path: Path) -> str:
-    name = str(path)
-    try:
-        with path.open("rb") as fh:
-            mode = os.fstat(fh.fileno()).st_mode
-            if stat.S_ISCHR(mode) or stat.S_ISBLK(mode):
-                raise TrajectoryError(f"{name}: is a device; expected a trajectory file")
-            raw = fh.read(MAX_FILE_BYTES + 1)
-        if len(raw) > MAX_FILE_BYTES:
-            raise TrajectoryError(
-                f"{name}: larger than {MAX_FILE_BYTES >> 20} MiB; expected a trajectory file"
-            )
-    except FileNotFoundError:
-        raise TrajectoryError(f"{name}: no such file; expected a trajectory file") from None
-    except IsADirectoryError:
-        raise TrajectoryError(f"{name}: is a directory; expected a trajectory file") from None
-    except OSError as exc:
-        raise TrajectoryError(f"{name}: cannot be read ({exc.strerror or exc})") from None
-    try:
-        return raw.decode("utf-8-sig")
-    except UnicodeDecodeError as exc:
-        raise TrajectoryError(f"{name}: not UTF-8 text (bad byte at offset {exc.start})") from None
-
-
-def _need_mission(mission: Mission | None, name: str, what: str) -> Mission:
-    if mission is None:
-        raise TrajectoryError(
-            f"{name}: {what} carries no mission; --mission M.yaml is needed to judge it"
-        )
-    return mission
-
-
-def _what(v: Any) -> str:
-    if v is None:
-        return "null"
-    if isinstance(v, bool):
-        return f"a boolean ({str(v).lower()})"
-    if isinstance(v, str):
-        return f"a string ({v[:20]!r})"
-    if isinstance(v, list):
-        return f"a list of {len(v)}"
-    if isinstance(v, dict):
-        return "an object"
-    return f"{type(v).__name__} {v!r}"
-
-
-def _num(v: Any, where: str) -> float:
-    if isinstance(v, bool) or not isinstance(v, int | float):
-        raise TrajectoryError(f"{where}: expected a number, got {_what(v)}")
-    x = float(v)
-    if not math.isfinite(x):
-        raise TrajectoryError(f"{where}: expected a finite number, got {v}")
-    return x
-
-
-def _matrix(v: Any, name: str, key: str, widths: Sequence[int], rows: int | None) -> np.ndarray:
-    """``data[key]``: a list of equal-length numeric rows (length one of ``widths``)."""
-    where = f"{name} at '{key}'"
-    if not isinstance(v, list):
-        raise TrajectoryError(f"{where}: expected a list of rows, got {_what(v)}")
-    if rows is not None and len(v) != rows:
-        raise TrajectoryError(f"{where}: expected {rows} rows, got {len(v)}")
-    out: list[list[float]] = []
-    width: int | None = None
-    want = " or ".join(map(str, widths))
-    for i, row in enumerate(v):
-        if not isinstance(row, list):
-            raise TrajectoryError(
-                f"{name} at '{key}[{i}]': expected a list of {want} numbers, got {_what(row)}"
-            )
-        if width is None:
-            if len(row) not in widths:
-                raise TrajectoryError(
-                    f"{name} at '{key}[{i}]': expected {want} numbers, got {len(row)}"
-                )
-            width = len(row)
-        elif len(row) != width:
-            raise TrajectoryError(
-                f"{name} at '{key}[{i}]': expected {width} numbers like the rows before, "
-                f"got {len(row)}"
-            )
-        out.append([_num(x, f"{name} at '{key}[{i}][{j}]'") for j, x in enumerate(row)])
-    return np.asarray(out, dtype=float).reshape(len(out), width or widths[0])
-
-
-def _read_trajectory_object(data: dict[str, Any], name: str, mission: Mission | None) -> Loaded:
-    fmt = data.get("format")
-    if "format" not in data:
-        raise TrajectoryError(f"{name}: missing key 'format'; expected '{FORMAT}'")
-    if fmt != FORMAT:
-        raise TrajectoryError(f"{name} at 'format': unsupported {_what(fmt)}; expected '{FORMAT}'")
-    for key in ("tau", "t", "states"):
-        if key not in data:
-            raise TrajectoryError(f"{name}: missing key '{key}'")
-    tau = _num(data["tau"], f"{name} at 'tau'")
-    if tau <= 0:
-        raise TrajectoryError(f"{name} at 'tau': expected a positive number, got {tau:g}")
-    tv = data["t"]
-    if not isinstance(tv, list) or not tv:
-        raise TrajectoryError(
-            f"{name} at 't': expected a non-empty list of numbers, got {_what(tv)}"
-        )
-    t = np.asarray([_num(x, f"{name} at 't[{i}]'") for i, x in enumerate(tv)])
-    n = len(t)
-    states = _matrix(data["states"], name, "states", (2, 3), n)
-    controls = None
-    if data.get("controls") is not None:
-        controls = _matrix(data["controls"], name, "controls", (2,), n - 1)
-    dt = sample_period(t, label=lambda i: f"{name} at 't[{i}]'")
-    if dt is not None and abs(dt - tau) > UNIFORM_RTOL * tau:
-        raise TrajectoryError(f"{name} at 'tau': {tau:g} does not match the period of 't' ({dt:g})")
-    if mission is None:
-        if data.get("mission") is None:
-            raise TrajectoryError(
-                f"{name}: no embedded 'mission'; --mission M.yaml is needed to judge it"
-            )
-        mission = _embedded_mission(data["mission"], name)
-    return mission, t, states, controls
-
-
-def _embedded_mission(data: Any, name: str) -> Mission:
-    where = f"{name} (embedded 'mission')"
-    if not isinstance(data, dict):
-        raise TrajectoryError(f"{name} at 'mission': expected a mission object, got {_what(data)}")
-    from stlctl.mission import load_mission
-
-    try:
-        return load_mission(data, source=where)
-    except MissionError as exc:
-        raise exc.located(where) from None
-
-
-def _read_rows(rows: list[Any], name: str) -> tuple[np.ndarray, np.ndarray]:
-    if not rows:
-        raise TrajectoryError(f"{name}: the list of rows is empty; expected t, x, y[, theta] rows")
-    width: int | None = None
-    out: list[list[float]] = []
-    extra: set[str] = set()
-    for i, row in enumerate(rows):
-        where = f"{name} at row {i}"
-        if isinstance(row, dict):
-            missing = [c for c in COLUMNS[:3] if c not in row]
-            if missing:
-                raise TrajectoryError(
-                    f"{where}: missing key '{missing[0]}' (expected t, x, y[, theta])"
-                )
-            cols = [c for c in COLUMNS if c in row]
-            extra |= set(row) - set(COLUMNS)
-            vals = [_num(row[c], f"{where}, key '{c}'") for c in cols]
-        elif isinstance(row, list):
-            if len(row) not in (3, 4):
-                raise TrajectoryError(
-                    f"{where}: expected [t, x, y] or [t, x, y, theta], got {len(row)} values"
-                )
-            vals = [_num(x, f"{where}, {COLUMNS[j]}") for j, x in enumerate(row)]
-        else:
-            raise TrajectoryError(f"{where}: expected an object or a list, got {_what(row)}")
-        if width is None:
-            width = len(vals)
-        elif len(vals) != width:
-            raise TrajectoryError(
-                f"{where}: has {len(vals)} values but the rows before have {width} "
-                "(theta given in some rows only?)"
-            )
-        out.append(vals)
-    if extra:
-        warnings.warn(
-            f"{name}: ignoring unknown keys " + ", ".join(f"'{k}'" for k in sorted(extra)),
-            StlctlWarning,
-            stacklevel=3,
-        )
-    arr = np.asarray(out, dtype=float)
-    t = arr[:, 0]
-    sample_period(t, label=lambda i: f"{name} at row {i}")
-    return t, arr[:, 1:]
-
-
-def _read_csv(text: str, name: str) -> tuple[np.ndarray, np.ndarray]:
-    reader = csv.reader(io.StringIO(text))
-    header: list[str] | None = None
-    header_line = 0
-    records: list[tuple[int, list[str]]] = []
-    try:
-        for fields in reader:
-            line = reader.line_num
-            if not fields or all(not f.strip() for f in fields):
-                continue
-            if fields[0].lstrip().startswith("#"):
-                continue
-            if header is None:
-                header, header_line = [f.strip().lower() for f in fields], line
-            else:
-                records.append((line, fields))
-    except csv.Error as exc:
-        raise TrajectoryError(f"{name}:{reader.line_num}: malformed CSV: {exc}") from None
-    if header is None:  # only blank fields and comments
-        raise TrajectoryError(
-            f"{name}: no header row; expected a CSV with a header t, x, y[, theta] and data rows"
-        )
-    if any(_is_number(h) for h in header):
-        raise TrajectoryError(
-            f"{name}:{header_line}: expected a header row naming the columns t, x, y[, theta], "
-            f"got numbers"
-        )
-    index: dict[str, int] = {}
-    for j, h in enumerate(header):
-        if h in index:
-            raise TrajectoryError(f"{name}:{header_line}: column '{h}' appears twice")
-        index[h] = j
-    missing = [c for c in COLUMNS[:3] if c not in index]
-    if missing:
-        raise TrajectoryError(
-            f"{name}:{header_line}: missing column '{missing[0]}' (header: {','.join(header)}; "
-            "expected t, x, y[, theta])"
-        )
-    extra = [h for h in header if h not in COLUMNS]
-    if extra:
-        warnings.warn(
-            f"{name}: ignoring extra columns " + ", ".join(f"'{h}'" for h in extra),
-            StlctlWarning,
-            stacklevel=3,
-        )
-    cols = [c for c in COLUMNS if c in index]
-    if not records:
-        raise TrajectoryError(f"{name}: no data rows after the header")
-    data = np.empty((len(records), len(cols)))
-    for r, (line, fields) in enumerate(records):
-        if len(fields) != len(header):
-            raise TrajectoryError(
-                f"{name}:{line}: expected {len(header)} fields like the header, got {len(fields)}"
-            )
-        for c, col in enumerate(cols):
-            raw = fields[index[col]].strip()
-            try:
-                x = float(raw)
-            except ValueError:
-                raise TrajectoryError(
-                    f"{name}:{line}, column '{col}': expected a number, got {raw!r}"
-                ) from None
-            if not math.isfinite(x):
-                raise TrajectoryError(
-                    f"{name}:{line}, column '{col}': expected a finite number, got {raw!r}"
-                )
-            data[r, c] = x
-    lines = [line for line, _ in records]
-    t = data[:, 0]
-    sample_period(t, label=lambda i: f"{name}:{lines[i]}")
-    return t, data[:, 1:]
-
-
-def _is_number(s: str) -> bool:
-    try:
-        float(s)
-    except ValueError:
-        return False
-    return True
+        return getattr(trajio, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 __all__ = [
@@ -701,7 +403,7 @@ __all__ = [
     "CheckResult",
     "check_trajectory",
     "dynamics_residual",
-    "load_trajectory",
+    "load_trajectory",  # noqa: F822 - re-exported from stlctl.trajio by __getattr__
     "sample_period",
     "top_level_subtasks",
 ]
