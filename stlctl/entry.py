@@ -1,4 +1,5 @@
-"""The console-script entry point: Ctrl-C is exit 130 even while the commands import."""
+"""The console-script entry point: Ctrl-C is exit 130 even while the commands import; a bug
+anywhere (outside a command body too) is exit 3 with a short message."""
 
 from __future__ import annotations
 
@@ -16,3 +17,10 @@ def main() -> None:
         app()
     except KeyboardInterrupt:  # outside a command body (a body turns it into exit 130 itself)
         sys.exit(130)
+    except Exception as exc:  # a bug outside a command body (a body turns it into exit 3)
+        if os.environ.get("STLCTL_DEBUG"):
+            raise
+        from stlctl.cli.app import EXIT_INTERNAL, internal_error
+
+        internal_error(exc)
+        sys.exit(EXIT_INTERNAL)

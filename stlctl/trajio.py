@@ -176,7 +176,8 @@ def _timed(
     notes = [
         f"timestamps are not uniform (steps {steps.min():.6g} to {steps.max():.6g} s): "
         f"resampled onto the mission's tau = {tau:g} s ({len(t)} -> {len(grid)} samples, "
-        "linear interpolation of x, y and of the unwrapped theta)"
+        "linear interpolation of x, y"
+        + (" and of the unwrapped theta)" if states.shape[1] == 3 else ")")
     ]
     if grid[-1] < t[-1] - 1e-9:
         notes.append(f"the last {t[-1] - grid[-1]:.6g} s (after t = {grid[-1]:g}) were dropped")

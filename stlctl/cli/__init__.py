@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import sys
-
 from stlctl.cli.app import app
 
 # each module registers its commands on `app`; missing ones are added as they are built
@@ -16,11 +14,10 @@ for _mod in ("mission_cmds", "check_cmd", "decompose_cmd", "solve_cmd", "batch_c
 
 
 def main() -> None:
-    """Console-script entry point."""
-    try:
-        app()
-    except KeyboardInterrupt:  # pragma: no cover - Ctrl-C outside a command body
-        sys.exit(130)
+    """Console-script entry point (the same as :func:`stlctl.entry.main`)."""
+    from stlctl.entry import main as entry_main
+
+    entry_main()
 
 
 __all__ = ["app", "main"]

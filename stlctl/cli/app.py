@@ -2,8 +2,10 @@
 
 Commands live one module per command group and register themselves on :data:`app`.  Every
 command body runs inside :func:`guarded`: a :class:`~stlctl.errors.StlctlError` becomes one
-message on stderr and exit code 2, Ctrl-C becomes exit code 130, and warnings are printed as
-``warning: ...`` lines — never a traceback for bad input.
+message on stderr and exit code 2, Ctrl-C becomes exit code 130, any other exception (a bug)
+exit code 3, and warnings are printed as ``warning: ...`` lines — never a traceback unless
+``STLCTL_DEBUG=1``.  Nothing heavy is imported here (``stlctl --help`` stays fast): the rich
+consoles are made on first use.
 """
 
 from __future__ import annotations
@@ -12,13 +14,15 @@ import functools
 import os
 import warnings
 from collections.abc import Callable
-from typing import Any, TypeVar
+from typing import TYPE_CHECKING, Annotated, Any, TypeVar
 
 import click
 import typer
-from rich.console import Console
 
 from stlctl.errors import FragmentError, StlctlError, StlctlWarning
+
+if TYPE_CHECKING:  # pragma: no cover - typing only
+    from rich.console import Console
 
 app = typer.Typer(
     name="stlctl",
@@ -28,10 +32,60 @@ app = typer.Typer(
     pretty_exceptions_enable=False,
 )
 
-stdout = Console(highlight=False, soft_wrap=True)
-stderr = Console(stderr=True, highlight=False, soft_wrap=True)
 
-EXIT_OK, EXIT_FAIL, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
+class _LazyConsole:
+    """A rich ``Console`` made on first use (importing rich costs ~40 ms of ``--help``)."""
+
+    def __init__(self, **kw: Any) -> None:
+        self._kw = kw
+        self._console: Console | None = None
+
+    @property
+    def real(self) -> Console:
+        if self._console is None:
+            from rich.console import Console
+
+            self._console = Console(**self._kw)
+        return self._console
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self.real, name)
+
+
+stdout: Console = _LazyConsole(highlight=False, soft_wrap=True)  # type: ignore[assignment]
+stderr: Console = _LazyConsole(stderr=True, highlight=False, soft_wrap=True)  # type: ignore[assignment]
+
+EXIT_OK, EXIT_FAIL, EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
+INTERNAL_HINT = (
+    "this is a bug in stlctl: please report it with the command and the input; "
+    "STLCTL_DEBUG=1 shows the traceback"
+)
+
+
+def _version(value: bool) -> None:
+    if value:
+        from stlctl import __version__
+
+        typer.echo(f"stlctl {__version__}")
+        raise typer.Exit(EXIT_OK)
+
+
+@app.callback()
+def _main(
+    version: Annotated[
+        bool,
+        typer.Option(
+            "--version", callback=_version, is_eager=True, help="Print the version and exit."
+        ),
+    ] = False,
+) -> None:
+    """Plan and control a unicycle robot under Signal Temporal Logic tasks."""
+
+
+def internal_error(exc: BaseException) -> None:
+    """The message of an unexpected exception (a bug): one line and the hint, no traceback."""
+    error(f"internal error: {type(exc).__name__}: {exc}\n{INTERNAL_HINT}")
+
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -60,7 +114,7 @@ def fragment_check(mission: Any, file: Any) -> list[Any]:
 def guarded(fn: F) -> F:
     """Run a command body with named errors -> exit 2 and Ctrl-C -> exit 130.
 
-    Anything else is a bug in stlctl: one ``internal error`` line and exit 1, no traceback
+    Anything else is a bug in stlctl: one ``internal error`` line and exit 3, no traceback
     (``STLCTL_DEBUG=1`` re-raises it to show the traceback).
     """
 
@@ -85,11 +139,8 @@ def guarded(fn: F) -> F:
             except Exception as exc:
                 if os.environ.get("STLCTL_DEBUG"):
                     raise
-                error(
-                    f"internal error: {type(exc).__name__}: {exc}\n"
-                    "this is a bug in stlctl; set STLCTL_DEBUG=1 to see the traceback"
-                )
-                raise typer.Exit(EXIT_FAIL) from None
+                internal_error(exc)
+                raise typer.Exit(EXIT_INTERNAL) from None
             finally:
                 warnings.showwarning = old
 

@@ -18,7 +18,8 @@ import typer
 from rich.table import Table
 from rich.text import Text
 
-from stlctl.cli.app import EXIT_FAIL, EXIT_OK, app, guarded, stderr, stdout
+from stlctl.cli.app import EXIT_FAIL, EXIT_INTERNAL, EXIT_OK, app, guarded, stderr, stdout
+from stlctl.cli.common import Sets, TimeLimit, override_runs, parse_overrides
 from stlctl.errors import Status
 
 if TYPE_CHECKING:  # pragma: no cover - typing only
@@ -186,10 +187,8 @@ def batch_cmd(
         bool,
         typer.Option("--resume", help="Skip runs whose folder holds a verified solved result."),
     ] = False,
-    time_limit: Annotated[
-        float | None,
-        typer.Option("--time-limit", min=0.0, help="Wall-clock limit per run in seconds."),
-    ] = None,
+    time_limit: TimeLimit = None,
+    sets: Sets = None,
     plots: Annotated[
         bool, typer.Option("--plots/--no-plots", help="Draw the PNG figures (default: off).")
     ] = False,
@@ -222,7 +221,7 @@ def batch_cmd(
     files = find_missions(paths, exclude=out)
     if junit is not None and junit.is_dir():
         raise BatchError(f"--junit: {junit} is a folder; expected a file name")
-    runs = plan_runs(files, seed_list, out)
+    runs = override_runs(plan_runs(files, seed_list, out), parse_overrides(sets))
     shown: set[str] = set()
     for run in runs:
         for w in run.warnings:
@@ -270,4 +269,6 @@ def batch_cmd(
         stdout.print_json(json.dumps(obj, allow_nan=False))
     if show:
         _summary(batch, outcomes, engine_label, out, details=live_mode)
+    if any(o.reason == "crash" for o in outcomes):  # a bug in a run: scripts tell it apart
+        raise typer.Exit(EXIT_INTERNAL)
     raise typer.Exit(EXIT_OK if exit_code(outcomes) == 0 else EXIT_FAIL)

@@ -1,7 +1,13 @@
-"""``stlctl check TRAJ [--mission M.yaml] [--json]`` (DESIGN §5): judge a trajectory file.
+"""``stlctl check TRAJ [--mission M.yaml] [--columns ...] [--plot PNG] [--json]`` (DESIGN §5).
 
 Exit 0 when the trajectory satisfies the mission (robustness >= 0, no collision, inside the
-workspace, and inputs/dynamics/start where given), 1 when it does not, 2 for bad input.
+workspace, inputs/dynamics/start where given, and no step faster than v_max for a file of
+positions only), 1 when it does not, 2 for bad input.  ``TRAJ`` may be ``-`` (stdin).
+
+Each violated sub-task is told with the time it *fails at*: the end of the shortest prefix of
+the trajectory that already makes it false whatever follows (:mod:`stlctl.stl.prefix`), e.g.
+the first sample inside an avoided region for ``G !c``, the end of the window for an ``F``
+never met.
 """
 
 from __future__ import annotations
@@ -13,12 +19,9 @@ from pathlib import Path
 from typing import Annotated, Any
 
 import typer
-from rich.markup import escape
-from rich.table import Table
-from rich.text import Text
 
 from stlctl.cli.app import EXIT_FAIL, EXIT_OK, app, guarded, stdout
-from stlctl.errors import StlctlWarning
+from stlctl.errors import StlctlWarning, TrajectoryError
 
 _SHOW = 5  # how many collisions / violations are listed by name
 
@@ -39,21 +42,32 @@ def _listing(items: list[dict[str, Any]], fmt: Any) -> str:
     return shown + more
 
 
-def _print_table(result: Any, source: str) -> None:
+def _at(t: float | None) -> str:
+    return "" if t is None else f"t = {t:g} s"
+
+
+def _print_table(result: Any, source: str, extra: dict[str, Any]) -> None:
+    from rich.markup import escape
+    from rich.table import Table
+    from rich.text import Text
+
     from stlctl.check import BOUND_TOL, DYNAMICS_TOL, START_TOL
 
+    fails = extra["fails_at"]
     table = Table(title=Text(f"check {source}"), title_justify="left")
     table.add_column("sub-task", overflow="fold")
     table.add_column("robustness", justify="right")
     table.add_column("verdict")
-    for spec, rho in result.subtasks:
-        table.add_row(Text(spec), _fmt_rho(rho), _verdict(rho >= 0))
+    table.add_column("fails at", justify="right")
+    for (spec, rho), at in zip(result.subtasks, fails, strict=True):
+        table.add_row(Text(spec), _fmt_rho(rho), _verdict(rho >= 0), _at(at))
     if len(result.subtasks) > 1:
         table.add_section()
         table.add_row(
             "[bold]whole spec (t = 0)[/bold]",
             _fmt_rho(result.robustness),
             _verdict(result.robustness >= 0),
+            _at(extra["spec_fails_at"]),
         )
     stdout.print(table)
     stdout.print(
@@ -77,6 +91,17 @@ def _print_table(result: Any, source: str) -> None:
         stdout.print("workspace: [green]inside[/green]")
     if result.dynamics_error is None and result.start_error is None:
         stdout.print("inputs and dynamics: not checked (no controls given)")
+        fast = extra["fast_steps"]
+        if fast:
+            listed = _listing(
+                fast, lambda c: f"step {c['step']} (t = {c['t']:g}) at {c['speed']:.4g} m/s"
+            )
+            stdout.print(
+                f"[bold red]speed:[/bold red] faster than v_max = {fast[0]['v_max']:g} m/s at "
+                + escape(listed)
+            )
+        else:
+            stdout.print("speed (from positions): [green]within v_max[/green]")
     else:
         if result.bound_violations:
             listed = _listing(
@@ -97,39 +122,120 @@ def _print_table(result: Any, source: str) -> None:
             ok = result.start_error <= START_TOL
             tag = "[green]matches[/green]" if ok else "[bold red]differs[/bold red]"
             stdout.print(f"start: {tag} (error {result.start_error:.3g})")
-    if result.satisfied:
+    if extra["satisfied"]:
         stdout.print("[bold green]satisfied[/bold green]")
     else:
-        stdout.print("[bold red]NOT satisfied:[/bold red] " + escape("; ".join(result.reasons)))
+        stdout.print("[bold red]NOT satisfied:[/bold red] " + escape("; ".join(extra["reasons"])))
+
+
+def failure_times(traj: Any, result: Any) -> tuple[list[float | None], float | None]:
+    """When each top-level sub-task (and the whole spec) fails, in seconds (``None``: it
+    holds); see :func:`stlctl.stl.prefix.failure_sample`."""
+    from stlctl.check import _monitored_formula, top_level_subtasks
+    from stlctl.stl.prefix import failure_sample
+    from stlctl.stl.robustness import atom_signals_from_regions
+
+    dt, n = result.tau, result.n_samples
+    formula = _monitored_formula(traj.mission, dt)
+    atom = atom_signals_from_regions(traj.mission.regions, traj.states[:, :2])
+    subs = top_level_subtasks(formula) if len(result.subtasks) > 1 else (formula,)
+    times: list[float | None] = []
+    for sub, (_, rho) in zip(subs, result.subtasks, strict=True):
+        k = failure_sample(sub, atom, n, dt) if rho < 0 else None
+        times.append(None if k is None else round(k * dt, 12))
+    failed = [t for t in times if t is not None]
+    return times, (min(failed) if failed and result.robustness < 0 else None)
+
+
+def _heading_along_path(states: Any) -> Any:
+    """``(N, 3)`` states for drawing: a missing heading is taken along the path."""
+    import numpy as np
+
+    if states.shape[1] == 3:
+        return states
+    d = np.diff(states, axis=0)
+    th = np.arctan2(d[:, 1], d[:, 0]) if len(d) else np.zeros(0)
+    th = np.concatenate([th, th[-1:] if len(th) else [0.0]])
+    return np.column_stack([states, th])
 
 
 @app.command()
 @guarded
 def check(
     traj: Annotated[
-        Path, typer.Argument(help="trajectory.json, or a CSV / JSON list of t,x,y[,theta] rows")
+        Path,
+        typer.Argument(
+            help="trajectory.json, or a CSV / JSON list of t,x,y[,theta] rows ('-': stdin)"
+        ),
     ],
     mission: Annotated[
         Path | None,
         typer.Option("--mission", "-m", help="mission YAML (overrides the embedded mission)"),
     ] = None,
+    columns: Annotated[
+        str | None,
+        typer.Option(
+            "--columns",
+            metavar="t=COL,x=COL,y=COL[,theta=COL]",
+            help="the file's names of the columns (CSV) or keys (JSON rows), e.g. "
+            "t=time,x=px,y=py,theta=yaw",
+        ),
+    ] = None,
+    plot: Annotated[
+        Path | None,
+        typer.Option("--plot", metavar="PNG", help="draw the trajectory over the map here"),
+    ] = None,
     as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
 ) -> None:
-    """Judge a trajectory: robustness per sub-task, collisions, workspace, bounds, dynamics."""
-    from stlctl.check import check_trajectory, load_trajectory
+    """Judge a trajectory: robustness per sub-task and when it fails, collisions, workspace,
+    bounds, dynamics, speed."""
+    from stlctl.check import check_trajectory
+    from stlctl.trajio import fast_steps, parse_columns, read_trajectory
 
+    if mission is not None and str(mission) == "-" and str(traj) == "-":
+        raise TrajectoryError("only one of the trajectory and --mission can be read from stdin")
+    cols = parse_columns(columns) if columns is not None else None
     m = None
     if mission is not None:
-        from stlctl.mission import load_mission_file
+        from stlctl.cli.common import load_mission_arg
 
-        m = load_mission_file(mission)
-    loaded, t, states, controls = load_trajectory(traj, m)
-    result = check_trajectory(loaded, t, states, controls)
-    for note in result.notes:
-        warnings.warn(f"{traj}: {note}", StlctlWarning, stacklevel=2)
+        m = load_mission_arg(mission)
+    tr = read_trajectory(traj, m, columns=cols)
+    result = check_trajectory(*tr.loaded())
+    fast = fast_steps(tr.mission, tr.raw_t, tr.raw_xy) if tr.controls is None else []
+    times, spec_at = failure_times(tr, result)
+    reasons = list(result.reasons)
+    if fast:
+        reasons.append(f"{len(fast)} step(s) faster than v_max = {fast[0]['v_max']:g} m/s")
+    satisfied = result.satisfied and not fast
+    for note in (*tr.notes, *result.notes):
+        warnings.warn(f"{tr.name}: {note}", StlctlWarning, stacklevel=2)
+    if plot is not None:
+        from stlctl.plot import plot_trajectory
+
+        try:
+            plot_trajectory(tr.mission, tr.t, _heading_along_path(tr.states), plot)
+        except OSError as exc:
+            raise TrajectoryError(f"--plot {plot}: cannot write ({exc.strerror or exc})") from None
+    extra = {
+        "satisfied": satisfied,
+        "reasons": reasons,
+        "fails_at": times,
+        "spec_fails_at": spec_at,
+        "fast_steps": fast,
+    }
     if as_json:
-        out = {"file": str(traj), "mission": loaded.name, **result.to_dict()}
+        d = result.to_dict()
+        for sub, at in zip(d["subtasks"], times, strict=True):
+            sub["fails_at"] = at
+        d.update(satisfied=satisfied, reasons=reasons, fails_at=spec_at, fast_steps=fast)
+        d["notes"] = [*tr.notes, *d["notes"]]
+        out = {"file": tr.name, "mission": tr.mission.name, **d}
+        if plot is not None:
+            out["plot"] = str(plot)
         typer.echo(json.dumps(out, allow_nan=False))
     else:
-        _print_table(result, str(traj))
-    raise typer.Exit(EXIT_OK if result.satisfied else EXIT_FAIL)
+        _print_table(result, tr.name, extra)
+        if plot is not None:
+            stdout.print(f"plot: {plot}", markup=False, highlight=False)
+    raise typer.Exit(EXIT_OK if satisfied else EXIT_FAIL)

@@ -7,22 +7,24 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
-from rich.table import Table
 
 from stlctl.cli.app import app, fragment_check, guarded, stdout
+from stlctl.cli.common import Sets, load_mission_arg, parse_overrides
 
 
 @app.command("decompose")
 @guarded
 def decompose_cmd(
-    mission_file: Annotated[Path, typer.Argument(help="Mission YAML file.")],
+    mission_file: Annotated[Path, typer.Argument(help="Mission YAML file ('-': stdin).")],
     as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
+    sets: Sets = None,
 ) -> None:
     """Decompose the mission's STL task along time into local tasks (paper §3.1)."""
-    from stlctl.decompose import decompose
-    from stlctl.mission import load_mission_file
+    from rich.table import Table
 
-    mission = load_mission_file(mission_file)
+    from stlctl.decompose import decompose
+
+    mission = load_mission_arg(mission_file, parse_overrides(sets))
     d = decompose(fragment_check(mission, mission_file))
     if as_json:
         out = {"mission": mission.name, "spec": str(mission.formula), **d.to_dict()}

@@ -4,15 +4,16 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
-from rich.text import Text
 
 from stlctl.cli.app import app, guarded, stdout
-from stlctl.geometry import Shape
-from stlctl.mission import Mission, load_mission_file, mission_schema, mission_to_dict
-from stlctl.stl.ast import fmt_time
+from stlctl.cli.common import Sets, load_mission_arg, parse_overrides
+
+if TYPE_CHECKING:  # pragma: no cover - the imports below are made on use (fast --help)
+    from stlctl.geometry import Shape
+    from stlctl.mission import Mission
 
 
 def _num(x: float) -> str:
@@ -32,6 +33,8 @@ def _shape_text(s: Shape) -> str:
 
 def summary(m: Mission) -> dict[str, Any]:
     """The facts ``validate`` shows, as one JSON-friendly object."""
+    from stlctl.mission import mission_to_dict
+
     return {
         "valid": True,
         "file": m.source,
@@ -48,6 +51,10 @@ def summary(m: Mission) -> dict[str, Any]:
 
 
 def _print_summary(m: Mission) -> None:
+    from rich.text import Text
+
+    from stlctl.stl.ast import fmt_time
+
     r = m.robot
     rows = [
         ("workspace", _shape_text(m.workspace)),
@@ -74,13 +81,16 @@ def _print_summary(m: Mission) -> None:
 @app.command()
 @guarded
 def validate(
-    mission: Annotated[Path, typer.Argument(help="Mission YAML file.", show_default=False)],
+    mission: Annotated[
+        Path, typer.Argument(help="Mission YAML file ('-': stdin).", show_default=False)
+    ],
     as_json: Annotated[
         bool, typer.Option("--json", help="Print one JSON object (with the normalised mission).")
     ] = False,
+    sets: Sets = None,
 ) -> None:
     """Check a mission file and show a short summary (exit 2 when it is not valid)."""
-    m = load_mission_file(mission)
+    m = load_mission_arg(mission, parse_overrides(sets))
     if as_json:
         typer.echo(json.dumps(summary(m), indent=2))
     else:
@@ -91,4 +101,6 @@ def validate(
 @guarded
 def schema() -> None:
     """Print the JSON Schema (draft 2020-12) of mission files on stdout."""
+    from stlctl.mission import mission_schema
+
     typer.echo(json.dumps(mission_schema(), indent=2, ensure_ascii=False))

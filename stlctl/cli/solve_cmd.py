@@ -11,19 +11,14 @@ import typer
 from rich.markup import escape
 
 from stlctl.cli.app import EXIT_FAIL, EXIT_OK, app, fragment_check, guarded, stderr, stdout
-from stlctl.pipeline import STAGES
-
-
-def _stage(value: str | None) -> str | None:
-    if value is not None and value not in STAGES:
-        raise typer.BadParameter(f"expected one of {', '.join(STAGES)}")
-    return value
+from stlctl.cli.common import STAGES, Sets, TimeLimit, load_mission_arg, parse_overrides
+from stlctl.cli.common import stage_option as _stage
 
 
 @app.command("solve")
 @guarded
 def solve_cmd(
-    mission_file: Annotated[Path, typer.Argument(help="Mission YAML file.")],
+    mission_file: Annotated[Path, typer.Argument(help="Mission YAML file ('-': stdin).")],
     out: Annotated[
         Path | None, typer.Option("-o", "--out", help="Output folder (default out/<name>).")
     ] = None,
@@ -31,10 +26,8 @@ def solve_cmd(
         int | None,
         typer.Option("--seed", min=0, help="Random seed (default: planner.seed, else 0)."),
     ] = None,
-    time_limit: Annotated[
-        float | None,
-        typer.Option("--time-limit", min=0.0, help="Wall-clock limit in seconds."),
-    ] = None,
+    time_limit: TimeLimit = None,
+    sets: Sets = None,
     stop_after: Annotated[
         str | None,
         typer.Option(
@@ -54,11 +47,10 @@ def solve_cmd(
 ) -> None:
     """Plan, optimise and verify a trajectory for a mission (paper §3, DESIGN §3)."""
     from stlctl.errors import Reason, Status, StlctlError
-    from stlctl.mission import load_mission_file
     from stlctl.outputs import check_out_dir, write_result
     from stlctl.pipeline import Result, solve
 
-    mission = load_mission_file(mission_file)
+    mission = load_mission_arg(mission_file, parse_overrides(sets))
     if stop_after != "parse":
         fragment_check(mission, mission_file)
     out_dir = out if out is not None else Path("out") / mission.name

@@ -1,0 +1,96 @@
+"""When a violated formula fails: the shortest prefix of the signal that already decides it.
+
+**Definition.**  For a formula ``φ`` with robustness ``ρ(φ, 0) < 0`` on a signal of ``n``
+samples, its *failure sample* is the smallest ``T`` such that every signal agreeing with this
+one on samples ``0..T`` (and of the same length ``n``, windows cut at its end as in
+:mod:`stlctl.stl.robustness`) also has ``ρ(φ, 0) < 0``: the moment a monitor watching the
+trajectory live could say "violated".  ``F[0,10] p`` never reached fails at the end of its
+window (sample ``10/tau``); ``G[0,10] !c`` fails at the first sample inside ``c``.
+
+**Computation.**  Robustness intervals: every atom is known on ``0..T`` and ``[-inf, +inf]``
+after; ``!`` swaps the bounds and every other operator (min, max, the sliding windows of
+``F``/``G``, until) is monotone, so the upper bound ``hi_T`` of ``ρ(φ, 0)`` is the same
+evaluation with the unknown samples at the extremes.  ``hi_T`` only falls as ``T`` grows and
+``hi_{n-1} = ρ``, so a bisection finds ``T`` in ``O(log n)`` evaluations.  An atom that occurs
+both plainly and negated gets its two occurrences' extremes independently, so ``hi_T`` may be
+above the exact bound and ``T`` later than the earliest possible (never earlier).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from stlctl.stl.ast import Always, And, Atom, Const, Eventually, Formula, Not, Or, Until
+from stlctl.stl.robustness import AtomFn, sliding_max, sliding_min, until_signal, window_steps
+
+
+def _bounds(
+    f: Formula, atom: AtomFn, n: int, tau: float, known: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """``(lo, hi)`` robustness signals of ``f`` when only samples ``0..known-1`` are known."""
+    cache: dict[str, tuple[np.ndarray, np.ndarray]] = {}
+
+    def ev(g: Formula) -> tuple[np.ndarray, np.ndarray]:
+        match g:
+            case Const(value=v):
+                c = np.full(n, np.inf if v else -np.inf)
+                return c, c
+            case Atom(name=name):
+                if name not in cache:
+                    sig = np.asarray(atom(name), dtype=float)
+                    lo, hi = sig.copy(), sig.copy()
+                    lo[known:], hi[known:] = -np.inf, np.inf
+                    cache[name] = (lo, hi)
+                return cache[name]
+            case Not(child=c):
+                lo, hi = ev(c)
+                return -hi, -lo
+            case And(children=cs):
+                pairs = [ev(c) for c in cs]
+                return (
+                    np.minimum.reduce([p[0] for p in pairs]),
+                    np.minimum.reduce([p[1] for p in pairs]),
+                )
+            case Or(children=cs):
+                pairs = [ev(c) for c in cs]
+                return (
+                    np.maximum.reduce([p[0] for p in pairs]),
+                    np.maximum.reduce([p[1] for p in pairs]),
+                )
+            case Eventually(interval=i, child=c):
+                lo, hi = ev(c)
+                w = window_steps(i, tau)
+                return sliding_max(lo, *w), sliding_max(hi, *w)
+            case Always(interval=i, child=c):
+                lo, hi = ev(c)
+                w = window_steps(i, tau)
+                return sliding_min(lo, *w), sliding_min(hi, *w)
+            case Until(interval=i, left=lhs, right=rhs):
+                (l1, h1), (l2, h2) = ev(lhs), ev(rhs)
+                w = window_steps(i, tau)
+                return until_signal(l1, l2, *w), until_signal(h1, h2, *w)
+        raise TypeError(f"not an STL node: {g!r}")
+
+    return ev(f)
+
+
+def upper_bound(f: Formula, atom: AtomFn, n: int, tau: float, known: int) -> float:
+    """The largest ``ρ(f, 0)`` any continuation of samples ``0..known-1`` could reach."""
+    return float(_bounds(f, atom, n, tau, known)[1][0])
+
+
+def failure_sample(f: Formula, atom: AtomFn, n: int, tau: float) -> int | None:
+    """The failure sample of ``f`` (module docstring), ``None`` when ``ρ(f, 0) >= 0``."""
+    if n < 1 or not upper_bound(f, atom, n, tau, n) < 0:
+        return None
+    lo, hi = 0, n - 1  # invariant: the prefix 0..hi decides it; 0..lo-1 does not
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if upper_bound(f, atom, n, tau, mid + 1) < 0:
+            hi = mid
+        else:
+            lo = mid + 1
+    return hi
+
+
+__all__ = ["failure_sample", "upper_bound"]
