@@ -1,13 +1,22 @@
 """stlctl: optimal planning and control under STL specifications (arXiv 2604.24107).
 
 ``stlctl.solve(mission, seed=...)`` runs the whole pipeline and returns a
-:class:`stlctl.pipeline.Result`; ``stlctl.load_mission_file(path)`` loads a mission.
-Heavy modules are imported on first use.
+:class:`stlctl.pipeline.Result`; ``stlctl.load_mission_file(path)`` loads a mission;
+``stlctl.save(result, folder)`` writes the files of ``stlctl solve`` and
+``stlctl.plot(result, folder)`` draws its figures (the figures module :mod:`stlctl.plot` is
+callable); ``stlctl.check_trajectory`` and
+``stlctl.load_trajectory`` judge and read trajectories.  Heavy modules are imported on first use.
 """
 
 from __future__ import annotations
 
-from typing import Any
+import sys
+import types
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:  # pragma: no cover - typing only
+    from stlctl.pipeline import Result
 
 __version__ = "0.1.0"
 
@@ -17,10 +26,69 @@ _LAZY = {
     "load_mission": ("stlctl.mission", "load_mission"),
     "load_mission_file": ("stlctl.mission", "load_mission_file"),
     "check_trajectory": ("stlctl.check", "check_trajectory"),
+    "load_trajectory": ("stlctl.trajio", "load_trajectory"),
+    "Status": ("stlctl.errors", "Status"),
+    "Reason": ("stlctl.errors", "Reason"),
+    "StlctlError": ("stlctl.errors", "StlctlError"),
 }
 
 
+def save(result: Result, folder: Path | str, *, plots: bool = False) -> Path:
+    """Write ``result`` as ``stlctl solve`` does (DESIGN §4) into ``folder``, whole or not at
+    all; figures only with ``plots`` (see :func:`plot`).  Returns the folder.
+
+    A thin wrapper over :func:`stlctl.outputs.write_result` (it refuses to replace a folder
+    stlctl did not write).
+    """
+    from stlctl.outputs import write_result
+
+    write_result(result, Path(folder), plots=plots)
+    return Path(folder)
+
+
+def plot_result(result: Result, folder: Path | str) -> list[Path]:
+    """Draw the figures of ``result`` (``plan.png``, ``controls.png``, ``trajectory.png``, those
+    it has data for) into ``folder`` (created if missing), beside whatever is there.  Returns
+    the files drawn.  The same drawings as ``stlctl solve`` (:mod:`stlctl.outputs`).
+
+    Also spelt ``stlctl.plot(result, folder)``: the module :mod:`stlctl.plot` is callable.
+    """
+    from stlctl import outputs
+
+    out = Path(folder)
+    out.mkdir(parents=True, exist_ok=True)
+    drawn: list[Path] = []
+    for name, content in outputs.files_for(result, plots=True).items():
+        if content is None:  # a figure to draw
+            outputs._draw(result, name, out / name)
+            drawn.append(out / name)
+    return drawn
+
+
+class _PlotModule(types.ModuleType):
+    """:mod:`stlctl.plot`, callable: ``stlctl.plot(result, folder)`` is :func:`plot_result`."""
+
+    def __call__(self, result: Result, folder: Path | str) -> list[Path]:
+        return plot_result(result, folder)
+
+
+class _Package(types.ModuleType):
+    """This package: the submodule ``plot`` becomes a :class:`_PlotModule` as it is imported."""
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        if name == "plot" and type(value) is types.ModuleType:
+            value.__class__ = _PlotModule
+        super().__setattr__(name, value)
+
+
+sys.modules[__name__].__class__ = _Package
+
+
 def __getattr__(name: str) -> Any:
+    if name == "plot":  # the submodule, imported on first use (the import makes it callable)
+        import importlib
+
+        return importlib.import_module("stlctl.plot")
     if name in _LAZY:
         import importlib
 
@@ -29,4 +97,23 @@ def __getattr__(name: str) -> Any:
     raise AttributeError(f"module 'stlctl' has no attribute {name!r}")
 
 
-__all__ = ["__version__", "check_trajectory", "load_mission", "load_mission_file", "solve"]
+def __dir__() -> list[str]:
+    """The public API (what ``from stlctl import *`` gives) and the module's own names."""
+    return sorted({*__all__, *(k for k in globals() if k.startswith("__"))})
+
+
+__all__ = [
+    "Reason",
+    "Result",
+    "Status",
+    "StlctlError",
+    "__version__",
+    "check_trajectory",
+    "load_mission",
+    "load_mission_file",
+    "load_trajectory",
+    "plot",
+    "plot_result",
+    "save",
+    "solve",
+]

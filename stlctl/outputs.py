@@ -76,6 +76,7 @@ def plan_dict(result: Result) -> dict[str, Any]:
 def files_for(result: Result, *, plots: bool = True) -> dict[str, str | bytes | None]:
     """File name -> contents (``None`` for a figure to draw) of one result."""
     from stlctl.mission import mission_to_dict
+    from stlctl.trajio import trajectory_csv
 
     files: dict[str, str | bytes | None] = {
         "mission.yaml": yaml.safe_dump(
@@ -94,6 +95,9 @@ def files_for(result: Result, *, plots: bool = True) -> dict[str, str | bytes | 
         rejected = result.status not in (Status.SOLVED, Status.STOPPED)
         name = "rejected-trajectory.json" if rejected else "trajectory.json"
         files[name] = _json(trajectory_dict(result), compact=True)
+        files[name.replace(".json", ".csv")] = trajectory_csv(
+            result.t, result.states, result.controls
+        )  # for other tools: t,x,y,theta,v,omega (stlctl.trajio)
         if plots:
             files["controls.png"] = None
             files["trajectory.png"] = None
@@ -186,6 +190,7 @@ def write_folder(out_dir: Path | str, files: Mapping[str, Content], *, solved: b
         _atomic_file(target, report)
         return target
     stage = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", suffix=".partial", dir=parent))
+    stage.chmod(0o777 & ~_umask())  # mkdtemp's 0o700 -> what mkdir would give (the umask)
     try:
         for name, content in files.items():
             if name == "report.json":
@@ -205,6 +210,12 @@ def write_folder(out_dir: Path | str, files: Mapping[str, Content], *, solved: b
         shutil.rmtree(stage, ignore_errors=True)
         raise
     return out_dir / "report.json"
+
+
+def _umask() -> int:
+    mask = os.umask(0o022)  # reading the umask means setting it: put it straight back
+    os.umask(mask)
+    return mask
 
 
 def write_result(result: Result, out_dir: Path, *, plots: bool = True) -> Path:
@@ -274,6 +285,7 @@ def _atomic_file(path: Path, text: str) -> None:
     try:
         with os.fdopen(fd, "w") as fh:
             fh.write(text)
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp's 0o600 -> an ordinary file's mode
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
