@@ -56,7 +56,7 @@ def stage_option(value: str | None) -> str | None:
 def _time_limit(value: float | None) -> float | None:
     if value is not None and (math.isnan(value) or value < 0):
         raise typer.BadParameter(f"{value:g} is not a limit; expected seconds >= 0 (0: no limit)")
-    return value
+    return math.inf if value == 0 else value  # the pipeline's deadline is then never reached
 
 
 TimeLimit = Annotated[
