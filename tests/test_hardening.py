@@ -458,10 +458,10 @@ def test_self_check_refuses_a_wrong_trajectory(
         assert r.exit_code == 1 and json.loads(r.stdout)["satisfied"] is False
 
 
-def test_a_crash_is_one_line_exit_1_and_a_report(
+def test_a_crash_is_one_line_exit_3_and_a_report(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    """A bug inside the pipeline: no traceback, ``internal error`` and exit 1, and report.json
+    """A bug inside the pipeline: no traceback, ``internal error`` and exit 3, and report.json
     still says why (status ``error``, reason ``crash``)."""
     import stlctl.pipeline as pipeline_mod
 
@@ -472,7 +472,7 @@ def test_a_crash_is_one_line_exit_1_and_a_report(
     monkeypatch.delenv("STLCTL_DEBUG", raising=False)
     (tmp_path / "m.yaml").write_text(BASE)
     r = runner.invoke(app, ["solve", str(tmp_path / "m.yaml"), "-o", str(tmp_path / "o")])
-    assert r.exit_code == 1, r.output
+    assert r.exit_code == 3, r.output
     assert "internal error: ZeroDivisionError: boom" in r.output
     assert "Traceback" not in r.output
     rep = json.loads((tmp_path / "o" / "report.json").read_text())
