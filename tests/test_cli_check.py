@@ -194,3 +194,136 @@ def test_bad_embedded_mission_and_bad_mission_file_exit_2(tmp_path: Path) -> Non
     result = run(write(tmp_path, "times.json", bad_times))
     assert result.exit_code == 2 and "'t[3]'" in result.stderr
     no_traceback(result)
+
+
+# --------------------------------------------------------------------------------------------
+# when a violated sub-task fails (stlctl.stl.prefix), speed, --columns, resampling, --plot, stdin
+
+
+def _atoms(**signals: list[float]) -> object:
+    arrays = {k: np.asarray(v, dtype=float) for k, v in signals.items()}
+    return lambda name: arrays[name]
+
+
+def test_failure_sample_definition() -> None:
+    from stlctl.stl.parser import parse
+    from stlctl.stl.prefix import failure_sample, upper_bound
+
+    def fs(spec: str, **signals: list[float]) -> int | None:
+        f = parse(spec, regions=list(signals), tau=1.0)
+        n = len(next(iter(signals.values())))
+        return failure_sample(f, _atoms(**signals), n, 1.0)
+
+    # G fails at the first bad sample (not the worst one, sample 5)
+    assert fs("G[0,6] p", p=[1, 1, 1, -0.5, 1, -3, 1]) == 3
+    # F never met fails at the end of its window (sample 4), not at its best sample
+    assert fs("F[0,4] p", p=[-1, -0.2, -1, -1, -1, 5, 5]) == 4
+    # a window cut by the end of the signal is decided at the last sample
+    assert fs("F[0,10] p", p=[-1, -1, -1]) == 2
+    # negation swaps the bounds: G !c fails on entering c
+    assert fs("G[0,5] !c", c=[-1, -1, 0.5, -1, -1, -1]) == 2
+    # until: phi broken (sample 2) before psi holds
+    assert fs("p U[0,5] q", p=[1, 1, -1, 1, 1, 1], q=[-1, -1, -1, -1, 2, -1]) == 2
+    # satisfied: no failure
+    assert fs("F[0,4] p", p=[-1, -1, 1, -1, -1]) is None
+    # and the bound it uses: known samples only, the rest could be anything
+    f = parse("G[0,3] p", regions=["p"], tau=1.0)
+    atom = _atoms(p=[1, 2, -1, 1])
+    assert upper_bound(f, atom, 4, 1.0, 2) == 1.0 and upper_bound(f, atom, 4, 1.0, 3) == -1.0
+
+
+def test_failure_sample_agrees_with_a_brute_force_prefix_search() -> None:
+    """The bisection returns the first T whose prefix decides the formula, on random signals."""
+    from stlctl.stl.parser import parse
+    from stlctl.stl.prefix import failure_sample, upper_bound
+
+    rng = np.random.default_rng(3)
+    specs = ["G[0,4] F[0,3] p", "!(F[1,5] q) | G[0,2] p", "p U[2,6] q & F[0,8] !p"]
+    for spec in specs:
+        f = parse(spec, regions=["p", "q"], tau=1.0)
+        for _ in range(30):
+            atom = _atoms(p=rng.normal(size=12).tolist(), q=rng.normal(size=12).tolist())
+            got = failure_sample(f, atom, 12, 1.0)
+            decided = [T for T in range(12) if upper_bound(f, atom, 12, 1.0, T + 1) < 0]
+            assert got == (decided[0] if decided else None), spec
+
+
+def test_fails_at_in_table_and_json(tmp_path: Path) -> None:
+    # v = 1 stops at x = 3.5: F[0,3] goal fails at t = 3 (the end of its window)
+    p = write(tmp_path, "trajectory.json", rollout(1.0))
+    data = json.loads(run(p, "--json").stdout)
+    assert [s["fails_at"] for s in data["subtasks"]] == [3.0, None]
+    assert data["fails_at"] == 3.0
+    # a path through the hazard box [2,4,3,5] at t = 1.0: G[0,3] !hazard fails there
+    traj = rollout(2.0)
+    traj["states"] = [[0.5, 1.0, 0.0], [1.5, 3.0, 0], [2.5, 4.5, 0], [4.5, 4.5, 0], [6.0, 4.5, 0],
+                      [7.0, 1.0, 0], [7.5, 1.0, 0]]  # fmt: skip
+    traj.pop("controls")
+    r = run(write(tmp_path, "h.json", traj), "--json")
+    d = json.loads(r.stdout)
+    assert r.exit_code == 1
+    assert [s["fails_at"] for s in d["subtasks"]] == [None, 1.0]
+    table = run(tmp_path / "h.json")
+    assert "fails at" in table.stdout and "t = 1 s" in table.stdout
+
+
+def test_speed_from_positions_exit_1(tmp_path: Path) -> None:
+    m = write(tmp_path, "m.yaml", MISSION_YAML)
+    # reaches the goal in time, but 0.5 -> 3.5 in 0.5 s is 6 m/s > v_max = 4
+    text = "t,x,y\n0,0.5,1\n0.5,3.5,1\n1.0,5.0,1\n1.5,6.5,1\n2.0,7.0,1\n2.5,7.0,1\n3.0,7.0,1\n"
+    r = run(write(tmp_path, "a.csv", text), "-m", m, "--json")
+    d = json.loads(r.stdout)
+    assert r.exit_code == 1 and d["robustness"] > 0 and not d["satisfied"]
+    assert d["fast_steps"] == [{"step": 0, "t": 0.0, "speed": 6.0, "v_max": 4.0}]
+    assert "1 step(s) faster than v_max = 4 m/s" in d["reasons"]
+    table = run(tmp_path / "a.csv", "-m", m)
+    assert table.exit_code == 1 and "faster than v_max = 4 m/s at step 0 (t = 0)" in table.stdout
+    # the same positions at half the speed pass
+    slow = "t,x,y\n0,0.5,1\n0.5,2.0,1\n1.0,3.5,1\n1.5,5.0,1\n2.0,6.5,1\n2.5,7.0,1\n3.0,7.0,1\n"
+    ok = run(write(tmp_path, "b.csv", slow), "-m", m)
+    assert ok.exit_code == 0, ok.output
+    assert "speed (from positions): within v_max" in ok.stdout
+
+
+def test_columns_resampling_note_and_stdin(tmp_path: Path) -> None:
+    m = write(tmp_path, "m.yaml", MISSION_YAML)
+    ts = [0.0, 0.4, 1.0, 1.6, 2.2, 2.6, 3.0]
+    xs = [0.5, 1.7, 3.5, 5.3, 7.0, 7.0, 7.0]  # 3 m/s, then waits in the goal
+    text = "time,px,py\n" + "".join(f"{t},{x},1\n" for t, x in zip(ts, xs, strict=True))
+    p = write(tmp_path, "other.csv", text)
+    cols = "t=time,x=px,y=py"
+    r = run(p, "-m", m, "--columns", cols, "--json")
+    assert r.exit_code == 0, r.output
+    d = json.loads(r.stdout)
+    assert d["n_samples"] == 7 and d["tau"] == 0.5
+    assert "resampled onto the mission's tau = 0.5 s" in d["notes"][0]
+    assert "warning:" in r.stderr and "resampled" in r.stderr
+    r2 = runner.invoke(app, ["check", "-", "-m", str(m), "--columns", cols], input=text)
+    assert r2.exit_code == 0, r2.output
+    assert "check <stdin>" in r2.stdout
+    bad = run(p, "-m", m, "--columns", "t=time,z=px")
+    assert bad.exit_code == 2 and "unknown name 'z'" in bad.output
+    no_traceback(bad)
+    both = runner.invoke(app, ["check", "-", "-m", "-"], input=text)
+    assert both.exit_code == 2 and "only one of" in both.output
+
+
+def test_mission_from_stdin(tmp_path: Path) -> None:
+    p = write(tmp_path, "t.csv", "t,x,y\n0,0.5,1\n0.5,1.5,1\n")
+    r = runner.invoke(app, ["check", str(p), "-m", "-", "--json"], input=MISSION_YAML)
+    assert r.exit_code == 1 and json.loads(r.stdout)["mission"] == "cli-check"
+
+
+def test_plot_writes_a_png(tmp_path: Path) -> None:
+    p = write(tmp_path, "trajectory.json", rollout(1.0))
+    png = tmp_path / "check.png"
+    r = run(p, "--plot", png)
+    assert r.exit_code == 1 and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    # positions only (no heading): drawn too
+    m = write(tmp_path, "m.yaml", MISSION_YAML)
+    q = write(tmp_path, "a.csv", "t,x,y\n0,0.5,1\n0.5,1.5,1\n1.0,2.5,1.5\n")
+    assert run(q, "-m", m, "--plot", tmp_path / "b.png").exit_code == 1
+    assert (tmp_path / "b.png").stat().st_size > 0
+    bad = run(p, "--plot", tmp_path / "no" / "such" / "dir.png")
+    assert bad.exit_code == 2 and "cannot write plot" in bad.output
+    no_traceback(bad)

@@ -213,10 +213,7 @@ def check(
     if plot is not None:
         from stlctl.plot import plot_trajectory
 
-        try:
-            plot_trajectory(tr.mission, tr.t, _heading_along_path(tr.states), plot)
-        except OSError as exc:
-            raise TrajectoryError(f"--plot {plot}: cannot write ({exc.strerror or exc})") from None
+        plot_trajectory(tr.mission, tr.t, _heading_along_path(tr.states), plot)
     extra = {
         "satisfied": satisfied,
         "reasons": reasons,
