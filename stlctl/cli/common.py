@@ -186,8 +186,11 @@ def apply_overrides(data: Any, sets: Sequence[Override], source: str) -> Any:
 
 def _blame(exc: MissionError, sets: Sequence[Override]) -> MissionError:
     """The validation error, naming the ``--set`` that caused it (if one did)."""
+    def related(a: str, b: str) -> bool:  # the same key, or one inside the other
+        return a == b or a.startswith((b + ".", b + "[")) or b.startswith((a + ".", a + "["))
+
     for s in reversed(sets):
-        if exc.path == s.path or exc.path.startswith((s.path + ".", s.path + "[")):
+        if exc.path and related(exc.path, s.path):
             return MissionError(
                 f"{exc.message} (from --set {s.text})", path=exc.path, file=exc.file
             )
