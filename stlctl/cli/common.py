@@ -186,6 +186,7 @@ def apply_overrides(data: Any, sets: Sequence[Override], source: str) -> Any:
 
 def _blame(exc: MissionError, sets: Sequence[Override]) -> MissionError:
     """The validation error, naming the ``--set`` that caused it (if one did)."""
+
     def related(a: str, b: str) -> bool:  # the same key, or one inside the other
         return a == b or a.startswith((b + ".", b + "[")) or b.startswith((a + ".", a + "["))
 
