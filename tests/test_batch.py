@@ -146,6 +146,7 @@ def test_run_one_solves_and_returns_the_folder_as_data() -> None:
         "decomposition.json",
         "plan.json",
         "trajectory.json",
+        "trajectory.csv",
         "report.json",
     }
     assert json.loads(res["files"]["report.json"])["status"] == "solved"

@@ -393,7 +393,7 @@ def test_ipopt_failure_is_status_optimiser_failed(tmp_path: Path) -> None:
     assert "optimiser_failed" in out
 
 
-@pytest.mark.parametrize("limit", ["0", "0.001"])
+@pytest.mark.parametrize("limit", ["1e-6", "0.001"])  # 0 means no limit
 def test_time_limit_is_status_time_limit(tmp_path: Path, limit: str) -> None:
     code, rep, out = _solve(
         ROOT / "missions" / "paper-scenario-1.yaml", tmp_path / "o", "--time-limit", limit
@@ -558,7 +558,7 @@ def test_python_api_time_limit_holds_for_long_horizons() -> None:
 
 def test_time_limit_names_the_subtasks_of_the_local_task(tmp_path: Path) -> None:
     code, rep, _ = _solve(ROOT / "missions" / "paper-scenario-1.yaml", tmp_path / "o",
-                          "--time-limit", "0")  # fmt: skip
+                          "--time-limit", "1e-6")  # fmt: skip
     assert code == 1 and rep["reason"] == "time_limit"
     decomposition = json.loads((tmp_path / "o" / "decomposition.json").read_text())
     task = decomposition["local_tasks"][rep["failed_local_task"] - 1]
