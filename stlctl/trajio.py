@@ -10,8 +10,8 @@ Decisions:
 - **Other headers.** ``columns`` (``--columns t=time,x=px,y=py,theta=yaw``) names the file's
   column (CSV) or key (JSON rows) for each of ours; the others keep their own names.
 - **Controls in a CSV.** With both ``v`` and ``omega`` columns, rows ``0..N-2`` hold the input
-  applied from that sample to the next and the last row leaves them empty (the layout
-  :func:`trajectory_csv` writes); ``check`` then judges bounds and eq. (23) as for JSON.
+  applied from that sample to the next; the last row's are not used (:func:`trajectory_csv`
+  leaves them empty).  ``check`` then judges bounds and eq. (23) as for JSON.
 - **Non-uniform timestamps** (CSV and JSON rows, with :func:`read_trajectory`'s ``resample``):
   the samples are resampled onto the mission's ``tau`` at ``t = k*tau`` for ``k = 0 ..
   floor(t_end/tau)`` by linear interpolation of ``x`` and ``y`` and of the *unwrapped* heading
@@ -549,12 +549,7 @@ def _read_csv(
         for c, col in enumerate(used):
             raw = fields[index[want[col]]].strip()
             if col in ("v", "omega") and last:
-                if raw:
-                    raise TrajectoryError(
-                        f"{name}:{line}, column '{want[col]}': the last row has no input "
-                        f"(it ends the trajectory); expected it empty, got {raw!r}"
-                    )
-                continue
+                continue  # no step follows the last sample: its input (if any) is not used
             try:
                 x = float(raw)
             except ValueError:

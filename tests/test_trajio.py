@@ -92,8 +92,9 @@ def test_csv_controls_errors(tmp_path: Path) -> None:
     m = make_mission()
     with pytest.raises(TrajectoryError, match="column 'v' without 'omega'"):
         read_trajectory(write(tmp_path, "a.csv", "t,x,y,v\n0,1,1,1\n0.5,1.5,1,\n"), m)
-    with pytest.raises(TrajectoryError, match=r"a.csv:3, column 'v': the last row has no input"):
-        read_trajectory(write(tmp_path, "a.csv", "t,x,y,v,omega\n0,1,1,1,0\n0.5,1.5,1,1,0\n"), m)
+    # the last row's input is not used (nothing follows it), whatever it holds
+    tr = read_trajectory(write(tmp_path, "a.csv", "t,x,y,v,omega\n0,1,1,1,0\n0.5,1.5,1,x,\n"), m)
+    assert tr.controls is not None and tr.controls.tolist() == [[1.0, 0.0]]
     with pytest.raises(TrajectoryError, match=r"a.csv:2, column 'omega': expected a number"):
         read_trajectory(write(tmp_path, "a.csv", "t,x,y,v,omega\n0,1,1,1,\n0.5,1.5,1,,\n"), m)
 

@@ -176,7 +176,7 @@ def check(
         str | None,
         typer.Option(
             "--columns",
-            metavar="t=COL,x=COL,y=COL[,theta=COL]",
+            metavar="t=COL,x=COL,...",
             help="the file's names of the columns (CSV) or keys (JSON rows), e.g. "
             "t=time,x=px,y=py,theta=yaw",
         ),
@@ -187,8 +187,7 @@ def check(
     ] = None,
     as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
 ) -> None:
-    """Judge a trajectory: robustness per sub-task and when it fails, collisions, workspace,
-    bounds, dynamics, speed."""
+    """Judge a trajectory: robustness per sub-task and when it fails, collisions, speed, inputs."""
     from stlctl.check import check_trajectory
     from stlctl.trajio import fast_steps, parse_columns, read_trajectory
 
