@@ -394,3 +394,14 @@ def test_pyproject_license_is_pep_639() -> None:
     data = tomllib.loads((ROOT / "pyproject.toml").read_text())
     assert data["project"]["license"] == "MIT"
     assert "setuptools>=77" in data["build-system"]["requires"]
+
+
+def test_lazy_consoles_work_with_rich_live() -> None:
+    """The consoles are made on first use; rich's Live uses them as context managers."""
+    from rich.live import Live
+
+    from stlctl.cli.app import stderr
+
+    with Live("working", console=stderr, refresh_per_second=4, transient=True) as live:
+        live.update("still working", refresh=True)
+    assert stderr.real is stderr.real

@@ -51,6 +51,12 @@ class _LazyConsole:
     def __getattr__(self, name: str) -> Any:
         return getattr(self.real, name)
 
+    def __enter__(self) -> Console:  # special methods are looked up on the type (rich.live)
+        return self.real.__enter__()
+
+    def __exit__(self, *exc: Any) -> None:
+        self.real.__exit__(*exc)
+
 
 stdout: Console = _LazyConsole(highlight=False, soft_wrap=True)  # type: ignore[assignment]
 stderr: Console = _LazyConsole(stderr=True, highlight=False, soft_wrap=True)  # type: ignore[assignment]
