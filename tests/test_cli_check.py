@@ -327,3 +327,27 @@ def test_plot_writes_a_png(tmp_path: Path) -> None:
     bad = run(p, "--plot", tmp_path / "no" / "such" / "dir.png")
     assert bad.exit_code == 2 and "cannot write plot" in bad.output
     no_traceback(bad)
+
+
+def test_failure_is_decided_whatever_follows() -> None:
+    """Soundness of the bound: any continuation of the prefix 0..T stays below it, so after the
+    failure sample every continuation violates the formula."""
+    from stlctl.stl.parser import parse
+    from stlctl.stl.prefix import failure_sample, upper_bound
+    from stlctl.stl.robustness import robustness
+
+    rng = np.random.default_rng(5)
+    for spec in ["G[0,4] F[0,3] p", "!(F[1,5] q) | G[0,2] p", "p U[2,6] q & F[0,8] !p"]:
+        f = parse(spec, regions=["p", "q"], tau=1.0)
+        for _ in range(20):
+            sig = {"p": rng.normal(size=12), "q": rng.normal(size=12)}
+            T = int(rng.integers(0, 12))
+            hi = upper_bound(f, _atoms(**sig), 12, 1.0, T + 1)
+            for _ in range(10):
+                cont = {k: v.copy() for k, v in sig.items()}
+                for v in cont.values():
+                    v[T + 1 :] = rng.normal(scale=3, size=11 - T)
+                assert robustness(f, _atoms(**cont), 12, 1.0) <= hi + 1e-12, spec
+            k = failure_sample(f, _atoms(**sig), 12, 1.0)
+            if k is not None:
+                assert upper_bound(f, _atoms(**sig), 12, 1.0, k + 1) < 0
