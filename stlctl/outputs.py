@@ -213,7 +213,14 @@ def write_folder(out_dir: Path | str, files: Mapping[str, Content], *, solved: b
 
 
 def _umask() -> int:
-    mask = os.umask(0o022)  # reading the umask means setting it: put it straight back
+    try:  # Linux says it without changing it (no window for other threads)
+        with open("/proc/self/status") as fh:
+            for line in fh:
+                if line.startswith("Umask:"):
+                    return int(line.split()[1], 8)
+    except (OSError, ValueError, IndexError):
+        pass
+    mask = os.umask(0o022)  # elsewhere reading the umask means setting it: put it straight back
     os.umask(mask)
     return mask
 
