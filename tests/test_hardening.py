@@ -393,7 +393,7 @@ def test_ipopt_failure_is_status_optimiser_failed(tmp_path: Path) -> None:
     assert "optimiser_failed" in out
 
 
-@pytest.mark.parametrize("limit", ["0.001"])
+@pytest.mark.parametrize("limit", ["1e-6", "0.001"])  # 0 means no limit
 def test_time_limit_is_status_time_limit(tmp_path: Path, limit: str) -> None:
     code, rep, out = _solve(
         ROOT / "missions" / "paper-scenario-1.yaml", tmp_path / "o", "--time-limit", limit
@@ -458,10 +458,10 @@ def test_self_check_refuses_a_wrong_trajectory(
         assert r.exit_code == 1 and json.loads(r.stdout)["satisfied"] is False
 
 
-def test_a_crash_is_one_line_exit_1_and_a_report(
+def test_a_crash_is_one_line_exit_3_and_a_report(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    """A bug inside the pipeline: no traceback, ``internal error`` and exit 1, and report.json
+    """A bug inside the pipeline: no traceback, ``internal error`` and exit 3, and report.json
     still says why (status ``error``, reason ``crash``)."""
     import stlctl.pipeline as pipeline_mod
 
@@ -472,7 +472,7 @@ def test_a_crash_is_one_line_exit_1_and_a_report(
     monkeypatch.delenv("STLCTL_DEBUG", raising=False)
     (tmp_path / "m.yaml").write_text(BASE)
     r = runner.invoke(app, ["solve", str(tmp_path / "m.yaml"), "-o", str(tmp_path / "o")])
-    assert r.exit_code == 1, r.output
+    assert r.exit_code == 3, r.output
     assert "internal error: ZeroDivisionError: boom" in r.output
     assert "Traceback" not in r.output
     rep = json.loads((tmp_path / "o" / "report.json").read_text())
@@ -555,7 +555,7 @@ def test_python_api_time_limit_for_long_horizons_is_a_status() -> None:
 
 def test_time_limit_names_the_subtasks_of_the_local_task(tmp_path: Path) -> None:
     code, rep, _ = _solve(ROOT / "missions" / "paper-scenario-1.yaml", tmp_path / "o",
-                          "--time-limit", "0.001")  # fmt: skip
+                          "--time-limit", "1e-6")  # fmt: skip
     assert code == 1 and rep["reason"] == "time_limit"
     decomposition = json.loads((tmp_path / "o" / "decomposition.json").read_text())
     task = decomposition["local_tasks"][rep["failed_local_task"] - 1]
