@@ -794,8 +794,11 @@ def test_schema_is_draft_2020_12_and_closed() -> None:
 
 def test_schema_defaults_match_the_dataclasses() -> None:
     s = mission_schema()
-    planner = {k: v["default"] for k, v in s["properties"]["planner"]["properties"].items()}
-    optimizer = {k: v["default"] for k, v in s["properties"]["optimizer"]["properties"].items()}
+    def live(block: str) -> dict[str, Any]:
+        props = s["properties"][block]["properties"]
+        return {k: v["default"] for k, v in props.items() if not v.get("deprecated")}
+
+    planner, optimizer = live("planner"), live("optimizer")
     assert planner == mission_to_dict(load_mission(without("planner")))["planner"]
     assert optimizer == mission_to_dict(load_mission(without("optimizer")))["optimizer"]
 

@@ -1,0 +1,321 @@
+"""Validating a mission mapping (DESIGN §1) into a :class:`~stlctl.mission.model.Mission`.
+
+Keys, kinds and ranges come from :data:`stlctl.mission.table.MISSION`; this module adds the
+rules that need several keys (the start is free, regions lie in the workspace, ...).  Errors
+are :class:`MissionError` naming the file, line and key path; warnings are
+:class:`StlctlWarning` with the file and line in front.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import warnings
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from stlctl.errors import MissionError, SpecError, SpecSyntaxError, StlctlWarning
+from stlctl.geometry import Shape
+from stlctl.mission.model import Mission, OptimizerOptions, PlannerOptions, Robot
+from stlctl.mission.shapes import inside_obstacles, outside_workspace, shape, variant
+from stlctl.mission.table import MISSION, NAME, OCCUPANCY, OPTIMIZER, PLANNER, ROBOT, Key
+from stlctl.mission.values import fail, join, mapping, options, scalar, what
+from stlctl.stl.ast import Formula
+
+_K = MISSION.keys
+
+
+@dataclass(frozen=True)
+class _Context:
+    """Where the mission comes from: the file (for messages and relative map paths), lines."""
+
+    source: str | None
+    marks: Mapping[str, tuple[int, int]]
+
+    def line_of(self, path: str) -> int | None:
+        """The line of ``path`` or of its nearest ancestor (not the document root)."""
+        p = path
+        while p:
+            if p in self.marks:
+                return self.marks[p][0]
+            cut = p.rfind("[") if p.endswith("]") else p.rfind(".")
+            p = p[: max(cut, 0)]
+        return None
+
+    def warn(self, path: str, message: str) -> None:
+        where = self.source or "mission"
+        line = self.line_of(path)
+        if line is not None:
+            where += f":{line}"
+        warnings.warn(f"{where}: {message}", StlctlWarning, stacklevel=5)
+
+    @property
+    def base_dir(self) -> Path:
+        return Path(self.source).parent if self.source else Path.cwd()
+
+
+def load_mission(data: Mapping[str, Any], *, source: str | None = None) -> Mission:
+    """Validate a mission mapping (DESIGN §1) into a :class:`Mission`; ``source`` names the file.
+
+    Raises :class:`MissionError` (or the parser's SpecSyntaxError/SpecError for ``spec``) with
+    the file and key path; warns (:class:`StlctlWarning`) for shapes partly outside the
+    workspace, regions inside obstacles, a start heading that looks like degrees, deprecated
+    keys and time bounds rounded to multiples of tau (Assumption 1).
+    """
+    return build(data, source, {})
+
+
+def build(data: Any, source: str | None, marks: Mapping[str, tuple[int, int]]) -> Mission:
+    """:func:`load_mission` with the key paths' (line, column) marks of the YAML file."""
+    ctx = _Context(source, marks)
+    try:
+        return _build(data, ctx)
+    except MissionError as exc:
+        raise exc.located(source, ctx.line_of(exc.path)) from None
+
+
+def _build(data: Any, ctx: _Context) -> Mission:
+    if data is None:
+        required = ", ".join(MISSION.required_keys())
+        raise fail("", f"the mission is empty; expected a mapping with keys {required}")
+    top = mapping(data, "", MISSION)
+    if "version" in top:
+        scalar(_K["version"], top["version"], "version")
+    name = scalar(_K["name"], top["name"], "name") if "name" in top else _default(ctx.source)
+    workspace = shape(_K["workspace"], top["workspace"], "workspace")
+    tau = scalar(_K["tau"], top["tau"], "tau")
+    robot = _robot(top["robot"], ctx)
+    obstacles, origins = _obstacles(top.get("obstacles", []), workspace, ctx)
+    regions = _regions(top["regions"])
+    spec = scalar(_K["spec"], top["spec"], "spec")
+    planner, optimizer = _options(top, ctx)
+    _check_shapes(workspace, obstacles, origins, regions, robot, ctx)
+    _check_start(robot, workspace, obstacles, origins)
+    formula = _parse_spec(spec, regions, tau, ctx)
+    return Mission(
+        name=name,
+        workspace=workspace,
+        tau=tau,
+        robot=robot,
+        obstacles=obstacles,
+        regions=regions,
+        spec=spec,
+        formula=formula,
+        planner=planner,
+        optimizer=optimizer,
+        source=ctx.source,
+    )
+
+
+def _default(source: str | None) -> str:
+    """The default name: the file's stem, cleaned to a folder name."""
+    if source:
+        stem = Path(source).stem
+        if re.fullmatch(NAME, stem):
+            return stem
+        cleaned = re.sub(r"[^A-Za-z0-9_.\-]+", "_", stem).strip("._-")
+        if cleaned:
+            return cleaned
+    return "mission"
+
+
+def _robot(v: Any, ctx: _Context) -> Robot:
+    m = mapping(v, "robot", ROBOT)
+    kw = {k: scalar(ROBOT.keys[k], val, join("robot", k)) for k, val in m.items()}
+    if "v" in kw:
+        kw["v"] = _bounds(kw["v"], "robot.v", "v", "the robot must be able to stop")
+        if kw["v"][1] <= 0:
+            raise fail("robot.v", f"expected v_max > 0, got {kw['v'][1]:g}")
+    if "omega" in kw:
+        why = "the robot must be able to drive straight"
+        kw["omega"] = _bounds(kw["omega"], "robot.omega", "omega", why)
+    theta = kw["start"][2]
+    if abs(theta) > 2 * math.pi:
+        ctx.warn(
+            "robot.start",
+            f"the start heading {theta:g} rad is beyond ±2π (likely degrees; in radians "
+            f"{math.radians(theta):.6g})",
+        )
+    return Robot(**kw)
+
+
+def _bounds(b: tuple[float, ...], path: str, what: str, zero: str) -> tuple[float, float]:
+    """``[lo, hi]`` with ``lo < hi`` and ``lo <= 0 <= hi``; ``zero`` explains why 0 is needed."""
+    lo, hi = b
+    if lo >= hi:
+        raise fail(
+            path,
+            f"expected [{what}_min, {what}_max] with {what}_min < {what}_max, "
+            f"got [{lo:g}, {hi:g}] (swapped or empty bounds)",
+        )
+    if not lo <= 0.0 <= hi:
+        raise fail(path, f"expected bounds containing 0 ({zero}), got [{lo:g}, {hi:g}]")
+    return lo, hi
+
+
+def _obstacles(
+    raw: Any, workspace: Shape, ctx: _Context
+) -> tuple[tuple[Shape, ...], tuple[str, ...]]:
+    """The obstacles, an occupancy map expanded into its polygons, and each one's key path."""
+    key = _K["obstacles"]
+    assert key.item is not None
+    if not isinstance(raw, list | tuple):
+        raise fail("obstacles", f"expected {key.expected}, got {what(raw)}")
+    shapes: list[Shape] = []
+    origins: list[str] = []
+    for i, o in enumerate(raw):
+        path = f"obstacles[{i}]"
+        kind, m = variant(key.item, o, path)
+        got = (
+            _occupancy(m, path, workspace, ctx)
+            if kind == "occupancy"
+            else [shape(key.item, o, path)]
+        )
+        shapes += got
+        origins += [path] * len(got)
+    return tuple(shapes), tuple(origins)
+
+
+def _occupancy(m: Mapping[str, Any], path: str, workspace: Shape, ctx: _Context) -> list[Shape]:
+    """The polygons of an occupancy-grid map (stlctl.maps), clipped to the workspace."""
+    import shapely
+
+    from stlctl.maps import read_map
+
+    file = scalar(OCCUPANCY.keys["occupancy"], m["occupancy"], join(path, "occupancy"))
+    tol = scalar(OCCUPANCY.keys["tolerance"], m.get("tolerance"), join(path, "tolerance"))
+    where = Path(file) if Path(file).is_absolute() else ctx.base_dir / file
+    try:
+        polys = read_map(where).polygons(tol, clip=workspace.geom)
+    except MissionError as exc:
+        raise fail(join(path, "occupancy"), f"map {exc}") from None
+    return [Shape("polygon", shapely.normalize(p)) for p in polys]
+
+
+def _regions(raw: Any) -> dict[str, Shape]:
+    key = _K["regions"]
+    assert key.item is not None and key.pattern is not None
+    if not isinstance(raw, Mapping):
+        raise fail("regions", f"expected {key.expected}, got {what(raw)}")
+    regions: dict[str, Shape] = {}
+    for rname, body in raw.items():
+        path = join("regions", rname)
+        if not isinstance(rname, str) or not re.fullmatch(key.pattern, rname):
+            shown = repr(rname) if isinstance(rname, str) else what(rname)
+            raise fail(
+                path,
+                f"region name {shown} is not an identifier "
+                "(expected letters, digits and '_', not starting with a digit)",
+            )
+        if rname in key.forbidden:
+            raise fail(
+                path,
+                f"region name '{rname}' is an STL keyword (reserved: {', '.join(key.forbidden)})",
+            )
+        regions[rname] = shape(key.item, body, path)
+    return regions
+
+
+def _options(top: Mapping[str, Any], ctx: _Context) -> tuple[PlannerOptions, OptimizerOptions]:
+    """``planner`` and ``optimizer``; a deprecated key moves to its new place with a warning."""
+    blocks = {
+        "planner": options(PLANNER, top.get("planner", {}), "planner"),
+        "optimizer": options(OPTIMIZER, top.get("optimizer", {}), "optimizer"),
+    }
+    table: dict[str, Key] = {"planner": PLANNER, "optimizer": OPTIMIZER}
+    for section, block in blocks.items():
+        for k in [k for k in block if table[section].keys[k].deprecated]:
+            old, new = f"{section}.{k}", table[section].keys[k].deprecated
+            new_section, new_key = new.split(".")
+            if new_key in blocks[new_section]:
+                raise fail(old, f"give only {new} ({old} is its old name)")
+            ctx.warn(old, f"{old} is deprecated (it counts whole re-plans); use {new}")
+            blocks[new_section][new_key] = block.pop(k)
+    return PlannerOptions(**blocks["planner"]), OptimizerOptions(**blocks["optimizer"])
+
+
+def _check_shapes(
+    workspace: Shape,
+    obstacles: tuple[Shape, ...],
+    origins: tuple[str, ...],
+    regions: dict[str, Shape],
+    robot: Robot,
+    ctx: _Context,
+) -> None:
+    """Shapes against the workspace and regions against the obstacles (warnings; a region
+    wholly outside the workspace can never be reached and is an error)."""
+    warned: set[str] = set()
+    for o, path in zip(obstacles, origins, strict=True):  # (map polygons are clipped to it)
+        if path not in warned and (out := outside_workspace(o, workspace)):
+            warned.add(path)
+            ctx.warn(path, f"obstacle {path} lies {out} outside the workspace")
+    for rname, r in regions.items():
+        path = join("regions", rname)
+        out = outside_workspace(r, workspace)
+        if out == "entirely":
+            lo = workspace.geom.bounds
+            raise fail(
+                path,
+                f"region '{rname}' lies entirely outside the workspace (bounds [{lo[0]:g}, "
+                f"{lo[1]:g}, {lo[2]:g}, {lo[3]:g}]); the robot can never be in it",
+            )
+        if out:
+            ctx.warn(path, f"region '{rname}' lies {out} outside the workspace")
+        elif inside_obstacles(r, obstacles, robot.radius):
+            grown = f" grown by the robot radius {robot.radius:g}" if robot.radius > 0 else ""
+            ctx.warn(
+                path, f"region '{rname}' lies wholly inside obstacles{grown}; it cannot be reached"
+            )
+
+
+def _check_start(
+    robot: Robot, workspace: Shape, obstacles: tuple[Shape, ...], origins: tuple[str, ...]
+) -> None:
+    from stlctl.geometry import covers_xy
+
+    xy = np.array([robot.start[:2]])
+    shown = f"({robot.start[0]:g}, {robot.start[1]:g})"
+    if not covers_xy(workspace.geom, xy)[0]:
+        lo = workspace.geom.bounds
+        raise fail(
+            "robot.start",
+            f"start {shown} is outside the workspace "
+            f"(bounds [{lo[0]:g}, {lo[1]:g}, {lo[2]:g}, {lo[3]:g}])",
+        )
+    for o, path in zip(obstacles, origins, strict=True):
+        if o.signed_distance(xy)[0] >= -robot.radius:
+            grown = f" grown by the robot radius {robot.radius:g}" if robot.radius > 0 else ""
+            raise fail(
+                "robot.start", f"start {shown} is inside {path}{grown}; expected a free start"
+            )
+
+
+def _parse_spec(text: str, regions: dict[str, Shape], tau: float, ctx: _Context) -> Formula:
+    """Parse the spec against the regions and tau; errors and warnings name the file and key."""
+    from stlctl.stl.parser import parse
+
+    line = ctx.line_of("spec")
+    where = (ctx.source or "mission") + (f":{line}" if line is not None else "")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            formula = parse(text, regions=list(regions), tau=tau)
+        except (SpecSyntaxError, SpecError) as exc:
+            exc.args = (f"{where} at 'spec': {exc}",)
+            exc.file = ctx.source  # type: ignore[attr-defined]
+            exc.line = line  # type: ignore[attr-defined]
+            exc.path = "spec"  # type: ignore[attr-defined]
+            raise
+    for w in caught:
+        if issubclass(w.category, StlctlWarning):
+            ctx.warn("spec", str(w.message))
+        else:  # pragma: no cover - re-emit anything else unchanged
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    return formula
+
+
+__all__ = ["build", "load_mission"]

@@ -1,0 +1,115 @@
+"""The frozen mission values (DESIGN §1); their defaults are the table's (:mod:`.table`)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+from stlctl.geometry import Shape
+from stlctl.mission.table import OPTIMIZER, PLANNER, ROBOT
+from stlctl.stl.ast import Formula, horizon
+
+_R, _P, _O = ROBOT.keys, PLANNER.keys, OPTIMIZER.keys
+
+
+@dataclass(frozen=True)
+class Robot:
+    """Unicycle (eq. 23): start pose ``(x, y, theta)``, input bounds, footprint radius."""
+
+    start: tuple[float, float, float]
+    v: tuple[float, float] = _R["v"].default
+    omega: tuple[float, float] = _R["omega"].default
+    radius: float = _R["radius"].default
+    model: str = _R["model"].default
+
+    @property
+    def v_max(self) -> float:
+        """Largest speed magnitude the robot can drive."""
+        return max(abs(self.v[0]), abs(self.v[1]))
+
+
+@dataclass(frozen=True)
+class PlannerOptions:
+    """Knobs of §3.2 (Algs. 1-2) and DESIGN decision 1; ``None`` means derived from the mission.
+
+    - ``step``: RRT step size Δh (m); default ``0.5 * speed_margin * v_max * dt``-ish, see sample.py
+    - ``dt``: δt, the largest time advance of one RRT edge (s)
+    - ``lambda1``: λ1, how far past the local UATI's end sample times may go (s)
+    - ``goal_bias``: δ_tar, probability of sampling inside the target region
+    - ``speed_margin``: fraction of v_max an RRT edge may use (room for turning)
+    - ``tree_budget``: vertices one GenTree may add before it gives up
+    - ``attempts``: Alg. 2 outer-loop tries per local task
+    - ``backtracks``: how many times a failing local task may send the search back one task
+    - ``replans``: whole re-plans after the optimiser or the self-check failed
+    - ``time_limit``: wall-clock seconds for the whole solve
+    """
+
+    seed: int = _P["seed"].default
+    step: float | None = _P["step"].default
+    dt: float | None = _P["dt"].default
+    lambda1: float = _P["lambda1"].default
+    goal_bias: float = _P["goal_bias"].default
+    speed_margin: float = _P["speed_margin"].default
+    tree_budget: int = _P["tree_budget"].default
+    attempts: int = _P["attempts"].default
+    backtracks: int = _P["backtracks"].default
+    replans: int = _P["replans"].default
+    time_limit: float = _P["time_limit"].default
+
+
+@dataclass(frozen=True)
+class OptimizerOptions:
+    """Knobs of problem (22): diagonal weights, margin (decision 5), IPOPT settings.
+
+    ``retries`` is the old name of ``planner.replans``, kept read-only for old callers; a
+    :class:`Mission` keeps it equal to its ``planner.replans``.
+    """
+
+    Q: tuple[float, float] = _O["Q"].default  # on (Δv, Δω), eq. (22a) first term
+    R: tuple[float, float, float] = _O["R"].default  # on (Δx, Δy, Δθ), second term
+    margin: float = _O["margin"].default
+    max_iter: int = _O["max_iter"].default
+    tol: float = _O["tol"].default
+    ipopt: dict[str, Any] = field(default_factory=dict)
+    _replans: int = field(default=_P["replans"].default, compare=False, repr=False)
+
+    @property
+    def retries(self) -> int:
+        """Deprecated alias of ``planner.replans`` (whole re-plans)."""
+        return self._replans
+
+
+@dataclass(frozen=True)
+class Mission:
+    """A validated mission: geometry as shapely shapes, the spec parsed (Assumption 1 applied)."""
+
+    name: str
+    workspace: Shape
+    tau: float
+    robot: Robot
+    obstacles: tuple[Shape, ...]
+    regions: dict[str, Shape]
+    spec: str
+    formula: Formula
+    planner: PlannerOptions = field(default_factory=PlannerOptions)
+    optimizer: OptimizerOptions = field(default_factory=OptimizerOptions)
+    source: str | None = None
+
+    def __post_init__(self) -> None:
+        if self.optimizer.retries != self.planner.replans:  # keep the old alias in step
+            synced = replace(self.optimizer, _replans=self.planner.replans)
+            object.__setattr__(self, "optimizer", synced)
+
+    @property
+    def horizon(self) -> float:
+        """The spec's time horizon in seconds (how far the task looks ahead)."""
+        return horizon(self.formula)
+
+    @property
+    def K(self) -> int:
+        """Number of steps ``K = horizon / tau`` (bounds are multiples of tau, Assumption 1)."""
+        return max(0, math.ceil(self.horizon / self.tau - 1e-6))
+
+
+__all__ = ["Mission", "OptimizerOptions", "PlannerOptions", "Robot"]

@@ -1,0 +1,135 @@
+"""The JSON Schema (draft 2020-12) of mission files and the normalised mission mapping.
+
+Both are read off the one table (:mod:`stlctl.mission.table`), the same table the validator
+reads, so the schema covers every key the validator accepts and no other.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from stlctl.mission.model import Mission
+from stlctl.mission.table import MISSING, MISSION, MISSION_VERSION, SHAPES, Key
+
+SCHEMA_ID = "https://stlctl.example/schemas/mission-1.json"
+
+
+def plain(v: Any) -> Any:
+    """Tuples -> lists, numpy scalars -> Python numbers (JSON/YAML friendly)."""
+    if isinstance(v, Mapping):
+        return {str(k): plain(x) for k, x in v.items()}
+    if isinstance(v, list | tuple):
+        return [plain(x) for x in v]
+    if isinstance(v, np.generic):
+        return v.item()
+    return v
+
+
+def _anchored(pattern: str) -> str:
+    return f"^(?:{pattern})$"
+
+
+def _numbers(key: Key) -> dict[str, Any]:
+    s: dict[str, Any] = {"type": "array", "minItems": key.n, "maxItems": key.n}
+    if key.kind == "weights":
+        s["prefixItems"] = [
+            {"type": "number", "exclusiveMinimum": 0}
+            if i < key.positive
+            else {"type": "number", "minimum": 0}
+            for i in range(key.n)
+        ]
+        s["items"] = False
+    else:
+        s["items"] = {"type": "number"}
+    return s
+
+
+def _body(key: Key) -> dict[str, Any]:
+    """The schema of a key's value, without its description and default."""
+    k = key.kind
+    if k in ("int", "number"):
+        s: dict[str, Any] = {"type": "integer" if k == "int" else "number"}
+        if key.nullable:
+            s["type"] = [s["type"], "null"]
+        for name, bound in (("minimum", key.ge), ("exclusiveMinimum", key.gt), ("maximum", key.le)):
+            if bound is not None:
+                s[name] = bound
+        return s
+    if k == "string":
+        return {"type": "string", **({"pattern": _anchored(key.pattern)} if key.pattern else {})}
+    if k == "const":
+        return {"const": key.const}
+    if k in ("numbers", "weights"):
+        return _numbers(key)
+    if k == "options":
+        return {"type": "object", "additionalProperties": {"type": ["string", "number"]}}
+    if k == "object":
+        s = {"type": "object", "additionalProperties": False}
+        s["properties"] = {name: of(sub) for name, sub in key.keys.items()}
+        if key.required_keys():
+            s["required"] = list(key.required_keys())
+        return s
+    if k == "shape":
+        return {"oneOf": [{"$ref": f"#/$defs/{v}"} for v in key.keys]}
+    assert key.item is not None
+    if k == "list":
+        s = {"type": "array", "items": of(key.item)}
+        return {**s, "minItems": key.min_items} if key.min_items else s
+    names: dict[str, Any] = {}
+    if key.pattern:
+        names["pattern"] = _anchored(key.pattern)
+    if key.forbidden:
+        names["not"] = {"enum": list(key.forbidden)}
+    return {"type": "object", "propertyNames": names, "additionalProperties": of(key.item)}
+
+
+def of(key: Key) -> dict[str, Any]:
+    """The schema of one key: its value's schema, description, default, deprecation."""
+    s = {**_body(key), "description": key.doc}
+    if key.default is not MISSING:
+        s["default"] = plain(key.default)
+    if key.deprecated:
+        s["deprecated"] = True
+    return s
+
+
+def mission_schema() -> dict[str, Any]:
+    """The JSON Schema (draft 2020-12) of mission files (DESIGN §1), for editors and CI."""
+    root = of(MISSION)
+    return {
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "$id": SCHEMA_ID,
+        "title": "stlctl mission",
+        **root,
+        "$defs": {name: of(variant) for name, variant in SHAPES.items()},
+    }
+
+
+def mission_to_dict(m: Mission) -> dict[str, Any]:
+    """The normalised mission, all defaults filled in; ``load_mission`` accepts it back.
+
+    An occupancy map is written out as its polygons, so the mapping stands on its own.
+    """
+    keys = MISSION.keys
+
+    def block(value: object, key: Key) -> dict[str, Any]:
+        return {k: plain(getattr(value, k)) for k, sub in key.keys.items() if not sub.deprecated}
+
+    return {
+        "version": MISSION_VERSION,
+        "name": m.name,
+        "workspace": plain(m.workspace.to_dict()),
+        "tau": m.tau,
+        "robot": block(m.robot, keys["robot"]),
+        "obstacles": [plain(o.to_dict()) for o in m.obstacles],
+        "regions": {k: plain(r.to_dict()) for k, r in m.regions.items()},
+        "spec": m.spec,
+        "planner": block(m.planner, keys["planner"]),
+        "optimizer": block(m.optimizer, keys["optimizer"]),
+    }
+
+
+__all__ = ["mission_schema", "mission_to_dict", "plain"]

@@ -1,0 +1,263 @@
+"""The one table of mission keys (DESIGN §1): kind, default, range and doc of every key.
+
+The validator (:mod:`stlctl.mission.load`, :mod:`stlctl.mission.shapes`), the frozen values'
+defaults (:mod:`stlctl.mission.model`) and the JSON Schema (:mod:`stlctl.mission.schema`) all
+read this table, so they cannot disagree.  A :class:`Key` describes one value; ``object`` keys
+list their children in ``keys``, ``shape`` keys their variants (each an ``object`` whose first
+key names it).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field, replace
+from types import MappingProxyType
+from typing import Any, Literal
+
+Kind = Literal[
+    "int", "number", "string", "const", "numbers", "weights", "options", "object", "shape",
+    "list", "map",
+]  # fmt: skip
+
+
+class _Missing:
+    def __repr__(self) -> str:
+        return "MISSING"
+
+
+MISSING: Any = _Missing()  # no default: the key is required or the default is derived
+
+
+@dataclass(frozen=True)
+class Key:
+    """One key of a mission file: what it holds, its default and its bounds, and what it means.
+
+    - ``numbers``: exactly ``len(names)`` finite numbers named ``names``;
+    - ``weights``: like ``numbers``, the first ``positive`` > 0 and the others >= 0;
+    - ``list``/``map``: ``item`` is the key of every element (``map``: names match
+      ``pattern`` and are not in ``forbidden``); ``min_items`` bounds a list's length;
+    - ``options``: a mapping of names to strings or numbers (passed through, e.g. IPOPT's);
+    - ``deprecated``: the key that replaces this one (still accepted, with a warning).
+    """
+
+    kind: Kind
+    doc: str
+    default: Any = MISSING
+    required: bool = False
+    ge: float | None = None
+    gt: float | None = None
+    le: float | None = None
+    nullable: bool = False
+    names: tuple[str, ...] = ()
+    positive: int = 0
+    pattern: str | None = None
+    forbidden: tuple[str, ...] = ()
+    const: Any = None
+    keys: Mapping[str, Key] = field(default_factory=lambda: MappingProxyType({}))
+    item: Key | None = None
+    min_items: int = 0
+    expected: str = ""
+    deprecated: str = ""
+
+    @property
+    def n(self) -> int:
+        return len(self.names)
+
+    def range_text(self) -> str:
+        """' >= 0 and <= 1' style text of the bounds ('' when unbounded)."""
+        bounds = ((">=", self.ge), (">", self.gt), ("<=", self.le))
+        parts = [f"{op} {b:g}" for op, b in bounds if b is not None]
+        return f" {' and '.join(parts)}" if parts else ""
+
+    def required_keys(self) -> tuple[str, ...]:
+        return tuple(k for k, sub in self.keys.items() if sub.required)
+
+
+def _obj(doc: str, keys: dict[str, Key], **kw: Any) -> Key:
+    return Key("object", doc, keys=MappingProxyType(keys), **kw)
+
+
+MISSION_VERSION = 1
+IDENT = r"[A-Za-z_][A-Za-z0-9_]*"
+NAME = r"[A-Za-z0-9_][A-Za-z0-9_.\-]*"
+STL_KEYWORDS = frozenset(
+    {"F", "G", "U", "eventually", "always", "until", "not", "and", "or", "true", "false"}
+)
+PI_3 = 1.0471975511965976
+
+# --------------------------------------------------------------------------------------------
+# shapes
+
+POINT = Key("numbers", "a point [x, y] in metres", names=("x", "y"), expected="a point [x, y]")
+BOX = _obj(
+    "an axis-aligned box [xmin, ymin, xmax, ymax], xmin < xmax and ymin < ymax",
+    {"box": Key("numbers", "[xmin, ymin, xmax, ymax] in metres", required=True,
+                names=("xmin", "ymin", "xmax", "ymax"))},
+)  # fmt: skip
+POLYGON = _obj(
+    "a simple polygon [[x, y], ...] with at least 3 corners (edges must not cross)",
+    {"polygon": Key("list", "the corners [[x, y], ...] in order", required=True, item=POINT,
+                    min_items=3, expected="a list of at least 3 points [[x, y], ...]")},
+)  # fmt: skip
+CIRCLE_BODY = _obj(
+    "the disc's centre and radius",
+    {
+        "center": Key("numbers", "the centre [x, y]", required=True, names=("x", "y"),
+                      expected="a point [x, y]"),
+        "radius": Key("number", "the radius in metres (> 0)", required=True, gt=0,
+                      expected="a radius > 0"),
+    },
+    expected="a mapping {center: [x, y], radius: r}",
+)  # fmt: skip
+CIRCLE = _obj("a disc {center: [x, y], radius: r}", {"circle": replace(CIRCLE_BODY, required=True)})
+OCCUPANCY = _obj(
+    "an occupancy-grid map (ROS map_server / nav2 YAML, PGM or PNG image); occupied and "
+    "unknown cells become polygon obstacles",
+    {
+        "occupancy": Key("string", "the map's YAML file, relative to the mission file",
+                         required=True, pattern=r".*\S.*", expected="a map YAML file name"),
+        "tolerance": Key("number", "simplification tolerance in metres (null: half a cell); "
+                         "the polygons are grown by it so every occupied cell stays covered",
+                         default=None, ge=0, nullable=True),
+    },
+)  # fmt: skip
+SHAPES: Mapping[str, Key] = MappingProxyType(
+    {"box": BOX, "polygon": POLYGON, "circle": CIRCLE, "occupancy": OCCUPANCY}
+)
+
+
+def shape_key(doc: str, *kinds: str, required: bool = False) -> Key:
+    """A shape that is one of the variants ``kinds`` of :data:`SHAPES`."""
+    variants = MappingProxyType({k: SHAPES[k] for k in kinds})
+    return Key("shape", doc, keys=variants, required=required)
+
+
+# --------------------------------------------------------------------------------------------
+# robot, planner, optimiser
+
+ROBOT = _obj(
+    "the unicycle: model, start [x, y, theta], v and omega bounds, radius",
+    {
+        "model": Key("const", "the robot model; only 'unicycle' (eq. 23)", default="unicycle",
+                     const="unicycle", expected="'unicycle' (the only model, eq. 23)"),
+        "start": Key("numbers", "the start pose [x, y, theta] (m, m, rad)", required=True,
+                     names=("x", "y", "theta")),
+        "v": Key("numbers", "speed bounds [v_min, v_max] (m/s), with v_min <= 0 < v_max",
+                 default=(-4.0, 4.0), names=("v_min", "v_max")),
+        "omega": Key("numbers", "turn-rate bounds [omega_min, omega_max] (rad/s), with "
+                     "omega_min <= 0 <= omega_max", default=(-PI_3, PI_3),
+                     names=("omega_min", "omega_max")),
+        "radius": Key("number", "the robot's footprint radius (m, >= 0); obstacles are grown "
+                      "by it", default=0.0, ge=0, expected="a radius >= 0"),
+    },
+    required=True,
+    expected="a mapping {model, start, v, omega, radius}",
+)  # fmt: skip
+
+PLANNER = _obj(
+    "options of the sampling-based planner (§3.2)",
+    {
+        "seed": Key("int", "random seed of the sampler (DESIGN decision 8)", default=0, ge=0),
+        "step": Key("number", "RRT step size Δh in metres (null: derived from v_max and dt)",
+                    default=None, gt=0, nullable=True),
+        "dt": Key("number", "δt, the largest time advance of one RRT edge in seconds "
+                  "(null: derived)", default=None, gt=0, nullable=True),
+        "lambda1": Key("number", "λ1, how far past a local UATI's end sample times may go (s)",
+                       default=0.0, ge=0),
+        "goal_bias": Key("number", "δ_tar, probability of sampling inside the target region",
+                         default=0.3, ge=0, le=1),
+        "speed_margin": Key("number", "fraction of v_max one RRT edge may use (room for "
+                            "turning)", default=0.6, gt=0, le=1),
+        "tree_budget": Key("int", "vertices one GenTree may add before it gives up",
+                           default=3000, ge=1),
+        "attempts": Key("int", "Alg. 2 outer-loop tries per local task", default=30, ge=1),
+        "backtracks": Key("int", "how often a failing local task may send the search back",
+                          default=10, ge=0),
+        "replans": Key("int", "whole re-plans when the optimiser or the self-check fails "
+                       "(formerly optimizer.retries)", default=3, ge=0),
+        "time_limit": Key("number", "wall-clock limit of the whole solve in seconds",
+                          default=60.0, gt=0),
+    },
+    default={},
+)  # fmt: skip
+
+OPTIMIZER = _obj(
+    "options of the trajectory optimiser, problem (22)",
+    {
+        "Q": Key("weights", "eq. (22a) weights on (Δv, Δω), both > 0", default=(1.0, 1.0),
+                 names=("v", "omega"), positive=2),
+        "R": Key("weights", "eq. (22a) weights on (Δx, Δy, Δθ): x and y > 0, theta >= 0",
+                 default=(10.0, 10.0, 0.1), names=("x", "y", "theta"), positive=2),
+        "margin": Key("number", "robustness margin in metres (DESIGN decision 5)",
+                      default=0.05, ge=0),
+        "max_iter": Key("int", "IPOPT iteration limit", default=500, ge=1),
+        "tol": Key("number", "IPOPT convergence tolerance", default=1e-6, gt=0),
+        "ipopt": Key("options", "extra IPOPT options, name -> string or number", default={}),
+        "retries": Key("int", "deprecated: whole re-plans; use planner.replans", ge=0,
+                       deprecated="planner.replans"),
+    },
+    default={},
+)  # fmt: skip
+
+# --------------------------------------------------------------------------------------------
+# the mission file
+
+MISSION = _obj(
+    "A planning mission for stlctl (DESIGN §1): workspace, unicycle, obstacles, regions and "
+    "an STL task (Pan, Fang & Ren, arXiv 2604.24107).",
+    {
+        "version": Key("const", "the mission file format version (1)", default=MISSION_VERSION,
+                       const=MISSION_VERSION, expected="the format version 1"),
+        "name": Key("string", "the mission's name (default: the file's stem); used for the "
+                    "output folder", pattern=NAME,
+                    expected="a name of letters, digits, '_', '-' and '.' (it names the output "
+                    "folder)"),
+        "workspace": shape_key("the workspace P: {box: [xmin, ymin, xmax, ymax]} or "
+                               "{polygon: [[x, y], ...]}", "box", "polygon", required=True),
+        "tau": Key("number", "the sampling period tau in seconds (> 0), eq. (23)", required=True,
+                   gt=0, expected="a sampling period > 0 (seconds)"),
+        "robot": ROBOT,
+        "obstacles": Key("list", "a list of shapes the robot must not touch (an occupancy map "
+                         "adds its polygons)", default=(),
+                         item=shape_key("an obstacle", "box", "polygon", "circle", "occupancy"),
+                         expected="a list of shapes (use [] for none)"),
+        "regions": Key("map", "a mapping from region name (the STL atom) to its shape; names "
+                       "are identifiers, not STL keywords", required=True,
+                       item=shape_key("a region", "box", "polygon", "circle"), pattern=IDENT,
+                       forbidden=tuple(sorted(STL_KEYWORDS)),
+                       expected="a mapping of region names to shapes"),
+        "spec": Key("string", "the STL task as a string (DESIGN §2 syntax), e.g. "
+                    "'G[0,10] F[0,10] (p1 & p2) & F[0,60] p6'", required=True,
+                    pattern=r"[\s\S]*\S[\s\S]*",
+                    expected="the STL task as a non-empty string"),
+        "planner": PLANNER,
+        "optimizer": OPTIMIZER,
+    },
+    expected="a mapping of mission keys (workspace, tau, robot, regions, spec)",
+)  # fmt: skip
+
+
+def defaults(key: Key) -> dict[str, Any]:
+    """The defaults of an ``object`` key's children (those that have one, deprecated left out)."""
+    return {
+        k: sub.default
+        for k, sub in key.keys.items()
+        if sub.default is not MISSING and not sub.deprecated
+    }
+
+
+__all__ = [
+    "IDENT",
+    "MISSING",
+    "MISSION",
+    "MISSION_VERSION",
+    "NAME",
+    "OPTIMIZER",
+    "PLANNER",
+    "ROBOT",
+    "SHAPES",
+    "STL_KEYWORDS",
+    "Key",
+    "defaults",
+    "shape_key",
+]
