@@ -1,4 +1,9 @@
-"""``stlctl validate M.yaml`` and ``stlctl schema`` (DESIGN §1, §5)."""
+"""``stlctl validate M.yaml`` and ``stlctl schema`` (DESIGN §1, §5).
+
+``validate`` refuses what ``solve`` refuses before planning: it runs the same fragment check
+(:func:`~stlctl.cli.app.fragment_check`, eq. 4c and Assumption 2), the same decomposition
+(§3.1) and the same step limit, with the same messages and exit code 2.
+"""
 
 from __future__ import annotations
 
@@ -9,7 +14,8 @@ from typing import Annotated, Any
 import typer
 from rich.text import Text
 
-from stlctl.cli.app import app, guarded, stdout
+from stlctl.cli.app import app, fragment_check, guarded, stdout
+from stlctl.errors import MissionError
 from stlctl.geometry import Shape
 from stlctl.mission import Mission, load_mission_file, mission_schema, mission_to_dict
 from stlctl.stl.ast import fmt_time
@@ -30,7 +36,24 @@ def _shape_text(s: Shape) -> str:
     return f"polygon of {n} corners within [" + ", ".join(_num(v) for v in lo) + "]"
 
 
-def summary(m: Mission) -> dict[str, Any]:
+def preflight(m: Mission, file: Path) -> int:
+    """The checks ``solve`` runs before planning; returns the number of local tasks."""
+    from stlctl.decompose import decompose
+    from stlctl.pipeline import MAX_STEPS
+
+    decomp = decompose(fragment_check(m, file))
+    if decomp.K > MAX_STEPS:  # the words of pipeline.solve's refusal
+        raise MissionError(
+            f"the spec's horizon {decomp.horizon:g} s at tau = {m.tau:g} s gives "
+            f"K = {decomp.K} steps; solve plans at most {MAX_STEPS} (use a larger tau or "
+            "shorter intervals)",
+            path="spec",
+            file=m.source,
+        )
+    return len(decomp.local_tasks)
+
+
+def summary(m: Mission, local_tasks: int | None = None) -> dict[str, Any]:
     """The facts ``validate`` shows, as one JSON-friendly object."""
     return {
         "valid": True,
@@ -43,11 +66,12 @@ def summary(m: Mission) -> dict[str, Any]:
         "obstacles": len(m.obstacles),
         "regions": list(m.regions),
         "spec": str(m.formula),
+        "local_tasks": local_tasks,
         "mission": mission_to_dict(m),
     }
 
 
-def _print_summary(m: Mission) -> None:
+def _print_summary(m: Mission, local_tasks: int) -> None:
     r = m.robot
     rows = [
         ("workspace", _shape_text(m.workspace)),
@@ -62,6 +86,7 @@ def _print_summary(m: Mission) -> None:
         ("obstacles", str(len(m.obstacles))),
         ("regions", f"{len(m.regions)}" + (f": {', '.join(m.regions)}" if m.regions else "")),
         ("spec", str(m.formula)),
+        ("plan", f"{local_tasks} local task{'s' * (local_tasks != 1)} (§3.1)"),
     ]
     head = Text.assemble(("ok ", "bold green"), (m.name, "bold"))
     if m.source:
@@ -79,12 +104,13 @@ def validate(
         bool, typer.Option("--json", help="Print one JSON object (with the normalised mission).")
     ] = False,
 ) -> None:
-    """Check a mission file and show a short summary (exit 2 when it is not valid)."""
+    """Check a mission file as solve would and show a summary (exit 2 when solve would refuse)."""
     m = load_mission_file(mission)
+    n = preflight(m, mission)
     if as_json:
-        typer.echo(json.dumps(summary(m), indent=2))
+        typer.echo(json.dumps(summary(m, n), indent=2))
     else:
-        _print_summary(m)
+        _print_summary(m, n)
 
 
 @app.command()
