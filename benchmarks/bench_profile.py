@@ -111,7 +111,7 @@ RULES: list[tuple[str, Callable[[Any, str], bool]]] = [
             _in(f, "importlib._bootstrap", "_find_and_load") or f.function == "_gcd_import"
         ),
     ),
-    ("load mission", lambda f, c: _in(f, "stlctl/mission.py", "load_mission_file")),
+    ("load mission", lambda f, c: _in(f, "stlctl/mission/", "load_mission_file")),
     ("decompose", lambda f, c: _in(f, "stlctl/decompose.py", "decompose")),
     ("sample", lambda f, c: _in(f, "stlctl/sample.py", "sample", "planning_space")),
     ("stitch", lambda f, c: _in(f, "stlctl/stitch.py", "stitch")),

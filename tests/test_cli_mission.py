@@ -94,3 +94,90 @@ def test_schema_prints_the_json_schema() -> None:
     result = runner.invoke(app, ["schema"])
     assert result.exit_code == 0, result.output
     assert json.loads(result.stdout) == mission_schema()
+
+
+# --------------------------------------------------------------------------------------------
+# validate refuses what solve refuses before planning (same message, exit 2)
+
+HEAD = "workspace: {box: [0, 0, 10, 6]}\ntau: 0.1\nrobot: {start: [0.5, 0.5, 0]}\n"
+REGIONS = "regions: {p1: {box: [1, 1, 2, 2]}, p2: {box: [4, 4, 5, 5]}}\n"
+
+
+@pytest.mark.parametrize(
+    ("spec", "phrase"),
+    [
+        ("F[0,10] (p1 U[0,2] p2)", "outside the planning fragment"),
+        ("F[0,10] G[0,5] p1 & F[5,20] G[0,3] p2", "Assumption 2 broken"),
+        ("false", "can never be satisfied"),
+        ("F[0,20000] p1", "solve plans at most 100000"),
+    ],
+)
+def test_validate_refuses_what_solve_refuses_with_the_same_message(
+    tmp_path: Path, spec: str, phrase: str
+) -> None:
+    p = tmp_path / "m.yaml"
+    p.write_text(HEAD + REGIONS + f"spec: '{spec}'\n")
+    v = runner.invoke(app, ["validate", str(p)])
+    s = runner.invoke(app, ["solve", str(p), "--no-plots", "-o", str(tmp_path / "o")])
+    assert v.exit_code == 2 and s.exit_code == 2, (v.output, s.output)
+    assert phrase in v.stderr and v.stdout == ""
+    assert v.stderr == s.stderr
+
+
+def test_validate_shows_the_local_tasks() -> None:
+    result = runner.invoke(app, ["validate", str(ROOT / "missions" / "paper-scenario-1.yaml")])
+    assert "plan       " in result.stdout and "local tasks (§3.1)" in result.stdout
+    js = runner.invoke(
+        app, ["validate", str(ROOT / "missions" / "paper-scenario-1.yaml"), "--json"]
+    )
+    assert json.loads(js.stdout)["local_tasks"] >= 1
+
+
+@pytest.mark.parametrize(
+    ("body", "phrase"),
+    [
+        (
+            "robot: {start: [0.5, 0.5, 90]}\nregions: {p1: {box: [1, 1, 2, 2]}}\n",
+            "start heading 90 rad is beyond ±2π (likely degrees",
+        ),
+        (
+            "robot: {start: [0.5, 0.5, 0]}\nobstacles: [{box: [3, 3, 6, 6]}]\n"
+            "regions: {p1: {box: [4, 4, 5, 5]}}\n",
+            "region 'p1' lies wholly inside obstacles; it cannot be reached",
+        ),
+        (
+            "robot: {start: [0.5, 0.5, 0], radius: 0.6}\nobstacles: [{box: [3, 3, 4, 4]}, "
+            "{box: [4, 3, 5, 4]}]\nregions: {p1: {box: [3.5, 4.1, 4.5, 4.4]}}\n",
+            "region 'p1' lies wholly inside obstacles grown by the robot radius 0.6",
+        ),
+        (
+            "robot: {start: [0.5, 0.5, 0]}\nregions: {p1: {box: [1, 1, 2, 2]}}\n"
+            "optimizer: {retries: 1}\n",
+            "optimizer.retries is deprecated (it counts whole re-plans); use planner.replans",
+        ),
+    ],
+)
+def test_validate_and_solve_warn_alike(tmp_path: Path, body: str, phrase: str) -> None:
+    p = tmp_path / "w.yaml"
+    p.write_text("workspace: {box: [0, 0, 10, 6]}\ntau: 0.1\n" + body + "spec: F[0,10] p1\n")
+    v = runner.invoke(app, ["validate", str(p)])
+    assert v.exit_code == 0, v.output
+    assert f"warning: {p}:" in v.stderr and phrase in v.stderr
+    s = runner.invoke(
+        app, ["solve", str(p), "--stop-after", "decompose", "-o", str(tmp_path / "o")]
+    )
+    assert phrase in s.stderr
+
+
+def test_validate_refuses_a_region_wholly_outside_the_workspace(tmp_path: Path) -> None:
+    p = tmp_path / "out.yaml"
+    p.write_text(HEAD + "regions: {p1: {box: [11, 1, 12, 2]}}\nspec: F[0,10] p1\n")
+    v = runner.invoke(app, ["validate", str(p)])
+    assert v.exit_code == 2
+    assert f"{p}:4 at 'regions.p1': region 'p1' lies entirely outside the workspace" in v.stderr
+
+
+def test_validate_office_map_mission() -> None:
+    result = runner.invoke(app, ["validate", str(ROOT / "missions" / "office-map.yaml")])
+    assert result.exit_code == 0, result.output
+    assert "ok office-map" in result.stdout and result.stderr == ""

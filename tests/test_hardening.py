@@ -382,13 +382,13 @@ def _solve(path: Path, out: Path, *extra: str) -> tuple[int, dict, str]:
 
 def test_ipopt_failure_is_status_optimiser_failed(tmp_path: Path) -> None:
     m = tmp_path / "m.yaml"
-    m.write_text(BASE + "optimizer: {max_iter: 1, retries: 1}\n")
+    m.write_text(BASE + "planner: {replans: 1}\noptimizer: {max_iter: 1}\n")
     code, rep, out = _solve(m, tmp_path / "out")
     assert code == 1, out
     assert rep["status"] == "infeasible" and rep["reason"] == "optimiser_failed"
     assert "Maximum_Iterations_Exceeded" in rep["message"]
     assert rep["optimiser"]["iterations"] == 1
-    assert rep["attempts"]["plans"] == 2  # retries: 1 -> two plans, then the status
+    assert rep["attempts"]["plans"] == 2  # replans: 1 -> two plans, then the status
     assert not (tmp_path / "out" / "trajectory.json").exists()
     assert "optimiser_failed" in out
 
@@ -447,7 +447,7 @@ def test_self_check_refuses_a_wrong_trajectory(
 
     monkeypatch.setattr(optimise_mod, "optimise", lying)
     m = tmp_path / "m.yaml"
-    m.write_text(BASE + "optimizer: {retries: 1}\n")
+    m.write_text(BASE + "planner: {replans: 1}\n")
     code, rep, out = _solve(m, tmp_path / "out")
     assert code == 1, out
     assert rep["status"] == "infeasible" and rep["reason"] == "self_check_failed"

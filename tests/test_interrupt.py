@@ -61,8 +61,8 @@ def ipopt_mission() -> str:
     minutes, printing its iterations (print_level 5) so the test sees it is iterating."""
     text = (ROOT / "missions" / "warehouse-large.yaml").read_text().replace("tau: 0.1", "tau: 0.05")
     return _named(text) + (
-        "planner: {time_limit: 600}\n"
-        "optimizer: {max_iter: 100000, retries: 0,"
+        "planner: {time_limit: 600, replans: 0}\n"
+        "optimizer: {max_iter: 100000,"
         " ipopt: {hessian_approximation: limited-memory, print_level: 5}}\n"
     )
 

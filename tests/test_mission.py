@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import copy
+import dataclasses
 import itertools
 import json
 import math
@@ -672,6 +673,7 @@ def schema_errors(
         "title",
         "description",
         "default",
+        "deprecated",
         "type",
         "properties",
         "required",
@@ -794,6 +796,7 @@ def test_schema_is_draft_2020_12_and_closed() -> None:
 
 def test_schema_defaults_match_the_dataclasses() -> None:
     s = mission_schema()
+
     def live(block: str) -> dict[str, Any]:
         props = s["properties"][block]["properties"]
         return {k: v["default"] for k, v in props.items() if not v.get("deprecated")}
@@ -835,6 +838,129 @@ def test_schema_rejects_what_the_loader_rejects(mutate: Any) -> None:
     assert validate_schema(d) != []
     with pytest.raises(StlctlError):
         load_mission(d)
+
+
+# the validator and the schema come from one table: the same keys, defaults accepted back
+
+# schema location of every object node -> a key path of base() where the validator checks it
+PROBES = {
+    "$": "",
+    "$.properties.robot": "robot",
+    "$.properties.planner": "planner",
+    "$.properties.optimizer": "optimizer",
+    "$.properties.workspace": "workspace",
+    "$.properties.obstacles.items": "obstacles.0",
+    "$.properties.regions.additionalProperties": "regions.p1",
+    "$.$defs.circle.properties.circle": "regions.p2.circle",
+}
+
+
+def _objects(node: Any, at: str, out: dict[str, Any]) -> None:
+    """Every schema node that lists keys (``properties``, or a ``oneOf`` of shapes)."""
+    if isinstance(node, dict):
+        if "properties" in node or "oneOf" in node:
+            out[at] = node
+        for k, v in node.items():
+            _objects(v, f"{at}.{k}", out)
+
+
+def _schema_keys(node: dict[str, Any], root: dict[str, Any]) -> set[str]:
+    if "oneOf" in node:
+        return set().union(*(_schema_keys(_resolve(v, root), root) for v in node["oneOf"]))
+    return set(node["properties"])
+
+
+def _validator_keys(path: str) -> set[str]:
+    """The keys the validator accepts at ``path``, read from its unknown-key message."""
+    d = base()
+    node: Any = d
+    for k in path.split(".") if path else []:
+        node = node[int(k)] if isinstance(node, list) else node[k]
+    node["zz_not_a_key"] = 1
+    with pytest.raises(MissionError) as info:
+        load_mission(d)
+    where = re.sub(r"\.(\d+)", r"[\1]", path)
+    assert info.value.path == (f"{where}." if where else "") + "zz_not_a_key", str(info.value)
+    listed = re.search(r"expected one of: ([^)]*)\)", str(info.value))
+    assert listed, str(info.value)
+    return set(listed.group(1).split(", "))
+
+
+def test_every_schema_object_is_probed() -> None:
+    root = mission_schema()
+    found: dict[str, Any] = {}
+    _objects(root, "$", found)
+    shapes = {f"$.$defs.{k}" for k in root["$defs"]}  # the variants, probed through their users
+    assert set(found) - shapes == set(PROBES)
+
+
+@pytest.mark.parametrize(("where", "path"), PROBES.items())
+def test_validator_accepts_exactly_the_schema_keys(where: str, path: str) -> None:
+    root = mission_schema()
+    found: dict[str, Any] = {}
+    _objects(root, "$", found)
+    assert _validator_keys(path) == _schema_keys(found[where], root)
+
+
+@pytest.mark.parametrize(("where", "path"), PROBES.items())
+def test_every_schema_default_is_accepted_and_kept(where: str, path: str) -> None:
+    root = mission_schema()
+    found: dict[str, Any] = {}
+    _objects(root, "$", found)
+    node = found[where]
+    props = node.get("properties", {})
+    for key, sub in props.items():
+        if "default" not in sub or sub.get("deprecated"):
+            continue
+        d = base()
+        target: Any = d
+        for k in path.split(".") if path else []:
+            target = target[int(k)] if isinstance(target, list) else target[k]
+        target[key] = copy.deepcopy(sub["default"])
+        assert validate_schema(d) == []
+        normal = mission_to_dict(load_mission(d))
+        if path in ("robot", "planner", "optimizer"):
+            assert normal[path][key] == sub["default"], key
+        elif path == "" and not isinstance(sub["default"], dict):  # blocks: checked above
+            assert normal[key] == sub["default"], key
+
+
+def test_planner_replans_and_the_deprecated_optimizer_retries() -> None:
+    m = load_mission(with_("planner.replans", 5))
+    assert m.planner.replans == 5 and m.optimizer.retries == 5
+    assert mission_to_dict(m)["planner"]["replans"] == 5
+    assert "retries" not in mission_to_dict(m)["optimizer"]
+    with pytest.warns(StlctlWarning, match=r"optimizer\.retries is deprecated.*planner\.replans"):
+        old = load_mission(with_("optimizer.retries", 2))
+    assert old.planner.replans == 2 and old.optimizer.retries == 2
+    both = with_("optimizer.retries", 2)
+    both["planner"]["replans"] = 1
+    expect_error(both, "optimizer.retries", "give only planner.replans")
+    again = dataclasses.replace(m, planner=dataclasses.replace(m.planner, replans=7))
+    assert again.optimizer.retries == 7
+    assert load_mission(base()).optimizer.retries == PlannerOptions().replans == 3
+    with pytest.raises(AttributeError):
+        m.optimizer.retries = 1  # type: ignore[misc]
+
+
+def test_heading_beyond_two_pi_warns_degrees() -> None:
+    with pytest.warns(StlctlWarning, match=r"heading 180 rad is beyond ±2π \(likely degrees"):
+        load_mission(with_("robot.start", [0.5, 0.5, 180]))
+    load_mission(with_("robot.start", [0.5, 0.5, -6.2]))  # within ±2π: no warning
+
+
+def test_region_inside_an_obstacle_warns_and_outside_the_workspace_is_refused() -> None:
+    d = with_("regions.p1", {"box": [3.2, 3.2, 3.8, 3.8]})  # inside obstacles[0]
+    with pytest.warns(StlctlWarning, match="region 'p1' lies wholly inside obstacles"):
+        load_mission(d)
+    d = with_("regions.p3", {"circle": {"center": [6.5, 1.3], "radius": 0.05}})  # in the triangle
+    with pytest.warns(StlctlWarning, match="region 'p3' lies wholly inside"):
+        load_mission(d)
+    expect_error(
+        with_("regions.p1", {"box": [20, 20, 21, 21]}),
+        "regions.p1",
+        "entirely outside the workspace",
+    )
 
 
 # --------------------------------------------------------------------------------------------

@@ -83,7 +83,7 @@ def polygon(v: Any, path: str) -> Shape:
 
     k = SHAPES["polygon"].keys["polygon"]
     assert k.item is not None
-    if not isinstance(v, list | tuple) or len(v) < k.min_items:
+    if not isinstance(v, list | tuple):
         raise fail(path, f"expected {expected_of(k)}, got {what(v)}")
     pts = [numbers(p, f"{path}[{i}]", 2, expected_of(k.item)) for i, p in enumerate(v)]
     if len(pts) >= 2 and pts[0] == pts[-1]:
@@ -147,7 +147,10 @@ def inside_obstacles(region: Shape, obstacles: tuple[Shape, ...], radius: float)
     from shapely import STRtree
 
     geoms = [o.geom for o in obstacles]
-    near = STRtree(geoms).query(region.geom)
+    xmin, ymin, xmax, ymax = region.geom.bounds
+    near = STRtree(geoms).query(
+        shapely.box(xmin - radius, ymin - radius, xmax + radius, ymax + radius)
+    )
     if len(near) == 0:
         return False
     union = shapely.union_all([geoms[i] for i in near])
