@@ -16,12 +16,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from stlctl.errors import MissionError, SpecError, SpecSyntaxError, StlctlWarning
 from stlctl.geometry import Shape
+from stlctl.mission.checks import check_shapes, check_start
 from stlctl.mission.model import Mission, OptimizerOptions, PlannerOptions, Robot
-from stlctl.mission.shapes import inside_obstacles, outside_workspace, shape, variant
+from stlctl.mission.shapes import shape, variant
 from stlctl.mission.table import MISSION, NAME, OCCUPANCY, OPTIMIZER, PLANNER, ROBOT, Key
 from stlctl.mission.values import fail, join, mapping, options, scalar, what
 from stlctl.stl.ast import Formula
@@ -93,8 +92,8 @@ def _build(data: Any, ctx: _Context) -> Mission:
     regions = _regions(top["regions"])
     spec = scalar(_K["spec"], top["spec"], "spec")
     planner, optimizer = _options(top, ctx)
-    _check_shapes(workspace, obstacles, origins, regions, robot, ctx)
-    _check_start(robot, workspace, obstacles, origins)
+    check_shapes(workspace, obstacles, origins, regions, robot, ctx.warn)
+    check_start(robot, workspace, obstacles, origins)
     formula = _parse_spec(spec, regions, tau, ctx)
     return Mission(
         name=name,
@@ -236,62 +235,6 @@ def _options(top: Mapping[str, Any], ctx: _Context) -> tuple[PlannerOptions, Opt
             ctx.warn(old, f"{old} is deprecated (it counts whole re-plans); use {new}")
             blocks[new_section][new_key] = block.pop(k)
     return PlannerOptions(**blocks["planner"]), OptimizerOptions(**blocks["optimizer"])
-
-
-def _check_shapes(
-    workspace: Shape,
-    obstacles: tuple[Shape, ...],
-    origins: tuple[str, ...],
-    regions: dict[str, Shape],
-    robot: Robot,
-    ctx: _Context,
-) -> None:
-    """Shapes against the workspace and regions against the obstacles (warnings; a region
-    wholly outside the workspace can never be reached and is an error)."""
-    warned: set[str] = set()
-    for o, path in zip(obstacles, origins, strict=True):  # (map polygons are clipped to it)
-        if path not in warned and (out := outside_workspace(o, workspace)):
-            warned.add(path)
-            ctx.warn(path, f"obstacle {path} lies {out} outside the workspace")
-    for rname, r in regions.items():
-        path = join("regions", rname)
-        out = outside_workspace(r, workspace)
-        if out == "entirely":
-            lo = workspace.geom.bounds
-            raise fail(
-                path,
-                f"region '{rname}' lies entirely outside the workspace (bounds [{lo[0]:g}, "
-                f"{lo[1]:g}, {lo[2]:g}, {lo[3]:g}]); the robot can never be in it",
-            )
-        if out:
-            ctx.warn(path, f"region '{rname}' lies {out} outside the workspace")
-        elif inside_obstacles(r, obstacles, robot.radius):
-            grown = f" grown by the robot radius {robot.radius:g}" if robot.radius > 0 else ""
-            ctx.warn(
-                path, f"region '{rname}' lies wholly inside obstacles{grown}; it cannot be reached"
-            )
-
-
-def _check_start(
-    robot: Robot, workspace: Shape, obstacles: tuple[Shape, ...], origins: tuple[str, ...]
-) -> None:
-    from stlctl.geometry import covers_xy
-
-    xy = np.array([robot.start[:2]])
-    shown = f"({robot.start[0]:g}, {robot.start[1]:g})"
-    if not covers_xy(workspace.geom, xy)[0]:
-        lo = workspace.geom.bounds
-        raise fail(
-            "robot.start",
-            f"start {shown} is outside the workspace "
-            f"(bounds [{lo[0]:g}, {lo[1]:g}, {lo[2]:g}, {lo[3]:g}])",
-        )
-    for o, path in zip(obstacles, origins, strict=True):
-        if o.signed_distance(xy)[0] >= -robot.radius:
-            grown = f" grown by the robot radius {robot.radius:g}" if robot.radius > 0 else ""
-            raise fail(
-                "robot.start", f"start {shown} is inside {path}{grown}; expected a free start"
-            )
 
 
 def _parse_spec(text: str, regions: dict[str, Shape], tau: float, ctx: _Context) -> Formula:

@@ -237,15 +237,6 @@ MISSION = _obj(
 )  # fmt: skip
 
 
-def defaults(key: Key) -> dict[str, Any]:
-    """The defaults of an ``object`` key's children (those that have one, deprecated left out)."""
-    return {
-        k: sub.default
-        for k, sub in key.keys.items()
-        if sub.default is not MISSING and not sub.deprecated
-    }
-
-
 __all__ = [
     "IDENT",
     "MISSING",
@@ -258,6 +249,5 @@ __all__ = [
     "SHAPES",
     "STL_KEYWORDS",
     "Key",
-    "defaults",
     "shape_key",
 ]

@@ -1,0 +1,119 @@
+"""Rules across keys: shapes against the workspace, regions against obstacles, a free start.
+
+Warnings go through ``warn(path, message)`` (the loader puts the file and line in front);
+a region wholly outside the workspace and a start that is not free are errors.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from stlctl.geometry import Shape
+from stlctl.mission.model import Robot
+from stlctl.mission.values import fail, join
+
+
+def outside_workspace(shape: Shape, ws: Shape) -> str | None:
+    """'partly' / 'entirely' when ``shape`` pokes out of / misses the workspace, else None."""
+    from shapely.geometry import Point
+
+    if shape.kind == "circle":
+        assert shape.center is not None and shape.radius is not None
+        c = Point(shape.center)
+        if ws.geom.distance(c) >= shape.radius:
+            return "entirely"
+        if ws.geom.covers(c) and ws.geom.boundary.distance(c) >= shape.radius - 1e-9:
+            return None
+        return "partly"
+    g = shape.geom
+    inter = ws.geom.intersection(g).area
+    if inter <= 1e-12:
+        return "entirely"
+    if inter < g.area - 1e-9 * max(1.0, g.area):
+        return "partly"
+    return None
+
+
+def inside_obstacles(region: Shape, obstacles: tuple[Shape, ...], radius: float) -> bool:
+    """Whether ``region`` lies wholly inside the obstacles grown by the robot ``radius``.
+
+    Circles count as their inscribed polygons, so the answer is never a false alarm.
+    """
+    import shapely
+
+    if not obstacles:
+        return False
+    from shapely import STRtree
+
+    geoms = [o.geom for o in obstacles]
+    xmin, ymin, xmax, ymax = region.geom.bounds
+    near = STRtree(geoms).query(
+        shapely.box(xmin - radius, ymin - radius, xmax + radius, ymax + radius)
+    )
+    if len(near) == 0:
+        return False
+    union = shapely.union_all([geoms[i] for i in near])
+    if radius > 0:
+        union = union.buffer(radius)
+    return bool(union.covers(region.geom))
+
+
+def check_shapes(
+    workspace: Shape,
+    obstacles: tuple[Shape, ...],
+    origins: tuple[str, ...],
+    regions: dict[str, Shape],
+    robot: Robot,
+    warn: Callable[[str, str], None],
+) -> None:
+    """Shapes against the workspace and regions against the obstacles (warnings; a region
+    wholly outside the workspace can never be reached and is an error)."""
+    warned: set[str] = set()
+    for o, path in zip(obstacles, origins, strict=True):  # (map polygons are clipped to it)
+        if path not in warned and (out := outside_workspace(o, workspace)):
+            warned.add(path)
+            warn(path, f"obstacle {path} lies {out} outside the workspace")
+    for rname, r in regions.items():
+        path = join("regions", rname)
+        out = outside_workspace(r, workspace)
+        if out == "entirely":
+            lo = workspace.geom.bounds
+            raise fail(
+                path,
+                f"region '{rname}' lies entirely outside the workspace (bounds [{lo[0]:g}, "
+                f"{lo[1]:g}, {lo[2]:g}, {lo[3]:g}]); the robot can never be in it",
+            )
+        if out:
+            warn(path, f"region '{rname}' lies {out} outside the workspace")
+        elif inside_obstacles(r, obstacles, robot.radius):
+            grown = f" grown by the robot radius {robot.radius:g}" if robot.radius > 0 else ""
+            warn(
+                path, f"region '{rname}' lies wholly inside obstacles{grown}; it cannot be reached"
+            )
+
+
+def check_start(
+    robot: Robot, workspace: Shape, obstacles: tuple[Shape, ...], origins: tuple[str, ...]
+) -> None:
+    from stlctl.geometry import covers_xy
+
+    xy = np.array([robot.start[:2]])
+    shown = f"({robot.start[0]:g}, {robot.start[1]:g})"
+    if not covers_xy(workspace.geom, xy)[0]:
+        lo = workspace.geom.bounds
+        raise fail(
+            "robot.start",
+            f"start {shown} is outside the workspace "
+            f"(bounds [{lo[0]:g}, {lo[1]:g}, {lo[2]:g}, {lo[3]:g}])",
+        )
+    for o, path in zip(obstacles, origins, strict=True):
+        if o.signed_distance(xy)[0] >= -robot.radius:
+            grown = f" grown by the robot radius {robot.radius:g}" if robot.radius > 0 else ""
+            raise fail(
+                "robot.start", f"start {shown} is inside {path}{grown}; expected a free start"
+            )
+
+
+__all__ = ["check_shapes", "check_start", "inside_obstacles", "outside_workspace"]
