@@ -11,7 +11,8 @@ above 100) are all obstacles: the planner never enters space the map does not kn
 :func:`grid_polygons` turns the obstacle cells into few polygons without holes: runs of cells in
 each row become boxes, boxes on consecutive rows with the same columns merge, ``union_all``
 joins them, Douglas-Peucker simplifies to ``tolerance`` (default half a cell) and the result is
-grown by the same tolerance, so every obstacle cell stays covered.  Holes (rooms enclosed by
+grown by the same tolerance (and united with the cells, should GEOS's simplification have cut a
+corner by more), so every obstacle cell stays covered.  Holes (rooms enclosed by
 walls) are cut open, so each obstacle is a simple polygon like the ones a mission file gives.
 """
 
@@ -168,9 +169,9 @@ def grid_polygons(
         return []
     tol = 0.5 * resolution if tolerance is None else float(tolerance)
     t = tol / resolution  # in cell units: the union works on exact integer coordinates
-    if t > 0:
-        cells = shapely.simplify(cells, t, preserve_topology=True)
-        cells = cells.buffer(t, join_style="mitre", mitre_limit=2.0)
+    if t > 0:  # simplified, grown, and the cells added back where simplification cut more
+        simple = shapely.simplify(cells, t, preserve_topology=True)  # than t (GEOS may)
+        cells = shapely.union(simple.buffer(t, join_style="mitre", mitre_limit=2.0), cells)
     x0, y0, yaw = origin
     c, s = math.cos(yaw), math.sin(yaw)
     m = np.array([[c * resolution, -s * resolution], [s * resolution, c * resolution]])

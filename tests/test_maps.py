@@ -92,8 +92,9 @@ def test_polygons_cover_every_obstacle_cell_and_no_far_free_cell(
     simplified = grid_polygons(mask, res)  # default tolerance: half a cell, grown by it
     cover = shapely.union_all(simplified) if simplified else shapely.Polygon()
     assert cover.buffer(1e-9 * res).covers(exact)
-    # nothing reaches further than a cell from the obstacle cells
-    assert cover.difference(exact.buffer(1.0 * res + 1e-9)).area < 1e-12
+    # nothing reaches much further: simplification error (~ the tolerance) plus a mitre corner
+    # (at most twice the tolerance) stays within two cells
+    assert cover.difference(exact.buffer(2.0 * res + 1e-9)).area < 1e-12
 
 
 # --------------------------------------------------------------------------------------------

@@ -9,16 +9,15 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
-from rich.text import Text
 
 from stlctl.cli.app import app, fragment_check, guarded, stdout
-from stlctl.errors import MissionError
-from stlctl.geometry import Shape
-from stlctl.mission import Mission, load_mission_file, mission_schema, mission_to_dict
-from stlctl.stl.ast import fmt_time
+
+if TYPE_CHECKING:  # pragma: no cover - the imports below are made on use (fast --help)
+    from stlctl.geometry import Shape
+    from stlctl.mission import Mission
 
 
 def _num(x: float) -> str:
@@ -39,6 +38,7 @@ def _shape_text(s: Shape) -> str:
 def preflight(m: Mission, file: Path) -> int:
     """The checks ``solve`` runs before planning; returns the number of local tasks."""
     from stlctl.decompose import decompose
+    from stlctl.errors import MissionError
     from stlctl.pipeline import MAX_STEPS
 
     decomp = decompose(fragment_check(m, file))
@@ -55,6 +55,8 @@ def preflight(m: Mission, file: Path) -> int:
 
 def summary(m: Mission, local_tasks: int | None = None) -> dict[str, Any]:
     """The facts ``validate`` shows, as one JSON-friendly object."""
+    from stlctl.mission import mission_to_dict
+
     return {
         "valid": True,
         "file": m.source,
@@ -72,6 +74,10 @@ def summary(m: Mission, local_tasks: int | None = None) -> dict[str, Any]:
 
 
 def _print_summary(m: Mission, local_tasks: int) -> None:
+    from rich.text import Text
+
+    from stlctl.stl.ast import fmt_time
+
     r = m.robot
     rows = [
         ("workspace", _shape_text(m.workspace)),
@@ -105,6 +111,8 @@ def validate(
     ] = False,
 ) -> None:
     """Check a mission file as solve would and show a summary (exit 2 when solve would refuse)."""
+    from stlctl.mission import load_mission_file
+
     m = load_mission_file(mission)
     n = preflight(m, mission)
     if as_json:
@@ -117,4 +125,6 @@ def validate(
 @guarded
 def schema() -> None:
     """Print the JSON Schema (draft 2020-12) of mission files on stdout."""
+    from stlctl.mission import mission_schema
+
     typer.echo(json.dumps(mission_schema(), indent=2, ensure_ascii=False))

@@ -15,11 +15,15 @@ or :class:`~stlctl.errors.SpecError`, with the file and key ``spec`` put in fron
 
 from __future__ import annotations
 
-from stlctl.mission.files import MAX_FILE_BYTES, load_mission_file
-from stlctl.mission.load import load_mission
+from stlctl.mission.files import MAX_FILE_BYTES, load_mission_file, parse_yaml
+from stlctl.mission.load import build, load_mission
 from stlctl.mission.model import Mission, OptimizerOptions, PlannerOptions, Robot
 from stlctl.mission.schema import mission_schema, mission_to_dict
 from stlctl.mission.table import MISSION_VERSION, STL_KEYWORDS
+
+# the old module's private names, still used by callers written against it (cli --set)
+_parse_yaml = parse_yaml
+_load = build
 
 __all__ = [
     "MAX_FILE_BYTES",
@@ -29,8 +33,10 @@ __all__ = [
     "OptimizerOptions",
     "PlannerOptions",
     "Robot",
+    "build",
     "load_mission",
     "load_mission_file",
     "mission_schema",
     "mission_to_dict",
+    "parse_yaml",
 ]
