@@ -13,7 +13,7 @@ robot:
   v: [-1.5, 1.5]
   radius: 0.2
 obstacles:
-  - {occupancy: maps/office.yaml}
+  - {occupancy: maps/office.yml}
 regions:
   printer: {box: [18.0, 5.4, 19.2, 6.6]}
   server: {box: [18.2, 0.5, 19.4, 1.5]}

@@ -256,10 +256,15 @@ def test_start_inside_a_map_wall_names_the_map_obstacle(tmp_path: Path) -> None:
 
 
 def test_shipped_office_map_is_walls_rooms_and_unknown_store() -> None:
-    g = read_map(ROOT / "missions" / "maps" / "office.yaml")
+    g = read_map(ROOT / "missions" / "maps" / "office.yml")
     assert g.obstacle.shape == (240, 400) and g.resolution == 0.05
     m = load_mission_file(ROOT / "missions" / "office-map.yaml")
     walls = shapely.union_all([o.geom for o in m.obstacles])
     assert walls.covers(box(0.2, 0.2, 1.9, 1.5))  # the unknown store room is an obstacle
     assert not walls.intersects(shapely.Point(m.robot.start[:2]).buffer(0.5))
     assert all(not o.geom.interiors for o in m.obstacles)
+
+
+def test_a_map_file_given_as_a_mission_says_what_it_is() -> None:
+    with pytest.raises(MissionError, match=r"occupancy-grid map \(map_server YAML\), not a missi"):
+        load_mission_file(ROOT / "missions" / "maps" / "office.yml")

@@ -81,6 +81,12 @@ def _build(data: Any, ctx: _Context) -> Mission:
     if data is None:
         required = ", ".join(MISSION.required_keys())
         raise fail("", f"the mission is empty; expected a mapping with keys {required}")
+    if isinstance(data, Mapping) and {"image", "resolution"} <= set(data) and "spec" not in data:
+        raise fail(
+            "",
+            "this is an occupancy-grid map (map_server YAML), not a mission; name it in a "
+            "mission as obstacles: [{occupancy: FILE}]",
+        )
     top = mapping(data, "", MISSION)
     if "version" in top:
         scalar(_K["version"], top["version"], "version")
