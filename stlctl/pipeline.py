@@ -214,14 +214,9 @@ def solve(
     return replace(res, seconds=seconds, attempts=run.attempts() if run.plans else res.attempts)
 
 
-def _stages(run: _Run) -> Result:
-    """decompose, then plans until one is verified or the policy gives up (docs/design.md §3)."""
-    mission = run.mission
-    base = Result(mission, Status.STOPPED, Reason.STOPPED_EARLY, "", run.seed)
-    if run.stops("parse"):
-        return run.stopped(base, "parse")
-    decomp = run.timed("decompose", decompose, subtasks(mission.formula, mission.tau))
-    if decomp.K > MAX_STEPS and not run.stops("decompose"):
+def check_steps(mission: Mission, decomp: Decomposition) -> None:
+    """Refuse a horizon of more than :data:`MAX_STEPS` steps (``validate`` says the same)."""
+    if decomp.K > MAX_STEPS:
         raise MissionError(
             f"the spec's horizon {decomp.horizon:g} s at tau = {mission.tau:g} s gives "
             f"K = {decomp.K} steps; solve plans at most {MAX_STEPS} (use a larger tau or "
@@ -229,6 +224,17 @@ def _stages(run: _Run) -> Result:
             path="spec",
             file=mission.source,
         )
+
+
+def _stages(run: _Run) -> Result:
+    """decompose, then plans until one is verified or the policy gives up (docs/design.md §3)."""
+    mission = run.mission
+    base = Result(mission, Status.STOPPED, Reason.STOPPED_EARLY, "", run.seed)
+    if run.stops("parse"):
+        return run.stopped(base, "parse")
+    decomp = run.timed("decompose", decompose, subtasks(mission.formula, mission.tau))
+    if not run.stops("decompose"):
+        check_steps(mission, decomp)
     run.say("decompose", f"{len(decomp.local_tasks)} local tasks, K = {decomp.K}")
     res = replace(base, decomposition=decomp)
     if run.stops("decompose"):
@@ -245,7 +251,7 @@ def _stages(run: _Run) -> Result:
     rng = np.random.default_rng(run.seed)
     speed = 1.0
     last = Outcome(res, "none")
-    for plans in range(1, mission.optimizer.retries + 2):
+    for plans in range(1, mission.planner.replans + 2):
         run.plans = plans
         last = _one_plan(run, res, decomp, replace(space, v_cap=space.v_cap * speed), cspace, rng)
         if last.ended == "done":

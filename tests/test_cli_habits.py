@@ -262,7 +262,7 @@ def test_stdin_for_mission_commands(tmp_path: Path) -> None:
 def test_a_bug_in_a_command_is_exit_3(monkeypatch: pytest.MonkeyPatch) -> None:
     import stlctl.cli.mission_cmds as mc
 
-    def broken(m: object) -> None:
+    def broken(*args: object) -> None:
         raise KeyError("oops")
 
     monkeypatch.setattr(mc, "_print_summary", broken)

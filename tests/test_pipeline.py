@@ -108,7 +108,7 @@ def test_failing_optimiser_replans_slower_then_gives_up(
         return real(space, *a, **kw)
 
     monkeypatch.setattr(stlctl.sample, "sample", spy)
-    m = _mission(optimizer={"retries": 2})
+    m = _mission(planner={"replans": 2})
     res = solve(m, clock=clock, time_limit=10)
     assert res.status == Status.INFEASIBLE and res.reason == Reason.OPTIMISER_FAILED
     assert res.attempts["plans"] == 3 and len(opt.calls) == 3
@@ -123,7 +123,7 @@ def test_a_successful_fake_is_still_self_checked(
     """A 'successful' optimiser whose trajectory breaks the spec is not reported solved."""
     opt = FakeOptimiser(clock, succeed=True)
     _fake(monkeypatch, opt)
-    res = solve(_mission(optimizer={"retries": 1}), clock=clock, time_limit=10)
+    res = solve(_mission(planner={"replans": 1}), clock=clock, time_limit=10)
     if res.status == Status.SOLVED:  # the warm start happened to satisfy the spec
         assert res.check.satisfied
     else:
@@ -138,7 +138,7 @@ def test_the_deadline_passing_during_optimise_ends_the_solve(
 ) -> None:
     opt = FakeOptimiser(clock, advance=100.0)
     _fake(monkeypatch, opt)
-    res = solve(_mission(optimizer={"retries": 5}), clock=clock, time_limit=10)
+    res = solve(_mission(planner={"replans": 5}), clock=clock, time_limit=10)
     assert res.reason == Reason.TIME_LIMIT and res.status == Status.INFEASIBLE
     assert len(opt.calls) == 1  # no plan is started after the deadline
     assert "time limit of 10 s" in res.message and res.seconds["total"] >= 0
@@ -152,7 +152,7 @@ def test_ipopt_gets_what_is_left_of_the_deadline(
     clock.tick = 1e-4
     opt = FakeOptimiser(clock)
     _fake(monkeypatch, opt)
-    res = solve(_mission("F[0,1000] p1", optimizer={"retries": 0}), clock=clock, time_limit=1.0)
+    res = solve(_mission("F[0,1000] p1", planner={"replans": 0}), clock=clock, time_limit=1.0)
     assert res.status == Status.INFEASIBLE
     if res.reason == Reason.TIME_LIMIT and not opt.calls:
         return  # the sampler used the whole budget: no IPOPT run may start
@@ -194,7 +194,7 @@ def test_time_limit_zero_means_no_limit(monkeypatch: pytest.MonkeyPatch, clock: 
     clock.tick = 1e6  # any finite limit would have passed at once
     opt = FakeOptimiser(clock)
     _fake(monkeypatch, opt)
-    res = solve(_mission(optimizer={"retries": 0}), clock=clock, time_limit=0)
+    res = solve(_mission(planner={"replans": 0}), clock=clock, time_limit=0)
     assert res.reason == Reason.OPTIMISER_FAILED  # it ran to the end of the plan
     assert opt.calls and opt.calls[0]["v_max_wall"] is None
 

@@ -234,9 +234,9 @@ def load_mission_arg(path: Path | str, sets: Sequence[Override] | None = None) -
             text = p.read_text(encoding="utf-8")
         except (OSError, UnicodeDecodeError):
             return ms.load_mission_file(path)  # the same read fails there, with its message
-    data, marks = ms._parse_yaml(text, name)
+    data, marks = ms.parse_yaml(text, name)
     if not sets:
-        return ms._load(data, name, marks)
+        return ms.build(data, name, marks)
     data = apply_overrides(data, sets, name)
     touched = tuple(s.path for s in sets)
     marks = {
@@ -245,7 +245,7 @@ def load_mission_arg(path: Path | str, sets: Sequence[Override] | None = None) -
         if not any(k == p or k.startswith((p + ".", p + "[")) for p in touched)
     }
     try:
-        return ms._load(data, name, marks)
+        return ms.build(data, name, marks)
     except MissionError as exc:
         raise _blame(exc, sets) from None
 

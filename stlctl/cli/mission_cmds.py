@@ -1,4 +1,9 @@
-"""``stlctl validate M.yaml`` and ``stlctl schema`` (DESIGN §1, §5)."""
+"""``stlctl validate M.yaml`` and ``stlctl schema`` (DESIGN §1, §5).
+
+``validate`` refuses what ``solve`` refuses before planning: it runs the same fragment check
+(:func:`~stlctl.cli.app.fragment_check`, eq. 4c and Assumption 2), the same decomposition
+(§3.1) and the same step limit, with the same messages and exit code 2.
+"""
 
 from __future__ import annotations
 
@@ -8,7 +13,7 @@ from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
-from stlctl.cli.app import app, guarded, stdout
+from stlctl.cli.app import app, fragment_check, guarded, stdout
 from stlctl.cli.common import Sets, load_mission_arg, parse_overrides
 
 if TYPE_CHECKING:  # pragma: no cover - the imports below are made on use (fast --help)
@@ -31,7 +36,17 @@ def _shape_text(s: Shape) -> str:
     return f"polygon of {n} corners within [" + ", ".join(_num(v) for v in lo) + "]"
 
 
-def summary(m: Mission) -> dict[str, Any]:
+def preflight(m: Mission, file: Path) -> int:
+    """The checks ``solve`` runs before planning; returns the number of local tasks."""
+    from stlctl.decompose import decompose
+    from stlctl.pipeline import check_steps
+
+    decomp = decompose(fragment_check(m, file))
+    check_steps(m, decomp)
+    return len(decomp.local_tasks)
+
+
+def summary(m: Mission, local_tasks: int | None = None) -> dict[str, Any]:
     """The facts ``validate`` shows, as one JSON-friendly object."""
     from stlctl.mission import mission_to_dict
 
@@ -46,11 +61,12 @@ def summary(m: Mission) -> dict[str, Any]:
         "obstacles": len(m.obstacles),
         "regions": list(m.regions),
         "spec": str(m.formula),
+        "local_tasks": local_tasks,
         "mission": mission_to_dict(m),
     }
 
 
-def _print_summary(m: Mission) -> None:
+def _print_summary(m: Mission, local_tasks: int) -> None:
     from rich.text import Text
 
     from stlctl.stl.ast import fmt_time
@@ -69,6 +85,7 @@ def _print_summary(m: Mission) -> None:
         ("obstacles", str(len(m.obstacles))),
         ("regions", f"{len(m.regions)}" + (f": {', '.join(m.regions)}" if m.regions else "")),
         ("spec", str(m.formula)),
+        ("plan", f"{local_tasks} local task{'s' * (local_tasks != 1)} (§3.1)"),
     ]
     head = Text.assemble(("ok ", "bold green"), (m.name, "bold"))
     if m.source:
@@ -89,12 +106,13 @@ def validate(
     ] = False,
     sets: Sets = None,
 ) -> None:
-    """Check a mission file and show a short summary (exit 2 when it is not valid)."""
+    """Check a mission file as solve would and show a summary (exit 2 when solve would refuse)."""
     m = load_mission_arg(mission, parse_overrides(sets))
+    n = preflight(m, mission)
     if as_json:
-        typer.echo(json.dumps(summary(m), indent=2))
+        typer.echo(json.dumps(summary(m, n), indent=2))
     else:
-        _print_summary(m)
+        _print_summary(m, n)
 
 
 @app.command()
