@@ -3,7 +3,8 @@
 Nodes are frozen dataclasses; ``pos`` is the 0-based offset of the node's first character in
 the spec string and is ignored by ``==`` so that trees compare by structure.  ``str(node)``
 prints the formula back in the spec's syntax with the fewest parentheses DESIGN §2's
-precedence allows (``!``/``F``/``G`` tightest, then ``U``, ``&``, ``|``).
+precedence allows (``!``/``F``/``G`` tightest, then ``U``, ``&``, ``|``, ``->``; ``->`` is
+right-associative).
 """
 
 from __future__ import annotations
@@ -99,11 +100,22 @@ class Until(Formula):
     pos: int = field(default=0, compare=False)
 
 
+@dataclass(frozen=True)
+class Implies(Formula):
+    """``left -> right`` (DESIGN §2): the loosest operator, right-associative; ``!left | right``."""
+
+    left: Formula
+    right: Formula
+    pos: int = field(default=0, compare=False)
+
+
 # precedence levels, loosest first
-_OR, _AND, _UNTIL, _UNARY = 0, 1, 2, 3
+_IMPLIES, _OR, _AND, _UNTIL, _UNARY = -1, 0, 1, 2, 3
 
 
 def _level(f: Formula) -> int:
+    if isinstance(f, Implies):
+        return _IMPLIES
     if isinstance(f, Or):
         return _OR
     if isinstance(f, And):
@@ -139,6 +151,8 @@ def format_formula(f: Formula) -> str:
             return f"G{i} " + _wrap(c, _UNARY)
         case Until(interval=i, left=lhs, right=rhs):
             return f"{_wrap(lhs, _UNARY)} U{i} {_wrap(rhs, _UNARY)}"
+        case Implies(left=lhs, right=rhs):
+            return f"{_wrap(lhs, _OR)} -> {_wrap(rhs, _IMPLIES)}"
     raise TypeError(f"not an STL node: {f!r}")
 
 
@@ -156,7 +170,7 @@ def atoms(f: Formula) -> set[str]:
             for c in cs:
                 out |= atoms(c)
             return out
-        case Until(left=lhs, right=rhs):
+        case Until(left=lhs, right=rhs) | Implies(left=lhs, right=rhs):
             return atoms(lhs) | atoms(rhs)
     raise TypeError(f"not an STL node: {f!r}")
 
@@ -170,6 +184,8 @@ def is_state_formula(f: Formula) -> bool:
             return is_state_formula(c)
         case And(children=cs) | Or(children=cs):
             return all(is_state_formula(c) for c in cs)
+        case Implies(left=lhs, right=rhs):
+            return is_state_formula(lhs) and is_state_formula(rhs)
     return False
 
 
@@ -186,4 +202,6 @@ def horizon(f: Formula) -> float:
             return i.b + horizon(c)
         case Until(interval=i, left=lhs, right=rhs):
             return i.b + max(horizon(lhs), horizon(rhs))
+        case Implies(left=lhs, right=rhs):
+            return max(horizon(lhs), horizon(rhs))
     raise TypeError(f"not an STL node: {f!r}")

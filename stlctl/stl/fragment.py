@@ -20,6 +20,7 @@ from stlctl.stl.ast import (
     Const,
     Eventually,
     Formula,
+    Implies,
     Interval,
     Not,
     Or,
@@ -102,6 +103,9 @@ def nnf(f: Formula, negate: bool = False) -> Formula:
             return Or(kids, f.pos) if negate else And(kids, f.pos)
         case Or(children=cs):
             kids = tuple(nnf(c, negate) for c in cs)
+            return And(kids, f.pos) if negate else Or(kids, f.pos)
+        case Implies(left=lhs, right=rhs):  # !lhs | rhs
+            kids = (nnf(lhs, not negate), nnf(rhs, negate))
             return And(kids, f.pos) if negate else Or(kids, f.pos)
     raise TypeError("nnf expects a state formula")
 

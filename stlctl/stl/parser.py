@@ -1,14 +1,15 @@
 """STL spec strings -> typed AST (paper eq. 2, DESIGN §2 syntax).
 
-Grammar, loosest first (``U`` is non-associative)::
+Grammar, loosest first (``U`` is non-associative, ``->`` right-associative)::
 
-    spec    := or EOF
+    spec    := implies EOF
+    implies := or [("->" | "implies") implies]
     or      := and (("|" | "or") and)*
     and     := until (("&" | "and") until)*
     until   := unary [("U" | "until") interval unary]
     unary   := ("!" | "not") unary | ("F" | "eventually" | "G" | "always") interval unary
              | primary
-    primary := IDENT | "true" | "false" | "(" or ")"
+    primary := IDENT | "true" | "false" | "(" implies ")"
     interval:= "[" NUMBER "," NUMBER "]"
 
 The parser is a recursive descent over a token list, linear in the input; nesting deeper than
@@ -34,6 +35,7 @@ from stlctl.stl.ast import (
     Const,
     Eventually,
     Formula,
+    Implies,
     Interval,
     Not,
     Or,
@@ -45,20 +47,33 @@ MAX_DEPTH = 64
 """Deepest nesting of parentheses and prefix operators the parser accepts."""
 
 KEYWORDS = frozenset(
-    {"F", "eventually", "G", "always", "U", "until", "not", "and", "or", "true", "false"}
+    {
+        "F",
+        "eventually",
+        "G",
+        "always",
+        "U",
+        "until",
+        "not",
+        "and",
+        "or",
+        "implies",
+        "true",
+        "false",
+    }
 )
 """Reserved words: never region names."""
 
 _IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 _NUMBER = re.compile(r"(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
 _WORD_CHAR = re.compile(r"[A-Za-z0-9_.]")
-_SYMBOLS = "!&|()[],-"
+_SYMBOLS = "!&|()[],-:"
 _SPACE = " \t\r\n"
 _NONFINITE = frozenset({"inf", "infinity", "nan"})
 _REL_TOL = 1e-9
 
 _UNARY_TEMPORAL = {"F": "F", "eventually": "F", "G": "G", "always": "G"}
-_WORD_OPS = {"not": "!", "and": "&", "or": "|", "until": "U"}
+_WORD_OPS = {"not": "!", "and": "&", "or": "|", "until": "U", "implies": "->"}
 
 
 _DIGITS = frozenset("0123456789")  # ASCII only: str.isdigit() admits '¹' and friends
@@ -66,7 +81,7 @@ _DIGITS = frozenset("0123456789")  # ASCII only: str.isdigit() admits '¹' and f
 
 @dataclass(frozen=True)
 class Token:
-    """One token: ``kind`` is ``ident``, ``num``, ``kw``, a symbol character, or ``eof``."""
+    """One token: ``kind`` is ``ident``, ``num``, ``kw``, a symbol, ``->`` or ``eof``."""
 
     kind: str
     text: str
@@ -102,9 +117,9 @@ def tokenize(text: str) -> list[Token]:
             i = j
             continue
         if c == "-" and i + 1 < n and text[i + 1] == ">":
-            raise SpecSyntaxError(
-                "implication '->' is not supported; write '!a | b' instead", text, i
-            )
+            out.append(Token("->", "->", i))
+            i += 2
+            continue
         if c in _SYMBOLS:
             out.append(Token(c, c, i))
             i += 1
@@ -152,7 +167,7 @@ class _Parser:
         """The operator a token stands for (word forms mapped to symbols), else ``""``."""
         if tok.kind == "kw":
             return _WORD_OPS.get(tok.text, _UNARY_TEMPORAL.get(tok.text, tok.text))
-        if tok.kind in ("!", "&", "|"):
+        if tok.kind in ("!", "&", "|", "->"):
             return tok.kind
         return ""
 
@@ -169,13 +184,27 @@ class _Parser:
     def parse(self) -> Formula:
         if self.peek().kind == "eof":
             raise self.fail("empty spec", 0)
-        f = self.parse_or()
+        f = self.parse_implies()
         tok = self.peek()
         if tok.kind != "eof":
             if tok.kind == ")":
                 raise self.fail("unexpected ')' (no matching '(')", tok)
-            raise self.fail(f"unexpected {_describe(tok)}: expected '&', '|', 'U' or the end", tok)
+            raise self.fail(
+                f"unexpected {_describe(tok)}: expected '&', '|', '->', 'U' or the end", tok
+            )
         return f
+
+    def parse_implies(self) -> Formula:
+        start = self.peek().pos
+        left = self.parse_or()
+        tok = self.peek()
+        if self.op(tok) != "->":
+            return left
+        self.advance()
+        self.enter(tok)
+        right = self.parse_implies()  # right-associative: a -> b -> c = a -> (b -> c)
+        self.depth -= 1
+        return Implies(left, right, pos=start)
 
     def parse_or(self) -> Formula:
         start = self.peek().pos
@@ -239,7 +268,7 @@ class _Parser:
         if tok.kind == "(":
             self.advance()
             self.enter(tok)
-            f = self.parse_or()
+            f = self.parse_implies()
             self.depth -= 1
             close = self.peek()
             if close.kind != ")":
@@ -277,6 +306,14 @@ class _Parser:
         self.advance()
         a, a_tok = self.parse_bound()
         comma = self.peek()
+        if comma.kind == ":":
+            nxt = self.toks[self.i + 1]
+            b_text = nxt.text if nxt.kind == "num" else "b"
+            raise self.fail(
+                f"write [{a_tok.text},{b_text}]: interval bounds are separated by ',' "
+                f"(not ':' as in rtamt)",
+                comma,
+            )
         if comma.kind != ",":
             raise self.fail(f"expected ',' between the bounds, got {_describe(comma)}", comma)
         self.advance()

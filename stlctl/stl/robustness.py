@@ -2,8 +2,8 @@
 
 Sample ``k`` is at ``t = k*tau``.  For a region atom the robustness is the signed distance of
 the position to the region's boundary (positive inside, eq. (1)); ``true``/``false`` are
-``+inf``/``-inf``; ``!`` negates, ``&`` is min, ``|`` max; for ``I = [a, b]`` with
-``lo = ceil(a/tau)``, ``hi = floor(b/tau)`` (tolerance 1e-9, Assumption 1):
+``+inf``/``-inf``; ``!`` negates, ``&`` is min, ``|`` max, ``φ -> ψ`` is ``max(-φ, ψ)``; for
+``I = [a, b]`` with ``lo = ceil(a/tau)``, ``hi = floor(b/tau)`` (tolerance 1e-9, Assumption 1):
 
 - ``F_I φ`` at k: max of φ over samples ``k+lo .. k+hi``; ``G_I φ``: min over them;
 - ``φ U_I ψ`` at k: max over ``k1`` in ``k+lo .. k+hi`` of ``min(ψ(k1), min φ over k..k1)``,
@@ -33,6 +33,7 @@ from stlctl.stl.ast import (
     Const,
     Eventually,
     Formula,
+    Implies,
     Interval,
     Not,
     Or,
@@ -181,6 +182,8 @@ def robustness_signal(f: Formula, atom: AtomFn, n: int, tau: float) -> np.ndarra
                 return sliding_min(ev(c), *window_steps(i, tau))
             case Until(interval=i, left=lhs, right=rhs):
                 return until_signal(ev(lhs), ev(rhs), *window_steps(i, tau))
+            case Implies(left=lhs, right=rhs):
+                return np.maximum(-ev(lhs), ev(rhs))
         raise TypeError(f"not an STL node: {g!r}")
 
     if n == 0:

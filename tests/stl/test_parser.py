@@ -16,6 +16,7 @@ from stlctl.stl.ast import (
     Const,
     Eventually,
     Formula,
+    Implies,
     Interval,
     Not,
     Or,
@@ -59,6 +60,38 @@ def test_or_looser_than_and_and_until_tighter() -> None:
     assert parse("p & q U[0,1] r") == And((p, Until(Interval(0, 1), q, r)))
     assert parse("!p U[0,1] q") == Until(Interval(0, 1), Not(p), q)
     assert parse("F[0,1] p U[0,2] q") == Until(Interval(0, 2), Eventually(Interval(0, 1), p), q)
+
+
+def test_implication_loosest_and_right_associative() -> None:
+    assert parse("p -> q") == Implies(p, q)
+    assert parse("p -> q -> r") == Implies(p, Implies(q, r))
+    assert parse("(p -> q) -> r") == Implies(Implies(p, q), r)
+    assert parse("p | q -> q & r") == Implies(Or((p, q)), And((q, r)))
+    assert parse("p & q -> r | p") == Implies(And((p, q)), Or((r, p)))
+    assert parse("!p -> q") == Implies(Not(p), q)
+    assert parse("!(p -> q)") == Not(Implies(p, q))
+    assert parse("F[0,1] p -> G[0,2] q U[0,3] r") == Implies(
+        Eventually(Interval(0, 1), p), Until(Interval(0, 3), Always(Interval(0, 2), q), r)
+    )
+    assert parse("p implies q implies r") == parse("p -> q -> r")
+    assert parse("G[0,30] (p -> F[0,5] q)") == Always(
+        Interval(0, 30), Implies(p, Eventually(Interval(0, 5), q))
+    )
+    assert "implies" in KEYWORDS
+
+
+def test_implication_positions_and_printing() -> None:
+    text = "G[0,9] (p1 -> q) -> (r & p)"
+    f = parse(text)
+    assert isinstance(f, Implies) and f.pos == 0
+    assert isinstance(f.left, Always) and f.left.child.pos == text.index("p1")
+    assert f.right.pos == text.index("r")
+    assert str(f) == "G[0,9] (p1 -> q) -> r & p"
+    assert str(parse("(p -> q) -> r")) == "(p -> q) -> r"
+    assert str(parse("p -> (q -> r)")) == "p -> q -> r"
+    assert str(parse("(p -> q) | r")) == "(p -> q) | r"
+    assert str(parse("(p -> q) & r")) == "(p -> q) & r"
+    assert str(parse("(p -> q) U[0,1] r")) == "(p -> q) U[0,1] r"
 
 
 def test_word_forms_equal_symbols() -> None:
@@ -140,7 +173,13 @@ def test_keywords_reserved() -> None:
         ("F[a,1] p", 2, "expected a number"),
         ("p & 3", 4, "unexpected number '3'"),
         ("1e p", 0, "malformed number '1e'"),
-        ("p -> q", 2, "implication '->' is not supported"),
+        ("p ->", 4, "expected a formula after '->'"),
+        ("-> q", 0, "unexpected '->'"),
+        ("p implies", 9, "expected a formula after 'implies'"),
+        ("F[0:20] p", 3, "write [0,20]"),
+        ("G[1.5:2] p", 5, "write [1.5,2]"),
+        ("p : q", 2, "unexpected ':'"),
+        ("p - q", 2, "unexpected '-'"),
         ("U[0,1] p", 0, "unexpected 'U'"),
     ],
 )
@@ -258,6 +297,7 @@ formulas: st.SearchStrategy[Formula] = st.recursive(
         st.builds(Eventually, _intervals(), sub),
         st.builds(Always, _intervals(), sub),
         st.builds(Until, _intervals(), sub, sub),
+        st.builds(Implies, sub, sub),
     ),
     max_leaves=12,
 )
@@ -280,6 +320,8 @@ def _canonical(f: Formula) -> Formula:
             return Always(i, _canonical(c))
         case Until(interval=i, left=lhs, right=rhs):
             return Until(i, _canonical(lhs), _canonical(rhs))
+        case Implies(left=lhs, right=rhs):
+            return Implies(_canonical(lhs), _canonical(rhs))
     return f
 
 
@@ -291,8 +333,36 @@ def test_round_trip_str_parse(f: Formula) -> None:
     assert parse(str(g)) == g
 
 
+def _full(f: Formula) -> str:
+    """Every binary node in its own parentheses: no precedence needed to read it."""
+    match f:
+        case Not(child=c):
+            return f"!({_full(c)})"
+        case And(children=cs):
+            return "(" + " & ".join(_full(c) for c in cs) + ")"
+        case Or(children=cs):
+            return "(" + " | ".join(_full(c) for c in cs) + ")"
+        case Eventually(interval=i, child=c):
+            return f"F{i} ({_full(c)})"
+        case Always(interval=i, child=c):
+            return f"G{i} ({_full(c)})"
+        case Until(interval=i, left=lhs, right=rhs):
+            return f"(({_full(lhs)}) U{i} ({_full(rhs)}))"
+        case Implies(left=lhs, right=rhs):
+            return f"(({_full(lhs)}) -> ({_full(rhs)}))"
+    return str(f)
+
+
 @settings(max_examples=200, deadline=None)
-@given(st.text(alphabet="pqFGU!&|()[],.0123456789 -@", max_size=30))
+@given(formulas)
+def test_precedence_minimal_parentheses_mean_the_full_ones(f: Formula) -> None:
+    # str() drops every parenthesis the precedence allows; reading it back must give the tree
+    # that the fully parenthesised text gives
+    assert parse(str(f)) == parse(_full(f)) == _canonical(f)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.text(alphabet="pqFGU!&|()[],.0123456789 -<>:@", max_size=30))
 def test_garbage_only_raises_named_errors(text: str) -> None:
     try:
         f = parse(text)

@@ -21,6 +21,7 @@ from stlctl.stl.ast import (
     Const,
     Eventually,
     Formula,
+    Implies,
     Interval,
     Not,
     Or,
@@ -58,6 +59,12 @@ SIG = signals({"a": A, "b": B})
 
 def rho_sig(text: str, tau: float = 1.0, n: int = 5) -> list[float]:
     return robustness_signal(parse(text), SIG, n, tau).tolist()
+
+
+def test_implication_by_hand() -> None:
+    assert rho_sig("a -> b") == [-1.0, 2.0, -3.0, 0.5, 4.0]  # max(-a, b)
+    assert rho_sig("a -> b -> a") == rho_sig("!a | !b | a")
+    assert rho_sig("F[0,1] a -> G[0,1] b") == rho_sig("!F[0,1] a | G[0,1] b")
 
 
 def test_boolean_operators_by_hand() -> None:
@@ -182,6 +189,8 @@ def brute(f: Formula, sig: dict[str, list[float]], n: int, tau: float, k: int) -
             return min(brute(c, sig, n, tau, k) for c in cs)
         case Or(children=cs):
             return max(brute(c, sig, n, tau, k) for c in cs)
+        case Implies(left=lhs, right=rhs):
+            return max(-brute(lhs, sig, n, tau, k), brute(rhs, sig, n, tau, k))
         case Eventually(interval=i, child=c):
             return max((brute(c, sig, n, tau, j) for j in window(i)), default=-math.inf)
         case Always(interval=i, child=c):
@@ -213,6 +222,7 @@ def formulas(*, until: bool, consts: bool, max_bound: int = 8) -> st.SearchStrat
             st.lists(sub, min_size=2, max_size=3).map(lambda cs: Or(tuple(cs))),
             st.builds(Eventually, _intervals(max_bound), sub),
             st.builds(Always, _intervals(max_bound), sub),
+            st.builds(Implies, sub, sub),
         ]
         if until:
             options.append(st.builds(Until, _intervals(max_bound), sub, sub))
@@ -264,6 +274,8 @@ def _scale(f: Formula, tau: float) -> Formula:
                 _scale(lhs, tau),
                 _scale(rhs, tau),
             )
+        case Implies(left=lhs, right=rhs):
+            return Implies(_scale(lhs, tau), _scale(rhs, tau))
     return f
 
 
@@ -311,6 +323,8 @@ def to_rtamt(f: Formula) -> str:
             return f"(eventually[{int(i.a)},{int(i.b)}] ({to_rtamt(c)}))"
         case Always(interval=i, child=c):
             return f"(always[{int(i.a)},{int(i.b)}] ({to_rtamt(c)}))"
+        case Implies(left=lhs, right=rhs):
+            return f"(({to_rtamt(lhs)}) implies ({to_rtamt(rhs)}))"
     raise TypeError(f)
 
 
