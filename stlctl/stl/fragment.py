@@ -179,18 +179,41 @@ def subtasks(formula: Formula, tau: float) -> list[SubTask]:
                 )
     if not out:
         raise FragmentError("the spec has no sub-task to plan (it is 'true')")
-    nested = [s for s in out if s.nested]
-    for i, s1 in enumerate(nested):
-        for s2 in nested[i + 1 :]:
-            lo = max(s1.ati[0], s2.ati[0])
-            hi = min(s1.ati[1], s2.ati[1])
-            if lo < hi:
-                raise FragmentError(
-                    f"Assumption 2 broken: nested sub-tasks {s1.source!r} (ATI "
-                    f"{s1._iv(s1.ati)}) and {s2.source!r} (ATI {s2._iv(s2.ati)}) overlap in time; "
-                    "give them windows that follow each other, or write one as separate F visits"
-                )
+    clash = assumption_2_clash(out)
+    if clash is not None:
+        s1, s2 = clash
+        raise FragmentError(
+            f"Assumption 2 broken: nested sub-tasks {s1.source!r} (ATI "
+            f"{s1._iv(s1.ati)}) and {s2.source!r} (ATI {s2._iv(s2.ati)}) overlap in time; "
+            "give them windows that follow each other, or write one as separate F visits "
+            "(stlctl.stl.strengthen.strengthenings schedules them)"
+        )
     return out
 
 
-__all__ = ["Kind", "SubTask", "conjuncts", "nnf", "push_negation", "steps", "subtasks"]
+def overlap(x: tuple[int, int], y: tuple[int, int]) -> bool:
+    """Whether two closed intervals share interior points (Assumption 2's ``ati°`` test)."""
+    return max(x[0], y[0]) < min(x[1], y[1])
+
+
+def assumption_2_clash(subs: list[SubTask] | tuple[SubTask, ...]) -> tuple[SubTask, SubTask] | None:
+    """The first pair of nested sub-tasks whose ATIs overlap (Assumption 2), else ``None``."""
+    nested = [s for s in subs if s.nested]
+    for i, s1 in enumerate(nested):
+        for s2 in nested[i + 1 :]:
+            if overlap(s1.ati, s2.ati):
+                return s1, s2
+    return None
+
+
+__all__ = [
+    "Kind",
+    "SubTask",
+    "assumption_2_clash",
+    "conjuncts",
+    "nnf",
+    "overlap",
+    "push_negation",
+    "steps",
+    "subtasks",
+]
