@@ -325,19 +325,26 @@ _MAX_ORDERS = 120
 """Orders of one cluster tried at most (all of them up to 5 nested sub-tasks)."""
 
 
-def by_rank(groups: Sequence[Lazy[T]]) -> Iterator[T]:
-    """Items of finite groups, by (group index + index in group): cheapest first."""
+def by_rank(groups: Sequence[Lazy[T]] | Lazy[Lazy[T]]) -> Iterator[T]:
+    """Items of groups of items, by (group index + index in group): cheapest first.
+
+    ``groups`` may itself be lazy; every group is pulled only as far as needed.
+    """
+    lazy: Lazy[Lazy[T]] = groups if isinstance(groups, Lazy) else Lazy(groups)
     level = 0
     while True:
-        done = True
-        for g in range(min(level + 1, len(groups))):
-            item = groups[g].get(level - g)
+        more = False
+        for g in range(level + 1):
+            grp = lazy.get(g)
+            if grp is None:
+                break
+            item = grp.get(level - g)
             if item is not None:
                 yield item
-            n = groups[g].known_length()
+            n = grp.known_length()
             if n is None or g + n - 1 > level:
-                done = False
-        if done and level >= len(groups) - 1:
+                more = True
+        if not more and lazy.get(level + 1) is None:
             return
         level += 1
 
