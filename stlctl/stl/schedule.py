@@ -374,23 +374,39 @@ def chain(
     leave no gap (``l_next - S <= l`` with stride ``S = E - W``), the first must serve ``A``
     (``A <= l_0 <= A + S``; ``offset`` picks ``l_0 = A + offset``) and the last ``B``.  Each
     window is put as late as allowed, but not across a hole ``(h1, h2)`` (a stay elsewhere):
-    then right before it.  ``None`` when a hole is too long to jump.
+    then right before it, or else right after it.  ``None`` when a hole is too long to jump.
     """
     S = E - W
     assert S >= 1 and 0 <= offset <= S
     out: list[tuple[int, int]] = []
-    low = A
-    target = A + offset
+    low, high, target = A, A + S, A + offset
     while True:
-        target = min(target, max(B, low))
-        l = _hole_free(target, low, W, holes)  # noqa: E741
+        want = min(target, max(B, low))
+        l = _hole_free(want, low, W, holes)  # noqa: E741
+        if l is None:  # no room before the hole: right after it, if that is not too late
+            l = _hole_free_after(want, high, W, holes)  # noqa: E741
         if l is None:
             return None
         out.append((l, l + W))
         if l >= B:
             return out
         low = l + 1
-        target = l + S
+        high = target = l + S
+
+
+def _hole_free_after(start: int, high: int, W: int, holes: Sequence[tuple[int, int]]) -> int | None:
+    """The smallest ``l`` in ``[start, high]`` with ``[l, l+W]`` off every hole's interior."""
+    l = start  # noqa: E741
+    moved = True
+    while moved:
+        moved = False
+        for h1, h2 in holes:
+            if l < h2 and l + W > h1:
+                l = h2  # noqa: E741
+                moved = True
+        if l > high:
+            return None
+    return l
 
 
 def _hole_free(target: int, low: int, W: int, holes: Sequence[tuple[int, int]]) -> int | None:
@@ -406,6 +422,46 @@ def _hole_free(target: int, low: int, W: int, holes: Sequence[tuple[int, int]]) 
         if l < low:
             return None
     return l
+
+
+def _unroll(
+    patrols: Sequence[_Item], holes: Sequence[tuple[int, int]], frac: Fraction, tau: float
+) -> tuple[dict[int, tuple[Formula, ...]], list[str]] | None:
+    """Every patrol as a chain of visits (phases interleaved), jumping the ``holes``."""
+    holes = sorted(holes)
+    repl: dict[int, tuple[Formula, ...]] = {}
+    notes: list[str] = []
+    m = len(patrols)
+    for j, p in enumerate(patrols):
+        if p.D == 0:  # G[a,b] F[c,c] φ = G[a+c, b+c] φ
+            f = Always(_iv(p.A, p.B, tau), p.st.phi)
+            repl[p.index] = (f,)
+            notes.append(format_formula(f))
+            continue
+        inside = [h for h in holes if overlap(h, (p.A, p.B + p.D))]
+        longest = max((h2 - h1 for h1, h2 in inside), default=0)
+        if inside:  # H + W <= S = E - W jumps a hole of length H
+            wmax = max(0, (p.D - longest) // 2)
+            W = min(wmax, _round(2 * frac * wmax))
+        else:
+            W = _round(frac * p.D)
+        W = max(0, min(W, p.D - 1))
+        S = p.D - W
+        offset = S - (j * S) // m
+        wins = chain(p.A, p.B, p.D, W, offset, inside)
+        if wins is None:
+            return None
+        visits = tuple(Eventually(_iv(lo, hi, tau), p.st.phi) for lo, hi in wins)
+        repl[p.index] = visits
+        notes.append(
+            f"{format_formula(_formula_of(p.st))} as {len(visits)} visits "
+            f"F{_ivs(*wins[0], tau)} .. F{_ivs(*wins[-1], tau)} {_phi_text(p.st.phi)}"
+        )
+    return repl, notes
+
+
+def _patrols_clash(patrols: Sequence[_Item]) -> bool:
+    return any(overlap(p.ati, q.ati) for p, q in itertools.combinations(patrols, 2))
 
 
 def _unroll_options(items: Sequence[_Item], tau: float) -> Iterator[_Option]:
@@ -431,6 +487,11 @@ def _unroll_options(items: Sequence[_Item], tau: float) -> Iterator[_Option]:
             if wins is None:
                 return None
             for it, (x1, x2) in zip(stay_order, wins, strict=True):
+                if any(p.D < it.D and overlap(p.ati, (x1, x2 + it.D)) for p in patrols):
+                    run = _avoid_short(it, x1, x2, patrols)
+                    if run is None:
+                        return None
+                    x1, x2 = run
                 near = [p for p in patrols if overlap(p.ati, (x1, x2 + it.D))]
                 if near:
                     slack = min(p.D for p in near) - it.D
@@ -443,33 +504,11 @@ def _unroll_options(items: Sequence[_Item], tau: float) -> Iterator[_Option]:
                 f = _stay_formula(it, x1, x2)
                 repl[it.index] = (f,)
                 notes.append(format_formula(f))
-        holes.sort()
-        m = len(patrols)
-        for j, p in enumerate(patrols):
-            if p.D == 0:  # G[a,b] F[c,c] φ = G[a+c, b+c] φ
-                f = Always(_iv(p.A, p.B, tau), p.st.phi)
-                repl[p.index] = (f,)
-                notes.append(format_formula(f))
-                continue
-            inside = [h for h in holes if overlap(h, (p.A, p.B + p.D))]
-            longest = max((h2 - h1 for h1, h2 in inside), default=0)
-            if inside:  # H + W <= S = E - W jumps a hole of length H
-                wmax = max(0, (p.D - longest) // 2)
-                W = min(wmax, _round(2 * frac * wmax))
-            else:
-                W = _round(frac * p.D)
-            W = max(0, min(W, p.D - 1))
-            S = p.D - W
-            offset = S - (j * S) // m
-            wins = chain(p.A, p.B, p.D, W, offset, inside)
-            if wins is None:
-                return None
-            visits = tuple(Eventually(_iv(lo, hi, tau), p.st.phi) for lo, hi in wins)
-            repl[p.index] = visits
-            notes.append(
-                f"{format_formula(_formula_of(p.st))} as {len(visits)} visits "
-                f"F{_ivs(*wins[0], tau)} .. F{_ivs(*wins[-1], tau)} {_phi_text(p.st.phi)}"
-            )
+        unrolled = _unroll(patrols, holes, frac, tau)
+        if unrolled is None:
+            return None
+        repl.update(unrolled[0])
+        notes.extend(unrolled[1])
         what = "patrols unrolled into visits"
         if stays:
             what += " around the stays"
@@ -554,8 +593,8 @@ def _pinned_options(items: Sequence[_Item], tau: float) -> Iterator[_Option]:
     """Stays inside patrols pinned to one start (plain ``G``), the patrols kept as they are."""
     stays = [it for it in items if it.stay]
     patrols = [it for it in items if not it.stay]
-    if not stays or not patrols:
-        return
+    if not stays or not patrols or _patrols_clash(patrols):
+        return  # (clashing patrols: unrolled by _unroll_options)
     wins = _stay_windows(stays)
     if wins is None:
         return
@@ -568,6 +607,32 @@ def _pinned_options(items: Sequence[_Item], tau: float) -> Iterator[_Option]:
     yield _Option(repl, f"stays pinned inside the patrols: {notes}")
 
 
+def _pin_at(it: _Item, x1: int, x2: int, patrols: Sequence[_Item]) -> int:
+    """A start in ``[x1, x2]``, the middle unless that puts the stay inside a patrol it
+    cannot leave for a visit (period shorter than the stay); then the nearest start outside."""
+    short = [p.ati for p in patrols if p.D < it.D]
+    mid = (x1 + x2) // 2
+    free = [x for x in range(x1, x2 + 1) if not any(overlap((x, x + it.D), ati) for ati in short)]
+    return min(free, key=lambda x: abs(x - mid)) if free else mid
+
+
+def _avoid_short(it: _Item, x1: int, x2: int, patrols: Sequence[_Item]) -> tuple[int, int] | None:
+    """The widest run of starts in ``[x1, x2]`` whose stay avoids the patrols it cannot leave
+    for a visit (period shorter than the stay), ``None`` if there is none."""
+    short = [p.ati for p in patrols if p.D < it.D]
+    best: tuple[int, int] | None = None
+    run: int | None = None
+    for x in range(x1, x2 + 2):
+        ok = x <= x2 and not any(overlap((x, x + it.D), ati) for ati in short)
+        if ok and run is None:
+            run = x
+        if not ok and run is not None:
+            if best is None or x - 1 - run > best[1] - best[0]:
+                best = (run, x - 1)
+            run = None
+    return best
+
+
 def _pinned_together_options(items: Sequence[_Item], tau: float) -> Iterator[_Option]:
     """Last resort: stays pinned where they can start, planned in the intersection with the
     regions they overlap in time (other stays, patrols); ``requires`` names those."""
@@ -578,7 +643,7 @@ def _pinned_together_options(items: Sequence[_Item], tau: float) -> Iterator[_Op
     placed: list[tuple[_Item, int]] = []
     wins = _stay_windows(stays)
     if wins is not None:
-        placed = [(it, (x1 + x2) // 2) for it, x1, x2 in wins]
+        placed = [(it, _pin_at(it, x1, x2, patrols)) for it, x1, x2 in wins]
     else:
         t = -math.inf
         for it in _edf(stays):
@@ -595,15 +660,19 @@ def _pinned_together_options(items: Sequence[_Item], tau: float) -> Iterator[_Op
         if others:
             requires.append(phi)
         repl[it.index] = (_pin(it, x, phi),)
-    if not requires:
-        return
+    if _patrols_clash(patrols):  # unrolled, jumping the stays that are not in their regions
+        holes = [(x, x + it.D) for it, x in placed if not any(p.D < it.D for p in patrols)]
+        unrolled = _unroll(patrols, holes, Fraction(1, 2), tau)
+        if unrolled is None:
+            return
+        repl.update(unrolled[0])
     notes = ", ".join(format_formula(f[0]) for f in repl.values())
-    yield _Option(
-        repl,
-        f"stays pinned, in the intersection where they overlap (needs the regions to meet): "
-        f"{notes}",
-        requires=tuple(requires),
+    what = (
+        "stays pinned, in the intersection where they overlap (needs the regions to meet)"
+        if requires
+        else "stays pinned"
     )
+    yield _Option(repl, f"{what}: {notes}", requires=tuple(requires))
 
 
 def _cluster_options(items: Sequence[_Item], tau: float) -> Iterator[_Option]:
@@ -615,8 +684,12 @@ def _cluster_options(items: Sequence[_Item], tau: float) -> Iterator[_Option]:
         _merge_options,
         _pinned_together_options,
     )
+    seen: set[str] = set()
     for make in makers:
-        yield from make(items, tau)
+        for opt in make(items, tau):
+            if opt.description not in seen:
+                seen.add(opt.description)
+                yield opt
 
 
 def _why_not(items: Sequence[_Item], tau: float) -> str:

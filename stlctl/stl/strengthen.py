@@ -507,25 +507,23 @@ def strengthenings(formula: Formula, tau: float) -> Iterator[Candidate]:
     for s in per:
         s.get(0)  # FragmentError naming the sub-formula
     gen = _candidates(b, formula, user, sources, per)
-    first = None
-    reasons: list[str] = []
-    for _ in range(MAX_TRIES):
-        try:
-            first = next(gen)
-        except StopIteration:
+    first: Candidate | None = None
+    failures: list[Exception] = []
+    for item in itertools.islice(gen, MAX_TRIES):
+        if isinstance(item, Candidate):
+            first = item
             break
-        if isinstance(first, str):
-            reasons.append(first)
-            first = None
-            continue
-        break
+        failures.append(item)
     if first is None:
-        why = reasons[0] if reasons else "no candidate"
+        frag = [e for e in failures if isinstance(e, FragmentError)]
+        if frag and len(frag) == len(failures):
+            raise frag[0]
+        why = str(failures[0]) if failures else "no candidate"
         raise Unschedulable(f"no strengthening of the spec can be planned: {why}", tuple(sources))
     return _usable(first, gen)
 
 
-def _usable(first: Candidate, gen: Iterator[Candidate | str]) -> Iterator[Candidate]:
+def _usable(first: Candidate, gen: Iterator[Candidate | Exception]) -> Iterator[Candidate]:
     yield first
     for c in gen:
         if isinstance(c, Candidate):
@@ -538,20 +536,18 @@ def _candidates(
     user: list[Formula],
     sources: list[str],
     per: list[_Stream],
-) -> Iterator[Candidate | str]:
-    """Candidates, or a reason string for each alternative that gave none (skipped)."""
+) -> Iterator[Candidate | Exception]:
+    """Candidates, or the reason (an exception) for each alternative that gave none."""
     seen: set[str] = set()
     alts = Lazy(_with_sources(per, sources))
 
-    def scheduled(item: tuple[tuple[Formula, ...], ...]) -> Iterator[Candidate | str]:
+    def scheduled(item: tuple[tuple[Formula, ...], ...]) -> Iterator[Candidate | Exception]:
         parts, srcs, notes = item
         try:
             for sch in schedules(parts, b.tau, srcs):
                 yield _candidate(sch, user, notes)
-        except Unschedulable as exc:
-            yield exc.reason
-        except FragmentError as exc:
-            yield str(exc)
+        except (Unschedulable, FragmentError) as exc:
+            yield exc
 
     groups = Lazy(Lazy(scheduled(item)) for item in _iterate(alts))
     for item in by_rank(groups):
@@ -562,7 +558,7 @@ def _candidates(
             seen.add(key)
             clash = None if item.exact else contradiction(item.subtasks)
             if clash is not None:
-                yield f"contradicts itself ({clash})"
+                yield Unschedulable(f"{item.description} contradicts itself ({clash})")
                 continue
         yield item
 
