@@ -128,6 +128,15 @@ def test_response_with_implication() -> None:
     assert any(t.startswith("G[0,10] !p & G[10,20] F[0,5] q & G[20,30] !p") for t in texts)
 
 
+def test_response_where_the_spec_visits_p() -> None:
+    cs = check_candidates("G[0,30] (p -> F[0,5] q) & F[10,20] p")
+    texts = [str(c.formula) for c in cs]
+    assert "G[0,30] !p & F[10,20] p" not in texts  # contradicts itself: skipped
+    assert texts[0] == "G[0,30] F[0,5] q & F[10,20] p"
+    # q is patrolled only while p may be visited
+    assert texts[1] == "G[0,10] !p & G[10,20] F[0,5] q & G[20,30] !p & F[10,20] p"
+
+
 def test_two_patrols_over_one_window() -> None:
     cs = check_candidates("G[5,45] F[0,12] west & G[5,45] F[0,12] east", 6)
     first = cs[0]

@@ -127,8 +127,9 @@ def _no_rule(f: Formula, why: str = "") -> FragmentError:
 class _Builder:
     """The rules, with times in integer steps of ``tau``."""
 
-    def __init__(self, tau: float) -> None:
+    def __init__(self, tau: float, windows: Sequence[tuple[int, int]] = ()) -> None:
         self.tau = tau
+        self.windows = tuple(windows)  # the spec's top-level F windows: where splits may cut
 
     # -- helpers --------------------------------------------------------------------------
     def k(self, x: float) -> int:
@@ -427,6 +428,17 @@ class _Builder:
         """The window cut in 2 or 3 pieces, each with another branch (pieces share ends)."""
         if hi - lo < 2 or len(groups) < 2:
             return
+        # another branch during a window where the spec asks for something (an F elsewhere):
+        # e.g. G (p -> F q) & F[10,20] p gives G[..,10] !p & G[10,20] F q & G[20,..] !p
+        marked = [(max(lo, a), min(hi, b)) for a, b in self.windows if a < hi and b > lo]
+        for m1, m2 in dict.fromkeys(marked):
+            for x, y in itertools.permutations(groups, 2):
+                if lo < m1 < m2 < hi:
+                    yield from self._pieces(((lo, m1, x), (m1, m2, y), (m2, hi, x)), node)
+                elif lo == m1 < m2 < hi:
+                    yield from self._pieces(((lo, m2, y), (m2, hi, x)), node)
+                elif lo < m1 < m2 == hi:
+                    yield from self._pieces(((lo, m1, x), (m1, hi, y)), node)
         cuts2 = sorted({(lo + hi) // 2, lo + (hi - lo) // 3, lo + 2 * (hi - lo) // 3} - {lo, hi})
         cuts2.sort(key=lambda m: abs(2 * m - lo - hi))
         m1, m2 = lo + (hi - lo) // 3, lo + 2 * (hi - lo) // 3
@@ -500,8 +512,13 @@ def strengthenings(formula: Formula, tau: float) -> Iterator[Candidate]:
     """Lazily, cheapest first, conjunctions in the fragment that imply ``formula`` (see the
     module docstring for how to use them).  Raises at once :class:`FragmentError` naming the
     sub-formula with no known strengthening, or :class:`Unschedulable`."""
-    b = _Builder(tau)
     user = conjuncts(formula)
+    windows = [
+        (steps(u.interval.a, tau), steps(u.interval.b, tau))
+        for u in user
+        if isinstance(u, Eventually) and u.interval.b > u.interval.a
+    ]
+    b = _Builder(tau, windows)
     per = [b.stream(lambda u=u: b.at(0, u)) for u in user]
     sources = [format_formula(u) for u in user]
     for s in per:
