@@ -74,6 +74,12 @@ def test_spec_in_fragment_is_first_and_exact() -> None:
     assert first.formula == parse(spec, tau=TAU)
     assert [str(s) for s in first.subtasks] == [str(s) for s in subtasks(first.formula, TAU)]
     assert first.subtasks[0].source == "F[0,10] p"
+    # as subtasks() plans it, negations and until included
+    spec = "!F[0,5] p & (!door U[0,25] key) & !(F[0,4] G[0,2] q)"
+    first, *rest = cands(spec, 5)
+    assert first.exact and first.formula == parse(spec, tau=TAU)
+    assert [str(s) for s in first.subtasks] == [str(s) for s in subtasks(first.formula, TAU)]
+    assert not any(c.exact for c in rest)
 
 
 def test_either_or_dwell_branches() -> None:

@@ -36,7 +36,7 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Callable, Iterator, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TypeVar
 
 from stlctl.errors import FragmentError
@@ -56,7 +56,7 @@ from stlctl.stl.ast import (
     format_formula,
     is_state_formula,
 )
-from stlctl.stl.fragment import Kind, SubTask, conjuncts, nnf, steps
+from stlctl.stl.fragment import Kind, SubTask, conjuncts, nnf, steps, subtasks
 from stlctl.stl.schedule import Lazy, Schedule, Unschedulable, by_rank, diagonal, schedules
 
 T = TypeVar("T")
@@ -521,6 +521,12 @@ def strengthenings(formula: Formula, tau: float) -> Iterator[Candidate]:
     b = _Builder(tau, windows)
     per = [b.stream(lambda u=u: b.at(0, u)) for u in user]
     sources = [format_formula(u) for u in user]
+    try:  # in the fragment and Assumption 2 as written: that first, as subtasks() plans it
+        exact = Candidate(formula, tuple(subtasks(formula, tau)), "the spec as written", True)
+    except FragmentError:
+        pass
+    else:
+        return _after_exact(exact, _candidates(b, formula, user, sources, per))
     for s in per:
         s.get(0)  # FragmentError naming the sub-formula
     gen = _candidates(b, formula, user, sources, per)
@@ -538,6 +544,17 @@ def strengthenings(formula: Formula, tau: float) -> Iterator[Candidate]:
         why = str(failures[0]) if failures else "no candidate"
         raise Unschedulable(f"no strengthening of the spec can be planned: {why}", tuple(sources))
     return _usable(first, gen)
+
+
+def _after_exact(first: Candidate, gen: Iterator[Candidate | Exception]) -> Iterator[Candidate]:
+    yield first
+    seen = [str(x) for x in first.subtasks]
+    try:
+        for c in gen:
+            if isinstance(c, Candidate) and [str(x) for x in c.subtasks] != seen:
+                yield replace(c, exact=False)
+    except FragmentError:
+        return
 
 
 def _usable(first: Candidate, gen: Iterator[Candidate | Exception]) -> Iterator[Candidate]:
