@@ -13,8 +13,12 @@ produces conjunctions that *imply* the spec and do satisfy Assumption 2 (docs/de
   every ``t`` in ``[a+c, b+c]`` has a visit window inside ``[t, t + d - c]``.  Chains of
   visits of several patrols are interleaved (phases), and stays inside a patrol window are
   pinned to a short window with visits right before and right after them ("holes");
-- **stays together**: stays whose start windows meet, merged into one stay in the
-  conjunction of their regions (last, as it needs the regions to intersect).
+- **stays pinned**: a stay started at one time is a plain ``G`` (``F[x,x] G[c,d] φ =
+  G[x+c, x+d] φ``), free of Assumption 2; kept for stays inside patrols;
+- **stays together**: stays that cannot follow each other, in the conjunction of their regions
+  (merged into one stay, or pinned where they overlap), last.  Such a schedule lists in
+  ``requires`` the state formulas whose regions must meet; when every schedule left needs an
+  empty region, the spec is infeasible for that reason (a caller with the geometry says so).
 
 All times are integer steps of ``tau``; the conditions used are the continuous-time ones, so a
 schedule implies the spec whatever the sampling of the monitor (any divisor of ``tau``).

@@ -8,6 +8,9 @@
         monitor the trajectory against the ORIGINAL ``formula`` (never ``cand.formula``)
         stop at the first candidate whose trajectory satisfies the original spec
 
+    (report each one tried with ``cand.to_dict()`` and why it failed; when all candidates were
+    skipped for an empty ``requires`` region, say ``infeasible`` naming that region.)
+
 Candidates come lazily, cheapest first; the first is the spec itself (``exact``) when it is
 already in the fragment and satisfies Assumption 2.  Each one *implies* the spec (a trace
 satisfying ``cand.formula`` satisfies ``formula``, at any sampling whose period divides
@@ -403,14 +406,18 @@ class _Builder:
     ) -> Iterator[_Alt]:
         """``G[lo,hi] (s | ψ1 | ...)``: one branch throughout, or the window split in turns."""
         br = self.branches(c, cs, lambda x: self.al(lo, hi, x, node))
-        whole = [
-            _tag(s, f"{_where(node)}: {label.split(': ', 1)[1]} throughout") for label, s in br
-        ]
         groups: list[Formula] = []
         state = [x for x in cs if is_state_formula(x)]
         if state:
             groups.append(state[0] if len(state) == 1 else Or(tuple(state), state[0].pos))
         groups.extend(x for x in cs if not is_state_formula(x))
+        whole = []
+        for g, (_, s) in zip(groups, br, strict=True):
+            if isinstance(g, Eventually) and is_state_formula(g.child):
+                how = f"response as a patrol: {format_formula(g)} throughout"
+            else:
+                how = f"{format_formula(g)} throughout"
+            whole.append(_tag(s, f"{_where(node)}: {how}"))
         splits = [self.stream(lambda: self.splits(lo, hi, groups, node))]
         streams: list[_Stream] = []
         errors: list[FragmentError] = []
@@ -496,6 +503,8 @@ def contradiction(subs: Sequence[SubTask]) -> str | None:
         lits = _literals(s.phi)
         if lits is None:
             continue
+        if any((n, not v) in lits for n, v in lits):
+            return f"{s} asks for a region and its complement at once"
         neg = {(n, not v) for n, v in lits}
         for g, glits in gs:
             if g is s or not glits or not (neg & glits):
