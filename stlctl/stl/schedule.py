@@ -469,7 +469,11 @@ def _patrols_clash(patrols: Sequence[_Item]) -> bool:
 
 
 def _unroll_options(items: Sequence[_Item], tau: float) -> Iterator[_Option]:
-    """Patrols unrolled into interleaved visit chains, stays pinned with visits around them."""
+    """Patrols unrolled into interleaved visit chains, stays pinned with visits around them.
+
+    Varied lazily: the order of the stays and the split of their windows, the width of the
+    visit windows, and where in its window a stay inside a patrol goes (middle, start, end).
+    """
     stays = [it for it in items if it.stay]
     patrols = [it for it in items if not it.stay]
     if not patrols:
@@ -477,7 +481,10 @@ def _unroll_options(items: Sequence[_Item], tau: float) -> Iterator[_Option]:
     fractions = (Fraction(1, 2), Fraction(1, 3), Fraction(2, 3))
 
     def build(
-        stay_order: tuple[_Item, ...], prof: tuple[Fraction, ...], frac: Fraction
+        stay_order: tuple[_Item, ...],
+        prof: tuple[Fraction, ...],
+        frac: Fraction,
+        where: Fraction,
     ) -> _Option | None:
         repl: dict[int, tuple[Formula, ...]] = {}
         holes: list[tuple[int, int]] = []
@@ -502,7 +509,7 @@ def _unroll_options(items: Sequence[_Item], tau: float) -> Iterator[_Option]:
                     if slack < 0:
                         return None
                     width = min(x2 - x1, slack // 3)
-                    x1 = x1 + (x2 - x1 - width) // 2
+                    x1 = x1 + _round(where * (x2 - x1 - width))
                     x2 = x1 + width
                 holes.append((x1, x2 + it.D))
                 f = _stay_formula(it, x1, x2)
@@ -522,11 +529,12 @@ def _unroll_options(items: Sequence[_Item], tau: float) -> Iterator[_Option]:
         seen: set[str] = set()
         orders = list(itertools.islice(_orders(stays), 24)) if stays else [()]
         profs = _profiles(len(stays)) if stays else [()]
+        wheres = (Fraction(1, 2), Fraction(0), Fraction(1)) if stays else (Fraction(1, 2),)
         for combo in diagonal(
-            [Lazy(orders), Lazy(profs), Lazy(fractions)]  # type: ignore[list-item]
+            [Lazy(orders), Lazy(profs), Lazy(fractions), Lazy(wheres)]  # type: ignore[list-item]
         ):
-            order, prof, frac = combo  # type: ignore[misc]
-            opt = build(order, prof, frac)  # type: ignore[arg-type]
+            order, prof, frac, where = combo  # type: ignore[misc]
+            opt = build(order, prof, frac, where)  # type: ignore[arg-type]
             if opt is None or opt.description in seen:
                 continue
             seen.add(opt.description)
