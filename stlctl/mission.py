@@ -118,7 +118,7 @@ class Mission:
 # vocabulary
 
 STL_KEYWORDS = frozenset(
-    {"F", "G", "U", "eventually", "always", "until", "not", "and", "or", "true", "false"}
+    {"F", "G", "U", "eventually", "always", "until", "not", "and", "or", "implies", "true", "false"}
 )
 _IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 _NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.\-]*\Z")

@@ -16,6 +16,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from stlctl.decompose import decompose
 from stlctl.errors import FragmentError
 from stlctl.stl.ast import Formula, atoms, horizon
 from stlctl.stl.fragment import Kind, assumption_2_clash, subtasks
@@ -245,6 +246,8 @@ def test_every_candidate_implies_the_spec(
         return
     for c in cs:
         assert assumption_2_clash(subtasks(c.formula, TAU)) is None
+        d = decompose(c.subtasks)  # what the planner runs next (eqs. 6-18)
+        assert d.breakpoints[-1] == round(horizon(c.formula) / TAU)
     implication_holds(f, cs, seed, reps=3)
 
 

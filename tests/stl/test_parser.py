@@ -78,6 +78,9 @@ def test_implication_loosest_and_right_associative() -> None:
         Interval(0, 30), Implies(p, Eventually(Interval(0, 5), q))
     )
     assert "implies" in KEYWORDS
+    from stlctl.mission import STL_KEYWORDS
+
+    assert STL_KEYWORDS == KEYWORDS  # a region may not be called 'implies' either
 
 
 def test_implication_positions_and_printing() -> None:
