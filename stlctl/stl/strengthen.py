@@ -64,7 +64,7 @@ from stlctl.stl.schedule import Lazy, Schedule, Unschedulable, by_rank, diagonal
 
 T = TypeVar("T")
 
-MAX_TRIES = 5000
+MAX_TRIES = 200
 """Candidates examined at most while looking for the first usable one."""
 
 
@@ -504,16 +504,16 @@ def contradiction(subs: Sequence[SubTask]) -> str | None:
         if lits is None:
             continue
         if any((n, not v) in lits for n, v in lits):
-            return f"{s} asks for a region and its complement at once"
+            return f"{s}, a region and its complement at once"
         neg = {(n, not v) for n, v in lits}
         for g, glits in gs:
             if g is s or not glits or not (neg & glits):
                 continue
             (a, b), (c, d) = g.I, s.ati
             if s.kind == Kind.G and max(a, c) <= min(b, d):
-                return f"{g} and {s}"
+                return f"both {g} and {s}"
             if s.kind in (Kind.F, Kind.FG) and a <= c and d <= b:
-                return f"{g} and {s}"
+                return f"both {g} and {s}"
     return None
 
 
@@ -601,7 +601,7 @@ def _candidates(
             seen.add(key)
             clash = None if item.exact else contradiction(item.subtasks)
             if clash is not None:
-                yield Unschedulable(f"{item.description} contradicts itself ({clash})")
+                yield Unschedulable(f"it would need {clash} (an obvious contradiction)")
                 continue
         yield item
 
