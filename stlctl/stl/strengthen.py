@@ -150,9 +150,6 @@ class _Builder:
     def stream(self, make: Callable[[], Iterator[_Alt]]) -> _Stream:
         return _Stream(make())
 
-    def single(self, *parts: Formula, note: str = "") -> Iterator[_Alt]:
-        yield _Alt(tuple(parts), (note,) if note else ())
-
     def all_of(self, streams: Sequence[_Stream]) -> Iterator[_Alt]:
         for s in streams:
             s.get(0)  # raises FragmentError when a conjunct has no alternative
