@@ -81,7 +81,20 @@ MISSION_VERSION = 1
 IDENT = r"[A-Za-z_][A-Za-z0-9_]*"
 NAME = r"[A-Za-z0-9_][A-Za-z0-9_.\-]*"
 STL_KEYWORDS = frozenset(
-    {"F", "G", "U", "eventually", "always", "until", "not", "and", "or", "true", "false"}
+    {
+        "F",
+        "G",
+        "U",
+        "eventually",
+        "always",
+        "until",
+        "not",
+        "and",
+        "or",
+        "implies",
+        "true",
+        "false",
+    }
 )
 PI_3 = 1.0471975511965976
 
