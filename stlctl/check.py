@@ -41,6 +41,7 @@ import shapely
 from stlctl.errors import MissionError, StlctlWarning, TrajectoryError
 from stlctl.geometry import segment_inside
 from stlctl.mission import Mission
+from stlctl.robots import unicycle
 from stlctl.stl.ast import And, Formula, horizon
 from stlctl.stl.robustness import atom_signals_from_regions, robustness_signal
 
@@ -271,14 +272,10 @@ def _wrap(x: np.ndarray) -> np.ndarray:
 def dynamics_residual(states: np.ndarray, controls: np.ndarray, tau: float) -> np.ndarray:
     """``(N-1, 3)`` residual of eq. (23): ``x_{k+1} - x_k - tau*[v cos th, v sin th, w]``.
 
-    The heading column is wrapped to (-pi, pi] so that headings written modulo 2*pi pass.
+    The heading column is wrapped to (-pi, pi] so that headings written modulo 2*pi pass
+    (:func:`stlctl.robots.unicycle.residual`).
     """
-    x, y, th = states[:-1, 0], states[:-1, 1], states[:-1, 2]
-    v, w = controls[:, 0], controls[:, 1]
-    pred = np.c_[x + tau * v * np.cos(th), y + tau * v * np.sin(th), th + tau * w]
-    res = states[1:] - pred
-    res[:, 2] = _wrap(res[:, 2])
-    return res
+    return unicycle.residual(states, controls, tau)
 
 
 def _as_array(x: Any, name: str, shapes: str) -> np.ndarray:

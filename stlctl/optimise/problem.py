@@ -1,0 +1,174 @@
+"""The data of problem (22) and its outcome: :class:`OptimiseProblem`, :class:`OptimiseResult`.
+
+The robot is a :class:`~stlctl.robots.unicycle.Unicycle` (eq. 23 and the input bounds
+5b-5e); the cost is eq. (22a) with squared weighted norms (docs/design.md, decision 6).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, Protocol
+
+import numpy as np
+
+from stlctl.corridor import Corridor, PairConstraints
+from stlctl.errors import Reason
+from stlctl.robots import unicycle
+from stlctl.robots.unicycle import Unicycle
+
+if TYPE_CHECKING:
+    from stlctl.mission import Mission
+
+SUCCESS_STATUSES = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+TIME_UP = "Maximum_WallTime_Exceeded"  # IPOPT's status for a spent time budget
+FEAS_TOL = 1e-6  # constraint tolerance for IPOPT's own solution
+RESIM_TOL = 1e-5  # corridor / pair tolerance on the re-simulated states
+BUILD_SECONDS_PER_STEP = 2.0e-5  # building problem (22), coarse and fine: ~1e-5 s per step
+
+
+class OptimizerValues(Protocol):
+    """What :meth:`OptimiseProblem.build` reads of the mission's ``optimizer`` options."""
+
+    Q: Any
+    R: Any
+    max_iter: int
+    tol: float
+    ipopt: Any
+
+
+@dataclass(frozen=True, eq=False)
+class OptimiseProblem:
+    """The data of problem (22).
+
+    ``robot`` gives ``x_0`` (its start) and the input bounds; ``waypoints`` ``(K+1, 2)`` are
+    Γ's positions (the warm start); ``Q`` ``(2,)`` weighs ``Δu`` and ``R`` ``(3,)`` weighs
+    ``Δx`` in eq. (22a); ``ipopt_options`` are IPOPT options (``"mu_strategy"``) or, prefixed
+    ``"casadi."``, options of CasADi's ``nlpsol``; they override the defaults.
+    """
+
+    robot: Unicycle
+    tau: float
+    waypoints: np.ndarray
+    corridor: Corridor
+    pairs: PairConstraints
+    Q: tuple[float, float] = (1.0, 1.0)
+    R: tuple[float, float, float] = (10.0, 10.0, 0.1)
+    max_iter: int = 500
+    tol: float = 1e-6
+    ipopt_options: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def K(self) -> int:
+        return len(self.waypoints) - 1
+
+    @property
+    def start(self) -> np.ndarray:
+        """``x_0`` ``(3,)``."""
+        return self.robot.x0
+
+    @property
+    def v_bounds(self) -> tuple[float, float]:
+        return self.robot.v
+
+    @property
+    def omega_bounds(self) -> tuple[float, float]:
+        return self.robot.omega
+
+    @classmethod
+    def build(
+        cls,
+        robot: Unicycle,
+        tau: float,
+        options: OptimizerValues,
+        positions: np.ndarray,
+        corridor: Corridor,
+        pairs: PairConstraints,
+    ) -> OptimiseProblem:
+        """Problem (22) from its values: the robot, tau, the ``optimizer`` options, Γ's
+        positions (``(K+1, 2)``, or rows ``[t, x, y]``), the corridor and the pair rows."""
+        return cls(
+            robot=robot,
+            tau=float(tau),
+            waypoints=np.asarray(positions, dtype=float)[:, -2:],
+            corridor=corridor,
+            pairs=pairs,
+            Q=tuple(float(q) for q in options.Q),  # type: ignore[arg-type]
+            R=tuple(float(r) for r in options.R),  # type: ignore[arg-type]
+            max_iter=int(options.max_iter),
+            tol=float(options.tol),
+            ipopt_options=dict(options.ipopt),
+        )
+
+    @classmethod
+    def for_mission(
+        cls, mission: Mission, waypoints: np.ndarray, corridor: Corridor, pairs: PairConstraints
+    ) -> OptimiseProblem:
+        """Problem (22) with the mission's robot, tau and optimizer options."""
+        robot = Unicycle.from_robot(mission.robot)
+        return cls.build(robot, mission.tau, mission.optimizer, waypoints, corridor, pairs)
+
+
+@dataclass(frozen=True, eq=False)
+class OptimiseResult:
+    """The outcome of problem (22).
+
+    ``states`` ``(K+1, 3)`` and ``controls`` ``(K, 2)`` always have the fine problem's shape.
+    On success the states follow eq. (23) from the start under the controls exactly, IPOPT
+    converged and every constraint holds (``violation`` is the largest breach found);
+    otherwise they are the last iterate and ``message`` says why (``reason`` sorts it).
+    """
+
+    success: bool
+    return_status: str
+    states: np.ndarray
+    controls: np.ndarray
+    cost: float
+    iterations: int
+    seconds: float
+    build_seconds: float = 0.0
+    solve_seconds: float = 0.0
+    violation: float = 0.0
+    message: str = ""
+    runs: int = 1
+    coarse: dict[str, Any] = field(default_factory=dict)
+    history: tuple[dict[str, Any], ...] = ()
+
+    @property
+    def reason(self) -> Reason:
+        """``none`` on success, ``time_limit`` when the budget ran out, else
+        ``optimiser_failed``."""
+        if self.success:
+            return Reason.NONE
+        return Reason.TIME_LIMIT if self.return_status == TIME_UP else Reason.OPTIMISER_FAILED
+
+
+def cost_22a(
+    states: np.ndarray, controls: np.ndarray, Q: tuple[float, ...], R: tuple[float, ...]
+) -> float:
+    """Eq. (22a) with squared norms: ``Σ ||u_{k+1}-u_k||²_Q + Σ ||x_{k+1}-x_k||²_R``."""
+    dU = np.diff(np.asarray(controls, dtype=float), axis=0)
+    dX = np.diff(np.asarray(states, dtype=float), axis=0)
+    return float((dU**2 @ np.asarray(Q, dtype=float)).sum() + (dX**2 @ np.asarray(R)).sum())
+
+
+def warm_start(
+    problem: OptimiseProblem, *, reverse: bool = False, steps: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """States ``(K+1, 3)`` and controls ``(K, 2)`` guessed from Γ
+    (:func:`stlctl.robots.unicycle.warm_start`); ``steps`` ``(K,)`` are the steps' durations
+    when they are not all tau (a coarse grid)."""
+    tau = problem.tau if steps is None else np.asarray(steps, dtype=float)
+    return unicycle.warm_start(problem.robot, problem.waypoints, tau, reverse=reverse)
+
+
+__all__ = [
+    "BUILD_SECONDS_PER_STEP",
+    "FEAS_TOL",
+    "RESIM_TOL",
+    "SUCCESS_STATUSES",
+    "TIME_UP",
+    "OptimiseProblem",
+    "OptimiseResult",
+    "cost_22a",
+    "warm_start",
+]
