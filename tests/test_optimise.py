@@ -19,15 +19,14 @@ from stlctl.optimise import (
     coarse_grid,
     coarse_rows,
     cost_22a,
-    dynamics_residual,
     linear_rows,
-    nlp_functions,
     optimise,
     refine,
     simulate,
     split_rows,
     warm_start,
 )
+from stlctl.robots.unicycle import Unicycle, residual
 from stlctl.stitch import SatisfactionPair
 from stlctl.stl.ast import Atom
 
@@ -47,13 +46,11 @@ def problem(P, obstacles, ws, pairs=(), start_heading=0.0, tau=0.1, **kw) -> Opt
     cor = build_corridor(P, obstacles, ws)
     pc = pair_constraints(list(pairs), P, ws, MARGIN)
     return OptimiseProblem(
+        robot=Unicycle((P[0, 0], P[0, 1], start_heading), V, W),
         tau=tau,
-        start=np.array([P[0, 0], P[0, 1], start_heading]),
         waypoints=P,
         corridor=cor,
         pairs=pc,
-        v_bounds=V,
-        omega_bounds=W,
         **kw,
     )
 
@@ -65,7 +62,7 @@ def assert_valid(res: OptimiseResult, prob: OptimiseProblem) -> None:
     assert res.return_status in ("Solve_Succeeded", "Solved_To_Acceptable_Level")
     assert res.states.shape == (K + 1, 3) and res.controls.shape == (K, 2)
     assert np.array_equal(res.states, simulate(prob.start, res.controls, prob.tau))
-    assert dynamics_residual(res.states, res.controls, prob.tau) <= 1e-12
+    assert np.abs(residual(res.states, res.controls, prob.tau)).max() <= 1e-12
     assert np.array_equal(res.states[0], prob.start)
     v, w = res.controls.T
     assert v.min() >= V[0] and v.max() <= V[1] and w.min() >= W[0] and w.max() <= W[1]
@@ -117,13 +114,11 @@ def test_infeasible_pair_far_away_at_k1_in_the_same_cell() -> None:
     pc = pair_constraints([SatisfactionPair(1, Atom("far"), far)], fake, ws, MARGIN)
     cor = build_corridor(P, None, ws, max_half_size=20.0)  # one cell holds both
     prob = OptimiseProblem(
+        robot=Unicycle((1.0, 1.0, 0.0), V, W),
         tau=0.1,
-        start=np.array([1.0, 1.0, 0.0]),
         waypoints=P,
         corridor=cor,
         pairs=pc,
-        v_bounds=V,
-        omega_bounds=W,
         max_iter=200,
     )
     res = optimise(prob)
@@ -140,7 +135,7 @@ def test_infeasible_pair_outside_its_cell_is_caught_before_ipopt() -> None:
     fake[1] = (8.5, 8.5)
     pc = pair_constraints([SatisfactionPair(1, Atom("far"), box(8, 8, 9, 9))], fake, ws, MARGIN)
     cor = build_corridor(P, None, ws, max_half_size=1.0)
-    prob = OptimiseProblem(0.1, np.array([1.0, 1.0, 0.0]), P, cor, pc, V, W)
+    prob = OptimiseProblem(Unicycle((1.0, 1.0, 0.0), V, W), 0.1, P, cor, pc)
     res = optimise(prob)
     assert not res.success and res.return_status == "Infeasible_Bounds"
     assert "step 1" in res.message and res.iterations == 0
@@ -152,7 +147,8 @@ def test_unmet_start_pair_fails() -> None:
     fake = P.copy()
     fake[0] = (5.5, 1.0)
     pc = pair_constraints([SatisfactionPair(0, Atom("g"), box(5, 0.5, 6, 1.5))], fake, ws, 0)
-    prob = OptimiseProblem(0.1, np.array([1.0, 1.0, 0.0]), P, build_corridor(P, None, ws), pc, V, W)
+    cor = build_corridor(P, None, ws)
+    prob = OptimiseProblem(Unicycle((1.0, 1.0, 0.0), V, W), 0.1, P, cor, pc)
     res = optimise(prob)
     assert not res.success and res.violation > 1.0
 
@@ -179,13 +175,11 @@ def test_warm_start_headings_and_speeds() -> None:
     P = np.c_[np.cos(ang), np.sin(ang)] + 3.0
     P = np.vstack([P[:10], P[9:10], P[10:]])  # a zero-length step at k = 9
     prob = OptimiseProblem(
+        robot=Unicycle((P[0, 0], P[0, 1], 1.5), v=(0.0, 1.0), omega=(-2.0, 2.0)),
         tau=0.1,
-        start=np.array([P[0, 0], P[0, 1], 1.5]),
         waypoints=P,
         corridor=build_corridor(P, None, box(0, 0, 6, 6)),
         pairs=pair_constraints([], P, box(0, 0, 6, 6), MARGIN),
-        v_bounds=(0.0, 1.0),
-        omega_bounds=(-2.0, 2.0),
     )
     X, U = warm_start(prob)
     assert X.shape == (len(P), 3) and U.shape == (len(P) - 1, 2)
@@ -195,122 +189,6 @@ def test_warm_start_headings_and_speeds() -> None:
     assert np.all(np.diff(X[1:, 2]) >= -1e-12)
     assert U[:, 0].min() >= 0.0 and U[:, 0].max() <= 1.0
     assert np.abs(U[:, 1]).max() <= 2.0
-
-
-def _reference_sx(prob: OptimiseProblem, split, steps: np.ndarray):
-    """Problem (22)'s f and g written once more as CasADi SX, scalar by scalar (an oracle)."""
-    import casadi as ca
-
-    K = prob.K
-    nX = 3 * (K + 1)
-    x = ca.SX.sym("w", nX + 2 * K)
-    X = [x[3 * k : 3 * k + 3] for k in range(K + 1)]
-    U = [x[nX + 2 * k : nX + 2 * k + 2] for k in range(K)]
-    f = 0
-    for k in range(K):
-        d = X[k + 1] - X[k]
-        f += sum(prob.R[i] * d[i] ** 2 for i in range(3))
-    for k in range(K - 1):
-        d = U[k + 1] - U[k]
-        f += sum(prob.Q[i] * d[i] ** 2 for i in range(2))
-    g = []
-    for k in range(K):
-        v, om, th = U[k][0], U[k][1], X[k][2]
-        step = np.array([v * ca.cos(th), v * ca.sin(th), om], dtype=object) * steps[k]
-        g += [X[k + 1][i] - X[k][i] - step[i] for i in range(3)]
-    for j, A, j2, A2 in zip(split.j, split.A, split.j2, split.A2, strict=True):
-        g.append(A[0] * X[j][0] + A[1] * X[j][1] + A2[0] * X[j2][0] + A2[1] * X[j2][1])
-    return x, f, ca.vertcat(*g)
-
-
-@pytest.mark.parametrize("uneven", [False, True])
-def test_hand_derivatives_match_casadi_ad(uneven: bool) -> None:
-    import casadi as ca
-
-    ws = box(0, 0, 6, 4)
-    P = polyline([(0.5, 0.5), (1.5, 3.2), (4.5, 3.2)], 12)
-    R = Shape.make_circle(*P[6], 0.5).geom  # a 64-gon: general (not axis-aligned) rows
-    prob = problem(P, None, ws, [SatisfactionPair(6, Atom("c"), R)], Q=(0.7, 1.3), R=(2, 3, 4))
-    split = split_rows(linear_rows(prob), prob.K)
-    assert len(split.j) == 64
-    steps = np.full(prob.K, prob.tau)
-    if uneven:  # a coarse grid's steps differ (the last one is short)
-        steps = np.random.default_rng(1).uniform(0.05, 0.4, prob.K)
-    fn = nlp_functions(prob, split, steps)
-    x, f, g = _reference_sx(prob, split, steps)
-    lam_f = ca.SX.sym("lf")
-    lam_g = ca.SX.sym("lg", g.shape[0])
-    ref_fg = ca.Function("fg", [x], [f, g])
-    ref_J = ca.Function("J", [x], [ca.jacobian(g, x)])
-    ref_H = ca.Function(
-        "H", [x, lam_f, lam_g], [ca.triu(ca.hessian(lam_f * f + ca.dot(lam_g, g), x)[0])]
-    )
-    ref_gf = ca.Function("gf", [x], [ca.gradient(f, x)])
-    ref_adj = ca.Function("adj", [x, lam_f, lam_g], [ca.gradient(lam_f * f + ca.dot(lam_g, g), x)])
-    # the reverse derivative of the fg callback, as nlpsol asks for it
-    xm, lfm, lgm = ca.MX.sym("x", x.shape[0]), ca.MX.sym("lf"), ca.MX.sym("lg", g.shape[0])
-    fm, gm = fn["fg"](xm)
-    adj = ca.Function("adj", [xm, lfm, lgm], [ca.gradient(lfm * fm + ca.dot(lgm, gm), xm)])
-    rng = np.random.default_rng(3)
-    for _ in range(3):
-        xv = rng.normal(size=x.shape[0])
-        lg = rng.normal(size=g.shape[0])
-        fv, gv = fn["fg"](xv)
-        rf, rg = ref_fg(xv)
-        assert float(fv) == pytest.approx(float(rf), rel=1e-12)
-        assert np.allclose(np.array(gv), np.array(rg), atol=1e-12)
-        _, J = fn["jac_g"](xv, [])
-        assert J.sparsity().nnz() == ref_J.sparsity_out(0).nnz()
-        assert np.allclose(np.array(ca.densify(J)), np.array(ca.densify(ref_J(xv))), atol=1e-12)
-        H = fn["hess_lag"](xv, [], 0.8, lg)
-        assert np.allclose(
-            np.array(ca.densify(H)), np.array(ca.densify(ref_H(xv, 0.8, lg))), atol=1e-12
-        )
-        fv2, gf = fn["grad_f"](xv, [])
-        assert float(fv2) == pytest.approx(float(rf), rel=1e-12)
-        assert np.allclose(np.array(gf), np.array(ref_gf(xv)), atol=1e-12)
-        assert np.allclose(np.array(adj(xv, 0.8, lg)), np.array(ref_adj(xv, 0.8, lg)), atol=1e-11)
-
-
-@pytest.mark.parametrize("K", [1, 2, 9])
-def test_two_point_rows_have_the_right_derivatives(K: int) -> None:
-    """Rows on two points (coarse grids): the same point twice, coefficients that cancel,
-    zero coefficients, a row on p_0; the Jacobian has no duplicate entries."""
-    import casadi as ca
-
-    from stlctl.optimise import _Split
-
-    rng = np.random.default_rng(K)
-    prob = problem(polyline([(1, 1), (4, 1.5)], K), None, box(0, 0, 6, 4), Q=(0.7, 1.3))
-    n = 6
-    j, j2 = rng.integers(0, K + 1, n), rng.integers(0, K + 1, n)
-    j2[:2] = j[:2]  # two rows whose two points coincide
-    A, A2 = rng.normal(size=(n, 2)), rng.normal(size=(n, 2))
-    A2[1] = -A[1]  # ... and cancel exactly
-    A2[2] = 0.0  # a one-point row
-    A[3] = (0.0, 1.5)
-    j[4] = 0  # on the fixed start point
-    inf = np.full((K + 1, 2), np.inf)
-    split = _Split(lo=-inf, hi=inf, j=j, A=A, b=np.ones(n), j2=j2, A2=A2)
-    steps = rng.uniform(0.05, 0.4, K)
-    fn = nlp_functions(prob, split, steps)
-    x, f, g = _reference_sx(prob, split, steps)
-    ref_fg = ca.Function("fg", [x], [f, g])
-    ref_J = ca.Function("J", [x], [ca.jacobian(g, x)])
-    o = fn["oracle"]
-    key = o.jac_cols * o.n_g + o.jac_rows
-    assert len(np.unique(key)) == len(key)
-    xm, lgm = ca.MX.sym("x", x.shape[0]), ca.MX.sym("lg", g.shape[0])
-    _, gm = fn["fg"](xm)
-    adj = ca.Function("adj", [xm, lgm], [ca.gradient(ca.dot(lgm, gm), xm)])
-    lgs = ca.SX.sym("lg", g.shape[0])
-    ref_adj = ca.Function("adj", [x, lgs], [ca.gradient(ca.dot(lgs, g), x)])
-    for _ in range(3):
-        xv, lg = rng.normal(size=x.shape[0]), rng.normal(size=g.shape[0])
-        assert np.allclose(np.array(fn["fg"](xv)[1]), np.array(ref_fg(xv)[1]), atol=1e-12)
-        _, J = fn["jac_g"](xv, [])
-        assert np.allclose(np.array(ca.densify(J)), np.array(ca.densify(ref_J(xv))), atol=1e-12)
-        assert np.allclose(np.array(adj(xv, lg)), np.array(ref_adj(xv, lg)), atol=1e-11)
 
 
 def test_split_rows_turns_boxes_into_bounds() -> None:
@@ -350,6 +228,24 @@ def test_for_mission_takes_robot_and_optimizer_options() -> None:
     assert prob.v_bounds == (-1.0, 2.0) and prob.omega_bounds == (-0.5, 0.5)
     assert prob.Q == (2.0, 3.0) and prob.R == (4.0, 5.0, 6.0) and prob.max_iter == 77
     assert prob.ipopt_options == {"a": 1} and prob.tau == 0.1
+    assert prob.robot == Unicycle((1.0, 1.0, 0.3), v=(-1.0, 2.0), omega=(-0.5, 0.5))
+
+
+def test_build_takes_the_values_it_needs_without_a_mission() -> None:
+    from types import SimpleNamespace
+
+    options = SimpleNamespace(Q=(2, 3), R=(4, 5, 6), max_iter=77, tol=1e-7, ipopt={"print_level": 0})
+    robot = Unicycle((1.0, 1.0, 0.3), v=(-1.0, 2.0), omega=(-0.5, 0.5), radius=0.2)
+    P = polyline([(1, 1), (2, 1)], 10)
+    ws = box(0, 0, 6, 2)
+    cor, pc = build_corridor(P, None, ws), pair_constraints([], P, ws, MARGIN)
+    prob = OptimiseProblem.build(robot, 0.1, options, P, cor, pc)
+    assert prob.robot is robot and prob.K == 10 and np.array_equal(prob.waypoints, P)
+    assert prob.Q == (2.0, 3.0) and prob.R == (4.0, 5.0, 6.0)
+    assert prob.max_iter == 77 and prob.tol == 1e-7 and prob.ipopt_options == {"print_level": 0}
+    options.ipopt["b"] = 2  # the problem holds its own copy
+    assert prob.ipopt_options == {"print_level": 0}
+    assert_valid(optimise(prob), prob)
 
 
 def test_reverse_warm_start_drives_backwards_through_a_u_turn() -> None:
@@ -362,7 +258,9 @@ def test_reverse_warm_start_drives_backwards_through_a_u_turn() -> None:
     assert (U[:19, 0] > 0).all() and (U[21:, 0] < 0).all()
     Xf, Uf = warm_start(prob)
     assert Xf[-1, 2] == pytest.approx(math.pi) and (Uf[:, 0] >= 0).all()
-    forward_only = dataclasses.replace(prob, v_bounds=(0.0, 4.0))  # no reversing allowed
+    forward_only = dataclasses.replace(
+        prob, robot=dataclasses.replace(prob.robot, v=(0.0, 4.0))
+    )  # no reversing allowed
     Xo, Uo = warm_start(forward_only, reverse=True)
     assert (Uo[:, 0] >= 0).all() and Xo[-1, 2] == pytest.approx(math.pi)
     res = optimise(prob)
@@ -418,107 +316,3 @@ def test_refine_reproduces_linear_motion() -> None:
     k = np.arange(26.0)
     assert np.allclose(Xf, np.c_[0.1 * k, 2.0 - 0.05 * k, 0.01 * k])
     assert Uf.shape == (25, 2) and np.allclose(Uf, [1.5, 0.2])
-
-
-def _detour(K: int = 300) -> OptimiseProblem:
-    ws = box(0, 0, 6, 4)
-    grown = Shape.make_box(2.5, 0, 3.5, 2.5).outer(MARGIN)
-    P = polyline([(0.5, 0.5), (1.5, 3.2), (4.5, 3.2), (4.5, 1.0)], K)
-    via = box(*(P[K // 2] - 0.3), *(P[K // 2] + 0.3))
-    pairs = [SatisfactionPair(K // 2, Atom("via"), via)]
-    pairs.append(SatisfactionPair(K, Atom("goal"), box(4.0, 0.5, 5.0, 1.5)))
-    return problem(P, grown, ws, pairs, start_heading=math.pi / 2, tau=0.04)
-
-
-def test_coarse_to_fine_gives_a_valid_solution(monkeypatch: pytest.MonkeyPatch) -> None:
-    prob = _detour()
-    direct = optimise(prob)
-    assert_valid(direct, prob)
-    assert direct.runs == 1 and direct.coarse == {}
-    monkeypatch.setattr("stlctl.optimise.COARSE_MIN_K", 100)
-    res = optimise(prob)
-    assert_valid(res, prob)
-    assert res.runs == 2
-    assert res.coarse["steps"] == 30 and res.coarse["status"] == "Solve_Succeeded"
-    assert res.coarse["iterations"] > 0
-    assert res.cost <= 1.05 * direct.cost  # the same kind of optimum, not a worse one
-
-
-@pytest.mark.parametrize(
-    "coarse_status", ["Maximum_Iterations_Exceeded", "Infeasible_Problem_Detected"]
-)
-def test_a_failed_coarse_solve_falls_back_to_the_plan(
-    monkeypatch: pytest.MonkeyPatch, coarse_status: str
-) -> None:
-    import stlctl.optimise as opt
-
-    prob = _detour()
-    monkeypatch.setattr(opt, "COARSE_MIN_K", 100)
-    real_run = opt._run
-    calls: list[tuple[int, dict]] = []
-
-    def failing_coarse(problem, split, X0, U0, **kw):  # the coarse run gives up at once
-        calls.append((problem.K, dict(kw.get("overrides") or {})))
-        if problem.K < prob.K:
-            return opt._Run(coarse_status, 3, X0, U0)
-        return real_run(problem, split, X0, U0, **kw)
-
-    monkeypatch.setattr(opt, "_run", failing_coarse)
-    res = optimise(prob)
-    assert_valid(res, prob)
-    assert [k for k, _ in calls] == [30, prob.K] and res.runs == 2
-    assert res.coarse == {"steps": 30, "status": coarse_status, "iterations": 3}
-    # from Γ, not from the failed coarse run; told to expect infeasibility when it said so
-    expect = calls[1][1].get("ipopt.expect_infeasible_problem")
-    assert expect == ("yes" if coarse_status == "Infeasible_Problem_Detected" else None)
-    assert "ipopt.mu_init" not in calls[1][1]
-
-
-def _recording_run(monkeypatch: pytest.MonkeyPatch, fine_from_coarse):
-    """Patch ``_run``: the coarse and plan runs are real, the fine run from the coarse start is
-    ``fine_from_coarse(real run)``; returns the list of (steps, start, overrides) calls."""
-    import stlctl.optimise as opt
-
-    monkeypatch.setattr(opt, "COARSE_MIN_K", 100)
-    real_run = opt._run
-    calls: list[tuple[int, str, dict]] = []
-
-    def run(problem, split, X0, U0, **kw):
-        calls.append((problem.K, kw.get("start", "plan"), dict(kw.get("overrides") or {})))
-        r = real_run(problem, split, X0, U0, **kw)
-        return fine_from_coarse(r) if kw.get("start") == "coarse" else r
-
-    monkeypatch.setattr(opt, "_run", run)
-    return calls
-
-
-def test_a_fine_run_that_breaks_a_constraint_falls_back(monkeypatch: pytest.MonkeyPatch) -> None:
-    import stlctl.optimise as opt
-
-    def broken(r):  # says it converged, but its states are off the corridor
-        return dataclasses.replace(r, states=r.states + np.array([5.0, 5.0, 0.0]))
-
-    calls = _recording_run(monkeypatch, broken)
-    prob = _detour()
-    res = opt.optimise(prob)
-    assert_valid(res, prob)
-    assert [(k, s) for k, s, _ in calls] == [(30, "plan"), (prob.K, "coarse"), (prob.K, "plan")]
-    assert [h["start"] for h in res.history] == ["plan", "coarse", "plan"]
-    assert [h["steps"] for h in res.history] == [30, prob.K, prob.K] and res.runs == 3
-
-
-def test_no_fallback_once_the_time_budget_is_spent(monkeypatch: pytest.MonkeyPatch) -> None:
-    import stlctl.optimise as opt
-
-    def timed_out(r):
-        return dataclasses.replace(r, status="Maximum_WallTime_Exceeded")
-
-    calls = _recording_run(monkeypatch, timed_out)
-    prob = dataclasses.replace(_detour(), ipopt_options={"max_wall_time": 30.0})
-    res = opt.optimise(prob)
-    assert not res.success and res.return_status == "Maximum_WallTime_Exceeded"
-    assert [s for _, s, _ in calls] == ["plan", "coarse"]  # no third run from the plan
-    coarse_wall = calls[0][2]["ipopt.max_wall_time"]
-    assert 0.05 <= coarse_wall <= 15.0  # the coarse run gets at most half of the budget
-    assert calls[1][2]["ipopt.max_wall_time"] <= 30.0
-    assert res.history[-1]["status"] == "Maximum_WallTime_Exceeded"

@@ -79,7 +79,7 @@ def optimise(problem: OptimiseProblem, deadline: Deadline | None = None) -> Opti
         msg = f"the corridor and pair constraints at step {int(clash[0])} leave no room"
         return _failed(problem, X0, U0, "Infeasible_Bounds", msg, [], t0)
     budget = ipopt_deadline(problem, deadline)
-    if budget.expired():
+    if budget.remaining() <= 0.0:
         msg = f"the time limit left no time to build and solve problem (22) with K = {K}"
         return _failed(problem, X0, U0, TIME_UP, msg, [], t0)
     runs: list[IpoptRun] = []
