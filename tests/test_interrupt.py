@@ -415,3 +415,86 @@ def test_python_api_solve_reraises_ctrl_c_during_ipopt(work: Path) -> None:
     rest, _ = proc.communicate(timeout=60)
     proc.stdout.close()
     assert "CAUGHT-CTRL-C" in rest and proc.returncode == 130, rest[-500:]
+
+
+# --------------------------------------------------------------------------------------------
+# the one mechanism (stlctl.interrupt), in process
+
+
+@pytest.mark.usefixtures("sigint_default")
+def test_catch_sigint_records_and_raises_at_the_end() -> None:
+    from stlctl.interrupt import catch_sigint
+
+    done: list[str] = []
+    with pytest.raises(KeyboardInterrupt), catch_sigint() as hit:
+        assert not hit
+        signal.raise_signal(signal.SIGINT)  # recorded, not raised here
+        assert hit and hit.requested
+        done.append("the rest of the block ran")
+    assert done == ["the rest of the block ran"]
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    with catch_sigint() as hit:  # nothing arrives: nothing raised
+        pass
+    assert not hit
+
+
+@pytest.mark.usefixtures("sigint_default")
+def test_catch_sigint_survives_a_swallowed_interrupt_and_other_errors() -> None:
+    from stlctl.interrupt import Interrupt, catch_sigint
+
+    swallowed = contextlib.suppress(KeyboardInterrupt)  # what CasADi does inside a callback
+    with pytest.raises(KeyboardInterrupt), catch_sigint(raise_at_once=True), swallowed:
+        signal.raise_signal(signal.SIGINT)
+    with pytest.raises(KeyboardInterrupt), catch_sigint():
+        signal.raise_signal(signal.SIGINT)
+        raise RuntimeError("IPOPT stopped")  # the stop shows as an error: Ctrl-C wins
+    with pytest.raises(RuntimeError), catch_sigint():
+        raise RuntimeError("a plain error passes through")
+    flag = Interrupt()
+    with pytest.raises(KeyboardInterrupt), catch_sigint(flag) as hit:
+        assert hit is flag
+        flag.set()  # a callback that caught KeyboardInterrupt itself
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+
+
+@pytest.mark.usefixtures("sigint_default")
+def test_nested_catch_sigint_raise_in_turn() -> None:
+    from stlctl.interrupt import catch_sigint, hold_sigint
+
+    seen: list[str] = []
+    with pytest.raises(KeyboardInterrupt), catch_sigint() as outer:
+        try:
+            with hold_sigint() as inner:
+                signal.raise_signal(signal.SIGINT)
+                seen.append("inner block finished")
+        except KeyboardInterrupt:
+            seen.append("inner raised")
+            assert inner and not outer
+            raise
+    assert seen == ["inner block finished", "inner raised"]
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+
+
+def test_catch_sigint_off_the_main_thread_and_when_ignored() -> None:
+    from stlctl.interrupt import catch_sigint
+
+    out: list[object] = []
+
+    def work() -> None:
+        try:
+            with catch_sigint() as hit:
+                hit.set()
+        except KeyboardInterrupt:
+            out.append("raised")
+
+    t = threading.Thread(target=work)
+    t.start()
+    t.join(timeout=10)
+    assert out == ["raised"]
+    old = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        with catch_sigint() as hit:
+            assert signal.getsignal(signal.SIGINT) is signal.SIG_IGN  # left alone
+        assert not hit
+    finally:
+        signal.signal(signal.SIGINT, old)
