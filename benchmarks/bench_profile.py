@@ -116,10 +116,10 @@ RULES: list[tuple[str, Callable[[Any, str], bool]]] = [
     ("sample", lambda f, c: _in(f, "stlctl/sample.py", "sample", "planning_space")),
     ("stitch", lambda f, c: _in(f, "stlctl/stitch.py", "stitch")),
     ("corridor", lambda f, c: _in(f, "stlctl/corridor.py", "build_corridor", "pair_constraints")),
-    ("optimise: setup", lambda f, c: _in(f, "stlctl/optimise.py", "optimise", "for_mission")),
+    ("optimise: setup", lambda f, c: _in(f, "stlctl/optimise/", "optimise", "for_mission")),
     (
         "optimise: build (22)",
-        lambda f, c: _in(f, "stlctl/optimise.py", "_build", "nlp_functions"),
+        lambda f, c: _in(f, "stlctl/optimise/", "_build", "nlp_functions"),
     ),
     (
         "optimise: IPOPT solve",

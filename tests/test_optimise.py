@@ -234,7 +234,8 @@ def test_for_mission_takes_robot_and_optimizer_options() -> None:
 def test_build_takes_the_values_it_needs_without_a_mission() -> None:
     from types import SimpleNamespace
 
-    options = SimpleNamespace(Q=(2, 3), R=(4, 5, 6), max_iter=77, tol=1e-7, ipopt={"print_level": 0})
+    ipopt = {"print_level": 0}
+    options = SimpleNamespace(Q=(2, 3), R=(4, 5, 6), max_iter=77, tol=1e-7, ipopt=ipopt)
     robot = Unicycle((1.0, 1.0, 0.3), v=(-1.0, 2.0), omega=(-0.5, 0.5), radius=0.2)
     P = polyline([(1, 1), (2, 1)], 10)
     ws = box(0, 0, 6, 2)

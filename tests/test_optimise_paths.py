@@ -1,7 +1,7 @@
 """Every return path of :func:`stlctl.optimise.optimise`, each forced deterministically.
 
 IPOPT runs are replaced where a path needs an outcome IPOPT would only give by chance (a time
-out, an infeasible coarse grid): ``stlctl.optimise.casadi_bridge.run_ipopt`` is patched, and
+out, an infeasible coarse grid): ``stlctl.optimise.ipopt.run_ipopt`` is patched, and
 the time budget is a :class:`~stlctl.deadline.Deadline` on a fake clock.  Ctrl-C is a real
 SIGINT, raised from inside an oracle evaluation of the run under test.  Every failed path must
 return an :class:`OptimiseResult` in the fine problem's shapes with a status and a reason.
@@ -19,8 +19,8 @@ import numpy as np
 import pytest
 from shapely.geometry import box
 
-import stlctl.optimise.casadi_bridge as bridge
 import stlctl.optimise.driver as driver
+import stlctl.optimise.ipopt as ipopt
 from stlctl.deadline import Deadline
 from stlctl.errors import Reason
 from stlctl.geometry import Shape
@@ -89,7 +89,7 @@ def script(monkeypatch: pytest.MonkeyPatch, **outcomes: Outcome) -> list[Call]:
     coarse solution) or ``plan`` (from Γ) gives ``outcomes[name](real run, warm start)``;
     the outcome may ignore the real run (then given as None, and IPOPT is not run at all).
     Returns the calls made, in order."""
-    real = bridge.run_ipopt
+    real = ipopt.run_ipopt
     calls: list[Call] = []
 
     def run(prob: OptimiseProblem, split: Any, X0: np.ndarray, U0: np.ndarray, **kw: Any):
@@ -104,7 +104,7 @@ def script(monkeypatch: pytest.MonkeyPatch, **outcomes: Outcome) -> list[Call]:
         assert out is not None
         return out
 
-    monkeypatch.setattr(bridge, "run_ipopt", run)
+    monkeypatch.setattr(ipopt, "run_ipopt", run)
     return calls
 
 
@@ -173,12 +173,12 @@ def test_an_exception_inside_ipopt_is_a_status(
         def __call__(self, **kw: Any) -> Any:
             raise RuntimeError("the solver broke")
 
-    real_build = bridge._build
+    real_build = ipopt.build_solver
 
     def build(*args: Any, **kw: Any) -> Any:
         return dataclasses.replace(real_build(*args, **kw), nlpsol=Raising())
 
-    monkeypatch.setattr(bridge, "_build", build)
+    monkeypatch.setattr(ipopt, "build_solver", build)
     res = optimise(detour)
     assert_failed(res, detour, "Exception", Reason.OPTIMISER_FAILED)
     assert "the solver broke" in res.message
@@ -425,7 +425,7 @@ def test_ctrl_c_in_each_run_raises_keyboard_interrupt(
         return real_f(self, w)
 
     monkeypatch.setattr(NLPOracle, "f", f)
-    real = bridge.run_ipopt
+    real = ipopt.run_ipopt
     names: list[str] = []
 
     def run(prob: OptimiseProblem, *args: Any, **kw: Any) -> IpoptRun:
@@ -438,7 +438,7 @@ def test_ctrl_c_in_each_run_raises_keyboard_interrupt(
             armed.append(name)
         return real(prob, *args, **kw)
 
-    monkeypatch.setattr(bridge, "run_ipopt", run)
+    monkeypatch.setattr(ipopt, "run_ipopt", run)
     with pytest.raises(KeyboardInterrupt):
         optimise(detour)
     assert names[-1] == target and armed == [target]

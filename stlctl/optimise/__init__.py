@@ -12,16 +12,18 @@ One job a module:
 - :mod:`~stlctl.optimise.problem`: the problem and result values, cost (22a), warm start;
 - :mod:`~stlctl.optimise.rows`: the rows of (22c)-(22d), on the fine and a coarse grid;
 - :mod:`~stlctl.optimise.oracle`: f, g and their derivatives in numpy, over all steps at once;
-- :mod:`~stlctl.optimise.casadi_bridge`: the oracle as CasADi Functions, one IPOPT run;
+- :mod:`~stlctl.optimise.casadi_bridge`: the oracle as CasADi Functions;
+- :mod:`~stlctl.optimise.ipopt`: IPOPT's options and one run of it;
 - :mod:`~stlctl.optimise.coarse`: the coarse-to-fine start;
 - :mod:`~stlctl.optimise.driver`: :func:`optimise`, which decides between runs and checks.
 
 Eq. (23) itself lives in :mod:`stlctl.robots.unicycle`.  CasADi is imported lazily.
 """
 
-from stlctl.optimise.casadi_bridge import IpoptRun, ipopt_options, nlp_functions, run_ipopt
+from stlctl.optimise.casadi_bridge import nlp_functions
 from stlctl.optimise.coarse import COARSE_MIN_K, COARSE_STRIDE, FINE_MU_INIT, refine
 from stlctl.optimise.driver import ipopt_deadline, optimise
+from stlctl.optimise.ipopt import IpoptRun, ipopt_options, run_ipopt
 from stlctl.optimise.oracle import NLPOracle
 from stlctl.optimise.problem import (
     BUILD_SECONDS_PER_STEP,

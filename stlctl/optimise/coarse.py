@@ -15,8 +15,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from stlctl.optimise import casadi_bridge as bridge
-from stlctl.optimise.casadi_bridge import IpoptRun, sets_option, wall_time
+from stlctl.optimise import ipopt
+from stlctl.optimise.ipopt import IpoptRun, sets_option, wall_time
 from stlctl.optimise.problem import warm_start
 from stlctl.optimise.rows import Rows, Split, coarse_grid, coarse_rows, split_rows
 
@@ -61,7 +61,7 @@ def coarse_run(
     if np.any(split.lo > split.hi + 1e-12):
         return None
     X0, U0 = warm_start(coarse, reverse=True, steps=steps)
-    run = bridge.run_ipopt(coarse, split, X0, U0, steps=steps, overrides=overrides, start="plan")
+    run = ipopt.run_ipopt(coarse, split, X0, U0, steps=steps, overrides=overrides, start="plan")
     return run, grid
 
 
@@ -104,7 +104,7 @@ def coarse_to_fine(
     fine = wall_time(deadline)
     if not sets_option(problem, "mu_init"):
         fine["ipopt.mu_init"] = FINE_MU_INIT
-    frun = bridge.run_ipopt(problem, split, Xc, Uc, overrides=fine, start="coarse")
+    frun = ipopt.run_ipopt(problem, split, Xc, Uc, overrides=fine, start="coarse")
     return CoarseStart((crun, frun), info, frun.states, frun.controls)
 
 

@@ -17,9 +17,8 @@ from typing import Any
 import numpy as np
 
 from stlctl.deadline import Deadline
-from stlctl.optimise import casadi_bridge as bridge
-from stlctl.optimise import coarse
-from stlctl.optimise.casadi_bridge import (
+from stlctl.optimise import coarse, ipopt
+from stlctl.optimise.ipopt import (
     MIN_WALL_TIME,
     IpoptRun,
     ipopt_options,
@@ -106,7 +105,7 @@ def optimise(problem: OptimiseProblem, deadline: Deadline | None = None) -> Opti
         # measured: IPOPT's infeasibility heuristics then give up on an infeasible plan in
         # ~40 % fewer iterations, and cost a feasible one (the coarse grid misled) nothing
         left["ipopt.expect_infeasible_problem"] = "yes"
-    runs.append(bridge.run_ipopt(problem, split, X0, U0, overrides=left))
+    runs.append(ipopt.run_ipopt(problem, split, X0, U0, overrides=left))
     return _judge(problem, rows, runs[-1], runs, t0, info)
 
 
