@@ -83,25 +83,25 @@ def optimise(problem: OptimiseProblem, deadline: Deadline | None = None) -> Opti
         return _failed(problem, X0, U0, TIME_UP, msg, [], t0)
     runs: list[IpoptRun] = []
     info: dict[str, Any] = {}
-    start = None
-    if coarse.use_coarse(problem):
-        start = coarse.coarse_to_fine(problem, split, rows, budget)
-    if start is not None:
-        runs += start.runs
-        info = start.info
-        fine = start.fine
+    c2f = (
+        coarse.coarse_to_fine(problem, split, rows, budget) if coarse.use_coarse(problem) else None
+    )
+    if c2f is not None:
+        runs += c2f.runs
+        info = c2f.info
+        fine = c2f.fine
         if fine is not None and fine.converged and _own_violation(problem, rows, fine) <= FEAS_TOL:
             res = _finish(problem, fine.controls, fine.status, runs, t0, info)
             if res.success:  # else the plan's turn: re-simulation broke a constraint
                 return res
         last = runs[-1]
         if last.status == TIME_UP or budget.remaining() < MIN_WALL_TIME:  # no time for Γ
-            if last.steps == K:
-                return _judge(problem, rows, last, runs, t0, info)
+            if fine is not None:
+                return _judge(problem, rows, fine, runs, t0, info)
             msg = f"IPOPT ended with {last.status} on the coarse grid; no time left for a run"
-            return _failed(problem, start.states, start.controls, last.status, msg, runs, t0, info)
+            return _failed(problem, c2f.states, c2f.controls, last.status, msg, runs, t0, info)
     left = wall_time(budget)
-    if start is not None and start.infeasible and not sets_option(problem, "expect_"):
+    if c2f is not None and c2f.infeasible and not sets_option(problem, "expect_"):
         # measured: IPOPT's infeasibility heuristics then give up on an infeasible plan in
         # ~40 % fewer iterations, and cost a feasible one (the coarse grid misled) nothing
         left["ipopt.expect_infeasible_problem"] = "yes"
