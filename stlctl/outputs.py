@@ -8,15 +8,12 @@ An interrupted run leaves the destination untouched.
 
 from __future__ import annotations
 
-import contextlib
 import functools
 import json
 import os
 import shutil
-import signal
 import tempfile
-import threading
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -276,33 +273,11 @@ def write_result(result: Result, out_dir: Path, *, plots: bool = True) -> Path:
     return write_folder(out_dir, files, solved=result.solved)
 
 
-@contextlib.contextmanager
-def _sigint_held() -> Iterator[None]:
-    """Hold Ctrl-C during the renames that swap a folder in; raise it right after.
-
-    Without this a SIGINT between the two renames of :func:`_swap_in` could leave the
-    earlier result renamed aside and nothing in its place.
-    """
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    old = signal.getsignal(signal.SIGINT)
-    if old is None or old is signal.SIG_IGN:
-        yield
-        return
-    hit: list[int] = []
-    signal.signal(signal.SIGINT, lambda signum, frame: hit.append(signum))
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGINT, old)
-    if hit:
-        raise KeyboardInterrupt
-
-
 def _swap_in(stage: Path, out_dir: Path) -> None:
     """Replace ``out_dir`` by ``stage`` with renames (old folder removed only after)."""
-    with _sigint_held():
+    from stlctl.interrupt import hold_sigint
+
+    with hold_sigint():  # a SIGINT between the two renames would leave nothing in place
         _swap(stage, out_dir)
 
 

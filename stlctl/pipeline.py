@@ -11,11 +11,8 @@ bounds the whole solve.  Search outcomes are statuses (``solved``, ``infeasible`
 
 from __future__ import annotations
 
-import contextlib
-import signal
-import threading
 import time
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -327,10 +324,9 @@ def _one_plan(
         return Outcome(res, "corridor", Reason.PLANNER_BUDGET, why)
 
     ores = _optimise(run, plan, corridor, rows)
-    if ores is None:
-        what = f"too short to build and solve problem (22) with K = {plan.K}"
-        return Outcome(run.out_of_time(res, what), "done")
     res = replace(res, optimiser=_optimiser_info(ores))
+    if ores.reason == Reason.TIME_LIMIT:
+        return Outcome(run.out_of_time(res, f"reached in problem (22): {ores.message}"), "done")
     run.say("optimise", f"IPOPT {ores.return_status} in {ores.iterations} iterations")
     if not ores.success:
         why = f"IPOPT: {ores.return_status}" + (f" ({ores.message})" if ores.message else "")
@@ -353,56 +349,17 @@ def _one_plan(
     return Outcome(res, "check", Reason.SELF_CHECK_FAILED, why)
 
 
-BUILD_SECONDS_PER_STEP = 2.0e-5  # building problem (22), coarse and fine: ~1e-5 s per step
-
-
 def _optimise(run: _Run, plan: GlobalPlan, corridor: Any, rows: Any) -> Any:
-    """Problem (22) within what is left of the deadline; ``None`` when nothing is left."""
+    """Problem (22) from the values it needs, within what is left of the deadline."""
+    from stlctl.interrupt import catch_sigint
     from stlctl.optimise import OptimiseProblem, optimise
+    from stlctl.robots.unicycle import Unicycle
 
-    remaining = run.deadline.remaining() - BUILD_SECONDS_PER_STEP * plan.K
-    if remaining <= 0.0:
-        return None
-    problem = OptimiseProblem.for_mission(run.mission, plan.positions, corridor, rows)
-    opts = dict(problem.ipopt_options)
-    if np.isfinite(remaining):
-        opts.setdefault("max_wall_time", max(0.05, remaining))
-    problem = replace(problem, ipopt_options=opts)
-    with _ctrl_c_survives() as hit:
-        ores = run.timed("optimise", optimise, problem)
-    if hit:
-        raise KeyboardInterrupt
-    return ores
-
-
-@contextlib.contextmanager
-def _ctrl_c_survives() -> Iterator[list[int]]:
-    """Record SIGINT while IPOPT runs, so the caller re-raises even if IPOPT swallowed the
-    ``KeyboardInterrupt``."""
-    hit: list[int] = []
-    try:
-        old = signal.getsignal(signal.SIGINT)
-    except ValueError:  # pragma: no cover - not the main thread
-        old = None
-    if (
-        old is None
-        or old is signal.SIG_IGN
-        or threading.current_thread() is not (threading.main_thread())
-    ):
-        yield hit
-        return
-
-    def handler(signum: int, frame: Any) -> None:
-        hit.append(signum)
-        if callable(old) and old is not signal.default_int_handler:
-            old(signum, frame)
-        raise KeyboardInterrupt
-
-    signal.signal(signal.SIGINT, handler)
-    try:
-        yield hit
-    finally:
-        signal.signal(signal.SIGINT, old)
+    m = run.mission
+    robot = Unicycle.from_robot(m.robot)
+    problem = OptimiseProblem.build(robot, m.tau, m.optimizer, plan.positions, corridor, rows)
+    with catch_sigint(raise_at_once=True):
+        return run.timed("optimise", optimise, problem, run.deadline)
 
 
 def _optimiser_info(ores: Any) -> dict[str, Any]:

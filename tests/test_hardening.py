@@ -437,8 +437,10 @@ def test_self_check_refuses_a_wrong_trajectory(
 
     real = optimise_mod.optimise
 
-    def lying(problem: optimise_mod.OptimiseProblem) -> optimise_mod.OptimiseResult:
-        res = real(problem)
+    def lying(
+        problem: optimise_mod.OptimiseProblem, deadline: Any = None
+    ) -> optimise_mod.OptimiseResult:
+        res = real(problem, deadline)
         K = problem.K
         states = np.repeat(np.asarray(problem.start, dtype=float)[None, :], K + 1, axis=0)
         return dataclasses.replace(

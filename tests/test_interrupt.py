@@ -356,12 +356,12 @@ def test_swallowed_interrupt_still_ends_with_130(
     real = optimise_mod.optimise
     calls: list[str] = []
 
-    def swallowing(problem: Any) -> Any:
+    def swallowing(problem: Any, deadline: Any = None) -> Any:
         calls.append("optimise")
         try:
             signal.raise_signal(signal.SIGINT)
         except KeyboardInterrupt:
-            res = real(problem)  # (a real result, as if IPOPT had stopped)
+            res = real(problem, deadline)  # (a real result, as if IPOPT had stopped)
             import dataclasses
 
             return dataclasses.replace(

@@ -49,12 +49,11 @@ class FakeOptimiser:
     advance: float = 0.0
     calls: list[dict[str, Any]] = field(default_factory=list)
 
-    def __call__(self, problem: Any) -> Any:
+    def __call__(self, problem: Any, deadline: Any = None) -> Any:
         from stlctl.optimise import OptimiseResult, simulate, warm_start
 
-        self.calls.append(
-            {"v_max_wall": problem.ipopt_options.get("max_wall_time"), "K": problem.K}
-        )
+        left = None if deadline is None or deadline.unlimited else deadline.remaining()
+        self.calls.append({"left": left, "K": problem.K})
         self.clock.now += self.advance
         X, U = warm_start(problem)
         X = simulate(problem.start, U, problem.tau)
@@ -158,14 +157,13 @@ def test_ipopt_gets_what_is_left_of_the_deadline(
         return  # the sampler used the whole budget: no IPOPT run may start
     (call,) = opt.calls
     assert call["K"] == 10000
-    assert 0.0 < call["v_max_wall"] <= 1.0 - 2e-5 * 10000 + 1e-9
+    assert 0.0 < call["left"] < 1.0
 
 
 def test_no_time_left_for_problem_22_is_a_time_limit(
     monkeypatch: pytest.MonkeyPatch, clock: FakeClock
 ) -> None:
-    opt = FakeOptimiser(clock)
-    _fake(monkeypatch, opt)
+    """The real optimiser, handed a deadline with less left than building (22) costs."""
     import stlctl.sample
 
     real = stlctl.sample.sample
@@ -177,8 +175,8 @@ def test_no_time_left_for_problem_22_is_a_time_limit(
 
     monkeypatch.setattr(stlctl.sample, "sample", slow)
     res = solve(_mission("F[0,100] p1"), clock=clock, time_limit=1.0)
-    assert res.reason == Reason.TIME_LIMIT and not opt.calls
-    assert "too short to build and solve problem (22)" in res.message
+    assert res.reason == Reason.TIME_LIMIT and res.states is None
+    assert "no time to build and solve problem (22)" in res.message
     assert res.plan is not None and res.seconds["total"] >= 0
 
 
@@ -196,7 +194,7 @@ def test_time_limit_zero_means_no_limit(monkeypatch: pytest.MonkeyPatch, clock: 
     _fake(monkeypatch, opt)
     res = solve(_mission(planner={"replans": 0}), clock=clock, time_limit=0)
     assert res.reason == Reason.OPTIMISER_FAILED  # it ran to the end of the plan
-    assert opt.calls and opt.calls[0]["v_max_wall"] is None
+    assert opt.calls and opt.calls[0]["left"] is None
 
 
 # ----------------------------------------------------------------------------- every path

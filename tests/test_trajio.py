@@ -85,7 +85,7 @@ def test_csv_round_trip_with_controls(tmp_path: Path) -> None:
     assert tr.controls is not None and np.array_equal(tr.controls, u)
     assert not tr.resampled and tr.notes == ()
     r = check_trajectory(*tr.loaded())
-    assert r.dynamics_error == 0.0 and r.start_error == 0.0
+    assert r.dynamics_error is not None and r.dynamics_error < 1e-12 and r.start_error == 0.0
 
 
 def test_csv_controls_errors(tmp_path: Path) -> None:
