@@ -49,7 +49,7 @@ KEYWORDS = frozenset(
 )
 """Reserved words: never region names."""
 
-_IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+_IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*(?:\.[A-Za-z_][A-Za-z0-9_]*)?")  # team: robot.region
 _NUMBER = re.compile(r"(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
 _WORD_CHAR = re.compile(r"[A-Za-z0-9_.]")
 _SYMBOLS = "!&|()[],-"

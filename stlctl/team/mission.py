@@ -1,0 +1,535 @@
+"""Team missions (mission version 2, docs/design.md "Teams"): ``robots:`` instead of ``robot:``.
+
+A team mission has the keys of a version-1 mission, with ``robots`` (a mapping from robot
+name to the version-1 robot fields) instead of ``robot``, an optional ``separation`` (m,
+default 0: the clearance between any two robots beyond their radii) and atoms
+``robot.region`` in the spec.  Each robot is validated by :func:`stlctl.mission.load_mission`
+on a derived one-robot mapping, so every version-1 rule applies per robot and its errors
+name the robot (key path ``robots.r1.start``).  On top: robots that start closer than
+``r_i + r_j + separation``, a bare region atom ("write r1.p or r2.p"), an unknown robot or
+region in an atom.  :func:`load_any` returns a :class:`~stlctl.mission.Mission` for a
+one-robot file (exactly as version 1) and a :class:`TeamMission` for a team.
+"""
+
+from __future__ import annotations
+
+import copy
+import difflib
+import math
+import re
+import warnings
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from stlctl.errors import MissionError, SpecError, SpecSyntaxError, StlctlWarning
+from stlctl.geometry import Shape
+from stlctl.mission import (
+    STL_KEYWORDS,
+    Mission,
+    OptimizerOptions,
+    PlannerOptions,
+    Robot,
+    load_mission,
+    load_mission_file,
+    mission_schema,
+    mission_to_dict,
+)
+from stlctl.stl.ast import Formula, horizon
+from stlctl.team.atoms import atom_nodes, split_atom
+
+TEAM_VERSION = 2
+MAX_FILE_BYTES = 16 * 2**20
+_IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
+
+_SHARED_KEYS = ("name", "workspace", "tau", "obstacles", "regions", "planner", "optimizer")
+_TEAM_KEYS: dict[str, str] = {
+    "version": "the mission file format version (2 for a team)",
+    "name": "the mission's name (default: the file's stem); used for the output folder",
+    "workspace": "the workspace P: {box: [xmin, ymin, xmax, ymax]} or {polygon: [[x, y], ...]}",
+    "tau": "the sampling period tau in seconds (> 0), eq. (23)",
+    "robots": "a mapping from robot name to its unicycle (model, start, v, omega, radius)",
+    "separation": "clearance between any two robots beyond their radii (m, >= 0, default 0)",
+    "obstacles": "a list of shapes no robot may touch",
+    "regions": "a mapping from region name to its shape; atoms are robot.region",
+    "spec": "the STL task as a string, atoms robot.region (e.g. 'F[0,30] r1.hall')",
+    "planner": "options of the sampling-based planner (§3.2)",
+    "optimizer": "options of the trajectory optimiser, problem (22)",
+}
+_REQUIRED = ("workspace", "tau", "robots", "regions", "spec")
+
+
+@dataclass(frozen=True)
+class TeamMission:
+    """A validated team mission: shared workspace, obstacles, regions and tau; one robot value
+    per name (in file order); the team formula with atoms ``robot.region``."""
+
+    name: str
+    workspace: Shape
+    tau: float
+    robots: dict[str, Robot]
+    separation: float
+    obstacles: tuple[Shape, ...]
+    regions: dict[str, Shape]
+    spec: str
+    formula: Formula
+    planner: PlannerOptions = field(default_factory=PlannerOptions)
+    optimizer: OptimizerOptions = field(default_factory=OptimizerOptions)
+    source: str | None = None
+    shared: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
+    """The normalised shared keys (workspace, tau, obstacles, regions, options)."""
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        return tuple(self.robots)
+
+    @property
+    def horizon(self) -> float:
+        return horizon(self.formula)
+
+    @property
+    def K(self) -> int:
+        """Number of steps ``K = horizon / tau`` (every robot has the same K)."""
+        return max(0, math.ceil(self.horizon / self.tau - 1e-6))
+
+    def required_distance(self, a: str, b: str) -> float:
+        """The least allowed distance between robots ``a`` and ``b``: radii plus separation."""
+        return self.robots[a].radius + self.robots[b].radius + self.separation
+
+    def robot_mission(self, robot: str, spec: str = "true") -> Mission:
+        """The one-robot :class:`Mission` of ``robot`` with ``spec`` over bare region names,
+        loaded by :func:`stlctl.mission.load_mission` (all version-1 validation applies)."""
+        if robot not in self.robots:
+            raise KeyError(f"no robot {robot!r} in team mission {self.name!r}")
+        data = _one_robot_mapping(self.shared, _robot_dict(self.robots[robot]), spec)
+        data["name"] = f"{self.name}.{robot}"
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", StlctlWarning)  # said once when the team loaded
+            return load_mission(data, source=self.source)
+
+
+def _robot_dict(r: Robot) -> dict[str, Any]:
+    return {
+        "model": r.model,
+        "start": list(r.start),
+        "v": list(r.v),
+        "omega": list(r.omega),
+        "radius": r.radius,
+    }
+
+
+def _one_robot_mapping(shared: Mapping[str, Any], robot: Any, spec: str) -> dict[str, Any]:
+    out = {k: copy.deepcopy(v) for k, v in shared.items() if k in _SHARED_KEYS}
+    out["robot"] = copy.deepcopy(robot)
+    out["spec"] = spec
+    return out
+
+
+def team_mission_to_dict(m: TeamMission) -> dict[str, Any]:
+    """The normalised team mission (defaults filled in); :func:`load_team_mission` reads it."""
+    out: dict[str, Any] = {"version": TEAM_VERSION, "name": m.name}
+    for k in _SHARED_KEYS:
+        if k != "name" and k in m.shared:
+            out[k] = copy.deepcopy(m.shared[k])
+    out["robots"] = {n: _robot_dict(r) for n, r in m.robots.items()}
+    out["separation"] = m.separation
+    out["spec"] = m.spec
+    return out
+
+
+# --------------------------------------------------------------------------------------------
+# loading
+
+
+def is_team_mapping(data: Any) -> bool:
+    """Whether a mission mapping is a team (it has ``robots:`` or says version 2)."""
+    return isinstance(data, Mapping) and ("robots" in data or data.get("version") == TEAM_VERSION)
+
+
+def load_any(mission: str | Path | Mapping[str, Any]) -> Mission | TeamMission:
+    """A mission file or mapping: :class:`Mission` for ``robot:`` (version 1, unchanged),
+    :class:`TeamMission` for ``robots:``."""
+    if isinstance(mission, Mapping):
+        if is_team_mapping(mission):
+            return load_team_mission(mission)
+        return load_mission(mission)
+    text = _read(Path(mission))
+    peek = _peek(text)
+    if not is_team_mapping(peek):
+        return load_mission_file(mission)  # version 1 exactly as before, with its own errors
+    name = str(mission)
+    data, marks = _parse_yaml(text, name)
+    return _load(data, name, marks)
+
+
+def load_team_mission(data: Mapping[str, Any], *, source: str | None = None) -> TeamMission:
+    """Validate a team mission mapping into a :class:`TeamMission` (errors name the robot)."""
+    return _load(data, source, {})
+
+
+def _read(p: Path) -> str:
+    name = str(p)
+    try:
+        if p.is_file() and p.stat().st_size > MAX_FILE_BYTES:
+            raise MissionError(
+                f"is larger than {MAX_FILE_BYTES // 2**20} MiB; expected a mission file", file=name
+            )
+        return p.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError):
+        return ""  # load_mission_file says what is wrong with it
+
+
+def _peek(text: str) -> Any:
+    try:
+        return yaml.safe_load(text)
+    except (yaml.YAMLError, ValueError, TypeError, OverflowError, RecursionError):
+        return None
+
+
+def _parse_yaml(text: str, name: str) -> tuple[Any, dict[str, int]]:
+    """``yaml.safe_load`` plus the 1-based line of every key path; duplicate keys refused."""
+    loader = yaml.SafeLoader(text)
+    try:
+        node = loader.get_single_node()
+        marks: dict[str, int] = {}
+        if node is not None:
+            _marks(node, "", marks, set())
+        data = loader.construct_document(node) if node is not None else None
+    except MissionError as exc:
+        raise exc.located(name) from None
+    except yaml.YAMLError as exc:  # pragma: no cover - _peek already parsed it
+        raise MissionError(f"invalid YAML: {exc}", file=name) from None
+    finally:
+        loader.dispose()
+    return data, marks
+
+
+def _marks(node: yaml.Node, path: str, marks: dict[str, int], seen: set[int]) -> None:
+    marks.setdefault(path, node.start_mark.line + 1)
+    if id(node) in seen:
+        return
+    seen.add(id(node))
+    if isinstance(node, yaml.MappingNode):
+        lines: dict[str, int] = {}
+        for k, v in node.value:
+            if not isinstance(k, yaml.ScalarNode) or k.tag == "tag:yaml.org,2002:merge":
+                continue
+            key = str(k.value)
+            child = f"{path}.{key}" if path else key
+            line = k.start_mark.line + 1
+            if key in lines:
+                raise MissionError(
+                    f"duplicate key '{key}' (first given on line {lines[key]})",
+                    path=child,
+                    line=line,
+                )
+            lines[key] = line
+            marks.setdefault(child, line)
+            _marks(v, child, marks, seen)
+    elif isinstance(node, yaml.SequenceNode):
+        for i, item in enumerate(node.value):
+            _marks(item, f"{path}[{i}]", marks, seen)
+
+
+def _line_for(marks: Mapping[str, int], path: str) -> int | None:
+    p = path
+    while p:
+        if p in marks:
+            return marks[p]
+        cut = p.rfind("[") if p.endswith("]") else p.rfind(".")
+        p = p[: max(cut, 0)]
+    return None
+
+
+def _what(v: Any) -> str:
+    if v is None:
+        return "null"
+    if isinstance(v, bool):
+        return f"a boolean ({str(v).lower()})"
+    if isinstance(v, int | float):
+        return f"the number {v:g}"
+    if isinstance(v, str):
+        return f"a string {v[:40]!r}"
+    if isinstance(v, list | tuple):
+        return f"a list of {len(v)} item{'s' if len(v) != 1 else ''}"
+    if isinstance(v, Mapping):
+        return "a mapping"
+    return f"a {type(v).__name__}"
+
+
+def _load(data: Any, source: str | None, marks: Mapping[str, int]) -> TeamMission:
+    def warn(path: str, message: str) -> None:
+        where = source or "mission"
+        line = _line_for(marks, path)
+        if line is not None:
+            where += f":{line}"
+        warnings.warn(f"{where}: {message}", StlctlWarning, stacklevel=4)
+
+    try:
+        return _build(data, source, warn, lambda p: _line_for(marks, p))
+    except MissionError as exc:
+        raise exc.located(source, _line_for(marks, exc.path)) from None
+
+
+def _build(
+    data: Any,
+    source: str | None,
+    warn: Callable[[str, str], None],
+    line_of: Callable[[str], int | None],
+) -> TeamMission:
+    if not isinstance(data, Mapping):
+        raise MissionError(f"expected a mapping of mission keys, got {_what(data)}")
+    for key in data:
+        if not isinstance(key, str):
+            raise MissionError(f"keys must be strings, got {_what(key)} as a key")
+        if key == "robot":
+            raise MissionError(
+                "a team mission names its robots under 'robots:' (name -> robot fields); "
+                "give either 'robot:' (one robot) or 'robots:' (a team), not both",
+                path="robot",
+            )
+        if key not in _TEAM_KEYS:
+            close = difflib.get_close_matches(key, list(_TEAM_KEYS), n=1)
+            hint = f"; did you mean '{close[0]}'?" if close else ""
+            raise MissionError(
+                f"unknown key '{key}'{hint} (expected one of: {', '.join(_TEAM_KEYS)})",
+                path=key,
+            )
+    for key in _REQUIRED:
+        if key not in data:
+            raise MissionError(f"missing required key '{key}' ({_TEAM_KEYS[key]})")
+    if "version" in data:
+        ver = data["version"]
+        if isinstance(ver, bool) or ver != TEAM_VERSION:
+            raise MissionError(
+                f"expected version 2 for a team mission ('robots:'), got {_what(ver)}",
+                path="version",
+            )
+
+    raw_robots = data["robots"]
+    if not isinstance(raw_robots, Mapping) or not raw_robots:
+        raise MissionError(
+            f"expected a non-empty mapping of robot names to robots, got {_what(raw_robots)}",
+            path="robots",
+        )
+    separation = _separation(data.get("separation", 0.0))
+
+    shared = {k: data[k] for k in _SHARED_KEYS if k in data}
+    robots: dict[str, Robot] = {}
+    first: Mission | None = None
+    seen_warnings: set[str] = set()
+    for rname, body in raw_robots.items():
+        path = f"robots.{rname}"
+        if not isinstance(rname, str) or not _IDENT.match(rname):
+            shown = repr(rname) if isinstance(rname, str) else _what(rname)
+            raise MissionError(
+                f"robot name {shown} is not an identifier "
+                "(expected letters, digits and '_', not starting with a digit)",
+                path=path,
+            )
+        if rname in STL_KEYWORDS:
+            raise MissionError(f"robot name '{rname}' is an STL keyword", path=path)
+        one = _one_robot_mapping(shared, body, "true")
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            try:
+                m = load_mission(one, source=source)
+            except MissionError as exc:
+                raise _for_robot(exc, rname) from None
+        for w in caught:
+            text = str(w.message)
+            if issubclass(w.category, StlctlWarning) and text not in seen_warnings:
+                seen_warnings.add(text)
+                prefix = f"{source or 'mission'}: "
+                warn("", text.removeprefix(prefix))
+        robots[rname] = m.robot
+        first = first or m
+    assert first is not None
+
+    _check_overlap(robots, separation)
+    formula = _parse_team_spec(
+        data["spec"], robots, first.regions, first.tau, source, line_of, warn
+    )
+
+    normal = mission_to_dict(first)
+    shared_norm = {k: normal[k] for k in _SHARED_KEYS if k in normal and k != "name"}
+    name = str(data["name"]) if "name" in data else first.name
+    return TeamMission(
+        name=name,
+        workspace=first.workspace,
+        tau=first.tau,
+        robots=robots,
+        separation=separation,
+        obstacles=first.obstacles,
+        regions=first.regions,
+        spec=data["spec"],
+        formula=formula,
+        planner=first.planner,
+        optimizer=first.optimizer,
+        source=source,
+        shared=shared_norm,
+    )
+
+
+def _separation(v: Any) -> float:
+    if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(float(v)):
+        raise MissionError(
+            f"expected a distance in metres (a number >= 0), got {_what(v)}", path="separation"
+        )
+    if v < 0:
+        raise MissionError(f"expected a separation >= 0, got {float(v):g}", path="separation")
+    return float(v)
+
+
+def _for_robot(exc: MissionError, robot: str) -> MissionError:
+    """A version-1 error on the derived one-robot mission, re-pathed to ``robots.<robot>``."""
+    path = exc.path
+    if path == "robot" or path.startswith(("robot.", "robot[")):
+        path = f"robots.{robot}" + path[len("robot") :]
+        return MissionError(f"robot '{robot}': {exc.message}", path=path, file=exc.file)
+    return MissionError(exc.message, path=path, file=exc.file)
+
+
+def _check_overlap(robots: Mapping[str, Robot], separation: float) -> None:
+    names = list(robots)
+    for i, a in enumerate(names):
+        pa = np.asarray(robots[a].start[:2])
+        for b in names[i + 1 :]:
+            pb = np.asarray(robots[b].start[:2])
+            d = float(np.hypot(*(pa - pb)))
+            need = robots[a].radius + robots[b].radius + separation
+            if d < need:
+                raise MissionError(
+                    f"robots '{a}' and '{b}' start {d:.4g} m apart, closer than radius "
+                    f"{robots[a].radius:g} + radius {robots[b].radius:g} + separation "
+                    f"{separation:g} = {need:.4g} m; expected starts that do not overlap",
+                    path=f"robots.{b}.start",
+                )
+
+
+def _parse_team_spec(
+    text: Any,
+    robots: Mapping[str, Robot],
+    regions: Mapping[str, Shape],
+    tau: float,
+    source: str | None,
+    line_of: Callable[[str], int | None],
+    warn: Callable[[str, str], None],
+) -> Formula:
+    """Parse the team spec; atoms must be ``robot.region`` with a known robot and region."""
+    from stlctl.stl.parser import parse
+
+    if not isinstance(text, str) or not text.strip():
+        raise MissionError(
+            f"expected the STL task as a non-empty string, got {_what(text)}", path="spec"
+        )
+    line = line_of("spec")
+    where = (source or "mission") + (f":{line}" if line is not None else "")
+    try:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            formula = parse(text, tau=tau)
+        for w in caught:
+            if issubclass(w.category, StlctlWarning):
+                warn("spec", str(w.message))
+        for node in atom_nodes(formula):
+            _check_atom(node.name, node.pos, text, robots, regions)
+    except (SpecSyntaxError, SpecError) as exc:
+        exc.args = (f"{where} at 'spec': {exc}",)
+        exc.file = source  # type: ignore[attr-defined]
+        exc.line = line  # type: ignore[attr-defined]
+        exc.path = "spec"  # type: ignore[attr-defined]
+        raise
+    return formula
+
+
+def _check_atom(
+    name: str, pos: int, text: str, robots: Mapping[str, Robot], regions: Mapping[str, Shape]
+) -> None:
+    robot, region = split_atom(name)
+    names = list(robots)
+    if robot is None:
+        if name in robots:
+            raise SpecError(
+                f"'{name}' is a robot, not a region: write {name}.<region> "
+                f"(regions: {', '.join(sorted(regions)) or 'none'})",
+                text,
+                pos,
+            )
+        spelled = " or ".join(f"{r}.{name}" for r in names[:3]) + (" ..." if len(names) > 3 else "")
+        known = "" if name in regions else f" (and '{name}' is not a region either)"
+        raise SpecError(
+            f"bare region atom '{name}' in a team mission: say which robot, write {spelled}"
+            + known,
+            text,
+            pos,
+        )
+    if robot not in robots:
+        close = difflib.get_close_matches(robot, names, n=1)
+        hint = f"; did you mean '{close[0]}'?" if close else ""
+        raise SpecError(
+            f"unknown robot '{robot}' in atom '{name}'{hint} (robots: {', '.join(names)})",
+            text,
+            pos,
+        )
+    if region not in regions:
+        known = sorted(regions)
+        close = difflib.get_close_matches(region, known, n=1)
+        hint = f"; did you mean '{robot}.{close[0]}'?" if close else ""
+        raise SpecError(
+            f"unknown region '{region}' in atom '{name}'{hint} "
+            f"(regions: {', '.join(known) or 'none'})",
+            text,
+            pos,
+        )
+
+
+# --------------------------------------------------------------------------------------------
+# schema
+
+
+def team_mission_schema() -> dict[str, Any]:
+    """The JSON Schema of team mission files (version 2), built from the version-1 schema."""
+    v1 = mission_schema()
+    props = dict(v1["properties"])
+    robot = props.pop("robot")
+    props["version"] = {"const": TEAM_VERSION, "description": _TEAM_KEYS["version"]}
+    props["robots"] = {
+        "type": "object",
+        "description": _TEAM_KEYS["robots"],
+        "minProperties": 1,
+        "propertyNames": {
+            "pattern": "^" + _IDENT.pattern.removesuffix(r"\Z") + "$",
+            "not": {"enum": sorted(STL_KEYWORDS)},
+        },
+        "additionalProperties": robot,
+    }
+    props["separation"] = {
+        "type": "number",
+        "minimum": 0,
+        "default": 0.0,
+        "description": _TEAM_KEYS["separation"],
+    }
+    props["spec"] = {**props["spec"], "description": _TEAM_KEYS["spec"]}
+    return {
+        **v1,
+        "$id": "https://stlctl.example/schemas/mission-2.json",
+        "title": "stlctl team mission",
+        "required": list(_REQUIRED),
+        "properties": props,
+    }
+
+
+__all__ = [
+    "TEAM_VERSION",
+    "TeamMission",
+    "is_team_mapping",
+    "load_any",
+    "load_team_mission",
+    "team_mission_schema",
+    "team_mission_to_dict",
+]
