@@ -117,7 +117,10 @@ def check(
 ) -> None:
     """Judge a trajectory: robustness per sub-task, collisions, workspace, bounds, dynamics."""
     from stlctl.check import check_trajectory, load_trajectory
+    from stlctl.team.cli import check_team_command
 
+    if check_team_command(traj, mission, as_json):  # a team (format 2 / robot column): exits
+        return
     m = None
     if mission is not None:
         from stlctl.mission import load_mission_file

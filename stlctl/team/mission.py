@@ -150,6 +150,11 @@ def is_team_mapping(data: Any) -> bool:
     return isinstance(data, Mapping) and ("robots" in data or data.get("version") == TEAM_VERSION)
 
 
+def is_team_file(path: str | Path) -> bool:
+    """Whether a mission file is a team's (``robots:``); ``False`` when it cannot be read."""
+    return is_team_mapping(_peek(_read(Path(path))))
+
+
 def load_any(mission: str | Path | Mapping[str, Any]) -> Mission | TeamMission:
     """A mission file or mapping: :class:`Mission` for ``robot:`` (version 1, unchanged),
     :class:`TeamMission` for ``robots:``."""
@@ -527,6 +532,7 @@ def team_mission_schema() -> dict[str, Any]:
 __all__ = [
     "TEAM_VERSION",
     "TeamMission",
+    "is_team_file",
     "is_team_mapping",
     "load_any",
     "load_team_mission",

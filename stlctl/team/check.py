@@ -1,0 +1,274 @@
+"""Judging a team trajectory (docs/design.md "Teams"): per robot, the team formula, every pair.
+
+- **Per robot**: :func:`stlctl.check.check_trajectory` on the robot's one-robot mission whose
+  spec is the robot's own part (the top-level conjuncts naming only it), so obstacles,
+  workspace, input bounds, dynamics (eq. 23) and start are judged exactly as for one robot.
+- **Team formula**: the whole spec monitored with :func:`stlctl.stl.robustness.robustness_signal`,
+  atom ``robot.region`` being the signed distance of that robot's position to the region.
+- **Pairs**: both robots move along straight segments during a step with the same parameter
+  ``s`` in ``[0, 1]``, so their difference is ``d(s) = Δp_k + s (Δp_{k+1} - Δp_k)`` and the
+  closest approach over the step is ``|d(s*)|``, ``s* = clip(-Δp_k·w / |w|², 0, 1)`` (closed
+  form).  A pair is violated when it is ``< r_i + r_j + separation`` (tolerance
+  :data:`PAIR_TOL`) at any step; the worst approach is named with its time ``(k + s*) tau``.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Mapping
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+
+from stlctl.check import UNIFORM_RTOL, CheckResult, check_trajectory, sample_period
+from stlctl.errors import TrajectoryError
+from stlctl.jsonnum import json_number
+from stlctl.stl.ast import Formula, format_formula, horizon
+from stlctl.stl.fragment import conjuncts
+from stlctl.stl.robustness import AtomFn, atom_signals_from_regions, robustness_signal
+from stlctl.team.assign import conjoin, split_by_robot
+from stlctl.team.atoms import split_atom, strip_robot
+from stlctl.team.mission import TeamMission
+
+PAIR_TOL = 1e-9
+"""A pair closer than the required distance by more than this is a violation (m)."""
+
+
+@dataclass(frozen=True)
+class Approach:
+    """The closest approach of robots ``a`` and ``b``: ``distance`` at time ``t`` (step
+    ``step``, fraction ``s`` of it), against ``required``; ``violations`` counts the steps
+    closer than ``required``."""
+
+    a: str
+    b: str
+    distance: float
+    t: float
+    step: int
+    s: float
+    required: float
+    violations: int = 0
+
+    @property
+    def ok(self) -> bool:
+        return self.distance >= self.required - PAIR_TOL
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "pair": [self.a, self.b],
+            "distance": json_number(self.distance),
+            "t": self.t,
+            "step": self.step,
+            "s": self.s,
+            "required": self.required,
+            "violations": self.violations,
+            "ok": self.ok,
+        }
+
+
+def segment_approach(pa: np.ndarray, pb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per step ``k``: the least distance between two points moving linearly from
+    ``pa[k], pb[k]`` to ``pa[k+1], pb[k+1]`` over the same time, and the fraction ``s*``.
+
+    ``pa``, ``pb``: ``(N, 2)``.  Returns ``(N-1,)`` distances and fractions (for ``N == 1``,
+    the one distance at ``s = 0``).
+    """
+    pa = np.asarray(pa, dtype=float).reshape(-1, 2)
+    pb = np.asarray(pb, dtype=float).reshape(-1, 2)
+    d = pa - pb
+    if len(d) == 1:
+        return np.hypot(d[:, 0], d[:, 1]), np.zeros(1)
+    d0, w = d[:-1], d[1:] - d[:-1]
+    ww = np.einsum("ij,ij->i", w, w)
+    dw = np.einsum("ij,ij->i", d0, w)
+    s = np.where(ww > 0, -dw / np.where(ww > 0, ww, 1.0), 0.0)
+    s = np.clip(s, 0.0, 1.0)
+    closest = d0 + s[:, None] * w
+    return np.hypot(closest[:, 0], closest[:, 1]), s
+
+
+def pair_approaches(
+    team: TeamMission, t: np.ndarray, positions: Mapping[str, np.ndarray]
+) -> list[Approach]:
+    """The worst approach of every pair of robots (in team order), at and between samples."""
+    t = np.asarray(t, dtype=float)
+    dt = float(t[1] - t[0]) if len(t) > 1 else team.tau
+    out: list[Approach] = []
+    for a, b in itertools.combinations(team.names, 2):
+        dist, s = segment_approach(positions[a], positions[b])
+        need = team.required_distance(a, b)
+        k = int(np.argmin(dist))
+        out.append(
+            Approach(
+                a=a,
+                b=b,
+                distance=float(dist[k]),
+                t=round(float(t[k] + s[k] * dt), 12),
+                step=k,
+                s=round(float(s[k]), 12),
+                required=need,
+                violations=int(np.count_nonzero(dist < need - PAIR_TOL)),
+            )
+        )
+    return out
+
+
+def team_atoms(regions: Mapping[str, Any], positions: Mapping[str, np.ndarray]) -> AtomFn:
+    """The ``atom`` callable of a team: ``robot.region`` -> signed distance of that robot."""
+    per = {
+        r: atom_signals_from_regions(regions, np.asarray(p)[:, :2]) for r, p in positions.items()
+    }
+
+    def atom(name: str) -> np.ndarray:
+        robot, region = split_atom(name)
+        if robot is None or robot not in per:
+            raise TrajectoryError(f"atom '{name}' names no robot of the trajectory")
+        return per[robot](region)
+
+    return atom
+
+
+@dataclass(frozen=True)
+class TeamCheckResult:
+    """The verdict on a team trajectory: per-robot results, team formula robustness (at
+    ``t = 0``, and per top-level sub-task), and the closest approach of every pair."""
+
+    satisfied: bool
+    robustness: float
+    subtasks: tuple[tuple[str, float], ...]
+    robots: Mapping[str, CheckResult]
+    pairs: tuple[Approach, ...]
+    tau: float
+    n_samples: int
+    spec: str = ""
+    horizon: float = 0.0
+    duration: float = 0.0
+    notes: tuple[str, ...] = field(default_factory=tuple)
+
+    @property
+    def closest(self) -> Approach | None:
+        """The pair that comes closest relative to what it needs (most violated first)."""
+        if not self.pairs:
+            return None
+        return min(self.pairs, key=lambda p: (p.distance - p.required, p.a, p.b))
+
+    @property
+    def reasons(self) -> list[str]:
+        out: list[str] = []
+        if not self.robustness >= 0:
+            out.append(f"team spec violated (robustness {self.robustness:.6g} < 0)")
+        for r, res in self.robots.items():
+            out.extend(f"robot '{r}': {why}" for why in res.reasons)
+        for p in self.pairs:
+            if not p.ok:
+                out.append(
+                    f"robots '{p.a}' and '{p.b}' come {p.distance:.4g} m apart at t = {p.t:g} "
+                    f"(step {p.step}), closer than the required {p.required:.4g} m "
+                    f"({p.violations} step(s) too close)"
+                )
+        return out
+
+    def to_dict(self) -> dict[str, Any]:
+        closest = self.closest
+        return {
+            "satisfied": self.satisfied,
+            "robustness": json_number(self.robustness),
+            "spec": self.spec,
+            "subtasks": [
+                {"spec": s, "robustness": json_number(r), "satisfied": bool(r >= 0)}
+                for s, r in self.subtasks
+            ],
+            "robots": {r: res.to_dict() for r, res in self.robots.items()},
+            "pairs": [p.to_dict() for p in self.pairs],
+            "closest": closest.to_dict() if closest is not None else None,
+            "tau": self.tau,
+            "n_samples": self.n_samples,
+            "duration": self.duration,
+            "horizon": self.horizon,
+            "reasons": self.reasons,
+            "notes": list(self.notes),
+        }
+
+
+def robot_spec(team: TeamMission, robot: str) -> str:
+    """The robot's own part of the team spec, with bare region names (``"true"`` if none)."""
+    own, _ = split_by_robot(team.formula)
+    return conjoin([format_formula(strip_robot(c)) for c in own.get(robot, [])])
+
+
+def check_team(
+    team: TeamMission,
+    t: np.ndarray,
+    states: Mapping[str, np.ndarray],
+    controls: Mapping[str, np.ndarray] | None = None,
+) -> TeamCheckResult:
+    """Judge a team trajectory: ``t`` ``(N,)`` shared by all robots, ``states[r]`` ``(N, 2|3)``,
+    ``controls[r]`` ``(N-1, 2)`` (or ``None``).  See the module doc for what is judged."""
+    t = np.asarray(t, dtype=float)
+    missing = [r for r in team.names if r not in states]
+    if missing:
+        raise TrajectoryError(f"no states for robot(s) {', '.join(missing)} of the team")
+    extra = [r for r in states if r not in team.robots]
+    if extra:
+        raise TrajectoryError(
+            f"states for robot(s) {', '.join(extra)} not in the team ({', '.join(team.names)})"
+        )
+    results: dict[str, CheckResult] = {}
+    for r in team.names:
+        mission = team.robot_mission(r, robot_spec(team, r))
+        u = None if controls is None else controls.get(r)
+        results[r] = check_trajectory(mission, t, states[r], u)
+    n = len(t)
+    dt = sample_period(t) or team.tau
+    formula = _monitored(team, dt)
+    positions = {r: np.asarray(states[r], dtype=float)[:, :2] for r in team.names}
+    atom = team_atoms(team.regions, positions)
+    rho = float(robustness_signal(formula, atom, n, dt)[0])
+    subs = conjuncts(formula)
+    if len(subs) == 1:
+        subtasks = ((format_formula(formula), rho),)
+    else:
+        subtasks = tuple(
+            (format_formula(s), float(robustness_signal(s, atom, n, dt)[0])) for s in subs
+        )
+    pairs = pair_approaches(team, t, positions)
+    notes = sorted({note for res in results.values() for note in res.notes})
+    result = TeamCheckResult(
+        satisfied=False,
+        robustness=rho,
+        subtasks=subtasks,
+        robots=results,
+        pairs=tuple(pairs),
+        tau=float(dt),
+        n_samples=n,
+        spec=format_formula(formula),
+        horizon=float(horizon(formula)),
+        duration=float(dt * (n - 1)),
+        notes=tuple(notes),
+    )
+    return replace(result, satisfied=not result.reasons)
+
+
+def _monitored(team: TeamMission, dt: float) -> Formula:
+    if abs(dt - team.tau) <= UNIFORM_RTOL * team.tau:
+        return team.formula
+    import warnings
+
+    from stlctl.stl.parser import parse
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the per-robot check already notes the period
+        return parse(team.spec, tau=dt)
+
+
+__all__ = [
+    "PAIR_TOL",
+    "Approach",
+    "TeamCheckResult",
+    "check_team",
+    "pair_approaches",
+    "robot_spec",
+    "segment_approach",
+    "team_atoms",
+]

@@ -1,0 +1,396 @@
+"""Team trajectory files: ``stlctl.trajectory/2`` JSON and CSV rows ``t, robot, x, y[, theta]``.
+
+Format 2 (docs/design.md "Teams")::
+
+    {"format": "stlctl.trajectory/2", "tau": 0.1, "t": [...K+1...],
+     "robots": {"r1": {"states": [[x, y, theta], ...], "controls": [[v, omega], ...]}, ...},
+     "mission": {...the team mission, normalised...}}
+
+A CSV (or JSON list of row objects) with a ``robot`` column holds one row per robot and
+sample, in any order; every robot must have the same uniform times from 0.  Those carry no
+mission, so ``--mission`` is needed.  Every malformed file raises
+:class:`~stlctl.errors.TrajectoryError` naming the file, the key/row/line and what was expected.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import os
+import tempfile
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from stlctl.check import UNIFORM_RTOL, sample_period
+from stlctl.errors import MissionError, TrajectoryError
+from stlctl.team.mission import TeamMission, load_team_mission, team_mission_to_dict
+
+FORMAT = "stlctl.trajectory/2"
+COLUMNS = ("t", "robot", "x", "y", "theta")
+MAX_FILE_BYTES = 1 << 30
+
+TeamLoaded = tuple[TeamMission, np.ndarray, dict[str, np.ndarray], dict[str, np.ndarray] | None]
+
+
+def team_trajectory_dict(
+    team: TeamMission,
+    t: np.ndarray,
+    states: Mapping[str, np.ndarray],
+    controls: Mapping[str, np.ndarray] | None = None,
+) -> dict[str, Any]:
+    """The ``stlctl.trajectory/2`` object (mission embedded, robots in team order)."""
+    robots: dict[str, Any] = {}
+    for r in team.names:
+        entry: dict[str, Any] = {"states": np.asarray(states[r], dtype=float).tolist()}
+        if controls is not None and r in controls:
+            entry["controls"] = np.asarray(controls[r], dtype=float).tolist()
+        robots[r] = entry
+    return {
+        "format": FORMAT,
+        "tau": team.tau,
+        "t": [round(float(x), 12) for x in np.asarray(t, dtype=float)],
+        "robots": robots,
+        "mission": team_mission_to_dict(team),
+    }
+
+
+def write_team_trajectory(
+    path: str | Path,
+    team: TeamMission,
+    t: np.ndarray,
+    states: Mapping[str, np.ndarray],
+    controls: Mapping[str, np.ndarray] | None = None,
+) -> Path:
+    """Write ``trajectory.json`` format 2 (written aside, then renamed: whole or not at all)."""
+    path = Path(path)
+    data = team_trajectory_dict(team, t, states, controls)
+    fd, tmp = tempfile.mkstemp(prefix=".trajectory-", dir=path.parent or ".")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            json.dump(data, fh, allow_nan=False)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+# --------------------------------------------------------------------------------------------
+# reading
+
+
+def _read_text(path: Path) -> str:
+    name = str(path)
+    try:
+        with path.open("rb") as fh:
+            raw = fh.read(MAX_FILE_BYTES + 1)
+    except FileNotFoundError:
+        raise TrajectoryError(f"{name}: no such file; expected a trajectory file") from None
+    except IsADirectoryError:
+        raise TrajectoryError(f"{name}: is a directory; expected a trajectory file") from None
+    except OSError as exc:
+        raise TrajectoryError(f"{name}: cannot be read ({exc.strerror or exc})") from None
+    if len(raw) > MAX_FILE_BYTES:
+        raise TrajectoryError(f"{name}: larger than {MAX_FILE_BYTES >> 20} MiB")
+    try:
+        return raw.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise TrajectoryError(f"{name}: not UTF-8 text (bad byte at offset {exc.start})") from None
+
+
+def sniff_team(path: str | Path) -> bool:
+    """Whether a trajectory file is a team's: format 2 JSON, or rows with a ``robot`` column.
+
+    Never raises: a file that cannot be read or parsed is left to the one-robot reader.
+    """
+    try:
+        p = Path(path)
+        if not p.is_file() or p.stat().st_size > MAX_FILE_BYTES:
+            return False
+        text = p.read_text(encoding="utf-8-sig")
+    except (OSError, UnicodeDecodeError):
+        return False
+    head = text.lstrip()[:1]
+    if head in ("{", "["):
+        try:
+            data = json.loads(text)
+        except (json.JSONDecodeError, RecursionError):
+            return False
+        if isinstance(data, dict):
+            return data.get("format") == FORMAT
+        return bool(data) and isinstance(data[0], dict) and "robot" in data[0]
+    for fields in csv.reader(io.StringIO(text)):
+        if not fields or all(not f.strip() for f in fields) or fields[0].lstrip()[:1] == "#":
+            continue
+        return "robot" in [f.strip().lower() for f in fields]
+    return False
+
+
+def load_team_trajectory(path: str | Path, mission: TeamMission | None = None) -> TeamLoaded:
+    """Read a team trajectory -> ``(team, t (N,), states {robot: (N, 2|3)}, controls | None)``.
+
+    ``mission`` overrides the embedded one (and is needed for CSV / JSON rows).
+    """
+    path = Path(path)
+    name = str(path)
+    text = _read_text(path)
+    if not text.strip():
+        raise TrajectoryError(f"{name}: the file is empty; expected a team trajectory")
+    is_json = path.suffix.lower() == ".json" or text.lstrip()[:1] in ("{", "[")
+    if not is_json:
+        t, states = _read_csv(text, name)
+        return _with_mission(mission, name, "a CSV file", t, states)
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise TrajectoryError(f"{name}:{exc.lineno}:{exc.colno}: invalid JSON: {exc.msg}") from None
+    if isinstance(data, list):
+        t, states = _rows_to_robots(_json_rows(data, name), name, lambda i: f"row {i}")
+        return _with_mission(mission, name, "a JSON list of rows", t, states)
+    if not isinstance(data, dict):
+        raise TrajectoryError(f"{name}: expected a JSON object ({FORMAT}) or a list of rows")
+    return _read_object(data, name, mission)
+
+
+def _with_mission(
+    mission: TeamMission | None,
+    name: str,
+    what: str,
+    t: np.ndarray,
+    states: dict[str, np.ndarray],
+) -> TeamLoaded:
+    if mission is None:
+        raise TrajectoryError(
+            f"{name}: {what} carries no mission; --mission M.yaml (a team mission) is needed"
+        )
+    _same_robots(mission, states, name)
+    return mission, t, states, None
+
+
+def _same_robots(team: TeamMission, states: Mapping[str, Any], name: str) -> None:
+    missing = [r for r in team.names if r not in states]
+    if missing:
+        raise TrajectoryError(
+            f"{name}: no samples for robot(s) {', '.join(missing)} of the team "
+            f"({', '.join(team.names)})"
+        )
+    extra = [r for r in states if r not in team.robots]
+    if extra:
+        raise TrajectoryError(
+            f"{name}: robot(s) {', '.join(extra)} are not in the team ({', '.join(team.names)})"
+        )
+
+
+def _what(v: Any) -> str:
+    if v is None:
+        return "null"
+    if isinstance(v, bool):
+        return f"a boolean ({str(v).lower()})"
+    if isinstance(v, str):
+        return f"a string ({v[:20]!r})"
+    if isinstance(v, list):
+        return f"a list of {len(v)}"
+    if isinstance(v, dict):
+        return "an object"
+    return f"{type(v).__name__} {v!r}"
+
+
+def _num(v: Any, where: str) -> float:
+    if isinstance(v, bool) or not isinstance(v, int | float):
+        raise TrajectoryError(f"{where}: expected a number, got {_what(v)}")
+    x = float(v)
+    if not math.isfinite(x):
+        raise TrajectoryError(f"{where}: expected a finite number, got {v}")
+    return x
+
+
+def _matrix(v: Any, where: str, widths: tuple[int, ...], rows: int) -> np.ndarray:
+    if not isinstance(v, list):
+        raise TrajectoryError(f"{where}: expected a list of rows, got {_what(v)}")
+    if len(v) != rows:
+        raise TrajectoryError(f"{where}: expected {rows} rows, got {len(v)}")
+    want = " or ".join(map(str, widths))
+    width: int | None = None
+    out: list[list[float]] = []
+    for i, row in enumerate(v):
+        if not isinstance(row, list) or len(row) not in widths:
+            raise TrajectoryError(f"{where}[{i}]: expected a list of {want} numbers")
+        if width is not None and len(row) != width:
+            raise TrajectoryError(f"{where}[{i}]: expected {width} numbers like the rows before")
+        width = len(row)
+        out.append([_num(x, f"{where}[{i}][{j}]") for j, x in enumerate(row)])
+    return np.asarray(out, dtype=float).reshape(rows, width or widths[0])
+
+
+def _read_object(data: dict[str, Any], name: str, mission: TeamMission | None) -> TeamLoaded:
+    fmt = data.get("format")
+    if fmt != FORMAT:
+        raise TrajectoryError(f"{name} at 'format': expected '{FORMAT}', got {_what(fmt)}")
+    for key in ("tau", "t", "robots"):
+        if key not in data:
+            raise TrajectoryError(f"{name}: missing key '{key}'")
+    tau = _num(data["tau"], f"{name} at 'tau'")
+    if tau <= 0:
+        raise TrajectoryError(f"{name} at 'tau': expected a positive number, got {tau:g}")
+    tv = data["t"]
+    if not isinstance(tv, list) or not tv:
+        raise TrajectoryError(f"{name} at 't': expected a non-empty list of numbers")
+    t = np.asarray([_num(x, f"{name} at 't[{i}]'") for i, x in enumerate(tv)])
+    n = len(t)
+    dt = sample_period(t, label=lambda i: f"{name} at 't[{i}]'")
+    if dt is not None and abs(dt - tau) > UNIFORM_RTOL * tau:
+        raise TrajectoryError(f"{name} at 'tau': {tau:g} does not match the period of 't' ({dt:g})")
+    robots = data["robots"]
+    if not isinstance(robots, dict) or not robots:
+        raise TrajectoryError(f"{name} at 'robots': expected an object robot -> states/controls")
+    states: dict[str, np.ndarray] = {}
+    controls: dict[str, np.ndarray] = {}
+    for r, body in robots.items():
+        where = f"{name} at 'robots.{r}"
+        if not isinstance(body, dict) or "states" not in body:
+            raise TrajectoryError(f"{where}': expected an object with 'states' (and 'controls')")
+        states[r] = _matrix(body["states"], f"{where}.states'", (2, 3), n)
+        if body.get("controls") is not None:
+            controls[r] = _matrix(body["controls"], f"{where}.controls'", (2,), n - 1)
+    if controls and len(controls) != len(states):
+        no = [r for r in states if r not in controls]
+        raise TrajectoryError(f"{name}: controls given for some robots only (none for {no[0]})")
+    if mission is None:
+        if not isinstance(data.get("mission"), dict):
+            raise TrajectoryError(
+                f"{name}: no embedded 'mission'; --mission M.yaml is needed to judge it"
+            )
+        where = f"{name} (embedded 'mission')"
+        try:
+            mission = load_team_mission(data["mission"], source=where)
+        except MissionError as exc:
+            raise exc.located(where) from None
+    _same_robots(mission, states, name)
+    return mission, t, states, (controls or None)
+
+
+def _json_rows(rows: list[Any], name: str) -> list[tuple[str, list[float | None]]]:
+    out: list[tuple[str, list[float | None]]] = []
+    for i, row in enumerate(rows):
+        where = f"{name} at row {i}"
+        if not isinstance(row, dict):
+            raise TrajectoryError(f"{where}: expected an object with t, robot, x, y[, theta]")
+        for key in ("t", "robot", "x", "y"):
+            if key not in row:
+                raise TrajectoryError(f"{where}: missing key '{key}'")
+        robot = row["robot"]
+        if not isinstance(robot, str) or not robot:
+            raise TrajectoryError(
+                f"{where}, key 'robot': expected a robot name, got {_what(robot)}"
+            )
+        vals: list[float | None] = [_num(row[c], f"{where}, key '{c}'") for c in ("t", "x", "y")]
+        vals.append(_num(row["theta"], f"{where}, key 'theta'") if "theta" in row else None)
+        out.append((robot, vals))
+    if not out:
+        raise TrajectoryError(f"{name}: the list of rows is empty")
+    return out
+
+
+def _read_csv(text: str, name: str) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    reader = csv.reader(io.StringIO(text))
+    header: list[str] | None = None
+    hline = 0
+    rows: list[tuple[str, list[float | None]]] = []
+    lines: list[int] = []
+    index: dict[str, int] = {}
+    try:
+        for fields in reader:
+            line = reader.line_num
+            if not fields or all(not f.strip() for f in fields) or fields[0].lstrip()[:1] == "#":
+                continue
+            if header is None:
+                header, hline = [f.strip().lower() for f in fields], line
+                for j, h in enumerate(header):
+                    if h in index:
+                        raise TrajectoryError(f"{name}:{line}: column '{h}' appears twice")
+                    index[h] = j
+                for c in COLUMNS[:4]:
+                    if c not in index:
+                        raise TrajectoryError(
+                            f"{name}:{line}: missing column '{c}' (expected t, robot, x, y"
+                            "[, theta])"
+                        )
+                continue
+            if len(fields) != len(header):
+                raise TrajectoryError(
+                    f"{name}:{line}: expected {len(header)} fields like the header, "
+                    f"got {len(fields)}"
+                )
+            robot = fields[index["robot"]].strip()
+            if not robot:
+                raise TrajectoryError(f"{name}:{line}, column 'robot': empty robot name")
+            vals: list[float | None] = []
+            for c in ("t", "x", "y", "theta"):
+                if c not in index:
+                    vals.append(None)
+                    continue
+                raw = fields[index[c]].strip()
+                try:
+                    x = float(raw)
+                except ValueError:
+                    raise TrajectoryError(
+                        f"{name}:{line}, column '{c}': expected a number, got {raw!r}"
+                    ) from None
+                if not math.isfinite(x):
+                    raise TrajectoryError(f"{name}:{line}, column '{c}': expected a finite number")
+                vals.append(x)
+            rows.append((robot, vals))
+            lines.append(line)
+    except csv.Error as exc:
+        raise TrajectoryError(f"{name}:{reader.line_num}: malformed CSV: {exc}") from None
+    if header is None:
+        raise TrajectoryError(f"{name}: no header row; expected t, robot, x, y[, theta]")
+    if not rows:
+        raise TrajectoryError(f"{name}:{hline}: no data rows after the header")
+    return _rows_to_robots(rows, name, lambda i: f"line {lines[i]}")
+
+
+def _rows_to_robots(
+    rows: list[tuple[str, list[float | None]]], name: str, label: Any
+) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """Rows ``(robot, [t, x, y, theta|None])`` -> shared ``t`` and states per robot (by t)."""
+    by: dict[str, list[int]] = {}
+    for i, (r, _) in enumerate(rows):
+        by.setdefault(r, []).append(i)
+    with_theta = {rows[i][1][3] is not None for i in range(len(rows))}
+    if len(with_theta) > 1:
+        first = next(i for i in range(len(rows)) if rows[i][1][3] is None)
+        raise TrajectoryError(f"{name} at {label(first)}: theta given in some rows only")
+    width = 3 if with_theta == {True} else 2
+    t_ref: np.ndarray | None = None
+    ref_robot = ""
+    states: dict[str, np.ndarray] = {}
+    for r, idx in by.items():
+        idx = sorted(idx, key=lambda i: rows[i][1][0])  # type: ignore[arg-type, return-value]
+        t = np.asarray([rows[i][1][0] for i in idx], dtype=float)
+        sample_period(t, label=lambda j, idx=idx, r=r: f"{name} at {label(idx[j])} (robot {r})")
+        if t_ref is None:
+            t_ref, ref_robot = t, r
+        elif len(t) != len(t_ref) or not np.allclose(t, t_ref, rtol=0, atol=1e-9):
+            raise TrajectoryError(
+                f"{name}: robot '{r}' has {len(t)} samples up to t = {t[-1]:g}, robot "
+                f"'{ref_robot}' {len(t_ref)} up to t = {t_ref[-1]:g}; every robot needs the "
+                "same times"
+            )
+        states[r] = np.asarray([rows[i][1][1 : 1 + width] for i in idx], dtype=float)
+    assert t_ref is not None
+    return t_ref, states
+
+
+__all__ = [
+    "FORMAT",
+    "load_team_trajectory",
+    "sniff_team",
+    "team_trajectory_dict",
+    "write_team_trajectory",
+]
