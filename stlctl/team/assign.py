@@ -106,9 +106,10 @@ class JointTask:
 
     def formula_for(self, robot: str, t0: float) -> str:
         """Robot ``robot``'s one-robot sub-task for common time ``t0``: ``G[t0+c, t0+d] phi``."""
-        phi = dict(self.phis)[robot]
-        lo, hi = _r(t0 + self.hold[0]), _r(t0 + self.hold[1])
-        return f"G[{_fmt(lo)},{_fmt(hi)}] ({phi})"
+        from stlctl.stl.parser import parse
+
+        phi = parse(dict(self.phis)[robot])
+        return format_formula(Always(Interval(_r(t0 + self.hold[0]), _r(t0 + self.hold[1])), phi))
 
 
 @dataclass(frozen=True)
@@ -216,10 +217,6 @@ class Assignment:
 
 def _r(x: float) -> float:
     return round(x, 9)
-
-
-def _fmt(x: float) -> str:
-    return str(int(x)) if float(x).is_integer() else f"{x:.10g}"
 
 
 def conjoin(parts: Sequence[str]) -> str:
