@@ -506,7 +506,6 @@ def team_mission_schema() -> dict[str, Any]:
     props["robots"] = {
         "type": "object",
         "description": _TEAM_KEYS["robots"],
-        "minProperties": 1,
         "propertyNames": {
             "pattern": "^" + _IDENT.pattern.removesuffix(r"\Z") + "$",
             "not": {"enum": sorted(STL_KEYWORDS)},
