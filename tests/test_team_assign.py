@@ -1,0 +1,220 @@
+"""Splitting a team spec: own sub-tasks, allocations (cost, alternatives), joint tasks."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+from stlctl.errors import FragmentError
+from stlctl.stl.fragment import subtasks
+from stlctl.stl.parser import parse
+from stlctl.stl.robustness import robustness
+from stlctl.team.assign import SLACK_FRACTIONS, Assignment, assign, conjoin
+from stlctl.team.check import team_atoms
+from stlctl.team.mission import TeamMission, load_any, load_team_mission
+
+ROOT = Path(__file__).resolve().parents[1]
+TEAMS = sorted((ROOT / "missions" / "teams").glob("*.yaml"))
+
+
+def mission(spec: str, starts: dict[str, list[float]] | None = None) -> TeamMission:
+    starts = starts or {"r1": [1, 1, 0], "r2": [19, 1, 0], "r3": [10, 9, 0]}
+    return load_team_mission(
+        {
+            "workspace": {"box": [0, 0, 20, 10]},
+            "tau": 0.5,
+            "robots": {r: {"start": s, "v": [-1, 1], "omega": [-1, 1]} for r, s in starts.items()},
+            "regions": {
+                "w": {"box": [1, 4, 3, 6]},  # near r1
+                "e": {"box": [17, 4, 19, 6]},  # near r2
+                "n": {"box": [9, 7, 11, 8]},  # near r3
+                "hall": {"box": [9, 2, 11, 4]},
+                "h": {"box": [5, 0, 6, 10]},
+            },
+            "spec": spec,
+        }
+    )
+
+
+def test_one_robot_sub_tasks_belong_to_that_robot_with_bare_names() -> None:
+    a = assign(mission("F[0,10] r1.w & G[0,20] !r2.h & (r3.n U[0,9] r3.hall) & F[0,5] r1.w"))
+    assert a.own == {
+        "r1": ("F[0,10] w", "F[0,5] w"),
+        "r2": ("G[0,20] !h",),
+        "r3": ("n U[0,9] hall",),
+    }
+    assert a.formulas() == {
+        "r1": "F[0,10] w & F[0,5] w",
+        "r2": "G[0,20] !h",
+        "r3": "n U[0,9] hall",
+    }
+    assert not a.allocations and not a.joints
+
+
+def test_allocation_picks_the_nearest_robot_and_orders_the_rest() -> None:
+    a = assign(mission("F[0,30] (r1.e | r2.e | r3.e)"))
+    (alloc,) = a.allocations
+    assert [o.robot for o in alloc.options] == ["r2", "r3", "r1"]
+    assert alloc.options[0].cost == pytest.approx(3.0)  # (19, 1) -> e at (19, 4), v_max 1
+    assert alloc.options[1].cost == pytest.approx(np.hypot(7, 3))
+    assert a.formulas() == {"r1": "true", "r2": "F[0,30] e", "r3": "true"}
+    assert a.allocated() == {"F[0,30] (r1.e | r2.e | r3.e)": "r2"}
+    b = a.next_option(0)
+    assert b is not None and b.formulas()["r3"] == "F[0,30] e" and b.formulas()["r2"] == "true"
+    c = b.next_option(0)
+    assert c is not None and c.formulas()["r1"] == "F[0,30] e"
+    assert c.next_option(0) is None
+
+
+def test_allocation_puts_robots_that_cannot_make_the_deadline_last() -> None:
+    # r1 is 3 m from w, r2 is ~16.3 m away: with a 10 s window only r1 can make it
+    a = assign(mission("F[0,10] (r2.w | r1.w)"))
+    opts = a.allocations[0].options
+    assert [(o.robot, o.reachable) for o in opts] == [("r1", True), ("r2", False)]
+    # nobody reachable: still ordered, by arrival
+    a = assign(mission("F[0,1] (r2.w | r1.w)"))
+    assert [(o.robot, o.reachable) for o in a.allocations[0].options] == [
+        ("r1", False),
+        ("r2", False),
+    ]
+
+
+def test_allocation_starts_from_where_the_robot_last_is_and_spreads_the_work() -> None:
+    # r1 starts next to w, but its own task sends it east first; from e it is 14 m back to
+    # w, so r3 (7.6 m from its start) arrives first and gets the job.
+    a = assign(mission("F[0,20] r1.e & F[20,60] (r1.w | r3.w)"))
+    opts = a.allocations[0].options
+    assert opts[0].robot == "r3", opts
+    assert opts[1].cost == pytest.approx(14.0)  # r1 from the point of e nearest its start
+    # several jobs by one deadline are spread by arrival time, not all to the nearest robot
+    spec = " & ".join(f"F[0,60] (r1.{p} | r2.{p})" for p in ("w", "hall", "n"))
+    a = assign(mission(spec, {"r1": [1, 1, 0], "r2": [12, 1, 0]}))
+    assert set(a.allocated().values()) == {"r1", "r2"}
+
+
+def test_allocation_with_branches_of_several_atoms_per_robot() -> None:
+    a = assign(mission("F[0,30] (r1.w | r1.hall | (r2.e & !r2.h))"))
+    forms = {o.robot: o.formula for o in a.allocations[0].options}
+    assert forms == {"r1": "F[0,30] (w | hall)", "r2": "F[0,30] (e & !h)"}
+
+
+def test_always_across_robots_is_split_exactly() -> None:
+    a = assign(mission("G[0,40] !(r1.h | r2.h | r3.h)"))
+    assert a.own == {"r1": ("G[0,40] !h",), "r2": ("G[0,40] !h",), "r3": ("G[0,40] !h",)}
+    assert not a.joints and not a.allocations
+
+
+def test_joint_task_fixes_one_common_time_in_the_window() -> None:
+    m = mission("F[0,30] (r1.hall & r2.hall)")
+    a = assign(m)
+    (j,) = a.joints
+    assert j.robots == ("r1", "r2") and j.window == (0.0, 30.0) and j.hold == (0.0, 0.0)
+    # r2 is sqrt(8^2 + 1^2) = 8.06 m from hall, r1 8.06 m too: earliest 8.06 s
+    earliest = np.hypot(8, 1)
+    assert j.times[0] == pytest.approx(np.ceil((earliest + 0.5 * (30 - earliest)) / 0.5) * 0.5)
+    assert all(earliest - 1e-9 <= t <= 30 for t in j.times)
+    assert len(j.times) == len(set(j.times)) == len(SLACK_FRACTIONS)
+    t0 = j.times[0]
+    want = f"G[{t0:g},{t0:g}] hall"
+    assert a.formulas() == {"r1": want, "r2": want, "r3": "true"}
+    assert a.common_times() == {"F[0,30] (r1.hall & r2.hall)": t0}
+    b = a.next_time(0)
+    assert b is not None and b.common_times()[j.source] == j.times[1]
+    _witness_satisfies_team(m, a)
+
+
+def test_reach_and_stay_together_holds_the_stay_after_the_common_time() -> None:
+    m = mission("F[10,30] G[0,4] (r1.hall & r2.hall & r3.n)")
+    a = assign(m)
+    (j,) = a.joints
+    t0 = j.times[0]
+    assert 10 <= t0 <= 30
+    assert a.formulas()["r3"] == f"G[{t0:g},{t0 + 4:g}] n"
+    _witness_satisfies_team(m, a)
+    for b in _all_times(a):
+        _witness_satisfies_team(m, b)
+
+
+def _all_times(a: Assignment) -> list[Assignment]:
+    out = []
+    b: Assignment | None = a
+    while b is not None:
+        out.append(b)
+        b = b.next_time(0)
+    return out
+
+
+def _witness_satisfies_team(m: TeamMission, a: Assignment) -> None:
+    """Robots that meet exactly their one-robot formulas (teleporting into each region at the
+    times the G sub-tasks ask) satisfy the team formula: the strengthening is sound here."""
+    n = m.K + 1
+    tau = m.tau
+    pos: dict[str, np.ndarray] = {}
+    for r in m.names:
+        p = np.tile(np.asarray(m.robots[r].start[:2]), (n, 1))
+        for s in (
+            subtasks(parse(a.formulas()[r], tau=tau), tau) if a.formulas()[r] != "true" else []
+        ):
+            centre = np.asarray(_centre(m, s.phi))
+            lo, hi = s.ati
+            p[lo : hi + 1] = centre
+        pos[r] = p
+        one = m.robot_mission(r, a.formulas()[r])
+        from stlctl.stl.robustness import atom_signals_from_regions
+
+        assert robustness(one.formula, atom_signals_from_regions(one.regions, p), n, tau) >= 0
+    rho = robustness(m.formula, team_atoms(m.regions, pos), n, tau)
+    assert rho >= 0, (a.formulas(), rho)
+
+
+def _centre(m: TeamMission, phi: Any) -> tuple[float, float]:
+    from stlctl.regions import region_of
+
+    g = region_of(phi, m.regions, m.workspace.geom)
+    q = g.representative_point()
+    return (q.x, q.y)
+
+
+@pytest.mark.parametrize(
+    ("spec", "pattern"),
+    [
+        ("G[0,20] F[0,5] (r1.hall & r2.hall)", "repeated rendezvous"),
+        ("F[0,20] ((r1.hall & r2.hall) | r3.n)", "mixes robots inside one branch"),
+        ("r1.w U[0,10] r2.e", "'U' across robots"),
+        ("F[0,10] (r1.w | r2.e) | F[0,10] r3.n", "must be in the planning fragment"),
+        ("F[0,10] true", "names no robot"),
+    ],
+)
+def test_unsupported_cross_robot_forms_are_refused_naming_the_sub_task(
+    spec: str, pattern: str
+) -> None:
+    with pytest.raises(FragmentError, match=pattern) as err:
+        assign(mission(spec))
+    assert "sub-task" in str(err.value)
+
+
+def test_conjoin_parenthesises_only_where_needed() -> None:
+    assert conjoin([]) == "true"
+    assert conjoin(["F[0,1] a", "a | b", "c U[0,2] d"]) == "F[0,1] a & (a | b) & c U[0,2] d"
+
+
+@pytest.mark.parametrize("path", TEAMS, ids=lambda p: p.stem)
+def test_team_missions_decompose_and_each_robot_formula_is_plannable(path: Path) -> None:
+    m = load_any(path)
+    assert isinstance(m, TeamMission)
+    a = assign(m)
+    print(f"\n{path.name}:\n" + json.dumps(a.to_dict(), indent=2))
+    for r, spec in a.formulas().items():
+        one = m.robot_mission(r, spec)
+        subtasks(one.formula, one.tau)  # in the fragment, Assumption 2 holds per robot
+    if path.stem == "cover-sites-3":
+        assert len(a.allocations) == 5
+        assert a.allocated() and set(a.allocated().values()) == {"r1", "r2", "r3"}
+        assert all(a.allocations[i].options[0].reachable for i in range(5))
+    if path.stem == "patrol-meet":
+        (j,) = a.joints
+        assert j.reachable and j.robots == ("r1", "r2")
