@@ -8,11 +8,13 @@ from typing import Any
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import strategies as st
 
 from stlctl.errors import FragmentError
 from stlctl.stl.fragment import subtasks
 from stlctl.stl.parser import parse
-from stlctl.stl.robustness import robustness
+from stlctl.stl.robustness import atom_signals_from_regions, robustness
 from stlctl.team.assign import SLACK_FRACTIONS, Assignment, assign, conjoin
 from stlctl.team.check import team_atoms
 from stlctl.team.mission import TeamMission, load_any, load_team_mission
@@ -164,8 +166,6 @@ def _witness_satisfies_team(m: TeamMission, a: Assignment) -> None:
             p[lo : hi + 1] = centre
         pos[r] = p
         one = m.robot_mission(r, a.formulas()[r])
-        from stlctl.stl.robustness import atom_signals_from_regions
-
         assert robustness(one.formula, atom_signals_from_regions(one.regions, p), n, tau) >= 0
     rho = robustness(m.formula, team_atoms(m.regions, pos), n, tau)
     assert rho >= 0, (a.formulas(), rho)
@@ -218,3 +218,82 @@ def test_team_missions_decompose_and_each_robot_formula_is_plannable(path: Path)
     if path.stem == "patrol-meet":
         (j,) = a.joints
         assert j.reachable and j.robots == ("r1", "r2")
+
+
+# ------------------------------------------------------------------ soundness (property)
+
+
+ROBOTS = ("r1", "r2", "r3")
+PLACES = ("w", "e", "n", "hall")  # disjoint boxes of mission(); h is to be avoided
+PARK = (14.0, 9.5)  # in no region
+
+
+@st.composite
+def _window(draw: st.DrawFn) -> tuple[int, int]:
+    a = draw(st.integers(0, 12))
+    return a, a + draw(st.integers(0, 8))
+
+
+@st.composite
+def _team_subtask(draw: st.DrawFn) -> str:
+    kind = draw(st.sampled_from(["own", "alloc", "joint", "joint_fg", "avoid"]))
+    a, b = draw(_window())
+    rs = draw(st.lists(st.sampled_from(ROBOTS), min_size=2, max_size=3, unique=True))
+    p = draw(st.sampled_from(PLACES))
+    if kind == "own":
+        return f"F[{a},{b}] {rs[0]}.{p}"
+    if kind == "alloc":
+        return f"F[{a},{b}] (" + " | ".join(f"{r}.{p}" for r in rs) + ")"
+    if kind == "avoid":
+        return f"G[{a},{b}] !(" + " | ".join(f"{r}.h" for r in rs) + ")"
+    ps = [draw(st.sampled_from(PLACES)) for _ in rs]
+    both = " & ".join(f"{r}.{q}" for r, q in zip(rs, ps, strict=True))
+    if kind == "joint":
+        return f"F[{a},{b}] ({both})"
+    return f"F[{a},{b}] G[0,{draw(st.integers(0, 3))}] ({both})"
+
+
+def _witness(m: TeamMission, formulas: dict[str, str]) -> dict[str, np.ndarray] | None:
+    """Positions meeting each robot's one-robot formula by teleporting: a G sub-task claims
+    its whole window, an F sub-task the earliest free step; ``None`` when claims clash."""
+    n = m.K + 1
+    out: dict[str, np.ndarray] = {}
+    for r, spec in formulas.items():
+        claim: dict[int, str] = {}
+        subs = subtasks(parse(spec, tau=m.tau), m.tau) if spec != "true" else []
+        positive = [s for s in subs if not str(s.phi).startswith("!")]
+        for s in sorted(positive, key=lambda s: (s.kind.value != "G", s.ati)):
+            label = str(s.phi)
+            lo, hi = s.ati
+            if s.kind.value == "G":
+                if any(claim.get(k, label) != label for k in range(lo, hi + 1)):
+                    return None
+                claim.update({k: label for k in range(lo, hi + 1)})
+            else:
+                free = [k for k in range(lo, hi + 1) if claim.get(k, label) == label]
+                if not free:
+                    return None
+                claim[free[0]] = label
+        p = np.tile(np.asarray(PARK), (n, 1))
+        for k, label in claim.items():
+            p[k] = _centre(m, parse(label))
+        out[r] = p
+    return out
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
+@given(st.lists(_team_subtask(), min_size=1, max_size=5))
+def test_robots_meeting_their_split_formulas_meet_the_team_formula(parts: list[str]) -> None:
+    m = mission(" & ".join(parts))
+    a = assign(m)
+    formulas = a.formulas()
+    pos = _witness(m, formulas)
+    assume(pos is not None)
+    assert pos is not None
+    n, tau = m.K + 1, m.tau
+    for r, spec in formulas.items():
+        one = m.robot_mission(r, spec)
+        if robustness(one.formula, atom_signals_from_regions(one.regions, pos[r]), n, tau) < 0:
+            assume(False)  # the witness missed a one-robot formula: no claim to test
+    rho = robustness(m.formula, team_atoms(m.regions, pos), n, tau)
+    assert rho >= 0, (parts, formulas)
