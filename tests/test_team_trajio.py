@@ -214,3 +214,16 @@ def test_cli_check_refuses_a_team_file_against_a_one_robot_mission(tmp_path: Pat
         app, ["check", str(p), "--mission", str(root / "missions" / "either-or.yaml")]
     )
     assert res.exit_code == 2 and "needs a team mission" in res.output
+
+
+def test_team_summary_for_validate(capsys: pytest.CaptureFixture[str]) -> None:
+    from stlctl.team.cli import print_team_summary, team_summary
+    from stlctl.team.mission import load_any
+
+    m = load_any(Path(__file__).resolve().parents[1] / "missions" / "teams" / "cover-sites-3.yaml")
+    s = team_summary(m)
+    json.dumps(s)
+    assert s["K"] == 700 and set(s["robots"]) == {"r1", "r2", "r3"}  # type: ignore[arg-type]
+    print_team_summary(m)
+    out = capsys.readouterr().out
+    assert "ok cover-sites-3 (team)" in out and "allocate" in out and "task r3" in out

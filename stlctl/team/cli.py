@@ -125,3 +125,73 @@ def _print(result: object, source: str) -> None:
         stdout.print("[bold green]satisfied[/bold green]")
     else:
         stdout.print("[bold red]NOT satisfied:[/bold red] " + escape("; ".join(result.reasons)))
+
+
+# ------------------------------------------------------------------------------ validate
+
+
+def team_summary(m: object) -> dict[str, object]:
+    """The facts ``validate`` shows for a team, one JSON-friendly object (with the split)."""
+    from stlctl.team.assign import assign
+    from stlctl.team.mission import TeamMission, team_mission_to_dict
+
+    assert isinstance(m, TeamMission)
+    return {
+        "valid": True,
+        "file": m.source,
+        "name": m.name,
+        "tau": m.tau,
+        "horizon": m.horizon,
+        "K": m.K,
+        "robots": {
+            r: {"start": list(rb.start), "v_max": rb.v_max, "radius": rb.radius}
+            for r, rb in m.robots.items()
+        },
+        "separation": m.separation,
+        "obstacles": len(m.obstacles),
+        "regions": list(m.regions),
+        "spec": str(m.formula),
+        "split": assign(m).to_dict(),
+        "mission": team_mission_to_dict(m),
+    }
+
+
+def print_team_summary(m: object) -> None:
+    """``validate``'s human output for a team: one line per fact, one per robot."""
+    from stlctl.cli.app import stdout
+    from stlctl.team.assign import assign
+    from stlctl.team.mission import TeamMission
+
+    assert isinstance(m, TeamMission)
+    head = Text.assemble(("ok ", "bold green"), (m.name, "bold"), (" (team)", ""))
+    if m.source:
+        head.append(f"  ({m.source})", style="dim")
+    stdout.print(head)
+    rows = [
+        ("tau", f"{m.tau:g} s"),
+        ("horizon", f"{m.horizon:g} s, K = {m.K} steps"),
+        ("robots", f"{len(m.robots)}: {', '.join(m.names)}, separation {m.separation:g} m"),
+    ]
+    for r, rb in m.robots.items():
+        s = rb.start
+        rows.append(
+            (
+                f"  {r}",
+                f"start ({s[0]:g}, {s[1]:g}, {s[2]:.4g}), v_max {rb.v_max:g}, radius {rb.radius:g}",
+            )
+        )
+    rows += [
+        ("obstacles", str(len(m.obstacles))),
+        ("regions", ", ".join(m.regions) or "none"),
+        ("spec", str(m.formula)),
+    ]
+    a = assign(m)
+    for r, f in a.formulas().items():
+        rows.append((f"task {r}", f))
+    for alloc, i in zip(a.allocations, a.choice, strict=True):
+        others = ", ".join(o.robot for o in alloc.options[i + 1 :]) or "none"
+        rows.append(("allocate", f"{alloc.source} -> {alloc.options[i].robot} (then {others})"))
+    for joint, i in zip(a.joints, a.joint_choice, strict=True):
+        rows.append(("joint", f"{joint.source}: common time {joint.times[i]:g} s"))
+    for key, value in rows:
+        stdout.print(Text.assemble((f"  {key:<10} ", "bold"), value))
