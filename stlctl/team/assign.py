@@ -32,7 +32,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import shapely
 from shapely.geometry import Point
@@ -57,6 +57,9 @@ from stlctl.stl.ast import (
 )
 from stlctl.stl.fragment import Kind, SubTask, conjuncts, subtasks
 from stlctl.team.atoms import robots_of, strip_robot
+
+if TYPE_CHECKING:
+    from stlctl.team.mission import TeamMission
 
 SLACK_FRACTIONS = (0.5, 0.25, 0.75, 0.0, 1.0)
 """Where the common time of a joint task goes in the slack ``[earliest, end]``, in order."""
@@ -505,7 +508,7 @@ def _joint(
     )
 
 
-def assign(team: Any) -> Assignment:
+def assign(team: TeamMission) -> Assignment:
     """:func:`decompose_team` for a :class:`~stlctl.team.mission.TeamMission`."""
     return decompose_team(
         team.formula,
