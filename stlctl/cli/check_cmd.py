@@ -189,10 +189,13 @@ def check(
 ) -> None:
     """Judge a trajectory: robustness per sub-task and when it fails, collisions, speed, inputs."""
     from stlctl.check import check_trajectory
+    from stlctl.team.cli import check_team_command
     from stlctl.trajio import fast_steps, parse_columns, read_trajectory
 
     if mission is not None and str(mission) == "-" and str(traj) == "-":
         raise TrajectoryError("only one of the trajectory and --mission can be read from stdin")
+    if check_team_command(traj, mission, as_json):  # a team (format 2 / robot column): exits
+        return
     cols = parse_columns(columns) if columns is not None else None
     m = None
     if mission is not None:

@@ -1,0 +1,197 @@
+"""``stlctl check`` for teams (the edge: rich output, exit codes); called from the check command.
+
+:func:`check_team_command` takes the command's arguments and, when the trajectory is a team's
+(format 2, rows with a ``robot`` column) or the ``--mission`` is a team mission, judges it and
+ends the command (exit 0 satisfied, 1 not, 2 bad input); otherwise it returns ``False`` and
+the one-robot check runs unchanged.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import warnings
+from pathlib import Path
+
+import typer
+from rich.markup import escape
+from rich.table import Table
+from rich.text import Text
+
+from stlctl.errors import StlctlWarning, TrajectoryError
+
+
+def _rho(x: float) -> str:
+    if math.isinf(x):
+        return "+inf" if x > 0 else "-inf"
+    return f"{x:.6g}"
+
+
+def _verdict(ok: bool) -> str:
+    return "[green]ok[/green]" if ok else "[bold red]violated[/bold red]"
+
+
+def check_team_command(traj: Path, mission: Path | None, as_json: bool) -> bool:
+    """Judge a team trajectory and exit, or return ``False`` for a one-robot one."""
+    from stlctl.team.mission import TeamMission, is_team_file, load_any
+    from stlctl.team.trajio import load_team_trajectory, sniff_team
+
+    team_traj = sniff_team(traj)
+    team_mission = mission is not None and is_team_file(mission)
+    if not (team_traj or team_mission):
+        return False
+    m: TeamMission | None = None
+    if mission is not None:
+        loaded = load_any(mission)
+        if not isinstance(loaded, TeamMission):
+            raise TrajectoryError(
+                f"{traj}: a team trajectory needs a team mission ('robots:'), but {mission} "
+                "has one robot"
+            )
+        m = loaded
+    if not team_traj:
+        raise TrajectoryError(
+            f"{traj}: {mission} is a team mission; expected a team trajectory "
+            "(stlctl.trajectory/2, or CSV rows t, robot, x, y[, theta])"
+        )
+    from stlctl.cli.app import EXIT_FAIL, EXIT_OK
+    from stlctl.team.check import check_team
+
+    team, t, states, controls = load_team_trajectory(traj, m)
+    result = check_team(team, t, states, controls)
+    for note in result.notes:
+        warnings.warn(f"{traj}: {note}", StlctlWarning, stacklevel=2)
+    if as_json:
+        out = {"file": str(traj), "mission": team.name, **result.to_dict()}
+        typer.echo(json.dumps(out, allow_nan=False))
+    else:
+        _print(result, str(traj))
+    raise typer.Exit(EXIT_OK if result.satisfied else EXIT_FAIL)
+
+
+def _print(result: object, source: str) -> None:
+    from stlctl.cli.app import stdout
+    from stlctl.team.check import TeamCheckResult
+
+    assert isinstance(result, TeamCheckResult)
+    table = Table(title=Text(f"check {source} (team)"), title_justify="left")
+    table.add_column("sub-task", overflow="fold")
+    table.add_column("robustness", justify="right")
+    table.add_column("verdict")
+    for spec, rho in result.subtasks:
+        table.add_row(Text(spec), _rho(rho), _verdict(rho >= 0))
+    if len(result.subtasks) > 1:
+        table.add_section()
+        table.add_row(
+            "[bold]whole spec (t = 0)[/bold]",
+            _rho(result.robustness),
+            _verdict(result.robustness >= 0),
+        )
+    stdout.print(table)
+    robots = Table(title="robots", title_justify="left")
+    for col in ("robot", "own spec", "collisions", "workspace", "inputs", "dynamics", "verdict"):
+        robots.add_column(col)
+    for name, res in result.robots.items():
+        dyn = "-" if res.dynamics_error is None else f"{res.dynamics_error:.2g}"
+        robots.add_row(
+            name,
+            _rho(res.robustness),
+            str(len(res.collisions)),
+            "inside" if not res.outside_workspace else f"{len(res.outside_workspace)} out",
+            "-" if res.dynamics_error is None else str(len(res.bound_violations)),
+            dyn,
+            _verdict(res.satisfied),
+        )
+    stdout.print(robots)
+    pairs = Table(title="pairs (closest approach, at and between samples)", title_justify="left")
+    for col in ("pair", "distance", "required", "t", "verdict"):
+        pairs.add_column(col)
+    for p in result.pairs:
+        pairs.add_row(
+            f"{p.a}-{p.b}", f"{p.distance:.4g}", f"{p.required:.4g}", f"{p.t:g}", _verdict(p.ok)
+        )
+    stdout.print(pairs)
+    c = result.closest
+    if c is not None:
+        stdout.print(
+            f"closest pair: {c.a}-{c.b}, {c.distance:.4g} m at t = {c.t:g} s "
+            f"(needs {c.required:.4g} m)"
+        )
+    stdout.print(
+        f"samples: {result.n_samples}, period {result.tau:g} s, duration {result.duration:g} s "
+        f"(spec horizon {result.horizon:g} s)"
+    )
+    if result.satisfied:
+        stdout.print("[bold green]satisfied[/bold green]")
+    else:
+        stdout.print("[bold red]NOT satisfied:[/bold red] " + escape("; ".join(result.reasons)))
+
+
+# ------------------------------------------------------------------------------ validate
+
+
+def team_summary(m: object) -> dict[str, object]:
+    """The facts ``validate`` shows for a team, one JSON-friendly object (with the split)."""
+    from stlctl.team.assign import assign
+    from stlctl.team.mission import TeamMission, team_mission_to_dict
+
+    assert isinstance(m, TeamMission)
+    return {
+        "valid": True,
+        "file": m.source,
+        "name": m.name,
+        "tau": m.tau,
+        "horizon": m.horizon,
+        "K": m.K,
+        "robots": {
+            r: {"start": list(rb.start), "v_max": rb.v_max, "radius": rb.radius}
+            for r, rb in m.robots.items()
+        },
+        "separation": m.separation,
+        "obstacles": len(m.obstacles),
+        "regions": list(m.regions),
+        "spec": str(m.formula),
+        "split": assign(m).to_dict(),
+        "mission": team_mission_to_dict(m),
+    }
+
+
+def print_team_summary(m: object) -> None:
+    """``validate``'s human output for a team: one line per fact, one per robot."""
+    from stlctl.cli.app import stdout
+    from stlctl.team.assign import assign
+    from stlctl.team.mission import TeamMission
+
+    assert isinstance(m, TeamMission)
+    head = Text.assemble(("ok ", "bold green"), (m.name, "bold"), (" (team)", ""))
+    if m.source:
+        head.append(f"  ({m.source})", style="dim")
+    stdout.print(head)
+    rows = [
+        ("tau", f"{m.tau:g} s"),
+        ("horizon", f"{m.horizon:g} s, K = {m.K} steps"),
+        ("robots", f"{len(m.robots)}: {', '.join(m.names)}, separation {m.separation:g} m"),
+    ]
+    for r, rb in m.robots.items():
+        s = rb.start
+        rows.append(
+            (
+                f"  {r}",
+                f"start ({s[0]:g}, {s[1]:g}, {s[2]:.4g}), v_max {rb.v_max:g}, radius {rb.radius:g}",
+            )
+        )
+    rows += [
+        ("obstacles", str(len(m.obstacles))),
+        ("regions", ", ".join(m.regions) or "none"),
+        ("spec", str(m.formula)),
+    ]
+    a = assign(m)
+    for r, f in a.formulas().items():
+        rows.append((f"task {r}", f))
+    for alloc, i in zip(a.allocations, a.choice, strict=True):
+        others = ", ".join(o.robot for o in alloc.options[i + 1 :]) or "none"
+        rows.append(("allocate", f"{alloc.source} -> {alloc.options[i].robot} (then {others})"))
+    for joint, i in zip(a.joints, a.joint_choice, strict=True):
+        rows.append(("joint", f"{joint.source}: common time {joint.times[i]:g} s"))
+    for key, value in rows:
+        stdout.print(Text.assemble((f"  {key:<10} ", "bold"), value))
