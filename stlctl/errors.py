@@ -145,3 +145,4 @@ class Reason(StrEnum):
     STOPPED_EARLY = "stopped_early"
     BAD_INPUT = "bad_input"
     CRASH = "crash"
+    UNSCHEDULABLE = "unschedulable"  # no strengthening or schedule of the spec can be planned

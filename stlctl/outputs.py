@@ -133,6 +133,8 @@ def report_dict(result: Result) -> dict[str, Any]:
         "failed_subtasks": list(result.failed_subtasks),
         "optimiser": dict(result.optimiser),
         "pairs_without_margin": [] if rows is None else [int(rows.k[i]) for i in rows.relaxed],
+        "strengthening": dict(result.strengthening) or None,
+        "strengthenings_tried": [dict(t) for t in result.tried],
         "versions": versions(),
     }
     if chk is not None:

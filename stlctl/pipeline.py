@@ -24,7 +24,6 @@ from stlctl.decompose import Decomposition, decompose
 from stlctl.errors import MissionError, Reason, Status
 from stlctl.mission import Mission
 from stlctl.stitch import GlobalPlan, stitch
-from stlctl.stl.fragment import subtasks
 
 STAGES = ("parse", "decompose", "sample", "stitch", "corridor", "optimise", "check")
 
@@ -61,6 +60,8 @@ class Result:
     failed_subtasks: tuple[str, ...] = ()
     stopped_after: str | None = None
     optimiser: Mapping[str, Any] = field(default_factory=dict)
+    strengthening: Mapping[str, Any] = field(default_factory=dict)  # the one planned
+    tried: tuple[Mapping[str, Any], ...] = ()  # every strengthening tried, in order
 
     @property
     def solved(self) -> bool:
@@ -132,6 +133,7 @@ class _Run:
     say: Progress
     seconds: dict[str, float] = field(default_factory=lambda: {"parse": 0.0})
     sample_tries: list[int] = field(default_factory=list)
+    tried: list[dict[str, Any]] = field(default_factory=list)  # strengthenings, in order
     backtracks: int = 0
     plans: int = 0
 
@@ -208,7 +210,8 @@ def solve(
     res = _stages(run)
     seconds = dict(run.seconds)
     seconds["total"] = time.perf_counter() - t0
-    return replace(res, seconds=seconds, attempts=run.attempts() if run.plans else res.attempts)
+    attempts = run.attempts() if run.plans else res.attempts
+    return replace(res, seconds=seconds, attempts=attempts, tried=tuple(run.tried))
 
 
 def check_steps(mission: Mission, decomp: Decomposition) -> None:
@@ -223,17 +226,79 @@ def check_steps(mission: Mission, decomp: Decomposition) -> None:
         )
 
 
+CANDIDATE_SHARE = 0.5
+"""Share of the time left that a strengthening gets when more may follow it."""
+
+
 def _stages(run: _Run) -> Result:
-    """decompose, then plans until one is verified or the policy gives up (docs/design.md §3)."""
+    """Strengthenings of the spec in order (docs/design.md §3), each decomposed and planned
+    until one gives a trajectory that satisfies the *original* spec."""
+    from stlctl.stl.schedule import Unschedulable
+    from stlctl.stl.strengthen import strengthenings
+
     mission = run.mission
     base = Result(mission, Status.STOPPED, Reason.STOPPED_EARLY, "", run.seed)
     if run.stops("parse"):
         return run.stopped(base, "parse")
-    decomp = run.timed("decompose", decompose, subtasks(mission.formula, mission.tau))
+    try:
+        cands = run.timed("decompose", strengthenings, mission.formula, mission.tau)
+        plannable = _plannable(run, cands)
+        cand = run.timed("decompose", next, plannable, None)
+    except Unschedulable as exc:
+        return replace(base, status=Status.INFEASIBLE, reason=Reason.UNSCHEDULABLE,
+                       message=exc.reason, failed_subtasks=exc.sources)  # fmt: skip
+    if cand is None:
+        why = "; ".join(t["message"] for t in run.tried) or "no strengthening"
+        return replace(base, status=Status.INFEASIBLE, reason=Reason.UNSCHEDULABLE, message=why)
+    res = base
+    deadline = run.deadline
+    while cand is not None:
+        try:
+            nxt = run.timed("decompose", next, plannable, None)
+        except Unschedulable:
+            nxt = None
+        run.deadline = deadline if nxt is None else deadline.share(CANDIDATE_SHARE)
+        try:
+            res = _plan_candidate(run, base, cand)
+        finally:
+            run.deadline = deadline
+        entry = {**cand.to_dict(), "status": res.status.value, "reason": res.reason.value}
+        run.tried.append({**entry, "message": res.message})
+        if res.status != Status.INFEASIBLE or deadline.expired():
+            break
+        cand = nxt
+    if res.status == Status.INFEASIBLE and len(run.tried) > 1:
+        n = len(run.tried)
+        res = replace(res, message=f"none of {n} strengthenings planned; last: {res.message}")
+    return res
+
+
+def _plannable(run: _Run, cands: Any) -> Any:
+    """The candidates whose ``requires`` regions are not empty (the others are noted)."""
+    from stlctl.regions import region_of
+    from stlctl.stl.ast import format_formula
+
+    m = run.mission
+    for cand in cands:
+        empty = [r for r in cand.requires if region_of(r, m.regions, m.workspace.geom).is_empty]
+        if empty:
+            run.tried.append(
+                {**cand.to_dict(), "status": "skipped", "reason": Reason.UNSCHEDULABLE.value,
+                 "message": f"needs {format_formula(empty[0])}, which is empty on this map"}
+            )  # fmt: skip
+            continue
+        yield cand
+
+
+def _plan_candidate(run: _Run, base: Result, cand: Any) -> Result:
+    """Decompose one strengthening, then plans until one is verified or the policy gives up."""
+    mission = run.mission
+    decomp = run.timed("decompose", decompose, cand.subtasks)
     if not run.stops("decompose"):
         check_steps(mission, decomp)
-    run.say("decompose", f"{len(decomp.local_tasks)} local tasks, K = {decomp.K}")
-    res = replace(base, decomposition=decomp)
+    what = "the spec" if cand.exact else cand.description
+    run.say("decompose", f"{what}: {len(decomp.local_tasks)} local tasks, K = {decomp.K}")
+    res = replace(base, decomposition=decomp, strengthening=cand.to_dict())
     if run.stops("decompose"):
         return run.stopped(res, "decompose")
 

@@ -172,11 +172,11 @@ def test_run_one_draws_plots_as_png_bytes() -> None:
 
 def test_run_one_spec_outside_the_fragment_is_bad_input(tmp_path: Path) -> None:
     m = tmp_path / "nested.yaml"
-    m.write_text(REACH.read_text().replace('"F[0,4] goal"', '"F[0,2] F[0,1] F[0,1] goal"'))
+    m.write_text(REACH.read_text().replace('"F[0,4] goal"', '"(F[0,2] goal) U[0,4] goal"'))
     res = B.run_one(_job(m))
     assert res["status"] == "error" and res["reason"] == "bad_input"
-    assert res["message"].startswith(f"{m} at 'spec': sub-task 'F[0,2] F[0,1] F[0,1] goal'")
-    assert "outside the planning fragment" in res["message"] and res["files"] == {}
+    assert res["message"].startswith(f"{m} at 'spec': no known strengthening")
+    assert "until between temporal formulas" in res["message"] and res["files"] == {}
 
 
 def test_run_one_turns_a_crash_into_an_error(monkeypatch: pytest.MonkeyPatch) -> None:

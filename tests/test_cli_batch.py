@@ -150,12 +150,12 @@ def test_batch_plots_on_request(tmp_path: Path) -> None:
 
 def test_batch_fragment_error_in_the_worker_is_that_runs_error(tmp_path: Path) -> None:
     m = tmp_path / "nested.yaml"
-    m.write_text(REACH.read_text().replace('"F[0,4] goal"', '"F[0,2] F[0,1] F[0,1] goal"'))
+    m.write_text(REACH.read_text().replace('"F[0,4] goal"', '"(F[0,2] goal) U[0,4] goal"'))
     res = _batch(m, REACH, "-o", tmp_path / "out", "--json", "-j", "2")
     assert res.exit_code == 1, res.output
     runs = json.loads(res.stdout)["runs"]
     assert [r["status"] for r in runs] == ["error", "solved"]
-    assert "outside the planning fragment" in runs[0]["message"]
+    assert "no known strengthening" in runs[0]["message"]
 
 
 def test_batch_time_limit_applies_to_each_run(tmp_path: Path) -> None:

@@ -106,9 +106,9 @@ REGIONS = "regions: {p1: {box: [1, 1, 2, 2]}, p2: {box: [4, 4, 5, 5]}}\n"
 @pytest.mark.parametrize(
     ("spec", "phrase"),
     [
-        ("F[0,10] (p1 U[0,2] p2)", "outside the planning fragment"),
-        ("F[0,10] G[0,5] p1 & F[5,20] G[0,3] p2", "Assumption 2 broken"),
-        ("false", "can never be satisfied"),
+        ("F[0,10] p1 & !(p1 U[0,2] p2)", "no known strengthening"),
+        ("(F[0,2] p1) U[0,5] p2", "until between temporal formulas"),
+        ("false", "can never hold"),
         ("F[0,20000] p1", "solve plans at most 100000"),
     ],
 )

@@ -145,9 +145,9 @@ def test_decompose_json_and_table():
 def test_decompose_refuses_outside_fragment(tmp_path):
     src = (ROOT / "missions" / "paper-scenario-3.yaml").read_text()
     bad = tmp_path / "bad.yaml"
-    bad.write_text(src.replace('spec: "', 'spec: "F[0,5] (p1 & G[0,2] p2) & ', 1))
+    bad.write_text(src.replace('spec: "', 'spec: "!(p1 U[0,2] p2) & ', 1))
     r = runner.invoke(app, ["decompose", str(bad)])
-    assert r.exit_code == 2 and "outside the planning fragment" in r.output
+    assert r.exit_code == 2 and "no known strengthening" in r.output
     r = runner.invoke(app, ["solve", str(bad), "-q", "-o", str(tmp_path / "o")])
     assert r.exit_code == 2
 

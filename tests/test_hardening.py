@@ -188,12 +188,10 @@ CASES = [
     case("spec-not-a-string", "solve {m}", spec("").replace('spec: ""', "spec: 42"),
          "'spec'", "the integer 42"),
     case("spec-empty", "solve {m}", spec(""), "'spec'", "non-empty"),
-    case("outside-fragment-solve", "solve {m}", spec("F[0,10] (p1 & G[0,2] p2)"),
-         "m.yaml", "outside the planning fragment", "F[0,10] (p1 & G[0,2] p2)"),
-    case("outside-fragment-decompose", "decompose {m}", spec("G[0,5] (p1 | F[0,2] p2)"),
-         "outside the planning fragment", "G[0,5] (p1 | F[0,2] p2)"),
-    case("assumption-2", "solve {m}", spec("F[0,10] G[0,5] p1 & G[5,20] F[0,5] p2"),
-         "Assumption 2", "'F[0,10] G[0,5] p1'", "'G[5,20] F[0,5] p2'"),
+    case("outside-fragment-solve", "solve {m}", spec("F[0,10] p1 & !(p1 U[0,2] p2)"),
+         "m.yaml", "no known strengthening", "'!(p1 U[0,2] p2)' (column 16)", "release"),
+    case("outside-fragment-decompose", "decompose {m}", spec("(F[0,2] p1) U[0,5] p2"),
+         "no known strengthening", "until between temporal formulas"),
     case("horizon-too-long", "solve {m}", spec("F[0,1e12] p1"), "'spec'", "K = ", "at most"),
     # check with a bad mission / trajectory
     case("check-bad-mission", "check {t} --mission {m}", variant("tau: 0.1", "tau: -1"),
@@ -341,9 +339,9 @@ def solved_base(tmp_path_factory: pytest.TempPathFactory) -> Path:
 @pytest.mark.parametrize(
     "text",
     [
-        "F[0,10] (p1 & G[0,2] p2)",  # outside the fragment
-        "F[0,10] G[0,5] p1 & G[5,20] F[0,5] p2",  # Assumption 2 broken
-        "(F[0,10] p1 | G[0,20] p2) & !(F[0,5] G[0,1] p2)",  # disjunction of temporal formulas
+        "F[0,10] p1 & !(p1 U[0,2] p2)",  # a release: no known strengthening
+        "(F[0,2] p1) U[0,5] p2",  # until between temporal formulas
+        "G[0,10] F[0,5] (p1 & F[0,1] p2)",  # a patrol of a nested reach
     ],
 )
 def test_check_still_monitors_what_solve_refuses(

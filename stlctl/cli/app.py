@@ -108,13 +108,20 @@ def error(message: str) -> None:
 
 
 def fragment_check(mission: Any, file: Any) -> list[Any]:
-    """The sub-tasks of eq. (4c); a :class:`FragmentError` gets the file and key in front."""
-    from stlctl.stl.fragment import subtasks
+    """The sub-tasks of eq. (4c) that ``solve`` plans first: the spec's own, or those of its
+    first strengthening (docs/design.md §2).  A spec with no known strengthening is a
+    :class:`FragmentError` with the file and key in front; one whose strengthenings cannot
+    be scheduled at all gives a warning and no sub-tasks (``solve`` says ``infeasible``)."""
+    from stlctl.stl.schedule import Unschedulable
+    from stlctl.stl.strengthen import strengthenings
 
     try:
-        return subtasks(mission.formula, mission.tau)
+        return list(next(iter(strengthenings(mission.formula, mission.tau))).subtasks)
     except FragmentError as exc:
         raise FragmentError(f"{file} at 'spec': {exc}") from None
+    except Unschedulable as exc:
+        warnings.warn(f"{file} at 'spec': {exc.reason}", StlctlWarning, stacklevel=2)
+        return []
 
 
 def guarded(fn: F) -> F:

@@ -4,12 +4,29 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 
 from stlctl.cli.app import app, fragment_check, guarded, stdout
 from stlctl.cli.common import Sets, load_mission_arg, parse_overrides
+
+SHOWN = 10
+"""Strengthenings ``decompose --json`` lists (the first is the one decomposed)."""
+
+
+def _strengthenings(mission: Any) -> list[dict[str, Any]]:
+    """The first :data:`SHOWN` strengthenings ``solve`` would try, in order."""
+    import itertools
+
+    from stlctl.stl.schedule import Unschedulable
+    from stlctl.stl.strengthen import strengthenings
+
+    try:
+        cands = strengthenings(mission.formula, mission.tau)
+        return [c.to_dict() for c in itertools.islice(cands, SHOWN)]
+    except Unschedulable as exc:
+        return [{"unschedulable": exc.reason}]
 
 
 @app.command("decompose")
@@ -28,6 +45,7 @@ def decompose_cmd(
     d = decompose(fragment_check(mission, mission_file))
     if as_json:
         out = {"mission": mission.name, "spec": str(mission.formula), **d.to_dict()}
+        out["strengthenings"] = _strengthenings(mission)
         stdout.print_json(json.dumps(out))
         return
     sec = d.seconds
