@@ -9,6 +9,7 @@ An interrupted run leaves the destination untouched.
 from __future__ import annotations
 
 import contextlib
+import contextvars
 import functools
 import json
 import os
@@ -16,7 +17,9 @@ import shutil
 import signal
 import tempfile
 import threading
-from collections.abc import Callable, Iterator, Mapping
+import time
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -73,8 +76,14 @@ def plan_dict(result: Result) -> dict[str, Any]:
     return out
 
 
-def files_for(result: Result, *, plots: bool = True) -> dict[str, str | bytes | None]:
-    """File name -> contents (``None`` for a figure to draw) of one result."""
+FIGURES = ("plan", "controls", "trajectory", "robustness")
+"""The figure stems of a result folder, each written as ``<stem>.<format>``."""
+
+
+def files_for(
+    result: Result, *, plots: bool = True, formats: Sequence[str] = ("png",)
+) -> dict[str, str | bytes | None]:
+    """File name -> contents (``None`` for a figure to draw, one per format) of one result."""
     from stlctl.mission import mission_to_dict
 
     files: dict[str, str | bytes | None] = {
@@ -84,38 +93,79 @@ def files_for(result: Result, *, plots: bool = True) -> dict[str, str | bytes | 
     }
     if result.decomposition is not None:
         files["decomposition.json"] = _json(result.decomposition.to_dict())
+    stems = figure_stems(result) if plots else []
     if result.plan is not None:
         files["plan.json"] = _json(plan_dict(result), compact=True)
-        if plots:
-            files["plan.png"] = None
+        if "plan" in stems:
+            files.update({f"plan.{f}": None for f in formats})
     if result.states is not None and result.controls is not None:
         # a trajectory that failed its self-check (decision 7) is kept for debugging, but
         # never under the name of a result
         rejected = result.status not in (Status.SOLVED, Status.STOPPED)
         name = "rejected-trajectory.json" if rejected else "trajectory.json"
         files[name] = _json(trajectory_dict(result), compact=True)
-        if plots:
-            files["controls.png"] = None
-            files["trajectory.png"] = None
+        for stem in stems[1:] if "plan" in stems else stems:
+            files.update({f"{stem}.{f}": None for f in formats})
     files["report.json"] = _json(result.report())
     return files
 
 
-def _draw(result: Result, name: str, path: Path) -> None:
-    from stlctl import plot
+def figure_stems(result: Result) -> list[str]:
+    """The figures ``result`` has the data for: ``plan`` with a plan, the others with a
+    trajectory."""
+    stems = ["plan"] if result.plan is not None else []
+    if result.states is not None and result.controls is not None:
+        stems += ["controls", "trajectory", "robustness"]
+    return stems
+
+
+def figure_job(result: Result, stem: str) -> Any:
+    """The :class:`stlctl.plot.FigureJob` that draws figure ``stem`` of ``result``."""
+    from stlctl.plot import FigureJob
 
     m = result.mission
     pairs = [(p.k, p.label) for p in result.plan.pairs] if result.plan is not None else []
-    if name == "plan.png":
+    if stem == "plan":
         assert result.plan is not None
         cells = list(result.corridor.polygons) if result.corridor is not None else None
-        plot.plot_plan(m, result.plan.waypoints, pairs, cells, path)
-    elif name == "controls.png":
-        assert result.t is not None and result.controls is not None
-        plot.plot_controls(m, result.t[:-1], result.controls, path)
-    elif name == "trajectory.png":
-        assert result.t is not None and result.states is not None
-        plot.plot_trajectory(m, result.t, result.states, path, pairs=pairs)
+        return FigureJob(stem, (m, result.plan.waypoints, pairs, cells), {})
+    assert result.t is not None and result.states is not None and result.controls is not None
+    if stem == "controls":
+        return FigureJob(stem, (m, result.t[:-1], result.controls), {})
+    if stem == "trajectory":
+        return FigureJob(stem, (m, result.t, result.states), {"pairs": pairs})
+    if stem == "robustness":
+        return FigureJob(stem, (m, result.t, result.states), {})
+    raise ValueError(f"unknown figure {stem!r}")
+
+
+@dataclass
+class _Drawing:
+    """What :func:`_draw` needs beyond its arguments while one folder is written."""
+
+    options: Any  # stlctl.plot.FigureOptions
+    painter: Any = None  # stlctl.plot.Painter
+    figures: dict[str, Any] = field(default_factory=dict)  # stem -> Figure drawn here
+
+
+_DRAWING: contextvars.ContextVar[_Drawing | None] = contextvars.ContextVar(
+    "stlctl_drawing", default=None
+)
+
+
+def _draw(result: Result, name: str, path: Path) -> None:
+    """Write figure file ``name`` (``plan.png``) of ``result`` to ``path``: taken from the
+    drawing process when one drew it, else drawn here (once per figure for all formats)."""
+    from stlctl import plot
+
+    ctx = _DRAWING.get() or _Drawing(plot.FigureOptions())
+    if ctx.painter is not None and ctx.painter.fetch(name, path):
+        return
+    stem, _, fmt = name.rpartition(".")
+    fig = ctx.figures.get(stem)
+    if fig is None:
+        fig = ctx.figures[stem] = figure_job(result, stem).figure(ctx.options)
+    plot.save(fig, path, dpi=ctx.options.dpi, fmt=fmt)
 
 
 def _is_result(folder: Path) -> bool:
@@ -207,17 +257,62 @@ def write_folder(out_dir: Path | str, files: Mapping[str, Content], *, solved: b
     return out_dir / "report.json"
 
 
-def write_result(result: Result, out_dir: Path, *, plots: bool = True) -> Path:
+def write_result(
+    result: Result,
+    out_dir: Path,
+    *,
+    plots: bool = True,
+    figures: Any = None,
+    painter: Any = None,
+    progress: Callable[[str, str], None] | None = None,
+) -> Path:
     """Write ``result`` to ``out_dir`` atomically; returns where the report went.
 
-    Refuses (:func:`check_out_dir`) to replace a file or a folder stlctl did not write.
+    ``figures`` is a :class:`stlctl.plot.FigureOptions` (formats, dpi, title; default PNG);
+    ``painter`` a started :class:`stlctl.plot.Painter` that draws them in its own process
+    while the other files are serialised.  The figures are drawn first, into a private
+    folder, and ``report.json``'s ``seconds`` gains ``write`` (serialising the other files)
+    and ``plot`` (the rest: drawing, or waiting for the drawing process); ``progress`` is
+    told when each of the two begins.  Refuses (:func:`check_out_dir`) to replace a file or a
+    folder stlctl did not write.
     """
+    from stlctl.plot import FigureOptions
+
     out_dir = check_out_dir(out_dir)
-    files: dict[str, Content] = {
-        name: (functools.partial(_draw, result, name) if content is None else content)
-        for name, content in files_for(result, plots=plots).items()
-    }
-    return write_folder(out_dir, files, solved=result.solved)
+    options = figures if figures is not None else FigureOptions()
+    say = progress or (lambda stage, msg: None)
+    t0 = time.perf_counter()
+    stems = figure_stems(result) if plots else []
+    names = [f"{s}.{f}" for s in stems for f in options.formats]
+    say("write", "")
+    if painter is not None and stems:
+        painter.submit([figure_job(result, s) for s in stems], options)
+    t_submit = time.perf_counter()
+    files: dict[str, Content] = dict.fromkeys(names, b"")
+    files.update(files_for(result, plots=False))  # the text files (report rewritten below)
+    t_text = time.perf_counter() - t_submit
+    token = _DRAWING.set(_Drawing(options, painter))
+    drawn = Path(tempfile.mkdtemp(prefix="stlctl-drawn-")) if names else None
+    try:
+        if names:
+            say("plot", f"{len(names)} figure files: {', '.join(names)}")
+        for name in names:
+            assert drawn is not None
+            _draw(result, name, drawn / name)
+            files[name] = functools.partial(_move, drawn / name)
+        result.seconds["plot"] = time.perf_counter() - t0 - t_text if names else 0.0
+        result.seconds["write"] = t_text
+        files["report.json"] = _json(result.report())
+        say("write", "")
+        return write_folder(out_dir, files, solved=result.solved)
+    finally:
+        _DRAWING.reset(token)
+        if drawn is not None:
+            shutil.rmtree(drawn, ignore_errors=True)
+
+
+def _move(src: Path, path: Path) -> None:
+    shutil.move(str(src), str(path))
 
 
 @contextlib.contextmanager

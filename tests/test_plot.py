@@ -97,8 +97,10 @@ def test_three_pngs_are_written(tmp_path: Path) -> None:
         w, h = png_size(f)
         assert 600 <= w <= 2500 and 300 <= h <= 2500, (name, w, h)
         assert f.stat().st_size > 20_000, name
-    # dpi ~150 on a 7.5 in wide map figure
-    assert png_size(files["plan"])[0] == pytest.approx(7.5 * 150, abs=2)
+    # the figure's size in inches at dpi 150
+    fig = plan_figure(m, d["waypoints"], pairs, cells_along(d["waypoints"][:, 1:]))
+    w_in, h_in = fig.get_size_inches()
+    assert png_size(files["plan"]) == pytest.approx((w_in * 150, h_in * 150), abs=2)
 
 
 def test_plot_is_lazy_and_never_touches_pyplot(tmp_path: Path) -> None:
@@ -182,7 +184,9 @@ def test_plan_figure_contents() -> None:
     assert ax.get_aspect() == 1.0
     assert ax.get_xlabel() == "x (m)" and ax.get_ylabel() == "y (m)"
     labels = legend_labels(fig)
-    assert {"pair: a", "pair: a & goal", "pair: goal", "corridor cells", "obstacle"} <= set(labels)
+    assert {"pair: a", "pair: a & goal", "pair: goal", "corridor cells (80)", "obstacle"} <= set(
+        labels
+    )
     assert any("grown by radius 0.2" in s for s in labels)
     assert labels.count("pair: a") == 1  # one entry per label, not per pair
     # colourbar "t (s)" spans the waypoint times
@@ -197,7 +201,16 @@ def test_plan_figure_contents() -> None:
     pa = next(c for c in ax.collections if c.get_label() == "pair: a")
     np.testing.assert_allclose(pa.get_offsets(), d["waypoints"][[10, 20], 1:])
     # circles are true circles: the obstacle, its grown outline, the goal region
+    from matplotlib.collections import PatchCollection
+
+    # (obstacles are one PatchCollection: its paths are unit circles scaled by the radius)
     radii = sorted(round(p.get_radius(), 6) for p in ax.patches if isinstance(p, Circle))
+    for coll in ax.collections:
+        if isinstance(coll, PatchCollection):
+            for path in coll.get_paths():
+                v = path.vertices
+                if len(v) > 20:  # a circle
+                    radii.append(round(float(np.ptp(v[:, 0])) / 2, 6))
     assert 0.8 in radii and 1.0 in radii and 0.7 in radii
     # region names are written on the map
     texts = {t.get_text() for t in ax.texts}
@@ -214,7 +227,7 @@ def test_plan_figure_without_cells_or_pairs() -> None:
     d = synthetic(30)
     fig = plan_figure(m, d["waypoints"], [], None)
     labels = legend_labels(fig)
-    assert "corridor cells" not in labels
+    assert not any(s.startswith("corridor") for s in labels)
     assert not any(s.startswith("pair:") for s in labels)
     assert not any("grown" in s for s in labels)  # radius 0: no grown outline
 

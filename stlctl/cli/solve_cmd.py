@@ -1,14 +1,24 @@
-"""``stlctl solve M.yaml``: the whole pipeline, outputs per DESIGN §4, exit 0/1/2/130."""
+"""``stlctl solve M.yaml``: the whole pipeline, outputs per DESIGN §4, exit 0/1/2/130.
+
+On a terminal a live line on stderr shows the stage, the plan and local task, the attempts
+and the elapsed time; elsewhere (a CI log) one line per finished stage.  The figures are drawn
+by a process started before the solve (:class:`stlctl.plot.Painter`), so that importing
+matplotlib overlaps the work.
+"""
 
 from __future__ import annotations
 
+import contextlib
 import json
+import re
 import time
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
+from rich.console import Console
 from rich.markup import escape
+from rich.text import Text
 
 from stlctl.cli.app import EXIT_FAIL, EXIT_OK, app, fragment_check, guarded, stderr, stdout
 from stlctl.pipeline import STAGES
@@ -18,6 +28,125 @@ def _stage(value: str | None) -> str | None:
     if value is not None and value not in STAGES:
         raise typer.BadParameter(f"expected one of {', '.join(STAGES)}")
     return value
+
+
+# The stage that runs after the pipeline reported one (it reports a stage when it ends).
+_AFTER = {
+    "decompose": "sample",
+    "sample": "stitch",
+    "stitch": "corridor",
+    "corridor": "optimise",
+    "optimise": "check",
+    "check": "plot",
+}
+_LOCAL = re.compile(r"local task (\d+)\s*/\s*(\d+)")
+_LOCAL_COUNT = re.compile(r"(\d+) local tasks")
+_ATTEMPT = re.compile(r"attempt (\d+)")
+
+
+class Progress:
+    """What ``solve`` is doing, from the pipeline's ``progress(stage, message)`` calls.
+
+    The pipeline reports a stage when it ends; the display shows the stage that runs next.
+    Structured detail is read from the messages: ``N local tasks`` (decompose),
+    ``local task i/n`` and ``attempt a`` (any stage), a ``sample`` report starts a new plan,
+    an ``optimise`` report without success or a ``check`` report ``NOT satisfied`` means a
+    re-plan.  On a terminal (``live``) a spinner line is redrawn with the elapsed time;
+    each finished stage is also printed as one line (the only output off a terminal).
+    """
+
+    def __init__(self, console: Console, *, show: bool, live: bool | None = None) -> None:
+        self.console = console
+        self.show = show
+        self.live = console.is_terminal if live is None else live
+        self.t0 = time.perf_counter()
+        self.stage = "decompose"
+        self.plan = 1
+        self.tasks: int | None = None
+        self.task: int | None = None
+        self.attempt: int | None = None
+        self._status: Any = None
+
+    # the pipeline's callback
+    def __call__(self, stage: str, msg: str) -> None:
+        m = _LOCAL_COUNT.search(msg)
+        if stage == "decompose" and m:
+            self.tasks = int(m.group(1))
+        m = _LOCAL.search(msg)
+        if m:
+            self.task, self.tasks = int(m.group(1)), int(m.group(2))
+        m = _ATTEMPT.search(msg)
+        if m:
+            self.attempt = int(m.group(1))
+        if m is None and _LOCAL.search(msg) is None:  # a stage ended
+            if stage == "sample" and self.stage != "sample":
+                self.plan += 1  # a re-plan the display did not see coming (corridor)
+            nxt = _AFTER.get(stage, stage)
+            if stage == "optimise" and not re.search(r"succe|solved", msg, re.I):
+                nxt = "sample"
+            if stage == "check" and "NOT" in msg:
+                nxt = "sample"
+            if nxt == "sample" and stage != "decompose":
+                self.plan += 1
+            if nxt == "sample":
+                self.task = self.attempt = None
+            self.stage = nxt
+            self._log(stage, msg)
+        self._refresh()
+
+    def begin(self, stage: str, msg: str = "") -> None:
+        """A stage of ``solve`` itself (``plot``, ``write``) starts."""
+        self.stage = stage
+        if msg:
+            self._log(stage, msg)
+        self._refresh()
+
+    @property
+    def elapsed(self) -> float:
+        return time.perf_counter() - self.t0
+
+    def line(self) -> Text:
+        """The live line: elapsed, stage, plan, local task i/n, attempt."""
+        parts = [self.stage]
+        if self.plan > 1:
+            parts.append(f"plan {self.plan}")
+        if self.stage == "sample" and self.tasks:
+            parts.append(f"local task {self.task or '?'}/{self.tasks}")
+        if self.stage == "sample" and self.attempt:
+            parts.append(f"attempt {self.attempt}")
+        text = Text(f"{self.elapsed:6.2f}s ", style="dim")
+        text.append(parts[0], style="cyan")
+        if len(parts) > 1:
+            text.append("  " + " · ".join(parts[1:]))
+        return text
+
+    def __rich__(self) -> Text:
+        return self.line()
+
+    def _log(self, stage: str, msg: str) -> None:
+        if self.show:
+            self.console.print(
+                f"[dim]{self.elapsed:6.2f}s[/dim] [cyan]{stage:<9}[/cyan] {escape(msg)}",
+                markup=True,
+                highlight=False,
+            )
+
+    def _refresh(self) -> None:
+        if self._status is not None:
+            self._status.update(self)
+
+    @contextlib.contextmanager
+    def running(self) -> Any:
+        """The live spinner line while the body runs (only when shown on a terminal)."""
+        if not (self.show and self.live):
+            yield self
+            return
+        with self.console.status(self, spinner="dots", refresh_per_second=10) as status:
+            self._status = status
+            try:
+                yield self
+            finally:
+                self._status = None
 
 
 @app.command("solve")
@@ -41,7 +170,19 @@ def solve_cmd(
             "--stop-after", callback=_stage, help=f"Stop after a stage: {', '.join(STAGES)}."
         ),
     ] = None,
-    no_plots: Annotated[bool, typer.Option("--no-plots", help="Do not draw PNGs.")] = False,
+    no_plots: Annotated[bool, typer.Option("--no-plots", help="Do not draw figures.")] = False,
+    formats: Annotated[
+        str,
+        typer.Option(
+            "--format", help="Figure formats, a comma list of png, pdf, svg (e.g. png,pdf)."
+        ),
+    ] = "png",
+    dpi: Annotated[
+        int, typer.Option("--dpi", min=20, max=1200, help="Resolution of PNG figures.")
+    ] = 150,
+    no_title: Annotated[
+        bool, typer.Option("--no-title", help="Figures without a title (for papers).")
+    ] = False,
     as_json: Annotated[bool, typer.Option("--json", help="Print report.json on stdout.")] = False,
     quiet: Annotated[
         bool,
@@ -57,40 +198,38 @@ def solve_cmd(
     from stlctl.mission import load_mission_file
     from stlctl.outputs import check_out_dir, write_result
     from stlctl.pipeline import Result, solve
+    from stlctl.plot import FigureOptions, Painter, parse_formats
 
+    figures = FigureOptions(dpi=dpi, formats=parse_formats(formats), title=not no_title)
     mission = load_mission_file(mission_file)
     if stop_after != "parse":
         fragment_check(mission, mission_file)
     out_dir = out if out is not None else Path("out") / mission.name
     check_out_dir(out_dir)  # refuse before the work, not after
-    show = not quiet and not as_json
-    t0 = time.perf_counter()
+    progress = Progress(stderr, show=not quiet and not as_json)
+    plots = not no_plots and stop_after not in ("parse", "decompose")
+    painter = Painter.start() if plots else contextlib.nullcontext(None)
 
-    def progress(stage: str, msg: str) -> None:
-        if show:
-            stderr.print(
-                f"[dim]{time.perf_counter() - t0:6.2f}s[/dim] [cyan]{stage:<9}[/cyan] {msg}",
-                markup=True,
-                highlight=False,
+    with painter as p, progress.running():
+        try:  # solve() re-raises a Ctrl-C that CasADi swallowed inside IPOPT
+            result = solve(
+                mission, seed=seed, time_limit=time_limit, stop_after=stop_after, progress=progress
             )
-
-    try:  # solve() re-raises a Ctrl-C that CasADi swallowed inside IPOPT
-        result = solve(
-            mission, seed=seed, time_limit=time_limit, stop_after=stop_after, progress=progress
+        except (StlctlError, KeyboardInterrupt):
+            raise
+        except Exception as exc:  # a bug: still leave report.json saying why (DESIGN §4)
+            crashed = Result(
+                mission,
+                Status.ERROR,
+                Reason.CRASH,
+                f"internal error: {type(exc).__name__}: {exc}",
+                mission.planner.seed if seed is None else seed,
+            )
+            write_result(crashed, out_dir, plots=False)
+            raise
+        where = write_result(
+            result, out_dir, plots=plots, figures=figures, painter=p, progress=progress.begin
         )
-    except (StlctlError, KeyboardInterrupt):
-        raise
-    except Exception as exc:  # a bug: still leave report.json saying why (DESIGN §4)
-        crashed = Result(
-            mission,
-            Status.ERROR,
-            Reason.CRASH,
-            f"internal error: {type(exc).__name__}: {exc}",
-            mission.planner.seed if seed is None else seed,
-        )
-        write_result(crashed, out_dir, plots=False)
-        raise
-    where = write_result(result, out_dir, plots=not no_plots)
     report = result.report()
     if as_json:
         stdout.print_json(json.dumps(report))
@@ -99,7 +238,7 @@ def solve_cmd(
             stderr.print(
                 f"[bold green]solved[/bold green] {escape(mission.name)}: robustness "
                 f"{result.check.robustness:+.4f}, path {result.path_length:.2f} m, "
-                f"{time.perf_counter() - t0:.2f} s -> {escape(str(out_dir))}/",
+                f"{progress.elapsed:.2f} s -> {escape(str(out_dir))}/",
                 markup=True,
                 highlight=False,
             )
