@@ -185,7 +185,9 @@ def plan_figure(
     pairs = _check_pairs(pairs, len(wp) - 1, "waypoints")
     t, xy = wp[:, 0], wp[:, 1:3]
     fig, ax, cax = _map_figure()
-    handles: list[Any] = _draw_map(ax, mission, avoid=_avoid_points(mission, xy, t, pairs))
+    handles: list[Any] = _draw_map(
+        ax, mission, avoid=_avoid_points(mission, xy), taken=_stamp_boxes(mission, xy, t, pairs)
+    )
 
     if cells:
         handles.append(_draw_cells(ax, cells))
@@ -299,7 +301,9 @@ def trajectory_figure(
     pairs = _check_pairs(pairs, len(x) - 1, "states")
     fig, ax, cax = _map_figure()
     xy = x[:, :2]
-    handles: list[Any] = _draw_map(ax, mission, avoid=_avoid_points(mission, xy, tt, pairs))
+    handles: list[Any] = _draw_map(
+        ax, mission, avoid=_avoid_points(mission, xy), taken=_stamp_boxes(mission, xy, tt, pairs)
+    )
 
     if len(xy) >= 2:
         segs = np.stack([xy[:-1], xy[1:]], axis=1)
@@ -430,8 +434,11 @@ def save(fig: Figure, path: Path | str, *, dpi: int = DPI, fmt: str | None = Non
         "svg": {"Creator": "stlctl", "Date": None},
     }[fmt]
     kw: dict[str, Any] = {"pil_kwargs": {"compress_level": 3}} if fmt == "png" else {}
+    import matplotlib
+
     try:
-        fig.savefig(p, dpi=dpi, format=fmt, metadata=meta, **kw)
+        with matplotlib.rc_context({"svg.hashsalt": "stlctl"}):  # stable SVG ids
+            fig.savefig(p, dpi=dpi, format=fmt, metadata=meta, **kw)
     except OSError as exc:
         raise StlctlError(f"cannot write plot '{p}': {exc.strerror or exc}") from None
 
@@ -564,11 +571,7 @@ def _finish_map(
     if title:
         ax.set_title(title)
     ax.tick_params(direction="in", top=True, right=True)
-    w = max(xmax - xmin + 2 * pad, 1e-9)
-    h = max(ymax - ymin + 2 * pad, 1e-9)
-    map_w, map_h = MAP_WIDTH, MAP_WIDTH * h / w
-    if map_h > MAP_HEIGHT:
-        map_w, map_h = MAP_HEIGHT * w / h, MAP_HEIGHT
+    map_w, map_h = _map_inches(mission)
     # inches around the map: y tick labels + label, colourbar + its labels, title, x labels
     left = 0.42 + 0.085 * _tick_chars(ymin - pad, ymax + pad)
     cb_gap, cb_w = 0.12, 0.13
@@ -667,47 +670,112 @@ def _shape_patch(shape: Shape, grow: float = 0.0, **kw: Any) -> Any:
     return PathPatch(mpath, **kw) if mpath is not None else None
 
 
-def _avoid_points(
-    mission: Mission, xy: np.ndarray, t: np.ndarray, pairs: Sequence[tuple[int, str]]
-) -> np.ndarray:
-    """Points a region label should keep away from: the path, the start, the time stamps."""
+def _avoid_points(mission: Mission, xy: np.ndarray) -> np.ndarray:
+    """Points a region label should keep away from: the path and the start."""
     start = np.asarray(mission.robot.start[:2], dtype=float)[None, :]
-    stamps = _stamp_points(mission, xy, t, pairs)
-    return np.vstack([xy.reshape(-1, 2), start, stamps])
+    return np.vstack([xy.reshape(-1, 2), start])
 
 
 def label_position(
-    shape: Shape, avoid: np.ndarray, taken: Sequence[tuple[float, float]] = ()
+    shape: Shape,
+    avoid: np.ndarray,
+    taken: Sequence[tuple[float, float, float, float]] = (),
+    size: tuple[float, float] = (0.0, 0.0),
+    within: tuple[float, float, float, float] | None = None,
 ) -> tuple[float, float]:
-    """Where to write a region's name: of a grid of points inside the region (inset from its
-    edge), the one farthest from the ``avoid`` points (the path, the start) and from labels
-    already placed; the region's representative point when no grid point is inside."""
+    """Where to centre a region's name of ``size`` (width, height in data units).
+
+    Inside the region when the name fits (a grid of points inset by half the name's size),
+    else just outside it (above, below, left, right); of those, the place whose box is
+    farthest from the ``avoid`` points (the path, the start, the time stamps) and from the
+    boxes ``(x, y, w, h)`` already ``taken``.  Distance is measured in half-sizes of the box,
+    so "far" means "not under the text"; a box leaving the bounds ``within`` (the map) counts
+    as close.
+    """
     import shapely
 
     geom = shape.geom
     xmin, ymin, xmax, ymax = geom.bounds
-    inset = 0.18 * min(xmax - xmin, ymax - ymin)
-    gx, gy = np.meshgrid(np.linspace(xmin, xmax, 9), np.linspace(ymin, ymax, 9))
-    cand = np.c_[gx.ravel(), gy.ravel()]
-    inner = geom.buffer(-inset) if inset > 0 else geom
-    if not inner.is_empty:
-        cand = cand[shapely.contains_xy(inner, cand[:, 0], cand[:, 1])]
-    else:
-        cand = cand[:0]
-    rp = geom.representative_point()
-    cand = np.vstack([cand, [[rp.x, rp.y]]])
-    others = np.vstack([avoid.reshape(-1, 2), np.asarray(taken, dtype=float).reshape(-1, 2)])
-    if len(others) == 0:
-        return float(rp.x), float(rp.y)
-    # the x-distance counts half: a label is wider than it is tall
-    d = np.hypot(
-        0.5 * (cand[:, None, 0] - others[None, :, 0]), cand[:, None, 1] - others[None, :, 1]
-    ).min(axis=1)
-    best = int(np.argmax(d))
+    w, h = max(size[0], 1e-9), max(size[1], 1e-9)
+    cand = np.zeros((0, 2))
+    if xmax - xmin > w * 1.1 and ymax - ymin > h * 1.1:
+        gx, gy = np.meshgrid(
+            np.linspace(xmin + 0.55 * w, xmax - 0.55 * w, 7),
+            np.linspace(ymin + 0.55 * h, ymax - 0.55 * h, 7),
+        )
+        grid = np.c_[gx.ravel(), gy.ravel()]
+        inner = geom.buffer(-0.5 * min(w, h))
+        if not inner.is_empty:
+            cand = grid[shapely.contains_xy(inner, grid[:, 0], grid[:, 1])]
+    if len(cand) == 0:  # does not fit: beside the region
+        cx, cy = 0.5 * (xmin + xmax), 0.5 * (ymin + ymax)
+        gap = 0.15 * h
+        cand = np.array(
+            [
+                [cx, ymax + 0.5 * h + gap],
+                [cx, ymin - 0.5 * h - gap],
+                [xmax + 0.5 * w + gap, cy],
+                [xmin - 0.5 * w - gap, cy],
+            ]
+        )
+    if within is not None:  # slide boxes that stick out of the map back onto it
+        bx0, by0, bx1, by1 = within
+        if bx1 - bx0 > w:
+            cand[:, 0] = np.clip(cand[:, 0], bx0 + 0.5 * w, bx1 - 0.5 * w)
+        if by1 - by0 > h:
+            cand[:, 1] = np.clip(cand[:, 1], by0 + 0.5 * h, by1 - 0.5 * h)
+    pts = avoid.reshape(-1, 2)
+    score = np.full(len(cand), np.inf)
+    if len(pts):
+        dx = np.abs(cand[:, None, 0] - pts[None, :, 0]) / (0.5 * w)
+        dy = np.abs(cand[:, None, 1] - pts[None, :, 1]) / (0.5 * h)
+        score = np.maximum(dx, dy).min(axis=1)
+    for ox, oy, ow, oh in taken:
+        dx = np.abs(cand[:, 0] - ox) / (0.5 * (w + ow))
+        dy = np.abs(cand[:, 1] - oy) / (0.5 * (h + oh))
+        score = np.minimum(score, np.maximum(dx, dy))
+    score = np.minimum(score, 3.0)
+    if within is not None:
+        bx0, by0, bx1, by1 = within
+        out = (
+            (cand[:, 0] - 0.5 * w < bx0)
+            | (cand[:, 0] + 0.5 * w > bx1)
+            | (cand[:, 1] - 0.5 * h < by0)
+            | (cand[:, 1] + 0.5 * h > by1)
+        )
+        score = np.where(out, np.minimum(score, 0.5), score)
+    best = int(np.argmax(score - 1e-3 * np.arange(len(cand))))
     return float(cand[best, 0]), float(cand[best, 1])
 
 
-def _draw_map(ax: Axes, mission: Mission, *, avoid: np.ndarray | None = None) -> list[Any]:
+def _map_inches(mission: Mission) -> tuple[float, float]:
+    """Width and height in inches of the map axes (the workspace's aspect ratio)."""
+    xmin, ymin, xmax, ymax = mission.workspace.geom.bounds
+    pad = 0.02 * _extent(mission)
+    w = max(xmax - xmin + 2 * pad, 1e-9)
+    h = max(ymax - ymin + 2 * pad, 1e-9)
+    map_w, map_h = MAP_WIDTH, MAP_WIDTH * h / w
+    if map_h > MAP_HEIGHT:
+        map_w, map_h = MAP_HEIGHT * w / h, MAP_HEIGHT
+    return map_w, map_h
+
+
+def _text_size(mission: Mission, text: str, fontsize: float) -> tuple[float, float]:
+    """Approximate width and height in data units of ``text`` on the map (bold DejaVu Sans
+    is about 0.68 em a character)."""
+    xmin, _, xmax, _ = mission.workspace.geom.bounds
+    per_inch = (xmax - xmin + 0.04 * _extent(mission)) / _map_inches(mission)[0]
+    em = fontsize / 72.0 * per_inch
+    return (0.68 * len(text) + 0.4) * em, 1.5 * em
+
+
+def _draw_map(
+    ax: Axes,
+    mission: Mission,
+    *,
+    avoid: np.ndarray | None = None,
+    taken: Sequence[tuple[float, float, float, float]] = (),
+) -> list[Any]:
     """Workspace outline, obstacles (and grown outlines), labelled regions; legend handles.
 
     Region names sit where the path and the start are not (:func:`label_position`), drawn
@@ -723,7 +791,7 @@ def _draw_map(ax: Axes, mission: Mission, *, avoid: np.ndarray | None = None) ->
 
     colours = _region_colours(mission)
     avoid = np.zeros((0, 2)) if avoid is None else avoid
-    taken: list[tuple[float, float]] = []
+    taken = list(taken)
     for name, shape in mission.regions.items():
         colour = colours[name]
         fill = _shape_patch(shape, facecolor=colour, edgecolor=colour, alpha=0.22, zorder=1)
@@ -731,18 +799,25 @@ def _draw_map(ax: Axes, mission: Mission, *, avoid: np.ndarray | None = None) ->
         for p in (fill, edge):
             if p is not None:
                 ax.add_patch(p)
-        lx, ly = label_position(shape, avoid, taken)
-        taken.append((lx, ly))
+        fontsize = 10.0
+        size = _text_size(mission, name, fontsize)
+        room = 0.9 * (mission.workspace.geom.bounds[2] - mission.workspace.geom.bounds[0])
+        if size[0] > room:  # a name wider than the map: smaller type
+            fontsize = max(4.0, fontsize * room / size[0])
+            size = _text_size(mission, name, fontsize)
+        lx, ly = label_position(shape, avoid, taken, size, mission.workspace.geom.bounds)
+        taken.append((lx, ly, *size))
         ax.text(
             lx,
             ly,
             name,
             ha="center",
             va="center",
-            fontsize=10,
+            fontsize=fontsize,
             fontweight="bold",
             color=colour,
             zorder=4.5,
+            clip_on=True,
             bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none", "alpha": 0.6},
         )
 
@@ -902,13 +977,30 @@ def _stamp_offset(xy: np.ndarray, k: int) -> np.ndarray:
     return np.array([-d[1], d[0]]) / norm if norm > 1e-12 else np.array([0.0, 1.0])
 
 
-def _stamp_points(mission: Mission, xy: np.ndarray, t: np.ndarray, pairs: Any) -> np.ndarray:
-    """Where the time stamps' text will sit (for region labels to keep away from)."""
+def _stamp_align(n: np.ndarray) -> tuple[str, str]:
+    """Horizontal and vertical alignment of a time stamp offset along ``n``."""
+    ha = "left" if n[0] > 0.38 else ("right" if n[0] < -0.38 else "center")
+    va = "bottom" if n[1] > 0.38 else ("top" if n[1] < -0.38 else "center")
+    return ha, va
+
+
+def _stamp_boxes(
+    mission: Mission, xy: np.ndarray, t: np.ndarray, pairs: Sequence[tuple[int, str]]
+) -> list[tuple[float, float, float, float]]:
+    """The boxes ``(x, y, w, h)`` the time stamps' text will cover, in data units."""
     if not pairs or len(xy) == 0:
-        return np.zeros((0, 2))
-    L = 0.05 * _extent(mission)
-    ks = time_stamps(xy, t, pairs, 0.07 * _extent(mission))
-    return np.array([xy[k] + L * _stamp_offset(xy, k) for k in ks]).reshape(-1, 2)
+        return []
+    per_point = _text_size(mission, "", 1.0)[1] / 1.5  # data units per typographic point
+    out = []
+    for k in time_stamps(xy, t, pairs, 0.07 * _extent(mission)):
+        n = _stamp_offset(xy, k)
+        w, h = _text_size(mission, f"t = {t[k]:.1f} s", 7)
+        ax_, ay = xy[k] + 7 * per_point * n
+        ha, va = _stamp_align(n)
+        cx = ax_ + {"left": 0.5, "right": -0.5, "center": 0.0}[ha] * w
+        cy = ay + {"bottom": 0.5, "top": -0.5, "center": 0.0}[va] * h
+        out.append((float(cx), float(cy), w, h))
+    return out
 
 
 def _draw_times(
@@ -924,8 +1016,8 @@ def _draw_times(
             xy=(float(xy[k, 0]), float(xy[k, 1])),
             xytext=(7 * n[0], 7 * n[1]),
             textcoords="offset points",
-            ha="left" if n[0] > 0.38 else ("right" if n[0] < -0.38 else "center"),
-            va="bottom" if n[1] > 0.38 else ("top" if n[1] < -0.38 else "center"),
+            ha=_stamp_align(n)[0],
+            va=_stamp_align(n)[1],
             fontsize=7,
             color="0.1",
             zorder=8,

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 import struct
 import subprocess
@@ -371,3 +372,337 @@ def test_many_cells_are_thinned_evenly() -> None:
     assert MAX_CELLS * 0.9 <= len(paths) <= MAX_CELLS
     np.testing.assert_allclose(paths[0].vertices[:-1], np.asarray(cells[0].exterior.coords)[:-1])
     np.testing.assert_allclose(paths[-1].vertices[:-1], np.asarray(cells[-1].exterior.coords)[:-1])
+
+
+# --------------------------------------------------------------------------- paper-ready
+
+
+@pytest.mark.parametrize(
+    ("n", "text"),
+    [
+        (0, "0th"),
+        (1, "1st"),
+        (2, "2nd"),
+        (3, "3rd"),
+        (4, "4th"),
+        (11, "11th"),
+        (12, "12th"),
+        (13, "13th"),
+        (21, "21st"),
+        (22, "22nd"),
+        (23, "23rd"),
+        (101, "101st"),
+        (111, "111th"),
+        (112, "112th"),
+        (1002, "1002nd"),
+    ],
+)
+def test_ordinal(n: int, text: str) -> None:
+    from stlctl.plot import ordinal
+
+    assert ordinal(n) == text
+
+
+def test_ordinal_refuses_negatives() -> None:
+    from stlctl.plot import ordinal
+
+    with pytest.raises(ValueError):
+        ordinal(-1)
+
+
+@pytest.mark.parametrize(("steps", "every"), [(80, "2nd"), (120, "3rd"), (4040, "101st")])
+def test_dense_pairs_say_every_nth_right(steps: int, every: str) -> None:
+    m = make_mission()
+    d = synthetic(steps + 10, tau=0.01)
+    fig = plan_figure(m, d["waypoints"], [(k, "a") for k in range(steps)], None)
+    assert f"pair: a ({steps} steps, every {every} shown)" in legend_labels(fig)
+
+
+def test_parse_formats() -> None:
+    from stlctl.plot import parse_formats
+
+    assert parse_formats("png") == ("png",)
+    assert parse_formats(" PNG, pdf ,svg,png") == ("png", "pdf", "svg")
+    for bad in ("jpg", "png,eps", "", ","):
+        with pytest.raises(StlctlError, match="expected a list of png, pdf, svg"):
+            parse_formats(bad)
+
+
+def test_every_format_is_written_and_vector_files_are_reproducible(tmp_path: Path) -> None:
+    from stlctl.plot import FigureJob, FigureOptions, render
+
+    m = make_mission(radius=0.1)
+    d = synthetic(100)
+    job = FigureJob("trajectory", (m, d["t"], d["states"]), {"pairs": [(50, "a")]})
+    opts = FigureOptions(formats=("png", "pdf", "svg"), dpi=80)
+    paths = render(job, tmp_path, opts)
+    assert [p.name for p in paths] == ["trajectory.png", "trajectory.pdf", "trajectory.svg"]
+    assert paths[0].read_bytes()[:8] == PNG_MAGIC
+    assert paths[1].read_bytes()[:5] == b"%PDF-"
+    assert b"<svg" in paths[2].read_bytes()[:2000]
+    fig = job.figure(opts)
+    assert png_size(paths[0]) == pytest.approx(tuple(fig.get_size_inches() * 80), abs=2)
+    again = tmp_path / "again"
+    again.mkdir()
+    render(job, again, opts)
+    for name in ("trajectory.pdf", "trajectory.svg"):
+        assert (again / name).read_bytes() == (tmp_path / name).read_bytes(), name
+
+
+def test_bad_figure_options_are_named_errors() -> None:
+    from stlctl.plot import FigureOptions
+
+    with pytest.raises(StlctlError, match="dpi"):
+        FigureOptions(dpi=5)
+    with pytest.raises(StlctlError, match="format"):
+        FigureOptions(formats=("gif",))
+
+
+def test_no_title() -> None:
+    from stlctl.plot import robustness_figure
+
+    m = make_mission()
+    d = synthetic(50)
+    figs = [
+        plan_figure(m, d["waypoints"], [], None, title=False),
+        controls_figure(m, d["t"][:-1], d["controls"], title=False),
+        trajectory_figure(m, d["t"], d["states"], title=False),
+        robustness_figure(m, d["t"], d["states"], title=False),
+    ]
+    for fig in figs:
+        assert all(ax.get_title() == "" for ax in fig.axes)
+    assert trajectory_figure(m, d["t"], d["states"]).axes[0].get_title() == "demo: trajectory"
+
+
+def _wide_mission(width: float, height: float) -> Mission:
+    names = [f"region_with_a_long_name_{i}" for i in range(7)]  # seven long legend entries
+    step = max(width, height) / 8
+    regions = {
+        n: Shape.make_box(step * (i + 1), 1, step * (i + 1) + 1, 2)
+        if width >= height
+        else Shape.make_box(1, step * (i + 1), 2, step * (i + 1) + 1)
+        for i, n in enumerate(names)
+    }
+    return Mission(
+        name="wide",
+        workspace=Shape.make_box(0, 0, width, height),
+        tau=0.1,
+        robot=Robot(start=(0.5, 0.5, 0.0), radius=0.2),
+        obstacles=(Shape.make_box(0.3 * width, 0.3 * height, 0.4 * width, 0.4 * height),),
+        regions=regions,
+        spec="F[0,10] a",
+        formula=Atom("a"),
+    )
+
+
+@pytest.mark.parametrize(("width", "height"), [(30.0, 16.0), (60.0, 4.0), (4.0, 30.0)])
+def test_legend_is_never_clipped(width: float, height: float) -> None:
+    """On wide, flat and tall maps every legend, label and colourbar lies inside the figure."""
+    m = _wide_mission(width, height)
+    K = 200
+    t = np.arange(K + 1) * 0.1
+    x = np.linspace(0.5, 0.9 * width, K + 1)
+    y = np.full(K + 1, 0.5 * height)
+    wp = np.c_[t, x, y]
+    pairs = [(k, name) for k, name in zip(range(20, 200, 25), m.regions, strict=False)]
+    for fig in (
+        plan_figure(m, wp, pairs, cells_along(wp[:, 1:])),
+        trajectory_figure(m, t, np.c_[x, y, np.zeros(K + 1)], pairs=pairs),
+    ):
+        renderer = fig.canvas.get_renderer()
+        fig.draw(renderer)
+        W, H = fig.bbox.width, fig.bbox.height
+        boxes = [leg.get_window_extent(renderer) for leg in fig.legends]
+        boxes += [ax.get_tightbbox(renderer) for ax in fig.axes]
+        for b in boxes:
+            assert b.x0 >= -1 and b.y0 >= -1 and b.x1 <= W + 1 and b.y1 <= H + 1, (b, W, H)
+        assert len(legend_labels(fig)) >= 9
+
+
+def test_controls_legend_matches_line_colours() -> None:
+    from matplotlib.colors import to_rgba
+
+    m = make_mission()
+    d = synthetic(40)
+    fig = controls_figure(m, d["t"][:-1], d["controls"])
+    for ax in fig.axes[:2]:
+        (line,) = [ln for ln in ax.get_lines() if ln.get_label() == "input"]
+        leg = ax.get_legend()
+        handle = next(h for h in leg.legend_handles if "input" in h.get_label())
+        assert to_rgba(handle.get_color()) == to_rgba(line.get_color())
+    assert to_rgba(fig.axes[0].get_lines()[0].get_color()) != to_rgba(
+        fig.axes[1].get_lines()[0].get_color()
+    )
+
+
+def test_many_cells_draw_thinner() -> None:
+    m = make_mission()
+
+    def width(K: int) -> float:
+        d = synthetic(K, tau=0.01)
+        fig = plan_figure(m, d["waypoints"], [], cells_along(d["waypoints"][:, 1:]))
+        (coll,) = [c for c in fig.axes[0].collections if c.get_label() == "corridor cells"]
+        return float(coll.get_linewidths()[0])
+
+    assert width(900) < width(100) < width(10)
+
+
+def test_time_stamps_are_thinned() -> None:
+    from stlctl.plot import time_stamps
+
+    xy = np.c_[np.linspace(0, 10, 101), np.zeros(101)]
+    t = np.arange(101) * 0.1
+    # a G run 0..40 (ends only, never step 0), two F pairs, one of them close to the run's end
+    pairs = [(k, "!b") for k in range(41)] + [(41, "a"), (90, "goal")]
+    assert time_stamps(xy, t, pairs, min_distance=1.0) == [41, 90]
+    assert time_stamps(xy, t, pairs, min_distance=0.05) == [40, 41, 90]
+    assert time_stamps(xy, t, pairs, min_distance=0.05, limit=2) == [41, 90]
+    crowd = [(k, f"r{k}") for k in range(1, 30)]  # 29 singles within 3 m
+    ks = time_stamps(xy, t, crowd, min_distance=1.0)
+    assert len(ks) == 3 and all(b - a >= 10 for a, b in itertools.pairwise(ks))
+
+
+def test_time_stamps_are_written_at_the_pairs() -> None:
+    m = make_mission()
+    d = synthetic(100)
+    fig = trajectory_figure(m, d["t"], d["states"], pairs=[(30, "a"), (100, "goal")])
+    stamps = {a.get_text(): a.xy for a in fig.axes[0].texts if a.get_text().startswith("t =")}
+    assert set(stamps) == {"t = 3.0 s", "t = 10.0 s"}
+    np.testing.assert_allclose(stamps["t = 3.0 s"], d["states"][30, :2])
+
+
+def test_region_labels_keep_off_the_path() -> None:
+    from stlctl.plot import label_position
+
+    big = Shape.make_box(0, 0, 10, 4)
+    path = np.c_[np.linspace(0, 10, 50), np.full(50, 2.0)]  # through the middle
+    x, y = label_position(big, path, size=(1.0, 0.4))
+    assert abs(y - 2.0) > 1.0 and 0 < x < 10 and 0 < y < 4  # inside, above or below the path
+    small = Shape.make_box(4, 1, 5, 1.5)  # the name does not fit: beside the region
+    x, y = label_position(small, np.zeros((0, 2)), size=(2.0, 0.4))
+    assert not (4 < x < 5 and 1 < y < 1.5)
+    # a box already taken (a time stamp) pushes the label elsewhere
+    free = label_position(big, np.zeros((0, 2)), [(5.0, 2.0, 9.0, 3.0)], size=(1.0, 0.4))
+    assert not (0.5 < free[0] < 9.5 and 0.5 < free[1] < 3.5)
+
+
+def test_region_labels_are_under_the_path() -> None:
+    m = make_mission()
+    d = synthetic(60)
+    fig = trajectory_figure(m, d["t"], d["states"])
+    ax = fig.axes[0]
+    names = [t for t in ax.texts if t.get_text() in m.regions]
+    assert names and all(t.get_zorder() < 5 for t in names)
+    start = [p for p in ax.patches if p.get_label() == "start"]
+    assert start and start[0].get_zorder() > max(t.get_zorder() for t in ax.texts)
+
+
+# --------------------------------------------------------------------------- robustness
+
+
+def _two_task_mission() -> Mission:
+    from stlctl.stl.parser import parse
+
+    regions = {"a": Shape.make_box(0.5, 4, 2, 5.5), "goal": Shape.make_circle(8.5, 5, 0.7)}
+    spec = "F[0,5] a & G[8,10] goal"
+    return Mission(
+        name="two",
+        workspace=Shape.make_box(0, 0, 10, 6),
+        tau=0.1,
+        robot=Robot(start=(0.5, 0.5, 0.0)),
+        obstacles=(),
+        regions=regions,
+        spec=spec,
+        formula=parse(spec, regions=list(regions), tau=0.1),
+    )
+
+
+def test_robustness_signals_match_check() -> None:
+    from stlctl.check import check_trajectory
+    from stlctl.plot import subtask_signals
+
+    m = _two_task_mission()
+    d = synthetic(100)
+    signals = subtask_signals(m, d["t"], d["states"])
+    chk = check_trajectory(m, d["t"], d["states"])
+    assert [name for name, _ in signals] == [s for s, _ in chk.subtasks]
+    for (_, rho), (_, r0) in zip(signals, chk.subtasks, strict=True):
+        assert rho.shape == (101,)
+        assert rho[0] == pytest.approx(r0)
+
+
+def test_robustness_figure_contents(tmp_path: Path) -> None:
+    from stlctl.plot import plot_robustness, robustness_figure, subtask_signals
+
+    m = _two_task_mission()
+    d = synthetic(100)
+    fig = robustness_figure(m, d["t"], d["states"])
+    ax = fig.axes[0]
+    assert ax.get_xlabel() == "t (s)" and ax.get_ylabel().startswith("robustness")
+    labels = legend_labels(fig)
+    signals = subtask_signals(m, d["t"], d["states"])
+    assert len(labels) == 2
+    for label, (name, rho) in zip(labels, signals, strict=True):
+        assert label.startswith(name) and f"ρ(0) = {rho[0]:+.3f}" in label
+    lines = [ln for ln in ax.get_lines() if ln.get_label().startswith(("F[", "G["))]
+    assert len(lines) == 2
+    g = next(ln for ln in lines if ln.get_label().startswith("G["))
+    y = np.asarray(g.get_ydata(), dtype=float)
+    assert np.isnan(y[-1])  # G[8,10] past the end of the signal is +inf: left out
+    plot_robustness(m, d["t"], d["states"], tmp_path / "r.png")
+    assert (tmp_path / "r.png").read_bytes()[:8] == PNG_MAGIC
+
+
+# --------------------------------------------------------------------------- the drawing process
+
+
+def _jobs() -> list:
+    from stlctl.plot import FigureJob
+
+    m = make_mission()
+    d = synthetic(60)
+    return [
+        FigureJob("plan", (m, d["waypoints"], [(10, "a")], None), {}),
+        FigureJob("controls", (m, d["t"][:-1], d["controls"]), {}),
+        FigureJob("trajectory", (m, d["t"], d["states"]), {}),
+    ]
+
+
+def test_painter_draws_in_its_own_process(tmp_path: Path) -> None:
+    from stlctl.plot import FigureOptions, Painter
+
+    opts = FigureOptions(formats=("png", "svg"), dpi=60)
+    with Painter.start() as p:
+        p.submit(_jobs(), opts)
+        for stem in ("plan", "controls", "trajectory"):
+            for fmt in ("png", "svg"):
+                assert p.fetch(f"{stem}.{fmt}", tmp_path / f"{stem}.{fmt}")
+        assert not p.fetch("robustness.png", tmp_path / "robustness.png")  # not asked for
+        folder = p._folder
+        proc = p._proc
+    assert folder is not None and not folder.exists()
+    assert proc is not None and proc.returncode == 0
+    assert (tmp_path / "plan.png").read_bytes()[:8] == PNG_MAGIC
+
+
+def test_a_dead_painter_draws_nothing_and_the_caller_draws(tmp_path: Path) -> None:
+    from stlctl.plot import FigureOptions, Painter
+
+    with Painter.start() as p:
+        assert p._proc is not None
+        p._proc.kill()
+        p._proc.wait()
+        p.submit(_jobs(), FigureOptions())
+        assert not p.fetch("plan.png", tmp_path / "plan.png")
+    assert not (tmp_path / "plan.png").exists()
+    with Painter(None) as idle:  # no process at all
+        idle.submit(_jobs(), FigureOptions())
+        assert not idle.fetch("plan.png", tmp_path / "plan.png")
+
+
+def test_painter_left_unused_exits(tmp_path: Path) -> None:
+    from stlctl.plot import Painter
+
+    with Painter.start() as p:
+        proc = p._proc
+    assert proc is not None and proc.poll() is not None
