@@ -7,9 +7,11 @@ Parts (``--only`` picks some; the README section is rebuilt from whatever result
 - ``success``: every mission x ``--success-seeds`` in-process solves: planner-only waypoints
   (issue 3) and full solves;
 - ``scaling``: Scenario 1 swept over tau (K), horizon, obstacle count and sub-task count;
-- ``profile``: ``-X importtime`` and pyinstrument of one Scenario 1 solve.
+- ``profile``: ``-X importtime`` and pyinstrument of one Scenario 1 solve;
+- ``figures``: Scenario 1 whole processes with and without figures, per-figure render times,
+  ``stlctl animate`` of a 60 s mission (issue 15).
 
-Writes ``benchmarks/results/{whole,success,scaling,profile}.json``, ``scaling.png``,
+Writes ``benchmarks/results/{whole,success,scaling,profile,figures}.json``, ``scaling.png``,
 ``profile-paper-scenario-1.txt`` and README.md's benchmark section.
 """
 
@@ -24,9 +26,10 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import bench_common as common
+import bench_figures
 import bench_report as report
 
-PARTS = ("whole", "success", "scaling", "profile")
+PARTS = ("whole", "success", "scaling", "profile", "figures")
 
 
 def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
@@ -38,6 +41,9 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     )
     p.add_argument("--scaling-seeds", type=int, default=None, help="seeds per point (5; quick 1)")
     p.add_argument("--profile-repeats", type=int, default=None, help="profiles (3; quick 1)")
+    p.add_argument(
+        "--figure-runs", type=int, default=None, help="solves with/without figures (10; quick 3)"
+    )
     p.add_argument("--quick", action="store_true", help="a few seeds, short sweeps (~2 min)")
     p.add_argument(
         "--only",
@@ -62,7 +68,15 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     a.profile_repeats = (
         a.profile_repeats if a.profile_repeats is not None else (1 if a.quick else 3)
     )
-    for name in ("seeds", "success_seeds", "scaling_seeds", "profile_repeats", "jobs"):
+    a.figure_runs = a.figure_runs if a.figure_runs is not None else (3 if a.quick else 10)
+    for name in (
+        "seeds",
+        "success_seeds",
+        "scaling_seeds",
+        "profile_repeats",
+        "jobs",
+        "figure_runs",
+    ):
         if getattr(a, name) < 1:
             p.error(f"--{name.replace('_', '-')} must be at least 1")
     return a
@@ -98,6 +112,11 @@ def main(argv: list[str] | None = None) -> int:
         data["meta"]["quick"] = args.quick
         common.say(f"wrote {common.write_json('profile', data)}")
 
+    if "figures" in parts:
+        data = bench_figures.run(args.figure_runs)
+        data["meta"]["quick"] = args.quick
+        common.say(f"wrote {common.write_json('figures', data)}")
+
     res = {name: common.read_json(name) for name in PARTS}
     if res["scaling"]:
         common.say(f"wrote {report.plot_scaling(res['scaling'])}")
@@ -113,7 +132,17 @@ def main(argv: list[str] | None = None) -> int:
             bench_readme, prof_text, report.PROFILE_START, report.PROFILE_END
         ):
             common.say("updated benchmarks/README.md (profile tables)")
-    for target, measured, ok in report.targets(res["whole"], res["success"], res["scaling"]):
+        if bench_readme.exists() and report.update_between(
+            bench_readme,
+            bench_figures.render(res["figures"]),
+            bench_figures.START,
+            bench_figures.END,
+        ):
+            common.say("updated benchmarks/README.md (figures)")
+    figure_targets = bench_figures.targets(res["figures"])
+    for target, measured, ok in (
+        report.targets(res["whole"], res["success"], res["scaling"]) + figure_targets
+    ):
         common.say(f"{report._mark(ok):8} {target}: {measured}")
     common.say(f"benchmarks done in {time.perf_counter() - t0:.0f} s")
     return 0

@@ -12,6 +12,7 @@ import shapely
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import bench_common
+import bench_figures
 import bench_profile
 import bench_report
 import bench_scaling
@@ -225,3 +226,32 @@ def test_report_lists_every_finer_mission() -> None:
     assert "**Every mission at tau / 10**" in text
     line = next(ln for ln in text.splitlines() if ln.startswith("| either-or"))
     assert "| 4000 | 1/2 |" in line and "| 2/2 |" in line and "seed(s) 1" in line
+
+
+def test_figures_summary_targets_and_render() -> None:
+    rows = [
+        {"exit": 0, "wall_s": w, "cpu_s": 1.0, "status": "solved", "seconds": {"plot": 0.2,
+         "write": 0.02}, "pngs": ["plan.png"]}
+        for w in (0.8, 0.9, 1.4)
+    ]  # fmt: skip
+    s = bench_figures._summary(rows)
+    assert s["runs"] == 3 and s["solved"] == 3 and s["wall_median_s"] == 0.9
+    assert s["plot_median_s"] == 0.2 and s["pngs"] == ["plan.png"]
+    none = bench_figures._summary([dict(rows[0], wall_s=0.5, seconds={})])
+    assert none["plot_median_s"] is None
+    data = {
+        "meta": {
+            "date": "d", "cpu_count": 2, "cpu_model": "cpu", "load_average": [1.0],
+            "git": {"commit": "0123456789abcdef"},
+        },
+        "solve": {"figures": s, "no_plots": none},
+        "render": {"import_and_warm_up_s": 0.3, "png": {"plan": 0.1}, "png_pdf_svg": {}},
+        "animate": {"mission_seconds": 60.0, "fps": 10, "frames": 601, "wall_median_s": 3.0,
+                    "cpu_median_s": 2.5, "gif_mb": 1.2},
+    }  # fmt: skip
+    ((target, measured, ok),) = bench_figures.targets(data)
+    assert "with its figures" in target
+    assert ok is True and "0.90 s median" in measured and "0.50 s" in measured
+    text = bench_figures.render(data)
+    assert "| plan | 0.100 | - |" in text and "601 frames" in text
+    assert bench_figures.targets(None) == [] and "fills this part" in bench_figures.render(None)
