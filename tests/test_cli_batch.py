@@ -145,7 +145,7 @@ def test_batch_plots_on_request(tmp_path: Path) -> None:
     res = _batch(REACH, "-o", tmp_path, "--plots", "-j", "1", "-q")
     assert res.exit_code == 0, res.output
     pngs = sorted(p.name for p in (tmp_path / "reach" / "seed-0").glob("*.png"))
-    assert pngs == ["controls.png", "plan.png", "trajectory.png"]
+    assert pngs == ["controls.png", "plan.png", "robustness.png", "trajectory.png"]
 
 
 def test_batch_fragment_error_in_the_worker_is_that_runs_error(tmp_path: Path) -> None:

@@ -47,11 +47,14 @@ def _status_text(o: Outcome) -> Text:
     return Text(label, style=_STYLE.get(o.status, ""))
 
 
-def _note(o: Outcome) -> str:
+def _note(o: Outcome, *, whole: bool = False) -> str:
+    """Where a solved run went, or why a run did not solve (its first line; ``whole``: every
+    line, continuation lines indented)."""
     if o.solved:
         return str(o.output) if o.output is not None else ""
-    first = o.message.split("\n")[0]
-    return f"{o.reason}: {first}" if o.reason not in ("none", "") else first
+    text = o.message.rstrip("\n") if whole else o.message.split("\n")[0]
+    text = text.replace("\n", "\n    ")
+    return f"{o.reason}: {text}" if o.reason not in ("none", "") else text
 
 
 def _table(rows: list[tuple[int, Outcome | None]], batch: Batch, running: set[int]) -> Table:
@@ -125,25 +128,30 @@ class _Board:
 
 
 def _line(o: Outcome) -> None:
-    """One finished run as one line (stderr is not a terminal: CI logs)."""
+    """One finished run as one line, its reason whole (stderr is not a terminal: CI logs)."""
     stderr.print(_status_text(o), end=" ")
     secs = "" if o.seconds is None else f" {o.seconds:.2f} s"
-    stderr.print(f"{o.run.label}{secs}: {_note(o)}", markup=False, highlight=False)
+    stderr.print(f"{o.run.label}{secs}: {_note(o, whole=True)}", markup=False, highlight=False)
 
 
 def _summary(
     batch: Batch, outcomes: list[Outcome], engine: str, out: Path, *, details: bool
 ) -> None:
-    rows = [(o.run.index, o) for o in outcomes]
-    if len(rows) > SUMMARY_ROWS:
-        rows = [(i, o) for i, o in rows if not o.solved]
-    if rows:
-        stderr.print(_table(rows, batch, set()))
-    if details:  # the table cuts messages; the lines mode printed them whole already
-        for o in outcomes:
-            if not o.solved:
-                stderr.print(_status_text(o), end=" ")
-                stderr.print(f"{o.run.label}: {_note(o)}", markup=False, highlight=False)
+    """The end of a batch: on a terminal (``details``) a table, then every run that did not
+    solve with its reason; off a terminal (a CI log) no table, which the log's width would
+    cut, but the runs that did not solve, each on one line with its reason whole."""
+    if details:
+        rows = [(o.run.index, o) for o in outcomes]
+        if len(rows) > SUMMARY_ROWS:
+            rows = [(i, o) for i, o in rows if not o.solved]
+        if rows:
+            stderr.print(_table(rows, batch, set()))
+    failed = [o for o in outcomes if not o.solved]
+    if failed and not details:
+        stderr.print(f"{len(failed)} of {len(outcomes)} runs did not solve:", markup=False)
+    for o in failed:
+        stderr.print(_status_text(o), end=" ")
+        stderr.print(f"{o.run.label}: {_note(o, whole=True)}", markup=False, highlight=False)
     stderr.print(
         f"[bold]{len(outcomes)} runs[/bold]: {_counts(outcomes)} in {batch.seconds:.1f} s "
         f"({engine})",

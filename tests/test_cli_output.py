@@ -1,0 +1,165 @@
+"""What ``solve`` and ``batch`` print while they work (issue 15, point 4)."""
+
+from __future__ import annotations
+
+import io
+import json
+from pathlib import Path
+from types import SimpleNamespace
+
+import pytest
+from rich.console import Console
+from typer.testing import CliRunner
+
+from stlctl.batch import Outcome, Run
+from stlctl.cli import app
+from stlctl.cli.solve_cmd import Progress
+from stlctl.errors import Status
+
+from .conftest import ROOT
+
+runner = CliRunner()
+
+
+def _console(terminal: bool, width: int = 80) -> tuple[Console, io.StringIO]:
+    buf = io.StringIO()
+    con = Console(file=buf, force_terminal=terminal, width=width, soft_wrap=True, color_system=None)
+    return con, buf
+
+
+def test_progress_follows_the_pipeline() -> None:
+    con, buf = _console(terminal=False)
+    p = Progress(con, show=True)
+    assert p.stage == "decompose" and p.plan == 1
+    p("decompose", "4 local tasks, K = 600")
+    assert p.stage == "sample" and p.tasks == 4
+    p("sample", "local task 2/4, attempt 3")  # structured detail: no stage end
+    assert p.stage == "sample" and (p.task, p.tasks, p.attempt) == (2, 4, 3)
+    line = p.line().plain
+    assert "sample" in line and "local task 2/4" in line and "attempt 3" in line
+    p("sample", "local waypoints for 4 local tasks")
+    assert p.stage == "stitch" and p.plan == 1
+    p("stitch", "601 global waypoints")
+    p("corridor", "13 cells")
+    assert p.stage == "optimise"
+    p("optimise", "IPOPT Infeasible_Problem_Detected in 40 iterations")  # re-plan
+    assert p.stage == "sample" and p.plan == 2 and p.task is None
+    assert "plan 2" in p.line().plain
+    p("sample", "local waypoints for 4 local tasks")
+    p("stitch", "x")
+    p("corridor", "x")
+    p("optimise", "IPOPT Solve_Succeeded in 18 iterations")
+    assert p.stage == "check"
+    p("check", "robustness +0.0500, satisfied")
+    assert p.stage == "plot"
+    p.begin("write")
+    assert p.stage == "write"
+    out = buf.getvalue().splitlines()
+    assert [ln.split()[1] for ln in out][:4] == ["decompose", "sample", "stitch", "corridor"]
+    assert not any("attempt 3" in ln for ln in out)  # detail goes to the live line only
+
+
+def test_a_corridor_replan_is_counted() -> None:
+    con, _ = _console(terminal=False)
+    p = Progress(con, show=False)
+    for stage in ("decompose", "sample", "stitch", "corridor"):
+        p(stage, "x")
+    p("sample", "local waypoints for 4 local tasks")  # the corridor had an unsafe segment
+    assert p.plan == 2 and p.stage == "stitch"
+
+
+def test_progress_live_line_on_a_terminal() -> None:
+    con, buf = _console(terminal=True)
+    p = Progress(con, show=True)
+    assert p.live
+    with p.running():
+        p("decompose", "4 local tasks, K = 600")
+        p("sample", "local task 1/4, attempt 1")
+        p.begin("plot", "4 figure files")
+    text = buf.getvalue()
+    assert "decompose" in text and "plot" in text
+    quiet_con, quiet_buf = _console(terminal=True)
+    q = Progress(quiet_con, show=False)
+    with q.running():
+        q("decompose", "4 local tasks")
+    assert quiet_buf.getvalue() == ""
+
+
+def test_solve_reports_plot_and_write_seconds_and_formats(tmp_path: Path) -> None:
+    out = tmp_path / "s3"
+    r = runner.invoke(
+        app,
+        [
+            "solve",
+            str(ROOT / "missions" / "paper-scenario-3.yaml"),
+            "-o",
+            str(out),
+            "--format",
+            "png,svg",
+            "--dpi",
+            "60",
+            "--no-title",
+        ],
+    )
+    assert r.exit_code == 0, r.output
+    assert "plot" in r.stderr  # the plot stage has its own progress line
+    report = json.loads((out / "report.json").read_text())
+    secs = report["seconds"]
+    assert secs["plot"] > 0 and secs["write"] > 0
+    names = {p.name for p in out.iterdir()}
+    for stem in ("plan", "controls", "trajectory", "robustness"):
+        assert {f"{stem}.png", f"{stem}.svg"} <= names
+    assert not any(n.endswith(".pdf") for n in names)
+    assert b"<svg" in (out / "plan.svg").read_bytes()[:2000]
+
+
+def test_solve_bad_format_exit_2(tmp_path: Path) -> None:
+    r = runner.invoke(
+        app,
+        [
+            "solve",
+            str(ROOT / "missions" / "paper-scenario-3.yaml"),
+            "-o",
+            str(tmp_path / "x"),
+            "--format",
+            "png,jpg",
+        ],
+    )
+    assert r.exit_code == 2 and "jpg" in r.stderr and "Traceback" not in r.output
+    assert not (tmp_path / "x").exists()
+
+
+def _outcome(i: int, status: Status, message: str) -> Outcome:
+    run = Run(i, Path(f"m{i}.yaml"), f"mission-{i}", 0, {}, None, Path(f"out/m{i}"))
+    reason = "none" if status == Status.SOLVED else "planner_budget"
+    return Outcome(run, status, reason, message, seconds=1.0, output=Path(f"out/m{i}"))
+
+
+@pytest.mark.parametrize("terminal", [False, True])
+def test_batch_summary_keeps_whole_reasons(terminal: bool, monkeypatch: pytest.MonkeyPatch) -> None:
+    import stlctl.cli.batch_cmd as bc
+
+    con, buf = _console(terminal=terminal, width=80)
+    monkeypatch.setattr(bc, "stderr", con)
+    long = (
+        "local task 3 [20 s, 45 s] failed after 40 attempts and 2 backtracks; failing: "
+        "F[20,45] scanner (the target is 31.2 m away: 1.2 m/s needed, v_max 1.0 m/s)"
+    )
+    outs = [
+        _outcome(0, Status.SOLVED, "solved"),
+        _outcome(1, Status.INFEASIBLE, long),
+        _outcome(2, Status.ERROR, "ValueError: boom\nTraceback line 1\nline 2"),
+    ]
+    batch = SimpleNamespace(runs=[o.run for o in outs], seconds=3.0)
+    bc._summary(batch, outs, "2 local workers", Path("out"), details=terminal)
+    text = buf.getvalue()
+    assert long in text  # whole, not cut at 80 columns
+    assert "ValueError: boom\n    Traceback line 1\n    line 2" in text
+    assert "3 runs:" in text
+    if not terminal:
+        assert "2 of 3 runs did not solve:" in text
+        assert "…" not in text  # no table cut with an ellipsis
+    con, buf = _console(terminal=False)
+    monkeypatch.setattr(bc, "stderr", con)
+    bc._line(outs[1])
+    assert long in buf.getvalue()
