@@ -433,7 +433,9 @@ def save(fig: Figure, path: Path | str, *, dpi: int = DPI, fmt: str | None = Non
         "pdf": {"Creator": "stlctl", "CreationDate": None},
         "svg": {"Creator": "stlctl", "Date": None},
     }[fmt]
-    kw: dict[str, Any] = {"pil_kwargs": {"compress_level": 3}} if fmt == "png" else {}
+    kw: dict[str, Any] = {"pil_kwargs": {"compress_level": 1}} if fmt == "png" else {}
+    for ax in fig.axes:  # a fixed title height: skips a tight-bbox search on every draw
+        ax.set_title(ax.get_title(), y=1.0)
     import matplotlib
 
     try:
@@ -1243,15 +1245,37 @@ class Painter:
 
 
 def _warm_up() -> None:
-    """Import what drawing needs and load the font, before the work arrives."""
+    """Import what drawing needs and load the font before the work arrives (no drawing: in
+    a whole ``solve`` the work usually arrives first, so anything more would be waited for)."""
+    import matplotlib.backends.backend_agg
     import matplotlib.collections
+    import matplotlib.colorbar
+    import matplotlib.figure
     import matplotlib.legend
     import matplotlib.patches
     import matplotlib.quiver  # noqa: F401
     from matplotlib.font_manager import FontProperties, findfont, get_font
 
     get_font(findfont(FontProperties()))
-    _figure(1.0, 1.0)
+
+
+_WEIGHT = {"plan": 2.0, "trajectory": 2.0}  # map figures cost about twice the others
+
+
+def _split(jobs: list[FigureJob]) -> tuple[list[FigureJob], list[FigureJob]]:
+    """Two groups of about equal drawing cost (greedy, heaviest first)."""
+    a: list[FigureJob] = []
+    b: list[FigureJob] = []
+    wa = wb = 0.0
+    for job in sorted(jobs, key=lambda j: -_WEIGHT.get(j.stem, 1.0)):
+        w = _WEIGHT.get(job.stem, 1.0)
+        if wa <= wb:
+            a.append(job)
+            wa += w
+        else:
+            b.append(job)
+            wb += w
+    return a, b
 
 
 def _draw_jobs(jobs: list[FigureJob], folder: Path, options: FigureOptions) -> dict[str, Any]:
@@ -1278,7 +1302,7 @@ def _serve() -> None:
         mine, theirs = jobs, []
         pid = -1
         if hasattr(os, "fork") and len(jobs) > 1:
-            mine, theirs = jobs[::2], jobs[1::2]
+            mine, theirs = _split(jobs)
             r, w = os.pipe()
             pid = os.fork()
             if pid == 0:  # the second drawer: its outcome goes back through the pipe

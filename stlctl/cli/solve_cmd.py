@@ -201,35 +201,40 @@ def solve_cmd(
     from stlctl.plot import FigureOptions, Painter, parse_formats
 
     figures = FigureOptions(dpi=dpi, formats=parse_formats(formats), title=not no_title)
-    mission = load_mission_file(mission_file)
-    if stop_after != "parse":
-        fragment_check(mission, mission_file)
-    out_dir = out if out is not None else Path("out") / mission.name
-    check_out_dir(out_dir)  # refuse before the work, not after
-    progress = Progress(stderr, show=not quiet and not as_json)
     plots = not no_plots and stop_after not in ("parse", "decompose")
+    # started first: Python and matplotlib load in it while the mission loads and solves
     painter = Painter.start() if plots else contextlib.nullcontext(None)
-
-    with painter as p, progress.running():
-        try:  # solve() re-raises a Ctrl-C that CasADi swallowed inside IPOPT
-            result = solve(
-                mission, seed=seed, time_limit=time_limit, stop_after=stop_after, progress=progress
+    with painter as p:
+        mission = load_mission_file(mission_file)
+        if stop_after != "parse":
+            fragment_check(mission, mission_file)
+        out_dir = out if out is not None else Path("out") / mission.name
+        check_out_dir(out_dir)  # refuse before the work, not after
+        progress = Progress(stderr, show=not quiet and not as_json)
+        with progress.running():
+            try:  # solve() re-raises a Ctrl-C that CasADi swallowed inside IPOPT
+                result = solve(
+                    mission,
+                    seed=seed,
+                    time_limit=time_limit,
+                    stop_after=stop_after,
+                    progress=progress,
+                )
+            except (StlctlError, KeyboardInterrupt):
+                raise
+            except Exception as exc:  # a bug: still leave report.json saying why (DESIGN §4)
+                crashed = Result(
+                    mission,
+                    Status.ERROR,
+                    Reason.CRASH,
+                    f"internal error: {type(exc).__name__}: {exc}",
+                    mission.planner.seed if seed is None else seed,
+                )
+                write_result(crashed, out_dir, plots=False)
+                raise
+            where = write_result(
+                result, out_dir, plots=plots, figures=figures, painter=p, progress=progress.begin
             )
-        except (StlctlError, KeyboardInterrupt):
-            raise
-        except Exception as exc:  # a bug: still leave report.json saying why (DESIGN §4)
-            crashed = Result(
-                mission,
-                Status.ERROR,
-                Reason.CRASH,
-                f"internal error: {type(exc).__name__}: {exc}",
-                mission.planner.seed if seed is None else seed,
-            )
-            write_result(crashed, out_dir, plots=False)
-            raise
-        where = write_result(
-            result, out_dir, plots=plots, figures=figures, painter=p, progress=progress.begin
-        )
     report = result.report()
     if as_json:
         stdout.print_json(json.dumps(report))
