@@ -29,8 +29,7 @@ def animate_cmd(
     width: Annotated[int, typer.Option("--width", min=64, max=4096, help="Width in pixels.")] = 640,
     quiet: Annotated[bool, typer.Option("-q", "--quiet", help="No summary line.")] = False,
 ) -> None:
-    """Animate the robot over the map: footprint, heading, trail, clock, regions lit while a
-    sub-task naming them is active and green once satisfied."""
+    """Animate a solved mission: robot, trail, clock; regions lit while active, green once met."""
     from stlctl.animate import animate
 
     t0 = time.perf_counter()
