@@ -43,7 +43,7 @@ if TYPE_CHECKING:  # pragma: no cover - typing only
     from matplotlib.figure import Figure
     from matplotlib.legend import Legend
 
-DPI = 150
+DPI = 120  # PNG resolution: 900 px across a map figure
 FORMATS = ("png", "pdf", "svg")
 MAP_WIDTH = 5.75  # inches of map for a wide workspace
 MAP_HEIGHT = 7.0  # inches of map for a tall one

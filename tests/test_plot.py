@@ -18,6 +18,7 @@ from stlctl.errors import StlctlError, TrajectoryError
 from stlctl.geometry import Shape
 from stlctl.mission import Mission, Robot
 from stlctl.plot import (
+    DPI,
     controls_figure,
     plan_figure,
     plot_controls,
@@ -98,10 +99,10 @@ def test_three_pngs_are_written(tmp_path: Path) -> None:
         w, h = png_size(f)
         assert 600 <= w <= 2500 and 300 <= h <= 2500, (name, w, h)
         assert f.stat().st_size > 20_000, name
-    # the figure's size in inches at dpi 150
+    # the figure's size in inches at the default dpi
     fig = plan_figure(m, d["waypoints"], pairs, cells_along(d["waypoints"][:, 1:]))
     w_in, h_in = fig.get_size_inches()
-    assert png_size(files["plan"]) == pytest.approx((w_in * 150, h_in * 150), abs=2)
+    assert png_size(files["plan"]) == pytest.approx((w_in * DPI, h_in * DPI), abs=2)
 
 
 def test_plot_is_lazy_and_never_touches_pyplot(tmp_path: Path) -> None:

@@ -111,7 +111,9 @@ class Progress:
         if self.plan > 1:
             parts.append(f"plan {self.plan}")
         if self.stage == "sample" and self.tasks:
-            parts.append(f"local task {self.task or '?'}/{self.tasks}")
+            parts.append(
+                f"local task {self.task}/{self.tasks}" if self.task else f"{self.tasks} local tasks"
+            )
         if self.stage == "sample" and self.attempt:
             parts.append(f"attempt {self.attempt}")
         text = Text(f"{self.elapsed:6.2f}s ", style="dim")
@@ -179,7 +181,7 @@ def solve_cmd(
     ] = "png",
     dpi: Annotated[
         int, typer.Option("--dpi", min=20, max=1200, help="Resolution of PNG figures.")
-    ] = 150,
+    ] = 120,
     no_title: Annotated[
         bool, typer.Option("--no-title", help="Figures without a title (for papers).")
     ] = False,
