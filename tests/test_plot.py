@@ -156,8 +156,8 @@ def test_corridor_cells_are_drawn_red(tmp_path: Path) -> None:
     m = make_mission()  # regions are blue and orange: red comes from the cells only
     d = synthetic(60)
     xy = d["waypoints"][:, 1:]
-    plot_plan(m, d["waypoints"], [], None, tmp_path / "none.png")
-    plot_plan(m, d["waypoints"], [], cells_along(xy), tmp_path / "cells.png")
+    plot_plan(m, d["waypoints"], [], None, tmp_path / "none.png", dpi=150)
+    plot_plan(m, d["waypoints"], [], cells_along(xy), tmp_path / "cells.png", dpi=150)
     without, with_cells = _red_pixels(tmp_path / "none.png"), _red_pixels(tmp_path / "cells.png")
     assert without < 50
     assert with_cells > without + 2000
