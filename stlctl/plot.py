@@ -17,6 +17,7 @@ pre-started process so that importing matplotlib overlaps the solve (``stlctl so
 
 from __future__ import annotations
 
+import atexit
 import contextlib
 import math
 import os
@@ -1154,6 +1155,23 @@ class Painter:
         self._submitted = False
 
     @classmethod
+    def start_early(cls) -> None:
+        """Start the process now, for a later :meth:`take` (the console script calls this
+        before the command line loads, when it is a ``solve`` with figures); stopped at exit
+        if nobody takes it."""
+        global _EARLY
+        if _EARLY is None:
+            _EARLY = cls.start()
+            atexit.register(_close_early)
+
+    @classmethod
+    def take(cls) -> Painter:
+        """The process :meth:`start_early` started, else a new one."""
+        global _EARLY
+        early, _EARLY = _EARLY, None
+        return early if early is not None else cls.start()
+
+    @classmethod
     def start(cls) -> Painter:
         """Start the drawing process (a :class:`Painter` that draws nothing if it cannot)."""
         root = str(Path(__file__).resolve().parent.parent)
@@ -1242,6 +1260,16 @@ class Painter:
         if self._folder is not None:
             shutil.rmtree(self._folder, ignore_errors=True)
             self._folder = None
+
+
+_EARLY: Painter | None = None
+
+
+def _close_early() -> None:
+    global _EARLY
+    if _EARLY is not None:
+        _EARLY.close()
+        _EARLY = None
 
 
 def _warm_up() -> None:

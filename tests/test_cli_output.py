@@ -163,3 +163,36 @@ def test_batch_summary_keeps_whole_reasons(terminal: bool, monkeypatch: pytest.M
     monkeypatch.setattr(bc, "stderr", con)
     bc._line(outs[1])
     assert long in buf.getvalue()
+
+
+def test_whole_process_solve_draws_the_figures(tmp_path: Path) -> None:
+    """Through the console script's entry point (the drawing process starts before the CLI
+    loads)."""
+    import subprocess
+    import sys
+
+    out = tmp_path / "s3"
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "stlctl",
+            "solve",
+            str(ROOT / "missions" / "paper-scenario-3.yaml"),
+            "-o",
+            str(out),
+            "-q",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert r.returncode == 0, r.stderr
+    pngs = sorted(p.name for p in out.glob("*.png"))
+    assert pngs == ["controls.png", "plan.png", "robustness.png", "trajectory.png"]
+    for p in out.glob("*.png"):
+        assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    r = subprocess.run(
+        [sys.executable, "-m", "stlctl", "solve", "--help"], capture_output=True, timeout=120
+    )
+    assert r.returncode == 0

@@ -707,3 +707,24 @@ def test_painter_left_unused_exits(tmp_path: Path) -> None:
     with Painter.start() as p:
         proc = p._proc
     assert proc is not None and proc.poll() is not None
+
+
+def test_early_painter_is_taken_once() -> None:
+    import stlctl.plot as P
+
+    assert P._EARLY is None
+    P.Painter.start_early()
+    early = P._EARLY
+    assert early is not None and early._proc is not None
+    P.Painter.start_early()  # idempotent
+    assert P._EARLY is early
+    taken = P.Painter.take()
+    assert taken is early and P._EARLY is None
+    taken.close()
+    other = P.Painter.take()  # nothing started early: a new one
+    assert other is not early
+    other.close()
+    P.Painter.start_early()
+    proc = P._EARLY._proc if P._EARLY is not None else None
+    P._close_early()  # what atexit does when no command takes it
+    assert P._EARLY is None and proc is not None and proc.poll() is not None

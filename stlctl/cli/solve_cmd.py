@@ -205,7 +205,7 @@ def solve_cmd(
     figures = FigureOptions(dpi=dpi, formats=parse_formats(formats), title=not no_title)
     plots = not no_plots and stop_after not in ("parse", "decompose")
     # started first: Python and matplotlib load in it while the mission loads and solves
-    painter = Painter.start() if plots else contextlib.nullcontext(None)
+    painter = Painter.take() if plots else contextlib.nullcontext(None)
     with painter as p:
         mission = load_mission_file(mission_file)
         if stop_after != "parse":
