@@ -76,10 +76,6 @@ def plan_dict(result: Result) -> dict[str, Any]:
     return out
 
 
-FIGURES = ("plan", "controls", "trajectory", "robustness")
-"""The figure stems of a result folder, each written as ``<stem>.<format>``."""
-
-
 def files_for(
     result: Result, *, plots: bool = True, formats: Sequence[str] = ("png",)
 ) -> dict[str, str | bytes | None]:
@@ -104,7 +100,7 @@ def files_for(
         rejected = result.status not in (Status.SOLVED, Status.STOPPED)
         name = "rejected-trajectory.json" if rejected else "trajectory.json"
         files[name] = _json(trajectory_dict(result), compact=True)
-        for stem in stems[1:] if "plan" in stems else stems:
+        for stem in (s for s in stems if s != "plan"):
             files.update({f"{stem}.{f}": None for f in formats})
     files["report.json"] = _json(result.report())
     return files
