@@ -372,16 +372,29 @@ class Animator:
             yield self.draw(int(k))
 
 
-def _write_gif(frames: Iterator[np.ndarray], path: Path, fps: float) -> int:
+def palette_image(anim: Animator, ks: np.ndarray, samples: int = 6) -> Any:
+    """A Pillow palette image for the whole animation: quantised from a few frames spread
+    over it (regions dim, lit and green) and a strip of the trail's colour map, so colours
+    that appear late are not mapped to the first frame's."""
+    from matplotlib import colormaps
     from PIL import Image
 
-    images = []
-    palette: Any = None
-    for rgb in frames:
-        img = Image.fromarray(rgb)
-        if palette is None:  # one palette from the first frame keeps colours steady
-            palette = img.quantize(colors=128, method=Image.Quantize.MEDIANCUT)
-        images.append(img.quantize(palette=palette, dither=Image.Dither.NONE))
+    from stlctl import plot
+
+    picks = np.unique(ks[np.linspace(0, len(ks) - 1, min(samples, len(ks))).round().astype(int)])
+    rows = [anim.draw(int(k)) for k in picks]
+    w = rows[0].shape[1]
+    strip = (colormaps[plot.CMAP](np.linspace(0, 1, w))[:, :3] * 255).astype(np.uint8)
+    rows.append(np.repeat(strip[None, :, :], 24, axis=0))
+    return Image.fromarray(np.vstack(rows)).quantize(colors=192, method=Image.Quantize.MEDIANCUT)
+
+
+def _write_gif(frames: Iterator[np.ndarray], path: Path, fps: float, palette: Any) -> int:
+    from PIL import Image
+
+    images = [
+        Image.fromarray(rgb).quantize(palette=palette, dither=Image.Dither.NONE) for rgb in frames
+    ]
     if not images:
         raise AnimationError("no frames to write")
     images[0].save(
@@ -477,7 +490,7 @@ def animate(
     tmp = path.with_name(f".{path.name}.partial")
     try:
         if fmt == "gif":
-            n = _write_gif(anim.frames(ks), tmp, fps)
+            n = _write_gif(anim.frames(ks), tmp, fps, palette_image(anim, ks))
         else:
             assert ffmpeg is not None
             n = _write_mp4(anim.frames(ks), tmp, fps, ffmpeg)
