@@ -185,3 +185,21 @@ def test_bad_requests_exit_2(solved: Path, tmp_path: Path) -> None:
     assert r.exit_code == 2 and ".gif or .mp4" in r.stderr
     r = runner.invoke(app, ["animate", str(solved), "-o", str(tmp_path / "no" / "a.gif")])
     assert r.exit_code == 2 and "does not exist" in r.stderr
+
+
+def test_palette_holds_colours_that_appear_late(solved: Path) -> None:
+    """The trail ends yellow (viridis at the last t) and regions turn green: the GIF palette
+    must hold both, though the first frame has neither."""
+    from stlctl.animate import palette_image
+
+    track = load_track(solved)
+    anim = Animator(track, width=320)
+    ks = frame_steps(track.t, 5, 5)
+    pal = np.asarray(palette_image(anim, ks).getpalette()[: 192 * 3]).reshape(-1, 3)
+
+    def nearest(rgb: tuple[int, int, int]) -> float:
+        return float(np.min(np.abs(pal - np.asarray(rgb)).sum(axis=1)))
+
+    assert nearest((253, 231, 37)) < 40  # viridis(1.0)
+    first = anim.draw(0)
+    assert np.min(np.abs(first.reshape(-1, 3).astype(int) - [253, 231, 37]).sum(axis=1)) > 60
