@@ -404,7 +404,8 @@ def robustness_figure(
         ax.set_ylim(lo - pad, hi + pad)
     left, right, bottom = 0.8, 0.25, 0.5
     top = 0.4 if title else 0.15
-    leg, _, leg_h = _fit_legend(fig, handles, W - 0.3, max_cols=2)
+    leg, leg_w, leg_h = _fit_legend(fig, handles, W - 0.3, max_cols=2)
+    W = max(W, leg_w + 0.3)  # a sub-task too long for the width widens the figure
     H = top + 2.6 + bottom + leg_h + 0.1
     fig.set_size_inches(W, H)
     ax.set_position((left / W, (bottom + leg_h + 0.1) / H, (W - left - right) / W, 2.6 / H))

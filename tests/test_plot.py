@@ -728,3 +728,30 @@ def test_early_painter_is_taken_once() -> None:
     proc = P._EARLY._proc if P._EARLY is not None else None
     P._close_early()  # what atexit does when no command takes it
     assert P._EARLY is None and proc is not None and proc.poll() is not None
+
+
+def test_robustness_legend_fits_long_subtasks() -> None:
+    from stlctl.plot import robustness_figure
+    from stlctl.stl.parser import parse
+
+    names = [f"a_region_with_a_really_long_name_number_{i}" for i in range(3)]
+    regions = {n: Shape.make_box(1 + 2 * i, 1, 2 + 2 * i, 2) for i, n in enumerate(names)}
+    spec = " & ".join(f"F[0,{5 + i}] ({n} | {names[(i + 1) % 3]})" for i, n in enumerate(names))
+    m = Mission(
+        name="long",
+        workspace=Shape.make_box(0, 0, 10, 6),
+        tau=0.1,
+        robot=Robot(start=(0.5, 0.5, 0.0)),
+        obstacles=(),
+        regions=regions,
+        spec=spec,
+        formula=parse(spec, regions=names, tau=0.1),
+    )
+    d = synthetic(100)
+    fig = robustness_figure(m, d["t"], d["states"])
+    renderer = fig.canvas.get_renderer()
+    fig.draw(renderer)
+    (leg,) = fig.legends
+    b = leg.get_window_extent(renderer)
+    assert b.x0 >= -1 and b.x1 <= fig.bbox.width + 1 and b.y0 >= -1
+    assert len(legend_labels(fig)) == 3
