@@ -233,7 +233,13 @@ def render(data: dict[str, Any] | None) -> str:
             f"{_s(s['write_median_s'], 3)} |"
         )
     r = data["render"]
+    extra = (f["cpu_median_s"] or 0.0) - (n["cpu_median_s"] or 0.0)
     lines += [
+        "",
+        f"The figures add {extra:.2f} s of CPU (a second Python with matplotlib, and the "
+        "drawing, split over two forked processes). Wall times depend on the machine's load "
+        f"(load average {load} here): with other jobs on both cores the processes share them, "
+        "and the wall time follows the total CPU rather than the critical path.",
         "",
         "`plot` and `write` are `report.json` seconds: `write` serialises the JSON/YAML files, "
         "`plot` is the wait for the figures beyond it (they are drawn by a process started "
