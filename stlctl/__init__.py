@@ -47,7 +47,7 @@ def save(result: Result, folder: Path | str, *, plots: bool = False) -> Path:
 
 
 def plot_result(result: Result, folder: Path | str) -> list[Path]:
-    """Draw the figures of ``result`` (``plan.png``, ``controls.png``, ``trajectory.png``, those
+    """Draw the figures of ``result`` (plan, controls, trajectory, robustness: those
     it has data for) into ``folder`` (created if missing), beside whatever is there.  Returns
     the files drawn.  The same drawings as ``stlctl solve`` (:mod:`stlctl.outputs`).
 

@@ -381,7 +381,7 @@ def test_save_and_plot(tmp_path: Path) -> None:
     assert {"report.json", "trajectory.json", "trajectory.csv", "mission.yaml"} <= names
     assert not any(n.endswith(".png") for n in names)
     drawn = stlctl.plot(res, out)
-    assert sorted(p.name for p in drawn) == ["controls.png", "trajectory.png"]
+    assert sorted(p.name for p in drawn) == ["controls.png", "robustness.png", "trajectory.png"]
     assert all(p.read_bytes()[:4] == b"\x89PNG" for p in drawn)
     assert (out / "report.json").exists()  # drawing leaves the other files alone
     # stlctl.plot is also the figures module
