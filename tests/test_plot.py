@@ -7,7 +7,6 @@ import math
 import struct
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -131,17 +130,17 @@ print("ok")
         assert (tmp_path / f"{n}.png").read_bytes()[:8] == PNG_MAGIC
 
 
-def test_large_K_is_fast(tmp_path: Path) -> None:
-    """K = 6000 (tau = 0.01) stays cheap: collections, not one artist per step."""
+def test_large_K_draws(tmp_path: Path) -> None:
+    """K = 6000 (tau = 0.01): collections, not one artist per step (timed by make bench)."""
     m = make_mission()
     K = 6000
     d = synthetic(K, tau=0.01)
     pairs = [(k, "a") for k in range(1000, 1400)] + [(K, "goal")]
-    t0 = time.perf_counter()
     plot_plan(m, d["waypoints"], pairs, cells_along(d["waypoints"][:, 1:]), tmp_path / "p.png")
     plot_controls(m, d["t"][:-1], d["controls"], tmp_path / "c.png")
     plot_trajectory(m, d["t"], d["states"], tmp_path / "t.png", pairs=pairs)
-    assert time.perf_counter() - t0 < 10.0  # about 1 s measured; a per-step loop takes far longer
+    for n in ("p", "c", "t"):
+        assert (tmp_path / f"{n}.png").read_bytes()[:8] == PNG_MAGIC
 
 
 def _red_pixels(path: Path) -> int:

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import time
 import warnings
 from collections.abc import Callable
 
@@ -359,13 +358,11 @@ def test_matches_rtamt_until_free(f: Formula, sig: dict[str, list[float]]) -> No
 # -- speed --------------------------------------------------------------------------------------
 
 
-def test_fast_on_long_signals_with_long_windows() -> None:
+def test_long_signals_with_long_windows() -> None:
+    """K = 6000 with 60 s windows (its speed is measured by make bench, not here)."""
     rng = np.random.default_rng(1)
     n, tau = 6001, 0.01
     sig = {name: rng.normal(size=n) for name in NAMES}
     f = parse("G[0,30] F[0,30] (a & b) & (!c U[0,60] a) & F[10,60] G[0,5] b")
-    t0 = time.perf_counter()
     out = robustness_signal(f, lambda name: sig[name], n, tau)
-    elapsed = time.perf_counter() - t0
-    assert out.shape == (n,)
-    assert elapsed < 1.0  # O(n) / O(n log w): milliseconds in practice
+    assert out.shape == (n,) and np.isfinite(out).all()
