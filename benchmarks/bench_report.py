@@ -1,7 +1,7 @@
 """Turns ``benchmarks/results/*.json`` into the README's benchmark section and scaling.png.
 
 Only the text between ``<!-- bench:start -->`` and ``<!-- bench:end -->`` of README.md is
-replaced; the markers stay.  Targets are DESIGN §6.
+replaced; the markers stay.  Targets are design §6.
 """
 
 from __future__ import annotations
@@ -73,7 +73,7 @@ def _worst(rates: dict[str, float]) -> str:
 def targets(
     whole: dict[str, Any] | None, success: dict[str, Any] | None, scaling: dict[str, Any] | None
 ) -> list[tuple[str, str, bool | None]]:
-    """(target, measured, pass?) for DESIGN §6."""
+    """(target, measured, pass?) for design §6."""
     out: list[tuple[str, str, bool | None]] = []
     s1 = (whole or {}).get("summary", {}).get("paper-scenario-1")
     if s1:
@@ -185,7 +185,7 @@ def render(
             lines.append(f"- {name}{q}: {_meta_line(d['meta'])}")
     lines.append("")
 
-    lines += ["**Targets (DESIGN §6)**", ""]
+    lines += ["**Targets (design §6)**", ""]
     lines += _table(
         ["target", "measured", ""],
         [[a, b, _mark(c)] for a, b, c in targets(whole, success, scaling)],

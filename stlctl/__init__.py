@@ -34,7 +34,7 @@ _LAZY = {
 
 
 def save(result: Result, folder: Path | str, *, plots: bool = False) -> Path:
-    """Write ``result`` as ``stlctl solve`` does (DESIGN §4) into ``folder``, whole or not at
+    """Write ``result`` as ``stlctl solve`` does (design §4) into ``folder``, whole or not at
     all; figures only with ``plots`` (see :func:`plot`).  Returns the folder.
 
     A thin wrapper over :func:`stlctl.outputs.write_result` (it refuses to replace a folder

@@ -1,4 +1,4 @@
-"""An animation of a solved mission: the robot moving over the map (DESIGN §4 outputs).
+"""An animation of a solved mission: the robot moving over the map (design §4 outputs).
 
 Reads a ``solve`` output folder (``trajectory.json`` with its embedded mission; ``plan.json``
 for the planned waypoints Γ when present) and draws, frame by frame, the robot's footprint

@@ -1,4 +1,4 @@
-"""``stlctl batch``: many missions x seeds on a process pool or a Dask cluster (DESIGN §5).
+"""``stlctl batch``: many missions x seeds on a process pool or a Dask cluster (design §5).
 
 One *run* is one mission file and one seed.  The parent loads every mission file (a broken one
 becomes that run's ``error``, the others still run), sends each run out as plain data (a *job*:
@@ -278,7 +278,7 @@ def run_one(job: dict[str, Any]) -> dict[str, Any]:
     ``message``, ``seconds``, ``length``, ``robustness``, ``report`` (the ``report.json``
     dict), ``files`` (file name -> text, or PNG bytes: the output folder), ``warnings``.
 
-    The pipeline of DESIGN §3 (eqs. 6-23) through :func:`stlctl.pipeline.solve`; never raises
+    The pipeline of design §3 (eqs. 6-23) through :func:`stlctl.pipeline.solve`; never raises
     for bad input or a crash of the pipeline (status ``error``, reason ``bad_input`` or
     ``crash``), so one run cannot stop a batch.
     """

@@ -1,6 +1,6 @@
 """Judging a trajectory: STL robustness, collisions, workspace, input bounds, dynamics (eq. 23).
 
-:func:`check_trajectory` works on arrays (the pipeline's self-check, DESIGN decision 7);
+:func:`check_trajectory` works on arrays (the pipeline's self-check, design decision 7);
 :func:`load_trajectory` (in :mod:`stlctl.trajio`) reads the files ``stlctl check`` accepts: a
 ``trajectory.json`` (``format: "stlctl.trajectory/1"``), a JSON list of ``t, x, y[, theta]``
 rows, or a CSV with that header.
@@ -10,7 +10,7 @@ Decisions:
 - **Sampling.** ``t`` must start at 0 and be uniform (relative tolerance 1e-6); the monitor uses
   the trajectory's own period.  When it differs from the mission's tau the spec is re-parsed
   with it, so bounds are rounded per Assumption 1.
-- **Collision.** The robot moves in straight segments ``p_k -> p_{k+1}`` (DESIGN decision 3).
+- **Collision.** The robot moves in straight segments ``p_k -> p_{k+1}`` (design decision 3).
   With ``radius > 0`` a segment collides when its distance to an obstacle is ``< radius``
   (touching the grown obstacle is allowed); with ``radius == 0`` when it enters the obstacle's
   *interior* (running along or touching the boundary is not a collision).  Circles are exact.
@@ -51,7 +51,7 @@ COLUMNS = ("t", "x", "y", "theta")
 
 @dataclass(frozen=True)
 class CheckResult:
-    """The verdict on one trajectory (DESIGN §4/§5 ``check``).
+    """The verdict on one trajectory (design §4/§5 ``check``).
 
     ``robustness`` is at ``t = 0``; ``subtasks`` are ``(spec, robustness)`` for the children of
     a top-level ``&`` (else the whole formula); ``collisions`` hold ``{segment, t, obstacle}``
@@ -300,7 +300,7 @@ def check_trajectory(
     states: np.ndarray,
     controls: np.ndarray | None = None,
 ) -> CheckResult:
-    """Judge a trajectory against a mission (DESIGN §5 ``check``, decision 7 self-check).
+    """Judge a trajectory against a mission (design §5 ``check``, decision 7 self-check).
 
     ``t``: ``(N,)`` uniform times from 0; ``states``: ``(N, 2)`` positions or ``(N, 3)``
     ``[x, y, theta]``; ``controls``: ``(N-1, 2)`` ``[v, omega]`` or ``None``.  Robustness is

@@ -4,7 +4,7 @@
 Alg. 2): a box seeded from the segment ``Γ(k) -> Γ(k+1)`` grows side by side until obstacles,
 the workspace or a size limit stop each side, and is reused for the following segments while
 they stay inside it.  Each cell is convex and obstacle-free and problem (22c) asks both ends
-of segment k to lie in the cell of segment k, so every whole segment is safe (DESIGN
+of segment k to lie in the cell of segment k, so every whole segment is safe (docs/design.md
 decision 3).  ``pair_constraints`` turns the satisfaction pairs of eq. (22d) into halfspace
 rows (decisions 4-5).  Points are ``(N, 2)`` arrays; every cell is four unit-normal rows
 ``A @ p <= b``.
@@ -435,7 +435,7 @@ def pair_constraints(
     workspace: BaseGeometry,
     margin: float,
 ) -> PairConstraints:
-    """Satisfaction pairs ``(k, R)`` -> rows on ``p_k`` (eq. 22d; DESIGN decisions 4-5).
+    """Satisfaction pairs ``(k, R)`` -> rows on ``p_k`` (eq. 22d; design decisions 4-5).
 
     A convex polygon R gives its own halfspaces with ``b`` reduced by ``margin`` (exactly R
     shrunk by the margin); any other R gives a box grown from ``Γ(k)`` inside R shrunk by the

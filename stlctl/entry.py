@@ -8,7 +8,7 @@ import sys
 
 
 def main() -> None:
-    """Run the ``stlctl`` command line (DESIGN §5)."""
+    """Run the ``stlctl`` command line (design §5)."""
     # one BLAS thread: the arrays here are small, and thread start-up costs more than it saves
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     if sys.argv[1:2] == ["solve"] and not {"--no-plots", "--help", "-h"} & set(sys.argv):

@@ -19,7 +19,7 @@ class StlctlError(Exception):
 
 
 class MissionError(StlctlError):
-    """A mission file or dictionary that does not follow DESIGN §1.
+    """A mission file or dictionary that does not follow design §1.
 
     ``path`` is the key path (``"robot.start[2]"``), ``file`` the file name when known and
     ``line`` the 1-based line where the YAML parser knows it.
@@ -125,7 +125,7 @@ class TrajectoryError(StlctlError):
 
 
 class Status(StrEnum):
-    """The outcome of ``solve`` (DESIGN §4 ``report.json`` ``status``)."""
+    """The outcome of ``solve`` (design §4 ``report.json`` ``status``)."""
 
     SOLVED = "solved"
     INFEASIBLE = "infeasible"

@@ -1,4 +1,4 @@
-"""Output files of DESIGN §4, written whole or not at all.
+"""Output files of design §4, written whole or not at all.
 
 Everything goes into a hidden staging folder next to the destination, then one rename puts it
 in place; a complete folder always holds ``report.json``.  An earlier *solved* result is never
@@ -44,7 +44,7 @@ def _rows(a: np.ndarray, nd: int = 9) -> list[list[float]]:
 
 
 def trajectory_dict(result: Result) -> dict[str, Any]:
-    """``trajectory.json`` (DESIGN §4)."""
+    """``trajectory.json`` (design §4)."""
     from stlctl.mission import mission_to_dict
 
     assert result.states is not None and result.controls is not None and result.t is not None
@@ -109,7 +109,7 @@ def files_for(
 
 
 def report_dict(result: Result) -> dict[str, Any]:
-    """``report.json`` (docs/design.md §4); non-finite numbers spelt as :mod:`stlctl.jsonnum`
+    """``report.json`` (design §4); non-finite numbers spelt as :mod:`stlctl.jsonnum`
     says.  ``path_length`` only when there is a trajectory."""
     from stlctl.pipeline import versions
 
@@ -251,7 +251,7 @@ Content = str | bytes | Callable[[Path], None]
 
 
 def write_folder(out_dir: Path | str, files: Mapping[str, Content], *, solved: bool) -> Path:
-    """Write one result folder from its files, whole or not at all (DESIGN §4).
+    """Write one result folder from its files, whole or not at all (design §4).
 
     A staging folder beside ``out_dir`` receives every file, ``report.json`` last, then one
     rename puts it in place.  When this run did not solve and ``out_dir`` holds an earlier

@@ -1,4 +1,4 @@
-"""The stage loop of docs/design.md §3 -> one :class:`Result`.
+"""The stage loop of design §3 -> one :class:`Result`.
 
 parse (done when the mission loads) -> decompose (§3.1) -> sample (Algs. 1-2) -> stitch
 (eq. 21) -> corridor (Alg. 3) -> optimise (problem 22) -> check (decision 7).  When a plan's
@@ -80,7 +80,7 @@ class Result:
         return float(np.hypot(*np.diff(xy, axis=0).T).sum())
 
     def report(self) -> dict[str, Any]:
-        """``report.json`` (docs/design.md §4); written by :func:`stlctl.outputs.report_dict`."""
+        """``report.json`` (design §4); written by :func:`stlctl.outputs.report_dict`."""
         from stlctl.outputs import report_dict
 
         return report_dict(self)
@@ -231,7 +231,7 @@ CANDIDATE_SHARE = 0.5
 
 
 def _stages(run: _Run) -> Result:
-    """Strengthenings of the spec in order (docs/design.md §3), each decomposed and planned
+    """Strengthenings of the spec in order (design §3), each decomposed and planned
     until one gives a trajectory that satisfies the *original* spec."""
     from stlctl.stl.schedule import Unschedulable
     from stlctl.stl.strengthen import strengthenings

@@ -1,4 +1,4 @@
-"""The figures of a result folder (DESIGN §4): the paper's Fig. 3 and the robustness signals.
+"""The figures of a result folder (design §4): the paper's Fig. 3 and the robustness signals.
 
 - :func:`plan_figure` — Fig. 3a: global waypoints Γ (eq. 21), satisfaction pairs Υ
   (Definition 3.4) with their times, and the safe corridor (Alg. 3) over the workspace.

@@ -1,6 +1,6 @@
 """Trajectory files: the readers ``stlctl check`` uses and the ``trajectory.csv`` writer.
 
-Formats read (DESIGN §4): a ``trajectory.json`` (``format: "stlctl.trajectory/1"``, mission
+Formats read (design §4): a ``trajectory.json`` (``format: "stlctl.trajectory/1"``, mission
 embedded), a JSON list of ``t, x, y[, theta]`` rows, or a CSV with a header naming the columns
 ``t, x, y[, theta][, v, omega]`` (any order, matched without case).  ``-`` reads standard input
 (the format is told from the text).

@@ -1,5 +1,5 @@
 """``stlctl batch`` through Typer's CliRunner (and one real Ctrl-C): statuses, JUnit, JSON,
-exit codes, --resume, --plots, the Dask engine (DESIGN §5)."""
+exit codes, --resume, --plots, the Dask engine (design §5)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""``stlctl validate`` and ``stlctl schema`` through Typer's CliRunner (DESIGN §5)."""
+"""``stlctl validate`` and ``stlctl schema`` through Typer's CliRunner (design §5)."""
 
 from __future__ import annotations
 

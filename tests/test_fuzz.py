@@ -2,7 +2,7 @@
 
 Random spec strings (token soup and arbitrary text) through the parser (§2.1), the planning
 fragment (eq. 4), the decomposition (§3.1, eqs. 6-18) and the monitor; random mission
-dictionaries built from scratch through the loader (DESIGN §1), the YAML round trip that
+dictionaries built from scratch through the loader (design §1), the YAML round trip that
 ``mission.yaml`` relies on and the region algebra R(φ); random trajectory files through
 ``check``; a few random small missions through the whole pipeline, whose ``solved`` results
 are verified independently.  Hypothesis deadlines turn a hang into a failure; the parser's
@@ -311,7 +311,7 @@ def test_random_missions_raise_only_named_errors(data: dict[str, Any]) -> None:
     except FragmentError:
         return
     decompose(subs)
-    for s in subs:  # R(phi) of every sub-task is computable (shapely, DESIGN §2)
+    for s in subs:  # R(phi) of every sub-task is computable (shapely, design §2)
         region_of(s.phi, m.regions, m.workspace.geom)
 
 

@@ -1,10 +1,10 @@
 """Hardening (issue 7): bad input is exit 2 with one clear message, statuses, determinism.
 
-Every bad-input case of DESIGN §1-§2 and of the issue runs through the real console script
+Every bad-input case of design §1-§2 and of the issue runs through the real console script
 (``stlctl`` next to the test interpreter) in a subprocess: exit code 2, a message that names
 the problem (file, key path, line where known), and never a ``Traceback``.  Search outcomes
 (IPOPT failing, the RRT budget spent, ``--time-limit``) are ``report.json`` statuses with exit
-1; the self-check (DESIGN decision 7) never lets a wrong trajectory be reported ``solved``;
+1; the self-check (design decision 7) never lets a wrong trajectory be reported ``solved``;
 the same mission and seed give a byte-identical ``trajectory.json`` in separate processes.
 """
 
@@ -101,7 +101,7 @@ def case(id: str, cmd: str, text: str | None, *phrases: str, usage: bool = False
 
 
 CASES = [
-    # DESIGN §1: unknown keys (with did-you-mean), wrong types, missing keys
+    # design §1: unknown keys (with did-you-mean), wrong types, missing keys
     case("unknown-key", "validate {m}", variant("tau: 0.1", "tua: 0.1"),
          "m.yaml:3", "'tua'", "did you mean 'tau'"),
     case("unknown-nested-key", "solve {m}", variant("radius: 0.0", "raduis: 0.0"),
@@ -173,7 +173,7 @@ CASES = [
     case("region-keyword", "validate {m}",
          variant("p1: {box: [1, 4, 2, 5]}", "F: {box: [1, 4, 2, 5]}"),
          "regions.F", "STL keyword"),
-    # DESIGN §2: the spec
+    # design §2: the spec
     case("spec-syntax", "solve {m}", spec("F[0,10] (p1 & "),
          "m.yaml:15", "'spec'", "STL syntax error at column 15", "^"),
     case("spec-unknown-region", "solve {m}", spec("F[0,10] p1 & F[10,20] p22"),
@@ -483,7 +483,7 @@ def test_a_crash_is_one_line_exit_3_and_a_report(
 
 
 # --------------------------------------------------------------------------------------------
-# determinism (DESIGN decision 8)
+# determinism (design decision 8)
 
 
 def test_same_seed_byte_identical_across_processes(tmp_path: Path) -> None:

@@ -5,7 +5,7 @@ caught in the act — the sampler (Alg. 2 with huge budgets on an unreachable go
 (problem (22) with a limited-memory Hessian, which converges slowly) — and sent SIGINT once
 its output shows it has reached that stage.  CasADi turns a ``KeyboardInterrupt`` raised in
 IPOPT's callbacks into a solver status; the run must still end with 130, not retry or
-report ``infeasible``.  The write itself (DESIGN §4: aside, then rename) is interrupted in
+report ``infeasible``.  The write itself (design §4: aside, then rename) is interrupted in
 process.
 """
 

@@ -1,4 +1,4 @@
-"""Mission loading and validation (DESIGN §1), the shipped missions, the JSON Schema."""
+"""Mission loading and validation (design §1), the shipped missions, the JSON Schema."""
 
 from __future__ import annotations
 
@@ -175,7 +175,7 @@ def test_every_mission_loads_cleanly_and_round_trips(path: Path) -> None:
 
 @pytest.mark.parametrize("path", MISSIONS, ids=lambda p: p.stem)
 def test_every_mission_is_feasible_by_design(path: Path) -> None:
-    """Start free, shapes inside, regions wide enough, corridors >= 0.6 m (DESIGN §6)."""
+    """Start free, shapes inside, regions wide enough, corridors >= 0.6 m (design §6)."""
     m = load_mission_file(path)
     ws = m.workspace.geom
     r = m.robot.radius

@@ -1,4 +1,4 @@
-"""Tests for stlctl.plot: the three figures of the paper's Fig. 3 (DESIGN §4)."""
+"""Tests for stlctl.plot: the three figures of the paper's Fig. 3 (design §4)."""
 
 from __future__ import annotations
 

@@ -1,7 +1,7 @@
-"""``stlctl batch PATHS...``: many missions x seeds for CI and sweeps (DESIGN §5).
+"""``stlctl batch PATHS...``: many missions x seeds for CI and sweeps (design §5).
 
 A process pool (``-j N``) or an existing Dask cluster (``--scheduler ADDRESS``) runs the
-pipeline of DESIGN §3 once per mission and seed; a live table on stderr while it runs, a
+pipeline of design §3 once per mission and seed; a live table on stderr while it runs, a
 summary at the end, one ``solve``-style folder per run (``OUT/<mission>/seed-<n>/``), JUnit XML
 (``--junit``) and one JSON object on stdout (``--json``).  Exit 0 when every run is solved, 1
 when any is not, 2 for a bad command line, 130 on Ctrl-C.  Plots are off unless ``--plots``.
@@ -209,7 +209,7 @@ def batch_cmd(
     ] = None,
     quiet: Annotated[bool, typer.Option("-q", "--quiet", help="No table or summary.")] = False,
 ) -> None:
-    """Solve many missions x seeds in parallel; summary table, JUnit XML, JSON (DESIGN §5)."""
+    """Solve many missions x seeds in parallel; summary table, JUnit XML, JSON (design §5)."""
     from stlctl.batch import (
         Batch,
         BatchError,

@@ -1,4 +1,4 @@
-"""``stlctl check TRAJ [--mission M.yaml] [--columns ...] [--plot PNG] [--json]`` (DESIGN §5).
+"""``stlctl check TRAJ [--mission M.yaml] [--columns ...] [--plot PNG] [--json]`` (design §5).
 
 Exit 0 when the trajectory satisfies the mission (robustness >= 0, no collision, inside the
 workspace, inputs/dynamics/start where given, and no step faster than v_max for a file of

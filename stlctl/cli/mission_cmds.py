@@ -1,4 +1,4 @@
-"""``stlctl validate M.yaml`` and ``stlctl schema`` (DESIGN §1, §5).
+"""``stlctl validate M.yaml`` and ``stlctl schema`` (design §1, §5).
 
 ``validate`` refuses what ``solve`` refuses before planning: it runs the same fragment check
 (:func:`~stlctl.cli.app.fragment_check`, eq. 4c and Assumption 2), the same decomposition

@@ -1,4 +1,4 @@
-"""``stlctl solve M.yaml``: the whole pipeline, outputs per DESIGN §4, exit 0/1/2/130.
+"""``stlctl solve M.yaml``: the whole pipeline, outputs per design §4, exit 0/1/2/130.
 
 On a terminal a live line on stderr shows the stage, the plan and local task, the attempts
 and the elapsed time; elsewhere (a CI log) one line per finished stage.  The figures are drawn
@@ -187,7 +187,7 @@ def solve_cmd(
         ),
     ] = False,
 ) -> None:
-    """Plan, optimise and verify a trajectory for a mission (paper §3, DESIGN §3)."""
+    """Plan, optimise and verify a trajectory for a mission (paper §3, design §3)."""
     from stlctl.errors import Reason, Status, StlctlError
     from stlctl.outputs import check_out_dir, write_result
     from stlctl.pipeline import Result, solve
@@ -215,7 +215,7 @@ def solve_cmd(
                 )
             except (StlctlError, KeyboardInterrupt):
                 raise
-            except Exception as exc:  # a bug: still leave report.json saying why (DESIGN §4)
+            except Exception as exc:  # a bug: still leave report.json saying why (design §4)
                 crashed = Result(
                     mission,
                     Status.ERROR,

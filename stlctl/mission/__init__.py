@@ -1,4 +1,4 @@
-"""The Mission value (DESIGN §1) and its loaders, as a package:
+"""The Mission value (design §1) and its loaders, as a package:
 
 - :mod:`.table`: the one table of keys (kind, default, range, doc) that the validator, the
   values' defaults and the JSON Schema all read;

@@ -1,4 +1,4 @@
-"""Validating a mission mapping (DESIGN §1) into a :class:`~stlctl.mission.model.Mission`.
+"""Validating a mission mapping (design §1) into a :class:`~stlctl.mission.model.Mission`.
 
 Keys, kinds and ranges come from :data:`stlctl.mission.table.MISSION`; this module adds the
 rules that need several keys (the start is free, regions lie in the workspace, ...).  Errors
@@ -58,7 +58,7 @@ class _Context:
 
 
 def load_mission(data: Mapping[str, Any], *, source: str | None = None) -> Mission:
-    """Validate a mission mapping (DESIGN §1) into a :class:`Mission`; ``source`` names the file.
+    """Validate a mission mapping (design §1) into a :class:`Mission`; ``source`` names the file.
 
     Raises :class:`MissionError` (or the parser's SpecSyntaxError/SpecError for ``spec``) with
     the file and key path; warns (:class:`StlctlWarning`) for shapes partly outside the

@@ -1,4 +1,4 @@
-"""The frozen mission values (DESIGN §1); their defaults are the table's (:mod:`.table`)."""
+"""The frozen mission values (design §1); their defaults are the table's (:mod:`.table`)."""
 
 from __future__ import annotations
 
@@ -31,7 +31,7 @@ class Robot:
 
 @dataclass(frozen=True)
 class PlannerOptions:
-    """Knobs of §3.2 (Algs. 1-2) and DESIGN decision 1; ``None`` means derived from the mission.
+    """Knobs of §3.2 (Algs. 1-2) and design decision 1; ``None`` means derived from the mission.
 
     - ``step``: RRT step size Δh (m); default ``0.5 * speed_margin * v_max * dt``-ish, see sample.py
     - ``dt``: δt, the largest time advance of one RRT edge (s)

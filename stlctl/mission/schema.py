@@ -97,7 +97,7 @@ def of(key: Key) -> dict[str, Any]:
 
 
 def mission_schema() -> dict[str, Any]:
-    """The JSON Schema (draft 2020-12) of mission files (DESIGN §1), for editors and CI."""
+    """The JSON Schema (draft 2020-12) of mission files (design §1), for editors and CI."""
     root = of(MISSION)
     return {
         "$schema": "https://json-schema.org/draft/2020-12/schema",

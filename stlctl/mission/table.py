@@ -1,4 +1,4 @@
-"""The one table of mission keys (DESIGN §1): kind, default, range and doc of every key.
+"""The one table of mission keys (design §1): kind, default, range and doc of every key.
 
 The validator (:mod:`stlctl.mission.load`, :mod:`stlctl.mission.shapes`), the frozen values'
 defaults (:mod:`stlctl.mission.model`) and the JSON Schema (:mod:`stlctl.mission.schema`) all
@@ -170,7 +170,7 @@ ROBOT = _obj(
 PLANNER = _obj(
     "options of the sampling-based planner (§3.2)",
     {
-        "seed": Key("int", "random seed of the sampler (DESIGN decision 8)", default=0, ge=0),
+        "seed": Key("int", "random seed of the sampler (design decision 8)", default=0, ge=0),
         "step": Key("number", "RRT step size Δh in metres (null: derived from v_max and dt)",
                     default=None, gt=0, nullable=True),
         "dt": Key("number", "δt, the largest time advance of one RRT edge in seconds "
@@ -201,7 +201,7 @@ OPTIMIZER = _obj(
                  names=("v", "omega"), positive=2),
         "R": Key("weights", "eq. (22a) weights on (Δx, Δy, Δθ): x and y > 0, theta >= 0",
                  default=(10.0, 10.0, 0.1), names=("x", "y", "theta"), positive=2),
-        "margin": Key("number", "robustness margin in metres (DESIGN decision 5)",
+        "margin": Key("number", "robustness margin in metres (design decision 5)",
                       default=0.05, ge=0),
         "max_iter": Key("int", "IPOPT iteration limit", default=500, ge=1),
         "tol": Key("number", "IPOPT convergence tolerance", default=1e-6, gt=0),
@@ -216,7 +216,7 @@ OPTIMIZER = _obj(
 # the mission file
 
 MISSION = _obj(
-    "A planning mission for stlctl (DESIGN §1): workspace, unicycle, obstacles, regions and "
+    "A planning mission for stlctl (design §1): workspace, unicycle, obstacles, regions and "
     "an STL task (Pan, Fang & Ren, arXiv 2604.24107).",
     {
         "version": Key("const", "the mission file format version (1)", default=MISSION_VERSION,
@@ -239,7 +239,7 @@ MISSION = _obj(
                        item=shape_key("a region", "box", "polygon", "circle"), pattern=IDENT,
                        forbidden=tuple(sorted(STL_KEYWORDS)),
                        expected="a mapping of region names to shapes"),
-        "spec": Key("string", "the STL task as a string (DESIGN §2 syntax), e.g. "
+        "spec": Key("string", "the STL task as a string (design §2 syntax), e.g. "
                     "'G[0,10] F[0,10] (p1 & p2) & F[0,60] p6'", required=True,
                     pattern=r"[\s\S]*\S[\s\S]*",
                     expected="the STL task as a non-empty string"),

@@ -2,7 +2,7 @@
 
 Nodes are frozen dataclasses; ``pos`` is the 0-based offset of the node's first character in
 the spec string and is ignored by ``==`` so that trees compare by structure.  ``str(node)``
-prints the formula back in the spec's syntax with the fewest parentheses DESIGN §2's
+prints the formula back in the spec's syntax with the fewest parentheses design §2's
 precedence allows (``!``/``F``/``G`` tightest, then ``U``, ``&``, ``|``, ``->``; ``->`` is
 right-associative).
 """
@@ -102,7 +102,7 @@ class Until(Formula):
 
 @dataclass(frozen=True)
 class Implies(Formula):
-    """``left -> right`` (DESIGN §2): the loosest operator, right-associative; ``!left | right``."""
+    """``left -> right`` (design §2): the loosest operator, right-associative; ``!left | right``."""
 
     left: Formula
     right: Formula

@@ -1,4 +1,4 @@
-"""STL spec strings -> typed AST (paper eq. 2, DESIGN §2 syntax).
+"""STL spec strings -> typed AST (paper eq. 2, design §2 syntax).
 
 Grammar, loosest first (``U`` is non-associative, ``->`` right-associative)::
 
@@ -393,7 +393,7 @@ def _flatten(children: list[Formula], kind: type[And] | type[Or]) -> tuple[Formu
 def parse(
     text: str, *, regions: Collection[str] | None = None, tau: float | None = None
 ) -> Formula:
-    """Parse an STL spec (DESIGN §2) into a typed AST (eq. 2) with source positions.
+    """Parse an STL spec (design §2) into a typed AST (eq. 2) with source positions.
 
     ``regions``: the known region names (unknown atoms raise :class:`SpecError` with a
     did-you-mean).  ``tau``: the sampling period for Assumption 1 rounding.  Raises

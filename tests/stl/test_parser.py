@@ -1,4 +1,4 @@
-"""Parser (DESIGN §2): precedence, positions, errors with carets, Assumption 1, round trips."""
+"""Parser (design §2): precedence, positions, errors with carets, Assumption 1, round trips."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Robustness (DESIGN §2): rtamt as an oracle, a brute force from §2.1, hand-computed cases."""
+"""Robustness (design §2): rtamt as an oracle, a brute force from §2.1, hand-computed cases."""
 
 from __future__ import annotations
 
