@@ -22,7 +22,7 @@ from shapely.geometry import MultiPolygon, Polygon, box
 from shapely.geometry.base import BaseGeometry
 
 from stlctl.geometry import covers_xy, halfspaces, shrink_polygon
-from stlctl.stitch import SatisfactionPair
+from stlctl.pairs import SatisfactionPair
 
 GAP = 1e-7  # a stopped side keeps this distance from what stopped it
 SEED = 1e-7  # half-width given to a segment's (possibly flat) bounding box

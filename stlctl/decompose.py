@@ -6,6 +6,11 @@ the breakpoints inside its ATI (eqs. 9-11), and assigns the pieces to local task
 ``G`` pieces all, nested sub-tasks whole, and for a split ``F`` the set ``D_n`` of its pieces
 (eq. 14), whose last piece is assigned tentatively — Algorithm 2 drops it when an earlier piece
 is already satisfied by the waypoints planned before.
+
+An until ``φ1 U[a,b] φ2`` (kind ``U``, ATI ``[0, b]``) split at breakpoints becomes ``G φ1`` on
+every piece but the last, and the ``U`` itself on the last piece: φ1 from its start until the
+step ``k*`` the planner picks for φ2.  Algorithm 2 drops that last piece when φ2 already held
+at a step in ``[a, b]`` of the waypoints planned before (φ1 held up to it by the ``G`` pieces).
 """
 
 from __future__ import annotations
@@ -146,6 +151,13 @@ def decompose(subtasks: list[SubTask] | tuple[SubTask, ...]) -> Decomposition:
         elif s.kind == Kind.G:  # eq. (12)
             for a, b in pieces:
                 buckets[_containing(bps, a, b)].append(s.with_interval(a, b))
+        elif s.kind == Kind.U:  # G φ1 before the last piece, the until on it
+            assert s.phi1 is not None
+            for a, b in pieces[:-1]:
+                g = SubTask(Kind.G, (a, b), s.phi1, s.tau, None, s.source)
+                buckets[_containing(bps, a, b)].append(g)
+            a, b = pieces[-1]
+            buckets[_containing(bps, a, b)].append(s.with_interval(a, b))
         else:  # F, eqs. (13)-(15)
             parts = tuple(s.with_interval(a, b) for a, b in pieces)
             where = tuple(_containing(bps, a, b) for a, b in pieces)

@@ -139,6 +139,7 @@ class Reason(StrEnum):
 
     NONE = "none"
     PLANNER_BUDGET = "planner_budget"
+    UNREACHABLE = "unreachable"  # a target no plan can reach, seen before planning
     TIME_LIMIT = "time_limit"
     OPTIMISER_FAILED = "optimiser_failed"
     SELF_CHECK_FAILED = "self_check_failed"

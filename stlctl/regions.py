@@ -55,12 +55,28 @@ def _polygonal(g: BaseGeometry) -> BaseGeometry:
 
 @dataclass(frozen=True, eq=False)
 class PlanRegion:
-    """A region as the planner uses it: exact R(phi), and shrunk by the margin (prepared)."""
+    """A region as the planner uses it: exact R(phi), and shrunk by the margin (prepared).
+
+    ``sampler`` draws from the shrunk region inside the planner's free space when that is not
+    empty (goal samples a tree can reach), else from the shrunk region.
+    """
 
     label: str
     exact: BaseGeometry
     shrunk: BaseGeometry
     sampler: PointSampler | None = field(default=None)
+
+    def pieces(self) -> tuple[PlanRegion, ...]:
+        """The connected parts of the shrunk region (the pieces of a union), each a target
+        of its own with the same ``exact`` region; ``(self,)`` when there is one part."""
+        parts = [g for g in getattr(self.shrunk, "geoms", [self.shrunk]) if g.area > 0]
+        if len(parts) <= 1:
+            return (self,)
+        out = []
+        for g in parts:
+            shapely.prepare(g)
+            out.append(PlanRegion(self.label, self.exact, g, PointSampler.of(g)))
+        return tuple(out)
 
     def contains(self, xy: np.ndarray) -> np.ndarray:
         """Points ``(N, 2)`` inside the shrunk region."""
@@ -75,13 +91,21 @@ class PlanRegion:
         return float(shapely.distance(self.shrunk, shapely.points(p)))
 
 
-def plan_region(label: str, exact: BaseGeometry, margin: float) -> PlanRegion:
+def plan_region(
+    label: str, exact: BaseGeometry, margin: float, free: BaseGeometry | None = None
+) -> PlanRegion:
+    """R(phi) shrunk by the optimiser's margin; goal samples from its part in ``free``."""
     shrunk = shrink_polygon(exact, margin * 1.05 + 1e-9) if margin > 0 else exact
     shrunk = _polygonal(shrunk)
-    if not shrunk.is_empty:
-        shapely.prepare(shrunk)
-    sampler = PointSampler.of(shrunk) if not shrunk.is_empty and shrunk.area > 0 else None
-    return PlanRegion(label, exact, shrunk, sampler)
+    if shrunk.is_empty or shrunk.area <= 0:
+        return PlanRegion(label, exact, shrunk, None)
+    shapely.prepare(shrunk)
+    where = shrunk
+    if free is not None:
+        reach = _polygonal(shrunk.intersection(free))
+        if not reach.is_empty and reach.area > 1e-9:
+            where = reach
+    return PlanRegion(label, exact, shrunk, PointSampler.of(where))
 
 
 @dataclass(frozen=True, eq=False)

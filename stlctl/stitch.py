@@ -5,25 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from shapely.geometry.base import BaseGeometry
 
-from stlctl.stl.ast import Formula
-
-
-@dataclass(frozen=True, eq=False)
-class SatisfactionPair:
-    """A satisfaction pair ``(k, R(phi))`` (Definition 3.4): position ``p_k`` must lie in R(phi).
-
-    ``region`` is R(phi) exactly (not shrunk by the margin); ``formula`` the state formula phi.
-    """
-
-    k: int
-    formula: Formula
-    region: BaseGeometry
-
-    @property
-    def label(self) -> str:
-        return str(self.formula)
+from stlctl.pairs import SatisfactionPair
 
 
 @dataclass(frozen=True, eq=False)
@@ -69,3 +52,6 @@ def stitch(
                 pairs.append(pr)
     pairs.sort(key=lambda p: (p.k, p.label))
     return GlobalPlan(np.c_[t, xy], tuple(pairs))
+
+
+__all__ = ["GlobalPlan", "SatisfactionPair", "stitch"]

@@ -2,9 +2,9 @@
 
 Times are kept in integer steps of the sampling period ``tau`` (Assumption 1 has been applied
 by the parser), so that the decomposition (§3.1) is exact arithmetic.  ``phi`` is a state
-formula in negation normal form (negations only in front of atoms).  ``φ1 U[a,b] φ2`` is planned
-as ``G[0,b] φ1 ∧ F[a,b] φ2``: with ``a = 0`` this is the paper's ``G_I φ1 ∧ F_I φ2``; with
-``a > 0`` the ``G`` must start at 0, because §2.1 requires φ1 on the whole of ``[0, t1]``.
+formula in negation normal form (negations only in front of atoms).  ``φ1 U[a,b] φ2`` is its
+own kind ``U`` (§2.1, not the paper's ``G_I φ1 ∧ F_I φ2``): the planner picks ``k*`` in
+``[a, b]`` with φ2 at ``k*`` and φ1 on ``[0, k*]``; φ1 is free after ``k*``.
 """
 
 from __future__ import annotations
@@ -31,12 +31,13 @@ from stlctl.stl.ast import (
 
 
 class Kind(StrEnum):
-    """The four local sub-task forms of eq. (16)."""
+    """The four local sub-task forms of eq. (16), and until (φ1 until φ2, §2.1)."""
 
     F = "F"
     G = "G"
     FG = "FG"
     GF = "GF"
+    U = "U"
 
 
 def steps(x: float, tau: float) -> int:
@@ -49,7 +50,9 @@ class SubTask:
     """One sub-task ψ of eq. (4) (or a local sub-task of eq. 16), times in steps of ``tau``.
 
     ``I = (a, b)`` is the outer interval ``I`` / ``I1``; ``I2`` the inner one for ``F G`` and
-    ``G F``; ``source`` the top-level conjunct it came from, as the user wrote it.
+    ``G F``; ``source`` the top-level conjunct it came from, as the user wrote it.  For ``U``
+    ``phi`` is φ2, ``phi1`` φ1, ``I2`` the until window ``[a, b]`` and ``I`` the ATI (a piece of
+    ``[0, b]``): φ1 holds from ``I[0]`` to ``k*``, φ2 at ``k*`` in ``[max(a, I[0]), b]``.
     """
 
     kind: Kind
@@ -58,6 +61,7 @@ class SubTask:
     tau: float
     I2: tuple[int, int] | None = None
     source: str = ""
+    phi1: Formula | None = None
 
     @property
     def nested(self) -> bool:
@@ -66,13 +70,13 @@ class SubTask:
     @property
     def ati(self) -> tuple[int, int]:
         """Application time interval: I, or I1 ⊕ I2 for nested sub-tasks (§2.2)."""
-        if self.I2 is None:
+        if self.I2 is None or self.kind == Kind.U:
             return self.I
         return (self.I[0] + self.I2[0], self.I[1] + self.I2[1])
 
     def with_interval(self, lo: int, hi: int) -> SubTask:
         """The same sub-task restricted to the local ATI ``[lo, hi]`` (eqs. 12-13)."""
-        return SubTask(self.kind, (lo, hi), self.phi, self.tau, self.I2, self.source)
+        return SubTask(self.kind, (lo, hi), self.phi, self.tau, self.I2, self.source, self.phi1)
 
     def _iv(self, iv: tuple[int, int]) -> str:
         return f"[{fmt_time(round(iv[0] * self.tau, 12))},{fmt_time(round(iv[1] * self.tau, 12))}]"
@@ -84,6 +88,12 @@ class SubTask:
         if self.kind in (Kind.F, Kind.G):
             return f"{self.kind.value}{self._iv(self.I)} {phi}"
         assert self.I2 is not None
+        if self.kind == Kind.U:
+            assert self.phi1 is not None
+            p1 = format_formula(self.phi1)
+            p1 = p1 if isinstance(self.phi1, Atom | Not | Const) else f"({p1})"
+            piece = "" if self.I[0] == 0 else f" on {self._iv(self.I)}"
+            return f"{p1} U{self._iv(self.I2)} {phi}{piece}"
         outer, inner = ("F", "G") if self.kind == Kind.FG else ("G", "F")
         return f"{outer}{self._iv(self.I)} {inner}{self._iv(self.I2)} {phi}"
 
@@ -165,8 +175,7 @@ def subtasks(formula: Formula, tau: float) -> list[SubTask]:
                 p2
             ):
                 a, b = _iv(i, tau)
-                out.append(SubTask(Kind.G, (0, b), nnf(p1), tau, None, src))
-                out.append(SubTask(Kind.F, (a, b), nnf(p2), tau, None, src))
+                out.append(SubTask(Kind.U, (0, b), nnf(p2), tau, (a, b), src, nnf(p1)))
             case _:
                 raise FragmentError(
                     f"sub-task {src!r} is outside the planning fragment: solve needs a conjunction "

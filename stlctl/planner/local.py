@@ -1,0 +1,287 @@
+"""Local planning: Algorithm 2 for one local task (lines 4-12: targets, GenTree, Con).
+
+``select`` (the order of TarList's targets) is a short tour that meets every window by the
+travel-time estimates (:mod:`stlctl.planner.tour`), least laxity first when none does or a
+``G`` target is pending; targets a standing constraint walls off are visited after the
+constraint ends.  A vertex inside the target (shrunk by the optimiser's margin) within its
+window ends GenTree.  Stays (``F G``), patrols (``G F``) and the end of a local task use a
+*hold*: the robot waits where it is.  An until's φ1 is a constraint from the start of its ATI
+until the step ``k*`` the robot reaches φ2 (§2.1), and free after it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+from shapely.geometry.base import BaseGeometry
+
+from stlctl.deadline import Deadline
+from stlctl.decompose import LocalTask
+from stlctl.planner.reach import component
+from stlctl.planner.rrt import Constraint, Path, gen_tree, points_ok
+from stlctl.planner.space import PlanningSpace, RegionTable
+from stlctl.planner.tour import Visit, tour, travel_steps
+from stlctl.regions import PlanRegion
+from stlctl.stl.fragment import Kind, SubTask
+
+
+@dataclass
+class Req:
+    """A local sub-task being worked on (the TarList entry of eq. 20 with its progress)."""
+
+    st: SubTask
+    region: PlanRegion
+    hold: PlanRegion | None = None  # R(φ1) of an until
+    done: bool = False
+    last_hit: int | None = None  # G F progress
+    con: int | None = None  # index of an until's φ1 constraint once active
+
+    def window(self) -> tuple[int, int]:
+        """(earliest, deadline) for the next visit of the target region."""
+        st = self.st
+        if st.kind == Kind.F:
+            return st.I
+        if st.kind == Kind.G:
+            return (0, st.I[0])
+        assert st.I2 is not None
+        if st.kind == Kind.U:
+            return (max(st.I2[0], st.I[0]), st.I[1])
+        if st.kind == Kind.FG:
+            return (0, st.I[1] + st.I2[0])
+        lo, _ = st.ati
+        e = st.I2[1] - st.I2[0]
+        if self.last_hit is None:
+            return (lo, lo + e)
+        return (self.last_hit + 1, self.last_hit + e + 1)
+
+    def stay(self) -> int:
+        """Steps spent in the target after arriving (an ``F G``'s stay)."""
+        if self.st.kind == Kind.FG:
+            assert self.st.I2 is not None
+            return self.st.I2[1] - self.st.I2[0]
+        return 0
+
+
+def requests(subs: Sequence[SubTask], table: RegionTable) -> list[Req]:
+    out = []
+    for st in subs:
+        if st.kind == Kind.GF and st.I2 is not None and st.I2[0] == st.I2[1]:
+            st = SubTask(Kind.G, st.ati, st.phi, st.tau, None, st.source)  # e = 0: always
+        out.append(Req(st, table.of(st), table.hold(st) if st.kind == Kind.U else None))
+    return out
+
+
+class Attempt:
+    """One pass of Alg. 2 lines 4-12 for a local task from ``p0``; :meth:`run` gives the local
+    points (Con) or None and the name of the sub-task that failed."""
+
+    def __init__(
+        self,
+        space: PlanningSpace,
+        table: RegionTable,
+        task: LocalTask,
+        subs: Sequence[SubTask],
+        p0: np.ndarray,
+        rng: np.random.Generator,
+        deadline: Deadline,
+        walls: dict[tuple[str, ...], BaseGeometry] | None = None,
+    ) -> None:
+        self.space, self.table, self.task = space, table, task
+        self.rng, self.deadline = rng, deadline
+        self.reqs = requests(subs, table)
+        self.cons: list[Constraint] = []
+        self.path: Path = [(p0.copy(), task.interval[0])]
+        self.walls = {} if walls is None else walls  # constrained free space, by labels
+
+    @property
+    def pos(self) -> np.ndarray:
+        return self.path[-1][0]
+
+    @property
+    def now(self) -> int:
+        return self.path[-1][1]
+
+    def hold(self, until: int) -> bool:
+        if until <= self.now:
+            return True
+        if not points_ok(self.cons, self.pos, self.now, self.pos, until):
+            return False
+        self.path.append((self.pos.copy(), until))
+        return True
+
+    def inside(self, region: PlanRegion) -> bool:
+        return bool(region.contains(self.pos)[0])
+
+    def activate(self, r: Req) -> None:
+        self.cons.append(Constraint(min(self.now, r.st.I[0]), r.st.I[1], r.region))
+        r.done = True
+
+    def start_constraints(self) -> str:
+        """G sub-tasks whose interval has begun, and untils' φ1, constrain from now on; the
+        name of one the robot breaks already, else ""."""
+        for r in self.reqs:
+            if r.done or r.st.I[0] > self.now:
+                continue
+            if r.st.kind == Kind.G:
+                if not self.inside(r.region):
+                    return str(r.st)
+                self.activate(r)
+            elif r.st.kind == Kind.U and r.con is None:
+                assert r.hold is not None
+                if not self.inside(r.hold):
+                    return str(r.st)
+                r.con = len(self.cons)
+                self.cons.append(Constraint(r.st.I[0], r.st.I[1], r.hold))
+        return ""
+
+    def run(self, next_subs: Sequence[SubTask] = ()) -> tuple[np.ndarray | None, str]:
+        while True:
+            why = self.start_constraints()
+            if why:
+                return None, why
+            pending = [r for r in self.reqs if not r.done]
+            if not pending:
+                break
+            if self.deadline.expired():
+                return None, "time limit"
+            r, target = self.select(pending)
+            if not self.visit(r, target) or not self.settle(r, pending):
+                return None, str(r.st)
+        self.lookahead(next_subs)
+        if not self.hold(self.task.interval[1]):
+            return None, "hold until the local task's end"
+        return self.con(), ""
+
+    def laxity(self, r: Req) -> float:
+        _, late = r.window()
+        eta = 0 if self.inside(r.region) else travel_steps(self.space, r.region.distance(self.pos))
+        return late - self.now - eta
+
+    def walled_off(self, r: Req, late: int) -> bool:
+        """Whether constraints standing until ``late`` wall ``r``'s target off from here."""
+        limits = [c.region for c in self.cons if c.hi >= late and c.lo <= self.now + 1]
+        if not limits or self.inside(r.region):
+            return False
+        key = tuple(sorted({c.label for c in limits}))
+        if key not in self.walls:
+            free = self.space.free
+            for c in limits:
+                free = free.intersection(c.shrunk)
+            self.walls[key] = free
+        part = component(self.walls[key], self.pos)
+        return not bool(shapely.intersects(part, r.region.shrunk))
+
+    def select(self, pending: list[Req]) -> tuple[Req, PlanRegion]:
+        """The next target (the request and the piece of its region to aim at)."""
+        if all(r.st.kind != Kind.G for r in pending):
+            cand = [r for r in pending if not self.walled_off(r, r.window()[1])]
+            visits = [
+                Visit(r.window()[0], r.window()[1], r.region.pieces(), r.stay()) for r in cand
+            ]
+            order = tour(self.space, self.pos, self.now, visits) if cand else None
+            if order:
+                return cand[order[0][0]], order[0][1]
+        r = min(pending, key=self.laxity)
+        return r, r.region
+
+    def visit(self, r: Req, target: PlanRegion) -> bool:
+        """Reach ``target`` within ``r``'s window (at once if already inside)."""
+        early, late = r.window()
+        early = max(early, self.now)
+        if late < self.now or r.region.sampler is None:
+            return False
+        reach = self.space.v_cap * self.space.tau * (late - self.now)
+        if target.distance(self.pos) > reach:
+            target = r.region  # the tour's piece is out of reach: any piece will do
+        if r.region.distance(self.pos) > reach:
+            return False  # out of reach at the planner's speed: no tree can help
+        if self.inside(r.region) and (
+            r.st.kind in (Kind.G, Kind.FG) or early == self.now or self.hold(early)
+        ):
+            return True
+        s = self.space
+        seg = gen_tree(
+            s, self.pos, self.now, target, early, late, self.cons, self.rng, self.deadline
+        )
+        if seg is None:
+            return False
+        self.path.extend(seg)
+        return True
+
+    def settle(self, r: Req, pending: list[Req]) -> bool:
+        """What reaching ``r``'s target at ``now`` does: done, a constraint, a stay or a patrol
+        visit."""
+        k, st = self.now, r.st
+        if st.kind == Kind.F:
+            r.done = True
+        elif st.kind == Kind.G:
+            self.activate(r)
+        elif st.kind == Kind.U:  # k* = k: φ1 is free from here on
+            assert r.con is not None
+            c = self.cons[r.con]
+            self.cons[r.con] = Constraint(c.lo, k, c.region)
+            r.done = True
+        elif st.kind == Kind.FG:
+            assert st.I2 is not None
+            t1 = max(st.I[0], k - st.I2[0])
+            if not self.hold(t1 + st.I2[1]):
+                return False
+            r.done = True
+        else:
+            self.patrol(r, pending)
+        return True
+
+    def patrol(self, r: Req, pending: list[Req]) -> None:
+        """A G F visit at ``now``: stay as long as the next windows and the others allow."""
+        st = r.st
+        assert st.I2 is not None
+        k, hi, e = self.now, st.ati[1], st.I2[1] - st.I2[0]
+        r.last_hit = k
+        stay = min(hi - e, k + e + 1)
+        for other in pending:
+            if other is not r:
+                d = other.region.distance(self.pos)
+                stay = min(stay, other.window()[1] - (travel_steps(self.space, d) or self.space.dk))
+        if stay > k and self.hold(stay):
+            r.last_hit = stay
+        if r.last_hit >= hi - e:
+            r.done = True
+
+    def lookahead(self, next_subs: Sequence[SubTask]) -> None:
+        """With every local sub-task met before the local task ends, head for the most urgent
+        target of the next local task instead of waiting (the paper's horizon ξ_ı + λ1)."""
+        k1 = self.task.interval[1]
+        if not next_subs or self.now >= k1:
+            return
+        ahead = [r for r in requests(next_subs, self.table) if r.region.sampler is not None]
+        if not ahead:
+            return
+        r = min(
+            ahead,
+            key=lambda r: r.window()[1] - travel_steps(self.space, r.region.distance(self.pos)),
+        )
+        if self.inside(r.region):
+            return
+        s = self.space
+        seg = gen_tree(
+            s, self.pos, self.now, r.region, self.now, k1, self.cons, self.rng, self.deadline,
+            best_effort=True,
+        )  # fmt: skip
+        if seg:
+            self.path.extend(seg)
+
+    def con(self) -> np.ndarray:
+        """Con: linear interpolation at tau; holds repeat a step, keep the last vertex per step."""
+        k0, k1 = self.task.interval
+        ks = np.array([k for _, k in self.path], dtype=float)
+        ps = np.array([p for p, _ in self.path])
+        grid = np.arange(k0, k1 + 1, dtype=float)
+        keep = np.r_[ks[1:] != ks[:-1], True]
+        ks, ps = ks[keep], ps[keep]
+        return np.c_[np.interp(grid, ks, ps[:, 0]), np.interp(grid, ks, ps[:, 1])]
+
+
+__all__ = ["Attempt", "Req", "requests"]

@@ -1,0 +1,254 @@
+"""Algorithm 2 over all local tasks: retries, backtracking and the adaptive speed cap.
+
+``sample`` first looks for what no tree can change (:mod:`stlctl.planner.reach`), then plans
+the local tasks in order with bounded retries and backtracking (``docs/design.md``, decision
+1).  When the speed cap is what keeps a target out of reach, it plans again with a higher cap,
+up to ``v_max``, before it says infeasible.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from shapely.geometry.base import BaseGeometry
+
+from stlctl.deadline import Deadline
+from stlctl.decompose import Decomposition, LocalTask
+from stlctl.errors import Reason
+from stlctl.pairs import SatisfactionPair
+from stlctl.planner.local import Attempt, Req
+from stlctl.planner.reach import unreachable
+from stlctl.planner.space import PlanningSpace, RegionTable, region_table
+from stlctl.planner.stlsat import drops, pairs_of
+from stlctl.planner.tour import TRAVEL_FACTOR
+from stlctl.stl.fragment import Kind, SubTask
+
+
+@dataclass(frozen=True)
+class LocalResult:
+    """Γ_ı and Υ_ı of Alg. 2: points at steps ``k0..k1`` and their pairs."""
+
+    index: int
+    k0: int
+    k1: int
+    points: np.ndarray  # (k1-k0+1, 2)
+    pairs: tuple[SatisfactionPair, ...]
+    subtasks: tuple[SubTask, ...]
+    attempts: int
+
+
+@dataclass(frozen=True)
+class SampleResult:
+    """Outcome of the sampling stage for all local tasks; ``v_cap`` the speed cap it used."""
+
+    ok: bool
+    local: tuple[LocalResult, ...]
+    reason: Reason = Reason.NONE
+    failed_task: int | None = None  # 1-based
+    failed_subtasks: tuple[str, ...] = ()
+    attempts: tuple[int, ...] = ()
+    backtracks: int = 0
+    message: str = ""
+    v_cap: float = 0.0
+
+
+Walls = dict[tuple[str, ...], BaseGeometry]
+
+
+def plan_local(
+    space: PlanningSpace,
+    table: RegionTable,
+    decomp: Decomposition,
+    task: LocalTask,
+    gamma: np.ndarray,
+    rng: np.random.Generator,
+    deadline: Deadline,
+    next_subs: Sequence[SubTask] = (),
+    walls: Walls | None = None,
+) -> tuple[LocalResult | None, int, str]:
+    """Algorithm 2 for one local task, from the last waypoint of ``gamma`` (steps ``0..k0``):
+    attempts (lines 2-11), then STLSat on the points (lines 13-19)."""
+    k0, k1 = task.interval
+    dropped, pre_pairs = drops(decomp, task, table, gamma)
+    subs = tuple(s for s in task.subtasks if id(s) not in dropped)
+    why = ""
+    walls = {} if walls is None else walls
+    for attempt in range(1, space.attempts + 1):
+        if deadline.expired():
+            return None, attempt - 1, "time limit"
+        run = Attempt(space, table, task, subs, gamma[-1], rng, deadline, walls)
+        q, why = run.run(next_subs)
+        if q is None:
+            continue
+        pairs = list(pre_pairs)
+        for st in subs:
+            ok, found = pairs_of(q, k0, st, table)
+            if not ok:
+                why = str(st)
+                break
+            pairs.extend(found)
+        else:
+            return LocalResult(task.index, k0, k1, q, tuple(pairs), subs, attempt), attempt, ""
+    return None, space.attempts, why
+
+
+def _search(
+    space: PlanningSpace,
+    table: RegionTable,
+    decomp: Decomposition,
+    rng: np.random.Generator,
+    deadline: Deadline,
+) -> tuple[SampleResult, np.ndarray]:
+    """Every local task in order, with backtracking; also the start point of the task that
+    failed (for the speed-cap test)."""
+    done: list[LocalResult] = []
+    tasks = decomp.local_tasks
+    tries = [0] * len(tasks)
+    backtracks, i, walls = 0, 0, {}
+    gamma = space.start_xy[None, :]
+    while i < len(tasks):
+        task = tasks[i]
+        gamma = np.vstack([space.start_xy[None, :]] + [lr.points[1:] for lr in done])
+        nxt = tasks[i + 1].subtasks if i + 1 < len(tasks) else ()
+        res, used, why = plan_local(space, table, decomp, task, gamma, rng, deadline, nxt, walls)
+        tries[i] += used
+        if res is not None:
+            done.append(res)
+            i += 1
+            continue
+        named = {str(s) for s in task.subtasks}
+        failed = (why,) if why in named else tuple(str(s) for s in task.subtasks)
+        where = f"local task {i + 1} {decomp.describe_interval(task.interval)}"
+        if deadline.expired():
+            msg = f"time limit reached while planning {where}"
+            out = SampleResult(False, tuple(done), Reason.TIME_LIMIT, i + 1, failed, tuple(tries))
+            return _with(out, backtracks, msg, space), gamma[-1]
+        if i > 0 and backtracks < space.backtracks:
+            backtracks += 1
+            done.pop()
+            i -= 1
+            continue
+        msg = (
+            f"{where} failed after {tries[i]} attempts and {backtracks} backtracks; "
+            f"failing: {', '.join(failed)}"
+        )
+        out = SampleResult(False, tuple(done), Reason.PLANNER_BUDGET, i + 1, failed, tuple(tries))
+        return _with(out, backtracks, msg, space), gamma[-1]
+    out = SampleResult(True, tuple(done), attempts=tuple(tries))
+    return _with(out, backtracks, "", space), gamma[-1]
+
+
+def _with(r: SampleResult, backtracks: int, message: str, space: PlanningSpace) -> SampleResult:
+    from dataclasses import replace
+
+    return replace(r, backtracks=backtracks, message=message, v_cap=space.v_cap)
+
+
+def needed_speed(
+    space: PlanningSpace, table: RegionTable, subs: Sequence[SubTask], p0: np.ndarray, k0: int
+) -> tuple[float, SubTask | None]:
+    """The highest straight-line speed a target of ``subs`` needs from ``(p0, k0)``."""
+    best: tuple[float, SubTask | None] = (0.0, None)
+    for st in subs:
+        if st.kind not in (Kind.F, Kind.FG, Kind.U, Kind.GF):
+            continue
+        region = table.of(st)
+        late = Req(st, region).window()[1]
+        d, T = region.distance(p0), (late - k0) * space.tau
+        if T > 0 and np.isfinite(d) and d / T > best[0]:
+            best = (d / T, st)
+    return best
+
+
+def _all_subtasks(decomp: Decomposition) -> list[SubTask]:
+    pieces = [p for d in decomp.fsets for p in d.pieces]
+    return [*decomp.subtasks, *pieces, *(s for lt in decomp.local_tasks for s in lt.subtasks)]
+
+
+def _as_deadline(deadline: float | Deadline) -> Deadline:
+    """The pipeline's monotonic time, or a :class:`Deadline`."""
+    if isinstance(deadline, Deadline):
+        return deadline
+    import time
+
+    return Deadline(float(deadline), max(0.0, float(deadline) - time.monotonic()))
+
+
+def _unreachable(space: PlanningSpace, decomp: Decomposition, table: RegionTable) -> SampleResult:
+    """``Reason.UNREACHABLE`` for a target no plan can reach, else an ok result."""
+    bad = unreachable(space, decomp, table)
+    if bad is None:
+        return SampleResult(True, ())
+    st = bad.subtask
+    same = [
+        (lt, s)
+        for lt in decomp.local_tasks
+        for s in lt.subtasks
+        if s.source == st.source and s.kind == st.kind and str(s.phi) == str(st.phi)
+    ]
+    lt, piece = next(
+        ((lt, s) for lt, s in same if lt.index == bad.task),
+        same[-1] if same else (decomp.local_tasks[bad.task], st),
+    )
+    where = f"local task {lt.index + 1} {decomp.describe_interval(lt.interval)}"
+    also = "" if str(piece) == st.source else f" (of {st.source})"
+    msg = f"{where}: {piece}{also} cannot be met: its target {bad.why}"
+    return SampleResult(False, (), Reason.UNREACHABLE, lt.index + 1, (str(piece),), message=msg)
+
+
+def _cap_note(space: PlanningSpace, caps: Sequence[float]) -> str:
+    """What the message says about the speed cap: raised by the planner, slowed by re-plans."""
+    notes = []
+    if space.v_cap < space.nominal_cap * (1 - 1e-9):
+        notes.append(
+            f"re-plans after the optimiser failed had slowed the planner's speed cap to "
+            f"{space.v_cap:.2f} m/s (planner.speed_margin x v_max = {space.nominal_cap:.2f} m/s)"
+        )
+    if len(caps) > 1:
+        notes.append(
+            f"planned again with the speed cap raised from {caps[0]:.2f} to {caps[-1]:.2f} m/s "
+            f"(v_max = {space.v_max:g} m/s)"
+        )
+    return "".join(f"; {n}" for n in notes)
+
+
+def sample(
+    space: PlanningSpace,
+    decomp: Decomposition,
+    rng: np.random.Generator,
+    *,
+    deadline: float | Deadline,
+) -> SampleResult:
+    """Alg. 2 for every local task: unreachable targets first, then the search, again with a
+    higher speed cap while the cap is what keeps a target out of reach (up to ``v_max``)."""
+    from dataclasses import replace
+
+    dl = _as_deadline(deadline)
+    table = region_table(space, _all_subtasks(decomp))
+    quick = _unreachable(space, decomp, table)
+    if not quick.ok:
+        return replace(quick, v_cap=space.v_cap)
+    res, p_fail = _search(space, table, decomp, rng, dl)
+    caps = [space.v_cap]
+    hint = ""
+    for _ in itertools.count():
+        if res.ok or res.reason != Reason.PLANNER_BUDGET or res.failed_task is None:
+            break
+        task = decomp.local_tasks[res.failed_task - 1]
+        v, st = needed_speed(space, table, task.subtasks, p_fail, task.interval[0])
+        if st is not None and v > space.v_max:
+            hint = f" ({st} needs {v:.2f} m/s, more than v_max = {space.v_max:g} m/s)"
+            break
+        if st is None or 2.0 * v <= caps[-1] or caps[-1] >= space.v_max * (1 - 1e-9):
+            break
+        caps.append(min(space.v_max, max(caps[-1] * 1.25, v * 1.05 * TRAVEL_FACTOR)))
+        res, p_fail = _search(space.with_cap(caps[-1]), table, decomp, rng, dl)
+    if res.ok:
+        return res
+    return replace(res, message=res.message + hint + _cap_note(space, caps))
+
+
+__all__ = ["LocalResult", "SampleResult", "needed_speed", "plan_local", "sample"]

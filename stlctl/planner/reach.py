@@ -1,0 +1,109 @@
+"""Reachability in the free space: what no tree can change, seen before any tree grows.
+
+- :func:`component`: the connected part of a free space that holds (or is nearest to) a point.
+- :func:`unreachable`: a sub-task whose target lies in another connected component of the free
+  space (obstacles grown by radius + margin, minus the regions that a ``G`` forbids over the
+  whole window to the target), or further from the start than ``v_max`` times its window.
+  Either makes the mission infeasible at once (``Reason.UNREACHABLE``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+from shapely.geometry import Polygon
+from shapely.geometry.base import BaseGeometry
+
+from stlctl.decompose import Decomposition
+from stlctl.planner.space import PlanningSpace, RegionTable
+from stlctl.regions import PlanRegion
+from stlctl.stl.fragment import Kind, SubTask
+
+
+def component(free: BaseGeometry, p: np.ndarray) -> BaseGeometry:
+    """The polygon of ``free`` containing ``p``, else the one nearest to it (empty if none)."""
+    parts = [g for g in getattr(free, "geoms", [free]) if g.geom_type == "Polygon" and g.area > 0]
+    if not parts:
+        return Polygon()
+    pt = shapely.points(p)
+    return min(parts, key=lambda g: float(shapely.distance(g, pt)))
+
+
+def first_deadline(st: SubTask) -> int:
+    """The last step at which ``st``'s target can first be reached."""
+    lo, hi = st.ati
+    if st.kind in (Kind.F, Kind.U):
+        return hi
+    if st.kind == Kind.G:
+        return lo
+    assert st.I2 is not None
+    if st.kind == Kind.FG:
+        return st.I[1] + st.I2[0]
+    return lo + (st.I2[1] - st.I2[0])  # G F: the first patrol window
+
+
+@dataclass(frozen=True)
+class Unreachable:
+    """A sub-task that cannot be met, the local task holding it (0-based) and why."""
+
+    subtask: SubTask
+    task: int
+    why: str
+
+
+def _forbidding(
+    subs: Sequence[SubTask], st: SubTask, late: int, table: RegionTable
+) -> list[PlanRegion]:
+    """R(phi) of every ``G`` holding over ``[0, late]``, and φ1 of ``st`` if an until."""
+    out = [table.of(g) for g in subs if g.kind == Kind.G and g.I[0] == 0 and g.I[1] >= late]
+    if st.kind == Kind.U and st.I[0] == 0:
+        out.append(table.hold(st))
+    return out
+
+
+def unreachable(
+    space: PlanningSpace, decomp: Decomposition, table: RegionTable
+) -> Unreachable | None:
+    """The first sub-task of ``decomp`` that no plan can meet from the start (see module)."""
+    start = space.start_xy
+    subs = decomp.subtasks
+    cache: dict[tuple[str, ...], BaseGeometry] = {}
+    for st in subs:
+        late = first_deadline(st)
+        limits = _forbidding(subs, st, late, table)
+        key = tuple(sorted({g.label for g in limits}))
+        if key not in cache:
+            free = space.reach_free
+            for g in limits:
+                free = free.intersection(g.exact)
+            cache[key] = component(free, start)
+        comp = cache[key]
+        target = table.of(st).exact.intersection(comp)
+        if target.is_empty or target.area <= 0:
+            why = "lies in another connected part of the free space than the start" + (
+                " (with the regions a G forbids until then)" if limits else ""
+            )
+            return Unreachable(st, _task_of(decomp, late), why)
+        d = float(shapely.distance(target, shapely.points(start)))
+        reach = space.v_max * late * space.tau
+        if d > reach + 1e-9:
+            why = (
+                f"is {d:.2f} m from the start, further than v_max x {late * space.tau:g} s "
+                f"= {reach:.2f} m"
+            )
+            return Unreachable(st, _task_of(decomp, late), why)
+    return None
+
+
+def _task_of(decomp: Decomposition, k: int) -> int:
+    """The local task whose interval holds step ``k`` (the first one for ``k = 0``)."""
+    for lt in decomp.local_tasks:
+        if lt.interval[0] < k <= lt.interval[1]:
+            return lt.index
+    return 0
+
+
+__all__ = ["Unreachable", "component", "first_deadline", "unreachable"]

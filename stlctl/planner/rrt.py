@@ -1,0 +1,202 @@
+"""GenTree (§3.2): a goal-biased space-time RRT, and shortcutting of its paths.
+
+Time is in integer steps of ``tau``: vertices ``q = (p, k)`` sit on the sampling grid, so Con
+(linear interpolation at ``tau``) reproduces every vertex exactly.
+
+- ``Sample``: ``p`` uniform in the target region with probability δ_tar, else uniform in free
+  space; ``k`` uniform in ``(k_start, k_late]``.
+- ``Nearest``: the vertex closest in space among those earlier than the sample.
+- ``Steer``: at most Δh in space and δt in time, and never faster than the planner's speed cap
+  (``docs/design.md``, decision 2); a short edge takes the fewest steps the cap allows rather
+  than the whole δt (the paper's ``min(t_near + δt, t_samp)`` wastes time a tight window
+  lacks); the edge must lie in free space as a segment, and every
+  grid sample on it must satisfy the constraints active at its time (a region to avoid is a
+  space-time obstacle).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from stlctl.deadline import Deadline
+from stlctl.planner.space import PlanningSpace
+from stlctl.regions import PlanRegion
+
+Path = list[tuple[np.ndarray, int]]
+
+
+@dataclass(frozen=True)
+class Constraint:
+    """Positions at steps ``lo..hi`` must lie in ``region`` (an active G, or an until's φ1)."""
+
+    lo: int
+    hi: int
+    region: PlanRegion
+
+
+def points_ok(cons: Sequence[Constraint], p0: np.ndarray, k0: int, p1: np.ndarray, k1: int) -> bool:
+    """Grid samples on the edge ``(p0, k0) -> (p1, k1)`` (times in (k0, k1]) meet ``cons``."""
+    for c in cons:
+        a, b = max(c.lo, k0 + 1), min(c.hi, k1)
+        if a > b:
+            continue
+        s = (np.arange(a, b + 1) - k0) / (k1 - k0)
+        pts = p0 + s[:, None] * (p1 - p0)
+        if not c.region.contains(pts).all():
+            return False
+    return True
+
+
+class _Tree:
+    """Vertices ``P`` (positions), ``Kt`` (steps) and parents, preallocated."""
+
+    def __init__(self, root: np.ndarray, k_root: int, cap: int) -> None:
+        self.P = np.empty((cap, 2))
+        self.Kt = np.empty(cap, dtype=np.int64)
+        self.parent = np.empty(cap, dtype=np.int64)
+        self.P[0], self.Kt[0], self.parent[0] = root, k_root, -1
+        self.n = 1
+        self.cap = cap
+
+    def add(self, p: np.ndarray, k: int, parent: int) -> int:
+        self.P[self.n], self.Kt[self.n], self.parent[self.n] = p, k, parent
+        self.n += 1
+        return self.n - 1
+
+    def nearest(self, ps: np.ndarray, ks: int) -> tuple[int, float]:
+        """Nearest vertex in space among those earlier than ``ks`` (index, squared distance)."""
+        d2 = ((self.P[: self.n] - ps) ** 2).sum(axis=1)
+        d2[self.Kt[: self.n] >= ks] = np.inf
+        i = int(np.argmin(d2))
+        return i, float(d2[i])
+
+    def path_to(self, j: int) -> Path:
+        out: Path = []
+        while j > 0:
+            out.append((self.P[j].copy(), int(self.Kt[j])))
+            j = int(self.parent[j])
+        out.reverse()
+        return out
+
+
+def gen_tree(
+    space: PlanningSpace,
+    p_start: np.ndarray,
+    k_start: int,
+    target: PlanRegion,
+    k_early: int,
+    k_late: int,
+    cons: Sequence[Constraint],
+    rng: np.random.Generator,
+    deadline: Deadline,
+    *,
+    best_effort: bool = False,
+) -> Path | None:
+    """GenTree: grow a goal-biased space-time RRT from ``(p_start, k_start)`` until a vertex is
+    in ``target`` at a step in ``[k_early, k_late]`` (arriving early and holding is allowed).
+
+    Returns the path's vertices after the root, or None when the budget or the deadline runs
+    out.  With ``best_effort`` the budget is a quarter and, when no vertex reaches the target,
+    the path to the vertex closest to it that can hold until ``k_late`` is returned instead.
+    """
+    if k_late <= k_start or target.sampler is None:
+        return None
+    budget = space.tree_budget // 4 if best_effort else space.tree_budget
+    tree = _Tree(p_start, k_start, budget + 1)
+    best_d, best_i = (target.distance(p_start), 0) if best_effort else (np.inf, -1)
+
+    def finish(j: int, hold_to: int) -> Path:
+        out = shortcut(space, (p_start, k_start), tree.path_to(j), cons)
+        if hold_to > tree.Kt[j]:
+            out.append((tree.P[j].copy(), hold_to))
+        return out
+
+    for it in range(budget * 4):
+        if tree.n >= tree.cap:
+            break
+        if it % 64 == 0 and deadline.expired():
+            break
+        new = _extend(space, tree, target, k_start, k_late, cons, rng)
+        if new is None:
+            continue
+        p_new, k_new = tree.P[new], int(tree.Kt[new])
+        if target.contains(p_new)[0]:
+            hold_to = max(k_new, k_early)
+            if hold_to <= k_late and points_ok(cons, p_new, k_new, p_new, hold_to):
+                return finish(new, hold_to)
+        elif best_effort:
+            d = target.distance(p_new)
+            if d < best_d and points_ok(cons, p_new, k_new, p_new, k_late):
+                best_d, best_i = d, new
+    return finish(best_i, k_late) if best_i > 0 else None
+
+
+def _extend(
+    space: PlanningSpace,
+    tree: _Tree,
+    target: PlanRegion,
+    k_start: int,
+    k_late: int,
+    cons: Sequence[Constraint],
+    rng: np.random.Generator,
+) -> int | None:
+    """One Sample / Nearest / Steer step; the new vertex's index, or None."""
+    assert target.sampler is not None
+    if rng.random() < space.goal_bias:
+        ps = target.sampler.sample(rng)[0]
+    else:
+        ps = space.free_sampler.sample(rng)[0]
+    ks = int(rng.integers(k_start + 1, k_late + 1))
+    i, d2 = tree.nearest(ps, ks)
+    if not math.isfinite(d2):
+        return None
+    pn, kn = tree.P[i], int(tree.Kt[i])
+    k_new = kn + min(space.dk, ks - kn)
+    reach = min(space.step, space.v_cap * (k_new - kn) * space.tau)
+    reach = min(reach, space.start_reach(pn, ps - pn, k_new))
+    if reach <= 0.0:
+        return None
+    dist = math.sqrt(d2)
+    p_new = ps if dist <= reach else pn + (ps - pn) * (reach / dist)
+    # arrive as early as the cap allows: a short edge does not spend the whole δt
+    length = min(dist, reach)
+    k_fast = kn + max(1, math.ceil(length / (space.v_cap * space.tau) - 1e-9))
+    if k_fast < k_new and length <= space.start_reach(pn, ps - pn, k_fast):
+        k_new = k_fast
+    if not space.edge_free(pn, p_new) or not points_ok(cons, pn, kn, p_new, k_new):
+        return None
+    return tree.add(p_new, k_new, i)
+
+
+def shortcut(
+    space: PlanningSpace, root: tuple[np.ndarray, int], path: Path, cons: Sequence[Constraint]
+) -> Path:
+    """Greedy shortcutting of a tree path, keeping the vertices' times.
+
+    A direct edge between two vertices of a path is never faster than the path between them
+    (triangle inequality), so only free space and the active constraints need checking.
+    """
+    pts = [root, *path]
+    out: Path = []
+    i = 0
+    while i < len(pts) - 1:
+        j = len(pts) - 1
+        while j > i + 1:
+            (pa, ka), (pb, kb) = pts[i], pts[j]
+            if (
+                space.edge_free(pa, pb)
+                and points_ok(cons, pa, ka, pb, kb)
+                and math.dist(pa, pb) <= space.start_reach(pa, pb - pa, kb)
+            ):
+                break
+            j -= 1
+        out.append(pts[j])
+        i = j
+    return out
+
+
+__all__ = ["Constraint", "Path", "gen_tree", "points_ok", "shortcut"]

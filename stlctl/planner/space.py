@@ -1,0 +1,207 @@
+"""The planning space of §3.2: free space, robot limits and RRT parameters, as plain values.
+
+A :class:`PlanningSpace` is built from the values the planner needs (free-space geometry,
+regions, workspace, robot, planner options, margin, tau), not from a whole mission;
+:func:`planning_space` is the convenience constructor for a :class:`~stlctl.mission.Mission`.
+R(phi) of the sub-tasks is computed once per solve into a :class:`RegionTable`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
+from types import MappingProxyType
+
+import numpy as np
+import shapely
+from shapely.geometry.base import BaseGeometry
+
+from stlctl.geometry import Shape, shrink_polygon
+from stlctl.mission import Mission, PlannerOptions, Robot
+from stlctl.regions import PlanRegion, PointSampler, plan_region, region_of
+from stlctl.stl.ast import Formula, format_formula
+from stlctl.stl.fragment import SubTask
+
+EXTRA_CLEARANCE = 0.02  # m, planner obstacles are grown a little more than the corridor's
+
+
+@dataclass(frozen=True, eq=False)
+class PlanningSpace:
+    """Everything the sampler needs, built once per solve (frozen; ``replace`` for a new cap).
+
+    ``free``: workspace eroded by radius + margin + clearance, minus obstacles grown as much
+    (prepared); ``reach_free`` the same without the planner's extra clearance, the space the
+    optimiser may use (for the quick infeasibility tests).  ``v_cap`` is the speed an edge may
+    use; ``speed_margin * v_max`` is the cap the options ask for.
+    """
+
+    tau: float
+    v_cap: float
+    v_max: float
+    speed_margin: float
+    step: float  # Δh (m)
+    dk: int  # δt in steps
+    lambda1_k: int
+    goal_bias: float
+    tree_budget: int
+    attempts: int
+    backtracks: int
+    free: BaseGeometry
+    reach_free: BaseGeometry
+    free_sampler: PointSampler
+    margin: float
+    workspace: BaseGeometry
+    regions: Mapping[str, Shape]
+    start: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    radius: float = 0.0
+    omega_max: float = 1.0
+    reverse: bool = True  # the robot may drive backwards (v_min < 0)
+
+    @property
+    def nominal_cap(self) -> float:
+        """``speed_margin * v_max``: the cap before re-plans slowed it or the planner raised it."""
+        return self.speed_margin * self.v_max
+
+    @property
+    def start_xy(self) -> np.ndarray:
+        return np.array(self.start[:2], dtype=float)
+
+    def start_reach(self, p_from: np.ndarray, direction: np.ndarray, k_to: int) -> float:
+        """Longest edge from the start position towards ``direction`` that still leaves time to
+        turn from the start heading (|Δθ| / ω_max, half-turns saved by reversing); ``inf`` for
+        edges that do not leave the start position."""
+        if p_from[0] != self.start[0] or p_from[1] != self.start[1]:
+            return math.inf
+        norm = math.hypot(direction[0], direction[1])
+        if norm == 0.0:
+            return math.inf
+        ang = abs(math.atan2(direction[1], direction[0]) - self.start[2]) % (2 * math.pi)
+        ang = min(ang, 2 * math.pi - ang)
+        if self.reverse:
+            ang = min(ang, math.pi - ang)
+        return self.v_cap * (k_to * self.tau - ang / self.omega_max)
+
+    def edge_free(self, p0: np.ndarray, p1: np.ndarray) -> bool:
+        if p0[0] == p1[0] and p0[1] == p1[1]:
+            return bool(shapely.intersects_xy(self.free, p0[0], p0[1]))
+        return bool(shapely.covers(self.free, shapely.linestrings([p0, p1])))
+
+    def plan_region(self, phi: Formula) -> PlanRegion:
+        """R(phi) for the planner (exact, shrunk by the margin, sampled inside ``free``)."""
+        exact = region_of(phi, dict(self.regions), self.workspace)
+        return plan_region(format_formula(phi), exact, self.margin, self.free)
+
+    def with_cap(self, v_cap: float) -> PlanningSpace:
+        from dataclasses import replace
+
+        return replace(self, v_cap=v_cap)
+
+
+@dataclass(frozen=True, eq=False)
+class RegionTable:
+    """R(phi) of every state formula of a decomposition, keyed by the formula's text."""
+
+    by_text: Mapping[str, PlanRegion]
+
+    def __call__(self, phi: Formula) -> PlanRegion:
+        return self.by_text[format_formula(phi)]
+
+    def of(self, st: SubTask) -> PlanRegion:
+        return self(st.phi)
+
+    def hold(self, st: SubTask) -> PlanRegion:
+        """R(φ1) of an until sub-task."""
+        assert st.phi1 is not None
+        return self(st.phi1)
+
+
+def region_table(space: PlanningSpace, subtasks: Iterable[SubTask]) -> RegionTable:
+    """R(phi) (and R(φ1) of untils) of ``subtasks``, each computed once."""
+    table: dict[str, PlanRegion] = {}
+    for st in subtasks:
+        for phi in (st.phi, st.phi1):
+            if phi is not None and format_formula(phi) not in table:
+                table[format_formula(phi)] = space.plan_region(phi)
+    return RegionTable(MappingProxyType(table))
+
+
+def free_space(
+    workspace: BaseGeometry, obstacles: Iterable[Shape], clearance: float
+) -> BaseGeometry:
+    """The workspace eroded by ``clearance`` minus the obstacles grown by it (prepared), so a
+    disc of that radius around any free point touches neither walls nor obstacles."""
+    grown = shapely.union_all([o.outer(clearance) for o in obstacles])
+    free = shrink_polygon(workspace, clearance)
+    if not grown.is_empty:
+        free = free.difference(grown)
+    shapely.prepare(free)
+    return free
+
+
+def make_space(
+    *,
+    workspace: BaseGeometry,
+    obstacles: Iterable[Shape],
+    regions: Mapping[str, Shape],
+    robot: Robot,
+    options: PlannerOptions,
+    margin: float,
+    tau: float,
+) -> PlanningSpace:
+    """Free space and RRT parameters (defaults from the workspace's scale and the robot)."""
+    obstacles = tuple(obstacles)
+    v_cap = options.speed_margin * robot.v_max
+    xmin, ymin, xmax, ymax = workspace.bounds
+    diag = math.hypot(xmax - xmin, ymax - ymin)
+    step = options.step if options.step is not None else float(np.clip(diag / 25.0, 0.2, 1.0))
+    dt = options.dt if options.dt is not None else step / v_cap
+    base = robot.radius + margin
+    free = free_space(workspace, obstacles, base + EXTRA_CLEARANCE)
+    return PlanningSpace(
+        tau=tau,
+        v_cap=v_cap,
+        v_max=robot.v_max,
+        speed_margin=options.speed_margin,
+        step=step,
+        dk=max(1, round(dt / tau)),
+        lambda1_k=max(0, round(options.lambda1 / tau)),
+        goal_bias=options.goal_bias,
+        tree_budget=options.tree_budget,
+        attempts=options.attempts,
+        backtracks=options.backtracks,
+        free=free,
+        reach_free=free_space(workspace, obstacles, base),
+        free_sampler=PointSampler.of(free),
+        margin=margin,
+        workspace=workspace,
+        regions=MappingProxyType(dict(regions)),
+        start=tuple(float(x) for x in robot.start),  # type: ignore[arg-type]
+        radius=robot.radius,
+        omega_max=max(abs(robot.omega[0]), abs(robot.omega[1])),
+        reverse=robot.v[0] < 0,
+    )
+
+
+def planning_space(mission: Mission) -> PlanningSpace:
+    """:func:`make_space` from a mission's values."""
+    return make_space(
+        workspace=mission.workspace.geom,
+        obstacles=mission.obstacles,
+        regions=mission.regions,
+        robot=mission.robot,
+        options=mission.planner,
+        margin=mission.optimizer.margin,
+        tau=mission.tau,
+    )
+
+
+__all__ = [
+    "EXTRA_CLEARANCE",
+    "PlanningSpace",
+    "RegionTable",
+    "free_space",
+    "make_space",
+    "planning_space",
+    "region_table",
+]
