@@ -1,4 +1,4 @@
-"""Sampling stage (§3.2): STLSat against the monitor, feasible edges, Alg. 2, budgets."""
+"""The local planner (§3.2): STLSat against the monitor, feasible edges, Alg. 2, budgets."""
 
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ from stlctl.errors import Reason
 from stlctl.geometry import Shape
 from stlctl.mission import load_mission_file
 from stlctl.regions import plan_region, region_of
-from stlctl.sample import planning_space, sample, stlsat
+from stlctl.planner import planning_space, sample, stlsat
 from stlctl.stitch import stitch
 from stlctl.stl.fragment import Kind, SubTask
 from stlctl.stl.parser import parse
@@ -29,7 +29,7 @@ WS = Shape.make_box(-5, -5, 5, 5).geom
 
 @st.composite
 def local_subtask(draw):
-    kind = draw(st.sampled_from(list(Kind)))
+    kind = draw(st.sampled_from([k for k in Kind if k != Kind.U]))
     a = draw(st.integers(0, 6))
     b = draw(st.integers(a, 10))
     if kind in (Kind.F, Kind.G):
@@ -73,6 +73,38 @@ def test_stlsat_agrees_with_the_monitor(sub, inside, data):
         assert all(region.contains(pts[k])[0] for k in ks)
 
 
+@settings(max_examples=300, deadline=None)
+@given(
+    st.integers(0, 6),
+    st.integers(0, 8),
+    st.lists(st.sampled_from("-rsb"), min_size=16, max_size=16),
+)
+def test_until_stlsat_agrees_with_the_monitor(a, extra, labels):
+    """``s U[a,b] r``: STLSat true <=> robustness >= 0; the pairs are s at every step up to
+    the chosen k*, where r holds as well (§2.1: φ1 on [0, k*], k* included)."""
+    b = a + extra
+    if b >= len(labels):
+        return
+    where = {"-": [5.0, 0.5], "r": [0.25, 0.5], "s": [1.25, 0.5], "b": [0.75, 0.5]}
+    pts = np.array([where[c] for c in labels])
+    shapes = {"r": Shape.make_box(0.0, 0.0, 1.0, 1.0), "s": Shape.make_box(0.5, 0.0, 1.5, 1.0)}
+    phi2, phi1 = parse("r", regions=["r"]), parse("s", regions=["s"])
+    task = SubTask(Kind.U, (0, b), phi2, TAU, (a, b), "", phi1)
+    r_reg = plan_region("r", region_of(phi2, shapes, WS), 0.0)
+    s_reg = plan_region("s", region_of(phi1, shapes, WS), 0.0)
+    sat, ks = stlsat(pts, 0, task, r_reg, s_reg)
+    rho = robustness(
+        parse(f"s U[{a},{b}] r", regions=["r", "s"]),
+        atom_signals_from_regions(shapes, pts),
+        len(pts),
+        TAU,
+    )
+    assert sat == (rho >= 0), (a, b, labels, ks)
+    if sat:
+        assert ks == list(range(ks[-1] + 1)) and a <= ks[-1] <= b
+        assert all(s_reg.contains(pts[k])[0] for k in ks) and r_reg.contains(pts[ks[-1]])[0]
+
+
 def test_patrol_pairs_are_a_thin_subset():
     task = SubTask(Kind.GF, (0, 10), parse("r", regions=["r"]), TAU, (0, 4), "")
     pts = np.tile([0.5, 0.5], (15, 1))
@@ -114,15 +146,17 @@ def test_same_seed_same_waypoints(scenario1):
         assert np.array_equal(a.points, b.points)
 
 
-def test_out_of_reach_is_a_budget_status_naming_the_task():
+def test_out_of_reach_is_unreachable_at_once_naming_the_task():
     from stlctl.stl.fragment import subtasks
 
     m = load_mission_file(DATA / "infeasible-out-of-reach.yaml")
     d = decompose(subtasks(m.formula, m.tau))
     res = sample(planning_space(m), d, np.random.default_rng(0), deadline=time.monotonic() + 5)
-    assert not res.ok and res.reason == Reason.PLANNER_BUDGET
+    assert not res.ok and res.reason == Reason.UNREACHABLE
     assert res.failed_task == 1 and res.failed_subtasks == ("F[0,2] goal",)
-    assert "local task 1" in res.message
+    assert res.attempts == ()  # no tree was grown
+    assert "local task 1" in res.message and "F[0,2] goal" in res.message
+    assert "further than v_max x 2 s" in res.message
 
 
 def test_time_limit_is_a_status(scenario1):
@@ -144,7 +178,8 @@ def test_regression_missions_plan_and_solve(path):
         assert r.check.robustness >= m.optimizer.margin - 1e-6
 
 
-def test_a_target_only_the_speed_cap_keeps_out_of_reach_says_so() -> None:
+def test_a_target_only_the_speed_cap_keeps_out_of_reach_is_planned_faster() -> None:
+    """The cap 0.6 x 3 = 1.8 m/s is too slow for ~36.5 m in 20 s; the planner raises it."""
     from stlctl.pipeline import solve
 
     mission = {
@@ -152,13 +187,9 @@ def test_a_target_only_the_speed_cap_keeps_out_of_reach_says_so() -> None:
         "tau": 0.1,
         "robot": {"start": [1.0, 1.5, 0.0], "v": [-3, 3], "omega": [-1, 1]},
         "regions": {"goal": {"box": [37.5, 0.8, 39.5, 2.2]}},
-        "spec": "F[0,20] goal",  # ~36.5 m in 20 s: 1.83 m/s, the cap is 0.6 x 3 = 1.8 m/s
+        "spec": "F[0,20] goal",
     }
     res = solve(mission, seed=0)
-    assert res.status.value == "infeasible" and res.reason.value == "planner_budget"
-    assert "raise planner.speed_margin (now 0.6)" in res.message
-    assert "1.80 m/s" in res.message
-    faster = solve({**mission, "planner": {"speed_margin": 0.9}}, seed=0)
-    assert faster.solved
-    far = solve({**mission, "spec": "F[0,10] goal"}, seed=0)  # beyond v_max too: no hint
-    assert far.reason.value == "planner_budget" and "speed_margin" not in far.message
+    assert res.solved, res.message
+    far = solve({**mission, "spec": "F[0,10] goal"}, seed=0)  # beyond v_max: at once
+    assert far.reason.value == "unreachable" and "speed_margin" not in far.message
