@@ -23,15 +23,15 @@ def test_four_forms_and_ati():
     assert str(s[1]) == "G[5,20] !p2"
 
 
-def test_until_is_g_from_zero_and_f():
+def test_until_is_its_own_kind():
     s = subs("!p4 U[0,30] p3 & !p5 U[20,40] p2")
-    assert [(x.kind, x.I) for x in s] == [
-        (Kind.G, (0, 300)),
-        (Kind.F, (0, 300)),
-        (Kind.G, (0, 400)),  # G starts at 0: §2.1 needs phi1 on all of [0, t1]
-        (Kind.F, (200, 400)),
+    assert [(x.kind, x.I, x.I2, x.ati) for x in s] == [
+        (Kind.U, (0, 300), (0, 300), (0, 300)),
+        (Kind.U, (0, 400), (200, 400), (0, 400)),  # ATI from 0: phi1 on all of [0, k*]
     ]
-    assert all(x.source == "!p4 U[0,30] p3" for x in s[:2])
+    assert [str(x) for x in s] == ["!p4 U[0,30] p3", "!p5 U[20,40] p2"]
+    assert str(s[0].phi1) == "!p4" and str(s[0].phi) == "p3"
+    assert s[0].source == "!p4 U[0,30] p3"
 
 
 def test_negation_pushed_through_temporal_operators():
