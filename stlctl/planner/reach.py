@@ -71,23 +71,29 @@ def unreachable(
     start = space.start_xy
     subs = decomp.subtasks
     cache: dict[tuple[str, ...], BaseGeometry] = {}
-    for st in subs:
-        late = first_deadline(st)
-        limits = _forbidding(subs, st, late, table)
+
+    def part(limits: list[PlanRegion]) -> BaseGeometry:
         key = tuple(sorted({g.label for g in limits}))
         if key not in cache:
             free = space.reach_free
             for g in limits:
                 free = free.intersection(g.exact)
             cache[key] = component(free, start)
-        comp = cache[key]
-        target = table.of(st).exact.intersection(comp)
-        if target.is_empty or target.area <= 0:
-            why = "lies in another connected part of the free space than the start" + (
-                " (with the regions a G forbids until then)" if limits else ""
-            )
-            return Unreachable(st, _task_of(decomp, late), why)
-        d = float(shapely.distance(target, shapely.points(start)))
+        return cache[key]
+
+    for st in subs:
+        late = first_deadline(st)
+        limits = _forbidding(subs, st, late, table)
+        target = table.of(st).exact
+        for lim in ([], limits) if limits else ([],):
+            inside = target.intersection(part(lim))
+            if inside.is_empty or inside.area <= 0:
+                why = "lies in another connected part of the free space than the start"
+                if lim:
+                    names = ", ".join(sorted({g.label for g in lim}))
+                    why = f"is walled off from the start by G {names} (required until then)"
+                return Unreachable(st, _task_of(decomp, late), why)
+        d = float(shapely.distance(inside, shapely.points(start)))
         reach = space.v_max * late * space.tau
         if d > reach + 1e-9:
             why = (
