@@ -111,8 +111,13 @@ def gen_tree(
 
     def finish(j: int, hold_to: int) -> Path:
         out = shortcut(space, (p_start, k_start), tree.path_to(j), cons)
-        if hold_to > tree.Kt[j]:
-            out.append((tree.P[j].copy(), hold_to))
+        fast = retime(space, (p_start, k_start), out, cons)
+        p_end, arrive = fast[-1]
+        new_hold = k_late if best_effort else max(arrive, k_early)
+        if arrive < out[-1][1] and points_ok(cons, p_end, arrive, p_end, new_hold):
+            out, hold_to = fast, new_hold
+        if hold_to > out[-1][1]:
+            out.append((out[-1][0].copy(), hold_to))
         return out
 
     for it in range(budget * 4):
@@ -199,4 +204,24 @@ def shortcut(
     return out
 
 
-__all__ = ["Constraint", "Path", "gen_tree", "points_ok", "shortcut"]
+def retime(
+    space: PlanningSpace, root: tuple[np.ndarray, int], path: Path, cons: Sequence[Constraint]
+) -> Path:
+    """The same vertices, each reached as early as the speed cap allows (never later than
+    before) where the constraints still hold: a tree path spends δt on many edges, and
+    shortcutting keeps those times."""
+    out: Path = []
+    pa, ka = root
+    for pb, kb in path:
+        d = math.dist(pa, pb)
+        k = ka + max(1, math.ceil(d / (space.v_cap * space.tau) - 1e-9))
+        if k >= kb or d > space.start_reach(pa, pb - pa, k) or not points_ok(cons, pa, ka, pb, k):
+            k = kb
+            if not points_ok(cons, pa, ka, pb, kb):
+                return path  # the original times are the only ones known to hold
+        out.append((pb, k))
+        pa, ka = pb, k
+    return out
+
+
+__all__ = ["Constraint", "Path", "gen_tree", "points_ok", "retime", "shortcut"]

@@ -2,8 +2,9 @@
 
 Among targets whose windows allow any order, a short tour: nearest neighbour, then 2-opt, over
 straight-line travel (a lower bound on the time in free space).  A union target is visited at
-the piece that fits the tour best.  An order is kept only when the travel-time estimates meet
-every window; else the earliest deadline first, else the least laxity (the caller's fallback).
+the piece that fits the tour best.  The tour competes with earliest-deadline-first and
+least-laxity-first orders on the estimated lateness (travel-time estimates against windows),
+then on length.
 """
 
 from __future__ import annotations
@@ -54,52 +55,61 @@ def _nearest(piece: PlanRegion, p: np.ndarray) -> tuple[float, np.ndarray]:
 
 def _walk(
     space: PlanningSpace, p: np.ndarray, now: int, visits: Sequence[Visit], order: Sequence[int]
-) -> tuple[float, bool, list[PlanRegion]]:
-    """Length, window feasibility and chosen pieces of visiting ``order`` from ``(p, now)``.
+) -> tuple[float, int, list[PlanRegion]]:
+    """Length, largest estimated lateness (steps past a deadline, 0 if none) and chosen pieces
+    of visiting ``order`` from ``(p, now)``.
 
     Each union is entered at the piece minimising the way in plus the way on to the next
     visit's nearest piece."""
-    length, t, ok, chosen = 0.0, now, True, []
+    length, t, late, chosen = 0.0, now, 0, []
     for j, v in enumerate(order):
         nxt = visits[order[j + 1]] if j + 1 < len(order) else None
-        best = (math.inf, p, visits[v].pieces[0])
+        best = (math.inf, visits[v].pieces[0])
         for piece in visits[v].pieces:
             d, q = _nearest(piece, p)
             on = 0.0 if nxt is None else min(_nearest(x, q)[0] for x in nxt.pieces)
             if d + on < best[0]:
-                best = (d + on, q, piece)
-        d, q = _nearest(best[2], p)
+                best = (d + on, piece)
+        d, q = _nearest(best[1], p)
         length += d
         t = max(t + travel_steps(space, d), visits[v].early)
-        ok = ok and t <= visits[v].late
+        late = max(late, t - visits[v].late)
         t += visits[v].stay
         p = q
-        chosen.append(best[2])
-    return length, ok, chosen
+        chosen.append(best[1])
+    return length, late, chosen
 
 
 def _two_opt(
     space: PlanningSpace, p: np.ndarray, now: int, visits: Sequence[Visit], order: list[int]
 ) -> list[int]:
+    """2-opt (reverse a stretch) and or-opt (move one visit) until neither shortens the walk;
+    moving a union visit lets it change to the piece that fits."""
     best = _walk(space, p, now, visits, order)[0]
     improved = True
     while improved:
         improved = False
-        for i in range(len(order) - 1):
-            for j in range(i + 1, len(order)):
-                cand = order[:i] + order[i : j + 1][::-1] + order[j + 1 :]
-                c = _walk(space, p, now, visits, cand)[0]
-                if c < best - 1e-9:
-                    order, best, improved = cand, c, True
+        n = len(order)
+        moves = [order[:i] + order[i : j + 1][::-1] + order[j + 1 :] for i in range(n - 1)
+                 for j in range(i + 1, n)]  # fmt: skip
+        for i in range(n):
+            rest = order[:i] + order[i + 1 :]
+            moves.extend([*rest[:j], order[i], *rest[j:]] for j in range(n) if j != i)
+        for cand in moves:
+            c = _walk(space, p, now, visits, cand)[0]
+            if c < best - 1e-9:
+                order, best, improved = cand, c, True
+                break
     return order
 
 
 def tour(
     space: PlanningSpace, p: np.ndarray, now: int, visits: Sequence[Visit]
-) -> list[tuple[int, PlanRegion]] | None:
-    """A short order of ``visits`` from ``(p, now)`` that meets every window by the estimates,
-    as (visit index, piece) pairs; None when neither the tour nor earliest-deadline-first
-    meets them."""
+) -> list[tuple[int, PlanRegion]]:
+    """A short order of ``visits`` from ``(p, now)`` as (visit index, piece) pairs.
+
+    Candidates: the 2-opt tour, earliest deadline first and least laxity first; the one with
+    the smallest estimated lateness wins, the shortest among those that meet every window."""
     if not visits:
         return []
     left, order, q = set(range(len(visits))), [], p
@@ -112,11 +122,19 @@ def tour(
         order = _two_opt(space, p, now, visits, order)
     pos = {v: i for i, v in enumerate(order)}
     edf = sorted(order, key=lambda i: (visits[i].late, pos[i]))
-    for cand in (order, edf):
-        _, ok, pieces = _walk(space, p, now, visits, cand)
-        if ok:
-            return list(zip(cand, pieces, strict=True))
-    return None
+
+    def laxity(i: int) -> float:
+        d = min(_nearest(x, p)[0] for x in visits[i].pieces)
+        return visits[i].late - travel_steps(space, d)
+
+    llf = sorted(order, key=lambda i: (laxity(i), pos[i]))
+    best: tuple[tuple[int, float], list[int], list[PlanRegion]] | None = None
+    for cand in (order, edf, llf):
+        length, late, pieces = _walk(space, p, now, visits, cand)
+        if best is None or (late, length) < best[0]:
+            best = ((late, length), cand, pieces)
+    assert best is not None
+    return list(zip(best[1], best[2], strict=True))
 
 
 __all__ = ["TRAVEL_FACTOR", "Visit", "tour", "travel_steps"]
