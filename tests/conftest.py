@@ -7,7 +7,9 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-MISSIONS = sorted((ROOT / "missions").glob("*.yaml"))
+ALL_MISSIONS = sorted((ROOT / "missions").glob("*.yaml"))
+INFEASIBLE = [p for p in ALL_MISSIONS if p.stem.startswith("infeasible-")]  # answered at once
+MISSIONS = [p for p in ALL_MISSIONS if p not in INFEASIBLE]  # each one solves
 DATA = ROOT / "tests" / "data"
 
 

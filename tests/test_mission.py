@@ -172,7 +172,9 @@ def test_every_mission_loads_cleanly_and_round_trips(path: Path) -> None:
     assert mission_to_dict(load_mission(json.loads(json.dumps(d)))) == d
 
 
-@pytest.mark.parametrize("path", MISSIONS, ids=lambda p: p.stem)
+@pytest.mark.parametrize(
+    "path", [p for p in MISSIONS if not p.stem.startswith("infeasible-")], ids=lambda p: p.stem
+)
 def test_every_mission_is_feasible_by_design(path: Path) -> None:
     """Start free, shapes inside, regions wide enough, corridors >= 0.6 m (DESIGN §6)."""
     m = load_mission_file(path)

@@ -19,11 +19,11 @@ from stlctl.deadline import Deadline
 from stlctl.decompose import Decomposition, LocalTask
 from stlctl.errors import Reason
 from stlctl.pairs import SatisfactionPair
+from stlctl.planner.geodesic import Fields
 from stlctl.planner.local import Attempt, Req
 from stlctl.planner.reach import unreachable
 from stlctl.planner.space import PlanningSpace, RegionTable, region_table
 from stlctl.planner.stlsat import drops, pairs_of
-from stlctl.planner.tour import TRAVEL_FACTOR
 from stlctl.stl.fragment import Kind, SubTask
 
 
@@ -56,6 +56,8 @@ class SampleResult:
 
 
 Walls = dict[tuple[str, ...], BaseGeometry]
+SLACK = 1.15  # a tree's path is longer than the shortest way: a target needing more than
+# v_cap / SLACK is out of reach at the cap
 
 
 def plan_local(
@@ -68,12 +70,18 @@ def plan_local(
     deadline: Deadline,
     next_subs: Sequence[SubTask] = (),
     walls: Walls | None = None,
+    fields: Fields | None = None,
 ) -> tuple[LocalResult | None, int, str]:
     """Algorithm 2 for one local task, from the last waypoint of ``gamma`` (steps ``0..k0``):
-    attempts (lines 2-11), then STLSat on the points (lines 13-19)."""
+    attempts (lines 2-11), then STLSat on the points (lines 13-19).  No attempt is made when
+    the way to a target through the free space is too long for the speed cap (``fields``)."""
     k0, k1 = task.interval
     dropped, pre_pairs = drops(decomp, task, table, gamma)
     subs = tuple(s for s in task.subtasks if id(s) not in dropped)
+    if fields is not None:
+        v, st = needed_speed(space, table, subs, gamma[-1], k0, fields)
+        if st is not None and v * SLACK > space.v_cap:
+            return None, 0, str(st)
     why = ""
     walls = {} if walls is None else walls
     for attempt in range(1, space.attempts + 1):
@@ -108,12 +116,15 @@ def _search(
     tasks = decomp.local_tasks
     tries = [0] * len(tasks)
     backtracks, i, walls = 0, 0, {}
+    fields = Fields(space.free)
     gamma = space.start_xy[None, :]
     while i < len(tasks):
         task = tasks[i]
         gamma = np.vstack([space.start_xy[None, :]] + [lr.points[1:] for lr in done])
         nxt = tasks[i + 1].subtasks if i + 1 < len(tasks) else ()
-        res, used, why = plan_local(space, table, decomp, task, gamma, rng, deadline, nxt, walls)
+        res, used, why = plan_local(
+            space, table, decomp, task, gamma, rng, deadline, nxt, walls, fields
+        )
         tries[i] += used
         if res is not None:
             done.append(res)
@@ -126,7 +137,7 @@ def _search(
             msg = f"time limit reached while planning {where}"
             out = SampleResult(False, tuple(done), Reason.TIME_LIMIT, i + 1, failed, tuple(tries))
             return _with(out, backtracks, msg, space), gamma[-1]
-        if i > 0 and backtracks < space.backtracks:
+        if i > 0 and backtracks < space.backtracks and used > 0:
             backtracks += 1
             done.pop()
             i -= 1
@@ -148,9 +159,15 @@ def _with(r: SampleResult, backtracks: int, message: str, space: PlanningSpace) 
 
 
 def needed_speed(
-    space: PlanningSpace, table: RegionTable, subs: Sequence[SubTask], p0: np.ndarray, k0: int
+    space: PlanningSpace,
+    table: RegionTable,
+    subs: Sequence[SubTask],
+    p0: np.ndarray,
+    k0: int,
+    fields: Fields | None = None,
 ) -> tuple[float, SubTask | None]:
-    """The highest straight-line speed a target of ``subs`` needs from ``(p0, k0)``."""
+    """The highest speed a target of ``subs`` needs from ``(p0, k0)``: straight-line, or, where
+    that is above half the cap, the estimated length of the way through the free space."""
     best: tuple[float, SubTask | None] = (0.0, None)
     for st in subs:
         if st.kind not in (Kind.F, Kind.FG, Kind.U, Kind.GF):
@@ -158,7 +175,13 @@ def needed_speed(
         region = table.of(st)
         late = Req(st, region).window()[1]
         d, T = region.distance(p0), (late - k0) * space.tau
-        if T > 0 and np.isfinite(d) and d / T > best[0]:
+        if T <= 0 or not np.isfinite(d):
+            continue
+        if fields is not None and d > 0.5 * space.v_cap * T:
+            field = fields.source(p0)
+            if field is not None:
+                d = max(d, field.to(region.shrunk, lower=False))
+        if d / T > best[0]:
             best = (d / T, st)
     return best
 
@@ -234,17 +257,18 @@ def sample(
     res, p_fail = _search(space, table, decomp, rng, dl)
     caps = [space.v_cap]
     hint = ""
+    fields = Fields(space.free)
     for _ in itertools.count():
         if res.ok or res.reason != Reason.PLANNER_BUDGET or res.failed_task is None:
             break
         task = decomp.local_tasks[res.failed_task - 1]
-        v, st = needed_speed(space, table, task.subtasks, p_fail, task.interval[0])
+        v, st = needed_speed(space, table, task.subtasks, p_fail, task.interval[0], fields)
         if st is not None and v > space.v_max:
-            hint = f" ({st} needs {v:.2f} m/s, more than v_max = {space.v_max:g} m/s)"
+            hint = f" ({st} needs about {v:.2f} m/s, more than v_max = {space.v_max:g} m/s)"
             break
         if st is None or 2.0 * v <= caps[-1] or caps[-1] >= space.v_max * (1 - 1e-9):
             break
-        caps.append(min(space.v_max, max(caps[-1] * 1.25, v * 1.05 * TRAVEL_FACTOR)))
+        caps.append(min(space.v_max, max(caps[-1] * 1.25, v * SLACK * 1.1)))
         res, p_fail = _search(space.with_cap(caps[-1]), table, decomp, rng, dl)
     if res.ok:
         return res

@@ -1,0 +1,104 @@
+"""Lower bounds on the length of a path in the free space (for what no tree can change).
+
+A grid over the free space's bounds marks every cell whose centre is within ``h / sqrt 2`` of
+the free space ("possibly free": a superset of the cells any free path crosses); octile
+distances from the source cell are relaxed over the 8 neighbours until nothing changes.  The
+octile length of a cell chain is at most ``1.0824`` times the length of the path it follows,
+up to a cell or two at the ends, so ``octile / 1.0824 - 3 h`` is a lower bound on any free path
+— never more than the true shortest path, which is what an infeasibility claim needs.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+from shapely.geometry.base import BaseGeometry
+
+OCTILE = 1.0824  # max octile / Euclidean ratio (at 22.5 degrees)
+CELLS = 120  # cells along the longer side of the bounds
+MIN_CELL = 0.03  # m
+
+
+@dataclass(frozen=True, eq=False)
+class DistanceField:
+    """Lower bounds ``dist`` (m) from a source to the cell centres ``x0 + j h, y0 + i h``."""
+
+    x0: float
+    y0: float
+    h: float
+    dist: np.ndarray
+
+    def to(self, region: BaseGeometry, *, lower: bool = True) -> float:
+        """A lower bound on the free-path length from the source to ``region`` (inf: none);
+        with ``lower=False`` the octile length itself, an estimate of the shortest path."""
+        if region.is_empty:
+            return math.inf
+        ny, nx = self.dist.shape
+        X, Y = np.meshgrid(self.x0 + self.h * np.arange(nx), self.y0 + self.h * np.arange(ny))
+        near = shapely.dwithin(region, shapely.points(X.ravel(), Y.ravel()), self.h * 0.7072)
+        d = self.dist.ravel()[near]
+        if len(d) == 0 or not np.isfinite(d).any():
+            return math.inf
+        if not lower:
+            return float(d.min())
+        return max(0.0, float(d.min()) / OCTILE - 3.0 * self.h)
+
+
+def _shift(a: np.ndarray, di: int, dj: int) -> np.ndarray:
+    """``out[i, j] = a[i - di, j - dj]`` (inf outside)."""
+    out = np.full_like(a, np.inf)
+    ny, nx = a.shape
+    out[max(di, 0) : ny + min(di, 0), max(dj, 0) : nx + min(dj, 0)] = a[
+        max(-di, 0) : ny + min(-di, 0), max(-dj, 0) : nx + min(-dj, 0)
+    ]
+    return out
+
+
+def distance_field(free: BaseGeometry, source: np.ndarray) -> DistanceField | None:
+    """Octile distances over the possibly-free cells from ``source`` (None: empty space)."""
+    if free.is_empty:
+        return None
+    x0, y0, x1, y1 = free.bounds
+    h = max(MIN_CELL, max(x1 - x0, y1 - y0) / CELLS)
+    nx, ny = math.ceil((x1 - x0) / h) + 1, math.ceil((y1 - y0) / h) + 1
+    X, Y = np.meshgrid(x0 + h * np.arange(nx), y0 + h * np.arange(ny))
+    ok = shapely.dwithin(free, shapely.points(X.ravel(), Y.ravel()), h * 0.7072).reshape(X.shape)
+    dist = np.full(X.shape, np.inf)
+    i = int(np.clip(round((source[1] - y0) / h), 0, ny - 1))
+    j = int(np.clip(round((source[0] - x0) / h), 0, nx - 1))
+    dist[i, j] = 0.0
+    ok[i, j] = True
+    steps = [(di, dj, h * math.hypot(di, dj)) for di in (-1, 0, 1) for dj in (-1, 0, 1)]
+    steps = [s for s in steps if s[2] > 0]
+    while True:
+        new = dist
+        for di, dj, c in steps:
+            new = np.minimum(new, _shift(dist, di, dj) + c)
+        new = np.where(ok, new, np.inf)
+        if np.array_equal(new, dist):
+            break
+        dist = new
+    return DistanceField(x0, y0, h, dist)
+
+
+__all__ = ["DistanceField", "distance_field"]
+
+
+class Fields:
+    """Distance fields over one free space, computed once per source point."""
+
+    def __init__(self, free: BaseGeometry) -> None:
+        self.free = free
+        self._by: dict[tuple[float, float], DistanceField | None] = {}
+
+    def source(self, p: np.ndarray) -> DistanceField | None:
+        key = (round(float(p[0]), 6), round(float(p[1]), 6))
+        if key not in self._by:
+            self._by[key] = distance_field(self.free, p)
+        return self._by[key]
+
+
+__all__ += ["Fields"]
