@@ -251,6 +251,7 @@ def solve(
     tries_sample: list[int] = []
     last_reason, last_msg = Reason.NONE, ""
     opt_info: dict[str, Any] = {}
+    last_failed: dict[str, Any] = {}  # the planner's failure named in last_msg, if the last one
     full_speed = space
     for plans in range(1, mission.optimizer.retries + 2):
         t0 = time.perf_counter()
@@ -261,6 +262,7 @@ def solve(
         if not sres.ok and space is not full_speed and sres.reason != Reason.TIME_LIMIT:
             space = full_speed  # the slower plan did not fit the deadlines: back to full speed
             last_reason, last_msg = sres.reason, sres.message
+            last_failed = {"failed_task": sres.failed_task, "failed_subtasks": sres.failed_subtasks}
             continue
         if not sres.ok:
             return replace(
@@ -272,6 +274,7 @@ def solve(
                 failed_task=sres.failed_task,
                 failed_subtasks=sres.failed_subtasks,
             )
+        last_failed = {}
         say("sample", f"local waypoints for {len(sres.local)} local tasks")
         t0 = time.perf_counter()
         plan = stitch(
@@ -372,6 +375,7 @@ def solve(
         status=Status.INFEASIBLE,
         reason=last_reason,
         message=f"no verified trajectory after {plans} plans; last: {last_msg}",
+        **last_failed,
     )
 
 

@@ -13,8 +13,8 @@ from stlctl.decompose import decompose
 from stlctl.errors import Reason
 from stlctl.geometry import Shape
 from stlctl.mission import load_mission_file
-from stlctl.regions import plan_region, region_of
 from stlctl.planner import planning_space, sample, stlsat
+from stlctl.regions import plan_region, region_of
 from stlctl.stitch import stitch
 from stlctl.stl.fragment import Kind, SubTask
 from stlctl.stl.parser import parse

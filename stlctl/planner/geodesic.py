@@ -47,22 +47,32 @@ class DistanceField:
         return max(0.0, float(d.min()) / OCTILE - 3.0 * self.h)
 
 
-def _shift(a: np.ndarray, di: int, dj: int) -> np.ndarray:
-    """``out[i, j] = a[i - di, j - dj]`` (inf outside)."""
-    out = np.full_like(a, np.inf)
-    ny, nx = a.shape
-    out[max(di, 0) : ny + min(di, 0), max(dj, 0) : nx + min(dj, 0)] = a[
-        max(-di, 0) : ny + min(-di, 0), max(-dj, 0) : nx + min(-dj, 0)
-    ]
+def _moves(
+    ny: int, nx: int, h: float
+) -> list[tuple[tuple[slice, slice], tuple[slice, slice], float]]:
+    """(destination, source, cost) slices of the 8 neighbour moves on an ``ny x nx`` grid."""
+
+    def cut(d: int, n: int) -> tuple[slice, slice]:
+        return slice(max(d, 0), n + min(d, 0)), slice(max(-d, 0), n + min(-d, 0))
+
+    out = []
+    for di in (-1, 0, 1):
+        for dj in (-1, 0, 1):
+            if di or dj:
+                (a, b), (c, d) = cut(di, ny), cut(dj, nx)
+                out.append(((a, c), (b, d), h * math.hypot(di, dj)))
     return out
 
 
-def distance_field(free: BaseGeometry, source: np.ndarray) -> DistanceField | None:
-    """Octile distances over the possibly-free cells from ``source`` (None: empty space)."""
+def distance_field(
+    free: BaseGeometry, source: np.ndarray, cells: int = CELLS
+) -> DistanceField | None:
+    """Octile distances over the possibly-free cells from ``source`` (None: empty space);
+    ``cells`` along the longer side."""
     if free.is_empty:
         return None
     x0, y0, x1, y1 = free.bounds
-    h = max(MIN_CELL, max(x1 - x0, y1 - y0) / CELLS)
+    h = max(MIN_CELL, max(x1 - x0, y1 - y0) / cells)
     nx, ny = math.ceil((x1 - x0) / h) + 1, math.ceil((y1 - y0) / h) + 1
     X, Y = np.meshgrid(x0 + h * np.arange(nx), y0 + h * np.arange(ny))
     ok = shapely.dwithin(free, shapely.points(X.ravel(), Y.ravel()), h * 0.7072).reshape(X.shape)
@@ -71,16 +81,14 @@ def distance_field(free: BaseGeometry, source: np.ndarray) -> DistanceField | No
     j = int(np.clip(round((source[0] - x0) / h), 0, nx - 1))
     dist[i, j] = 0.0
     ok[i, j] = True
-    steps = [(di, dj, h * math.hypot(di, dj)) for di in (-1, 0, 1) for dj in (-1, 0, 1)]
-    steps = [s for s in steps if s[2] > 0]
-    while True:
-        new = dist
-        for di, dj, c in steps:
-            new = np.minimum(new, _shift(dist, di, dj) + c)
-        new = np.where(ok, new, np.inf)
-        if np.array_equal(new, dist):
+    wall = np.where(ok, 0.0, np.inf)  # no move ends in a blocked cell
+    moves = _moves(ny, nx, h)
+    while True:  # relax in place over the 8 neighbours until nothing changes
+        before = dist.copy()
+        for dst, src, c in moves:
+            np.minimum(dist[dst], dist[src] + (wall[dst] + c), out=dist[dst])
+        if np.array_equal(before, dist):
             break
-        dist = new
     return DistanceField(x0, y0, h, dist)
 
 

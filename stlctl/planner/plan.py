@@ -56,6 +56,7 @@ class SampleResult:
 
 
 Walls = dict[tuple[str, ...], BaseGeometry]
+GEODESIC_FROM = 0.25  # straight-line share of v_cap x window above which the way is measured
 SLACK = 1.15  # a tree's path is longer than the shortest way: a target needing more than
 # v_cap / SLACK is out of reach at the cap
 
@@ -80,7 +81,8 @@ def plan_local(
     subs = tuple(s for s in task.subtasks if id(s) not in dropped)
     if fields is not None:
         v, st = needed_speed(space, table, subs, gamma[-1], k0, fields)
-        if st is not None and v * SLACK > space.v_cap:
+        slack = SLACK if space.v_cap < space.v_max * (1 - 1e-9) else 1.0  # at v_max: try
+        if st is not None and v * slack > space.v_cap:
             return None, 0, str(st)
     why = ""
     walls = {} if walls is None else walls
@@ -167,7 +169,8 @@ def needed_speed(
     fields: Fields | None = None,
 ) -> tuple[float, SubTask | None]:
     """The highest speed a target of ``subs`` needs from ``(p0, k0)``: straight-line, or, where
-    that is above half the cap, the estimated length of the way through the free space."""
+    that is above ``GEODESIC_FROM`` of the cap, the estimated length of the way through the
+    free space."""
     best: tuple[float, SubTask | None] = (0.0, None)
     for st in subs:
         if st.kind not in (Kind.F, Kind.FG, Kind.U, Kind.GF):
@@ -177,7 +180,7 @@ def needed_speed(
         d, T = region.distance(p0), (late - k0) * space.tau
         if T <= 0 or not np.isfinite(d):
             continue
-        if fields is not None and d > 0.5 * space.v_cap * T:
+        if fields is not None and d > GEODESIC_FROM * space.v_cap * T:
             field = fields.source(p0)
             if field is not None:
                 d = max(d, field.to(region.shrunk, lower=False))

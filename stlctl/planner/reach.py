@@ -3,7 +3,8 @@
 - :func:`component`: the connected part of a free space that holds (or is nearest to) a point.
 - :func:`unreachable`: a sub-task whose target lies in another connected component of the free
   space (obstacles grown by radius + margin, minus the regions that a ``G`` forbids over the
-  whole window to the target), or further from the start than ``v_max`` times its window.
+  whole window to the target), or further from the start than ``v_max`` times its window
+  (straight, or a lower bound on the way through the free space, :mod:`.geodesic`).
   Either makes the mission infeasible at once (``Reason.UNREACHABLE``).
 """
 
@@ -18,9 +19,13 @@ from shapely.geometry import Polygon
 from shapely.geometry.base import BaseGeometry
 
 from stlctl.decompose import Decomposition
+from stlctl.planner.geodesic import DistanceField, distance_field
 from stlctl.planner.space import PlanningSpace, RegionTable
 from stlctl.regions import PlanRegion
 from stlctl.stl.fragment import Kind, SubTask
+
+GEODESIC_FROM = 0.1  # the way through the free space is measured (~0.1 s) only for targets
+# whose straight-line distance is at least this fraction of v_max x window
 
 
 def component(free: BaseGeometry, p: np.ndarray) -> BaseGeometry:
@@ -71,6 +76,7 @@ def unreachable(
     start = space.start_xy
     subs = decomp.subtasks
     cache: dict[tuple[str, ...], BaseGeometry] = {}
+    fields: dict[tuple[str, ...], DistanceField | None] = {}
 
     def part(limits: list[PlanRegion]) -> BaseGeometry:
         key = tuple(sorted({g.label for g in limits}))
@@ -95,11 +101,16 @@ def unreachable(
                 return Unreachable(st, _task_of(decomp, late), why)
         d = float(shapely.distance(inside, shapely.points(start)))
         reach = space.v_max * late * space.tau
+        way = "from the start"
+        if reach + 1e-9 >= d > GEODESIC_FROM * reach:  # the way round may be too long
+            key = tuple(sorted({g.label for g in limits}))
+            if key not in fields:
+                fields[key] = distance_field(part(limits), start)
+            field = fields[key]
+            if field is not None and field.to(inside) > d:
+                d, way = field.to(inside), "from the start through the free space (at least)"
         if d > reach + 1e-9:
-            why = (
-                f"is {d:.2f} m from the start, further than v_max x {late * space.tau:g} s "
-                f"= {reach:.2f} m"
-            )
+            why = f"is {d:.2f} m {way}, further than v_max x {late * space.tau:g} s = {reach:.2f} m"
             return Unreachable(st, _task_of(decomp, late), why)
     return None
 
