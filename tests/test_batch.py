@@ -158,7 +158,7 @@ def test_run_one_solves_and_returns_the_folder_as_data() -> None:
 
 def test_run_one_infeasible_keeps_the_reason() -> None:
     res = B.run_one(_job(UNREACHABLE))
-    assert res["status"] == "infeasible" and res["reason"] == "planner_budget"
+    assert res["status"] == "infeasible" and res["reason"] == "unreachable"
     assert res["failed_subtasks"] == ["F[0,1] goal"]
     assert "report.json" in res["files"] and "trajectory.json" not in res["files"]
 
@@ -391,7 +391,7 @@ def test_local_engine_statuses(local_batch: tuple[Path, list[B.Outcome]]) -> Non
         assert o.output == out / o.run.name / f"seed-{o.run.seed}"
         rep = json.loads((o.output / "report.json").read_text())
         assert rep["status"] == o.status.value and rep["seed"] == o.run.seed
-    assert outs[5].reason == "planner_budget" and outs[5].failed_subtasks == ("F[0,1] goal",)
+    assert outs[5].reason == "unreachable" and outs[5].failed_subtasks == ("F[0,1] goal",)
     assert not list(out.rglob("*.partial"))
 
 

@@ -69,7 +69,7 @@ def test_batch_statuses_and_exit_1(full) -> None:  # type: ignore[no-untyped-def
         assert (Path(r["output"]) / "trajectory.json").exists()
         assert not list(Path(r["output"]).glob("*.png"))  # plots are off by default
     for r in obj["runs"][5:]:
-        assert r["reason"] == "planner_budget" and r["failed_subtasks"] == ["F[0,1] goal"]
+        assert r["reason"] == "unreachable" and r["failed_subtasks"] == ["F[0,1] goal"]
         assert json.loads((Path(r["output"]) / "report.json").read_text())["status"] == "infeasible"
     assert sorted(p.name for p in out.iterdir()) == ["patrol", "reach", "unreachable"]
 
@@ -100,7 +100,7 @@ def test_batch_junit(full) -> None:  # type: ignore[no-untyped-def]
     for key in [("patrol", "seed-0"), ("reach", "seed-1")]:
         assert cases[key].find("failure") is None and cases[key].find("error") is None
     fail = cases[("unreachable", "seed-0")].find("failure")
-    assert fail is not None and fail.get("type") == "infeasible.planner_budget"
+    assert fail is not None and fail.get("type") == "infeasible.unreachable"
     assert "local task 1" in (fail.get("message") or "")
     err = cases[("broken", "load")].find("error")
     assert err is not None and "robot.start" in (err.get("message") or "")

@@ -82,7 +82,7 @@ def test_infeasible_exit_1_names_the_local_task(tmp_path):
     )
     assert r.exit_code == 1
     report = json.loads((out / "report.json").read_text())
-    assert report["status"] == "infeasible" and report["reason"] == "planner_budget"
+    assert report["status"] == "infeasible" and report["reason"] == "unreachable"
     assert report["failed_local_task"] == 1 and report["failed_subtasks"] == ["F[0,2] goal"]
     assert "local task 1" in r.output
 
@@ -137,7 +137,7 @@ def test_decompose_json_and_table():
     d = json.loads(r.stdout)
     assert d["breakpoints"] == [0, 20, 30, 50, 60] and d["K"] == 600 and d["horizon"] == 60
     assert [lt["interval"] for lt in d["local_tasks"]] == [[0, 20], [20, 30], [30, 50], [50, 60]]
-    assert d["local_tasks"][1]["subtasks"] == ["G[20,30] !p4", "F[20,30] p3"]
+    assert d["local_tasks"][1]["subtasks"] == ["!p4 U[0,30] p3 on [20,30]"]
     r = runner.invoke(app, ["decompose", path])
     assert r.exit_code == 0 and "local tasks" in r.stdout and "G[30,46] F[0,4] p5" in r.stdout
 

@@ -421,7 +421,7 @@ def test_unreachable_goal_is_planner_budget_with_json(tmp_path: Path) -> None:
     )  # fmt: skip
     assert r.exit_code == 1
     rep = json.loads(r.stdout)
-    assert rep["status"] == "infeasible" and rep["reason"] in ("planner_budget", "time_limit")
+    assert rep["status"] == "infeasible" and rep["reason"] == "unreachable"
     assert rep == {
         **json.loads((tmp_path / "o" / "report.json").read_text()),
         "seconds": rep["seconds"],

@@ -50,8 +50,9 @@ def fast_mission() -> str:
 
 
 def sampling_mission() -> str:
-    """Unreachable goal, budgets that take minutes to spend: the sampler keeps going."""
-    return _named((DATA / "infeasible-out-of-reach.yaml").read_text()) + (
+    """Two targets no plan meets together, budgets that take minutes to spend: the sampler
+    keeps going (an unreachable target would be answered before any tree grows)."""
+    return _named((DATA / "infeasible-two-ways.yaml").read_text()) + (
         "planner: {attempts: 100000000, tree_budget: 100000, backtracks: 0, time_limit: 600}\n"
     )
 

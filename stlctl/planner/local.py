@@ -1,12 +1,12 @@
 """Local planning: Algorithm 2 for one local task (lines 4-12: targets, GenTree, Con).
 
-``select`` (the order of TarList's targets) is a short tour that meets every window by the
-travel-time estimates (:mod:`stlctl.planner.tour`), least laxity first when none does or a
-``G`` target is pending; targets a standing constraint walls off are visited after the
-constraint ends.  A vertex inside the target (shrunk by the optimiser's margin) within its
-window ends GenTree.  Stays (``F G``), patrols (``G F``) and the end of a local task use a
-*hold*: the robot waits where it is.  An until's φ1 is a constraint from the start of its ATI
-until the step ``k*`` the robot reaches φ2 (§2.1), and free after it.
+``select`` (the order of TarList's targets) is a short tour that meets the windows by the
+travel-time estimates (:mod:`stlctl.planner.tour`); least laxity first while a ``G`` target is
+pending, and on every other attempt (for variety).  Targets a standing constraint walls off
+are visited after the constraint ends.  A vertex inside the target (shrunk by the optimiser's
+margin) within its window ends GenTree.  Stays (``F G``), patrols (``G F``) and the end of a
+local task use a *hold*: the robot waits where it is.  An until's φ1 is a constraint from the
+start of its ATI until the step ``k*`` the robot reaches φ2 (§2.1), and free after it.
 """
 
 from __future__ import annotations
@@ -88,8 +88,10 @@ class Attempt:
         rng: np.random.Generator,
         deadline: Deadline,
         walls: dict[tuple[str, ...], BaseGeometry] | None = None,
+        tour: bool = True,
     ) -> None:
         self.space, self.table, self.task = space, table, task
+        self.use_tour = tour  # else least laxity first (the v1 order), for variety
         self.rng, self.deadline = rng, deadline
         self.reqs = requests(subs, table)
         self.cons: list[Constraint] = []
@@ -176,15 +178,14 @@ class Attempt:
 
     def select(self, pending: list[Req]) -> tuple[Req, PlanRegion]:
         """The next target (the request and the piece of its region to aim at)."""
-        if all(r.st.kind != Kind.G for r in pending):
-            cand = [r for r in pending if not self.walled_off(r, r.window()[1])]
+        cand = [r for r in pending if not self.walled_off(r, r.window()[1])] or pending
+        if self.use_tour and all(r.st.kind != Kind.G for r in pending):
             visits = [
                 Visit(r.window()[0], r.window()[1], r.region.pieces(), r.stay()) for r in cand
             ]
-            order = tour(self.space, self.pos, self.now, visits) if cand else None
-            if order:
-                return cand[order[0][0]], order[0][1]
-        r = min(pending, key=self.laxity)
+            order = tour(self.space, self.pos, self.now, visits)
+            return cand[order[0][0]], order[0][1]
+        r = min(cand, key=self.laxity)
         return r, r.region
 
     def visit(self, r: Req, target: PlanRegion) -> bool:

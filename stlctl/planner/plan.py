@@ -89,7 +89,7 @@ def plan_local(
     for attempt in range(1, space.attempts + 1):
         if deadline.expired():
             return None, attempt - 1, "time limit"
-        run = Attempt(space, table, task, subs, gamma[-1], rng, deadline, walls)
+        run = Attempt(space, table, task, subs, gamma[-1], rng, deadline, walls, attempt % 2 == 1)
         q, why = run.run(next_subs)
         if q is None:
             continue
