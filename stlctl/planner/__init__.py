@@ -6,6 +6,7 @@
 - :mod:`.tour`: the order of visits within a local task;
 - :mod:`.local`: Algorithm 2 for one local task;
 - :mod:`.reach`: targets no plan can reach, seen before planning;
+- :mod:`.geodesic`: lower bounds and estimates of path lengths in the free space;
 - :mod:`.plan`: all local tasks, retries, backtracking, the adaptive speed cap.
 """
 

@@ -30,16 +30,16 @@ class DistanceField:
     y0: float
     h: float
     dist: np.ndarray
+    centres: np.ndarray  # shapely points of the cells, row-major like ``dist``
 
     def to(self, region: BaseGeometry, *, lower: bool = True) -> float:
         """A lower bound on the free-path length from the source to ``region`` (inf: none);
         with ``lower=False`` the octile length itself, an estimate of the shortest path."""
         if region.is_empty:
             return math.inf
-        ny, nx = self.dist.shape
-        X, Y = np.meshgrid(self.x0 + self.h * np.arange(nx), self.y0 + self.h * np.arange(ny))
-        near = shapely.dwithin(region, shapely.points(X.ravel(), Y.ravel()), self.h * 0.7072)
-        d = self.dist.ravel()[near]
+        reached = np.isfinite(self.dist.ravel())
+        near = shapely.dwithin(region, self.centres[reached], self.h * 0.7072)
+        d = self.dist.ravel()[reached][near]
         if len(d) == 0 or not np.isfinite(d).any():
             return math.inf
         if not lower:
@@ -75,7 +75,8 @@ def distance_field(
     h = max(MIN_CELL, max(x1 - x0, y1 - y0) / cells)
     nx, ny = math.ceil((x1 - x0) / h) + 1, math.ceil((y1 - y0) / h) + 1
     X, Y = np.meshgrid(x0 + h * np.arange(nx), y0 + h * np.arange(ny))
-    ok = shapely.dwithin(free, shapely.points(X.ravel(), Y.ravel()), h * 0.7072).reshape(X.shape)
+    centres = shapely.points(X.ravel(), Y.ravel())
+    ok = shapely.dwithin(free, centres, h * 0.7072).reshape(X.shape)
     dist = np.full(X.shape, np.inf)
     i = int(np.clip(round((source[1] - y0) / h), 0, ny - 1))
     j = int(np.clip(round((source[0] - x0) / h), 0, nx - 1))
@@ -89,7 +90,7 @@ def distance_field(
             np.minimum(dist[dst], dist[src] + (wall[dst] + c), out=dist[dst])
         if np.array_equal(before, dist):
             break
-    return DistanceField(x0, y0, h, dist)
+    return DistanceField(x0, y0, h, dist, centres)
 
 
 __all__ = ["DistanceField", "distance_field"]

@@ -136,7 +136,7 @@ def _search(
         failed = (why,) if why in named else tuple(str(s) for s in task.subtasks)
         where = f"local task {i + 1} {decomp.describe_interval(task.interval)}"
         if deadline.expired():
-            msg = f"time limit reached while planning {where}"
+            msg = f"time limit reached while planning {where}; failing: {', '.join(failed)}"
             out = SampleResult(False, tuple(done), Reason.TIME_LIMIT, i + 1, failed, tuple(tries))
             return _with(out, backtracks, msg, space), gamma[-1]
         if i > 0 and backtracks < space.backtracks and used > 0:
