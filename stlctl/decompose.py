@@ -7,10 +7,10 @@ the breakpoints inside its ATI (eqs. 9-11), and assigns the pieces to local task
 (eq. 14), whose last piece is assigned tentatively — Algorithm 2 drops it when an earlier piece
 is already satisfied by the waypoints planned before.
 
-An until ``φ1 U[a,b] φ2`` (kind ``U``, ATI ``[0, b]``) split at breakpoints becomes ``G φ1`` on
-every piece but the last, and the ``U`` itself on the last piece: φ1 from its start until the
-step ``k*`` the planner picks for φ2.  Algorithm 2 drops that last piece when φ2 already held
-at a step in ``[a, b]`` of the waypoints planned before (φ1 held up to it by the ``G`` pieces).
+An until ``φ1 U[a,b] φ2`` (kind ``U``, ATI ``[0, b]``) split at breakpoints becomes one until
+piece per local UATI: φ1 from the piece's start until the step ``k*`` where φ2 holds, if ``k*``
+falls in the piece, else over the whole piece; only the last piece must reach φ2.
+Algorithm 2 drops a piece when the waypoints planned before already met the until.
 """
 
 from __future__ import annotations
@@ -148,16 +148,9 @@ def decompose(subtasks: list[SubTask] | tuple[SubTask, ...]) -> Decomposition:
         pieces = [(eta[j - 1], eta[j]) for j in range(1, len(eta))] or [(lo, hi)]  # eq. (11)
         if len(pieces) == 1:
             buckets[_containing(bps, lo, hi)].append(s)
-        elif s.kind == Kind.G:  # eq. (12)
+        elif s.kind == Kind.G or s.kind == Kind.U:  # eq. (12)
             for a, b in pieces:
                 buckets[_containing(bps, a, b)].append(s.with_interval(a, b))
-        elif s.kind == Kind.U:  # G φ1 before the last piece, the until on it
-            assert s.phi1 is not None
-            for a, b in pieces[:-1]:
-                g = SubTask(Kind.G, (a, b), s.phi1, s.tau, None, s.source)
-                buckets[_containing(bps, a, b)].append(g)
-            a, b = pieces[-1]
-            buckets[_containing(bps, a, b)].append(s.with_interval(a, b))
         else:  # F, eqs. (13)-(15)
             parts = tuple(s.with_interval(a, b) for a, b in pieces)
             where = tuple(_containing(bps, a, b) for a, b in pieces)

@@ -25,7 +25,7 @@ def test_scenario_1_matches_section_4():
     assert js["breakpoints"] == [0, 20, 30, 50, 60]
     assert js["horizon"] == 60 and js["K"] == 600
     assert local(d) == [
-        ([0, 20], ["G[0,10] F[0,10] (p1 & p2)", "G[0,20] !p4"]),
+        ([0, 20], ["G[0,10] F[0,10] (p1 & p2)", "!p4 U[0,30] p3 on [0,20]"]),
         ([20, 30], ["!p4 U[0,30] p3 on [20,30]"]),
         ([30, 50], ["G[30,46] F[0,4] p5"]),
         ([50, 60], ["F[50,60] p6"]),
@@ -39,7 +39,7 @@ def test_scenario_2():
     d = dec("(!p4 U[0,20] p1) & (!p5 U[20,40] p2) & F[0,60] p3")
     assert d.to_dict()["breakpoints"] == [0, 20, 40, 60]
     assert local(d) == [
-        ([0, 20], ["!p4 U[0,20] p1", "G[0,20] !p5"]),
+        ([0, 20], ["!p4 U[0,20] p1", "!p5 U[20,40] p2 on [0,20]"]),
         ([20, 40], ["!p5 U[20,40] p2 on [20,40]"]),
         ([40, 60], ["F[40,60] p3"]),
     ]
@@ -85,8 +85,8 @@ def test_local_uatis_partition_the_uati():
 
 
 def test_until_is_one_subtask_split_into_g_pieces_and_the_until():
-    """§2.1: φ1 U[a,b] φ2 is its own kind with ATI [0, b]; split at breakpoints, every piece
-    but the last is G φ1 and the last keeps the until (φ2 somewhere in [max(a, lo), b])."""
+    """§2.1: φ1 U[a,b] φ2 is its own kind with ATI [0, b]; split at breakpoints, every piece is
+    an until on its own ATI (φ2 in [max(a, lo), hi] or, before the last, φ1 throughout)."""
     d = dec("(!p1 U[5,25] p2) & F[0,10] p3 & F[0,25] p4")
     js = d.to_dict()
     assert js["subtasks"][0] == {
@@ -97,7 +97,7 @@ def test_until_is_one_subtask_split_into_g_pieces_and_the_until():
     }
     assert js["breakpoints"] == [0, 10, 25]
     assert local(d) == [
-        ([0, 10], ["G[0,10] !p1", "F[0,10] p3"]),
+        ([0, 10], ["!p1 U[5,25] p2 on [0,10]", "F[0,10] p3"]),
         ([10, 25], ["!p1 U[5,25] p2 on [10,25]", "F[10,25] p4"]),
     ]
     one = dec("!p1 U[0,25] p2 & F[0,25] p3")

@@ -82,18 +82,18 @@ def test_key_and_door_crosses_the_door_only_after_the_key():
 
 
 def test_until_split_across_local_tasks_keeps_phi1_until_k_star_or_the_split():
-    """``!p4 U[0,30] p3`` split at 20 s: G !p4 on the first piece, the until on the second
-    (dropped when p3 already held in the first); !p4 is required up to max(k*, 200) only."""
+    """``!p4 U[0,30] p3`` split at 20 s: an until piece on [0,20] and one on [20,30] (dropped
+    when p3 already held in the first); the pairs ask !p4 up to k* only, wherever k* is."""
     m = load_mission_file(ROOT / "missions" / "paper-scenario-1.yaml")
     d, res = _plan(m)
     assert res.ok
-    last = d.local_tasks[1].subtasks
-    assert [s.kind.value for s in last] == ["U"]
+    assert [s.kind.value for s in d.local_tasks[1].subtasks] == ["U"]
+    assert "U" in [s.kind.value for s in d.local_tasks[0].subtasks]
     plan = stitch(np.array(m.robot.start[:2]), m.tau, [(r.points, r.pairs) for r in res.local])
     k_p3 = [p.k for p in plan.pairs if p.label == "p3"]
     assert len(k_p3) == 1 and k_p3[0] <= 300
     keep = {p.k for p in plan.pairs if p.label == "!p4"}
-    assert keep == set(range(max(k_p3[0], 200) + 1))
+    assert keep == set(range(k_p3[0] + 1))
 
 
 @pytest.mark.parametrize("path", INFEASIBLE, ids=lambda p: p.stem)

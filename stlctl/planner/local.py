@@ -57,6 +57,11 @@ class Req:
             return (lo, lo + e)
         return (self.last_hit + 1, self.last_hit + e + 1)
 
+    @property
+    def optional(self) -> bool:
+        """An until piece before the last: φ2 may be reached in it, else φ1 holds through."""
+        return self.st.kind == Kind.U and self.st.I2 is not None and self.st.I[1] < self.st.I2[1]
+
     def stay(self) -> int:
         """Steps spent in the target after arriving (an ``F G``'s stay)."""
         if self.st.kind == Kind.FG:
@@ -137,20 +142,36 @@ class Attempt:
                     return str(r.st)
                 r.con = len(self.cons)
                 self.cons.append(Constraint(r.st.I[0], r.st.I[1], r.hold))
+                r.done = r.window()[0] > r.st.I[1]  # φ2 not allowed yet: just φ1
         return ""
+
+    def wanted(self, r: Req) -> bool:
+        """Whether to work on ``r`` now: an optional until piece only when φ1 would keep
+        another pending target out of reach."""
+        if r.done:
+            return False
+        if not r.optional:
+            return True
+        assert r.hold is not None
+        others = [o for o in self.reqs if not o.done and not o.optional]
+        return any(not shapely.intersects(o.region.shrunk, r.hold.shrunk) for o in others)
 
     def run(self, next_subs: Sequence[SubTask] = ()) -> tuple[np.ndarray | None, str]:
         while True:
             why = self.start_constraints()
             if why:
                 return None, why
-            pending = [r for r in self.reqs if not r.done]
+            pending = [r for r in self.reqs if self.wanted(r)]
             if not pending:
                 break
             if self.deadline.expired():
                 return None, "time limit"
             r, target = self.select(pending)
-            if not self.visit(r, target) or not self.settle(r, pending):
+            if not self.visit(r, target):
+                if not r.optional:
+                    return None, str(r.st)
+                r.done = True  # φ1 holds through the piece instead
+            elif not self.settle(r, pending):
                 return None, str(r.st)
         self.lookahead(next_subs)
         if not self.hold(self.task.interval[1]):

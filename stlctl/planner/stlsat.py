@@ -2,7 +2,8 @@
 
 Points ``q`` ``(N+1, 2)`` sit at steps ``k0 .. k0+N``.  Besides the paper's four cases there is
 until (``φ1 U[a,b] φ2``, §2.1): φ2 at a step ``k*`` in ``[max(a, lo), b]`` and φ1 on
-``[lo, k*]``, ``lo`` the start of the sub-task's ATI; the pairs follow the chosen ``k*``.
+``[lo, k*]``, ``lo`` the start of the piece's ATI ``[lo, hi]``; a piece before the last
+(``hi < b``) is also met by φ1 on the whole of it.  The pairs follow the chosen ``k*``.
 """
 
 from __future__ import annotations
@@ -47,7 +48,11 @@ def stlsat(
     assert st.I2 is not None
     if st.kind == Kind.U:
         assert hold is not None
-        return _until(inside, hold.contains(q[idx - k0]), idx, max(st.I2[0], lo))
+        held = hold.contains(q[idx - k0])
+        ok, ks = _until(inside, held, idx, max(st.I2[0], lo))
+        if not ok and hi < st.I2[1] and held.all():  # a piece before the last: φ1 throughout
+            return True, [int(k) for k in idx]
+        return ok, ks
     if st.kind == Kind.FG:
         return _stay(inside, st, a)
     return _patrol(inside, st, idx)
@@ -115,12 +120,15 @@ def pairs_of(
         ok, ks = stlsat(q, k0, st, region)
         return ok, [SatisfactionPair(k, st.phi, region.exact) for k in ks]
     hold = table.hold(st)
-    assert st.phi1 is not None
+    assert st.phi1 is not None and st.I2 is not None
     ok, ks = stlsat(q, k0, st, region, hold)
     if not ok:
         return False, []
     pairs = [SatisfactionPair(k, st.phi1, hold.exact) for k in ks]
-    return True, [*pairs, SatisfactionPair(ks[-1], st.phi, region.exact)]
+    k = ks[-1]
+    if k >= max(st.I2[0], st.I[0]) and region.contains(q[k - k0])[0]:  # k* (see _until)
+        pairs.append(SatisfactionPair(k, st.phi, region.exact))
+    return True, pairs
 
 
 def drops(
@@ -130,8 +138,8 @@ def drops(
     ``0..k0``), as ids, and the pairs that meet them.
 
     Alg. 2's assignment rule for D_n: the last piece of a split F goes when an earlier piece is
-    satisfied; likewise the last piece of a split until when φ2 held at a step in ``[a, k0]``
-    (φ1 held before it: the earlier pieces are ``G φ1``).
+    satisfied; likewise a later piece of a split until when φ2 held at a step ``k`` in
+    ``[a, k0]`` with φ1 on ``[0, k]``.
     """
     out: set[int] = set()
     pairs: list[SatisfactionPair] = []
@@ -148,10 +156,12 @@ def drops(
         a, k0 = st.I2[0], len(gamma) - 1
         if a > k0:
             continue
-        hits = np.flatnonzero(table.of(st).contains(gamma[a:]))
-        if len(hits):
+        idx = np.arange(0, k0 + 1)
+        region = table.of(st)
+        ok, ks = _until(region.contains(gamma), table.hold(st).contains(gamma), idx, a)
+        if ok:  # met before this piece: φ1 pairs are the earlier pieces'
             out.add(id(st))
-            pairs.append(SatisfactionPair(a + int(hits[0]), st.phi, table.of(st).exact))
+            pairs.append(SatisfactionPair(ks[-1], st.phi, region.exact))
     return out, pairs
 
 

@@ -92,7 +92,7 @@ class SubTask:
             assert self.phi1 is not None
             p1 = format_formula(self.phi1)
             p1 = p1 if isinstance(self.phi1, Atom | Not | Const) else f"({p1})"
-            piece = "" if self.I[0] == 0 else f" on {self._iv(self.I)}"
+            piece = "" if (0, self.I2[1]) == self.I else f" on {self._iv(self.I)}"
             return f"{p1} U{self._iv(self.I2)} {phi}{piece}"
         outer, inner = ("F", "G") if self.kind == Kind.FG else ("G", "F")
         return f"{outer}{self._iv(self.I)} {inner}{self._iv(self.I2)} {phi}"
