@@ -57,6 +57,13 @@ class Req:
             return (lo, lo + e)
         return (self.last_hit + 1, self.last_hit + e + 1)
 
+    def until(self) -> int:
+        """The step before which a patrol keeps the robot near its region (its last window)."""
+        if self.st.kind == Kind.GF:
+            assert self.st.I2 is not None
+            return self.st.ati[1] - (self.st.I2[1] - self.st.I2[0])
+        return 0
+
     @property
     def optional(self) -> bool:
         """An until piece before the last: φ2 may be reached in it, else φ1 holds through."""
@@ -202,7 +209,8 @@ class Attempt:
         cand = [r for r in pending if not self.walled_off(r, r.window()[1])] or pending
         if self.use_tour and all(r.st.kind != Kind.G for r in pending):
             visits = [
-                Visit(r.window()[0], r.window()[1], r.region.pieces(), r.stay()) for r in cand
+                Visit(r.window()[0], r.window()[1], r.region.pieces(), r.stay(), r.until())
+                for r in cand
             ]
             order = tour(self.space, self.pos, self.now, visits)
             return cand[order[0][0]], order[0][1]

@@ -19,18 +19,20 @@ import shapely
 from stlctl.planner.space import PlanningSpace
 from stlctl.regions import PlanRegion
 
-TRAVEL_FACTOR = 1.5  # estimated path length / straight-line distance, for deadlines
+TRAVEL_FACTOR = 1.25  # estimated path length / straight-line distance (shortcut, re-timed)
 MAX_2OPT = 12  # visits beyond which 2-opt is skipped (nearest neighbour only)
 
 
 @dataclass(frozen=True, eq=False)
 class Visit:
-    """A target to reach in ``[early, late]``, then ``stay`` steps spent there."""
+    """A target to reach in ``[early, late]``, then ``stay`` steps spent there, and not left for
+    good before step ``until`` (a patrol's last window)."""
 
     early: int
     late: int
     pieces: tuple[PlanRegion, ...]
     stay: int = 0
+    until: int = 0
 
 
 def travel_steps(space: PlanningSpace, d: float) -> int:
@@ -74,7 +76,7 @@ def _walk(
         length += d
         t = max(t + travel_steps(space, d), visits[v].early)
         late = max(late, t - visits[v].late)
-        t += visits[v].stay
+        t = max(t + visits[v].stay, visits[v].until)
         p = q
         chosen.append(best[1])
     return length, late, chosen
