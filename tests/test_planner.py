@@ -105,6 +105,31 @@ def test_until_stlsat_agrees_with_the_monitor(a, extra, labels):
         assert all(s_reg.contains(pts[k])[0] for k in ks) and r_reg.contains(pts[ks[-1]])[0]
 
 
+@settings(max_examples=200, deadline=None)
+@given(
+    st.integers(0, 6),
+    st.integers(0, 6),
+    st.integers(1, 6),
+    st.lists(st.sampled_from("-rsb"), min_size=16, max_size=16),
+)
+def test_until_piece_before_the_last_is_met_by_phi2_or_phi1_throughout(a, c, more, labels):
+    """A piece ``[0, c]`` of ``s U[a,b] r`` (``c < b``) holds iff ``(s U[a,c] r) | G[0,c] s``."""
+    b = c + more
+    where = {"-": [5.0, 0.5], "r": [0.25, 0.5], "s": [1.25, 0.5], "b": [0.75, 0.5]}
+    pts = np.array([where[x] for x in labels])
+    shapes = {"r": Shape.make_box(0.0, 0.0, 1.0, 1.0), "s": Shape.make_box(0.5, 0.0, 1.5, 1.0)}
+    phi2, phi1 = parse("r", regions=["r"]), parse("s", regions=["s"])
+    task = SubTask(Kind.U, (0, c), phi2, TAU, (a, b), "", phi1)
+    r_reg = plan_region("r", region_of(phi2, shapes, WS), 0.0)
+    s_reg = plan_region("s", region_of(phi1, shapes, WS), 0.0)
+    sat, ks = stlsat(pts, 0, task, r_reg, s_reg)
+    spec = f"(s U[{a},{c}] r) | G[0,{c}] s" if a <= c else f"G[0,{c}] s"
+    rho = robustness(
+        parse(spec, regions=["r", "s"]), atom_signals_from_regions(shapes, pts), len(pts), TAU
+    )
+    assert sat == (rho >= 0), (a, b, c, labels, ks)
+
+
 def test_patrol_pairs_are_a_thin_subset():
     task = SubTask(Kind.GF, (0, 10), parse("r", regions=["r"]), TAU, (0, 4), "")
     pts = np.tile([0.5, 0.5], (15, 1))
