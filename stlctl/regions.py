@@ -66,16 +66,19 @@ class PlanRegion:
     shrunk: BaseGeometry
     sampler: PointSampler | None = field(default=None)
 
-    def pieces(self) -> tuple[PlanRegion, ...]:
+    def pieces(self, free: BaseGeometry | None = None) -> tuple[PlanRegion, ...]:
         """The connected parts of the shrunk region (the pieces of a union), each a target
-        of its own with the same ``exact`` region; ``(self,)`` when there is one part."""
+        of its own with the same ``exact`` region (sampled inside ``free`` where they meet
+        it); ``(self,)`` when there is one part."""
         parts = [g for g in getattr(self.shrunk, "geoms", [self.shrunk]) if g.area > 0]
         if len(parts) <= 1:
             return (self,)
         out = []
         for g in parts:
             shapely.prepare(g)
-            out.append(PlanRegion(self.label, self.exact, g, PointSampler.of(g)))
+            where = g if free is None else _polygonal(g.intersection(free))
+            where = g if where.is_empty or where.area <= 1e-9 else where
+            out.append(PlanRegion(self.label, self.exact, g, PointSampler.of(where)))
         return tuple(out)
 
     def contains(self, xy: np.ndarray) -> np.ndarray:

@@ -209,7 +209,7 @@ class Attempt:
         cand = [r for r in pending if not self.walled_off(r, r.window()[1])] or pending
         if self.use_tour and all(r.st.kind != Kind.G for r in pending):
             visits = [
-                Visit(r.window()[0], r.window()[1], r.region.pieces(), r.stay(), r.until())
+                Visit(r.window()[0], r.window()[1], self.table.pieces(r.st), r.stay(), r.until())
                 for r in cand
             ]
             order = tour(self.space, self.pos, self.now, visits)

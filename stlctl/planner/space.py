@@ -103,9 +103,14 @@ class RegionTable:
     """R(phi) of every state formula of a decomposition, keyed by the formula's text."""
 
     by_text: Mapping[str, PlanRegion]
+    parts: Mapping[str, tuple[PlanRegion, ...]]  # the pieces of each (a union's parts)
 
     def __call__(self, phi: Formula) -> PlanRegion:
         return self.by_text[format_formula(phi)]
+
+    def pieces(self, st: SubTask) -> tuple[PlanRegion, ...]:
+        """The connected parts of R(phi) of ``st``, each a target of its own."""
+        return self.parts[format_formula(st.phi)]
 
     def of(self, st: SubTask) -> PlanRegion:
         return self(st.phi)
@@ -123,7 +128,8 @@ def region_table(space: PlanningSpace, subtasks: Iterable[SubTask]) -> RegionTab
         for phi in (st.phi, st.phi1):
             if phi is not None and format_formula(phi) not in table:
                 table[format_formula(phi)] = space.plan_region(phi)
-    return RegionTable(MappingProxyType(table))
+    parts = {k: r.pieces(space.free) for k, r in table.items()}
+    return RegionTable(MappingProxyType(table), MappingProxyType(parts))
 
 
 def free_space(
