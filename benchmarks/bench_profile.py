@@ -113,7 +113,7 @@ RULES: list[tuple[str, Callable[[Any, str], bool]]] = [
     ),
     ("load mission", lambda f, c: _in(f, "stlctl/mission/", "load_mission_file")),
     ("decompose", lambda f, c: _in(f, "stlctl/decompose.py", "decompose")),
-    ("sample", lambda f, c: _in(f, "stlctl/sample.py", "sample", "planning_space")),
+    ("sample", lambda f, c: _in(f, "stlctl/planner/", "sample", "planning_space")),
     ("stitch", lambda f, c: _in(f, "stlctl/stitch.py", "stitch")),
     ("corridor", lambda f, c: _in(f, "stlctl/corridor.py", "build_corridor", "pair_constraints")),
     ("optimise: setup", lambda f, c: _in(f, "stlctl/optimise/", "optimise", "for_mission")),

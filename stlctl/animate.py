@@ -87,7 +87,8 @@ def satisfied_at(sub: Any, rho_phi: np.ndarray) -> int | None:
 
     ``F[a,b] φ``: the first k in [a, b] with φ; ``G[a,b] φ``: b, if φ holds on all of
     [a, b]; ``F[a,b] G[c,d] φ``: k + d for the first k in [a, b] with φ on [k+c, k+d];
-    ``G[a,b] F[c,d] φ``: b + d, if every k in [a, b] sees φ within [k+c, k+d].
+    ``G[a,b] F[c,d] φ``: b + d, if every k in [a, b] sees φ within [k+c, k+d];
+    ``φ1 U[c,d] φ2``: the first k in [c, d] with φ2.
     """
     from stlctl.stl.fragment import Kind
     from stlctl.stl.robustness import sliding_max, sliding_min
@@ -101,6 +102,9 @@ def satisfied_at(sub: Any, rho_phi: np.ndarray) -> int | None:
     if sub.kind == Kind.G:
         return b if b < n and bool(ok[a : b + 1].all()) else None
     c, d = sub.I2
+    if sub.kind == Kind.U:  # φ2 first met in the until window (φ1 is the planner's business)
+        ks = np.flatnonzero(ok[c : min(d, n - 1) + 1])
+        return int(c + ks[0]) if len(ks) else None
     if sub.kind == Kind.FG:
         held = sliding_min(rho_phi, c, d) >= 0
         ks = np.flatnonzero(held[a : min(b, n - 1) + 1])
@@ -110,16 +114,27 @@ def satisfied_at(sub: Any, rho_phi: np.ndarray) -> int | None:
     return b + d if b + d < n and bool(seen[a : b + 1].all()) else None
 
 
+def _planned_subtasks(mission: Mission) -> list[Any]:
+    """The sub-tasks ``solve`` plans first: the spec's own, or its first strengthening's."""
+    from stlctl.errors import FragmentError
+    from stlctl.stl.schedule import Unschedulable
+    from stlctl.stl.strengthen import strengthenings
+
+    try:
+        return list(next(iter(strengthenings(mission.formula, mission.tau))).subtasks)
+    except (FragmentError, Unschedulable, StopIteration):
+        return []
+
+
 def task_states(mission: Mission, states: np.ndarray) -> tuple[TaskState, ...]:
     """The sub-tasks of ``mission`` (the planning fragment, eq. 4) with their ATIs and the
     steps at which ``states`` satisfies them."""
-    from stlctl.stl.fragment import subtasks
     from stlctl.stl.robustness import atom_signals_from_regions, robustness_signal
 
     atom = atom_signals_from_regions(mission.regions, np.asarray(states)[:, :2])
     n = len(states)
     out = []
-    for sub in subtasks(mission.formula, mission.tau):
+    for sub in _planned_subtasks(mission):
         rho = robustness_signal(sub.phi, atom, n, mission.tau)
         lo, hi = sub.ati
         out.append(

@@ -65,7 +65,7 @@ DASK_HINT = "pip install 'stlctl[dask]'"
 _PRELOAD = [
     "stlctl.batch",
     "stlctl.pipeline",
-    "stlctl.sample",
+    "stlctl.planner",
     "stlctl.corridor",
     "stlctl.optimise",
     "stlctl.check",

@@ -6,6 +6,11 @@ the breakpoints inside its ATI (eqs. 9-11), and assigns the pieces to local task
 ``G`` pieces all, nested sub-tasks whole, and for a split ``F`` the set ``D_n`` of its pieces
 (eq. 14), whose last piece is assigned tentatively — Algorithm 2 drops it when an earlier piece
 is already satisfied by the waypoints planned before.
+
+An until ``φ1 U[a,b] φ2`` (kind ``U``, ATI ``[0, b]``) split at breakpoints becomes one until
+piece per local UATI: φ1 from the piece's start until the step ``k*`` where φ2 holds, if ``k*``
+falls in the piece, else over the whole piece; only the last piece must reach φ2.
+Algorithm 2 drops a piece when the waypoints planned before already met the until.
 """
 
 from __future__ import annotations
@@ -143,7 +148,7 @@ def decompose(subtasks: list[SubTask] | tuple[SubTask, ...]) -> Decomposition:
         pieces = [(eta[j - 1], eta[j]) for j in range(1, len(eta))] or [(lo, hi)]  # eq. (11)
         if len(pieces) == 1:
             buckets[_containing(bps, lo, hi)].append(s)
-        elif s.kind == Kind.G:  # eq. (12)
+        elif s.kind == Kind.G or s.kind == Kind.U:  # eq. (12)
             for a, b in pieces:
                 buckets[_containing(bps, a, b)].append(s.with_interval(a, b))
         else:  # F, eqs. (13)-(15)

@@ -303,7 +303,7 @@ def _plan_candidate(run: _Run, base: Result, cand: Any) -> Result:
         return run.stopped(res, "decompose")
 
     from stlctl.corridor import corridor_space
-    from stlctl.sample import planning_space
+    from stlctl.planner import planning_space
 
     space = run.timed("sample", planning_space, mission)
     clearance = mission.robot.radius + mission.optimizer.margin
@@ -345,7 +345,7 @@ def _one_plan(
 ) -> Outcome:
     """sample -> stitch -> corridor -> optimise -> check for one plan."""
     from stlctl.corridor import build_corridor, pair_constraints
-    from stlctl.sample import sample
+    from stlctl.planner import sample
 
     mission = run.mission
     sres = run.timed("sample", sample, space, decomp, rng, deadline=run.deadline)

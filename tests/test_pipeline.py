@@ -98,15 +98,15 @@ def test_failing_optimiser_replans_slower_then_gives_up(
     opt = FakeOptimiser(clock)
     _fake(monkeypatch, opt)
     caps: list[float] = []
-    import stlctl.sample
+    import stlctl.planner
 
-    real = stlctl.sample.sample
+    real = stlctl.planner.sample
 
     def spy(space: Any, *a: Any, **kw: Any) -> Any:
         caps.append(space.v_cap)
         return real(space, *a, **kw)
 
-    monkeypatch.setattr(stlctl.sample, "sample", spy)
+    monkeypatch.setattr(stlctl.planner, "sample", spy)
     m = _mission(planner={"replans": 2})
     res = solve(m, clock=clock, time_limit=10)
     assert res.status == Status.INFEASIBLE and res.reason == Reason.OPTIMISER_FAILED
@@ -164,16 +164,16 @@ def test_no_time_left_for_problem_22_is_a_time_limit(
     monkeypatch: pytest.MonkeyPatch, clock: FakeClock
 ) -> None:
     """The real optimiser, handed a deadline with less left than building (22) costs."""
-    import stlctl.sample
+    import stlctl.planner
 
-    real = stlctl.sample.sample
+    real = stlctl.planner.sample
 
     def slow(*a: Any, **kw: Any) -> Any:
         out = real(*a, **kw)
         clock.now += 0.999  # the plan arrives with almost nothing left
         return out
 
-    monkeypatch.setattr(stlctl.sample, "sample", slow)
+    monkeypatch.setattr(stlctl.planner, "sample", slow)
     res = solve(_mission("F[0,100] p1"), clock=clock, time_limit=1.0)
     assert res.reason == Reason.TIME_LIMIT and res.states is None
     assert "no time to build and solve problem (22)" in res.message

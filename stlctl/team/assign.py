@@ -367,7 +367,7 @@ def decompose_team(
                 f"sub-task {src!r} names robots {', '.join(sorted(rs))}: a sub-task across "
                 f"robots must be in the planning fragment ({exc})"
             ) from None
-        if len(subs) != 1:
+        if len(subs) != 1 or subs[0].kind == Kind.U:
             raise FragmentError(
                 f"sub-task {src!r}: 'U' across robots is not supported yet; write each "
                 "robot's part as its own sub-task"
