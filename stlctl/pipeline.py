@@ -315,7 +315,7 @@ def _plan_candidate(run: _Run, base: Result, cand: Any) -> Result:
     last = Outcome(res, "none")
     for plans in range(1, mission.planner.replans + 2):
         run.plans = plans
-        last = _one_plan(run, res, decomp, replace(space, v_cap=space.v_cap * speed), cspace, rng)
+        last = _one_plan(run, res, decomp, space.with_cap(space.v_cap * speed), cspace, rng)
         if last.ended == "done":
             return last.result
         res = last.result
@@ -348,7 +348,11 @@ def _one_plan(
     from stlctl.planner import sample
 
     mission = run.mission
-    sres = run.timed("sample", sample, space, decomp, rng, deadline=run.deadline)
+
+    def tell(i: int, n: int, attempt: int) -> None:
+        run.say("sample", f"local task {i}/{n}, attempt {attempt}")
+
+    sres = run.timed("sample", sample, space, decomp, rng, deadline=run.deadline, progress=tell)
     run.sample_tries.append(sum(sres.attempts))
     run.backtracks += sres.backtracks
     if not sres.ok:

@@ -9,7 +9,7 @@ up to ``v_max``, before it says infeasible.
 from __future__ import annotations
 
 import itertools
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -105,12 +105,16 @@ def plan_local(
     return None, space.attempts, why
 
 
+TaskProgress = Callable[[int, int, int], None]  # (local task i from 1, of n, attempt)
+
+
 def _search(
     space: PlanningSpace,
     table: RegionTable,
     decomp: Decomposition,
     rng: np.random.Generator,
     deadline: Deadline,
+    progress: TaskProgress | None = None,
 ) -> tuple[SampleResult, np.ndarray]:
     """Every local task in order, with backtracking; also the start point of the task that
     failed (for the speed-cap test)."""
@@ -124,6 +128,8 @@ def _search(
         task = tasks[i]
         gamma = np.vstack([space.start_xy[None, :]] + [lr.points[1:] for lr in done])
         nxt = tasks[i + 1].subtasks if i + 1 < len(tasks) else ()
+        if progress is not None:
+            progress(i + 1, len(tasks), tries[i] + 1)
         res, used, why = plan_local(
             space, table, decomp, task, gamma, rng, deadline, nxt, walls, fields
         )
@@ -247,9 +253,11 @@ def sample(
     rng: np.random.Generator,
     *,
     deadline: float | Deadline,
+    progress: TaskProgress | None = None,
 ) -> SampleResult:
     """Alg. 2 for every local task: unreachable targets first, then the search, again with a
-    higher speed cap while the cap is what keeps a target out of reach (up to ``v_max``)."""
+    higher speed cap while the cap is what keeps a target out of reach (up to ``v_max``).
+    ``progress(i, n, attempt)`` is called as local task ``i`` of ``n`` starts."""
     from dataclasses import replace
 
     dl = _as_deadline(deadline)
@@ -257,7 +265,7 @@ def sample(
     quick = _unreachable(space, decomp, table)
     if not quick.ok:
         return replace(quick, v_cap=space.v_cap)
-    res, p_fail = _search(space, table, decomp, rng, dl)
+    res, p_fail = _search(space, table, decomp, rng, dl, progress)
     caps = [space.v_cap]
     hint = ""
     fields = Fields(space.free)
@@ -272,7 +280,7 @@ def sample(
         if st is None or 2.0 * v <= caps[-1] or caps[-1] >= space.v_max * (1 - 1e-9):
             break
         caps.append(min(space.v_max, max(caps[-1] * 1.25, v * SLACK * 1.1)))
-        res, p_fail = _search(space.with_cap(caps[-1]), table, decomp, rng, dl)
+        res, p_fail = _search(space.with_cap(caps[-1]), table, decomp, rng, dl, progress)
     if res.ok:
         return res
     return replace(res, message=res.message + hint + _cap_note(space, caps))
