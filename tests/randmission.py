@@ -1,0 +1,612 @@
+"""Seeded random missions in the planning fragment (eq. 4), each with a witness trajectory.
+
+``random_mission(seed)`` returns a mission mapping as a user's YAML gives it (DESIGN §1):
+a box, L- or U-shaped workspace, up to 40 obstacles (boxes, polygons, circles), regions that
+overlap, and a spec that is a conjunction of every sub-task kind of the fragment (``F``, ``G``
+-- a stay, or an avoidance ``G !p`` --, ``U``, ``F G``, ``G F``) over state formulas with
+``& | !``.  Nested sub-tasks get application time intervals that do not overlap (Assumption 2),
+so every mission is in today's fragment.
+
+The design is witness-first: the generator drives a stop-and-turn unicycle (turn in place at
+0.8 omega_max, drive at 0.5 v_max) from the start through one point of each target, and then
+sets the windows around the witness's visits, puts obstacles at least ``radius + 0.25`` away
+from its path and regions to avoid at least ``radius + 0.2`` away.  ``random_case(seed)``
+returns the mission with that witness (states and controls of eq. 23), so every random mission
+is feasible by construction, and the witness can be checked too.
+
+Coordinates are built in a canonical frame (the L's corner and the U's base at the bottom
+left) and mapped to the final one by one of the eight symmetries of the square and a shift.
+The module imports nothing from ``stlctl``.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import random
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from shapely.geometry import LineString, Point, Polygon
+from shapely.geometry import box as sbox
+
+TAUS = (0.05, 0.08, 0.1, 0.125, 0.15, 0.2)
+OBSTACLE_CLEARANCE = 0.25  # witness path to obstacles, beyond the radius (m)
+AVOID_CLEARANCE = 0.2  # witness path to regions it must avoid, beyond the radius (m)
+TARGET_DEPTH = 0.2  # how deep inside its target region the witness's visit point lies (m)
+DRIVE = 0.5  # the witness drives at this fraction of v_max
+TURN = 0.8  # and turns in place at this fraction of omega_max
+MAX_OBSTACLES = 40
+MAX_HORIZON_S = 100.0
+MAX_K = 1200
+
+_NAMES = (
+    "dock",
+    "bay",
+    "well",
+    "yard",
+    "gate",
+    "hall",
+    "pad",
+    "lab",
+    "shed",
+    "pier",
+    "nest",
+    "cove",
+    "den",
+    "ramp",
+    "deck",
+    "loft",
+    "barn",
+    "mill",
+    "vault",
+    "pond",
+    "pit",
+    "moat",
+    "marsh",
+    "reef",
+    "cliff",
+    "ridge",
+    "dune",
+    "crag",
+)
+
+Shape = tuple[str, tuple[float, ...]]  # ("box", (x0, y0, x1, y1)) | ("circle", (cx, cy, r)) |
+# ("polygon", (x0, y0, x1, y1, ...)) in the canonical frame
+
+
+@dataclass(frozen=True)
+class Witness:
+    """A trajectory of eq. (23) that satisfies the mission: ``t`` (K+1,), ``states`` (K+1, 3),
+    ``controls`` (K, 2)."""
+
+    t: np.ndarray
+    states: np.ndarray
+    controls: np.ndarray
+
+
+@dataclass(frozen=True)
+class RandomCase:
+    """A random mission mapping, its witness and what it is made of."""
+
+    seed: int
+    mission: dict[str, Any]
+    witness: Witness
+    kinds: tuple[str, ...]  # one entry per sub-task: F, G, G!, U, FG, GF
+    workspace_kind: str  # box, L, U
+
+
+# --------------------------------------------------------------------------------------------
+# geometry in the canonical frame
+
+
+def _r(x: float, nd: int = 3) -> float:
+    return round(float(x), nd)
+
+
+def _geom(s: Shape) -> Polygon:
+    kind, p = s
+    if kind == "box":
+        return sbox(*p)
+    if kind == "circle":
+        return Point(p[0], p[1]).buffer(p[2], quad_segs=32)
+    return Polygon(list(zip(p[0::2], p[1::2], strict=True)))
+
+
+def _distance(s: Shape, g: Any) -> float:
+    """Distance from geometry ``g`` to the shape (0 on contact), exact for circles."""
+    kind, p = s
+    if kind == "circle":
+        return max(0.0, g.distance(Point(p[0], p[1])) - p[2])
+    return float(_geom(s).distance(g))
+
+
+def _depth(s: Shape, x: float, y: float) -> float:
+    """Signed distance of a point to the shape's boundary, positive inside."""
+    kind, p = s
+    if kind == "circle":
+        return p[2] - math.hypot(x - p[0], y - p[1])
+    g = _geom(s)
+    pt = Point(x, y)
+    d = g.exterior.distance(pt)
+    return d if g.covers(pt) else -d
+
+
+@dataclass
+class _Workspace:
+    kind: str
+    rects: list[tuple[float, float, float, float]]
+    outline: list[tuple[float, float]]
+    hubs: dict[tuple[int, int], tuple[float, float]]  # (i, j) -> a point in rects i and j
+    W: float
+    H: float
+
+    @property
+    def geom(self) -> Polygon:
+        return Polygon(self.outline)
+
+    def rects_of(self, x: float, y: float, er: float) -> list[int]:
+        return [
+            i
+            for i, (x0, y0, x1, y1) in enumerate(self.rects)
+            if x0 + er <= x <= x1 - er and y0 + er <= y <= y1 - er
+        ]
+
+    def sample(self, rng: random.Random, er: float) -> tuple[float, float]:
+        areas = [max(0.0, (x1 - x0 - 2 * er) * (y1 - y0 - 2 * er)) for x0, y0, x1, y1 in self.rects]
+        x0, y0, x1, y1 = rng.choices(self.rects, weights=areas)[0]
+        return _r(rng.uniform(x0 + er, x1 - er)), _r(rng.uniform(y0 + er, y1 - er))
+
+    def route(
+        self, p: tuple[float, float], q: tuple[float, float], er: float
+    ) -> list[tuple[float, float]]:
+        """Points after ``p`` up to ``q``; each leg inside one eroded rectangle (convex)."""
+        rp, rq = self.rects_of(*p, er), self.rects_of(*q, er)
+        best: list[int] | None = None
+        for i in rp:
+            for j in rq:
+                chain = self._chain(i, j)
+                if best is None or len(chain) < len(best):
+                    best = chain
+        assert best is not None, (p, q)
+        via = [self.hubs[(min(a, b), max(a, b))] for a, b in itertools.pairwise(best)]
+        return [*via, q]
+
+    def _chain(self, i: int, j: int) -> list[int]:
+        if i == j:
+            return [i]
+        if (min(i, j), max(i, j)) in self.hubs:
+            return [i, j]
+        return [i, 0, j]  # the U: arms 1 and 2 meet through the base 0
+
+
+def _workspace(rng: random.Random) -> _Workspace:
+    kind = rng.choices(["box", "L", "U"], weights=[0.4, 0.35, 0.25])[0]
+    if kind == "box":
+        W, H = _r(rng.uniform(4.5, 13.0), 2), _r(rng.uniform(4.0, 10.0), 2)
+        return _Workspace(kind, [(0, 0, W, H)], [(0, 0), (W, 0), (W, H), (0, H)], {}, W, H)
+    if kind == "L":
+        W, H = _r(rng.uniform(7.0, 15.0), 2), _r(rng.uniform(6.0, 12.0), 2)
+        tx, ty = _r(rng.uniform(2.0, 0.55 * W), 2), _r(rng.uniform(2.0, 0.55 * H), 2)
+        outline = [(0, 0), (W, 0), (W, ty), (tx, ty), (tx, H), (0, H)]
+        rects = [(0, 0, W, ty), (0, 0, tx, H)]
+        return _Workspace(kind, rects, outline, {(0, 1): (tx / 2, ty / 2)}, W, H)
+    W, H = _r(rng.uniform(8.0, 16.0), 2), _r(rng.uniform(6.0, 12.0), 2)
+    t1, t2 = _r(rng.uniform(2.0, 0.35 * W), 2), _r(rng.uniform(2.0, 0.35 * W), 2)
+    ty = _r(rng.uniform(2.0, 0.5 * H), 2)
+    outline = [(0, 0), (W, 0), (W, H), (W - t2, H), (W - t2, ty), (t1, ty), (t1, H), (0, H)]
+    rects = [(0, 0, W, ty), (0, 0, t1, H), (W - t2, 0, W, H)]
+    hubs = {(0, 1): (t1 / 2, ty / 2), (0, 2): (W - t2 / 2, ty / 2)}
+    return _Workspace(kind, rects, outline, hubs, W, H)
+
+
+def _star(rng: random.Random, cx: float, cy: float, rmin: float, rmax: float) -> Shape:
+    n = rng.randint(3, 7)
+    # keep the corners apart in angle so that the polygon is not a sliver
+    angles = [i * 2 * math.pi / n + rng.uniform(-0.3, 0.3) * math.pi / n for i in range(n)]
+    off = rng.uniform(0, 2 * math.pi)
+    pts: list[float] = []
+    for a in angles:
+        rr = rng.uniform(rmin, rmax)
+        pts += [_r(cx + rr * math.cos(a + off)), _r(cy + rr * math.sin(a + off))]
+    return ("polygon", tuple(pts))
+
+
+def _random_shape(
+    rng: random.Random, cx: float, cy: float, size: float, kinds: tuple[float, float, float]
+) -> Shape:
+    """A box, circle or star-shaped polygon of about ``size`` (half-width) around (cx, cy)."""
+    kind = rng.choices(["box", "circle", "polygon"], weights=kinds)[0]
+    if kind == "box":
+        w, h = size * rng.uniform(0.5, 1.3), size * rng.uniform(0.5, 1.3)
+        return ("box", (_r(cx - w), _r(cy - h), _r(cx + w), _r(cy + h)))
+    if kind == "circle":
+        return ("circle", (_r(cx), _r(cy), _r(size)))
+    return _star(rng, cx, cy, 0.6 * size, 1.3 * size)
+
+
+def _inside_workspace(s: Shape, ws: _Workspace, gap: float = 0.02) -> bool:
+    g = ws.geom
+    kind, p = s
+    if kind == "circle":
+        c = Point(p[0], p[1])
+        return g.covers(c) and g.exterior.distance(c) >= p[2] + gap
+    sg = _geom(s)
+    return sg.is_valid and sg.area > 1e-3 and g.buffer(-gap).covers(sg)
+
+
+def _region_around(
+    rng: random.Random, ws: _Workspace, x: float, y: float, *, depth: float = TARGET_DEPTH
+) -> Shape:
+    """A region (inside the workspace) that holds (x, y) at least ``depth`` inside."""
+    for _ in range(40):
+        size = rng.uniform(0.35, 1.1)
+        off = max(0.0, size - depth - 0.1)
+        cx, cy = x + rng.uniform(-off, off) * 0.7, y + rng.uniform(-off, off) * 0.7
+        s = _random_shape(rng, cx, cy, size, (0.4, 0.3, 0.3))
+        if _inside_workspace(s, ws) and _depth(s, x, y) >= depth:
+            return s
+    return ("circle", (_r(x), _r(y), 0.3))
+
+
+# --------------------------------------------------------------------------------------------
+# the witness
+
+
+@dataclass
+class _Driver:
+    """A stop-and-turn unicycle: in-place turns, straight drives, waits (controls of eq. 23)."""
+
+    x: float
+    y: float
+    th: float
+    tau: float
+    v_max: float
+    w_max: float
+    controls: list[tuple[float, float]] = field(default_factory=list)
+    path: list[tuple[float, float]] = field(default_factory=list)
+
+    @property
+    def k(self) -> int:
+        return len(self.controls)
+
+    def go(self, q: tuple[float, float]) -> None:
+        dx, dy = q[0] - self.x, q[1] - self.y
+        L = math.hypot(dx, dy)
+        if L < 1e-9:
+            return
+        dth = math.remainder(math.atan2(dy, dx) - self.th, 2 * math.pi)
+        n = math.ceil(abs(dth) / (TURN * self.w_max * self.tau) - 1e-9)
+        if n > 0:
+            self.controls += [(0.0, dth / (n * self.tau))] * n
+            self.th += dth
+        n = max(1, math.ceil(L / (DRIVE * self.v_max * self.tau) - 1e-9))
+        self.controls += [(L / (n * self.tau), 0.0)] * n
+        self.x, self.y = q
+        self.path.append(q)
+
+    def wait(self, until: int) -> None:
+        if until > self.k:
+            self.controls += [(0.0, 0.0)] * (until - self.k)
+
+
+def _simulate(start: tuple[float, float, float], u: np.ndarray, tau: float) -> np.ndarray:
+    X = np.empty((len(u) + 1, 3))
+    X[0] = start
+    for k, (v, w) in enumerate(u):
+        x, y, th = X[k]
+        X[k + 1] = (x + tau * v * math.cos(th), y + tau * v * math.sin(th), th + tau * w)
+    return X
+
+
+# --------------------------------------------------------------------------------------------
+# symmetry of the final frame
+
+
+@dataclass(frozen=True)
+class _Frame:
+    fx: bool
+    fy: bool
+    swap: bool
+    W: float
+    H: float
+    ox: float
+    oy: float
+
+    def pt(self, x: float, y: float) -> tuple[float, float]:
+        if self.fx:
+            x = self.W - x
+        if self.fy:
+            y = self.H - y
+        if self.swap:
+            x, y = y, x
+        return (_r(x + self.ox, 6), _r(y + self.oy, 6))
+
+    def heading(self, th: float) -> float:
+        if self.fx:
+            th = math.pi - th
+        if self.fy:
+            th = -th
+        if self.swap:
+            th = math.pi / 2 - th
+        return math.remainder(th, 2 * math.pi)
+
+    @property
+    def mirrored(self) -> bool:
+        return self.fx ^ self.fy ^ self.swap
+
+    def shape(self, s: Shape) -> dict[str, Any]:
+        kind, p = s
+        if kind == "circle":
+            return {"circle": {"center": list(self.pt(p[0], p[1])), "radius": p[2]}}
+        if kind == "box":
+            (ax, ay), (bx, by) = self.pt(p[0], p[1]), self.pt(p[2], p[3])
+            return {"box": [min(ax, bx), min(ay, by), max(ax, bx), max(ay, by)]}
+        return {"polygon": [list(self.pt(x, y)) for x, y in zip(p[0::2], p[1::2], strict=True)]}
+
+
+# --------------------------------------------------------------------------------------------
+# the mission
+
+
+def _fmt(k: int, tau: float) -> str:
+    return f"{round(k * tau, 9):.10g}"
+
+
+def _paren(phi: str) -> str:
+    return phi if phi.replace("!", "").isidentifier() else f"({phi})"
+
+
+@dataclass
+class _Builder:
+    rng: random.Random
+    ws: _Workspace
+    tau: float
+    radius: float
+    names: list[str] = field(default_factory=list)
+    regions: dict[str, Shape] = field(default_factory=dict)
+
+    def name(self) -> str:
+        base = self.rng.choice(_NAMES)
+        n = sum(1 for x in self.names if x.rstrip("0123456789") == base)
+        nm = base if n == 0 else f"{base}{n + 1}"
+        self.names.append(nm)
+        return nm
+
+    def add(self, s: Shape) -> str:
+        nm = self.name()
+        self.regions[nm] = s
+        return nm
+
+    def steps(self, seconds: float) -> int:
+        return max(1, round(seconds / self.tau))
+
+    def target(self, x: float, y: float) -> str:
+        """A state formula true at (x, y) with margin: p, p & q, p | q or p & !q."""
+        rng = self.rng
+        p = self.add(_region_around(rng, self.ws, x, y))
+        form = rng.choices(["p", "and", "or", "andnot"], weights=[0.55, 0.15, 0.15, 0.15])[0]
+        if form == "and":
+            return f"{p} & {self.add(_region_around(rng, self.ws, x, y))}"
+        if form == "or":
+            ox, oy = self.ws.sample(rng, 0.4)
+            q = self.add(_region_around(rng, self.ws, ox, oy))
+            return f"{p} | {q}" if rng.random() < 0.5 else f"{q} | {p}"
+        if form == "andnot":
+            for _ in range(30):
+                size = rng.uniform(0.3, 0.8)
+                a = rng.uniform(0, 2 * math.pi)
+                d = size + rng.uniform(0.3, 0.6)
+                s = _random_shape(
+                    rng, x + d * math.cos(a), y + d * math.sin(a), size, (0.4, 0.3, 0.3)
+                )
+                if _inside_workspace(s, self.ws) and _depth(s, x, y) <= -0.25:
+                    return f"{p} & !{self.add(s)}"
+        return p
+
+
+def random_mission(seed: int, *, fragment_only: bool = True) -> dict[str, Any]:
+    """A random mission mapping (DESIGN §1) for ``seed``; see :func:`random_case`."""
+    return random_case(seed, fragment_only=fragment_only).mission
+
+
+def random_case(seed: int, *, fragment_only: bool = True) -> RandomCase:
+    """The random mission of ``seed`` with its witness trajectory.
+
+    ``fragment_only`` (the default) keeps the spec in today's planning fragment (Assumption 2
+    holds); with ``False``, nested sub-tasks may also overlap in time (the witness still
+    satisfies them).
+    """
+    rng = random.Random(f"stlctl-random-mission-{seed}")
+    for _ in range(200):
+        case = _attempt(rng, seed, fragment_only)
+        if case is not None:
+            return case
+    raise RuntimeError(f"no random mission for seed {seed}")  # pragma: no cover
+
+
+def _attempt(rng: random.Random, seed: int, fragment_only: bool) -> RandomCase | None:
+    ws = _workspace(rng)
+    tau = rng.choice(TAUS)
+    v_max = _r(rng.uniform(0.5, 2.5), 2)
+    v_min = -v_max if rng.random() < 0.7 else -_r(0.5 * v_max, 2)
+    w_max = _r(rng.uniform(0.6, 2.0), 3)
+    radius = 0.0 if rng.random() < 0.3 else _r(rng.uniform(0.05, 0.3), 2)
+    er = max(radius + OBSTACLE_CLEARANCE, TARGET_DEPTH + 0.15) + 0.05
+    b = _Builder(rng, ws, tau, radius)
+
+    sx, sy = ws.sample(rng, er)
+    th0 = _r(rng.uniform(-math.pi, math.pi), 4)
+    drv = _Driver(sx, sy, th0, tau, v_max, w_max, path=[(sx, sy)])
+
+    n_visits = rng.choices([1, 2, 3, 4, 5], weights=[0.22, 0.3, 0.25, 0.15, 0.08])[0]
+    kinds: list[str] = []
+    subtasks: list[str] = []
+    until_phi1: list[Callable[[], str]] = []  # filled in once the avoid regions exist
+    nested_end = -1  # last step of the previous nested sub-task's ATI
+    reach = DRIVE * v_max * 14.0  # how far the next target tends to be
+    for _ in range(n_visits):
+        cands = [ws.sample(rng, er) for _ in range(6)]
+        near = [c for c in cands if math.hypot(c[0] - drv.x, c[1] - drv.y) <= reach]
+        cx, cy = (
+            rng.choice(near)
+            if near
+            else min(cands, key=lambda c: math.hypot(c[0] - drv.x, c[1] - drv.y))
+        )
+        for q in ws.route((drv.x, drv.y), (cx, cy), er):
+            drv.go(q)
+        k_arr = drv.k
+        kind = rng.choices(["F", "U", "FG", "GF", "G"], weights=[0.33, 0.17, 0.22, 0.16, 0.12])[0]
+        phi = b.target(cx, cy)
+        lo = nested_end + 1 if fragment_only or rng.random() < 0.5 else 0
+        if kind in ("F", "U"):
+            a = 0 if rng.random() < 0.6 else int(k_arr * rng.uniform(0.3, 1.3))
+            kv = max(k_arr, a)
+            bb = kv + int(kv * rng.uniform(0.1, 0.8)) + b.steps(rng.uniform(0.0, 2.0))
+            drv.wait(kv)
+            if kind == "F":
+                subtasks.append(f"F[{_fmt(a, tau)},{_fmt(bb, tau)}] {_paren(phi)}")
+            else:
+                iv = f"[{_fmt(a, tau)},{_fmt(bb, tau)}]"
+                until_phi1.append(lambda iv=iv, phi=phi: f"({{phi1}} U{iv} {_paren(phi)})")
+                subtasks.append("")  # placeholder: the until is written at the end
+        elif kind == "FG":
+            c0 = 0 if rng.random() < 0.7 else b.steps(rng.uniform(0.5, 2.0))
+            d = b.steps(rng.uniform(1.0, 5.0))
+            t_star = max(k_arr - c0, lo - c0, 0)
+            if rng.random() < 0.3:
+                t_star += b.steps(rng.uniform(0.0, 2.0))
+            a = max(lo - c0, 0) if rng.random() < 0.5 else max(lo - c0, 0, int(t_star * 0.5))
+            a = min(a, t_star)
+            bb = t_star + int(t_star * rng.uniform(0.1, 0.6)) + b.steps(rng.uniform(0.5, 2.0))
+            drv.wait(t_star + c0 + d)
+            nested_end = bb + c0 + d
+            subtasks.append(
+                f"F[{_fmt(a, tau)},{_fmt(bb, tau)}] G[{_fmt(c0, tau)},{_fmt(c0 + d, tau)}] "
+                + _paren(phi)
+            )
+        elif kind == "GF":
+            e1 = 0 if rng.random() < 0.7 else b.steps(rng.uniform(0.3, 1.5))
+            e2 = e1 + b.steps(rng.uniform(1.0, 4.0))
+            a = max(k_arr - e1, lo - e1, 0)
+            if rng.random() < 0.3:
+                a += b.steps(rng.uniform(0.0, 2.0))
+            bb = a + b.steps(rng.uniform(1.0, 6.0))
+            drv.wait(bb + e1)
+            nested_end = bb + e2
+            subtasks.append(
+                f"G[{_fmt(a, tau)},{_fmt(bb, tau)}] F[{_fmt(e1, tau)},{_fmt(e2, tau)}] "
+                + _paren(phi)
+            )
+        else:  # a stay at given times
+            a = k_arr + (0 if rng.random() < 0.5 else b.steps(rng.uniform(0.0, 2.0)))
+            bb = a + b.steps(rng.uniform(0.5, 4.0))
+            drv.wait(bb)
+            subtasks.append(f"G[{_fmt(a, tau)},{_fmt(bb, tau)}] {_paren(phi)}")
+        kinds.append(kind)
+
+    # the horizon: the largest end of any window
+    K = max([_ends(s, tau) for s in subtasks if s] + [0])
+    for f in until_phi1:
+        K = max(K, _ends(f().replace("{phi1}", "x"), tau))
+    if K * tau > MAX_HORIZON_S or K > MAX_K or drv.k > K:
+        return None
+    drv.wait(K)
+
+    # obstacles and regions to avoid, away from the witness path
+    path = LineString(drv.path) if len(drv.path) > 1 else Point(drv.path[0])
+    n_avoid = rng.choices([0, 1, 2], weights=[0.4, 0.4, 0.2])[0] + len(until_phi1)
+    avoid: list[str] = []
+    for _ in range(40 * max(1, n_avoid)):
+        if len(avoid) >= n_avoid:
+            break
+        ax, ay = ws.sample(rng, 0.3)
+        s = _random_shape(rng, ax, ay, rng.uniform(0.3, 1.2), (0.4, 0.3, 0.3))
+        if _inside_workspace(s, ws) and _distance(s, path) >= radius + AVOID_CLEARANCE:
+            avoid.append(b.add(s))
+    if len(avoid) < len(until_phi1):
+        return None
+    rng.shuffle(avoid)
+    for i, f in enumerate(until_phi1):
+        subtasks[subtasks.index("")] = f().replace("{phi1}", _avoid_formula(rng, [avoid[i]]))
+    for i in range(len(until_phi1), len(avoid)):
+        group = avoid[i : i + 1]
+        if rng.random() < 0.3 and len(avoid) > 1:  # avoid two at once
+            group = [avoid[i], avoid[(i + 1) % len(avoid)]]
+        a = 0 if rng.random() < 0.5 else int(rng.uniform(0, 0.5) * K)
+        bb = K if rng.random() < 0.5 else max(a + 1, int(rng.uniform(0.5, 1.0) * K))
+        subtasks.append(f"G[{_fmt(a, tau)},{_fmt(bb, tau)}] {_avoid_formula(rng, group)}")
+        kinds.append("G!")
+
+    obstacles: list[Shape] = []
+    n_obs = round(MAX_OBSTACLES * rng.random() ** 1.7)
+    for _ in range(30 * n_obs):
+        if len(obstacles) >= n_obs:
+            break
+        ox, oy = ws.sample(rng, 0.1)
+        size = rng.uniform(0.15, 0.8) if rng.random() < 0.8 else rng.uniform(0.8, 1.5)
+        s = _random_shape(rng, ox, oy, size, (0.4, 0.3, 0.3))
+        if _inside_workspace(s, ws) and _distance(s, path) >= radius + OBSTACLE_CLEARANCE:
+            obstacles.append(s)
+
+    rng.shuffle(subtasks)
+    spec = " & ".join(subtasks)
+
+    # the final frame
+    frame = _Frame(
+        rng.random() < 0.5,
+        rng.random() < 0.5,
+        rng.random() < 0.5,
+        ws.W,
+        ws.H,
+        _r(rng.uniform(-3, 3), 2),
+        _r(rng.uniform(-3, 3), 2),
+    )
+    start = (*frame.pt(sx, sy), _r(frame.heading(th0), 6))
+    u = np.array(drv.controls, dtype=float).reshape(-1, 2)
+    if frame.mirrored:
+        u[:, 1] = -u[:, 1]
+    X = _simulate(start, u, tau)
+    outline = [list(frame.pt(x, y)) for x, y in ws.outline]
+    if ws.kind == "box":
+        xs, ys = [p[0] for p in outline], [p[1] for p in outline]
+        workspace: dict[str, Any] = {"box": [min(xs), min(ys), max(xs), max(ys)]}
+    else:
+        workspace = {"polygon": outline}
+    mission: dict[str, Any] = {
+        "name": f"random-{seed}",
+        "workspace": workspace,
+        "tau": tau,
+        "robot": {
+            "model": "unicycle",
+            "start": list(start),
+            "v": [v_min, v_max],
+            "omega": [-w_max, w_max],
+            "radius": radius,
+        },
+        "obstacles": [frame.shape(s) for s in obstacles],
+        "regions": {nm: frame.shape(s) for nm, s in b.regions.items()},
+        "spec": spec,
+    }
+    t = np.round(np.arange(K + 1) * tau, 12)
+    return RandomCase(seed, mission, Witness(t, X, u), tuple(kinds), ws.kind)
+
+
+def _avoid_formula(rng: random.Random, names: list[str]) -> str:
+    if len(names) == 1:
+        return f"!{names[0]}"
+    p, q = names
+    return rng.choice([f"(!{p} & !{q})", f"!({p} | {q})", f"!({p} | {q} | {p})"])
+
+
+def _ends(sub: str, tau: float) -> int:
+    """The last step a sub-task looks at: outer b plus inner b for nested ones."""
+    import re
+
+    ivs = [float(m.group(2)) for m in re.finditer(r"\[([^,\]]+),([^\]]+)\]", sub)]
+    return round(sum(ivs) / tau)
+
+
+__all__ = ["RandomCase", "Witness", "random_case", "random_mission"]
