@@ -1,0 +1,162 @@
+"""Random missions (tests/randmission.py) through the whole pipeline, judged twice (issue 11).
+
+Every run that says ``solved`` is re-judged by ``stlctl check --json`` in a separate process on
+the trajectory ``write_result`` wrote, and by tests/independent_eval.py, which shares no code
+with stlctl; any rejection fails.  The generator itself is tested here too: it is pure and
+seeded, its missions load without warnings and are in the planning fragment, they cover every
+sub-task kind, workspace and obstacle shape, and each comes with a witness that both judges
+accept (so every random mission is feasible).
+"""
+
+from __future__ import annotations
+
+import collections
+import json
+import re
+import subprocess
+import sys
+import warnings
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from tests.independent_eval import evaluate, horizon_steps, parse_spec, shape_of
+from tests.randmission import random_case, random_mission
+
+SEEDS = range(30)
+TIME_LIMIT = 3.0  # s per solve; the random missions solve in ~0.1-0.5 s on an idle machine
+WITNESS_SEEDS = range(150)
+_STATE_OPS = {"&": r"\(\w+ & !?\w+\)", "|": r"\w+ \| \w+", "!": r"!\w"}  # inside state formulas
+
+
+def _load(m: dict[str, Any]) -> Any:
+    from stlctl.mission import load_mission
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no shape outside the workspace, no rounded bound
+        return load_mission(m)
+
+
+# --------------------------------------------------------------------------------------------
+# the generator
+
+
+def test_generator_is_pure_and_seeded() -> None:
+    assert random_mission(7) == random_mission(7)
+    assert random_mission(7) != random_mission(8)
+    a, b = random_case(3), random_case(3)
+    assert (a.witness.states == b.witness.states).all()
+
+
+@pytest.mark.parametrize("fragment_only", [True, False])
+def test_witnesses_pass_check_and_the_independent_evaluator(fragment_only: bool) -> None:
+    from stlctl.check import check_trajectory
+    from stlctl.errors import FragmentError
+    from stlctl.stl.fragment import subtasks
+
+    outside = 0
+    for seed in WITNESS_SEEDS:
+        case = random_case(seed, fragment_only=fragment_only)
+        m = _load(case.mission)
+        try:
+            subtasks(m.formula, m.tau)
+        except FragmentError:
+            assert not fragment_only, f"seed {seed}: {case.mission['spec']}"
+            outside += 1
+        w = case.witness
+        assert len(w.t) == m.K + 1
+        res = check_trajectory(m, w.t, w.states, w.controls)
+        assert res.satisfied, (seed, case.mission["spec"], res.reasons)
+        v = evaluate(case.mission, w.t, w.states, w.controls)
+        assert v.ok, (seed, case.mission["spec"], v.reasons)
+    if not fragment_only:
+        assert outside > 0  # some nested sub-tasks overlap (Assumption 2 broken)
+
+
+def test_generator_covers_kinds_shapes_and_ranges() -> None:
+    kinds: collections.Counter[str] = collections.Counter()
+    workspaces: set[str] = set()
+    obstacle_kinds: set[str] = set()
+    region_kinds: set[str] = set()
+    n_obstacles, radii, taus, overlaps, ops = [], [], set(), 0, set()
+    for seed in range(200):
+        case = random_case(seed)
+        m = case.mission
+        kinds.update(case.kinds)
+        workspaces.add(case.workspace_kind)
+        obstacle_kinds |= {next(iter(o)) for o in m["obstacles"]}
+        region_kinds |= {next(iter(r)) for r in m["regions"].values()}
+        n_obstacles.append(len(m["obstacles"]))
+        radii.append(m["robot"]["radius"])
+        taus.add(m["tau"])
+        ops |= {op for op, pat in _STATE_OPS.items() if re.search(pat, m["spec"])}
+        geoms = [_geom(r) for r in m["regions"].values()]
+        overlaps += any(
+            g.intersection(h).area > 1e-6 for i, g in enumerate(geoms) for h in geoms[i + 1 :]
+        )
+    assert set(kinds) == {"F", "G", "G!", "U", "FG", "GF"}
+    assert workspaces == {"box", "L", "U"}
+    assert obstacle_kinds == region_kinds == {"box", "polygon", "circle"}
+    assert max(n_obstacles) >= 30 and min(n_obstacles) == 0
+    assert min(radii) == 0.0 and 0.25 <= max(radii) <= 0.3
+    assert min(taus) == 0.05 and max(taus) == 0.2
+    assert ops == {"&", "|", "!"}
+    assert overlaps >= 20
+
+
+def _geom(body: dict[str, Any]) -> Any:
+    from shapely.geometry import Point
+
+    sh = shape_of(body)
+    return Point(sh.center).buffer(sh.r) if sh.kind == "circle" else sh.poly
+
+
+# --------------------------------------------------------------------------------------------
+# the pipeline, judged twice
+
+
+def _check_in_another_process(traj: Path) -> dict[str, Any]:
+    proc = subprocess.run(
+        [sys.executable, "-m", "stlctl", "check", str(traj), "--json"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    out = json.loads(proc.stdout)
+    out["exit_code"] = proc.returncode
+    return out
+
+
+def _solve(seed: int) -> Any:
+    from stlctl.pipeline import solve
+
+    return solve(_load(random_mission(seed)), time_limit=TIME_LIMIT)
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_random_mission_solved_means_verified(seed: int, tmp_path: Path) -> None:
+    from stlctl.errors import Status
+    from stlctl.outputs import write_result
+
+    mission = random_mission(seed)
+    res = _solve(seed)
+    assert res.status in (Status.SOLVED, Status.INFEASIBLE), (res.status, res.message)
+    assert res.message or res.solved
+    if not res.solved:
+        return
+    write_result(res, tmp_path / "out", plots=False)
+    traj_file = tmp_path / "out" / "trajectory.json"
+    chk = _check_in_another_process(traj_file)
+    assert chk["exit_code"] == 0 and chk["satisfied"], (mission["spec"], chk["reasons"])
+    traj = json.loads(traj_file.read_text())
+    states, controls = traj["states"], traj["controls"]
+    assert len(states) - 1 >= horizon_steps(parse_spec(mission["spec"]), mission["tau"])
+    verdict = evaluate(mission, traj["t"], states, controls)  # the generator's own mapping
+    assert verdict.ok, (seed, mission["spec"], verdict.reasons)
+
+
+def test_random_sweep_is_not_vacuous() -> None:
+    """Most random missions solve (they all have a witness), so the judging above is used."""
+    solved = sum(_solve(seed).solved for seed in range(10))
+    assert solved >= 6
