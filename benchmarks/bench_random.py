@@ -1,0 +1,236 @@
+"""Part ``random``: ~1000 seeded random missions (tests/randmission.py), solved and judged twice.
+
+Each seed's mission is solved in-process (``stlctl.pipeline.solve``, a time limit per
+mission) on a pool of worker processes.  Every run that says ``solved`` is written with
+``stlctl.outputs.write_result`` and re-judged (a) by ``stlctl check --json`` in a separate
+process and (b) by tests/independent_eval.py, which shares no code with stlctl.  Any rejection
+is a bug (DESIGN §3 decision 7).  Every random mission comes with a witness, a stop-and-turn
+trajectory at 0.5 v_max that ``check_trajectory`` accepts, so every give-up is a give-up on a
+feasible mission; the witness is re-checked here to say so.
+
+``python benchmarks/bench_random.py [--count N] [-j 2] [--time-limit S]`` writes
+``benchmarks/results/random.json`` and prints the summary line and the give-ups.
+"""
+
+from __future__ import annotations
+
+import argparse
+import collections
+import json
+import multiprocessing
+import subprocess
+import sys
+import tempfile
+import time
+import traceback
+import warnings
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from pathlib import Path
+from typing import Any
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from bench_common import machine_info, median, percentile, say, write_json
+
+DEFAULT_COUNT = 1000
+DEFAULT_TIME_LIMIT = 10.0
+
+
+def _check_process(traj: Path) -> dict[str, Any]:
+    """``stlctl check --json`` in its own process."""
+    proc = subprocess.run(
+        [sys.executable, "-m", "stlctl", "check", str(traj), "--json"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    try:
+        out = json.loads(proc.stdout)
+    except json.JSONDecodeError:
+        out = {"satisfied": False, "reasons": [f"no JSON on stdout: {proc.stderr[-300:]}"]}
+    return {
+        "exit_code": proc.returncode,
+        "satisfied": bool(out.get("satisfied")),
+        "reasons": out.get("reasons", []),
+    }
+
+
+def run_one(seed: int, time_limit: float) -> dict[str, Any]:
+    """Solve random mission ``seed`` and judge the result; a JSON-ready row."""
+    from stlctl.check import check_trajectory
+    from stlctl.mission import load_mission
+    from stlctl.outputs import write_result
+    from stlctl.pipeline import solve
+    from tests.independent_eval import evaluate
+    from tests.randmission import random_case
+
+    case = random_case(seed)
+    m = case.mission
+    row: dict[str, Any] = {
+        "seed": seed,
+        "spec": m["spec"],
+        "kinds": list(case.kinds),
+        "workspace": case.workspace_kind,
+        "obstacles": len(m["obstacles"]),
+        "radius": m["robot"]["radius"],
+        "tau": m["tau"],
+        "v_max": m["robot"]["v"][1],
+    }
+    t0 = time.perf_counter()
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            mission = load_mission(m)
+            row["K"] = mission.K
+            res = solve(mission, time_limit=time_limit)
+    except Exception as exc:  # a crash is a finding, not the end of the benchmark
+        row.update(
+            status="exception",
+            reason=type(exc).__name__,
+            message=str(exc)[:500],
+            traceback=traceback.format_exc()[-2000:],
+            seconds=round(time.perf_counter() - t0, 3),
+        )
+        return row
+    row.update(
+        status=res.status.value,
+        reason=res.reason.value,
+        message=res.message[:500],
+        seconds=round(time.perf_counter() - t0, 3),
+    )
+    if res.solved:
+        with tempfile.TemporaryDirectory(prefix="stlctl-random-") as tmp:
+            out = Path(tmp) / "out"
+            write_result(res, out, plots=False)
+            traj = json.loads((out / "trajectory.json").read_text())
+            row["check"] = _check_process(out / "trajectory.json")
+        v = evaluate(m, traj["t"], traj["states"], traj["controls"])
+        row["independent"] = {"ok": v.ok, "reasons": list(v.reasons)}
+        row["rejected"] = not (v.ok and row["check"]["satisfied"])
+    else:
+        w = case.witness
+        chk = check_trajectory(mission, w.t, w.states, w.controls)
+        row["witness_ok"] = bool(chk.satisfied)
+    return row
+
+
+def summarise(rows: list[dict[str, Any]]) -> dict[str, Any]:
+    """Counts, the summary line, give-ups and rejections."""
+    st = collections.Counter(r["status"] for r in rows)
+    solved = [r for r in rows if r["status"] == "solved"]
+    rejected = [r for r in solved if r["rejected"]]
+    rejected_indep = [r for r in solved if not r["independent"]["ok"]]
+    rejected_check = [r for r in solved if not r["check"]["satisfied"]]
+    infeasible = [r for r in rows if r["status"] == "infeasible"]
+    errors = [r for r in rows if r["status"] not in ("solved", "infeasible")]
+    feasible_giveups = [r for r in infeasible if r.get("witness_ok")]
+    by_kind: dict[str, dict[str, int]] = {}
+    for r in rows:
+        for k in set(r["kinds"]):
+            d = by_kind.setdefault(k, {"missions": 0, "gave_up": 0})
+            d["missions"] += 1
+            d["gave_up"] += r["status"] != "solved"
+    secs = [r["seconds"] for r in solved]
+    line = (
+        f"{len(solved)} solved, {len(rejected_indep)} rejected by the independent check, "
+        f"{len(infeasible)} infeasible, {len(errors)} errors"
+    )
+    return {
+        "line": line,
+        "missions": len(rows),
+        "solved": len(solved),
+        "rejected": len(rejected),
+        "rejected_by_independent_check": len(rejected_indep),
+        "rejected_by_stlctl_check": len(rejected_check),
+        "infeasible": len(infeasible),
+        "infeasible_with_witness": len(feasible_giveups),
+        "errors": len(errors),
+        "statuses": dict(st),
+        "solve_seconds_median": median(secs),
+        "solve_seconds_p90": percentile(secs, 90),
+        "by_kind": by_kind,
+        "rejections": [
+            {
+                "seed": r["seed"],
+                "spec": r["spec"],
+                "independent": r["independent"]["reasons"],
+                "check": r["check"]["reasons"],
+            }
+            for r in rejected
+        ],
+        "give_ups": [
+            {
+                "seed": r["seed"],
+                "spec": r["spec"],
+                "status": r["status"],
+                "reason": r["reason"],
+                "message": r["message"],
+                "witness_ok": r.get("witness_ok"),
+            }
+            for r in rows
+            if r["status"] != "solved"
+        ],
+    }
+
+
+def run(count: int, jobs: int, time_limit: float = DEFAULT_TIME_LIMIT) -> dict[str, Any]:
+    """Seeds ``0..count-1`` on ``jobs`` worker processes; stops cleanly on Ctrl-C."""
+    rows: list[dict[str, Any]] = []
+    ctx = multiprocessing.get_context("spawn")
+    t0 = time.perf_counter()
+    interrupted = False
+    pool = ProcessPoolExecutor(max_workers=jobs, mp_context=ctx)
+    try:
+        pending: set[Future[dict[str, Any]]] = {
+            pool.submit(run_one, s, time_limit) for s in range(count)
+        }
+        while pending:
+            done, pending = wait(pending, return_when=FIRST_COMPLETED)
+            for fut in done:
+                rows.append(fut.result())
+                r = rows[-1]
+                if r["status"] != "solved" or r.get("rejected"):
+                    bad = "REJECTED " if r.get("rejected") else ""
+                    say(f"random seed {r['seed']}: {bad}{r['status']}: {r['message'][:160]}")
+                if len(rows) % 50 == 0:
+                    say(f"random: {len(rows)}/{count} in {time.perf_counter() - t0:.0f} s")
+    except KeyboardInterrupt:
+        interrupted = True
+        say("random: interrupted; writing what is done")
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
+    rows.sort(key=lambda r: r["seed"])
+    return {
+        "meta": machine_info(part="random", count=count, jobs=jobs, time_limit=time_limit),
+        "bench_seconds": round(time.perf_counter() - t0, 1),
+        "interrupted": interrupted,
+        "summary": summarise(rows),
+        "runs": rows,
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="benchmarks/bench_random.py", description=__doc__)
+    p.add_argument("--count", type=int, default=DEFAULT_COUNT, help="seeds 0..N-1 (1000)")
+    p.add_argument("-j", "--jobs", type=int, default=2, help="worker processes (2)")
+    p.add_argument(
+        "--time-limit", type=float, default=DEFAULT_TIME_LIMIT, help="seconds per solve (10)"
+    )
+    a = p.parse_args(argv)
+    if a.count < 1 or a.jobs < 1 or a.time_limit <= 0:
+        p.error("--count and --jobs must be at least 1, --time-limit > 0")
+    data = run(a.count, a.jobs, a.time_limit)
+    say(f"wrote {write_json('random', data)}")
+    s = data["summary"]
+    for g in s["give_ups"]:
+        w = "feasible (witness ok)" if g["witness_ok"] else "witness not accepted"
+        say(f"  give-up seed {g['seed']} [{w}]: {g['spec']}\n      {g['message'][:300]}")
+    for r in s["rejections"]:
+        say(f"  REJECTED seed {r['seed']}: {r['spec']}\n      {r['independent']} {r['check']}")
+    print(s["line"])
+    return 1 if s["rejected"] else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
