@@ -210,6 +210,59 @@ def run(count: int, jobs: int, time_limit: float = DEFAULT_TIME_LIMIT) -> dict[s
     }
 
 
+def target(data: dict[str, Any] | None) -> tuple[str, str, bool | None] | None:
+    """DESIGN §6's "zero trajectories reported solved that check or an independent monitor
+    rejects", as a row of the targets table."""
+    if not data:
+        return None
+    s = data["summary"]
+    return (
+        "random missions: zero `solved` results that `check` (another process) or the "
+        "independent evaluator rejects",
+        f"{s['rejected']} of {s['solved']} solved rejected ({s['missions']} missions)",
+        s["rejected"] == 0,
+    )
+
+
+def render_lines(data: dict[str, Any] | None) -> list[str]:
+    """The README's paragraph on random missions."""
+    if not data:
+        return []
+    s = data["summary"]
+    meta = data["meta"]
+    lines = [
+        f"**Random missions** (`benchmarks/bench_random.py`, seeds 0..{s['missions'] - 1} of "
+        "tests/randmission.py: box, L and U workspaces, up to 40 obstacles of every shape, "
+        "overlapping regions, every sub-task kind of the fragment; in-process solve with a "
+        f"{meta['time_limit']:g} s limit; every `solved` re-judged by `stlctl check --json` in "
+        "another process and by tests/independent_eval.py):",
+        "",
+        f"> {s['line']}",
+        "",
+        f"Every random mission has a witness (a stop-and-turn trajectory at 0.5 v_max that "
+        f"`check` accepts), so all {s['infeasible']} give-ups are on feasible missions "
+        f"({s['infeasible_with_witness']} witnesses re-checked); "
+        f"{s['rejected_by_stlctl_check']} solved runs rejected by `stlctl check`; solve "
+        f"seconds median {_fmt(s['solve_seconds_median'])}, p90 "
+        f"{_fmt(s['solve_seconds_p90'])} (2 workers on a shared machine).",
+        "",
+    ]
+    rows = [
+        f"| {k} | {d['missions']} | {d['gave_up']} ({d['gave_up'] / max(1, d['missions']):.1%}) |"
+        for k, d in sorted(s["by_kind"].items())
+    ]
+    lines += ["| sub-task kind | missions with one | gave up |", "|---|---|---|", *rows, ""]
+    if s["give_ups"]:
+        shown = ", ".join(str(g["seed"]) for g in s["give_ups"][:20])
+        more = f", … ({len(s['give_ups'])})" if len(s["give_ups"]) > 20 else ""
+        lines += [f"Give-ups (seeds; specs and reasons in `random.json`): {shown}{more}.", ""]
+    return lines
+
+
+def _fmt(x: float | None) -> str:
+    return "–" if x is None else f"{x:.2f}"
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="benchmarks/bench_random.py", description=__doc__)
     p.add_argument("--count", type=int, default=DEFAULT_COUNT, help="seeds 0..N-1 (1000)")

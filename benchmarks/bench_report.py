@@ -9,6 +9,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+import bench_random
 from bench_common import PAPER_TABLE_1, RESULTS, ROOT
 
 START, END = "<!-- bench:start -->", "<!-- bench:end -->"
@@ -71,7 +72,10 @@ def _worst(rates: dict[str, float]) -> str:
 
 
 def targets(
-    whole: dict[str, Any] | None, success: dict[str, Any] | None, scaling: dict[str, Any] | None
+    whole: dict[str, Any] | None,
+    success: dict[str, Any] | None,
+    scaling: dict[str, Any] | None,
+    random: dict[str, Any] | None = None,
 ) -> list[tuple[str, str, bool | None]]:
     """(target, measured, pass?) for DESIGN §6."""
     out: list[tuple[str, str, bool | None]] = []
@@ -146,6 +150,9 @@ def targets(
                 all(v >= TARGET_SUCCESS for v in plan.values()),
             )
         )
+    row = bench_random.target(random)
+    if row:
+        out.append(row)
     return out
 
 
@@ -167,10 +174,11 @@ def render(
     success: dict[str, Any] | None,
     scaling: dict[str, Any] | None,
     profile: dict[str, Any] | None,
+    random: dict[str, Any] | None = None,
 ) -> str:
     """The markdown between the README markers."""
     lines: list[str] = []
-    metas = [d["meta"] for d in (whole, success, scaling, profile) if d]
+    metas = [d["meta"] for d in (whole, success, scaling, profile, random) if d]
     if not metas:
         return "(`make bench` fills this section.)"
     lines.append(
@@ -179,7 +187,8 @@ def render(
         "`benchmarks/results/*.json`."
     )
     lines.append("")
-    for name, d in (("whole process", whole), ("success", success), ("scaling", scaling)):
+    parts = (("whole process", whole), ("success", success), ("scaling", scaling))
+    for name, d in (*parts, ("random missions", random)):
         if d:
             q = " (`--quick`)" if d["meta"].get("quick") else ""
             lines.append(f"- {name}{q}: {_meta_line(d['meta'])}")
@@ -188,7 +197,7 @@ def render(
     lines += ["**Targets (DESIGN §6)**", ""]
     lines += _table(
         ["target", "measured", ""],
-        [[a, b, _mark(c)] for a, b, c in targets(whole, success, scaling)],
+        [[a, b, _mark(c)] for a, b, c in targets(whole, success, scaling, random)],
     )
     lines += [
         "",
@@ -335,6 +344,8 @@ def render(
             rows,
         )
         lines.append("")
+
+    lines += bench_random.render_lines(random)
 
     if scaling:
         n = scaling["meta"]["seeds"]

@@ -7,7 +7,9 @@ Parts (``--only`` picks some; the README section is rebuilt from whatever result
 - ``success``: every mission x ``--success-seeds`` in-process solves: planner-only waypoints
   (issue 3) and full solves;
 - ``scaling``: Scenario 1 swept over tau (K), horizon, obstacle count and sub-task count;
-- ``profile``: ``-X importtime`` and pyinstrument of one Scenario 1 solve.
+- ``profile``: ``-X importtime`` and pyinstrument of one Scenario 1 solve;
+- ``random``: ``--random-count`` seeded random missions, each ``solved`` re-judged by
+  ``stlctl check`` in another process and by tests/independent_eval.py (bench_random.py).
 
 Writes ``benchmarks/results/{whole,success,scaling,profile}.json``, ``scaling.png``,
 ``profile-paper-scenario-1.txt`` and README.md's benchmark section.
@@ -26,7 +28,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import bench_common as common
 import bench_report as report
 
-PARTS = ("whole", "success", "scaling", "profile")
+PARTS = ("whole", "success", "scaling", "profile", "random")
 
 
 def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
@@ -38,6 +40,9 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     )
     p.add_argument("--scaling-seeds", type=int, default=None, help="seeds per point (5; quick 1)")
     p.add_argument("--profile-repeats", type=int, default=None, help="profiles (3; quick 1)")
+    p.add_argument(
+        "--random-count", type=int, default=None, help="random missions (1000; quick 50)"
+    )
     p.add_argument("--quick", action="store_true", help="a few seeds, short sweeps (~2 min)")
     p.add_argument(
         "--only",
@@ -62,7 +67,15 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     a.profile_repeats = (
         a.profile_repeats if a.profile_repeats is not None else (1 if a.quick else 3)
     )
-    for name in ("seeds", "success_seeds", "scaling_seeds", "profile_repeats", "jobs"):
+    a.random_count = a.random_count if a.random_count is not None else (50 if a.quick else 1000)
+    for name in (
+        "seeds",
+        "success_seeds",
+        "scaling_seeds",
+        "profile_repeats",
+        "jobs",
+        "random_count",
+    ):
         if getattr(a, name) < 1:
             p.error(f"--{name.replace('_', '-')} must be at least 1")
     return a
@@ -98,10 +111,20 @@ def main(argv: list[str] | None = None) -> int:
         data["meta"]["quick"] = args.quick
         common.say(f"wrote {common.write_json('profile', data)}")
 
+    if "random" in parts:
+        import bench_random
+
+        data = bench_random.run(args.random_count, args.jobs)
+        data["meta"]["quick"] = args.quick
+        common.say(f"wrote {common.write_json('random', data)}")
+        common.say(data["summary"]["line"])
+
     res = {name: common.read_json(name) for name in PARTS}
     if res["scaling"]:
         common.say(f"wrote {report.plot_scaling(res['scaling'])}")
-    text = report.render(res["whole"], res["success"], res["scaling"], res["profile"])
+    text = report.render(
+        res["whole"], res["success"], res["scaling"], res["profile"], random=res["random"]
+    )
     if not args.no_readme:
         if report.update_readme(text):
             common.say("updated README.md (benchmark section)")
@@ -113,7 +136,8 @@ def main(argv: list[str] | None = None) -> int:
             bench_readme, prof_text, report.PROFILE_START, report.PROFILE_END
         ):
             common.say("updated benchmarks/README.md (profile tables)")
-    for target, measured, ok in report.targets(res["whole"], res["success"], res["scaling"]):
+    rows = report.targets(res["whole"], res["success"], res["scaling"], random=res["random"])
+    for target, measured, ok in rows:
         common.say(f"{report._mark(ok):8} {target}: {measured}")
     common.say(f"benchmarks done in {time.perf_counter() - t0:.0f} s")
     return 0

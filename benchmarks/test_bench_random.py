@@ -1,0 +1,83 @@
+"""Tests of the random-missions benchmark part (benchmarks/bench_random.py)."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Any
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import bench_random
+import bench_report
+
+
+def _row(seed: int, status: str, **kw: Any) -> dict[str, Any]:
+    row: dict[str, Any] = {
+        "seed": seed,
+        "spec": f"F[0,{seed + 1}] p",
+        "kinds": ["F", "G!"],
+        "status": status,
+        "reason": "none" if status == "solved" else "planner_exhausted",
+        "message": "" if status == "solved" else "local task 0 failed",
+        "seconds": 0.1 * (seed + 1),
+    }
+    if status == "solved":
+        row["check"] = {"exit_code": 0, "satisfied": True, "reasons": []}
+        row["independent"] = {"ok": True, "reasons": []}
+        row["rejected"] = False
+    else:
+        row["witness_ok"] = True
+    row.update(kw)
+    return row
+
+
+def test_summary_line_counts_and_lists() -> None:
+    bad = {"ok": False, "reasons": ["segment 3 comes 0.1 m from obstacle 2"]}
+    rows = [
+        _row(0, "solved"),
+        _row(1, "solved", independent=bad, rejected=True),
+        _row(2, "infeasible"),
+        _row(3, "exception", kinds=["FG"]),
+    ]
+    s = bench_random.summarise(rows)
+    assert s["line"] == "2 solved, 1 rejected by the independent check, 1 infeasible, 1 errors"
+    assert s["rejected"] == 1 and s["rejected_by_stlctl_check"] == 0
+    assert [r["seed"] for r in s["rejections"]] == [1]
+    assert [g["seed"] for g in s["give_ups"]] == [2, 3]
+    assert s["infeasible_with_witness"] == 1
+    assert s["by_kind"]["F"] == {"missions": 3, "gave_up": 1}
+    assert s["by_kind"]["FG"] == {"missions": 1, "gave_up": 1}
+
+
+def test_report_shows_the_line_and_the_target() -> None:
+    rows = [_row(0, "solved"), _row(1, "infeasible")]
+    data = {
+        "meta": {
+            "date": "d",
+            "cpu_count": 2,
+            "cpu_model": "cpu",
+            "python": "3.11",
+            "versions": {},
+            "git": {},
+            "time_limit": 10.0,
+        },
+        "summary": bench_random.summarise(rows),
+    }
+    text = bench_report.render(None, None, None, None, random=data)
+    assert "> 1 solved, 0 rejected by the independent check, 1 infeasible, 0 errors" in text
+    ((_target, measured, ok),) = bench_report.targets(None, None, None, random=data)
+    assert ok is True and "0 of 1 solved rejected" in measured
+    rows[0]["rejected"] = True
+    data["summary"] = bench_random.summarise(rows)
+    assert bench_random.target(data) is not None
+    assert bench_random.target(data)[2] is False  # type: ignore[index]
+
+
+def test_one_seed_end_to_end() -> None:
+    row = bench_random.run_one(2, time_limit=20.0)
+    assert row["status"] in ("solved", "infeasible")
+    if row["status"] == "solved":
+        assert not row["rejected"], row
+    else:
+        assert row["witness_ok"]
