@@ -18,12 +18,14 @@ import argparse
 import collections
 import json
 import multiprocessing
+import signal
 import subprocess
 import sys
 import tempfile
 import time
 import traceback
 import warnings
+from collections.abc import Callable
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from pathlib import Path
 from typing import Any
@@ -65,7 +67,18 @@ def run_one(seed: int, time_limit: float) -> dict[str, Any]:
     from tests.independent_eval import evaluate
     from tests.randmission import random_case
 
-    case = random_case(seed)
+    try:
+        case = random_case(seed)
+    except Exception as exc:  # a generator bug: say so, do not stop the benchmark
+        return {
+            "seed": seed,
+            "spec": "",
+            "kinds": [],
+            "status": "exception",
+            "reason": "generator",
+            "message": f"random_case: {exc!r}"[:500],
+            "seconds": 0.0,
+        }
     m = case.mission
     row: dict[str, Any] = {
         "seed": seed,
@@ -174,9 +187,21 @@ def summarise(rows: list[dict[str, Any]]) -> dict[str, Any]:
     }
 
 
-def run(count: int, jobs: int, time_limit: float = DEFAULT_TIME_LIMIT) -> dict[str, Any]:
-    """Seeds ``0..count-1`` on ``jobs`` worker processes; stops cleanly on Ctrl-C."""
+def _raise_interrupt(signum: int, frame: Any) -> None:
+    raise KeyboardInterrupt
+
+
+def run(
+    count: int,
+    jobs: int,
+    time_limit: float = DEFAULT_TIME_LIMIT,
+    checkpoint: Callable[[dict[str, Any]], Any] | None = None,
+) -> dict[str, Any]:
+    """Seeds ``0..count-1`` on ``jobs`` worker processes; stops cleanly on Ctrl-C or SIGTERM
+    (what is done is kept); ``checkpoint`` gets the partial results every 100 missions."""
     rows: list[dict[str, Any]] = []
+    # a shell starts background jobs with SIGINT ignored: make Ctrl-C / kill -INT work anyway
+    old = {sig: signal.signal(sig, _raise_interrupt) for sig in (signal.SIGINT, signal.SIGTERM)}
     ctx = multiprocessing.get_context("spawn")
     t0 = time.perf_counter()
     interrupted = False
@@ -195,16 +220,26 @@ def run(count: int, jobs: int, time_limit: float = DEFAULT_TIME_LIMIT) -> dict[s
                     say(f"random seed {r['seed']}: {bad}{r['status']}: {r['message'][:160]}")
                 if len(rows) % 50 == 0:
                     say(f"random: {len(rows)}/{count} in {time.perf_counter() - t0:.0f} s")
+                if checkpoint is not None and len(rows) % 100 == 0:
+                    checkpoint(_result(rows, count, jobs, time_limit, t0, True))
     except KeyboardInterrupt:
         interrupted = True
         say("random: interrupted; writing what is done")
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
-    rows.sort(key=lambda r: r["seed"])
+        for sig, handler in old.items():
+            signal.signal(sig, handler)
+    return _result(rows, count, jobs, time_limit, t0, interrupted)
+
+
+def _result(
+    rows: list[dict[str, Any]], count: int, jobs: int, time_limit: float, t0: float, partial: bool
+) -> dict[str, Any]:
+    rows = sorted(rows, key=lambda r: r["seed"])
     return {
         "meta": machine_info(part="random", count=count, jobs=jobs, time_limit=time_limit),
         "bench_seconds": round(time.perf_counter() - t0, 1),
-        "interrupted": interrupted,
+        "interrupted": partial,
         "summary": summarise(rows),
         "runs": rows,
     }
@@ -273,7 +308,7 @@ def main(argv: list[str] | None = None) -> int:
     a = p.parse_args(argv)
     if a.count < 1 or a.jobs < 1 or a.time_limit <= 0:
         p.error("--count and --jobs must be at least 1, --time-limit > 0")
-    data = run(a.count, a.jobs, a.time_limit)
+    data = run(a.count, a.jobs, a.time_limit, checkpoint=lambda d: write_json("random", d))
     say(f"wrote {write_json('random', data)}")
     s = data["summary"]
     for g in s["give_ups"]:

@@ -151,8 +151,8 @@ class _Workspace:
         return [
             i
             for i, (x0, y0, x1, y1) in enumerate(self.rects)
-            if x0 + er <= x <= x1 - er and y0 + er <= y <= y1 - er
-        ]
+            if x0 + er - 1e-3 <= x <= x1 - er + 1e-3 and y0 + er - 1e-3 <= y <= y1 - er + 1e-3
+        ]  # the tolerance covers points rounded to mm after sampling
 
     def sample(self, rng: random.Random, er: float) -> tuple[float, float]:
         areas = [max(0.0, (x1 - x0 - 2 * er) * (y1 - y0 - 2 * er)) for x0, y0, x1, y1 in self.rects]
@@ -445,6 +445,8 @@ def _attempt(rng: random.Random, seed: int, fragment_only: bool) -> RandomCase |
     kinds: list[str] = []
     subtasks: list[str] = []
     until_phi1: list[Callable[[], str]] = []  # filled in once the avoid regions exist
+    until_steps: list[tuple[int, int]] = []  # (step of the visit, end of the window)
+    visits: list[str] = []  # the first region of each target
     nested_end = -1  # last step of the previous nested sub-task's ATI
     reach = DRIVE * v_max * 14.0  # how far the next target tends to be
     for _ in range(n_visits):
@@ -459,7 +461,9 @@ def _attempt(rng: random.Random, seed: int, fragment_only: bool) -> RandomCase |
             drv.go(q)
         k_arr = drv.k
         kind = rng.choices(["F", "U", "FG", "GF", "G"], weights=[0.33, 0.17, 0.22, 0.16, 0.12])[0]
+        n_names = len(b.names)
         phi = b.target(cx, cy)
+        visits.append(b.names[n_names])
         lo = nested_end + 1 if fragment_only or rng.random() < 0.5 else 0
         if kind in ("F", "U"):
             a = 0 if rng.random() < 0.6 else int(k_arr * rng.uniform(0.3, 1.3))
@@ -471,6 +475,7 @@ def _attempt(rng: random.Random, seed: int, fragment_only: bool) -> RandomCase |
             else:
                 iv = f"[{_fmt(a, tau)},{_fmt(bb, tau)}]"
                 until_phi1.append(lambda iv=iv, phi=phi: f"({{phi1}} U{iv} {_paren(phi)})")
+                until_steps.append((kv, bb))
                 subtasks.append("")  # placeholder: the until is written at the end
         elif kind == "FG":
             c0 = 0 if rng.random() < 0.7 else b.steps(rng.uniform(0.5, 2.0))
@@ -505,6 +510,14 @@ def _attempt(rng: random.Random, seed: int, fragment_only: bool) -> RandomCase |
             bb = a + b.steps(rng.uniform(0.5, 4.0))
             drv.wait(bb)
             subtasks.append(f"G[{_fmt(a, tau)},{_fmt(bb, tau)}] {_paren(phi)}")
+        if not fragment_only and kind != "U" and rng.random() < 0.25:
+            # a disjunction of temporal formulas: the same sub-task on a decoy region
+            decoy = b.add(_region_around(rng, ws, *ws.sample(rng, er)))
+            alt = subtasks[-1][: -len(_paren(phi))] + decoy
+            subtasks[-1] = (
+                f"({subtasks[-1]} | {alt})" if rng.random() < 0.5 else f"({alt} | {subtasks[-1]})"
+            )
+            kind += "|"
         kinds.append(kind)
 
     # the horizon: the largest end of any window
@@ -529,8 +542,15 @@ def _attempt(rng: random.Random, seed: int, fragment_only: bool) -> RandomCase |
     if len(avoid) < len(until_phi1):
         return None
     rng.shuffle(avoid)
+    P = _simulate((sx, sy, th0), np.array(drv.controls, dtype=float).reshape(-1, 2), tau)[:, :2]
     for i, f in enumerate(until_phi1):
-        subtasks[subtasks.index("")] = f().replace("{phi1}", _avoid_formula(rng, [avoid[i]]))
+        phi1 = _avoid_formula(rng, [avoid[i]])
+        if not fragment_only and rng.random() < 0.6:
+            door = _door(rng, ws, P, *until_steps[i], radius)
+            if door is not None:  # a door on the way, entered only after the key
+                phi1 = f"!{b.add(door)}"
+                kinds[kinds.index("U")] = "U-door"
+        subtasks[subtasks.index("")] = f().replace("{phi1}", phi1)
     for i in range(len(until_phi1), len(avoid)):
         group = avoid[i : i + 1]
         if rng.random() < 0.3 and len(avoid) > 1:  # avoid two at once
@@ -539,6 +559,11 @@ def _attempt(rng: random.Random, seed: int, fragment_only: bool) -> RandomCase |
         bb = K if rng.random() < 0.5 else max(a + 1, int(rng.uniform(0.5, 1.0) * K))
         subtasks.append(f"G[{_fmt(a, tau)},{_fmt(bb, tau)}] {_avoid_formula(rng, group)}")
         kinds.append("G!")
+    if not fragment_only and len(visits) >= 1 and rng.random() < 0.5:
+        resp = _response(rng, b, P, visits, K)
+        if resp is not None:
+            subtasks.append(resp[0])
+            kinds.append(resp[1])
 
     obstacles: list[Shape] = []
     n_obs = round(MAX_OBSTACLES * rng.random() ** 1.7)
@@ -594,6 +619,58 @@ def _attempt(rng: random.Random, seed: int, fragment_only: bool) -> RandomCase |
     return RandomCase(seed, mission, Witness(t, X, u), tuple(kinds), ws.kind)
 
 
+def _polyline(P: np.ndarray) -> Any:
+    keep = [P[0]] + [p for q, p in itertools.pairwise(P) if np.any(p != q)]
+    return LineString(keep) if len(keep) > 1 else Point(keep[0])
+
+
+def _door(
+    rng: random.Random, ws: _Workspace, P: np.ndarray, kv: int, bb: int, radius: float
+) -> Shape | None:
+    """A disc on the witness's path after step ``kv`` (before ``bb`` when it can), clear of the
+    path up to ``kv``: ``!door U key`` holds, ``G !door`` until the window's end does not."""
+    before = _polyline(P[: kv + 1])
+    later = [k for k in range(kv + 1, min(bb, len(P) - 1) + 1)] or list(range(kv + 1, len(P)))
+    if not later:
+        return None
+    for _ in range(30):
+        k = rng.choice(later)
+        s: Shape = ("circle", (_r(P[k, 0]), _r(P[k, 1]), _r(rng.uniform(0.25, 0.5))))
+        if _inside_workspace(s, ws) and _distance(s, before) >= radius + AVOID_CLEARANCE:
+            return s
+    return None
+
+
+def _response(
+    rng: random.Random, b: _Builder, P: np.ndarray, visits: list[str], K: int
+) -> tuple[str, str] | None:
+    """``G[a,c] (!p | F[0,e] q)`` (a response) or ``G[a,c] (q | F[0,e] q)`` ("at q or soon"),
+    with e the largest wait the witness ``P`` needs in the window, plus slack."""
+    q = rng.choice(visits)
+    in_q = np.array([_depth(b.regions[q], x, y) >= 0.05 for x, y in P])
+    next_q = np.full(len(P), 10**9)
+    nxt = 10**9
+    for k in range(len(P) - 1, -1, -1):
+        nxt = k if in_q[k] else nxt
+        next_q[k] = nxt
+    a = rng.randint(0, K // 2)
+    c = rng.randint(a, K)
+    if rng.random() < 0.5:
+        p = rng.choice(visits)
+        in_p = np.array([_depth(b.regions[p], x, y) >= -0.05 for x, y in P])
+        ts = [t for t in range(a, c + 1) if in_p[t]]
+        form, kind = f"(!{p} | F[0,{{e}}] {q})", "G->"
+    else:
+        ts = list(range(a, c + 1))
+        form, kind = f"({q} | F[0,{{e}}] {q})", "G|F"
+    if not ts:
+        return None
+    e = max(int(next_q[t]) - t for t in ts) + b.steps(rng.uniform(0.0, 2.0))
+    if c + e > K:
+        return None
+    return f"G[{_fmt(a, b.tau)},{_fmt(c, b.tau)}] " + form.replace("{e}", _fmt(e, b.tau)), kind
+
+
 def _avoid_formula(rng: random.Random, names: list[str]) -> str:
     if len(names) == 1:
         return f"!{names[0]}"
@@ -605,6 +682,10 @@ def _ends(sub: str, tau: float) -> int:
     """The last step a sub-task looks at: outer b plus inner b for nested ones."""
     import re
 
+    if sub.startswith("("):  # a disjunction of two sub-tasks with the same windows
+        parts = re.split(r" \| (?=[FG]\[)", sub[1:-1])
+        if len(parts) > 1:
+            return max(_ends(p, tau) for p in parts)
     ivs = [float(m.group(2)) for m in re.finditer(r"\[([^,\]]+),([^\]]+)\]", sub)]
     return round(sum(ivs) / tau)
 
