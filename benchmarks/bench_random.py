@@ -283,7 +283,8 @@ def render_lines(data: dict[str, Any] | None) -> list[str]:
         "",
     ]
     rows = [
-        f"| {k} | {d['missions']} | {d['gave_up']} ({d['gave_up'] / max(1, d['missions']):.1%}) |"
+        f"| {_KINDS.get(k, k)} | {d['missions']} | {d['gave_up']} "
+        f"({d['gave_up'] / max(1, d['missions']):.1%}) |"
         for k, d in sorted(s["by_kind"].items())
     ]
     lines += ["| sub-task kind | missions with one | gave up |", "|---|---|---|", *rows, ""]
@@ -292,6 +293,16 @@ def render_lines(data: dict[str, Any] | None) -> list[str]:
         more = f", … ({len(s['give_ups'])})" if len(s["give_ups"]) > 20 else ""
         lines += [f"Give-ups (seeds; specs and reasons in `random.json`): {shown}{more}.", ""]
     return lines
+
+
+_KINDS = {
+    "F": "`F φ` (reach)",
+    "G": "`G φ` (be in φ at given times)",
+    "G!": "`G !p` (avoid)",
+    "U": "`φ1 U φ2`",
+    "FG": "`F G φ` (reach and stay)",
+    "GF": "`G F φ` (patrol)",
+}
 
 
 def _fmt(x: float | None) -> str:

@@ -160,3 +160,28 @@ def test_random_sweep_is_not_vacuous() -> None:
     """Most random missions solve (they all have a witness), so the judging above is used."""
     solved = sum(_solve(seed).solved for seed in range(10))
     assert solved >= 6
+
+
+REGRESSIONS = sorted((Path(__file__).parent / "data" / "regressions").glob("*.yaml"))
+
+
+@pytest.mark.parametrize("path", REGRESSIONS, ids=[p.stem for p in REGRESSIONS])
+def test_regression_missions_solved_means_verified(path: Path, tmp_path: Path) -> None:
+    """Missions kept from the random sweep (hard ones, or ones that once fooled a judge): when
+    they solve, both judges must accept the result."""
+    import yaml
+
+    from stlctl.errors import Status
+    from stlctl.outputs import write_result
+    from stlctl.pipeline import solve
+
+    mission = yaml.safe_load(path.read_text())
+    res = solve(_load(mission), time_limit=TIME_LIMIT)
+    assert res.status in (Status.SOLVED, Status.INFEASIBLE), (res.status, res.message)
+    if not res.solved:
+        return
+    write_result(res, tmp_path / "out", plots=False)
+    chk = _check_in_another_process(tmp_path / "out" / "trajectory.json")
+    assert chk["exit_code"] == 0 and chk["satisfied"], chk["reasons"]
+    verdict = evaluate(mission, res.t, res.states, res.controls)
+    assert verdict.ok, verdict.reasons
