@@ -185,3 +185,23 @@ def test_regression_missions_solved_means_verified(path: Path, tmp_path: Path) -
     assert chk["exit_code"] == 0 and chk["satisfied"], chk["reasons"]
     verdict = evaluate(mission, res.t, res.states, res.controls)
     assert verdict.ok, verdict.reasons
+
+
+WITNESSES = sorted((Path(__file__).parent / "data" / "regressions").glob("*.witness.json"))
+
+
+@pytest.mark.parametrize("path", WITNESSES, ids=[p.stem for p in WITNESSES])
+def test_regression_witnesses_prove_feasibility(path: Path) -> None:
+    """The kept give-ups are feasible: their witness passes both judges, on the mission file."""
+    import yaml
+
+    from stlctl.check import check_trajectory
+
+    traj = json.loads(path.read_text())
+    mission = yaml.safe_load(
+        path.with_name(path.name.replace(".witness.json", ".yaml")).read_text()
+    )
+    assert traj["mission"] == mission
+    chk = check_trajectory(_load(mission), traj["t"], traj["states"], traj["controls"])
+    assert chk.satisfied, chk.reasons
+    assert evaluate(mission, traj["t"], traj["states"], traj["controls"]).ok
