@@ -14,7 +14,7 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from tests.independent_eval import ParseError, evaluate, parse_spec, spec_holds
-from tests.randmission import random_case
+from tests.randmission import random_case, random_mission
 
 REGIONS: dict[str, Any] = {
     "p": {"box": [2, 2, 4, 4]},
@@ -307,3 +307,42 @@ def test_agrees_with_check_on_random_formulas_and_traces(
     m = _mission(spec)
     t = np.arange(len(xy), dtype=float)
     assert spec_holds(spec, REGIONS, 1.0, xy) == _stlctl_satisfied(m, t, xy)
+
+
+def _footprint_margin(m: dict[str, Any], xy: np.ndarray) -> float:
+    """How close any segment comes to deciding a collision or an exit differently: the
+    smallest |distance - radius| over obstacles and the workspace boundary."""
+    import shapely
+
+    from tests.independent_eval import shape_of
+
+    r = float(m["robot"].get("radius", 0.0))
+    segs = shapely.linestrings(np.stack([xy[:-1], xy[1:]], axis=1))
+    ws = shape_of(m["workspace"])
+    gaps = [np.abs(shapely.distance(ws.poly.exterior, segs) - r)]  # type: ignore[union-attr]
+    gaps += [np.abs(shape_of(o).distance(segs) - r) for o in m["obstacles"]]
+    return float(min(np.min(g) for g in gaps)) if len(segs) else math.inf
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
+@given(seed=st.integers(0, 10**6), step=st.floats(0.05, 1.0), rs=st.integers(0, 2**31 - 1))
+def test_footprint_verdict_agrees_with_check(seed: int, step: float, rs: int) -> None:
+    """Random walks through random missions: collisions and exits found by both or neither."""
+    from stlctl.check import check_trajectory
+    from stlctl.mission import load_mission
+
+    m = random_mission(seed)
+    n = 40
+    xy = np.array(m["robot"]["start"][:2]) + np.cumsum(
+        step * np.random.default_rng(rs).standard_normal((n, 2)), axis=0
+    )
+    xy[0] = m["robot"]["start"][:2]
+    assume(_footprint_margin(m, xy) > 1e-6)
+    v = evaluate(m, np.arange(n) * m["tau"], xy)
+    ours_hit = any("obstacle" in r for r in v.reasons)
+    ours_out = any("workspace" in r for r in v.reasons)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        chk = check_trajectory(load_mission(m), np.arange(n) * m["tau"], xy)
+    assert ours_hit == bool(chk.collisions)
+    assert ours_out == bool(chk.outside_workspace)
