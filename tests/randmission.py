@@ -14,6 +14,12 @@ from its path and regions to avoid at least ``radius + 0.2`` away.  ``random_cas
 returns the mission with that witness (states and controls of eq. 23), so every random mission
 is feasible by construction, and the witness can be checked too.
 
+With ``fragment_only=False`` the specs go beyond today's fragment (docs/design.md, "beyond the
+fragment"), still with a witness: nested sub-tasks whose ATIs overlap, disjunctions of temporal
+sub-tasks (``F[a,b] p | F[a,b] decoy``), a true until whose φ1 region (a door) lies on the
+witness's path after it reached φ2, and responses ``G[a,b] (!p | F[0,e] q)`` and
+``G[a,b] (q | F[0,e] q)`` with e the longest wait the witness needs.
+
 Coordinates are built in a canonical frame (the L's corner and the U's base at the bottom
 left) and mapped to the final one by one of the eight symmetries of the square and a shift.
 The module imports nothing from ``stlctl``.
@@ -24,6 +30,7 @@ from __future__ import annotations
 import itertools
 import math
 import random
+import re
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -680,8 +687,6 @@ def _avoid_formula(rng: random.Random, names: list[str]) -> str:
 
 def _ends(sub: str, tau: float) -> int:
     """The last step a sub-task looks at: outer b plus inner b for nested ones."""
-    import re
-
     if sub.startswith("("):  # a disjunction of two sub-tasks with the same windows
         parts = re.split(r" \| (?=[FG]\[)", sub[1:-1])
         if len(parts) > 1:
