@@ -58,9 +58,12 @@ def _check_process(traj: Path) -> dict[str, Any]:
     }
 
 
-def run_one(seed: int, time_limit: float) -> dict[str, Any]:
-    """Solve random mission ``seed`` and judge the result; a JSON-ready row."""
+def run_one(seed: int, time_limit: float, fragment_only: bool = True) -> dict[str, Any]:
+    """Solve random mission ``seed`` and judge the result; a JSON-ready row.  With
+    ``fragment_only=False`` the missions go beyond today's fragment; a spec ``solve`` refuses
+    (exit 2 on the command line) gets status ``refused``."""
     from stlctl.check import check_trajectory
+    from stlctl.errors import StlctlError
     from stlctl.mission import load_mission
     from stlctl.outputs import write_result
     from stlctl.pipeline import solve
@@ -68,7 +71,7 @@ def run_one(seed: int, time_limit: float) -> dict[str, Any]:
     from tests.randmission import random_case
 
     try:
-        case = random_case(seed)
+        case = random_case(seed, fragment_only=fragment_only)
     except Exception as exc:  # a generator bug: say so, do not stop the benchmark
         return {
             "seed": seed,
@@ -97,6 +100,14 @@ def run_one(seed: int, time_limit: float) -> dict[str, Any]:
             mission = load_mission(m)
             row["K"] = mission.K
             res = solve(mission, time_limit=time_limit)
+    except StlctlError as exc:  # refused as input (outside the fragment): not a crash
+        row.update(
+            status="refused",
+            reason=type(exc).__name__,
+            message=str(exc)[:500],
+            seconds=round(time.perf_counter() - t0, 3),
+        )
+        return row
     except Exception as exc:  # a crash is a finding, not the end of the benchmark
         row.update(
             status="exception",
@@ -136,7 +147,8 @@ def summarise(rows: list[dict[str, Any]]) -> dict[str, Any]:
     rejected_indep = [r for r in solved if not r["independent"]["ok"]]
     rejected_check = [r for r in solved if not r["check"]["satisfied"]]
     infeasible = [r for r in rows if r["status"] == "infeasible"]
-    errors = [r for r in rows if r["status"] not in ("solved", "infeasible")]
+    refused = [r for r in rows if r["status"] == "refused"]
+    errors = [r for r in rows if r["status"] not in ("solved", "infeasible", "refused")]
     feasible_giveups = [r for r in infeasible if r.get("witness_ok")]
     by_kind: dict[str, dict[str, int]] = {}
     for r in rows:
@@ -148,7 +160,7 @@ def summarise(rows: list[dict[str, Any]]) -> dict[str, Any]:
     line = (
         f"{len(solved)} solved, {len(rejected_indep)} rejected by the independent check, "
         f"{len(infeasible)} infeasible, {len(errors)} errors"
-    )
+    ) + (f" ({len(refused)} refused as outside the fragment)" if refused else "")
     return {
         "line": line,
         "missions": len(rows),
@@ -159,6 +171,7 @@ def summarise(rows: list[dict[str, Any]]) -> dict[str, Any]:
         "infeasible": len(infeasible),
         "infeasible_with_witness": len(feasible_giveups),
         "errors": len(errors),
+        "refused": len(refused),
         "statuses": dict(st),
         "solve_seconds_median": median(secs),
         "solve_seconds_p90": percentile(secs, 90),
@@ -182,7 +195,7 @@ def summarise(rows: list[dict[str, Any]]) -> dict[str, Any]:
                 "witness_ok": r.get("witness_ok"),
             }
             for r in rows
-            if r["status"] != "solved"
+            if r["status"] not in ("solved", "refused")
         ],
     }
 
@@ -196,6 +209,7 @@ def run(
     jobs: int,
     time_limit: float = DEFAULT_TIME_LIMIT,
     checkpoint: Callable[[dict[str, Any]], Any] | None = None,
+    fragment_only: bool = True,
 ) -> dict[str, Any]:
     """Seeds ``0..count-1`` on ``jobs`` worker processes; stops cleanly on Ctrl-C or SIGTERM
     (what is done is kept); ``checkpoint`` gets the partial results every 100 missions."""
@@ -208,7 +222,7 @@ def run(
     pool = ProcessPoolExecutor(max_workers=jobs, mp_context=ctx)
     try:
         pending: set[Future[dict[str, Any]]] = {
-            pool.submit(run_one, s, time_limit) for s in range(count)
+            pool.submit(run_one, s, time_limit, fragment_only) for s in range(count)
         }
         while pending:
             done, pending = wait(pending, return_when=FIRST_COMPLETED)
@@ -221,7 +235,7 @@ def run(
                 if len(rows) % 50 == 0:
                     say(f"random: {len(rows)}/{count} in {time.perf_counter() - t0:.0f} s")
                 if checkpoint is not None and len(rows) % 100 == 0:
-                    checkpoint(_result(rows, count, jobs, time_limit, t0, True))
+                    checkpoint(_result(rows, count, jobs, time_limit, t0, True, fragment_only))
     except KeyboardInterrupt:
         interrupted = True
         say("random: interrupted; writing what is done")
@@ -229,15 +243,24 @@ def run(
         pool.shutdown(wait=True, cancel_futures=True)
         for sig, handler in old.items():
             signal.signal(sig, handler)
-    return _result(rows, count, jobs, time_limit, t0, interrupted)
+    return _result(rows, count, jobs, time_limit, t0, interrupted, fragment_only)
 
 
 def _result(
-    rows: list[dict[str, Any]], count: int, jobs: int, time_limit: float, t0: float, partial: bool
+    rows: list[dict[str, Any]],
+    count: int,
+    jobs: int,
+    time_limit: float,
+    t0: float,
+    partial: bool,
+    fragment_only: bool,
 ) -> dict[str, Any]:
     rows = sorted(rows, key=lambda r: r["seed"])
+    meta = machine_info(
+        part="random", count=count, jobs=jobs, time_limit=time_limit, fragment_only=fragment_only
+    )
     return {
-        "meta": machine_info(part="random", count=count, jobs=jobs, time_limit=time_limit),
+        "meta": meta,
         "bench_seconds": round(time.perf_counter() - t0, 1),
         "interrupted": partial,
         "summary": summarise(rows),
@@ -316,11 +339,24 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument(
         "--time-limit", type=float, default=DEFAULT_TIME_LIMIT, help="seconds per solve (10)"
     )
+    p.add_argument(
+        "--beyond-fragment",
+        action="store_true",
+        help="missions beyond today's fragment (overlaps, disjunctions, door until, responses); "
+        "results go to random-beyond.json",
+    )
     a = p.parse_args(argv)
     if a.count < 1 or a.jobs < 1 or a.time_limit <= 0:
         p.error("--count and --jobs must be at least 1, --time-limit > 0")
-    data = run(a.count, a.jobs, a.time_limit, checkpoint=lambda d: write_json("random", d))
-    say(f"wrote {write_json('random', data)}")
+    name = "random-beyond" if a.beyond_fragment else "random"
+    data = run(
+        a.count,
+        a.jobs,
+        a.time_limit,
+        checkpoint=lambda d: write_json(name, d),
+        fragment_only=not a.beyond_fragment,
+    )
+    say(f"wrote {write_json(name, data)}")
     s = data["summary"]
     for g in s["give_ups"]:
         w = "feasible (witness ok)" if g["witness_ok"] else "witness not accepted"
