@@ -10,8 +10,10 @@ Parts (``--only`` picks some; the README section is rebuilt from whatever result
 - ``profile``: ``-X importtime`` and pyinstrument of one Scenario 1 solve;
 - ``figures``: Scenario 1 whole processes with and without figures, per-figure render times,
   ``stlctl animate`` of a 60 s mission (issue 15).
+- ``random``: ``--random-count`` seeded random missions, each ``solved`` re-judged by
+  ``stlctl check`` in another process and by tests/independent_eval.py (bench_random.py).
 
-Writes ``benchmarks/results/{whole,success,scaling,profile,figures}.json``, ``scaling.png``,
+Writes ``benchmarks/results/{whole,success,scaling,profile,figures,random}.json``, ``scaling.png``,
 ``profile-paper-scenario-1.txt`` and README.md's benchmark section.
 """
 
@@ -29,7 +31,7 @@ import bench_common as common
 import bench_figures
 import bench_report as report
 
-PARTS = ("whole", "success", "scaling", "profile", "figures")
+PARTS = ("whole", "success", "scaling", "profile", "figures", "random")
 
 
 def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
@@ -43,6 +45,9 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--profile-repeats", type=int, default=None, help="profiles (3; quick 1)")
     p.add_argument(
         "--figure-runs", type=int, default=None, help="solves with/without figures (10; quick 3)"
+    )
+    p.add_argument(
+        "--random-count", type=int, default=None, help="random missions (1000; quick 50)"
     )
     p.add_argument("--quick", action="store_true", help="a few seeds, short sweeps (~2 min)")
     p.add_argument(
@@ -69,6 +74,7 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
         a.profile_repeats if a.profile_repeats is not None else (1 if a.quick else 3)
     )
     a.figure_runs = a.figure_runs if a.figure_runs is not None else (3 if a.quick else 10)
+    a.random_count = a.random_count if a.random_count is not None else (50 if a.quick else 1000)
     for name in (
         "seeds",
         "success_seeds",
@@ -76,6 +82,7 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
         "profile_repeats",
         "jobs",
         "figure_runs",
+        "random_count",
     ):
         if getattr(a, name) < 1:
             p.error(f"--{name.replace('_', '-')} must be at least 1")
@@ -117,10 +124,20 @@ def main(argv: list[str] | None = None) -> int:
         data["meta"]["quick"] = args.quick
         common.say(f"wrote {common.write_json('figures', data)}")
 
+    if "random" in parts:
+        import bench_random
+
+        data = bench_random.run(args.random_count, args.jobs)
+        data["meta"]["quick"] = args.quick
+        common.say(f"wrote {common.write_json('random', data)}")
+        common.say(data["summary"]["line"])
+
     res = {name: common.read_json(name) for name in PARTS}
     if res["scaling"]:
         common.say(f"wrote {report.plot_scaling(res['scaling'])}")
-    text = report.render(res["whole"], res["success"], res["scaling"], res["profile"])
+    text = report.render(
+        res["whole"], res["success"], res["scaling"], res["profile"], random=res["random"]
+    )
     if not args.no_readme:
         if report.update_readme(text):
             common.say("updated README.md (benchmark section)")
@@ -139,10 +156,8 @@ def main(argv: list[str] | None = None) -> int:
             bench_figures.END,
         ):
             common.say("updated benchmarks/README.md (figures)")
-    figure_targets = bench_figures.targets(res["figures"])
-    for target, measured, ok in (
-        report.targets(res["whole"], res["success"], res["scaling"]) + figure_targets
-    ):
+    rows = report.targets(res["whole"], res["success"], res["scaling"], random=res["random"])
+    for target, measured, ok in rows + bench_figures.targets(res["figures"]):
         common.say(f"{report._mark(ok):8} {target}: {measured}")
     common.say(f"benchmarks done in {time.perf_counter() - t0:.0f} s")
     return 0

@@ -67,9 +67,12 @@ def check_shapes(
     regions: dict[str, Shape],
     robot: Robot,
     warn: Callable[[str, str], None],
+    reached: set[str] | None = None,
 ) -> None:
-    """Shapes against the workspace and regions against the obstacles (warnings; a region
-    wholly outside the workspace can never be reached and is an error)."""
+    """Shapes against the workspace and regions against the obstacles (warnings).  A region
+    the spec may need the robot in (``reached``; default all) that lies wholly outside the
+    workspace can never be reached and is an error; one that is only avoided is not checked
+    against the obstacles, and outside the workspace it is a warning."""
     warned: set[str] = set()
     for o, path in zip(obstacles, origins, strict=True):  # (map polygons are clipped to it)
         if path not in warned and (out := outside_workspace(o, workspace)):
@@ -78,6 +81,13 @@ def check_shapes(
     for rname, r in regions.items():
         path = join("regions", rname)
         out = outside_workspace(r, workspace)
+        needed = reached is None or rname in reached
+        if not needed:
+            if out:
+                warn(
+                    path, f"region '{rname}' lies {out} outside the workspace (it is only avoided)"
+                )
+            continue
         if out == "entirely":
             lo = workspace.geom.bounds
             raise fail(

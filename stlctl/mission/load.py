@@ -23,7 +23,7 @@ from stlctl.mission.model import Mission, OptimizerOptions, PlannerOptions, Robo
 from stlctl.mission.shapes import shape, variant
 from stlctl.mission.table import MISSION, NAME, OCCUPANCY, OPTIMIZER, PLANNER, ROBOT, Key
 from stlctl.mission.values import fail, join, mapping, options, scalar, what
-from stlctl.stl.ast import Formula
+from stlctl.stl.ast import Formula, reached_atoms
 
 _K = MISSION.keys
 
@@ -98,9 +98,10 @@ def _build(data: Any, ctx: _Context) -> Mission:
     regions = _regions(top["regions"])
     spec = scalar(_K["spec"], top["spec"], "spec")
     planner, optimizer = _options(top, ctx)
-    check_shapes(workspace, obstacles, origins, regions, robot, ctx.warn)
     check_start(robot, workspace, obstacles, origins)
     formula = _parse_spec(spec, regions, tau, ctx)
+    reached = reached_atoms(formula)
+    check_shapes(workspace, obstacles, origins, regions, robot, ctx.warn, reached)
     return Mission(
         name=name,
         workspace=workspace,

@@ -205,3 +205,22 @@ def horizon(f: Formula) -> float:
         case Implies(left=lhs, right=rhs):
             return max(horizon(lhs), horizon(rhs))
     raise TypeError(f"not an STL node: {f!r}")
+
+
+def reached_atoms(f: Formula, positive: bool = True) -> set[str]:
+    """The atoms the robot may have to be *in* to satisfy ``f``: those under an even number of
+    negations (``a -> b`` negates ``a``).  A region only avoided (``G !p``) is not among them."""
+    match f:
+        case Atom(name=n):
+            return {n} if positive else set()
+        case Not(child=c):
+            return reached_atoms(c, not positive)
+        case And(children=cs) | Or(children=cs):
+            return set().union(*(reached_atoms(c, positive) for c in cs))
+        case Eventually(child=c) | Always(child=c):
+            return reached_atoms(c, positive)
+        case Until(left=lhs, right=rhs):
+            return reached_atoms(lhs, positive) | reached_atoms(rhs, positive)
+        case Implies(left=lhs, right=rhs):
+            return reached_atoms(lhs, not positive) | reached_atoms(rhs, positive)
+    return set()
