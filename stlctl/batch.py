@@ -451,6 +451,8 @@ class LocalEngine:
             pool.shutdown(wait=True)
             return
         procs = list((pool._processes or {}).values())  # running solves are not waited for
+        manager = pool._executor_manager_thread  # shutdown(wait=False) forgets both
+        results = pool._result_queue
         pool.shutdown(wait=False, cancel_futures=True)
         for p in procs:
             if p.is_alive():
@@ -462,8 +464,9 @@ class LocalEngine:
         # exit).  With every worker gone the parent holds the last write end: closing it turns
         # that wait into EOF, the pool counts as broken and its thread ends.
         with contextlib.suppress(AttributeError, OSError):
-            pool._result_queue._writer.close()  # type: ignore[attr-defined]
-        pool.shutdown(wait=True)
+            results._writer.close()  # type: ignore[union-attr]
+        if manager is not None:
+            manager.join(timeout=10)
         _forget_finished_pools()
 
 
