@@ -16,7 +16,7 @@ import shutil
 import tempfile
 import time
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -272,9 +272,15 @@ def write_folder(out_dir: Path | str, files: Mapping[str, Content], *, solved: b
         target = out_dir / "last-failure.json"
         _atomic_file(target, report)
         return target
-    stage = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", suffix=".partial", dir=parent))
-    stage.chmod(0o777 & ~_umask())  # mkdtemp's 0o700 -> what mkdir would give (the umask)
+    from stlctl.interrupt import hold_sigint
+
+    stage: Path | None = None
     try:
+        with hold_sigint():  # a Ctrl-C here would leave the staging folder behind
+            stage = Path(
+                tempfile.mkdtemp(prefix=f".{out_dir.name}.", suffix=".partial", dir=parent)
+            )
+            stage.chmod(0o777 & ~_umask())  # mkdtemp's 0o700 -> what mkdir would give
         for name, content in files.items():
             if name == "report.json":
                 continue
@@ -290,7 +296,8 @@ def write_folder(out_dir: Path | str, files: Mapping[str, Content], *, solved: b
         (stage / "report.json").write_text(report)
         _swap_in(stage, out_dir)
     except BaseException:
-        shutil.rmtree(stage, ignore_errors=True)
+        if stage is not None:
+            shutil.rmtree(stage, ignore_errors=True)
         raise
     return out_dir / "report.json"
 
@@ -351,9 +358,9 @@ def write_result(
             assert drawn is not None
             _draw(result, name, drawn / name)
             files[name] = functools.partial(_move, drawn / name)
-        result.seconds["plot"] = time.perf_counter() - t0 - t_text if names else 0.0
-        result.seconds["write"] = t_text
-        files["report.json"] = _json(result.report())
+        plot_s = time.perf_counter() - t0 - t_text if names else 0.0
+        timed = replace(result, seconds={**result.seconds, "plot": plot_s, "write": t_text})
+        files["report.json"] = _json(report_dict(timed))
         say("write", "")
         return write_folder(out_dir, files, solved=result.solved)
     finally:

@@ -9,7 +9,6 @@ matplotlib overlaps the work.
 from __future__ import annotations
 
 import contextlib
-import json
 import re
 import time
 from pathlib import Path
@@ -228,9 +227,8 @@ def solve_cmd(
             where = write_result(
                 result, out_dir, plots=plots, figures=figures, painter=p, progress=progress.begin
             )
-    report = result.report()
-    if as_json:
-        stdout.print_json(json.dumps(report))
+    if as_json:  # what was written, with the plot and write seconds
+        stdout.print_json(Path(where).read_text())
     elif not quiet or result.status not in (Status.SOLVED, Status.STOPPED):
         if result.status == Status.SOLVED:
             stderr.print(
