@@ -44,6 +44,7 @@ import numpy as np
 from stlctl.check import COLUMNS, FORMAT, UNIFORM_RTOL, sample_period
 from stlctl.errors import MissionError, StlctlWarning, TrajectoryError
 from stlctl.mission import Mission
+from stlctl.mission.values import what as describe
 
 CSV_COLUMNS = (*COLUMNS, "v", "omega")
 """The CSV columns read: ``t, x, y`` required, ``theta`` and the pair ``v, omega`` optional."""
@@ -140,7 +141,7 @@ def read_trajectory(
         if not isinstance(data, list):
             raise TrajectoryError(
                 f"{name}: expected a JSON object (stlctl.trajectory/1) or a list of rows, "
-                f"got {_what(data)}"
+                f"got {describe(data)}"
             )
         t, states, labels = _read_rows(data, name, cols)
         what = "a JSON list of rows"
@@ -330,23 +331,10 @@ def _need_mission(mission: Mission | None, name: str, what: str) -> Mission:
     return mission
 
 
-def _what(v: Any) -> str:
-    if v is None:
-        return "null"
-    if isinstance(v, bool):
-        return f"a boolean ({str(v).lower()})"
-    if isinstance(v, str):
-        return f"a string ({v[:20]!r})"
-    if isinstance(v, list):
-        return f"a list of {len(v)}"
-    if isinstance(v, dict):
-        return "an object"
-    return f"{type(v).__name__} {v!r}"
-
-
-def _num(v: Any, where: str) -> float:
+def number(v: Any, where: str) -> float:
+    """``v`` as a finite float, or a :class:`TrajectoryError` naming ``where``."""
     if isinstance(v, bool) or not isinstance(v, int | float):
-        raise TrajectoryError(f"{where}: expected a number, got {_what(v)}")
+        raise TrajectoryError(f"{where}: expected a number, got {describe(v)}")
     x = float(v)
     if not math.isfinite(x):
         raise TrajectoryError(f"{where}: expected a finite number, got {v}")
@@ -357,7 +345,7 @@ def _matrix(v: Any, name: str, key: str, widths: Sequence[int], rows: int | None
     """``data[key]``: a list of equal-length numeric rows (length one of ``widths``)."""
     where = f"{name} at '{key}'"
     if not isinstance(v, list):
-        raise TrajectoryError(f"{where}: expected a list of rows, got {_what(v)}")
+        raise TrajectoryError(f"{where}: expected a list of rows, got {describe(v)}")
     if rows is not None and len(v) != rows:
         raise TrajectoryError(f"{where}: expected {rows} rows, got {len(v)}")
     out: list[list[float]] = []
@@ -366,7 +354,7 @@ def _matrix(v: Any, name: str, key: str, widths: Sequence[int], rows: int | None
     for i, row in enumerate(v):
         if not isinstance(row, list):
             raise TrajectoryError(
-                f"{name} at '{key}[{i}]': expected a list of {want} numbers, got {_what(row)}"
+                f"{name} at '{key}[{i}]': expected a list of {want} numbers, got {describe(row)}"
             )
         if width is None:
             if len(row) not in widths:
@@ -379,7 +367,7 @@ def _matrix(v: Any, name: str, key: str, widths: Sequence[int], rows: int | None
                 f"{name} at '{key}[{i}]': expected {width} numbers like the rows before, "
                 f"got {len(row)}"
             )
-        out.append([_num(x, f"{name} at '{key}[{i}][{j}]'") for j, x in enumerate(row)])
+        out.append([number(x, f"{name} at '{key}[{i}][{j}]'") for j, x in enumerate(row)])
     return np.asarray(out, dtype=float).reshape(len(out), width or widths[0])
 
 
@@ -388,19 +376,21 @@ def _read_trajectory_object(data: dict[str, Any], name: str, mission: Mission | 
     if "format" not in data:
         raise TrajectoryError(f"{name}: missing key 'format'; expected '{FORMAT}'")
     if fmt != FORMAT:
-        raise TrajectoryError(f"{name} at 'format': unsupported {_what(fmt)}; expected '{FORMAT}'")
+        raise TrajectoryError(
+            f"{name} at 'format': unsupported {describe(fmt)}; expected '{FORMAT}'"
+        )
     for key in ("tau", "t", "states"):
         if key not in data:
             raise TrajectoryError(f"{name}: missing key '{key}'")
-    tau = _num(data["tau"], f"{name} at 'tau'")
+    tau = number(data["tau"], f"{name} at 'tau'")
     if tau <= 0:
         raise TrajectoryError(f"{name} at 'tau': expected a positive number, got {tau:g}")
     tv = data["t"]
     if not isinstance(tv, list) or not tv:
         raise TrajectoryError(
-            f"{name} at 't': expected a non-empty list of numbers, got {_what(tv)}"
+            f"{name} at 't': expected a non-empty list of numbers, got {describe(tv)}"
         )
-    t = np.asarray([_num(x, f"{name} at 't[{i}]'") for i, x in enumerate(tv)])
+    t = np.asarray([number(x, f"{name} at 't[{i}]'") for i, x in enumerate(tv)])
     n = len(t)
     states = _matrix(data["states"], name, "states", (2, 3), n)
     controls = None
@@ -421,7 +411,9 @@ def _read_trajectory_object(data: dict[str, Any], name: str, mission: Mission | 
 def _embedded_mission(data: Any, name: str) -> Mission:
     where = f"{name} (embedded 'mission')"
     if not isinstance(data, dict):
-        raise TrajectoryError(f"{name} at 'mission': expected a mission object, got {_what(data)}")
+        raise TrajectoryError(
+            f"{name} at 'mission': expected a mission object, got {describe(data)}"
+        )
     from stlctl.mission import load_mission
 
     try:
@@ -454,15 +446,15 @@ def _read_rows(
                 )
             present = [c for c in COLUMNS if cols[c] in row]
             extra |= set(row) - set(keys)
-            vals = [_num(row[cols[c]], f"{where}, key '{cols[c]}'") for c in present]
+            vals = [number(row[cols[c]], f"{where}, key '{cols[c]}'") for c in present]
         elif isinstance(row, list):
             if len(row) not in (3, 4):
                 raise TrajectoryError(
                     f"{where}: expected [t, x, y] or [t, x, y, theta], got {len(row)} values"
                 )
-            vals = [_num(x, f"{where}, {COLUMNS[j]}") for j, x in enumerate(row)]
+            vals = [number(x, f"{where}, {COLUMNS[j]}") for j, x in enumerate(row)]
         else:
-            raise TrajectoryError(f"{where}: expected an object or a list, got {_what(row)}")
+            raise TrajectoryError(f"{where}: expected an object or a list, got {describe(row)}")
         if width is None:
             width = len(vals)
         elif len(vals) != width:
