@@ -494,7 +494,10 @@ def test_dask_without_a_scheduler_is_a_batch_error() -> None:
 def dask_cluster():  # type: ignore[no-untyped-def]
     distributed = pytest.importorskip("distributed")
     cluster = distributed.LocalCluster(
-        n_workers=2, processes=True, threads_per_worker=1, dashboard_address=None
+        n_workers=2,
+        processes=True,
+        threads_per_worker=1,
+        dashboard_address=":0",  # any free port: two suites may run at once
     )
     try:
         yield cluster

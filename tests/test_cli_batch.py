@@ -200,7 +200,10 @@ def test_batch_scheduler_without_dask_says_how_to_install(
 def dask_address():  # type: ignore[no-untyped-def]
     distributed = pytest.importorskip("distributed")
     cluster = distributed.LocalCluster(
-        n_workers=2, processes=True, threads_per_worker=1, dashboard_address=None
+        n_workers=2,
+        processes=True,
+        threads_per_worker=1,
+        dashboard_address=":0",  # any free port: two suites may run at once
     )
     try:
         yield cluster.scheduler_address
