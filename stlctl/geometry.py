@@ -170,6 +170,27 @@ def segment_inside(region: BaseGeometry, a: np.ndarray, b: np.ndarray) -> np.nda
     return out
 
 
+def segment_approach(pa: np.ndarray, pb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per step ``k``: the least distance between two points moving linearly from
+    ``pa[k], pb[k]`` to ``pa[k+1], pb[k+1]`` over the same time, and the fraction ``s*``.
+
+    ``pa``, ``pb``: ``(N, 2)``.  Returns ``(N-1,)`` distances and fractions (for ``N == 1``,
+    the one distance at ``s = 0``).
+    """
+    pa = np.asarray(pa, dtype=float).reshape(-1, 2)
+    pb = np.asarray(pb, dtype=float).reshape(-1, 2)
+    d = pa - pb
+    if len(d) == 1:
+        return np.hypot(d[:, 0], d[:, 1]), np.zeros(1)
+    d0, w = d[:-1], d[1:] - d[:-1]
+    ww = np.einsum("ij,ij->i", w, w)
+    dw = np.einsum("ij,ij->i", d0, w)
+    s = np.where(ww > 0, -dw / np.where(ww > 0, ww, 1.0), 0.0)
+    s = np.clip(s, 0.0, 1.0)
+    closest = d0 + s[:, None] * w
+    return np.hypot(closest[:, 0], closest[:, 1]), s
+
+
 __all__ = [
     "Shape",
     "circle_polygon",
@@ -177,6 +198,7 @@ __all__ = [
     "grow_polygon",
     "halfspaces",
     "polygon_signed_distance",
+    "segment_approach",
     "segment_inside",
     "segments",
     "shrink_polygon",

@@ -21,7 +21,7 @@ from shapely.geometry.base import BaseGeometry
 from stlctl.deadline import Deadline
 from stlctl.decompose import LocalTask
 from stlctl.planner.reach import component
-from stlctl.planner.rrt import Constraint, Path, gen_tree, points_ok
+from stlctl.planner.rrt import Constraint, Path, edge_ok, gen_tree
 from stlctl.planner.space import PlanningSpace, RegionTable
 from stlctl.planner.tour import Visit, tour, travel_steps
 from stlctl.regions import PlanRegion
@@ -121,7 +121,7 @@ class Attempt:
     def hold(self, until: int) -> bool:
         if until <= self.now:
             return True
-        if not points_ok(self.cons, self.pos, self.now, self.pos, until):
+        if not edge_ok(self.space, self.cons, self.pos, self.now, self.pos, until):
             return False
         self.path.append((self.pos.copy(), until))
         return True

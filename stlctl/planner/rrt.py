@@ -51,6 +51,20 @@ def points_ok(cons: Sequence[Constraint], p0: np.ndarray, k0: int, p1: np.ndarra
     return True
 
 
+def edge_ok(
+    space: PlanningSpace,
+    cons: Sequence[Constraint],
+    p0: np.ndarray,
+    k0: int,
+    p1: np.ndarray,
+    k1: int,
+) -> bool:
+    """:func:`points_ok`, and clear of other robots' timed plans (teams; free when none)."""
+    return points_ok(cons, p0, k0, p1, k1) and (
+        not space.others or space.clear_of_others(p0, k0, p1, k1)
+    )
+
+
 class _Tree:
     """Vertices ``P`` (positions), ``Kt`` (steps) and parents, preallocated."""
 
@@ -114,7 +128,7 @@ def gen_tree(
         fast = retime(space, (p_start, k_start), out, cons)
         p_end, arrive = fast[-1]
         new_hold = k_late if best_effort else max(arrive, k_early)
-        if arrive < out[-1][1] and points_ok(cons, p_end, arrive, p_end, new_hold):
+        if arrive < out[-1][1] and edge_ok(space, cons, p_end, arrive, p_end, new_hold):
             out, hold_to = fast, new_hold
         if hold_to > out[-1][1]:
             out.append((out[-1][0].copy(), hold_to))
@@ -131,11 +145,11 @@ def gen_tree(
         p_new, k_new = tree.P[new], int(tree.Kt[new])
         if target.contains(p_new)[0]:
             hold_to = max(k_new, k_early)
-            if hold_to <= k_late and points_ok(cons, p_new, k_new, p_new, hold_to):
+            if hold_to <= k_late and edge_ok(space, cons, p_new, k_new, p_new, hold_to):
                 return finish(new, hold_to)
         elif best_effort:
             d = target.distance(p_new)
-            if d < best_d and points_ok(cons, p_new, k_new, p_new, k_late):
+            if d < best_d and edge_ok(space, cons, p_new, k_new, p_new, k_late):
                 best_d, best_i = d, new
     return finish(best_i, k_late) if best_i > 0 else None
 
@@ -172,7 +186,7 @@ def _extend(
     k_fast = kn + max(1, math.ceil(length / (space.v_cap * space.tau) - 1e-9))
     if k_fast < k_new and length <= space.start_reach(pn, ps - pn, k_fast):
         k_new = k_fast
-    if not space.edge_free(pn, p_new) or not points_ok(cons, pn, kn, p_new, k_new):
+    if not space.edge_free(pn, p_new) or not edge_ok(space, cons, pn, kn, p_new, k_new):
         return None
     return tree.add(p_new, k_new, i)
 
@@ -194,7 +208,7 @@ def shortcut(
             (pa, ka), (pb, kb) = pts[i], pts[j]
             if (
                 space.edge_free(pa, pb)
-                and points_ok(cons, pa, ka, pb, kb)
+                and edge_ok(space, cons, pa, ka, pb, kb)
                 and math.dist(pa, pb) <= space.start_reach(pa, pb - pa, kb)
             ):
                 break
@@ -215,13 +229,17 @@ def retime(
     for pb, kb in path:
         d = math.dist(pa, pb)
         k = ka + max(1, math.ceil(d / (space.v_cap * space.tau) - 1e-9))
-        if k >= kb or d > space.start_reach(pa, pb - pa, k) or not points_ok(cons, pa, ka, pb, k):
+        if (
+            k >= kb
+            or d > space.start_reach(pa, pb - pa, k)
+            or not edge_ok(space, cons, pa, ka, pb, k)
+        ):
             k = kb
-            if not points_ok(cons, pa, ka, pb, kb):
+            if not edge_ok(space, cons, pa, ka, pb, kb):
                 return path  # the original times are the only ones known to hold
         out.append((pb, k))
         pa, ka = pb, k
     return out
 
 
-__all__ = ["Constraint", "Path", "gen_tree", "points_ok", "retime", "shortcut"]
+__all__ = ["Constraint", "Path", "edge_ok", "gen_tree", "points_ok", "retime", "shortcut"]

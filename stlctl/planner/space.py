@@ -17,13 +17,23 @@ import numpy as np
 import shapely
 from shapely.geometry.base import BaseGeometry
 
-from stlctl.geometry import Shape, shrink_polygon
+from stlctl.geometry import Shape, segment_approach, shrink_polygon
 from stlctl.mission import Mission, PlannerOptions, Robot
 from stlctl.regions import PlanRegion, PointSampler, plan_region, region_of
 from stlctl.stl.ast import Formula, format_formula
 from stlctl.stl.fragment import SubTask
 
 EXTRA_CLEARANCE = 0.02  # m, planner obstacles are grown a little more than the corridor's
+
+
+@dataclass(frozen=True, eq=False)
+class MovingDisc:
+    """A moving obstacle (another robot's timed plan, teams): positions ``(N, 2)`` at steps
+    ``0..N-1`` (after the last step it stays there) and the distance ``radius`` this robot's
+    centre must keep from them, at and between steps."""
+
+    positions: np.ndarray
+    radius: float
 
 
 @dataclass(frozen=True, eq=False)
@@ -57,6 +67,7 @@ class PlanningSpace:
     radius: float = 0.0
     omega_max: float = 1.0
     reverse: bool = True  # the robot may drive backwards (v_min < 0)
+    others: tuple[MovingDisc, ...] = ()  # other robots' timed plans (teams), empty for one
 
     @property
     def nominal_cap(self) -> float:
@@ -87,6 +98,22 @@ class PlanningSpace:
             return bool(shapely.intersects_xy(self.free, p0[0], p0[1]))
         return bool(shapely.covers(self.free, shapely.linestrings([p0, p1])))
 
+    def clear_of_others(self, p0: np.ndarray, k0: int, p1: np.ndarray, k1: int) -> bool:
+        """Whether the edge ``(p0, k0) -> (p1, k1)`` (linear at tau, a hold when ``p0 == p1``)
+        keeps ``radius`` from every moving disc at the grid steps in ``[k0, k1]`` and between
+        them (closest approach of two linearly moving points per step)."""
+        if not self.others:
+            return True
+        ks = np.arange(k0, max(k0, k1) + 1)
+        s = (ks - k0) / (k1 - k0) if k1 > k0 else np.zeros(len(ks))
+        pts = np.asarray(p0, dtype=float) + s[:, None] * (np.asarray(p1) - np.asarray(p0))
+        for disc in self.others:
+            other = disc.positions[np.minimum(ks, len(disc.positions) - 1)]
+            dist, _ = segment_approach(pts, other)
+            if (dist < disc.radius).any():
+                return False
+        return True
+
     def plan_region(self, phi: Formula) -> PlanRegion:
         """R(phi) for the planner (exact, shrunk by the margin, sampled inside ``free``)."""
         exact = region_of(phi, dict(self.regions), self.workspace)
@@ -96,6 +123,12 @@ class PlanningSpace:
         from dataclasses import replace
 
         return replace(self, v_cap=v_cap)
+
+    def with_others(self, others: Iterable[MovingDisc]) -> PlanningSpace:
+        """The same space with other robots' timed plans as moving obstacles (teams)."""
+        from dataclasses import replace
+
+        return replace(self, others=tuple(others))
 
 
 @dataclass(frozen=True, eq=False)
@@ -204,6 +237,7 @@ def planning_space(mission: Mission) -> PlanningSpace:
 
 __all__ = [
     "EXTRA_CLEARANCE",
+    "MovingDisc",
     "PlanningSpace",
     "RegionTable",
     "free_space",
