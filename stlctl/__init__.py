@@ -21,7 +21,7 @@ if TYPE_CHECKING:  # pragma: no cover - typing only
 __version__ = "0.1.0"
 
 _LAZY = {
-    "solve": ("stlctl.pipeline", "solve"),
+    "solve": ("stlctl.team.solve", "solve_any"),
     "Result": ("stlctl.pipeline", "Result"),
     "load_mission": ("stlctl.mission", "load_mission"),
     "load_mission_file": ("stlctl.mission", "load_mission_file"),

@@ -194,6 +194,20 @@ def solve_cmd(
     from stlctl.plot import FigureOptions, Painter, parse_formats
 
     figures = FigureOptions(dpi=dpi, formats=parse_formats(formats), title=not no_title)
+    from stlctl.team.mission import is_team_file
+
+    if (
+        str(mission_file) != "-"
+        and not sets
+        and Path(mission_file).is_file()
+        and is_team_file(mission_file)
+    ):  # a team mission (robots:): stlctl.team
+        from stlctl.team.cli import solve_team_command
+
+        raise typer.Exit(solve_team_command(
+            mission_file, out=out, seed=seed, time_limit=time_limit, stop_after=stop_after,
+            plots=not no_plots, formats=figures.formats, dpi=dpi, as_json=as_json, quiet=quiet,
+        ))  # fmt: skip
     plots = not no_plots and stop_after not in ("parse", "decompose")
     # started first: Python and matplotlib load in it while the mission loads and solves
     painter = Painter.take() if plots else contextlib.nullcontext(None)

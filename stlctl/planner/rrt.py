@@ -28,6 +28,10 @@ from stlctl.regions import PlanRegion
 
 Path = list[tuple[np.ndarray, int]]
 
+SLOW_SHARE = 0.5
+"""Share of edges that keep the sampled time (not the fastest) when other robots' plans are
+moving obstacles (teams); never used for one robot."""
+
 
 @dataclass(frozen=True)
 class Constraint:
@@ -184,7 +188,10 @@ def _extend(
     # arrive as early as the cap allows: a short edge does not spend the whole δt
     length = min(dist, reach)
     k_fast = kn + max(1, math.ceil(length / (space.v_cap * space.tau) - 1e-9))
-    if k_fast < k_new and length <= space.start_reach(pn, ps - pn, k_fast):
+    # among other robots' plans (teams) half the edges keep the slower time: waiting for
+    # another robot to pass needs slow edges
+    slow = bool(space.others) and rng.random() < SLOW_SHARE
+    if not slow and k_fast < k_new and length <= space.start_reach(pn, ps - pn, k_fast):
         k_new = k_fast
     if not space.edge_free(pn, p_new) or not edge_ok(space, cons, pn, kn, p_new, k_new):
         return None

@@ -195,3 +195,73 @@ def print_team_summary(m: object) -> None:
         rows.append(("joint", f"{joint.source}: common time {joint.times[i]:g} s"))
     for key, value in rows:
         stdout.print(Text.assemble((f"  {key:<10} ", "bold"), value))
+
+
+def solve_team_command(
+    mission_file: Path,
+    *,
+    out: Path | None,
+    seed: int | None,
+    time_limit: float | None,
+    stop_after: str | None,
+    plots: bool,
+    formats: tuple[str, ...],
+    dpi: int,
+    as_json: bool,
+    quiet: bool,
+) -> int:
+    """``stlctl solve`` of a team mission: solve, write the folder, print; the exit code."""
+    import time
+
+    from stlctl.cli.app import EXIT_FAIL, EXIT_OK, stderr, stdout
+    from stlctl.errors import Status
+    from stlctl.team.mission import load_any
+    from stlctl.team.outputs import write_team_result
+    from stlctl.team.solve import solve_team
+
+    team = load_any(mission_file)
+    out_dir = out if out is not None else Path("out") / team.name
+    from stlctl.outputs import check_out_dir
+
+    check_out_dir(out_dir)
+    t0 = time.perf_counter()
+    show = not quiet and not as_json
+
+    def say(stage: str, msg: str) -> None:
+        if show:
+            stderr.print(
+                f"[dim]{time.perf_counter() - t0:6.2f}s[/dim] [cyan]{stage:<9}[/cyan] "
+                f"{escape(msg)}",
+                markup=True,
+                highlight=False,
+            )
+
+    res = solve_team(team, seed=seed, time_limit=time_limit, stop_after=stop_after, progress=say)
+    plots = plots and stop_after not in ("parse", "decompose")
+    where = write_team_result(res, out_dir, plots=plots, formats=formats, dpi=dpi)
+    report = res.report()
+    ok = res.status in (Status.SOLVED, Status.STOPPED)
+    if as_json:
+        stdout.print_json(json.dumps(report))
+    elif res.status == Status.SOLVED and not quiet:
+        closest = res.check.closest if res.check is not None else None
+        gap = (
+            ""
+            if closest is None
+            else (f", closest pair {closest.a}-{closest.b} {closest.distance:.3f} m")
+        )
+        stderr.print(
+            f"[bold green]solved[/bold green] {escape(team.name)} ({len(team.robots)} robots): "
+            f"robustness {res.check.robustness:+.4f}{gap}, "  # type: ignore[union-attr]
+            f"{time.perf_counter() - t0:.2f} s -> {escape(str(out_dir))}/",
+            markup=True,
+            highlight=False,
+        )
+    elif res.status == Status.STOPPED and not quiet:
+        stderr.print(f"{res.message} -> {out_dir}/", markup=False, highlight=False)
+    elif not ok:
+        stderr.print(
+            f"[bold red]{res.status.value}[/bold red] ({res.reason.value}): ", end="", markup=True
+        )
+        stderr.print(f"{res.message} -> {where}", markup=False, highlight=False)
+    return EXIT_OK if ok else EXIT_FAIL

@@ -1,0 +1,151 @@
+"""The result folder of a team solve (docs/design.md "Teams"), written like one robot's:
+``mission.yaml``, ``trajectory.json`` (``stlctl.trajectory/2``), ``plan-<robot>.json``,
+``report.json`` and the figures, staged then renamed in one go
+(:func:`stlctl.outputs.write_folder`)."""
+
+from __future__ import annotations
+
+import json
+import tempfile
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import yaml
+
+from stlctl.errors import Status
+from stlctl.jsonnum import json_number
+
+if TYPE_CHECKING:
+    from stlctl.team.solve import TeamResult
+
+FIGURES = ("plan", "trajectory", "controls")
+
+
+def _json(obj: Any) -> str:
+    return json.dumps(obj, allow_nan=False, separators=(",", ":")) + "\n"
+
+
+def team_report(res: TeamResult) -> dict[str, Any]:
+    """``report.json`` of a team: status, reason, message, per-robot robustness and optimiser,
+    every pair's closest approach, the assignment, seconds."""
+    from stlctl.pipeline import versions
+
+    chk = res.check
+    robots: dict[str, Any] = {}
+    for r, o in res.robots.items():
+        entry: dict[str, Any] = {"spec": o.spec, "optimiser": dict(o.optimiser)}
+        if chk is not None and r in chk.robots:
+            entry["robustness"] = json_number(chk.robots[r].robustness, 9)
+            entry["satisfied"] = chk.robots[r].satisfied
+        robots[r] = entry
+    return {
+        "format": "stlctl.report/1",
+        "team": True,
+        "mission": res.mission.name,
+        "status": res.status.value,
+        "reason": res.reason.value,
+        "message": res.message,
+        "seed": res.seed,
+        "stopped_after": res.stopped_after,
+        "robustness": None if chk is None else json_number(chk.robustness, 9),
+        "robots": robots,
+        "pairs": [] if chk is None else [p.to_dict() for p in chk.pairs],
+        "order": list(res.order),
+        "assignment": None if res.assignment is None else res.assignment.to_dict(),
+        "K": res.mission.K,
+        "tau": res.mission.tau,
+        "seconds": {k: round(v, 6) for k, v in res.seconds.items()},
+        "attempts": dict(res.attempts),
+        "check": None if chk is None else chk.to_dict(),
+        "versions": versions(),
+    }
+
+
+def plan_dict(res: TeamResult, robot: str) -> dict[str, Any]:
+    o = res.robots[robot]
+    out: dict[str, Any] = {"format": "stlctl.plan/1", "robot": robot, "spec": o.spec}
+    if o.plan is not None:
+        out["waypoints"] = [[round(float(x), 9) for x in row] for row in o.plan.waypoints]
+        out["pairs"] = [[p.k, p.label] for p in o.plan.pairs]
+    if o.decomposition is not None:
+        out["local_tasks"] = o.decomposition.to_dict()["local_tasks"]
+    if o.corridor is not None:
+        out["corridor"] = o.corridor.to_json()
+    if o.pair_rows is not None:
+        out["pair_constraints"] = o.pair_rows.to_json()
+    return out
+
+
+def figure_stems(res: TeamResult) -> list[str]:
+    stems = ["plan"] if all(o.plan is not None for o in res.robots.values()) and res.robots else []
+    if res.states is not None and res.controls is not None:
+        stems += ["trajectory", "controls"]
+    return stems
+
+
+def draw(res: TeamResult, stem: str) -> Any:
+    """The figure ``stem`` of a team result."""
+    from stlctl.team import plot
+
+    if stem == "plan":
+        return plot.plan_figure(res.mission, {r: o.plan.positions for r, o in res.robots.items()})
+    assert res.t is not None and res.states is not None and res.controls is not None
+    if stem == "trajectory":
+        return plot.trajectory_figure(res.mission, res.states)
+    return plot.controls_figure(res.mission, res.t, res.controls)
+
+
+def write_team_result(
+    res: TeamResult,
+    out_dir: Path | str,
+    *,
+    plots: bool = True,
+    formats: Sequence[str] = ("png",),
+    dpi: int = 120,
+) -> Path:
+    """Write a team result folder atomically; returns where the report went."""
+    import shutil
+    import time
+
+    from stlctl.outputs import check_out_dir, write_folder
+    from stlctl.team.mission import team_mission_to_dict
+    from stlctl.team.trajio import team_trajectory_dict
+
+    out_dir = check_out_dir(out_dir)
+    t0 = time.perf_counter()
+    files: dict[str, Any] = {
+        "mission.yaml": yaml.safe_dump(
+            team_mission_to_dict(res.mission), sort_keys=False, default_flow_style=None
+        )
+    }
+    for r, o in res.robots.items():
+        if o.plan is not None or o.decomposition is not None:
+            files[f"plan-{r}.json"] = _json(plan_dict(res, r))
+    if res.t is not None and res.states is not None:
+        rejected = res.status not in (Status.SOLVED, Status.STOPPED)
+        name = "rejected-trajectory.json" if rejected else "trajectory.json"
+        files[name] = _json(team_trajectory_dict(res.mission, res.t, res.states, res.controls))
+    drawn = Path(tempfile.mkdtemp(prefix="stlctl-drawn-")) if plots else None
+    try:
+        if plots:
+            import functools
+
+            from stlctl.team.plot import save
+
+            assert drawn is not None
+            for stem in figure_stems(res):
+                fig = draw(res, stem)
+                for fmt in formats:
+                    p = drawn / f"{stem}.{fmt}"
+                    save(fig, p, dpi=dpi, fmt=fmt)
+                    files[p.name] = functools.partial(shutil.move, str(p))
+        res.seconds["write"] = time.perf_counter() - t0
+        files["report.json"] = _json(res.report())
+        return write_folder(out_dir, files, solved=res.solved)
+    finally:
+        if drawn is not None:
+            shutil.rmtree(drawn, ignore_errors=True)
+
+
+__all__ = ["FIGURES", "figure_stems", "plan_dict", "team_report", "write_team_result"]

@@ -1,0 +1,408 @@
+"""The team solve (docs/design.md "Teams"): assign -> prioritised planning -> problem (22) per
+robot with separating rows -> the team check.
+
+1. :func:`~stlctl.team.assign.assign` splits the team spec into per-robot formulas,
+   allocations and joint tasks (with a common time).
+2. :func:`~stlctl.team.priority.plan_team` plans the robots one at a time; ``plan_one`` runs
+   the one-robot planner (strengthening, decomposition §3.1, Algs. 1-2, eq. 21) on the
+   robot's formula with the earlier robots' timed plans as moving discs
+   (:class:`~stlctl.planner.space.MovingDisc`, radius ``r_i + r_j + separation`` plus
+   :data:`PLAN_MARGIN`).  Every robot plans over the team's horizon: its last local task
+   is stretched to the team's K, so its final stay is checked against the others too.
+3. Per robot, the corridor (Alg. 3) and problem (22) with its satisfaction-pair rows and
+   the separating rows (:func:`~stlctl.team.separation.team_rows`) from *all* the plans:
+   each robot keeps to its side of every line, so any pair of refined trajectories stays
+   apart at and between samples, whatever order they are optimised in.
+4. :func:`~stlctl.team.check.check_team` judges the whole team; ``solved`` only if it
+   accepts.  A failed corridor, optimisation or check plans the team again
+   (:func:`stlctl.pipeline.retry_policy`), up to ``planner.replans`` more times, all within
+   one :class:`~stlctl.deadline.Deadline`.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from stlctl.deadline import Clock, Deadline
+from stlctl.errors import Reason, Status
+from stlctl.mission import Mission
+from stlctl.team.assign import Assignment, assign
+from stlctl.team.check import TeamCheckResult, check_team
+from stlctl.team.mission import TeamMission
+from stlctl.team.priority import RobotPlan, TimedDisc, plan_team
+
+PLAN_MARGIN = 0.15
+"""Extra distance (m) the planner keeps from other robots' plans beyond the required one,
+room for the separating lines (their endpoint projections lose up to a step's motion)."""
+
+STAGES = ("parse", "decompose", "sample", "stitch", "corridor", "optimise", "check")
+Progress = Callable[[str, str], None]
+
+
+@dataclass(frozen=True, eq=False)
+class RobotOutcome:
+    """One robot of a team result: its one-robot spec and mission, the decomposition, the
+    plan (eq. 21), corridor and rows of problem (22), and the refined trajectory."""
+
+    robot: str
+    spec: str
+    mission: Mission
+    decomposition: Any = None
+    plan: Any = None  # stlctl.stitch.GlobalPlan
+    corridor: Any = None
+    pair_rows: Any = None
+    states: np.ndarray | None = None
+    controls: np.ndarray | None = None
+    optimiser: Mapping[str, Any] = field(default_factory=dict)
+
+
+@dataclass(frozen=True, eq=False)
+class TeamResult:
+    """Everything one team solve produced (``t`` shared by all robots)."""
+
+    mission: TeamMission
+    status: Status
+    reason: Reason
+    message: str
+    seed: int
+    assignment: Assignment | None = None
+    order: tuple[str, ...] = ()
+    robots: Mapping[str, RobotOutcome] = field(default_factory=dict)
+    t: np.ndarray | None = None
+    check: TeamCheckResult | None = None
+    seconds: dict[str, float] = field(default_factory=dict)
+    attempts: Mapping[str, Any] = field(default_factory=dict)
+    stopped_after: str | None = None
+
+    @property
+    def solved(self) -> bool:
+        return self.status == Status.SOLVED
+
+    @property
+    def states(self) -> dict[str, np.ndarray] | None:
+        if self.t is None or any(o.states is None for o in self.robots.values()):
+            return None
+        return {r: o.states for r, o in self.robots.items()}  # type: ignore[misc]
+
+    @property
+    def controls(self) -> dict[str, np.ndarray] | None:
+        if self.t is None or any(o.controls is None for o in self.robots.values()):
+            return None
+        return {r: o.controls for r, o in self.robots.items()}  # type: ignore[misc]
+
+    def report(self) -> dict[str, Any]:
+        """``report.json`` of a team (:func:`stlctl.team.outputs.team_report`)."""
+        from stlctl.team.outputs import team_report
+
+        return team_report(self)
+
+
+@dataclass(frozen=True, eq=False)
+class _Prepared:
+    mission: Mission
+    decomposition: Any
+    space: Any
+    cspace: Any
+
+
+def _stretch(decomp: Any, K: int) -> Any:
+    """The decomposition with its last local task ending at step ``K`` (the team's horizon):
+    the robot then holds there, checked against the others' plans."""
+    if decomp.K >= K:
+        return decomp
+    last = decomp.local_tasks[-1]
+    tasks = (*decomp.local_tasks[:-1], replace(last, interval=(last.interval[0], K)))
+    return replace(decomp, breakpoints=(*decomp.breakpoints[:-1], K), local_tasks=tasks)
+
+
+class _Team:
+    """One solve's mutable bookkeeping."""
+
+    def __init__(self, team: TeamMission, seed: int, deadline: Deadline, say: Progress) -> None:
+        self.team, self.seed, self.deadline, self.say = team, seed, deadline, say
+        self.rng = np.random.default_rng(seed)
+        self.prepared: dict[tuple[str, str], _Prepared | str] = {}
+        self.seconds: dict[str, float] = {"parse": 0.0}
+        self.speed = 1.0
+        self.calls = 0
+        self.fails: dict[str, str] = {}
+
+    def timed(self, stage: str, fn: Callable[..., Any], *a: Any, **kw: Any) -> Any:
+        t0 = time.perf_counter()
+        try:
+            return fn(*a, **kw)
+        finally:
+            self.seconds[stage] = self.seconds.get(stage, 0.0) + time.perf_counter() - t0
+
+    def prepare(self, robot: str, spec: str) -> _Prepared | str:
+        """Robot mission, the first plannable strengthening's decomposition, the spaces
+        (cached per robot and spec); a string saying why when there is none."""
+        key = (robot, spec)
+        if key in self.prepared:
+            return self.prepared[key]
+        from stlctl.corridor import corridor_space
+        from stlctl.decompose import decompose
+        from stlctl.pipeline import check_steps
+        from stlctl.planner import planning_space
+        from stlctl.stl.schedule import Unschedulable
+        from stlctl.stl.strengthen import strengthenings
+
+        team = self.team
+        mission = team.robot_mission(robot, spec)
+        out: _Prepared | str
+        try:
+            cand = next(iter(strengthenings(mission.formula, team.tau)), None)
+        except Unschedulable as exc:
+            cand, why = None, exc.reason
+        else:
+            why = "no strengthening of its spec is in the planning fragment"
+        if cand is None:
+            out = f"robot '{robot}': {why}"
+        else:
+            decomp = _stretch(self.timed("decompose", decompose, cand.subtasks), team.K)
+            check_steps(mission, decomp)
+            space = self.timed("sample", planning_space, mission)
+            clearance = mission.robot.radius + mission.optimizer.margin
+            cspace = self.timed(
+                "corridor", corridor_space, mission.obstacles, mission.workspace.geom, clearance
+            )
+            out = _Prepared(mission, decomp, space, cspace)
+        self.prepared[key] = out
+        return out
+
+    def plan_one(self, robot: str, spec: str, avoid: tuple[TimedDisc, ...]) -> RobotPlan | None:
+        """The one-robot planner (Algs. 1-2, eq. 21) for ``robot`` among moving discs."""
+        from stlctl.planner import sample
+        from stlctl.planner.space import MovingDisc
+        from stlctl.stitch import stitch
+
+        self.calls += 1
+        prep = self.prepare(robot, spec)
+        if isinstance(prep, str):
+            self.fails[robot] = prep
+            return None
+        space = prep.space.with_cap(prep.space.v_cap * self.speed).with_others(
+            MovingDisc(d.positions, d.radius + PLAN_MARGIN) for d in avoid
+        )
+        self.say("sample", f"robot {robot}, avoiding {len(avoid)} plans")
+        sres = self.timed(
+            "sample", sample, space, prep.decomposition, self.rng, deadline=self.deadline
+        )
+        if not sres.ok:
+            self.fails[robot] = f"robot '{robot}': {sres.message}"
+            return None
+        start = np.asarray(prep.mission.robot.start[:2], dtype=float)
+        local = [(lr.points, lr.pairs) for lr in sres.local]
+        plan = self.timed("stitch", stitch, start, self.team.tau, local)
+        return RobotPlan(plan.positions, payload=(prep, plan))
+
+
+def solve_team(
+    team: TeamMission | str | Path | Mapping[str, Any],
+    *,
+    seed: int | None = None,
+    time_limit: float | None = None,
+    stop_after: str | None = None,
+    progress: Progress | None = None,
+    clock: Clock = time.monotonic,
+) -> TeamResult:
+    """The team pipeline (see the module doc): the Python API behind ``stlctl solve`` for a
+    team mission.  Statuses as for one robot; bad input raises a StlctlError."""
+    if not isinstance(team, TeamMission):
+        from stlctl.team.mission import load_any
+
+        loaded = load_any(team)
+        if not isinstance(loaded, TeamMission):
+            raise TypeError("solve_team needs a team mission (robots:)")
+        team = loaded
+    if stop_after is not None and stop_after not in STAGES:
+        raise ValueError(f"unknown stage {stop_after!r}")
+    limit = team.planner.time_limit if time_limit is None else float(time_limit)
+    seed = team.planner.seed if seed is None else int(seed)
+    run = _Team(team, seed, Deadline.after(limit, clock), progress or (lambda s, m: None))
+    t0 = time.perf_counter()
+    res = _solve(run, stop_after)
+    run.seconds["total"] = time.perf_counter() - t0
+    return replace(res, seconds=dict(run.seconds))
+
+
+def _solve(run: _Team, stop_after: str | None) -> TeamResult:
+    from stlctl.pipeline import retry_policy
+
+    team = run.team
+    base = TeamResult(team, Status.STOPPED, Reason.STOPPED_EARLY, "", run.seed)
+    if stop_after == "parse":
+        return replace(base, stopped_after="parse", message="stopped after stage 'parse'")
+    assignment = run.timed("decompose", assign, team)
+    formulas = assignment.formulas()
+    for r, spec in formulas.items():
+        prep = run.prepare(r, spec)
+        if isinstance(prep, str):
+            return replace(base, status=Status.INFEASIBLE, reason=Reason.UNSCHEDULABLE,
+                           message=prep, assignment=assignment)  # fmt: skip
+    run.say("decompose", f"{len(team.robots)} robots, K = {team.K}")
+    base = replace(base, assignment=assignment, robots=_outcomes(run, formulas))
+    if stop_after == "decompose":
+        return replace(base, stopped_after="decompose", message="stopped after stage 'decompose'")
+    radii = {r: rb.radius for r, rb in team.robots.items()}
+    last = base
+    rounds: list[dict[str, Any]] = []
+    for _ in range(team.planner.replans + 1):
+        res, ended, reason = _round(run, base, radii, stop_after)
+        rounds.append({"ended": ended, "reason": reason.value, "planner_calls": run.calls})
+        res = replace(res, attempts={"rounds": rounds})
+        if ended == "done":
+            return res
+        last = res
+        if run.deadline.expired():
+            return replace(res, status=Status.INFEASIBLE, reason=Reason.TIME_LIMIT,
+                           message=f"time limit of {run.deadline.limit:g} s reached; last: "
+                           f"{res.message}")  # fmt: skip
+        nxt = retry_policy(ended, reason, run.speed)
+        if nxt is None:
+            return res
+        run.speed = nxt
+    return replace(
+        last,
+        message=f"no verified team trajectory after {len(rounds)} plans; last: {last.message}",
+    )
+
+
+def _outcomes(run: _Team, formulas: Mapping[str, str]) -> dict[str, RobotOutcome]:
+    out = {}
+    for r, spec in formulas.items():
+        prep = run.prepare(r, spec)
+        assert not isinstance(prep, str)
+        out[r] = RobotOutcome(r, spec, prep.mission, prep.decomposition)
+    return out
+
+
+def _round(
+    run: _Team, base: TeamResult, radii: Mapping[str, float], stop_after: str | None
+) -> tuple[TeamResult, str, Reason]:
+    """One team plan through check: (result, where it ended, reason)."""
+    team = run.team
+    assert base.assignment is not None
+    run.fails.clear()
+    tp = plan_team(base.assignment, run.plan_one, radii, team.separation, max_calls=40)
+    if tp.status != Status.SOLVED:
+        why = "; ".join(run.fails.values()) or tp.message
+        if run.deadline.expired():
+            return replace(base, status=Status.INFEASIBLE, reason=Reason.TIME_LIMIT,
+                           message=f"time limit of {run.deadline.limit:g} s reached while "
+                           f"planning: {why}"), "done", Reason.TIME_LIMIT  # fmt: skip
+        msg = f"{tp.message} ({why})" if why != tp.message else why
+        return replace(base, status=Status.INFEASIBLE, reason=tp.reason,
+                       message=msg), "sample", tp.reason  # fmt: skip
+    formulas = tp.assignment.formulas()
+    robots: dict[str, RobotOutcome] = {}
+    for r in team.names:
+        prep, plan = tp.plans[r].payload
+        robots[r] = RobotOutcome(r, formulas[r], prep.mission, prep.decomposition, plan)
+    res = replace(base, assignment=tp.assignment, order=tp.order, robots=robots)
+    run.say("stitch", f"team planned in order {', '.join(tp.order)}")
+    if stop_after in ("sample", "stitch"):
+        msg = f"stopped after stage '{stop_after}'"
+        return replace(res, stopped_after=stop_after, message=msg), "done", Reason.NONE
+
+    from stlctl.corridor import build_corridor, pair_constraints
+    from stlctl.interrupt import catch_sigint
+    from stlctl.optimise import OptimiseProblem, optimise
+    from stlctl.pipeline import _optimiser_info
+    from stlctl.robots.unicycle import Unicycle
+    from stlctl.team.separation import stack, team_rows
+
+    t0 = time.perf_counter()
+    plans = {r: o.plan.positions for r, o in robots.items()}
+    sep = team_rows(plans, radii, team.separation)
+    built: dict[str, tuple[Any, Any]] = {}
+    for r, o in robots.items():
+        m = o.mission
+        prep = run.prepare(r, o.spec)
+        assert not isinstance(prep, str)
+        corridor = build_corridor(o.plan.positions, *prep.cspace)
+        rows = pair_constraints(
+            o.plan.pairs, o.plan.positions, m.workspace.geom, m.optimizer.margin
+        )
+        allrows = stack([rows, sep[r]])
+        allrows = replace(allrows, problems=rows.problems)
+        built[r] = (corridor, allrows)
+        robots[r] = replace(o, corridor=corridor, pair_rows=allrows)
+        if rows.problems or corridor.unsafe_segments:
+            why = (
+                rows.problems[0].message
+                if rows.problems
+                else f"segment {corridor.unsafe_segments[0]} of the plan has no safe cell"
+            )
+            run.seconds["corridor"] = run.seconds.get("corridor", 0.0) + time.perf_counter() - t0
+            bad = replace(res, robots=robots, status=Status.INFEASIBLE,
+                          reason=Reason.PLANNER_BUDGET, message=f"robot '{r}': {why}")  # fmt: skip
+            return bad, "corridor", Reason.PLANNER_BUDGET
+    run.seconds["corridor"] = run.seconds.get("corridor", 0.0) + time.perf_counter() - t0
+    res = replace(res, robots=robots)
+    if stop_after == "corridor":
+        return replace(res, stopped_after="corridor",
+                       message="stopped after stage 'corridor'"), "done", Reason.NONE  # fmt: skip
+
+    for r, o in robots.items():
+        m = o.mission
+        corridor, allrows = built[r]
+        problem = OptimiseProblem.build(
+            Unicycle.from_robot(m.robot), m.tau, m.optimizer, o.plan.positions, corridor, allrows
+        )
+        with catch_sigint(raise_at_once=True):
+            ores = run.timed("optimise", optimise, problem, run.deadline)
+        robots[r] = replace(o, optimiser=_optimiser_info(ores))
+        if ores.reason == Reason.TIME_LIMIT:
+            out = replace(res, robots=robots, status=Status.INFEASIBLE, reason=Reason.TIME_LIMIT,
+                          message=f"time limit of {run.deadline.limit:g} s reached in problem "
+                          f"(22) of robot '{r}': {ores.message}")  # fmt: skip
+            return out, "done", Reason.TIME_LIMIT
+        run.say("optimise", f"robot {r}: IPOPT {ores.return_status} in {ores.iterations} it.")
+        if not ores.success:
+            why = f"robot '{r}': IPOPT: {ores.return_status}"
+            out = replace(res, robots=robots, status=Status.INFEASIBLE,
+                          reason=Reason.OPTIMISER_FAILED, message=why)  # fmt: skip
+            return out, "optimise", Reason.OPTIMISER_FAILED
+        robots[r] = replace(robots[r], states=ores.states, controls=ores.controls)
+    t = np.round(np.arange(team.K + 1) * team.tau, 12)
+    res = replace(res, robots=robots, t=t)
+    if stop_after == "optimise":
+        return replace(res, stopped_after="optimise",
+                       message="stopped after stage 'optimise'"), "done", Reason.NONE  # fmt: skip
+    states = {r: o.states for r, o in robots.items()}
+    controls = {r: o.controls for r, o in robots.items()}
+    chk = run.timed("check", check_team, team, t, states, controls)
+    res = replace(res, check=chk)
+    verdict = "satisfied" if chk.satisfied else "NOT satisfied"
+    run.say("check", f"robustness {chk.robustness:+.4f}, {verdict}")
+    if chk.satisfied:
+        return replace(res, status=Status.SOLVED, reason=Reason.NONE, message="solved",
+                       stopped_after=stop_after), "done", Reason.NONE  # fmt: skip
+    why = "self-check failed: " + ("; ".join(chk.reasons) or "robustness < 0")
+    out = replace(res, status=Status.INFEASIBLE, reason=Reason.SELF_CHECK_FAILED, message=why)
+    return out, "check", Reason.SELF_CHECK_FAILED
+
+
+def solve_any(mission: Any, **kw: Any) -> Any:
+    """``stlctl.solve``: :func:`solve_team` for a team mission (``robots:``), else the
+    one-robot :func:`stlctl.pipeline.solve` exactly as before."""
+    from stlctl.pipeline import solve
+    from stlctl.team.mission import is_team_file, is_team_mapping
+
+    if isinstance(mission, TeamMission):
+        return solve_team(mission, **kw)
+    if isinstance(mission, Mapping) and is_team_mapping(mission):
+        return solve_team(mission, **kw)
+    if isinstance(mission, str | Path) and Path(mission).is_file() and is_team_file(mission):
+        return solve_team(mission, **kw)
+    return solve(mission, **kw)
+
+
+__all__ = ["PLAN_MARGIN", "RobotOutcome", "TeamResult", "solve_any", "solve_team"]
