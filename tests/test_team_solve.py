@@ -1,0 +1,159 @@
+"""The team solve end to end (stlctl.team.solve) and the planner's moving-disc hook."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from stlctl.errors import Status
+from stlctl.geometry import segment_approach
+from stlctl.planner.space import MovingDisc
+from stlctl.team.mission import load_any
+from stlctl.team.outputs import write_team_result
+from stlctl.team.solve import TeamResult, solve_team
+
+MISSIONS = Path(__file__).resolve().parents[1] / "missions" / "teams"
+FAST = ("room-cross-4", "cover-sites-3", "patrol-meet", "pillar-swap-8")
+
+
+@pytest.fixture(scope="module")
+def results() -> dict[str, TeamResult]:
+    return {name: solve_team(MISSIONS / f"{name}.yaml", seed=0) for name in FAST}
+
+
+def _brute_min(a: np.ndarray, b: np.ndarray, n: int = 200) -> float:
+    """Least distance of two piecewise-linear motions, sampled finely between steps."""
+    s = np.linspace(0.0, 1.0, n)[:, None]
+    out = np.inf
+    for k in range(len(a) - 1):
+        pa = a[k] + s * (a[k + 1] - a[k])
+        pb = b[k] + s * (b[k + 1] - b[k])
+        out = min(out, float(np.hypot(*(pa - pb).T).min()))
+    return out
+
+
+@pytest.mark.parametrize("name", FAST)
+def test_each_team_mission_solves_and_passes_check_in_another_process(
+    name: str, results: dict[str, TeamResult], tmp_path: Path
+) -> None:
+    res = results[name]
+    assert res.status == Status.SOLVED, res.message
+    assert res.check is not None and res.check.satisfied
+    where = write_team_result(res, tmp_path / name, plots=False)
+    report = json.loads(where.read_text())
+    assert (
+        report["status"] == "solved"
+        and len(report["pairs"]) == len(res.mission.names) * (len(res.mission.names) - 1) // 2
+    )
+    proc = subprocess.run(
+        [sys.executable, "-m", "stlctl", "check", str(tmp_path / name / "trajectory.json")],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "satisfied" in proc.stdout
+
+
+@pytest.mark.parametrize("name", FAST)
+def test_separating_rows_keep_every_refined_pair_apart(
+    name: str, results: dict[str, TeamResult]
+) -> None:
+    res = results[name]
+    team = res.mission
+    states = res.states
+    assert states is not None
+    names = team.names
+    for i, a in enumerate(names):
+        for b in names[i + 1 :]:
+            need = team.required_distance(a, b)
+            got = _brute_min(states[a][:, :2], states[b][:, :2])
+            assert got >= need - 1e-6, (a, b, got, need)
+            # and the rows hold on the refined trajectory
+            rows = res.robots[a].pair_rows
+            xy = states[a][:, :2]
+            lhs = np.einsum("ij,ij->i", rows.rows_A, xy[rows.rows_k])
+            assert (lhs <= rows.rows_b + 1e-6).all()
+
+
+def test_allocation_gives_each_site_to_a_robot_and_the_trajectory_visits_it(
+    results: dict[str, TeamResult],
+) -> None:
+    res = results["cover-sites-3"]
+    assert res.assignment is not None
+    chosen = res.assignment.allocated()
+    assert len(chosen) == 5 and set(chosen.values()) <= {"r1", "r2", "r3"}
+    # s2 sits above r2's start: the cheapest robot for it is r2
+    src = next(s for s in chosen if "s2" in s)
+    assert chosen[src] == "r2"
+    team = res.mission
+    states = res.states
+    assert states is not None
+    for src, robot in chosen.items():
+        site = src.split("r1.")[1].split(" ")[0]
+        inside = team.regions[site].signed_distance(states[robot][:501, :2]) > 0
+        assert inside.any(), (src, robot)
+
+
+def test_joint_task_puts_both_robots_in_the_hall_at_the_common_time(
+    results: dict[str, TeamResult],
+) -> None:
+    res = results["patrol-meet"]
+    assert res.assignment is not None
+    (t0,) = res.assignment.common_times().values()
+    team = res.mission
+    states = res.states
+    assert states is not None
+    k0, k1 = round(t0 / team.tau), round((t0 + 3) / team.tau)
+    for r in ("r1", "r2"):
+        d = team.regions["hall"].signed_distance(states[r][k0 : k1 + 1, :2])
+        assert (d > 0).all(), r
+
+
+def test_a_robot_with_nothing_to_do_stays_clear_of_the_others() -> None:
+    data = {
+        "version": 2,
+        "workspace": {"box": [0, 0, 10, 4]},
+        "tau": 0.1,
+        "robots": {
+            "a": {"start": [1, 2, 0], "v": [-1, 1], "omega": [-1, 1], "radius": 0.25},
+            "b": {"start": [9, 1, 0], "v": [-1, 1], "omega": [-1, 1], "radius": 0.25},
+        },
+        "separation": 0.1,
+        "regions": {"goal": {"box": [8.5, 2.5, 9.5, 3.5]}, "any": {"box": [0, 0, 10, 4]}},
+        "spec": "F[0,25] G[0,3] a.goal & G[0,28] b.any",
+    }
+    res = solve_team(load_any(data), seed=1)
+    assert res.status == Status.SOLVED, res.message
+    assert res.check is not None and all(p.ok for p in res.check.pairs)
+
+
+def test_moving_discs_reject_edges_that_pass_between_samples() -> None:
+    team = load_any(MISSIONS / "room-cross-4.yaml")
+    from stlctl.planner import planning_space
+
+    space = planning_space(team.robot_mission("r1"))
+    assert space.others == () and space.clear_of_others(np.zeros(2), 0, np.ones(2), 5)
+    # the other robot crosses the edge head-on between two samples
+    other = np.array([[2.0, 0.0], [0.0, 0.0]])
+    crowded = space.with_others([MovingDisc(other, 0.5)])
+    p0, p1 = np.array([0.0, 0.0]), np.array([2.0, 0.0])
+    assert not crowded.clear_of_others(p0, 0, p1, 1)  # samples 2 m apart, they meet at s = 1/2
+    d, _ = segment_approach(np.array([p0, p1]), other)
+    assert d[0] < 0.5
+    # after its plan ends the other robot stays: holding on its last point is refused
+    assert not crowded.clear_of_others(np.array([0.2, 0.0]), 5, np.array([0.2, 0.0]), 9)
+    assert crowded.clear_of_others(np.array([3.0, 3.0]), 5, np.array([3.0, 3.0]), 9)
+
+
+def test_python_api_dispatches_a_team_mission() -> None:
+    import stlctl
+
+    res = stlctl.solve(MISSIONS / "room-cross-4.yaml", stop_after="sample")
+    assert isinstance(res, TeamResult) and res.stopped_after == "sample"
+    assert all(o.plan is not None for o in res.robots.values())
