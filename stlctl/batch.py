@@ -181,13 +181,15 @@ class Run:
 
 def _load_file(path: Path) -> tuple[dict[str, Any] | None, str | None, str | None, list[str]]:
     """-> (mission dict, name, error message, warnings) for one mission file."""
-    from stlctl.mission import load_mission_file, mission_to_dict
+    from stlctl.mission import mission_to_dict
+    from stlctl.team.mission import TeamMission, load_any, team_mission_to_dict
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:
-            m = load_mission_file(path)
-            data, name, err = mission_to_dict(m), m.name, None
+            m = load_any(path)  # a team mission (robots:) runs stlctl.team.solve
+            dump = team_mission_to_dict if isinstance(m, TeamMission) else mission_to_dict
+            data, name, err = dump(m), m.name, None  # type: ignore[arg-type]
         except StlctlError as exc:
             data, name, err = None, None, str(exc)
         except Exception as exc:  # a loader bug must not stop the other missions
@@ -309,6 +311,10 @@ def _run_one(job: dict[str, Any]) -> dict[str, Any]:
 
     if job.get("format") != JOB_FORMAT:
         raise StlctlError(f"batch job: expected format {JOB_FORMAT!r}, got {job.get('format')!r}")
+    from stlctl.team.mission import is_team_mapping
+
+    if is_team_mapping(job["mission"]):
+        return _run_team(job)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", StlctlWarning)  # the parent showed them when loading
         mission = load_mission(job["mission"], source=job.get("source"))
@@ -328,6 +334,32 @@ def _run_one(job: dict[str, Any]) -> dict[str, Any]:
         "length": None if length is None else round(length, 6),
         "robustness": report["robustness"],
         "failed_subtasks": list(result.failed_subtasks),
+        "report": report,
+        "files": files,
+    }
+
+
+def _run_team(job: dict[str, Any]) -> dict[str, Any]:
+    """:func:`_run_one` for a team mission (stlctl.team.solve)."""
+    from stlctl.team.mission import load_team_mission
+    from stlctl.team.outputs import team_files
+    from stlctl.team.solve import solve_team
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", StlctlWarning)
+        team = load_team_mission(job["mission"], source=job.get("source"))
+    result = solve_team(team, seed=job.get("seed"), time_limit=job.get("time_limit"))
+    files = team_files(result, plots=bool(job.get("plots")))
+    report = result.report()
+    return {
+        "format": RESULT_FORMAT,
+        "status": result.status.value,
+        "reason": result.reason.value,
+        "message": result.message,
+        "seed": result.seed,
+        "length": None,
+        "robustness": report["robustness"],
+        "failed_subtasks": [],
         "report": report,
         "files": files,
     }

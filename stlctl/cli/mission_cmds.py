@@ -107,6 +107,18 @@ def validate(
     sets: Sets = None,
 ) -> None:
     """Check a mission file as solve would and show a summary (exit 2 when solve would refuse)."""
+    from stlctl.team.mission import is_team_file
+
+    if str(mission) != "-" and not sets and mission.is_file() and is_team_file(mission):
+        from stlctl.team.cli import print_team_summary, team_summary
+        from stlctl.team.mission import load_any
+
+        team = load_any(mission)
+        if as_json:
+            typer.echo(json.dumps(team_summary(team), indent=2))
+        else:
+            print_team_summary(team)
+        return
     m = load_mission_arg(mission, parse_overrides(sets))
     n = preflight(m, mission)
     if as_json:

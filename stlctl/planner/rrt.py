@@ -32,6 +32,10 @@ SLOW_SHARE = 0.5
 """Share of edges that keep the sampled time (not the fastest) when other robots' plans are
 moving obstacles (teams); never used for one robot."""
 
+CREEP = 0.1
+"""Share of a blocked edge a waiting vertex still moves (teams): ties in space would make
+Nearest pick the earlier, blocked vertex."""
+
 
 @dataclass(frozen=True)
 class Constraint:
@@ -193,8 +197,15 @@ def _extend(
     slow = bool(space.others) and rng.random() < SLOW_SHARE
     if not slow and k_fast < k_new and length <= space.start_reach(pn, ps - pn, k_fast):
         k_new = k_fast
-    if not space.edge_free(pn, p_new) or not edge_ok(space, cons, pn, kn, p_new, k_new):
+    if not space.edge_free(pn, p_new):
         return None
+    if not edge_ok(space, cons, pn, kn, p_new, k_new):
+        if not space.others or not points_ok(cons, pn, kn, p_new, k_new):
+            return None
+        # blocked by another robot (teams): wait, creeping a little towards the sample
+        p_new, k_new = pn + CREEP * (p_new - pn), kn + min(space.dk, ks - kn)
+        if not edge_ok(space, cons, pn, kn, p_new, k_new):
+            return None
     return tree.add(p_new, k_new, i)
 
 

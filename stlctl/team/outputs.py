@@ -96,25 +96,16 @@ def draw(res: TeamResult, stem: str) -> Any:
     return plot.controls_figure(res.mission, res.t, res.controls)
 
 
-def write_team_result(
-    res: TeamResult,
-    out_dir: Path | str,
-    *,
-    plots: bool = True,
-    formats: Sequence[str] = ("png",),
-    dpi: int = 120,
-) -> Path:
-    """Write a team result folder atomically; returns where the report went."""
+def team_files(
+    res: TeamResult, *, plots: bool = True, formats: Sequence[str] = ("png",), dpi: int = 120
+) -> dict[str, str | bytes]:
+    """File name -> contents (figures drawn, as bytes) of a team result's folder."""
     import shutil
-    import time
 
-    from stlctl.outputs import check_out_dir, write_folder
     from stlctl.team.mission import team_mission_to_dict
     from stlctl.team.trajio import team_trajectory_dict
 
-    out_dir = check_out_dir(out_dir)
-    t0 = time.perf_counter()
-    files: dict[str, Any] = {
+    files: dict[str, str | bytes] = {
         "mission.yaml": yaml.safe_dump(
             team_mission_to_dict(res.mission), sort_keys=False, default_flow_style=None
         )
@@ -126,26 +117,43 @@ def write_team_result(
         rejected = res.status not in (Status.SOLVED, Status.STOPPED)
         name = "rejected-trajectory.json" if rejected else "trajectory.json"
         files[name] = _json(team_trajectory_dict(res.mission, res.t, res.states, res.controls))
-    drawn = Path(tempfile.mkdtemp(prefix="stlctl-drawn-")) if plots else None
-    try:
-        if plots:
-            import functools
+    if plots:
+        from stlctl.team.plot import save
 
-            from stlctl.team.plot import save
-
-            assert drawn is not None
+        drawn = Path(tempfile.mkdtemp(prefix="stlctl-drawn-"))
+        try:
             for stem in figure_stems(res):
                 fig = draw(res, stem)
                 for fmt in formats:
                     p = drawn / f"{stem}.{fmt}"
                     save(fig, p, dpi=dpi, fmt=fmt)
-                    files[p.name] = functools.partial(shutil.move, str(p))
-        res.seconds["write"] = time.perf_counter() - t0
-        files["report.json"] = _json(res.report())
-        return write_folder(out_dir, files, solved=res.solved)
-    finally:
-        if drawn is not None:
+                    files[p.name] = p.read_bytes()
+        finally:
             shutil.rmtree(drawn, ignore_errors=True)
+    files["report.json"] = _json(res.report())
+    return files
 
 
-__all__ = ["FIGURES", "figure_stems", "plan_dict", "team_report", "write_team_result"]
+def write_team_result(
+    res: TeamResult,
+    out_dir: Path | str,
+    *,
+    plots: bool = True,
+    formats: Sequence[str] = ("png",),
+    dpi: int = 120,
+) -> Path:
+    """Write a team result folder atomically (:func:`stlctl.outputs.write_folder`); returns
+    where the report went."""
+    import time
+
+    from stlctl.outputs import check_out_dir, write_folder
+
+    out_dir = check_out_dir(out_dir)
+    t0 = time.perf_counter()
+    files = team_files(res, plots=plots, formats=formats, dpi=dpi)
+    res.seconds["write"] = time.perf_counter() - t0
+    files["report.json"] = _json(res.report())
+    return write_folder(out_dir, dict(files), solved=res.solved)
+
+
+__all__ = ["FIGURES", "figure_stems", "plan_dict", "team_files", "team_report", "write_team_result"]
