@@ -202,9 +202,14 @@ def _extend(
     if not edge_ok(space, cons, pn, kn, p_new, k_new):
         if not space.others or not points_ok(cons, pn, kn, p_new, k_new):
             return None
-        # blocked by another robot (teams): wait, creeping a little towards the sample
-        p_new, k_new = pn + CREEP * (p_new - pn), kn + min(space.dk, ks - kn)
-        if not edge_ok(space, cons, pn, kn, p_new, k_new):
+        # blocked by another robot (teams): wait, creeping a little towards the sample, until
+        # the sample's time, else half of it, else one δt
+        p_new = pn + CREEP * (p_new - pn)
+        for k_wait in (ks, kn + (ks - kn) // 2, kn + min(space.dk, ks - kn)):
+            if k_wait > kn and edge_ok(space, cons, pn, kn, p_new, k_wait):
+                k_new = k_wait
+                break
+        else:
             return None
     return tree.add(p_new, k_new, i)
 

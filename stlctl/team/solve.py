@@ -41,6 +41,14 @@ PLAN_MARGIN = 0.15
 """Extra distance (m) the planner keeps from other robots' plans beyond the required one,
 room for the separating lines (their endpoint projections lose up to a step's motion)."""
 
+BEHIND_ATTEMPTS = 6
+"""Alg. 2 attempts per local task for a robot planned behind others (the one-robot default
+is larger): a failure there is cheaper to answer with a new round of plans."""
+
+SAMPLE_ROUNDS = 8
+"""New rounds of prioritised planning (fresh random plans for every robot) after the
+planner failed, while time is left."""
+
 STAGES = ("parse", "decompose", "sample", "stitch", "corridor", "optimise", "check")
 Progress = Callable[[str, str], None]
 
@@ -190,6 +198,8 @@ class _Team:
         space = prep.space.with_cap(prep.space.v_cap * self.speed).with_others(
             MovingDisc(d.positions, d.radius + PLAN_MARGIN) for d in avoid
         )
+        if avoid:  # behind others: give up sooner, a new round re-plans those before too
+            space = replace(space, attempts=min(space.attempts, BEHIND_ATTEMPTS))
         self.say("sample", f"robot {robot}, avoiding {len(avoid)} plans")
         sres = self.timed(
             "sample", sample, space, prep.decomposition, self.rng, deadline=self.deadline
@@ -253,7 +263,8 @@ def _solve(run: _Team, stop_after: str | None) -> TeamResult:
     radii = {r: rb.radius for r, rb in team.robots.items()}
     last = base
     rounds: list[dict[str, Any]] = []
-    for _ in range(team.planner.replans + 1):
+    sampled = 0
+    for _ in range(team.planner.replans + 1 + SAMPLE_ROUNDS):
         res, ended, reason = _round(run, base, radii, stop_after)
         rounds.append({"ended": ended, "reason": reason.value, "planner_calls": run.calls})
         res = replace(res, attempts={"rounds": rounds})
@@ -264,6 +275,10 @@ def _solve(run: _Team, stop_after: str | None) -> TeamResult:
             return replace(res, status=Status.INFEASIBLE, reason=Reason.TIME_LIMIT,
                            message=f"time limit of {run.deadline.limit:g} s reached; last: "
                            f"{res.message}")  # fmt: skip
+        if ended == "sample" and sampled < SAMPLE_ROUNDS:
+            sampled += 1  # other random plans of the robots before may leave room
+            run.speed = 1.0
+            continue
         nxt = retry_policy(ended, reason, run.speed)
         if nxt is None:
             return res
