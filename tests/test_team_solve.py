@@ -121,21 +121,25 @@ def test_joint_task_puts_both_robots_in_the_hall_at_the_common_time(
         assert (d > 0).all(), r
 
 
-def test_a_robot_with_nothing_to_do_stays_clear_of_the_others() -> None:
+def test_a_robot_with_nothing_to_do_stays_and_the_other_goes_round_it() -> None:
     data = {
         "version": 2,
         "workspace": {"box": [0, 0, 10, 4]},
         "tau": 0.1,
         "robots": {
             "a": {"start": [1, 2, 0], "v": [-1, 1], "omega": [-1, 1], "radius": 0.25},
-            "b": {"start": [9, 1, 0], "v": [-1, 1], "omega": [-1, 1], "radius": 0.25},
+            "b": {"start": [5, 2.2, 0], "v": [-1, 1], "omega": [-1, 1], "radius": 0.25},
         },
         "separation": 0.1,
-        "regions": {"goal": {"box": [8.5, 2.5, 9.5, 3.5]}, "any": {"box": [0, 0, 10, 4]}},
-        "spec": "F[0,25] G[0,3] a.goal & G[0,28] b.any",
+        "regions": {"goal": {"box": [8.5, 1.5, 9.5, 2.5]}},
+        "spec": "F[0,25] G[0,3] a.goal",
     }
     res = solve_team(load_any(data), seed=1)
     assert res.status == Status.SOLVED, res.message
+    assert res.robots["b"].spec == "true"
+    states = res.states
+    assert states is not None
+    assert np.allclose(states["b"][:, :2], [5, 2.2], atol=0.05)  # b stays (problem 22 may drift)
     assert res.check is not None and all(p.ok for p in res.check.pairs)
 
 
@@ -163,3 +167,46 @@ def test_python_api_dispatches_a_team_mission() -> None:
     res = stlctl.solve(MISSIONS / "room-cross-4.yaml", stop_after="sample")
     assert isinstance(res, TeamResult) and res.stopped_after == "sample"
     assert all(o.plan is not None for o in res.robots.values())
+
+
+def test_cli_solve_of_a_team_writes_the_folder_and_json(tmp_path: Path) -> None:
+    out = tmp_path / "rc4"
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "stlctl",
+            "solve",
+            str(MISSIONS / "room-cross-4.yaml"),
+            "--no-plots",
+            "--json",
+            "-o",
+            str(out),
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert proc.returncode == 0, proc.stderr
+    report = json.loads(proc.stdout)
+    assert report["status"] == "solved" and set(report["robots"]) == {"r1", "r2", "r3", "r4"}
+    assert all(p["ok"] for p in report["pairs"])
+    names = {p.name for p in out.iterdir()}
+    assert {"mission.yaml", "trajectory.json", "report.json", "plan-r1.json"} <= names
+
+
+def test_an_unreachable_task_is_infeasible_not_solved() -> None:
+    data = {
+        "version": 2,
+        "workspace": {"box": [0, 0, 12, 4]},
+        "tau": 0.1,
+        "robots": {
+            "a": {"start": [1, 2, 0], "v": [-1, 1], "omega": [-1, 1], "radius": 0.25},
+            "b": {"start": [3, 2, 0], "v": [-1, 1], "omega": [-1, 1], "radius": 0.25},
+        },
+        "regions": {"far": {"box": [10, 1, 11, 3]}},
+        "spec": "F[0,2] (a.far | b.far)",
+    }
+    res = solve_team(load_any(data), seed=0, time_limit=20)
+    assert res.status == Status.INFEASIBLE and res.check is None
+    assert res.assignment is not None and len(res.assignment.allocations[0].options) == 2

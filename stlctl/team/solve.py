@@ -119,6 +119,14 @@ class _Prepared:
     cspace: Any
 
 
+def _stay(start: np.ndarray, tau: float, K: int) -> Any:
+    """The plan (eq. 21) of a robot with nothing to do: its start at every step."""
+    from stlctl.stitch import GlobalPlan
+
+    t = np.round(np.arange(K + 1) * tau, 12)
+    return GlobalPlan(np.c_[t, np.tile(start, (K + 1, 1))], ())
+
+
 def _stretch(decomp: Any, K: int) -> Any:
     """The decomposition with its last local task ending at step ``K`` (the team's horizon):
     the robot then holds there, checked against the others' plans."""
@@ -164,6 +172,13 @@ class _Team:
         team = self.team
         mission = team.robot_mission(robot, spec)
         out: _Prepared | str
+        if spec == "true":  # nothing to do: the robot stays at its start (kept clear below)
+            space = self.timed("sample", planning_space, mission)
+            clearance = mission.robot.radius + mission.optimizer.margin
+            cspace = corridor_space(mission.obstacles, mission.workspace.geom, clearance)
+            out = _Prepared(mission, None, space, cspace)
+            self.prepared[key] = out
+            return out
         try:
             cand = next(iter(strengthenings(mission.formula, team.tau)), None)
         except Unschedulable as exc:
@@ -198,6 +213,13 @@ class _Team:
         space = prep.space.with_cap(prep.space.v_cap * self.speed).with_others(
             MovingDisc(d.positions, d.radius + PLAN_MARGIN) for d in avoid
         )
+        start = np.asarray(prep.mission.robot.start[:2], dtype=float)
+        if prep.decomposition is None:  # nothing to do: stay, if the others let it
+            if not space.clear_of_others(start, 0, start, self.team.K):
+                self.fails[robot] = f"robot '{robot}' (nothing to do) is in another's way"
+                return None
+            plan = _stay(start, self.team.tau, self.team.K)
+            return RobotPlan(plan.positions, payload=(prep, plan))
         if avoid:  # behind others: give up sooner, a new round re-plans those before too
             space = replace(space, attempts=min(space.attempts, BEHIND_ATTEMPTS))
         self.say("sample", f"robot {robot}, avoiding {len(avoid)} plans")
@@ -207,7 +229,6 @@ class _Team:
         if not sres.ok:
             self.fails[robot] = f"robot '{robot}': {sres.message}"
             return None
-        start = np.asarray(prep.mission.robot.start[:2], dtype=float)
         local = [(lr.points, lr.pairs) for lr in sres.local]
         plan = self.timed("stitch", stitch, start, self.team.tau, local)
         return RobotPlan(plan.positions, payload=(prep, plan))
