@@ -107,9 +107,9 @@ def validate(
     sets: Sets = None,
 ) -> None:
     """Check a mission file as solve would and show a summary (exit 2 when solve would refuse)."""
-    from stlctl.team.mission import is_team_file
+    from stlctl.team.mission import names_robots
 
-    if str(mission) != "-" and not sets and mission.is_file() and is_team_file(mission):
+    if str(mission) != "-" and not sets and mission.is_file() and names_robots(mission):
         from stlctl.team.cli import print_team_summary, team_summary
         from stlctl.team.mission import load_any
 

@@ -194,13 +194,13 @@ def solve_cmd(
     from stlctl.plot import FigureOptions, Painter, parse_formats
 
     figures = FigureOptions(dpi=dpi, formats=parse_formats(formats), title=not no_title)
-    from stlctl.team.mission import is_team_file
+    from stlctl.team.mission import names_robots
 
     if (
         str(mission_file) != "-"
         and not sets
         and Path(mission_file).is_file()
-        and is_team_file(mission_file)
+        and names_robots(mission_file)
     ):  # a team mission (robots:): stlctl.team
         from stlctl.team.cli import solve_team_command
 

@@ -155,6 +155,13 @@ def is_team_file(path: str | Path) -> bool:
     return is_team_mapping(_peek(_read(Path(path))))
 
 
+def names_robots(path: str | Path) -> bool:
+    """Whether a mission file has ``robots:`` (what sends ``solve`` and ``validate`` to the
+    team code; a ``version: 2`` file with ``robot:`` gets the one-robot loader's message)."""
+    data = _peek(_read(Path(path)))
+    return isinstance(data, Mapping) and "robots" in data
+
+
 def load_any(mission: str | Path | Mapping[str, Any]) -> Mission | TeamMission:
     """A mission file or mapping: :class:`Mission` for ``robot:`` (version 1, unchanged),
     :class:`TeamMission` for ``robots:``."""
