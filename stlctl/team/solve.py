@@ -41,7 +41,7 @@ PLAN_MARGIN = 0.15
 """Extra distance (m) the planner keeps from other robots' plans beyond the required one,
 room for the separating lines (their endpoint projections lose up to a step's motion)."""
 
-BEHIND_ATTEMPTS = 6
+BEHIND_ATTEMPTS = 3
 """Alg. 2 attempts per local task for a robot planned behind others (the one-robot default
 is larger): a failure there is cheaper to answer with a new round of plans."""
 
