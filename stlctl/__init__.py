@@ -1,7 +1,8 @@
 """stlctl: optimal planning and control under STL specifications (arXiv 2604.24107).
 
 ``stlctl.solve(mission, seed=...)`` runs the whole pipeline and returns a
-:class:`stlctl.pipeline.Result`; ``stlctl.load_mission_file(path)`` loads a mission;
+:class:`stlctl.pipeline.Result` (a :class:`stlctl.team.solve.TeamResult` for a team
+mission, ``robots:``); ``stlctl.load_mission_file(path)`` loads a mission;
 ``stlctl.save(result, folder)`` writes the files of ``stlctl solve`` and
 ``stlctl.plot(result, folder)`` draws its figures (the figures module :mod:`stlctl.plot` is
 callable); ``stlctl.check_trajectory`` and
