@@ -280,7 +280,12 @@ def render(
             vmax = s.get("planner_max_speed")
             rows.append(
                 [
-                    name,
+                    name
+                    + (
+                        " (must say infeasible, unreachable, < 5 s)"
+                        if s.get("expect") == "infeasible"
+                        else ""
+                    ),
                     f"{s['planner_ok']}/{s['seeds']}",
                     _s(vmax),
                     _fails(s["planner_failures"]) + _seeds(s.get("planner_failed_seeds")),

@@ -6,6 +6,10 @@
     and never move faster than ``v_max`` between samples — issue 3's "99 of 100 seeds".
 (b) full solve: status ``solved`` and the independent ``check_trajectory`` satisfied.
 Timings here come from a loaded 2-worker pool and are informative only.
+
+A mission named ``infeasible-*`` is infeasible by construction: a seed counts as a success
+(for (a) and (b) alike) when ``solve`` says ``infeasible`` with reason ``unreachable`` within
+``INFEASIBLE_SECONDS`` (issue 13: "answered fast, with the right reason").
 """
 
 from __future__ import annotations
@@ -22,6 +26,23 @@ import numpy as np
 from bench_common import machine_info, median, say
 
 _MISSIONS: dict[str, Any] = {}
+
+INFEASIBLE_SECONDS = 5.0
+"""An ``infeasible-*`` mission must be answered within this many seconds (wall)."""
+
+
+def expects_infeasible(path: str | Path) -> bool:
+    """Missions named ``infeasible-*`` are infeasible on purpose (missions/ header comments)."""
+    return Path(path).stem.startswith("infeasible-")
+
+
+def _infeasible_verdict(res: Any, seconds: float) -> dict[str, Any]:
+    ok = (
+        res.status.value == "infeasible"
+        and res.reason.value == "unreachable"
+        and seconds < INFEASIBLE_SECONDS
+    )
+    return {"ok": bool(ok), "status": res.status.value, "reason": res.reason.value}
 
 
 def _mission(path: str) -> Any:
@@ -67,6 +88,20 @@ def run_seed(path: str, seed: int, full: bool = True) -> dict[str, Any]:
 
     m = _mission(path)
     row: dict[str, Any] = {"mission": Path(path).stem, "seed": seed}
+    if expects_infeasible(path):
+        t0 = time.perf_counter()
+        res = solve(m, seed=seed)
+        row["planner_s"] = row["solve_s"] = time.perf_counter() - t0
+        row["planner"] = _infeasible_verdict(res, row["solve_s"])
+        row["expect"] = "infeasible"
+        if full:
+            row["status"] = res.status.value
+            row["reason"] = res.reason.value
+            row["check_satisfied"] = False
+            row["full_ok"] = row["planner"]["ok"]
+            row["plans"] = res.attempts.get("plans")
+            row["path_length"] = None
+        return row
     t0 = time.perf_counter()
     res = solve(m, seed=seed, stop_after="stitch")
     row["planner_s"] = time.perf_counter() - t0
@@ -88,6 +123,8 @@ def run_seed(path: str, seed: int, full: bool = True) -> dict[str, Any]:
 
 
 def _planner_failure(p: dict[str, Any]) -> str:
+    if p.get("status") in ("infeasible",) and p.get("reason") == "unreachable":
+        return f"infeasible (unreachable) but not within {INFEASIBLE_SECONDS:g} s"
     if "status" in p:
         return f"{p['status']} ({p['reason']})"
     bad = [
@@ -103,10 +140,17 @@ def _planner_failure(p: dict[str, Any]) -> str:
     return "+".join(bad)
 
 
+def _full_failure(r: dict[str, Any]) -> str:
+    if r.get("expect") == "infeasible":
+        return _planner_failure(r["planner"])
+    return f"{r['status']} ({r['reason']})" if r["status"] != "solved" else "check failed"
+
+
 def summarise(rows: list[dict[str, Any]]) -> dict[str, Any]:
     """Counts and reasons of one mission's seeds."""
     full = [r for r in rows if "full_ok" in r]
     return {
+        "expect": "infeasible" if any(r.get("expect") == "infeasible" for r in rows) else "solved",
         "seeds": len(rows),
         "planner_ok": sum(r["planner"]["ok"] for r in rows),
         "planner_failures": dict(
@@ -116,13 +160,7 @@ def summarise(rows: list[dict[str, Any]]) -> dict[str, Any]:
         "planner_median_s": median(r["planner_s"] for r in rows),
         "full_seeds": len(full),
         "full_ok": sum(r["full_ok"] for r in full),
-        "full_failures": dict(
-            Counter(
-                f"{r['status']} ({r['reason']})" if r["status"] != "solved" else "check failed"
-                for r in full
-                if not r["full_ok"]
-            )
-        ),
+        "full_failures": dict(Counter(_full_failure(r) for r in full if not r["full_ok"])),
         "planner_failed_seeds": [r["seed"] for r in rows if not r["planner"]["ok"]],
         "full_failed_seeds": [r["seed"] for r in full if not r["full_ok"]],
         "retried_plans": sum(1 for r in full if (r.get("plans") or 1) > 1),
