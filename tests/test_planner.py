@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import time
 
 import numpy as np
@@ -140,14 +141,19 @@ def test_patrol_pairs_are_a_thin_subset():
 
 @pytest.mark.parametrize("path", MISSIONS, ids=lambda p: p.stem)
 def test_global_waypoints_satisfy_the_spec(path):
-    """Issue 3: Γ satisfies the spec by the monitor, avoids obstacles, never exceeds v_max."""
+    """Issue 3: Γ satisfies the spec by the monitor, avoids obstacles, never exceeds v_max;
+    beyond the fragment, Γ of the first strengthening that plans satisfies the ORIGINAL spec."""
     from stlctl.check import check_trajectory
+    from stlctl.stl.strengthen import strengthenings
 
     m = load_mission_file(path)
-    d = decompose(__import__("stlctl.stl.fragment", fromlist=["x"]).subtasks(m.formula, m.tau))
     space = planning_space(m)
     for seed in range(3):
-        res = sample(space, d, np.random.default_rng(seed), deadline=time.monotonic() + 30)
+        for cand in itertools.islice(strengthenings(m.formula, m.tau), 8):  # first that plans
+            d = decompose(cand.subtasks)
+            res = sample(space, d, np.random.default_rng(seed), deadline=time.monotonic() + 30)
+            if res.ok:
+                break
         assert res.ok, res.message
         plan = stitch(np.array(m.robot.start[:2]), m.tau, [(r.points, r.pairs) for r in res.local])
         assert plan.K == d.K and plan.waypoints[0, 0] == 0

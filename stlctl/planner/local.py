@@ -1,12 +1,13 @@
 """Local planning: Algorithm 2 for one local task (lines 4-12: targets, GenTree, Con).
 
 ``select`` (the order of TarList's targets) is a short tour that meets the windows by the
-travel-time estimates (:mod:`stlctl.planner.tour`); least laxity first while a ``G`` target is
-pending, and on every other attempt (for variety).  Targets a standing constraint walls off
-are visited after the constraint ends.  A vertex inside the target (shrunk by the optimiser's
-margin) within its window ends GenTree.  Stays (``F G``), patrols (``G F``) and the end of a
-local task use a *hold*: the robot waits where it is.  An until's φ1 is a constraint from the
-start of its ATI until the step ``k*`` the robot reaches φ2 (§2.1), and free after it.
+travel-time estimates (:mod:`stlctl.planner.tour`), a pending ``G`` a visit by its start that
+holds the robot to its end; least laxity first on every other attempt (for variety). Targets a
+standing constraint walls off are visited after the constraint ends. A vertex inside the target
+(shrunk by the optimiser's margin) within its window ends GenTree. Stays (``F G``), patrols
+(``G F``) and the end of a local task use a *hold*: the robot waits where it is. An until's φ1
+is a constraint from the start of its ATI until the step ``k*`` the robot reaches φ2 (§2.1),
+and free after it.
 """
 
 from __future__ import annotations
@@ -38,6 +39,7 @@ class Req:
     done: bool = False
     last_hit: int | None = None  # G F progress
     con: int | None = None  # index of an until's φ1 constraint once active
+    early: bool = False  # an earlier piece of a split F (D_n), tried when it can be met
 
     def window(self) -> tuple[int, int]:
         """(earliest, deadline) for the next visit of the target region."""
@@ -58,7 +60,10 @@ class Req:
         return (self.last_hit + 1, self.last_hit + e + 1)
 
     def until(self) -> int:
-        """The step before which a patrol keeps the robot near its region (its last window)."""
+        """The step before which the robot cannot leave for good: a ``G``'s end, a patrol's
+        last window."""
+        if self.st.kind == Kind.G:
+            return self.st.I[1]
         if self.st.kind == Kind.GF:
             assert self.st.I2 is not None
             return self.st.ati[1] - (self.st.I2[1] - self.st.I2[0])
@@ -66,7 +71,10 @@ class Req:
 
     @property
     def optional(self) -> bool:
-        """An until piece before the last: φ2 may be reached in it, else φ1 holds through."""
+        """An until piece before the last: φ2 may be reached in it, else φ1 holds through; or
+        an earlier piece of a split F pulled into this local task (its last piece stays)."""
+        if self.early:
+            return True
         return self.st.kind == Kind.U and self.st.I2 is not None and self.st.I[1] < self.st.I2[1]
 
     def stay(self) -> int:
@@ -101,11 +109,14 @@ class Attempt:
         deadline: Deadline,
         walls: dict[tuple[str, ...], BaseGeometry] | None = None,
         tour: bool = True,
+        early: Sequence[SubTask] = (),
     ) -> None:
         self.space, self.table, self.task = space, table, task
         self.use_tour = tour  # else least laxity first (the v1 order), for variety
         self.rng, self.deadline = rng, deadline
         self.reqs = requests(subs, table)
+        for st in early:  # earlier pieces of split Fs: met here if they can be (Alg. 2, D_n)
+            self.reqs.append(Req(st, table.of(st), early=True))
         self.cons: list[Constraint] = []
         self.path: Path = [(p0.copy(), task.interval[0])]
         self.walls = {} if walls is None else walls  # constrained free space, by labels
@@ -157,7 +168,7 @@ class Attempt:
         another pending target out of reach."""
         if r.done:
             return False
-        if not r.optional:
+        if not r.optional or r.early:
             return True
         assert r.hold is not None
         others = [o for o in self.reqs if not o.done and not o.optional]
@@ -207,7 +218,7 @@ class Attempt:
     def select(self, pending: list[Req]) -> tuple[Req, PlanRegion]:
         """The next target (the request and the piece of its region to aim at)."""
         cand = [r for r in pending if not self.walled_off(r, r.window()[1])] or pending
-        if self.use_tour and all(r.st.kind != Kind.G for r in pending):
+        if self.use_tour:  # a G pending is a visit by its start, held to its end
             visits = [
                 Visit(r.window()[0], r.window()[1], self.table.pieces(r.st), r.stay(), r.until())
                 for r in cand
@@ -232,14 +243,29 @@ class Attempt:
             r.st.kind in (Kind.G, Kind.FG) or early == self.now or self.hold(early)
         ):
             return True
+        if not self.wait_out(target, late):
+            return False
         s = self.space
         seg = gen_tree(
-            s, self.pos, self.now, target, early, late, self.cons, self.rng, self.deadline
-        )
+            s, self.pos, self.now, target, max(early, self.now), late, self.cons, self.rng,
+            self.deadline,
+        )  # fmt: skip
         if seg is None:
             return False
         self.path.extend(seg)
         return True
+
+    def wait_out(self, target: PlanRegion, late: int) -> bool:
+        """Hold while a standing constraint the target lies outside of keeps the robot in its
+        region (no tree can leave it before it ends); False if that is past ``late``."""
+        until = self.now
+        for c in self.cons:
+            standing = c.lo <= self.now + 1 and c.hi > self.now
+            if standing and not shapely.intersects(c.region.shrunk, target.shrunk):
+                until = max(until, c.hi)
+        if until == self.now:
+            return True
+        return until < late and self.hold(until)
 
     def settle(self, r: Req, pending: list[Req]) -> bool:
         """What reaching ``r``'s target at ``now`` does: done, a constraint, a stay or a patrol

@@ -72,13 +72,17 @@ def plan_local(
     next_subs: Sequence[SubTask] = (),
     walls: Walls | None = None,
     fields: Fields | None = None,
+    pull: frozenset[int] = frozenset(),
 ) -> tuple[LocalResult | None, int, str]:
     """Algorithm 2 for one local task, from the last waypoint of ``gamma`` (steps ``0..k0``):
     attempts (lines 2-11), then STLSat on the points (lines 13-19).  No attempt is made when
-    the way to a target through the free space is too long for the speed cap (``fields``)."""
+    the way to a target through the free space is too long for the speed cap (``fields``).
+    ``pull``: split Fs (indices into ``decomp.fsets``) whose piece in this task is met here
+    when it can be, so that their last piece is dropped later (Alg. 2's rule for D_n)."""
     k0, k1 = task.interval
     dropped, pre_pairs = drops(decomp, task, table, gamma)
     subs = tuple(s for s in task.subtasks if id(s) not in dropped)
+    early = _early_pieces(decomp, task, table, gamma, pull)
     if fields is not None:
         v, st = needed_speed(space, table, subs, gamma[-1], k0, fields)
         slack = SLACK if space.v_cap < space.v_max * (1 - 1e-9) else 1.0  # at v_max: try
@@ -89,7 +93,9 @@ def plan_local(
     for attempt in range(1, space.attempts + 1):
         if deadline.expired():
             return None, attempt - 1, "time limit"
-        run = Attempt(space, table, task, subs, gamma[-1], rng, deadline, walls, attempt % 2 == 1)
+        run = Attempt(
+            space, table, task, subs, gamma[-1], rng, deadline, walls, attempt % 2 == 1, early
+        )
         q, why = run.run(next_subs)
         if q is None:
             continue
@@ -101,8 +107,46 @@ def plan_local(
                 break
             pairs.extend(found)
         else:
-            return LocalResult(task.index, k0, k1, q, tuple(pairs), subs, attempt), attempt, ""
+            met = []
+            for st in early:  # optional: their pairs keep the optimiser on the early visit
+                ok, found = pairs_of(q, k0, st, table)
+                if ok:
+                    pairs.extend(found)
+                    met.append(st)
+            done = (*subs, *met)
+            return LocalResult(task.index, k0, k1, q, tuple(pairs), done, attempt), attempt, ""
     return None, space.attempts, why
+
+
+def _early_pieces(
+    decomp: Decomposition,
+    task: LocalTask,
+    table: RegionTable,
+    gamma: np.ndarray,
+    pull: frozenset[int],
+) -> tuple[SubTask, ...]:
+    """The pieces in ``task`` of the pulled split Fs, but for their last piece and for those an
+    earlier piece of which ``gamma`` already meets."""
+    out = []
+    for n in sorted(pull):
+        d = decomp.fsets[n]
+        for j, (piece, where) in enumerate(zip(d.pieces[:-1], d.local_tasks[:-1], strict=True)):
+            if where != task.index:
+                continue
+            if not any(pairs_of(gamma, 0, p, table)[0] for p in d.pieces[:j]):
+                out.append(piece)
+    return tuple(out)
+
+
+def _to_pull(decomp: Decomposition, task: LocalTask, failed: Sequence[str]) -> dict[int, int]:
+    """Split Fs whose last piece in the failed ``task`` is among ``failed`` and that have a
+    piece in an earlier local task: index -> that earliest local task."""
+    out = {}
+    for n in task.fsets:
+        d = decomp.fsets[n]
+        if str(d.pieces[-1]) in failed and d.local_tasks[0] < task.index:
+            out[n] = d.local_tasks[0]
+    return out
 
 
 TaskProgress = Callable[[int, int, int], None]  # (local task i from 1, of n, attempt)
@@ -122,6 +166,7 @@ def _search(
     tasks = decomp.local_tasks
     tries = [0] * len(tasks)
     backtracks, i, walls = 0, 0, {}
+    pull: set[int] = set()  # split Fs met in an earlier piece when they can be
     fields = Fields(space.free)
     gamma = space.start_xy[None, :]
     while i < len(tasks):
@@ -131,7 +176,7 @@ def _search(
         if progress is not None:
             progress(i + 1, len(tasks), tries[i] + 1)
         res, used, why = plan_local(
-            space, table, decomp, task, gamma, rng, deadline, nxt, walls, fields
+            space, table, decomp, task, gamma, rng, deadline, nxt, walls, fields, frozenset(pull)
         )
         tries[i] += used
         if res is not None:
@@ -145,6 +190,13 @@ def _search(
             msg = f"time limit reached while planning {where}; failing: {', '.join(failed)}"
             out = SampleResult(False, tuple(done), Reason.TIME_LIMIT, i + 1, failed, tuple(tries))
             return _with(out, backtracks, msg, space), gamma[-1]
+        fresh = {n: j for n, j in _to_pull(decomp, task, failed).items() if n not in pull}
+        if fresh:  # the last piece of a split F failed: meet it in an earlier piece instead
+            pull.update(fresh)
+            back = min(fresh.values())
+            del done[back:]
+            i = back
+            continue
         if i > 0 and backtracks < space.backtracks and used > 0:
             backtracks += 1
             done.pop()
@@ -182,7 +234,10 @@ def needed_speed(
         if st.kind not in (Kind.F, Kind.FG, Kind.U, Kind.GF):
             continue
         region = table.of(st)
-        late = Req(st, region).window()[1]
+        req = Req(st, region)
+        if req.optional:  # an until piece before the last need not reach φ2
+            continue
+        late = req.window()[1]
         d, T = region.distance(p0), (late - k0) * space.tau
         if T <= 0 or not np.isfinite(d):
             continue
