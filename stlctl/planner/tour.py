@@ -1,10 +1,10 @@
 """The order of visits within a local task (the ``select`` of Alg. 2, line 7).
 
-Among targets whose windows allow any order, a short tour: nearest neighbour, then 2-opt, over
-straight-line travel (a lower bound on the time in free space).  A union target is visited at
-the piece that fits the tour best.  The tour competes with earliest-deadline-first and
-least-laxity-first orders on the estimated lateness (travel-time estimates against windows),
-then on length.
+Among targets whose windows allow any order, a short tour: nearest neighbour, then 2-opt (least
+estimated lateness, then shortest), over straight-line travel (a lower bound on the time in
+free space). A union target is visited at the piece that fits the tour best. The tour competes
+with earliest-deadline-first and least-laxity-first orders on the estimated lateness (travel-
+time estimates against windows), then on length.
 """
 
 from __future__ import annotations
@@ -85,9 +85,10 @@ def _walk(
 def _two_opt(
     space: PlanningSpace, p: np.ndarray, now: int, visits: Sequence[Visit], order: list[int]
 ) -> list[int]:
-    """2-opt (reverse a stretch) and or-opt (move one visit) until neither shortens the walk;
-    moving a union visit lets it change to the piece that fits."""
-    best = _walk(space, p, now, visits, order)[0]
+    """2-opt (reverse a stretch) and or-opt (move one visit) until neither improves the walk:
+    less estimated lateness first, then shorter; moving a union visit lets it change to the
+    piece that fits."""
+    best = _walk(space, p, now, visits, order)[1::-1]
     improved = True
     while improved:
         improved = False
@@ -98,8 +99,9 @@ def _two_opt(
             rest = order[:i] + order[i + 1 :]
             moves.extend([*rest[:j], order[i], *rest[j:]] for j in range(n) if j != i)
         for cand in moves:
-            c = _walk(space, p, now, visits, cand)[0]
-            if c < best - 1e-9:
+            late, length = _walk(space, p, now, visits, cand)[1::-1]
+            c = (late, length)
+            if c[0] < best[0] or (c[0] == best[0] and c[1] < best[1] - 1e-9):
                 order, best, improved = cand, c, True
                 break
     return order
