@@ -189,3 +189,27 @@ def test_many_targets_solves():
     m = load_mission_file(ROOT / "missions" / "many-targets.yaml")
     assert len(subtasks(m.formula, m.tau)) >= 9
     assert solve(m, seed=0).solved
+
+
+def test_tour_puts_a_stay_before_a_held_g_when_the_nearer_g_first_would_be_late():
+    """A ``G`` visit holds the robot to its end: the near G first (shortest, earliest deadline
+    and least laxity alike) leaves the stay's deadline behind; the tour sees the lateness."""
+    m = load_mission_file(ROOT / "missions" / "tight-window.yaml")  # v_cap 0.6 m/s, tau 0.1
+    space = planning_space(m)
+    p = np.array([6.0, 1.5])
+    g = Visit(0, 300, (_box("pad", 7.0, 1.5),), until=500)  # a G[30,50] pad
+    stay = Visit(0, 400, (_box("hall", 3.0, 1.5),), stay=40)  # F[0,40] G[0,4] hall
+    order = tour(space, p, 0, [g, stay])
+    assert [i for i, _ in order] == [1, 0]
+
+
+REGRESSIONS = sorted((ROOT / "tests" / "data" / "regressions").glob("giveup-seed-*.yaml"))
+
+
+@pytest.mark.parametrize("path", REGRESSIONS, ids=lambda p: p.stem)
+def test_former_random_give_ups_solve(path):
+    """Random missions the planner once gave up on (each has a witness): a split F whose last
+    piece is short is met in an earlier piece, a standing G is waited out before a tree leaves
+    it."""
+    res = solve(load_mission_file(path), seed=0)
+    assert res.solved, res.message
