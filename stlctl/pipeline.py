@@ -33,6 +33,9 @@ MAX_STEPS = 100_000
 """Largest K = horizon / tau that ``solve`` plans; beyond it memory and time explode."""
 
 SLOWER = 0.5
+SLOW_SAMPLE_SHARE = 0.5
+"""Share of the time left that sampling a slowed-down plan may use: a slow cap can make a
+feasible mission hard to sample, so that plan must leave time to go back to full speed."""
 """Speed factor of the next plan when IPOPT could not follow one (time left to turn)."""
 
 
@@ -315,11 +318,14 @@ def _plan_candidate(run: _Run, base: Result, cand: Any) -> Result:
     last = Outcome(res, "none")
     for plans in range(1, mission.planner.replans + 2):
         run.plans = plans
-        last = _one_plan(run, res, decomp, space.with_cap(space.v_cap * speed), cspace, rng)
+        share = SLOW_SAMPLE_SHARE if speed < 1.0 else 1.0
+        last = _one_plan(run, res, decomp, space.with_cap(space.v_cap * speed), cspace, rng, share)
         if last.ended == "done":
             return last.result
         res = last.result
         nxt = retry_policy(last.ended, last.reason, speed)
+        if nxt is None and last.ended == "sample" and speed < 1.0 and not run.deadline.expired():
+            nxt = 1.0  # the slowed plan used up its share: back to full speed
         if last.ended == "sample" and nxt is None:
             return res
         if run.deadline.expired():
@@ -342,8 +348,10 @@ def _one_plan(
     space: Any,
     cspace: tuple[Any, Any],
     rng: np.random.Generator,
+    share: float = 1.0,
 ) -> Outcome:
-    """sample -> stitch -> corridor -> optimise -> check for one plan."""
+    """sample -> stitch -> corridor -> optimise -> check for one plan; sampling may use
+    ``share`` of the time left."""
     from stlctl.corridor import build_corridor, pair_constraints
     from stlctl.planner import sample
 
@@ -352,7 +360,8 @@ def _one_plan(
     def tell(i: int, n: int, attempt: int) -> None:
         run.say("sample", f"local task {i}/{n}, attempt {attempt}")
 
-    sres = run.timed("sample", sample, space, decomp, rng, deadline=run.deadline, progress=tell)
+    until = run.deadline if share >= 1.0 else run.deadline.share(share)
+    sres = run.timed("sample", sample, space, decomp, rng, deadline=until, progress=tell)
     run.sample_tries.append(sum(sres.attempts))
     run.backtracks += sres.backtracks
     if not sres.ok:
