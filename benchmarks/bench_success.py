@@ -156,7 +156,9 @@ def summarise(rows: list[dict[str, Any]]) -> dict[str, Any]:
         "planner_failures": dict(
             Counter(_planner_failure(r["planner"]) for r in rows if not r["planner"]["ok"])
         ),
-        "planner_max_speed": max((r["planner"].get("max_speed", 0.0) for r in rows), default=None),
+        "planner_max_speed": max(
+            (r["planner"]["max_speed"] for r in rows if "max_speed" in r["planner"]), default=None
+        ),
         "planner_median_s": median(r["planner_s"] for r in rows),
         "full_seeds": len(full),
         "full_ok": sum(r["full_ok"] for r in full),
