@@ -28,7 +28,9 @@ import numpy as np
 
 from stlctl.check import UNIFORM_RTOL, sample_period
 from stlctl.errors import MissionError, TrajectoryError
+from stlctl.mission.values import what as describe
 from stlctl.team.mission import TeamMission, load_team_mission, team_mission_to_dict
+from stlctl.trajio import number
 
 FORMAT = "stlctl.trajectory/2"
 COLUMNS = ("t", "robot", "x", "y", "theta")
@@ -186,32 +188,9 @@ def _same_robots(team: TeamMission, states: Mapping[str, Any], name: str) -> Non
         )
 
 
-def _what(v: Any) -> str:
-    if v is None:
-        return "null"
-    if isinstance(v, bool):
-        return f"a boolean ({str(v).lower()})"
-    if isinstance(v, str):
-        return f"a string ({v[:20]!r})"
-    if isinstance(v, list):
-        return f"a list of {len(v)}"
-    if isinstance(v, dict):
-        return "an object"
-    return f"{type(v).__name__} {v!r}"
-
-
-def _num(v: Any, where: str) -> float:
-    if isinstance(v, bool) or not isinstance(v, int | float):
-        raise TrajectoryError(f"{where}: expected a number, got {_what(v)}")
-    x = float(v)
-    if not math.isfinite(x):
-        raise TrajectoryError(f"{where}: expected a finite number, got {v}")
-    return x
-
-
 def _matrix(v: Any, where: str, widths: tuple[int, ...], rows: int) -> np.ndarray:
     if not isinstance(v, list):
-        raise TrajectoryError(f"{where}: expected a list of rows, got {_what(v)}")
+        raise TrajectoryError(f"{where}: expected a list of rows, got {describe(v)}")
     if len(v) != rows:
         raise TrajectoryError(f"{where}: expected {rows} rows, got {len(v)}")
     want = " or ".join(map(str, widths))
@@ -223,24 +202,24 @@ def _matrix(v: Any, where: str, widths: tuple[int, ...], rows: int) -> np.ndarra
         if width is not None and len(row) != width:
             raise TrajectoryError(f"{where}[{i}]: expected {width} numbers like the rows before")
         width = len(row)
-        out.append([_num(x, f"{where}[{i}][{j}]") for j, x in enumerate(row)])
+        out.append([number(x, f"{where}[{i}][{j}]") for j, x in enumerate(row)])
     return np.asarray(out, dtype=float).reshape(rows, width or widths[0])
 
 
 def _read_object(data: dict[str, Any], name: str, mission: TeamMission | None) -> TeamLoaded:
     fmt = data.get("format")
     if fmt != FORMAT:
-        raise TrajectoryError(f"{name} at 'format': expected '{FORMAT}', got {_what(fmt)}")
+        raise TrajectoryError(f"{name} at 'format': expected '{FORMAT}', got {describe(fmt)}")
     for key in ("tau", "t", "robots"):
         if key not in data:
             raise TrajectoryError(f"{name}: missing key '{key}'")
-    tau = _num(data["tau"], f"{name} at 'tau'")
+    tau = number(data["tau"], f"{name} at 'tau'")
     if tau <= 0:
         raise TrajectoryError(f"{name} at 'tau': expected a positive number, got {tau:g}")
     tv = data["t"]
     if not isinstance(tv, list) or not tv:
         raise TrajectoryError(f"{name} at 't': expected a non-empty list of numbers")
-    t = np.asarray([_num(x, f"{name} at 't[{i}]'") for i, x in enumerate(tv)])
+    t = np.asarray([number(x, f"{name} at 't[{i}]'") for i, x in enumerate(tv)])
     n = len(t)
     dt = sample_period(t, label=lambda i: f"{name} at 't[{i}]'")
     if dt is not None and abs(dt - tau) > UNIFORM_RTOL * tau:
@@ -286,10 +265,10 @@ def _json_rows(rows: list[Any], name: str) -> list[tuple[str, list[float | None]
         robot = row["robot"]
         if not isinstance(robot, str) or not robot:
             raise TrajectoryError(
-                f"{where}, key 'robot': expected a robot name, got {_what(robot)}"
+                f"{where}, key 'robot': expected a robot name, got {describe(robot)}"
             )
-        vals: list[float | None] = [_num(row[c], f"{where}, key '{c}'") for c in ("t", "x", "y")]
-        vals.append(_num(row["theta"], f"{where}, key 'theta'") if "theta" in row else None)
+        vals: list[float | None] = [number(row[c], f"{where}, key '{c}'") for c in ("t", "x", "y")]
+        vals.append(number(row["theta"], f"{where}, key 'theta'") if "theta" in row else None)
         out.append((robot, vals))
     if not out:
         raise TrajectoryError(f"{name}: the list of rows is empty")
