@@ -175,8 +175,9 @@ def render(
     scaling: dict[str, Any] | None,
     profile: dict[str, Any] | None,
     random: dict[str, Any] | None = None,
+    extra: list[tuple[str, str, bool | None]] | None = None,
 ) -> str:
-    """The markdown between the README markers."""
+    """The markdown between the README markers (``extra``: more target rows, e.g. maps, teams)."""
     lines: list[str] = []
     metas = [d["meta"] for d in (whole, success, scaling, profile, random) if d]
     if not metas:
@@ -197,7 +198,7 @@ def render(
     lines += ["**Targets (design §6)**", ""]
     lines += _table(
         ["target", "measured", ""],
-        [[a, b, _mark(c)] for a, b, c in targets(whole, success, scaling, random)],
+        [[a, b, _mark(c)] for a, b, c in targets(whole, success, scaling, random) + (extra or [])],
     )
     lines += [
         "",

@@ -12,8 +12,12 @@ Parts (``--only`` picks some; the README section is rebuilt from whatever result
   ``stlctl animate`` of a 60 s mission (issue 15).
 - ``random``: ``--random-count`` seeded random missions, each ``solved`` re-judged by
   ``stlctl check`` in another process and by tests/independent_eval.py (bench_random.py).
+- ``maps``: a 50 x 50 m occupancy map at 0.05 m cells, loaded and solved (bench_maps.py).
+- ``team``: every mission in ``missions/teams/``: whole processes and success over
+  ``--team-seeds`` seeds, each result checked in another process (bench_team.py).
+- ``complexity``: cost growth of the parser and the decomposition (bench_complexity.py).
 
-Writes ``benchmarks/results/{whole,success,scaling,profile,figures,random}.json``, ``scaling.png``,
+Writes ``benchmarks/results/<part>.json`` for each part, ``scaling.png``,
 ``profile-paper-scenario-1.txt`` and README.md's benchmark section.
 """
 
@@ -29,9 +33,20 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import bench_common as common
 import bench_figures
+import bench_parts
 import bench_report as report
 
-PARTS = ("whole", "success", "scaling", "profile", "figures", "random")
+PARTS = (
+    "whole",
+    "success",
+    "scaling",
+    "profile",
+    "figures",
+    "random",
+    "maps",
+    "team",
+    "complexity",
+)
 
 
 def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
@@ -48,6 +63,10 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     )
     p.add_argument(
         "--random-count", type=int, default=None, help="random missions (1000; quick 50)"
+    )
+    p.add_argument("--maps-seeds", type=int, default=None, help="map solves (5; quick 2)")
+    p.add_argument(
+        "--team-seeds", type=int, default=None, help="seeds per team mission (100; quick 5)"
     )
     p.add_argument("--quick", action="store_true", help="a few seeds, short sweeps (~2 min)")
     p.add_argument(
@@ -75,6 +94,8 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     )
     a.figure_runs = a.figure_runs if a.figure_runs is not None else (3 if a.quick else 10)
     a.random_count = a.random_count if a.random_count is not None else (50 if a.quick else 1000)
+    a.maps_seeds = a.maps_seeds if a.maps_seeds is not None else (2 if a.quick else 5)
+    a.team_seeds = a.team_seeds if a.team_seeds is not None else (5 if a.quick else 100)
     for name in (
         "seeds",
         "success_seeds",
@@ -83,6 +104,8 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
         "jobs",
         "figure_runs",
         "random_count",
+        "maps_seeds",
+        "team_seeds",
     ):
         if getattr(a, name) < 1:
             p.error(f"--{name.replace('_', '-')} must be at least 1")
@@ -132,11 +155,40 @@ def main(argv: list[str] | None = None) -> int:
         common.say(f"wrote {common.write_json('random', data)}")
         common.say(data["summary"]["line"])
 
+    if "maps" in parts:
+        import bench_maps
+
+        bench_maps.main(["--seeds", str(args.maps_seeds)])
+
+    if "team" in parts:
+        import bench_team
+
+        bench_team.main(["--seeds", str(args.team_seeds), "--repeat", "3" if args.quick else "5"])
+
+    if "complexity" in parts:
+        import bench_complexity
+
+        data = {"meta": common.machine_info(part="complexity"), "results": bench_complexity.main()}
+        data["meta"]["quick"] = args.quick
+        common.say(f"wrote {common.write_json('complexity', data)}")
+
     res = {name: common.read_json(name) for name in PARTS}
+    extra = (
+        bench_parts.random_give_up_target(res["random"])
+        + bench_parts.maps_targets(res["maps"])
+        + bench_parts.team_targets(res["team"])
+        + bench_parts.complexity_targets(res["complexity"])
+        + bench_figures.targets(res["figures"])
+    )
     if res["scaling"]:
         common.say(f"wrote {report.plot_scaling(res['scaling'])}")
     text = report.render(
-        res["whole"], res["success"], res["scaling"], res["profile"], random=res["random"]
+        res["whole"],
+        res["success"],
+        res["scaling"],
+        res["profile"],
+        random=res["random"],
+        extra=extra,
     )
     if not args.no_readme:
         if report.update_readme(text):
@@ -157,7 +209,7 @@ def main(argv: list[str] | None = None) -> int:
         ):
             common.say("updated benchmarks/README.md (figures)")
     rows = report.targets(res["whole"], res["success"], res["scaling"], random=res["random"])
-    for target, measured, ok in rows + bench_figures.targets(res["figures"]):
+    for target, measured, ok in rows + extra:
         common.say(f"{report._mark(ok):8} {target}: {measured}")
     common.say(f"benchmarks done in {time.perf_counter() - t0:.0f} s")
     return 0

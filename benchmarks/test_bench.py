@@ -255,3 +255,29 @@ def test_figures_summary_targets_and_render() -> None:
     text = bench_figures.render(data)
     assert "| plan | 0.100 | - |" in text and "601 frames" in text
     assert bench_figures.targets(None) == [] and "fills this part" in bench_figures.render(None)
+
+
+def test_part_targets_pass_and_fail_on_their_limits() -> None:
+    import bench_parts
+
+    maps = {"cells": 10, "polygons": 3, "load_s": 0.5, "solve_median_s": 3.5, "verified": 2}
+    maps["solve_runs"] = [{}, {}]
+    (load, solve) = bench_parts.maps_targets(maps)
+    assert load[2] is True and solve[2] is False
+    assert bench_parts.maps_targets(None) == []
+    team = {
+        "missions": [
+            {"mission": "a", "robots": 2, "whole_process_median": 1.2, "seeds": 100, "solved": 99},
+            {"mission": "b", "robots": 4, "whole_process_median": 3.5, "seeds": 100, "solved": 98},
+        ]
+    }
+    succ, two, four = bench_parts.team_targets(team)
+    assert succ[2] is False and "b 98/100" in succ[1]
+    assert two[2] is True and four[2] is False
+    rnd = {"summary": {"missions": 1000, "infeasible_with_witness": 5, "errors": 0}}
+    assert bench_parts.random_give_up_target(rnd)[0][2] is True
+    rnd["summary"]["errors"] = 1
+    assert bench_parts.random_give_up_target(rnd)[0][2] is False
+    cx = {"results": {"parse/a": {"ratio": 9.0}, "decompose/F": {"ratio": 40.0}}}
+    (p, d) = bench_parts.complexity_targets(cx)
+    assert p[2] is True and d[2] is False

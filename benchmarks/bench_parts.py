@@ -1,0 +1,140 @@
+"""Target rows of the parts that live in their own scripts: ``maps`` (bench_maps.py, issue 15
+point 7), ``team`` (bench_team.py, issue 14), ``complexity`` (bench_complexity.py, issue 11),
+and the give-up rate of ``random`` (bench_random.py, issue 13).
+
+Each ``*_targets`` takes that part's ``results/<part>.json`` (or ``None``) and returns
+``(target, measured, pass?)`` rows for the README's target table.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+MAP_LOAD_S = 1.0
+MAP_SOLVE_S = 3.0
+TEAM_SUCCESS = 0.99
+TEAM_WALL_S = {2: 1.5, 4: 3.0, 8: 8.0}
+RANDOM_GIVE_UP = 0.005
+PARSE_RATIO = 24.0  # 8x the input: linear is 8x, quadratic 64x
+DECOMPOSE_RATIO = 32.0  # 4x the sub-tasks: quadratic is 16x, cubic 64x
+
+
+def _s(x: float | None, nd: int = 2) -> str:
+    return "-" if x is None else f"{x:.{nd}f}"
+
+
+def _load(meta: dict[str, Any] | None) -> str:
+    la = (meta or {}).get("load_average")
+    return f"load average {la[0]:.1f}" if la else "load average not recorded"
+
+
+def maps_targets(data: dict[str, Any] | None) -> list[tuple[str, str, bool | None]]:
+    """A 50 x 50 m occupancy map at 0.05 m: load ≤ 1 s, whole 5-sub-task solve ≤ 3 s median."""
+    if not data:
+        return []
+    cells, polys = data.get("cells"), data.get("polygons")
+    load, solve = data.get("load_s"), data.get("solve_median_s")
+    runs = data.get("solve_runs") or []
+    ok = data.get("verified")
+    where = f"{cells:,} cells, {polys} wall polygons" if cells else "the map"
+    return [
+        (
+            f"50 x 50 m occupancy map at 0.05 m: mission load ≤ {MAP_LOAD_S:g} s",
+            f"{_s(load)} s (best of repeats; {where})",
+            None if load is None else load <= MAP_LOAD_S,
+        ),
+        (
+            f"that map, 5 sub-tasks: whole `stlctl solve --no-plots` ≤ {MAP_SOLVE_S:g} s median",
+            f"{_s(solve)} s median, {ok}/{len(runs)} verified ({_load(data.get('meta'))})",
+            None if solve is None else solve <= MAP_SOLVE_S and ok == len(runs),
+        ),
+    ]
+
+
+def team_targets(data: dict[str, Any] | None) -> list[tuple[str, str, bool | None]]:
+    """Every team mission ≥ 99 % over its seeds; whole process ≤ 1.5 / 3 / 8 s for 2 / 4 / 8."""
+    if not data:
+        return []
+    rows: list[tuple[str, str, bool | None]] = []
+    missions = data.get("missions") or []
+    succ = []
+    for m in missions:
+        seeds, solved = m.get("seeds"), m.get("solved")
+        if seeds:
+            succ.append((m["mission"], solved, seeds, m.get("rejected", 0)))
+    if succ:
+        worst = min(succ, key=lambda r: r[1] / r[2])
+        total = sum(r[1] for r in succ), sum(r[2] for r in succ)
+        rejected = sum(r[3] for r in succ)
+        rows.append(
+            (
+                f"≥ {TEAM_SUCCESS:.0%} team solves verified over the seeds, every team mission",
+                f"{total[0]}/{total[1]} overall, worst {worst[0]} {worst[1]}/{worst[2]}; "
+                f"{rejected} rejected",
+                all(r[1] / r[2] >= TEAM_SUCCESS for r in succ) and rejected == 0,
+            )
+        )
+    for n, limit in sorted(TEAM_WALL_S.items()):
+        meds = [m for m in missions if m.get("robots") == n and m.get("whole_process_median")]
+        if not meds:
+            continue
+        worst_m = max(meds, key=lambda m: m["whole_process_median"])
+        rows.append(
+            (
+                f"{n} robots: whole `stlctl solve` ≤ {limit:g} s median",
+                ", ".join(f"{m['mission']} {_s(m['whole_process_median'])} s" for m in meds)
+                + f" ({_load(data.get('meta'))})",
+                worst_m["whole_process_median"] <= limit,
+            )
+        )
+    return rows
+
+
+def complexity_targets(data: dict[str, Any] | None) -> list[tuple[str, str, bool | None]]:
+    """The parser near-linear, the decomposition at most quadratic (best-of timings' ratios)."""
+    if not data:
+        return []
+    res = data.get("results") or {}
+    parse = {k: v["ratio"] for k, v in res.items() if k.startswith("parse/")}
+    dec = {k: v["ratio"] for k, v in res.items() if k.startswith("decompose/")}
+    rows: list[tuple[str, str, bool | None]] = []
+    if parse:
+        worst = max(parse, key=parse.__getitem__)
+        rows.append(
+            (
+                f"parser: 8x the input costs < {PARSE_RATIO:g}x (linear 8x, quadratic 64x)",
+                f"worst {parse[worst]:.1f}x ({worst.removeprefix('parse/')}, "
+                f"{len(parse)} input shapes)",
+                parse[worst] < PARSE_RATIO,
+            )
+        )
+    if dec:
+        worst = max(dec, key=dec.__getitem__)
+        rows.append(
+            (
+                f"decomposition: 4x the sub-tasks costs < {DECOMPOSE_RATIO:g}x (quadratic 16x)",
+                f"{dec[worst]:.1f}x (100 -> 400 sub-tasks)",
+                dec[worst] < DECOMPOSE_RATIO,
+            )
+        )
+    return rows
+
+
+def random_give_up_target(data: dict[str, Any] | None) -> list[tuple[str, str, bool | None]]:
+    """At most 0.5 % of the random missions (each has a witness, so feasible) give up."""
+    if not data or not data.get("summary"):
+        return []
+    s = data["summary"]
+    n = s.get("missions") or 0
+    gave_up = s.get("infeasible_with_witness", s.get("infeasible", 0)) + s.get("errors", 0)
+    if not n:
+        return []
+    seeds = [g.get("seed") for g in s.get("give_ups") or []]
+    shown = ", ".join(str(x) for x in seeds[:12]) + (" ..." if len(seeds) > 12 else "")
+    return [
+        (
+            f"random feasible missions: ≤ {RANDOM_GIVE_UP:.1%} give up",
+            f"{gave_up}/{n} = {gave_up / n:.1%}" + (f" (seeds {shown})" if seeds else ""),
+            gave_up / n <= RANDOM_GIVE_UP,
+        )
+    ]
