@@ -60,7 +60,8 @@ from stlctl.stl.ast import (
     is_state_formula,
 )
 from stlctl.stl.fragment import Kind, SubTask, conjuncts, nnf, steps, subtasks
-from stlctl.stl.schedule import Lazy, Schedule, Unschedulable, by_rank, diagonal, schedules
+from stlctl.stl.lazy import Lazy, by_rank, diagonal
+from stlctl.stl.schedule import Schedule, Unschedulable, schedules
 
 T = TypeVar("T")
 

@@ -1,0 +1,230 @@
+"""Patrols ``G[a,b] F[c,d] φ`` unrolled into chains of visits ``F[l, l+W] φ`` (phases of several
+patrols interleaved), jumping the stays pinned inside them ("holes")."""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Iterator, Sequence
+from fractions import Fraction
+
+from stlctl.stl.ast import Always, Eventually, Formula, format_formula
+from stlctl.stl.fragment import overlap
+from stlctl.stl.lazy import Lazy, diagonal
+from stlctl.stl.schedule.items import (
+    _formula_of,
+    _Item,
+    _iv,
+    _ivs,
+    _Option,
+    _phi_text,
+    _round,
+    _stay_formula,
+)
+from stlctl.stl.schedule.sequence import _orders, _profiles, _sequence
+
+
+def chain(
+    A: int, B: int, E: int, W: int, offset: int, holes: Sequence[tuple[int, int]]
+) -> list[tuple[int, int]] | None:
+    """Visit windows ``[l, l+W]`` covering the patrol "φ within ``[t, t+E]`` for all t in [A, B]".
+
+    A window ``[l, l+W]`` serves every ``t`` in ``[l + W - E, l]``; consecutive windows must
+    leave no gap (``l_next - S <= l`` with stride ``S = E - W``), the first must serve ``A``
+    (``A <= l_0 <= A + S``; ``offset`` picks ``l_0 = A + offset``) and the last ``B``.  Each
+    window is put as late as allowed, but not across a hole ``(h1, h2)`` (a stay elsewhere):
+    then right before it, or else right after it.  ``None`` when a hole is too long to jump.
+    """
+    S = E - W
+    assert S >= 1 and 0 <= offset <= S
+    out: list[tuple[int, int]] = []
+    low, high, target = A, A + S, A + offset
+    while True:
+        want = min(target, max(B, low))
+        l = _hole_free(want, low, W, holes)  # noqa: E741
+        if l is None:  # no room before the hole: right after it, if that is not too late
+            l = _hole_free_after(want, high, W, holes)  # noqa: E741
+        if l is None:
+            return None
+        out.append((l, l + W))
+        if l >= B:
+            return out
+        low = l + 1
+        high = target = l + S
+
+
+def _hole_free_after(start: int, high: int, W: int, holes: Sequence[tuple[int, int]]) -> int | None:
+    """The smallest ``l`` in ``[start, high]`` with ``[l, l+W]`` off every hole's interior."""
+    return _off_holes(start, high, W, holes, later=True)
+
+
+def _hole_free(target: int, low: int, W: int, holes: Sequence[tuple[int, int]]) -> int | None:
+    """The largest ``l`` in ``[low, target]`` with ``[l, l+W]`` off every hole's interior."""
+    return _off_holes(target, low, W, holes, later=False)
+
+
+def _off_holes(
+    l: int,  # noqa: E741
+    bound: int,
+    W: int,
+    holes: Sequence[tuple[int, int]],
+    *,
+    later: bool,
+) -> int | None:
+    """From ``l``, move ``[l, l+W]`` past (``later``) or before every hole it cuts; ``None``
+    once it passes ``bound``."""
+    moved = True
+    while moved:
+        moved = False
+        for h1, h2 in holes:
+            if l < h2 and l + W > h1:
+                l = h2 if later else h1 - W  # noqa: E741
+                moved = True
+        if (l > bound) if later else (l < bound):
+            return None
+    return l
+
+
+def _unroll(
+    patrols: Sequence[_Item], holes: Sequence[tuple[int, int]], frac: Fraction, tau: float
+) -> tuple[dict[int, tuple[Formula, ...]], list[str]] | None:
+    """Every patrol as a chain of visits (phases interleaved), jumping the ``holes``."""
+    holes = sorted(holes)
+    repl: dict[int, tuple[Formula, ...]] = {}
+    notes: list[str] = []
+    m = len(patrols)
+    for j, p in enumerate(patrols):
+        if p.D == 0:  # G[a,b] F[c,c] φ = G[a+c, b+c] φ
+            f = Always(_iv(p.A, p.B, tau), p.st.phi)
+            repl[p.index] = (f,)
+            notes.append(format_formula(f))
+            continue
+        inside = [h for h in holes if overlap(h, (p.A, p.B + p.D))]
+        longest = max((h2 - h1 for h1, h2 in inside), default=0)
+        if inside:  # H + W <= S = E - W jumps a hole of length H
+            wmax = max(0, (p.D - longest) // 2)
+            W = min(wmax, _round(2 * frac * wmax))
+        else:
+            W = _round(frac * p.D)
+        W = max(0, min(W, p.D - 1))
+        S = p.D - W
+        offset = S - (j * S) // m
+        wins = chain(p.A, p.B, p.D, W, offset, inside)
+        if wins is None:
+            return None
+        visits = tuple(Eventually(_iv(lo, hi, tau), p.st.phi) for lo, hi in wins)
+        repl[p.index] = visits
+        notes.append(
+            f"{format_formula(_formula_of(p.st))} as {len(visits)} visits "
+            f"F{_ivs(*wins[0], tau)} .. F{_ivs(*wins[-1], tau)} {_phi_text(p.st.phi)}"
+        )
+    return repl, notes
+
+
+def _patrols_clash(patrols: Sequence[_Item]) -> bool:
+    return any(overlap(p.ati, q.ati) for p, q in itertools.combinations(patrols, 2))
+
+
+def _unroll_options(items: Sequence[_Item], tau: float) -> Iterator[_Option]:
+    """Patrols unrolled into interleaved visit chains, stays pinned with visits around them.
+
+    Varied lazily: the order of the stays and the split of their windows, the width of the
+    visit windows, and where in its window a stay inside a patrol goes (middle, start, end).
+    """
+    stays = [it for it in items if it.stay]
+    patrols = [it for it in items if not it.stay]
+    if not patrols:
+        return
+    fractions = (Fraction(1, 2), Fraction(1, 3), Fraction(2, 3))
+
+    def build(
+        stay_order: tuple[_Item, ...],
+        prof: tuple[Fraction, ...],
+        frac: Fraction,
+        where: Fraction,
+    ) -> _Option | None:
+        repl: dict[int, tuple[Formula, ...]] = {}
+        holes: list[tuple[int, int]] = []
+        notes: list[str] = []
+        if stay_order:
+            wins = (
+                _sequence(stay_order, prof)
+                if len(stay_order) > 1
+                else [(stay_order[0].A, stay_order[0].B)]
+            )
+            if wins is None:
+                return None
+            for it, (x1, x2) in zip(stay_order, wins, strict=True):
+                if any(p.D < it.D and overlap(p.ati, (x1, x2 + it.D)) for p in patrols):
+                    run = _avoid_short(it, x1, x2, patrols)
+                    if run is None:
+                        return None
+                    x1, x2 = run
+                near = [p for p in patrols if overlap(p.ati, (x1, x2 + it.D))]
+                if near:
+                    slack = min(p.D for p in near) - it.D
+                    if slack < 0:
+                        return None
+                    width = min(x2 - x1, slack // 3)
+                    x1 = x1 + _round(where * (x2 - x1 - width))
+                    x2 = x1 + width
+                holes.append((x1, x2 + it.D))
+                f = _stay_formula(it, x1, x2)
+                repl[it.index] = (f,)
+                notes.append(format_formula(f))
+        unrolled = _unroll(patrols, holes, frac, tau)
+        if unrolled is None:
+            return None
+        repl.update(unrolled[0])
+        notes.extend(unrolled[1])
+        what = "patrols unrolled into visits"
+        if stays:
+            what += " around the stays"
+        return _Option(repl, f"{what}: " + "; ".join(notes))
+
+    def gen() -> Iterator[_Option]:
+        seen: set[str] = set()
+        orders = list(itertools.islice(_orders(stays), 24)) if stays else [()]
+        profs = _profiles(len(stays)) if stays else [()]
+        wheres = (Fraction(1, 2), Fraction(0), Fraction(1)) if stays else (Fraction(1, 2),)
+        for combo in diagonal(
+            [Lazy(orders), Lazy(profs), Lazy(fractions), Lazy(wheres)]  # type: ignore[list-item]
+        ):
+            order, prof, frac, where = combo  # type: ignore[misc]
+            opt = build(order, prof, frac, where)  # type: ignore[arg-type]
+            if opt is None or opt.description in seen:
+                continue
+            seen.add(opt.description)
+            yield opt
+
+    yield from gen()
+
+
+def _avoid_short(it: _Item, x1: int, x2: int, patrols: Sequence[_Item]) -> tuple[int, int] | None:
+    """The widest run of starts in ``[x1, x2]`` whose stay avoids the patrols it cannot leave
+    for a visit (period shorter than the stay), ``None`` if there is none."""
+    short = [p.ati for p in patrols if p.D < it.D]
+    best: tuple[int, int] | None = None
+    run: int | None = None
+    for x in range(x1, x2 + 2):
+        ok = x <= x2 and not any(overlap((x, x + it.D), ati) for ati in short)
+        if ok and run is None:
+            run = x
+        if not ok and run is not None:
+            if best is None or x - 1 - run > best[1] - best[0]:
+                best = (run, x - 1)
+            run = None
+    return best
+
+
+def _keep_one_options(items: Sequence[_Item], tau: float) -> Iterator[_Option]:
+    """Patrols only: one kept as it is, the others unrolled into visits (their ATIs may overlap
+    the kept one, visits being non-nested)."""
+    if any(it.stay for it in items):
+        return
+    for keep in sorted(items, key=lambda it: -(it.B - it.A)):
+        rest = [it for it in items if it is not keep]
+        for opt in _unroll_options(rest, tau) if len(rest) > 0 else ():
+            yield _Option(
+                opt.replacements,
+                f"{format_formula(_formula_of(keep.st))} kept; " + opt.description,
+            )
