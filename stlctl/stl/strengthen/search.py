@@ -1,0 +1,195 @@
+"""Candidates: the rules' alternatives combined over the user's conjuncts, each scheduled
+(:func:`stlctl.stl.schedule.schedules`), cheapest first, with obvious contradictions dropped."""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass, replace
+
+from stlctl.errors import FragmentError
+from stlctl.stl.ast import And, Atom, Eventually, Formula, Not, format_formula
+from stlctl.stl.fragment import Kind, SubTask, conjuncts, nnf, steps, subtasks
+from stlctl.stl.lazy import Lazy, by_rank, diagonal
+from stlctl.stl.schedule import Schedule, Unschedulable, schedules
+from stlctl.stl.strengthen.base import _iterate, _Stream
+from stlctl.stl.strengthen.rules import _Builder
+
+MAX_TRIES = 200
+"""Candidates examined at most while looking for the first usable one."""
+
+
+@dataclass(frozen=True)
+class Candidate:
+    """One strengthening: ``formula`` (in the fragment) implies the spec.
+
+    ``subtasks`` are its sub-tasks of eq. (4c), satisfying Assumption 2, each ``source`` the
+    user's top-level conjunct it came from; ``exact`` when ``formula`` is the spec itself;
+    ``requires`` state formulas whose regions must be non-empty for it to be plannable.
+    """
+
+    formula: Formula
+    subtasks: tuple[SubTask, ...]
+    description: str
+    exact: bool
+    requires: tuple[Formula, ...] = ()
+
+    def to_dict(self) -> dict[str, object]:
+        return {
+            "formula": format_formula(self.formula),
+            "description": self.description,
+            "exact": self.exact,
+            "subtasks": [str(s) for s in self.subtasks],
+            "requires": [format_formula(r) for r in self.requires],
+        }
+
+
+def _literals(phi: Formula) -> set[tuple[str, bool]] | None:
+    """A state formula's literals when it is a conjunction of literals, else ``None``."""
+    f = nnf(phi)
+    items = f.children if isinstance(f, And) else (f,)
+    out: set[tuple[str, bool]] = set()
+    for x in items:
+        if isinstance(x, Atom):
+            out.add((x.name, True))
+        elif isinstance(x, Not) and isinstance(x.child, Atom):
+            out.add((x.child.name, False))
+        else:
+            return None
+    return out
+
+
+def contradiction(subs: Sequence[SubTask]) -> str | None:
+    """An obvious clash (``G_I !p`` with ``F_J p``, ``J ⊆ I``; or two ``G`` on one time with
+    ``p`` and ``!p``), else ``None``: a cheap check that needs no geometry."""
+    gs = [(s, _literals(s.phi)) for s in subs if s.kind == Kind.G]
+    for s in subs:
+        lits = _literals(s.phi)
+        if lits is None:
+            continue
+        if any((n, not v) in lits for n, v in lits):
+            return f"{s}, a region and its complement at once"
+        neg = {(n, not v) for n, v in lits}
+        for g, glits in gs:
+            if g is s or not glits or not (neg & glits):
+                continue
+            (a, b), (c, d) = g.I, s.ati
+            if s.kind == Kind.G and max(a, c) <= min(b, d):
+                return f"both {g} and {s}"
+            if s.kind in (Kind.F, Kind.FG) and a <= c and d <= b:
+                return f"both {g} and {s}"
+    return None
+
+
+def strengthenings(formula: Formula, tau: float) -> Iterator[Candidate]:
+    """Lazily, cheapest first, conjunctions in the fragment that imply ``formula`` (see the
+    module docstring for how to use them).  Raises at once :class:`FragmentError` naming the
+    sub-formula with no known strengthening, or :class:`Unschedulable`."""
+    user = conjuncts(formula)
+    windows = [
+        (steps(u.interval.a, tau), steps(u.interval.b, tau))
+        for u in user
+        if isinstance(u, Eventually) and u.interval.b > u.interval.a
+    ]
+    b = _Builder(tau, windows)
+    per = [b.stream(lambda u=u: b.at(0, u)) for u in user]
+    sources = [format_formula(u) for u in user]
+    try:  # in the fragment and Assumption 2 as written: that first, as subtasks() plans it
+        exact = Candidate(formula, tuple(subtasks(formula, tau)), "the spec as written", True)
+    except FragmentError:
+        pass
+    else:
+        return _after_exact(exact, _candidates(b, formula, user, sources, per))
+    for s in per:
+        s.get(0)  # FragmentError naming the sub-formula
+    gen = _candidates(b, formula, user, sources, per)
+    first: Candidate | None = None
+    failures: list[Exception] = []
+    for item in itertools.islice(gen, MAX_TRIES):
+        if isinstance(item, Candidate):
+            first = item
+            break
+        failures.append(item)
+    if first is None:
+        frag = [e for e in failures if isinstance(e, FragmentError)]
+        if frag and len(frag) == len(failures):
+            raise frag[0]
+        why = str(failures[0]) if failures else "no candidate"
+        raise Unschedulable(f"no strengthening of the spec can be planned: {why}", tuple(sources))
+    return _usable(first, gen)
+
+
+def _after_exact(first: Candidate, gen: Iterator[Candidate | Exception]) -> Iterator[Candidate]:
+    yield first
+    seen = [str(x) for x in first.subtasks]
+    try:
+        for c in gen:
+            if isinstance(c, Candidate) and [str(x) for x in c.subtasks] != seen:
+                yield replace(c, exact=False)
+    except FragmentError:
+        return
+
+
+def _usable(first: Candidate, gen: Iterator[Candidate | Exception]) -> Iterator[Candidate]:
+    yield first
+    for c in gen:
+        if isinstance(c, Candidate):
+            yield c
+
+
+def _candidates(
+    b: _Builder,
+    formula: Formula,
+    user: list[Formula],
+    sources: list[str],
+    per: list[_Stream],
+) -> Iterator[Candidate | Exception]:
+    """Candidates, or the reason (an exception) for each alternative that gave none."""
+    seen: set[str] = set()
+    alts = Lazy(_with_sources(per, sources))
+
+    def scheduled(item: tuple[tuple[Formula, ...], ...]) -> Iterator[Candidate | Exception]:
+        parts, srcs, notes = item
+        try:
+            for sch in schedules(parts, b.tau, srcs):
+                yield _candidate(sch, user, notes)
+        except (Unschedulable, FragmentError) as exc:
+            yield exc
+
+    groups = Lazy(Lazy(scheduled(item)) for item in _iterate(alts))
+    for item in by_rank(groups):
+        if isinstance(item, Candidate):
+            key = format_formula(item.formula)
+            if key in seen:
+                continue
+            seen.add(key)
+            clash = None if item.exact else contradiction(item.subtasks)
+            if clash is not None:
+                yield Unschedulable(f"it would need {clash} (an obvious contradiction)")
+                continue
+        yield item
+
+
+def _with_sources(
+    per: list[_Stream], sources: list[str]
+) -> Iterator[tuple[tuple[Formula, ...], tuple[str, ...], tuple[str, ...]]]:
+    for combo in diagonal(per):
+        parts: list[Formula] = []
+        srcs: list[str] = []
+        notes: list[str] = []
+        for alt, src in zip(combo, sources, strict=True):
+            parts.extend(alt.parts)
+            srcs.extend([src] * len(alt.parts))
+            notes.extend(alt.notes)
+        yield tuple(parts), tuple(srcs), tuple(notes)
+
+
+def _candidate(sch: Schedule, user: list[Formula], notes: tuple[str, ...]) -> Candidate:
+    subs = tuple(sch.subtasks())
+    exact = sch.exact and sch.conjuncts == tuple(user)
+    desc = "; ".join([*notes, *([sch.description] if sch.description else [])])
+    if exact:
+        desc = "the spec as written"
+    elif not desc:
+        desc = "the spec, rewritten: " + format_formula(sch.formula)
+    return Candidate(sch.formula, subs, desc, exact, sch.requires)
