@@ -136,7 +136,7 @@ def test_json_rows_with_a_robot_key(tmp_path: Path) -> None:
         (lambda d: d.pop("robots"), "missing key 'robots'"),
         (lambda d: d["robots"]["r1"]["states"].pop(), r"robots\.r1\.states': expected 7 rows"),
         (lambda d: d["robots"]["r2"].pop("controls"), "controls given for some robots only"),
-        (lambda d: d["robots"]["r1"]["controls"][2].append(1), r"controls'\[2\]"),
+        (lambda d: d["robots"]["r1"]["controls"][2].append(1), r"controls\[2\]'"),
         (lambda d: d.update(tau=0.25), "does not match the period"),
         (lambda d: d.pop("mission"), "no embedded 'mission'"),
         (lambda d: d["mission"].update(separation=-1), "at 'separation'"),

@@ -17,7 +17,6 @@ from __future__ import annotations
 import csv
 import io
 import json
-import math
 import os
 import tempfile
 from collections.abc import Mapping
@@ -26,15 +25,16 @@ from typing import Any
 
 import numpy as np
 
-from stlctl.check import UNIFORM_RTOL, sample_period
-from stlctl.errors import MissionError, TrajectoryError
+from stlctl.check import sample_period
+from stlctl.errors import TrajectoryError
 from stlctl.mission.values import what as describe
 from stlctl.team.mission import TeamMission, load_team_mission, team_mission_to_dict
-from stlctl.trajio import number
+from stlctl.trajio.csv_read import csv_records, header_index
+from stlctl.trajio.json_read import check_period, embedded_mission, matrix, read_header
+from stlctl.trajio.text import MAX_FILE_BYTES, number, read_text, text_number
 
 FORMAT = "stlctl.trajectory/2"
 COLUMNS = ("t", "robot", "x", "y", "theta")
-MAX_FILE_BYTES = 1 << 30
 
 TeamLoaded = tuple[TeamMission, np.ndarray, dict[str, np.ndarray], dict[str, np.ndarray] | None]
 
@@ -86,25 +86,6 @@ def write_team_trajectory(
 # reading
 
 
-def _read_text(path: Path) -> str:
-    name = str(path)
-    try:
-        with path.open("rb") as fh:
-            raw = fh.read(MAX_FILE_BYTES + 1)
-    except FileNotFoundError:
-        raise TrajectoryError(f"{name}: no such file; expected a trajectory file") from None
-    except IsADirectoryError:
-        raise TrajectoryError(f"{name}: is a directory; expected a trajectory file") from None
-    except OSError as exc:
-        raise TrajectoryError(f"{name}: cannot be read ({exc.strerror or exc})") from None
-    if len(raw) > MAX_FILE_BYTES:
-        raise TrajectoryError(f"{name}: larger than {MAX_FILE_BYTES >> 20} MiB")
-    try:
-        return raw.decode("utf-8-sig")
-    except UnicodeDecodeError as exc:
-        raise TrajectoryError(f"{name}: not UTF-8 text (bad byte at offset {exc.start})") from None
-
-
 def sniff_team(path: str | Path) -> bool:
     """Whether a trajectory file is a team's: format 2 JSON, or rows with a ``robot`` column.
 
@@ -140,7 +121,7 @@ def load_team_trajectory(path: str | Path, mission: TeamMission | None = None) -
     """
     path = Path(path)
     name = str(path)
-    text = _read_text(path)
+    text = read_text(path)
     if not text.strip():
         raise TrajectoryError(f"{name}: the file is empty; expected a team trajectory")
     is_json = path.suffix.lower() == ".json" or text.lstrip()[:1] in ("{", "[")
@@ -188,67 +169,28 @@ def _same_robots(team: TeamMission, states: Mapping[str, Any], name: str) -> Non
         )
 
 
-def _matrix(v: Any, where: str, widths: tuple[int, ...], rows: int) -> np.ndarray:
-    if not isinstance(v, list):
-        raise TrajectoryError(f"{where}: expected a list of rows, got {describe(v)}")
-    if len(v) != rows:
-        raise TrajectoryError(f"{where}: expected {rows} rows, got {len(v)}")
-    want = " or ".join(map(str, widths))
-    width: int | None = None
-    out: list[list[float]] = []
-    for i, row in enumerate(v):
-        if not isinstance(row, list) or len(row) not in widths:
-            raise TrajectoryError(f"{where}[{i}]: expected a list of {want} numbers")
-        if width is not None and len(row) != width:
-            raise TrajectoryError(f"{where}[{i}]: expected {width} numbers like the rows before")
-        width = len(row)
-        out.append([number(x, f"{where}[{i}][{j}]") for j, x in enumerate(row)])
-    return np.asarray(out, dtype=float).reshape(rows, width or widths[0])
-
-
 def _read_object(data: dict[str, Any], name: str, mission: TeamMission | None) -> TeamLoaded:
-    fmt = data.get("format")
-    if fmt != FORMAT:
-        raise TrajectoryError(f"{name} at 'format': expected '{FORMAT}', got {describe(fmt)}")
-    for key in ("tau", "t", "robots"):
-        if key not in data:
-            raise TrajectoryError(f"{name}: missing key '{key}'")
-    tau = number(data["tau"], f"{name} at 'tau'")
-    if tau <= 0:
-        raise TrajectoryError(f"{name} at 'tau': expected a positive number, got {tau:g}")
-    tv = data["t"]
-    if not isinstance(tv, list) or not tv:
-        raise TrajectoryError(f"{name} at 't': expected a non-empty list of numbers")
-    t = np.asarray([number(x, f"{name} at 't[{i}]'") for i, x in enumerate(tv)])
+    tau, t = read_header(data, name, FORMAT, ("robots",))
     n = len(t)
-    dt = sample_period(t, label=lambda i: f"{name} at 't[{i}]'")
-    if dt is not None and abs(dt - tau) > UNIFORM_RTOL * tau:
-        raise TrajectoryError(f"{name} at 'tau': {tau:g} does not match the period of 't' ({dt:g})")
+    check_period(t, tau, name)
     robots = data["robots"]
     if not isinstance(robots, dict) or not robots:
         raise TrajectoryError(f"{name} at 'robots': expected an object robot -> states/controls")
     states: dict[str, np.ndarray] = {}
     controls: dict[str, np.ndarray] = {}
     for r, body in robots.items():
-        where = f"{name} at 'robots.{r}"
         if not isinstance(body, dict) or "states" not in body:
-            raise TrajectoryError(f"{where}': expected an object with 'states' (and 'controls')")
-        states[r] = _matrix(body["states"], f"{where}.states'", (2, 3), n)
+            raise TrajectoryError(
+                f"{name} at 'robots.{r}': expected an object with 'states' (and 'controls')"
+            )
+        states[r] = matrix(body["states"], name, f"robots.{r}.states", (2, 3), n)
         if body.get("controls") is not None:
-            controls[r] = _matrix(body["controls"], f"{where}.controls'", (2,), n - 1)
+            controls[r] = matrix(body["controls"], name, f"robots.{r}.controls", (2,), n - 1)
     if controls and len(controls) != len(states):
         no = [r for r in states if r not in controls]
         raise TrajectoryError(f"{name}: controls given for some robots only (none for {no[0]})")
     if mission is None:
-        if not isinstance(data.get("mission"), dict):
-            raise TrajectoryError(
-                f"{name}: no embedded 'mission'; --mission M.yaml is needed to judge it"
-            )
-        where = f"{name} (embedded 'mission')"
-        try:
-            mission = load_team_mission(data["mission"], source=where)
-        except MissionError as exc:
-            raise exc.located(where) from None
+        mission = embedded_mission(data, name, load_team_mission)
     _same_robots(mission, states, name)
     return mission, t, states, (controls or None)
 
@@ -276,61 +218,32 @@ def _json_rows(rows: list[Any], name: str) -> list[tuple[str, list[float | None]
 
 
 def _read_csv(text: str, name: str) -> tuple[np.ndarray, dict[str, np.ndarray]]:
-    reader = csv.reader(io.StringIO(text))
-    header: list[str] | None = None
-    hline = 0
+    header, hline, records = csv_records(text, name, "t, robot, x, y[, theta]")
+    index = header_index(header, name, hline)
+    for c in COLUMNS[:4]:
+        if c not in index:
+            raise TrajectoryError(
+                f"{name}:{hline}: missing column '{c}' (expected t, robot, x, y[, theta])"
+            )
     rows: list[tuple[str, list[float | None]]] = []
-    lines: list[int] = []
-    index: dict[str, int] = {}
-    try:
-        for fields in reader:
-            line = reader.line_num
-            if not fields or all(not f.strip() for f in fields) or fields[0].lstrip()[:1] == "#":
-                continue
-            if header is None:
-                header, hline = [f.strip().lower() for f in fields], line
-                for j, h in enumerate(header):
-                    if h in index:
-                        raise TrajectoryError(f"{name}:{line}: column '{h}' appears twice")
-                    index[h] = j
-                for c in COLUMNS[:4]:
-                    if c not in index:
-                        raise TrajectoryError(
-                            f"{name}:{line}: missing column '{c}' (expected t, robot, x, y"
-                            "[, theta])"
-                        )
-                continue
-            if len(fields) != len(header):
-                raise TrajectoryError(
-                    f"{name}:{line}: expected {len(header)} fields like the header, "
-                    f"got {len(fields)}"
-                )
-            robot = fields[index["robot"]].strip()
-            if not robot:
-                raise TrajectoryError(f"{name}:{line}, column 'robot': empty robot name")
-            vals: list[float | None] = []
-            for c in ("t", "x", "y", "theta"):
-                if c not in index:
-                    vals.append(None)
-                    continue
-                raw = fields[index[c]].strip()
-                try:
-                    x = float(raw)
-                except ValueError:
-                    raise TrajectoryError(
-                        f"{name}:{line}, column '{c}': expected a number, got {raw!r}"
-                    ) from None
-                if not math.isfinite(x):
-                    raise TrajectoryError(f"{name}:{line}, column '{c}': expected a finite number")
-                vals.append(x)
-            rows.append((robot, vals))
-            lines.append(line)
-    except csv.Error as exc:
-        raise TrajectoryError(f"{name}:{reader.line_num}: malformed CSV: {exc}") from None
-    if header is None:
-        raise TrajectoryError(f"{name}: no header row; expected t, robot, x, y[, theta]")
+    for line, fields in records:
+        if len(fields) != len(header):
+            raise TrajectoryError(
+                f"{name}:{line}: expected {len(header)} fields like the header, got {len(fields)}"
+            )
+        robot = fields[index["robot"]].strip()
+        if not robot:
+            raise TrajectoryError(f"{name}:{line}, column 'robot': empty robot name")
+        vals: list[float | None] = [
+            text_number(fields[index[c]].strip(), f"{name}:{line}, column '{c}'")
+            if c in index
+            else None
+            for c in ("t", "x", "y", "theta")
+        ]
+        rows.append((robot, vals))
     if not rows:
         raise TrajectoryError(f"{name}:{hline}: no data rows after the header")
+    lines = [line for line, _ in records]
     return _rows_to_robots(rows, name, lambda i: f"line {lines[i]}")
 
 
