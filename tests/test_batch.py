@@ -13,6 +13,7 @@ import pytest
 
 from stlctl import batch as B
 from stlctl.errors import Reason, Status, StlctlWarning
+from tests.dask_cluster import local_cluster
 
 DATA = Path(__file__).resolve().parent / "data" / "batch"
 REACH = DATA / "reach.yaml"
@@ -492,17 +493,8 @@ def test_dask_without_a_scheduler_is_a_batch_error() -> None:
 
 @pytest.fixture(scope="module")
 def dask_cluster():  # type: ignore[no-untyped-def]
-    distributed = pytest.importorskip("distributed")
-    cluster = distributed.LocalCluster(
-        n_workers=2,
-        processes=True,
-        threads_per_worker=1,
-        dashboard_address=":0",  # any free port: two suites may run at once
-    )
-    try:
+    with local_cluster() as cluster:
         yield cluster
-    finally:
-        cluster.close()
 
 
 def test_dask_engine_gives_the_same_results(

@@ -16,6 +16,7 @@ import pytest
 from typer.testing import CliRunner
 
 from stlctl.cli import app
+from tests.dask_cluster import local_cluster
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT / "tests" / "data" / "batch"
@@ -198,17 +199,8 @@ def test_batch_scheduler_without_dask_says_how_to_install(
 
 @pytest.fixture(scope="module")
 def dask_address():  # type: ignore[no-untyped-def]
-    distributed = pytest.importorskip("distributed")
-    cluster = distributed.LocalCluster(
-        n_workers=2,
-        processes=True,
-        threads_per_worker=1,
-        dashboard_address=":0",  # any free port: two suites may run at once
-    )
-    try:
+    with local_cluster() as cluster:
         yield cluster.scheduler_address
-    finally:
-        cluster.close()
 
 
 def test_batch_on_dask_gives_the_same_results(full, dask_address, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]

@@ -144,63 +144,57 @@ class Progress:
                 self._status = None
 
 
+MissionFile = Annotated[Path, typer.Argument(help="Mission YAML file ('-': stdin).")]
+Out = Annotated[
+    Path | None, typer.Option("-o", "--out", help="Output folder (default out/<name>).")
+]
+Seed = Annotated[
+    int | None,
+    typer.Option("--seed", min=0, help="Random seed (default: planner.seed, else 0)."),
+]
+StopAfter = Annotated[
+    str | None,
+    typer.Option("--stop-after", callback=_stage, help=f"Stop after a stage: {', '.join(STAGES)}."),
+]
+NoPlots = Annotated[bool, typer.Option("--no-plots", help="Do not draw figures.")]
+Formats = Annotated[
+    str,
+    typer.Option("--format", help="Figure formats, a comma list of png, pdf, svg (e.g. png,pdf)."),
+]
+Dpi = Annotated[int, typer.Option("--dpi", min=20, max=1200, help="Resolution of PNG figures.")]
+NoTitle = Annotated[bool, typer.Option("--no-title", help="Figures without a title (for papers).")]
+AsJson = Annotated[bool, typer.Option("--json", help="Print report.json on stdout.")]
+Quiet = Annotated[
+    bool,
+    typer.Option(
+        "-q", "--quiet", help="No progress display and no success line (failures still say why)."
+    ),
+]
+
+
 @app.command("solve")
 @guarded
 def solve_cmd(
-    mission_file: Annotated[Path, typer.Argument(help="Mission YAML file ('-': stdin).")],
-    out: Annotated[
-        Path | None, typer.Option("-o", "--out", help="Output folder (default out/<name>).")
-    ] = None,
-    seed: Annotated[
-        int | None,
-        typer.Option("--seed", min=0, help="Random seed (default: planner.seed, else 0)."),
-    ] = None,
+    mission_file: MissionFile,
+    out: Out = None,
+    seed: Seed = None,
     time_limit: TimeLimit = None,
     sets: Sets = None,
-    stop_after: Annotated[
-        str | None,
-        typer.Option(
-            "--stop-after", callback=_stage, help=f"Stop after a stage: {', '.join(STAGES)}."
-        ),
-    ] = None,
-    no_plots: Annotated[bool, typer.Option("--no-plots", help="Do not draw figures.")] = False,
-    formats: Annotated[
-        str,
-        typer.Option(
-            "--format", help="Figure formats, a comma list of png, pdf, svg (e.g. png,pdf)."
-        ),
-    ] = "png",
-    dpi: Annotated[
-        int, typer.Option("--dpi", min=20, max=1200, help="Resolution of PNG figures.")
-    ] = 120,
-    no_title: Annotated[
-        bool, typer.Option("--no-title", help="Figures without a title (for papers).")
-    ] = False,
-    as_json: Annotated[bool, typer.Option("--json", help="Print report.json on stdout.")] = False,
-    quiet: Annotated[
-        bool,
-        typer.Option(
-            "-q",
-            "--quiet",
-            help="No progress display and no success line (failures still say why).",
-        ),
-    ] = False,
+    stop_after: StopAfter = None,
+    no_plots: NoPlots = False,
+    formats: Formats = "png",
+    dpi: Dpi = 120,
+    no_title: NoTitle = False,
+    as_json: AsJson = False,
+    quiet: Quiet = False,
 ) -> None:
     """Plan, optimise and verify a trajectory for a mission (paper §3, design §3)."""
-    from stlctl.errors import Reason, Status, StlctlError
+    from stlctl.errors import Status
     from stlctl.outputs import check_out_dir, write_result
-    from stlctl.pipeline import Result, solve
     from stlctl.plot import FigureOptions, Painter, parse_formats
 
     figures = FigureOptions(dpi=dpi, formats=parse_formats(formats), title=not no_title)
-    from stlctl.team.mission import names_robots
-
-    if (
-        str(mission_file) != "-"
-        and not sets
-        and Path(mission_file).is_file()
-        and names_robots(mission_file)
-    ):  # a team mission (robots:): stlctl.team
+    if _is_team_file(mission_file, sets):  # a team mission (robots:): stlctl.team
         from stlctl.team.cli import solve_team_command
 
         raise typer.Exit(solve_team_command(
@@ -218,55 +212,86 @@ def solve_cmd(
         check_out_dir(out_dir)  # refuse before the work, not after
         progress = Progress(stderr, show=not quiet and not as_json)
         with progress.running():
-            try:  # solve() re-raises a Ctrl-C that CasADi swallowed inside IPOPT
-                result = solve(
-                    mission,
-                    seed=seed,
-                    time_limit=time_limit,
-                    stop_after=stop_after,
-                    progress=progress,
-                )
-            except (StlctlError, KeyboardInterrupt):
-                raise
-            except Exception as exc:  # a bug: still leave report.json saying why (design §4)
-                crashed = Result(
-                    mission,
-                    Status.ERROR,
-                    Reason.CRASH,
-                    f"internal error: {type(exc).__name__}: {exc}",
-                    mission.planner.seed if seed is None else seed,
-                )
-                write_result(crashed, out_dir, plots=False)
-                raise
+            result = _solve(mission, out_dir, seed, time_limit, stop_after, progress)
             where = write_result(
                 result, out_dir, plots=plots, figures=figures, painter=p, progress=progress.begin
             )
+    done = result.status in (Status.SOLVED, Status.STOPPED)
     if as_json:  # what was written, with the plot and write seconds
         stdout.print_json(Path(where).read_text())
-    elif not quiet or result.status not in (Status.SOLVED, Status.STOPPED):
-        if result.status == Status.SOLVED:
+    elif not quiet or not done:
+        _say(result, mission.name, out_dir, where, progress.elapsed)
+    raise typer.Exit(EXIT_OK if done else EXIT_FAIL)
+
+
+def _is_team_file(mission_file: Path, sets: list[str] | None) -> bool:
+    """A team mission file (``robots:``), read as one only without ``--set``."""
+    from stlctl.team.mission import names_robots
+
+    return (
+        str(mission_file) != "-"
+        and not sets
+        and Path(mission_file).is_file()
+        and names_robots(mission_file)
+    )
+
+
+def _solve(
+    mission: Any,
+    out_dir: Path,
+    seed: int | None,
+    time_limit: float | None,
+    stop_after: str | None,
+    progress: Progress,
+) -> Any:
+    """:func:`stlctl.pipeline.solve`; a crash still leaves ``report.json`` saying why
+    (design §4), then re-raises."""
+    from stlctl.errors import Reason, Status, StlctlError
+    from stlctl.outputs import write_result
+    from stlctl.pipeline import Result, solve
+
+    try:  # solve() re-raises a Ctrl-C that CasADi swallowed inside IPOPT
+        return solve(
+            mission, seed=seed, time_limit=time_limit, stop_after=stop_after, progress=progress
+        )
+    except (StlctlError, KeyboardInterrupt):
+        raise
+    except Exception as exc:  # a bug: still leave report.json saying why (design §4)
+        crashed = Result(
+            mission,
+            Status.ERROR,
+            Reason.CRASH,
+            f"internal error: {type(exc).__name__}: {exc}",
+            mission.planner.seed if seed is None else seed,
+        )
+        write_result(crashed, out_dir, plots=False)
+        raise
+
+
+def _say(result: Any, name: str, out_dir: Path, where: Path | str, elapsed: float) -> None:
+    """The last line(s) on stderr: solved (robustness, length, time), stopped, or why not."""
+    from stlctl.errors import Status
+
+    if result.status == Status.SOLVED:
+        stderr.print(
+            f"[bold green]solved[/bold green] {escape(name)}: robustness "
+            f"{result.check.robustness:+.4f}, path {result.path_length:.2f} m, "
+            f"{elapsed:.2f} s -> {escape(str(out_dir))}/",
+            markup=True,
+            highlight=False,
+        )
+    elif result.status == Status.STOPPED:
+        stderr.print(f"{result.message} -> {out_dir}/", markup=False, highlight=False)
+    else:
+        stderr.print(
+            f"[bold red]{result.status.value}[/bold red] ({result.reason.value}): ",
+            end="",
+            markup=True,
+        )
+        stderr.print(f"{result.message} -> {where}", markup=False, highlight=False)
+        if result.failed_subtasks:
             stderr.print(
-                f"[bold green]solved[/bold green] {escape(mission.name)}: robustness "
-                f"{result.check.robustness:+.4f}, path {result.path_length:.2f} m, "
-                f"{progress.elapsed:.2f} s -> {escape(str(out_dir))}/",
-                markup=True,
+                "failed sub-tasks: " + ", ".join(result.failed_subtasks),
+                markup=False,
                 highlight=False,
             )
-        elif result.status == Status.STOPPED:
-            stderr.print(f"{result.message} -> {out_dir}/", markup=False, highlight=False)
-        else:
-            stderr.print(
-                f"[bold red]{result.status.value}[/bold red] ({result.reason.value}): ",
-                end="",
-                markup=True,
-            )
-            stderr.print(f"{result.message} -> {where}", markup=False, highlight=False)
-            if result.failed_subtasks:
-                stderr.print(
-                    "failed sub-tasks: " + ", ".join(result.failed_subtasks),
-                    markup=False,
-                    highlight=False,
-                )
-    if result.status not in (Status.SOLVED, Status.STOPPED):
-        raise typer.Exit(EXIT_FAIL)
-    raise typer.Exit(EXIT_OK)

@@ -14,6 +14,8 @@ from dataclasses import dataclass, field, replace
 from types import MappingProxyType
 from typing import Any, Literal
 
+from stlctl.stl.parser import KEYWORDS
+
 Kind = Literal[
     "int", "number", "string", "const", "numbers", "weights", "options", "object", "shape",
     "list", "map",
@@ -80,22 +82,8 @@ def _obj(doc: str, keys: dict[str, Key], **kw: Any) -> Key:
 MISSION_VERSION = 1
 IDENT = r"[A-Za-z_][A-Za-z0-9_]*"
 NAME = r"[A-Za-z0-9_][A-Za-z0-9_.\-]*"
-STL_KEYWORDS = frozenset(
-    {
-        "F",
-        "G",
-        "U",
-        "eventually",
-        "always",
-        "until",
-        "not",
-        "and",
-        "or",
-        "implies",
-        "true",
-        "false",
-    }
-)
+STL_KEYWORDS = KEYWORDS
+"""The spec's reserved words (:data:`stlctl.stl.parser.KEYWORDS`): never region names."""
 PI_3 = 1.0471975511965976
 
 # --------------------------------------------------------------------------------------------
