@@ -23,7 +23,7 @@ from stlctl.cli.common import Sets, TimeLimit, override_runs, parse_overrides
 from stlctl.errors import Status
 
 if TYPE_CHECKING:  # pragma: no cover - typing only
-    from stlctl.batch import Batch, Outcome
+    from stlctl.batch import Batch, Outcome, Run
 
 LIVE_ROWS = 20  # rows of the live table (running runs first, then the latest finished)
 SUMMARY_ROWS = 50  # a final table longer than this lists only the runs that did not solve
@@ -163,51 +163,57 @@ def _summary(
     stderr.print(f" -> {out}/", markup=False, highlight=False)
 
 
+Paths = Annotated[
+    list[Path], typer.Argument(help="Mission files and folders (searched recursively for *.yaml).")
+]
+Jobs = Annotated[
+    int | None,
+    typer.Option("-j", "--jobs", min=1, help="Worker processes (default: the number of cores)."),
+]
+Out = Annotated[Path, typer.Option("-o", "--out", help="Output folder: OUT/<mission>/seed-<n>/.")]
+Junit = Annotated[
+    Path | None, typer.Option("--junit", help="Write JUnit XML here (one testcase per run).")
+]
+AsJson = Annotated[
+    bool, typer.Option("--json", help="Print one JSON object (runs, summary) on stdout.")
+]
+Seeds = Annotated[
+    str | None,
+    typer.Option(
+        "--seeds", help="Seeds A..B (inclusive), N or a comma list; default: planner.seed."
+    ),
+]
+Resume = Annotated[
+    bool, typer.Option("--resume", help="Skip runs whose folder holds a verified solved result.")
+]
+Plots = Annotated[
+    bool, typer.Option("--plots/--no-plots", help="Draw the PNG figures (default: off).")
+]
+Scheduler = Annotated[
+    str | None,
+    typer.Option(
+        "--scheduler",
+        help="Run on an existing Dask cluster at ADDRESS (tcp://host:port); -j is ignored.",
+    ),
+]
+Quiet = Annotated[bool, typer.Option("-q", "--quiet", help="No table or summary.")]
+
+
 @app.command("batch")
 @guarded
 def batch_cmd(
-    paths: Annotated[
-        list[Path],
-        typer.Argument(help="Mission files and folders (searched recursively for *.yaml)."),
-    ],
-    jobs: Annotated[
-        int | None,
-        typer.Option(
-            "-j", "--jobs", min=1, help="Worker processes (default: the number of cores)."
-        ),
-    ] = None,
-    out: Annotated[
-        Path, typer.Option("-o", "--out", help="Output folder: OUT/<mission>/seed-<n>/.")
-    ] = Path("out/batch"),
-    junit: Annotated[
-        Path | None, typer.Option("--junit", help="Write JUnit XML here (one testcase per run).")
-    ] = None,
-    as_json: Annotated[
-        bool, typer.Option("--json", help="Print one JSON object (runs, summary) on stdout.")
-    ] = False,
-    seeds: Annotated[
-        str | None,
-        typer.Option(
-            "--seeds", help="Seeds A..B (inclusive), N or a comma list; default: planner.seed."
-        ),
-    ] = None,
-    resume: Annotated[
-        bool,
-        typer.Option("--resume", help="Skip runs whose folder holds a verified solved result."),
-    ] = False,
+    paths: Paths,
+    jobs: Jobs = None,
+    out: Out = Path("out/batch"),
+    junit: Junit = None,
+    as_json: AsJson = False,
+    seeds: Seeds = None,
+    resume: Resume = False,
     time_limit: TimeLimit = None,
     sets: Sets = None,
-    plots: Annotated[
-        bool, typer.Option("--plots/--no-plots", help="Draw the PNG figures (default: off).")
-    ] = False,
-    scheduler: Annotated[
-        str | None,
-        typer.Option(
-            "--scheduler",
-            help="Run on an existing Dask cluster at ADDRESS (tcp://host:port); -j is ignored.",
-        ),
-    ] = None,
-    quiet: Annotated[bool, typer.Option("-q", "--quiet", help="No table or summary.")] = False,
+    plots: Plots = False,
+    scheduler: Scheduler = None,
+    quiet: Quiet = False,
 ) -> None:
     """Solve many missions x seeds in parallel; summary table, JUnit XML, JSON (design §5)."""
     from stlctl.batch import (
@@ -230,44 +236,14 @@ def batch_cmd(
     if junit is not None and junit.is_dir():
         raise BatchError(f"--junit: {junit} is a folder; expected a file name")
     runs = override_runs(plan_runs(files, seed_list, out), parse_overrides(sets))
-    shown: set[str] = set()
-    for run in runs:
-        for w in run.warnings:
-            if w not in shown:
-                shown.add(w)
-                stderr.print("[yellow]warning:[/yellow] ", end="", markup=True)
-                stderr.print(w, markup=False, highlight=False)
+    _print_warnings(runs)
     workers = jobs or default_jobs()
     engine = DaskEngine(scheduler) if scheduler else LocalEngine(workers)
     engine_label = f"Dask at {scheduler}" if scheduler else f"{workers} local workers"
     batch = Batch(runs, engine, time_limit=time_limit, plots=plots, resume=resume)
-    board = _Board(batch, engine_label)
-    show = not quiet
-    live_mode = show and stderr.is_terminal
-
-    def on_done(o: Outcome) -> None:
-        board.done(o)
-        if show and not live_mode:
-            _line(o)
-
+    live_mode = not quiet and stderr.is_terminal
     t0 = time.perf_counter()
-    try:
-        if live_mode:
-            from rich.live import Live
-
-            with Live(board, console=stderr, refresh_per_second=4, transient=True):
-                outcomes = batch.run(on_done)
-        else:
-            outcomes = batch.run(on_done)
-    except KeyboardInterrupt:
-        done = sum(o is not None for o in batch.outcomes)
-        stderr.print(
-            f"interrupted after {done} of {len(runs)} runs; finished runs are in {out}/ "
-            "(run again with --resume to skip them)",
-            markup=False,
-            highlight=False,
-        )
-        raise
+    outcomes = _run(batch, _Board(batch, engine_label), out, show=not quiet, live=live_mode)
     seconds = time.perf_counter() - t0
     if junit is not None:
         write_text_atomic(junit, junit_xml(outcomes, seconds=seconds))
@@ -275,8 +251,46 @@ def batch_cmd(
         obj = batch_json(outcomes, seconds=seconds, engine=engine.name)
         obj["output"] = str(out)
         stdout.print_json(json.dumps(obj, allow_nan=False))
-    if show:
+    if not quiet:
         _summary(batch, outcomes, engine_label, out, details=live_mode)
     if any(o.reason == "crash" for o in outcomes):  # a bug in a run: scripts tell it apart
         raise typer.Exit(EXIT_INTERNAL)
     raise typer.Exit(EXIT_OK if exit_code(outcomes) == 0 else EXIT_FAIL)
+
+
+def _print_warnings(runs: list[Run]) -> None:
+    """The loading warnings of the runs, each once."""
+    shown: set[str] = set()
+    for run in runs:
+        for w in run.warnings:
+            if w not in shown:
+                shown.add(w)
+                stderr.print("[yellow]warning:[/yellow] ", end="", markup=True)
+                stderr.print(w, markup=False, highlight=False)
+
+
+def _run(batch: Batch, board: _Board, out: Path, *, show: bool, live: bool) -> list[Outcome]:
+    """The batch with the live board (``live``) or one line per finished run (``show``); on
+    Ctrl-C says how far it got and re-raises."""
+
+    def on_done(o: Outcome) -> None:
+        board.done(o)
+        if show and not live:
+            _line(o)
+
+    try:
+        if live:
+            from rich.live import Live
+
+            with Live(board, console=stderr, refresh_per_second=4, transient=True):
+                return batch.run(on_done)
+        return batch.run(on_done)
+    except KeyboardInterrupt:
+        done = sum(o is not None for o in batch.outcomes)
+        stderr.print(
+            f"interrupted after {done} of {len(batch.runs)} runs; finished runs are in {out}/ "
+            "(run again with --resume to skip them)",
+            markup=False,
+            highlight=False,
+        )
+        raise

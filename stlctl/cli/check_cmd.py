@@ -51,8 +51,6 @@ def _print_table(result: Any, source: str, extra: dict[str, Any]) -> None:
     from rich.table import Table
     from rich.text import Text
 
-    from stlctl.check import BOUND_TOL, DYNAMICS_TOL, START_TOL
-
     fails = extra["fails_at"]
     table = Table(title=Text(f"check {source}"), title_justify="left")
     table.add_column("sub-task", overflow="fold")
@@ -74,6 +72,16 @@ def _print_table(result: Any, source: str, extra: dict[str, Any]) -> None:
         f"samples: {result.n_samples}, period {result.tau:g} s, duration {result.duration:g} s "
         f"(spec horizon {result.horizon:g} s)"
     )
+    _print_geometry(result)
+    _print_inputs(result, extra["fast_steps"])
+    if extra["satisfied"]:
+        stdout.print("[bold green]satisfied[/bold green]")
+    else:
+        stdout.print("[bold red]NOT satisfied:[/bold red] " + escape("; ".join(extra["reasons"])))
+
+
+def _print_geometry(result: Any) -> None:
+    """Collisions with obstacles and the workspace boundary (footprint included)."""
     if result.collisions:
         listed = _listing(
             list(result.collisions),
@@ -89,9 +97,16 @@ def _print_table(result: Any, source: str, extra: dict[str, Any]) -> None:
         stdout.print(f"[bold red]workspace:[/bold red] leaves it at {listed}")
     else:
         stdout.print("workspace: [green]inside[/green]")
+
+
+def _print_inputs(result: Any, fast: list[dict[str, Any]]) -> None:
+    """Input bounds, eq. (23) and the start; without controls, speeds from positions."""
+    from rich.markup import escape
+
+    from stlctl.check import BOUND_TOL, DYNAMICS_TOL, START_TOL
+
     if result.dynamics_error is None and result.start_error is None:
         stdout.print("inputs and dynamics: not checked (no controls given)")
-        fast = extra["fast_steps"]
         if fast:
             listed = _listing(
                 fast, lambda c: f"step {c['step']} (t = {c['t']:g}) at {c['speed']:.4g} m/s"
@@ -122,10 +137,6 @@ def _print_table(result: Any, source: str, extra: dict[str, Any]) -> None:
             ok = result.start_error <= START_TOL
             tag = "[green]matches[/green]" if ok else "[bold red]differs[/bold red]"
             stdout.print(f"start: {tag} (error {result.start_error:.3g})")
-    if extra["satisfied"]:
-        stdout.print("[bold green]satisfied[/bold green]")
-    else:
-        stdout.print("[bold red]NOT satisfied:[/bold red] " + escape("; ".join(extra["reasons"])))
 
 
 def failure_times(traj: Any, result: Any) -> tuple[list[float | None], float | None]:
