@@ -8,6 +8,7 @@ from pathlib import Path
 from types import SimpleNamespace
 
 import pytest
+from click.testing import Result
 from rich.console import Console
 from typer.testing import CliRunner
 
@@ -19,6 +20,10 @@ from stlctl.errors import Status
 from .conftest import ROOT
 
 runner = CliRunner()
+
+
+def _solve(*args: str | Path) -> Result:
+    return runner.invoke(app, ["solve", *map(str, args)])
 
 
 def _console(terminal: bool, width: int = 80) -> tuple[Console, io.StringIO]:
@@ -87,19 +92,15 @@ def test_progress_live_line_on_a_terminal() -> None:
 
 def test_solve_reports_plot_and_write_seconds_and_formats(tmp_path: Path) -> None:
     out = tmp_path / "s3"
-    r = runner.invoke(
-        app,
-        [
-            "solve",
-            str(ROOT / "missions" / "paper-scenario-3.yaml"),
-            "-o",
-            str(out),
-            "--format",
-            "png,svg",
-            "--dpi",
-            "60",
-            "--no-title",
-        ],
+    r = _solve(
+        ROOT / "missions" / "paper-scenario-3.yaml",
+        "-o",
+        out,
+        "--format",
+        "png,svg",
+        "--dpi",
+        "60",
+        "--no-title",
     )
     assert r.exit_code == 0, r.output
     assert "plot" in r.stderr  # the plot stage has its own progress line
@@ -114,16 +115,8 @@ def test_solve_reports_plot_and_write_seconds_and_formats(tmp_path: Path) -> Non
 
 
 def test_solve_bad_format_exit_2(tmp_path: Path) -> None:
-    r = runner.invoke(
-        app,
-        [
-            "solve",
-            str(ROOT / "missions" / "paper-scenario-3.yaml"),
-            "-o",
-            str(tmp_path / "x"),
-            "--format",
-            "png,jpg",
-        ],
+    r = _solve(
+        ROOT / "missions" / "paper-scenario-3.yaml", "-o", tmp_path / "x", "--format", "png,jpg"
     )
     assert r.exit_code == 2 and "jpg" in r.stderr and "Traceback" not in r.output
     assert not (tmp_path / "x").exists()

@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import pytest
+from click.testing import Result
 from typer.testing import CliRunner
 
 from stlctl.cli import app
@@ -12,6 +14,10 @@ from stlctl.cli import app
 from .conftest import DATA, MISSIONS, ROOT
 
 runner = CliRunner()
+
+
+def _solve(*args: str | Path) -> Result:
+    return runner.invoke(app, ["solve", *map(str, args)])
 
 
 @pytest.mark.parametrize("path", MISSIONS, ids=lambda p: p.stem)
@@ -37,9 +43,7 @@ def test_solve_then_check(path, tmp_path):
 
 def test_demo_mission_with_plots_and_json(tmp_path):
     out = tmp_path / "s1"
-    r = runner.invoke(
-        app, ["solve", str(ROOT / "missions" / "paper-scenario-1.yaml"), "-o", str(out), "--json"]
-    )
+    r = _solve(ROOT / "missions" / "paper-scenario-1.yaml", "-o", out, "--json")
     assert r.exit_code == 0, r.output
     report = json.loads(r.stdout)
     assert report["status"] == "solved"
@@ -53,17 +57,8 @@ def test_demo_mission_with_plots_and_json(tmp_path):
 
 def test_stop_after_stitch(tmp_path):
     out = tmp_path / "st"
-    r = runner.invoke(
-        app,
-        [
-            "solve",
-            str(ROOT / "missions" / "paper-scenario-3.yaml"),
-            "-o",
-            str(out),
-            "--stop-after",
-            "stitch",
-            "-q",
-        ],
+    r = _solve(
+        ROOT / "missions" / "paper-scenario-3.yaml", "-o", out, "--stop-after", "stitch", "-q"
     )
     assert r.exit_code == 0, r.output
     names = {p.name for p in out.iterdir()}
@@ -76,10 +71,7 @@ def test_stop_after_stitch(tmp_path):
 
 def test_infeasible_exit_1_names_the_local_task(tmp_path):
     out = tmp_path / "inf"
-    r = runner.invoke(
-        app,
-        ["solve", str(DATA / "infeasible-out-of-reach.yaml"), "-o", str(out), "--time-limit", "5"],
-    )
+    r = _solve(DATA / "infeasible-out-of-reach.yaml", "-o", out, "--time-limit", "5")
     assert r.exit_code == 1
     report = json.loads((out / "report.json").read_text())
     assert report["status"] == "infeasible" and report["reason"] == "unreachable"
@@ -89,22 +81,10 @@ def test_infeasible_exit_1_names_the_local_task(tmp_path):
 
 def test_failed_run_keeps_an_earlier_solved_result(tmp_path):
     out = tmp_path / "keep"
-    ok = runner.invoke(
-        app,
-        [
-            "solve",
-            str(ROOT / "missions" / "paper-scenario-3.yaml"),
-            "-o",
-            str(out),
-            "--no-plots",
-            "-q",
-        ],
-    )
+    ok = _solve(ROOT / "missions" / "paper-scenario-3.yaml", "-o", out, "--no-plots", "-q")
     assert ok.exit_code == 0
     before = (out / "trajectory.json").read_bytes()
-    bad = runner.invoke(
-        app, ["solve", str(DATA / "infeasible-out-of-reach.yaml"), "-o", str(out), "-q"]
-    )
+    bad = _solve(DATA / "infeasible-out-of-reach.yaml", "-o", out, "-q")
     assert bad.exit_code == 1
     assert "infeasible" in bad.stderr and "->" in bad.stderr  # -q still says why it failed
     assert (out / "trajectory.json").read_bytes() == before
@@ -115,9 +95,7 @@ def test_failed_run_keeps_an_earlier_solved_result(tmp_path):
 def test_same_seed_byte_identical_trajectory(tmp_path):
     m = str(ROOT / "missions" / "paper-scenario-2.yaml")
     for d in ("a", "b"):
-        r = runner.invoke(
-            app, ["solve", m, "-o", str(tmp_path / d), "--no-plots", "-q", "--seed", "5"]
-        )
+        r = _solve(m, "-o", tmp_path / d, "--no-plots", "-q", "--seed", "5")
         assert r.exit_code == 0
     a = (tmp_path / "a" / "trajectory.json").read_bytes()
     assert a == (tmp_path / "b" / "trajectory.json").read_bytes()
