@@ -10,7 +10,7 @@ from collections.abc import Iterator, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from typing import Any, Protocol
 
-from stlctl.batch.worker import _error_result, _worker_init, run_one
+from stlctl.batch.worker import error_result, run_one, worker_init
 from stlctl.errors import BatchError, Reason
 
 DASK_HINT = "pip install 'stlctl[dask]'"
@@ -67,7 +67,7 @@ class LocalEngine:
         self._pool = ProcessPoolExecutor(
             max_workers=min(self.workers, len(jobs)),
             mp_context=_mp_context(),
-            initializer=_worker_init,
+            initializer=worker_init,
         )
         self._futures = {self._pool.submit(run_one, job): i for i, job in enumerate(jobs)}
         for fut in as_completed(self._futures):
@@ -76,7 +76,7 @@ class LocalEngine:
             if exc is None:
                 yield i, fut.result()
             else:
-                yield i, _error_result(jobs[i], Reason.CRASH, f"worker crashed: {_exc_text(exc)}")
+                yield i, error_result(jobs[i], Reason.CRASH, f"worker crashed: {_exc_text(exc)}")
 
     def running(self) -> set[int]:
         return {i for f, i in list(self._futures.items()) if f.running()}
@@ -161,7 +161,7 @@ class DaskEngine:
                 yield i, fut.result()
             else:
                 exc = fut.exception()
-                yield i, _error_result(jobs[i], Reason.CRASH, f"worker failed: {_exc_text(exc)}")
+                yield i, error_result(jobs[i], Reason.CRASH, f"worker failed: {_exc_text(exc)}")
 
     def running(self) -> set[int]:
         return set()

@@ -29,7 +29,7 @@ def _draw_png(result: Any, name: str) -> bytes:
         return path.read_bytes()
 
 
-def _error_result(job: dict[str, Any], reason: Reason, message: str, seconds: float = 0.0) -> dict:
+def error_result(job: dict[str, Any], reason: Reason, message: str, seconds: float = 0.0) -> dict:
     return {
         "format": RESULT_FORMAT,
         "status": Status.ERROR.value,
@@ -62,12 +62,12 @@ def run_one(job: dict[str, Any]) -> dict[str, Any]:
             out = _run_one(job)
         except FragmentError as exc:  # the spec loaded but solve refuses it (eq. 4, Asm. 2)
             where = f"{job.get('source') or 'mission'} at 'spec': "
-            out = _error_result(job, Reason.BAD_INPUT, where + str(exc))
+            out = error_result(job, Reason.BAD_INPUT, where + str(exc))
         except StlctlError as exc:
-            out = _error_result(job, Reason.BAD_INPUT, str(exc))
+            out = error_result(job, Reason.BAD_INPUT, str(exc))
         except Exception as exc:
             tb = traceback.format_exception(exc)
-            out = _error_result(
+            out = error_result(
                 job, Reason.CRASH, f"{type(exc).__name__}: {exc}\n" + "".join(tb[-6:])
             )
     out["seconds"] = round(time.perf_counter() - t0, 6)
@@ -136,6 +136,6 @@ def _result_dict(
     }
 
 
-def _worker_init() -> None:
+def worker_init() -> None:
     """Pool workers leave Ctrl-C to the parent, which shuts the pool down."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)

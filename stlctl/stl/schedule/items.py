@@ -1,5 +1,5 @@
 """What schedules are made of: :class:`Schedule` (the result), nested sub-tasks as
-:class:`_Item` in start-time coordinates (steps), :class:`_Option` (one way to schedule a
+:class:`Item` in start-time coordinates (steps), :class:`Option` (one way to schedule a
 cluster) and the formulas written back from steps."""
 
 from __future__ import annotations
@@ -78,7 +78,7 @@ def conjunct_subtasks(c: Formula, tau: float) -> list[SubTask]:
 
 
 @dataclass(frozen=True)
-class _Item:
+class Item:
     """One nested sub-task in start-time coordinates (steps).
 
     A stay ``F[a,b] G[c,d] φ`` starts its stay at some ``x`` in ``[A, B] = [a+c, b+c]`` and
@@ -103,64 +103,64 @@ class _Item:
 
 
 @dataclass(frozen=True)
-class _Option:
+class Option:
     replacements: dict[int, tuple[Formula, ...]] = field(default_factory=dict)
     description: str = ""
     sources: dict[int, str] = field(default_factory=dict)
     requires: tuple[Formula, ...] = ()
 
 
-def _item(index: int, st: SubTask, source: str) -> _Item:
+def item_of(index: int, st: SubTask, source: str) -> Item:
     assert st.I2 is not None
     (a, b), (c, d) = st.I, st.I2
-    return _Item(index, st, source, a + c, b + c, d - c)
+    return Item(index, st, source, a + c, b + c, d - c)
 
 
-def _sec(k: int, tau: float) -> float:
+def sec(k: int, tau: float) -> float:
     return round(k * tau, 12)
 
 
-def _iv(lo: int, hi: int, tau: float) -> Interval:
-    return Interval(_sec(lo, tau), _sec(hi, tau))
+def iv(lo: int, hi: int, tau: float) -> Interval:
+    return Interval(sec(lo, tau), sec(hi, tau))
 
 
-def _ivs(lo: int, hi: int, tau: float) -> str:
-    return f"[{fmt_time(_sec(lo, tau))},{fmt_time(_sec(hi, tau))}]"
+def ivs(lo: int, hi: int, tau: float) -> str:
+    return f"[{fmt_time(sec(lo, tau))},{fmt_time(sec(hi, tau))}]"
 
 
-def _stay_formula(it: _Item, x1: int, x2: int) -> Formula:
+def stay_formula(it: Item, x1: int, x2: int) -> Formula:
     """``F[x1-c, x2-c] G[c,d] φ``: the stay starting in ``[x1, x2]`` (start coordinates)."""
     st = it.st
     assert st.I2 is not None
     c, d = st.I2
-    return Eventually(_iv(x1 - c, x2 - c, st.tau), Always(_iv(c, d, st.tau), st.phi))
+    return Eventually(iv(x1 - c, x2 - c, st.tau), Always(iv(c, d, st.tau), st.phi))
 
 
-def _pin(it: _Item, x: int, phi: Formula | None = None) -> Formula:
+def pin(it: Item, x: int, phi: Formula | None = None) -> Formula:
     """The stay started exactly at ``x``: ``F[x-c,x-c] G[c,d] φ = G[x, x+D] φ`` (non-nested)."""
-    return Always(_iv(x, x + it.D, it.st.tau), it.st.phi if phi is None else phi)
+    return Always(iv(x, x + it.D, it.st.tau), it.st.phi if phi is None else phi)
 
 
-def _formula_of(st: SubTask) -> Formula:
+def formula_of(st: SubTask) -> Formula:
     tau = st.tau
     match st.kind:
         case Kind.F:
-            return Eventually(_iv(*st.I, tau), st.phi)
+            return Eventually(iv(*st.I, tau), st.phi)
         case Kind.G:
-            return Always(_iv(*st.I, tau), st.phi)
+            return Always(iv(*st.I, tau), st.phi)
         case Kind.FG:
             assert st.I2 is not None
-            return Eventually(_iv(*st.I, tau), Always(_iv(*st.I2, tau), st.phi))
+            return Eventually(iv(*st.I, tau), Always(iv(*st.I2, tau), st.phi))
         case Kind.GF:
             assert st.I2 is not None
-            return Always(_iv(*st.I, tau), Eventually(_iv(*st.I2, tau), st.phi))
+            return Always(iv(*st.I, tau), Eventually(iv(*st.I2, tau), st.phi))
     raise ValueError(st.kind)
 
 
-def _phi_text(phi: Formula) -> str:
+def phi_text(phi: Formula) -> str:
     text = format_formula(phi)
     return text if text.replace("_", "").isalnum() or text.startswith("!") else f"({text})"
 
 
-def _round(x: Fraction) -> int:
+def round_half(x: Fraction) -> int:
     return math.floor(x + Fraction(1, 2))  # commutes with integer shifts (unlike round())

@@ -11,16 +11,16 @@ from stlctl.stl.ast import Always, Eventually, Formula, format_formula
 from stlctl.stl.fragment import overlap
 from stlctl.stl.lazy import Lazy, diagonal
 from stlctl.stl.schedule.items import (
-    _formula_of,
-    _Item,
-    _iv,
-    _ivs,
-    _Option,
-    _phi_text,
-    _round,
-    _stay_formula,
+    Item,
+    Option,
+    formula_of,
+    iv,
+    ivs,
+    phi_text,
+    round_half,
+    stay_formula,
 )
-from stlctl.stl.schedule.sequence import _orders, _profiles, _sequence
+from stlctl.stl.schedule.sequence import edf_orders, one_after_another, profiles
 
 
 def chain(
@@ -84,8 +84,8 @@ def _off_holes(
     return l
 
 
-def _unroll(
-    patrols: Sequence[_Item], holes: Sequence[tuple[int, int]], frac: Fraction, tau: float
+def unroll(
+    patrols: Sequence[Item], holes: Sequence[tuple[int, int]], frac: Fraction, tau: float
 ) -> tuple[dict[int, tuple[Formula, ...]], list[str]] | None:
     """Every patrol as a chain of visits (phases interleaved), jumping the ``holes``."""
     holes = sorted(holes)
@@ -94,7 +94,7 @@ def _unroll(
     m = len(patrols)
     for j, p in enumerate(patrols):
         if p.D == 0:  # G[a,b] F[c,c] φ = G[a+c, b+c] φ
-            f = Always(_iv(p.A, p.B, tau), p.st.phi)
+            f = Always(iv(p.A, p.B, tau), p.st.phi)
             repl[p.index] = (f,)
             notes.append(format_formula(f))
             continue
@@ -102,29 +102,29 @@ def _unroll(
         longest = max((h2 - h1 for h1, h2 in inside), default=0)
         if inside:  # H + W <= S = E - W jumps a hole of length H
             wmax = max(0, (p.D - longest) // 2)
-            W = min(wmax, _round(2 * frac * wmax))
+            W = min(wmax, round_half(2 * frac * wmax))
         else:
-            W = _round(frac * p.D)
+            W = round_half(frac * p.D)
         W = max(0, min(W, p.D - 1))
         S = p.D - W
         offset = S - (j * S) // m
         wins = chain(p.A, p.B, p.D, W, offset, inside)
         if wins is None:
             return None
-        visits = tuple(Eventually(_iv(lo, hi, tau), p.st.phi) for lo, hi in wins)
+        visits = tuple(Eventually(iv(lo, hi, tau), p.st.phi) for lo, hi in wins)
         repl[p.index] = visits
         notes.append(
-            f"{format_formula(_formula_of(p.st))} as {len(visits)} visits "
-            f"F{_ivs(*wins[0], tau)} .. F{_ivs(*wins[-1], tau)} {_phi_text(p.st.phi)}"
+            f"{format_formula(formula_of(p.st))} as {len(visits)} visits "
+            f"F{ivs(*wins[0], tau)} .. F{ivs(*wins[-1], tau)} {phi_text(p.st.phi)}"
         )
     return repl, notes
 
 
-def _patrols_clash(patrols: Sequence[_Item]) -> bool:
+def patrols_clash(patrols: Sequence[Item]) -> bool:
     return any(overlap(p.ati, q.ati) for p, q in itertools.combinations(patrols, 2))
 
 
-def _unroll_options(items: Sequence[_Item], tau: float) -> Iterator[_Option]:
+def unroll_options(items: Sequence[Item], tau: float) -> Iterator[Option]:
     """Patrols unrolled into interleaved visit chains, stays pinned with visits around them.
 
     Varied lazily: the order of the stays and the split of their windows, the width of the
@@ -137,17 +137,17 @@ def _unroll_options(items: Sequence[_Item], tau: float) -> Iterator[_Option]:
     fractions = (Fraction(1, 2), Fraction(1, 3), Fraction(2, 3))
 
     def build(
-        stay_order: tuple[_Item, ...],
+        stay_order: tuple[Item, ...],
         prof: tuple[Fraction, ...],
         frac: Fraction,
         where: Fraction,
-    ) -> _Option | None:
+    ) -> Option | None:
         repl: dict[int, tuple[Formula, ...]] = {}
         holes: list[tuple[int, int]] = []
         notes: list[str] = []
         if stay_order:
             wins = (
-                _sequence(stay_order, prof)
+                one_after_another(stay_order, prof)
                 if len(stay_order) > 1
                 else [(stay_order[0].A, stay_order[0].B)]
             )
@@ -165,13 +165,13 @@ def _unroll_options(items: Sequence[_Item], tau: float) -> Iterator[_Option]:
                     if slack < 0:
                         return None
                     width = min(x2 - x1, slack // 3)
-                    x1 = x1 + _round(where * (x2 - x1 - width))
+                    x1 = x1 + round_half(where * (x2 - x1 - width))
                     x2 = x1 + width
                 holes.append((x1, x2 + it.D))
-                f = _stay_formula(it, x1, x2)
+                f = stay_formula(it, x1, x2)
                 repl[it.index] = (f,)
                 notes.append(format_formula(f))
-        unrolled = _unroll(patrols, holes, frac, tau)
+        unrolled = unroll(patrols, holes, frac, tau)
         if unrolled is None:
             return None
         repl.update(unrolled[0])
@@ -179,12 +179,12 @@ def _unroll_options(items: Sequence[_Item], tau: float) -> Iterator[_Option]:
         what = "patrols unrolled into visits"
         if stays:
             what += " around the stays"
-        return _Option(repl, f"{what}: " + "; ".join(notes))
+        return Option(repl, f"{what}: " + "; ".join(notes))
 
-    def gen() -> Iterator[_Option]:
+    def gen() -> Iterator[Option]:
         seen: set[str] = set()
-        orders = list(itertools.islice(_orders(stays), 24)) if stays else [()]
-        profs = _profiles(len(stays)) if stays else [()]
+        orders = list(itertools.islice(edf_orders(stays), 24)) if stays else [()]
+        profs = profiles(len(stays)) if stays else [()]
         wheres = (Fraction(1, 2), Fraction(0), Fraction(1)) if stays else (Fraction(1, 2),)
         for combo in diagonal(
             [Lazy(orders), Lazy(profs), Lazy(fractions), Lazy(wheres)]  # type: ignore[list-item]
@@ -199,7 +199,7 @@ def _unroll_options(items: Sequence[_Item], tau: float) -> Iterator[_Option]:
     yield from gen()
 
 
-def _avoid_short(it: _Item, x1: int, x2: int, patrols: Sequence[_Item]) -> tuple[int, int] | None:
+def _avoid_short(it: Item, x1: int, x2: int, patrols: Sequence[Item]) -> tuple[int, int] | None:
     """The widest run of starts in ``[x1, x2]`` whose stay avoids the patrols it cannot leave
     for a visit (period shorter than the stay), ``None`` if there is none."""
     short = [p.ati for p in patrols if p.D < it.D]
@@ -216,15 +216,15 @@ def _avoid_short(it: _Item, x1: int, x2: int, patrols: Sequence[_Item]) -> tuple
     return best
 
 
-def _keep_one_options(items: Sequence[_Item], tau: float) -> Iterator[_Option]:
+def keep_one_options(items: Sequence[Item], tau: float) -> Iterator[Option]:
     """Patrols only: one kept as it is, the others unrolled into visits (their ATIs may overlap
     the kept one, visits being non-nested)."""
     if any(it.stay for it in items):
         return
     for keep in sorted(items, key=lambda it: -(it.B - it.A)):
         rest = [it for it in items if it is not keep]
-        for opt in _unroll_options(rest, tau) if len(rest) > 0 else ():
-            yield _Option(
+        for opt in unroll_options(rest, tau) if len(rest) > 0 else ():
+            yield Option(
                 opt.replacements,
-                f"{format_formula(_formula_of(keep.st))} kept; " + opt.description,
+                f"{format_formula(formula_of(keep.st))} kept; " + opt.description,
             )

@@ -9,41 +9,41 @@ from fractions import Fraction
 
 from stlctl.stl.ast import And, Formula, format_formula
 from stlctl.stl.fragment import overlap
-from stlctl.stl.schedule.items import _Item, _Option, _pin
-from stlctl.stl.schedule.patrols import _patrols_clash, _unroll
-from stlctl.stl.schedule.sequence import _edf, _profiles, _sequence
+from stlctl.stl.schedule.items import Item, Option, pin
+from stlctl.stl.schedule.patrols import patrols_clash, unroll
+from stlctl.stl.schedule.sequence import edf, one_after_another, profiles
 
 
-def _stay_windows(stays: Sequence[_Item]) -> list[tuple[_Item, int, int]] | None:
+def _stay_windows(stays: Sequence[Item]) -> list[tuple[Item, int, int]] | None:
     """Start windows of the stays one after another (EDF order, even split), if they fit."""
-    order = _edf(stays)
+    order = edf(stays)
     if len(order) == 1:
         return [(order[0], order[0].A, order[0].B)]
-    wins = _sequence(order, _profiles(len(order))[0])
+    wins = one_after_another(order, profiles(len(order))[0])
     if wins is None:
         return None
     return [(it, x1, x2) for it, (x1, x2) in zip(order, wins, strict=True)]
 
 
-def _pinned_options(items: Sequence[_Item], tau: float) -> Iterator[_Option]:
+def pinned_options(items: Sequence[Item], tau: float) -> Iterator[Option]:
     """Stays inside patrols pinned to one start (plain ``G``), the patrols kept as they are."""
     stays = [it for it in items if it.stay]
     patrols = [it for it in items if not it.stay]
-    if not stays or not patrols or _patrols_clash(patrols):
-        return  # (clashing patrols: unrolled by _unroll_options)
+    if not stays or not patrols or patrols_clash(patrols):
+        return  # (clashing patrols: unrolled by unroll_options)
     wins = _stay_windows(stays)
     if wins is None:
         return
     repl: dict[int, tuple[Formula, ...]] = {}
     for it, x1, x2 in wins:
         if any(p.D < it.D for p in patrols if overlap(p.ati, (x1, x2 + it.D))):
-            return  # no visit possible during the stay: see _pinned_together_options
-        repl[it.index] = (_pin(it, (x1 + x2) // 2),)
+            return  # no visit possible during the stay: see pinned_together_options
+        repl[it.index] = (pin(it, (x1 + x2) // 2),)
     notes = ", ".join(format_formula(f[0]) for f in repl.values())
-    yield _Option(repl, f"stays pinned inside the patrols: {notes}")
+    yield Option(repl, f"stays pinned inside the patrols: {notes}")
 
 
-def _pin_at(it: _Item, x1: int, x2: int, patrols: Sequence[_Item]) -> int:
+def _pin_at(it: Item, x1: int, x2: int, patrols: Sequence[Item]) -> int:
     """A start in ``[x1, x2]``, the middle unless that puts the stay inside a patrol it
     cannot leave for a visit (period shorter than the stay); then the nearest start outside."""
     short = [p.ati for p in patrols if p.D < it.D]
@@ -52,20 +52,20 @@ def _pin_at(it: _Item, x1: int, x2: int, patrols: Sequence[_Item]) -> int:
     return min(free, key=lambda x: abs(x - mid)) if free else mid
 
 
-def _pinned_together_options(items: Sequence[_Item], tau: float) -> Iterator[_Option]:
+def pinned_together_options(items: Sequence[Item], tau: float) -> Iterator[Option]:
     """Last resort: stays pinned where they can start, planned in the intersection with the
     regions they overlap in time (other stays, patrols); ``requires`` names those."""
     stays = [it for it in items if it.stay]
     patrols = [it for it in items if not it.stay]
     if not stays:
         return
-    placed: list[tuple[_Item, int]] = []
+    placed: list[tuple[Item, int]] = []
     wins = _stay_windows(stays)
     if wins is not None:
         placed = [(it, _pin_at(it, x1, x2, patrols)) for it, x1, x2 in wins]
     else:
         t = -math.inf
-        for it in _edf(stays):
+        for it in edf(stays):
             x = int(min(max(it.A, t), it.B))
             placed.append((it, x))
             t = x + it.D
@@ -78,10 +78,10 @@ def _pinned_together_options(items: Sequence[_Item], tau: float) -> Iterator[_Op
         phi = And((it.st.phi, *others)) if others else it.st.phi
         if others:
             requires.append(phi)
-        repl[it.index] = (_pin(it, x, phi),)
-    if _patrols_clash(patrols):  # unrolled, jumping the stays that are not in their regions
+        repl[it.index] = (pin(it, x, phi),)
+    if patrols_clash(patrols):  # unrolled, jumping the stays that are not in their regions
         holes = [(x, x + it.D) for it, x in placed if not any(p.D < it.D for p in patrols)]
-        unrolled = _unroll(patrols, holes, Fraction(1, 2), tau)
+        unrolled = unroll(patrols, holes, Fraction(1, 2), tau)
         if unrolled is None:
             return
         repl.update(unrolled[0])
@@ -91,4 +91,4 @@ def _pinned_together_options(items: Sequence[_Item], tau: float) -> Iterator[_Op
         if requires
         else "stays pinned"
     )
-    yield _Option(repl, f"{what}: {notes}", requires=tuple(requires))
+    yield Option(repl, f"{what}: {notes}", requires=tuple(requires))

@@ -10,28 +10,28 @@ from stlctl.stl.ast import Formula, fmt_time, format_formula
 from stlctl.stl.fragment import overlap
 from stlctl.stl.lazy import Lazy, diagonal
 from stlctl.stl.schedule.items import (
+    Item,
+    Option,
     Schedule,
     Unschedulable,
-    _Item,
-    _item,
-    _ivs,
-    _Option,
-    _sec,
     conjunct_subtasks,
+    item_of,
+    ivs,
+    sec,
 )
-from stlctl.stl.schedule.patrols import _keep_one_options, _unroll_options
-from stlctl.stl.schedule.pinned import _pinned_options, _pinned_together_options
-from stlctl.stl.schedule.sequence import _merge_options, _sequence_options
+from stlctl.stl.schedule.patrols import keep_one_options, unroll_options
+from stlctl.stl.schedule.pinned import pinned_options, pinned_together_options
+from stlctl.stl.schedule.sequence import merge_options, sequence_options
 
 
-def _cluster_options(items: Sequence[_Item], tau: float) -> Iterator[_Option]:
-    makers: tuple[Callable[[Sequence[_Item], float], Iterator[_Option]], ...] = (
-        _sequence_options,
-        _unroll_options,
-        _keep_one_options,
-        _pinned_options,
-        _merge_options,
-        _pinned_together_options,
+def _cluster_options(items: Sequence[Item], tau: float) -> Iterator[Option]:
+    makers: tuple[Callable[[Sequence[Item], float], Iterator[Option]], ...] = (
+        sequence_options,
+        unroll_options,
+        keep_one_options,
+        pinned_options,
+        merge_options,
+        pinned_together_options,
     )
     seen: set[str] = set()
     for make in makers:
@@ -41,7 +41,7 @@ def _cluster_options(items: Sequence[_Item], tau: float) -> Iterator[_Option]:
                 yield opt
 
 
-def _why_not(items: Sequence[_Item], tau: float) -> str:
+def _why_not(items: Sequence[Item], tau: float) -> str:
     names = ", ".join(repr(it.source) for it in items)
     stays = [it for it in items if it.stay]
     patrols = [it for it in items if not it.stay]
@@ -51,22 +51,22 @@ def _why_not(items: Sequence[_Item], tau: float) -> str:
         lo = min(it.A for it in stays)
         hi = max(it.B + it.D for it in stays)
         detail = (
-            f": the stays take {fmt_time(_sec(need, tau))} s one after another but fit only in "
-            f"{_ivs(lo, hi, tau)}, and their windows do not meet for one stay in both regions"
+            f": the stays take {fmt_time(sec(need, tau))} s one after another but fit only in "
+            f"{ivs(lo, hi, tau)}, and their windows do not meet for one stay in both regions"
         )
     elif stays and patrols:
         worst = max(stays, key=lambda it: it.D)
         short = min(patrols, key=lambda it: it.D)
         if worst.D > short.D:
             detail = (
-                f": the stay of {fmt_time(_sec(worst.D, tau))} s in {worst.source!r} is longer "
-                f"than the {fmt_time(_sec(short.D, tau))} s between visits that "
+                f": the stay of {fmt_time(sec(worst.D, tau))} s in {worst.source!r} is longer "
+                f"than the {fmt_time(sec(short.D, tau))} s between visits that "
                 f"{short.source!r} needs, and it cannot be placed outside the patrol"
             )
     return f"nested sub-tasks {names} overlap in time and no schedule fits them{detail}"
 
 
-def _clusters(items: list[_Item]) -> list[list[_Item]]:
+def _clusters(items: list[Item]) -> list[list[Item]]:
     parent = list(range(len(items)))
 
     def find(i: int) -> int:
@@ -78,7 +78,7 @@ def _clusters(items: list[_Item]) -> list[list[_Item]]:
     for i, j in itertools.combinations(range(len(items)), 2):
         if overlap(items[i].ati, items[j].ati):
             parent[find(i)] = find(j)
-    groups: dict[int, list[_Item]] = {}
+    groups: dict[int, list[Item]] = {}
     for i, it in enumerate(items):
         groups.setdefault(find(i), []).append(it)
     return [g for g in groups.values() if len(g) > 1]
@@ -99,7 +99,7 @@ def schedules(
     srcs = tuple(sources) if sources is not None else tuple(format_formula(c) for c in conj)
     per = [conjunct_subtasks(c, tau) for c in conj]
     items = [
-        _item(i, subs[0], srcs[i])
+        item_of(i, subs[0], srcs[i])
         for i, subs in enumerate(per)
         if len(subs) == 1 and subs[0].nested
     ]
@@ -114,7 +114,7 @@ def schedules(
 
 
 def _combine(
-    conj: tuple[Formula, ...], srcs: tuple[str, ...], tau: float, options: list[Lazy[_Option]]
+    conj: tuple[Formula, ...], srcs: tuple[str, ...], tau: float, options: list[Lazy[Option]]
 ) -> Iterator[Schedule]:
     for combo in diagonal(options):
         repl: dict[int, tuple[Formula, ...]] = {}

@@ -10,10 +10,10 @@ from fractions import Fraction
 
 from stlctl.stl.ast import Always, And, Eventually, Formula, format_formula
 from stlctl.stl.lazy import Lazy, by_rank
-from stlctl.stl.schedule.items import _formula_of, _Item, _iv, _Option, _round, _stay_formula
+from stlctl.stl.schedule.items import Item, Option, formula_of, iv, round_half, stay_formula
 
 
-def _profiles(k: int) -> list[tuple[Fraction, ...]]:
+def profiles(k: int) -> list[tuple[Fraction, ...]]:
     """Slack splits for ``k`` items in a row (``k - 1`` non-decreasing boundary fractions).
 
     Even shares first, then half to the first and last, then packed to the front, then to the
@@ -28,7 +28,9 @@ def _profiles(k: int) -> list[tuple[Fraction, ...]]:
     return out
 
 
-def _sequence(items: Sequence[_Item], lams: Sequence[Fraction]) -> list[tuple[int, int]] | None:
+def one_after_another(
+    items: Sequence[Item], lams: Sequence[Fraction]
+) -> list[tuple[int, int]] | None:
     """Start windows ``[x1, x2]`` placing ``items`` (in this order) one after another.
 
     Patrols are fixed blocks (``x1 = x2 = A``, length = their ATI).  The boundary between items
@@ -52,7 +54,7 @@ def _sequence(items: Sequence[_Item], lams: Sequence[Fraction]) -> list[tuple[in
     for i in range(len(items) - 2, -1, -1):
         late[i] = min(hi[i], late[i + 1] - lens[i])
     beta = [
-        _round(early[i] + lens[i] + lams[i] * (late[i + 1] - early[i] - lens[i]))
+        round_half(early[i] + lens[i] + lams[i] * (late[i + 1] - early[i] - lens[i]))
         for i in range(len(items) - 1)
     ]
     out = []
@@ -64,24 +66,24 @@ def _sequence(items: Sequence[_Item], lams: Sequence[Fraction]) -> list[tuple[in
     return out
 
 
-def _edf(items: Sequence[_Item]) -> list[_Item]:
+def edf(items: Sequence[Item]) -> list[Item]:
     return sorted(items, key=lambda it: (it.ati[1], it.A, it.index))
 
 
-def _orders(items: Sequence[_Item]) -> Iterator[tuple[_Item, ...]]:
+def edf_orders(items: Sequence[Item]) -> Iterator[tuple[Item, ...]]:
     """Permutations, the earliest-deadline-first one first."""
-    return itertools.permutations(_edf(items))
+    return itertools.permutations(edf(items))
 
 
-def _sequence_options(items: Sequence[_Item], tau: float) -> Iterator[_Option]:
+def sequence_options(items: Sequence[Item], tau: float) -> Iterator[Option]:
     """Every item placed one after another (patrols keep their ATI): orders x slack splits."""
     if not any(it.stay for it in items):
         return
 
-    def per_order(order: tuple[_Item, ...]) -> Iterator[_Option]:
+    def per_order(order: tuple[Item, ...]) -> Iterator[Option]:
         seen: set[tuple[tuple[int, int], ...]] = set()
-        for prof in _profiles(len(order)):
-            wins = _sequence(order, prof)
+        for prof in profiles(len(order)):
+            wins = one_after_another(order, prof)
             if wins is None:
                 return
             key = tuple(wins)
@@ -92,14 +94,14 @@ def _sequence_options(items: Sequence[_Item], tau: float) -> Iterator[_Option]:
             parts = []
             for it, (x1, x2) in zip(order, wins, strict=True):
                 if it.stay:
-                    f = _stay_formula(it, x1, x2)
+                    f = stay_formula(it, x1, x2)
                     repl[it.index] = (f,)
                     parts.append(format_formula(f))
                 else:
-                    parts.append(f"{format_formula(_formula_of(it.st))} (kept)")
-            yield _Option(repl, "nested sub-tasks one after another: " + ", then ".join(parts))
+                    parts.append(f"{format_formula(formula_of(it.st))} (kept)")
+            yield Option(repl, "nested sub-tasks one after another: " + ", then ".join(parts))
 
-    groups = [Lazy(per_order(o)) for o in itertools.islice(_orders(items), _MAX_ORDERS)]
+    groups = [Lazy(per_order(o)) for o in itertools.islice(edf_orders(items), _MAX_ORDERS)]
     yield from by_rank(groups)
 
 
@@ -107,7 +109,7 @@ _MAX_ORDERS = 120
 """Orders of one cluster tried at most (all of them up to 5 nested sub-tasks)."""
 
 
-def _merge_options(items: Sequence[_Item], tau: float) -> Iterator[_Option]:
+def merge_options(items: Sequence[Item], tau: float) -> Iterator[Option]:
     """Stays whose start windows meet, as one stay in the conjunction of their regions."""
     if any(not it.stay for it in items):
         return
@@ -117,12 +119,12 @@ def _merge_options(items: Sequence[_Item], tau: float) -> Iterator[_Option]:
         return
     dmax = max(it.D for it in items)
     phis = tuple(it.st.phi for it in items)
-    f = Eventually(_iv(lo, hi, tau), Always(_iv(0, dmax, tau), And(phis)))
+    f = Eventually(iv(lo, hi, tau), Always(iv(0, dmax, tau), And(phis)))
     first = min(it.index for it in items)
     repl = {it.index: () for it in items}
     repl[first] = (f,)
     sources = {first: " & ".join(it.source for it in sorted(items, key=lambda it: it.index))}
-    yield _Option(
+    yield Option(
         repl,
         f"stays together (needs their regions to meet): {format_formula(f)}",
         sources,

@@ -1,4 +1,4 @@
-"""The frame of the strengthening rules: alternatives (:class:`_Alt`), lazy streams of them,
+"""The frame of the strengthening rules: alternatives (:class:`Alt`), lazy streams of them,
 conjunction (all of) and disjunction (one branch at a time) of streams, negation pushed in."""
 
 from __future__ import annotations
@@ -28,17 +28,17 @@ T = TypeVar("T")
 
 
 @dataclass(frozen=True)
-class _Alt:
+class Alt:
     """A conjunction of fragment sub-tasks (``parts``) and what was done to get it."""
 
     parts: tuple[Formula, ...]
     notes: tuple[str, ...] = ()
 
 
-class _Stream(Lazy[_Alt]):
+class Stream(Lazy[Alt]):
     """Lazy alternatives; a rule that fails after its first alternative just ends the stream."""
 
-    def get(self, i: int) -> _Alt | None:
+    def get(self, i: int) -> Alt | None:
         if i == 0:
             return super().get(0)
         try:
@@ -48,32 +48,32 @@ class _Stream(Lazy[_Alt]):
             return None
 
 
-def _where(f: Formula) -> str:
+def located(f: Formula) -> str:
     return f"{format_formula(f)!r} (column {f.pos + 1})"
 
 
-def _no_rule(f: Formula, why: str = "") -> FragmentError:
+def no_rule(f: Formula, why: str = "") -> FragmentError:
     return FragmentError(
-        f"no known strengthening of {_where(f)} into the planning fragment"
+        f"no known strengthening of {located(f)} into the planning fragment"
         + (f": {why}" if why else "")
         + "; solve plans conjunctions of F, G, U, F G and G F over region formulas, "
         "disjunctions, implications and response forms G (p -> F q); check can still monitor it"
     )
 
 
-def _tag(s: Lazy[_Alt], note: str) -> _Stream:
+def with_note(s: Lazy[Alt], note: str) -> Stream:
     """The alternatives of ``s`` with ``note`` in front of their notes."""
-    return _Stream(_Alt(a.parts, (note, *a.notes)) for a in _iterate(s))
+    return Stream(Alt(a.parts, (note, *a.notes)) for a in iterate(s))
 
 
-def _iterate(s: Lazy[T]) -> Iterator[T]:
+def iterate(s: Lazy[T]) -> Iterator[T]:
     i = 0
     while (a := s.get(i)) is not None:
         yield a
         i += 1
 
 
-def _state_groups(cs: Sequence[Formula]) -> list[Formula]:
+def state_groups(cs: Sequence[Formula]) -> list[Formula]:
     """The branches of a disjunction, its state formulas kept together as one."""
     state = [c for c in cs if is_state_formula(c)]
     groups: list[Formula] = []
@@ -83,7 +83,7 @@ def _state_groups(cs: Sequence[Formula]) -> list[Formula]:
     return groups
 
 
-class _Base:
+class RuleBase:
     """Times in integer steps of ``tau``, and the combinators the rules are written with."""
 
     def __init__(self, tau: float, windows: Sequence[tuple[int, int]] = ()) -> None:
@@ -103,20 +103,20 @@ class _Base:
     def ivs(self, lo: int, hi: int) -> str:
         return f"[{fmt_time(round(lo * self.tau, 12))},{fmt_time(round(hi * self.tau, 12))}]"
 
-    def stream(self, make: Callable[[], Iterator[_Alt]]) -> _Stream:
-        return _Stream(make())
+    def stream(self, make: Callable[[], Iterator[Alt]]) -> Stream:
+        return Stream(make())
 
-    def all_of(self, streams: Sequence[_Stream]) -> Iterator[_Alt]:
+    def all_of(self, streams: Sequence[Stream]) -> Iterator[Alt]:
         for s in streams:
             s.get(0)  # raises FragmentError when a conjunct has no alternative
         for combo in diagonal(streams):
-            yield _Alt(
+            yield Alt(
                 tuple(p for a in combo for p in a.parts), tuple(n for a in combo for n in a.notes)
             )
 
-    def any_of(self, node: Formula, branches: Sequence[tuple[str, _Stream]]) -> Iterator[_Alt]:
+    def any_of(self, node: Formula, branches: Sequence[tuple[str, Stream]]) -> Iterator[Alt]:
         """One branch at a time (round robin over branches' alternatives)."""
-        ok: list[_Stream] = []
+        ok: list[Stream] = []
         labels: list[str] = []
         errors: list[FragmentError] = []
         for label, s in branches:
@@ -131,8 +131,8 @@ class _Base:
         if not ok:
             if errors:
                 raise errors[0]
-            raise _no_rule(node)
-        tagged = [_tag(s, lab) for lab, s in zip(labels, ok, strict=True)]
+            raise no_rule(node)
+        tagged = [with_note(s, lab) for lab, s in zip(labels, ok, strict=True)]
         yield from by_rank(tagged)
 
     def negate(self, f: Formula) -> Formula:
@@ -152,7 +152,7 @@ class _Base:
                 return Always(i, self.negate(c), f.pos)
             case Always(interval=i, child=c):
                 return Eventually(i, self.negate(c), f.pos)
-        raise _no_rule(Not(f, f.pos), "a negated until (a release) is not planned")
+        raise no_rule(Not(f, f.pos), "a negated until (a release) is not planned")
 
     def times(self, lo: int, hi: int) -> list[int]:
         """Times to try for 'at one time of [lo, hi]': middle, end, start, quarters."""
@@ -169,11 +169,11 @@ class _Base:
         return out
 
     def branches(
-        self, node: Formula, cs: Sequence[Formula], rule: Callable[[Formula], Iterator[_Alt]]
-    ) -> list[tuple[str, _Stream]]:
+        self, node: Formula, cs: Sequence[Formula], rule: Callable[[Formula], Iterator[Alt]]
+    ) -> list[tuple[str, Stream]]:
         """Branches of a disjunction, the state formulas among them kept together as one."""
         out = []
-        for n, g in enumerate(_state_groups(cs), start=1):
+        for n, g in enumerate(state_groups(cs), start=1):
             label = f"branch {n} of the disjunction at column {node.pos + 1}: {format_formula(g)}"
             out.append((label, self.stream(lambda g=g: rule(g))))
         return out

@@ -23,29 +23,29 @@ from stlctl.stl.ast import (
 )
 from stlctl.stl.lazy import by_rank
 from stlctl.stl.strengthen.base import (
-    _Alt,
-    _Base,
-    _no_rule,
-    _state_groups,
-    _Stream,
-    _tag,
-    _where,
+    Alt,
+    RuleBase,
+    Stream,
+    located,
+    no_rule,
+    state_groups,
+    with_note,
 )
 
 
-class _Builder(_Base):
+class Rules(RuleBase):
     """The rules, with times in integer steps of ``tau``."""
 
-    def at(self, t: int, f: Formula) -> Iterator[_Alt]:
+    def at(self, t: int, f: Formula) -> Iterator[Alt]:
         """Alternatives for "``f`` holds at time ``t``"."""
         match f:
             case Const(value=True):
-                yield _Alt(())
+                yield Alt(())
                 return
             case Const(value=False):
-                raise _no_rule(f, "'false' can never hold")
+                raise no_rule(f, "'false' can never hold")
             case _ if is_state_formula(f):
-                yield _Alt((f,) if t == 0 else (Eventually(self.iv(t, t), f, f.pos),))
+                yield Alt((f,) if t == 0 else (Eventually(self.iv(t, t), f, f.pos),))
                 return
             case And(children=cs):
                 yield from self.all_of([self.stream(lambda c=c: self.at(t, c)) for c in cs])
@@ -67,26 +67,26 @@ class _Builder(_Base):
                 return
             case Until(interval=i, left=lhs, right=rhs):
                 if not (is_state_formula(lhs) and is_state_formula(rhs)):
-                    raise _no_rule(f, "until between temporal formulas")
+                    raise no_rule(f, "until between temporal formulas")
                 if t == 0:
-                    yield _Alt((f,))
+                    yield Alt((f,))
                     return
                 a, b = self.k(i.a), self.k(i.b)
-                yield _Alt(
+                yield Alt(
                     (Always(self.iv(t, t + b), lhs, f.pos), Eventually(self.iv(t + a, t + b), rhs)),
-                    (f"until {_where(f)} at t = {self.sec(t)} as G & F",),
+                    (f"until {located(f)} at t = {self.sec(t)} as G & F",),
                 )
                 return
-        raise _no_rule(f)
+        raise no_rule(f)
 
-    def ev(self, lo: int, hi: int, c: Formula, node: Formula) -> Iterator[_Alt]:
+    def ev(self, lo: int, hi: int, c: Formula, node: Formula) -> Iterator[Alt]:
         """Alternatives for "``c`` at some time of ``[lo, hi]``" (``node`` for messages)."""
         match c:
             case _ if is_state_formula(c):
-                yield _Alt((Eventually(self.iv(lo, hi), c, node.pos),))
+                yield Alt((Eventually(self.iv(lo, hi), c, node.pos),))
                 return
             case Always(interval=j, child=x) if is_state_formula(x):
-                yield _Alt((Eventually(self.iv(lo, hi), Always(j, x), node.pos),))
+                yield Alt((Eventually(self.iv(lo, hi), Always(j, x), node.pos),))
                 return
             case Eventually(interval=j, child=x):
                 yield from self.ev(lo + self.k(j.a), hi + self.k(j.b), x, node)
@@ -104,15 +104,15 @@ class _Builder(_Base):
                 stay = self._stay_of(cs)
                 if stay is not None:
                     d, phi = stay
-                    yield _Alt(
+                    yield Alt(
                         (Eventually(self.iv(lo, hi), Always(self.iv(0, d), phi), node.pos),),
-                        (f"{_where(node)} as one stay in {format_formula(phi)}",),
+                        (f"{located(node)} as one stay in {format_formula(phi)}",),
                     )
         # at one time of the window
         pick = [
             self.stream(
                 lambda t=t: (
-                    _Alt(a.parts, (f"{_where(node)} at t = {self.sec(t)}", *a.notes))
+                    Alt(a.parts, (f"{located(node)} at t = {self.sec(t)}", *a.notes))
                     for a in self.at(t, c)
                 )
             )
@@ -127,7 +127,7 @@ class _Builder(_Base):
             except FragmentError as exc:
                 err = err or exc
         if not ok:
-            raise err or _no_rule(node)
+            raise err or no_rule(node)
         yield from by_rank(ok)
 
     def _stay_of(self, cs: Sequence[Formula]) -> tuple[int, Formula] | None:
@@ -146,14 +146,14 @@ class _Builder(_Base):
                 return None
         return (d, And(tuple(parts))) if has_g else None
 
-    def al(self, lo: int, hi: int, c: Formula, node: Formula) -> Iterator[_Alt]:
+    def al(self, lo: int, hi: int, c: Formula, node: Formula) -> Iterator[Alt]:
         """Alternatives for "``c`` at every time of ``[lo, hi]``"."""
         match c:
             case _ if is_state_formula(c):
-                yield _Alt((Always(self.iv(lo, hi), c, node.pos),))
+                yield Alt((Always(self.iv(lo, hi), c, node.pos),))
                 return
             case Eventually(interval=j, child=x) if is_state_formula(x):
-                yield _Alt((Always(self.iv(lo, hi), Eventually(j, x), node.pos),))
+                yield Alt((Always(self.iv(lo, hi), Eventually(j, x), node.pos),))
                 return
             case Eventually(interval=j, child=Eventually(interval=j2, child=x)):
                 merged = Eventually(
@@ -169,9 +169,9 @@ class _Builder(_Base):
             case Eventually(interval=j, child=Always(interval=kk, child=x)) if is_state_formula(x):
                 a = lo + self.k(j.a) + self.k(kk.a)
                 b = hi + self.k(j.a) + self.k(kk.b)
-                yield _Alt(
+                yield Alt(
                     (Always(self.iv(a, b), x, node.pos),),
-                    (f"{_where(node)} as one stay throughout {self.ivs(a, b)}",),
+                    (f"{located(node)} as one stay throughout {self.ivs(a, b)}",),
                 )
                 return
             case Always(interval=j, child=x):
@@ -192,34 +192,34 @@ class _Builder(_Base):
                 r2
             ):
                 b = self.k(j.b)
-                yield _Alt(
+                yield Alt(
                     (
                         Always(self.iv(lo, hi + b), l1, c.pos),
                         Always(self.iv(lo, hi), Eventually(j, r2), c.pos),
                     ),
-                    (f"{_where(node)}: the until as G φ1 and a patrol of φ2",),
+                    (f"{located(node)}: the until as G φ1 and a patrol of φ2",),
                 )
                 return
             case Or(children=cs):
                 yield from self.response(lo, hi, c, cs, node)
                 return
-        raise _no_rule(node if c is node else c)
+        raise no_rule(node if c is node else c)
 
     def response(
         self, lo: int, hi: int, c: Formula, cs: Sequence[Formula], node: Formula
-    ) -> Iterator[_Alt]:
+    ) -> Iterator[Alt]:
         """``G[lo,hi] (s | ψ1 | ...)``: one branch throughout, or the window split in turns."""
         br = self.branches(c, cs, lambda x: self.al(lo, hi, x, node))
-        groups = _state_groups(cs)
+        groups = state_groups(cs)
         whole = []
         for g, (_, s) in zip(groups, br, strict=True):
             if isinstance(g, Eventually) and is_state_formula(g.child):
                 how = f"response as a patrol: {format_formula(g)} throughout"
             else:
                 how = f"{format_formula(g)} throughout"
-            whole.append(_tag(s, f"{_where(node)}: {how}"))
+            whole.append(with_note(s, f"{located(node)}: {how}"))
         splits = [self.stream(lambda: self.splits(lo, hi, groups, node))]
-        streams: list[_Stream] = []
+        streams: list[Stream] = []
         errors: list[FragmentError] = []
         for s in [*whole, *splits]:
             try:
@@ -228,10 +228,10 @@ class _Builder(_Base):
             except FragmentError as exc:
                 errors.append(exc)
         if not streams:
-            raise errors[0] if errors else _no_rule(node)
+            raise errors[0] if errors else no_rule(node)
         yield from by_rank(streams)
 
-    def splits(self, lo: int, hi: int, groups: Sequence[Formula], node: Formula) -> Iterator[_Alt]:
+    def splits(self, lo: int, hi: int, groups: Sequence[Formula], node: Formula) -> Iterator[Alt]:
         """The window cut in 2 or 3 pieces, each with another branch (pieces share ends)."""
         if hi - lo < 2 or len(groups) < 2:
             return
@@ -256,7 +256,7 @@ class _Builder(_Base):
             for x, y in itertools.permutations(groups, 2):
                 yield from self._pieces(((lo, m1, x), (m1, m2, y), (m2, hi, x)), node)
 
-    def _pieces(self, pieces: Sequence[tuple[int, int, Formula]], node: Formula) -> Iterator[_Alt]:
+    def _pieces(self, pieces: Sequence[tuple[int, int, Formula]], node: Formula) -> Iterator[Alt]:
         try:
             streams = [
                 self.stream(lambda a=a, b=b, x=x: self.al(a, b, x, node)) for a, b, x in pieces
@@ -265,4 +265,4 @@ class _Builder(_Base):
         except (FragmentError, StopIteration):
             return
         cut = ", ".join(f"{format_formula(x)} on {self.ivs(a, b)}" for a, b, x in pieces)
-        yield _Alt(first.parts, (f"{_where(node)}: window split: {cut}", *first.notes))
+        yield Alt(first.parts, (f"{located(node)}: window split: {cut}", *first.notes))

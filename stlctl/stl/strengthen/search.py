@@ -12,8 +12,8 @@ from stlctl.stl.ast import And, Atom, Eventually, Formula, Not, format_formula
 from stlctl.stl.fragment import Kind, SubTask, conjuncts, nnf, steps, subtasks
 from stlctl.stl.lazy import Lazy, by_rank, diagonal
 from stlctl.stl.schedule import Schedule, Unschedulable, schedules
-from stlctl.stl.strengthen.base import _iterate, _Stream
-from stlctl.stl.strengthen.rules import _Builder
+from stlctl.stl.strengthen.base import Stream, iterate
+from stlctl.stl.strengthen.rules import Rules
 
 MAX_TRIES = 200
 """Candidates examined at most while looking for the first usable one."""
@@ -91,7 +91,7 @@ def strengthenings(formula: Formula, tau: float) -> Iterator[Candidate]:
         for u in user
         if isinstance(u, Eventually) and u.interval.b > u.interval.a
     ]
-    b = _Builder(tau, windows)
+    b = Rules(tau, windows)
     per = [b.stream(lambda u=u: b.at(0, u)) for u in user]
     sources = [format_formula(u) for u in user]
     try:  # in the fragment and Assumption 2 as written: that first, as subtasks() plans it
@@ -138,11 +138,11 @@ def _usable(first: Candidate, gen: Iterator[Candidate | Exception]) -> Iterator[
 
 
 def _candidates(
-    b: _Builder,
+    b: Rules,
     formula: Formula,
     user: list[Formula],
     sources: list[str],
-    per: list[_Stream],
+    per: list[Stream],
 ) -> Iterator[Candidate | Exception]:
     """Candidates, or the reason (an exception) for each alternative that gave none."""
     seen: set[str] = set()
@@ -156,7 +156,7 @@ def _candidates(
         except (Unschedulable, FragmentError) as exc:
             yield exc
 
-    groups = Lazy(Lazy(scheduled(item)) for item in _iterate(alts))
+    groups = Lazy(Lazy(scheduled(item)) for item in iterate(alts))
     for item in by_rank(groups):
         if isinstance(item, Candidate):
             key = format_formula(item.formula)
@@ -171,7 +171,7 @@ def _candidates(
 
 
 def _with_sources(
-    per: list[_Stream], sources: list[str]
+    per: list[Stream], sources: list[str]
 ) -> Iterator[tuple[tuple[Formula, ...], tuple[str, ...], tuple[str, ...]]]:
     for combo in diagonal(per):
         parts: list[Formula] = []
