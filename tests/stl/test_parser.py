@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import time
-
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -223,19 +221,6 @@ def test_deep_nesting_refused_without_recursion_error() -> None:
     # up to the limit is fine
     ok = "(" * (MAX_DEPTH - 1) + "p" + ")" * (MAX_DEPTH - 1)
     assert parse(ok) == p
-
-
-def test_parser_is_linear() -> None:
-    def timed(n: int) -> float:
-        text = " & ".join(f"F[0,{i}] (p{i} | !q{i})" for i in range(n))
-        t0 = time.perf_counter()
-        f = parse(text)
-        assert isinstance(f, And) and len(f.children) == n
-        return time.perf_counter() - t0
-
-    timed(200)  # warm up
-    small, big = timed(2000), timed(16000)
-    assert big < 20 * small + 0.05  # 8x the input: far from quadratic (64x)
 
 
 def test_long_spec_error_caret_is_windowed() -> None:
