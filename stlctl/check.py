@@ -196,27 +196,53 @@ def _monitored_formula(mission: Mission, dt: float) -> Formula:
 def _collisions(
     mission: Mission, t: np.ndarray, a: np.ndarray, b: np.ndarray
 ) -> list[dict[str, Any]]:
+    """``{segment, t, obstacle}`` of every segment that hits an obstacle (module doc).
+
+    Circles are judged exactly against every segment; polygons only against the segments whose
+    bounding box grown by the radius meets theirs (an STRtree of the polygons' boxes): no
+    polygon farther than that can be within the radius, so the verdict is the same as testing
+    every pair, at the cost of the pairs that are near."""
     r = float(mission.robot.radius)
-    lines = shapely.linestrings(np.stack([a, b], axis=1))
     same = np.all(a == b, axis=1)
     found: list[tuple[int, int]] = []
+    polys: list[int] = []
     for j, obs in enumerate(mission.obstacles):
-        if obs.kind == "circle":
-            assert obs.center is not None and obs.radius is not None
-            dist = _point_segment_distance(np.asarray(obs.center, dtype=float), a, b)
-            hit = dist < obs.radius + r
-        elif r > 0:
-            hit = shapely.distance(obs.geom, lines) < r
-            if same.any():
-                pts = shapely.points(a[same])
-                hit[same] = shapely.distance(obs.geom, pts) < r
-        else:
-            hit = shapely.intersects(obs.geom, lines) & ~shapely.touches(obs.geom, lines)
-            if same.any():
-                hit[same] = shapely.contains_xy(obs.geom, a[same, 0], a[same, 1])
-        found.extend((int(k), j) for k in np.flatnonzero(hit))
+        if obs.kind != "circle":
+            polys.append(j)
+            continue
+        assert obs.center is not None and obs.radius is not None
+        dist = _point_segment_distance(np.asarray(obs.center, dtype=float), a, b)
+        found.extend((int(k), j) for k in np.flatnonzero(dist < obs.radius + r))
+    if polys:
+        hits = _polygon_hits([mission.obstacles[j].geom for j in polys], a, b, same, r)
+        found.extend((k, polys[i]) for k, i in hits)
     found.sort()
     return [{"segment": k, "t": float(t[k]), "obstacle": j} for k, j in found]
+
+
+def _polygon_hits(
+    geoms: list[Any], a: np.ndarray, b: np.ndarray, same: np.ndarray, r: float
+) -> list[tuple[int, int]]:
+    """``(segment, polygon)`` pairs that collide: with ``r > 0`` distance ``< r``, else the
+    segment enters the polygon's interior (a held point: lies in it)."""
+    paths = np.empty(len(a), dtype=object)
+    if (~same).any():
+        paths[~same] = segments(a[~same], b[~same])
+    if same.any():
+        paths[same] = shapely.points(a[same])
+    lo, hi = np.minimum(a, b) - r, np.maximum(a, b) + r
+    seg, poly = shapely.STRtree(geoms).query(shapely.box(lo[:, 0], lo[:, 1], hi[:, 0], hi[:, 1]))
+    obs = np.asarray(geoms, dtype=object)[poly]
+    if r > 0:
+        hit = shapely.distance(obs, paths[seg]) < r
+    else:
+        point = same[seg]
+        hit = np.empty(len(seg), dtype=bool)
+        lines = paths[seg[~point]]
+        hit[~point] = shapely.intersects(obs[~point], lines) & ~shapely.touches(obs[~point], lines)
+        xy = a[seg[point]]
+        hit[point] = shapely.contains_xy(obs[point], xy[:, 0], xy[:, 1])
+    return [(int(k), int(i)) for k, i in zip(seg[hit], poly[hit], strict=True)]
 
 
 def _point_segment_distance(c: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:

@@ -4,11 +4,13 @@
 workspace minus), choosing for circles the inscribed polygon where a point must be inside and
 the circumscribed one where it must be outside, so the polygonal set always lies inside the
 true R(phi).  :class:`PointSampler` draws uniform points from a polygon by area-weighted
-triangles (``rand`` of §3.2's Sample).
+triangles, or for large sets (occupancy maps) by rejection from grid cells (``rand`` of
+§3.2's Sample).
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -111,30 +113,64 @@ def plan_region(
     return PlanRegion(label, exact, shrunk, PointSampler.of(where))
 
 
+TRIANGULATE_MAX_VERTICES = 2000  # larger sets (occupancy maps) are sampled by grid cells
+SAMPLER_CELLS = 4096  # cells of the grid over a large set's bounds (about square)
+
+
 @dataclass(frozen=True, eq=False)
 class PointSampler:
-    """Uniform points in a polygonal set: triangles ``(T, 3, 2)`` picked by area."""
+    """Uniform points in a polygonal set (``rand`` of §3.2's Sample), exactly uniform either way.
+
+    Small sets: triangles ``(T, 3, 2)`` picked by area.  Sets with more than
+    :data:`TRIANGULATE_MAX_VERTICES` vertices (the free space of an occupancy map), where a
+    constrained triangulation costs a good part of a second: rejection from the equal cells
+    ``corners`` (``(C, 2)`` lower-left, ``cell`` wide and high) of a grid over the bounds that
+    meet the set; a point of a cell is kept when it lies in ``geom`` (prepared).
+    """
 
     triangles: np.ndarray
     cumulative: np.ndarray
+    geom: BaseGeometry | None = None
+    corners: np.ndarray | None = None
+    cell: tuple[float, float] = (0.0, 0.0)
 
     @staticmethod
     def of(geom: BaseGeometry) -> PointSampler:
         polys = [g for g in getattr(geom, "geoms", [geom]) if g.geom_type == "Polygon"]
-        tris: list[np.ndarray] = []
-        for p in polys:
-            for t in shapely.constrained_delaunay_triangles(p).geoms:
-                if t.area > 0:
-                    tris.append(np.asarray(t.exterior.coords)[:3])
-        arr = np.asarray(tris, dtype=float).reshape(-1, 3, 2)
+        n_vertices = sum(int(shapely.get_num_coordinates(p)) for p in polys)
+        x0, y0, x1, y1 = geom.bounds if not geom.is_empty else (0.0, 0.0, 0.0, 0.0)
+        dense = geom.area > 1e-3 * (x1 - x0) * (y1 - y0)  # at least 1 in 1000 draws kept
+        if n_vertices > TRIANGULATE_MAX_VERTICES and dense:
+            return PointSampler._by_cells(geom)
+        parts = shapely.get_parts(shapely.constrained_delaunay_triangles(np.asarray(polys)))
+        parts = parts[shapely.area(parts) > 0]
+        ring = shapely.get_coordinates(shapely.get_exterior_ring(parts))
+        arr = ring.reshape(-1, 4, 2)[:, :3].astype(float)
         a = arr[:, 1] - arr[:, 0]
         b = arr[:, 2] - arr[:, 0]
         area = 0.5 * np.abs(a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0])
         cum = np.cumsum(area)
         return PointSampler(arr, cum / cum[-1])
 
+    @staticmethod
+    def _by_cells(geom: BaseGeometry) -> PointSampler:
+        x0, y0, x1, y1 = geom.bounds
+        w, h = max(x1 - x0, 1e-12), max(y1 - y0, 1e-12)
+        nx = max(1, round(math.sqrt(SAMPLER_CELLS * w / h)))
+        ny = max(1, round(SAMPLER_CELLS / nx))
+        cw, ch = w / nx, h / ny
+        X, Y = np.meshgrid(x0 + cw * np.arange(nx), y0 + ch * np.arange(ny))
+        xs, ys = X.ravel(), Y.ravel()
+        shapely.prepare(geom)
+        meet = shapely.intersects(geom, shapely.box(xs, ys, xs + cw, ys + ch))
+        corners = np.c_[xs[meet], ys[meet]]
+        empty = np.empty((0, 3, 2))
+        return PointSampler(empty, np.empty(0), geom, corners, (cw, ch))
+
     def sample(self, rng: np.random.Generator, n: int = 1) -> np.ndarray:
         """``(n, 2)`` uniform points."""
+        if self.corners is not None:
+            return self._sample_cells(rng, n)
         idx = np.searchsorted(self.cumulative, rng.random(n), side="right")
         idx = np.minimum(idx, len(self.triangles) - 1)
         t = self.triangles[idx]
@@ -145,5 +181,27 @@ class PointSampler:
         r2 = np.where(flip, 1 - r2, r2)
         return t[:, 0] + r1[:, None] * (t[:, 1] - t[:, 0]) + r2[:, None] * (t[:, 2] - t[:, 0])
 
+    def _sample_cells(self, rng: np.random.Generator, n: int) -> np.ndarray:
+        """Uniform in a uniformly picked cell, kept when inside ``geom``: uniform in ``geom``
+        (every cell has the same area and together they cover it)."""
+        assert self.corners is not None and self.geom is not None
+        out: list[np.ndarray] = []
+        got = 0
+        batch = max(8, 2 * n)
+        while got < n:
+            c = self.corners[rng.integers(len(self.corners), size=batch)]
+            p = c + rng.random((batch, 2)) * np.asarray(self.cell)
+            p = p[shapely.intersects_xy(self.geom, p[:, 0], p[:, 1])]
+            out.append(p)
+            got += len(p)
+        return np.concatenate(out)[:n]
 
-__all__ = ["PlanRegion", "PointSampler", "plan_region", "region_of"]
+
+__all__ = [
+    "SAMPLER_CELLS",
+    "TRIANGULATE_MAX_VERTICES",
+    "PlanRegion",
+    "PointSampler",
+    "plan_region",
+    "region_of",
+]
