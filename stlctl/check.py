@@ -37,8 +37,8 @@ from stlctl.geometry import segment_inside, segments
 from stlctl.jsonnum import json_number
 from stlctl.mission import Mission
 from stlctl.robots import unicycle
-from stlctl.stl.ast import And, Formula, horizon
-from stlctl.stl.robustness import atom_signals_from_regions, robustness_signal
+from stlctl.stl.ast import And, Formula, format_formula, horizon
+from stlctl.stl.robustness import AtomFn, atom_signals_from_regions, robustness_signal
 
 FORMAT = "stlctl.trajectory/1"
 BOUND_TOL = 1e-7
@@ -49,8 +49,27 @@ WORKSPACE_TOL = 1e-7
 COLUMNS = ("t", "x", "y", "theta")
 
 
+@dataclass(frozen=True, kw_only=True)
+class Verdict:
+    """What every verdict tells besides its findings (one robot's or a team's): the period
+    ``tau`` monitored at, ``n_samples``, the ``spec`` monitored, its ``horizon``, the
+    trajectory's ``duration`` and ``notes``."""
+
+    tau: float
+    n_samples: int
+    spec: str = ""
+    horizon: float = 0.0
+    duration: float = 0.0
+    notes: tuple[str, ...] = field(default_factory=tuple)
+
+    @property
+    def covers_horizon(self) -> bool:
+        """Whether the trajectory lasts as long as the spec looks ahead (else windows are cut)."""
+        return self.duration >= self.horizon - 1e-9 * max(1.0, self.horizon)
+
+
 @dataclass(frozen=True)
-class CheckResult:
+class CheckResult(Verdict):
     """The verdict on one trajectory (design §4/§5 ``check``).
 
     ``robustness`` is at ``t = 0``; ``subtasks`` are ``(spec, robustness)`` for the children of
@@ -70,17 +89,6 @@ class CheckResult:
     bound_violations: tuple[dict[str, Any], ...]
     dynamics_error: float | None
     start_error: float | None
-    tau: float
-    n_samples: int
-    spec: str = ""
-    horizon: float = 0.0
-    duration: float = 0.0
-    notes: tuple[str, ...] = field(default_factory=tuple)
-
-    @property
-    def covers_horizon(self) -> bool:
-        """Whether the trajectory lasts as long as the spec looks ahead (else windows are cut)."""
-        return self.duration >= self.horizon - 1e-9 * max(1.0, self.horizon)
 
     @property
     def reasons(self) -> list[str]:
@@ -136,6 +144,21 @@ class CheckResult:
 # sampling
 
 
+def first_step(t: np.ndarray, label: Callable[[int], str]) -> float:
+    """``t[1] - t[0]`` of times ``t`` (two or more) that increase and start at 0 (within
+    :data:`UNIFORM_RTOL` of that step); TrajectoryError naming the first row that does not."""
+    bad = np.flatnonzero(np.diff(t) <= 0)
+    if len(bad):
+        i = int(bad[0]) + 1
+        raise TrajectoryError(
+            f"{label(i)}: t = {t[i]:g} does not increase (previous t = {t[i - 1]:g})"
+        )
+    first = float(t[1] - t[0])
+    if abs(t[0]) > UNIFORM_RTOL * first:
+        raise TrajectoryError(f"{label(0)}: t must start at 0, got {t[0]:g}")
+    return first
+
+
 def sample_period(
     t: np.ndarray, *, label: Callable[[int], str] = lambda i: f"sample {i}"
 ) -> float | None:
@@ -154,16 +177,7 @@ def sample_period(
         if t[0] != 0.0:
             raise TrajectoryError(f"{label(0)}: t must start at 0, got {t[0]:g}")
         return None
-    d = np.diff(t)
-    bad = np.flatnonzero(d <= 0)
-    if len(bad):
-        i = int(bad[0]) + 1
-        raise TrajectoryError(
-            f"{label(i)}: t = {t[i]:g} does not increase (previous t = {t[i - 1]:g})"
-        )
-    first = float(t[1] - t[0])  # the first step sets the period, later rows are judged by it
-    if abs(t[0]) > UNIFORM_RTOL * first:
-        raise TrajectoryError(f"{label(0)}: t must start at 0, got {t[0]:g}")
+    first = first_step(t, label)  # the first step sets the period, later rows are judged by it
     off = np.abs(t - first * np.arange(len(t)))
     bad = np.flatnonzero(off > UNIFORM_RTOL * first)
     if len(bad):
@@ -320,6 +334,67 @@ def _as_array(x: Any, name: str, shapes: str) -> np.ndarray:
     return arr
 
 
+def _arrays(t: Any, states: Any, controls: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    """``t`` ``(N,)``, ``states`` ``(N, 2|3)`` and ``controls`` ``(N-1, 2)`` (or ``None``) as
+    finite float arrays; TrajectoryError naming the array, the sample and the column."""
+    t = _as_array(t, "t", "(N,)")
+    states = _as_array(states, "states", "(N, 2) or (N, 3)")
+    if t.ndim != 1:
+        raise TrajectoryError(f"'t' must have shape (N,), got {t.shape}")
+    n = len(t)
+    if states.ndim != 2 or states.shape[1] not in (2, 3) or len(states) != n:
+        raise TrajectoryError(
+            f"'states' must have shape ({n}, 2) or ({n}, 3) to match t, got {states.shape}"
+        )
+    bad = np.argwhere(~np.isfinite(states))
+    if len(bad):
+        i, j = (int(v) for v in bad[0])
+        raise TrajectoryError(f"sample {i}: {COLUMNS[j + 1]} is not a finite number")
+    if controls is None:
+        return t, states, None
+    u = _as_array(controls, "controls", f"({n - 1}, 2)")
+    if u.shape != (n - 1, 2) and not (n == 1 and u.size == 0):
+        raise TrajectoryError(f"'controls' must have shape ({n - 1}, 2), got {u.shape}")
+    u = u.reshape(n - 1, 2)
+    bad = np.argwhere(~np.isfinite(u))
+    if len(bad):
+        i, j = (int(v) for v in bad[0])
+        raise TrajectoryError(f"control {i}: {('v', 'omega')[j]} is not a finite number")
+    return t, states, u
+
+
+def subtask_robustness(
+    formula: Formula, subs: tuple[Formula, ...], atom: AtomFn, n: int, dt: float
+) -> tuple[float, tuple[tuple[str, float], ...]]:
+    """Robustness at ``t = 0`` of ``formula`` and ``(text, robustness)`` of its top-level
+    sub-tasks ``subs`` (the formula itself when it has one)."""
+    rho = float(robustness_signal(formula, atom, n, dt)[0])
+    if len(subs) == 1:
+        return rho, ((format_formula(formula), rho),)
+    return rho, tuple(
+        (format_formula(s), float(robustness_signal(s, atom, n, dt)[0])) for s in subs
+    )
+
+
+def _control_findings(
+    mission: Mission, t: np.ndarray, states: np.ndarray, u: np.ndarray, dt: float
+) -> tuple[list[dict[str, Any]], float | None, float, list[str]]:
+    """Input bound violations, the eq. (23) residual (``None`` without headings), the start
+    error and the notes they call for."""
+    s0 = np.asarray(mission.robot.start, dtype=float)
+    diff = states[0] - s0[: states.shape[1]]
+    if len(diff) == 3:
+        diff[2] = _wrap(diff[2:3])[0]
+    start = float(np.max(np.abs(diff)))
+    if states.shape[1] != 3:
+        return _bounds(mission, t, u), None, start, [_NO_HEADING]
+    dyn = float(np.max(np.abs(dynamics_residual(states, u, dt)))) if len(t) > 1 else 0.0
+    return _bounds(mission, t, u), dyn, start, []
+
+
+_NO_HEADING = "dynamics not checked: the states have no heading (theta)"
+
+
 def check_trajectory(
     mission: Mission,
     t: np.ndarray,
@@ -334,29 +409,8 @@ def check_trajectory(
     inside the workspace and, where given, inputs in bounds, eq. (23) followed and the start
     matched.
     """
-    t = _as_array(t, "t", "(N,)")
-    states = _as_array(states, "states", "(N, 2) or (N, 3)")
-    if t.ndim != 1:
-        raise TrajectoryError(f"'t' must have shape (N,), got {t.shape}")
+    t, states, u = _arrays(t, states, controls)
     n = len(t)
-    if states.ndim != 2 or states.shape[1] not in (2, 3) or len(states) != n:
-        raise TrajectoryError(
-            f"'states' must have shape ({n}, 2) or ({n}, 3) to match t, got {states.shape}"
-        )
-    bad = np.argwhere(~np.isfinite(states))
-    if len(bad):
-        i, j = (int(v) for v in bad[0])
-        raise TrajectoryError(f"sample {i}: {COLUMNS[j + 1]} is not a finite number")
-    u: np.ndarray | None = None
-    if controls is not None:
-        u = _as_array(controls, "controls", f"({n - 1}, 2)")
-        if u.shape != (n - 1, 2) and not (n == 1 and u.size == 0):
-            raise TrajectoryError(f"'controls' must have shape ({n - 1}, 2), got {u.shape}")
-        u = u.reshape(n - 1, 2)
-        bad = np.argwhere(~np.isfinite(u))
-        if len(bad):
-            i, j = (int(v) for v in bad[0])
-            raise TrajectoryError(f"control {i}: {('v', 'omega')[j]} is not a finite number")
     dt = sample_period(t) or mission.tau
     notes: list[str] = []
     if abs(dt - mission.tau) > UNIFORM_RTOL * mission.tau:
@@ -365,35 +419,16 @@ def check_trajectory(
             "the spec is monitored at the trajectory's period"
         )
     formula = _monitored_formula(mission, dt)
-
     xy = states[:, :2]
     atom = atom_signals_from_regions(mission.regions, xy)
-    rho = float(robustness_signal(formula, atom, n, dt)[0])
-    subs = top_level_subtasks(formula)
-    if len(subs) == 1:
-        subtasks = ((str(formula), rho),)
-    else:
-        subtasks = tuple((str(s), float(robustness_signal(s, atom, n, dt)[0])) for s in subs)
-
+    rho, subtasks = subtask_robustness(formula, top_level_subtasks(formula), atom, n, dt)
     a, b = (xy[:-1], xy[1:]) if n > 1 else (xy, xy)
-    collisions = _collisions(mission, t, a, b)
-    outside = _outside(mission, t, a, b)
-
     bounds: list[dict[str, Any]] = []
     dyn: float | None = None
     start: float | None = None
     if u is not None:
-        bounds = _bounds(mission, t, u)
-        s0 = np.asarray(mission.robot.start, dtype=float)
-        diff = states[0] - s0[: states.shape[1]]
-        if len(diff) == 3:
-            diff[2] = _wrap(diff[2:3])[0]
-        start = float(np.max(np.abs(diff)))
-        if states.shape[1] == 3:
-            dyn = float(np.max(np.abs(dynamics_residual(states, u, dt)))) if n > 1 else 0.0
-        else:
-            notes.append("dynamics not checked: the states have no heading (theta)")
-
+        bounds, dyn, start, more = _control_findings(mission, t, states, u, dt)
+        notes.extend(more)
     h = float(horizon(formula))
     duration = float(dt * (n - 1))
     if duration < h - 1e-9 * max(1.0, h):
@@ -405,8 +440,8 @@ def check_trajectory(
         satisfied=False,
         robustness=rho,
         subtasks=subtasks,
-        collisions=tuple(collisions),
-        outside_workspace=tuple(outside),
+        collisions=tuple(_collisions(mission, t, a, b)),
+        outside_workspace=tuple(_outside(mission, t, a, b)),
         bound_violations=tuple(bounds),
         dynamics_error=dyn,
         start_error=start,
@@ -439,9 +474,12 @@ __all__ = [
     "START_TOL",
     "WORKSPACE_TOL",
     "CheckResult",
+    "Verdict",
     "check_trajectory",
     "dynamics_residual",
+    "first_step",
     "load_trajectory",  # noqa: F822 - re-exported from stlctl.trajio by __getattr__
     "sample_period",
+    "subtask_robustness",
     "top_level_subtasks",
 ]

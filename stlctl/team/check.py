@@ -16,18 +16,25 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Mapping
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
 
-from stlctl.check import UNIFORM_RTOL, CheckResult, check_trajectory, sample_period
+from stlctl.check import (
+    UNIFORM_RTOL,
+    CheckResult,
+    Verdict,
+    check_trajectory,
+    sample_period,
+    subtask_robustness,
+)
 from stlctl.errors import TrajectoryError
 from stlctl.geometry import segment_approach
 from stlctl.jsonnum import json_number
 from stlctl.stl.ast import Formula, format_formula, horizon
 from stlctl.stl.fragment import conjuncts
-from stlctl.stl.robustness import AtomFn, atom_signals_from_regions, robustness_signal
+from stlctl.stl.robustness import AtomFn, atom_signals_from_regions
 from stlctl.team.assign import conjoin, split_by_robot
 from stlctl.team.atoms import split_atom, strip_robot
 from stlctl.team.mission import TeamMission
@@ -110,7 +117,7 @@ def team_atoms(regions: Mapping[str, Any], positions: Mapping[str, np.ndarray]) 
 
 
 @dataclass(frozen=True)
-class TeamCheckResult:
+class TeamCheckResult(Verdict):
     """The verdict on a team trajectory: per-robot results, team formula robustness (at
     ``t = 0``, and per top-level sub-task), and the closest approach of every pair."""
 
@@ -119,12 +126,6 @@ class TeamCheckResult:
     subtasks: tuple[tuple[str, float], ...]
     robots: Mapping[str, CheckResult]
     pairs: tuple[Approach, ...]
-    tau: float
-    n_samples: int
-    spec: str = ""
-    horizon: float = 0.0
-    duration: float = 0.0
-    notes: tuple[str, ...] = field(default_factory=tuple)
 
     @property
     def closest(self) -> Approach | None:
@@ -204,14 +205,7 @@ def check_team(
     formula = _monitored(team, dt)
     positions = {r: np.asarray(states[r], dtype=float)[:, :2] for r in team.names}
     atom = team_atoms(team.regions, positions)
-    rho = float(robustness_signal(formula, atom, n, dt)[0])
-    subs = conjuncts(formula)
-    if len(subs) == 1:
-        subtasks = ((format_formula(formula), rho),)
-    else:
-        subtasks = tuple(
-            (format_formula(s), float(robustness_signal(s, atom, n, dt)[0])) for s in subs
-        )
+    rho, subtasks = subtask_robustness(formula, tuple(conjuncts(formula)), atom, n, dt)
     pairs = pair_approaches(team, t, positions)
     notes = sorted({note for res in results.values() for note in res.notes})
     result = TeamCheckResult(
