@@ -33,7 +33,7 @@ import numpy as np
 import shapely
 
 from stlctl.errors import TrajectoryError
-from stlctl.geometry import segment_inside, segments
+from stlctl.geometry import point_segment_distance, segment_inside, segments
 from stlctl.jsonnum import json_number
 from stlctl.mission import Mission
 from stlctl.robots import unicycle
@@ -51,10 +51,14 @@ COLUMNS = ("t", "x", "y", "theta")
 
 @dataclass(frozen=True, kw_only=True)
 class Verdict:
-    """What every verdict tells besides its findings (one robot's or a team's): the period
+    """What every verdict tells besides its findings (one robot's or a team's): whether it is
+    ``satisfied``, the ``robustness`` at ``t = 0`` and per top-level sub-task, the period
     ``tau`` monitored at, ``n_samples``, the ``spec`` monitored, its ``horizon``, the
     trajectory's ``duration`` and ``notes``."""
 
+    satisfied: bool
+    robustness: float
+    subtasks: tuple[tuple[str, float], ...]
     tau: float
     n_samples: int
     spec: str = ""
@@ -66,6 +70,31 @@ class Verdict:
     def covers_horizon(self) -> bool:
         """Whether the trajectory lasts as long as the spec looks ahead (else windows are cut)."""
         return self.duration >= self.horizon - 1e-9 * max(1.0, self.horizon)
+
+    @property
+    def reasons(self) -> list[str]:
+        """Why the trajectory is not satisfying (empty when it is)."""
+        return []
+
+    def _json(self, findings: dict[str, Any], *, covers: bool = True) -> dict[str, Any]:
+        """The JSON-ready dict: the common keys around a verdict's own ``findings``."""
+        return {
+            "satisfied": self.satisfied,
+            "robustness": json_number(self.robustness),
+            "spec": self.spec,
+            "subtasks": [
+                {"spec": s, "robustness": json_number(r), "satisfied": bool(r >= 0)}
+                for s, r in self.subtasks
+            ],
+            **findings,
+            "tau": self.tau,
+            "n_samples": self.n_samples,
+            "duration": self.duration,
+            "horizon": self.horizon,
+            **({"covers_horizon": self.covers_horizon} if covers else {}),
+            "reasons": self.reasons,
+            "notes": list(self.notes),
+        }
 
 
 @dataclass(frozen=True)
@@ -81,9 +110,6 @@ class CheckResult(Verdict):
     state from the robot's start (both ``None`` without controls).
     """
 
-    satisfied: bool
-    robustness: float
-    subtasks: tuple[tuple[str, float], ...]
     collisions: tuple[dict[str, Any], ...]
     outside_workspace: tuple[dict[str, Any], ...]
     bound_violations: tuple[dict[str, Any], ...]
@@ -117,27 +143,15 @@ class CheckResult(Verdict):
 
     def to_dict(self) -> dict[str, Any]:
         """A JSON-ready dict (``±inf`` robustness as ``"Infinity"``/``"-Infinity"``)."""
-        return {
-            "satisfied": self.satisfied,
-            "robustness": json_number(self.robustness),
-            "spec": self.spec,
-            "subtasks": [
-                {"spec": s, "robustness": json_number(r), "satisfied": bool(r >= 0)}
-                for s, r in self.subtasks
-            ],
-            "collisions": [dict(c) for c in self.collisions],
-            "outside_workspace": [dict(c) for c in self.outside_workspace],
-            "bound_violations": [dict(c) for c in self.bound_violations],
-            "dynamics_error": self.dynamics_error,
-            "start_error": self.start_error,
-            "tau": self.tau,
-            "n_samples": self.n_samples,
-            "duration": self.duration,
-            "horizon": self.horizon,
-            "covers_horizon": self.covers_horizon,
-            "reasons": self.reasons,
-            "notes": list(self.notes),
-        }
+        return self._json(
+            {
+                "collisions": [dict(c) for c in self.collisions],
+                "outside_workspace": [dict(c) for c in self.outside_workspace],
+                "bound_violations": [dict(c) for c in self.bound_violations],
+                "dynamics_error": self.dynamics_error,
+                "start_error": self.start_error,
+            }
+        )
 
 
 # --------------------------------------------------------------------------------------------
@@ -225,7 +239,7 @@ def _collisions(
             polys.append(j)
             continue
         assert obs.center is not None and obs.radius is not None
-        dist = _point_segment_distance(np.asarray(obs.center, dtype=float), a, b)
+        dist = point_segment_distance(np.asarray(obs.center, dtype=float), a, b)
         found.extend((int(k), j) for k in np.flatnonzero(dist < obs.radius + r))
     if polys:
         hits = _polygon_hits([mission.obstacles[j].geom for j in polys], a, b, same, r)
@@ -257,14 +271,6 @@ def _polygon_hits(
         xy = a[seg[point]]
         hit[point] = shapely.contains_xy(obs[point], xy[:, 0], xy[:, 1])
     return [(int(k), int(i)) for k, i in zip(seg[hit], poly[hit], strict=True)]
-
-
-def _point_segment_distance(c: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    d = b - a
-    L2 = np.einsum("ij,ij->i", d, d)
-    s = np.where(L2 > 0, np.einsum("ij,ij->i", c - a, d) / np.where(L2 > 0, L2, 1.0), 0.0)
-    closest = a + np.clip(s, 0.0, 1.0)[:, None] * d
-    return np.hypot(closest[:, 0] - c[0], closest[:, 1] - c[1])
 
 
 def _outside(mission: Mission, t: np.ndarray, a: np.ndarray, b: np.ndarray) -> list[dict]:

@@ -78,13 +78,8 @@ class Shape:
         b = np.asarray(b, dtype=float).reshape(-1, 2)
         if self.kind == "circle":
             assert self.center is not None and self.radius is not None
-            c = np.asarray(self.center)
-            d = b - a
-            L2 = np.einsum("ij,ij->i", d, d)
-            s = np.where(L2 > 0, np.einsum("ij,ij->i", c - a, d) / np.where(L2 > 0, L2, 1), 0)
-            s = np.clip(s, 0.0, 1.0)
-            closest = a + s[:, None] * d
-            return np.maximum(np.hypot(*(closest - c).T) - self.radius, 0.0)
+            c = np.asarray(self.center, dtype=float)
+            return np.maximum(point_segment_distance(c, a, b) - self.radius, 0.0)
         lines = segments(a, b)
         return shapely.distance(self.geom, lines)
 
@@ -116,6 +111,15 @@ def segments(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Shapely LineStrings for the segments ``a[i] -> b[i]``."""
     coords = np.stack([a, b], axis=1)
     return shapely.linestrings(coords)
+
+
+def point_segment_distance(c: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Distance from the point ``c`` to each segment ``a[i] -> b[i]`` (``(N, 2)`` each)."""
+    d = b - a
+    L2 = np.einsum("ij,ij->i", d, d)
+    s = np.where(L2 > 0, np.einsum("ij,ij->i", c - a, d) / np.where(L2 > 0, L2, 1.0), 0.0)
+    closest = a + np.clip(s, 0.0, 1.0)[:, None] * d
+    return np.hypot(closest[:, 0] - c[0], closest[:, 1] - c[1])
 
 
 def polygon_signed_distance(geom: BaseGeometry, xy: np.ndarray) -> np.ndarray:
@@ -197,6 +201,7 @@ __all__ = [
     "covers_xy",
     "grow_polygon",
     "halfspaces",
+    "point_segment_distance",
     "polygon_signed_distance",
     "segment_approach",
     "segment_inside",

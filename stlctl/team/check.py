@@ -121,9 +121,6 @@ class TeamCheckResult(Verdict):
     """The verdict on a team trajectory: per-robot results, team formula robustness (at
     ``t = 0``, and per top-level sub-task), and the closest approach of every pair."""
 
-    satisfied: bool
-    robustness: float
-    subtasks: tuple[tuple[str, float], ...]
     robots: Mapping[str, CheckResult]
     pairs: tuple[Approach, ...]
 
@@ -152,24 +149,14 @@ class TeamCheckResult(Verdict):
 
     def to_dict(self) -> dict[str, Any]:
         closest = self.closest
-        return {
-            "satisfied": self.satisfied,
-            "robustness": json_number(self.robustness),
-            "spec": self.spec,
-            "subtasks": [
-                {"spec": s, "robustness": json_number(r), "satisfied": bool(r >= 0)}
-                for s, r in self.subtasks
-            ],
-            "robots": {r: res.to_dict() for r, res in self.robots.items()},
-            "pairs": [p.to_dict() for p in self.pairs],
-            "closest": closest.to_dict() if closest is not None else None,
-            "tau": self.tau,
-            "n_samples": self.n_samples,
-            "duration": self.duration,
-            "horizon": self.horizon,
-            "reasons": self.reasons,
-            "notes": list(self.notes),
-        }
+        return self._json(
+            {
+                "robots": {r: res.to_dict() for r, res in self.robots.items()},
+                "pairs": [p.to_dict() for p in self.pairs],
+                "closest": closest.to_dict() if closest is not None else None,
+            },
+            covers=False,
+        )
 
 
 def robot_spec(team: TeamMission, robot: str) -> str:
