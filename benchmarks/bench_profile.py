@@ -115,7 +115,7 @@ RULES: list[tuple[str, Callable[[Any, str], bool]]] = [
     ("decompose", lambda f, c: _in(f, "stlctl/decompose.py", "decompose")),
     ("sample", lambda f, c: _in(f, "stlctl/planner/", "sample", "planning_space")),
     ("stitch", lambda f, c: _in(f, "stlctl/stitch.py", "stitch")),
-    ("corridor", lambda f, c: _in(f, "stlctl/corridor.py", "build_corridor", "pair_constraints")),
+    ("corridor", lambda f, c: _in(f, "stlctl/corridor/", "build_corridor", "pair_constraints")),
     ("optimise: setup", lambda f, c: _in(f, "stlctl/optimise/", "optimise", "for_mission")),
     (
         "optimise: build (22)",

@@ -8,6 +8,7 @@ import shapely
 from shapely.geometry import LineString, Point, Polygon, box
 
 from stlctl.corridor import Corridor, build_corridor, pair_constraints
+from stlctl.corridor.boxes import Blocked
 from stlctl.geometry import Shape, grow_polygon, shrink_polygon
 from stlctl.stitch import SatisfactionPair
 from stlctl.stl.ast import And, Atom, Not, Or
@@ -263,3 +264,60 @@ def test_random_layouts(seed: int) -> None:
     cor = build_corridor(P, obstacles, ws)
     assert cor.unsafe_segments == ()
     check_cells(cor, P, obstacles, ws)
+
+
+# ---- obstacles through an STRtree of their parts: overlapping parts, many far-away walls
+
+
+def test_blocked_is_the_union_of_overlapping_parts() -> None:
+    a, b = box(0, 0, 2, 2), box(1, 1, 3, 3)
+    blocked = Blocked(shapely.GeometryCollection([a, b]), None)
+    union = shapely.union_all([a, b])
+    for probe in (
+        box(2.5, 0, 4, 0.9),
+        box(2.5, 2.5, 4, 4),
+        box(-1, -1, -0.5, 5),
+        box(0, 2.1, 0.9, 3),
+    ):
+        assert blocked.hits(probe) == union.intersects(probe)
+        if blocked.hits(probe):
+            got = shapely.get_coordinates(shapely.intersection(union, probe))
+            mine = blocked.hit_coords(probe)
+            assert np.isclose(mine.min(axis=0), got.min(axis=0)).all()
+            assert np.isclose(mine.max(axis=0), got.max(axis=0)).all()
+    empty = Blocked(None, shapely.Polygon())
+    assert not empty.hits(box(0, 0, 1, 1)) and empty.hit_coords(box(0, 0, 1, 1)).shape == (0, 2)
+
+
+def walls(n: int, rng: np.random.Generator) -> list[shapely.Polygon]:
+    """``n`` thin walls scattered over a 40 x 40 m floor, away from the corridor's strip."""
+    out = []
+    while len(out) < n:
+        x, y = rng.uniform(0, 39, 2)
+        if 1.0 < y < 6.5:
+            continue
+        horizontal = rng.random() < 0.5
+        out.append(box(x, y, x + 1.0, y + 0.1) if horizontal else box(x, y, x + 0.1, y + 1.0))
+    return out
+
+
+def test_cells_match_the_union_and_ignore_far_polygons() -> None:
+    rng = np.random.default_rng(4)
+    ws = box(0, 0, 40, 40)
+    near = [box(5, 0, 5.2, 2.0), box(9, 2.6, 9.2, 6.4), box(14, 0.0, 14.3, 2.2)]
+    P = polyline([(1, 2.3), (12, 2.4), (20, 3.5)], 200)
+    overlapping = shapely.GeometryCollection([*near, *(p.buffer(0.05) for p in near)])
+    union = shapely.union_all(list(overlapping.geoms))
+    ref = build_corridor(P, union, ws)
+    check_cells(ref, P, union, ws)
+    same = build_corridor(P, overlapping, ws)  # parts that overlap: the same cells
+    assert np.array_equal(ref.segment_cell, same.segment_cell)
+    assert np.allclose(ref.b, same.b, atol=1e-9)
+    # hundreds of walls far from the path (beyond the cells' reach) change nothing
+    far = [w for w in walls(400, rng) if w.distance(shapely.LineString(P)) > 3.0]
+    assert len(far) > 300
+    crowded = shapely.union_all([union, *far])
+    many = build_corridor(P, crowded, ws)
+    check_cells(many, P, crowded, ws)
+    assert np.array_equal(ref.segment_cell, many.segment_cell)
+    assert np.allclose(ref.b, many.b, atol=1e-9)
