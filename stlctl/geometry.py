@@ -8,6 +8,7 @@ the approximations are always on the safe side.  Arrays of points have shape ``(
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from typing import Literal
@@ -98,6 +99,14 @@ def grow_polygon(geom: BaseGeometry, grow: float) -> BaseGeometry:
         return geom
     factor = 1.0 / math.cos(math.pi / (4 * _QUAD_SEGS))
     return geom.buffer(grow * factor, quad_segs=_QUAD_SEGS)
+
+
+@functools.lru_cache(maxsize=8)
+def grown_union(obstacles: tuple[Shape, ...], grow: float) -> BaseGeometry:
+    """The union of ``obstacles`` each grown by ``grow`` (:meth:`Shape.outer`), kept for the
+    last few ``(obstacles, grow)``: the planner's reach space and the corridor (decision 5)
+    grow the same obstacles by the same radius + margin.  Shapes compare by identity."""
+    return shapely.union_all([o.outer(grow) for o in obstacles])
 
 
 def shrink_polygon(geom: BaseGeometry, by: float) -> BaseGeometry:
@@ -200,6 +209,7 @@ __all__ = [
     "circle_polygon",
     "covers_xy",
     "grow_polygon",
+    "grown_union",
     "halfspaces",
     "point_segment_distance",
     "polygon_signed_distance",

@@ -27,7 +27,7 @@ from stlctl.corridor.boxes import (
     halfspace_rows,
     rect,
 )
-from stlctl.geometry import Shape, shrink_polygon
+from stlctl.geometry import Shape, grown_union, shrink_polygon
 
 
 @dataclass(frozen=True, eq=False)
@@ -93,7 +93,7 @@ def corridor_space(
     """The inputs of :func:`build_corridor`: the obstacles grown by ``clearance`` (robot radius
     plus margin, decision 5) and the workspace shrunk by it, so that the footprint stays off the
     obstacles and inside the workspace's walls, reflex corners included."""
-    grown = shapely.union_all([o.outer(clearance) for o in obstacles]) if obstacles else None
+    grown = grown_union(tuple(obstacles), clearance) if obstacles else None
     if grown is not None and grown.is_empty:
         grown = None
     return grown, shrink_polygon(workspace, clearance)

@@ -17,7 +17,7 @@ import numpy as np
 import shapely
 from shapely.geometry.base import BaseGeometry
 
-from stlctl.geometry import Shape, segment_approach, shrink_polygon
+from stlctl.geometry import Shape, grown_union, segment_approach, shrink_polygon
 from stlctl.mission import Mission, PlannerOptions, Robot
 from stlctl.regions import PlanRegion, PointSampler, plan_region, region_of
 from stlctl.stl.ast import Formula, format_formula
@@ -170,7 +170,7 @@ def free_space(
 ) -> BaseGeometry:
     """The workspace eroded by ``clearance`` minus the obstacles grown by it (prepared), so a
     disc of that radius around any free point touches neither walls nor obstacles."""
-    grown = shapely.union_all([o.outer(clearance) for o in obstacles])
+    grown = grown_union(tuple(obstacles), clearance)
     free = shrink_polygon(workspace, clearance)
     if not grown.is_empty:
         free = free.difference(grown)
