@@ -164,6 +164,17 @@ class _RegionRows:
         return self._shrunk[margin]
 
 
+def _rows_or_relaxed(
+    entry: _RegionRows, p: np.ndarray, margin: float
+) -> tuple[tuple[np.ndarray, np.ndarray, Polygon] | None, bool]:
+    """Rows for ``p`` in R shrunk by ``margin``, else in R itself; and whether margin 0 was
+    used."""
+    got = entry.rows(p, margin) if margin > 0 else None
+    if got is not None:
+        return got, False
+    return entry.rows(p, 0.0), True
+
+
 def pair_constraints(
     pairs: tuple[SatisfactionPair, ...] | list[SatisfactionPair],
     positions: np.ndarray,
@@ -206,12 +217,8 @@ def pair_constraints(
         seen.add((k, key))
         if key not in cache:
             cache[key] = _RegionRows(pair.region, workspace)
-        entry = cache[key]
         p = P[k]
-        got = entry.rows(p, margin) if margin > 0 else None
-        used_zero = got is None
-        if got is None:
-            got = entry.rows(p, 0.0)
+        got, used_zero = _rows_or_relaxed(cache[key], p, margin)
         if got is None:
             problems.append(
                 PairProblem(
