@@ -71,6 +71,7 @@ def distance_field(
     ``cells`` along the longer side."""
     if free.is_empty:
         return None
+    shapely.prepare(free)  # often a fresh intersection: prepared, dwithin is several times faster
     x0, y0, x1, y1 = free.bounds
     h = max(MIN_CELL, max(x1 - x0, y1 - y0) / cells)
     nx, ny = math.ceil((x1 - x0) / h) + 1, math.ceil((y1 - y0) / h) + 1
