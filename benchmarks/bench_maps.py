@@ -9,7 +9,8 @@ every room (256 free-standing polygons besides the wall network).  Measured:
   PGM + YAML (reading the image included), best of ``--repeats``;
 - ``solve``: whole-process ``stlctl solve --no-plots -q`` of a 5-sub-task mission on the map
   (4 visits in a chain of rooms and one room to avoid), each checked by ``stlctl check``,
-  ``--seeds`` runs (median, p90);
+  ``--seeds`` runs (median and p90 wall time, median CPU time: the steadier number on a
+  loaded machine);
 - with ``--profile``: one in-process solve under cProfile, the stages' cumulative seconds.
 
 Run: ``.venv/bin/python benchmarks/bench_maps.py [--seeds 5] [--repeats 3] [--profile]``;
@@ -155,12 +156,17 @@ def main(argv: list[str] | None = None) -> int:
         run_one(mission, 0, work)  # warm-up (byte code, page cache), not counted
         rows = [run_one(mission, seed, work) for seed in range(args.seeds)]
         walls = [r["wall_s"] for r in rows]
+        cpus = [r["cpu_s"] for r in rows if r.get("cpu_s") is not None]
         ok = sum(1 for r in rows if r.get("check_exit") == 0 and r.get("check_satisfied"))
+        cpu = median(cpus) if cpus else None
         say(
             f"solve (whole process, {args.seeds} seeds): median {median(walls):.2f} s, "
-            f"p90 {percentile(walls, 90):.2f} s, {ok}/{len(rows)} verified"
+            f"p90 {percentile(walls, 90):.2f} s, CPU median "
+            f"{'n/a' if cpu is None else f'{cpu:.2f} s'}, {ok}/{len(rows)} verified"
         )
-        result.update(solve_runs=rows, solve_median_s=median(walls), verified=ok)
+        result.update(
+            solve_runs=rows, solve_median_s=median(walls), solve_cpu_median_s=cpu, verified=ok
+        )
         if args.profile:
             result["profile"] = profile_solve(mission)
     path = write_json("maps", {"meta": machine_info(part="maps"), **result})
