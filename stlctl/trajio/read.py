@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from stlctl.check import FORMAT, UNIFORM_RTOL, sample_period
+from stlctl.check import FORMAT, UNIFORM_RTOL, first_step, sample_period
 from stlctl.errors import TrajectoryError
 from stlctl.mission import Mission
 from stlctl.mission.values import what as describe
@@ -164,16 +164,7 @@ def _uniform(t: np.ndarray, label: Any) -> bool:
     that is not finite, does not start at 0 or does not increase, resampled or not."""
     if len(t) < 2:
         return True
-    d = np.diff(t)
-    bad = np.flatnonzero(d <= 0)
-    if len(bad):
-        i = int(bad[0]) + 1
-        raise TrajectoryError(
-            f"{label(i)}: t = {t[i]:g} does not increase (previous t = {t[i - 1]:g})"
-        )
-    first = float(d[0])
-    if abs(t[0]) > UNIFORM_RTOL * first:
-        raise TrajectoryError(f"{label(0)}: t must start at 0, got {t[0]:g}")
+    first = first_step(t, label)
     return bool(np.all(np.abs(t - first * np.arange(len(t))) <= UNIFORM_RTOL * first))
 
 
