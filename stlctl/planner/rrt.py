@@ -32,6 +32,11 @@ SLOW_SHARE = 0.5
 """Share of edges that keep the sampled time (not the fastest) when other robots' plans are
 moving obstacles (teams); never used for one robot."""
 
+SPACE_TIME_SHARE = 0.5
+"""Share of Nearest calls among other robots' plans (teams) that weigh the time gap too
+(space + v_cap * gap): a vertex that waited aside is then chosen over an earlier, blocked one
+nearer in space; never used for one robot."""
+
 CREEP = 0.1
 """Share of a blocked edge a waiting vertex still moves (teams): ties in space would make
 Nearest pick the earlier, blocked vertex."""
@@ -89,11 +94,13 @@ class _Tree:
         self.n += 1
         return self.n - 1
 
-    def nearest(self, ps: np.ndarray, ks: int) -> tuple[int, float]:
-        """Nearest vertex in space among those earlier than ``ks`` (index, squared distance)."""
+    def nearest(self, ps: np.ndarray, ks: int, time_weight: float = 0.0) -> tuple[int, float]:
+        """Nearest vertex in space among those earlier than ``ks`` (index, squared distance);
+        with ``time_weight`` (m per step) the cost is distance + time_weight * (ks - k)."""
         d2 = ((self.P[: self.n] - ps) ** 2).sum(axis=1)
         d2[self.Kt[: self.n] >= ks] = np.inf
-        i = int(np.argmin(d2))
+        cost = d2 if not time_weight else np.sqrt(d2) + time_weight * (ks - self.Kt[: self.n])
+        i = int(np.argmin(cost))
         return i, float(d2[i])
 
     def path_to(self, j: int) -> Path:
@@ -178,7 +185,8 @@ def _extend(
     else:
         ps = space.free_sampler.sample(rng)[0]
     ks = int(rng.integers(k_start + 1, k_late + 1))
-    i, d2 = tree.nearest(ps, ks)
+    timed = bool(space.others) and rng.random() < SPACE_TIME_SHARE
+    i, d2 = tree.nearest(ps, ks, space.v_cap * space.tau if timed else 0.0)
     if not math.isfinite(d2):
         return None
     pn, kn = tree.P[i], int(tree.Kt[i])
