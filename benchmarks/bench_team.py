@@ -1,106 +1,334 @@
-"""Part ``team``: team missions (missions/teams/) -- whole-process time and success over seeds.
+"""Part ``team`` (issue 14): team missions (missions/teams/), success and whole-process time.
 
-- **time**: ``stlctl solve M.yaml --no-plots -q`` in a fresh process, median of ``--repeat``
-  runs (seed 0), against the targets of issue 14 (2 robots <= 1.5 s, 4 <= 3 s, 8 <= 8 s on
-  2 cores, K = 600 per robot);
-- **success**: ``stlctl.team.solve.solve_team`` in-process over ``--seeds`` seeds, each
-  result re-judged by ``check_team`` (a solved result the check rejects is a bug).
+- **success**: every team mission x ``seeds`` seeds, solved in-process
+  (:func:`stlctl.team.solve.solve_team`) on ``jobs`` worker processes; every ``solved``
+  result is written (:func:`stlctl.team.outputs.write_team_result`) and re-judged by
+  ``stlctl check --json`` in a separate process (per robot and every pair's distance at and
+  between samples).  A solved result that check rejects is a bug; the target is >= 99 %.
+- **whole process**: ``stlctl solve M --no-plots -q --seed s`` in fresh processes, seeds
+  ``0..repeat-1``, one at a time (nothing else of the benchmark running), median wall time,
+  against the targets of issue 14 (2 robots <= 1.5 s, 4 <= 3 s, 8 <= 8 s on 2 cores).
+- **robots**: the same map (a ring about a pillar, robots swapping to antipodal points) with
+  2, 4 and 8 robots, whole-process median against the number of robots and the cost per robot.
 
-``python benchmarks/bench_team.py [--seeds N] [--repeat R] [--time-limit S] [--only NAME]``
-writes ``benchmarks/results/team.json`` and prints one line per mission.
+``python benchmarks/bench_team.py [--seeds N] [--repeat R] [-j J] [--only NAME]`` writes
+``benchmarks/results/team.json``; :func:`run` is the entry ``benchmarks/run.py`` calls.
 """
 
 from __future__ import annotations
 
 import argparse
-import json
-import statistics
+import math
+import multiprocessing
+import os
 import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Sequence
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
+from typing import Any
 
-ROOT = Path(__file__).resolve().parents[1]
+import yaml
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from bench_common import ROOT, child_env, machine_info, median, say, write_json
+
 MISSIONS = ROOT / "missions" / "teams"
 TARGETS = {2: 1.5, 4: 3.0, 8: 8.0}
+SUCCESS_TARGET = 0.99
+RING_SIZES = (2, 4, 8)
+DEFAULT_TIME_LIMIT = 30.0
 
 
-def whole_process(path: Path, repeat: int, time_limit: float) -> tuple[float, list[int]]:
-    """Median wall time of ``stlctl solve --no-plots -q`` and the exit codes."""
-    times, codes = [], []
-    with tempfile.TemporaryDirectory() as tmp:
-        for i in range(repeat):
-            cmd = [sys.executable, "-m", "stlctl", "solve", str(path), "--no-plots", "-q",
-                   "--time-limit", str(time_limit), "-o", str(Path(tmp) / f"run-{i}")]  # fmt: skip
-            t0 = time.perf_counter()
-            proc = subprocess.run(cmd, capture_output=True, check=False)
-            times.append(time.perf_counter() - t0)
-            codes.append(proc.returncode)
-    return statistics.median(times), codes
+def team_missions(only: Sequence[str] | None = None) -> list[Path]:
+    """``missions/teams/*.yaml``, sorted, optionally only the stems containing a given name."""
+    files = sorted(MISSIONS.glob("*.yaml"))
+    return [f for f in files if not only or any(o in f.stem for o in only)]
 
 
-def success(path: Path, seeds: int, time_limit: float) -> dict[str, object]:
-    from stlctl.errors import Status
-    from stlctl.team.check import check_team
+def ring_mission(n: int) -> dict[str, Any]:
+    """``n`` robots on a circle of radius 4.5 about a pillar, each to the antipodal point and
+    staying there 5 s (the map of missions/teams/pillar-swap-8.yaml, any ``n``)."""
+    c, rad = 6.0, 4.5
+    robots, regions, spec = {}, {}, []
+    for i in range(n):
+        a = 2 * math.pi * i / n
+        x, y = c + rad * math.cos(a), c + rad * math.sin(a)
+        robots[f"r{i}"] = {
+            "start": [round(x, 4), round(y, 4), round(a + math.pi / 2, 6)],
+            "v": [-1, 1],
+            "omega": [-1, 1],
+            "radius": 0.2,
+        }
+        regions[f"p{i}"] = {
+            "box": [round(x - 0.4, 4), round(y - 0.4, 4), round(x + 0.4, 4), round(y + 0.4, 4)]
+        }
+        spec.append(f"F[0,40] G[0,5] r{i}.p{(i + n // 2) % n}")
+    return {
+        "name": f"ring-{n}",
+        "version": 2,
+        "workspace": {"box": [0, 0, 12, 12]},
+        "tau": 0.1,
+        "robots": robots,
+        "separation": 0.1,
+        "obstacles": [{"circle": {"center": [c, c], "radius": 1.2}}],
+        "regions": regions,
+        "spec": " & ".join(spec),
+    }
+
+
+def check_process(traj: Path) -> dict[str, Any]:
+    """``stlctl check --json`` of a team trajectory in its own process."""
+    import json
+
+    proc = subprocess.run(
+        [sys.executable, "-m", "stlctl", "check", str(traj), "--json"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        env=child_env(),
+    )
+    try:
+        out = json.loads(proc.stdout)
+    except json.JSONDecodeError:
+        out = {"satisfied": False, "reasons": [f"no JSON on stdout: {proc.stderr[-300:]}"]}
+    return {
+        "exit_code": proc.returncode,
+        "satisfied": bool(out.get("satisfied")),
+        "reasons": out.get("reasons", [])[:5],
+    }
+
+
+def solve_seed(path: str, seed: int, time_limit: float) -> dict[str, Any]:
+    """One in-process solve of a team mission; a ``solved`` result judged by
+    :func:`check_process`.  A JSON-ready row."""
     from stlctl.team.mission import load_any
+    from stlctl.team.outputs import write_team_result
     from stlctl.team.solve import solve_team
 
-    team = load_any(path)
-    solved, rejected, secs, fails = 0, 0, [], []
-    for s in range(seeds):
-        res = solve_team(team, seed=s, time_limit=time_limit)
-        secs.append(res.seconds.get("total", 0.0))
-        if res.status == Status.SOLVED:
-            assert res.t is not None and res.states is not None
-            if check_team(team, res.t, res.states, res.controls).satisfied:
-                solved += 1
-            else:
-                rejected += 1
-        else:
-            fails.append({"seed": s, "reason": res.reason.value, "message": res.message[:200]})
-    return {
-        "seeds": seeds,
-        "solved": solved,
-        "rejected": rejected,
-        "median_seconds": statistics.median(secs),
-        "max_seconds": max(secs),
-        "failures": fails,
+    team = load_any(Path(path))
+    t0 = time.perf_counter()
+    res = solve_team(team, seed=seed, time_limit=time_limit)
+    row: dict[str, Any] = {
+        "seed": seed,
+        "status": res.status.value,
+        "reason": res.reason.value,
+        "seconds": round(time.perf_counter() - t0, 3),
+        "order": list(res.order),
     }
+    if not res.solved:
+        row["message"] = res.message[:300]
+        return row
+    with tempfile.TemporaryDirectory() as tmp:
+        write_team_result(res, Path(tmp) / "out", plots=False)
+        row["check"] = check_process(Path(tmp) / "out" / "trajectory.json")
+    row["rejected"] = not (row["check"]["satisfied"] and row["check"]["exit_code"] == 0)
+    return row
+
+
+def success(paths: Sequence[Path], seeds: int, jobs: int, time_limit: float) -> dict[str, Any]:
+    """Seeds ``0..seeds-1`` of every mission on ``jobs`` spawned workers: stem -> summary."""
+    ctx = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(max_workers=jobs, mp_context=ctx) as pool:
+        futs = {
+            p.stem: [pool.submit(solve_seed, str(p), s, time_limit) for s in range(seeds)]
+            for p in paths
+        }
+        out: dict[str, Any] = {}
+        for stem, fs in futs.items():
+            rows = [f.result() for f in fs]
+            solved = [r for r in rows if r["status"] == "solved"]
+            rejected = [r for r in solved if r["rejected"]]
+            secs = [r["seconds"] for r in rows]
+            out[stem] = {
+                "seeds": seeds,
+                "solved": len(solved) - len(rejected),
+                "rejected": len(rejected),
+                "success": (len(solved) - len(rejected)) / seeds,
+                "median_seconds": median(secs),
+                "max_seconds": max(secs),
+                "failures": [r for r in rows if r["status"] != "solved" or r.get("rejected")],
+            }
+            say(
+                f"team {stem}: {out[stem]['solved']}/{seeds} solved and accepted by check "
+                f"(rejected {len(rejected)}), in-process median "
+                f"{out[stem]['median_seconds']:.2f} s, max {out[stem]['max_seconds']:.2f} s"
+            )
+    return out
+
+
+def whole_process(path: Path, repeat: int, time_limit: float) -> dict[str, Any]:
+    """``stlctl solve --no-plots -q --seed s`` in fresh processes, ``s = 0..repeat-1``."""
+    times, codes = [], []
+    load0 = os.getloadavg()[0]
+    with tempfile.TemporaryDirectory() as tmp:
+        for s in range(repeat):
+            cmd = [
+                sys.executable,
+                "-m",
+                "stlctl",
+                "solve",
+                str(path),
+                "--no-plots",
+                "-q",
+                "--seed",
+                str(s),
+                "--time-limit",
+                str(time_limit),
+                "-o",
+                str(Path(tmp) / f"run-{s}"),
+            ]
+            t0 = time.perf_counter()
+            proc = subprocess.run(cmd, capture_output=True, check=False, env=child_env())
+            times.append(round(time.perf_counter() - t0, 3))
+            codes.append(proc.returncode)
+    return {
+        "median": median(times),
+        "max": max(times),
+        "times": times,
+        "exit_codes": codes,
+        "load_before": round(load0, 2),
+        "load_after": round(os.getloadavg()[0], 2),
+    }
+
+
+def robots_sweep(repeat: int, time_limit: float) -> list[dict[str, Any]]:
+    """Whole-process time of the ring mission with 2, 4, 8 robots, and the cost per robot."""
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for n in RING_SIZES:
+            p = Path(tmp) / f"ring-{n}.yaml"
+            p.write_text(yaml.safe_dump(ring_mission(n), sort_keys=False))
+            w = whole_process(p, repeat, time_limit)
+            rows.append(
+                {"robots": n, "target": TARGETS.get(n), **w, "per_robot": round(w["median"] / n, 3)}
+            )
+            say(
+                f"team ring-{n}: whole process median {w['median']:.2f} s "
+                f"({w['median'] / n:.2f} s per robot)"
+            )
+    return rows
+
+
+def run(
+    seeds: int = 100,
+    repeat: int = 10,
+    jobs: int = 2,
+    time_limit: float = DEFAULT_TIME_LIMIT,
+    only: Sequence[str] | None = None,
+) -> dict[str, Any]:
+    """The whole part: whole-process times first (alone on the machine), then the robots
+    sweep, then the success runs on ``jobs`` workers.  The ``team.json`` contents."""
+    from stlctl.team.mission import load_any
+
+    t0 = time.perf_counter()
+    paths = team_missions(only)
+    rows = []
+    for p in paths:
+        team = load_any(p)
+        n = len(team.robots)
+        w = whole_process(p, repeat, time_limit) if repeat else {}
+        rows.append(
+            {
+                "mission": p.stem,
+                "robots": n,
+                "K": team.K,
+                "target": TARGETS.get(n),
+                "whole_process": w,
+            }
+        )
+        if w:
+            say(
+                f"team {p.stem}: {n} robots, whole process median {w['median']:.2f} s "
+                f"(target {TARGETS.get(n)} s), load {w['load_before']}"
+            )
+    sweep = robots_sweep(repeat, time_limit) if repeat and not only else []
+    ok = success(paths, seeds, jobs, time_limit) if seeds else {}
+    for row in rows:
+        row["success"] = ok.get(row["mission"], {})
+    meta = machine_info(part="team", seeds=seeds, repeat=repeat, jobs=jobs, time_limit=time_limit)
+    return {
+        "meta": meta,
+        "bench_seconds": round(time.perf_counter() - t0, 1),
+        "missions": rows,
+        "robots_sweep": sweep,
+    }
+
+
+def targets(data: dict[str, Any] | None) -> list[tuple[str, str, bool | None]]:
+    """Rows ``(target, measured, ok)`` of the targets table for the team part."""
+    if not data:
+        return []
+    out: list[tuple[str, str, bool | None]] = []
+    for row in data["missions"]:
+        s, w = row.get("success") or {}, row.get("whole_process") or {}
+        if s:
+            out.append(
+                (
+                    f"team {row['mission']}: >= 99 % of {s['seeds']} seeds solved and "
+                    "accepted by `stlctl check` (another process)",
+                    f"{s['solved']}/{s['seeds']}, {s['rejected']} rejected",
+                    s["solved"] >= SUCCESS_TARGET * s["seeds"] and not s["rejected"],
+                )
+            )
+        if w and row["target"] is not None:
+            out.append(
+                (
+                    f"team {row['mission']} ({row['robots']} robots): whole process "
+                    f"<= {row['target']} s",
+                    f"{w['median']:.2f} s median (load {w['load_before']})",
+                    w["median"] <= row["target"],
+                )
+            )
+    return out
+
+
+def render_lines(data: dict[str, Any] | None) -> list[str]:
+    """The README's paragraph on teams: a table per mission and the robots sweep."""
+    if not data:
+        return []
+    lines = [
+        "**Teams** (`benchmarks/bench_team.py`; success: in-process solves, every "
+        "`solved` re-judged by `stlctl check --json` in another process, pairs included; "
+        "time: whole `stlctl solve --no-plots -q` processes):",
+        "",
+        "| team mission | robots | K | solved / seeds | rejected | whole process median | target |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for row in data["missions"]:
+        s, w = row.get("success") or {}, row.get("whole_process") or {}
+        solved = f"{s['solved']}/{s['seeds']}" if s else "–"
+        rej = str(s["rejected"]) if s else "–"
+        med = f"{w['median']:.2f} s" if w else "–"
+        tgt = "–" if row["target"] is None else f"<= {row['target']} s"
+        lines.append(
+            f"| {row['mission']} | {row['robots']} | {row['K']} | {solved} | {rej} "
+            f"| {med} | {tgt} |"
+        )
+    if data.get("robots_sweep"):
+        cells = ", ".join(
+            f"{r['robots']} robots {r['median']:.2f} s ({r['per_robot']:.2f} s per robot)"
+            for r in data["robots_sweep"]
+        )
+        lines += ["", f"Robots sweep (one ring map about a pillar, antipodal swaps): {cells}."]
+    return [*lines, ""]
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--seeds", type=int, default=20)
-    ap.add_argument("--repeat", type=int, default=5)
-    ap.add_argument("--time-limit", type=float, default=60.0)
-    ap.add_argument("--only", default=None)
-    ap.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "results" / "team.json")
+    ap.add_argument("--seeds", type=int, default=100, help="success seeds per mission")
+    ap.add_argument("--repeat", type=int, default=10, help="whole processes per mission")
+    ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--time-limit", type=float, default=DEFAULT_TIME_LIMIT)
+    ap.add_argument("--only", action="append", help="only missions whose stem contains this")
     a = ap.parse_args(argv)
-    from stlctl.team.mission import load_any
-
-    rows = []
-    for path in sorted(MISSIONS.glob("*.yaml")):
-        if a.only and a.only not in path.stem:
-            continue
-        team = load_any(path)
-        n = len(team.robots)
-        med, codes = whole_process(path, a.repeat, a.time_limit)
-        ok = success(path, a.seeds, a.time_limit) if a.seeds else {}
-        target = TARGETS.get(n)
-        row = {"mission": path.stem, "robots": n, "K": team.K, "whole_process_median": med,
-               "exit_codes": codes, "target": target, **ok}  # fmt: skip
-        rows.append(row)
-        verdict = "" if target is None else (" <= target" if med <= target else " > target")
-        print(
-            f"{path.stem:<14} {n} robots K={team.K:<4} whole process {med:6.2f} s "
-            f"(target {target} s{verdict}); solved {ok.get('solved', '-')}/{a.seeds} "
-            f"(rejected {ok.get('rejected', '-')}), median in-process "
-            f"{ok.get('median_seconds', float('nan')):.2f} s",
-            flush=True,
-        )
-    a.out.parent.mkdir(parents=True, exist_ok=True)
-    a.out.write_text(json.dumps({"part": "team", "missions": rows}, indent=2) + "\n")
+    data = run(a.seeds, a.repeat, a.jobs, a.time_limit, a.only)
+    say(f"wrote {write_json('team', data)}")
+    for target, measured, ok in targets(data):
+        say(f"{'ok' if ok else 'MISSED':8} {target}: {measured}")
     return 0
 
 
