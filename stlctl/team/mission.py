@@ -14,8 +14,6 @@ one-robot file (exactly as version 1) and a :class:`TeamMission` for a team.
 from __future__ import annotations
 
 import copy
-import difflib
-import math
 import re
 import warnings
 from collections.abc import Callable, Mapping
@@ -23,10 +21,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import yaml
 
-from stlctl.errors import MissionError, SpecError, SpecSyntaxError, StlctlWarning
+from stlctl.errors import MissionError, StlctlWarning
 from stlctl.geometry import Shape
 from stlctl.mission import (
     STL_KEYWORDS,
@@ -39,8 +36,10 @@ from stlctl.mission import (
     mission_schema,
     mission_to_dict,
 )
-from stlctl.stl.ast import Formula, horizon
-from stlctl.team.atoms import atom_nodes, split_atom
+from stlctl.mission.files import parse_yaml
+from stlctl.mission.values import unknown, what
+from stlctl.stl.ast import Formula
+from stlctl.team.validate import check_overlap, for_robot, parse_team_spec, separation_value
 
 TEAM_VERSION = 2
 MAX_FILE_BYTES = 16 * 2**20
@@ -87,14 +86,8 @@ class TeamMission:
     def names(self) -> tuple[str, ...]:
         return tuple(self.robots)
 
-    @property
-    def horizon(self) -> float:
-        return horizon(self.formula)
-
-    @property
-    def K(self) -> int:
-        """Number of steps ``K = horizon / tau`` (every robot has the same K)."""
-        return max(0, math.ceil(self.horizon / self.tau - 1e-6))
+    horizon = Mission.horizon  # the one-robot definitions, on the team's formula and tau
+    K = Mission.K  # every robot has the same K
 
     def required_distance(self, a: str, b: str) -> float:
         """The least allowed distance between robots ``a`` and ``b``: radii plus separation."""
@@ -174,7 +167,7 @@ def load_any(mission: str | Path | Mapping[str, Any]) -> Mission | TeamMission:
     if not is_team_mapping(peek):
         return load_mission_file(mission)  # version 1 exactly as before, with its own errors
     name = str(mission)
-    data, marks = _parse_yaml(text, name)
+    data, marks = parse_yaml(text, name)
     return _load(data, name, marks)
 
 
@@ -202,78 +195,17 @@ def _peek(text: str) -> Any:
         return None
 
 
-def _parse_yaml(text: str, name: str) -> tuple[Any, dict[str, int]]:
-    """``yaml.safe_load`` plus the 1-based line of every key path; duplicate keys refused."""
-    loader = yaml.SafeLoader(text)
-    try:
-        node = loader.get_single_node()
-        marks: dict[str, int] = {}
-        if node is not None:
-            _marks(node, "", marks, set())
-        data = loader.construct_document(node) if node is not None else None
-    except MissionError as exc:
-        raise exc.located(name) from None
-    except yaml.YAMLError as exc:  # pragma: no cover - _peek already parsed it
-        raise MissionError(f"invalid YAML: {exc}", file=name) from None
-    finally:
-        loader.dispose()
-    return data, marks
-
-
-def _marks(node: yaml.Node, path: str, marks: dict[str, int], seen: set[int]) -> None:
-    marks.setdefault(path, node.start_mark.line + 1)
-    if id(node) in seen:
-        return
-    seen.add(id(node))
-    if isinstance(node, yaml.MappingNode):
-        lines: dict[str, int] = {}
-        for k, v in node.value:
-            if not isinstance(k, yaml.ScalarNode) or k.tag == "tag:yaml.org,2002:merge":
-                continue
-            key = str(k.value)
-            child = f"{path}.{key}" if path else key
-            line = k.start_mark.line + 1
-            if key in lines:
-                raise MissionError(
-                    f"duplicate key '{key}' (first given on line {lines[key]})",
-                    path=child,
-                    line=line,
-                )
-            lines[key] = line
-            marks.setdefault(child, line)
-            _marks(v, child, marks, seen)
-    elif isinstance(node, yaml.SequenceNode):
-        for i, item in enumerate(node.value):
-            _marks(item, f"{path}[{i}]", marks, seen)
-
-
-def _line_for(marks: Mapping[str, int], path: str) -> int | None:
+def _line_for(marks: Mapping[str, tuple[int, int]], path: str) -> int | None:
     p = path
     while p:
         if p in marks:
-            return marks[p]
+            return marks[p][0]
         cut = p.rfind("[") if p.endswith("]") else p.rfind(".")
         p = p[: max(cut, 0)]
     return None
 
 
-def _what(v: Any) -> str:
-    if v is None:
-        return "null"
-    if isinstance(v, bool):
-        return f"a boolean ({str(v).lower()})"
-    if isinstance(v, int | float):
-        return f"the number {v:g}"
-    if isinstance(v, str):
-        return f"a string {v[:40]!r}"
-    if isinstance(v, list | tuple):
-        return f"a list of {len(v)} item{'s' if len(v) != 1 else ''}"
-    if isinstance(v, Mapping):
-        return "a mapping"
-    return f"a {type(v).__name__}"
-
-
-def _load(data: Any, source: str | None, marks: Mapping[str, int]) -> TeamMission:
+def _load(data: Any, source: str | None, marks: Mapping[str, tuple[int, int]]) -> TeamMission:
     def warn(path: str, message: str) -> None:
         where = source or "mission"
         line = _line_for(marks, path)
@@ -293,80 +225,12 @@ def _build(
     warn: Callable[[str, str], None],
     line_of: Callable[[str], int | None],
 ) -> TeamMission:
-    if not isinstance(data, Mapping):
-        raise MissionError(f"expected a mapping of mission keys, got {_what(data)}")
-    for key in data:
-        if not isinstance(key, str):
-            raise MissionError(f"keys must be strings, got {_what(key)} as a key")
-        if key == "robot":
-            raise MissionError(
-                "a team mission names its robots under 'robots:' (name -> robot fields); "
-                "give either 'robot:' (one robot) or 'robots:' (a team), not both",
-                path="robot",
-            )
-        if key not in _TEAM_KEYS:
-            close = difflib.get_close_matches(key, list(_TEAM_KEYS), n=1)
-            hint = f"; did you mean '{close[0]}'?" if close else ""
-            raise MissionError(
-                f"unknown key '{key}'{hint} (expected one of: {', '.join(_TEAM_KEYS)})",
-                path=key,
-            )
-    for key in _REQUIRED:
-        if key not in data:
-            raise MissionError(f"missing required key '{key}' ({_TEAM_KEYS[key]})")
-    if "version" in data:
-        ver = data["version"]
-        if isinstance(ver, bool) or ver != TEAM_VERSION:
-            raise MissionError(
-                f"expected version 2 for a team mission ('robots:'), got {_what(ver)}",
-                path="version",
-            )
-
-    raw_robots = data["robots"]
-    if not isinstance(raw_robots, Mapping) or not raw_robots:
-        raise MissionError(
-            f"expected a non-empty mapping of robot names to robots, got {_what(raw_robots)}",
-            path="robots",
-        )
-    separation = _separation(data.get("separation", 0.0))
-
+    _check_keys(data)
+    separation = separation_value(data.get("separation", 0.0))
     shared = {k: data[k] for k in _SHARED_KEYS if k in data}
-    robots: dict[str, Robot] = {}
-    first: Mission | None = None
-    seen_warnings: set[str] = set()
-    for rname, body in raw_robots.items():
-        path = f"robots.{rname}"
-        if not isinstance(rname, str) or not _IDENT.match(rname):
-            shown = repr(rname) if isinstance(rname, str) else _what(rname)
-            raise MissionError(
-                f"robot name {shown} is not an identifier "
-                "(expected letters, digits and '_', not starting with a digit)",
-                path=path,
-            )
-        if rname in STL_KEYWORDS:
-            raise MissionError(f"robot name '{rname}' is an STL keyword", path=path)
-        one = _one_robot_mapping(shared, body, "true")
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always")
-            try:
-                m = load_mission(one, source=source)
-            except MissionError as exc:
-                raise _for_robot(exc, rname) from None
-        for w in caught:
-            text = str(w.message)
-            if issubclass(w.category, StlctlWarning) and text not in seen_warnings:
-                seen_warnings.add(text)
-                prefix = f"{source or 'mission'}: "
-                warn("", text.removeprefix(prefix))
-        robots[rname] = m.robot
-        first = first or m
-    assert first is not None
-
-    _check_overlap(robots, separation)
-    formula = _parse_team_spec(
-        data["spec"], robots, first.regions, first.tau, source, line_of, warn
-    )
-
+    robots, first = _robots(data["robots"], shared, source, warn)
+    check_overlap(robots, separation)
+    formula = parse_team_spec(data["spec"], robots, first.regions, first.tau, source, line_of, warn)
     normal = mission_to_dict(first)
     shared_norm = {k: normal[k] for k in _SHARED_KEYS if k in normal and k != "name"}
     name = str(data["name"]) if "name" in data else first.name
@@ -387,117 +251,72 @@ def _build(
     )
 
 
-def _separation(v: Any) -> float:
-    if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(float(v)):
+def _check_keys(data: Any) -> None:
+    """The top level: a mapping of known keys, the required ones present, version 2."""
+    if not isinstance(data, Mapping):
+        raise MissionError(f"expected a mapping of mission keys, got {what(data)}")
+    for key in data:
+        if not isinstance(key, str):
+            raise MissionError(f"keys must be strings, got {what(key)} as a key")
+        if key == "robot":
+            raise MissionError(
+                "a team mission names its robots under 'robots:' (name -> robot fields); "
+                "give either 'robot:' (one robot) or 'robots:' (a team), not both",
+                path="robot",
+            )
+        if key not in _TEAM_KEYS:
+            raise MissionError(unknown(key, list(_TEAM_KEYS)), path=key)
+    for key in _REQUIRED:
+        if key not in data:
+            raise MissionError(f"missing required key '{key}' ({_TEAM_KEYS[key]})")
+    if "version" in data:
+        ver = data["version"]
+        if isinstance(ver, bool) or ver != TEAM_VERSION:
+            raise MissionError(
+                f"expected version 2 for a team mission ('robots:'), got {what(ver)}",
+                path="version",
+            )
+
+
+def _robots(
+    raw: Any, shared: Mapping[str, Any], source: str | None, warn: Callable[[str, str], None]
+) -> tuple[dict[str, Robot], Mission]:
+    """Each robot validated by the version-1 loader on a one-robot mapping (errors re-pathed
+    to ``robots.<name>``, each warning said once); the robots and the first one's mission."""
+    if not isinstance(raw, Mapping) or not raw:
         raise MissionError(
-            f"expected a distance in metres (a number >= 0), got {_what(v)}", path="separation"
+            f"expected a non-empty mapping of robot names to robots, got {what(raw)}",
+            path="robots",
         )
-    if v < 0:
-        raise MissionError(f"expected a separation >= 0, got {float(v):g}", path="separation")
-    return float(v)
-
-
-def _for_robot(exc: MissionError, robot: str) -> MissionError:
-    """A version-1 error on the derived one-robot mission, re-pathed to ``robots.<robot>``."""
-    path = exc.path
-    if path == "robot" or path.startswith(("robot.", "robot[")):
-        path = f"robots.{robot}" + path[len("robot") :]
-        return MissionError(f"robot '{robot}': {exc.message}", path=path, file=exc.file)
-    return MissionError(exc.message, path=path, file=exc.file)
-
-
-def _check_overlap(robots: Mapping[str, Robot], separation: float) -> None:
-    names = list(robots)
-    for i, a in enumerate(names):
-        pa = np.asarray(robots[a].start[:2])
-        for b in names[i + 1 :]:
-            pb = np.asarray(robots[b].start[:2])
-            d = float(np.hypot(*(pa - pb)))
-            need = robots[a].radius + robots[b].radius + separation
-            if d < need:
-                raise MissionError(
-                    f"robots '{a}' and '{b}' start {d:.4g} m apart, closer than radius "
-                    f"{robots[a].radius:g} + radius {robots[b].radius:g} + separation "
-                    f"{separation:g} = {need:.4g} m; expected starts that do not overlap",
-                    path=f"robots.{b}.start",
-                )
-
-
-def _parse_team_spec(
-    text: Any,
-    robots: Mapping[str, Robot],
-    regions: Mapping[str, Shape],
-    tau: float,
-    source: str | None,
-    line_of: Callable[[str], int | None],
-    warn: Callable[[str, str], None],
-) -> Formula:
-    """Parse the team spec; atoms must be ``robot.region`` with a known robot and region."""
-    from stlctl.stl.parser import parse
-
-    if not isinstance(text, str) or not text.strip():
-        raise MissionError(
-            f"expected the STL task as a non-empty string, got {_what(text)}", path="spec"
-        )
-    line = line_of("spec")
-    where = (source or "mission") + (f":{line}" if line is not None else "")
-    try:
+    robots: dict[str, Robot] = {}
+    first: Mission | None = None
+    seen: set[str] = set()
+    for rname, body in raw.items():
+        path = f"robots.{rname}"
+        if not isinstance(rname, str) or not _IDENT.match(rname):
+            shown = repr(rname) if isinstance(rname, str) else what(rname)
+            raise MissionError(
+                f"robot name {shown} is not an identifier "
+                "(expected letters, digits and '_', not starting with a digit)",
+                path=path,
+            )
+        if rname in STL_KEYWORDS:
+            raise MissionError(f"robot name '{rname}' is an STL keyword", path=path)
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
-            formula = parse(text, tau=tau)
+            try:
+                m = load_mission(_one_robot_mapping(shared, body, "true"), source=source)
+            except MissionError as exc:
+                raise for_robot(exc, rname) from None
         for w in caught:
-            if issubclass(w.category, StlctlWarning):
-                warn("spec", str(w.message))
-        for node in atom_nodes(formula):
-            _check_atom(node.name, node.pos, text, robots, regions)
-    except (SpecSyntaxError, SpecError) as exc:
-        exc.args = (f"{where} at 'spec': {exc}",)
-        exc.file = source  # type: ignore[attr-defined]
-        exc.line = line  # type: ignore[attr-defined]
-        exc.path = "spec"  # type: ignore[attr-defined]
-        raise
-    return formula
-
-
-def _check_atom(
-    name: str, pos: int, text: str, robots: Mapping[str, Robot], regions: Mapping[str, Shape]
-) -> None:
-    robot, region = split_atom(name)
-    names = list(robots)
-    if robot is None:
-        if name in robots:
-            raise SpecError(
-                f"'{name}' is a robot, not a region: write {name}.<region> "
-                f"(regions: {', '.join(sorted(regions)) or 'none'})",
-                text,
-                pos,
-            )
-        spelled = " or ".join(f"{r}.{name}" for r in names[:3]) + (" ..." if len(names) > 3 else "")
-        known = "" if name in regions else f" (and '{name}' is not a region either)"
-        raise SpecError(
-            f"bare region atom '{name}' in a team mission: say which robot, write {spelled}"
-            + known,
-            text,
-            pos,
-        )
-    if robot not in robots:
-        close = difflib.get_close_matches(robot, names, n=1)
-        hint = f"; did you mean '{close[0]}'?" if close else ""
-        raise SpecError(
-            f"unknown robot '{robot}' in atom '{name}'{hint} (robots: {', '.join(names)})",
-            text,
-            pos,
-        )
-    if region not in regions:
-        known = sorted(regions)
-        close = difflib.get_close_matches(region, known, n=1)
-        hint = f"; did you mean '{robot}.{close[0]}'?" if close else ""
-        raise SpecError(
-            f"unknown region '{region}' in atom '{name}'{hint} "
-            f"(regions: {', '.join(known) or 'none'})",
-            text,
-            pos,
-        )
+            text = str(w.message)
+            if issubclass(w.category, StlctlWarning) and text not in seen:
+                seen.add(text)
+                warn("", text.removeprefix(f"{source or 'mission'}: "))
+        robots[rname] = m.robot
+        first = first or m
+    assert first is not None
+    return robots, first
 
 
 # --------------------------------------------------------------------------------------------
