@@ -9,7 +9,6 @@ the one-robot check runs unchanged.
 from __future__ import annotations
 
 import json
-import math
 import warnings
 from pathlib import Path
 
@@ -18,17 +17,9 @@ from rich.markup import escape
 from rich.table import Table
 from rich.text import Text
 
+from stlctl.cli.check_cmd import _fmt_rho as _rho
+from stlctl.cli.check_cmd import _verdict
 from stlctl.errors import StlctlWarning, TrajectoryError
-
-
-def _rho(x: float) -> str:
-    if math.isinf(x):
-        return "+inf" if x > 0 else "-inf"
-    return f"{x:.6g}"
-
-
-def _verdict(ok: bool) -> str:
-    return "[green]ok[/green]" if ok else "[bold red]violated[/bold red]"
 
 
 def check_team_command(traj: Path, mission: Path | None, as_json: bool) -> bool:

@@ -107,6 +107,11 @@ def plan_team(
     base_order = tuple(order or assignment.robots)
     attempts: list[Attempt] = []
     calls = 0
+
+    def give_up(message: str) -> TeamPlan:
+        return TeamPlan(Status.INFEASIBLE, Reason.PLANNER_BUDGET, plans, ordering, current,
+                        tuple(attempts), message)  # fmt: skip
+
     while True:
         tried: set[tuple[str, ...]] = set()
         ordering = base_order
@@ -121,15 +126,7 @@ def plan_team(
                     Status.SOLVED, Reason.NONE, plans, ordering, current, tuple(attempts)
                 )
             if calls >= max_calls:
-                return TeamPlan(
-                    Status.INFEASIBLE,
-                    Reason.PLANNER_BUDGET,
-                    plans,
-                    ordering,
-                    current,
-                    tuple(attempts),
-                    f"{max_calls} planner calls spent; robot '{failed}' last failed",
-                )
+                return give_up(f"{max_calls} planner calls spent; robot '{failed}' last failed")
             if alone:
                 break
             raised = (failed, *(r for r in ordering if r != failed))
@@ -138,15 +135,9 @@ def plan_team(
             ordering = raised
         changed = _change_for(current, failed)
         if changed is None:
-            return TeamPlan(
-                Status.INFEASIBLE,
-                Reason.PLANNER_BUDGET,
-                plans,
-                ordering,
-                current,
-                tuple(attempts),
+            return give_up(
                 f"robot '{failed}' cannot be planned: no other order, allocation or common "
-                "time is left to try",
+                "time is left to try"
             )
         current = changed
 
