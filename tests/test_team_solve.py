@@ -21,15 +21,9 @@ MISSIONS = Path(__file__).resolve().parents[1] / "missions" / "teams"
 FAST = ("door-swap", "room-cross-4", "cover-sites-3", "patrol-meet", "pillar-swap-8")
 
 
-SEEDS = {"door-swap": 1}  # the planner finds the door dance for some seeds only (README)
-
-
 @pytest.fixture(scope="module")
 def results() -> dict[str, TeamResult]:
-    return {
-        name: solve_team(MISSIONS / f"{name}.yaml", seed=SEEDS.get(name, 0), time_limit=60)
-        for name in FAST
-    }
+    return {name: solve_team(MISSIONS / f"{name}.yaml", seed=0, time_limit=60) for name in FAST}
 
 
 def _brute_min(a: np.ndarray, b: np.ndarray, n: int = 200) -> float:
@@ -159,6 +153,33 @@ def test_moving_discs_reject_edges_that_pass_between_samples() -> None:
     # after its plan ends the other robot stays: holding on its last point is refused
     assert not crowded.clear_of_others(np.array([0.2, 0.0]), 5, np.array([0.2, 0.0]), 9)
     assert crowded.clear_of_others(np.array([3.0, 3.0]), 5, np.array([3.0, 3.0]), 9)
+
+
+def test_time_weighted_nearest_picks_the_vertex_that_waited_aside() -> None:
+    from stlctl.planner.rrt import _Tree
+
+    tree = _Tree(np.array([10.0, 3.0]), 0, 8)
+    tree.add(np.array([7.0, 3.0]), 40, 0)  # early, in front of the door (blocked)
+    tree.add(np.array([8.0, 5.0]), 100, 0)  # waited aside until t = 10 s
+    sample, k_sample = np.array([4.0, 3.0]), 150
+    assert tree.nearest(sample, k_sample)[0] == 1  # in space only: the blocked vertex
+    assert tree.nearest(sample, k_sample, 0.06)[0] == 2  # space + v_cap * tau * gap
+    assert tree.nearest(sample, 100, 0.06)[0] == 1  # a vertex not earlier is never nearest
+    assert tree.nearest(sample, 0, 0.06)[1] == np.inf
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_door_swap_the_second_robot_waits_for_the_first_for_every_seed(seed: int) -> None:
+    res = solve_team(MISSIONS / "door-swap.yaml", seed=seed, time_limit=60)
+    assert res.status == Status.SOLVED, res.message
+    states = res.states
+    assert states is not None and res.order
+    # both pass the door (the wall at x = 6), one after the other
+    in_door = {r: np.flatnonzero(np.abs(states[r][:, 0] - 6.0) < 0.2) for r in states}
+    assert all(len(k) for k in in_door.values())
+    a, b = in_door.values()
+    assert a[-1] < b[0] or b[-1] < a[0]
+    assert res.check is not None and all(p.ok for p in res.check.pairs)
 
 
 def test_python_api_dispatches_a_team_mission() -> None:
