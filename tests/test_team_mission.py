@@ -227,3 +227,34 @@ def test_team_missions_load(path: Path) -> None:
     assert len(m.robots) >= 2
     for r in m.names:
         m.robot_mission(r)  # every robot passes version-1 validation on its own
+
+
+def test_build_team_takes_set_overrides_and_names_the_key_with_its_line(tmp_path: Path) -> None:
+    from stlctl.cli.common import apply_overrides, parse_overrides
+    from stlctl.mission.files import parse_yaml
+    from stlctl.team.mission import build_team
+
+    path = ROOT / "missions" / "teams" / "door-swap.yaml"
+    data, marks = parse_yaml(path.read_text(), str(path))
+    sets = parse_overrides(["robots.r2.radius=0.3", "planner.seed=7"])
+    team = build_team(apply_overrides(data, sets, str(path)), str(path), marks)
+    assert team.robots["r2"].radius == 0.3 and team.planner.seed == 7
+    assert team.robots["r1"].radius == 0.25  # the file, untouched
+    bad = apply_overrides(data, parse_overrides(["robots.r2.start=[2.2, 3.0, 0]"]), str(path))
+    with pytest.raises(MissionError, match=r"robots 'r1' and 'r2' start 0\.2 m apart") as exc:
+        build_team(bad, str(path), marks)
+    assert exc.value.path == "robots.r2.start" and exc.value.line is not None
+
+
+def test_solve_team_command_takes_a_loaded_team(tmp_path: Path) -> None:
+    from stlctl.team.cli import solve_team_command
+
+    team = load_any(ROOT / "missions" / "teams" / "door-swap.yaml")
+    assert isinstance(team, TeamMission)
+    code = solve_team_command(
+        team, out=tmp_path / "o", seed=0, time_limit=30, stop_after="decompose", plots=False,
+        formats=("png",), dpi=80, as_json=False, quiet=True,
+    )  # fmt: skip
+    assert code == 0
+    report = json.loads((tmp_path / "o" / "report.json").read_text())
+    assert report["status"] == "stopped"

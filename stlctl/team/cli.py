@@ -20,11 +20,12 @@ from rich.text import Text
 from stlctl.cli.check_cmd import _fmt_rho as _rho
 from stlctl.cli.check_cmd import _verdict
 from stlctl.errors import StlctlWarning, TrajectoryError
+from stlctl.team.mission import TeamMission
 
 
 def check_team_command(traj: Path, mission: Path | None, as_json: bool) -> bool:
     """Judge a team trajectory and exit, or return ``False`` for a one-robot one."""
-    from stlctl.team.mission import TeamMission, is_team_file, load_any
+    from stlctl.team.mission import is_team_file, load_any
     from stlctl.team.trajio import load_team_trajectory, sniff_team
 
     team_traj = sniff_team(traj)
@@ -124,7 +125,7 @@ def _print(result: object, source: str) -> None:
 def team_summary(m: object) -> dict[str, object]:
     """The facts ``validate`` shows for a team, one JSON-friendly object (with the split)."""
     from stlctl.team.assign import assign
-    from stlctl.team.mission import TeamMission, team_mission_to_dict
+    from stlctl.team.mission import team_mission_to_dict
 
     assert isinstance(m, TeamMission)
     return {
@@ -151,7 +152,6 @@ def print_team_summary(m: object) -> None:
     """``validate``'s human output for a team: one line per fact, one per robot."""
     from stlctl.cli.app import stdout
     from stlctl.team.assign import assign
-    from stlctl.team.mission import TeamMission
 
     assert isinstance(m, TeamMission)
     head = Text.assemble(("ok ", "bold green"), (m.name, "bold"), (" (team)", ""))
@@ -189,7 +189,7 @@ def print_team_summary(m: object) -> None:
 
 
 def solve_team_command(
-    mission_file: Path,
+    mission_file: Path | TeamMission,
     *,
     out: Path | None,
     seed: int | None,
@@ -201,7 +201,8 @@ def solve_team_command(
     as_json: bool,
     quiet: bool,
 ) -> int:
-    """``stlctl solve`` of a team mission: solve, write the folder, print; the exit code."""
+    """``stlctl solve`` of a team mission (a file, or one already loaded, e.g. from stdin
+    with ``--set``): solve, write the folder, print; the exit code."""
     import time
 
     from stlctl.cli.app import EXIT_FAIL, EXIT_OK, stderr, stdout
@@ -210,7 +211,8 @@ def solve_team_command(
     from stlctl.team.outputs import write_team_result
     from stlctl.team.solve import solve_team
 
-    team = load_any(mission_file)
+    team = mission_file if isinstance(mission_file, TeamMission) else load_any(mission_file)
+    assert isinstance(team, TeamMission)
     out_dir = out if out is not None else Path("out") / team.name
     from stlctl.outputs import check_out_dir
 

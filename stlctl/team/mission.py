@@ -168,12 +168,12 @@ def load_any(mission: str | Path | Mapping[str, Any]) -> Mission | TeamMission:
         return load_mission_file(mission)  # version 1 exactly as before, with its own errors
     name = str(mission)
     data, marks = parse_yaml(text, name)
-    return _load(data, name, marks)
+    return build_team(data, name, marks)
 
 
 def load_team_mission(data: Mapping[str, Any], *, source: str | None = None) -> TeamMission:
     """Validate a team mission mapping into a :class:`TeamMission` (errors name the robot)."""
-    return _load(data, source, {})
+    return build_team(data, source, {})
 
 
 def _read(p: Path) -> str:
@@ -205,7 +205,12 @@ def _line_for(marks: Mapping[str, tuple[int, int]], path: str) -> int | None:
     return None
 
 
-def _load(data: Any, source: str | None, marks: Mapping[str, tuple[int, int]]) -> TeamMission:
+def build_team(data: Any, source: str | None, marks: Mapping[str, tuple[int, int]]) -> TeamMission:
+    """A parsed team mission validated, errors located with ``marks`` (key path -> (line,
+    column), as :func:`stlctl.mission.files.parse_yaml` gives): what a command's loader calls
+    for a file, standard input or a mapping after ``--set`` (the team twin of
+    :func:`stlctl.mission.load.build`)."""
+
     def warn(path: str, message: str) -> None:
         where = source or "mission"
         line = _line_for(marks, path)
@@ -357,6 +362,7 @@ def team_mission_schema() -> dict[str, Any]:
 __all__ = [
     "TEAM_VERSION",
     "TeamMission",
+    "build_team",
     "is_team_file",
     "is_team_mapping",
     "load_any",
