@@ -59,7 +59,11 @@ def ring_mission(n: int) -> dict[str, Any]:
         a = 2 * math.pi * i / n
         x, y = c + rad * math.cos(a), c + rad * math.sin(a)
         robots[f"r{i}"] = {
-            "start": [round(x, 4), round(y, 4), round(a + math.pi / 2, 6)],
+            "start": [
+                round(x, 4),
+                round(y, 4),
+                round(math.remainder(a + math.pi / 2, 2 * math.pi), 6),
+            ],
             "v": [-1, 1],
             "omega": [-1, 1],
             "radius": 0.2,
