@@ -319,9 +319,13 @@ def _outcomes(run: _Team, formulas: Mapping[str, str]) -> dict[str, RobotOutcome
     return out
 
 
+Ended = tuple[TeamResult, str, Reason]
+"""A round's outcome: the result, where it ended ("done" or the stage to retry) and why."""
+
+
 def _round(
     run: _Team, base: TeamResult, radii: Mapping[str, float], stop_after: str | None
-) -> tuple[TeamResult, str, Reason]:
+) -> Ended:
     """One team plan through check: (result, where it ended, reason)."""
     team = run.team
     assert base.assignment is not None
@@ -346,52 +350,76 @@ def _round(
     if stop_after in ("sample", "stitch"):
         msg = f"stopped after stage '{stop_after}'"
         return replace(res, stopped_after=stop_after, message=msg), "done", Reason.NONE
-
-    from stlctl.corridor import build_corridor, pair_constraints
-    from stlctl.interrupt import catch_sigint
-    from stlctl.optimise import OptimiseProblem, optimise
-    from stlctl.pipeline import _optimiser_info
-    from stlctl.robots.unicycle import Unicycle
-    from stlctl.team.separation import stack, team_rows
-
-    t0 = time.perf_counter()
-    plans = {r: o.plan.positions for r, o in robots.items()}
-    sep = team_rows(plans, radii, team.separation)
-    built: dict[str, tuple[Any, Any]] = {}
-    for r, o in robots.items():
-        m = o.mission
-        prep = run.prepare(r, o.spec)
-        assert not isinstance(prep, str)
-        corridor = build_corridor(o.plan.positions, *prep.cspace)
-        rows = pair_constraints(
-            o.plan.pairs, o.plan.positions, m.workspace.geom, m.optimizer.margin
-        )
-        allrows = stack([rows, sep[r]])
-        allrows = replace(allrows, problems=rows.problems)
-        built[r] = (corridor, allrows)
-        robots[r] = replace(o, corridor=corridor, pair_rows=allrows)
-        if rows.problems or corridor.unsafe_segments:
-            why = (
-                rows.problems[0].message
-                if rows.problems
-                else f"segment {corridor.unsafe_segments[0]} of the plan has no safe cell"
-            )
-            run.seconds["corridor"] = run.seconds.get("corridor", 0.0) + time.perf_counter() - t0
-            bad = replace(res, robots=robots, status=Status.INFEASIBLE,
-                          reason=Reason.PLANNER_BUDGET, message=f"robot '{r}': {why}")  # fmt: skip
-            return bad, "corridor", Reason.PLANNER_BUDGET
-    run.seconds["corridor"] = run.seconds.get("corridor", 0.0) + time.perf_counter() - t0
+    ended = _corridors(run, res, robots, radii)
+    if ended is not None:
+        return ended
     res = replace(res, robots=robots)
     if stop_after == "corridor":
         return replace(res, stopped_after="corridor",
                        message="stopped after stage 'corridor'"), "done", Reason.NONE  # fmt: skip
+    ended = _optimise(run, res, robots)
+    if ended is not None:
+        return ended
+    t = np.round(np.arange(team.K + 1) * team.tau, 12)
+    res = replace(res, robots=robots, t=t)
+    if stop_after == "optimise":
+        return replace(res, stopped_after="optimise",
+                       message="stopped after stage 'optimise'"), "done", Reason.NONE  # fmt: skip
+    return _verdict(run, res, t, robots, stop_after)
+
+
+def _corridors(
+    run: _Team, res: TeamResult, robots: dict[str, RobotOutcome], radii: Mapping[str, float]
+) -> Ended | None:
+    """Alg. 3's corridor and the rows of problem (22) per robot: its satisfaction pairs and
+    the separating rows from all the plans (``robots`` updated); an outcome when one fails."""
+    from stlctl.corridor import build_corridor, pair_constraints
+    from stlctl.team.separation import stack, team_rows
+
+    t0 = time.perf_counter()
+    plans = {r: o.plan.positions for r, o in robots.items()}
+    sep = team_rows(plans, radii, run.team.separation)
+    try:
+        for r, o in robots.items():
+            m = o.mission
+            prep = run.prepare(r, o.spec)
+            assert not isinstance(prep, str)
+            corridor = build_corridor(o.plan.positions, *prep.cspace)
+            rows = pair_constraints(
+                o.plan.pairs, o.plan.positions, m.workspace.geom, m.optimizer.margin
+            )
+            allrows = replace(stack([rows, sep[r]]), problems=rows.problems)
+            robots[r] = replace(o, corridor=corridor, pair_rows=allrows)
+            if rows.problems or corridor.unsafe_segments:
+                why = (
+                    rows.problems[0].message
+                    if rows.problems
+                    else f"segment {corridor.unsafe_segments[0]} of the plan has no safe cell"
+                )
+                bad = replace(
+                    res, robots=robots, status=Status.INFEASIBLE, reason=Reason.PLANNER_BUDGET,
+                    message=f"robot '{r}': {why}",
+                )  # fmt: skip
+                return bad, "corridor", Reason.PLANNER_BUDGET
+    finally:
+        run.seconds["corridor"] = run.seconds.get("corridor", 0.0) + time.perf_counter() - t0
+    return None
+
+
+def _optimise(run: _Team, res: TeamResult, robots: dict[str, RobotOutcome]) -> Ended | None:
+    """Problem (22) per robot, warm-started from its plan (``robots`` updated); an outcome
+    when one fails or the deadline passes."""
+    from stlctl.interrupt import catch_sigint
+    from stlctl.optimise import OptimiseProblem, optimise
+    from stlctl.pipeline import _optimiser_info
+    from stlctl.robots.unicycle import Unicycle
 
     for r, o in robots.items():
         m = o.mission
-        corridor, allrows = built[r]
         problem = OptimiseProblem.build(
-            Unicycle.from_robot(m.robot), m.tau, m.optimizer, o.plan.positions, corridor, allrows
-        )
+            Unicycle.from_robot(m.robot), m.tau, m.optimizer, o.plan.positions, o.corridor,
+            o.pair_rows,
+        )  # fmt: skip
         with catch_sigint(raise_at_once=True):
             ores = run.timed("optimise", optimise, problem, run.deadline)
         robots[r] = replace(o, optimiser=_optimiser_info(ores))
@@ -407,14 +435,20 @@ def _round(
                           reason=Reason.OPTIMISER_FAILED, message=why)  # fmt: skip
             return out, "optimise", Reason.OPTIMISER_FAILED
         robots[r] = replace(robots[r], states=ores.states, controls=ores.controls)
-    t = np.round(np.arange(team.K + 1) * team.tau, 12)
-    res = replace(res, robots=robots, t=t)
-    if stop_after == "optimise":
-        return replace(res, stopped_after="optimise",
-                       message="stopped after stage 'optimise'"), "done", Reason.NONE  # fmt: skip
+    return None
+
+
+def _verdict(
+    run: _Team,
+    res: TeamResult,
+    t: np.ndarray,
+    robots: Mapping[str, RobotOutcome],
+    stop_after: str | None,
+) -> Ended:
+    """The team check: ``solved`` only when it accepts."""
     states = {r: o.states for r, o in robots.items()}
     controls = {r: o.controls for r, o in robots.items()}
-    chk = run.timed("check", check_team, team, t, states, controls)
+    chk = run.timed("check", check_team, run.team, t, states, controls)
     res = replace(res, check=chk)
     verdict = "satisfied" if chk.satisfied else "NOT satisfied"
     run.say("check", f"robustness {chk.robustness:+.4f}, {verdict}")
