@@ -36,6 +36,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from bench_common import ROOT, child_env, machine_info, median, say, write_json
+from bench_random import _check_process as check_process
 
 MISSIONS = ROOT / "missions" / "teams"
 TARGETS = {2: 1.5, 4: 3.0, 8: 8.0}
@@ -85,31 +86,9 @@ def ring_mission(n: int) -> dict[str, Any]:
     }
 
 
-def check_process(traj: Path) -> dict[str, Any]:
-    """``stlctl check --json`` of a team trajectory in its own process."""
-    import json
-
-    proc = subprocess.run(
-        [sys.executable, "-m", "stlctl", "check", str(traj), "--json"],
-        capture_output=True,
-        text=True,
-        timeout=300,
-        env=child_env(),
-    )
-    try:
-        out = json.loads(proc.stdout)
-    except json.JSONDecodeError:
-        out = {"satisfied": False, "reasons": [f"no JSON on stdout: {proc.stderr[-300:]}"]}
-    return {
-        "exit_code": proc.returncode,
-        "satisfied": bool(out.get("satisfied")),
-        "reasons": out.get("reasons", [])[:5],
-    }
-
-
 def solve_seed(path: str, seed: int, time_limit: float) -> dict[str, Any]:
     """One in-process solve of a team mission; a ``solved`` result judged by
-    :func:`check_process`.  A JSON-ready row."""
+    ``stlctl check --json`` in another process (bench_random).  A JSON-ready row."""
     from stlctl.team.mission import load_any
     from stlctl.team.outputs import write_team_result
     from stlctl.team.solve import solve_team
