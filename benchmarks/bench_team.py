@@ -308,9 +308,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--time-limit", type=float, default=DEFAULT_TIME_LIMIT)
     ap.add_argument("--only", action="append", help="only missions whose stem contains this")
+    ap.add_argument("--name", default="team", help="results/<name>.json (default team)")
     a = ap.parse_args(argv)
     data = run(a.seeds, a.repeat, a.jobs, a.time_limit, a.only)
-    say(f"wrote {write_json('team', data)}")
+    say(f"wrote {write_json(a.name, data)}")
     for target, measured, ok in targets(data):
         say(f"{'ok' if ok else 'MISSED':8} {target}: {measured}")
     return 0
