@@ -1,5 +1,5 @@
 """Target rows of the parts that live in their own scripts: ``maps`` (bench_maps.py, issue 15
-point 7), ``team`` (bench_team.py, issue 14), ``complexity`` (bench_complexity.py, issue 11),
+point 7), ``complexity`` (bench_complexity.py, issue 11),
 and the give-up rate of ``random`` (bench_random.py, issue 13).
 
 Each ``*_targets`` takes that part's ``results/<part>.json`` (or ``None``) and returns
@@ -12,8 +12,6 @@ from typing import Any
 
 MAP_LOAD_S = 1.0
 MAP_SOLVE_S = 3.0
-TEAM_SUCCESS = 0.99
-TEAM_WALL_S = {2: 1.5, 4: 3.0, 8: 8.0}
 RANDOM_GIVE_UP = 0.005
 PARSE_RATIO = 24.0  # 8x the input: linear is 8x, quadratic 64x
 DECOMPOSE_RATIO = 32.0  # 4x the sub-tasks: quadratic is 16x, cubic 64x
@@ -49,45 +47,6 @@ def maps_targets(data: dict[str, Any] | None) -> list[tuple[str, str, bool | Non
             None if solve is None else solve <= MAP_SOLVE_S and ok == len(runs),
         ),
     ]
-
-
-def team_targets(data: dict[str, Any] | None) -> list[tuple[str, str, bool | None]]:
-    """Every team mission ≥ 99 % over its seeds; whole process ≤ 1.5 / 3 / 8 s for 2 / 4 / 8."""
-    if not data:
-        return []
-    rows: list[tuple[str, str, bool | None]] = []
-    missions = data.get("missions") or []
-    succ = []
-    for m in missions:
-        seeds, solved = m.get("seeds"), m.get("solved")
-        if seeds:
-            succ.append((m["mission"], solved, seeds, m.get("rejected", 0)))
-    if succ:
-        worst = min(succ, key=lambda r: r[1] / r[2])
-        total = sum(r[1] for r in succ), sum(r[2] for r in succ)
-        rejected = sum(r[3] for r in succ)
-        rows.append(
-            (
-                f"≥ {TEAM_SUCCESS:.0%} team solves verified over the seeds, every team mission",
-                f"{total[0]}/{total[1]} overall, worst {worst[0]} {worst[1]}/{worst[2]}; "
-                f"{rejected} rejected",
-                all(r[1] / r[2] >= TEAM_SUCCESS for r in succ) and rejected == 0,
-            )
-        )
-    for n, limit in sorted(TEAM_WALL_S.items()):
-        meds = [m for m in missions if m.get("robots") == n and m.get("whole_process_median")]
-        if not meds:
-            continue
-        worst_m = max(meds, key=lambda m: m["whole_process_median"])
-        rows.append(
-            (
-                f"{n} robots: whole `stlctl solve` ≤ {limit:g} s median",
-                ", ".join(f"{m['mission']} {_s(m['whole_process_median'])} s" for m in meds)
-                + f" ({_load(data.get('meta'))})",
-                worst_m["whole_process_median"] <= limit,
-            )
-        )
-    return rows
 
 
 def complexity_targets(data: dict[str, Any] | None) -> list[tuple[str, str, bool | None]]:

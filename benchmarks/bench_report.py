@@ -176,8 +176,10 @@ def render(
     profile: dict[str, Any] | None,
     random: dict[str, Any] | None = None,
     extra: list[tuple[str, str, bool | None]] | None = None,
+    sections: list[str] | None = None,
 ) -> str:
-    """The markdown between the README markers (``extra``: more target rows, e.g. maps, teams)."""
+    """The markdown between the README markers (``extra``: more target rows, e.g. maps, teams;
+    ``sections``: more markdown lines at the end, e.g. the team table)."""
     lines: list[str] = []
     metas = [d["meta"] for d in (whole, success, scaling, profile, random) if d]
     if not metas:
@@ -454,6 +456,7 @@ def render(
             )
             lines.append("")
         lines += ["![scaling](benchmarks/results/scaling.png)", ""]
+    lines += sections or []
     return "\n".join(lines).rstrip() + "\n"
 
 

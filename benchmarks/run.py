@@ -163,7 +163,9 @@ def main(argv: list[str] | None = None) -> int:
     if "team" in parts:
         import bench_team
 
-        bench_team.main(["--seeds", str(args.team_seeds), "--repeat", "3" if args.quick else "5"])
+        data = bench_team.run(args.team_seeds, 3 if args.quick else 10, args.jobs)
+        data["meta"]["quick"] = args.quick
+        common.say(f"wrote {common.write_json('team', data)}")
 
     if "complexity" in parts:
         import bench_complexity
@@ -173,10 +175,13 @@ def main(argv: list[str] | None = None) -> int:
         common.say(f"wrote {common.write_json('complexity', data)}")
 
     res = {name: common.read_json(name) for name in PARTS}
+    import bench_team
+
+    bench_team_targets = bench_team.targets
     extra = (
         bench_parts.random_give_up_target(res["random"])
         + bench_parts.maps_targets(res["maps"])
-        + bench_parts.team_targets(res["team"])
+        + bench_team_targets(res["team"])
         + bench_parts.complexity_targets(res["complexity"])
         + bench_figures.targets(res["figures"])
     )
@@ -189,6 +194,7 @@ def main(argv: list[str] | None = None) -> int:
         res["profile"],
         random=res["random"],
         extra=extra,
+        sections=bench_team.render_lines(res["team"]),
     )
     if not args.no_readme:
         if report.update_readme(text):

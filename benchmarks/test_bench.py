@@ -265,15 +265,6 @@ def test_part_targets_pass_and_fail_on_their_limits() -> None:
     (load, solve) = bench_parts.maps_targets(maps)
     assert load[2] is True and solve[2] is False
     assert bench_parts.maps_targets(None) == []
-    team = {
-        "missions": [
-            {"mission": "a", "robots": 2, "whole_process_median": 1.2, "seeds": 100, "solved": 99},
-            {"mission": "b", "robots": 4, "whole_process_median": 3.5, "seeds": 100, "solved": 98},
-        ]
-    }
-    succ, two, four = bench_parts.team_targets(team)
-    assert succ[2] is False and "b 98/100" in succ[1]
-    assert two[2] is True and four[2] is False
     rnd = {"summary": {"missions": 1000, "infeasible_with_witness": 5, "errors": 0}}
     assert bench_parts.random_give_up_target(rnd)[0][2] is True
     rnd["summary"]["errors"] = 1
