@@ -216,8 +216,12 @@ def read_stdin_text(limit: int) -> str:
         raise MissionError("is not UTF-8 text; expected mission YAML", file=STDIN_NAME) from None
 
 
-def load_mission_arg(path: Path | str, sets: Sequence[Override] | None = None) -> Mission:
-    """The mission of a command's argument: a YAML file, or ``-`` for stdin, with ``--set``."""
+def load_mission_arg(path: Path | str, sets: Sequence[Override] | None = None) -> Mission | Any:
+    """The mission of a command's argument: a YAML file, or ``-`` for stdin, with ``--set``.
+
+    A mapping with ``robots:`` (from stdin or after ``--set``) gives a
+    :class:`stlctl.team.mission.TeamMission`; a team *file* without ``--set`` is the caller's
+    to route (see ``stlctl.team.mission.names_robots``)."""
     from stlctl import mission as ms
 
     stdin = str(path) == STDIN
@@ -235,19 +239,21 @@ def load_mission_arg(path: Path | str, sets: Sequence[Override] | None = None) -
         except (OSError, UnicodeDecodeError):
             return ms.load_mission_file(path)  # the same read fails there, with its message
     data, marks = ms.parse_yaml(text, name)
-    if not sets:
-        return ms.build(data, name, marks)
-    data = apply_overrides(data, sets, name)
-    touched = tuple(s.path for s in sets)
+    data = apply_overrides(data, sets or (), name)
+    touched = tuple(s.path for s in sets or ())
     marks = {
         k: v
         for k, v in marks.items()
         if not any(k == p or k.startswith((p + ".", p + "[")) for p in touched)
     }
     try:
+        if isinstance(data, dict) and "robots" in data:  # a team (mission version 2)
+            from stlctl.team.mission import build_team
+
+            return build_team(data, name, marks)
         return ms.build(data, name, marks)
     except MissionError as exc:
-        raise _blame(exc, sets) from None
+        raise _blame(exc, sets or ()) from None
 
 
 def override_runs(runs: list[Run], sets: Sequence[Override] | None) -> list[Run]:

@@ -36,18 +36,85 @@ def decompose_cmd(
     as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
     sets: Sets = None,
 ) -> None:
-    """Decompose the mission's STL task along time into local tasks (paper §3.1)."""
-    from rich.table import Table
-
+    """Decompose the mission's STL task along time into local tasks (paper §3.1); for a team,
+    its split into each robot's tasks, allocations and joint tasks first."""
     from stlctl.decompose import decompose
+    from stlctl.mission import Mission
 
-    mission = load_mission_arg(mission_file, parse_overrides(sets))
+    mission = _load(mission_file, sets)
+    if not isinstance(mission, Mission):
+        _team(mission, mission_file, as_json)
+        return
     d = decompose(fragment_check(mission, mission_file))
     if as_json:
         out = {"mission": mission.name, "spec": str(mission.formula), **d.to_dict()}
         out["strengthenings"] = _strengthenings(mission)
         stdout.print_json(json.dumps(out))
         return
+    _print(mission, d)
+
+
+def _load(mission_file: Path, sets: list[str] | None) -> Any:
+    """The one-robot Mission or the TeamMission of the argument."""
+    from stlctl.team.mission import load_any, names_robots
+
+    if (
+        str(mission_file) != "-"
+        and not sets
+        and mission_file.is_file()
+        and names_robots(mission_file)
+    ):
+        return load_any(mission_file)
+    return load_mission_arg(mission_file, parse_overrides(sets))
+
+
+def _team(team: Any, mission_file: Path, as_json: bool) -> None:
+    """A team's split (``stlctl.team.assign``), then each robot's decomposition."""
+    from rich.table import Table
+
+    from stlctl.decompose import decompose
+    from stlctl.team.assign import assign
+
+    a = assign(team)
+    per = {}
+    for robot, spec in a.formulas().items():
+        m = team.robot_mission(robot, spec)
+        per[robot] = (m, None if spec == "true" else decompose(fragment_check(m, mission_file)))
+    if as_json:
+        out = {"mission": team.name, "spec": str(team.formula), "team": a.to_dict()}
+        out["robots"] = {r: ({} if d is None else d.to_dict()) for r, (_, d) in per.items()}
+        stdout.print_json(json.dumps(out))
+        return
+    stdout.print(f"[bold]{team.name}[/bold]: {team.formula}", markup=True)
+    t = Table(title="the team's split (allocations and joint tasks: docs/design.md)")
+    t.add_column("robot")
+    t.add_column("its own sub-tasks")
+    t.add_column("planned spec (first choice)")
+    for robot, spec in a.formulas().items():
+        t.add_row(robot, "\n".join(a.own.get(robot, ())) or "-", spec)
+    stdout.print(t)
+    for al, i in zip(a.allocations, a.choice, strict=True):
+        opts = ", ".join(f"{o.robot} at {o.arrival:.1f} s" for o in al.options)
+        stdout.print(f"allocation {al.source}: {al.options[i].robot}; arrivals {opts}")
+    for j, i in zip(a.joints, a.joint_choice, strict=True):
+        stdout.print(
+            f"joint task {j.source}: {', '.join(j.robots)} together at t0 = {j.times[i]:g} s "
+            f"(window [{j.window[0]:g}, {j.window[1]:g}], {len(j.times)} common times to try)"
+        )
+    for note in a.notes:
+        stdout.print(f"note: {note}")
+    for robot, (m, d) in per.items():
+        stdout.print(f"\n[bold]robot {robot}[/bold]", markup=True)
+        if d is None:
+            stdout.print("nothing to do: it stays clear of the others")
+        else:
+            _print(m, d)
+
+
+def _print(mission: Any, d: Any) -> None:
+    """The decomposition's tables (sub-tasks and ATIs, local tasks, the sets D_n)."""
+    from rich.table import Table
+
     sec = d.seconds
     stdout.print(f"[bold]{mission.name}[/bold]: {mission.formula}", markup=True)
     stdout.print(

@@ -119,7 +119,17 @@ def validate(
         else:
             print_team_summary(team)
         return
+    from stlctl.mission import Mission
+
     m = load_mission_arg(mission, parse_overrides(sets))
+    if not isinstance(m, Mission):  # a team from stdin or after --set
+        from stlctl.team.cli import print_team_summary, team_summary
+
+        if as_json:
+            typer.echo(json.dumps(team_summary(m), indent=2))
+        else:
+            print_team_summary(m)
+        return
     n = preflight(m, mission)
     if as_json:
         typer.echo(json.dumps(summary(m, n), indent=2))

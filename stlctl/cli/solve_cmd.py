@@ -190,6 +190,7 @@ def solve_cmd(
 ) -> None:
     """Plan, optimise and verify a trajectory for a mission (paper §3, design §3)."""
     from stlctl.errors import Status
+    from stlctl.mission import Mission
     from stlctl.outputs import check_out_dir, write_result
     from stlctl.plot import FigureOptions, Painter, parse_formats
 
@@ -206,6 +207,14 @@ def solve_cmd(
     painter = Painter.take() if plots else contextlib.nullcontext(None)
     with painter as p:
         mission = load_mission_arg(mission_file, parse_overrides(sets))
+        if not isinstance(mission, Mission):  # a team from stdin or after --set
+            from stlctl.team.cli import solve_team_command
+
+            raise typer.Exit(solve_team_command(
+                mission, out=out, seed=seed, time_limit=time_limit, stop_after=stop_after,
+                plots=not no_plots, formats=figures.formats, dpi=dpi, as_json=as_json,
+                quiet=quiet,
+            ))  # fmt: skip
         if stop_after != "parse":
             fragment_check(mission, mission_file)
         out_dir = out if out is not None else Path("out") / mission.name

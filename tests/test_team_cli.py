@@ -1,0 +1,64 @@
+"""Team missions through the CLI habits of one-robot missions: ``-`` for stdin, ``--set``, and
+``decompose`` (the team's split, then each robot's local tasks)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from typer.testing import CliRunner
+
+from stlctl.cli import app
+
+ROOT = Path(__file__).resolve().parents[1]
+DOOR = ROOT / "missions" / "teams" / "door-swap.yaml"
+MEET = ROOT / "missions" / "teams" / "patrol-meet.yaml"
+runner = CliRunner()
+
+
+def test_team_from_stdin_solves(tmp_path: Path) -> None:
+    out = tmp_path / "o"
+    r = runner.invoke(
+        app, ["solve", "-", "-o", str(out), "--no-plots", "-q"], input=DOOR.read_text()
+    )
+    assert r.exit_code == 0, r.output
+    report = json.loads((out / "report.json").read_text())
+    assert report["status"] == "solved"
+    assert json.loads((out / "trajectory.json").read_text())["format"] == "stlctl.trajectory/2"
+
+
+def test_team_set_override_reaches_the_solve(tmp_path: Path) -> None:
+    out = tmp_path / "o"
+    r = runner.invoke(
+        app,
+        ["solve", str(DOOR), "--set", "separation=0.2", "-o", str(out), "--no-plots", "-q"],
+    )
+    assert r.exit_code == 0, r.output
+    mission = (out / "mission.yaml").read_text()
+    assert "separation: 0.2" in mission
+
+
+def test_team_set_bad_value_names_the_robot_and_the_set() -> None:
+    r = runner.invoke(app, ["validate", str(DOOR), "--set", "robots.r1.radius=-1"])
+    assert r.exit_code == 2
+    assert "robots.r1.radius" in r.output and "robot 'r1'" in r.output
+    assert "--set robots.r1.radius=-1" in r.output
+
+
+def test_team_validate_from_stdin() -> None:
+    r = runner.invoke(app, ["validate", "-"], input=DOOR.read_text())
+    assert r.exit_code == 0, r.output
+    assert "(team)" in r.output and "<stdin>" in r.output
+
+
+def test_team_decompose_shows_joint_task_and_each_robot() -> None:
+    r = runner.invoke(app, ["decompose", str(MEET)])
+    assert r.exit_code == 0, r.output
+    assert "joint task F[26,40] G[0,3] (r1.hall & r2.hall)" in r.output
+    assert "robot r1" in r.output and "robot r2" in r.output
+    assert "local tasks" in r.output
+    j = runner.invoke(app, ["decompose", "--json", str(MEET)])
+    data = json.loads(j.output)
+    assert set(data["robots"]) == {"r1", "r2"}
+    assert data["team"]["joints"][0]["robots"] == ["r1", "r2"]
+    assert all(d["local_tasks"] for d in data["robots"].values())
