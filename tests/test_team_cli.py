@@ -62,3 +62,18 @@ def test_team_decompose_shows_joint_task_and_each_robot() -> None:
     assert set(data["robots"]) == {"r1", "r2"}
     assert data["team"]["joints"][0]["robots"] == ["r1", "r2"]
     assert all(d["local_tasks"] for d in data["robots"].values())
+
+
+def test_team_batch_set_and_resume(tmp_path: Path) -> None:
+    out = tmp_path / "b"
+    args = ["batch", str(DOOR), "-o", str(out), "-j", "1", "--json"]
+    first = runner.invoke(app, [*args, "--set", "separation=0.15"])
+    assert first.exit_code == 0, first.output
+    (folder,) = (out / "door-swap").glob("seed-*")
+    assert "separation: 0.15" in (folder / "mission.yaml").read_text()
+    again = runner.invoke(app, [*args, "--set", "separation=0.15", "--resume"])
+    assert again.exit_code == 0, again.output
+    assert json.loads(again.stdout)["runs"][0]["resumed"] is True
+    changed = runner.invoke(app, [*args, "--resume"])  # another mission: solved again
+    assert changed.exit_code == 0, changed.output
+    assert json.loads(changed.stdout)["runs"][0]["resumed"] is False

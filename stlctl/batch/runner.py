@@ -35,9 +35,6 @@ def completed(out_dir: Path | str, mission: dict[str, Any], seed: int | None) ->
     with its embedded mission, that mission is ``mission`` (normalised), and ``check`` finds
     the trajectory satisfying (robustness >= 0, no collision, bounds, eq. (23)).
     """
-    from stlctl.check import check_trajectory, load_trajectory
-    from stlctl.mission import load_mission, mission_to_dict
-
     folder = Path(out_dir)
     try:
         report = json.loads((folder / "report.json").read_text())
@@ -50,14 +47,34 @@ def completed(out_dir: Path | str, mission: dict[str, Any], seed: int | None) ->
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         try:
-            emb, t, states, controls = load_trajectory(folder / "trajectory.json")
-            current = mission_to_dict(load_mission(mission))
-            if _canon(mission_to_dict(emb)) != _canon(current):
-                return None
-            verdict = check_trajectory(emb, t, states, controls)
+            verdict = _verdict(folder / "trajectory.json", mission)
         except (StlctlError, OSError, ValueError):
             return None
-    return report if verdict.satisfied else None
+    return report if verdict else None
+
+
+def _verdict(traj: Path, mission: dict[str, Any]) -> bool:
+    """Whether ``traj`` embeds ``mission`` (normalised) and ``check`` (the team check for a
+    team) accepts it."""
+    from stlctl.team.mission import is_team_mapping
+
+    if is_team_mapping(mission):
+        from stlctl.team.check import check_team
+        from stlctl.team.mission import load_team_mission, team_mission_to_dict
+        from stlctl.team.trajio import load_team_trajectory
+
+        team, t, states, controls = load_team_trajectory(traj)
+        current = team_mission_to_dict(load_team_mission(mission))
+        if _canon(team_mission_to_dict(team)) != _canon(current):
+            return False
+        return bool(check_team(team, t, states, controls).satisfied)
+    from stlctl.check import check_trajectory, load_trajectory
+    from stlctl.mission import load_mission, mission_to_dict
+
+    emb, t, states, controls = load_trajectory(traj)
+    if _canon(mission_to_dict(emb)) != _canon(mission_to_dict(load_mission(mission))):
+        return False
+    return bool(check_trajectory(emb, t, states, controls).satisfied)
 
 
 def _canon(obj: Any) -> str:

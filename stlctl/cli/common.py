@@ -261,6 +261,7 @@ def override_runs(runs: list[Run], sets: Sequence[Override] | None) -> list[Run]
     if not sets:
         return runs
     from stlctl.mission import load_mission, mission_to_dict
+    from stlctl.team.mission import is_team_mapping, load_team_mission, team_mission_to_dict
 
     out: list[Run] = []
     for run in runs:
@@ -270,12 +271,14 @@ def override_runs(runs: list[Run], sets: Sequence[Override] | None) -> list[Run]
         data = apply_overrides(run.mission, sets, str(run.file))
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
+            team = is_team_mapping(data)
             try:
-                m = load_mission(data, source=str(run.file))
+                m = (load_team_mission if team else load_mission)(data, source=str(run.file))
             except MissionError as exc:
                 raise _blame(exc, sets) from None
         new = [str(w.message) for w in caught if str(w.message) not in run.warnings]
-        out.append(replace(run, mission=mission_to_dict(m), warnings=run.warnings + tuple(new)))
+        dump = (team_mission_to_dict if team else mission_to_dict)(m)  # type: ignore[operator]
+        out.append(replace(run, mission=dump, warnings=run.warnings + tuple(new)))
     return out
 
 
