@@ -709,7 +709,7 @@ def test_painter_left_unused_exits(tmp_path: Path) -> None:
 
 
 def test_early_painter_is_taken_once() -> None:
-    import stlctl.plot as P
+    import stlctl.plot.painter as P
 
     assert P._EARLY is None
     P.Painter.start_early()
