@@ -60,17 +60,28 @@ def trajectory_dict(result: Result) -> dict[str, Any]:
 
 def plan_dict(result: Result) -> dict[str, Any]:
     """``plan.json``: Γ, Υ, the local tasks and the corridor cells."""
-    out: dict[str, Any] = {"format": "stlctl.plan/1"}
-    plan = result.plan
+    return plan_fields(
+        {"format": "stlctl.plan/1"},
+        result.plan,
+        result.decomposition,
+        result.corridor,
+        result.pair_rows,
+    )
+
+
+def plan_fields(out: dict[str, Any], plan: Any, decomp: Any, corridor: Any, rows: Any) -> dict:
+    """``out`` with the ``plan.json`` fields of whichever stage results are not None: the
+    global plan (Γ and Υ, eq. 21 and Definition 3.4), the local tasks, the corridor (Alg. 3)
+    and the pair constraints (one robot's, in a team's ``plan-R.json`` too)."""
     if plan is not None:
         out["waypoints"] = _rows(plan.waypoints)
         out["pairs"] = [[p.k, p.label] for p in plan.pairs]
-    if result.decomposition is not None:
-        out["local_tasks"] = result.decomposition.to_dict()["local_tasks"]
-    if result.corridor is not None:
-        out["corridor"] = result.corridor.to_json()
-    if result.pair_rows is not None:
-        out["pair_constraints"] = result.pair_rows.to_json()
+    if decomp is not None:
+        out["local_tasks"] = decomp.to_dict()["local_tasks"]
+    if corridor is not None:
+        out["corridor"] = corridor.to_json()
+    if rows is not None:
+        out["pair_constraints"] = rows.to_json()
     return out
 
 
@@ -200,9 +211,10 @@ def _draw(result: Result, name: str, path: Path) -> None:
         return
     stem, _, fmt = name.rpartition(".")
     fig = ctx.figures.get(stem)
-    if fig is None:
-        fig = ctx.figures[stem] = figure_job(result, stem).figure(ctx.options)
-    plot.save(fig, path, dpi=ctx.options.dpi, fmt=fmt)
+    with plot.drawing_style():
+        if fig is None:
+            fig = ctx.figures[stem] = figure_job(result, stem).figure(ctx.options)
+        plot.save(fig, path, dpi=ctx.options.dpi, fmt=fmt)
 
 
 def _is_result(folder: Path) -> bool:
@@ -417,6 +429,7 @@ __all__ = [
     "check_out_dir",
     "files_for",
     "plan_dict",
+    "plan_fields",
     "trajectory_dict",
     "write_result",
 ]

@@ -54,6 +54,7 @@ from stlctl.plot.options import (
     MAX_TIME_STAMPS,
     RASTER_ABOVE,
     FigureOptions,
+    drawing_style,
     ordinal,
     parse_formats,
 )
@@ -76,6 +77,7 @@ __all__ = [
     "FigureOptions",
     "Painter",
     "controls_figure",
+    "drawing_style",
     "label_position",
     "ordinal",
     "parse_formats",

@@ -45,10 +45,16 @@ from stlctl.plot.options import (
     DPI,
     RASTER_ABOVE,
     FigureOptions,
+    drawing_style,
 )
 
 if TYPE_CHECKING:  # pragma: no cover - typing only
     from matplotlib.figure import Figure
+
+
+def _write(build: Callable[[], Figure], path: Path, dpi: int) -> None:
+    with drawing_style():
+        save(build(), path, dpi=dpi)
 
 
 def plot_plan(
@@ -62,7 +68,7 @@ def plot_plan(
     title: bool = True,
 ) -> None:
     """Fig. 3a written to ``path`` (format from the suffix); see :func:`plan_figure`."""
-    save(plan_figure(mission, waypoints, pairs, cells, title=title), path, dpi=dpi)
+    _write(lambda: plan_figure(mission, waypoints, pairs, cells, title=title), path, dpi)
 
 
 def plot_controls(
@@ -75,7 +81,7 @@ def plot_controls(
     title: bool = True,
 ) -> None:
     """Fig. 3b written to ``path``; see :func:`controls_figure`."""
-    save(controls_figure(mission, t, controls, title=title), path, dpi=dpi)
+    _write(lambda: controls_figure(mission, t, controls, title=title), path, dpi)
 
 
 def plot_trajectory(
@@ -89,7 +95,7 @@ def plot_trajectory(
     title: bool = True,
 ) -> None:
     """Fig. 3c written to ``path``; see :func:`trajectory_figure`."""
-    save(trajectory_figure(mission, t, states, pairs=pairs, title=title), path, dpi=dpi)
+    _write(lambda: trajectory_figure(mission, t, states, pairs=pairs, title=title), path, dpi)
 
 
 def plot_robustness(
@@ -102,7 +108,7 @@ def plot_robustness(
     title: bool = True,
 ) -> None:
     """The sub-tasks' robustness over time written to ``path``; see :func:`robustness_figure`."""
-    save(robustness_figure(mission, t, states, title=title), path, dpi=dpi)
+    _write(lambda: robustness_figure(mission, t, states, title=title), path, dpi)
 
 
 def plan_figure(
@@ -379,10 +385,11 @@ class FigureJob:
 
 def render(job: FigureJob, folder: Path, options: FigureOptions) -> list[Path]:
     """Draw ``job`` once and write it in every format of ``options`` into ``folder``."""
-    fig = job.figure(options)
     out = []
-    for fmt in options.formats:
-        path = Path(folder) / f"{job.stem}.{fmt}"
-        save(fig, path, dpi=options.dpi, fmt=fmt)
-        out.append(path)
+    with drawing_style():
+        fig = job.figure(options)
+        for fmt in options.formats:
+            path = Path(folder) / f"{job.stem}.{fmt}"
+            save(fig, path, dpi=options.dpi, fmt=fmt)
+            out.append(path)
     return out

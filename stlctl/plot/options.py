@@ -2,42 +2,22 @@
 
 from __future__ import annotations
 
+import contextlib
+from collections.abc import Iterator
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 from stlctl.errors import StlctlError
 
-if TYPE_CHECKING:  # pragma: no cover - typing only
-    pass
-
-
 DPI = 120  # PNG resolution: 900 px across a map figure
-
-
 FORMATS = ("png", "pdf", "svg")
-
-
 MAP_WIDTH = 5.75  # inches of map for a wide workspace
-
-
 MAP_HEIGHT = 7.0  # inches of map for a tall one
-
-
 MAX_CELLS = 1000  # corridor cells drawn at most (evenly spaced; more only saturate the band)
-
-
 MAX_PAIR_RINGS = 40  # rings drawn per pair label; denser sets are thinned
-
-
 MAX_TIME_STAMPS = 12  # "t = 12.3 s" labels per map at most
-
-
 RASTER_ABOVE = 2000  # collections with more items are rasterised in PDF / SVG
-
-
 CMAP = "viridis"
-
-
+# Region fills (tab10 without grey) and pair-marker colours for compound labels (Dark2).
 _REGION_COLOURS = (
     "#1f77b4",
     "#ff7f0e",
@@ -49,21 +29,24 @@ _REGION_COLOURS = (
     "#bcbd22",
     "#17becf",
 )
-
-
 _PAIR_COLOURS = ("#1b9e77", "#d95f02", "#7570b3", "#e7298a", "#66a61e", "#e6ab02", "#a6761d")
-
-
 _OBSTACLE_FACE = "0.55"
-
-
 _OBSTACLE_EDGE = "0.25"
-
-
 _V_COLOUR, _W_COLOUR = "#1f77b4", "#d62728"
-
-
 _LEGEND_FONT = 8
+_DEFAULT_COLOUR_KEYS = ("lines.color", "patch.facecolor")
+
+
+@contextlib.contextmanager
+def drawing_style() -> Iterator[None]:
+    """matplotlib's default line and patch colours spelt out rather than as ``"C0"``: every
+    line and patch matplotlib makes (each tick mark too) otherwise looks ``"C0"`` up in the
+    property cycle, about 15 % of drawing a figure.  The colour stays the same."""
+    import matplotlib
+    from matplotlib.colors import to_hex
+
+    with matplotlib.rc_context({k: to_hex(matplotlib.rcParams[k]) for k in _DEFAULT_COLOUR_KEYS}):
+        yield
 
 
 @dataclass(frozen=True)

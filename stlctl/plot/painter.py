@@ -17,14 +17,10 @@ import threading
 import time
 from collections.abc import Iterable
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, BinaryIO
+from typing import Any, BinaryIO
 
 from stlctl.plot.figures import FigureJob, render
-from stlctl.plot.options import FigureOptions
-
-if TYPE_CHECKING:  # pragma: no cover - typing only
-    pass
-
+from stlctl.plot.options import _DEFAULT_COLOUR_KEYS, FigureOptions, drawing_style
 
 _WORKER_ENV = {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
 
@@ -280,10 +276,13 @@ def _warm_up() -> None:
     import matplotlib.figure
     import matplotlib.legend
     import matplotlib.patches
-    import matplotlib.quiver  # noqa: F401
+    import matplotlib.quiver
     from matplotlib.font_manager import FontProperties, findfont, get_font
 
     get_font(findfont(FontProperties()))
+    with drawing_style():  # this process draws only stlctl's figures: set it for good
+        style = {k: matplotlib.rcParams[k] for k in _DEFAULT_COLOUR_KEYS}
+    matplotlib.rcParams.update(style)
 
 
 _WEIGHT = {"plan": 2.0, "trajectory": 2.0}  # map figures cost about twice the others

@@ -63,18 +63,11 @@ def team_report(res: TeamResult) -> dict[str, Any]:
 
 
 def plan_dict(res: TeamResult, robot: str) -> dict[str, Any]:
+    from stlctl.outputs import plan_fields
+
     o = res.robots[robot]
-    out: dict[str, Any] = {"format": "stlctl.plan/1", "robot": robot, "spec": o.spec}
-    if o.plan is not None:
-        out["waypoints"] = [[round(float(x), 9) for x in row] for row in o.plan.waypoints]
-        out["pairs"] = [[p.k, p.label] for p in o.plan.pairs]
-    if o.decomposition is not None:
-        out["local_tasks"] = o.decomposition.to_dict()["local_tasks"]
-    if o.corridor is not None:
-        out["corridor"] = o.corridor.to_json()
-    if o.pair_rows is not None:
-        out["pair_constraints"] = o.pair_rows.to_json()
-    return out
+    head: dict[str, Any] = {"format": "stlctl.plan/1", "robot": robot, "spec": o.spec}
+    return plan_fields(head, o.plan, o.decomposition, o.corridor, o.pair_rows)
 
 
 def figure_stems(res: TeamResult) -> list[str]:
@@ -118,16 +111,18 @@ def team_files(
         name = "rejected-trajectory.json" if rejected else "trajectory.json"
         files[name] = _json(team_trajectory_dict(res.mission, res.t, res.states, res.controls))
     if plots:
+        from stlctl.plot import drawing_style
         from stlctl.team.plot import save
 
         drawn = Path(tempfile.mkdtemp(prefix="stlctl-drawn-"))
         try:
-            for stem in figure_stems(res):
-                fig = draw(res, stem)
-                for fmt in formats:
-                    p = drawn / f"{stem}.{fmt}"
-                    save(fig, p, dpi=dpi, fmt=fmt)
-                    files[p.name] = p.read_bytes()
+            with drawing_style():
+                for stem in figure_stems(res):
+                    fig = draw(res, stem)
+                    for fmt in formats:
+                        p = drawn / f"{stem}.{fmt}"
+                        save(fig, p, dpi=dpi, fmt=fmt)
+                        files[p.name] = p.read_bytes()
         finally:
             shutil.rmtree(drawn, ignore_errors=True)
     files["report.json"] = _json(res.report())
