@@ -1,8 +1,8 @@
 """Part ``figures``: what the figures and the animation cost (issue 15, points 1 and 3).
 
 - Whole ``stlctl solve`` processes of Scenario 1, with the default figures (four PNGs, drawn
-  by the pre-started drawing process) and with ``--no-plots``, interleaved run by run after
-  one uncounted warm-up of each; wall time around the process, CPU from GNU time, and the
+  by the drawing process forked before the solve) and with ``--no-plots``, interleaved run by
+  run after one uncounted warm-up of each; wall time around the process, CPU from GNU time, and the
   ``plot`` / ``write`` seconds of ``report.json``.
 - In-process: each figure built and saved as PNG by :func:`stlctl.plot.render` (after one
   warm-up render), and the same with every format (PNG, PDF, SVG).
@@ -236,8 +236,9 @@ def render(data: dict[str, Any] | None) -> str:
     extra = (f["cpu_median_s"] or 0.0) - (n["cpu_median_s"] or 0.0)
     lines += [
         "",
-        f"The figures add {extra:.2f} s of CPU (a second Python with matplotlib, and the "
-        "drawing, split over two forked processes). Wall times depend on the machine's load "
+        f"The figures add {extra:.2f} s of CPU (matplotlib's import in the drawing process, "
+        "forked from the CLI process before the solve, and the drawing, split over two "
+        "processes). Wall times depend on the machine's load "
         f"(load average {load} here): with other jobs on both cores the processes share them, "
         "and the wall time follows the total CPU rather than the critical path.",
         "",

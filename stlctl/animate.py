@@ -204,68 +204,12 @@ class Animator:
     """The figure and its moving artists; :meth:`frames` yields RGB arrays (H, W, 3)."""
 
     def __init__(self, track: Track, *, width: int = 640, dpi: int = 100) -> None:
-        from matplotlib.backends.backend_agg import FigureCanvasAgg
-        from matplotlib.collections import LineCollection
-        from matplotlib.figure import Figure
-        from matplotlib.patches import Circle
-
-        from stlctl import plot
-
         self.track = track
+        self.fig, self.ax, ext = _frame(track.mission, width, dpi)
+        self.canvas = self.fig.canvas
+        self.colours, self.regions = _draw_static(self.ax, track)
+        W, H = self.fig.get_size_inches()
         m = track.mission
-        xmin, ymin, xmax, ymax = m.workspace.geom.bounds
-        ext = max(xmax - xmin, ymax - ymin, 1e-9)
-        pad = 0.02 * ext
-        aspect = (ymax - ymin + 2 * pad) / max(xmax - xmin + 2 * pad, 1e-9)
-        w_in = width / dpi
-        map_w = w_in - 0.2
-        map_h = map_w * aspect
-        top, bottom = 0.45, 0.12
-        h_in = map_h + top + bottom
-        h_px = round(h_in * dpi)
-        h_px += h_px % 2  # even sizes for yuv420p video
-        width += width % 2
-        self.fig: Figure = Figure(figsize=(width / dpi, h_px / dpi), dpi=dpi)
-        self.canvas = FigureCanvasAgg(self.fig)
-        W, H = width / dpi, h_px / dpi
-        ax = self.fig.add_axes((0.1 / W, bottom / H, map_w / W, map_h / H))
-        ax.set_xlim(xmin - pad, xmax + pad)
-        ax.set_ylim(ymin - pad, ymax + pad)
-        ax.set_aspect("equal", adjustable="box")
-        ax.set_axis_off()
-        self.ax = ax
-        # static: workspace, obstacles, region names, the planned path
-        ws = plot._shape_patch(m.workspace, facecolor="white", edgecolor="black", linewidth=1.2)
-        if ws is not None:
-            ax.add_patch(ws)
-        for shape in m.obstacles:
-            p = plot._shape_patch(shape, facecolor="0.55", edgecolor="0.25", linewidth=0.7)
-            if p is not None:
-                ax.add_patch(p)
-        colours = plot._region_colours(m)
-        self.regions: dict[str, Any] = {}
-        for name, shape in m.regions.items():
-            p = plot._shape_patch(
-                shape, facecolor=colours[name], edgecolor=colours[name], alpha=_DIM_ALPHA
-            )
-            if p is not None:
-                ax.add_patch(p)
-                self.regions[name] = p
-            c = shape.geom.representative_point()
-            ax.text(
-                c.x,
-                c.y,
-                name,
-                ha="center",
-                va="center",
-                fontsize=8,
-                fontweight="bold",
-                color=colours[name],
-                zorder=6,
-            )
-        self.colours = colours
-        if track.planned is not None and len(track.planned) > 1:
-            ax.plot(*track.planned.T, color="0.6", linewidth=0.8, linestyle=":", zorder=2)
         self.fig.text(
             0.1 / W, 1 - 0.12 / H, m.name, ha="left", va="top", fontsize=11, fontweight="bold"
         )
@@ -278,16 +222,32 @@ class Animator:
             fontsize=7,
             color="0.35",
         )
-        # moving: the trail, the robot disc, its heading, the clock
+        self._add_moving(max(float(m.robot.radius), 0.018 * ext), dpi)
+        self._segs = np.stack([track.states[:-1, :2], track.states[1:, :2]], axis=1)
+        self._mid_t = 0.5 * (track.t[:-1] + track.t[1:])
+        self._background: Any = None
+        self._bg_state: tuple[Any, ...] = ()
+        self._bg_k = 0
+
+    def _add_moving(self, radius: float, dpi: int) -> None:
+        """The moving artists: the trail, the robot disc, its heading, the clock."""
+        from matplotlib.collections import LineCollection
+        from matplotlib.font_manager import FontProperties, findfont
+        from matplotlib.patches import Circle
+        from PIL import ImageFont
+
+        from stlctl import plot
+
+        track, ax = self.track, self.ax
+        W, H = self.fig.get_size_inches()
         self.trail = LineCollection([], cmap=plot.CMAP, linewidths=2.0, zorder=4)
         self.trail.set_capstyle("round")
         self.trail.set_clim(float(track.t[0]), float(max(track.t[-1], track.t[0] + 1e-9)))
         ax.add_collection(self.trail)
-        r = max(float(m.robot.radius), 0.018 * ext)
-        self.radius = r
+        self.radius = radius
         self.robot = Circle(
             (0, 0),
-            r,
+            radius,
             facecolor="#ffdd57",
             edgecolor="black",
             linewidth=1.0,
@@ -299,19 +259,11 @@ class Animator:
             [], [], color="black", linewidth=1.6, zorder=8, solid_capstyle="round", animated=True
         )
         # the clock is drawn by Pillow on each frame: ~50x cheaper than a matplotlib text
-        from matplotlib.font_manager import FontProperties, findfont
-        from PIL import ImageFont
-
         self.clock_font = ImageFont.truetype(findfont(FontProperties()), size=round(9 * dpi / 72))
         self.clock_xy = (round(0.1 * dpi), round(0.335 * dpi))
         self.count = self.fig.text(
             1.2 / W, 1 - 0.34 / H, "", ha="left", va="top", fontsize=9, color="0.2"
         )
-        self._segs = np.stack([track.states[:-1, :2], track.states[1:, :2]], axis=1)
-        self._mid_t = 0.5 * (track.t[:-1] + track.t[1:])
-        self._background: Any = None
-        self._bg_state: tuple[Any, ...] = ()
-        self._bg_k = 0
 
     def _region_style(self, name: str, k: int) -> tuple[str, float, float]:
         """(face colour, alpha, edge width) of a region at step k."""
@@ -385,6 +337,72 @@ class Animator:
     def frames(self, ks: np.ndarray) -> Iterator[np.ndarray]:
         for k in ks:
             yield self.draw(int(k))
+
+
+def _frame(m: Mission, width: int, dpi: int) -> tuple[Figure, Any, float]:
+    """The animation's figure (even pixel sizes, for yuv420p video) on its Agg canvas, its
+    map axes over the workspace, and the workspace's extent."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    xmin, ymin, xmax, ymax = m.workspace.geom.bounds
+    ext = max(xmax - xmin, ymax - ymin, 1e-9)
+    pad = 0.02 * ext
+    aspect = (ymax - ymin + 2 * pad) / max(xmax - xmin + 2 * pad, 1e-9)
+    map_w = width / dpi - 0.2
+    map_h = map_w * aspect
+    top, bottom = 0.45, 0.12
+    h_px = round((map_h + top + bottom) * dpi)
+    h_px += h_px % 2
+    width += width % 2
+    fig = Figure(figsize=(width / dpi, h_px / dpi), dpi=dpi)
+    FigureCanvasAgg(fig)
+    W, H = width / dpi, h_px / dpi
+    ax = fig.add_axes((0.1 / W, bottom / H, map_w / W, map_h / H))
+    ax.set_xlim(xmin - pad, xmax + pad)
+    ax.set_ylim(ymin - pad, ymax + pad)
+    ax.set_aspect("equal", adjustable="box")
+    ax.set_axis_off()
+    return fig, ax, ext
+
+
+def _draw_static(ax: Any, track: Track) -> tuple[dict[str, str], dict[str, Any]]:
+    """Workspace, obstacles, regions with their names, the planned path Γ; returns the
+    region colours and the region patches (restyled as sub-tasks start and finish)."""
+    from stlctl import plot
+
+    m = track.mission
+    ws = plot._shape_patch(m.workspace, facecolor="white", edgecolor="black", linewidth=1.2)
+    if ws is not None:
+        ax.add_patch(ws)
+    for shape in m.obstacles:
+        p = plot._shape_patch(shape, facecolor="0.55", edgecolor="0.25", linewidth=0.7)
+        if p is not None:
+            ax.add_patch(p)
+    colours = plot._region_colours(m)
+    regions: dict[str, Any] = {}
+    for name, shape in m.regions.items():
+        p = plot._shape_patch(
+            shape, facecolor=colours[name], edgecolor=colours[name], alpha=_DIM_ALPHA
+        )
+        if p is not None:
+            ax.add_patch(p)
+            regions[name] = p
+        c = shape.geom.representative_point()
+        ax.text(
+            c.x,
+            c.y,
+            name,
+            ha="center",
+            va="center",
+            fontsize=8,
+            fontweight="bold",
+            color=colours[name],
+            zorder=6,
+        )
+    if track.planned is not None and len(track.planned) > 1:
+        ax.plot(*track.planned.T, color="0.6", linewidth=0.8, linestyle=":", zorder=2)
+    return colours, regions
 
 
 def palette_image(anim: Animator, ks: np.ndarray, samples: int = 6) -> Any:

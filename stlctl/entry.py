@@ -11,11 +11,11 @@ def main() -> None:
     """Run the ``stlctl`` command line (design §5)."""
     # one BLAS thread: the arrays here are small, and thread start-up costs more than it saves
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-    if sys.argv[1:2] == ["solve"] and not {"--no-plots", "--help", "-h"} & set(sys.argv):
-        from stlctl.plot import Painter  # the figures' process loads while the CLI does
-
-        Painter.start_early()
     try:
+        if sys.argv[1:2] == ["solve"] and not {"--no-plots", "--help", "-h"} & set(sys.argv):
+            from stlctl.plot import Painter  # the figures' process loads while the CLI does
+
+            Painter.start_early()
         from stlctl.cli import app
 
         app()

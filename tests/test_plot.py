@@ -600,13 +600,12 @@ def test_region_labels_are_under_the_path() -> None:
 # --------------------------------------------------------------------------- robustness
 
 
-def _two_task_mission() -> Mission:
+def _spec_mission(name: str, regions: dict[str, Shape], spec: str) -> Mission:
+    """A 10 x 6 m mission without obstacles over ``regions`` with the STL ``spec``."""
     from stlctl.stl.parser import parse
 
-    regions = {"a": Shape.make_box(0.5, 4, 2, 5.5), "goal": Shape.make_circle(8.5, 5, 0.7)}
-    spec = "F[0,5] a & G[8,10] goal"
     return Mission(
-        name="two",
+        name=name,
         workspace=Shape.make_box(0, 0, 10, 6),
         tau=0.1,
         robot=Robot(start=(0.5, 0.5, 0.0)),
@@ -615,6 +614,11 @@ def _two_task_mission() -> Mission:
         spec=spec,
         formula=parse(spec, regions=list(regions), tau=0.1),
     )
+
+
+def _two_task_mission() -> Mission:
+    regions = {"a": Shape.make_box(0.5, 4, 2, 5.5), "goal": Shape.make_circle(8.5, 5, 0.7)}
+    return _spec_mission("two", regions, "F[0,5] a & G[8,10] goal")
 
 
 def test_robustness_signals_match_check() -> None:
@@ -708,6 +712,24 @@ def test_painter_left_unused_exits(tmp_path: Path) -> None:
     assert proc is not None and proc.poll() is not None
 
 
+def test_painter_is_forked_and_holds_no_other_painters_pipe() -> None:
+    """Forked (no second interpreter) when single-threaded; a painter forked later does not
+    keep an earlier one's stdin open, so the earlier one still sees its end of input."""
+    import threading
+
+    from stlctl.plot.painter import Painter, _Child
+
+    with Painter.start() as a, Painter.start() as b:
+        if threading.active_count() == 1:
+            assert isinstance(a._proc, _Child) and isinstance(b._proc, _Child)
+        assert a._proc is not None and a._proc.stdin is not None
+        a._proc.stdin.close()
+        a._proc.stdin = None
+        out, _ = a._proc.communicate(timeout=60)  # a TimeoutExpired here: b holds a's pipe
+        assert out == b"" and a._proc.returncode == 0
+        assert b._proc is not None and b._proc.poll() is None  # b still waits for its work
+
+
 def test_early_painter_is_taken_once() -> None:
     import stlctl.plot.painter as P
 
@@ -731,21 +753,11 @@ def test_early_painter_is_taken_once() -> None:
 
 def test_robustness_legend_fits_long_subtasks() -> None:
     from stlctl.plot import robustness_figure
-    from stlctl.stl.parser import parse
 
     names = [f"a_region_with_a_really_long_name_number_{i}" for i in range(3)]
     regions = {n: Shape.make_box(1 + 2 * i, 1, 2 + 2 * i, 2) for i, n in enumerate(names)}
     spec = " & ".join(f"F[0,{5 + i}] ({n} | {names[(i + 1) % 3]})" for i, n in enumerate(names))
-    m = Mission(
-        name="long",
-        workspace=Shape.make_box(0, 0, 10, 6),
-        tau=0.1,
-        robot=Robot(start=(0.5, 0.5, 0.0)),
-        obstacles=(),
-        regions=regions,
-        spec=spec,
-        formula=parse(spec, regions=names, tau=0.1),
-    )
+    m = _spec_mission("long", regions, spec)
     d = synthetic(100)
     fig = robustness_figure(m, d["t"], d["states"])
     renderer = fig.canvas.get_renderer()

@@ -109,17 +109,22 @@ def _draw_map(
     Region names sit where the path and the start are not (:func:`label_position`), drawn
     under the path, so they never hide it.
     """
-    from matplotlib.collections import PatchCollection
-    from matplotlib.patches import Patch
-
-    handles: list[Any] = []
     ws = _shape_patch(mission.workspace, facecolor="none", edgecolor="black", linewidth=1.3)
     if ws is not None:
         ax.add_patch(ws)
+    _draw_regions(ax, mission, np.zeros((0, 2)) if avoid is None else avoid, list(taken))
+    return _draw_obstacles(ax, mission)
 
+
+def _draw_regions(
+    ax: Axes,
+    mission: Mission,
+    avoid: np.ndarray,
+    taken: list[tuple[float, float, float, float]],
+) -> None:
+    """Each region filled and outlined in its colour, its name placed by
+    :func:`label_position` (``taken`` grows by each name's box)."""
     colours = _region_colours(mission)
-    avoid = np.zeros((0, 2)) if avoid is None else avoid
-    taken = list(taken)
     for name, shape in mission.regions.items():
         colour = colours[name]
         fill = _shape_patch(shape, facecolor=colour, edgecolor=colour, alpha=0.22, zorder=1)
@@ -149,6 +154,14 @@ def _draw_map(
             bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none", "alpha": 0.6},
         )
 
+
+def _draw_obstacles(ax: Axes, mission: Mission) -> list[Any]:
+    """The obstacles as one collection, and their outlines grown by the robot's radius
+    (what the planner keeps the robot's centre out of); their legend handles."""
+    from matplotlib.collections import PatchCollection
+    from matplotlib.patches import Patch
+
+    handles: list[Any] = []
     radius = float(mission.robot.radius)
     patches = [_shape_patch(s) for s in mission.obstacles]
     patches = [p for p in patches if p is not None]

@@ -237,6 +237,13 @@ class _Child:
         return b"".join(chunks), None
 
 
+def _max_fd() -> int:
+    try:
+        return int(os.sysconf("SC_OPEN_MAX"))
+    except (OSError, ValueError):
+        return 65536
+
+
 def _child_main(fd_in: int, fd_out: int) -> None:  # pragma: no cover - runs in the fork
     """The forked drawing process: its standard streams on /dev/null, :func:`_serve` on the
     pipes, and out with :func:`os._exit` (the parent's atexit handlers and buffers are not
@@ -246,6 +253,12 @@ def _child_main(fd_in: int, fd_out: int) -> None:  # pragma: no cover - runs in 
         null = os.open(os.devnull, os.O_RDWR)
         for std in (0, 1, 2):
             os.dup2(null, std)
+        # no other descriptor of the parent stays open here: a pipe end of another drawing
+        # process (or of anything else) held by this one would keep that one from its EOF
+        lo, hi = sorted((fd_in, fd_out))
+        os.closerange(3, lo)
+        os.closerange(lo + 1, hi)
+        os.closerange(hi + 1, _max_fd())
         with os.fdopen(fd_in, "rb") as fin, os.fdopen(fd_out, "wb") as fout:
             _serve(fin, fout)
         code = 0
