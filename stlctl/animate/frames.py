@@ -1,0 +1,224 @@
+"""The frames: :class:`Animator` draws the static map once and, per frame, only what moves
+(blitting): the trail, the robot's footprint and heading, the clock, the regions' state."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from stlctl.animate.track import Track
+from stlctl.mission import Mission
+
+if TYPE_CHECKING:  # pragma: no cover - typing only
+    from matplotlib.figure import Figure
+
+_LIT_ALPHA, _DIM_ALPHA, _DONE_ALPHA = 0.5, 0.12, 0.45
+_DONE_COLOUR = "#2ca02c"
+
+
+class Animator:
+    """The figure and its moving artists; :meth:`frames` yields RGB arrays (H, W, 3)."""
+
+    def __init__(self, track: Track, *, width: int = 640, dpi: int = 100) -> None:
+        self.track = track
+        self.fig, self.ax, ext = _frame(track.mission, width, dpi)
+        self.canvas = self.fig.canvas
+        self.colours, self.regions = _draw_static(self.ax, track)
+        W, H = self.fig.get_size_inches()
+        m = track.mission
+        self.fig.text(
+            0.1 / W, 1 - 0.12 / H, m.name, ha="left", va="top", fontsize=11, fontweight="bold"
+        )
+        self.fig.text(
+            1 - 0.1 / W,
+            1 - 0.14 / H,
+            "lit: sub-task active   green: satisfied",
+            ha="right",
+            va="top",
+            fontsize=7,
+            color="0.35",
+        )
+        self._add_moving(max(float(m.robot.radius), 0.018 * ext), dpi)
+        self._segs = np.stack([track.states[:-1, :2], track.states[1:, :2]], axis=1)
+        self._mid_t = 0.5 * (track.t[:-1] + track.t[1:])
+        self._background: Any = None
+        self._bg_state: tuple[Any, ...] = ()
+        self._bg_k = 0
+
+    def _add_moving(self, radius: float, dpi: int) -> None:
+        """The moving artists: the trail, the robot disc, its heading, the clock."""
+        from matplotlib.collections import LineCollection
+        from matplotlib.font_manager import FontProperties, findfont
+        from matplotlib.patches import Circle
+        from PIL import ImageFont
+
+        from stlctl import plot
+
+        track, ax = self.track, self.ax
+        W, H = self.fig.get_size_inches()
+        self.trail = LineCollection([], cmap=plot.CMAP, linewidths=2.0, zorder=4)
+        self.trail.set_capstyle("round")
+        self.trail.set_clim(float(track.t[0]), float(max(track.t[-1], track.t[0] + 1e-9)))
+        ax.add_collection(self.trail)
+        self.radius = radius
+        self.robot = Circle(
+            (0, 0),
+            radius,
+            facecolor="#ffdd57",
+            edgecolor="black",
+            linewidth=1.0,
+            zorder=7,
+            animated=True,
+        )
+        ax.add_patch(self.robot)
+        (self.heading,) = ax.plot(
+            [], [], color="black", linewidth=1.6, zorder=8, solid_capstyle="round", animated=True
+        )
+        # the clock is drawn by Pillow on each frame: ~50x cheaper than a matplotlib text
+        self.clock_font = ImageFont.truetype(findfont(FontProperties()), size=round(9 * dpi / 72))
+        self.clock_xy = (round(0.1 * dpi), round(0.335 * dpi))
+        self.count = self.fig.text(
+            1.2 / W, 1 - 0.34 / H, "", ha="left", va="top", fontsize=9, color="0.2"
+        )
+
+    def _region_style(self, name: str, k: int) -> tuple[str, float, float]:
+        """(face colour, alpha, edge width) of a region at step k."""
+        named = [s for s in self.track.tasks if name in s.regions]
+        active = [s for s in named if s.start <= k <= s.end and (s.done is None or k < s.done)]
+        if active:
+            return self.colours[name], _LIT_ALPHA, 2.4
+        if named and all(s.done is not None and s.done <= k for s in named):
+            return _DONE_COLOUR, _DONE_ALPHA, 1.6
+        return self.colours[name], _DIM_ALPHA, 0.8
+
+    def _state(self, k: int) -> tuple[Any, ...]:
+        """Everything drawn in the background that changes with k, except the trail."""
+        done = sum(s.done is not None and s.done <= k for s in self.track.tasks)
+        return (done, *(self._region_style(name, k) for name in self.regions))
+
+    def draw(self, k: int) -> np.ndarray:
+        """The frame at step k as an RGB array.
+
+        The background (map, regions in their current state, the trail so far) is kept as a
+        bitmap: a frame adds the trail's new segments to it and draws the robot and the
+        clock on top; only when a region changes state is it drawn again in full.
+        """
+        from matplotlib.collections import LineCollection
+
+        tr = self.track
+        canvas = self.canvas
+        state = self._state(k)
+        if self._background is None or state != self._bg_state or k < self._bg_k:
+            for name, patch in self.regions.items():
+                face, alpha, lw = self._region_style(name, k)
+                patch.set_facecolor(face)
+                patch.set_alpha(alpha)
+                patch.set_linewidth(lw)
+                patch.set_animated(False)
+            self.trail.set_segments(self._segs[:k])
+            self.trail.set_array(self._mid_t[:k])
+            self.trail.set_animated(False)
+            self.count.set_text(f"sub-tasks satisfied {state[0]}/{len(tr.tasks)}")
+            canvas.draw()
+            self._bg_state, self._bg_k = state, k
+        else:
+            canvas.restore_region(self._background)
+            if k > self._bg_k:
+                new = LineCollection(
+                    self._segs[self._bg_k : k], cmap=self.trail.get_cmap(), linewidths=2.0
+                )
+                new.set_array(self._mid_t[self._bg_k : k])
+                new.set_clim(*self.trail.get_clim())
+                new.set_capstyle("round")
+                new.set_transform(self.ax.transData)
+                new.set_clip_box(self.ax.bbox)
+                new.figure = self.fig
+                self.ax.draw_artist(new)
+                self._bg_k = k
+        self._background = canvas.copy_from_bbox(self.fig.bbox)
+        x, y, th = (float(v) for v in tr.states[k, :3])
+        self.robot.center = (x, y)
+        self.ax.draw_artist(self.robot)
+        L = 2.2 * self.radius
+        self.heading.set_data([x, x + L * math.cos(th)], [y, y + L * math.sin(th)])
+        self.ax.draw_artist(self.heading)
+        from PIL import Image, ImageDraw
+
+        img = Image.fromarray(np.asarray(canvas.buffer_rgba())[..., :3])
+        ImageDraw.Draw(img).text(
+            self.clock_xy, f"t = {tr.t[k]:.1f} s", fill=(0, 0, 0), font=self.clock_font
+        )
+        return np.asarray(img)
+
+    def frames(self, ks: np.ndarray) -> Iterator[np.ndarray]:
+        for k in ks:
+            yield self.draw(int(k))
+
+
+def _frame(m: Mission, width: int, dpi: int) -> tuple[Figure, Any, float]:
+    """The animation's figure (even pixel sizes, for yuv420p video) on its Agg canvas, its
+    map axes over the workspace, and the workspace's extent."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    xmin, ymin, xmax, ymax = m.workspace.geom.bounds
+    ext = max(xmax - xmin, ymax - ymin, 1e-9)
+    pad = 0.02 * ext
+    aspect = (ymax - ymin + 2 * pad) / max(xmax - xmin + 2 * pad, 1e-9)
+    map_w = width / dpi - 0.2
+    map_h = map_w * aspect
+    top, bottom = 0.45, 0.12
+    h_px = round((map_h + top + bottom) * dpi)
+    h_px += h_px % 2
+    width += width % 2
+    fig = Figure(figsize=(width / dpi, h_px / dpi), dpi=dpi)
+    FigureCanvasAgg(fig)
+    W, H = width / dpi, h_px / dpi
+    ax = fig.add_axes((0.1 / W, bottom / H, map_w / W, map_h / H))
+    ax.set_xlim(xmin - pad, xmax + pad)
+    ax.set_ylim(ymin - pad, ymax + pad)
+    ax.set_aspect("equal", adjustable="box")
+    ax.set_axis_off()
+    return fig, ax, ext
+
+
+def _draw_static(ax: Any, track: Track) -> tuple[dict[str, str], dict[str, Any]]:
+    """Workspace, obstacles, regions with their names, the planned path Γ; returns the
+    region colours and the region patches (restyled as sub-tasks start and finish)."""
+    from stlctl import plot
+
+    m = track.mission
+    ws = plot._shape_patch(m.workspace, facecolor="white", edgecolor="black", linewidth=1.2)
+    if ws is not None:
+        ax.add_patch(ws)
+    for shape in m.obstacles:
+        p = plot._shape_patch(shape, facecolor="0.55", edgecolor="0.25", linewidth=0.7)
+        if p is not None:
+            ax.add_patch(p)
+    colours = plot._region_colours(m)
+    regions: dict[str, Any] = {}
+    for name, shape in m.regions.items():
+        p = plot._shape_patch(
+            shape, facecolor=colours[name], edgecolor=colours[name], alpha=_DIM_ALPHA
+        )
+        if p is not None:
+            ax.add_patch(p)
+            regions[name] = p
+        c = shape.geom.representative_point()
+        ax.text(
+            c.x,
+            c.y,
+            name,
+            ha="center",
+            va="center",
+            fontsize=8,
+            fontweight="bold",
+            color=colours[name],
+            zorder=6,
+        )
+    if track.planned is not None and len(track.planned) > 1:
+        ax.plot(*track.planned.T, color="0.6", linewidth=0.8, linestyle=":", zorder=2)
+    return colours, regions
