@@ -766,3 +766,53 @@ def test_robustness_legend_fits_long_subtasks() -> None:
     b = leg.get_window_extent(renderer)
     assert b.x0 >= -1 and b.x1 <= fig.bbox.width + 1 and b.y0 >= -1
     assert len(legend_labels(fig)) == 3
+
+
+def test_a_figure_failing_in_the_painter_is_reported_and_the_others_drawn(tmp_path: Path) -> None:
+    from stlctl.plot import FigureJob, FigureOptions, Painter
+
+    m = make_mission()
+    d = synthetic(60)
+    bad = FigureJob("plan", (m, np.zeros((5, 2)), [], None), {})  # waypoints need 3 columns
+    good = FigureJob("controls", (m, d["t"][:-1], d["controls"]), {})
+    with Painter.start() as p:
+        p.submit([bad, good], FigureOptions())
+        assert p.fetch("controls.png", tmp_path / "controls.png")
+        assert not p.fetch("plan.png", tmp_path / "plan.png")  # the caller draws it, and fails
+        assert p._done is not None and "TrajectoryError" in str(p._done["plan"])
+    assert (tmp_path / "controls.png").read_bytes()[:8] == PNG_MAGIC
+    with pytest.raises(TrajectoryError, match="waypoints"):
+        bad.figure(FigureOptions())
+
+
+def test_a_stuck_painter_times_out_and_is_killed(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import os
+    import signal
+
+    import stlctl.plot.painter as P
+
+    monkeypatch.setattr(P, "WORKER_TIMEOUT", 0.5)
+    with P.Painter.start() as p:
+        proc = p._proc
+        assert proc is not None
+        os.kill(proc.pid, signal.SIGSTOP)  # alive but never answers
+        p.submit(_jobs()[:1], P.FigureOptions())
+        assert not p.fetch("plan.png", tmp_path / "plan.png")
+    assert proc.poll() is not None  # killed and reaped, not left behind
+
+
+def test_drawing_style_spells_the_default_colours_and_restores_them() -> None:
+    import matplotlib
+    from matplotlib.colors import to_hex
+
+    from stlctl.plot import drawing_style
+
+    before = {k: matplotlib.rcParams[k] for k in ("lines.color", "patch.facecolor")}
+    with drawing_style():
+        for k, v in before.items():
+            assert matplotlib.rcParams[k] == to_hex(v) and not str(
+                matplotlib.rcParams[k]
+            ).startswith("C")
+    assert {k: matplotlib.rcParams[k] for k in before} == before
