@@ -797,9 +797,11 @@ def test_a_stuck_painter_times_out_and_is_killed(
     with P.Painter.start() as p:
         proc = p._proc
         assert proc is not None
-        os.kill(proc.pid, signal.SIGSTOP)  # alive but never answers
-        p.submit(_jobs()[:1], P.FigureOptions())
-        assert not p.fetch("plan.png", tmp_path / "plan.png")
+        os.kill(proc.pid, signal.SIGSTOP)  # alive but never reads nor answers
+        d = synthetic(40_000)  # more than a pipe holds: the write itself must time out
+        big = P.FigureJob("trajectory", (make_mission(), d["t"], d["states"]), {})
+        p.submit([big], P.FigureOptions())
+        assert not p.fetch("trajectory.png", tmp_path / "trajectory.png")
     assert proc.poll() is not None  # killed and reaped, not left behind
 
 

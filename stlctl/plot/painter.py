@@ -29,10 +29,11 @@ WORKER_TIMEOUT = 300.0  # seconds a drawing process may take before it is killed
 
 
 class Painter:
-    """A drawing process started before the solve, so that starting Python and importing
-    matplotlib (~0.4 s) overlap the solve; :meth:`submit` hands it the figures, which it draws
-    (split over two forked processes where ``os.fork`` exists) into a private folder, and
-    :meth:`fetch` moves a finished file into place.
+    """A drawing process started before the solve, so that importing matplotlib (~0.3 s)
+    overlaps the solve: forked from the caller when it runs a single thread (Python, numpy
+    and shapely are then not loaded twice), else a new interpreter.  :meth:`submit` hands it
+    the figures, which it draws (split over two forked processes where ``os.fork`` exists)
+    into a private folder, and :meth:`fetch` moves a finished file into place.
 
     Every failure of the process (it did not start, died, timed out, or a figure raised)
     makes :meth:`fetch` return False, and the caller draws that figure itself, so the files
@@ -108,10 +109,10 @@ class Painter:
         payload = pickle.dumps((str(self._folder), list(jobs), options), protocol=5)
         try:
             assert self._proc.stdin is not None
-            self._proc.stdin.write(payload)
+            _send(self._proc.stdin.fileno(), payload, WORKER_TIMEOUT)
             self._proc.stdin.close()
             self._proc.stdin = None  # communicate() must not flush it again
-        except (OSError, ValueError):
+        except (OSError, ValueError):  # TimeoutError included: a process that does not read
             self._fail()
 
     def fetch(self, name: str, path: Path) -> bool:
@@ -235,6 +236,22 @@ class _Child:
             chunks.append(data)
         self.wait()
         return b"".join(chunks), None
+
+
+def _send(fd: int, data: bytes, timeout: float) -> None:
+    """Write ``data`` to the pipe ``fd`` within ``timeout`` seconds (``TimeoutError`` when
+    the reader does not take it: a stuck drawing process must not hang the caller)."""
+    os.set_blocking(fd, False)
+    view = memoryview(data)
+    end = time.monotonic() + timeout
+    while view:
+        left = end - time.monotonic()
+        if left <= 0 or not select.select([], [fd], [], left)[1]:
+            raise TimeoutError(f"the drawing process took no input for {timeout:g} s")
+        try:
+            view = view[os.write(fd, view) :]
+        except BlockingIOError:
+            continue
 
 
 def _max_fd() -> int:
