@@ -373,14 +373,17 @@ BUILDERS: dict[str, Callable[..., Figure]] = {
 
 @dataclass(frozen=True)
 class FigureJob:
-    """One figure to draw: ``BUILDERS[stem](*args, **kwargs, title=...)`` (picklable)."""
+    """One figure to draw: ``BUILDERS[stem](*args, **kwargs, title=...)``, or ``build(...)``
+    when given (a module-level function, so that the job pickles: a team's figures)."""
 
     stem: str
     args: tuple[Any, ...]
     kwargs: dict[str, Any]
+    build: Callable[..., Figure] | None = None
 
     def figure(self, options: FigureOptions) -> Figure:
-        return BUILDERS[self.stem](*self.args, **self.kwargs, title=options.title)
+        build = self.build if self.build is not None else BUILDERS[self.stem]
+        return build(*self.args, **self.kwargs, title=options.title)
 
 
 def render(job: FigureJob, folder: Path, options: FigureOptions) -> list[Path]:

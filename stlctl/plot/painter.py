@@ -60,9 +60,15 @@ class Painter:
     @classmethod
     def take(cls) -> Painter:
         """The process :meth:`start_early` started, else a new one."""
+        early = cls.take_early()
+        return early if early is not None else cls.start()
+
+    @classmethod
+    def take_early(cls) -> Painter | None:
+        """The process :meth:`start_early` started, or None."""
         global _EARLY
         early, _EARLY = _EARLY, None
-        return early if early is not None else cls.start()
+        return early
 
     @classmethod
     def start(cls) -> Painter:

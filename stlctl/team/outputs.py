@@ -77,27 +77,46 @@ def figure_stems(res: TeamResult) -> list[str]:
     return stems
 
 
-def draw(res: TeamResult, stem: str) -> Any:
-    """The figure ``stem`` of a team result."""
+def figure_job(res: TeamResult, stem: str) -> Any:
+    """The :class:`stlctl.plot.FigureJob` that draws figure ``stem`` of a team result."""
+    from stlctl.plot import FigureJob
     from stlctl.team import plot
 
     if stem == "plan":
-        return plot.plan_figure(res.mission, {r: o.plan.positions for r, o in res.robots.items()})
+        plans = {r: o.plan.positions for r, o in res.robots.items()}
+        return FigureJob(stem, (res.mission, plans), {}, build=plot.plan_figure)
     assert res.t is not None and res.states is not None and res.controls is not None
     if stem == "trajectory":
-        return plot.trajectory_figure(res.mission, res.states)
-    return plot.controls_figure(res.mission, res.t, res.controls)
+        return FigureJob(stem, (res.mission, res.states), {}, build=plot.trajectory_figure)
+    return FigureJob(stem, (res.mission, res.t, res.controls), {}, build=plot.controls_figure)
+
+
+def draw(res: TeamResult, stem: str) -> Any:
+    """The figure ``stem`` of a team result."""
+    from stlctl.plot import FigureOptions
+
+    return figure_job(res, stem).figure(FigureOptions())
 
 
 def team_files(
-    res: TeamResult, *, plots: bool = True, formats: Sequence[str] = ("png",), dpi: int = 120
+    res: TeamResult,
+    *,
+    plots: bool = True,
+    formats: Sequence[str] = ("png",),
+    dpi: int = 120,
+    painter: Any = None,
 ) -> dict[str, str | bytes]:
-    """File name -> contents (figures drawn, as bytes) of a team result's folder."""
-    import shutil
-
+    """File name -> contents (figures drawn, as bytes) of a team result's folder; ``painter``
+    (a started :class:`stlctl.plot.Painter`) draws the figures in its own processes while
+    the other files are serialised (what it does not draw is drawn here)."""
     from stlctl.team.mission import team_mission_to_dict
     from stlctl.team.trajio import team_trajectory_dict
 
+    jobs = [figure_job(res, s) for s in figure_stems(res)] if plots else []
+    if painter is not None and jobs:
+        from stlctl.plot import FigureOptions
+
+        painter.submit(jobs, FigureOptions(dpi=dpi, formats=tuple(formats)))
     files: dict[str, str | bytes] = {
         "mission.yaml": yaml.safe_dump(
             team_mission_to_dict(res.mission), sort_keys=False, default_flow_style=None
@@ -110,23 +129,37 @@ def team_files(
         rejected = res.status not in (Status.SOLVED, Status.STOPPED)
         name = "rejected-trajectory.json" if rejected else "trajectory.json"
         files[name] = _json(team_trajectory_dict(res.mission, res.t, res.states, res.controls))
-    if plots:
-        from stlctl.plot import drawing_style
-        from stlctl.team.plot import save
-
-        drawn = Path(tempfile.mkdtemp(prefix="stlctl-drawn-"))
-        try:
-            with drawing_style():
-                for stem in figure_stems(res):
-                    fig = draw(res, stem)
-                    for fmt in formats:
-                        p = drawn / f"{stem}.{fmt}"
-                        save(fig, p, dpi=dpi, fmt=fmt)
-                        files[p.name] = p.read_bytes()
-        finally:
-            shutil.rmtree(drawn, ignore_errors=True)
+    if jobs:
+        files.update(_figure_files(jobs, formats, dpi, painter))
     files["report.json"] = _json(res.report())
     return files
+
+
+def _figure_files(
+    jobs: Sequence[Any], formats: Sequence[str], dpi: int, painter: Any
+) -> dict[str, bytes]:
+    """Each job's figure in each format, as bytes: fetched from ``painter`` when it drew
+    it, else drawn here (once per figure for all its formats)."""
+    import shutil
+
+    from stlctl.plot import FigureOptions, drawing_style
+    from stlctl.team.plot import save
+
+    out: dict[str, bytes] = {}
+    drawn = Path(tempfile.mkdtemp(prefix="stlctl-drawn-"))
+    try:
+        with drawing_style():
+            for job in jobs:
+                fig = None
+                for fmt in formats:
+                    p = drawn / f"{job.stem}.{fmt}"
+                    if painter is None or not painter.fetch(p.name, p):
+                        fig = fig if fig is not None else job.figure(FigureOptions())
+                        save(fig, p, dpi=dpi, fmt=fmt)
+                    out[p.name] = p.read_bytes()
+    finally:
+        shutil.rmtree(drawn, ignore_errors=True)
+    return out
 
 
 def write_team_result(
@@ -142,10 +175,12 @@ def write_team_result(
     import time
 
     from stlctl.outputs import check_out_dir, write_folder
+    from stlctl.plot.painter import Painter
 
     out_dir = check_out_dir(out_dir)
     t0 = time.perf_counter()
-    files = team_files(res, plots=plots, formats=formats, dpi=dpi)
+    with Painter.take_early() or Painter(None) as painter:  # started by the console script
+        files = team_files(res, plots=plots, formats=formats, dpi=dpi, painter=painter)
     res.seconds["write"] = time.perf_counter() - t0
     files["report.json"] = _json(res.report())
     return write_folder(out_dir, dict(files), solved=res.solved)

@@ -25,7 +25,7 @@ def colour(team: TeamMission, robot: str) -> str:
     return COLOURS[team.names.index(robot) % len(COLOURS)]
 
 
-def _map(team: TeamMission, title: str) -> tuple[Any, Any]:
+def _map(team: TeamMission, title: str | None) -> tuple[Any, Any]:
     from stlctl import plot
 
     fig = plot._figure(7.5, 7.5 * _aspect(team) + 0.8)
@@ -38,7 +38,8 @@ def _map(team: TeamMission, title: str) -> tuple[Any, Any]:
     ax.set_ylim(ymin - pad, ymax + pad)
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
-    ax.set_title(title)
+    if title:
+        ax.set_title(title)
     return fig, ax
 
 
@@ -59,9 +60,9 @@ def _starts(ax: Any, team: TeamMission) -> None:
                     arrowprops={"arrowstyle": "->", "color": c, "linewidth": 1.5})  # fmt: skip
 
 
-def plan_figure(team: TeamMission, plans: Mapping[str, np.ndarray]) -> Any:
+def plan_figure(team: TeamMission, plans: Mapping[str, np.ndarray], *, title: bool = True) -> Any:
     """Planned waypoints (eq. 21) of every robot."""
-    fig, ax = _map(team, f"{team.name}: plans")
+    fig, ax = _map(team, f"{team.name}: plans" if title else None)
     for r, xy in plans.items():
         xy = np.asarray(xy)
         ax.plot(xy[:, 0], xy[:, 1], ".", markersize=2, color=colour(team, r), label=r)
@@ -70,11 +71,13 @@ def plan_figure(team: TeamMission, plans: Mapping[str, np.ndarray]) -> Any:
     return fig
 
 
-def trajectory_figure(team: TeamMission, states: Mapping[str, np.ndarray]) -> Any:
+def trajectory_figure(
+    team: TeamMission, states: Mapping[str, np.ndarray], *, title: bool = True
+) -> Any:
     """Refined paths of every robot, with its disc at the end."""
     from matplotlib.patches import Circle
 
-    fig, ax = _map(team, f"{team.name}: trajectories")
+    fig, ax = _map(team, f"{team.name}: trajectories" if title else None)
     for r, s in states.items():
         s = np.asarray(s)
         c = colour(team, r)
@@ -86,7 +89,13 @@ def trajectory_figure(team: TeamMission, states: Mapping[str, np.ndarray]) -> An
     return fig
 
 
-def controls_figure(team: TeamMission, t: np.ndarray, controls: Mapping[str, np.ndarray]) -> Any:
+def controls_figure(
+    team: TeamMission,
+    t: np.ndarray,
+    controls: Mapping[str, np.ndarray],
+    *,
+    title: bool = True,
+) -> Any:
     """v and omega of every robot over time, overlaid (one colour per robot)."""
     from stlctl import plot
 
@@ -102,7 +111,8 @@ def controls_figure(team: TeamMission, t: np.ndarray, controls: Mapping[str, np.
     ax_v.set_ylabel("v (m/s)")
     ax_w.set_ylabel("omega (rad/s)")
     ax_w.set_xlabel("t (s)")
-    ax_v.set_title(f"{team.name}: controls")
+    if title:
+        ax_v.set_title(f"{team.name}: controls")
     ax_v.legend(loc="upper right", fontsize=8, ncol=4)
     return fig
 
