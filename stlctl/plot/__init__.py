@@ -42,6 +42,7 @@ from stlctl.plot.figures import (
 )
 from stlctl.plot.labels import label_position, time_stamps
 from stlctl.plot.layout import _figure as _figure
+from stlctl.plot.layout import _frame_map as _frame_map
 from stlctl.plot.layout import save
 from stlctl.plot.options import (
     CMAP,

@@ -147,6 +147,20 @@ def _tick_chars(lo: float, hi: float) -> int:
     return max(len(f"{v:.{decimals}f}") for v in (lo, hi, (lo + hi) / 2))
 
 
+def _frame_map(ax: Axes, mission: Mission, title: str | None) -> tuple[float, float, float]:
+    """The map axes' limits (the workspace, padded by 2 % of its extent), axis labels and
+    ``title``; returns the workspace's y bounds and the pad."""
+    xmin, ymin, xmax, ymax = mission.workspace.geom.bounds
+    pad = 0.02 * _extent(mission)
+    ax.set_xlim(xmin - pad, xmax + pad)
+    ax.set_ylim(ymin - pad, ymax + pad)
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    if title:
+        ax.set_title(title)
+    return ymin, ymax, pad
+
+
 def _finish_map(
     fig: Figure,
     ax: Axes,
@@ -157,14 +171,7 @@ def _finish_map(
 ) -> None:
     """Limits to the workspace, labels, title; size the figure to the map's aspect ratio plus
     tick labels, colourbar and the measured legend below, so that nothing is clipped."""
-    xmin, ymin, xmax, ymax = mission.workspace.geom.bounds
-    pad = 0.02 * _extent(mission)
-    ax.set_xlim(xmin - pad, xmax + pad)
-    ax.set_ylim(ymin - pad, ymax + pad)
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    if title:
-        ax.set_title(title)
+    ymin, ymax, pad = _frame_map(ax, mission, title)
     ax.tick_params(direction="in", top=True, right=True)
     map_w, map_h = _map_inches(mission)
     # inches around the map: y tick labels + label, colourbar + its labels, title, x labels

@@ -31,15 +31,9 @@ def _map(team: TeamMission, title: str | None) -> tuple[Any, Any]:
     fig = plot._figure(7.5, 7.5 * _aspect(team) + 0.8)
     ax = fig.add_axes((0.1, 0.08, 0.85, 0.84))
     ax.set_aspect("equal", adjustable="box")
-    plot._draw_map(ax, team.robot_mission(team.names[0]))
-    xmin, ymin, xmax, ymax = team.workspace.geom.bounds
-    pad = 0.02 * max(xmax - xmin, ymax - ymin)
-    ax.set_xlim(xmin - pad, xmax + pad)
-    ax.set_ylim(ymin - pad, ymax + pad)
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    if title:
-        ax.set_title(title)
+    first = team.robot_mission(team.names[0])  # the shared map, as one robot's mission
+    plot._draw_map(ax, first)
+    plot._frame_map(ax, first, title)
     return fig, ax
 
 
