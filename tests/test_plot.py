@@ -818,3 +818,23 @@ def test_drawing_style_spells_the_default_colours_and_restores_them() -> None:
                 matplotlib.rcParams[k]
             ).startswith("C")
     assert {k: matplotlib.rcParams[k] for k in before} == before
+
+
+def test_painter_in_a_threaded_process_is_a_new_interpreter(tmp_path: Path) -> None:
+    """Forking a process that runs threads is unsafe: then the painter is a new Python."""
+    import threading
+
+    from stlctl.plot import FigureOptions, Painter
+
+    stop = threading.Event()
+    other = threading.Thread(target=stop.wait)
+    other.start()
+    try:
+        with Painter.start() as p:
+            assert isinstance(p._proc, subprocess.Popen)
+            p.submit(_jobs()[1:2], FigureOptions())
+            assert p.fetch("controls.png", tmp_path / "controls.png")
+    finally:
+        stop.set()
+        other.join()
+    assert (tmp_path / "controls.png").read_bytes()[:8] == PNG_MAGIC
