@@ -720,7 +720,7 @@ def test_painter_is_forked_and_holds_no_other_painters_pipe() -> None:
     from stlctl.plot.painter import Painter, _Child
 
     with Painter.start() as a, Painter.start() as b:
-        if threading.active_count() == 1:
+        if threading.active_count() == 1 and sys.platform.startswith("linux"):
             assert isinstance(a._proc, _Child) and isinstance(b._proc, _Child)
         assert a._proc is not None and a._proc.stdin is not None
         a._proc.stdin.close()

@@ -73,9 +73,10 @@ class Painter:
     @classmethod
     def start(cls) -> Painter:
         """Start the drawing process (a :class:`Painter` that draws nothing if it cannot):
-        forked from this one when it runs a single thread, so that Python, numpy and shapely
-        are not loaded a second time, else a new interpreter."""
-        if hasattr(os, "fork") and threading.active_count() == 1:
+        on Linux, forked from this one when it runs a single thread, so that Python, numpy
+        and shapely are not loaded a second time; else a new interpreter."""
+        if sys.platform.startswith("linux") and threading.active_count() == 1:
+            # (macOS frameworks are not fork-safe: multiprocessing spawns there too)
             child = _Child.fork()
             if child is not None:
                 return cls(child)
