@@ -307,17 +307,17 @@ def _close_early() -> None:
 def _warm_up() -> None:
     """Import what drawing needs and load the font before the work arrives (no drawing: in
     a whole ``solve`` the work usually arrives first, so anything more would be waited for)."""
-    import matplotlib.backends.backend_agg
-    import matplotlib.collections
-    import matplotlib.colorbar
-    import matplotlib.figure
-    import matplotlib.legend
-    import matplotlib.patches
-    import matplotlib.quiver
     from matplotlib.font_manager import FontProperties, findfont, get_font
 
-    get_font(findfont(FontProperties()))
-    with drawing_style():  # this process draws only stlctl's figures: set it for good
+    for weight in ("normal", "bold"):  # bold: the region names
+        get_font(findfont(FontProperties(weight=weight)))
+
+
+def _keep_drawing_style() -> None:
+    """:func:`drawing_style` for good: the drawing process draws only stlctl's figures."""
+    import matplotlib
+
+    with drawing_style():
         style = {k: matplotlib.rcParams[k] for k in _DEFAULT_COLOUR_KEYS}
     matplotlib.rcParams.update(style)
 
@@ -360,6 +360,7 @@ def _serve(stdin: BinaryIO | None = None, stdout: BinaryIO | None = None) -> Non
     fout = stdout if stdout is not None else sys.stdout.buffer
     try:
         _warm_up()
+        _keep_drawing_style()
         data = fin.read()
         if not data:
             return
