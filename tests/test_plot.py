@@ -838,3 +838,18 @@ def test_painter_in_a_threaded_process_is_a_new_interpreter(tmp_path: Path) -> N
         stop.set()
         other.join()
     assert (tmp_path / "controls.png").read_bytes()[:8] == PNG_MAGIC
+
+
+def test_warm_up_imports_what_drawing_needs_and_no_pyplot() -> None:
+    """The drawing process imports matplotlib before the work arrives (while the solve
+    runs), not in each of its two drawers after it."""
+    code = (
+        "import sys; from stlctl.plot.painter import _WARM_MODULES, _warm_up; _warm_up(); "
+        "missing = [m for m in _WARM_MODULES if m not in sys.modules]; "
+        "assert not missing, missing; assert 'matplotlib.pyplot' not in sys.modules"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    from stlctl.plot.painter import _WARM_MODULES
+
+    assert {"matplotlib.figure", "matplotlib.backends.backend_agg"} <= set(_WARM_MODULES)

@@ -304,9 +304,26 @@ def _close_early() -> None:
         _EARLY = None
 
 
+_WARM_MODULES = (
+    "matplotlib.backends.backend_agg",
+    "matplotlib.collections",
+    "matplotlib.colorbar",
+    "matplotlib.figure",
+    "matplotlib.legend",
+    "matplotlib.patches",
+    "matplotlib.quiver",
+    "PIL.PngImagePlugin",
+)
+"""What the figures import on first use (~0.3 s): imported by :func:`_warm_up` before the
+second drawer forks, so that it is paid once, while the solve runs."""
+
+
 def _warm_up() -> None:
-    """Import what drawing needs and load the font before the work arrives (no drawing: in
-    a whole ``solve`` the work usually arrives first, so anything more would be waited for)."""
+    """Import what drawing needs and load the fonts before the work arrives."""
+    import importlib
+
+    for name in _WARM_MODULES:
+        importlib.import_module(name)
     from matplotlib.font_manager import FontProperties, findfont, get_font
 
     for weight in ("normal", "bold"):  # bold: the region names
