@@ -841,15 +841,30 @@ def test_painter_in_a_threaded_process_is_a_new_interpreter(tmp_path: Path) -> N
 
 
 def test_warm_up_imports_what_drawing_needs_and_no_pyplot() -> None:
-    """The drawing process imports matplotlib before the work arrives (while the solve
-    runs), not in each of its two drawers after it."""
-    code = (
-        "import sys; from stlctl.plot.painter import _WARM_MODULES, _warm_up; _warm_up(); "
-        "missing = [m for m in _WARM_MODULES if m not in sys.modules]; "
-        "assert not missing, missing; assert 'matplotlib.pyplot' not in sys.modules"
-    )
+    """The drawing process imports what the figures need before the work arrives (while
+    the solve runs), so that its two drawers do not each import it after the fork."""
+    code = """
+import sys, tempfile
+from pathlib import Path
+sys.path.insert(0, TESTS)
+from test_plot import make_mission, synthetic
+from stlctl.plot import FigureJob, FigureOptions, render
+from stlctl.plot.painter import _warm_up
+m, d = make_mission(), synthetic(60)
+jobs = [
+    FigureJob("plan", (m, d["waypoints"], [(10, "a")], None), {}),
+    FigureJob("controls", (m, d["t"][:-1], d["controls"]), {}),
+    FigureJob("trajectory", (m, d["t"], d["states"]), {"pairs": [(10, "a")]}),
+    FigureJob("robustness", (m, d["t"], d["states"]), {}),
+]
+_warm_up()
+before = set(sys.modules)
+for job in jobs:
+    render(job, Path(tempfile.mkdtemp()), FigureOptions())
+late = sorted(set(sys.modules) - before)
+assert not late, f"imported while drawing: {late}"
+assert "matplotlib.pyplot" not in sys.modules
+"""
+    code = code.replace("TESTS", repr(str(Path(__file__).resolve().parent)))
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
-    assert proc.returncode == 0, proc.stderr
-    from stlctl.plot.painter import _WARM_MODULES
-
-    assert {"matplotlib.figure", "matplotlib.backends.backend_agg"} <= set(_WARM_MODULES)
+    assert proc.returncode == 0, proc.stderr[-2000:]

@@ -313,6 +313,8 @@ _WARM_MODULES = (
     "matplotlib.patches",
     "matplotlib.quiver",
     "PIL.PngImagePlugin",
+    "stlctl.check",  # the robustness figure's monitor
+    "stlctl.stl.robustness",
 )
 """What the figures import on first use (~0.3 s): imported by :func:`_warm_up` before the
 second drawer forks, so that it is paid once, while the solve runs."""
@@ -324,6 +326,9 @@ def _warm_up() -> None:
 
     for name in _WARM_MODULES:
         importlib.import_module(name)
+    from PIL import Image
+
+    Image.preinit()  # the image plugins Pillow loads on its first save
     from matplotlib.font_manager import FontProperties, findfont, get_font
 
     for weight in ("normal", "bold"):  # bold: the region names
