@@ -11,8 +11,9 @@
 matplotlib is imported inside the functions and only through ``matplotlib.figure.Figure`` and
 the Agg canvas, so no pyplot global state is touched and nothing needs a display.  The layout
 is computed here (no constrained layout: it costs a second draw), and everything dense is one
-collection, so K = 6000 costs about as much as K = 600.  :class:`Painter` draws in a separate,
-pre-started process so that importing matplotlib overlaps the solve (``stlctl solve``).
+collection, so K = 6000 costs about as much as K = 600.  :class:`Painter` draws in a process
+forked before the solve (``stlctl solve``), so that importing matplotlib overlaps the solve,
+and splits the figures over two processes.
 
 Modules: :mod:`~stlctl.plot.options` (sizes, colours, :class:`FigureOptions`),
 :mod:`~stlctl.plot.layout` (frames, legends, :func:`save`), :mod:`~stlctl.plot.draw` (map
