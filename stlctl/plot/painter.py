@@ -261,11 +261,17 @@ def _send(fd: int, data: bytes, timeout: float) -> None:
             continue
 
 
-def _max_fd() -> int:
+def _close_fds_but(*keep: int) -> None:
+    """Close every descriptor above 2 but ``keep`` (those open are listed in /proc, so a
+    large descriptor limit costs nothing)."""
     try:
-        return int(os.sysconf("SC_OPEN_MAX"))
+        fds = [int(name) for name in os.listdir("/proc/self/fd")]
     except (OSError, ValueError):
-        return 65536
+        fds = list(range(3, 65536))
+    for fd in fds:
+        if fd > 2 and fd not in keep:
+            with contextlib.suppress(OSError):
+                os.close(fd)
 
 
 def _child_main(fd_in: int, fd_out: int) -> None:  # pragma: no cover - runs in the fork
@@ -279,10 +285,7 @@ def _child_main(fd_in: int, fd_out: int) -> None:  # pragma: no cover - runs in 
             os.dup2(null, std)
         # no other descriptor of the parent stays open here: a pipe end of another drawing
         # process (or of anything else) held by this one would keep that one from its EOF
-        lo, hi = sorted((fd_in, fd_out))
-        os.closerange(3, lo)
-        os.closerange(lo + 1, hi)
-        os.closerange(hi + 1, _max_fd())
+        _close_fds_but(fd_in, fd_out)
         with os.fdopen(fd_in, "rb") as fin, os.fdopen(fd_out, "wb") as fout:
             _serve(fin, fout)
         code = 0
