@@ -26,6 +26,7 @@ _WORKER_ENV = {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THR
 
 
 WORKER_TIMEOUT = 300.0  # seconds a drawing process may take before it is killed
+STOP_GRACE = 1.0  # seconds a drawing process gets to stop on a SIGINT before it is killed
 
 
 class Painter:
@@ -152,8 +153,13 @@ class Painter:
         proc = self._proc
         if proc is None:
             return
-        if proc.poll() is None:
-            proc.kill()
+        if proc.poll() is None:  # Ctrl-C it first: it then reaps its second drawer itself
+            with contextlib.suppress(OSError):
+                proc.send_signal(signal.SIGINT)
+            try:
+                proc.wait(timeout=STOP_GRACE)
+            except subprocess.TimeoutExpired:
+                proc.kill()
         for stream in (proc.stdin, proc.stdout):
             if stream is not None:
                 with contextlib.suppress(OSError):
@@ -212,7 +218,13 @@ class _Child:
                 self.returncode = os.waitstatus_to_exitcode(status)
         return self.returncode
 
-    def wait(self) -> int:
+    def wait(self, timeout: float | None = None) -> int:
+        if timeout is not None:
+            end = time.monotonic() + timeout
+            while self.poll() is None:
+                if time.monotonic() >= end:
+                    raise subprocess.TimeoutExpired("stlctl drawing process", timeout)
+                time.sleep(0.005)
         if self.returncode is None:
             try:
                 _, status = os.waitpid(self.pid, 0)
@@ -220,6 +232,10 @@ class _Child:
             except ChildProcessError:
                 self.returncode = 0
         return self.returncode
+
+    def send_signal(self, sig: int) -> None:
+        with contextlib.suppress(ProcessLookupError):
+            os.kill(self.pid, sig)
 
     def kill(self) -> None:
         with contextlib.suppress(ProcessLookupError):
@@ -377,6 +393,44 @@ def _draw_jobs(jobs: list[FigureJob], folder: Path, options: FigureOptions) -> d
     return done
 
 
+def _draw_split(jobs: list[FigureJob], folder: Path, options: FigureOptions) -> dict[str, Any]:
+    """Draw ``jobs`` here and in a forked second drawer (:func:`_split`); the second drawer
+    is reaped whatever happens here (a Ctrl-C included), so none is left behind."""
+    if not hasattr(os, "fork") or len(jobs) < 2:
+        return _draw_jobs(jobs, folder, options)
+    mine, theirs = _split(jobs)
+    r, w = os.pipe()
+    pid = os.fork()
+    if pid == 0:  # pragma: no cover - the second drawer: its outcome goes back by the pipe
+        os.close(r)
+        code = 0
+        try:
+            with os.fdopen(w, "wb") as fh:
+                pickle.dump(_draw_jobs(theirs, folder, options), fh)
+        except BaseException:
+            code = 1
+        os._exit(code)
+    os.close(w)
+    reaped = False
+    try:
+        done = _draw_jobs(mine, folder, options)
+        with os.fdopen(r, "rb") as fh:
+            raw = fh.read()
+        os.waitpid(pid, 0)
+        reaped = True
+    finally:
+        if not reaped:  # (a second Ctrl-C must not cut this short)
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
+            with contextlib.suppress(OSError):
+                os.kill(pid, signal.SIGKILL)
+                os.waitpid(pid, 0)
+    try:
+        done.update(pickle.loads(raw))
+    except (pickle.UnpicklingError, EOFError):
+        done.update({j.stem: "the second drawing process failed" for j in theirs})
+    return done
+
+
 def _serve(stdin: BinaryIO | None = None, stdout: BinaryIO | None = None) -> None:
     """The drawing process of :class:`Painter`: warm up, read one pickled
     ``(folder, jobs, options)`` from ``stdin``, draw, write the pickled outcome per figure
@@ -390,32 +444,7 @@ def _serve(stdin: BinaryIO | None = None, stdout: BinaryIO | None = None) -> Non
         if not data:
             return
         folder_s, jobs, options = pickle.loads(data)
-        folder = Path(folder_s)
-        mine, theirs = jobs, []
-        pid = -1
-        if hasattr(os, "fork") and len(jobs) > 1:
-            mine, theirs = _split(jobs)
-            r, w = os.pipe()
-            pid = os.fork()
-            if pid == 0:  # the second drawer: its outcome goes back through the pipe
-                os.close(r)
-                code = 0
-                try:
-                    with os.fdopen(w, "wb") as fh:
-                        pickle.dump(_draw_jobs(theirs, folder, options), fh)
-                except BaseException:
-                    code = 1
-                os._exit(code)
-            os.close(w)
-        done = _draw_jobs(mine, folder, options)
-        if pid > 0:
-            with os.fdopen(r, "rb") as fh:
-                raw = fh.read()
-            os.waitpid(pid, 0)
-            try:
-                done.update(pickle.loads(raw))
-            except (pickle.UnpicklingError, EOFError):
-                done.update({j.stem: "the second drawing process failed" for j in theirs})
+        done = _draw_split(jobs, Path(folder_s), options)
         fout.write(pickle.dumps(done))
         fout.flush()
     except KeyboardInterrupt:
