@@ -600,13 +600,12 @@ def test_region_labels_are_under_the_path() -> None:
 # --------------------------------------------------------------------------- robustness
 
 
-def _two_task_mission() -> Mission:
+def _spec_mission(name: str, regions: dict[str, Shape], spec: str) -> Mission:
+    """A 10 x 6 m mission without obstacles over ``regions`` with the STL ``spec``."""
     from stlctl.stl.parser import parse
 
-    regions = {"a": Shape.make_box(0.5, 4, 2, 5.5), "goal": Shape.make_circle(8.5, 5, 0.7)}
-    spec = "F[0,5] a & G[8,10] goal"
     return Mission(
-        name="two",
+        name=name,
         workspace=Shape.make_box(0, 0, 10, 6),
         tau=0.1,
         robot=Robot(start=(0.5, 0.5, 0.0)),
@@ -615,6 +614,11 @@ def _two_task_mission() -> Mission:
         spec=spec,
         formula=parse(spec, regions=list(regions), tau=0.1),
     )
+
+
+def _two_task_mission() -> Mission:
+    regions = {"a": Shape.make_box(0.5, 4, 2, 5.5), "goal": Shape.make_circle(8.5, 5, 0.7)}
+    return _spec_mission("two", regions, "F[0,5] a & G[8,10] goal")
 
 
 def test_robustness_signals_match_check() -> None:
@@ -708,8 +712,26 @@ def test_painter_left_unused_exits(tmp_path: Path) -> None:
     assert proc is not None and proc.poll() is not None
 
 
+def test_painter_is_forked_and_holds_no_other_painters_pipe() -> None:
+    """Forked (no second interpreter) when single-threaded; a painter forked later does not
+    keep an earlier one's stdin open, so the earlier one still sees its end of input."""
+    import threading
+
+    from stlctl.plot.painter import Painter, _Child
+
+    with Painter.start() as a, Painter.start() as b:
+        if threading.active_count() == 1 and sys.platform.startswith("linux"):
+            assert isinstance(a._proc, _Child) and isinstance(b._proc, _Child)
+        assert a._proc is not None and a._proc.stdin is not None
+        a._proc.stdin.close()
+        a._proc.stdin = None
+        out, _ = a._proc.communicate(timeout=60)  # a TimeoutExpired here: b holds a's pipe
+        assert out == b"" and a._proc.returncode == 0
+        assert b._proc is not None and b._proc.poll() is None  # b still waits for its work
+
+
 def test_early_painter_is_taken_once() -> None:
-    import stlctl.plot as P
+    import stlctl.plot.painter as P
 
     assert P._EARLY is None
     P.Painter.start_early()
@@ -731,21 +753,11 @@ def test_early_painter_is_taken_once() -> None:
 
 def test_robustness_legend_fits_long_subtasks() -> None:
     from stlctl.plot import robustness_figure
-    from stlctl.stl.parser import parse
 
     names = [f"a_region_with_a_really_long_name_number_{i}" for i in range(3)]
     regions = {n: Shape.make_box(1 + 2 * i, 1, 2 + 2 * i, 2) for i, n in enumerate(names)}
     spec = " & ".join(f"F[0,{5 + i}] ({n} | {names[(i + 1) % 3]})" for i, n in enumerate(names))
-    m = Mission(
-        name="long",
-        workspace=Shape.make_box(0, 0, 10, 6),
-        tau=0.1,
-        robot=Robot(start=(0.5, 0.5, 0.0)),
-        obstacles=(),
-        regions=regions,
-        spec=spec,
-        formula=parse(spec, regions=names, tau=0.1),
-    )
+    m = _spec_mission("long", regions, spec)
     d = synthetic(100)
     fig = robustness_figure(m, d["t"], d["states"])
     renderer = fig.canvas.get_renderer()
@@ -754,3 +766,105 @@ def test_robustness_legend_fits_long_subtasks() -> None:
     b = leg.get_window_extent(renderer)
     assert b.x0 >= -1 and b.x1 <= fig.bbox.width + 1 and b.y0 >= -1
     assert len(legend_labels(fig)) == 3
+
+
+def test_a_figure_failing_in_the_painter_is_reported_and_the_others_drawn(tmp_path: Path) -> None:
+    from stlctl.plot import FigureJob, FigureOptions, Painter
+
+    m = make_mission()
+    d = synthetic(60)
+    bad = FigureJob("plan", (m, np.zeros((5, 2)), [], None), {})  # waypoints need 3 columns
+    good = FigureJob("controls", (m, d["t"][:-1], d["controls"]), {})
+    with Painter.start() as p:
+        p.submit([bad, good], FigureOptions())
+        assert p.fetch("controls.png", tmp_path / "controls.png")
+        assert not p.fetch("plan.png", tmp_path / "plan.png")  # the caller draws it, and fails
+        assert p._done is not None and "TrajectoryError" in str(p._done["plan"])
+    assert (tmp_path / "controls.png").read_bytes()[:8] == PNG_MAGIC
+    with pytest.raises(TrajectoryError, match="waypoints"):
+        bad.figure(FigureOptions())
+
+
+def test_a_stuck_painter_times_out_and_is_killed(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import os
+    import signal
+
+    import stlctl.plot.painter as P
+
+    monkeypatch.setattr(P, "WORKER_TIMEOUT", 0.5)
+    with P.Painter.start() as p:
+        proc = p._proc
+        assert proc is not None
+        os.kill(proc.pid, signal.SIGSTOP)  # alive but never reads nor answers
+        d = synthetic(40_000)  # more than a pipe holds: the write itself must time out
+        big = P.FigureJob("trajectory", (make_mission(), d["t"], d["states"]), {})
+        p.submit([big], P.FigureOptions())
+        assert not p.fetch("trajectory.png", tmp_path / "trajectory.png")
+    assert proc.poll() is not None  # killed and reaped, not left behind
+
+
+def test_drawing_style_spells_the_default_colours_and_restores_them() -> None:
+    import matplotlib
+    from matplotlib.colors import to_hex
+
+    from stlctl.plot import drawing_style
+
+    before = {k: matplotlib.rcParams[k] for k in ("lines.color", "patch.facecolor")}
+    with drawing_style():
+        for k, v in before.items():
+            assert matplotlib.rcParams[k] == to_hex(v) and not str(
+                matplotlib.rcParams[k]
+            ).startswith("C")
+    assert {k: matplotlib.rcParams[k] for k in before} == before
+
+
+def test_painter_in_a_threaded_process_is_a_new_interpreter(tmp_path: Path) -> None:
+    """Forking a process that runs threads is unsafe: then the painter is a new Python."""
+    import threading
+
+    from stlctl.plot import FigureOptions, Painter
+
+    stop = threading.Event()
+    other = threading.Thread(target=stop.wait)
+    other.start()
+    try:
+        with Painter.start() as p:
+            assert isinstance(p._proc, subprocess.Popen)
+            p.submit(_jobs()[1:2], FigureOptions())
+            assert p.fetch("controls.png", tmp_path / "controls.png")
+    finally:
+        stop.set()
+        other.join()
+    assert (tmp_path / "controls.png").read_bytes()[:8] == PNG_MAGIC
+
+
+def test_warm_up_imports_what_drawing_needs_and_no_pyplot() -> None:
+    """The drawing process imports what the figures need before the work arrives (while
+    the solve runs), so that its two drawers do not each import it after the fork."""
+    code = """
+import sys, tempfile
+from pathlib import Path
+sys.path.insert(0, TESTS)
+from test_plot import make_mission, synthetic
+from stlctl.plot import FigureJob, FigureOptions, render
+from stlctl.plot.painter import _warm_up
+m, d = make_mission(), synthetic(60)
+jobs = [
+    FigureJob("plan", (m, d["waypoints"], [(10, "a")], None), {}),
+    FigureJob("controls", (m, d["t"][:-1], d["controls"]), {}),
+    FigureJob("trajectory", (m, d["t"], d["states"]), {"pairs": [(10, "a")]}),
+    FigureJob("robustness", (m, d["t"], d["states"]), {}),
+]
+_warm_up()
+before = set(sys.modules)
+for job in jobs:
+    render(job, Path(tempfile.mkdtemp()), FigureOptions())
+late = sorted(set(sys.modules) - before)
+assert not late, f"imported while drawing: {late}"
+assert "matplotlib.pyplot" not in sys.modules
+"""
+    code = code.replace("TESTS", repr(str(Path(__file__).resolve().parent)))
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr[-2000:]
