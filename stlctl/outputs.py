@@ -21,7 +21,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
 from stlctl.errors import Status, StlctlError
 from stlctl.jsonnum import json_number
@@ -89,13 +88,11 @@ def files_for(
     result: Result, *, plots: bool = True, formats: Sequence[str] = ("png",)
 ) -> dict[str, str | bytes | None]:
     """File name -> contents (``None`` for a figure to draw, one per format) of one result."""
-    from stlctl.mission import mission_to_dict
+    from stlctl.mission import dump_yaml, mission_to_dict
     from stlctl.trajio import trajectory_csv
 
     files: dict[str, str | bytes | None] = {
-        "mission.yaml": yaml.safe_dump(
-            mission_to_dict(result.mission), sort_keys=False, default_flow_style=None
-        ),
+        "mission.yaml": dump_yaml(mission_to_dict(result.mission)),
     }
     if result.decomposition is not None:
         files["decomposition.json"] = _json(result.decomposition.to_dict())

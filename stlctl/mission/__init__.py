@@ -15,7 +15,7 @@ or :class:`~stlctl.errors.SpecError`, with the file and key ``spec`` put in fron
 
 from __future__ import annotations
 
-from stlctl.mission.files import MAX_FILE_BYTES, load_mission_file, parse_yaml
+from stlctl.mission.files import MAX_FILE_BYTES, dump_yaml, load_mission_file, parse_yaml
 from stlctl.mission.load import build, load_mission
 from stlctl.mission.model import Mission, OptimizerOptions, PlannerOptions, Robot
 from stlctl.mission.schema import mission_schema, mission_to_dict
@@ -32,6 +32,7 @@ __all__ = [
     "PlannerOptions",
     "Robot",
     "build",
+    "dump_yaml",
     "load_mission",
     "load_mission_file",
     "mission_schema",

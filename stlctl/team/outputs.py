@@ -11,8 +11,6 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-import yaml
-
 from stlctl.errors import Status
 from stlctl.jsonnum import json_number
 
@@ -109,6 +107,7 @@ def team_files(
     """File name -> contents (figures drawn, as bytes) of a team result's folder; ``painter``
     (a started :class:`stlctl.plot.Painter`) draws the figures in its own processes while
     the other files are serialised (what it does not draw is drawn here)."""
+    from stlctl.mission import dump_yaml
     from stlctl.team.mission import team_mission_to_dict
     from stlctl.team.trajio import team_trajectory_dict
 
@@ -117,11 +116,7 @@ def team_files(
         from stlctl.plot import FigureOptions
 
         painter.submit(jobs, FigureOptions(dpi=dpi, formats=tuple(formats)))
-    files: dict[str, str | bytes] = {
-        "mission.yaml": yaml.safe_dump(
-            team_mission_to_dict(res.mission), sort_keys=False, default_flow_style=None
-        )
-    }
+    files: dict[str, str | bytes] = {"mission.yaml": dump_yaml(team_mission_to_dict(res.mission))}
     for r, o in res.robots.items():
         if o.plan is not None or o.decomposition is not None:
             files[f"plan-{r}.json"] = _json(plan_dict(res, r))
