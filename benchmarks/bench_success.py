@@ -193,3 +193,28 @@ def run(missions: list[Path], seeds: int, jobs: int, full: bool = True) -> dict[
         "summary": {name: summarise(rs) for name, rs in rows.items()},
         "runs": rows,
     }
+
+
+def merge(previous: dict[str, Any] | None, data: dict[str, Any]) -> dict[str, Any]:
+    """``data`` (a run over some missions) laid over ``previous`` (results/success.json): the
+    rows of the missions run now replace theirs, the other rows are kept with their meta under
+    ``meta.earlier_missions_meta``, so ``--mission`` updates only those rows."""
+    if not previous or "summary" not in previous:
+        return data
+    here = list(data["summary"])
+    summary = {k: v for k, v in previous["summary"].items() if k not in here}
+    runs = {k: v for k, v in previous.get("runs", {}).items() if k not in here}
+    if not summary:
+        return data
+    summary.update(data["summary"])
+    runs.update(data["runs"])
+    meta = dict(data["meta"])
+    meta["missions_run_here"] = here
+    old = previous.get("meta", {})
+    meta["earlier_missions_meta"] = old.get("earlier_missions_meta", old)
+    return {
+        **data,
+        "meta": meta,
+        "summary": dict(sorted(summary.items())),
+        "runs": dict(sorted(runs.items())),
+    }

@@ -106,6 +106,8 @@ def main(argv: list[str] | None = None) -> int:
 
         data = bench_success.run(missions, args.success_seeds, args.jobs)
         data["meta"]["quick"] = args.quick
+        if args.mission:  # only those rows: keep the others of results/success.json
+            data = bench_success.merge(common.read_json("success"), data)
         common.say(f"wrote {common.write_json('success', data)}")
     if "scaling" in parts:
         import bench_scaling

@@ -122,12 +122,23 @@ def _judge(
     X, U, status = run.states, run.controls, run.status
     if run.message or not run.converged:
         msg = run.message or f"IPOPT ended with {status}"
+        if status != TIME_UP and not run.message:
+            msg += _worst(problem, X, U, "; at its last iterate ")
         return _failed(problem, X, U, status, msg, runs, t0, info)
     own = _own_violation(problem, rows, run)
     if own > FEAS_TOL:
         msg = f"IPOPT said {status} but a constraint is off by {own:.3g}"
+        msg += _worst(problem, X, U, ": ")
         return _failed(problem, X, U, status, msg, runs, t0, info)
     return _finish(problem, U, status, runs, t0, info)
+
+
+def _worst(problem: OptimiseProblem, X: np.ndarray, U: np.ndarray, lead: str) -> str:
+    """``lead`` and the worst-violated constraint at ``(X, U)`` in words (issue 15), or ""."""
+    from stlctl.optimise.diagnose import worst_violation
+
+    v = worst_violation(problem, X, U)
+    return "" if v is None else lead + str(v)
 
 
 def _own_violation(problem: OptimiseProblem, rows: Rows, run: IpoptRun) -> float:
@@ -161,6 +172,8 @@ def _result(
     if ok is None:
         ok = viol <= RESIM_TOL
         message = "" if ok else f"re-simulated trajectory breaks a constraint by {viol:.3g}"
+        if not ok:
+            message += _worst(problem, X, U, ": ")
     build = sum(r.build_seconds for r in runs)
     return OptimiseResult(
         success=ok,

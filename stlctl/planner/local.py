@@ -40,6 +40,7 @@ class Req:
     last_hit: int | None = None  # G F progress
     con: int | None = None  # index of an until's φ1 constraint once active
     early: bool = False  # an earlier piece of a split F (D_n), tried when it can be met
+    pulled: bool = False  # an until piece before the last: reach φ2 here when it can be
 
     def window(self) -> tuple[int, int]:
         """(earliest, deadline) for the next visit of the target region."""
@@ -110,6 +111,7 @@ class Attempt:
         walls: dict[tuple[str, ...], BaseGeometry] | None = None,
         tour: bool = True,
         early: Sequence[SubTask] = (),
+        pulled: frozenset[str] = frozenset(),
     ) -> None:
         self.space, self.table, self.task = space, table, task
         self.use_tour = tour  # else least laxity first (the v1 order), for variety
@@ -117,6 +119,9 @@ class Attempt:
         self.reqs = requests(subs, table)
         for st in early:  # earlier pieces of split Fs: met here if they can be (Alg. 2, D_n)
             self.reqs.append(Req(st, table.of(st), early=True))
+        for r in self.reqs:  # untils whose last piece failed: reach φ2 in an earlier piece
+            lo, hi = r.window()
+            r.pulled = r.optional and r.st.kind == Kind.U and r.st.source in pulled and lo <= hi
         self.cons: list[Constraint] = []
         self.path: Path = [(p0.copy(), task.interval[0])]
         self.walls = {} if walls is None else walls  # constrained free space, by labels
@@ -168,7 +173,7 @@ class Attempt:
         another pending target out of reach."""
         if r.done:
             return False
-        if not r.optional or r.early:
+        if not r.optional or r.early or r.pulled:
             return True
         assert r.hold is not None
         others = [o for o in self.reqs if not o.done and not o.optional]

@@ -73,12 +73,14 @@ def plan_local(
     walls: Walls | None = None,
     fields: Fields | None = None,
     pull: frozenset[int] = frozenset(),
+    pull_until: frozenset[str] = frozenset(),
 ) -> tuple[LocalResult | None, int, str]:
     """Algorithm 2 for one local task, from the last waypoint of ``gamma`` (steps ``0..k0``):
     attempts (lines 2-11), then STLSat on the points (lines 13-19).  No attempt is made when
     the way to a target through the free space is too long for the speed cap (``fields``).
     ``pull``: split Fs (indices into ``decomp.fsets``) whose piece in this task is met here
-    when it can be, so that their last piece is dropped later (Alg. 2's rule for D_n)."""
+    when it can be, so that their last piece is dropped later (Alg. 2's rule for D_n);
+    ``pull_until``: sources of split untils whose φ2 is reached here when it can be."""
     k0, k1 = task.interval
     dropped, pre_pairs = drops(decomp, task, table, gamma)
     subs = tuple(s for s in task.subtasks if id(s) not in dropped)
@@ -94,8 +96,9 @@ def plan_local(
         if deadline.expired():
             return None, attempt - 1, "time limit"
         run = Attempt(
-            space, table, task, subs, gamma[-1], rng, deadline, walls, attempt % 2 == 1, early
-        )
+            space, table, task, subs, gamma[-1], rng, deadline, walls, attempt % 2 == 1, early,
+            pull_until,
+        )  # fmt: skip
         q, why = run.run(next_subs)
         if q is None:
             continue
@@ -149,6 +152,23 @@ def _to_pull(decomp: Decomposition, task: LocalTask, failed: Sequence[str]) -> d
     return out
 
 
+def _until_to_pull(decomp: Decomposition, task: LocalTask, failed: Sequence[str]) -> dict[str, int]:
+    """Split untils whose last piece in the failed ``task`` is among ``failed`` and whose φ2
+    may already hold in an earlier local task: source -> that earliest local task."""
+    out = {}
+    for st in task.subtasks:
+        if st.kind != Kind.U or st.I2 is None or str(st) not in failed or st.I[0] == 0:
+            continue
+        for lt in decomp.local_tasks[: task.index]:
+            if any(
+                s.kind == Kind.U and s.source == st.source and max(st.I2[0], s.I[0]) <= s.I[1]
+                for s in lt.subtasks
+            ):
+                out[st.source] = lt.index
+                break
+    return out
+
+
 TaskProgress = Callable[[int, int, int], None]  # (local task i from 1, of n, attempt)
 
 
@@ -167,6 +187,7 @@ def _search(
     tries = [0] * len(tasks)
     backtracks, i, walls = 0, 0, {}
     pull: set[int] = set()  # split Fs met in an earlier piece when they can be
+    pull_until: set[str] = set()  # split untils whose φ2 is reached early when it can be
     fields = Fields(space.free)
     gamma = space.start_xy[None, :]
     while i < len(tasks):
@@ -176,8 +197,9 @@ def _search(
         if progress is not None:
             progress(i + 1, len(tasks), tries[i] + 1)
         res, used, why = plan_local(
-            space, table, decomp, task, gamma, rng, deadline, nxt, walls, fields, frozenset(pull)
-        )
+            space, table, decomp, task, gamma, rng, deadline, nxt, walls, fields, frozenset(pull),
+            frozenset(pull_until),
+        )  # fmt: skip
         tries[i] += used
         if res is not None:
             done.append(res)
@@ -191,9 +213,13 @@ def _search(
             out = SampleResult(False, tuple(done), Reason.TIME_LIMIT, i + 1, failed, tuple(tries))
             return _with(out, backtracks, msg, space), gamma[-1]
         fresh = {n: j for n, j in _to_pull(decomp, task, failed).items() if n not in pull}
-        if fresh:  # the last piece of a split F failed: meet it in an earlier piece instead
+        fresh_u = {
+            u: j for u, j in _until_to_pull(decomp, task, failed).items() if u not in pull_until
+        }
+        if fresh or fresh_u:  # the last piece of a split F / until failed: meet it earlier
             pull.update(fresh)
-            back = min(fresh.values())
+            pull_until.update(fresh_u)
+            back = min([*fresh.values(), *fresh_u.values()])
             del done[back:]
             i = back
             continue
