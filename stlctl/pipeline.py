@@ -33,6 +33,12 @@ MAX_STEPS = 100_000
 """Largest K = horizon / tau that ``solve`` plans; beyond it memory and time explode."""
 
 SLOWER = 0.5
+TURN_TIME_ALWAYS = True
+"""Whether every plan leaves time to turn at corners (``PlanningSpace.turn_time``); else only
+a re-plan after IPOPT could not follow a plan.  Measured on the random give-ups of K ~ 1000:
+IPOPT said Infeasible_Problem_Detected after 150-200 iterations on plans that turn sharply
+at full speed, and converged in ~30 iterations on the same missions with turn time; the paper
+scenarios take the same iterations either way."""
 SLOW_SAMPLE_SHARE = 0.5
 """Share of the time left that sampling a slowed-down plan may use: a slow cap can make a
 feasible mission hard to sample, so that plan must leave time to go back to full speed."""
@@ -319,7 +325,9 @@ def _plan_candidate(run: _Run, base: Result, cand: Any) -> Result:
     for plans in range(1, mission.planner.replans + 2):
         run.plans = plans
         share = SLOW_SAMPLE_SHARE if speed < 1.0 else 1.0
-        last = _one_plan(run, res, decomp, space.with_cap(space.v_cap * speed), cspace, rng, share)
+        turn = TURN_TIME_ALWAYS or last.ended == "optimise"
+        plan_space = space.with_cap(space.v_cap * speed, turn_time=turn)
+        last = _one_plan(run, res, decomp, plan_space, cspace, rng, share)
         if last.ended == "done":
             return last.result
         res = last.result

@@ -112,6 +112,7 @@ class Attempt:
         tour: bool = True,
         early: Sequence[SubTask] = (),
         pulled: frozenset[str] = frozenset(),
+        came_from: np.ndarray | None = None,
     ) -> None:
         self.space, self.table, self.task = space, table, task
         self.use_tour = tour  # else least laxity first (the v1 order), for variety
@@ -124,11 +125,21 @@ class Attempt:
             r.pulled = r.optional and r.st.kind == Kind.U and r.st.source in pulled and lo <= hi
         self.cons: list[Constraint] = []
         self.path: Path = [(p0.copy(), task.interval[0])]
+        self.came_from = came_from  # the point before p0 (the turn there), if any
         self.walls = {} if walls is None else walls  # constrained free space, by labels
 
     @property
     def pos(self) -> np.ndarray:
         return self.path[-1][0]
+
+    @property
+    def before(self) -> np.ndarray | None:
+        """The last point the robot came from that differs from where it is (for turns)."""
+        p = self.pos
+        for q, _ in reversed(self.path):
+            if q[0] != p[0] or q[1] != p[1]:
+                return q
+        return self.came_from
 
     @property
     def now(self) -> int:
@@ -253,7 +264,7 @@ class Attempt:
         s = self.space
         seg = gen_tree(
             s, self.pos, self.now, target, max(early, self.now), late, self.cons, self.rng,
-            self.deadline,
+            self.deadline, came_from=self.before,
         )  # fmt: skip
         if seg is None:
             return False
@@ -329,7 +340,7 @@ class Attempt:
         s = self.space
         seg = gen_tree(
             s, self.pos, self.now, r.region, self.now, k1, self.cons, self.rng, self.deadline,
-            best_effort=True,
+            best_effort=True, came_from=self.before,
         )  # fmt: skip
         if seg:
             self.path.extend(seg)

@@ -92,12 +92,14 @@ def plan_local(
             return None, 0, str(st)
     why = ""
     walls = {} if walls is None else walls
+    moved = np.flatnonzero(np.any(gamma != gamma[-1], axis=1))
+    came_from = gamma[moved[-1]] if len(moved) else None
     for attempt in range(1, space.attempts + 1):
         if deadline.expired():
             return None, attempt - 1, "time limit"
         run = Attempt(
             space, table, task, subs, gamma[-1], rng, deadline, walls, attempt % 2 == 1, early,
-            pull_until,
+            pull_until, came_from,
         )  # fmt: skip
         q, why = run.run(next_subs)
         if q is None:

@@ -117,6 +117,7 @@ def gen_tree(
     deadline: Deadline,
     *,
     best_effort: bool = False,
+    came_from: np.ndarray | None = None,
 ) -> Path | None:
     """GenTree: grow a goal-biased space-time RRT from ``(p_start, k_start)`` until a vertex is
     in ``target`` at a step in ``[k_early, k_late]`` (arriving early and holding is allowed).
@@ -124,6 +125,7 @@ def gen_tree(
     Returns the path's vertices after the root, or None when the budget or the deadline runs
     out.  With ``best_effort`` the budget is a quarter and, when no vertex reaches the target,
     the path to the vertex closest to it that can hold until ``k_late`` is returned instead.
+    ``came_from``: the point before ``p_start`` (for the turn there, :func:`retime`).
     """
     if k_late <= k_start or target.sampler is None:
         return None
@@ -133,7 +135,7 @@ def gen_tree(
 
     def finish(j: int, hold_to: int) -> Path:
         out = shortcut(space, (p_start, k_start), tree.path_to(j), cons)
-        fast = retime(space, (p_start, k_start), out, cons)
+        fast = retime(space, (p_start, k_start), out, cons, came_from)
         p_end, arrive = fast[-1]
         new_hold = k_late if best_effort else max(arrive, k_early)
         if arrive < out[-1][1] and edge_ok(space, cons, p_end, arrive, p_end, new_hold):
@@ -242,16 +244,29 @@ def shortcut(
 
 
 def retime(
-    space: PlanningSpace, root: tuple[np.ndarray, int], path: Path, cons: Sequence[Constraint]
+    space: PlanningSpace,
+    root: tuple[np.ndarray, int],
+    path: Path,
+    cons: Sequence[Constraint],
+    came_from: np.ndarray | None = None,
 ) -> Path:
     """The same vertices, each reached as early as the speed cap allows (never later than
     before) where the constraints still hold: a tree path spends δt on many edges, and
-    shortcutting keeps those times."""
+    shortcutting keeps those times.  With ``space.turn_time`` an edge first holds at its
+    corner as long as turning there takes (what time allows; ``came_from`` is the point before
+    the root), so that the plan is one a unicycle can follow by stopping and turning."""
     out: Path = []
     pa, ka = root
+    prev = came_from
     for pb, kb in path:
         d = math.dist(pa, pb)
-        k = ka + max(1, math.ceil(d / (space.v_cap * space.tau) - 1e-9))
+        move = max(1, math.ceil(d / (space.v_cap * space.tau) - 1e-9))
+        k = ka + move
+        hold = min(space.turn_steps(prev, pa, pb), max(0, kb - k)) if d > 0 else 0
+        turn_ok = hold and edge_ok(space, cons, pa, ka, pa, ka + hold)
+        if turn_ok and edge_ok(space, cons, pa, ka + hold, pb, k + hold):
+            out.append((pa.copy(), ka + hold))
+            ka, k = ka + hold, k + hold
         if (
             k >= kb
             or d > space.start_reach(pa, pb - pa, k)
@@ -261,6 +276,8 @@ def retime(
             if not edge_ok(space, cons, pa, ka, pb, kb):
                 return path  # the original times are the only ones known to hold
         out.append((pb, k))
+        if d > 0:
+            prev = pa
         pa, ka = pb, k
     return out
 

@@ -68,6 +68,7 @@ class PlanningSpace:
     omega_max: float = 1.0
     reverse: bool = True  # the robot may drive backwards (v_min < 0)
     others: tuple[MovingDisc, ...] = ()  # other robots' timed plans (teams), empty for one
+    turn_time: bool = False  # re-timed edges leave time to turn at corners (re-plans)
 
     @property
     def nominal_cap(self) -> float:
@@ -119,10 +120,22 @@ class PlanningSpace:
         exact = region_of(phi, dict(self.regions), self.workspace)
         return plan_region(format_formula(phi), exact, self.margin, self.free)
 
-    def with_cap(self, v_cap: float) -> PlanningSpace:
+    def with_cap(self, v_cap: float, turn_time: bool | None = None) -> PlanningSpace:
         from dataclasses import replace
 
-        return replace(self, v_cap=v_cap)
+        turn = self.turn_time if turn_time is None else turn_time
+        return replace(self, v_cap=v_cap, turn_time=turn)
+
+    def turn_steps(self, came_from: np.ndarray | None, p0: np.ndarray, p1: np.ndarray) -> int:
+        """Steps to turn in place at ``p0`` from the heading of ``came_from -> p0`` to that of
+        ``p0 -> p1`` at ω_max (reversing may be slower than the edge); 0 without ``turn_time``."""
+        if not self.turn_time or came_from is None:
+            return 0
+        a, b = np.asarray(p0) - np.asarray(came_from), np.asarray(p1) - np.asarray(p0)
+        if not (a.any() and b.any()):
+            return 0
+        ang = abs(math.atan2(a[0] * b[1] - a[1] * b[0], float(a @ b)))
+        return math.ceil(ang / (self.omega_max * self.tau) - 1e-9)
 
     def with_others(self, others: Iterable[MovingDisc]) -> PlanningSpace:
         """The same space with other robots' timed plans as moving obstacles (teams)."""
