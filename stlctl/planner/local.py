@@ -190,7 +190,11 @@ class Attempt:
         others = [o for o in self.reqs if not o.done and not o.optional]
         return any(not shapely.intersects(o.region.shrunk, r.hold.shrunk) for o in others)
 
-    def run(self, next_subs: Sequence[SubTask] = ()) -> tuple[np.ndarray | None, str]:
+    def run(
+        self, next_subs: Sequence[SubTask] = (), ahead: Sequence[SubTask] = ()
+    ) -> tuple[np.ndarray | None, str]:
+        """Con of the attempt's path, or None and the sub-task that failed; ``ahead``: targets
+        of the next local task to head for at the end (else its most urgent one)."""
         while True:
             why = self.start_constraints()
             if why:
@@ -207,7 +211,7 @@ class Attempt:
                 r.done = True  # φ1 holds through the piece instead
             elif not self.settle(r, pending):
                 return None, str(r.st)
-        self.lookahead(next_subs)
+        self.lookahead(ahead or next_subs)
         if not self.hold(self.task.interval[1]):
             return None, "hold until the local task's end"
         return self.con(), ""

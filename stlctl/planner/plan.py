@@ -74,13 +74,16 @@ def plan_local(
     fields: Fields | None = None,
     pull: frozenset[int] = frozenset(),
     pull_until: frozenset[str] = frozenset(),
+    ahead: Sequence[SubTask] = (),
 ) -> tuple[LocalResult | None, int, str]:
     """Algorithm 2 for one local task, from the last waypoint of ``gamma`` (steps ``0..k0``):
     attempts (lines 2-11), then STLSat on the points (lines 13-19).  No attempt is made when
     the way to a target through the free space is too long for the speed cap (``fields``).
     ``pull``: split Fs (indices into ``decomp.fsets``) whose piece in this task is met here
     when it can be, so that their last piece is dropped later (Alg. 2's rule for D_n);
-    ``pull_until``: sources of split untils whose φ2 is reached here when it can be."""
+    ``pull_until``: sources of split untils whose φ2 is reached here when it can be;
+    ``ahead``: sub-tasks of later local tasks that were out of reach from where an earlier
+    plan of this one ended: an attempt must end within reach of them (at the cap)."""
     k0, k1 = task.interval
     dropped, pre_pairs = drops(decomp, task, table, gamma)
     subs = tuple(s for s in task.subtasks if id(s) not in dropped)
@@ -92,6 +95,7 @@ def plan_local(
             return None, 0, str(st)
     why = ""
     walls = {} if walls is None else walls
+    far = 0
     moved = np.flatnonzero(np.any(gamma != gamma[-1], axis=1))
     came_from = gamma[moved[-1]] if len(moved) else None
     for attempt in range(1, space.attempts + 1):
@@ -101,9 +105,17 @@ def plan_local(
             space, table, task, subs, gamma[-1], rng, deadline, walls, attempt % 2 == 1, early,
             pull_until, came_from,
         )  # fmt: skip
-        q, why = run.run(next_subs)
+        q, why = run.run(next_subs, ahead)
         if q is None:
             continue
+        if ahead and fields is not None:
+            v, st = needed_speed(space, table, ahead, q[-1], k1, fields)
+            if st is not None and v * SLACK > space.v_cap:
+                why = f"{AHEAD}{st}"
+                far += 1
+                if far >= AHEAD_TRIES:  # the earlier task should end nearer: say so soon
+                    return None, attempt, why
+                continue
         pairs = list(pre_pairs)
         for st in subs:
             ok, found = pairs_of(q, k0, st, table)
@@ -171,6 +183,23 @@ def _until_to_pull(decomp: Decomposition, task: LocalTask, failed: Sequence[str]
     return out
 
 
+AHEAD = "ending within reach of "
+AHEAD_TRIES = 6  # attempts that end out of reach of a later target before the task gives up
+
+
+def _out_of_reach(
+    task: LocalTask, why: str, used: int, ahead: Sequence[SubTask]
+) -> tuple[SubTask, ...]:
+    """The targets the previous local task should end within reach of: a sub-task of ``task``
+    out of reach from its start (no attempt made), or the later ones ``task`` itself could not
+    end near."""
+    if used == 0:
+        return tuple(s for s in task.subtasks if str(s) == why)
+    if why.startswith(AHEAD):
+        return tuple(ahead)
+    return ()
+
+
 TaskProgress = Callable[[int, int, int], None]  # (local task i from 1, of n, attempt)
 
 
@@ -190,6 +219,7 @@ def _search(
     backtracks, i, walls = 0, 0, {}
     pull: set[int] = set()  # split Fs met in an earlier piece when they can be
     pull_until: set[str] = set()  # split untils whose φ2 is reached early when it can be
+    must_reach: dict[int, list[SubTask]] = {}  # task -> later targets it must end near
     fields = Fields(space.free)
     gamma = space.start_xy[None, :]
     while i < len(tasks):
@@ -198,9 +228,10 @@ def _search(
         nxt = tasks[i + 1].subtasks if i + 1 < len(tasks) else ()
         if progress is not None:
             progress(i + 1, len(tasks), tries[i] + 1)
+        ahead = tuple(must_reach.get(i, ()))
         res, used, why = plan_local(
             space, table, decomp, task, gamma, rng, deadline, nxt, walls, fields, frozenset(pull),
-            frozenset(pull_until),
+            frozenset(pull_until), ahead,
         )  # fmt: skip
         tries[i] += used
         if res is not None:
@@ -224,6 +255,15 @@ def _search(
             back = min([*fresh.values(), *fresh_u.values()])
             del done[back:]
             i = back
+            continue
+        later = _out_of_reach(task, why, used, ahead)
+        earlier = must_reach.setdefault(i - 1, []) if i > 0 else []
+        if later and i > 0 and not all(any(s is e for e in earlier) for s in later):
+            # out of reach from where the previous task ended: plan it again to end near
+            earlier.extend(s for s in later if not any(s is e for e in earlier))
+            backtracks += 1
+            done.pop()
+            i -= 1
             continue
         if i > 0 and backtracks < space.backtracks and used > 0:
             backtracks += 1
@@ -259,7 +299,7 @@ def needed_speed(
     free space."""
     best: tuple[float, SubTask | None] = (0.0, None)
     for st in subs:
-        if st.kind not in (Kind.F, Kind.FG, Kind.U, Kind.GF):
+        if st.kind not in (Kind.F, Kind.FG, Kind.U, Kind.GF, Kind.G):  # G: be in by its start
             continue
         region = table.of(st)
         req = Req(st, region)
