@@ -78,6 +78,13 @@ class Req:
             return True
         return self.st.kind == Kind.U and self.st.I2 is not None and self.st.I[1] < self.st.I2[1]
 
+    def stay_from(self) -> int:
+        """The earliest step an ``F G``'s stay may begin (``a + c`` of ``F[a,b] G[c,d]``)."""
+        if self.st.kind == Kind.FG:
+            assert self.st.I2 is not None
+            return self.st.I[0] + self.st.I2[0]
+        return 0
+
     def stay(self) -> int:
         """Steps spent in the target after arriving (an ``F G``'s stay)."""
         if self.st.kind == Kind.FG:
@@ -240,7 +247,14 @@ class Attempt:
         cand = [r for r in pending if not self.walled_off(r, r.window()[1])] or pending
         if self.use_tour:  # a G pending is a visit by its start, held to its end
             visits = [
-                Visit(r.window()[0], r.window()[1], self.table.pieces(r.st), r.stay(), r.until())
+                Visit(
+                    r.window()[0],
+                    r.window()[1],
+                    self.table.pieces(r.st),
+                    r.stay(),
+                    r.until(),
+                    r.stay_from(),
+                )
                 for r in cand
             ]
             order = tour(self.space, self.pos, self.now, visits)

@@ -98,24 +98,18 @@ def plan_local(
     far = 0
     moved = np.flatnonzero(np.any(gamma != gamma[-1], axis=1))
     came_from = gamma[moved[-1]] if len(moved) else None
+    fallback: LocalResult | None = None  # met its own sub-tasks, but ended far from `ahead`
     for attempt in range(1, space.attempts + 1):
         if deadline.expired():
-            return None, attempt - 1, "time limit"
+            return fallback, attempt - 1, "" if fallback else "time limit"
+        some = early if attempt % 3 else ()  # early pieces are optional: some attempts skip them
         run = Attempt(
-            space, table, task, subs, gamma[-1], rng, deadline, walls, attempt % 2 == 1, early,
+            space, table, task, subs, gamma[-1], rng, deadline, walls, attempt % 2 == 1, some,
             pull_until, came_from,
         )  # fmt: skip
         q, why = run.run(next_subs, ahead)
         if q is None:
             continue
-        if ahead and fields is not None:
-            v, st = needed_speed(space, table, ahead, q[-1], k1, fields)
-            if st is not None and v * SLACK > space.v_cap:
-                why = f"{AHEAD}{st}"
-                far += 1
-                if far >= AHEAD_TRIES:  # the earlier task should end nearer: say so soon
-                    return None, attempt, why
-                continue
         pairs = list(pre_pairs)
         for st in subs:
             ok, found = pairs_of(q, k0, st, table)
@@ -131,8 +125,14 @@ def plan_local(
                     pairs.extend(found)
                     met.append(st)
             done = (*subs, *met)
-            return LocalResult(task.index, k0, k1, q, tuple(pairs), done, attempt), attempt, ""
-    return None, space.attempts, why
+            res = LocalResult(task.index, k0, k1, q, tuple(pairs), done, attempt)
+            v, st = needed_speed(space, table, ahead, q[-1], k1, fields)
+            if st is None or v * SLACK <= space.v_cap:
+                return res, attempt, ""
+            why, far, fallback = f"{AHEAD}{st}", far + 1, fallback or res
+            if far >= AHEAD_TRIES and task.index > 0:  # the earlier task should end nearer
+                return None, attempt, why
+    return fallback, space.attempts, "" if fallback else why
 
 
 def _early_pieces(
@@ -245,6 +245,15 @@ def _search(
             msg = f"time limit reached while planning {where}; failing: {', '.join(failed)}"
             out = SampleResult(False, tuple(done), Reason.TIME_LIMIT, i + 1, failed, tuple(tries))
             return _with(out, backtracks, msg, space), gamma[-1]
+        later = _out_of_reach(task, why, used, ahead)
+        earlier = must_reach.setdefault(i - 1, []) if i > 0 else []
+        if later and i > 0 and not all(any(s is e for e in earlier) for s in later):
+            # out of reach from where the previous task ended: plan it again to end near
+            earlier.extend(s for s in later if not any(s is e for e in earlier))
+            backtracks += 1
+            done.pop()
+            i -= 1
+            continue
         fresh = {n: j for n, j in _to_pull(decomp, task, failed).items() if n not in pull}
         fresh_u = {
             u: j for u, j in _until_to_pull(decomp, task, failed).items() if u not in pull_until
@@ -255,15 +264,6 @@ def _search(
             back = min([*fresh.values(), *fresh_u.values()])
             del done[back:]
             i = back
-            continue
-        later = _out_of_reach(task, why, used, ahead)
-        earlier = must_reach.setdefault(i - 1, []) if i > 0 else []
-        if later and i > 0 and not all(any(s is e for e in earlier) for s in later):
-            # out of reach from where the previous task ended: plan it again to end near
-            earlier.extend(s for s in later if not any(s is e for e in earlier))
-            backtracks += 1
-            done.pop()
-            i -= 1
             continue
         if i > 0 and backtracks < space.backtracks and used > 0:
             backtracks += 1

@@ -25,7 +25,8 @@ MAX_2OPT = 12  # visits beyond which 2-opt is skipped (nearest neighbour only)
 
 @dataclass(frozen=True, eq=False)
 class Visit:
-    """A target to reach in ``[early, late]``, then ``stay`` steps spent there, and not left for
+    """A target to reach in ``[early, late]``, then ``stay`` steps spent there from step
+    ``stay_from`` at the earliest (an ``F[a,b] G[c,d]`` stays from ``a + c``), and not left for
     good before step ``until`` (a patrol's last window)."""
 
     early: int
@@ -33,6 +34,7 @@ class Visit:
     pieces: tuple[PlanRegion, ...]
     stay: int = 0
     until: int = 0
+    stay_from: int = 0
 
 
 def travel_steps(space: PlanningSpace, d: float) -> int:
@@ -76,7 +78,7 @@ def _walk(
         length += d
         t = max(t + travel_steps(space, d), visits[v].early)
         late = max(late, t - visits[v].late)
-        t = max(t + visits[v].stay, visits[v].until)
+        t = max(max(t, visits[v].stay_from) + visits[v].stay, visits[v].until)
         p = q
         chosen.append(best[1])
     return length, late, chosen
