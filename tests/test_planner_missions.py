@@ -213,3 +213,49 @@ def test_former_random_give_ups_solve(path):
     it."""
     res = solve(load_mission_file(path), seed=0)
     assert res.solved, res.message
+
+
+def test_turn_steps_count_the_corner_at_omega_max() -> None:
+    m = load_mission_file(ROOT / "missions" / "tight-window.yaml")
+    space = planning_space(m)
+    a, b = np.array([0.0, 0.0]), np.array([1.0, 0.0])
+    assert space.turn_steps(a, b, np.array([2.0, 1.0])) == 0  # turn_time is off by default
+    turn = space.with_cap(space.v_cap, turn_time=True)
+    assert turn.turn_steps(a, b, np.array([2.0, 0.0])) == 0  # straight on
+    assert turn.turn_steps(None, b, np.array([2.0, 1.0])) == 0  # no heading known
+    quarter = math.ceil(math.pi / 2 / (space.omega_max * space.tau) - 1e-9)
+    assert turn.turn_steps(a, b, np.array([1.0, 1.0])) == quarter
+    assert turn.turn_steps(a, b, np.array([1.0, -3.0])) == quarter  # either side
+    assert turn.turn_steps(a, b, np.array([0.0, 0.0])) > quarter  # a U-turn: no reversing
+
+
+def test_retime_with_turn_time_holds_at_the_corner_then_drives_at_the_cap() -> None:
+    from stlctl.planner.rrt import retime
+
+    m = load_mission_file(ROOT / "missions" / "tight-window.yaml")
+    space = planning_space(m).with_cap(0.5, turn_time=True)  # tau 0.1: 0.05 m a step
+    root = (np.array([2.0, 1.5]), 0)
+    path = [(np.array([2.0, 2.5]), 200)]  # 1 m north, slowly; the robot came heading east
+    came = np.array([1.0, 1.5])
+    out = retime(space, root, path, [], came_from=came)
+    turn = space.turn_steps(came, root[0], path[0][0])
+    assert turn > 0
+    assert len(out) == 2 and np.array_equal(out[0][0], root[0]) and out[0][1] == turn
+    assert np.array_equal(out[1][0], path[0][0]) and out[1][1] == turn + 20  # 1 m at 0.05 m/step
+    plain = retime(space.with_cap(0.5, turn_time=False), root, path, [], came_from=came)
+    assert [k for _, k in plain] == [20]  # without turn time: straight away at the cap
+    tight = [(np.array([2.0, 2.5]), 25)]  # only 5 steps to spare: the hold is what is left
+    assert [k for _, k in retime(space, root, tight, [], came_from=came)] == [5, 25]
+
+
+def test_tour_counts_a_stay_from_its_earliest_start() -> None:
+    """``F[10,20] G[0,4] hall`` cannot stay before step 100: going there first makes the other
+    target late, though the stay's window opens at once."""
+    m = load_mission_file(ROOT / "missions" / "tight-window.yaml")  # v_cap 0.6 m/s, tau 0.1
+    space = planning_space(m)
+    p = np.array([6.0, 1.5])
+    stay = Visit(0, 200, (_box("hall", 6.5, 1.5),), stay=40, stay_from=100)
+    other = Visit(0, 120, (_box("pad", 9.0, 1.5),))
+    assert [i for i, _ in tour(space, p, 0, [stay, other])] == [1, 0]
+    early = Visit(0, 200, (_box("hall", 6.5, 1.5),), stay=40)  # the stay may start at once
+    assert [i for i, _ in tour(space, p, 0, [early, other])] == [0, 1]

@@ -158,6 +158,29 @@ def test_random_mission_solved_means_verified(seed: int, tmp_path: Path) -> None
     assert verdict.ok, (seed, mission["spec"], verdict.reasons)
 
 
+FORMER_GIVE_UPS = {
+    85: "IPOPT infeasible on a plan that turns sharply at full speed (turn time)",
+    553: "a G's start out of reach from where the previous tasks ended (end within reach)",
+    624: "IPOPT infeasible on a plan that turns sharply at full speed (turn time)",
+    867: "a split F's last piece out of reach; pulling it earlier broke a stay (end near)",
+}
+"""Seeds of the 1000-mission sweep that once gave up (all feasible), and what fixed them."""
+
+
+@pytest.mark.parametrize("seed", sorted(FORMER_GIVE_UPS))
+def test_former_random_give_ups_solve_and_verify(seed: int, tmp_path: Path) -> None:
+    from stlctl.outputs import write_result
+    from stlctl.pipeline import solve
+
+    mission = random_mission(seed)
+    res = solve(_load(mission), time_limit=0)  # no limit: a loaded machine cannot fail it
+    assert res.solved, (seed, FORMER_GIVE_UPS[seed], res.message)
+    write_result(res, tmp_path / "out", plots=False)
+    traj = json.loads((tmp_path / "out" / "trajectory.json").read_text())
+    verdict = evaluate(mission, traj["t"], traj["states"], traj["controls"])
+    assert verdict.ok, (seed, mission["spec"], verdict.reasons)
+
+
 def test_random_sweep_is_not_vacuous() -> None:
     """Most random missions solve (they all have a witness), so the judging above is used."""
     solved = sum(_solve(seed).solved for seed in range(10))
