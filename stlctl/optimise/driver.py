@@ -38,6 +38,14 @@ from stlctl.optimise.problem import (
 from stlctl.optimise.rows import Rows, linear_rows, split_rows
 from stlctl.robots import unicycle
 
+EXPECT_INFEASIBLE_FROM_K = 800
+"""From this many steps the run from Γ uses IPOPT's ``expect_infeasible_problem``: measured on
+random missions of K = 1016 and 1180 whose plans IPOPT cannot follow, the verdict came after
+55 and 38 iterations instead of 146 and 214 (the re-plan then has the time); on 10 feasible
+random missions the iterations were the same with it as without.  Below it (the paper's
+K = 500-600) a run costs little either way and Scenario 1 took 51 iterations with it, 42
+without."""
+
 
 def ipopt_deadline(problem: OptimiseProblem, deadline: Deadline | None) -> Deadline:
     """When IPOPT's runs must end: ``deadline`` less the build cost of problem (22)
@@ -101,7 +109,8 @@ def optimise(problem: OptimiseProblem, deadline: Deadline | None = None) -> Opti
             msg = f"IPOPT ended with {last.status} on the coarse grid; no time left for a run"
             return _failed(problem, c2f.states, c2f.controls, last.status, msg, runs, t0, info)
     left = wall_time(budget)
-    if c2f is not None and c2f.infeasible and not sets_option(problem, "expect_"):
+    expect = (c2f is not None and c2f.infeasible) or K >= EXPECT_INFEASIBLE_FROM_K
+    if expect and not sets_option(problem, "expect_"):
         # measured: IPOPT's infeasibility heuristics then give up on an infeasible plan in
         # ~40 % fewer iterations, and cost a feasible one (the coarse grid misled) nothing
         left["ipopt.expect_infeasible_problem"] = "yes"
