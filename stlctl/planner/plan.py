@@ -245,15 +245,6 @@ def _search(
             msg = f"time limit reached while planning {where}; failing: {', '.join(failed)}"
             out = SampleResult(False, tuple(done), Reason.TIME_LIMIT, i + 1, failed, tuple(tries))
             return _with(out, backtracks, msg, space), gamma[-1]
-        later = _out_of_reach(task, why, used, ahead)
-        earlier = must_reach.setdefault(i - 1, []) if i > 0 else []
-        if later and i > 0 and not all(any(s is e for e in earlier) for s in later):
-            # out of reach from where the previous task ended: plan it again to end near
-            earlier.extend(s for s in later if not any(s is e for e in earlier))
-            backtracks += 1
-            done.pop()
-            i -= 1
-            continue
         fresh = {n: j for n, j in _to_pull(decomp, task, failed).items() if n not in pull}
         fresh_u = {
             u: j for u, j in _until_to_pull(decomp, task, failed).items() if u not in pull_until
@@ -264,6 +255,15 @@ def _search(
             back = min([*fresh.values(), *fresh_u.values()])
             del done[back:]
             i = back
+            continue
+        later = _out_of_reach(task, why, used, ahead)
+        earlier = must_reach.setdefault(i - 1, []) if i > 0 else []
+        if later and i > 0 and not all(any(s is e for e in earlier) for s in later):
+            # out of reach from where the previous task ended: plan it again to end near
+            earlier.extend(s for s in later if not any(s is e for e in earlier))
+            backtracks += 1
+            done.pop()
+            i -= 1
             continue
         if i > 0 and backtracks < space.backtracks and used > 0:
             backtracks += 1
