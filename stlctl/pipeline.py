@@ -360,6 +360,7 @@ def _one_plan(
 ) -> Outcome:
     """sample -> stitch -> corridor -> optimise -> check for one plan; sampling may use
     ``share`` of the time left."""
+    # long: the five stages of one plan in order, each with its own early exit
     from stlctl.corridor import build_corridor, pair_constraints
     from stlctl.planner import sample
 
