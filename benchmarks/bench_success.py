@@ -210,8 +210,7 @@ def merge(previous: dict[str, Any] | None, data: dict[str, Any]) -> dict[str, An
     runs.update(data["runs"])
     meta = dict(data["meta"])
     meta["missions_run_here"] = here
-    old = previous.get("meta", {})
-    meta["earlier_missions_meta"] = old.get("earlier_missions_meta", old)
+    meta["earlier_missions_meta"] = previous.get("meta", {})  # nests the ones before it
     return {
         **data,
         "meta": meta,
