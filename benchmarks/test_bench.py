@@ -255,3 +255,19 @@ def test_figures_summary_targets_and_render() -> None:
     text = bench_figures.render(data)
     assert "| plan | 0.100 | - |" in text and "601 frames" in text
     assert bench_figures.targets(None) == [] and "fills this part" in bench_figures.render(None)
+
+
+def test_success_merge_replaces_only_the_missions_run_now() -> None:
+    old = {
+        "meta": {"git": "a"},
+        "summary": {"m1": {"full_ok": 90}, "m2": {"full_ok": 100}},
+        "runs": {"m1": [1], "m2": [2]},
+    }
+    new = {"meta": {"git": "b"}, "summary": {"m1": {"full_ok": 100}}, "runs": {"m1": [3]}}
+    out = bench_success.merge(old, new)
+    assert out["summary"] == {"m1": {"full_ok": 100}, "m2": {"full_ok": 100}}
+    assert out["runs"] == {"m1": [3], "m2": [2]}
+    assert out["meta"]["git"] == "b" and out["meta"]["missions_run_here"] == ["m1"]
+    assert out["meta"]["earlier_missions_meta"] == {"git": "a"}
+    assert bench_success.merge(None, new) is new
+    assert bench_success.merge({"summary": {"m1": {}}, "runs": {}}, new) is new  # nothing kept
