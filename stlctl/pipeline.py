@@ -32,7 +32,11 @@ Progress = Callable[[str, str], None]  # (stage, message)
 MAX_STEPS = 100_000
 """Largest K = horizon / tau that ``solve`` plans; beyond it memory and time explode."""
 
-SLOWER = 0.5
+SLOWER = 0.8
+"""Speed factor of each re-plan after IPOPT could not follow a plan.  Plans leave time to turn
+at corners (:data:`TURN_TIME_ALWAYS`), so a small slow-down with a new tree is what helps:
+measured on the 9 give-ups of a 1000-mission random sweep at 0.5, 8 solved at 0.8 (10 s each),
+while at 0.5 the slowed plans missed their windows and used up the time."""
 TURN_TIME_ALWAYS = True
 """Whether every plan leaves time to turn at corners (``PlanningSpace.turn_time``); else only
 a re-plan after IPOPT could not follow a plan.  Measured on the random give-ups of K ~ 1000:

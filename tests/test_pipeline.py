@@ -86,8 +86,8 @@ def test_retry_policy() -> None:
     assert retry_policy("sample", Reason.PLANNER_BUDGET, 1.0) is None
     assert retry_policy("sample", Reason.PLANNER_BUDGET, 0.5) == 1.0  # back to full speed
     assert retry_policy("sample", Reason.TIME_LIMIT, 0.5) is None
-    assert retry_policy("optimise", Reason.OPTIMISER_FAILED, 1.0) == 0.5
-    assert retry_policy("optimise", Reason.OPTIMISER_FAILED, 0.5) == 0.25
+    assert retry_policy("optimise", Reason.OPTIMISER_FAILED, 1.0) == 0.8
+    assert retry_policy("optimise", Reason.OPTIMISER_FAILED, 0.5) == 0.4
     assert retry_policy("corridor", Reason.PLANNER_BUDGET, 0.5) == 0.5
     assert retry_policy("check", Reason.SELF_CHECK_FAILED, 1.0) == 1.0
 
