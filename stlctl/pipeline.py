@@ -32,7 +32,17 @@ Progress = Callable[[str, str], None]  # (stage, message)
 MAX_STEPS = 100_000
 """Largest K = horizon / tau that ``solve`` plans; beyond it memory and time explode."""
 
-SLOWER = 0.5
+SLOWER = 0.8
+"""Speed factor of each re-plan after IPOPT could not follow a plan.  Plans leave time to turn
+at corners (:data:`TURN_TIME_ALWAYS`), so a small slow-down with a new tree is what helps:
+measured on the 9 give-ups of a 1000-mission random sweep at 0.5, 8 solved at 0.8 (10 s each),
+while at 0.5 the slowed plans missed their windows and used up the time."""
+TURN_TIME_ALWAYS = True
+"""Whether every plan leaves time to turn at corners (``PlanningSpace.turn_time``); else only
+a re-plan after IPOPT could not follow a plan.  Measured on the random give-ups of K ~ 1000:
+IPOPT said Infeasible_Problem_Detected after 150-200 iterations on plans that turn sharply
+at full speed, and converged in ~30 iterations on the same missions with turn time; the paper
+scenarios take the same iterations either way."""
 SLOW_SAMPLE_SHARE = 0.5
 """Share of the time left that sampling a slowed-down plan may use: a slow cap can make a
 feasible mission hard to sample, so that plan must leave time to go back to full speed."""
@@ -319,7 +329,9 @@ def _plan_candidate(run: _Run, base: Result, cand: Any) -> Result:
     for plans in range(1, mission.planner.replans + 2):
         run.plans = plans
         share = SLOW_SAMPLE_SHARE if speed < 1.0 else 1.0
-        last = _one_plan(run, res, decomp, space.with_cap(space.v_cap * speed), cspace, rng, share)
+        turn = TURN_TIME_ALWAYS or last.ended == "optimise"
+        plan_space = space.with_cap(space.v_cap * speed, turn_time=turn)
+        last = _one_plan(run, res, decomp, plan_space, cspace, rng, share)
         if last.ended == "done":
             return last.result
         res = last.result
@@ -352,6 +364,7 @@ def _one_plan(
 ) -> Outcome:
     """sample -> stitch -> corridor -> optimise -> check for one plan; sampling may use
     ``share`` of the time left."""
+    # long: the five stages of one plan in order, each with its own early exit
     from stlctl.corridor import build_corridor, pair_constraints
     from stlctl.planner import sample
 

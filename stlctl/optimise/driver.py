@@ -38,6 +38,14 @@ from stlctl.optimise.problem import (
 from stlctl.optimise.rows import Rows, linear_rows, split_rows
 from stlctl.robots import unicycle
 
+EXPECT_INFEASIBLE_FROM_K = 800
+"""From this many steps the run from Γ uses IPOPT's ``expect_infeasible_problem``: measured on
+random missions of K = 1016 and 1180 whose plans IPOPT cannot follow, the verdict came after
+55 and 38 iterations instead of 146 and 214 (the re-plan then has the time); on 10 feasible
+random missions the iterations were the same with it as without.  Below it (the paper's
+K = 500-600) a run costs little either way and Scenario 1 took 51 iterations with it, 42
+without."""
+
 
 def ipopt_deadline(problem: OptimiseProblem, deadline: Deadline | None) -> Deadline:
     """When IPOPT's runs must end: ``deadline`` less the build cost of problem (22)
@@ -101,7 +109,8 @@ def optimise(problem: OptimiseProblem, deadline: Deadline | None = None) -> Opti
             msg = f"IPOPT ended with {last.status} on the coarse grid; no time left for a run"
             return _failed(problem, c2f.states, c2f.controls, last.status, msg, runs, t0, info)
     left = wall_time(budget)
-    if c2f is not None and c2f.infeasible and not sets_option(problem, "expect_"):
+    expect = (c2f is not None and c2f.infeasible) or K >= EXPECT_INFEASIBLE_FROM_K
+    if expect and not sets_option(problem, "expect_"):
         # measured: IPOPT's infeasibility heuristics then give up on an infeasible plan in
         # ~40 % fewer iterations, and cost a feasible one (the coarse grid misled) nothing
         left["ipopt.expect_infeasible_problem"] = "yes"
@@ -122,12 +131,23 @@ def _judge(
     X, U, status = run.states, run.controls, run.status
     if run.message or not run.converged:
         msg = run.message or f"IPOPT ended with {status}"
+        if status != TIME_UP and not run.message:
+            msg += _worst(problem, X, U, "; at its last iterate ")
         return _failed(problem, X, U, status, msg, runs, t0, info)
     own = _own_violation(problem, rows, run)
     if own > FEAS_TOL:
         msg = f"IPOPT said {status} but a constraint is off by {own:.3g}"
+        msg += _worst(problem, X, U, ": ")
         return _failed(problem, X, U, status, msg, runs, t0, info)
     return _finish(problem, U, status, runs, t0, info)
+
+
+def _worst(problem: OptimiseProblem, X: np.ndarray, U: np.ndarray, lead: str) -> str:
+    """``lead`` and the worst-violated constraint at ``(X, U)`` in words (issue 15), or ""."""
+    from stlctl.optimise.diagnose import worst_violation
+
+    v = worst_violation(problem, X, U)
+    return "" if v is None else lead + str(v)
 
 
 def _own_violation(problem: OptimiseProblem, rows: Rows, run: IpoptRun) -> float:
@@ -161,6 +181,8 @@ def _result(
     if ok is None:
         ok = viol <= RESIM_TOL
         message = "" if ok else f"re-simulated trajectory breaks a constraint by {viol:.3g}"
+        if not ok:
+            message += _worst(problem, X, U, ": ")
     build = sum(r.build_seconds for r in runs)
     return OptimiseResult(
         success=ok,

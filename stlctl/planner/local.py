@@ -40,6 +40,7 @@ class Req:
     last_hit: int | None = None  # G F progress
     con: int | None = None  # index of an until's φ1 constraint once active
     early: bool = False  # an earlier piece of a split F (D_n), tried when it can be met
+    pulled: bool = False  # an until piece before the last: reach φ2 here when it can be
 
     def window(self) -> tuple[int, int]:
         """(earliest, deadline) for the next visit of the target region."""
@@ -77,6 +78,13 @@ class Req:
             return True
         return self.st.kind == Kind.U and self.st.I2 is not None and self.st.I[1] < self.st.I2[1]
 
+    def stay_from(self) -> int:
+        """The earliest step an ``F G``'s stay may begin (``a + c`` of ``F[a,b] G[c,d]``)."""
+        if self.st.kind == Kind.FG:
+            assert self.st.I2 is not None
+            return self.st.I[0] + self.st.I2[0]
+        return 0
+
     def stay(self) -> int:
         """Steps spent in the target after arriving (an ``F G``'s stay)."""
         if self.st.kind == Kind.FG:
@@ -110,6 +118,8 @@ class Attempt:
         walls: dict[tuple[str, ...], BaseGeometry] | None = None,
         tour: bool = True,
         early: Sequence[SubTask] = (),
+        pulled: frozenset[str] = frozenset(),
+        came_from: np.ndarray | None = None,
     ) -> None:
         self.space, self.table, self.task = space, table, task
         self.use_tour = tour  # else least laxity first (the v1 order), for variety
@@ -117,13 +127,26 @@ class Attempt:
         self.reqs = requests(subs, table)
         for st in early:  # earlier pieces of split Fs: met here if they can be (Alg. 2, D_n)
             self.reqs.append(Req(st, table.of(st), early=True))
+        for r in self.reqs:  # untils whose last piece failed: reach φ2 in an earlier piece
+            lo, hi = r.window()
+            r.pulled = r.optional and r.st.kind == Kind.U and r.st.source in pulled and lo <= hi
         self.cons: list[Constraint] = []
         self.path: Path = [(p0.copy(), task.interval[0])]
+        self.came_from = came_from  # the point before p0 (the turn there), if any
         self.walls = {} if walls is None else walls  # constrained free space, by labels
 
     @property
     def pos(self) -> np.ndarray:
         return self.path[-1][0]
+
+    @property
+    def before(self) -> np.ndarray | None:
+        """The last point the robot came from that differs from where it is (for turns)."""
+        p = self.pos
+        for q, _ in reversed(self.path):
+            if q[0] != p[0] or q[1] != p[1]:
+                return q
+        return self.came_from
 
     @property
     def now(self) -> int:
@@ -168,13 +191,17 @@ class Attempt:
         another pending target out of reach."""
         if r.done:
             return False
-        if not r.optional or r.early:
+        if not r.optional or r.early or r.pulled:
             return True
         assert r.hold is not None
         others = [o for o in self.reqs if not o.done and not o.optional]
         return any(not shapely.intersects(o.region.shrunk, r.hold.shrunk) for o in others)
 
-    def run(self, next_subs: Sequence[SubTask] = ()) -> tuple[np.ndarray | None, str]:
+    def run(
+        self, next_subs: Sequence[SubTask] = (), ahead: Sequence[SubTask] = ()
+    ) -> tuple[np.ndarray | None, str]:
+        """Con of the attempt's path, or None and the sub-task that failed; ``ahead``: targets
+        of the next local task to head for at the end (else its most urgent one)."""
         while True:
             why = self.start_constraints()
             if why:
@@ -191,7 +218,7 @@ class Attempt:
                 r.done = True  # φ1 holds through the piece instead
             elif not self.settle(r, pending):
                 return None, str(r.st)
-        self.lookahead(next_subs)
+        self.lookahead(ahead or next_subs)
         if not self.hold(self.task.interval[1]):
             return None, "hold until the local task's end"
         return self.con(), ""
@@ -220,7 +247,14 @@ class Attempt:
         cand = [r for r in pending if not self.walled_off(r, r.window()[1])] or pending
         if self.use_tour:  # a G pending is a visit by its start, held to its end
             visits = [
-                Visit(r.window()[0], r.window()[1], self.table.pieces(r.st), r.stay(), r.until())
+                Visit(
+                    r.window()[0],
+                    r.window()[1],
+                    self.table.pieces(r.st),
+                    r.stay(),
+                    r.until(),
+                    r.stay_from(),
+                )
                 for r in cand
             ]
             order = tour(self.space, self.pos, self.now, visits)
@@ -248,7 +282,7 @@ class Attempt:
         s = self.space
         seg = gen_tree(
             s, self.pos, self.now, target, max(early, self.now), late, self.cons, self.rng,
-            self.deadline,
+            self.deadline, came_from=self.before,
         )  # fmt: skip
         if seg is None:
             return False
@@ -324,7 +358,7 @@ class Attempt:
         s = self.space
         seg = gen_tree(
             s, self.pos, self.now, r.region, self.now, k1, self.cons, self.rng, self.deadline,
-            best_effort=True,
+            best_effort=True, came_from=self.before,
         )  # fmt: skip
         if seg:
             self.path.extend(seg)
