@@ -111,7 +111,7 @@ def test_failing_optimiser_replans_slower_then_gives_up(
     res = solve(m, clock=clock, time_limit=10)
     assert res.status == Status.INFEASIBLE and res.reason == Reason.OPTIMISER_FAILED
     assert res.attempts["plans"] == 3 and len(opt.calls) == 3
-    assert caps == pytest.approx([caps[0], caps[0] / 2, caps[0] / 4])
+    assert caps == pytest.approx([caps[0], caps[0] * 0.8, caps[0] * 0.64])
     assert "after 3 plans" in res.message and "Infeasible_Problem_Detected" in res.message
     assert res.seconds["total"] >= 0 and "optimise" in res.seconds
 
