@@ -224,3 +224,30 @@ def test_a_target_only_the_speed_cap_keeps_out_of_reach_is_planned_faster() -> N
     assert res.solved, res.message
     far = solve({**mission, "spec": "F[0,10] goal"}, seed=0)  # beyond v_max: at once
     assert far.reason.value == "unreachable" and "speed_margin" not in far.message
+
+
+@pytest.mark.parametrize(
+    ("spec", "words"),
+    [
+        ("G[0,10] a", "from the start, but the robot must be inside it from t = 0"),
+        ("G[2,10] a", "further than v_max x 2 s = 2.00 m (the robot must be inside it from t = 2"),
+    ],
+)
+def test_always_with_the_robot_outside_at_its_start_says_so(spec: str, words: str) -> None:
+    from stlctl.mission import load_mission
+    from stlctl.stl.fragment import subtasks
+
+    m = load_mission(
+        {
+            "name": "g-outside",
+            "workspace": {"box": [0, 0, 10, 10]},
+            "tau": 0.1,
+            "robot": {"start": [1, 1, 0], "v": [-1, 1], "omega": [-1, 1]},
+            "regions": {"a": {"box": [6, 6, 8, 8]}},
+            "spec": spec,
+        }
+    )
+    d = decompose(subtasks(m.formula, m.tau))
+    res = sample(planning_space(m), d, np.random.default_rng(0), deadline=time.monotonic() + 60)
+    assert not res.ok and res.reason == Reason.UNREACHABLE
+    assert res.attempts == () and words in res.message

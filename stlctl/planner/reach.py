@@ -109,8 +109,16 @@ def unreachable(
             field = fields[key]
             if field is not None and field.to(inside) > d:
                 d, way = field.to(inside), "from the start through the free space (at least)"
+        if d > reach + 1e-9 and late == 0:  # G[0,b] p with the robot outside p at t = 0
+            why = (
+                f"is {d:.2f} m from the start, but the robot must be inside it from t = 0 "
+                "(start the window later, or move the start)"
+            )
+            return Unreachable(st, _task_of(decomp, late), why)
         if d > reach + 1e-9:
             why = f"is {d:.2f} m {way}, further than v_max x {late * space.tau:g} s = {reach:.2f} m"
+            if st.kind == Kind.G:
+                why += f" (the robot must be inside it from t = {late * space.tau:g} s on)"
             return Unreachable(st, _task_of(decomp, late), why)
     return None
 
