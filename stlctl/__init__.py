@@ -61,7 +61,7 @@ def plot_result(result: Result, folder: Path | str) -> list[Path]:
     drawn: list[Path] = []
     for name, content in outputs.files_for(result, plots=True).items():
         if content is None:  # a figure to draw
-            outputs._draw(result, name, out / name)
+            outputs.draw_figure(result, name, out / name)
             drawn.append(out / name)
     return drawn
 

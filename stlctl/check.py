@@ -212,7 +212,7 @@ def top_level_subtasks(f: Formula) -> tuple[Formula, ...]:
     return f.children if isinstance(f, And) else (f,)
 
 
-def _monitored_formula(mission: Mission, dt: float) -> Formula:
+def monitored_formula(mission: Mission, dt: float) -> Formula:
     """The mission's formula at the trajectory's period (re-parsed when it differs from tau)."""
     if abs(dt - mission.tau) <= UNIFORM_RTOL * mission.tau:
         return mission.formula
@@ -424,7 +424,7 @@ def check_trajectory(
             f"trajectory period {dt:g} differs from the mission's tau {mission.tau:g}; "
             "the spec is monitored at the trajectory's period"
         )
-    formula = _monitored_formula(mission, dt)
+    formula = monitored_formula(mission, dt)
     xy = states[:, :2]
     atom = atom_signals_from_regions(mission.regions, xy)
     rho, subtasks = subtask_robustness(formula, top_level_subtasks(formula), atom, n, dt)

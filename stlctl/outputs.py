@@ -186,7 +186,7 @@ def figure_job(result: Result, stem: str) -> Any:
 
 @dataclass
 class _Drawing:
-    """What :func:`_draw` needs beyond its arguments while one folder is written."""
+    """What :func:`draw_figure` needs beyond its arguments while one folder is written."""
 
     options: Any  # stlctl.plot.FigureOptions
     painter: Any = None  # stlctl.plot.Painter
@@ -198,7 +198,7 @@ _DRAWING: contextvars.ContextVar[_Drawing | None] = contextvars.ContextVar(
 )
 
 
-def _draw(result: Result, name: str, path: Path) -> None:
+def draw_figure(result: Result, name: str, path: Path) -> None:
     """Write figure file ``name`` (``plan.png``) of ``result`` to ``path``: taken from the
     drawing process when one drew it, else drawn here (once per figure for all formats)."""
     from stlctl import plot
@@ -279,7 +279,7 @@ def write_folder(out_dir: Path | str, files: Mapping[str, Content], *, solved: b
     assert isinstance(report, str)
     if not solved and _complete_solved(out_dir):
         target = out_dir / "last-failure.json"
-        _atomic_file(target, report)
+        atomic_file(target, report)
         return target
     from stlctl.interrupt import hold_sigint
 
@@ -365,7 +365,7 @@ def write_result(
             say("plot", f"{len(names)} figure files: {', '.join(names)}")
         for name in names:
             assert drawn is not None
-            _draw(result, name, drawn / name)
+            draw_figure(result, name, drawn / name)
             files[name] = functools.partial(_move, drawn / name)
         plot_s = time.perf_counter() - t0 - t_text if names else 0.0
         timed = replace(result, seconds={**result.seconds, "plot": plot_s, "write": t_text})
@@ -409,7 +409,7 @@ def _swap(stage: Path, out_dir: Path) -> None:
         shutil.rmtree(old, ignore_errors=True)
 
 
-def _atomic_file(path: Path, text: str) -> None:
+def atomic_file(path: Path, text: str) -> None:
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
     try:
         with os.fdopen(fd, "w") as fh:

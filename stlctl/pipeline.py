@@ -415,7 +415,7 @@ def _one_plan(
         return Outcome(res, "corridor", Reason.PLANNER_BUDGET, why)
 
     ores = _optimise(run, plan, corridor, rows)
-    res = replace(res, optimiser=_optimiser_info(ores))
+    res = replace(res, optimiser=optimiser_info(ores))
     if ores.reason == Reason.TIME_LIMIT:
         return Outcome(run.out_of_time(res, f"reached in problem (22): {ores.message}"), "done")
     run.say("optimise", f"IPOPT {ores.return_status} in {ores.iterations} iterations")
@@ -453,7 +453,7 @@ def _optimise(run: _Run, plan: GlobalPlan, corridor: Any, rows: Any) -> Any:
         return run.timed("optimise", optimise, problem, run.deadline)
 
 
-def _optimiser_info(ores: Any) -> dict[str, Any]:
+def optimiser_info(ores: Any) -> dict[str, Any]:
     from stlctl.jsonnum import json_number
 
     info: dict[str, Any] = {

@@ -307,7 +307,7 @@ def test_interrupt_while_writing_the_folder_keeps_the_earlier_one(
         if len(drawn) == 2:
             raise KeyboardInterrupt
 
-    monkeypatch.setattr(outputs, "_draw", draw)
+    monkeypatch.setattr(outputs, "draw_figure", draw)
     (tmp_path / "fast.yaml").write_text(fast_mission())
     r = runner.invoke(app, ["solve", str(tmp_path / "fast.yaml"), "-o", str(out)])
     assert r.exit_code == 130 and "interrupted" in r.output

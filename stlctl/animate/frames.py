@@ -191,17 +191,17 @@ def _draw_static(ax: Any, track: Track) -> tuple[dict[str, str], dict[str, Any]]
     from stlctl import plot
 
     m = track.mission
-    ws = plot._shape_patch(m.workspace, facecolor="white", edgecolor="black", linewidth=1.2)
+    ws = plot.shape_patch(m.workspace, facecolor="white", edgecolor="black", linewidth=1.2)
     if ws is not None:
         ax.add_patch(ws)
     for shape in m.obstacles:
-        p = plot._shape_patch(shape, facecolor="0.55", edgecolor="0.25", linewidth=0.7)
+        p = plot.shape_patch(shape, facecolor="0.55", edgecolor="0.25", linewidth=0.7)
         if p is not None:
             ax.add_patch(p)
-    colours = plot._region_colours(m)
+    colours = plot.region_colours(m)
     regions: dict[str, Any] = {}
     for name, shape in m.regions.items():
-        p = plot._shape_patch(
+        p = plot.shape_patch(
             shape, facecolor=colours[name], edgecolor=colours[name], alpha=_DIM_ALPHA
         )
         if p is not None:

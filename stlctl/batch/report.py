@@ -118,11 +118,11 @@ def junit_xml(outcomes: Sequence[Outcome], *, seconds: float | None = None) -> s
 
 def write_text_atomic(path: Path | str, text: str) -> None:
     """Write a report file (JUnit) aside and rename it into place."""
-    from stlctl.outputs import _atomic_file
+    from stlctl.outputs import atomic_file
 
     path = Path(path)
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
-        _atomic_file(path, text)
+        atomic_file(path, text)
     except OSError as exc:
         raise BatchError(f"cannot write {path}: {exc.strerror or exc}") from None

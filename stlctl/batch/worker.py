@@ -21,11 +21,11 @@ RESULT_FORMAT = "stlctl.batch.result/1"
 
 
 def _draw_png(result: Any, name: str) -> bytes:
-    from stlctl.outputs import _draw
+    from stlctl.outputs import draw_figure
 
     with tempfile.TemporaryDirectory(prefix="stlctl-plot-") as tmp:
         path = Path(tmp) / name
-        _draw(result, name, path)
+        draw_figure(result, name, path)
         return path.read_bytes()
 
 

@@ -26,13 +26,13 @@ from stlctl.errors import StlctlWarning, TrajectoryError
 _SHOW = 5  # how many collisions / violations are listed by name
 
 
-def _fmt_rho(x: float) -> str:
+def fmt_rho(x: float) -> str:
     if math.isinf(x):
         return "+inf" if x > 0 else "-inf"
     return f"{x:.6g}"
 
 
-def _verdict(ok: bool) -> str:
+def verdict_mark(ok: bool) -> str:
     return "[green]ok[/green]" if ok else "[bold red]violated[/bold red]"
 
 
@@ -58,13 +58,13 @@ def _print_table(result: Any, source: str, extra: dict[str, Any]) -> None:
     table.add_column("verdict")
     table.add_column("fails at", justify="right")
     for (spec, rho), at in zip(result.subtasks, fails, strict=True):
-        table.add_row(Text(spec), _fmt_rho(rho), _verdict(rho >= 0), _at(at))
+        table.add_row(Text(spec), fmt_rho(rho), verdict_mark(rho >= 0), _at(at))
     if len(result.subtasks) > 1:
         table.add_section()
         table.add_row(
             "[bold]whole spec (t = 0)[/bold]",
-            _fmt_rho(result.robustness),
-            _verdict(result.robustness >= 0),
+            fmt_rho(result.robustness),
+            verdict_mark(result.robustness >= 0),
             _at(extra["spec_fails_at"]),
         )
     stdout.print(table)
@@ -142,12 +142,12 @@ def _print_inputs(result: Any, fast: list[dict[str, Any]]) -> None:
 def failure_times(traj: Any, result: Any) -> tuple[list[float | None], float | None]:
     """When each top-level sub-task (and the whole spec) fails, in seconds (``None``: it
     holds); see :func:`stlctl.stl.prefix.failure_sample`."""
-    from stlctl.check import _monitored_formula, top_level_subtasks
+    from stlctl.check import monitored_formula, top_level_subtasks
     from stlctl.stl.prefix import failure_sample
     from stlctl.stl.robustness import atom_signals_from_regions
 
     dt, n = result.tau, result.n_samples
-    formula = _monitored_formula(traj.mission, dt)
+    formula = monitored_formula(traj.mission, dt)
     atom = atom_signals_from_regions(traj.mission.regions, traj.states[:, :2])
     subs = top_level_subtasks(formula) if len(result.subtasks) > 1 else (formula,)
     times: list[float | None] = []

@@ -23,10 +23,10 @@ figures, :class:`FigureJob`), :mod:`~stlctl.plot.painter` (the drawing process).
 
 from __future__ import annotations
 
-# the private helpers other modules draw with (stlctl.team.plot, stlctl.animate)
-from stlctl.plot.draw import _draw_map as _draw_map
-from stlctl.plot.draw import _region_colours as _region_colours
-from stlctl.plot.draw import _shape_patch as _shape_patch
+# the drawing helpers other packages draw with (stlctl.team.plot, stlctl.animate)
+from stlctl.plot.draw import _draw_map as draw_map
+from stlctl.plot.draw import _region_colours as region_colours
+from stlctl.plot.draw import _shape_patch as shape_patch
 from stlctl.plot.figures import (
     BUILDERS,
     FigureJob,
@@ -42,8 +42,8 @@ from stlctl.plot.figures import (
     trajectory_figure,
 )
 from stlctl.plot.labels import label_position, time_stamps
-from stlctl.plot.layout import _figure as _figure
-from stlctl.plot.layout import _frame_map as _frame_map
+from stlctl.plot.layout import _figure as new_figure
+from stlctl.plot.layout import _frame_map as frame_map
 from stlctl.plot.layout import save
 from stlctl.plot.options import (
     CMAP,
@@ -61,7 +61,6 @@ from stlctl.plot.options import (
     parse_formats,
 )
 from stlctl.plot.painter import WORKER_TIMEOUT, Painter
-from stlctl.plot.painter import _warm_up as _warm_up
 
 __all__ = [
     "BUILDERS",
@@ -79,8 +78,11 @@ __all__ = [
     "FigureOptions",
     "Painter",
     "controls_figure",
+    "draw_map",
     "drawing_style",
+    "frame_map",
     "label_position",
+    "new_figure",
     "ordinal",
     "parse_formats",
     "plan_figure",
@@ -88,9 +90,11 @@ __all__ = [
     "plot_plan",
     "plot_robustness",
     "plot_trajectory",
+    "region_colours",
     "render",
     "robustness_figure",
     "save",
+    "shape_patch",
     "subtask_signals",
     "time_stamps",
     "trajectory_figure",

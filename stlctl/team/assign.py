@@ -45,7 +45,7 @@ from stlctl.regions import region_of
 from stlctl.stl.ast import Always, And, Const, Eventually, Formula, Interval, Or, format_formula
 from stlctl.stl.fragment import Kind, SubTask, conjuncts, subtasks
 from stlctl.team.atoms import robots_of, strip_robot
-from stlctl.team.tasks import Allocation, Assignment, JointTask, Option, _r, conjoin
+from stlctl.team.tasks import Allocation, Assignment, JointTask, Option, conjoin, round_time
 
 if TYPE_CHECKING:
     from stlctl.team.mission import TeamMission
@@ -55,7 +55,7 @@ SLACK_FRACTIONS = (0.5, 0.25, 0.75, 0.0, 1.0)
 
 
 def _secs(k: int, tau: float) -> float:
-    return _r(k * tau)
+    return round_time(k * tau)
 
 
 def _iv(lo: int, hi: int, tau: float) -> Interval:

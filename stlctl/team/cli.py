@@ -17,8 +17,8 @@ from rich.markup import escape
 from rich.table import Table
 from rich.text import Text
 
-from stlctl.cli.check_cmd import _fmt_rho as _rho
-from stlctl.cli.check_cmd import _verdict
+from stlctl.cli.check_cmd import fmt_rho as _rho
+from stlctl.cli.check_cmd import verdict_mark as _verdict
 from stlctl.errors import StlctlWarning, TrajectoryError
 from stlctl.team.mission import TeamMission
 

@@ -28,12 +28,12 @@ def colour(team: TeamMission, robot: str) -> str:
 def _map(team: TeamMission, title: str | None) -> tuple[Any, Any]:
     from stlctl import plot
 
-    fig = plot._figure(7.5, 7.5 * _aspect(team) + 0.8)
+    fig = plot.new_figure(7.5, 7.5 * _aspect(team) + 0.8)
     ax = fig.add_axes((0.1, 0.08, 0.85, 0.84))
     ax.set_aspect("equal", adjustable="box")
     first = team.robot_mission(team.names[0])  # the shared map, as one robot's mission
-    plot._draw_map(ax, first)
-    plot._frame_map(ax, first, title)
+    plot.draw_map(ax, first)
+    plot.frame_map(ax, first, title)
     return fig, ax
 
 
@@ -93,7 +93,7 @@ def controls_figure(
     """v and omega of every robot over time, overlaid (one colour per robot)."""
     from stlctl import plot
 
-    fig = plot._figure(8.0, 5.5)
+    fig = plot.new_figure(8.0, 5.5)
     ax_v = fig.add_axes((0.1, 0.56, 0.85, 0.36))
     ax_w = fig.add_axes((0.1, 0.1, 0.85, 0.36), sharex=ax_v)
     tt = np.asarray(t)[:-1]

@@ -411,7 +411,7 @@ def _optimise(run: _Team, res: TeamResult, robots: dict[str, RobotOutcome]) -> E
     when one fails or the deadline passes."""
     from stlctl.interrupt import catch_sigint
     from stlctl.optimise import OptimiseProblem, optimise
-    from stlctl.pipeline import _optimiser_info
+    from stlctl.pipeline import optimiser_info
     from stlctl.robots.unicycle import Unicycle
 
     for r, o in robots.items():
@@ -422,7 +422,7 @@ def _optimise(run: _Team, res: TeamResult, robots: dict[str, RobotOutcome]) -> E
         )  # fmt: skip
         with catch_sigint(raise_at_once=True):
             ores = run.timed("optimise", optimise, problem, run.deadline)
-        robots[r] = replace(o, optimiser=_optimiser_info(ores))
+        robots[r] = replace(o, optimiser=optimiser_info(ores))
         if ores.reason == Reason.TIME_LIMIT:
             out = replace(res, robots=robots, status=Status.INFEASIBLE, reason=Reason.TIME_LIMIT,
                           message=f"time limit of {run.deadline.limit:g} s reached in problem "

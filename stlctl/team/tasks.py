@@ -69,7 +69,9 @@ class JointTask:
         from stlctl.stl.parser import parse
 
         phi = parse(dict(self.phis)[robot])
-        return format_formula(Always(Interval(_r(t0 + self.hold[0]), _r(t0 + self.hold[1])), phi))
+        return format_formula(
+            Always(Interval(round_time(t0 + self.hold[0]), round_time(t0 + self.hold[1])), phi)
+        )
 
 
 @dataclass(frozen=True)
@@ -171,7 +173,8 @@ class Assignment:
         }
 
 
-def _r(x: float) -> float:
+def round_time(x: float) -> float:
+    """A time in seconds rounded to 1e-9 s (so sums of steps print as the user wrote them)."""
     return round(x, 9)
 
 
@@ -189,4 +192,4 @@ def _paren(s: str) -> str:
     return s if isinstance(f, tight) else f"({s})"
 
 
-__all__ = ["Allocation", "Assignment", "JointTask", "Option", "conjoin"]
+__all__ = ["Allocation", "Assignment", "JointTask", "Option", "conjoin", "round_time"]
