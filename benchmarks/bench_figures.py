@@ -117,7 +117,7 @@ def render_times(repeats: int = 3) -> dict[str, Any]:
     with tempfile.TemporaryDirectory(prefix="stlctl-bench-render-") as tmp:
         folder = Path(tmp)
         t0 = time.perf_counter()
-        from stlctl.plot import _warm_up
+        from stlctl.plot.painter import _warm_up
 
         _warm_up()
         out["import_and_warm_up_s"] = round(time.perf_counter() - t0, 4)
