@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import signal
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -43,3 +45,13 @@ def no_pool_left_running():
         t.join(timeout=10)
     left = [t for t in left if t.is_alive()]
     assert not left, f"the test left {len(left)} process pool(s) running: shut them down"
+
+
+@pytest.fixture
+def sigint_default() -> Iterator[None]:
+    """Python's own SIGINT handler for in-process tests (pytest may run with SIGINT ignored)."""
+    old = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, old)

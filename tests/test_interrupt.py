@@ -192,16 +192,6 @@ def test_the_slow_missions_are_valid() -> None:
         assert load_mission(yaml.safe_load(text)).name == NAME
 
 
-@pytest.fixture
-def sigint_default() -> Iterator[None]:
-    """Python's own SIGINT handler for in-process tests (pytest may inherit SIG_IGN)."""
-    old = signal.signal(signal.SIGINT, signal.default_int_handler)
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGINT, old)
-
-
 # --------------------------------------------------------------------------------------------
 # solve, through the console script
 

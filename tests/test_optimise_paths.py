@@ -12,7 +12,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import signal
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -390,14 +390,6 @@ def test_the_fallback_run_times_out(
 
 
 # --------------------------------------------------------------------- Ctrl-C in every run
-@pytest.fixture
-def sigint_default() -> Iterator[None]:
-    """Python's own SIGINT handler (pytest may run with SIGINT ignored)."""
-    old = signal.signal(signal.SIGINT, signal.default_int_handler)
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGINT, old)
 
 
 @pytest.mark.usefixtures("sigint_default")
