@@ -4,7 +4,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: install test demo bench lint clean
+.PHONY: install test demo bench bench-before lint clean
 
 install: $(STAMP)
 
@@ -28,6 +28,11 @@ demo: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run.py
+
+# this checkout against an earlier commit (REF, default version 1), both solving its missions
+bench-before: $(STAMP)
+	$(BIN)/python benchmarks/bench_before.py $(if $(REF),--ref $(REF)) $(if $(CHECKOUT),--checkout $(CHECKOUT))
+	$(BIN)/python benchmarks/run.py --report-only
 
 clean:
 	rm -rf $(VENV) out .pytest_cache .ruff_cache

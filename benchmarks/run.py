@@ -17,6 +17,9 @@ Parts (``--only`` picks some; the README section is rebuilt from whatever result
   ``--team-seeds`` seeds, each result checked in another process (bench_team.py).
 - ``complexity``: cost growth of the parser and the decomposition (bench_complexity.py).
 
+Not a part of ``make bench``: ``make bench-before`` (bench_before.py) installs an earlier
+version beside this one and times both on the missions it had; its row joins the README table.
+
 Writes ``benchmarks/results/<part>.json`` for each part, ``scaling.png``,
 ``profile-paper-scenario-1.txt`` and README.md's benchmark section.
 """
@@ -177,6 +180,7 @@ def main(argv: list[str] | None = None) -> int:
         common.say(f"wrote {common.write_json('complexity', data)}")
 
     res = {name: common.read_json(name) for name in PARTS}
+    import bench_before
     import bench_team
 
     bench_team_targets = bench_team.targets
@@ -186,6 +190,7 @@ def main(argv: list[str] | None = None) -> int:
         + bench_team_targets(res["team"])
         + bench_parts.complexity_targets(res["complexity"])
         + bench_figures.targets(res["figures"])
+        + bench_before.targets(common.read_json("before"))
     )
     if res["scaling"]:
         common.say(f"wrote {report.plot_scaling(res['scaling'])}")

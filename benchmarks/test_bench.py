@@ -288,3 +288,23 @@ def test_success_merge_replaces_only_the_missions_run_now() -> None:
     assert out["meta"]["earlier_missions_meta"] == {"git": "a"}
     assert bench_success.merge(None, new) is new
     assert bench_success.merge({"summary": {"m1": {}}, "runs": {}}, new) is new  # nothing kept
+
+
+def test_before_targets_pass_only_when_every_mission_is_as_fast_and_as_often_solved() -> None:
+    import bench_before
+
+    def row(b: float, n: float, solved: tuple[int, int] = (20, 20)) -> dict:
+        side = lambda w, s: {"wall_median_s": w, "solved": s}  # noqa: E731
+        return {"before": side(b, solved[0]), "now": side(n, solved[1]), "ratio": round(n / b, 3)}
+
+    data = {
+        "meta": {"before": {"ref": "v1"}},
+        "missions": {"paper-scenario-1": row(0.5, 0.44), "mixed-shapes": row(0.6, 0.6)},
+    }
+    [(target, measured, ok)] = bench_before.targets(data)
+    assert ok and "v1" in target and "S1 0.50→0.44 s" in measured and "mixed-shapes" in measured
+    data["missions"]["mixed-shapes"] = row(0.6, 0.66)
+    assert bench_before.targets(data)[0][2] is False
+    data["missions"]["mixed-shapes"] = row(0.6, 0.5, solved=(20, 19))
+    assert bench_before.targets(data)[0][2] is False
+    assert bench_before.targets(None) == [] and bench_before.targets({"missions": {}}) == []

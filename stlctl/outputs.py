@@ -39,7 +39,7 @@ def _json(obj: Any, *, compact: bool = False) -> str:
 
 
 def _rows(a: np.ndarray, nd: int = 9) -> list[list[float]]:
-    return [[round(float(x), nd) for x in row] for row in np.asarray(a)]
+    return [[round(x, nd) for x in row] for row in np.asarray(a, dtype=float).tolist()]
 
 
 def trajectory_dict(result: Result) -> dict[str, Any]:
@@ -50,9 +50,9 @@ def trajectory_dict(result: Result) -> dict[str, Any]:
     return {
         "format": TRAJECTORY_FORMAT,
         "tau": result.mission.tau,
-        "t": [round(float(x), 12) for x in result.t],
-        "states": [[float(x) for x in row] for row in result.states],
-        "controls": [[float(x) for x in row] for row in result.controls],
+        "t": [round(x, 12) for x in np.asarray(result.t, dtype=float).tolist()],
+        "states": np.asarray(result.states, dtype=float).tolist(),
+        "controls": np.asarray(result.controls, dtype=float).tolist(),
         "mission": mission_to_dict(result.mission),
     }
 

@@ -115,18 +115,54 @@ def plan_region(
 
 TRIANGULATE_MAX_VERTICES = 2000  # larger sets (occupancy maps) are sampled by grid cells
 SAMPLER_CELLS = 4096  # cells of the grid over a large set's bounds (about square)
+BOUNDS_MIN_VERTICES = 64  # from here a set filling half its bounds is sampled from them
+BOUNDS_MIN_FILL = 0.5  # ... so that at most 2 draws in 1 are expected per point kept
 
 
-@dataclass(frozen=True, eq=False)
 class PointSampler:
     """Uniform points in a polygonal set (``rand`` of §3.2's Sample), exactly uniform either way.
 
+    Built on the first draw, not before: a region the planner never samples costs nothing.
     Small sets: triangles ``(T, 3, 2)`` picked by area.  Sets with more than
     :data:`TRIANGULATE_MAX_VERTICES` vertices (the free space of an occupancy map), where a
     constrained triangulation costs a good part of a second: rejection from the equal cells
     ``corners`` (``(C, 2)`` lower-left, ``cell`` wide and high) of a grid over the bounds that
-    meet the set; a point of a cell is kept when it lies in ``geom`` (prepared).
+    meet the set; a point of a cell is kept when it lies in the set (prepared).  Sets of
+    :data:`BOUNDS_MIN_VERTICES` or more that fill :data:`BOUNDS_MIN_FILL` of their bounds (a
+    free space with its grown obstacles' rounded corners, 1.6 ms to triangulate) use one
+    cell, the bounds.
     """
+
+    def __init__(self, geom: BaseGeometry) -> None:
+        self.geom = geom
+        self._draw: _Draw | None = None
+
+    @staticmethod
+    def of(geom: BaseGeometry) -> PointSampler:
+        return PointSampler(geom)
+
+    @property
+    def draw(self) -> _Draw:
+        if self._draw is None:  # a race only builds it twice, the same way
+            self._draw = _Draw.of(self.geom)
+        return self._draw
+
+    @property
+    def corners(self) -> np.ndarray | None:
+        return self.draw.corners
+
+    @property
+    def cell(self) -> tuple[float, float]:
+        return self.draw.cell
+
+    def sample(self, rng: np.random.Generator, n: int = 1) -> np.ndarray:
+        """``(n, 2)`` uniform points."""
+        return self.draw.sample(rng, n)
+
+
+@dataclass(frozen=True, eq=False)
+class _Draw:
+    """A built :class:`PointSampler`: its triangles, or its cells and the set."""
 
     triangles: np.ndarray
     cumulative: np.ndarray
@@ -135,13 +171,15 @@ class PointSampler:
     cell: tuple[float, float] = (0.0, 0.0)
 
     @staticmethod
-    def of(geom: BaseGeometry) -> PointSampler:
+    def of(geom: BaseGeometry) -> _Draw:
         polys = [g for g in getattr(geom, "geoms", [geom]) if g.geom_type == "Polygon"]
         n_vertices = sum(int(shapely.get_num_coordinates(p)) for p in polys)
         x0, y0, x1, y1 = geom.bounds if not geom.is_empty else (0.0, 0.0, 0.0, 0.0)
-        dense = geom.area > 1e-3 * (x1 - x0) * (y1 - y0)  # at least 1 in 1000 draws kept
-        if n_vertices > TRIANGULATE_MAX_VERTICES and dense:
-            return PointSampler._by_cells(geom)
+        fill = geom.area / max((x1 - x0) * (y1 - y0), 1e-300)
+        if n_vertices > TRIANGULATE_MAX_VERTICES and fill > 1e-3:  # >= 1 in 1000 draws kept
+            return _Draw._by_cells(geom, SAMPLER_CELLS)
+        if n_vertices >= BOUNDS_MIN_VERTICES and fill >= BOUNDS_MIN_FILL:
+            return _Draw._by_cells(geom, 1)
         parts = shapely.get_parts(shapely.constrained_delaunay_triangles(np.asarray(polys)))
         parts = parts[shapely.area(parts) > 0]
         ring = shapely.get_coordinates(shapely.get_exterior_ring(parts))
@@ -150,22 +188,24 @@ class PointSampler:
         b = arr[:, 2] - arr[:, 0]
         area = 0.5 * np.abs(a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0])
         cum = np.cumsum(area)
-        return PointSampler(arr, cum / cum[-1])
+        return _Draw(arr, cum / cum[-1])
 
     @staticmethod
-    def _by_cells(geom: BaseGeometry) -> PointSampler:
+    def _by_cells(geom: BaseGeometry, cells: int) -> _Draw:
         x0, y0, x1, y1 = geom.bounds
         w, h = max(x1 - x0, 1e-12), max(y1 - y0, 1e-12)
-        nx = max(1, round(math.sqrt(SAMPLER_CELLS * w / h)))
-        ny = max(1, round(SAMPLER_CELLS / nx))
+        nx = max(1, round(math.sqrt(cells * w / h)))
+        ny = max(1, round(cells / nx))
         cw, ch = w / nx, h / ny
         X, Y = np.meshgrid(x0 + cw * np.arange(nx), y0 + ch * np.arange(ny))
         xs, ys = X.ravel(), Y.ravel()
         shapely.prepare(geom)
-        meet = shapely.intersects(geom, shapely.box(xs, ys, xs + cw, ys + ch))
-        corners = np.c_[xs[meet], ys[meet]]
+        if cells == 1:
+            corners = np.c_[xs, ys]
+        else:
+            corners = np.c_[xs, ys][shapely.intersects(geom, shapely.box(xs, ys, xs + cw, ys + ch))]
         empty = np.empty((0, 3, 2))
-        return PointSampler(empty, np.empty(0), geom, corners, (cw, ch))
+        return _Draw(empty, np.empty(0), geom, corners, (cw, ch))
 
     def sample(self, rng: np.random.Generator, n: int = 1) -> np.ndarray:
         """``(n, 2)`` uniform points."""
@@ -198,6 +238,8 @@ class PointSampler:
 
 
 __all__ = [
+    "BOUNDS_MIN_FILL",
+    "BOUNDS_MIN_VERTICES",
     "SAMPLER_CELLS",
     "TRIANGULATE_MAX_VERTICES",
     "PlanRegion",

@@ -7,7 +7,7 @@ import pytest
 import shapely
 from shapely.geometry import Polygon, box
 
-from stlctl.regions import TRIANGULATE_MAX_VERTICES, PointSampler
+from stlctl.regions import BOUNDS_MIN_VERTICES, TRIANGULATE_MAX_VERTICES, PointSampler
 
 
 def comb(teeth: int) -> Polygon:
@@ -78,3 +78,25 @@ def test_triangles_of_a_multipolygon_weigh_parts_by_area() -> None:
     geom = shapely.MultiPolygon([box(0, 0, 1, 1), box(5, 0, 8, 1)])
     p = PointSampler.of(geom).sample(np.random.default_rng(2), 8000)
     assert abs((p[:, 0] > 2).mean() - 0.75) < 0.02
+
+
+def test_a_dense_set_of_many_vertices_is_sampled_from_its_bounds() -> None:
+    """A free space with rounded corners (here a box with a round hole, 100-odd vertices) fills
+    most of its bounds: one cell, the bounds, and the points still uniform in the set."""
+    geom = box(0, 0, 10, 6).difference(shapely.Point(5, 3).buffer(1.5, quad_segs=32))
+    assert BOUNDS_MIN_VERTICES <= shapely.get_num_coordinates(geom) <= TRIANGULATE_MAX_VERTICES
+    s = PointSampler.of(geom)
+    assert s.corners is not None and len(s.corners) == 1
+    assert s.cell == pytest.approx((10.0, 6.0))
+    p = s.sample(np.random.default_rng(5), 20000)
+    assert shapely.intersects_xy(geom, p[:, 0], p[:, 1]).all()
+    left = box(0, 0, 5, 6)
+    assert abs(shapely.intersects_xy(left, p[:, 0], p[:, 1]).mean() - 0.5) < 0.015
+
+
+def test_a_sampler_is_built_on_its_first_draw() -> None:
+    s = PointSampler.of(ring(16))
+    assert s._draw is None
+    a = s.sample(np.random.default_rng(0), 3)
+    assert s._draw is not None
+    assert np.array_equal(a, PointSampler.of(ring(16)).sample(np.random.default_rng(0), 3))

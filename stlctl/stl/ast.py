@@ -39,7 +39,13 @@ class Formula:
     """Base of all nodes."""
 
     def __str__(self) -> str:
-        return format_formula(self)
+        # kept on the node once made: nodes are immutable, and the planner labels every
+        # satisfaction pair with its formula (thousands of times a solve)
+        text = self.__dict__.get("_text")
+        if text is None:
+            text = format_formula(self)
+            object.__setattr__(self, "_text", text)
+        return text
 
 
 @dataclass(frozen=True)

@@ -189,6 +189,14 @@ def _read(p: Path) -> str:
 
 
 def _peek(text: str) -> Any:
+    """The file's data, only to route it: libyaml first (0.3 ms for a paper scenario, not
+    2.7 ms), PyYAML's own parser when libyaml refuses the text or is missing."""
+    fast = getattr(yaml, "CSafeLoader", None)
+    if fast is not None:
+        try:
+            return yaml.load(text, Loader=fast)
+        except (yaml.YAMLError, ValueError, TypeError, OverflowError, RecursionError):
+            pass
     try:
         return yaml.safe_load(text)
     except (yaml.YAMLError, ValueError, TypeError, OverflowError, RecursionError):

@@ -15,10 +15,10 @@ def trajectory_csv(t: np.ndarray, states: np.ndarray, controls: np.ndarray | Non
     s = np.asarray(states, dtype=float)
     u = None if controls is None else np.asarray(controls, dtype=float)
     lines = ["t,x,y,theta,v,omega"]
-    for k in range(len(t)):
-        row = [repr(round(float(t[k]), 12)), *(repr(float(x)) for x in s[k])]
-        if s.shape[1] == 2:
-            row.append("")
-        row += ["", ""] if u is None or k >= len(u) else [repr(float(x)) for x in u[k]]
+    ts, ss, us = t.tolist(), s.tolist(), [] if u is None else u.tolist()
+    pad = [""] if s.shape[1] == 2 else []
+    for k, tk in enumerate(ts):
+        row = [repr(round(tk, 12)), *map(repr, ss[k]), *pad]
+        row += map(repr, us[k]) if k < len(us) else ["", ""]
         lines.append(",".join(row))
     return "\n".join(lines) + "\n"

@@ -1,0 +1,206 @@
+"""Part ``before``: this checkout against an earlier version, whole processes interleaved.
+
+Every mission file that the earlier version has in its own ``missions/`` (what it solved
+then) and this checkout has too is solved by both, ``stlctl solve MISSION --no-plots -q
+--seed s`` for s = 1..``seeds`` after one warm-up round, the two run by run in turn, so that
+a busier moment of the machine costs both alike.  Each uses its own ``.venv`` and its own
+``PYTHONPYCACHEPREFIX``.  Recorded per mission and version: median wall and CPU time, how
+many solved, median path length, the IPOPT iterations per seed.
+
+The earlier version is ``--checkout PATH`` (a checkout with a ``.venv`` holding its
+``stlctl``), or ``--ref REF`` (default: ``aa0c940``, version 1): a ``git worktree`` of that
+commit under ``benchmarks/.before/REF`` with its own ``.venv``, made on first use.
+
+    .venv/bin/python benchmarks/bench_before.py            # version 1 vs now
+    .venv/bin/python benchmarks/bench_before.py --ref v1.2 --seeds 10
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from bench_common import PYCACHE, ROOT, TIME_TOOL, machine_info, say, write_json
+
+DEFAULT_REF = "aa0c940"  # version 1: the paper's pipeline, before version 2's work
+RATIO_TARGET = 1.0  # now / before, whole-process median: "the same speed or better"
+
+
+def _venv_stlctl(tree: Path) -> Path:
+    return tree / ".venv" / "bin" / "stlctl"
+
+
+def prepare(ref: str) -> Path:
+    """A worktree of ``ref`` with its own ``.venv`` (made once, under benchmarks/.before)."""
+    tree = ROOT / "benchmarks" / ".before" / ref
+    if not tree.exists():
+        tree.parent.mkdir(parents=True, exist_ok=True)
+        subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", str(tree), ref],
+                       check=True)  # fmt: skip
+    if not _venv_stlctl(tree).exists():
+        say(f"installing {ref} into {tree}/.venv (about a minute)")
+        subprocess.run([sys.executable, "-m", "venv", str(tree / ".venv")], check=True)
+        pip = tree / ".venv" / "bin" / "pip"
+        subprocess.run([str(pip), "install", "-q", "-e", str(tree)], check=True)
+    return tree
+
+
+def missions_of(before: Path) -> list[str]:
+    """File names of ``missions/*.yaml`` in both checkouts."""
+    old = {p.name for p in (before / "missions").glob("*.yaml")}
+    return sorted(n for n in old if (ROOT / "missions" / n).exists())
+
+
+def run_one(tree: Path, mission: Path, seed: int, cache: str) -> dict[str, Any]:
+    """One whole ``stlctl solve`` of ``tree``: wall and CPU seconds, status, length, its."""
+    env = dict(os.environ, PYTHONPYCACHEPREFIX=str(PYCACHE) + "-" + cache)
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    with tempfile.TemporaryDirectory() as tmp:
+        out, usage = Path(tmp) / "o", Path(tmp) / "usage"
+        args = [str(_venv_stlctl(tree)), "solve", str(mission), "--no-plots", "-q", "-o",
+                str(out), "--seed", str(seed)]  # fmt: skip
+        timed = shutil.which(TIME_TOOL) is not None
+        if timed:
+            args = [TIME_TOOL, "-f", "%U %S", "-o", str(usage), *args]
+        t0 = time.perf_counter()
+        proc = subprocess.run(args, capture_output=True, text=True, cwd=tree, env=env)
+        wall = time.perf_counter() - t0
+        cpu = None
+        if timed and usage.exists():
+            for line in reversed(usage.read_text().splitlines()):
+                try:
+                    cpu = sum(float(x) for x in line.split()[:2])
+                    break
+                except ValueError:
+                    continue
+        rep = (
+            json.loads((out / "report.json").read_text()) if (out / "report.json").exists() else {}
+        )
+    return {
+        "wall_s": wall,
+        "cpu_s": cpu,
+        "exit": proc.returncode,
+        "status": rep.get("status"),
+        "path_length": rep.get("path_length"),
+        "iterations": (rep.get("optimiser") or {}).get("iterations"),
+    }
+
+
+def _med(xs: list[float | None]) -> float | None:
+    vals = [x for x in xs if x is not None]
+    return round(statistics.median(vals), 3) if vals else None
+
+
+def run(before: Path, ref: str, seeds: int) -> dict[str, Any]:
+    """The interleaved runs and their summary (see the module docstring)."""
+    names = missions_of(before)
+    trees = {"before": before, "now": ROOT}
+    runs: dict[str, dict[str, list[dict[str, Any]]]] = {n: {t: [] for t in trees} for n in names}
+    for rep in range(seeds + 1):  # round 0 warms the caches and is not kept
+        for name in names:
+            for label, tree in trees.items():
+                mission = (
+                    tree / "missions" / name if label == "before" else ROOT / "missions" / name
+                )
+                r = run_one(tree, mission, rep, label)
+                if rep:
+                    runs[name][label].append(r)
+        if rep:
+            say(f"before: round {rep}/{seeds}")
+    table: dict[str, Any] = {}
+    for name, by in runs.items():
+        row: dict[str, Any] = {}
+        for label, rs in by.items():
+            row[label] = {
+                "wall_median_s": _med([r["wall_s"] for r in rs]),
+                "cpu_median_s": _med([r["cpu_s"] for r in rs]),
+                "solved": sum(r["status"] == "solved" for r in rs),
+                "runs": len(rs),
+                "path_length_median_m": _med([r["path_length"] for r in rs]),
+                "iterations": [r["iterations"] for r in rs],
+            }
+        b, n = row["before"]["wall_median_s"], row["now"]["wall_median_s"]
+        row["ratio"] = round(n / b, 3) if b and n else None
+        table[name.removesuffix(".yaml")] = row
+    meta = machine_info(part="before")
+    meta["before"] = {"ref": ref, "checkout": str(before), "commit": _commit(before)}
+    return {
+        "meta": meta,
+        "method": (
+            f"whole `stlctl solve MISSION --no-plots -q --seed s` processes, s = 1..{seeds} "
+            "after one warm-up round, the two checkouts interleaved run by run, each with its "
+            "own .venv and PYTHONPYCACHEPREFIX; the earlier version solves its own copy of "
+            "each mission file"
+        ),
+        "missions": table,
+    }
+
+
+def _commit(tree: Path) -> str | None:
+    try:
+        out = subprocess.run(["git", "-C", str(tree), "rev-parse", "HEAD"], capture_output=True,
+                             text=True, check=True)  # fmt: skip
+    except (OSError, subprocess.CalledProcessError):
+        return None
+    return out.stdout.strip()
+
+
+def targets(data: dict[str, Any] | None) -> list[tuple[str, str, bool | None]]:
+    """One README target row: every mission at least as fast as the earlier version."""
+    if not data or not data.get("missions"):
+        return []
+    rows = data["missions"]
+    ref = (data.get("meta") or {}).get("before", {}).get("ref", "?")
+    worst = max(rows, key=lambda k: rows[k]["ratio"] or 0.0)
+    parts = ", ".join(
+        f"{k.replace('paper-scenario-', 'S')} {v['before']['wall_median_s']:.2f}→"
+        f"{v['now']['wall_median_s']:.2f} s"
+        for k, v in rows.items()
+    )
+    ok = all(
+        (v["ratio"] or 9.0) <= RATIO_TARGET and v["now"]["solved"] >= v["before"]["solved"]
+        for v in rows.values()
+    )
+    return [
+        (
+            f"every mission {ref} solves: whole `solve` as fast or faster than {ref}, as many "
+            "solved",
+            f"{parts} (worst ratio {rows[worst]['ratio']:.2f}, {worst})",
+            ok,
+        )
+    ]
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(
+        prog="benchmarks/bench_before.py", description=__doc__.split("\n")[0]
+    )
+    p.add_argument("--ref", default=DEFAULT_REF, help=f"earlier commit (default {DEFAULT_REF})")
+    p.add_argument("--checkout", type=Path, help="an existing checkout of it, with its .venv")
+    p.add_argument("--seeds", type=int, default=20, help="seeds per mission (20)")
+    a = p.parse_args(argv)
+    if a.seeds < 1:
+        p.error("--seeds must be at least 1")
+    before = a.checkout.resolve() if a.checkout else prepare(a.ref)
+    if not _venv_stlctl(before).exists():
+        p.error(f"{before} has no .venv/bin/stlctl")
+    data = run(before, a.ref, a.seeds)
+    say(f"wrote {write_json('before', data)}")
+    for row in targets(data):
+        say(" | ".join(str(x) for x in row))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
