@@ -17,7 +17,7 @@ def main() -> None:
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     # The imports make ~10^5 long-lived objects, and every full collection walks them all: with
     # the collector off while the CLI imports, and those objects frozen out of its generations
-    # after, Scenario 1's whole `solve` takes 0.05 s less (benchmarks/results/v1-vs-now.json).
+    # after, a paper scenario's whole `solve` takes 0.03-0.05 s less (20 seeds each, measured).
     # Cycles made later are collected as usual.
     gc.disable()
     try:
@@ -48,7 +48,7 @@ def _leave(code: object) -> None:
     """End the process now, with ``code``, when nothing else runs in it: stdout and stderr
     flushed, the atexit handlers run, but not the interpreter's teardown of every module and
     object, which takes 0.03-0.05 s after a ``solve`` (CasADi, IPOPT, numpy, shapely loaded;
-    benchmarks/results/v1-vs-now.json).  Returns, for the usual exit, when this is not the
+    measured on the paper scenarios).  Returns, for the usual exit, when this is not the
     ``stlctl`` process itself (``main`` called from Python), another thread runs, the code
     is not an exit status, or flushing fails (a closed pipe: Python's own exit reports it)."""
     if not isinstance(code, int | None) or threading.active_count() != 1 or not _is_script():
