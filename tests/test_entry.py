@@ -1,0 +1,71 @@
+"""The console-script entry point (stlctl.entry): the collector frozen after the imports, and the
+quick exit that skips the interpreter's teardown but nothing a command wrote."""
+
+from __future__ import annotations
+
+import gc
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from stlctl import entry
+
+ROOT = Path(__file__).resolve().parents[1]
+SCENARIO = ROOT / "missions" / "paper-scenario-3.yaml"
+
+
+def _stlctl(*args: str, **kw: object) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "stlctl", *args], capture_output=True, text=True, timeout=300, **kw
+    )  # type: ignore[call-overload]
+
+
+def test_in_python_main_leaves_by_system_exit_and_the_collector_on(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Called from Python (here pytest), ``main`` never ends the process itself."""
+    monkeypatch.setattr(sys, "argv", ["pytest", "validate", str(SCENARIO)])
+    assert not entry._is_script()
+    with pytest.raises(SystemExit) as info:
+        entry.main()
+    assert info.value.code == 0
+    assert "ok paper-scenario-3" in capsys.readouterr().out
+    assert gc.isenabled()
+
+
+def test_is_script_knows_the_console_script_and_python_m(monkeypatch: pytest.MonkeyPatch) -> None:
+    for argv0, want in (
+        ("/x/.venv/bin/stlctl", True),
+        (str(Path(entry.__file__).with_name("__main__.py")), True),
+        ("/x/pytest/__main__.py", False),
+        ("", False),
+    ):
+        monkeypatch.setattr(sys, "argv", [argv0])
+        assert entry._is_script() is want, argv0
+
+
+def test_leave_returns_for_a_message_code(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(entry, "_is_script", lambda: True)
+    entry._leave("a message")  # SystemExit("text"): Python prints it, so the usual exit
+
+
+def test_whole_process_exit_codes_and_output_survive_the_quick_exit(tmp_path: Path) -> None:
+    r = _stlctl("validate", str(SCENARIO))
+    assert r.returncode == 0 and r.stdout.startswith("ok paper-scenario-3"), r.stderr
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("spec: [\n")
+    r = _stlctl("solve", str(bad))
+    assert r.returncode == 2 and "bad.yaml:2:1: invalid YAML" in r.stderr and not r.stdout
+    out = tmp_path / "s3"
+    r = _stlctl("solve", str(SCENARIO), "--no-plots", "--json", "-o", str(out))
+    assert r.returncode == 0, r.stderr
+    rep = json.loads(r.stdout)  # the whole report reached the pipe
+    assert rep["status"] == "solved"
+    assert json.loads((out / "report.json").read_text())["status"] == "solved"
+    traj = json.loads((out / "trajectory.json").read_text())
+    assert len(traj["states"]) == len(traj["t"]) == rep["K"] + 1
+    r = _stlctl("check", str(out / "trajectory.json"), "--json")
+    assert r.returncode == 0 and json.loads(r.stdout)["satisfied"] is True
