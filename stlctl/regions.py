@@ -223,17 +223,25 @@ class _Draw:
 
     def _sample_cells(self, rng: np.random.Generator, n: int) -> np.ndarray:
         """Uniform in a uniformly picked cell, kept when inside ``geom``: uniform in ``geom``
-        (every cell has the same area and together they cover it)."""
+        (every cell has the same area and together they cover it).  One point (the RRT's
+        ``rand``, thousands a solve) takes the first hit of 4 draws: ~6 us, half a triangle
+        pick's cost."""
         assert self.corners is not None and self.geom is not None
+        corners, size = self.corners, np.asarray(self.cell)
         out: list[np.ndarray] = []
         got = 0
-        batch = max(8, 2 * n)
+        batch = 4 if n == 1 else max(8, 2 * n)
         while got < n:
-            c = self.corners[rng.integers(len(self.corners), size=batch)]
-            p = c + rng.random((batch, 2)) * np.asarray(self.cell)
-            p = p[shapely.intersects_xy(self.geom, p[:, 0], p[:, 1])]
-            out.append(p)
-            got += len(p)
+            c = corners[0] if len(corners) == 1 else corners[rng.integers(len(corners), size=batch)]
+            p = c + rng.random((batch, 2)) * size
+            inside = shapely.intersects_xy(self.geom, p[:, 0], p[:, 1])
+            if n == 1:
+                i = int(inside.argmax())
+                if inside[i]:
+                    return p[i : i + 1]
+                continue
+            out.append(p[inside])
+            got += len(out[-1])
         return np.concatenate(out)[:n]
 
 

@@ -69,3 +69,20 @@ def test_whole_process_exit_codes_and_output_survive_the_quick_exit(tmp_path: Pa
     assert len(traj["states"]) == len(traj["t"]) == rep["K"] + 1
     r = _stlctl("check", str(out / "trajectory.json"), "--json")
     assert r.returncode == 0 and json.loads(r.stdout)["satisfied"] is True
+
+
+def test_the_cli_needs_no_click_of_its_own(tmp_path: Path) -> None:
+    """Typer >= 0.2x no longer installs click: stlctl must not import it (a bare
+    ``pip install stlctl`` has none), and usage errors still exit 2."""
+    code = (
+        "import sys; sys.modules['click'] = None; sys.argv[0] = 'stlctl'\n"
+        "from stlctl.cli import app\n"
+        "app()"
+    )
+    run = lambda *a: subprocess.run(  # noqa: E731
+        [sys.executable, "-c", code, *a], capture_output=True, text=True, timeout=300
+    )
+    r = run("validate", str(SCENARIO))
+    assert r.returncode == 0 and "ok paper-scenario-3" in r.stdout, r.stderr
+    r = run("solve", "--bogus")
+    assert r.returncode == 2 and "No such option" in r.stderr

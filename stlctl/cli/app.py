@@ -16,7 +16,6 @@ import warnings
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Annotated, Any, TypeVar
 
-import click
 import typer
 
 from stlctl.errors import FragmentError, StlctlError, StlctlWarning
@@ -96,6 +95,22 @@ def internal_error(exc: BaseException) -> None:
 F = TypeVar("F", bound=Callable[..., Any])
 
 
+def _pass_through() -> tuple[type[BaseException], ...]:
+    """What a command body lets through to Typer: its Exit and Abort, and its usage errors.
+    Typer from 0.2x carries its own copy of click (usage errors derive from
+    ``typer.TyperException``) and no longer installs click; older Typer uses click itself."""
+    own: tuple[type[BaseException], ...] = (typer.Exit, typer.Abort)
+    base = getattr(typer, "TyperException", None)
+    if base is not None:
+        return (*own, base)
+    import click  # older Typer: its dependency
+
+    return (*own, click.exceptions.Exit, click.exceptions.Abort, click.ClickException)
+
+
+_PASS_THROUGH = _pass_through()
+
+
 def _show_warning(message: Warning | str, category: type[Warning], *args: Any, **kw: Any) -> None:
     stderr.print("[yellow]warning:[/yellow] ", end="", markup=True)
     stderr.print(str(message), markup=False, highlight=False)
@@ -145,9 +160,7 @@ def guarded(fn: F) -> F:
             except KeyboardInterrupt:
                 error("interrupted")
                 raise typer.Exit(EXIT_INTERRUPTED) from None
-            except (typer.Exit, typer.Abort, click.exceptions.Exit, click.exceptions.Abort):
-                raise
-            except click.ClickException:  # usage errors: click prints them, exit 2
+            except _PASS_THROUGH:  # Exit/Abort, and usage errors (printed for us, exit 2)
                 raise
             except Exception as exc:
                 if os.environ.get("STLCTL_DEBUG"):
