@@ -52,7 +52,8 @@ def prepare(ref: str) -> Path:
         say(f"installing {ref} into {tree}/.venv (about a minute)")
         subprocess.run([sys.executable, "-m", "venv", str(tree / ".venv")], check=True)
         pip = tree / ".venv" / "bin" / "pip"
-        subprocess.run([str(pip), "install", "-q", "-e", str(tree)], check=True)
+        # click too: commits before 2cd556a import it, and Typer 0.2x no longer installs it
+        subprocess.run([str(pip), "install", "-q", "-e", str(tree), "click"], check=True)
     return tree
 
 
