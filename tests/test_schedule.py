@@ -172,3 +172,12 @@ def _subs(c):
 def test_kinds_after_unrolling_are_visits() -> None:
     first = scheds("G[5,45] F[0,12] west & G[5,45] F[0,12] east", 1)[0]
     assert {s.kind for s in first.subtasks()} == {Kind.F}
+
+
+def test_a_patrol_one_visit_serves_gets_its_widest_window() -> None:
+    """G[9,10] F[0,9] a: any visit in [10, 18] serves every t of [9, 10], so the one visit
+    has that whole window, not a share of the period (seed 413 of the random missions beyond
+    the fragment gave up with F[10.35,15.15] and solves with F[10.35,18.6])."""
+    s = scheds("G[9,10] F[0,9] a & G[0,30] F[0,2] b", 3)
+    assert str(s[0].conjuncts[0]) == "F[10,18] a"
+    assert all("F[10,18] a" in str(x.formula) for x in s[:2])

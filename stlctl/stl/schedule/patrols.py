@@ -111,6 +111,8 @@ def unroll(
         wins = chain(p.A, p.B, p.D, W, offset, inside)
         if wins is None:
             return None
+        if len(wins) == 1 and not inside:  # one visit serves all: any time in [B, A + D] does
+            wins = [(p.B, p.A + p.D)]
         visits = tuple(Eventually(iv(lo, hi, tau), p.st.phi) for lo, hi in wins)
         repl[p.index] = visits
         notes.append(
