@@ -21,7 +21,6 @@ import argparse
 import json
 import os
 import shutil
-import statistics
 import subprocess
 import sys
 import tempfile
@@ -31,7 +30,8 @@ from typing import Any
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from bench_common import PYCACHE, ROOT, TIME_TOOL, machine_info, say, write_json
+from bench_common import PYCACHE, ROOT, TIME_TOOL, machine_info, median, say, write_json
+from bench_whole import read_usage
 
 DEFAULT_REF = "aa0c940"  # version 1: the paper's pipeline, before version 2's work
 RATIO_TARGET = 1.0  # now / before, whole-process median: "the same speed or better"
@@ -71,20 +71,12 @@ def run_one(tree: Path, mission: Path, seed: int, cache: str) -> dict[str, Any]:
         out, usage = Path(tmp) / "o", Path(tmp) / "usage"
         args = [str(_venv_stlctl(tree)), "solve", str(mission), "--no-plots", "-q", "-o",
                 str(out), "--seed", str(seed)]  # fmt: skip
-        timed = shutil.which(TIME_TOOL) is not None
-        if timed:
-            args = [TIME_TOOL, "-f", "%U %S", "-o", str(usage), *args]
+        if shutil.which(TIME_TOOL) is not None:
+            args = [TIME_TOOL, "-f", "%M %U %S", "-o", str(usage), *args]
         t0 = time.perf_counter()
         proc = subprocess.run(args, capture_output=True, text=True, cwd=tree, env=env)
         wall = time.perf_counter() - t0
-        cpu = None
-        if timed and usage.exists():
-            for line in reversed(usage.read_text().splitlines()):
-                try:
-                    cpu = sum(float(x) for x in line.split()[:2])
-                    break
-                except ValueError:
-                    continue
+        _, cpu = read_usage(usage)
         rep = (
             json.loads((out / "report.json").read_text()) if (out / "report.json").exists() else {}
         )
@@ -99,8 +91,8 @@ def run_one(tree: Path, mission: Path, seed: int, cache: str) -> dict[str, Any]:
 
 
 def _med(xs: list[float | None]) -> float | None:
-    vals = [x for x in xs if x is not None]
-    return round(statistics.median(vals), 3) if vals else None
+    m = median(x for x in xs if x is not None)
+    return None if m is None else round(m, 3)
 
 
 def run(before: Path, ref: str, seeds: int) -> dict[str, Any]:
