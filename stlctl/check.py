@@ -18,6 +18,13 @@ Decisions:
   :data:`WORKSPACE_TOL`), and with ``radius > 0`` so must the footprint: the segment's exact
   distance to the workspace boundary is at least the radius (a reflex corner is a point of the
   boundary, so passing it closer than the radius is a collision with the wall).
+- **Avoided regions between samples** (:mod:`stlctl.avoidance`): where the spec forbids a
+  region over a window (``G[a,b] !p``, ``!p U q``), every segment in the window must stay
+  out of the region's interior, as ``solve`` plans it; a crossing is a violation.
+- **Three-valued verdict.** ``satisfied``, ``violated``, or ``inconclusive`` when the
+  trajectory ends before the spec's horizon and the missing samples decide it: the spec's
+  robustness interval over every continuation (:func:`stlctl.stl.prefix.robustness_bounds`,
+  missing samples ±inf) holds values of both signs.  Inconclusive is not satisfied.
 - **Inputs and dynamics** (only with controls): bounds within :data:`BOUND_TOL`, the residual
   of eq. (23) ``x+ - x - tau*[v cos th, v sin th, w]`` within :data:`DYNAMICS_TOL` (heading
   residual wrapped to (-pi, pi]), the first state within :data:`START_TOL` of the start.
@@ -25,6 +32,7 @@ Decisions:
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from typing import Any
@@ -32,12 +40,14 @@ from typing import Any
 import numpy as np
 import shapely
 
+from stlctl.avoidance import crossings, describe, forbiddings
 from stlctl.errors import TrajectoryError
 from stlctl.geometry import point_segment_distance, segment_inside, segments
 from stlctl.jsonnum import json_number
 from stlctl.mission import Mission
 from stlctl.robots import unicycle
 from stlctl.stl.ast import And, Formula, format_formula, horizon
+from stlctl.stl.prefix import padded, robustness_bounds, verdict_of
 from stlctl.stl.robustness import AtomFn, atom_signals_from_regions, robustness_signal
 
 FORMAT = "stlctl.trajectory/1"
@@ -47,6 +57,9 @@ START_TOL = 1e-6
 UNIFORM_RTOL = 1e-6
 WORKSPACE_TOL = 1e-7
 COLUMNS = ("t", "x", "y", "theta")
+VERDICTS = ("satisfied", "violated", "inconclusive")
+
+Bounds = tuple[float, float]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -54,7 +67,12 @@ class Verdict:
     """What every verdict tells besides its findings (one robot's or a team's): whether it is
     ``satisfied``, the ``robustness`` at ``t = 0`` and per top-level sub-task, the period
     ``tau`` monitored at, ``n_samples``, the ``spec`` monitored, its ``horizon``, the
-    trajectory's ``duration`` and ``notes``."""
+    trajectory's ``duration`` and ``notes``.
+
+    ``bounds`` (whole spec) and ``subtask_bounds`` are the robustness intervals over every
+    continuation of a trajectory that stops short (``(ρ, ρ)`` when it covers the horizon;
+    ``None``/empty: the same).  ``satisfied`` means :attr:`verdict` is ``"satisfied"``.
+    """
 
     satisfied: bool
     robustness: float
@@ -65,6 +83,50 @@ class Verdict:
     horizon: float = 0.0
     duration: float = 0.0
     notes: tuple[str, ...] = field(default_factory=tuple)
+    bounds: Bounds | None = None
+    subtask_bounds: tuple[Bounds, ...] = ()
+
+    @property
+    def spec_bounds(self) -> Bounds:
+        """``(lo, hi)`` of the spec's robustness at ``t = 0`` over every continuation."""
+        return self.bounds if self.bounds is not None else (self.robustness, self.robustness)
+
+    @property
+    def subtask_intervals(self) -> tuple[Bounds, ...]:
+        """``(lo, hi)`` per sub-task (as :attr:`spec_bounds`)."""
+        if len(self.subtask_bounds) == len(self.subtasks):
+            return self.subtask_bounds
+        return tuple((r, r) for _, r in self.subtasks)
+
+    @property
+    def spec_verdict(self) -> str:
+        """The STL verdict alone: ``satisfied``, ``violated`` or ``inconclusive``."""
+        return verdict_of(*self.spec_bounds)
+
+    @property
+    def violations(self) -> list[str]:
+        """Why the trajectory is violating, whatever follows it (empty when it is not)."""
+        return []
+
+    @property
+    def pending(self) -> list[str]:
+        """Why the verdict is inconclusive (empty when the samples decide it)."""
+        if self.spec_verdict != "inconclusive":
+            return []
+        lo, hi = self.spec_bounds
+        return [
+            f"the trajectory ends at t = {self.duration:g} s, before the spec's horizon "
+            f"{self.horizon:g} s, and the missing samples decide the spec (robustness between "
+            f"{_fmt(lo)} and {_fmt(hi)})"
+        ]
+
+    @property
+    def verdict(self) -> str:
+        """``"violated"`` (a finding), ``"inconclusive"`` (the samples that decide it are
+        missing) or ``"satisfied"``."""
+        if self.violations:
+            return "violated"
+        return "inconclusive" if self.pending else "satisfied"
 
     @property
     def covers_horizon(self) -> bool:
@@ -74,17 +136,34 @@ class Verdict:
     @property
     def reasons(self) -> list[str]:
         """Why the trajectory is not satisfying (empty when it is)."""
-        return []
+        return [*self.violations, *self.pending]
+
+    def _spec_violated(self, what: str = "spec") -> list[str]:
+        if self.spec_verdict != "violated":
+            return []
+        lo, hi = self.spec_bounds
+        if lo == hi:
+            return [f"{what} violated (robustness {self.robustness:.6g} < 0)"]
+        return [f"{what} violated whatever follows the last sample (robustness <= {hi:.6g} < 0)"]
 
     def _json(self, findings: dict[str, Any], *, covers: bool = True) -> dict[str, Any]:
         """The JSON-ready dict: the common keys around a verdict's own ``findings``."""
         return {
+            "verdict": self.verdict,
             "satisfied": self.satisfied,
             "robustness": json_number(self.robustness),
+            "robustness_bounds": [json_number(x) for x in self.spec_bounds],
+            "spec_verdict": self.spec_verdict,
             "spec": self.spec,
             "subtasks": [
-                {"spec": s, "robustness": json_number(r), "satisfied": bool(r >= 0)}
-                for s, r in self.subtasks
+                {
+                    "spec": s,
+                    "robustness": json_number(r),
+                    "robustness_bounds": [json_number(lo), json_number(hi)],
+                    "verdict": verdict_of(lo, hi),
+                    "satisfied": verdict_of(lo, hi) == "satisfied",
+                }
+                for (s, r), (lo, hi) in zip(self.subtasks, self.subtask_intervals, strict=True)
             ],
             **findings,
             "tau": self.tau,
@@ -107,7 +186,9 @@ class CheckResult(Verdict):
     0-based index in the mission); ``outside_workspace`` ``{segment, t}``;
     ``bound_violations`` ``{step, t, input, value, bounds}``; ``dynamics_error`` the largest
     absolute residual of eq. (23) and ``start_error`` the largest deviation of the first
-    state from the robot's start (both ``None`` without controls).
+    state from the robot's start (both ``None`` without controls); ``avoidance`` the
+    segments that cross a region the spec forbids there, ``{region, segment, t, enters,
+    spec}`` (:func:`stlctl.avoidance.crossings`).
     """
 
     collisions: tuple[dict[str, Any], ...]
@@ -115,13 +196,20 @@ class CheckResult(Verdict):
     bound_violations: tuple[dict[str, Any], ...]
     dynamics_error: float | None
     start_error: float | None
+    avoidance: tuple[dict[str, Any], ...] = ()
+
+    def crossed_at(self, spec: str) -> float | None:
+        """When the first segment that crosses a region the sub-task ``spec`` forbids enters
+        it (``None``: none does)."""
+        times = [c["enters"] for c in self.avoidance if c["spec"] == spec]
+        return min(times) if times else None
 
     @property
-    def reasons(self) -> list[str]:
-        """Why the trajectory is not satisfying (empty when it is)."""
-        out: list[str] = []
-        if not self.robustness >= 0:
-            out.append(f"spec violated (robustness {self.robustness:.6g} < 0)")
+    def violations(self) -> list[str]:
+        """Why the trajectory is violating whatever follows it (empty when it is not)."""
+        out: list[str] = self._spec_violated()
+        if self.avoidance:
+            out.append(describe(self.avoidance))
         if self.collisions:
             obs = sorted({c["obstacle"] for c in self.collisions})
             out.append(
@@ -142,20 +230,32 @@ class CheckResult(Verdict):
         return out
 
     def to_dict(self) -> dict[str, Any]:
-        """A JSON-ready dict (``±inf`` robustness as ``"Infinity"``/``"-Infinity"``)."""
-        return self._json(
+        """A JSON-ready dict (``±inf`` robustness as ``"Infinity"``/``"-Infinity"``); a
+        sub-task whose forbidden region a segment crosses is ``violated`` with
+        ``crossed_at``, the time the first one enters it."""
+        d = self._json(
             {
                 "collisions": [dict(c) for c in self.collisions],
+                "avoidance": [dict(c) for c in self.avoidance],
                 "outside_workspace": [dict(c) for c in self.outside_workspace],
                 "bound_violations": [dict(c) for c in self.bound_violations],
                 "dynamics_error": self.dynamics_error,
                 "start_error": self.start_error,
             }
         )
+        for sub in d["subtasks"]:
+            at = self.crossed_at(sub["spec"])
+            if at is not None:
+                sub.update(verdict="violated", satisfied=False, crossed_at=at)
+        return d
 
 
 # --------------------------------------------------------------------------------------------
 # sampling
+
+
+def _fmt(x: float) -> str:
+    return ("+inf" if x > 0 else "-inf") if math.isinf(x) else f"{x:.6g}"
 
 
 def first_step(t: np.ndarray, label: Callable[[int], str]) -> float:
@@ -210,6 +310,47 @@ def sample_period(
 def top_level_subtasks(f: Formula) -> tuple[Formula, ...]:
     """The children of a top-level ``&`` (eq. 4c), else the formula itself."""
     return f.children if isinstance(f, And) else (f,)
+
+
+def samples_needed(formula: Formula, dt: float) -> int:
+    """How many samples at period ``dt`` the formula's value at ``t = 0`` depends on:
+    ``K + 1`` with ``K = ceil(horizon / dt)`` (as :attr:`stlctl.mission.Mission.K`)."""
+    return max(0, math.ceil(float(horizon(formula)) / dt - 1e-6)) + 1
+
+
+def spec_bounds(
+    formula: Formula, subs: tuple[Formula, ...], atom: AtomFn, n: int, dt: float
+) -> tuple[Bounds, tuple[Bounds, ...]] | None:
+    """Robustness intervals of ``formula`` and its sub-tasks ``subs`` over every
+    continuation of ``n`` samples to the horizon (missing samples ±inf); ``None`` when the
+    ``n`` samples cover it (the intervals are then the robustness itself)."""
+    total = samples_needed(formula, dt)
+    if n >= total:
+        return None
+    ext = padded(atom, n, total)
+    whole = robustness_bounds(formula, ext, total, dt, n)
+    if len(subs) == 1:
+        return whole, (whole,)
+    return whole, tuple(robustness_bounds(s, ext, total, dt, n) for s in subs)
+
+
+def avoidance_crossings(
+    subs: tuple[Formula, ...],
+    atom: AtomFn,
+    t: np.ndarray,
+    xy: np.ndarray,
+    regions: Any,
+    dt: float,
+) -> list[dict[str, Any]]:
+    """Segments that cross a region the top-level sub-tasks ``subs`` forbid over a window
+    (:mod:`stlctl.avoidance`)."""
+    n = len(t)
+
+    def signal(f: Formula) -> np.ndarray:
+        return robustness_signal(f, atom, n, dt)
+
+    found = forbiddings(subs, dt, signal)
+    return crossings(found, t, lambda name: (xy, regions[name])) if found else []
 
 
 def monitored_formula(mission: Mission, dt: float) -> Formula:
@@ -412,8 +553,9 @@ def check_trajectory(
     ``t``: ``(N,)`` uniform times from 0; ``states``: ``(N, 2)`` positions or ``(N, 3)``
     ``[x, y, theta]``; ``controls``: ``(N-1, 2)`` ``[v, omega]`` or ``None``.  Robustness is
     monitored at the trajectory's own period; satisfied means robustness >= 0, no collision,
-    inside the workspace and, where given, inputs in bounds, eq. (23) followed and the start
-    matched.
+    inside the workspace, no avoided region crossed between samples and, where given, inputs
+    in bounds, eq. (23) followed and the start matched; a trajectory that stops before the
+    horizon is ``inconclusive`` when the missing samples decide the spec (module doc).
     """
     t, states, u = _arrays(t, states, controls)
     n = len(t)
@@ -427,7 +569,10 @@ def check_trajectory(
     formula = monitored_formula(mission, dt)
     xy = states[:, :2]
     atom = atom_signals_from_regions(mission.regions, xy)
-    rho, subtasks = subtask_robustness(formula, top_level_subtasks(formula), atom, n, dt)
+    subs = top_level_subtasks(formula)
+    rho, subtasks = subtask_robustness(formula, subs, atom, n, dt)
+    intervals = spec_bounds(formula, subs, atom, n, dt)
+    avoid = avoidance_crossings(subs, atom, t, xy, mission.regions, dt) if n > 1 else []
     a, b = (xy[:-1], xy[1:]) if n > 1 else (xy, xy)
     bounds: list[dict[str, Any]] = []
     dyn: float | None = None
@@ -440,13 +585,14 @@ def check_trajectory(
     if duration < h - 1e-9 * max(1.0, h):
         notes.append(
             f"the trajectory ends at t = {duration:g} s before the spec's horizon {h:g} s: "
-            "windows past the end are cut"
+            "the verdict counts the missing samples as unknown"
         )
     result = CheckResult(
         satisfied=False,
         robustness=rho,
         subtasks=subtasks,
         collisions=tuple(_collisions(mission, t, a, b)),
+        avoidance=tuple(avoid),
         outside_workspace=tuple(_outside(mission, t, a, b)),
         bound_violations=tuple(bounds),
         dynamics_error=dyn,
@@ -457,8 +603,10 @@ def check_trajectory(
         horizon=h,
         duration=duration,
         notes=tuple(notes),
+        bounds=None if intervals is None else intervals[0],
+        subtask_bounds=() if intervals is None else intervals[1],
     )
-    return replace(result, satisfied=not result.reasons)
+    return replace(result, satisfied=result.verdict == "satisfied")
 
 
 # --------------------------------------------------------------------------------------------
@@ -478,6 +626,7 @@ __all__ = [
     "DYNAMICS_TOL",
     "FORMAT",
     "START_TOL",
+    "VERDICTS",
     "WORKSPACE_TOL",
     "CheckResult",
     "Verdict",
@@ -486,6 +635,8 @@ __all__ = [
     "first_step",
     "load_trajectory",  # noqa: F822 - re-exported from stlctl.trajio by __getattr__
     "sample_period",
+    "samples_needed",
+    "spec_bounds",
     "subtask_robustness",
     "top_level_subtasks",
 ]

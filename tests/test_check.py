@@ -312,7 +312,13 @@ def test_to_dict_is_strict_json() -> None:
     text = json.dumps(d, allow_nan=False)
     back = json.loads(text)
     assert back["satisfied"] is False
-    assert back["subtasks"][1] == {"spec": "true", "robustness": "Infinity", "satisfied": True}
+    assert back["subtasks"][1] == {
+        "spec": "true",
+        "robustness": "Infinity",
+        "robustness_bounds": ["Infinity", "Infinity"],
+        "verdict": "satisfied",
+        "satisfied": True,
+    }
     assert set(back) >= {"satisfied", "robustness", "subtasks", "collisions", "tau"}
 
 

@@ -1,8 +1,10 @@
-"""``stlctl check TRAJ [--mission M.yaml] [--columns ...] [--plot PNG] [--json]`` (design §5).
+"""``stlctl check TRAJ [--mission M.yaml] [--columns ...] [--t0 first|S] [--plot PNG] [--json]``.
 
 Exit 0 when the trajectory satisfies the mission (robustness >= 0, no collision, inside the
-workspace, inputs/dynamics/start where given, and no step faster than v_max for a file of
-positions only), 1 when it does not, 2 for bad input.  ``TRAJ`` may be ``-`` (stdin).
+workspace, no avoided region crossed between samples, inputs/dynamics/start where given, and
+no step faster than v_max for a file of positions only), 1 when it is violated or
+inconclusive (it stops before the spec's horizon and the missing samples decide it), 2 for
+bad input.  ``TRAJ`` may be ``-`` (stdin).  Design §5.
 
 Each violated sub-task is told with the time it *fails at*: the end of the shortest prefix of
 the trajectory that already makes it false whatever follows (:mod:`stlctl.stl.prefix`), e.g.
@@ -23,6 +25,12 @@ import typer
 from stlctl.cli.app import EXIT_FAIL, EXIT_OK, app, guarded, stdout
 from stlctl.errors import StlctlWarning, TrajectoryError
 
+T0_HELP = (
+    "shift the file's times: 'first' makes the first sample t = 0, a number of seconds is "
+    "subtracted from every t (e.g. the epoch timestamps of a ROS bag export)"
+)
+"""``--t0``'s help (parsed by :func:`stlctl.trajio.shift.parse_t0`, applied by the readers)."""
+
 _SHOW = 5  # how many collisions / violations are listed by name
 
 
@@ -32,8 +40,31 @@ def fmt_rho(x: float) -> str:
     return f"{x:.6g}"
 
 
-def verdict_mark(ok: bool) -> str:
-    return "[green]ok[/green]" if ok else "[bold red]violated[/bold red]"
+def verdict_mark(ok: bool | str) -> str:
+    """The table's word for a verdict: ``True``/``"satisfied"`` ok, ``"inconclusive"``,
+    else violated."""
+    if ok is True or ok == "satisfied":
+        return "[green]ok[/green]"
+    if ok == "inconclusive":
+        return "[bold yellow]inconclusive[/bold yellow]"
+    return "[bold red]violated[/bold red]"
+
+
+def fmt_bounds(rho: float, lo: float, hi: float) -> str:
+    """The robustness, or its interval ``[lo, hi]`` when the samples do not fix it."""
+    return fmt_rho(rho) if lo == hi else f"[{fmt_rho(lo)}, {fmt_rho(hi)}]"
+
+
+def final_line(verdict: str, reasons: list[str]) -> str:
+    """The last line of a check: ``satisfied``, ``inconclusive: ...`` or ``NOT satisfied: ...``."""
+    from rich.markup import escape
+
+    if verdict == "satisfied":
+        return "[bold green]satisfied[/bold green]"
+    why = escape("; ".join(reasons))
+    if verdict == "inconclusive":
+        return "[bold yellow]inconclusive[/bold yellow] (NOT satisfied): " + why
+    return "[bold red]NOT satisfied:[/bold red] " + why
 
 
 def _listing(items: list[dict[str, Any]], fmt: Any) -> str:
@@ -42,12 +73,14 @@ def _listing(items: list[dict[str, Any]], fmt: Any) -> str:
     return shown + more
 
 
-def _at(t: float | None) -> str:
+def _at(t: float | None, crossed: float | None = None) -> str:
+    """``t = 3 s``, or the crossing between samples when it comes first."""
+    if crossed is not None and (t is None or crossed < t):
+        return f"t = {crossed:g} s (between samples)"
     return "" if t is None else f"t = {t:g} s"
 
 
 def _print_table(result: Any, source: str, extra: dict[str, Any]) -> None:
-    from rich.markup import escape
     from rich.table import Table
     from rich.text import Text
 
@@ -57,15 +90,20 @@ def _print_table(result: Any, source: str, extra: dict[str, Any]) -> None:
     table.add_column("robustness", justify="right")
     table.add_column("verdict")
     table.add_column("fails at", justify="right")
-    for (spec, rho), at in zip(result.subtasks, fails, strict=True):
-        table.add_row(Text(spec), fmt_rho(rho), verdict_mark(rho >= 0), _at(at))
+    from stlctl.stl.prefix import verdict_of
+
+    rows = zip(result.subtasks, result.subtask_intervals, fails, strict=True)
+    for (spec, rho), (lo, hi), at in rows:
+        crossed = result.crossed_at(spec)
+        word = "violated" if crossed is not None else verdict_of(lo, hi)
+        table.add_row(Text(spec), fmt_bounds(rho, lo, hi), verdict_mark(word), _at(at, crossed))
     if len(result.subtasks) > 1:
         table.add_section()
         table.add_row(
             "[bold]whole spec (t = 0)[/bold]",
-            fmt_rho(result.robustness),
-            verdict_mark(result.robustness >= 0),
-            _at(extra["spec_fails_at"]),
+            fmt_bounds(result.robustness, *result.spec_bounds),
+            verdict_mark("violated" if result.avoidance else result.spec_verdict),
+            _at(extra["spec_fails_at"], extra["spec_crossed_at"]),
         )
     stdout.print(table)
     stdout.print(
@@ -74,14 +112,14 @@ def _print_table(result: Any, source: str, extra: dict[str, Any]) -> None:
     )
     _print_geometry(result)
     _print_inputs(result, extra["fast_steps"])
-    if extra["satisfied"]:
-        stdout.print("[bold green]satisfied[/bold green]")
-    else:
-        stdout.print("[bold red]NOT satisfied:[/bold red] " + escape("; ".join(extra["reasons"])))
+    stdout.print(final_line(extra["verdict"], extra["reasons"]))
 
 
 def _print_geometry(result: Any) -> None:
-    """Collisions with obstacles and the workspace boundary (footprint included)."""
+    """Collisions with obstacles, the workspace boundary (footprint included) and avoided
+    regions crossed between samples."""
+    from rich.markup import escape
+
     if result.collisions:
         listed = _listing(
             list(result.collisions),
@@ -97,6 +135,15 @@ def _print_geometry(result: Any) -> None:
         stdout.print(f"[bold red]workspace:[/bold red] leaves it at {listed}")
     else:
         stdout.print("workspace: [green]inside[/green]")
+    if result.avoidance:
+        listed = _listing(
+            list(result.avoidance),
+            lambda c: (
+                f"segment {c['segment']} (t = {c['t']:g}) enters {c['region']} at "
+                f"t = {c['enters']:g} s"
+            ),
+        )
+        stdout.print(f"[bold red]avoided regions (between samples):[/bold red] {escape(listed)}")
 
 
 def _print_inputs(result: Any, fast: list[dict[str, Any]]) -> None:
@@ -140,22 +187,24 @@ def _print_inputs(result: Any, fast: list[dict[str, Any]]) -> None:
 
 
 def failure_times(traj: Any, result: Any) -> tuple[list[float | None], float | None]:
-    """When each top-level sub-task (and the whole spec) fails, in seconds (``None``: it
-    holds); see :func:`stlctl.stl.prefix.failure_sample`."""
-    from stlctl.check import monitored_formula, top_level_subtasks
-    from stlctl.stl.prefix import failure_sample
+    """When each violated top-level sub-task (and the whole spec) fails, in seconds
+    (``None``: it is not violated); see :func:`stlctl.stl.prefix.failure_sample`.  A
+    trajectory that stops short is judged with the missing samples unknown."""
+    from stlctl.check import monitored_formula, samples_needed, top_level_subtasks
+    from stlctl.stl.prefix import failure_sample, padded, verdict_of
     from stlctl.stl.robustness import atom_signals_from_regions
 
     dt, n = result.tau, result.n_samples
     formula = monitored_formula(traj.mission, dt)
-    atom = atom_signals_from_regions(traj.mission.regions, traj.states[:, :2])
+    total = max(n, samples_needed(formula, dt))
+    atom = padded(atom_signals_from_regions(traj.mission.regions, traj.states[:, :2]), n, total)
     subs = top_level_subtasks(formula) if len(result.subtasks) > 1 else (formula,)
     times: list[float | None] = []
-    for sub, (_, rho) in zip(subs, result.subtasks, strict=True):
-        k = failure_sample(sub, atom, n, dt) if rho < 0 else None
+    for sub, bounds in zip(subs, result.subtask_intervals, strict=True):
+        k = failure_sample(sub, atom, total, dt, n) if verdict_of(*bounds) == "violated" else None
         times.append(None if k is None else round(k * dt, 12))
     failed = [t for t in times if t is not None]
-    return times, (min(failed) if failed and result.robustness < 0 else None)
+    return times, (min(failed) if failed and result.spec_verdict == "violated" else None)
 
 
 def _heading_along_path(states: Any) -> Any:
@@ -192,16 +241,26 @@ def check(
             "t=time,x=px,y=py,theta=yaw",
         ),
     ] = None,
+    t0: Annotated[
+        str | None,
+        typer.Option("--t0", metavar="first|SECONDS", help=T0_HELP),
+    ] = None,
     plot: Annotated[
         Path | None,
         typer.Option("--plot", metavar="PNG", help="draw the trajectory over the map here"),
     ] = None,
     as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
 ) -> None:
-    """Judge a trajectory: robustness per sub-task and when it fails, collisions, speed, inputs."""
+    """Judge a trajectory: robustness per sub-task and when it fails, collisions, speed, inputs.
+
+    The verdict is satisfied, violated or inconclusive (the trajectory stops before the
+    spec's horizon and the missing samples decide it); only satisfied exits 0."""
     from stlctl.check import check_trajectory
     from stlctl.team.cli import check_team_command
     from stlctl.trajio import fast_steps, parse_columns, read_trajectory
+    from stlctl.trajio.shift import parse_t0
+
+    shift = parse_t0(t0) if t0 is not None else None
 
     if mission is not None and str(mission) == "-" and str(traj) == "-":
         raise TrajectoryError("only one of the trajectory and --mission can be read from stdin")
@@ -213,14 +272,15 @@ def check(
         from stlctl.cli.common import load_mission_arg
 
         m = load_mission_arg(mission)
-    tr = read_trajectory(traj, m, columns=cols)
+    tr = read_trajectory(traj, m, columns=cols, t0=shift)
     result = check_trajectory(*tr.loaded())
     fast = fast_steps(tr.mission, tr.raw_t, tr.raw_xy) if tr.controls is None else []
     times, spec_at = failure_times(tr, result)
     reasons = list(result.reasons)
     if fast:
         reasons.append(f"{len(fast)} step(s) faster than v_max = {fast[0]['v_max']:g} m/s")
-    satisfied = result.satisfied and not fast
+    verdict = "violated" if fast else result.verdict
+    satisfied = verdict == "satisfied"
     for note in (*tr.notes, *result.notes):
         warnings.warn(f"{tr.name}: {note}", StlctlWarning, stacklevel=2)
     if plot is not None:
@@ -228,17 +288,21 @@ def check(
 
         plot_trajectory(tr.mission, tr.t, _heading_along_path(tr.states), plot)
     extra = {
+        "verdict": verdict,
         "satisfied": satisfied,
         "reasons": reasons,
         "fails_at": times,
         "spec_fails_at": spec_at,
+        "spec_crossed_at": min((c["enters"] for c in result.avoidance), default=None),
         "fast_steps": fast,
     }
     if as_json:
         d = result.to_dict()
         for sub, at in zip(d["subtasks"], times, strict=True):
             sub["fails_at"] = at
-        d.update(satisfied=satisfied, reasons=reasons, fails_at=spec_at, fast_steps=fast)
+        d.update(
+            verdict=verdict, satisfied=satisfied, reasons=reasons, fails_at=spec_at, fast_steps=fast
+        )
         d["notes"] = [*tr.notes, *d["notes"]]
         out = {"file": tr.name, "mission": tr.mission.name, **d}
         if plot is not None:

@@ -14,13 +14,31 @@ evaluation with the unknown samples at the extremes.  ``hi_T`` only falls as ``T
 ``hi_{n-1} = ρ``, so a bisection finds ``T`` in ``O(log n)`` evaluations.  An atom that occurs
 both plainly and negated gets its two occurrences' extremes independently, so ``hi_T`` may be
 above the exact bound and ``T`` later than the earliest possible (never earlier).
+
+**Verdicts of a trajectory that stops short** (``check``): the signal is extended to the
+spec's horizon with the missing samples unknown, and :func:`robustness_bounds` gives the
+interval ``[lo, hi]`` of ``ρ(φ, 0)`` over every continuation: *satisfied* when ``lo >= 0``,
+*violated* when ``hi < 0``, *inconclusive* otherwise (:func:`verdict_of`).  The same
+independence of an atom's occurrences makes the interval wider than the exact one at worst,
+so an inconclusive verdict may be one a finer analysis would decide, never the reverse.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from stlctl.stl.ast import Always, And, Atom, Const, Eventually, Formula, Not, Or, Until
+from stlctl.stl.ast import (
+    Always,
+    And,
+    Atom,
+    Const,
+    Eventually,
+    Formula,
+    Implies,
+    Not,
+    Or,
+    Until,
+)
 from stlctl.stl.robustness import AtomFn, sliding_max, sliding_min, until_signal, window_steps
 
 
@@ -69,9 +87,21 @@ def _bounds(
                 (l1, h1), (l2, h2) = ev(lhs), ev(rhs)
                 w = window_steps(i, tau)
                 return until_signal(l1, l2, *w), until_signal(h1, h2, *w)
+            case Implies(left=lhs, right=rhs):
+                (l1, h1), (l2, h2) = ev(lhs), ev(rhs)
+                return np.maximum(-h1, l2), np.maximum(-l1, h2)
         raise TypeError(f"not an STL node: {g!r}")
 
     return ev(f)
+
+
+def robustness_bounds(
+    f: Formula, atom: AtomFn, n: int, tau: float, known: int
+) -> tuple[float, float]:
+    """``(lo, hi)``: every signal of ``n`` samples agreeing with this one on ``0..known-1``
+    has ``lo <= ρ(f, 0) <= hi`` (``lo == hi == ρ`` when ``known == n``)."""
+    lo, hi = _bounds(f, atom, n, tau, known)
+    return float(lo[0]), float(hi[0])
 
 
 def upper_bound(f: Formula, atom: AtomFn, n: int, tau: float, known: int) -> float:
@@ -79,11 +109,40 @@ def upper_bound(f: Formula, atom: AtomFn, n: int, tau: float, known: int) -> flo
     return float(_bounds(f, atom, n, tau, known)[1][0])
 
 
-def failure_sample(f: Formula, atom: AtomFn, n: int, tau: float) -> int | None:
-    """The failure sample of ``f`` (module docstring), ``None`` when ``ρ(f, 0) >= 0``."""
-    if n < 1 or not upper_bound(f, atom, n, tau, n) < 0:
+def padded(atom: AtomFn, n: int, total: int) -> AtomFn:
+    """``atom`` with its ``(n,)`` signals padded to ``total`` samples, for :func:`_bounds`
+    with ``known = n``: the padding is never read (it stands for the missing samples)."""
+    if total <= n:
+        return atom
+
+    def longer(name: str) -> np.ndarray:
+        sig = np.asarray(atom(name), dtype=float)
+        return np.concatenate([sig, np.zeros(total - len(sig))])
+
+    return longer
+
+
+def verdict_of(lo: float, hi: float) -> str:
+    """``"satisfied"`` (``lo >= 0``), ``"violated"`` (``hi < 0``), else ``"inconclusive"``:
+    the three-valued verdict of a robustness interval (unknown samples are ±inf)."""
+    if lo >= 0:
+        return "satisfied"
+    if hi < 0:
+        return "violated"
+    return "inconclusive"
+
+
+def failure_sample(
+    f: Formula, atom: AtomFn, n: int, tau: float, known: int | None = None
+) -> int | None:
+    """The failure sample of ``f`` (module docstring), ``None`` when it is not violated
+    whatever follows.  With ``known < n`` only samples ``0..known-1`` exist (a trajectory
+    that stops short, the rest of the ``n`` samples unknown): ``None`` unless they already
+    decide ``ρ(f, 0) < 0``."""
+    last = n if known is None else min(known, n)
+    if last < 1 or not upper_bound(f, atom, n, tau, last) < 0:
         return None
-    lo, hi = 0, n - 1  # invariant: the prefix 0..hi decides it; 0..lo-1 does not
+    lo, hi = 0, last - 1  # invariant: the prefix 0..hi decides it; 0..lo-1 does not
     while lo < hi:
         mid = (lo + hi) // 2
         if upper_bound(f, atom, n, tau, mid + 1) < 0:
@@ -93,4 +152,4 @@ def failure_sample(f: Formula, atom: AtomFn, n: int, tau: float) -> int | None:
     return hi
 
 
-__all__ = ["failure_sample", "upper_bound"]
+__all__ = ["failure_sample", "padded", "robustness_bounds", "upper_bound", "verdict_of"]

@@ -6,7 +6,7 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -19,6 +19,7 @@ from stlctl.mission.values import what as describe
 from stlctl.trajio.columns import column_names
 from stlctl.trajio.csv_read import read_csv
 from stlctl.trajio.json_read import Loaded, read_object, read_rows
+from stlctl.trajio.shift import T0, far_start, shift_times
 from stlctl.trajio.text import STDIN, read_stdin, read_text
 
 SPEED_RTOL = 1e-4
@@ -75,11 +76,14 @@ def read_trajectory(
     *,
     columns: Mapping[str, str] | None = None,
     resample: bool = True,
+    t0: T0 | None = None,
 ) -> TrajectoryFile:
     """Read a trajectory file (``"-"``: standard input) into a :class:`TrajectoryFile`.
 
     As :func:`load_trajectory`, and non-uniform timestamps of CSV / JSON rows are resampled
-    onto the mission's ``tau`` (module docstring) when ``resample``.
+    onto the mission's ``tau`` (module docstring) when ``resample``.  ``t0`` (``--t0``,
+    :mod:`stlctl.trajio.shift`) shifts the times of CSV / JSON rows first; a file of
+    positions only whose first one is far from the mission's start gets a note.
     """
     cols = column_names(columns)
     stdin = str(path) == STDIN
@@ -106,6 +110,11 @@ def read_trajectory(
                     f"{name}: --columns names CSV columns or JSON row keys; a {FORMAT} file "
                     "has fixed keys"
                 )
+            if t0 is not None:
+                raise TrajectoryError(
+                    f"{name}: --t0 shifts the times of CSV / JSON rows; a {FORMAT} file "
+                    "starts at t = 0"
+                )
             m, t, states, controls = read_object(data, name, mission)
             return TrajectoryFile(m, t, states, controls, t, states[:, :2], name)
         if not isinstance(data, list):
@@ -116,7 +125,19 @@ def read_trajectory(
         t, states, labels = read_rows(data, name, cols)
         what = "a JSON list of rows"
     m = _need_mission(mission, name, what)
-    return _timed(m, t, states, controls, name, labels, resample=resample)
+    t, shifted = shift_times(t, t0, name)
+    try:
+        tr = _timed(m, t, states, controls, name, labels, resample=resample)
+    except TrajectoryError as exc:
+        if t0 is None and "t must start at 0" in str(exc):
+            raise TrajectoryError(
+                f"{exc} (the mission's start; --t0 first shifts the times so that the first "
+                "sample is t = 0, --t0 SECONDS subtracts a time)"
+            ) from None
+        raise
+    far = far_start(tr.states[0], m.robot.start, m.robot.radius) if controls is None else None
+    notes = (*shifted, *tr.notes, *([far] if far else []))
+    return replace(tr, notes=notes)
 
 
 def _timed(
