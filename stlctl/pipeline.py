@@ -422,14 +422,16 @@ def _one_plan(
     if not ores.success:
         why = f"IPOPT: {ores.return_status}" + (f" ({ores.message})" if ores.message else "")
         return Outcome(res, "optimise", Reason.OPTIMISER_FAILED, why)
-    t = np.round(np.arange(plan.K + 1) * mission.tau, 12)
-    res = replace(res, t=t, states=ores.states, controls=ores.controls)
+    from stlctl.hold import hold_to  # held to the spec's horizon (a strengthening's may be shorter)
+
+    t, states, controls = hold_to(ores.states, ores.controls, mission.K, mission.tau)
+    res = replace(res, t=t, states=states, controls=controls)
     if run.stops("optimise"):
         return Outcome(run.stopped(res, "optimise"), "done")
 
     from stlctl.check import check_trajectory
 
-    chk = run.timed("check", check_trajectory, mission, t, ores.states, ores.controls)
+    chk = run.timed("check", check_trajectory, mission, t, states, controls)
     res = replace(res, check=chk)
     verdict = "satisfied" if chk.satisfied else "NOT satisfied"
     run.say("check", f"robustness {chk.robustness:+.4f}, {verdict}")

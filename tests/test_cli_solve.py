@@ -9,6 +9,7 @@ import pytest
 from typer.testing import CliRunner, Result
 
 from stlctl.cli import app
+from stlctl.mission import load_mission_file
 
 from .conftest import DATA, MISSIONS, ROOT
 
@@ -31,7 +32,7 @@ def test_solve_then_check(path, tmp_path):
         assert (out / name).is_file()
     traj = json.loads((out / "trajectory.json").read_text())
     assert traj["format"] == "stlctl.trajectory/1"
-    K = report["K"]
+    K = max(report["K"], load_mission_file(path).K)  # the spec's horizon, held to if shorter
     assert len(traj["t"]) == len(traj["states"]) == K + 1 and len(traj["controls"]) == K
     r = runner.invoke(app, ["check", str(out / "trajectory.json"), "--json"])
     assert r.exit_code == 0, r.output

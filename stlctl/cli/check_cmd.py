@@ -260,11 +260,10 @@ def check(
     from stlctl.trajio import fast_steps, parse_columns, read_trajectory
     from stlctl.trajio.shift import parse_t0
 
-    shift = parse_t0(t0) if t0 is not None else None
-
     if mission is not None and str(mission) == "-" and str(traj) == "-":
         raise TrajectoryError("only one of the trajectory and --mission can be read from stdin")
-    if check_team_command(traj, mission, as_json):  # a team (format 2 / robot column): exits
+    shift = parse_t0(t0) if t0 is not None else None
+    if check_team_command(traj, mission, as_json, shift):  # a team (format 2 / robot column): exits
         return
     cols = parse_columns(columns) if columns is not None else None
     m = None

@@ -187,6 +187,9 @@ def pair_constraints(
     shrunk by the margin); any other R gives a box grown from ``Γ(k)`` inside R shrunk by the
     margin.  If ``Γ(k)`` is not inside R shrunk, margin 0 is tried; if it is not even in R the
     pair is reported in ``problems`` and left out.  Equal pairs (same k, same region) count once.
+    Where pairs of one region hold at steps ``k`` and ``k+1`` with different boxes, the box
+    of one that holds the other's ``Γ`` constrains both ends, so segment ``k`` stays in R as
+    a whole (``check`` judges avoided regions between samples; :func:`_segment_rows`).
     """
     P = np.asarray(positions, dtype=float).reshape(-1, 2)
     cache: dict[bytes, _RegionRows] = {}
@@ -201,6 +204,7 @@ def pair_constraints(
     rp: list[np.ndarray] = []
     relaxed: list[int] = []
     problems: list[PairProblem] = []
+    boxes: dict[tuple[bytes, int], int] = {}  # (region, k) -> index of its pair in ks
     for index, pair in enumerate(pairs):
         k = int(pair.k)
         label = pair.label
@@ -232,6 +236,7 @@ def pair_constraints(
         if used_zero and margin > 0:
             relaxed.append(len(ks))
         A, b, poly = got
+        boxes[(key, k)] = len(ks)
         rk.append(np.full(len(b), k, dtype=np.int64))
         rA.append(A)
         rb.append(b)
@@ -239,6 +244,11 @@ def pair_constraints(
         ks.append(k)
         labels.append(label)
         polys.append(poly)
+    for i, step in _segment_rows(boxes, rA, rb, P):
+        rk.append(np.full(len(rb[i]), step, dtype=np.int64))
+        rA.append(rA[i])
+        rb.append(rb[i])
+        rp.append(np.full(len(rb[i]), i, dtype=np.int64))
     return PairConstraints(
         k=np.asarray(ks, dtype=np.int64),
         labels=tuple(labels),
@@ -250,6 +260,28 @@ def pair_constraints(
         relaxed=tuple(relaxed),
         problems=tuple(problems),
     )
+
+
+def _segment_rows(
+    boxes: dict[tuple[bytes, int], int],
+    rA: list[np.ndarray],
+    rb: list[np.ndarray],
+    P: np.ndarray,
+) -> list[tuple[int, int]]:
+    """``(i, step)``: the rows of pair ``i`` (at step k or k+1) also on the other ``step``,
+    where steps k and k+1 have pairs of one region with rows that differ and ``Γ`` of that
+    step lies in pair ``i``'s set (so the plan stays a feasible point)."""
+    out: list[tuple[int, int]] = []
+    for (key, k), i in boxes.items():
+        j = boxes.get((key, k + 1))
+        if j is None or (rb[i].shape == rb[j].shape and np.array_equal(rb[i], rb[j])
+                         and np.array_equal(rA[i], rA[j])):  # fmt: skip
+            continue
+        if np.all(rA[i] @ P[k + 1] <= rb[i] + INSIDE_TOL):
+            out.append((i, k + 1))
+        elif np.all(rA[j] @ P[k] <= rb[j] + INSIDE_TOL):
+            out.append((j, k))
+    return out
 
 
 __all__ = ["PairConstraints", "PairProblem", "pair_constraints"]

@@ -10,6 +10,10 @@
   closest approach over the step is ``|d(s*)|``, ``s* = clip(-Δp_k·w / |w|², 0, 1)`` (closed
   form).  A pair is violated when it is ``< r_i + r_j + separation`` (tolerance
   :data:`PAIR_TOL`) at any step; the worst approach is named with its time ``(k + s*) tau``.
+- **Verdict**: as for one robot, ``satisfied``, ``violated`` or ``inconclusive`` (the team
+  formula's robustness interval over the missing samples, or a robot's, holds both signs);
+  avoided regions of the team conjuncts that name several robots are judged between samples
+  too (:mod:`stlctl.avoidance`), the robots' own ones in their own checks.
 """
 
 from __future__ import annotations
@@ -21,12 +25,14 @@ from typing import Any
 
 import numpy as np
 
+from stlctl.avoidance import crossings, describe, forbiddings
 from stlctl.check import (
     UNIFORM_RTOL,
     CheckResult,
     Verdict,
     check_trajectory,
     sample_period,
+    spec_bounds,
     subtask_robustness,
 )
 from stlctl.errors import TrajectoryError
@@ -34,7 +40,7 @@ from stlctl.geometry import segment_approach
 from stlctl.jsonnum import json_number
 from stlctl.stl.ast import Formula, format_formula, horizon
 from stlctl.stl.fragment import conjuncts
-from stlctl.stl.robustness import AtomFn, atom_signals_from_regions
+from stlctl.stl.robustness import AtomFn, atom_signals_from_regions, robustness_signal
 from stlctl.team.assign import conjoin, split_by_robot
 from stlctl.team.atoms import split_atom, strip_robot
 from stlctl.team.mission import TeamMission
@@ -123,6 +129,7 @@ class TeamCheckResult(Verdict):
 
     robots: Mapping[str, CheckResult]
     pairs: tuple[Approach, ...]
+    avoidance: tuple[dict[str, Any], ...] = ()
 
     @property
     def closest(self) -> Approach | None:
@@ -132,12 +139,20 @@ class TeamCheckResult(Verdict):
         return min(self.pairs, key=lambda p: (p.distance - p.required, p.a, p.b))
 
     @property
-    def reasons(self) -> list[str]:
-        out: list[str] = []
-        if not self.robustness >= 0:
-            out.append(f"team spec violated (robustness {self.robustness:.6g} < 0)")
+    def pending(self) -> list[str]:
+        """Why the verdict is inconclusive: the team formula's, else the robots' own."""
+        own = super().pending
+        if own:
+            return own
+        return [f"robot '{r}': {why}" for r, res in self.robots.items() for why in res.pending]
+
+    @property
+    def violations(self) -> list[str]:
+        out: list[str] = self._spec_violated("team spec")
+        if self.avoidance:
+            out.append(describe(self.avoidance))
         for r, res in self.robots.items():
-            out.extend(f"robot '{r}': {why}" for why in res.reasons)
+            out.extend(f"robot '{r}': {why}" for why in res.violations)
         for p in self.pairs:
             if not p.ok:
                 out.append(
@@ -153,6 +168,7 @@ class TeamCheckResult(Verdict):
             {
                 "robots": {r: res.to_dict() for r, res in self.robots.items()},
                 "pairs": [p.to_dict() for p in self.pairs],
+                "avoidance": [dict(c) for c in self.avoidance],
                 "closest": closest.to_dict() if closest is not None else None,
             },
             covers=False,
@@ -192,7 +208,10 @@ def check_team(
     formula = _monitored(team, dt)
     positions = {r: np.asarray(states[r], dtype=float)[:, :2] for r in team.names}
     atom = team_atoms(team.regions, positions)
-    rho, subtasks = subtask_robustness(formula, tuple(conjuncts(formula)), atom, n, dt)
+    subs = tuple(conjuncts(formula))
+    rho, subtasks = subtask_robustness(formula, subs, atom, n, dt)
+    intervals = spec_bounds(formula, subs, atom, n, dt)
+    avoid = _team_crossings(team, formula, atom, t, positions, dt) if n > 1 else []
     pairs = pair_approaches(team, t, positions)
     notes = sorted({note for res in results.values() for note in res.notes})
     result = TeamCheckResult(
@@ -207,8 +226,37 @@ def check_team(
         horizon=float(horizon(formula)),
         duration=float(dt * (n - 1)),
         notes=tuple(notes),
+        bounds=None if intervals is None else intervals[0],
+        subtask_bounds=() if intervals is None else intervals[1],
+        avoidance=tuple(avoid),
     )
-    return replace(result, satisfied=not result.reasons)
+    return replace(result, satisfied=result.verdict == "satisfied")
+
+
+def _team_crossings(
+    team: TeamMission,
+    formula: Formula,
+    atom: AtomFn,
+    t: np.ndarray,
+    positions: Mapping[str, np.ndarray],
+    dt: float,
+) -> list[dict[str, Any]]:
+    """Avoided regions crossed between samples, for the conjuncts naming several robots (a
+    robot's own ones are judged by its own check)."""
+    _, shared = split_by_robot(formula)
+    n = len(t)
+
+    def signal(f: Formula) -> np.ndarray:
+        return robustness_signal(f, atom, n, dt)
+
+    def locate(name: str) -> tuple[np.ndarray, Any]:
+        robot, region = split_atom(name)
+        if robot is None or robot not in positions:
+            raise TrajectoryError(f"atom '{name}' names no robot of the trajectory")
+        return positions[robot], team.regions[region]
+
+    found = forbiddings(tuple(shared), dt, signal)
+    return crossings(found, t, locate) if found else []
 
 
 def _monitored(team: TeamMission, dt: float) -> Formula:

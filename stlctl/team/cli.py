@@ -17,16 +17,18 @@ from rich.markup import escape
 from rich.table import Table
 from rich.text import Text
 
+from stlctl.cli.check_cmd import final_line, fmt_bounds
 from stlctl.cli.check_cmd import fmt_rho as _rho
 from stlctl.cli.check_cmd import verdict_mark as _verdict
 from stlctl.errors import StlctlWarning, TrajectoryError
 from stlctl.team.mission import TeamMission
 
 
-def check_team_command(traj: Path, mission: Path | None, as_json: bool) -> bool:
-    """Judge a team trajectory and exit, or return ``False`` for a one-robot one."""
+def check_team_command(traj: Path, mission: Path | None, as_json: bool, t0: object = None) -> bool:
+    """Judge a team trajectory and exit, or return ``False`` for a one-robot one; ``t0`` is a
+    parsed ``--t0`` (:func:`stlctl.trajio.shift.parse_t0`)."""
     from stlctl.team.mission import is_team_file, load_any
-    from stlctl.team.trajio import load_team_trajectory, sniff_team
+    from stlctl.team.trajio import read_team_trajectory, sniff_team
 
     team_traj = sniff_team(traj)
     team_mission = mission is not None and is_team_file(mission)
@@ -49,9 +51,9 @@ def check_team_command(traj: Path, mission: Path | None, as_json: bool) -> bool:
     from stlctl.cli.app import EXIT_FAIL, EXIT_OK
     from stlctl.team.check import check_team
 
-    team, t, states, controls = load_team_trajectory(traj, m)
+    (team, t, states, controls), read_notes = read_team_trajectory(traj, m, t0)  # type: ignore[arg-type]
     result = check_team(team, t, states, controls)
-    for note in result.notes:
+    for note in (*read_notes, *result.notes):
         warnings.warn(f"{traj}: {note}", StlctlWarning, stacklevel=2)
     if as_json:
         out = {"file": str(traj), "mission": team.name, **result.to_dict()}
@@ -70,14 +72,18 @@ def _print(result: object, source: str) -> None:
     table.add_column("sub-task", overflow="fold")
     table.add_column("robustness", justify="right")
     table.add_column("verdict")
-    for spec, rho in result.subtasks:
-        table.add_row(Text(spec), _rho(rho), _verdict(rho >= 0))
+    from stlctl.stl.prefix import verdict_of
+
+    crossed = {c["spec"] for c in result.avoidance}
+    for (spec, rho), (lo, hi) in zip(result.subtasks, result.subtask_intervals, strict=True):
+        word = "violated" if spec in crossed else verdict_of(lo, hi)
+        table.add_row(Text(spec), fmt_bounds(rho, lo, hi), _verdict(word))
     if len(result.subtasks) > 1:
         table.add_section()
         table.add_row(
             "[bold]whole spec (t = 0)[/bold]",
-            _rho(result.robustness),
-            _verdict(result.robustness >= 0),
+            fmt_bounds(result.robustness, *result.spec_bounds),
+            _verdict("violated" if crossed else result.spec_verdict),
         )
     stdout.print(table)
     robots = Table(title="robots", title_justify="left")
@@ -92,7 +98,7 @@ def _print(result: object, source: str) -> None:
             "inside" if not res.outside_workspace else f"{len(res.outside_workspace)} out",
             "-" if res.dynamics_error is None else str(len(res.bound_violations)),
             dyn,
-            _verdict(res.satisfied),
+            _verdict(res.verdict),
         )
     stdout.print(robots)
     pairs = Table(title="pairs (closest approach, at and between samples)", title_justify="left")
@@ -113,10 +119,13 @@ def _print(result: object, source: str) -> None:
         f"samples: {result.n_samples}, period {result.tau:g} s, duration {result.duration:g} s "
         f"(spec horizon {result.horizon:g} s)"
     )
-    if result.satisfied:
-        stdout.print("[bold green]satisfied[/bold green]")
-    else:
-        stdout.print("[bold red]NOT satisfied:[/bold red] " + escape("; ".join(result.reasons)))
+    if result.avoidance:
+        first = result.avoidance[0]
+        stdout.print(
+            f"[bold red]avoided regions (between samples):[/bold red] {len(result.avoidance)} "
+            f"segment(s), first {escape(first['region'])} entered at t = {first['enters']:g} s"
+        )
+    stdout.print(final_line(result.verdict, result.reasons))
 
 
 # ------------------------------------------------------------------------------ validate

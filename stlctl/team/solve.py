@@ -434,7 +434,10 @@ def _optimise(run: _Team, res: TeamResult, robots: dict[str, RobotOutcome]) -> E
             out = replace(res, robots=robots, status=Status.INFEASIBLE,
                           reason=Reason.OPTIMISER_FAILED, message=why)  # fmt: skip
             return out, "optimise", Reason.OPTIMISER_FAILED
-        robots[r] = replace(robots[r], states=ores.states, controls=ores.controls)
+        from stlctl.hold import hold_to  # to the team spec's horizon, as for one robot
+
+        _, states, controls = hold_to(ores.states, ores.controls, run.team.K, run.team.tau)
+        robots[r] = replace(robots[r], states=states, controls=controls)
     return None
 
 

@@ -31,6 +31,7 @@ from stlctl.mission.values import what as describe
 from stlctl.team.mission import TeamMission, load_team_mission, team_mission_to_dict
 from stlctl.trajio.csv_read import csv_records, header_index
 from stlctl.trajio.json_read import check_period, embedded_mission, matrix, read_header
+from stlctl.trajio.shift import T0, far_start, origin_of, shift_note
 from stlctl.trajio.text import MAX_FILE_BYTES, number, read_text, text_number
 
 FORMAT = "stlctl.trajectory/2"
@@ -119,6 +120,16 @@ def load_team_trajectory(path: str | Path, mission: TeamMission | None = None) -
 
     ``mission`` overrides the embedded one (and is needed for CSV / JSON rows).
     """
+    return read_team_trajectory(path, mission)[0]
+
+
+def read_team_trajectory(
+    path: str | Path, mission: TeamMission | None = None, t0: T0 | None = None
+) -> tuple[TeamLoaded, list[str]]:
+    """:func:`load_team_trajectory` and the notes of reading it: ``t0`` (``--t0``,
+    :mod:`stlctl.trajio.shift`) shifts the times of CSV / JSON rows (``first``: the earliest
+    row of any robot is ``t = 0``), and a robot of positions only whose first one is far
+    from its start is noted."""
     path = Path(path)
     name = str(path)
     text = read_text(path)
@@ -126,18 +137,24 @@ def load_team_trajectory(path: str | Path, mission: TeamMission | None = None) -
         raise TrajectoryError(f"{name}: the file is empty; expected a team trajectory")
     is_json = path.suffix.lower() == ".json" or text.lstrip()[:1] in ("{", "[")
     if not is_json:
-        t, states = _read_csv(text, name)
-        return _with_mission(mission, name, "a CSV file", t, states)
+        t, states, notes = _read_csv(text, name, t0)
+        loaded = _with_mission(mission, name, "a CSV file", t, states)
+        return loaded, [*notes, *far_starts(loaded[0], states)]
     try:
         data = json.loads(text)
     except json.JSONDecodeError as exc:
         raise TrajectoryError(f"{name}:{exc.lineno}:{exc.colno}: invalid JSON: {exc.msg}") from None
     if isinstance(data, list):
-        t, states = _rows_to_robots(_json_rows(data, name), name, lambda i: f"row {i}")
-        return _with_mission(mission, name, "a JSON list of rows", t, states)
+        t, states, notes = _rows_to_robots(_json_rows(data, name), name, lambda i: f"row {i}", t0)
+        loaded = _with_mission(mission, name, "a JSON list of rows", t, states)
+        return loaded, [*notes, *far_starts(loaded[0], states)]
     if not isinstance(data, dict):
         raise TrajectoryError(f"{name}: expected a JSON object ({FORMAT}) or a list of rows")
-    return _read_object(data, name, mission)
+    if t0 is not None:
+        raise TrajectoryError(
+            f"{name}: --t0 shifts the times of CSV / JSON rows; a {FORMAT} file starts at t = 0"
+        )
+    return _read_object(data, name, mission), []
 
 
 def _with_mission(
@@ -153,6 +170,17 @@ def _with_mission(
         )
     _same_robots(mission, states, name)
     return mission, t, states, None
+
+
+def far_starts(team: TeamMission, states: Mapping[str, np.ndarray]) -> list[str]:
+    """A note per robot whose first position is far from its start (:func:`far_start`)."""
+    out = []
+    for r in team.names:
+        rb = team.robots[r]
+        far = far_start(np.asarray(states[r])[0], rb.start, rb.radius)
+        if far:
+            out.append(f"robot '{r}': {far}")
+    return out
 
 
 def _same_robots(team: TeamMission, states: Mapping[str, Any], name: str) -> None:
@@ -217,7 +245,9 @@ def _json_rows(rows: list[Any], name: str) -> list[tuple[str, list[float | None]
     return out
 
 
-def _read_csv(text: str, name: str) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+def _read_csv(
+    text: str, name: str, t0: T0 | None = None
+) -> tuple[np.ndarray, dict[str, np.ndarray], list[str]]:
     header, hline, records = csv_records(text, name, "t, robot, x, y[, theta]")
     index = header_index(header, name, hline)
     for c in COLUMNS[:4]:
@@ -244,13 +274,18 @@ def _read_csv(text: str, name: str) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     if not rows:
         raise TrajectoryError(f"{name}:{hline}: no data rows after the header")
     lines = [line for line, _ in records]
-    return _rows_to_robots(rows, name, lambda i: f"line {lines[i]}")
+    return _rows_to_robots(rows, name, lambda i: f"line {lines[i]}", t0)
 
 
 def _rows_to_robots(
-    rows: list[tuple[str, list[float | None]]], name: str, label: Any
-) -> tuple[np.ndarray, dict[str, np.ndarray]]:
-    """Rows ``(robot, [t, x, y, theta|None])`` -> shared ``t`` and states per robot (by t)."""
+    rows: list[tuple[str, list[float | None]]], name: str, label: Any, t0: T0 | None = None
+) -> tuple[np.ndarray, dict[str, np.ndarray], list[str]]:
+    """Rows ``(robot, [t, x, y, theta|None])`` -> shared ``t``, states per robot (by t) and
+    the note of the ``t0`` shift (the earliest row's time for ``first``)."""
+    origin = origin_of(np.asarray([v[0] for _, v in rows], dtype=float), t0)
+    notes = shift_note(origin, t0)
+    if origin:
+        rows = [(r, [float(v[0] or 0.0) - origin, *v[1:]]) for r, v in rows]
     by: dict[str, list[int]] = {}
     for i, (r, _) in enumerate(rows):
         by.setdefault(r, []).append(i)
@@ -276,12 +311,14 @@ def _rows_to_robots(
             )
         states[r] = np.asarray([rows[i][1][1 : 1 + width] for i in idx], dtype=float)
     assert t_ref is not None
-    return t_ref, states
+    return t_ref, states, notes
 
 
 __all__ = [
     "FORMAT",
+    "far_starts",
     "load_team_trajectory",
+    "read_team_trajectory",
     "sniff_team",
     "team_trajectory_dict",
     "write_team_trajectory",

@@ -125,7 +125,7 @@ def read_trajectory(
         t, states, labels = read_rows(data, name, cols)
         what = "a JSON list of rows"
     m = _need_mission(mission, name, what)
-    t, shifted = shift_times(t, t0, name)
+    t, shifted = shift_times(t, t0)
     try:
         tr = _timed(m, t, states, controls, name, labels, resample=resample)
     except TrajectoryError as exc:

@@ -46,18 +46,30 @@ def parse_t0(text: str) -> T0:
     return value
 
 
-def shift_times(t: np.ndarray, t0: T0 | None, name: str) -> tuple[np.ndarray, list[str]]:
-    """``t`` shifted by ``t0`` and the note saying so (none for ``None`` or a zero shift)."""
-    t = np.asarray(t, dtype=float)
+def origin_of(t: np.ndarray, t0: T0 | None) -> float:
+    """The file's time of the mission's ``t = 0``: the earliest of ``t`` for ``"first"``,
+    ``t0`` itself for a number, 0 without ``--t0``."""
     if t0 is None or len(t) == 0:
-        return t, []
-    origin = float(t[0]) if t0 == "first" else float(t0)
-    if origin == 0.0:
-        return t, []
-    shifted = t - origin
+        return 0.0
+    return float(np.min(t)) if t0 == "first" else float(t0)
+
+
+def shift_note(origin: float, t0: T0 | None) -> list[str]:
+    """The note saying the times were shifted (none for a zero shift)."""
+    if t0 is None or origin == 0.0:
+        return []
     how = "--t0 first" if t0 == "first" else f"--t0 {origin:g}"
-    return shifted, [f"times shifted by {-origin:+.9g} s ({how}): the file's t = {origin:.9g} "
-                     "is the mission's t = 0"]  # fmt: skip
+    return [
+        f"times shifted by {-origin:+.9g} s ({how}): the file's t = {origin:.9g} is the "
+        "mission's t = 0"
+    ]
+
+
+def shift_times(t: np.ndarray, t0: T0 | None) -> tuple[np.ndarray, list[str]]:
+    """``t`` shifted by ``--t0`` and the note saying so (none for ``None`` or a zero shift)."""
+    t = np.asarray(t, dtype=float)
+    origin = origin_of(t, t0)
+    return (t - origin if origin else t), shift_note(origin, t0)
 
 
 def start_slack(radius: float) -> float:
@@ -81,4 +93,12 @@ def far_start(xy0: np.ndarray, start: tuple[float, ...] | np.ndarray, radius: fl
     )
 
 
-__all__ = ["T0", "far_start", "parse_t0", "shift_times", "start_slack"]
+__all__ = [
+    "T0",
+    "far_start",
+    "origin_of",
+    "parse_t0",
+    "shift_note",
+    "shift_times",
+    "start_slack",
+]
