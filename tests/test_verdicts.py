@@ -247,13 +247,12 @@ def test_far_first_pose_is_warned_about(tmp_path: Path) -> None:
     m = mission_file(tmp_path, "G[0,60] home")
     r = run(csv_file(tmp_path, t, xy), "--mission", m)
     assert r.exit_code == 0 and "first pose" not in r.output
-    r = run(csv_file(tmp_path, t, xy + [0.0, 0.5]), "--mission", m, "--json")
+    r = run(csv_file(tmp_path, t, xy + np.array([0.0, 0.5])), "--mission", m, "--json")
     assert r.exit_code == 0
     assert any("first pose" in n and "0.5 m" in n for n in json.loads(r.stdout)["notes"])
 
 
 def test_t0_is_refused_for_a_trajectory_json(tmp_path: Path) -> None:
-    mission = load_mission(json.loads(json.dumps(STRIP)))
     data = {
         "format": "stlctl.trajectory/1",
         "tau": 0.5,
@@ -261,7 +260,6 @@ def test_t0_is_refused_for_a_trajectory_json(tmp_path: Path) -> None:
         "states": [[1, 3, 0], [1, 3, 0]],
         "mission": json.loads(json.dumps(STRIP)),
     }
-    del mission
     p = tmp_path / "trajectory.json"
     p.write_text(json.dumps(data))
     r = run(p, "--t0", "first")
@@ -294,3 +292,89 @@ def test_solve_covers_the_spec_horizon_not_the_strengthening() -> None:
     K = res.decomposition.K
     assert np.all(res.controls[K:] == 0.0) and np.all(res.states[K:] == res.states[K])
     assert res.check.covers_horizon and res.check.verdict == "satisfied"
+
+
+# ------------------------------------------------------------------------------------ teams
+
+TEAM = {
+    "name": "duo",
+    "workspace": {"box": [0, 0, 10, 6]},
+    "tau": 0.5,
+    "robots": {
+        "r1": {"start": [1, 2, 0], "v": [-2, 2], "omega": [-1, 1], "radius": 0.1},
+        "r2": {"start": [1, 4, 0], "v": [-2, 2], "omega": [-1, 1], "radius": 0.1},
+    },
+    "separation": 0.1,
+    "regions": {"c": {"box": [4.95, 0, 5.05, 6]}, "home": {"box": [0, 0, 10, 6]}},
+    "spec": "G[0,10] !(r1.c | r2.c) & G[0,10] r1.home & G[0,10] r2.home",
+}
+
+
+def team_csv(tmp_path: Path, t: np.ndarray, x: np.ndarray, t_offset: float = 0.0) -> Path:
+    lines = ["t,robot,x,y"] + [
+        f"{float(t[k] + t_offset)!r},{r},{float(x[k])!r},{y}"
+        for r, y in (("r1", 2.0), ("r2", 4.0))
+        for k in range(len(t))
+    ]
+    p = tmp_path / "team.csv"
+    p.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return p
+
+
+def team_mission(tmp_path: Path) -> Path:
+    p = tmp_path / "duo.yaml"
+    p.write_text(yaml.safe_dump(TEAM), encoding="utf-8")
+    return p
+
+
+def test_team_short_trajectory_is_inconclusive(tmp_path: Path) -> None:
+    p = team_csv(tmp_path, np.array([0.0, 0.5]), np.array([1.0, 1.0]))
+    r = run(p, "--mission", team_mission(tmp_path), "--json")
+    assert r.exit_code == 1, r.output
+    d = json.loads(r.stdout)
+    assert d["verdict"] == "inconclusive" and d["satisfied"] is False
+    assert {s["verdict"] for s in d["subtasks"]} == {"inconclusive"}
+    r = run(p, "--mission", team_mission(tmp_path))
+    assert r.exit_code == 1 and "inconclusive" in r.stdout
+
+
+def test_team_strip_crossed_between_samples_is_violated(tmp_path: Path) -> None:
+    """Both robots cross the strip between samples (4.9 -> 5.1); the shared conjunct says so."""
+    t = 0.5 * np.arange(21)
+    x = np.minimum(1.1 + 0.2 * np.arange(21), 8.0)
+    r = run(team_csv(tmp_path, t, x), "--mission", team_mission(tmp_path), "--json")
+    assert r.exit_code == 1, r.output
+    d = json.loads(r.stdout)
+    assert d["verdict"] == "violated" and d["spec_verdict"] == "satisfied"
+    assert {(c["region"], c["segment"]) for c in d["avoidance"]} == {("r1.c", 19), ("r2.c", 19)}
+
+
+def test_team_t0_first(tmp_path: Path) -> None:
+    t = 0.5 * np.arange(21)
+    p = team_csv(tmp_path, t, np.full(21, 1.0), t_offset=1_734_000_000.0)
+    r = run(p, "--mission", team_mission(tmp_path))
+    assert r.exit_code == 2 and "t must start at 0" in r.output
+    r = run(p, "--mission", team_mission(tmp_path), "--t0", "first", "--json")
+    assert r.exit_code == 0, r.output
+    assert json.loads(r.stdout)["verdict"] == "satisfied"
+
+
+def test_pairs_of_one_region_at_consecutive_steps_share_a_box() -> None:
+    """paper-scenario-2, seed 1, before: the boxes of ``!p4`` at steps 9 and 10 (below p4,
+    right of it) let segment 9 cut p4's corner 2.9 cm deep; now both ends share one box."""
+    from shapely.geometry import box
+
+    from stlctl.corridor import pair_constraints
+    from stlctl.pairs import SatisfactionPair
+
+    ws = box(0, 0, 10, 6)
+    free = ws.difference(box(0.0, 2.6, 1.8, 3.3))
+    f = parse("!p4", regions=["p4"], tau=0.1)
+    gamma = np.array([[1.7995, 2.3651], [1.9302, 2.5276], [2.0609, 2.6901], [2.1916, 2.8526]])
+    pairs = [SatisfactionPair(k, f, free) for k in range(4)]
+    rows = pair_constraints(pairs, gamma, ws, 0.05)
+    at = {k: {rows.polygons[i].wkt for i in rows.rows_pair[rows.rows_k == k]} for k in range(4)}
+    for k in range(3):
+        assert at[k] & at[k + 1], (k, at)  # one box holds both ends of segment k
+    assert len(set.union(*at.values())) > 1  # the boxes differ (below p4, right of it)
+    assert rows.violation(gamma) == 0.0  # the plan is still a feasible point
