@@ -123,10 +123,9 @@ def _entries(shape: Shape, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     moving = np.flatnonzero(~same)
     if len(moving):
         lines = segments(a[moving], b[moving])
-        inter = shapely.intersection(core, lines)
-        for i, line, part in zip(moving, lines, inter, strict=True):
-            if part.is_empty:
-                continue
+        touch = shapely.intersects(core, lines)
+        moving, lines = moving[touch], lines[touch]
+        for i, line, part in zip(moving, lines, shapely.intersection(core, lines), strict=True):
             pts = shapely.points(shapely.get_coordinates(part))
             out[i] = float(np.min(shapely.line_locate_point(line, pts, normalized=True)))
     return out
