@@ -286,3 +286,15 @@ def test_ctrl_c_exits_130_with_whole_folders_and_no_workers_left(tmp_path: Path)
     assert 1 <= len(folders) < 40
     for folder in folders:
         assert json.loads((folder / "report.json").read_text())["status"] == "solved"
+
+
+def test_batch_from_a_folder_holding_an_stlctl_folder(tmp_path: Path) -> None:
+    """The forkserver runs ``python -c``, which puts the current folder on ``sys.path``: an
+    empty ``stlctl/`` there shadowed the package in every worker (ImportError, exit 3)."""
+    (tmp_path / "stlctl").mkdir()
+    exe = Path(sys.executable).with_name("stlctl")
+    cmd = [str(exe), "batch", str(REACH), "--seeds", "0..1", "-j", "2", "-o", "out", "--json"]
+    proc = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    runs = json.loads(proc.stdout)["runs"]
+    assert [r["status"] for r in runs] == ["solved", "solved"], runs

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import contextlib
 import multiprocessing
+import os
 import uuid
 from collections.abc import Iterator, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
@@ -44,8 +45,29 @@ def _mp_context() -> multiprocessing.context.BaseContext:
     if "forkserver" in multiprocessing.get_all_start_methods():
         ctx = multiprocessing.get_context("forkserver")
         ctx.set_forkserver_preload(_PRELOAD)
+        _start_forkserver()
         return ctx
     return multiprocessing.get_context("spawn")  # pragma: no cover - not POSIX
+
+
+def _start_forkserver() -> None:
+    """Start the forkserver (once per process) with ``PYTHONSAFEPATH=1`` (Python 3.11's
+    ``-P``).  It runs as ``python -c``, which would put the current folder first on
+    ``sys.path``: a folder named ``stlctl`` there (even an empty one) would then shadow the
+    package in the preload, and every worker forked from the server would inherit that.  The
+    workers never import from the current folder; the variable stays in their environment, so
+    whatever they start does not either."""
+    from multiprocessing import forkserver
+
+    old = os.environ.get("PYTHONSAFEPATH")
+    os.environ["PYTHONSAFEPATH"] = "1"
+    try:
+        forkserver.ensure_running()
+    finally:
+        if old is None:
+            del os.environ["PYTHONSAFEPATH"]
+        else:
+            os.environ["PYTHONSAFEPATH"] = old
 
 
 class LocalEngine:
