@@ -1,9 +1,10 @@
 """Output files of design §4, written whole or not at all.
 
 Everything goes into a hidden staging folder next to the destination, then one rename puts it
-in place; a complete folder always holds ``report.json``.  An earlier *solved* result is never
-replaced by a failed run: the failure's report is written beside it as ``last-failure.json``.
-An interrupted run leaves the destination untouched.
+in place; a complete folder always holds ``report.json``.  An earlier *solved* result of the
+same mission (:func:`same_mission_trajectory`) is never replaced by a failed run: the failure's
+report is written beside it as ``last-failure.json``.  A solved result of another mission or
+spec is replaced by the failure.  An interrupted run leaves the destination untouched.
 """
 
 from __future__ import annotations
@@ -255,17 +256,70 @@ def _complete_solved(folder: Path) -> bool:
     return isinstance(rep, dict) and rep.get("status") == "solved"
 
 
+def _canon(obj: Any) -> str:
+    return json.dumps(obj, sort_keys=True)
+
+
+def same_mission_trajectory(traj: Path | str, mission: Mapping[str, Any]) -> tuple | None:
+    """The trajectory in result file ``traj`` as its reader returns it (``(mission, t,
+    states, controls)``; the team reader for a team ``mission``) when the mission embedded
+    in it is ``mission``, else ``None``.  Both sides are normalised (loaded, then written
+    back as a dict), so a mission file and the dict of the loaded mission compare equal.
+    Raises what the readers raise for a missing or broken file (``batch --resume`` and
+    :func:`write_folder` both ask this)."""
+    from stlctl.team.mission import is_team_mapping
+
+    if is_team_mapping(mission):
+        from stlctl.team.mission import load_team_mission, team_mission_to_dict
+        from stlctl.team.trajio import load_team_trajectory
+
+        loaded: tuple = load_team_trajectory(traj)
+        then, now = (
+            team_mission_to_dict(loaded[0]),
+            team_mission_to_dict(load_team_mission(mission)),
+        )
+    else:
+        from stlctl.mission import load_mission, mission_to_dict
+        from stlctl.trajio import load_trajectory
+
+        loaded = load_trajectory(traj)
+        then, now = mission_to_dict(loaded[0]), mission_to_dict(load_mission(mission))
+    return loaded if _canon(then) == _canon(now) else None
+
+
+def _holds_mission(folder: Path, mission: Mapping[str, Any] | None) -> bool:
+    """Whether the solved result in ``folder`` is one of ``mission`` (``None``: unknown, no)."""
+    import warnings
+
+    if mission is None:
+        return False
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # an old file's warnings are not this run's
+        try:
+            return same_mission_trajectory(folder / "trajectory.json", mission) is not None
+        except (StlctlError, OSError, ValueError):
+            return False
+
+
 Content = str | bytes | Callable[[Path], None]
 """A file's text, its bytes, or a function that writes it (a figure) to the given path."""
 
 
-def write_folder(out_dir: Path | str, files: Mapping[str, Content], *, solved: bool) -> Path:
+def write_folder(
+    out_dir: Path | str,
+    files: Mapping[str, Content],
+    *,
+    solved: bool,
+    mission: Mapping[str, Any] | None,
+) -> Path:
     """Write one result folder from its files, whole or not at all (design §4).
 
     A staging folder beside ``out_dir`` receives every file, ``report.json`` last, then one
     rename puts it in place.  When this run did not solve and ``out_dir`` holds an earlier
-    solved result, that result is kept and this run's report goes to ``last-failure.json``
-    beside it.  Returns where the report went.
+    solved result whose ``trajectory.json`` embeds ``mission`` (this run's mission, as a dict;
+    :func:`same_mission_trajectory`), that result is kept and this run's report goes to
+    ``last-failure.json`` beside it; a solved result of another mission (or ``mission`` None)
+    is replaced by this run's folder.  Returns where the report went.
     """
     out_dir = Path(out_dir)
     if "report.json" not in files:
@@ -277,7 +331,7 @@ def write_folder(out_dir: Path | str, files: Mapping[str, Content], *, solved: b
         raise StlctlError(f"cannot create output folder {parent}: {exc.strerror}") from None
     report = files["report.json"]
     assert isinstance(report, str)
-    if not solved and _complete_solved(out_dir):
+    if not solved and _complete_solved(out_dir) and _holds_mission(out_dir, mission):
         target = out_dir / "last-failure.json"
         atomic_file(target, report)
         return target
@@ -371,11 +425,17 @@ def write_result(
         timed = replace(result, seconds={**result.seconds, "plot": plot_s, "write": t_text})
         files["report.json"] = _json(report_dict(timed))
         say("write", "")
-        return write_folder(out_dir, files, solved=result.solved)
+        return write_folder(out_dir, files, solved=result.solved, mission=_mission_dict(result))
     finally:
         _DRAWING.reset(token)
         if drawn is not None:
             shutil.rmtree(drawn, ignore_errors=True)
+
+
+def _mission_dict(result: Result) -> dict[str, Any]:
+    from stlctl.mission import mission_to_dict
+
+    return mission_to_dict(result.mission)
 
 
 def _move(src: Path, path: Path) -> None:
@@ -427,6 +487,7 @@ __all__ = [
     "files_for",
     "plan_dict",
     "plan_fields",
+    "same_mission_trajectory",
     "trajectory_dict",
     "write_result",
 ]

@@ -201,18 +201,19 @@ def test_run_one_rejects_a_job_that_is_not_one() -> None:
 # --------------------------------------------------------------------------- folders
 
 
-def test_write_files_is_whole_and_keeps_a_solved_folder(tmp_path: Path) -> None:
+def test_write_files_is_whole_and_replaces_a_folder_of_no_known_mission(tmp_path: Path) -> None:
     out = tmp_path / "o" / "seed-0"
     where = B.write_files(
-        out, {"a.txt": "A", "b.bin": b"\x00\x01", "report.json": "{}"}, solved=True
+        out, {"a.txt": "A", "b.bin": b"\x00\x01", "report.json": "{}"}, solved=True, mission=None
     )
     assert where == out / "report.json"
     assert (out / "a.txt").read_text() == "A" and (out / "b.bin").read_bytes() == b"\x00\x01"
-    (out / "report.json").write_text('{"status": "solved"}')
-    where = B.write_files(out, {"report.json": '{"status": "infeasible"}'}, solved=False)
-    assert where == out / "last-failure.json" and (out / "a.txt").exists()
+    (out / "report.json").write_text('{"status": "solved"}')  # solved, but of which mission?
+    failed = {"report.json": '{"status": "infeasible"}'}
+    where = B.write_files(out, failed, solved=False, mission=None)
+    assert where == out / "report.json" and sorted(p.name for p in out.iterdir()) == ["report.json"]
     assert json.loads(where.read_text())["status"] == "infeasible"
-    B.write_files(out, {"c.txt": "C", "report.json": "{}"}, solved=True)  # replaces it whole
+    B.write_files(out, {"c.txt": "C", "report.json": "{}"}, solved=True, mission=None)
     assert sorted(p.name for p in out.iterdir()) == ["c.txt", "report.json"]
     assert [p.name for p in out.parent.iterdir()] == ["seed-0"]
 
@@ -232,7 +233,7 @@ def test_write_files_interrupted_leaves_nothing_that_looks_complete(
     monkeypatch.setattr(Path, "write_text", flaky)
     out = tmp_path / "seed-0"
     with pytest.raises(KeyboardInterrupt):
-        B.write_files(out, {"a": "1", "b": "2", "report.json": "{}"}, solved=True)
+        B.write_files(out, {"a": "1", "b": "2", "report.json": "{}"}, solved=True, mission=None)
     assert list(tmp_path.iterdir()) == []  # no destination, no staging folder
 
 
@@ -245,7 +246,7 @@ def solved_reach(tmp_path_factory: pytest.TempPathFactory) -> tuple[B.Run, dict]
     (run,) = B.plan_runs([REACH], [0], out)
     res = B.run_one(B.make_job(run))
     assert run.out_dir is not None
-    B.write_files(run.out_dir, res["files"], solved=True)
+    B.write_files(run.out_dir, res["files"], solved=True, mission=run.mission)
     return run, res
 
 
@@ -279,6 +280,24 @@ def test_completed_refuses_other_seeds_missions_and_failures(
     rep = json.loads((folder / "report.json").read_text())
     (folder / "report.json").write_text(json.dumps({**rep, "status": "infeasible"}))
     assert B.completed(folder, run.mission, 0) is None
+
+
+def test_a_failure_keeps_a_solved_folder_only_of_its_own_mission(
+    solved_reach: tuple[B.Run, dict], tmp_path: Path
+) -> None:
+    """issue 20, part 4: the comparison ``--resume`` makes (the embedded mission) decides."""
+    run, _ = solved_reach
+    assert run.mission is not None
+    folder = _copy_folder(run, tmp_path)
+    failed = {"mission.yaml": "name: reach\n", "report.json": '{"status": "infeasible"}'}
+    where = B.write_files(folder, failed, solved=False, mission=run.mission)
+    assert where == folder / "last-failure.json" and (folder / "trajectory.json").is_file()
+    assert json.loads((folder / "report.json").read_text())["status"] == "solved"
+    other = json.loads(json.dumps(run.mission))
+    other["regions"]["goal"] = {"box": [4.6, 2.4, 5.6, 3.4]}
+    where = B.write_files(folder, failed, solved=False, mission=other)
+    assert where == folder / "report.json"
+    assert sorted(p.name for p in folder.iterdir()) == ["mission.yaml", "report.json"]
 
 
 def test_completed_rechecks_the_trajectory(

@@ -316,16 +316,22 @@ def umask() -> Iterator[Any]:
 
 
 @pytest.mark.parametrize("mask", [0o022, 0o027])
-def test_output_folders_follow_the_umask(tmp_path: Path, umask: Any, mask: int) -> None:
+def test_output_folders_follow_the_umask(
+    tmp_path: Path, umask: Any, mask: int, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from stlctl import outputs
     from stlctl.outputs import write_folder
 
     umask(mask)
     out = tmp_path / "o"
-    write_folder(out, {"a.txt": "x", "report.json": '{"status": "solved"}'}, solved=True)
+    solved = {"a.txt": "x", "report.json": '{"status": "solved"}'}
+    write_folder(out, solved, solved=True, mission=None)
     assert stat.S_IMODE(out.stat().st_mode) == 0o777 & ~mask
     assert stat.S_IMODE((out / "a.txt").stat().st_mode) == 0o666 & ~mask
-    # a failure beside a solved result goes to last-failure.json, with the same mode
-    write_folder(out, {"report.json": '{"status": "infeasible"}'}, solved=False)
+    # a failure beside a solved result (taken as this mission's) goes to last-failure.json,
+    # with the same mode
+    monkeypatch.setattr(outputs, "_holds_mission", lambda folder, mission: True)
+    write_folder(out, {"report.json": '{"status": "infeasible"}'}, solved=False, mission=None)
     assert stat.S_IMODE((out / "last-failure.json").stat().st_mode) == 0o666 & ~mask
 
 

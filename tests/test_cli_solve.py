@@ -78,17 +78,37 @@ def test_infeasible_exit_1_names_the_local_task(tmp_path):
     assert "local task 1" in r.output
 
 
-def test_failed_run_keeps_an_earlier_solved_result(tmp_path):
-    out = tmp_path / "keep"
-    ok = _solve(ROOT / "missions" / "paper-scenario-3.yaml", "-o", out, "--no-plots", "-q")
-    assert ok.exit_code == 0
+def test_failed_run_keeps_an_earlier_solved_result_of_the_same_mission(tmp_path):
+    out, reach = tmp_path / "keep", DATA / "batch" / "reach.yaml"
+    ok = _solve(reach, "-o", out, "--no-plots", "-q")
+    assert ok.exit_code == 0, ok.output
     before = (out / "trajectory.json").read_bytes()
-    bad = _solve(DATA / "infeasible-out-of-reach.yaml", "-o", out, "-q")
+    bad = _solve(reach, "-o", out, "-q", "--time-limit", "0.000001")  # same mission, no time
     assert bad.exit_code == 1
-    assert "infeasible" in bad.stderr and "->" in bad.stderr  # -q still says why it failed
+    assert "->" in bad.stderr and "last-failure.json" in bad.stderr  # -q still says why
     assert (out / "trajectory.json").read_bytes() == before
     assert json.loads((out / "report.json").read_text())["status"] == "solved"
-    assert json.loads((out / "last-failure.json").read_text())["status"] == "infeasible"
+    assert json.loads((out / "last-failure.json").read_text())["status"] != "solved"
+
+
+def test_failed_run_replaces_a_solved_result_of_another_mission(tmp_path):
+    """A solved result stays only for its own mission: another file, or the same file with
+    another spec, replaces the folder with the failure (issue 20, part 4)."""
+    out, reach = tmp_path / "replace", DATA / "batch" / "reach.yaml"
+    assert _solve(reach, "-o", out, "--no-plots", "-q").exit_code == 0
+    bad = _solve(DATA / "infeasible-out-of-reach.yaml", "-o", out, "-q")
+    assert bad.exit_code == 1
+    report = json.loads((out / "report.json").read_text())
+    assert report["status"] == "infeasible" and report["mission"] == "infeasible-out-of-reach"
+    assert not (out / "trajectory.json").exists() and not (out / "last-failure.json").exists()
+    assert "infeasible-out-of-reach" in (out / "mission.yaml").read_text()
+
+    assert _solve(reach, "-o", out, "--no-plots", "-q").exit_code == 0
+    spec = _solve(reach, "-o", out, "-q", "--set", "spec=F[0,3] goal", "--time-limit", "1e-6")
+    assert spec.exit_code == 1
+    assert json.loads((out / "report.json").read_text())["status"] != "solved"
+    assert not (out / "trajectory.json").exists() and not (out / "last-failure.json").exists()
+    assert "F[0,3] goal" in (out / "mission.yaml").read_text()
 
 
 def test_same_seed_byte_identical_trajectory(tmp_path):

@@ -77,3 +77,22 @@ def test_team_batch_set_and_resume(tmp_path: Path) -> None:
     changed = runner.invoke(app, [*args, "--resume"])  # another mission: solved again
     assert changed.exit_code == 0, changed.output
     assert json.loads(changed.stdout)["runs"][0]["resumed"] is False
+
+
+def test_team_failure_keeps_only_a_solved_result_of_the_same_mission(tmp_path: Path) -> None:
+    """issue 20, part 4: a failed team solve keeps the earlier solved folder for the same
+    mission (its report goes to last-failure.json) and replaces it for another one."""
+    out = tmp_path / "o"
+    base = ["solve", str(DOOR), "-o", str(out), "--no-plots", "-q"]
+    assert runner.invoke(app, base).exit_code == 0
+    before = (out / "trajectory.json").read_bytes()
+    same = runner.invoke(app, [*base, "--time-limit", "1e-6"])
+    assert same.exit_code == 1
+    assert (out / "trajectory.json").read_bytes() == before
+    assert json.loads((out / "report.json").read_text())["status"] == "solved"
+    assert json.loads((out / "last-failure.json").read_text())["status"] != "solved"
+    other = runner.invoke(app, [*base, "--time-limit", "1e-6", "--set", "separation=0.2"])
+    assert other.exit_code == 1
+    assert json.loads((out / "report.json").read_text())["status"] != "solved"
+    assert not (out / "trajectory.json").exists() and not (out / "last-failure.json").exists()
+    assert "separation: 0.2" in (out / "mission.yaml").read_text()

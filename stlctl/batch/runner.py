@@ -21,11 +21,18 @@ from stlctl.batch.runs import DEFAULT_OUT, Run, default_jobs, find_missions, mak
 from stlctl.errors import Reason, Status, StlctlError
 
 
-def write_files(out_dir: Path | str, files: dict[str, str | bytes], *, solved: bool) -> Path:
-    """Write one run's folder from its file contents (:func:`stlctl.outputs.write_folder`)."""
+def write_files(
+    out_dir: Path | str,
+    files: dict[str, str | bytes],
+    *,
+    solved: bool,
+    mission: dict[str, Any] | None,
+) -> Path:
+    """Write one run's folder from its file contents (:func:`stlctl.outputs.write_folder`:
+    a failure keeps an earlier solved result only when it is one of ``mission``)."""
     from stlctl.outputs import write_folder
 
-    return write_folder(out_dir, files, solved=solved)
+    return write_folder(out_dir, files, solved=solved, mission=mission)
 
 
 def completed(out_dir: Path | str, mission: dict[str, Any], seed: int | None) -> dict | None:
@@ -54,31 +61,23 @@ def completed(out_dir: Path | str, mission: dict[str, Any], seed: int | None) ->
 
 
 def _verdict(traj: Path, mission: dict[str, Any]) -> bool:
-    """Whether ``traj`` embeds ``mission`` (normalised) and ``check`` (the team check for a
+    """Whether ``traj`` embeds ``mission`` (normalised;
+    :func:`stlctl.outputs.same_mission_trajectory`) and ``check`` (the team check for a
     team) accepts it."""
+    from stlctl.outputs import same_mission_trajectory
     from stlctl.team.mission import is_team_mapping
 
+    loaded = same_mission_trajectory(traj, mission)
+    if loaded is None:
+        return False
+    emb, t, states, controls = loaded
     if is_team_mapping(mission):
         from stlctl.team.check import check_team
-        from stlctl.team.mission import load_team_mission, team_mission_to_dict
-        from stlctl.team.trajio import load_team_trajectory
 
-        team, t, states, controls = load_team_trajectory(traj)
-        current = team_mission_to_dict(load_team_mission(mission))
-        if _canon(team_mission_to_dict(team)) != _canon(current):
-            return False
-        return bool(check_team(team, t, states, controls).satisfied)
-    from stlctl.check import check_trajectory, load_trajectory
-    from stlctl.mission import load_mission, mission_to_dict
+        return bool(check_team(emb, t, states, controls).satisfied)
+    from stlctl.check import check_trajectory
 
-    emb, t, states, controls = load_trajectory(traj)
-    if _canon(mission_to_dict(emb)) != _canon(mission_to_dict(load_mission(mission))):
-        return False
     return bool(check_trajectory(emb, t, states, controls).satisfied)
-
-
-def _canon(obj: Any) -> str:
-    return json.dumps(obj, sort_keys=True)
 
 
 @dataclass
@@ -126,7 +125,8 @@ def _from_result(run: Run, res: dict[str, Any]) -> Outcome:
     output: Path | None = None
     status = Status(res["status"])
     if res.get("files") and run.out_dir is not None:
-        output = write_files(run.out_dir, res["files"], solved=status == Status.SOLVED)
+        solved = status == Status.SOLVED
+        output = write_files(run.out_dir, res["files"], solved=solved, mission=run.mission)
         output = output.parent if output.name == "report.json" else output
     return Outcome(
         run=run,

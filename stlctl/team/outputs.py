@@ -178,7 +178,10 @@ def write_team_result(
         files = team_files(res, plots=plots, formats=formats, dpi=dpi, painter=painter)
     res.seconds["write"] = time.perf_counter() - t0
     files["report.json"] = _json(res.report())
-    return write_folder(out_dir, dict(files), solved=res.solved)
+    from stlctl.team.mission import team_mission_to_dict
+
+    mission = team_mission_to_dict(res.mission)
+    return write_folder(out_dir, dict(files), solved=res.solved, mission=mission)
 
 
 __all__ = ["FIGURES", "figure_stems", "plan_dict", "team_files", "team_report", "write_team_result"]
