@@ -90,10 +90,55 @@ def test_validate_warnings_go_to_stderr_and_exit_0(tmp_path: Path) -> None:
     assert "ok warn" in result.stdout
 
 
-def test_schema_prints_the_json_schema() -> None:
+def _printed_schema() -> dict:
     result = runner.invoke(app, ["schema"])
     assert result.exit_code == 0, result.output
-    assert json.loads(result.stdout) == mission_schema()
+    return json.loads(result.stdout)
+
+
+def test_schema_prints_the_json_schema() -> None:
+    from stlctl.team.mission import team_mission_schema
+
+    printed = _printed_schema()
+    assert printed["else"]["properties"] == mission_schema()["properties"]
+    assert printed["then"]["properties"] == team_mission_schema()["properties"]
+
+
+ALL_MISSIONS = sorted(
+    p for p in (ROOT / "missions").rglob("*.yaml") if "maps" not in p.relative_to(ROOT).parts
+)
+
+
+@pytest.mark.parametrize("path", ALL_MISSIONS, ids=lambda p: p.stem)
+def test_every_shipped_mission_validates_against_the_printed_schema(path: Path) -> None:
+    """issue 20, part 5: the schema rejected every team mission (``robots``, ``separation``)."""
+    import jsonschema
+    import yaml
+
+    from stlctl.team.mission import TeamMission, load_any, team_mission_to_dict
+
+    schema = _printed_schema()
+    jsonschema.Draft202012Validator.check_schema(schema)
+    validator = jsonschema.Draft202012Validator(schema)
+    validator.validate(yaml.safe_load(path.read_text()))
+    m = load_any(path)  # the normalised mapping (all defaults) validates too
+    validator.validate(
+        team_mission_to_dict(m) if isinstance(m, TeamMission) else mission_to_dict(m)
+    )
+
+
+def test_printed_schema_still_refuses_unknown_keys() -> None:
+    import jsonschema
+    import yaml
+
+    validator = jsonschema.Draft202012Validator(_printed_schema())
+    team = yaml.safe_load((ROOT / "missions" / "teams" / "door-swap.yaml").read_text())
+    one = yaml.safe_load((ROOT / "missions" / "paper-scenario-1.yaml").read_text())
+    assert validator.is_valid(team) and validator.is_valid(one)
+    assert not validator.is_valid({**team, "robot": one["robot"]})  # a team has no 'robot'
+    assert not validator.is_valid({**team, "separaton": 0.1})
+    assert not validator.is_valid({**one, "separation": 0.1})  # only teams have it
+    assert not validator.is_valid({**team, "version": 1})
 
 
 # --------------------------------------------------------------------------------------------

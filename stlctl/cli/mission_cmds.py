@@ -140,7 +140,9 @@ def validate(
 @app.command()
 @guarded
 def schema() -> None:
-    """Print the JSON Schema (draft 2020-12) of mission files on stdout."""
-    from stlctl.mission import mission_schema
+    """Print the JSON Schema (draft 2020-12) of mission files (versions 1 and 2) on stdout."""
+    from stlctl.mission.schema import file_schema, mission_schema
+    from stlctl.team.mission import team_mission_schema
 
-    typer.echo(json.dumps(mission_schema(), indent=2, ensure_ascii=False))
+    both = file_schema(mission_schema(), team_mission_schema())
+    typer.echo(json.dumps(both, indent=2, ensure_ascii=False))

@@ -108,6 +108,26 @@ def mission_schema() -> dict[str, Any]:
     }
 
 
+def file_schema(one: Mapping[str, Any], team: Mapping[str, Any]) -> dict[str, Any]:
+    """One schema for every mission file (what ``stlctl schema`` prints): a mapping with
+    ``robots`` is judged by ``team`` (version 2, :func:`stlctl.team.mission.team_mission_schema`),
+    any other by ``one`` (version 1, :func:`mission_schema`).  Both keep their keys at the top
+    level of their branch and share ``$defs`` (the shapes), so ``#/$defs/...`` resolves."""
+
+    def branch(s: Mapping[str, Any]) -> dict[str, Any]:
+        return {k: v for k, v in s.items() if k not in ("$schema", "$id", "$defs")}
+
+    return {
+        "$schema": one["$schema"],
+        "$id": "https://stlctl.example/schemas/mission.json",
+        "title": "stlctl mission file (version 1: one robot; version 2: a team, 'robots:')",
+        "if": {"type": "object", "required": ["robots"]},
+        "then": branch(team),
+        "else": branch(one),
+        "$defs": {**one["$defs"], **team["$defs"]},
+    }
+
+
 def mission_to_dict(m: Mission) -> dict[str, Any]:
     """The normalised mission, all defaults filled in; ``load_mission`` accepts it back.
 
@@ -132,4 +152,4 @@ def mission_to_dict(m: Mission) -> dict[str, Any]:
     }
 
 
-__all__ = ["mission_schema", "mission_to_dict", "plain"]
+__all__ = ["file_schema", "mission_schema", "mission_to_dict", "plain"]
