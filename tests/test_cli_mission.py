@@ -226,3 +226,27 @@ def test_validate_office_map_mission() -> None:
     result = runner.invoke(app, ["validate", str(ROOT / "missions" / "office-map.yaml")])
     assert result.exit_code == 0, result.output
     assert "ok office-map" in result.stdout and result.stderr == ""
+
+
+@pytest.mark.parametrize(
+    ("path", "window"),
+    [
+        (ROOT / "tests" / "data" / "batch" / "reach.yaml", "[0,4] of 'F'"),
+        (ROOT / "missions" / "teams" / "door-swap.yaml", "[10,35] of 'F'"),
+    ],
+    ids=["one-robot", "team"],
+)
+@pytest.mark.parametrize("command", ["validate", "solve"])
+def test_a_tau_longer_than_a_window_is_refused(
+    path: Path, window: str, command: str, tmp_path: Path
+) -> None:
+    """issue 20, part 5: ``tau: 100`` passed validate as horizon 0 s, K = 0, then failed with
+    a message about moving the start."""
+    args = [command, str(path), "--set", "tau=100"]
+    if command == "solve":
+        args += ["-o", str(tmp_path / "o"), "-q", "--no-plots"]
+    result = runner.invoke(app, args)
+    assert result.exit_code == 2, result.output
+    assert f"at 'tau': tau = 100 s swallows the window {window}" in result.stderr
+    assert "Traceback" not in result.output and "move the start" not in result.output
+    assert not (tmp_path / "o").exists()

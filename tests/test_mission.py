@@ -390,6 +390,34 @@ def test_tau_must_be_positive() -> None:
     expect_error(with_("tau", -0.1), "tau", "> 0")
 
 
+def test_a_tau_that_swallows_a_window_is_refused() -> None:
+    """issue 20, part 5: ``tau: 100`` turned ``F[0,10] p1`` into ``F[0,0] p1`` (horizon 0 s,
+    K = 0) and the solve failed with advice about moving the start."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", StlctlWarning)  # the rounding warnings, if any
+        err = expect_error(with_("tau", 100), "tau", "tau = 100 s swallows the window [0,10]")
+        assert "'F' in the spec (F[0,10] p1)" in str(err) and "instant [0,0]" in str(err)
+        assert "choose tau <= 5 s" in str(err)
+        # a window with no multiple of tau left in it: [1,3] with tau 100
+        d = with_("spec", "F[1,3] p1")
+        d["tau"] = 100
+        err = expect_error(d, "tau", "swallows the window [1,3]")
+        assert "shrinks to nothing" in str(err) and "choose tau <= 1 s" in str(err)
+    # with tau 0.1 the mission loads; tau 4 rounds [10,20] to [12,20] (still a window)
+    assert load_mission(with_("spec", "G[0,30] !p2 & F[10,20] p3")).K == 300
+    d = with_("spec", "G[0,30] !p2 & F[10,20] p3")
+    d["tau"] = 12
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", StlctlWarning)
+        expect_error(d, "tau", "swallows the window [10,20] of 'F' in the spec (F[10,20] p3)")
+        d["tau"] = 4
+        assert load_mission(d).K == 7  # G[0,30] -> [0,28]
+    # an instant written as one is not swallowed
+    d = with_("spec", "F[4,4] p1")
+    d["tau"] = 2
+    assert load_mission(d).K == 2
+
+
 def test_negative_radius() -> None:
     expect_error(with_("robot.radius", -0.1), "robot.radius", ">= 0")
     expect_error(
@@ -452,7 +480,9 @@ def test_spec_bound_rounding_warns_with_the_file() -> None:
 
 
 def test_spec_empty_interval_after_rounding_is_an_error() -> None:
-    expect_error(with_("spec", "F[0.01,0.09] p1"), "spec", "no multiple of tau", SpecError)
+    # a window tau swallows names tau (issue 20); an instant off the grid stays the spec's
+    expect_error(with_("spec", "F[0.01,0.09] p1"), "tau", "shrinks to nothing")
+    expect_error(with_("spec", "F[0.05,0.05] p1"), "spec", "no multiple of tau", SpecError)
 
 
 def test_shapes_outside_the_workspace_warn() -> None:

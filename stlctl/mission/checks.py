@@ -6,13 +6,15 @@ a region wholly outside the workspace and a start that is not free are errors.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import dataclasses
+from collections.abc import Callable, Iterator
 
 import numpy as np
 
 from stlctl.geometry import Shape
 from stlctl.mission.model import Robot
 from stlctl.mission.values import fail, join
+from stlctl.stl.ast import Always, Eventually, Formula, Interval, Until, fmt_time
 
 
 def outside_workspace(shape: Shape, ws: Shape) -> str | None:
@@ -126,4 +128,53 @@ def check_start(
             )
 
 
-__all__ = ["check_shapes", "check_start", "inside_obstacles", "outside_workspace"]
+def _windows(f: Formula) -> Iterator[tuple[Formula, Interval]]:
+    """Every temporal operator of ``f`` with its window, in pre-order."""
+    if isinstance(f, Eventually | Always | Until):
+        yield f, f.interval
+    for fld in dataclasses.fields(f):
+        value = getattr(f, fld.name)
+        for child in value if isinstance(value, tuple) else (value,):
+            if isinstance(child, Formula):
+                yield from _windows(child)
+
+
+def check_windows(text: object, tau: float) -> None:
+    """Refuse a ``tau`` that swallows a window of the spec: a window of positive length
+    (``[a, b]``, ``a < b``) that rounding inwards to multiples of tau (Assumption 1) shrinks
+    to one instant or to nothing (``F[0,4] goal`` with ``tau: 100`` would become
+    ``F[0,0] goal``: horizon 0 s, K = 0).  A :class:`MissionError` at ``tau`` names the
+    window.  Run before the spec is parsed with ``tau``; a spec that does not parse is left
+    to that parse to report."""
+    from stlctl.errors import SpecError, SpecSyntaxError
+    from stlctl.stl.parser import _on_grid, parse
+
+    if not isinstance(text, str):
+        return
+    try:
+        written = [(n, w) for n, w in _windows(parse(text)) if w.b > w.a]
+    except (SpecSyntaxError, SpecError):
+        return
+    for node, w in written:
+        a, b = _on_grid(w.a, tau, up=True)[0], _on_grid(w.b, tau, up=False)[0]
+        if a < b:
+            continue
+        op = "U" if isinstance(node, Until) else "F" if isinstance(node, Eventually) else "G"
+        shrunk = f"the instant [{fmt_time(a)},{fmt_time(b)}]" if a == b else "nothing"
+        most = min((v.b - v.a) / 2 for _, v in written)
+        raise fail(
+            "tau",
+            f"tau = {fmt_time(tau)} s swallows the window {w} of '{op}' in the spec ({node}): "
+            f"on multiples of tau (Assumption 1) it shrinks to {shrunk}; choose tau <= "
+            f"{fmt_time(most)} s (two samples in every window of the spec), or widen the "
+            "window",
+        )
+
+
+__all__ = [
+    "check_shapes",
+    "check_start",
+    "check_windows",
+    "inside_obstacles",
+    "outside_workspace",
+]

@@ -18,7 +18,7 @@ from typing import Any
 
 from stlctl.errors import MissionError, SpecError, SpecSyntaxError, StlctlWarning
 from stlctl.geometry import Shape
-from stlctl.mission.checks import check_shapes, check_start
+from stlctl.mission.checks import check_shapes, check_start, check_windows
 from stlctl.mission.model import Mission, OptimizerOptions, PlannerOptions, Robot
 from stlctl.mission.shapes import shape, variant
 from stlctl.mission.table import MISSION, NAME, OCCUPANCY, OPTIMIZER, PLANNER, ROBOT, Key
@@ -250,6 +250,7 @@ def _parse_spec(text: str, regions: dict[str, Shape], tau: float, ctx: _Context)
 
     line = ctx.line_of("spec")
     where = (ctx.source or "mission") + (f":{line}" if line is not None else "")
+    check_windows(text, tau)  # tau swallows no window (before the rounding warnings)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:

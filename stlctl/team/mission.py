@@ -36,6 +36,7 @@ from stlctl.mission import (
     mission_schema,
     mission_to_dict,
 )
+from stlctl.mission.checks import check_windows
 from stlctl.mission.files import parse_yaml
 from stlctl.mission.values import unknown, what
 from stlctl.stl.ast import Formula
@@ -243,6 +244,7 @@ def _build(
     shared = {k: data[k] for k in _SHARED_KEYS if k in data}
     robots, first = _robots(data["robots"], shared, source, warn)
     check_overlap(robots, separation)
+    check_windows(data["spec"], first.tau)  # tau swallows no window (as for one robot)
     formula = parse_team_spec(data["spec"], robots, first.regions, first.tau, source, line_of, warn)
     normal = mission_to_dict(first)
     shared_norm = {k: normal[k] for k in _SHARED_KEYS if k in normal and k != "name"}
