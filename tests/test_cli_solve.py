@@ -158,3 +158,15 @@ def test_python_api_returns_values():
     m = stlctl.load_mission_file(ROOT / "missions" / "paper-scenario-3.yaml")
     again = stlctl.solve(m, seed=3)
     assert (again.states == r.states).all()
+
+
+def test_set_planner_time_limit_zero_is_no_limit_like_the_option(tmp_path):
+    """issue 20, part 5: ``--time-limit 0`` meant no limit, ``--set planner.time_limit=0`` was
+    refused."""
+    out = tmp_path / "o"
+    reach = DATA / "batch" / "reach.yaml"
+    r = _solve(reach, "--set", "planner.time_limit=0", "-o", out, "--no-plots", "-q")
+    assert r.exit_code == 0, r.output
+    assert json.loads((out / "report.json").read_text())["status"] == "solved"
+    v = runner.invoke(app, ["validate", str(reach), "--set", "planner.time_limit=0", "--json"])
+    assert v.exit_code == 0, v.output

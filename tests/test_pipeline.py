@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from stlctl.errors import Reason, Status
+from stlctl.errors import MissionError, Reason, Status
 from stlctl.mission import load_mission
 from stlctl.pipeline import STAGES, retry_policy, solve
 
@@ -195,6 +195,23 @@ def test_time_limit_zero_means_no_limit(monkeypatch: pytest.MonkeyPatch, clock: 
     res = solve(_mission(planner={"replans": 0}), clock=clock, time_limit=0)
     assert res.reason == Reason.OPTIMISER_FAILED  # it ran to the end of the plan
     assert opt.calls and opt.calls[0]["left"] is None
+
+
+def test_planner_time_limit_zero_in_the_mission_means_no_limit(
+    monkeypatch: pytest.MonkeyPatch, clock: FakeClock
+) -> None:
+    """issue 20, part 5: ``planner.time_limit: 0`` is accepted and means what
+    ``--time-limit 0`` means, on the mission path (no ``time_limit`` argument)."""
+    m = _mission(planner={"replans": 0, "time_limit": 0})
+    assert m.planner.time_limit == 0
+    clock.tick = 1e6
+    opt = FakeOptimiser(clock)
+    _fake(monkeypatch, opt)
+    res = solve(m, clock=clock)
+    assert res.reason == Reason.OPTIMISER_FAILED
+    assert opt.calls and opt.calls[0]["left"] is None
+    with pytest.raises(MissionError, match=r"planner\.time_limit.*>= 0"):
+        _mission(planner={"time_limit": -1})
 
 
 # ----------------------------------------------------------------------------- every path

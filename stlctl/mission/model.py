@@ -42,7 +42,7 @@ class PlannerOptions:
     - ``attempts``: Alg. 2 outer-loop tries per local task
     - ``backtracks``: how many times a failing local task may send the search back one task
     - ``replans``: whole re-plans after the optimiser or the self-check failed
-    - ``time_limit``: wall-clock seconds for the whole solve
+    - ``time_limit``: wall-clock seconds for the whole solve (0: no limit)
     """
 
     seed: int = _P["seed"].default

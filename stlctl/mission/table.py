@@ -176,8 +176,8 @@ PLANNER = _obj(
                           default=10, ge=0),
         "replans": Key("int", "whole re-plans when the optimiser or the self-check fails "
                        "(formerly optimizer.retries)", default=3, ge=0),
-        "time_limit": Key("number", "wall-clock limit of the whole solve in seconds",
-                          default=60.0, gt=0),
+        "time_limit": Key("number", "wall-clock limit of the whole solve in seconds (0: no "
+                          "limit, as --time-limit 0)", default=60.0, ge=0),
     },
     default={},
 )  # fmt: skip
