@@ -140,6 +140,39 @@ def test_set_overrides_before_validation(tmp_path: Path) -> None:
 
 
 @pytest.mark.parametrize(
+    ("item", "key", "value"),
+    [
+        ("spec=!p1 U[0,20] p2", "spec", "!p1 U[0,20] p2"),  # was "not YAML (... a tag)"
+        ("spec=  F[0,10] p1  ", "spec", "F[0,10] p1"),
+        ('spec="F[0,10] p1"', "spec", "F[0,10] p1"),  # one quoted YAML string is unquoted
+        ("name=2024", "name", "2024"),  # YAML would read a number
+        ("name=1.5e3", "name", "1.5e3"),
+        ("name='quoted'", "name", "quoted"),
+    ],
+)
+def test_set_takes_a_string_key_as_written(item: str, key: str, value: str) -> None:
+    """issue 20, part 5: a value for a key the table says is a string is not read as YAML."""
+    r = invoke("validate", SCENARIO, "--json", "--set", item)
+    assert r.exit_code == 0, r.output
+    assert json.loads(r.stdout)["mission"][key] == value
+
+
+def test_set_takes_team_specs_and_map_files_as_written() -> None:
+    from stlctl.cli.common import parse_override
+
+    door = ROOT / "missions" / "teams" / "door-swap.yaml"
+    r = invoke("validate", door, "--json", "--set", "spec=!r1.west U[0,30] r1.east")
+    assert r.exit_code == 0, r.output
+    assert json.loads(r.stdout)["mission"]["spec"] == "!r1.west U[0,30] r1.east"
+    assert parse_override("obstacles[0].occupancy=!map.yml").value == "!map.yml"
+    assert parse_override("robots.r1.model=unicycle").value == "unicycle"
+    # the other keys are still YAML
+    assert parse_override("tau=0.5").value == 0.5 and parse_override("spec=").value is None
+    assert parse_override("regions.p1.box=[0, 0, 1, 1]").value == [0, 0, 1, 1]
+    assert parse_override("optimizer.ipopt.print_level=0").value == 0
+
+
+@pytest.mark.parametrize(
     ("item", "fragment"),
     [
         ("planner.speed_margin", "is not KEY=VALUE"),

@@ -3,9 +3,12 @@
 
 - ``--set`` (repeatable) overrides one key of the mission mapping *before* it is validated:
   ``planner.speed_margin=0.8``, ``robot.start=[1, 2, 0]``, ``obstacles[0].circle.radius=1``,
-  ``spec="F[0,5] goal"``.  The value is read as YAML (``0.8`` a number, ``[1, 2]`` a list,
-  ``true`` a boolean, empty ``null``).  Missing mapping keys are created (so a misspelt key is
-  reported by validation as unknown, naming it); an error caused by a ``--set`` names it.
+  ``spec=!p1 U[0,20] p2``.  The value is read as YAML (``0.8`` a number, ``[1, 2]`` a list,
+  ``true`` a boolean, empty ``null``), except for a key the mission table says holds a string
+  (``spec``, ``name``, an occupancy map's file; a team's too): that value is taken as written
+  (outer blanks dropped; one quoted YAML string is unquoted), so ``!`` or ``true`` stay text.
+  Missing mapping keys are created (so a misspelt key is reported by validation as unknown,
+  naming it); an error caused by a ``--set`` names it.
 - A mission argument ``-`` reads the YAML from standard input (named ``<stdin>`` in messages).
 - ``--time-limit 0`` means no limit; a negative or NaN limit is refused (exit 2).
 """
@@ -105,12 +108,52 @@ def parse_override(text: str) -> Override:
     parts = tuple(
         m.group(1) if m.group(1) is not None else int(m.group(2)) for m in _PART.finditer(key)
     )
+    if raw.strip() and _is_string_key(parts):
+        return Override(text, _where(parts), parts, _as_written(raw.strip()))
     try:
         value = yaml.safe_load(raw) if raw.strip() else None
     except yaml.YAMLError as exc:
         first = str(exc).splitlines()[0]
         raise typer.BadParameter(f"{text!r}: the value is not YAML ({first})") from None
     return Override(text, _where(parts), parts, value)
+
+
+def _as_written(raw: str) -> str:
+    """A string key's value: the text itself, or the string inside one quoted YAML scalar
+    (``"F[0,5] goal"``, ``'x'``)."""
+    import yaml
+
+    if len(raw) >= 2 and raw[0] == raw[-1] and raw[0] in "'\"":
+        try:
+            value = yaml.safe_load(raw)
+        except yaml.YAMLError:
+            return raw
+        if isinstance(value, str):
+            return value
+    return raw
+
+
+def _is_string_key(parts: Sequence[str | int]) -> bool:
+    """Whether the mission table (:data:`stlctl.mission.table.MISSION`) says the key at
+    ``parts`` holds a string; a team's ``robots.<name>.*`` is read as ``robot.*``."""
+    from stlctl.mission.table import MISSION
+
+    if len(parts) >= 2 and parts[0] == "robots" and isinstance(parts[1], str):
+        parts = ("robot", *parts[2:])
+    key = MISSION
+    for p in parts:
+        if key.kind == "object" and isinstance(p, str) and p in key.keys:
+            key = key.keys[p]
+        elif key.kind == "shape" and isinstance(p, str) and p in key.keys:
+            key = key.keys[p].keys[p]  # a variant's first key names it (table.py)
+        elif (key.kind == "list" and isinstance(p, int)) or (
+            key.kind == "map" and isinstance(p, str)
+        ):
+            assert key.item is not None
+            key = key.item
+        else:
+            return False
+    return key.kind == "string"
 
 
 def parse_overrides(items: Sequence[str] | None) -> list[Override]:
@@ -130,7 +173,7 @@ Sets = Annotated[
         metavar="KEY=VALUE",
         callback=_check_sets,
         help="Override a mission key before validation, e.g. planner.speed_margin=0.8 "
-        "(repeatable; the value is YAML).",
+        "(repeatable; the value is YAML, but taken as written for spec and name).",
     ),
 ]
 
