@@ -251,3 +251,34 @@ def test_always_with_the_robot_outside_at_its_start_says_so(spec: str, words: st
     res = sample(planning_space(m), d, np.random.default_rng(0), deadline=time.monotonic() + 60)
     assert not res.ok and res.reason == Reason.UNREACHABLE
     assert res.attempts == () and words in res.message
+
+
+def test_a_gap_only_the_optimiser_fits_through_is_no_infinite_speed():
+    """issue 20, part 5: with ``optimizer.margin: 0`` two circles 0.02 m apart leave a way for
+    the optimiser (the quick test passes) but none for the planner, whose obstacles are grown
+    a little more; the message said "needs about inf m/s"."""
+    from stlctl.mission import load_mission
+    from stlctl.stl.fragment import subtasks
+
+    m = load_mission(
+        {
+            "workspace": {"box": [0, 0, 10, 8]},
+            "tau": 0.1,
+            "robot": {"start": [1.0, 4.0, 0.0], "v": [-2, 2]},
+            "obstacles": [
+                {"circle": {"center": [5.0, 2.49], "radius": 1.5}},
+                {"circle": {"center": [5.0, 5.51], "radius": 1.5}},
+                {"box": [4.9, 0.0, 5.1, 1.2]},
+                {"box": [4.9, 6.8, 5.1, 8.0]},
+            ],
+            "regions": {"goal": {"box": [8.5, 3.5, 9.5, 4.5]}},
+            "spec": "F[0,10] goal",
+            "optimizer": {"margin": 0},
+        }
+    )
+    d = decompose(subtasks(m.formula, m.tau))
+    res = sample(planning_space(m), d, np.random.default_rng(0), deadline=time.monotonic() + 30)
+    assert not res.ok and res.reason == Reason.PLANNER_BUDGET
+    assert "inf" not in res.message and "nan" not in res.message, res.message
+    assert "from (1.00, 4.00) no way through the planner's free space" in res.message
+    assert "cannot pass a gap narrower than 0.04 m" in res.message

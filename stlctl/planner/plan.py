@@ -354,6 +354,24 @@ def _unreachable(space: PlanningSpace, decomp: Decomposition, table: RegionTable
     return SampleResult(False, (), Reason.UNREACHABLE, lt.index + 1, (str(piece),), message=msg)
 
 
+def _no_way(space: PlanningSpace, st: SubTask, p: np.ndarray) -> str:
+    """The hint when :func:`needed_speed` found no way at all (an infinite speed): the
+    target cannot be reached from ``p`` through the planner's free space, whose distance
+    field (a superset of the cells any free path crosses) never meets it.  That space keeps
+    :data:`~stlctl.planner.space.EXTRA_CLEARANCE` more from obstacles than the optimiser's, so a
+    passage narrower than the difference is closed to the planner only."""
+    from stlctl.planner.space import EXTRA_CLEARANCE
+
+    keep = space.radius + space.margin + EXTRA_CLEARANCE
+    return (
+        f" ({st}: from ({p[0]:.2f}, {p[1]:.2f}) no way through the planner's free space "
+        f"reaches its target, at any speed: the planner keeps {keep:.3g} m from obstacles "
+        f"(radius {space.radius:g} + optimizer.margin {space.margin:g} + "
+        f"{EXTRA_CLEARANCE:g} m of its own), so it cannot pass a gap narrower than "
+        f"{2 * keep:.3g} m)"
+    )
+
+
 def _cap_note(space: PlanningSpace, caps: Sequence[float]) -> str:
     """What the message says about the speed cap: raised by the planner, slowed by re-plans."""
     notes = []
@@ -397,6 +415,9 @@ def sample(
             break
         task = decomp.local_tasks[res.failed_task - 1]
         v, st = needed_speed(space, table, task.subtasks, p_fail, task.interval[0], fields)
+        if st is not None and not np.isfinite(v):  # no way at all, not a speed
+            hint = _no_way(space, st, p_fail)
+            break
         if st is not None and v > space.v_max:
             hint = f" ({st} needs about {v:.2f} m/s, more than v_max = {space.v_max:g} m/s)"
             break
