@@ -206,3 +206,76 @@ def test_palette_holds_colours_that_appear_late(solved: Path) -> None:
     assert nearest((253, 231, 37)) < 40  # viridis(1.0)
     first = anim.draw(0)
     assert np.min(np.abs(first.reshape(-1, 3).astype(int) - [253, 231, 37]).sum(axis=1)) > 60
+
+
+# ------------------------------------------------------------------------------ teams
+
+
+@pytest.fixture(scope="module")
+def solved_team(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    out = tmp_path_factory.mktemp("anim-team") / "door"
+    mission = ROOT / "missions" / "teams" / "door-swap.yaml"
+    r = runner.invoke(app, ["solve", str(mission), "-o", str(out), "-q", "--no-plots"])
+    assert r.exit_code == 0, r.output
+    return out
+
+
+def _pixel(anim: Animator, x: float, y: float) -> tuple[int, int]:
+    """The (row, column) of map point (x, y) in a frame."""
+    px, py = anim.ax.transData.transform((x, y))
+    h = anim.fig.canvas.get_width_height()[1]
+    return round(float(h - py)), round(float(px))
+
+
+def test_team_track_has_every_robot_and_the_team_tasks(solved_team: Path) -> None:
+    """issue 20, part 5: animate refused team results (stlctl.trajectory/2)."""
+    from stlctl.team.plot import colour
+    from stlctl.team.trajio import load_team_trajectory
+
+    team, t, states, _ = load_team_trajectory(solved_team / "trajectory.json")
+    track = load_track(solved_team)
+    assert [mv.name for mv in track.movers] == ["r1", "r2"] and track.team == track.movers
+    assert [mv.colour for mv in track.movers] == [colour(team, "r1"), colour(team, "r2")]
+    for mv in track.movers:
+        assert np.array_equal(mv.states[:, :2], states[mv.name][:, :2])
+        assert mv.radius == team.robots[mv.name].radius
+        assert mv.planned is not None and mv.planned.shape[1] == 2  # from plan-<robot>.json
+    assert np.array_equal(track.t, t) and track.mission.name == "door-swap"
+    assert set(track.mission.regions) == set(team.regions)
+    # the team formula's sub-tasks, each lighting its region, all met by the solved result
+    assert {s.regions for s in track.tasks} == {frozenset({"east"}), frozenset({"west"})}
+    assert all(s.done is not None for s in track.tasks)
+
+
+def test_team_frames_draw_every_robot_in_its_colour(solved_team: Path) -> None:
+    from matplotlib.colors import to_rgb
+
+    track = load_track(solved_team)
+    anim = Animator(track, width=480)
+    k = len(track.t) // 2
+    frame = anim.draw(k).astype(int)
+    for mv in track.movers:
+        row, col = _pixel(anim, *mv.states[k, :2])
+        patch = frame[row - 3 : row + 4, col - 3 : col + 4].reshape(-1, 3)
+        want = np.asarray(to_rgb(mv.colour)) * 255
+        # the disc (0.85 opaque over white or a region) is near the robot's colour
+        assert np.min(np.abs(patch - want).sum(axis=1)) < 60, (mv.name, patch.mean(axis=0))
+    # incremental frames equal a full redraw for a team too
+    for kk in (k // 2, k):
+        anim.draw(kk)
+    again = Animator(track, width=480).draw(k)
+    differ = (anim.draw(k) != again).any(axis=2)
+    assert differ.mean() < 1e-3, int(differ.sum())
+
+
+def test_team_gif_from_the_cli(solved_team: Path, tmp_path: Path) -> None:
+    from PIL import Image
+
+    gif = tmp_path / "team.gif"
+    args = ["animate", str(solved_team), "-o", str(gif), "--fps", "4", "--speed", "8"]
+    r = runner.invoke(app, [*args, "--width", "320"])
+    assert r.exit_code == 0, r.output
+    track = load_track(solved_team)
+    with Image.open(gif) as img:
+        assert img.format == "GIF" and img.size[0] == 320
+        assert img.n_frames == len(frame_steps(track.t, 4, 8))

@@ -4,8 +4,10 @@ Reads a ``solve`` output folder (``trajectory.json`` with its embedded mission; 
 for the planned waypoints Γ when present) and draws, frame by frame, the robot's footprint
 disc and heading, its trail, a clock, and the regions: dim while no sub-task names them,
 lit while a sub-task naming them is active (inside its ATI, §2.2) and not yet satisfied,
-green once every sub-task naming them is satisfied.  A sub-task counts as satisfied from
-the first step at which the trajectory so far settles it (:func:`satisfied_at`).
+green once every sub-task naming them is satisfied.  A sub-task counts as satisfied from the
+first step at which the trajectory so far settles it (:func:`satisfied_at`).  A team's folder
+(``stlctl.trajectory/2``, ``plan-R.json``) shows every robot, each in its colour of the team
+figures (disc, heading, trail and name), on the same map and clock.
 
 Frames are drawn with blitting: the static map is rendered once, each frame restores it and
 draws only the moving artists.  GIF through Pillow; MP4 through ``ffmpeg`` when it is on the
@@ -18,12 +20,14 @@ from stlctl.animate.frames import Animator
 from stlctl.animate.track import (
     MAX_FRAMES,
     AnimationError,
+    Mover,
     TaskState,
     Track,
     frame_steps,
     load_track,
     satisfied_at,
     task_states,
+    team_task_states,
 )
 from stlctl.animate.video import FORMATS, animate, output_format, palette_image
 
@@ -32,6 +36,7 @@ __all__ = [
     "MAX_FRAMES",
     "AnimationError",
     "Animator",
+    "Mover",
     "TaskState",
     "Track",
     "animate",
@@ -41,4 +46,5 @@ __all__ = [
     "palette_image",
     "satisfied_at",
     "task_states",
+    "team_task_states",
 ]

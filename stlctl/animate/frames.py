@@ -1,5 +1,6 @@
 """The frames: :class:`Animator` draws the static map once and, per frame, only what moves
-(blitting): the trail, the robot's footprint and heading, the clock, the regions' state."""
+(blitting): the trail, the robot's footprint and heading (every robot's, for a team), the
+clock, the regions' state."""
 
 from __future__ import annotations
 
@@ -9,7 +10,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from stlctl.animate.track import Track
+from stlctl.animate.track import Mover, Track
 from stlctl.mission import Mission
 
 if TYPE_CHECKING:  # pragma: no cover - typing only
@@ -41,48 +42,85 @@ class Animator:
             fontsize=7,
             color="0.35",
         )
-        self._add_moving(max(float(m.robot.radius), 0.018 * ext), dpi)
-        self._segs = np.stack([track.states[:-1, :2], track.states[1:, :2]], axis=1)
+        self.movers = track.movers
+        self._add_moving([max(mv.radius, 0.018 * ext) for mv in self.movers], dpi)
+        if track.team:
+            self._name_robots()
+        self._segs = [
+            np.stack([mv.states[:-1, :2], mv.states[1:, :2]], axis=1) for mv in self.movers
+        ]
         self._mid_t = 0.5 * (track.t[:-1] + track.t[1:])
         self._background: Any = None
         self._bg_state: tuple[Any, ...] = ()
         self._bg_k = 0
 
-    def _add_moving(self, radius: float, dpi: int) -> None:
-        """The moving artists: the trail, the robot disc, its heading, the clock."""
-        from matplotlib.collections import LineCollection
+    def _add_moving(self, radii: list[float], dpi: int) -> None:
+        """The moving artists of every robot: its trail, disc and heading; the clock."""
         from matplotlib.font_manager import FontProperties, findfont
-        from matplotlib.patches import Circle
         from PIL import ImageFont
 
-        from stlctl import plot
-
-        track, ax = self.track, self.ax
         W, H = self.fig.get_size_inches()
-        self.trail = LineCollection([], cmap=plot.CMAP, linewidths=2.0, zorder=4)
-        self.trail.set_capstyle("round")
-        self.trail.set_clim(float(track.t[0]), float(max(track.t[-1], track.t[0] + 1e-9)))
-        ax.add_collection(self.trail)
-        self.radius = radius
-        self.robot = Circle(
-            (0, 0),
-            radius,
-            facecolor="#ffdd57",
-            edgecolor="black",
-            linewidth=1.0,
-            zorder=7,
-            animated=True,
-        )
-        ax.add_patch(self.robot)
-        (self.heading,) = ax.plot(
-            [], [], color="black", linewidth=1.6, zorder=8, solid_capstyle="round", animated=True
-        )
+        self.trails = [self._trail(mv) for mv in self.movers]
+        for trail in self.trails:
+            self.ax.add_collection(trail)
+        self.radii = radii
+        self.discs: list[Any] = []
+        self.headings: list[Any] = []
+        for mv, radius in zip(self.movers, radii, strict=True):
+            disc, heading = self._body(mv, radius)
+            self.discs.append(disc)
+            self.headings.append(heading)
         # the clock is drawn by Pillow on each frame: ~50x cheaper than a matplotlib text
         self.clock_font = ImageFont.truetype(findfont(FontProperties()), size=round(9 * dpi / 72))
         self.clock_xy = (round(0.1 * dpi), round(0.335 * dpi))
         self.count = self.fig.text(
             1.2 / W, 1 - 0.34 / H, "", ha="left", va="top", fontsize=9, color="0.2"
         )
+
+    def _trail(self, mv: Mover, segs: Any = None) -> Any:
+        """A trail of ``mv``: coloured by time for one robot, in the robot's colour in a team."""
+        from matplotlib.collections import LineCollection
+
+        from stlctl import plot
+
+        t = self.track.t
+        if mv.colour is None:
+            trail = LineCollection(segs if segs is not None else [], cmap=plot.CMAP,
+                                   linewidths=2.0, zorder=4)  # fmt: skip
+            trail.set_clim(float(t[0]), float(max(t[-1], t[0] + 1e-9)))
+        else:
+            trail = LineCollection(segs if segs is not None else [], colors=mv.colour,
+                                   linewidths=2.0, alpha=0.8, zorder=4)  # fmt: skip
+        trail.set_capstyle("round")
+        return trail
+
+    def _body(self, mv: Mover, radius: float) -> tuple[Any, Any]:
+        """The footprint disc and the heading line of ``mv``."""
+        from matplotlib.patches import Circle
+
+        face = "#ffdd57" if mv.colour is None else mv.colour
+        disc = Circle(
+            (0, 0), radius, facecolor=face, edgecolor="black", linewidth=1.0, zorder=7,
+            alpha=1.0 if mv.colour is None else 0.85, animated=True,
+        )  # fmt: skip
+        self.ax.add_patch(disc)
+        (heading,) = self.ax.plot(
+            [], [], color="black", linewidth=1.6, zorder=8, solid_capstyle="round", animated=True
+        )
+        return disc, heading
+
+    def _name_robots(self) -> None:
+        """A team's robot names under the legend line, each in its colour (right-aligned)."""
+        W, H = self.fig.get_size_inches()
+        renderer = self.canvas.get_renderer()
+        x = 1 - 0.1 / W
+        for mv in reversed(self.movers):
+            text = self.fig.text(
+                x, 1 - 0.34 / H, mv.name, ha="right", va="top", fontsize=9, fontweight="bold",
+                color=mv.colour,
+            )  # fmt: skip
+            width = text.get_window_extent(renderer).width / self.fig.dpi
+            x -= (width + 0.12) / W
 
     def _region_style(self, name: str, k: int) -> tuple[str, float, float]:
         """(face colour, alpha, edge width) of a region at step k."""
@@ -106,8 +144,6 @@ class Animator:
         bitmap: a frame adds the trail's new segments to it and draws the robot and the
         clock on top; only when a region changes state is it drawn again in full.
         """
-        from matplotlib.collections import LineCollection
-
         tr = self.track
         canvas = self.canvas
         state = self._state(k)
@@ -118,33 +154,36 @@ class Animator:
                 patch.set_alpha(alpha)
                 patch.set_linewidth(lw)
                 patch.set_animated(False)
-            self.trail.set_segments(self._segs[:k])
-            self.trail.set_array(self._mid_t[:k])
-            self.trail.set_animated(False)
+            for mv, trail, segs in zip(self.movers, self.trails, self._segs, strict=True):
+                trail.set_segments(segs[:k])
+                if mv.colour is None:
+                    trail.set_array(self._mid_t[:k])
+                trail.set_animated(False)
             self.count.set_text(f"sub-tasks satisfied {state[0]}/{len(tr.tasks)}")
             canvas.draw()
             self._bg_state, self._bg_k = state, k
         else:
             canvas.restore_region(self._background)
             if k > self._bg_k:
-                new = LineCollection(
-                    self._segs[self._bg_k : k], cmap=self.trail.get_cmap(), linewidths=2.0
-                )
-                new.set_array(self._mid_t[self._bg_k : k])
-                new.set_clim(*self.trail.get_clim())
-                new.set_capstyle("round")
-                new.set_transform(self.ax.transData)
-                new.set_clip_box(self.ax.bbox)
-                new.figure = self.fig
-                self.ax.draw_artist(new)
+                for mv, segs in zip(self.movers, self._segs, strict=True):
+                    new = self._trail(mv, segs[self._bg_k : k])
+                    if mv.colour is None:
+                        new.set_array(self._mid_t[self._bg_k : k])
+                    new.set_transform(self.ax.transData)
+                    new.set_clip_box(self.ax.bbox)
+                    new.figure = self.fig
+                    self.ax.draw_artist(new)
                 self._bg_k = k
         self._background = canvas.copy_from_bbox(self.fig.bbox)
-        x, y, th = (float(v) for v in tr.states[k, :3])
-        self.robot.center = (x, y)
-        self.ax.draw_artist(self.robot)
-        L = 2.2 * self.radius
-        self.heading.set_data([x, x + L * math.cos(th)], [y, y + L * math.sin(th)])
-        self.ax.draw_artist(self.heading)
+        for mv, disc, heading, radius in zip(
+            self.movers, self.discs, self.headings, self.radii, strict=True
+        ):
+            x, y, th = (float(v) for v in mv.states[k, :3])
+            disc.center = (x, y)
+            self.ax.draw_artist(disc)
+            L = 2.2 * radius
+            heading.set_data([x, x + L * math.cos(th)], [y, y + L * math.sin(th)])
+            self.ax.draw_artist(heading)
         from PIL import Image, ImageDraw
 
         img = Image.fromarray(np.asarray(canvas.buffer_rgba())[..., :3])
@@ -219,6 +258,8 @@ def _draw_static(ax: Any, track: Track) -> tuple[dict[str, str], dict[str, Any]]
             color=colours[name],
             zorder=6,
         )
-    if track.planned is not None and len(track.planned) > 1:
-        ax.plot(*track.planned.T, color="0.6", linewidth=0.8, linestyle=":", zorder=2)
+    for mv in track.movers:
+        if mv.planned is not None and len(mv.planned) > 1:
+            ax.plot(*mv.planned.T, color=mv.colour or "0.6", alpha=0.6 if mv.colour else 1.0,
+                    linewidth=0.8, linestyle=":", zorder=2)  # fmt: skip
     return colours, regions

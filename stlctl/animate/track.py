@@ -23,15 +23,39 @@ class AnimationError(StlctlError):
 
 
 @dataclass(frozen=True)
+class Mover:
+    """One robot on the map: its name (``""`` for a one-robot mission), ``states``
+    ``(N, 3)``, footprint radius, colour (None: the one robot's yellow disc and a trail
+    coloured by time) and planned positions Γ ``(M, 2)`` (or None)."""
+
+    name: str
+    states: np.ndarray
+    radius: float
+    colour: str | None
+    planned: np.ndarray | None
+
+
+@dataclass(frozen=True)
 class Track:
-    """What the animation shows: the mission, ``t`` ``(N,)``, ``states`` ``(N, 3)``, the
-    planned positions Γ ``(M, 2)`` (or None) and one :class:`TaskState` per sub-task."""
+    """What the animation shows: the mission (for a team the shared map as one robot's
+    mission, named after the team), ``t`` ``(N,)``, ``states`` ``(N, 3)``, the planned
+    positions Γ ``(M, 2)`` (or None) and one :class:`TaskState` per sub-task; ``team``: every
+    robot of a team (then ``states`` and ``planned`` are the first robot's), else empty."""
 
     mission: Mission
     t: np.ndarray
     states: np.ndarray
     planned: np.ndarray | None
     tasks: tuple[TaskState, ...]
+    team: tuple[Mover, ...] = ()
+
+    @property
+    def movers(self) -> tuple[Mover, ...]:
+        """Every robot drawn: the team's, or the one robot."""
+        if self.team:
+            return self.team
+        radius = float(self.mission.robot.radius)
+        return (Mover("", self.states, radius, None, self.planned),)
 
 
 @dataclass(frozen=True)
@@ -95,39 +119,60 @@ def satisfied_at(sub: Any, rho_phi: np.ndarray) -> int | None:
     return b + d if b + d < n and bool(seen[a : b + 1].all()) else None
 
 
-def _planned_subtasks(mission: Mission) -> list[Any]:
+def _planned_subtasks(formula: Any, tau: float) -> list[Any]:
     """The sub-tasks ``solve`` plans first: the spec's own, or its first strengthening's."""
     from stlctl.errors import FragmentError
     from stlctl.stl.schedule import Unschedulable
     from stlctl.stl.strengthen import strengthenings
 
     try:
-        return list(next(iter(strengthenings(mission.formula, mission.tau))).subtasks)
+        return list(next(iter(strengthenings(formula, tau))).subtasks)
     except (FragmentError, Unschedulable, StopIteration):
         return []
 
 
-def task_states(mission: Mission, states: np.ndarray) -> tuple[TaskState, ...]:
-    """The sub-tasks of ``mission`` (the planning fragment, eq. 4) with their ATIs and the
-    steps at which ``states`` satisfies them."""
-    from stlctl.stl.robustness import atom_signals_from_regions, robustness_signal
+def _task_states(
+    formula: Any, tau: float, atom: Any, n: int, region_of: Any = None
+) -> tuple[TaskState, ...]:
+    """The sub-tasks of ``formula`` with their ATIs and the steps at which the signals of
+    ``atom`` (``n`` samples) satisfy them; ``region_of`` maps an atom to its region name."""
+    from stlctl.stl.robustness import robustness_signal
 
-    atom = atom_signals_from_regions(mission.regions, np.asarray(states)[:, :2])
-    n = len(states)
     out = []
-    for sub in _planned_subtasks(mission):
-        rho = robustness_signal(sub.phi, atom, n, mission.tau)
+    for sub in _planned_subtasks(formula, tau):
+        rho = robustness_signal(sub.phi, atom, n, tau)
         lo, hi = sub.ati
+        names = _atoms(sub.phi)
         out.append(
             TaskState(
                 text=str(sub),
-                regions=frozenset(_atoms(sub.phi)),
+                regions=frozenset(names if region_of is None else map(region_of, names)),
                 start=int(lo),
                 end=int(hi),
                 done=satisfied_at(sub, rho),
             )
         )
     return tuple(out)
+
+
+def task_states(mission: Mission, states: np.ndarray) -> tuple[TaskState, ...]:
+    """The sub-tasks of ``mission`` (the planning fragment, eq. 4) with their ATIs and the
+    steps at which ``states`` satisfies them."""
+    from stlctl.stl.robustness import atom_signals_from_regions
+
+    atom = atom_signals_from_regions(mission.regions, np.asarray(states)[:, :2])
+    return _task_states(mission.formula, mission.tau, atom, len(states))
+
+
+def team_task_states(team: Any, states: dict[str, np.ndarray]) -> tuple[TaskState, ...]:
+    """:func:`task_states` of a team mission: sub-tasks of the team formula (atoms
+    ``robot.region``, each lighting its region), judged on every robot's ``states``."""
+    from stlctl.team.atoms import split_atom
+    from stlctl.team.check import team_atoms
+
+    atom = team_atoms(team.regions, states)
+    n = len(next(iter(states.values())))
+    return _task_states(team.formula, team.tau, atom, n, lambda a: split_atom(a)[1])
 
 
 def load_track(folder: Path | str) -> Track:
@@ -147,19 +192,51 @@ def load_track(folder: Path | str) -> Track:
         raise AnimationError(
             f"{folder}: no trajectory.json{hint}; run 'stlctl solve MISSION -o {folder}' first"
         )
+    from stlctl.team.trajio import sniff_team
+
+    if sniff_team(traj):
+        return _team_track(folder, traj)
     mission, t, states, _ = load_trajectory(traj)
-    if states.shape[1] < 3:
-        states = np.c_[states, np.zeros(len(states))]
-    planned = None
-    plan = folder / "plan.json"
-    if plan.is_file():
-        try:
-            wp = np.asarray(json.loads(plan.read_text()).get("waypoints", []), dtype=float)
-            if wp.ndim == 2 and wp.shape[1] == 3:
-                planned = wp[:, 1:3]
-        except (OSError, ValueError, TypeError):
-            planned = None  # the plan is decoration; the trajectory is what is shown
+    states = _with_heading(states)
+    planned = _planned(folder / "plan.json")
     return Track(mission, t, states, planned, task_states(mission, states))
+
+
+def _with_heading(states: np.ndarray) -> np.ndarray:
+    """``(N, 3)`` states: a heading of 0 added to positions without one."""
+    states = np.asarray(states, dtype=float)
+    return np.c_[states, np.zeros(len(states))] if states.shape[1] < 3 else states
+
+
+def _planned(plan: Path) -> np.ndarray | None:
+    """The planned positions Γ ``(M, 2)`` of a ``plan.json`` (``plan-R.json``), or None."""
+    if not plan.is_file():
+        return None
+    try:
+        wp = np.asarray(json.loads(plan.read_text()).get("waypoints", []), dtype=float)
+    except (OSError, ValueError, TypeError, AttributeError):
+        return None  # the plan is decoration; the trajectory is what is shown
+    return wp[:, 1:3] if wp.ndim == 2 and wp.shape[1] == 3 else None
+
+
+def _team_track(folder: Path, traj: Path) -> Track:
+    """A team's folder (``stlctl.trajectory/2``, ``plan-R.json``): every robot in the colour
+    of the team's figures, on the shared map, with the team formula's sub-tasks."""
+    from dataclasses import replace
+
+    from stlctl.team.plot import colour
+    from stlctl.team.trajio import load_team_trajectory
+
+    team, t, raw, _ = load_team_trajectory(traj)
+    states = {r: _with_heading(raw[r]) for r in team.names}
+    movers = tuple(
+        Mover(r, states[r], float(team.robots[r].radius), colour(team, r),
+              _planned(folder / f"plan-{r}.json"))
+        for r in team.names
+    )  # fmt: skip
+    shared = replace(team.robot_mission(team.names[0]), name=team.name)
+    first = movers[0]
+    return Track(shared, t, first.states, first.planned, team_task_states(team, states), movers)
 
 
 def frame_steps(t: np.ndarray, fps: float, speed: float) -> np.ndarray:

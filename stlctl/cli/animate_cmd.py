@@ -1,4 +1,5 @@
-"""``stlctl animate OUT_DIR``: a GIF or MP4 of a solved mission (:mod:`stlctl.animate`)."""
+"""``stlctl animate OUT_DIR``: a GIF or MP4 of a solved mission, one robot or a team
+(:mod:`stlctl.animate`)."""
 
 from __future__ import annotations
 
@@ -29,7 +30,8 @@ def animate_cmd(
     width: Annotated[int, typer.Option("--width", min=64, max=4096, help="Width in pixels.")] = 640,
     quiet: Annotated[bool, typer.Option("-q", "--quiet", help="No summary line.")] = False,
 ) -> None:
-    """Animate a solved mission: robot, trail, clock; regions lit while active, green once met."""
+    """Animate a solved mission: robot (every robot of a team, one colour each), trail, clock;
+    regions lit while active, green once met."""
     from stlctl.animate import animate
 
     t0 = time.perf_counter()
