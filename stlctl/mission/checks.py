@@ -147,7 +147,7 @@ def check_windows(text: object, tau: float) -> None:
     window.  Run before the spec is parsed with ``tau``; a spec that does not parse is left
     to that parse to report."""
     from stlctl.errors import SpecError, SpecSyntaxError
-    from stlctl.stl.parser import _on_grid, parse
+    from stlctl.stl.parser import on_grid, parse
 
     if not isinstance(text, str):
         return
@@ -156,7 +156,7 @@ def check_windows(text: object, tau: float) -> None:
     except (SpecSyntaxError, SpecError):
         return
     for node, w in written:
-        a, b = _on_grid(w.a, tau, up=True)[0], _on_grid(w.b, tau, up=False)[0]
+        a, b = on_grid(w.a, tau, up=True)[0], on_grid(w.b, tau, up=False)[0]
         if a < b:
             continue
         op = "U" if isinstance(node, Until) else "F" if isinstance(node, Eventually) else "G"

@@ -134,7 +134,7 @@ def _describe(tok: Token) -> str:
     return "the end of the spec" if tok.kind == "eof" else f"'{tok.text}'"
 
 
-def _on_grid(x: float, tau: float, *, up: bool) -> tuple[float, bool]:
+def on_grid(x: float, tau: float, *, up: bool) -> tuple[float, bool]:
     """``x`` rounded to a multiple of ``tau`` (up or down); whether it moved (Assumption 1)."""
     q = x / tau
     r = round(q)
@@ -348,8 +348,8 @@ class _Parser:
         """Assumption 1: bounds rounded inwards to multiples of tau, warning when they move."""
         assert self.tau is not None
         tau = self.tau
-        a2, moved_a = _on_grid(a, tau, up=True)
-        b2, moved_b = _on_grid(b, tau, up=False)
+        a2, moved_a = on_grid(a, tau, up=True)
+        b2, moved_b = on_grid(b, tau, up=False)
         old = f"[{fmt_time(a)},{fmt_time(b)}]"
         if a2 > b2:
             raise SpecError(
@@ -406,4 +406,4 @@ def parse(
     return _Parser(text, regions, tau).parse()
 
 
-__all__ = ["KEYWORDS", "MAX_DEPTH", "Token", "parse", "tokenize"]
+__all__ = ["KEYWORDS", "MAX_DEPTH", "Token", "on_grid", "parse", "tokenize"]
