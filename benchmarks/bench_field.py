@@ -1,0 +1,343 @@
+"""Part ``field`` (issue 22): the field's benchmark scenarios, translated into missions.
+
+The missions are ``benchmarks/field/*.yaml``: stlpy's seven benchmark scenarios
+(vincekurtz/stlpy, ``stlpy/benchmarks/`` with the parameters of its ``examples/``) and the
+one-robot scenarios of Sun et al.'s STLPlanning (sundw2014/STLPlanning: stlcg-1, stlcg-2,
+rover, door puzzles 1 and 2).  Each file's first comment names its source and what was
+changed for a unicycle.  The multi-robot ones (wall-1, wall-2, rover-2) are team missions in
+``benchmarks/field/teams/``, validated by the tests only.
+
+Per scenario and seed ``0..seeds-1``: one whole ``stlctl solve M --no-plots -q --seed s
+--time-limit L`` process (wall time by ``time.perf_counter`` around it), its ``report.json``
+(status, reason, the planner's message), and for a ``solved`` result ``stlctl check --json``
+of its trajectory in another process (``bench_random._check_process``).  A seed counts as
+solved only when check accepts it.  ``budget`` caps the seconds spent on one scenario: once
+its runs have used that much, its remaining seeds are skipped (and counted as not run).
+
+The table puts stlctl beside the published figures (issue 22): STL-GCS (2026) and stlpy's
+MICP as reported there, on their own hardware; the targets are issue 22's (>= 95 of 100
+seeds solved and verified, <= 1 s whole-process median, door puzzle 2 <= 4 s).
+
+``python benchmarks/bench_field.py [--seeds N] [--time-limit S] [--budget S] [--only STEM]``
+writes ``benchmarks/results/field.json`` and prints the table; :func:`run` is the entry
+``benchmarks/run.py`` calls.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from bench_common import ROOT, child_env, machine_info, median, say, stlctl_exe, write_json
+from bench_random import _check_process as check_process
+
+FIELD = ROOT / "benchmarks" / "field"
+TEAMS = FIELD / "teams"
+SUCCESS_TARGET = 0.95
+DEFAULT_TIME_LIMIT = 60.0
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One field scenario: its mission stem, where it comes from, the published figures
+    (seconds, ``None`` where none is published) and issue 22's time target."""
+
+    stem: str
+    source: str
+    stl_gcs: float | None = None
+    stlpy_micp: float | None = None
+    target_s: float = 1.0
+    expect: str = "solved"  # "infeasible": the translation has no solution (see the file)
+
+
+SCENARIOS: tuple[Scenario, ...] = (
+    Scenario("stlpy-reach-avoid", "stlpy"),
+    Scenario("stlpy-either-or", "stlpy"),
+    Scenario("stlpy-multitarget", "stlpy"),
+    Scenario("stlpy-narrow-passage", "stlpy"),
+    Scenario("stlpy-door-puzzle", "stlpy"),
+    Scenario("stlpy-stepping-stones", "stlpy", expect="infeasible"),
+    Scenario("stlpy-nonlinear-reach-avoid", "stlpy"),
+    # issue 22: "STL-GCS ... stlcg in 0.39 s" (which of the two is not said: both shown)
+    Scenario("sun-stlcg-1", "STLPlanning", stl_gcs=0.39),
+    Scenario("sun-stlcg-2", "STLPlanning", stl_gcs=0.39),
+    Scenario("sun-rover", "STLPlanning", stl_gcs=3.86, stlpy_micp=866.0),
+    Scenario("sun-door-puzzle-1", "STLPlanning", stl_gcs=4.5, stlpy_micp=3020.0),
+    Scenario("sun-door-puzzle-2", "STLPlanning", target_s=4.0),
+)
+TEAM_SCENARIOS = ("sun-wall-1", "sun-wall-2", "sun-rover-2")
+BY_STEM = {s.stem: s for s in SCENARIOS}
+
+
+def mission_path(stem: str) -> Path:
+    """``benchmarks/field/<stem>.yaml``."""
+    return FIELD / f"{stem}.yaml"
+
+
+def scenarios(only: Sequence[str] | None = None) -> list[Scenario]:
+    """The scenarios, optionally only those whose stem contains one of ``only``."""
+    return [s for s in SCENARIOS if not only or any(o in s.stem for o in only)]
+
+
+def source_line(path: Path) -> str:
+    """The first comment line of a field mission (it names the scenario's source)."""
+    first = path.read_text().splitlines()[0] if path.exists() else ""
+    return first.lstrip("# ").strip() if first.startswith("#") else ""
+
+
+def _read_report(out: Path) -> dict[str, Any]:
+    for name in ("report.json", "last-failure.json"):
+        if (out / name).exists():
+            return json.loads((out / name).read_text())
+    return {}
+
+
+def run_seed(path: Path, seed: int, time_limit: float, work: Path) -> dict[str, Any]:
+    """One whole-process solve, its report and (when solved) ``stlctl check`` in another
+    process.  A JSON-ready row."""
+    out = work / f"{path.stem}-{seed}"
+    cmd = [
+        str(stlctl_exe()),
+        "solve",
+        str(path),
+        "--no-plots",
+        "-q",
+        "-o",
+        str(out),
+        "--seed",
+        str(seed),
+        "--time-limit",
+        f"{time_limit:g}",
+    ]
+    t0 = time.perf_counter()
+    try:
+        proc = subprocess.run(
+            cmd, capture_output=True, text=True, env=child_env(), timeout=time_limit + 120
+        )
+        code, err = proc.returncode, proc.stderr
+    except subprocess.TimeoutExpired:
+        code, err = -1, f"no exit {time_limit + 120:g} s after the start"
+    wall = time.perf_counter() - t0
+    rep = _read_report(out)
+    row: dict[str, Any] = {
+        "seed": seed,
+        "exit": code,
+        "wall_s": round(wall, 3),
+        "load1": round(os.getloadavg()[0], 2),
+        "status": rep.get("status", "missing-report"),
+        "reason": rep.get("reason"),
+        "K": rep.get("K"),
+        "solve_s": (rep.get("seconds") or {}).get("total"),
+        "strengthening": rep.get("strengthening"),
+    }
+    if row["status"] != "solved":
+        msg = rep.get("message") or (err.strip().splitlines()[-1] if err.strip() else "")
+        row["message"] = str(msg)[:400]
+        row["verified"] = False
+        return row
+    traj = out / "trajectory.json"
+    row["check"] = check_process(traj) if traj.exists() else {"exit_code": None}
+    row["verified"] = bool(row["check"].get("satisfied")) and row["check"]["exit_code"] == 0
+    return row
+
+
+def summarise(sc: Scenario, rows: list[dict[str, Any]], seeds: int) -> dict[str, Any]:
+    """A scenario's line: counts, medians, failures (every seed that is not as expected)."""
+    verified = [r for r in rows if r.get("verified")]
+    rejected = [r for r in rows if r["status"] == "solved" and not r.get("verified")]
+    infeasible = [r for r in rows if r["status"] == "infeasible"]
+    as_expected = verified if sc.expect == "solved" else infeasible
+    return {
+        "mission": sc.stem,
+        "source": sc.source,
+        "expect": sc.expect,
+        "K": next((r["K"] for r in rows if r.get("K")), None),
+        "seeds": seeds,
+        "seeds_run": len(rows),
+        "verified": len(verified),
+        "rejected": len(rejected),
+        "infeasible": len(infeasible),
+        "as_expected": len(as_expected),
+        "median_s": median(r["wall_s"] for r in rows),
+        "median_solved_s": median(r["wall_s"] for r in verified),
+        "max_s": max((r["wall_s"] for r in rows), default=None),
+        "target_s": sc.target_s,
+        "stl_gcs_s": sc.stl_gcs,
+        "stlpy_micp_s": sc.stlpy_micp,
+        "failures": [
+            {k: r.get(k) for k in ("seed", "status", "reason", "wall_s", "message", "check")}
+            for r in rows
+            if r not in as_expected
+        ],
+        "runs": rows,
+    }
+
+
+def run(
+    seeds: int = 100,
+    time_limit: float = DEFAULT_TIME_LIMIT,
+    budget: float | None = None,
+    only: Sequence[str] | None = None,
+) -> dict[str, Any]:
+    """Every scenario x seeds, one whole process at a time.  The ``field.json`` contents."""
+    t0 = time.perf_counter()
+    out = []
+    with tempfile.TemporaryDirectory(prefix="stlctl-field-") as tmp:
+        work = Path(tmp)
+        subprocess.run(  # warm-up (byte-compiled files, page cache); not counted
+            [str(stlctl_exe()), "validate", str(mission_path(SCENARIOS[0].stem))],
+            capture_output=True,
+            env=child_env(),
+            check=False,
+        )
+        for sc in scenarios(only):
+            rows: list[dict[str, Any]] = []
+            spent = 0.0
+            for s in range(seeds):
+                if budget is not None and spent >= budget:
+                    break
+                row = run_seed(mission_path(sc.stem), s, time_limit, work)
+                spent += row["wall_s"]
+                rows.append(row)
+            line = summarise(sc, rows, seeds)
+            out.append(line)
+            say(
+                f"field {sc.stem}: {line['as_expected']}/{line['seeds_run']} "
+                f"{'verified' if sc.expect == 'solved' else 'infeasible as expected'}"
+                f" ({seeds - line['seeds_run']} not run), median {line['median_s']:.2f} s"
+            )
+    meta = machine_info(part="field", seeds=seeds, time_limit=time_limit, budget=budget)
+    return {"meta": meta, "bench_seconds": round(time.perf_counter() - t0, 1), "scenarios": out}
+
+
+def _ok(line: dict[str, Any]) -> bool:
+    """Issue 22's target for one scenario: >= 95 % of the seeds asked for as expected (seeds
+    not run count as misses), none rejected by check, median within the time target."""
+    med = line["median_s"]
+    return (
+        line["as_expected"] >= SUCCESS_TARGET * line["seeds"]
+        and not line["rejected"]
+        and med is not None
+        and med <= line["target_s"]
+    )
+
+
+def targets(data: dict[str, Any] | None) -> list[tuple[str, str, bool | None]]:
+    """Rows ``(target, measured, ok)`` of the README's targets table for this part."""
+    if not data:
+        return []
+    rows: list[tuple[str, str, bool | None]] = []
+    for line in data["scenarios"]:
+        what = "solved and verified" if line["expect"] == "solved" else "reported infeasible"
+        med = line["median_s"]
+        rows.append(
+            (
+                f"field {line['mission']}: >= 95 % of seeds {what}, whole-process median "
+                f"<= {line['target_s']:g} s",
+                f"{line['as_expected']}/{line['seeds']} ({line['seeds_run']} run, "
+                f"{line['rejected']} rejected), {'–' if med is None else f'{med:.2f} s'}",
+                _ok(line),
+            )
+        )
+    return rows
+
+
+def _s(x: float | None) -> str:
+    return "–" if x is None else (f"{x:.2f} s" if x < 100 else f"{x:.0f} s")
+
+
+def _fail_cell(line: dict[str, Any]) -> str:
+    counts: dict[str, int] = {}
+    for f in line["failures"]:
+        key = f["status"] if not f.get("reason") or f["reason"] == "none" else f["reason"]
+        counts[key] = counts.get(key, 0) + 1
+    return ", ".join(f"{k}: {v}" for k, v in sorted(counts.items())) or "–"
+
+
+def render_lines(data: dict[str, Any] | None) -> list[str]:
+    """The README's paragraph on the field's scenarios: stlctl beside STL-GCS and stlpy."""
+    if not data:
+        return []
+    from bench_report import _meta_line
+
+    meta = data["meta"]
+    lines = [
+        "**The field's benchmark set** (`benchmarks/bench_field.py`, missions in "
+        "`benchmarks/field/`, each translated for a unicycle as its header says; whole "
+        "`stlctl solve --no-plots -q` processes, every `solved` re-judged by `stlctl check "
+        "--json` in another process).",
+        f"stlctl measured {_meta_line(meta)}; {meta['seeds']} seeds asked per scenario, "
+        f"`--time-limit {meta['time_limit']:g}`"
+        + (f", at most {meta['budget']:g} s per scenario" if meta.get("budget") else "")
+        + ". STL-GCS and stlpy MICP: the figures published for them (issue 22), on their "
+        "authors' hardware, not re-measured here.",
+        "",
+        "| scenario | source | K | stlctl solved / seeds | stlctl median | target "
+        "| STL-GCS | stlpy MICP | not as expected |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for line in data["scenarios"]:
+        got = f"{line['as_expected']}/{line['seeds_run']}"
+        if line["expect"] != "solved":
+            got += " infeasible (expected)"
+        if line["seeds_run"] < line["seeds"]:
+            got += f" (of {line['seeds']})"
+        lines.append(
+            f"| {line['mission']} | {line['source']} | {line['K'] or '–'} | {got} "
+            f"| {_s(line['median_s'])} | <= {line['target_s']:g} s | {_s(line['stl_gcs_s'])} "
+            f"| {_s(line['stlpy_micp_s'])} | {_fail_cell(line)} |"
+        )
+    lines += [
+        "",
+        "stlpy's stepping stones have no continuous-time solution (the stones' union is "
+        "not connected; stlpy's discrete time lets the robot jump between samples), so the "
+        'right answer there is `infeasible`. STL-GCS\'s 0.39 s is for "stlcg" (issue 22 '
+        "does not say which of the two). The multi-robot STLPlanning scenarios (wall-1, "
+        "wall-2, rover-2) are team missions in `benchmarks/field/teams/`, not measured here.",
+        "",
+    ]
+    return lines
+
+
+def print_table(data: dict[str, Any]) -> None:
+    """The table, then each failure with the planner's message, on stdout."""
+    for ln in render_lines(data):
+        print(ln)
+    for line in data["scenarios"]:
+        for f in line["failures"]:
+            msg = f.get("message") or "; ".join((f.get("check") or {}).get("reasons", []))
+            print(
+                f"{line['mission']} seed {f['seed']}: {f['status']} ({f['reason']}) "
+                f"after {f['wall_s']:.1f} s: {msg}"
+            )
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seeds", type=int, default=100, help="seeds per scenario (100)")
+    ap.add_argument("--time-limit", type=float, default=DEFAULT_TIME_LIMIT, help="s per solve")
+    ap.add_argument("--budget", type=float, default=None, help="s per scenario at most")
+    ap.add_argument("--only", action="append", help="only scenarios whose stem contains this")
+    ap.add_argument("--name", default="field", help="results/<name>.json (default field)")
+    a = ap.parse_args(argv)
+    if a.seeds < 1 or a.time_limit < 0:
+        ap.error("--seeds must be at least 1 and --time-limit at least 0")
+    data = run(a.seeds, a.time_limit, a.budget, a.only)
+    say(f"wrote {write_json(a.name, data)}")
+    print_table(data)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
