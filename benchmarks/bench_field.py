@@ -223,11 +223,13 @@ def run(
 
 def _ok(line: dict[str, Any]) -> bool:
     """Issue 22's target for one scenario: >= 95 % of the seeds asked for as expected (seeds
-    not run count as misses), none rejected by check, median within the time target."""
+    not run count as misses), none rejected by check, no verified solution of a scenario
+    expected infeasible, median within the time target."""
     med = line["median_s"]
     return (
         line["as_expected"] >= SUCCESS_TARGET * line["seeds"]
         and not line["rejected"]
+        and not (line["expect"] != "solved" and line["verified"])  # a solution where none is
         and med is not None
         and med <= line["target_s"]
     )

@@ -16,6 +16,9 @@ Parts (``--only`` picks some; the README section is rebuilt from whatever result
 - ``team``: every mission in ``missions/teams/``: whole processes and success over
   ``--team-seeds`` seeds, each result checked in another process (bench_team.py).
 - ``complexity``: cost growth of the parser and the decomposition (bench_complexity.py).
+- ``field``: the field's benchmark scenarios (stlpy, STLPlanning) in ``benchmarks/field/`` x
+  ``--field-seeds`` whole processes, each ``solved`` checked in another process, beside the
+  published STL-GCS and stlpy figures (bench_field.py).
 
 Not a part of ``make bench``: ``make bench-before`` (bench_before.py) installs an earlier
 version beside this one and times both on the missions it had; its row joins the README table.
@@ -49,6 +52,7 @@ PARTS = (
     "maps",
     "team",
     "complexity",
+    "field",
 )
 
 
@@ -70,6 +74,15 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--maps-seeds", type=int, default=None, help="map solves (5; quick 2)")
     p.add_argument(
         "--team-seeds", type=int, default=None, help="seeds per team mission (100; quick 5)"
+    )
+    p.add_argument(
+        "--field-seeds", type=int, default=None, help="seeds per field scenario (100; quick 5)"
+    )
+    p.add_argument(
+        "--field-budget",
+        type=float,
+        default=None,
+        help="s per field scenario at most, then its other seeds are skipped (none; quick 120)",
     )
     p.add_argument("--quick", action="store_true", help="a few seeds, short sweeps (~2 min)")
     p.add_argument(
@@ -99,6 +112,7 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     a.random_count = a.random_count if a.random_count is not None else (50 if a.quick else 1000)
     a.maps_seeds = a.maps_seeds if a.maps_seeds is not None else (2 if a.quick else 5)
     a.team_seeds = a.team_seeds if a.team_seeds is not None else (5 if a.quick else 100)
+    a.field_seeds = a.field_seeds if a.field_seeds is not None else (5 if a.quick else 100)
     for name in (
         "seeds",
         "success_seeds",
@@ -109,6 +123,7 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
         "random_count",
         "maps_seeds",
         "team_seeds",
+        "field_seeds",
     ):
         if getattr(a, name) < 1:
             p.error(f"--{name.replace('_', '-')} must be at least 1")
@@ -179,8 +194,19 @@ def main(argv: list[str] | None = None) -> int:
         data["meta"]["quick"] = args.quick
         common.say(f"wrote {common.write_json('complexity', data)}")
 
+    if "field" in parts:
+        import bench_field
+
+        budget = (
+            args.field_budget if args.field_budget is not None else (120.0 if args.quick else None)
+        )
+        data = bench_field.run(args.field_seeds, budget=budget)
+        data["meta"]["quick"] = args.quick
+        common.say(f"wrote {common.write_json('field', data)}")
+
     res = {name: common.read_json(name) for name in PARTS}
     import bench_before
+    import bench_field
     import bench_team
 
     bench_team_targets = bench_team.targets
@@ -191,6 +217,7 @@ def main(argv: list[str] | None = None) -> int:
         + bench_parts.complexity_targets(res["complexity"])
         + bench_figures.targets(res["figures"])
         + bench_before.targets(common.read_json("before"))
+        + bench_field.targets(res["field"])
     )
     if res["scaling"]:
         common.say(f"wrote {report.plot_scaling(res['scaling'])}")
@@ -201,7 +228,7 @@ def main(argv: list[str] | None = None) -> int:
         res["profile"],
         random=res["random"],
         extra=extra,
-        sections=bench_team.render_lines(res["team"]),
+        sections=bench_team.render_lines(res["team"]) + bench_field.render_lines(res["field"]),
     )
     if not args.no_readme:
         if report.update_readme(text):
