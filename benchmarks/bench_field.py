@@ -139,6 +139,12 @@ def run_seed(path: Path, seed: int, time_limit: float, work: Path) -> dict[str, 
         "reason": rep.get("reason"),
         "K": rep.get("K"),
         "solve_s": (rep.get("seconds") or {}).get("total"),
+        "stage_s": {
+            k: round(v, 3)
+            for k, v in (rep.get("seconds") or {}).items()
+            if isinstance(v, int | float) and v
+        },
+        "plans": (rep.get("attempts") or {}).get("plans"),
         "strengthening": rep.get("strengthening"),
     }
     if row["status"] != "solved":
@@ -236,23 +242,27 @@ def _ok(line: dict[str, Any]) -> bool:
 
 
 def targets(data: dict[str, Any] | None) -> list[tuple[str, str, bool | None]]:
-    """Rows ``(target, measured, ok)`` of the README's targets table for this part."""
-    if not data:
+    """One row ``(target, measured, ok)`` of the README's targets table for this part: every
+    scenario as :func:`_ok` asks (the table below it has the numbers)."""
+    if not data or not data["scenarios"]:
         return []
-    rows: list[tuple[str, str, bool | None]] = []
-    for line in data["scenarios"]:
-        what = "solved and verified" if line["expect"] == "solved" else "reported infeasible"
-        med = line["median_s"]
-        rows.append(
-            (
-                f"field {line['mission']}: >= 95 % of seeds {what}, whole-process median "
-                f"<= {line['target_s']:g} s",
-                f"{line['as_expected']}/{line['seeds']} ({line['seeds_run']} run, "
-                f"{line['rejected']} rejected), {'–' if med is None else f'{med:.2f} s'}",
-                _ok(line),
-            )
+    lines = data["scenarios"]
+    missed = [ln for ln in lines if not _ok(ln)]
+    cells = ", ".join(
+        f"{ln['mission']} {ln['as_expected']}/{ln['seeds']}"
+        + ("" if ln["median_s"] is None else f" {ln['median_s']:.2f} s")
+        for ln in missed
+    )
+    return [
+        (
+            f"field's benchmark set ({len(lines)} scenarios): each >= 95 % of the seeds solved "
+            "and verified (stepping stones: reported infeasible), whole-process median <= 1 s "
+            "(door puzzle 2 <= 4 s)",
+            f"{len(lines) - len(missed)} of {len(lines)} met"
+            + (f"; missed: {cells}" if missed else ""),
+            not missed,
         )
-    return rows
+    ]
 
 
 def _s(x: float | None) -> str:

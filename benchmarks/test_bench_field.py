@@ -5,6 +5,7 @@ stlpy's draws, and the verdicts and table on fake results.  Nothing here solves 
 from __future__ import annotations
 
 import sys
+import warnings
 from pathlib import Path
 from typing import Any
 
@@ -17,6 +18,18 @@ from typer.testing import CliRunner
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import bench_field
+
+
+def _load(stem: str) -> Any:
+    """A field mission, its expected warnings silenced (the sources' walls and doors reach
+    past the workspace on purpose; ``validate`` shows them)."""
+    from stlctl.errors import StlctlWarning
+    from stlctl.mission.files import load_mission_file
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", StlctlWarning)
+        return load_mission_file(bench_field.mission_path(stem))
+
 
 FILES = sorted(bench_field.FIELD.glob("*.yaml")) + sorted(bench_field.TEAMS.glob("*.yaml"))
 
@@ -40,9 +53,7 @@ def test_every_field_mission_validates_and_names_its_source_first(path: Path) ->
 
 
 def _boxes(stem: str, prefix: str) -> list[tuple[float, float, float, float]]:
-    from stlctl.mission.files import load_mission_file
-
-    m = load_mission_file(bench_field.mission_path(stem))
+    m = _load(stem)
     names = sorted((n for n in m.regions if n.startswith(prefix)), key=lambda n: (len(n), n))
     return [m.regions[n].geom.bounds for n in names]
 
@@ -62,9 +73,7 @@ def test_random_scenarios_are_stlpys_draws() -> None:
     want = [(x0, y0, x0 + 1, y0 + 1) for x0, y0, *_ in draws[1:]]
     got = _boxes("stlpy-multitarget", "g")
     assert np.allclose(got, want, atol=1e-4)
-    from stlctl.mission.files import load_mission_file
-
-    obs = load_mission_file(bench_field.mission_path("stlpy-multitarget")).obstacles[0]
+    obs = _load("stlpy-multitarget").obstacles[0]
     assert np.allclose(obs.geom.bounds, (*draws[0][:2], draws[0][0] + 2, draws[0][1] + 2), 1e-4)
     assert np.allclose(_boxes("stlpy-stepping-stones", "s"), _draws(1, 15, 1.0), atol=1e-4)
 
@@ -109,6 +118,8 @@ def test_an_expected_infeasible_scenario_counts_infeasible_answers() -> None:
         r["wall_s"] = 0.6
     line = bench_field.summarise(sc, rows, 100)
     assert line["as_expected"] == 100 and not line["failures"] and bench_field._ok(line)
+    [(_, measured, ok)] = bench_field.targets({"scenarios": [line]})
+    assert ok and measured == "1 of 1 met"
     assert not bench_field._ok(bench_field.summarise(sc, _rows(1, 99, 0.6), 100))
 
 
@@ -139,6 +150,76 @@ def test_table_shows_stlctl_beside_the_published_figures(capsys: pytest.CaptureF
     bench_field.print_table(data)
     out = capsys.readouterr().out
     assert "sun-door-puzzle-1 seed 3: infeasible (time_limit) after 60.0 s: m" in out
-    rows = bench_field.targets(data)
-    assert [ok for *_, ok in rows] == [False, False]
+    [(_, measured, ok)] = bench_field.targets(data)
+    assert not ok and measured.startswith("0 of 2 met; missed: sun-door-puzzle-1 3/5 0.80 s")
     assert bench_field.targets(None) == [] and bench_field.render_lines(None) == []
+
+
+def _stop_and_turn(
+    start: tuple[float, float, float],
+    waypoints: list[tuple[float, float]],
+    v: tuple[float, float],
+    omega: float,
+    tau: float,
+    k: int,
+) -> tuple[np.ndarray, np.ndarray]:
+    """A witness by eq. (23): at each waypoint turn on the spot at <= omega, then drive
+    straight to it at <= v_max (backwards when that needs the smaller turn and v_min < 0);
+    then stand still up to step ``k``.  States ``(k+1, 3)``, controls ``(k, 2)``."""
+    s = np.array(start, dtype=float)
+    states, controls = [s.copy()], []
+
+    def step(vv: float, ww: float) -> None:
+        nonlocal s
+        s = s + tau * np.array([vv * np.cos(s[2]), vv * np.sin(s[2]), ww])
+        states.append(s.copy())
+        controls.append((vv, ww))
+
+    def wrap(a: float) -> float:
+        return float(np.remainder(a + np.pi, 2 * np.pi) - np.pi)
+
+    for wx, wy in waypoints:
+        want, sign = float(np.arctan2(wy - s[1], wx - s[0])), 1.0
+        if abs(wrap(want - s[2])) > np.pi / 2 and v[0] < 0:
+            want, sign = want + np.pi, -1.0
+        while abs(wrap(want - s[2])) > 1e-9:
+            step(0.0, float(np.clip(wrap(want - s[2]) / tau, -omega, omega)))
+        while (dist := float(np.hypot(wx - s[0], wy - s[1]))) > 1e-9:
+            step(sign * min(v[1], -v[0] if sign < 0 else v[1], dist / tau), 0.0)
+    assert len(controls) <= k, f"the witness needs {len(controls)} steps, the mission has {k}"
+    while len(controls) < k:
+        step(0.0, 0.0)
+    return np.array(states), np.array(controls)
+
+
+WITNESSES = {
+    # forward only, 1.5 s: under the obstacle disc, then into the goal disc (done by 1.3 s)
+    "stlpy-nonlinear-reach-avoid": [(5.6, 3.9), (7.4, 8.2)],
+    # k1, d1 to k3, k2, d2, d3 to k4, back, d1, d4 to k5, back, d2, d5 to the goal (29.7 s)
+    "sun-door-puzzle-1": [
+        *[(4.6, 1.4), (3.0, 0.55), (1.4, 0.55), (2.5, 0.55), (3.0, 2.6), (4.6, 3.9)],
+        *[(5.0, 5.45), (6.6, 5.45), (7.0, 1.45), (6.6, 5.45), (5.0, 5.45), (4.6, 3.9)],
+        *[(2.5, 0.55), (1.3, 0.8), (1.0, 4.6), (2.6, 4.9), (1.0, 4.6), (1.3, 0.8)],
+        *[(2.5, 0.55), (4.6, 3.9), (5.0, 5.45), (7.45, 5.45), (7.45, 6.6), (1.4, 7.0)],
+    ],
+    # west spots and transmitter, back to c1, over the middle wall to c2, east side, stay
+    "sun-rover": [
+        *[(2.0, 9.2), (1.5, 5.5), (1.5, 1.5), (1.5, 5.2), (4.5, 5.0), (4.6, 9.4), (7.4, 9.4)],
+        *[(7.0, 5.0), (8.4, 8.6), (10.0, 9.2), (10.5, 5.5), (10.5, 2.0), (10.5, 5.2), (7.0, 5.0)],
+    ],
+}
+
+
+@pytest.mark.parametrize("stem", sorted(WITNESSES))
+def test_scenarios_stlctl_fails_on_are_feasible_as_translated(stem: str) -> None:
+    """A stop-and-turn witness for each scenario the recorded run did not solve: `check`
+    accepts it with its controls (inputs, eq. (23) and the start judged too)."""
+    from stlctl.check import check_trajectory
+
+    m = _load(stem)
+    states, controls = _stop_and_turn(
+        m.robot.start, WITNESSES[stem], m.robot.v, m.robot.omega[1], m.tau, m.K
+    )
+    r = check_trajectory(m, m.tau * np.arange(m.K + 1), states, controls)
+    assert r.satisfied, r.reasons
+    assert r.robustness >= 0.09

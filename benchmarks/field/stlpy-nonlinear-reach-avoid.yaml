@@ -8,6 +8,7 @@
 # [0,10]^2 (theirs [-10,10]^2, unused).  Their disc predicates are r^2 - |p - c|^2, ours the
 # signed distance (same sign).  G[0,T] !O is the obstacle.  About 8.4 m in 1.5 s: 5.6 m/s
 # average of the 10 m/s allowed.
+# Feasible: a stop-and-turn witness reaches the goal at 1.3 s (benchmarks/test_bench_field.py).
 name: stlpy-nonlinear-reach-avoid
 workspace: {box: [0, 0, 10, 10]}
 tau: 0.1

@@ -21,6 +21,8 @@
 #     box; ours keeps the centre out.  A door box fills its gap across the wall's thickness,
 #     so passing the gap still means entering the door either way.
 #   - until: ours needs !door also at the instant the key is reached (disjoint: no change).
+#   - Feasible as translated, but tight: a stop-and-turn witness (reversing where that turns
+#     less) finishes at 29.7 s of 30 (benchmarks/test_bench_field.py, WITNESSES).
 name: sun-door-puzzle-1
 workspace: {box: [0.1, 0.1, 7.9, 7.9]}
 tau: 0.1

@@ -20,6 +20,8 @@
 #   - the outer walls -> workspace box [0.05, 11.95] x [0.05, 10.95]; the inner walls are
 #     obstacles.  The formula is kept as written (our G[0,30] F[0,10] runs to 40 s, where
 #     theirs stops at t_N <= 30: a little stronger here).
+#   - Feasible: a stop-and-turn witness is done by 22 s and waits in c2 to 40 s
+#     (benchmarks/test_bench_field.py, WITNESSES).
 name: sun-rover
 workspace: {box: [0.05, 0.05, 11.95, 10.95]}
 tau: 0.1
