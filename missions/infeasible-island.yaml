@@ -1,4 +1,4 @@
-# Infeasible, and said so at once (reason "unreachable"): the treasure is on an island.
+# Infeasible, proved at once (reason "unreachable", with a certificate in report.json): the treasure is on an island.
 #   - Four obstacles wall off the box [8, 4] x [11, 7]; the treasure lies inside it, so the
 #     free space (obstacles grown by radius + margin) has two connected parts and the start
 #     is in the other one.
@@ -25,4 +25,5 @@ regions:
   m3: {box: [1.0, 5.0, 2.0, 9.5]}
   m4: {box: [5.0, 5.0, 6.0, 9.5]}
   rock: {box: [3.0, 6.8, 4.0, 7.6]}
+expect: infeasible  # batch/CI: a run that proves it passes
 spec: "F[0,30] treasure & G[0,30] !(m1 | m2 | m3 | m4) & F[0,30] rock"

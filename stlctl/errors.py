@@ -1,8 +1,10 @@
 """The named errors (bad input, exit code 2) and the search outcomes (statuses, not exceptions).
 
 Every error a user can cause derives from :class:`StlctlError`; the CLI turns any of them into
-one message on stderr and exit code 2, never a traceback.  Search outcomes (a planner budget
-spent, IPOPT failing, a time limit reached) are :class:`Status` values with a :class:`Reason`.
+one message on stderr and exit code 2, never a traceback.  Search outcomes are :class:`Status`
+values with a :class:`Reason`: ``infeasible`` only with a certificate that no trajectory
+exists (:mod:`stlctl.planner.certify`); ``unsolved`` when the search gave out (a planner
+budget spent, the optimiser failing, a time limit reached, no strengthening planned).
 """
 
 from __future__ import annotations
@@ -128,7 +130,8 @@ class Status(StrEnum):
     """The outcome of ``solve`` (design §4 ``report.json`` ``status``)."""
 
     SOLVED = "solved"
-    INFEASIBLE = "infeasible"
+    INFEASIBLE = "infeasible"  # proved: report.json carries the certificate
+    UNSOLVED = "unsolved"  # no trajectory found; ``reason`` says which budget or solver gave out
     ERROR = "error"
     INTERRUPTED = "interrupted"
     STOPPED = "stopped"  # --stop-after: ended at the requested stage
@@ -139,11 +142,11 @@ class Reason(StrEnum):
 
     NONE = "none"
     PLANNER_BUDGET = "planner_budget"
-    UNREACHABLE = "unreachable"  # a target no plan can reach, seen before planning
+    UNREACHABLE = "unreachable"  # infeasible: a certified target out of reach (certificate)
     TIME_LIMIT = "time_limit"
     OPTIMISER_FAILED = "optimiser_failed"
     SELF_CHECK_FAILED = "self_check_failed"
     STOPPED_EARLY = "stopped_early"
     BAD_INPUT = "bad_input"
     CRASH = "crash"
-    UNSCHEDULABLE = "unschedulable"  # no strengthening or schedule of the spec can be planned
+    UNSCHEDULABLE = "unschedulable"  # unsolved: no strengthening (schedule) of the spec planned

@@ -129,6 +129,7 @@ def report_dict(result: Result) -> dict[str, Any]:
         "status": result.status.value,
         "reason": result.reason.value,
         "message": result.message,
+        "certificate": None if result.certificate is None else result.certificate.to_dict(),
         "seed": result.seed,
         "stopped_after": result.stopped_after,
         "robustness": None if chk is None else json_number(chk.robustness, 9),

@@ -4,8 +4,10 @@ parse (done when the mission loads) -> decompose (§3.1) -> sample (Algs. 1-2) -
 (eq. 21) -> corridor (Alg. 3) -> optimise (problem 22) -> check (decision 7).  When a plan's
 corridor, optimisation or self-check fails, :func:`retry_policy` decides whether and how to
 plan again, up to ``planner.replans`` more plans.  One :class:`~stlctl.deadline.Deadline`
-bounds the whole solve.  Search outcomes are statuses (``solved``, ``infeasible`` with a
-:class:`Reason`), never exceptions; only bad input raises (a
+bounds the whole solve.  Search outcomes are statuses, never exceptions: ``solved``;
+``infeasible`` only with a :class:`~stlctl.planner.certify.Certificate` for the original spec
+(checked before planning); ``unsolved`` with a :class:`Reason` for every other failure (one
+strengthening's failure is never the mission's).  Only bad input raises (a
 :class:`~stlctl.errors.StlctlError`).
 """
 
@@ -75,6 +77,7 @@ class Result:
     optimiser: Mapping[str, Any] = field(default_factory=dict)
     strengthening: Mapping[str, Any] = field(default_factory=dict)  # the one planned
     tried: tuple[Mapping[str, Any], ...] = ()  # every strengthening tried, in order
+    certificate: Any = None  # stlctl.planner.certify.Certificate of an ``infeasible`` result
 
     @property
     def solved(self) -> bool:
@@ -173,7 +176,7 @@ class _Run:
     def out_of_time(self, res: Result, what: str) -> Result:
         return replace(
             res,
-            status=Status.INFEASIBLE,
+            status=Status.UNSOLVED,
             reason=Reason.TIME_LIMIT,
             message=f"time limit of {self.deadline.limit:g} s {what}",
         )
@@ -244,8 +247,9 @@ CANDIDATE_SHARE = 0.5
 
 
 def _stages(run: _Run) -> Result:
-    """Strengthenings of the spec in order (design §3), each decomposed and planned
-    until one gives a trajectory that satisfies the *original* spec."""
+    """The certificate check on the original spec, then strengthenings of the spec in order
+    (design §3), each decomposed and planned until one gives a trajectory that satisfies the
+    *original* spec."""
     from stlctl.stl.schedule import Unschedulable
     from stlctl.stl.strengthen import strengthenings
 
@@ -255,14 +259,29 @@ def _stages(run: _Run) -> Result:
         return run.stopped(base, "parse")
     try:
         cands = run.timed("decompose", strengthenings, mission.formula, mission.tau)
+    except Unschedulable as exc:
+        proved = _certified(run, base)
+        if proved is not None:
+            return proved
+        return replace(base, status=Status.UNSOLVED, reason=Reason.UNSCHEDULABLE,
+                       message=exc.reason, failed_subtasks=exc.sources)  # fmt: skip
+    proved = _certified(run, base)
+    if proved is not None:
+        return proved
+    try:
         plannable = _plannable(run, cands)
         cand = run.timed("decompose", next, plannable, None)
     except Unschedulable as exc:
-        return replace(base, status=Status.INFEASIBLE, reason=Reason.UNSCHEDULABLE,
+        return replace(base, status=Status.UNSOLVED, reason=Reason.UNSCHEDULABLE,
                        message=exc.reason, failed_subtasks=exc.sources)  # fmt: skip
     if cand is None:
         why = "; ".join(t["message"] for t in run.tried) or "no strengthening"
-        return replace(base, status=Status.INFEASIBLE, reason=Reason.UNSCHEDULABLE, message=why)
+        return replace(
+            base,
+            status=Status.UNSOLVED,
+            reason=Reason.UNSCHEDULABLE,
+            message=f"no strengthening of the spec could be planned ({why})",
+        )
     res = base
     deadline = run.deadline
     while cand is not None:
@@ -277,13 +296,57 @@ def _stages(run: _Run) -> Result:
             run.deadline = deadline
         entry = {**cand.to_dict(), "status": res.status.value, "reason": res.reason.value}
         run.tried.append({**entry, "message": res.message})
-        if res.status != Status.INFEASIBLE or deadline.expired():
+        if res.status != Status.UNSOLVED or deadline.expired():
             break
         cand = nxt
-    if res.status == Status.INFEASIBLE and len(run.tried) > 1:
-        n = len(run.tried)
-        res = replace(res, message=f"none of {n} strengthenings planned; last: {res.message}")
+    if res.status == Status.UNSOLVED:
+        res = _unsolved(run, res, deadline)
     return res
+
+
+def _certified(run: _Run, base: Result) -> Result | None:
+    """``infeasible`` with the certificate when :func:`~stlctl.planner.certify.certify`
+    proves the original spec cannot be met, else ``None``."""
+    from stlctl.planner.certify import certify
+
+    cert = run.timed("decompose", certify, run.mission)
+    if cert is None:
+        return None
+    run.say("decompose", f"infeasible: {cert.message}")
+    return replace(
+        base,
+        status=Status.INFEASIBLE,
+        reason=Reason.UNREACHABLE,
+        message=f"{cert.subtask} cannot be met: {cert.message}",
+        failed_subtasks=(cert.subtask,),
+        certificate=cert,
+    )
+
+
+def _unsolved(run: _Run, res: Result, deadline: Deadline) -> Result:
+    """The ``unsolved`` verdict after the strengthenings tried: its reason and a message that
+    says which strengthening failed how, never as if it were the mission's failure."""
+    n = len(run.tried)
+    planned = [t for t in run.tried if t.get("status") != "skipped"]
+    last = planned[-1] if planned else {}
+    exact = bool(last.get("exact")) and n == 1
+    reason = res.reason
+    if reason == Reason.UNREACHABLE:  # the planner's margins, not a proof: see the certifier
+        reason = Reason.PLANNER_BUDGET
+    if deadline.expired() and reason != Reason.TIME_LIMIT:
+        reason = Reason.TIME_LIMIT
+    elif not exact and reason != Reason.TIME_LIMIT:
+        reason = Reason.UNSCHEDULABLE
+    what = str(last.get("description") or "a strengthening")
+    if exact:
+        msg = f"no trajectory found for the spec as written: {res.message}"
+    else:
+        msg = (
+            f"no trajectory found: none of {n} strengthening(s) of the spec planned (each "
+            f"implies the spec; their failures are not the spec's); the last tried, {what}: "
+            f"{res.message}"
+        )
+    return replace(res, reason=reason, message=msg)
 
 
 def _plannable(run: _Run, cands: Any) -> Any:
@@ -347,7 +410,7 @@ def _plan_candidate(run: _Run, base: Result, cand: Any) -> Result:
         speed = nxt
     return replace(
         res,
-        status=Status.INFEASIBLE,
+        status=Status.UNSOLVED,
         reason=last.reason,
         message=f"no verified trajectory after {run.plans} plans; last: {last.message}",
     )
@@ -380,7 +443,7 @@ def _one_plan(
     if not sres.ok:
         failed = replace(
             res,
-            status=Status.INFEASIBLE,
+            status=Status.UNSOLVED,
             reason=sres.reason,
             message=sres.message,
             failed_task=sres.failed_task,

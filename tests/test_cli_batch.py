@@ -163,7 +163,7 @@ def test_batch_time_limit_applies_to_each_run(tmp_path: Path) -> None:
     res = _batch(REACH, "--seeds", "0..1", "--time-limit", "1e-6", "-o", tmp_path, "--json", "-q")
     assert res.exit_code == 1, res.output
     runs = json.loads(res.stdout)["runs"]
-    assert [(r["status"], r["reason"]) for r in runs] == [("infeasible", "time_limit")] * 2
+    assert [(r["status"], r["reason"]) for r in runs] == [("unsolved", "time_limit")] * 2
 
 
 @pytest.mark.parametrize(

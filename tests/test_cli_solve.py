@@ -68,14 +68,16 @@ def test_stop_after_stitch(tmp_path):
     assert json.loads((out / "report.json").read_text())["stopped_after"] == "stitch"
 
 
-def test_infeasible_exit_1_names_the_local_task(tmp_path):
+def test_infeasible_exit_1_names_the_subtask_and_certificate(tmp_path):
     out = tmp_path / "inf"
     r = _solve(DATA / "infeasible-out-of-reach.yaml", "-o", out, "--time-limit", "5")
     assert r.exit_code == 1
     report = json.loads((out / "report.json").read_text())
     assert report["status"] == "infeasible" and report["reason"] == "unreachable"
-    assert report["failed_local_task"] == 1 and report["failed_subtasks"] == ["F[0,2] goal"]
-    assert "local task 1" in r.output
+    assert report["failed_subtasks"] == ["F[0,2] goal"]
+    assert report["certificate"]["kind"] == "too_far"
+    assert report["certificate"]["subtask"] == "F[0,2] goal"
+    assert "infeasible (certificate: too_far): F[0,2] goal cannot be met" in r.output
 
 
 def test_failed_run_keeps_an_earlier_solved_result(tmp_path):

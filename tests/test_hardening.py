@@ -383,7 +383,7 @@ def test_ipopt_failure_is_status_optimiser_failed(tmp_path: Path) -> None:
     m.write_text(BASE + "planner: {replans: 1}\noptimizer: {max_iter: 1}\n")
     code, rep, out = _solve(m, tmp_path / "out")
     assert code == 1, out
-    assert rep["status"] == "infeasible" and rep["reason"] == "optimiser_failed"
+    assert rep["status"] == "unsolved" and rep["reason"] == "optimiser_failed"
     assert "Maximum_Iterations_Exceeded" in rep["message"]
     assert rep["optimiser"]["iterations"] == 1
     assert rep["attempts"]["plans"] == 2  # replans: 1 -> two plans, then the status
@@ -397,7 +397,7 @@ def test_time_limit_is_status_time_limit(tmp_path: Path, limit: str) -> None:
         ROOT / "missions" / "paper-scenario-1.yaml", tmp_path / "o", "--time-limit", limit
     )
     assert code == 1, out
-    assert rep["status"] == "infeasible" and rep["reason"] == "time_limit"
+    assert rep["status"] == "unsolved" and rep["reason"] == "time_limit"
     assert "time limit" in rep["message"]
 
 
@@ -406,7 +406,7 @@ def test_rrt_budget_is_status_planner_budget(tmp_path: Path) -> None:
     m.write_text(BASE + "planner: {tree_budget: 1, attempts: 2, backtracks: 0}\n")
     code, rep, out = _solve(m, tmp_path / "out")
     assert code == 1, out
-    assert rep["status"] == "infeasible" and rep["reason"] == "planner_budget"
+    assert rep["status"] == "unsolved" and rep["reason"] == "planner_budget"
     assert rep["failed_local_task"] == 1 and rep["failed_subtasks"] == ["F[0,10] p1"]
     assert "local task 1" in rep["message"]
 
@@ -450,7 +450,7 @@ def test_self_check_refuses_a_wrong_trajectory(
     m.write_text(BASE + "planner: {replans: 1}\n")
     code, rep, out = _solve(m, tmp_path / "out")
     assert code == 1, out
-    assert rep["status"] == "infeasible" and rep["reason"] == "self_check_failed"
+    assert rep["status"] == "unsolved" and rep["reason"] == "self_check_failed"
     assert rep["robustness"] < 0 and "self-check failed" in rep["message"]
     traj = tmp_path / "out" / "trajectory.json"
     if traj.exists():  # the rejected trajectory, kept for debugging: check agrees it is wrong
@@ -540,7 +540,7 @@ def test_python_api_solve_huge_horizon_is_a_named_error_or_status() -> None:
         res = solve(_api_mission("F[0,1e12] p1"), time_limit=2)
     except StlctlError:
         return
-    assert res.status.value in ("infeasible", "error")
+    assert res.status.value in ("unsolved", "error")
 
 
 def test_python_api_time_limit_for_long_horizons_is_a_status() -> None:

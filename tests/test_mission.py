@@ -793,6 +793,7 @@ def test_schema_is_draft_2020_12_and_closed() -> None:
         "spec",
         "planner",
         "optimizer",
+        "expect",
     }
 
 

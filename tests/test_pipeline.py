@@ -109,7 +109,7 @@ def test_failing_optimiser_replans_slower_then_gives_up(
     monkeypatch.setattr(stlctl.planner, "sample", spy)
     m = _mission(planner={"replans": 2})
     res = solve(m, clock=clock, time_limit=10)
-    assert res.status == Status.INFEASIBLE and res.reason == Reason.OPTIMISER_FAILED
+    assert res.status == Status.UNSOLVED and res.reason == Reason.OPTIMISER_FAILED
     assert res.attempts["plans"] == 3 and len(opt.calls) == 3
     assert caps == pytest.approx([caps[0], caps[0] * 0.8, caps[0] * 0.64])
     assert "after 3 plans" in res.message and "Infeasible_Problem_Detected" in res.message
@@ -138,7 +138,7 @@ def test_the_deadline_passing_during_optimise_ends_the_solve(
     opt = FakeOptimiser(clock, advance=100.0)
     _fake(monkeypatch, opt)
     res = solve(_mission(planner={"replans": 5}), clock=clock, time_limit=10)
-    assert res.reason == Reason.TIME_LIMIT and res.status == Status.INFEASIBLE
+    assert res.reason == Reason.TIME_LIMIT and res.status == Status.UNSOLVED
     assert len(opt.calls) == 1  # no plan is started after the deadline
     assert "time limit of 10 s" in res.message and res.seconds["total"] >= 0
 
@@ -152,7 +152,7 @@ def test_ipopt_gets_what_is_left_of_the_deadline(
     opt = FakeOptimiser(clock)
     _fake(monkeypatch, opt)
     res = solve(_mission("F[0,1000] p1", planner={"replans": 0}), clock=clock, time_limit=1.0)
-    assert res.status == Status.INFEASIBLE
+    assert res.status == Status.UNSOLVED
     if res.reason == Reason.TIME_LIMIT and not opt.calls:
         return  # the sampler used the whole budget: no IPOPT run may start
     (call,) = opt.calls
@@ -183,7 +183,7 @@ def test_no_time_left_for_problem_22_is_a_time_limit(
 def test_an_expired_deadline_before_sampling(clock: FakeClock) -> None:
     clock.tick = 10.0  # every reading jumps past a 1 s limit
     res = solve(_mission(), clock=clock, time_limit=1.0)
-    assert res.status == Status.INFEASIBLE and res.reason == Reason.TIME_LIMIT
+    assert res.status == Status.UNSOLVED and res.reason == Reason.TIME_LIMIT
     assert res.failed_task == 1 and res.failed_subtasks == ("F[0,10] p1",)
     assert res.seconds["total"] >= 0
 
@@ -210,7 +210,7 @@ def test_stop_after_each_stage_sets_total(stage: str) -> None:
 
 def test_planner_failure_sets_total_and_names_the_task() -> None:
     res = solve(_mission(planner={"tree_budget": 1, "attempts": 1, "backtracks": 0}))
-    assert res.status == Status.INFEASIBLE and res.reason == Reason.PLANNER_BUDGET
+    assert res.status == Status.UNSOLVED and res.reason == Reason.PLANNER_BUDGET
     assert res.failed_task == 1 and res.failed_subtasks == ("F[0,10] p1",)
     assert res.seconds["total"] >= 0 and res.attempts["plans"] == 1
 

@@ -98,15 +98,15 @@ def test_until_split_across_local_tasks_keeps_phi1_until_k_star_or_the_split():
 
 @pytest.mark.parametrize("path", INFEASIBLE, ids=lambda p: p.stem)
 def test_infeasible_missions_are_answered_before_any_tree(path):
+    """Proved from the original spec before any decomposition or tree (a certificate)."""
     m = load_mission_file(path)
     res = solve(m, seed=0)
     assert res.status.value == "infeasible" and res.reason == Reason.UNREACHABLE
-    assert res.attempts["sample"] == [0]
-    assert res.failed_task is not None and len(res.failed_subtasks) == 1
-    assert f"local task {res.failed_task} " in res.message
+    assert "sample" not in res.seconds and res.decomposition is None and res.plan is None
+    assert res.certificate is not None and res.certificate.kind in ("disconnected", "too_far")
+    assert res.failed_subtasks == (res.certificate.subtask,)
     assert res.failed_subtasks[0] in res.message
-    task = res.decomposition.local_tasks[res.failed_task - 1]
-    assert set(res.failed_subtasks) <= {str(s) for s in task.subtasks}
+    assert res.certificate.subtask in {str(c) for c in m.formula.children} | {str(m.formula)}
 
 
 def _walled(spec: str, wall_top: float = 8.0):

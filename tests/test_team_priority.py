@@ -66,10 +66,10 @@ def test_a_robot_that_fails_behind_another_is_raised_to_the_front() -> None:
     assert fake.calls[-1] == ("r1", "F[0,30] e", ("r2",))
 
 
-def test_every_order_failing_is_infeasible_naming_the_robot() -> None:
+def test_every_order_failing_is_unsolved_naming_the_robot() -> None:
     fake = Routes({"r1": [line((0, 0), (10, 0))], "r2": [line((10, 0), (0, 0))]})
     res = plan_team(duo_assignment(), fake, {"r1": 0.2, "r2": 0.2}, 0.1)
-    assert res.status == Status.INFEASIBLE
+    assert res.status == Status.UNSOLVED
     assert "robot 'r1' cannot be planned" in res.message
     assert [a.order for a in res.attempts] == [("r1", "r2")] * 2 + [("r2", "r1")] * 2
 
@@ -109,7 +109,7 @@ def test_a_plan_that_breaks_the_discs_counts_as_a_failure() -> None:
         return RobotPlan(line((0, 0), (10, 0)) if robot == "r1" else line((10, 0), (0, 0)))
 
     res = plan_team(duo_assignment(), liar, {"r1": 0.2, "r2": 0.2}, 0.1)
-    assert res.status == Status.INFEASIBLE
+    assert res.status == Status.UNSOLVED
     bad = [a for a in res.attempts if not a.ok]
     assert bad and "comes 0 m from 'r1' at step" in bad[0].why
 
@@ -117,5 +117,5 @@ def test_a_plan_that_breaks_the_discs_counts_as_a_failure() -> None:
 def test_the_call_budget_is_honoured() -> None:
     fake = Routes({"r1": [line((0, 0), (10, 0))], "r2": [line((10, 0), (0, 0))]})
     res = plan_team(duo_assignment(), fake, {"r1": 0.2, "r2": 0.2}, 0.1, max_calls=3)
-    assert res.status == Status.INFEASIBLE and res.reason == Reason.PLANNER_BUDGET
+    assert res.status == Status.UNSOLVED and res.reason == Reason.PLANNER_BUDGET
     assert len(res.attempts) == 3 and "3 planner calls spent" in res.message

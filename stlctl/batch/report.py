@@ -1,4 +1,10 @@
-"""Reports of a batch: summary counts, the ``--json`` object, JUnit XML, the exit code."""
+"""Reports of a batch: summary counts, the ``--json`` object, JUnit XML, the exit code.
+
+A run passes when it ends as its mission expects (the mission key ``expect``): ``solved`` by
+default, ``infeasible`` (proved, with a certificate) for ``expect: infeasible``.  Every other
+ending fails: ``unsolved`` always, ``infeasible`` unless expected, ``solved`` when
+``infeasible`` was expected.
+"""
 
 from __future__ import annotations
 
@@ -15,13 +21,29 @@ from stlctl.errors import BatchError, Status
 JSON_FORMAT = "stlctl.batch/1"
 
 
+SUMMARY_STATUSES = (Status.SOLVED, Status.INFEASIBLE, Status.UNSOLVED, Status.ERROR)
+
+
+def expected(o: Outcome) -> Status:
+    """The status the run's mission expects (``expect:``; ``solved`` when not given)."""
+    want = (o.run.mission or {}).get("expect")
+    return Status.INFEASIBLE if want == Status.INFEASIBLE.value else Status.SOLVED
+
+
+def passed(o: Outcome) -> bool:
+    """Whether the run ended as its mission expects."""
+    return o.status == expected(o)
+
+
 def summary(outcomes: Iterable[Outcome], seconds: float | None = None) -> dict[str, Any]:
-    """Counts per status (plus ``resumed``) and the exit code."""
+    """Counts per status (plus ``passed``, ``failed``, ``resumed``) and the exit code."""
     outs = list(outcomes)
-    counts = {s.value: 0 for s in (Status.SOLVED, Status.INFEASIBLE, Status.ERROR)}
+    counts = {s.value: 0 for s in SUMMARY_STATUSES}
     for o in outs:
         counts[o.status.value] = counts.get(o.status.value, 0) + 1
     out: dict[str, Any] = {"runs": len(outs), **counts}
+    out["passed"] = sum(passed(o) for o in outs)
+    out["failed"] = len(outs) - out["passed"]
     out["resumed"] = sum(o.resumed for o in outs)
     if seconds is not None:
         out["seconds"] = round(seconds, 3)
@@ -30,8 +52,9 @@ def summary(outcomes: Iterable[Outcome], seconds: float | None = None) -> dict[s
 
 
 def exit_code(outcomes: Iterable[Outcome]) -> int:
-    """0 when every run is solved, else 1 (2 is for a bad command line, raised earlier)."""
-    return 0 if all(o.solved for o in outcomes) else 1
+    """0 when every run ended as its mission expects (solved, or infeasible for
+    ``expect: infeasible``), else 1 (2 is for a bad command line, raised earlier)."""
+    return 0 if all(passed(o) for o in outcomes) else 1
 
 
 def batch_json(
@@ -46,6 +69,9 @@ def batch_json(
     }
 
 
+_VERDICTS = (Status.SOLVED, Status.INFEASIBLE, Status.UNSOLVED)
+"""The statuses a finished search ends in (the others are JUnit errors)."""
+
 _XML_BAD = re.compile("[^\t\n\r\x20-\ud7ff\ue000-\ufffd\U00010000-\U0010ffff]")
 
 
@@ -54,11 +80,13 @@ def _xml_text(s: str) -> str:
 
 
 def junit_xml(outcomes: Sequence[Outcome], *, seconds: float | None = None) -> str:
-    """JUnit XML: one ``testcase`` per run (classname = mission, name = ``seed-<n>``); a
-    ``failure`` for ``infeasible``, an ``error`` for bad input or a crash."""
+    """JUnit XML: one ``testcase`` per run (classname = mission, name = ``seed-<n>``).  A run
+    that ends as expected passes (``solved``; ``infeasible`` for ``expect: infeasible``); a
+    ``failure`` for ``unsolved``, an unexpected ``infeasible`` or ``solved``; an ``error``
+    for bad input, a crash or an interrupt."""
     outs = list(outcomes)
-    fails = sum(o.status == Status.INFEASIBLE for o in outs)
-    errors = sum(o.status not in (Status.SOLVED, Status.INFEASIBLE) for o in outs)
+    errors = sum(o.status not in _VERDICTS for o in outs)
+    fails = sum(not passed(o) for o in outs) - errors
     total = seconds if seconds is not None else sum(o.seconds or 0.0 for o in outs)
     attrs = {
         "name": "stlctl batch",
@@ -90,14 +118,18 @@ def junit_xml(outcomes: Sequence[Outcome], *, seconds: float | None = None) -> s
             detail += "\nfailed sub-tasks: " + ", ".join(o.failed_subtasks)
         if o.output is not None:
             detail += f"\noutput: {o.output}"
-        if o.status == Status.INFEASIBLE:
-            el = ET.SubElement(
-                case,
-                "failure",
-                {"type": f"infeasible.{o.reason}", "message": _xml_text(o.message.split("\n")[0])},
-            )
+        want = expected(o)
+        if o.status in _VERDICTS and o.status != want:
+            kind = f"{o.status.value}.{o.reason}"
+            first = o.message.split("\n")[0]
+            if want != Status.SOLVED:
+                kind = f"expected-{want.value}.{o.status.value}"
+                first = f"expected {want.value}, got {o.status.value}: {first}"
+                detail = f"expected {want.value} (mission key 'expect'), got {o.status.value}: "
+                detail += o.message
+            el = ET.SubElement(case, "failure", {"type": kind, "message": _xml_text(first)})
             el.text = _xml_text(detail)
-        elif o.status != Status.SOLVED:
+        elif o.status not in _VERDICTS:
             el = ET.SubElement(
                 case,
                 "error",
@@ -108,6 +140,8 @@ def junit_xml(outcomes: Sequence[Outcome], *, seconds: float | None = None) -> s
             )
             el.text = _xml_text(detail)
         notes = [*(["resumed: complete result kept"] if o.resumed else []), *o.warnings]
+        if o.status == want == Status.INFEASIBLE:
+            notes.insert(0, f"infeasible as expected: {o.message.split(chr(10))[0]}")
         if o.output is not None:
             notes.append(f"output: {o.output}")
         if notes:

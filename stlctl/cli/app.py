@@ -126,7 +126,7 @@ def fragment_check(mission: Any, file: Any) -> list[Any]:
     """The sub-tasks of eq. (4c) that ``solve`` plans first: the spec's own, or those of its
     first strengthening (design §2).  A spec with no known strengthening is a
     :class:`FragmentError` with the file and key in front; one whose strengthenings cannot
-    be scheduled at all gives a warning and no sub-tasks (``solve`` says ``infeasible``)."""
+    be scheduled at all gives a warning and no sub-tasks (``solve`` says ``unsolved``)."""
     from stlctl.stl.schedule import Unschedulable
     from stlctl.stl.strengthen import strengthenings
 

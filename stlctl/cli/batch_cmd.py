@@ -3,8 +3,9 @@
 A process pool (``-j N``) or an existing Dask cluster (``--scheduler ADDRESS``) runs the
 pipeline of design §3 once per mission and seed; a live table on stderr while it runs, a
 summary at the end, one ``solve``-style folder per run (``OUT/<mission>/seed-<n>/``), JUnit XML
-(``--junit``) and one JSON object on stdout (``--json``).  Exit 0 when every run is solved, 1
-when any is not, 2 for a bad command line, 130 on Ctrl-C.  Plots are off unless ``--plots``.
+(``--junit``) and one JSON object on stdout (``--json``).  Exit 0 when every run ends as its
+mission expects (``solved``, or ``infeasible`` for ``expect: infeasible``), 1 when any does
+not, 2 for a bad command line, 130 on Ctrl-C.  Plots are off unless ``--plots``.
 """
 
 from __future__ import annotations
@@ -30,7 +31,8 @@ SUMMARY_ROWS = 50  # a final table longer than this lists only the runs that did
 
 _STYLE = {
     Status.SOLVED: "green",
-    Status.INFEASIBLE: "yellow",
+    Status.INFEASIBLE: "magenta",
+    Status.UNSOLVED: "yellow",
     Status.ERROR: "bold red",
 }
 
@@ -44,8 +46,13 @@ def _num(x: float | str | None, fmt: str) -> str:
 
 
 def _status_text(o: Outcome) -> Text:
+    from stlctl.batch.report import expected, passed
+
     label = o.status.value + (" (resumed)" if o.resumed else "")
-    return Text(label, style=_STYLE.get(o.status, ""))
+    if expected(o) != Status.SOLVED:
+        label += " (expected)" if passed(o) else f" (expected {expected(o).value})"
+    style = "green" if passed(o) else _STYLE.get(o.status, "")
+    return Text(label, style=style)
 
 
 def _note(o: Outcome, *, whole: bool = False) -> str:
@@ -56,6 +63,12 @@ def _note(o: Outcome, *, whole: bool = False) -> str:
     text = o.message.rstrip("\n") if whole else o.message.split("\n")[0]
     text = text.replace("\n", "\n    ")
     return f"{o.reason}: {text}" if o.reason not in ("none", "") else text
+
+
+def _passed(o: Outcome) -> bool:
+    from stlctl.batch.report import passed
+
+    return passed(o)
 
 
 def _table(rows: list[tuple[int, Outcome | None]], batch: Batch, running: set[int]) -> Table:
@@ -85,10 +98,16 @@ def _table(rows: list[tuple[int, Outcome | None]], batch: Batch, running: set[in
 
 def _counts(outcomes: list[Outcome]) -> str:
     parts = []
-    for status in (Status.SOLVED, Status.INFEASIBLE, Status.ERROR):
+    for status in (Status.SOLVED, Status.INFEASIBLE, Status.UNSOLVED, Status.ERROR):
         n = sum(o.status == status for o in outcomes)
         if n or status == Status.SOLVED:
             parts.append(f"[{_STYLE[status]}]{n} {status.value}[/{_STYLE[status]}]")
+    unmet = sum(not _passed(o) for o in outcomes)
+    expect = sum(_passed(o) and not o.solved for o in outcomes)
+    if expect:
+        parts.append(f"{expect} as expected")
+    if unmet:
+        parts.append(f"[bold]{unmet} failed[/bold]")
     resumed = sum(o.resumed for o in outcomes)
     if resumed:
         parts.append(f"{resumed} resumed")
@@ -139,17 +158,19 @@ def _summary(
     batch: Batch, outcomes: list[Outcome], engine: str, out: Path, *, details: bool
 ) -> None:
     """The end of a batch: on a terminal (``details``) a table, then every run that did not
-    solve with its reason; off a terminal (a CI log) no table, which the log's width would
-    cut, but the runs that did not solve, each on one line with its reason whole."""
+    end as expected with its reason; off a terminal (a CI log) no table, which the log's width
+    would cut, but those runs, each on one line with its reason whole."""
     if details:
         rows = [(o.run.index, o) for o in outcomes]
         if len(rows) > SUMMARY_ROWS:
-            rows = [(i, o) for i, o in rows if not o.solved]
+            rows = [(i, o) for i, o in rows if not _passed(o)]
         if rows:
             stderr.print(_table(rows, batch, set()))
-    failed = [o for o in outcomes if not o.solved]
+    failed = [o for o in outcomes if not _passed(o)]
     if failed and not details:
-        stderr.print(f"{len(failed)} of {len(outcomes)} runs did not solve:", markup=False)
+        stderr.print(
+            f"{len(failed)} of {len(outcomes)} runs did not end as expected:", markup=False
+        )
     for o in failed:
         stderr.print(_status_text(o), end=" ")
         stderr.print(f"{o.run.label}: {_note(o, whole=True)}", markup=False, highlight=False)

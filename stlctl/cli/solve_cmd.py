@@ -292,8 +292,10 @@ def _say(result: Any, name: str, out_dir: Path, where: Path | str, elapsed: floa
     elif result.status == Status.STOPPED:
         stderr.print(f"{result.message} -> {out_dir}/", markup=False, highlight=False)
     else:
+        cert = getattr(result, "certificate", None)
+        why = f"certificate: {cert.kind}" if cert is not None else result.reason.value
         stderr.print(
-            f"[bold red]{result.status.value}[/bold red] ({result.reason.value}): ",
+            f"[bold red]{result.status.value}[/bold red] ({why}): ",
             end="",
             markup=True,
         )

@@ -98,6 +98,7 @@ def _build(data: Any, ctx: _Context) -> Mission:
     regions = _regions(top["regions"])
     spec = scalar(_K["spec"], top["spec"], "spec")
     planner, optimizer = _options(top, ctx)
+    expect = scalar(_K["expect"], top["expect"], "expect") if "expect" in top else None
     check_start(robot, workspace, obstacles, origins)
     formula = _parse_spec(spec, regions, tau, ctx)
     reached = reached_atoms(formula)
@@ -114,6 +115,7 @@ def _build(data: Any, ctx: _Context) -> Mission:
         planner=planner,
         optimizer=optimizer,
         source=ctx.source,
+        expect=expect,
     )
 
 

@@ -95,6 +95,7 @@ class Mission:
     planner: PlannerOptions = field(default_factory=PlannerOptions)
     optimizer: OptimizerOptions = field(default_factory=OptimizerOptions)
     source: str | None = None
+    expect: str | None = None  # the verdict batch expects: "solved" or "infeasible" (None: solved)
 
     def __post_init__(self) -> None:
         if self.optimizer.retries != self.planner.replans:  # keep the old alias in step

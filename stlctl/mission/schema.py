@@ -118,7 +118,7 @@ def mission_to_dict(m: Mission) -> dict[str, Any]:
     def block(value: object, key: Key) -> dict[str, Any]:
         return {k: plain(getattr(value, k)) for k, sub in key.keys.items() if not sub.deprecated}
 
-    return {
+    out: dict[str, Any] = {
         "version": MISSION_VERSION,
         "name": m.name,
         "workspace": plain(m.workspace.to_dict()),
@@ -130,6 +130,9 @@ def mission_to_dict(m: Mission) -> dict[str, Any]:
         "planner": block(m.planner, keys["planner"]),
         "optimizer": block(m.optimizer, keys["optimizer"]),
     }
+    if m.expect is not None:
+        out["expect"] = m.expect
+    return out
 
 
 __all__ = ["mission_schema", "mission_to_dict", "plain"]

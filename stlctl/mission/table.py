@@ -233,6 +233,10 @@ MISSION = _obj(
                     expected="the STL task as a non-empty string"),
         "planner": PLANNER,
         "optimizer": OPTIMIZER,
+        "expect": Key("string", "the verdict this mission should get, for batch and CI: "
+                      "'solved' or 'infeasible' (proved); a run that ends otherwise fails "
+                      "(default: solved)", pattern="solved|infeasible",
+                      expected="'solved' or 'infeasible'"),
     },
     expected="a mapping of mission keys (workspace, tau, robot, regions, spec)",
 )  # fmt: skip

@@ -5,7 +5,10 @@
   space (obstacles grown by radius + margin, minus the regions that a ``G`` forbids over the
   whole window to the target), or further from the start than ``v_max`` times its window
   (straight, or a lower bound on the way through the free space, :mod:`.geodesic`).
-  Either makes the mission infeasible at once (``Reason.UNREACHABLE``).
+  Either ends the plan of this decomposition at once (``Reason.UNREACHABLE``).  It is not a
+  proof for the mission: the decomposition is of one strengthening, obstacles are grown by
+  the margin too and walls may come from the strengthening; only :mod:`.certify`, on the
+  original spec, makes a result ``infeasible``.
 """
 
 from __future__ import annotations
@@ -94,10 +97,16 @@ def unreachable(
         for lim in ([], limits) if limits else ([],):
             inside = target.intersection(part(lim))
             if inside.is_empty or inside.area <= 0:
-                why = "lies in another connected part of the free space than the start"
+                why = (
+                    "lies in another connected part of the planner's free space (obstacles "
+                    "grown by radius + optimizer.margin) than the start"
+                )
                 if lim:
                     names = ", ".join(sorted({g.label for g in lim}))
-                    why = f"is walled off from the start by G {names} (required until then)"
+                    why = (
+                        f"is walled off from the start by G {names} (required until then in "
+                        "the sub-tasks planned)"
+                    )
                 return Unreachable(st, _task_of(decomp, late), why)
         d = float(shapely.distance(inside, shapely.points(start)))
         reach = space.v_max * late * space.tau

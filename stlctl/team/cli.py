@@ -253,8 +253,7 @@ def solve_team_command(
     elif res.status == Status.STOPPED and not quiet:
         stderr.print(f"{res.message} -> {out_dir}/", markup=False, highlight=False)
     elif not ok:
-        stderr.print(
-            f"[bold red]{res.status.value}[/bold red] ({res.reason.value}): ", end="", markup=True
-        )
+        why = f"certificate: {res.certificate.kind}" if res.certificate else res.reason.value
+        stderr.print(f"[bold red]{res.status.value}[/bold red] ({why}): ", end="", markup=True)
         stderr.print(f"{res.message} -> {where}", markup=False, highlight=False)
     return EXIT_OK if ok else EXIT_FAIL

@@ -45,7 +45,9 @@ TEAM_VERSION = 2
 MAX_FILE_BYTES = 16 * 2**20
 _IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 
-_SHARED_KEYS = ("name", "workspace", "tau", "obstacles", "regions", "planner", "optimizer")
+_SHARED_KEYS = (
+    "name", "workspace", "tau", "obstacles", "regions", "planner", "optimizer", "expect",
+)  # fmt: skip
 _TEAM_KEYS: dict[str, str] = {
     "version": "the mission file format version (2 for a team)",
     "name": "the mission's name (default: the file's stem); used for the output folder",
@@ -58,6 +60,7 @@ _TEAM_KEYS: dict[str, str] = {
     "spec": "the STL task as a string, atoms robot.region (e.g. 'F[0,30] r1.hall')",
     "planner": "options of the sampling-based planner (§3.2)",
     "optimizer": "options of the trajectory optimiser, problem (22)",
+    "expect": "the verdict batch expects: 'solved' or 'infeasible' (default: solved)",
 }
 _REQUIRED = ("workspace", "tau", "robots", "regions", "spec")
 
@@ -79,6 +82,7 @@ class TeamMission:
     planner: PlannerOptions = field(default_factory=PlannerOptions)
     optimizer: OptimizerOptions = field(default_factory=OptimizerOptions)
     source: str | None = None
+    expect: str | None = None  # the verdict batch expects (None: solved)
     shared: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
     """The normalised shared keys (workspace, tau, obstacles, regions, options)."""
 
@@ -260,6 +264,7 @@ def _build(
         planner=first.planner,
         optimizer=first.optimizer,
         source=source,
+        expect=first.expect,
         shared=shared_norm,
     )
 

@@ -44,6 +44,7 @@ def team_report(res: TeamResult) -> dict[str, Any]:
         "status": res.status.value,
         "reason": res.reason.value,
         "message": res.message,
+        "certificate": None if res.certificate is None else res.certificate.to_dict(),
         "seed": res.seed,
         "stopped_after": res.stopped_after,
         "robustness": None if chk is None else json_number(chk.robustness, 9),

@@ -16,7 +16,8 @@ Search, bounded by ``max_calls`` calls of ``plan_one``:
 3. When ``r`` fails alone in front, or every re-order has been tried, its sub-tasks must
    change: the next option of an allocation held by ``r`` (the task goes to another robot),
    else the next common time of a joint task of ``r``; and the rounds start again.
-4. Nothing left to change: the team is ``infeasible``, naming the robot that failed.
+4. Nothing left to change: the team is ``unsolved`` (planner budget), naming the robot that
+   failed.
 """
 
 from __future__ import annotations
@@ -109,7 +110,7 @@ def plan_team(
     calls = 0
 
     def give_up(message: str) -> TeamPlan:
-        return TeamPlan(Status.INFEASIBLE, Reason.PLANNER_BUDGET, plans, ordering, current,
+        return TeamPlan(Status.UNSOLVED, Reason.PLANNER_BUDGET, plans, ordering, current,
                         tuple(attempts), message)  # fmt: skip
 
     while True:

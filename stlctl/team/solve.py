@@ -14,9 +14,11 @@ robot with separating rows -> the team check.
    each robot keeps to its side of every line, so any pair of refined trajectories stays
    apart at and between samples, whatever order they are optimised in.
 4. :func:`~stlctl.team.check.check_team` judges the whole team; ``solved`` only if it
-   accepts.  A failed corridor, optimisation or check plans the team again
-   (:func:`stlctl.pipeline.retry_policy`), up to ``planner.replans`` more times, all within
-   one :class:`~stlctl.deadline.Deadline`.
+   accepts.  ``infeasible`` only with a certificate on the original team spec
+   (:func:`certify_team`: a robot that cannot meet what the spec asks of it alone), checked
+   before planning; every other failure is ``unsolved``.  A failed corridor, optimisation or
+   check plans the team again (:func:`stlctl.pipeline.retry_policy`), up to
+   ``planner.replans`` more times, all within one :class:`~stlctl.deadline.Deadline`.
 """
 
 from __future__ import annotations
@@ -87,6 +89,7 @@ class TeamResult:
     seconds: dict[str, float] = field(default_factory=dict)
     attempts: Mapping[str, Any] = field(default_factory=dict)
     stopped_after: str | None = None
+    certificate: Any = None  # stlctl.planner.certify.Certificate of an ``infeasible`` result
 
     @property
     def solved(self) -> bool:
@@ -271,12 +274,18 @@ def _solve(run: _Team, stop_after: str | None) -> TeamResult:
     if stop_after == "parse":
         return replace(base, stopped_after="parse", message="stopped after stage 'parse'")
     assignment = run.timed("decompose", assign, team)
+    cert = run.timed("decompose", certify_team, team)
+    if cert is not None:
+        return replace(base, status=Status.INFEASIBLE, reason=Reason.UNREACHABLE,
+                       message=f"{cert.subtask} cannot be met: {cert.message}",
+                       assignment=assignment, certificate=cert)  # fmt: skip
     formulas = assignment.formulas()
     for r, spec in formulas.items():
         prep = run.prepare(r, spec)
         if isinstance(prep, str):
-            return replace(base, status=Status.INFEASIBLE, reason=Reason.UNSCHEDULABLE,
-                           message=prep, assignment=assignment)  # fmt: skip
+            return replace(base, status=Status.UNSOLVED, reason=Reason.UNSCHEDULABLE,
+                           message=f"no strengthening of the assigned spec planned: {prep}",
+                           assignment=assignment)  # fmt: skip
     run.say("decompose", f"{len(team.robots)} robots, K = {team.K}")
     base = replace(base, assignment=assignment, robots=_outcomes(run, formulas))
     if stop_after == "decompose":
@@ -293,7 +302,7 @@ def _solve(run: _Team, stop_after: str | None) -> TeamResult:
             return res
         last = res
         if run.deadline.expired():
-            return replace(res, status=Status.INFEASIBLE, reason=Reason.TIME_LIMIT,
+            return replace(res, status=Status.UNSOLVED, reason=Reason.TIME_LIMIT,
                            message=f"time limit of {run.deadline.limit:g} s reached; last: "
                            f"{res.message}")  # fmt: skip
         if ended == "sample" and sampled < SAMPLE_ROUNDS:
@@ -308,6 +317,23 @@ def _solve(run: _Team, stop_after: str | None) -> TeamResult:
         last,
         message=f"no verified team trajectory after {len(rounds)} plans; last: {last.message}",
     )
+
+
+def certify_team(team: TeamMission) -> Any:
+    """A :class:`~stlctl.planner.certify.Certificate` that the original team spec cannot be
+    met, else ``None``: what the team formula requires of one robot alone, or of some robot
+    of a cross-robot disjunction (an allocation), no robot can meet."""
+    from stlctl.planner.certify import certify_formula, mission_geometry
+    from stlctl.team.atoms import split_atom
+
+    def locate(atom: str) -> Any:
+        robot, region = split_atom(atom)
+        if robot is None or robot not in team.robots or region not in team.regions:
+            return None
+        return robot, team.regions[region]
+
+    robots = {name: mission_geometry(team, rb) for name, rb in team.robots.items()}
+    return certify_formula(team.formula, robots, locate)
 
 
 def _outcomes(run: _Team, formulas: Mapping[str, str]) -> dict[str, RobotOutcome]:
@@ -334,11 +360,15 @@ def _round(
     if tp.status != Status.SOLVED:
         why = "; ".join(run.fails.values()) or tp.message
         if run.deadline.expired():
-            return replace(base, status=Status.INFEASIBLE, reason=Reason.TIME_LIMIT,
+            return replace(base, status=Status.UNSOLVED, reason=Reason.TIME_LIMIT,
                            message=f"time limit of {run.deadline.limit:g} s reached while "
                            f"planning: {why}"), "done", Reason.TIME_LIMIT  # fmt: skip
         msg = f"{tp.message} ({why})" if why != tp.message else why
-        return replace(base, status=Status.INFEASIBLE, reason=tp.reason,
+        msg = (
+            "no team plan found for the sub-tasks assigned (one way of meeting the team "
+            f"spec; its failure is not the spec's): {msg}"
+        )
+        return replace(base, status=Status.UNSOLVED, reason=tp.reason,
                        message=msg), "sample", tp.reason  # fmt: skip
     formulas = tp.assignment.formulas()
     robots: dict[str, RobotOutcome] = {}
@@ -397,7 +427,7 @@ def _corridors(
                     else f"segment {corridor.unsafe_segments[0]} of the plan has no safe cell"
                 )
                 bad = replace(
-                    res, robots=robots, status=Status.INFEASIBLE, reason=Reason.PLANNER_BUDGET,
+                    res, robots=robots, status=Status.UNSOLVED, reason=Reason.PLANNER_BUDGET,
                     message=f"robot '{r}': {why}",
                 )  # fmt: skip
                 return bad, "corridor", Reason.PLANNER_BUDGET
@@ -424,14 +454,14 @@ def _optimise(run: _Team, res: TeamResult, robots: dict[str, RobotOutcome]) -> E
             ores = run.timed("optimise", optimise, problem, run.deadline)
         robots[r] = replace(o, optimiser=optimiser_info(ores))
         if ores.reason == Reason.TIME_LIMIT:
-            out = replace(res, robots=robots, status=Status.INFEASIBLE, reason=Reason.TIME_LIMIT,
+            out = replace(res, robots=robots, status=Status.UNSOLVED, reason=Reason.TIME_LIMIT,
                           message=f"time limit of {run.deadline.limit:g} s reached in problem "
                           f"(22) of robot '{r}': {ores.message}")  # fmt: skip
             return out, "done", Reason.TIME_LIMIT
         run.say("optimise", f"robot {r}: IPOPT {ores.return_status} in {ores.iterations} it.")
         if not ores.success:
             why = f"robot '{r}': IPOPT: {ores.return_status}"
-            out = replace(res, robots=robots, status=Status.INFEASIBLE,
+            out = replace(res, robots=robots, status=Status.UNSOLVED,
                           reason=Reason.OPTIMISER_FAILED, message=why)  # fmt: skip
             return out, "optimise", Reason.OPTIMISER_FAILED
         robots[r] = replace(robots[r], states=ores.states, controls=ores.controls)
@@ -456,7 +486,7 @@ def _verdict(
         return replace(res, status=Status.SOLVED, reason=Reason.NONE, message="solved",
                        stopped_after=stop_after), "done", Reason.NONE  # fmt: skip
     why = "self-check failed: " + ("; ".join(chk.reasons) or "robustness < 0")
-    out = replace(res, status=Status.INFEASIBLE, reason=Reason.SELF_CHECK_FAILED, message=why)
+    out = replace(res, status=Status.UNSOLVED, reason=Reason.SELF_CHECK_FAILED, message=why)
     return out, "check", Reason.SELF_CHECK_FAILED
 
 
