@@ -85,7 +85,9 @@ def random_give_up_target(data: dict[str, Any] | None) -> list[tuple[str, str, b
         return []
     s = data["summary"]
     n = s.get("missions") or 0
-    gave_up = s.get("infeasible_with_witness", s.get("infeasible", 0)) + s.get("errors", 0)
+    gave_up = s.get(
+        "gave_up_with_witness", s.get("infeasible_with_witness", s.get("infeasible", 0))
+    ) + s.get("errors", 0)
     if not n:
         return []
     seeds = [g.get("seed") for g in s.get("give_ups") or []]

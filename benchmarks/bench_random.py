@@ -146,10 +146,12 @@ def summarise(rows: list[dict[str, Any]]) -> dict[str, Any]:
     rejected = [r for r in solved if r["rejected"]]
     rejected_indep = [r for r in solved if not r["independent"]["ok"]]
     rejected_check = [r for r in solved if not r["check"]["satisfied"]]
-    infeasible = [r for r in rows if r["status"] == "infeasible"]
+    infeasible = [r for r in rows if r["status"] == "infeasible"]  # proved: wrong if witnessed
+    gave_up = [r for r in rows if r["status"] in ("infeasible", "unsolved")]
     refused = [r for r in rows if r["status"] == "refused"]
-    errors = [r for r in rows if r["status"] not in ("solved", "infeasible", "refused")]
-    feasible_giveups = [r for r in infeasible if r.get("witness_ok")]
+    ended = ("solved", "infeasible", "unsolved", "refused")
+    errors = [r for r in rows if r["status"] not in ended]
+    feasible_giveups = [r for r in gave_up if r.get("witness_ok")]
     by_kind: dict[str, dict[str, int]] = {}
     for r in rows:
         for k in set(r["kinds"]):
@@ -159,7 +161,8 @@ def summarise(rows: list[dict[str, Any]]) -> dict[str, Any]:
     secs = [r["seconds"] for r in solved]
     line = (
         f"{len(solved)} solved, {len(rejected_indep)} rejected by the independent check, "
-        f"{len(infeasible)} infeasible, {len(errors)} errors"
+        f"{len(gave_up) - len(infeasible)} unsolved, {len(infeasible)} infeasible, "
+        f"{len(errors)} errors"
     ) + (f" ({len(refused)} refused as outside the fragment)" if refused else "")
     return {
         "line": line,
@@ -169,7 +172,10 @@ def summarise(rows: list[dict[str, Any]]) -> dict[str, Any]:
         "rejected_by_independent_check": len(rejected_indep),
         "rejected_by_stlctl_check": len(rejected_check),
         "infeasible": len(infeasible),
-        "infeasible_with_witness": len(feasible_giveups),
+        "unsolved": len(gave_up) - len(infeasible),
+        "gave_up": len(gave_up),
+        "gave_up_with_witness": len(feasible_giveups),
+        "infeasible_with_witness": sum(bool(r.get("witness_ok")) for r in infeasible),
         "errors": len(errors),
         "refused": len(refused),
         "statuses": dict(st),
@@ -298,8 +304,9 @@ def render_lines(data: dict[str, Any] | None) -> list[str]:
         f"> {s['line']}",
         "",
         f"Every random mission has a witness (a stop-and-turn trajectory at 0.5 v_max that "
-        f"`check` accepts), so all {s['infeasible']} give-ups are on feasible missions "
-        f"({s['infeasible_with_witness']} witnesses re-checked); "
+        f"`check` accepts), so all {s['gave_up']} give-ups are on feasible missions "
+        f"({s['gave_up_with_witness']} witnesses re-checked; "
+        f"{s['infeasible_with_witness']} said infeasible, which must be 0); "
         f"{s['rejected_by_stlctl_check']} solved runs rejected by `stlctl check`; solve "
         f"seconds median {_fmt(s['solve_seconds_median'])}, p90 "
         f"{_fmt(s['solve_seconds_p90'])} (2 workers on a shared machine).",

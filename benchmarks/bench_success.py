@@ -37,12 +37,16 @@ def expects_infeasible(path: str | Path) -> bool:
 
 
 def _infeasible_verdict(res: Any, seconds: float) -> dict[str, Any]:
+    cert = getattr(res, "certificate", None)
     ok = (
         res.status.value == "infeasible"
         and res.reason.value == "unreachable"
+        and cert is not None
         and seconds < INFEASIBLE_SECONDS
     )
-    return {"ok": bool(ok), "status": res.status.value, "reason": res.reason.value}
+    out = {"ok": bool(ok), "status": res.status.value, "reason": res.reason.value}
+    out["certificate"] = None if cert is None else cert.kind
+    return out
 
 
 def _mission(path: str) -> Any:
@@ -124,6 +128,8 @@ def run_seed(path: str, seed: int, full: bool = True) -> dict[str, Any]:
 
 def _planner_failure(p: dict[str, Any]) -> str:
     if p.get("status") in ("infeasible",) and p.get("reason") == "unreachable":
+        if "certificate" in p and not p["certificate"]:
+            return "infeasible (unreachable) without a certificate"
         return f"infeasible (unreachable) but not within {INFEASIBLE_SECONDS:g} s"
     if "status" in p:
         return f"{p['status']} ({p['reason']})"

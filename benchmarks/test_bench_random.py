@@ -37,21 +37,24 @@ def test_summary_line_counts_and_lists() -> None:
     rows = [
         _row(0, "solved"),
         _row(1, "solved", independent=bad, rejected=True),
-        _row(2, "infeasible"),
+        _row(2, "unsolved"),
         _row(3, "exception", kinds=["FG"]),
+        _row(4, "infeasible"),
     ]
     s = bench_random.summarise(rows)
-    assert s["line"] == "2 solved, 1 rejected by the independent check, 1 infeasible, 1 errors"
+    assert s["line"] == (
+        "2 solved, 1 rejected by the independent check, 1 unsolved, 1 infeasible, 1 errors"
+    )
     assert s["rejected"] == 1 and s["rejected_by_stlctl_check"] == 0
     assert [r["seed"] for r in s["rejections"]] == [1]
-    assert [g["seed"] for g in s["give_ups"]] == [2, 3]
-    assert s["infeasible_with_witness"] == 1
-    assert s["by_kind"]["F"] == {"missions": 3, "gave_up": 1}
+    assert [g["seed"] for g in s["give_ups"]] == [2, 3, 4]
+    assert s["gave_up_with_witness"] == 2 and s["infeasible_with_witness"] == 1
+    assert s["by_kind"]["F"] == {"missions": 4, "gave_up": 2}
     assert s["by_kind"]["FG"] == {"missions": 1, "gave_up": 1}
 
 
 def test_report_shows_the_line_and_the_target() -> None:
-    rows = [_row(0, "solved"), _row(1, "infeasible")]
+    rows = [_row(0, "solved"), _row(1, "unsolved")]
     data = {
         "meta": {
             "date": "d",
@@ -65,7 +68,8 @@ def test_report_shows_the_line_and_the_target() -> None:
         "summary": bench_random.summarise(rows),
     }
     text = bench_report.render(None, None, None, None, random=data)
-    assert "> 1 solved, 0 rejected by the independent check, 1 infeasible, 0 errors" in text
+    line = "> 1 solved, 0 rejected by the independent check, 1 unsolved, 0 infeasible, 0 errors"
+    assert line in text
     ((_target, measured, ok),) = bench_report.targets(None, None, None, random=data)
     assert ok is True and "0 of 1 solved rejected" in measured
     rows[0]["rejected"] = True
@@ -76,7 +80,7 @@ def test_report_shows_the_line_and_the_target() -> None:
 
 def test_one_seed_end_to_end() -> None:
     row = bench_random.run_one(2, time_limit=20.0)
-    assert row["status"] in ("solved", "infeasible")
+    assert row["status"] in ("solved", "unsolved")  # every random mission has a witness
     if row["status"] == "solved":
         assert not row["rejected"], row
     else:

@@ -102,7 +102,7 @@ def test_batch_junit(full) -> None:  # type: ignore[no-untyped-def]
         assert cases[key].find("failure") is None and cases[key].find("error") is None
     fail = cases[("unreachable", "seed-0")].find("failure")
     assert fail is not None and fail.get("type") == "infeasible.unreachable"
-    assert "local task 1" in (fail.get("message") or "")
+    assert "F[0,1] goal cannot be met" in (fail.get("message") or "")
     err = cases[("broken", "load")].find("error")
     assert err is not None and "robot.start" in (err.get("message") or "")
     assert cases[("broken", "load")].get("file") == str(DATA / "broken.yaml")

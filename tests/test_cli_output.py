@@ -139,7 +139,7 @@ def test_batch_summary_keeps_whole_reasons(terminal: bool, monkeypatch: pytest.M
     )
     outs = [
         _outcome(0, Status.SOLVED, "solved"),
-        _outcome(1, Status.INFEASIBLE, long),
+        _outcome(1, Status.UNSOLVED, long),
         _outcome(2, Status.ERROR, "ValueError: boom\nTraceback line 1\nline 2"),
     ]
     batch = SimpleNamespace(runs=[o.run for o in outs], seconds=3.0)
@@ -149,7 +149,7 @@ def test_batch_summary_keeps_whole_reasons(terminal: bool, monkeypatch: pytest.M
     assert "ValueError: boom\n    Traceback line 1\n    line 2" in text
     assert "3 runs:" in text
     if not terminal:
-        assert "2 of 3 runs did not solve:" in text
+        assert "2 of 3 runs did not end as expected:" in text
         assert "…" not in text  # no table cut with an ellipsis
     con, buf = _console(terminal=False)
     monkeypatch.setattr(bc, "stderr", con)

@@ -454,7 +454,8 @@ def test_random_small_missions_end_in_a_status_and_solved_is_verified(data: dict
     except FragmentError:
         return
     assert res.seconds["total"] > 0
-    assert res.status in (Status.SOLVED, Status.INFEASIBLE), res.message
+    assert res.status in (Status.SOLVED, Status.UNSOLVED, Status.INFEASIBLE), res.message
+    assert (res.status == Status.INFEASIBLE) == (res.certificate is not None)
     json.dumps(res.report(), allow_nan=False)
     if res.status != Status.SOLVED:
         assert res.reason.value != "none" and res.message

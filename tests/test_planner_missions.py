@@ -20,6 +20,7 @@ from stlctl.planner.geodesic import distance_field
 from stlctl.planner.tour import Visit, tour
 from stlctl.regions import plan_region
 from stlctl.stitch import stitch
+from stlctl.stl.ast import format_formula
 from stlctl.stl.fragment import subtasks
 
 from .conftest import INFEASIBLE, ROOT
@@ -106,7 +107,8 @@ def test_infeasible_missions_are_answered_before_any_tree(path):
     assert res.certificate is not None and res.certificate.kind in ("disconnected", "too_far")
     assert res.failed_subtasks == (res.certificate.subtask,)
     assert res.failed_subtasks[0] in res.message
-    assert res.certificate.subtask in {str(c) for c in m.formula.children} | {str(m.formula)}
+    tops = [m.formula, *getattr(m.formula, "children", ())]
+    assert res.certificate.subtask in {format_formula(c) for c in tops}
 
 
 def _walled(spec: str, wall_top: float = 8.0):

@@ -143,7 +143,7 @@ def test_random_mission_solved_means_verified(seed: int, tmp_path: Path) -> None
 
     mission = random_mission(seed)
     res = _solve(seed)
-    assert res.status in (Status.SOLVED, Status.INFEASIBLE), (res.status, res.message)
+    assert res.status in (Status.SOLVED, Status.UNSOLVED), (res.status, res.message)  # a witness
     assert res.message or res.solved
     if not res.solved:
         return
@@ -202,7 +202,7 @@ def test_regression_missions_solved_means_verified(path: Path, tmp_path: Path) -
 
     mission = yaml.safe_load(path.read_text())
     res = solve(_load(mission), time_limit=TIME_LIMIT)
-    assert res.status in (Status.SOLVED, Status.INFEASIBLE), (res.status, res.message)
+    assert res.status in (Status.SOLVED, Status.UNSOLVED), (res.status, res.message)  # a witness
     if not res.solved:
         return
     write_result(res, tmp_path / "out", plots=False)

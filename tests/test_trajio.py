@@ -114,7 +114,7 @@ def test_files_for_writes_trajectory_csv() -> None:
     files = files_for(res, plots=False)
     assert files["trajectory.csv"] == trajectory_csv(t, states, u)
     bad = Result(
-        m, Status.INFEASIBLE, Reason.SELF_CHECK_FAILED, "", 0, t=t, states=states, controls=u
+        m, Status.UNSOLVED, Reason.SELF_CHECK_FAILED, "", 0, t=t, states=states, controls=u
     )
     names = set(files_for(bad, plots=False))
     assert "rejected-trajectory.csv" in names and "trajectory.csv" not in names
