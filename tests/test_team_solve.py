@@ -229,5 +229,7 @@ def test_an_unreachable_task_is_infeasible_not_solved() -> None:
         "spec": "F[0,2] (a.far | b.far)",
     }
     res = solve_team(load_any(data), seed=0, time_limit=20)
-    assert res.status == Status.INFEASIBLE and res.check is None
+    assert res.status == Status.INFEASIBLE and res.check is None  # neither robot gets there
+    assert res.certificate is not None and res.certificate.kind == "too_far"
+    assert res.report()["certificate"]["subtask"] == "F[0,2] (a.far | b.far)"
     assert res.assignment is not None and len(res.assignment.allocations[0].options) == 2

@@ -348,7 +348,7 @@ class _Robot:
         for lim in ([], limits) if limits else ([],):
             part = self.part(lim)
             if part is None:
-                return None  # the start itself is outside: another obligation says so
+                break  # the start is outside a wall: the distance test below says so
             if target.intersection(part).is_empty:
                 if lim:
                     return "disconnected", (
