@@ -29,6 +29,16 @@ that far out), so the target must be in the start's connected part of that set.
 in another connected part of the free space, with or without the walls (``disconnected``);
 it is further from the start than ``v_max * late``, straight or by a lower bound through the
 free space (:mod:`.geodesic`) (``too_far``, or ``start_outside`` when ``late = 0``).
+
+**Teams.**  An atom ``r.p`` constrains robot ``r`` only; a disjunction across robots (an
+allocation ``F[0,9] (r1.s | r2.s)``) gives "some robot meets its part", proved only when
+every robot's part fails.  Robots constrain each other only by separation, which can only
+make a spec harder, so a proof per robot holds for the team.
+
+What no obligation covers (an until past its first, a negated until, schedules that no
+planner strengthening fits) gives no certificate: the result is then ``unsolved``.  In
+particular :class:`~stlctl.stl.schedule.Unschedulable` is not a proof: it says that no
+schedule of the planner's family (of bounded size) fits, not that no trajectory exists.
 """
 
 from __future__ import annotations
@@ -361,7 +371,8 @@ class _Robot:
                 )
             chosen = lim
         part = self.part(chosen)
-        assert part is not None
+        if part is None:
+            return None  # the start is not in the free space: no proof from here
         inside = target.intersection(part)
         d = float(shapely.distance(inside, shapely.points(self.start)))
         reach = self.reach(late)

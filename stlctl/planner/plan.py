@@ -3,7 +3,7 @@
 ``sample`` first looks for what no tree can change (:mod:`stlctl.planner.reach`), then plans
 the local tasks in order with bounded retries and backtracking (``docs/design.md``, decision
 1).  When the speed cap is what keeps a target out of reach, it plans again with a higher cap,
-up to ``v_max``, before it says infeasible.
+up to ``v_max``, before it gives up (the pipeline then says ``unsolved``).
 """
 
 from __future__ import annotations

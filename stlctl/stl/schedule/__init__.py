@@ -18,7 +18,8 @@ produces conjunctions that *imply* the spec and do satisfy Assumption 2 (docs/de
 - **stays together**: stays that cannot follow each other, in the conjunction of their regions
   (merged into one stay, or pinned where they overlap), last.  Such a schedule lists in
   ``requires`` the state formulas whose regions must meet; when every schedule left needs an
-  empty region, the spec is infeasible for that reason (a caller with the geometry says so).
+  empty region, no schedule of this family can be planned (the caller says ``unsolved``; a
+  proof of infeasibility comes only from :mod:`stlctl.planner.certify`).
 
 All times are integer steps of ``tau``; the conditions used are the continuous-time ones, so a
 schedule implies the spec whatever the sampling of the monitor (any divisor of ``tau``).

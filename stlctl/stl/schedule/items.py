@@ -23,8 +23,9 @@ from stlctl.stl.fragment import Kind, SubTask, assumption_2_clash, push_negation
 
 
 class Unschedulable(Exception):
-    """No schedule exists for nested sub-tasks that overlap in time (a search outcome: the
-    caller reports ``infeasible`` with :attr:`reason`, not a bad-input error)."""
+    """No schedule of the planner's family fits nested sub-tasks that overlap in time (a search
+    outcome, not a proof that no trajectory exists: the caller reports ``unsolved`` with
+    :attr:`reason`, not a bad-input error)."""
 
     def __init__(self, reason: str, sources: tuple[str, ...] = ()) -> None:
         super().__init__(reason)

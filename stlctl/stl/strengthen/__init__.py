@@ -9,7 +9,7 @@
         stop at the first candidate whose trajectory satisfies the original spec
 
     (report each one tried with ``cand.to_dict()`` and why it failed; when all candidates were
-    skipped for an empty ``requires`` region, say ``infeasible`` naming that region.)
+    skipped for an empty ``requires`` region, say ``unsolved`` naming that region.)
 
 Candidates come lazily, cheapest first; the first is the spec itself (``exact``) when it is
 already in the fragment and satisfies Assumption 2.  Each one *implies* the spec (a trace
@@ -18,7 +18,7 @@ satisfying ``cand.formula`` satisfies ``formula``, at any sampling whose period 
 the final guard.  ``cand.description`` says in a few words what was strengthened (for
 ``report.json`` and ``decompose --json``).  Raises :class:`FragmentError` naming the
 sub-formula (and its column) when no strengthening is known, and
-:class:`~stlctl.stl.schedule.Unschedulable` (a search outcome: ``infeasible``) when the
+:class:`~stlctl.stl.schedule.Unschedulable` (a search outcome: ``unsolved``) when the
 strengthenings exist but none can be scheduled.
 
 The rules, all of them implications (``⇐``) or equivalences:
