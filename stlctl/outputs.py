@@ -142,7 +142,8 @@ def report_dict(result: Result) -> dict[str, Any]:
         else round(result.path_length, 6),
         "seconds": {k: round(v, 6) for k, v in result.seconds.items()},
         "attempts": dict(result.attempts),
-        "K": None if result.decomposition is None else result.decomposition.K,
+        "K": _steps(result),
+        "planned_K": None if result.decomposition is None else result.decomposition.K,
         "tau": result.mission.tau,
         "failed_local_task": result.failed_task,
         "failed_subtasks": list(result.failed_subtasks),
@@ -155,6 +156,13 @@ def report_dict(result: Result) -> dict[str, Any]:
     if chk is not None:
         out["check"] = chk.to_dict()
     return out
+
+
+def _steps(result: Result) -> int | None:
+    """K of the trajectory written (the spec's horizon at least, design §4), else of the plan."""
+    if result.t is not None:
+        return len(result.t) - 1
+    return None if result.decomposition is None else result.decomposition.K
 
 
 def figure_stems(result: Result) -> list[str]:
