@@ -418,9 +418,9 @@ def _one_plan(
     res = replace(res, optimiser=optimiser_info(ores))
     if ores.reason == Reason.TIME_LIMIT:
         return Outcome(run.out_of_time(res, f"reached in problem (22): {ores.message}"), "done")
-    run.say("optimise", f"IPOPT {ores.return_status} in {ores.iterations} iterations")
+    run.say("optimise", f"{ores.solver} {ores.status} in {ores.iterations} iterations")
     if not ores.success:
-        why = f"IPOPT: {ores.return_status}" + (f" ({ores.message})" if ores.message else "")
+        why = f"{ores.solver}: {ores.status}" + (f" ({ores.message})" if ores.message else "")
         return Outcome(res, "optimise", Reason.OPTIMISER_FAILED, why)
     t = np.round(np.arange(plan.K + 1) * mission.tau, 12)
     res = replace(res, t=t, states=ores.states, controls=ores.controls)
@@ -457,7 +457,9 @@ def optimiser_info(ores: Any) -> dict[str, Any]:
     from stlctl.jsonnum import json_number
 
     info: dict[str, Any] = {
-        "return_status": ores.return_status,
+        "solver": ores.solver,
+        "status": str(ores.status),
+        "return_status": ores.return_status,  # the solver's own word
         "iterations": ores.iterations,
         "cost": json_number(ores.cost, 9),
         "build_seconds": round(ores.build_seconds, 6),

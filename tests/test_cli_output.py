@@ -46,13 +46,13 @@ def test_progress_follows_the_pipeline() -> None:
     p("stitch", "601 global waypoints")
     p("corridor", "13 cells")
     assert p.stage == "optimise"
-    p("optimise", "IPOPT Infeasible_Problem_Detected in 40 iterations")  # re-plan
+    p("optimise", "ipopt infeasible in 40 iterations")  # re-plan
     assert p.stage == "sample" and p.plan == 2 and p.task is None
     assert "plan 2" in p.line().plain
     p("sample", "local waypoints for 4 local tasks")
     p("stitch", "x")
     p("corridor", "x")
-    p("optimise", "IPOPT Solve_Succeeded in 18 iterations")
+    p("optimise", "ipopt converged in 18 iterations")
     assert p.stage == "check"
     p("check", "robustness +0.0500, satisfied")
     assert p.stage == "plot"

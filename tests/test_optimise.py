@@ -16,6 +16,7 @@ from stlctl.geometry import Shape
 from stlctl.optimise import (
     OptimiseProblem,
     OptimiseResult,
+    SolveStatus,
     coarse_grid,
     coarse_rows,
     cost_22a,
@@ -59,7 +60,7 @@ def assert_valid(res: OptimiseResult, prob: OptimiseProblem) -> None:
     """A solved result: follows eq. (23) exactly, respects bounds, corridor and pairs."""
     K = prob.K
     assert res.success, res.message
-    assert res.return_status in ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+    assert res.status == SolveStatus.CONVERGED
     assert res.states.shape == (K + 1, 3) and res.controls.shape == (K, 2)
     assert np.array_equal(res.states, simulate(prob.start, res.controls, prob.tau))
     assert np.abs(residual(res.states, res.controls, prob.tau)).max() <= 1e-12
@@ -123,7 +124,7 @@ def test_infeasible_pair_far_away_at_k1_in_the_same_cell() -> None:
     )
     res = optimise(prob)
     assert not res.success
-    assert res.return_status not in ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+    assert res.status != SolveStatus.CONVERGED
     assert "IPOPT ended with" in res.message
     assert res.states.shape == (21, 3) and res.controls.shape == (20, 2)
 
@@ -137,7 +138,7 @@ def test_infeasible_pair_outside_its_cell_is_caught_before_ipopt() -> None:
     cor = build_corridor(P, None, ws, max_half_size=1.0)
     prob = OptimiseProblem(Unicycle((1.0, 1.0, 0.0), V, W), 0.1, P, cor, pc)
     res = optimise(prob)
-    assert not res.success and res.return_status == "Infeasible_Bounds"
+    assert not res.success and res.status == SolveStatus.INFEASIBLE
     assert "step 1" in res.message and res.iterations == 0
 
 
@@ -157,7 +158,8 @@ def test_solver_failure_is_a_status() -> None:
     ws = box(0, 0, 6, 2)
     P = polyline([(1, 1), (4, 1)], 40)
     res = optimise(problem(P, None, ws, ipopt_options={"max_iter": 1}))
-    assert not res.success and res.return_status == "Maximum_Iterations_Exceeded"
+    assert not res.success and res.status == SolveStatus.FAILED
+    assert res.return_status == "Maximum_Iterations_Exceeded"  # IPOPT's word, for the report
     assert "Maximum_Iterations_Exceeded" in res.message
 
 

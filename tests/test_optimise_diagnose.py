@@ -6,7 +6,7 @@ import numpy as np
 from shapely.geometry import box
 
 from stlctl.corridor import build_corridor, pair_constraints
-from stlctl.optimise import OptimiseProblem, optimise, simulate
+from stlctl.optimise import OptimiseProblem, SolveStatus, optimise, simulate
 from stlctl.optimise.diagnose import worst_violation
 from stlctl.robots.unicycle import Unicycle
 from stlctl.stitch import SatisfactionPair
@@ -68,6 +68,6 @@ def test_a_feasible_iterate_has_no_violation() -> None:
 def test_ipopt_infeasible_names_the_constraint_in_its_message() -> None:
     res = optimise(far_pair_problem())
     assert not res.success
-    assert res.return_status not in ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+    assert res.status != SolveStatus.CONVERGED
     assert "; at its last iterate at step k = " in res.message
     assert "R(far)" in res.message

@@ -26,10 +26,10 @@ from stlctl.errors import Reason
 from stlctl.geometry import Shape
 from stlctl.optimise import (
     BUILD_SECONDS_PER_STEP,
-    TIME_UP,
     IpoptRun,
     OptimiseProblem,
     OptimiseResult,
+    SolveStatus,
     optimise,
 )
 from stlctl.optimise.oracle import NLPOracle
@@ -40,6 +40,7 @@ from .test_optimise import MARGIN, assert_valid, polyline, problem
 
 K_FINE = 300
 K_COARSE = 30
+TIME_UP = "Maximum_WallTime_Exceeded"  # IPOPT's word for a spent budget (its adapter maps it)
 
 
 def _detour(K: int = K_FINE) -> OptimiseProblem:
@@ -60,7 +61,7 @@ def detour() -> OptimiseProblem:
 @pytest.fixture
 def coarse_on(monkeypatch: pytest.MonkeyPatch) -> None:
     """The coarse-to-fine start from 100 steps on (the detour has 300)."""
-    monkeypatch.setattr("stlctl.optimise.coarse.COARSE_MIN_K", 100)
+    monkeypatch.setattr("stlctl.optimise.ipopt.COARSE_MIN_K", 100)
 
 
 class FakeClock:
@@ -127,6 +128,7 @@ def assert_failed(res: OptimiseResult, prob: OptimiseProblem, status_: str, reas
     """A failed result: a status, a reason, a message, and the fine problem's shapes."""
     assert not res.success and res.return_status == status_
     assert res.reason == reason and res.message
+    assert (res.status == SolveStatus.TIME_LIMIT) == (reason == Reason.TIME_LIMIT)
     assert res.states.shape == (prob.K + 1, 3) and res.controls.shape == (prob.K, 2)
     assert np.isfinite(res.cost) and res.seconds >= 0.0
 
@@ -191,7 +193,7 @@ def test_no_time_to_build_returns_before_ipopt(
     clock = FakeClock()
     deadline = Deadline.after(0.5 * BUILD_SECONDS_PER_STEP * detour.K, clock)
     res = optimise(detour, deadline)
-    assert_failed(res, detour, TIME_UP, Reason.TIME_LIMIT)
+    assert_failed(res, detour, "", Reason.TIME_LIMIT)  # no run: no solver's word
     assert calls == [] and res.runs == 0 and "no time" in res.message
 
 
@@ -220,7 +222,7 @@ def test_plain_success_above_the_coarse_threshold(detour: OptimiseProblem) -> No
     assert res.coarse["steps"] == K_COARSE and res.coarse["status"] == "Solve_Succeeded"
     assert res.coarse["iterations"] > 0
     with pytest.MonkeyPatch.context() as mp:
-        mp.setattr("stlctl.optimise.coarse.COARSE_MIN_K", 10**9)
+        mp.setattr("stlctl.optimise.ipopt.COARSE_MIN_K", 10**9)
         direct = optimise(detour)
     assert_valid(direct, detour)
     assert direct.runs == 1
@@ -404,7 +406,7 @@ def test_ctrl_c_in_each_run_raises_keyboard_interrupt(
     """A SIGINT during the run under test: IPOPT stops at its next evaluation, optimise
     raises KeyboardInterrupt, and Python's handler is back."""
     if coarse:
-        monkeypatch.setattr("stlctl.optimise.coarse.COARSE_MIN_K", 100)
+        monkeypatch.setattr("stlctl.optimise.ipopt.COARSE_MIN_K", 100)
     armed: list[str] = []
     evaluations = [0]  # of the cost while the run under test is armed
     real_f = NLPOracle.f

@@ -50,7 +50,7 @@ class FakeOptimiser:
     calls: list[dict[str, Any]] = field(default_factory=list)
 
     def __call__(self, problem: Any, deadline: Any = None) -> Any:
-        from stlctl.optimise import OptimiseResult, simulate, warm_start
+        from stlctl.optimise import OptimiseResult, SolveStatus, simulate, warm_start
 
         left = None if deadline is None or deadline.unlimited else deadline.remaining()
         self.calls.append({"left": left, "K": problem.K})
@@ -65,6 +65,7 @@ class FakeOptimiser:
             cost=0.0,
             iterations=1,
             seconds=0.0,
+            status=SolveStatus.CONVERGED if self.succeed else SolveStatus.INFEASIBLE,
         )
 
 
@@ -112,7 +113,7 @@ def test_failing_optimiser_replans_slower_then_gives_up(
     assert res.status == Status.INFEASIBLE and res.reason == Reason.OPTIMISER_FAILED
     assert res.attempts["plans"] == 3 and len(opt.calls) == 3
     assert caps == pytest.approx([caps[0], caps[0] * 0.8, caps[0] * 0.64])
-    assert "after 3 plans" in res.message and "Infeasible_Problem_Detected" in res.message
+    assert "after 3 plans" in res.message and "ipopt: infeasible" in res.message
     assert res.seconds["total"] >= 0 and "optimise" in res.seconds
 
 

@@ -75,7 +75,7 @@ class Progress:
             if stage == "sample" and self.stage != "sample":
                 self.plan += 1  # a re-plan the display did not see coming (corridor)
             nxt = _AFTER.get(stage, stage)
-            if stage == "optimise" and not re.search(r"succe|solved", msg, re.I):
+            if stage == "optimise" and " converged " not in msg:  # SolveStatus.CONVERGED
                 nxt = "sample"
             if stage == "check" and "NOT" in msg:
                 nxt = "sample"

@@ -60,7 +60,8 @@ class PlannerOptions:
 
 @dataclass(frozen=True)
 class OptimizerOptions:
-    """Knobs of problem (22): diagonal weights, margin (decision 5), IPOPT settings.
+    """Knobs of problem (22): diagonal weights, margin (decision 5), the NLP solver and its
+    settings.
 
     ``retries`` is the old name of ``planner.replans``, kept read-only for old callers; a
     :class:`Mission` keeps it equal to its ``planner.replans``.
@@ -72,6 +73,8 @@ class OptimizerOptions:
     max_iter: int = _O["max_iter"].default
     tol: float = _O["tol"].default
     ipopt: dict[str, Any] = field(default_factory=dict)
+    solver: str = _O["solver"].default  # the NLP solver: "ipopt" or "fatrop"
+    fatrop: dict[str, Any] = field(default_factory=dict)
     _replans: int = field(default=_P["replans"].default, compare=False, repr=False)
 
     @property

@@ -1,4 +1,4 @@
-"""Problem (22) in CasADi + IPOPT: the unicycle (23) through the corridor and the pairs.
+"""Problem (22) in CasADi + IPOPT or FATROP: the unicycle (23) through the corridor and pairs.
 
 Decision variables are the states ``x_k = (px, py, theta)``, ``k = 0..K``, and the controls
 ``u_k = (v, omega)``, ``k = 0..K-1`` (multiple shooting over the Euler unicycle, eq. 23).
@@ -13,30 +13,32 @@ One job a module:
 - :mod:`~stlctl.optimise.rows`: the rows of (22c)-(22d), on the fine and a coarse grid;
 - :mod:`~stlctl.optimise.oracle`: f, g and their derivatives in numpy, over all steps at once;
 - :mod:`~stlctl.optimise.casadi_bridge`: the oracle as CasADi Functions;
-- :mod:`~stlctl.optimise.ipopt`: IPOPT's options and one run of it;
-- :mod:`~stlctl.optimise.coarse`: the coarse-to-fine start;
+- :mod:`~stlctl.optimise.solver`: the solver seam, ``solve(program, start, deadline)`` with
+  a neutral :class:`SolveStatus`;
+- :mod:`~stlctl.optimise.ipopt`: the IPOPT adapter, its options and one run of it;
+- :mod:`~stlctl.optimise.fatrop`: the FATROP adapter, problem (22) stage by stage;
+- :mod:`~stlctl.optimise.coarse`: the coarse-to-fine start, with any solver;
 - :mod:`~stlctl.optimise.driver`: :func:`optimise`, which decides between runs and checks.
 
 Eq. (23) itself lives in :mod:`stlctl.robots.unicycle`.  CasADi is imported lazily.
 """
 
 from stlctl.optimise.casadi_bridge import nlp_functions
-from stlctl.optimise.coarse import COARSE_MIN_K, COARSE_STRIDE, FINE_MU_INIT, refine
-from stlctl.optimise.driver import ipopt_deadline, optimise
-from stlctl.optimise.ipopt import IpoptRun, ipopt_options, run_ipopt
+from stlctl.optimise.coarse import COARSE_STRIDE, refine
+from stlctl.optimise.driver import ipopt_deadline, optimise, solver_deadline, solver_for
+from stlctl.optimise.ipopt import COARSE_MIN_K, FINE_MU_INIT, IpoptRun, ipopt_options, run_ipopt
 from stlctl.optimise.oracle import NLPOracle
 from stlctl.optimise.problem import (
     BUILD_SECONDS_PER_STEP,
     FEAS_TOL,
     RESIM_TOL,
-    SUCCESS_STATUSES,
-    TIME_UP,
     OptimiseProblem,
     OptimiseResult,
     cost_22a,
     warm_start,
 )
 from stlctl.optimise.rows import Split, coarse_grid, coarse_rows, linear_rows, split_rows
+from stlctl.optimise.solver import NLPSolver, Program, SolverRun, SolveStatus, Start
 from stlctl.robots.unicycle import Unicycle, simulate
 
 __all__ = [
@@ -46,13 +48,16 @@ __all__ = [
     "FEAS_TOL",
     "FINE_MU_INIT",
     "RESIM_TOL",
-    "SUCCESS_STATUSES",
-    "TIME_UP",
     "IpoptRun",
     "NLPOracle",
+    "NLPSolver",
     "OptimiseProblem",
     "OptimiseResult",
+    "Program",
+    "SolveStatus",
+    "SolverRun",
     "Split",
+    "Start",
     "Unicycle",
     "coarse_grid",
     "coarse_rows",
@@ -65,6 +70,8 @@ __all__ = [
     "refine",
     "run_ipopt",
     "simulate",
+    "solver_deadline",
+    "solver_for",
     "split_rows",
     "warm_start",
 ]

@@ -24,7 +24,7 @@ if TYPE_CHECKING:
 _CALLBACK: Any = None
 
 
-def _callback_type() -> Any:
+def callback_type() -> Any:
     """A CasADi ``Callback`` evaluating numpy code on CasADi's buffers (defined on first use,
     so that importing this module does not import CasADi)."""
     global _CALLBACK
@@ -34,7 +34,15 @@ def _callback_type() -> Any:
 
     class NumpyFunction(ca.Callback):  # type: ignore[misc]
         """``fn(inputs, outputs)`` on numpy views of the nonzeros; ``rev`` the same for the
-        reverse derivative (inputs, outputs, output seeds) -> input sensitivities."""
+        reverse derivative (inputs, outputs, output seeds) -> input sensitivities.
+
+        ``jac`` (optional) computes the Jacobian blocks ``d out_o / d in_i`` (inputs, outputs)
+        -> blocks in row-major ``(o, i)`` order, of sparsities ``jac_sp[o][i]``; ``rev_jac``
+        and ``rev_jac_sp`` give the reverse derivative the same.  With both, CasADi takes
+        gradients, Jacobians and the Lagrangian's Hessian from them (FATROP's nlpsol has no
+        ``grad_f``/``jac_g``/``hess_lag`` options).  ``stop`` is anything true once
+        evaluations must fail (a Ctrl-C; with FATROP also a spent time budget).
+        """
 
         def __init__(
             self,
@@ -43,10 +51,16 @@ def _callback_type() -> Any:
             sp_out: list[Any],
             fn: Any,
             rev: Any = None,
-            stop: Interrupt | None = None,
+            stop: Any = None,
+            jac: Any = None,
+            jac_sp: list[list[Any]] | None = None,
+            rev_jac: Any = None,
+            rev_jac_sp: list[list[Any]] | None = None,
         ):
             ca.Callback.__init__(self)
             self._sp_in, self._sp_out, self._fn, self._rev = sp_in, sp_out, fn, rev
+            self._jac, self._jac_sp = jac, jac_sp
+            self._rev_jac, self._rev_jac_sp = rev_jac, rev_jac_sp
             self._stop = stop if stop is not None else Interrupt()
             self._keep: list[Any] = []
             self.construct(name, {})
@@ -90,8 +104,34 @@ def _callback_type() -> Any:
 
         def get_reverse(self, nadj: int, name: str, inames: Any, onames: Any, opts: Any) -> Any:
             sp = [*self._sp_in, *self._sp_out, *self._sp_out]
-            fn = NumpyFunction(name, sp, list(self._sp_in), self._rev, stop=self._stop)
+            fn = NumpyFunction(
+                name,
+                sp,
+                list(self._sp_in),
+                self._rev,
+                stop=self._stop,
+                jac=self._rev_jac,
+                jac_sp=self._rev_jac_sp,
+            )
             self._keep.append(fn)  # CasADi holds the C++ side only
+            return fn
+
+        def has_jacobian(self) -> bool:
+            return self._jac is not None
+
+        def has_jac_sparsity(self, oind: int, iind: int) -> bool:
+            return self._jac_sp is not None
+
+        def get_jac_sparsity(self, oind: int, iind: int, symmetric: bool) -> Any:
+            assert self._jac_sp is not None
+            return self._jac_sp[oind][iind]
+
+        def get_jacobian(self, name: str, inames: Any, onames: Any, opts: Any) -> Any:
+            assert self._jac_sp is not None
+            sp_out = [b for row in self._jac_sp for b in row]
+            sp_in = [*self._sp_in, *self._sp_out]
+            fn = NumpyFunction(name, sp_in, sp_out, self._jac, stop=self._stop)
+            self._keep.append(fn)
             return fn
 
     _CALLBACK = NumpyFunction
@@ -114,7 +154,7 @@ def nlp_functions(
 
     K = problem.K
     o = NLPOracle(problem, split, np.full(K, problem.tau) if steps is None else steps)
-    cb = _callback_type()
+    cb = callback_type()
     dense = ca.Sparsity.dense
     x_sp, p_sp, s_sp, g_sp = dense(o.n_w, 1), ca.Sparsity(0, 1), dense(1, 1), dense(o.n_g, 1)
     order = o._jac_order
@@ -150,4 +190,4 @@ def nlp_functions(
     }
 
 
-__all__ = ["nlp_functions"]
+__all__ = ["callback_type", "nlp_functions"]

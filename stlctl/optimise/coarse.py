@@ -1,11 +1,12 @@
 """The coarse-to-fine start of problem (22): a warm start from the problem on a coarser grid.
 
-From :data:`COARSE_MIN_K` steps on, problem (22) is first solved on every
-:data:`COARSE_STRIDE`-th step (:func:`~stlctl.optimise.rows.coarse_rows`), the solution
-interpolated onto all steps (:func:`refine`), and the fine problem started from there with a
-small barrier parameter.  That takes about a third of the fine IPOPT iterations a start from
+From the solver's ``coarse_min_k`` steps on (IPOPT: 2000), problem (22) is first solved on
+every :data:`COARSE_STRIDE`-th step (:func:`~stlctl.optimise.rows.coarse_rows`), the solution
+interpolated onto all steps (:func:`refine`), and the fine problem started from there (a
+:class:`~stlctl.optimise.solver.Start` of origin ``"coarse"``: IPOPT then takes a small
+barrier parameter).  With IPOPT that takes about a third of the fine iterations a start from
 Γ takes (benchmarks/README.md).  Only the fine problem's warm start comes from the coarse
-grid, never the answer.
+grid, never the answer.  Any :class:`~stlctl.optimise.solver.NLPSolver` runs both grids.
 """
 
 from __future__ import annotations
@@ -15,24 +16,22 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from stlctl.optimise import ipopt
-from stlctl.optimise.ipopt import IpoptRun, sets_option, wall_time
 from stlctl.optimise.problem import warm_start
 from stlctl.optimise.rows import Rows, Split, coarse_grid, coarse_rows, split_rows
+from stlctl.optimise.solver import NLPSolver, Program, SolverRun, SolveStatus, Start
 
 if TYPE_CHECKING:
     from stlctl.deadline import Deadline
     from stlctl.optimise.problem import OptimiseProblem
 
-COARSE_MIN_K = 2000  # from here on the coarse-to-fine start pays (benchmarks/README.md)
 COARSE_STRIDE = 10  # fine steps per coarse step
-FINE_MU_INIT = 1e-5  # IPOPT's first barrier parameter when started from the coarse solution
 
 
-def use_coarse(problem: OptimiseProblem) -> bool:
-    """Whether :func:`optimise` starts coarse-to-fine (read at call time, so tests may lower
-    :data:`COARSE_MIN_K`)."""
-    return problem.K >= COARSE_MIN_K and COARSE_STRIDE > 1
+def use_coarse(problem: OptimiseProblem, solver: NLPSolver) -> bool:
+    """Whether :func:`optimise` starts coarse-to-fine with ``solver`` (its ``coarse_min_k``,
+    read at call time, so tests may lower it)."""
+    at = solver.coarse_min_k
+    return at is not None and at <= problem.K and COARSE_STRIDE > 1
 
 
 def refine(
@@ -50,8 +49,9 @@ def coarse_run(
     problem: OptimiseProblem,
     stride: int,
     fine_rows: Rows,
-    overrides: dict[str, Any] | None = None,
-) -> tuple[IpoptRun, np.ndarray] | None:
+    solver: NLPSolver,
+    deadline: Deadline,
+) -> tuple[SolverRun, np.ndarray] | None:
     """Problem (22) on every ``stride``-th step and its grid (None when its rows clash)."""
     grid = coarse_grid(problem.K, stride)
     coarse = replace(problem, waypoints=np.asarray(problem.waypoints)[grid])
@@ -61,7 +61,7 @@ def coarse_run(
     if np.any(split.lo > split.hi + 1e-12):
         return None
     X0, U0 = warm_start(coarse, reverse=True, steps=steps)
-    run = ipopt.run_ipopt(coarse, split, X0, U0, steps=steps, overrides=overrides, start="plan")
+    run = solver.solve(Program(coarse, split, steps), Start(X0, U0, "plan"), deadline)
     return run, grid
 
 
@@ -72,46 +72,41 @@ class CoarseStart:
     iterations), and the last iterate on the fine grid, ``states`` ``(K+1, 3)`` and
     ``controls`` ``(K, 2)`` (the coarse one refined when no fine run was made)."""
 
-    runs: tuple[IpoptRun, ...]
+    runs: tuple[SolverRun, ...]
     info: dict[str, Any]
     states: np.ndarray
     controls: np.ndarray
 
     @property
-    def fine(self) -> IpoptRun | None:
+    def fine(self) -> SolverRun | None:
         """The fine run from the coarse solution, if there was one."""
         return self.runs[-1] if len(self.runs) > 1 else None
 
     @property
     def infeasible(self) -> bool:
-        """Whether IPOPT called the coarse problem infeasible."""
-        return self.info.get("status") == "Infeasible_Problem_Detected"
+        """Whether the solver called the coarse problem infeasible."""
+        return self.runs[0].status == SolveStatus.INFEASIBLE
 
 
 def coarse_to_fine(
-    problem: OptimiseProblem, split: Split, rows: Rows, deadline: Deadline
+    problem: OptimiseProblem, split: Split, rows: Rows, deadline: Deadline, solver: NLPSolver
 ) -> CoarseStart | None:
     """The coarse run (at most half of the time to ``deadline``), then, if it converged, the
     fine run from its refined solution; None when the coarse rows clash (no run at all)."""
-    first = coarse_run(problem, COARSE_STRIDE, rows, wall_time(deadline.share(0.5)))
+    first = coarse_run(problem, COARSE_STRIDE, rows, solver, deadline.share(0.5))
     if first is None:
         return None
     crun, grid = first
-    info = {"steps": len(grid) - 1, "status": crun.status, "iterations": crun.iterations}
+    info = {"steps": len(grid) - 1, "status": crun.solver_status, "iterations": crun.iterations}
     Xc, Uc = refine(grid, crun.states, crun.controls, problem.K)
     if not crun.converged:
         return CoarseStart((crun,), info, Xc, Uc)
-    fine = wall_time(deadline)
-    if not sets_option(problem, "mu_init"):
-        fine["ipopt.mu_init"] = FINE_MU_INIT
-    frun = ipopt.run_ipopt(problem, split, Xc, Uc, overrides=fine, start="coarse")
+    frun = solver.solve(Program(problem, split), Start(Xc, Uc, "coarse"), deadline)
     return CoarseStart((crun, frun), info, frun.states, frun.controls)
 
 
 __all__ = [
-    "COARSE_MIN_K",
     "COARSE_STRIDE",
-    "FINE_MU_INIT",
     "CoarseStart",
     "coarse_run",
     "coarse_to_fine",

@@ -1,6 +1,9 @@
-"""One IPOPT run of problem (22): options, the solver on the oracle's callbacks, the run.
+"""The IPOPT adapter of the solver seam (:mod:`stlctl.optimise.solver`): options, one run.
 
-:func:`run_ipopt` builds one IPOPT solver on :func:`~stlctl.optimise.casadi_bridge.nlp_functions`
+:data:`IPOPT` is the :class:`~stlctl.optimise.solver.NLPSolver` of ``optimizer.solver:
+ipopt``; it maps IPOPT's return statuses to :class:`~stlctl.optimise.solver.SolveStatus`
+(:data:`STATUS`), and every IPOPT word stays in this module.  :func:`run_ipopt` builds one
+IPOPT solver on :func:`~stlctl.optimise.casadi_bridge.nlp_functions`
 and runs it once from a warm start.  A Ctrl-C during the run is recorded
 (:func:`stlctl.interrupt.catch_sigint`); the next callback then fails, which ends IPOPT
 (``eval_errors_fatal``), and the run raises ``KeyboardInterrupt``.  The time budget reaches
@@ -19,14 +22,40 @@ import numpy as np
 from stlctl.errors import MissionError
 from stlctl.interrupt import catch_sigint
 from stlctl.optimise import casadi_bridge
-from stlctl.optimise.problem import SUCCESS_STATUSES
 from stlctl.optimise.rows import Split
+from stlctl.optimise.solver import MIN_RUN_SECONDS, Program, SolverRun, SolveStatus, Start
 
 if TYPE_CHECKING:
     from stlctl.deadline import Deadline
     from stlctl.optimise.problem import OptimiseProblem
 
-MIN_WALL_TIME = 0.05  # s: IPOPT's max_wall_time is never set below this
+MIN_WALL_TIME = MIN_RUN_SECONDS  # s: IPOPT's max_wall_time is never set below this
+COARSE_MIN_K = 2000  # from here on the coarse-to-fine start pays with IPOPT (benchmarks/README)
+FINE_MU_INIT = 1e-5  # IPOPT's first barrier parameter when started from a coarse solution
+EXPECT_INFEASIBLE_FROM_K = 800
+"""From this many steps a run from Γ uses IPOPT's ``expect_infeasible_problem``: measured on
+random missions of K = 1016 and 1180 whose plans IPOPT cannot follow, the verdict came after
+55 and 38 iterations instead of 146 and 214 (the re-plan then has the time); on 10 feasible
+random missions the iterations were the same with it as without.  Below it (the paper's
+K = 500-600) a run costs little either way and Scenario 1 took 51 iterations with it, 42
+without."""
+
+STATUS: dict[str, SolveStatus] = {
+    "Solve_Succeeded": SolveStatus.CONVERGED,
+    "Solved_To_Acceptable_Level": SolveStatus.CONVERGED,
+    "Infeasible_Problem_Detected": SolveStatus.INFEASIBLE,
+    "Maximum_WallTime_Exceeded": SolveStatus.TIME_LIMIT,
+    "Maximum_CpuTime_Exceeded": SolveStatus.TIME_LIMIT,
+}
+"""IPOPT's return statuses that are not a plain failure; every other one (the iteration
+limit, a failed restoration, an evaluation error, an exception) is ``failed``."""
+
+
+def neutral_status(status: str) -> SolveStatus:
+    """The :class:`SolveStatus` of IPOPT's ``return_status``."""
+    return STATUS.get(status, SolveStatus.FAILED)
+
+
 _CASADI_KEYS = {"expand", "print_time", "error_on_fail", "record_time", "verbose", "jit"}
 
 
@@ -123,7 +152,25 @@ class IpoptRun:
 
     @property
     def converged(self) -> bool:
-        return self.status in SUCCESS_STATUSES and not self.message
+        return neutral_status(self.status) == SolveStatus.CONVERGED and not self.message
+
+    def neutral(self) -> SolverRun:
+        """This run on the seam: the neutral status, IPOPT's own word beside it."""
+        status = SolveStatus.FAILED if self.message else neutral_status(self.status)
+        message = self.message
+        if not message and status != SolveStatus.CONVERGED:
+            message = f"IPOPT ended with {self.status}"
+        return SolverRun(
+            status=status,
+            iterations=self.iterations,
+            states=self.states,
+            controls=self.controls,
+            solver_status=self.status,
+            build_seconds=self.build_seconds,
+            solve_seconds=self.solve_seconds,
+            message=message,
+            start=self.start,
+        )
 
 
 def _bounds(problem: OptimiseProblem, split: Split) -> dict[str, np.ndarray]:
@@ -194,11 +241,61 @@ def wall_time(deadline: Deadline) -> dict[str, Any]:
     return {"ipopt.max_wall_time": max(MIN_WALL_TIME, deadline.remaining())}
 
 
+class Ipopt:
+    """IPOPT behind the seam: today's options, its time budget as ``max_wall_time``, a small
+    first barrier parameter from a coarse solution, ``expect_infeasible_problem`` on long or
+    doubtful plans, and coarse-to-fine from :data:`COARSE_MIN_K` steps."""
+
+    name = "ipopt"
+    label = "IPOPT"
+
+    @property
+    def coarse_min_k(self) -> int | None:
+        return COARSE_MIN_K  # read at call time, so tests may lower it
+
+    def wall_limit(self, problem: OptimiseProblem) -> float | None:
+        wall = ipopt_options(problem).get("ipopt.max_wall_time")
+        return None if wall is None else float(wall)
+
+    def solve(self, program: Program, start: Start, deadline: Deadline) -> SolverRun:
+        """One IPOPT run of ``program`` from ``start`` that ends by ``deadline``."""
+        problem = program.problem
+        over = wall_time(deadline)
+        if start.origin == "coarse" and not sets_option(problem, "mu_init"):
+            over["ipopt.mu_init"] = FINE_MU_INIT
+        expect = start.doubtful or problem.K >= EXPECT_INFEASIBLE_FROM_K
+        plan = start.origin == "plan" and program.steps is None
+        if plan and expect and not sets_option(problem, "expect_"):
+            # measured: IPOPT's infeasibility heuristics then give up on an infeasible plan in
+            # ~40 % fewer iterations, and cost a feasible one (the coarse grid misled) nothing
+            over["ipopt.expect_infeasible_problem"] = "yes"
+        run = run_ipopt(
+            problem,
+            program.split,
+            start.states,
+            start.controls,
+            steps=program.steps,
+            overrides=over,
+            start=start.origin,
+        )
+        return run.neutral()
+
+
+IPOPT = Ipopt()
+
+
 __all__ = [
+    "COARSE_MIN_K",
+    "EXPECT_INFEASIBLE_FROM_K",
+    "FINE_MU_INIT",
+    "IPOPT",
     "MIN_WALL_TIME",
+    "STATUS",
+    "Ipopt",
     "IpoptRun",
     "build_solver",
     "ipopt_options",
+    "neutral_status",
     "run_ipopt",
     "sets_option",
     "wall_time",

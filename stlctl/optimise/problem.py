@@ -13,15 +13,14 @@ import numpy as np
 
 from stlctl.corridor import Corridor, PairConstraints
 from stlctl.errors import Reason
+from stlctl.optimise.solver import SolveStatus
 from stlctl.robots import unicycle
 from stlctl.robots.unicycle import Unicycle
 
 if TYPE_CHECKING:
     from stlctl.mission import Mission
 
-SUCCESS_STATUSES = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
-TIME_UP = "Maximum_WallTime_Exceeded"  # IPOPT's status for a spent time budget
-FEAS_TOL = 1e-6  # constraint tolerance for IPOPT's own solution
+FEAS_TOL = 1e-6  # constraint tolerance for the solver's own solution
 RESIM_TOL = 1e-5  # corridor / pair tolerance on the re-simulated states
 BUILD_SECONDS_PER_STEP = 2.0e-5  # building problem (22), coarse and fine: ~1e-5 s per step
 
@@ -33,7 +32,7 @@ class OptimizerValues(Protocol):
     R: Any
     max_iter: int
     tol: float
-    ipopt: Any
+    ipopt: Any  # and, optionally, ``solver`` (default "ipopt") and ``fatrop`` (options)
 
 
 @dataclass(frozen=True, eq=False)
@@ -42,8 +41,10 @@ class OptimiseProblem:
 
     ``robot`` gives ``x_0`` (its start) and the input bounds; ``waypoints`` ``(K+1, 2)`` are
     Γ's positions (the warm start); ``Q`` ``(2,)`` weighs ``Δu`` and ``R`` ``(3,)`` weighs
-    ``Δx`` in eq. (22a); ``ipopt_options`` are IPOPT options (``"mu_strategy"``) or, prefixed
-    ``"casadi."``, options of CasADi's ``nlpsol``; they override the defaults.
+    ``Δx`` in eq. (22a); ``solver`` names the NLP solver (``"ipopt"`` or ``"fatrop"``,
+    :mod:`stlctl.optimise.solver`); ``ipopt_options`` and ``fatrop_options`` are that
+    solver's options (``"mu_strategy"``) or, prefixed ``"casadi."``, options of CasADi's
+    ``nlpsol``; they override the adapter's defaults.
     """
 
     robot: Unicycle
@@ -56,6 +57,8 @@ class OptimiseProblem:
     max_iter: int = 500
     tol: float = 1e-6
     ipopt_options: dict[str, Any] = field(default_factory=dict)
+    solver: str = "ipopt"
+    fatrop_options: dict[str, Any] = field(default_factory=dict)
 
     @property
     def K(self) -> int:
@@ -97,6 +100,8 @@ class OptimiseProblem:
             max_iter=int(options.max_iter),
             tol=float(options.tol),
             ipopt_options=dict(options.ipopt),
+            solver=str(getattr(options, "solver", "ipopt")),  # values from before the seam
+            fatrop_options=dict(getattr(options, "fatrop", {})),
         )
 
     @classmethod
@@ -113,9 +118,11 @@ class OptimiseResult:
     """The outcome of problem (22).
 
     ``states`` ``(K+1, 3)`` and ``controls`` ``(K, 2)`` always have the fine problem's shape.
-    On success the states follow eq. (23) from the start under the controls exactly, IPOPT
-    converged and every constraint holds (``violation`` is the largest breach found);
+    On success the states follow eq. (23) from the start under the controls exactly, the
+    solver converged and every constraint holds (``violation`` is the largest breach found);
     otherwise they are the last iterate and ``message`` says why (``reason`` sorts it).
+    ``status`` is the last run's neutral status (:class:`SolveStatus`), ``solver`` the
+    solver's name, ``return_status`` its own status text (for the report only).
     """
 
     success: bool
@@ -132,6 +139,8 @@ class OptimiseResult:
     runs: int = 1
     coarse: dict[str, Any] = field(default_factory=dict)
     history: tuple[dict[str, Any], ...] = ()
+    status: SolveStatus = SolveStatus.FAILED
+    solver: str = "ipopt"
 
     @property
     def reason(self) -> Reason:
@@ -139,7 +148,9 @@ class OptimiseResult:
         ``optimiser_failed``."""
         if self.success:
             return Reason.NONE
-        return Reason.TIME_LIMIT if self.return_status == TIME_UP else Reason.OPTIMISER_FAILED
+        if self.status == SolveStatus.TIME_LIMIT:
+            return Reason.TIME_LIMIT
+        return Reason.OPTIMISER_FAILED
 
 
 def cost_22a(
@@ -165,8 +176,6 @@ __all__ = [
     "BUILD_SECONDS_PER_STEP",
     "FEAS_TOL",
     "RESIM_TOL",
-    "SUCCESS_STATUSES",
-    "TIME_UP",
     "OptimiseProblem",
     "OptimiseResult",
     "cost_22a",

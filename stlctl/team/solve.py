@@ -428,9 +428,9 @@ def _optimise(run: _Team, res: TeamResult, robots: dict[str, RobotOutcome]) -> E
                           message=f"time limit of {run.deadline.limit:g} s reached in problem "
                           f"(22) of robot '{r}': {ores.message}")  # fmt: skip
             return out, "done", Reason.TIME_LIMIT
-        run.say("optimise", f"robot {r}: IPOPT {ores.return_status} in {ores.iterations} it.")
+        run.say("optimise", f"robot {r}: {ores.solver} {ores.status} in {ores.iterations} it.")
         if not ores.success:
-            why = f"robot '{r}': IPOPT: {ores.return_status}"
+            why = f"robot '{r}': {ores.solver}: {ores.status}"
             out = replace(res, robots=robots, status=Status.INFEASIBLE,
                           reason=Reason.OPTIMISER_FAILED, message=why)  # fmt: skip
             return out, "optimise", Reason.OPTIMISER_FAILED
