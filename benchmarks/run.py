@@ -16,6 +16,8 @@ Parts (``--only`` picks some; the README section is rebuilt from whatever result
 - ``team``: every mission in ``missions/teams/``: whole processes and success over
   ``--team-seeds`` seeds, each result checked in another process (bench_team.py).
 - ``complexity``: cost growth of the parser and the decomposition (bench_complexity.py).
+- ``solvers``: IPOPT and FATROP (``optimizer.solver``) on the same problem (22) of every
+  one-robot mission x ``--solver-seeds``, and at K = 600 and 6000 (bench_solvers.py).
 
 Not a part of ``make bench``: ``make bench-before`` (bench_before.py) installs an earlier
 version beside this one and times both on the missions it had; its row joins the README table.
@@ -49,6 +51,7 @@ PARTS = (
     "maps",
     "team",
     "complexity",
+    "solvers",
 )
 
 
@@ -70,6 +73,9 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--maps-seeds", type=int, default=None, help="map solves (5; quick 2)")
     p.add_argument(
         "--team-seeds", type=int, default=None, help="seeds per team mission (100; quick 5)"
+    )
+    p.add_argument(
+        "--solver-seeds", type=int, default=None, help="seeds per mission and solver (3; quick 1)"
     )
     p.add_argument("--quick", action="store_true", help="a few seeds, short sweeps (~2 min)")
     p.add_argument(
@@ -99,6 +105,7 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     a.random_count = a.random_count if a.random_count is not None else (50 if a.quick else 1000)
     a.maps_seeds = a.maps_seeds if a.maps_seeds is not None else (2 if a.quick else 5)
     a.team_seeds = a.team_seeds if a.team_seeds is not None else (5 if a.quick else 100)
+    a.solver_seeds = a.solver_seeds if a.solver_seeds is not None else (1 if a.quick else 3)
     for name in (
         "seeds",
         "success_seeds",
@@ -109,6 +116,7 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
         "random_count",
         "maps_seeds",
         "team_seeds",
+        "solver_seeds",
     ):
         if getattr(a, name) < 1:
             p.error(f"--{name.replace('_', '-')} must be at least 1")
@@ -179,8 +187,16 @@ def main(argv: list[str] | None = None) -> int:
         data["meta"]["quick"] = args.quick
         common.say(f"wrote {common.write_json('complexity', data)}")
 
+    if "solvers" in parts:
+        import bench_solvers
+
+        data = bench_solvers.run(args.solver_seeds, 1, args.mission)
+        data["meta"]["quick"] = args.quick
+        common.say(f"wrote {common.write_json('solvers', data)}")
+
     res = {name: common.read_json(name) for name in PARTS}
     import bench_before
+    import bench_solvers
     import bench_team
 
     bench_team_targets = bench_team.targets
@@ -191,6 +207,7 @@ def main(argv: list[str] | None = None) -> int:
         + bench_parts.complexity_targets(res["complexity"])
         + bench_figures.targets(res["figures"])
         + bench_before.targets(common.read_json("before"))
+        + bench_solvers.targets(res["solvers"])
     )
     if res["scaling"]:
         common.say(f"wrote {report.plot_scaling(res['scaling'])}")
@@ -201,7 +218,7 @@ def main(argv: list[str] | None = None) -> int:
         res["profile"],
         random=res["random"],
         extra=extra,
-        sections=bench_team.render_lines(res["team"]),
+        sections=bench_team.render_lines(res["team"]) + bench_solvers.render_lines(res["solvers"]),
     )
     if not args.no_readme:
         if report.update_readme(text):

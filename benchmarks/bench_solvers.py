@@ -1,0 +1,209 @@
+"""The NLP solvers of problem (22) side by side (issue 21): IPOPT and FATROP on the same problems.
+
+For every one-robot mission in ``missions/`` (the two ``infeasible-*`` ones aside: no problem
+(22) is ever built for them) and ``--seeds`` seeds, the pipeline runs up to the corridor
+(``stop_after="corridor"``), and the one problem (22) it built is solved by
+:func:`stlctl.optimise.optimise` once with each ``optimizer.solver``.  Same Γ, same corridor,
+same pair rows: only the solver differs.  A solve counts as a success when ``optimise``
+accepted it (converged, every constraint holds on the re-simulated states) and
+:func:`stlctl.check.check_trajectory` says the spec holds.  Recorded per solver: successes,
+median iterations and median optimise seconds (wall, ``OptimiseResult.seconds``: building and
+solving, coarse-to-fine included).
+
+Scenario 1 at tau = 0.1 (K = 600) and tau = 0.01 (K = 6000) adds the K rows (``--k-seeds``
+seeds; FATROP's set-up in CasADi grows with K², so K = 6000 takes it about a minute).
+
+Run: ``.venv/bin/python benchmarks/run.py --only solvers`` or this file directly
+(``--seeds 3 --k-seeds 1``); writes ``benchmarks/results/solvers.json``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import time
+from pathlib import Path
+from typing import Any
+
+from bench_common import machine_info, median, mission_files, say, write_json
+
+SOLVERS = ("ipopt", "fatrop")
+K_TAUS = {600: 0.1, 6000: 0.01}  # Scenario 1's horizon is 60 s
+
+
+def _problem(mission: Any, seed: int) -> Any:
+    """Problem (22) of ``mission``'s first plan at ``seed`` (None when none was built)."""
+    from stlctl.optimise import OptimiseProblem
+    from stlctl.pipeline import solve
+
+    res = solve(mission, seed=seed, stop_after="corridor", time_limit=0)
+    if res.plan is None or res.corridor is None or res.pair_rows is None:
+        return None
+    return OptimiseProblem.for_mission(mission, res.plan.positions, res.corridor, res.pair_rows)
+
+
+def solve_both(mission: Any, seed: int) -> dict[str, Any] | None:
+    """One problem (22) solved by each solver: success, iterations, seconds, status."""
+    import numpy as np
+
+    from stlctl.check import check_trajectory
+    from stlctl.optimise import optimise
+
+    problem = _problem(mission, seed)
+    if problem is None:
+        return None
+    out: dict[str, Any] = {"seed": seed, "K": problem.K}
+    for name in SOLVERS:
+        t0 = time.perf_counter()
+        r = optimise(dataclasses.replace(problem, solver=name))
+        wall = time.perf_counter() - t0
+        ok = bool(r.success)
+        if ok:
+            t = np.round(np.arange(problem.K + 1) * mission.tau, 12)
+            ok = bool(check_trajectory(mission, t, r.states, r.controls).satisfied)
+        out[name] = {
+            "success": ok,
+            "status": str(r.status),
+            "solver_status": r.return_status,
+            "iterations": r.iterations,
+            "seconds": round(r.seconds, 4),
+            "build_seconds": round(r.build_seconds, 4),
+            "wall": round(wall, 4),
+            "cost": float(r.cost),
+        }
+    return out
+
+
+def _summary(rows: list[dict[str, Any]]) -> dict[str, Any]:
+    s: dict[str, Any] = {"runs": len(rows)}
+    for name in SOLVERS:
+        mine = [r[name] for r in rows]
+        s[name] = {
+            "solved": sum(m["success"] for m in mine),
+            "iterations": median(m["iterations"] for m in mine),
+            "seconds": median(m["seconds"] for m in mine),
+            "build_seconds": median(m["build_seconds"] for m in mine),
+        }
+    return s
+
+
+def one_robot_missions() -> list[Path]:
+    """The one-robot missions of ``missions/`` that have a problem (22)."""
+    return [p for p in mission_files() if not p.stem.startswith("infeasible-")]
+
+
+def run(seeds: int, k_seeds: int, only: list[str] | None = None) -> dict[str, Any]:
+    """Every one-robot mission x ``seeds``, then Scenario 1 at K = 600 and 6000."""
+    from bench_scaling import base_dict, with_tau
+
+    from stlctl.mission import load_mission, load_mission_file
+
+    missions = []
+    for path in one_robot_missions():
+        if only and path.stem not in only:
+            continue
+        m = load_mission_file(path)
+        rows = [r for s in range(seeds) if (r := solve_both(m, s)) is not None]
+        say(f"solvers {path.stem}: " + ", ".join(f"{n} {_summary(rows)[n]}" for n in SOLVERS))
+        missions.append({"mission": path.stem, "K": rows[0]["K"] if rows else None,
+                         "rows": rows, **_summary(rows)})  # fmt: skip
+    ks = []
+    for K, tau in K_TAUS.items():
+        m = load_mission(with_tau(base_dict(), tau))
+        rows = [r for s in range(k_seeds) if (r := solve_both(m, s)) is not None]
+        say(f"solvers K = {K}: " + ", ".join(f"{n} {_summary(rows)[n]}" for n in SOLVERS))
+        ks.append({"K": K, "tau": tau, "rows": rows, **_summary(rows)})
+    return {
+        "meta": machine_info(part="solvers", seeds=seeds, k_seeds=k_seeds),
+        "missions": missions,
+        "k": ks,
+        "winner": winner(missions),
+    }
+
+
+def winner(missions: list[dict[str, Any]]) -> dict[str, Any]:
+    """The default the measurements pick: FATROP only if it solved as often as IPOPT on every
+    mission and was faster (median optimise seconds) on every one; else IPOPT."""
+    equal = all(m["fatrop"]["solved"] >= m["ipopt"]["solved"] for m in missions)
+    faster = [m["mission"] for m in missions if m["fatrop"]["seconds"] < m["ipopt"]["seconds"]]
+    pick = "fatrop" if missions and equal and len(faster) == len(missions) else "ipopt"
+    return {"pick": pick, "fatrop_equal_success": equal, "fatrop_faster_on": faster}
+
+
+def _cell(s: dict[str, Any], runs: int) -> list[str]:
+    it, sec = s["iterations"], s["seconds"]
+    return [
+        f"{s['solved']}/{runs}",
+        "–" if it is None else f"{it:g}",
+        "–" if sec is None else f"{sec:.3f}",
+    ]
+
+
+def render_lines(data: dict[str, Any] | None) -> list[str]:
+    """The README's table of both solvers (one row per mission, then the K rows)."""
+    if not data:
+        return []
+    head = ["mission", "K"]
+    for n in SOLVERS:
+        head += [f"{n} solved", f"{n} iterations", f"{n} optimise s"]
+    rows = [[m["mission"], str(m["K"]), *_cell(m["ipopt"], m["runs"]),
+             *_cell(m["fatrop"], m["runs"])] for m in data["missions"]]  # fmt: skip
+    rows += [[f"Scenario 1, tau = {k['tau']:g}", str(k["K"]), *_cell(k["ipopt"], k["runs"]),
+              *_cell(k["fatrop"], k["runs"])] for k in data["k"]]  # fmt: skip
+    meta = data["meta"]
+    w = data["winner"]
+    lines = [
+        "",
+        f"**NLP solvers** (`optimizer.solver`, `benchmarks/bench_solvers.py`): the same "
+        f"problem (22) per mission and seed (seeds 0..{meta.get('seeds', 1) - 1}; the K rows "
+        f"{meta.get('k_seeds', 1)} seed), solved by each; medians of iterations and of "
+        "`optimise` seconds (build + solve). "
+        f"{meta.get('date', '')}, commit `{str(meta.get('git', {}).get('commit', ''))[:10]}`.",
+        "",
+        "| " + " | ".join(head) + " |",
+        "|" + "---|" * len(head),
+        *("| " + " | ".join(r) + " |" for r in rows),
+        "",
+        f"Default by the measurements: **{w['pick']}** (FATROP as often solved on every "
+        f"mission: {'yes' if w['fatrop_equal_success'] else 'no'}; faster on "
+        f"{len(w['fatrop_faster_on'])} of {len(data['missions'])} missions).",
+    ]
+    return lines
+
+
+def targets(data: dict[str, Any] | None) -> list[tuple[str, str, bool | None]]:
+    """One row of the targets table: both solvers solve every one-robot mission."""
+    if not data:
+        return []
+    bad = [
+        f"{m['mission']} ({n} {m[n]['solved']}/{m['runs']})"
+        for m in data["missions"]
+        for n in SOLVERS
+        if m[n]["solved"] < m["runs"]
+    ]
+    total = sum(m["runs"] for m in data["missions"])
+    got = {n: sum(m[n]["solved"] for m in data["missions"]) for n in SOLVERS}
+    return [
+        (
+            "`optimizer.solver: ipopt` and `fatrop` both solve every one-robot mission",
+            f"ipopt {got['ipopt']}/{total}, fatrop {got['fatrop']}/{total}"
+            + (f"; short: {', '.join(bad)}" if bad else "")
+            + f"; default: {data['winner']['pick']}",
+            not bad,
+        )
+    ]
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--seeds", type=int, default=3)
+    p.add_argument("--k-seeds", type=int, default=1)
+    p.add_argument("--mission", action="append")
+    a = p.parse_args(argv)
+    data = run(a.seeds, a.k_seeds, a.mission)
+    say(f"wrote {write_json('solvers', data)}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
