@@ -40,7 +40,7 @@ while at 0.5 the slowed plans missed their windows and used up the time."""
 TURN_TIME_ALWAYS = True
 """Whether every plan leaves time to turn at corners (``PlanningSpace.turn_time``); else only
 a re-plan after IPOPT could not follow a plan.  Measured on the random give-ups of K ~ 1000:
-IPOPT said Infeasible_Problem_Detected after 150-200 iterations on plans that turn sharply
+IPOPT found them infeasible after 150-200 iterations on plans that turn sharply
 at full speed, and converged in ~30 iterations on the same missions with turn time; the paper
 scenarios take the same iterations either way."""
 SLOW_SAMPLE_SHARE = 0.5
