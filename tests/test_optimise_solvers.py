@@ -242,6 +242,15 @@ def test_fatrop_stops_at_the_deadline() -> None:
     assert res.states.shape == (101, 3)
 
 
+def test_fatrop_does_not_start_a_set_up_that_cannot_fit() -> None:
+    prob = dataclasses.replace(_detour(1000), solver="fatrop")
+    clock = [0.0]
+    res = optimise(prob, Deadline.after(1.0, lambda: clock[0]))  # needs 2.5 s or more
+    assert not res.success and res.status == SolveStatus.TIME_LIMIT and res.iterations == 0
+    assert res.reason == Reason.TIME_LIMIT and "set-up for K = 1000" in res.message
+    assert res.return_status == "fatrop:not-started"
+
+
 @pytest.mark.parametrize(
     ("options", "says"),
     [({"no_such_option": 1}, "no_such_option"), ({"casadi.no_such": 1}, "no_such")],

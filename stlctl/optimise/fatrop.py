@@ -50,6 +50,13 @@ NS, NC = model.N_STATE, model.N_CONTROL
 NZ = 2 * NS + NC  # lifted state z_k = (x_k, x_{k-1}, u_{k-1}) from stage 1 on
 ND = NZ  # dynamics rows per stage: x_{k+1} - F, x^-_{k+1} - x_k, u^-_{k+1} - u_k
 
+SETUP_SECONDS_PER_K2 = 2.5e-6
+"""A floor of CasADi 3.8's FATROP set-up time per K² (its interface assembles the stage blocks
+one by one into a growing sparse matrix): measured 0.6 s at K = 600 and 8.6 s at K = 2400 on a
+trivial optimal control problem, 1.2-1.5 s at K = 600 on problem (22).  A run whose set-up
+would not fit in the time left is not started (``time_limit`` at once): the set-up cannot be
+cut short."""
+
 STATUS: dict[int, SolveStatus] = {0: SolveStatus.CONVERGED}
 """FATROP's return flags that are not a plain failure (0: converged to its tolerance).  A run
 the callbacks stopped at the deadline is ``time_limit`` whatever FATROP says; FATROP 1.x has
@@ -373,7 +380,8 @@ def _last_line(exc: Exception) -> str:
 
 class Fatrop:
     """FATROP behind the seam: problem (22) lifted to stages (:class:`StageOracle`), its
-    time budget kept by the callbacks, coarse-to-fine never (measured: benchmarks/README)."""
+    time budget kept by the callbacks (and by not starting a set-up that would not fit), no
+    coarse-to-fine start: the fine run's set-up, which dominates, would not shrink."""
 
     name = "fatrop"
     label = "FATROP"
@@ -389,6 +397,19 @@ class Fatrop:
     def solve(self, program: Program, start: Start, deadline: Deadline) -> SolverRun:
         """One FATROP run of ``program`` from ``start`` that ends by ``deadline``."""
         t0 = time.perf_counter()
+        need = SETUP_SECONDS_PER_K2 * program.K**2
+        if not deadline.unlimited and deadline.remaining() < need:
+            left = max(0.0, deadline.remaining())
+            return SolverRun(
+                status=SolveStatus.TIME_LIMIT,
+                iterations=0,
+                states=start.states,
+                controls=start.controls,
+                solver_status="fatrop:not-started",
+                message=f"FATROP's set-up for K = {program.K} takes {need:.1f} s or more "
+                f"(CasADi's interface grows with K²), more than the {left:.1f} s left",
+                start=start.origin,
+            )
         interrupt = Interrupt()
         stop = _Stop(interrupt, deadline.at, deadline.clock)
         solver, o, keep = build_solver(program, stop)
