@@ -1,0 +1,48 @@
+"""Tests of the solvers benchmark part (benchmarks/bench_solvers.py): the pick, the rows."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Any
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import bench_solvers
+
+
+def _mission(name: str, ipopt: tuple[int, float], fatrop: tuple[int, float]) -> dict[str, Any]:
+    def one(solved: int, seconds: float) -> dict[str, Any]:
+        return {"solved": solved, "iterations": 20, "seconds": seconds, "build_seconds": 0.1}
+
+    return {"mission": name, "K": 500, "runs": 3, "ipopt": one(*ipopt), "fatrop": one(*fatrop)}
+
+
+def _data(missions: list[dict[str, Any]]) -> dict[str, Any]:
+    return {
+        "meta": {"seeds": 3, "k_seeds": 1, "date": "today", "git": {"commit": "abc"}},
+        "missions": missions,
+        "k": [],
+        "winner": bench_solvers.winner(missions),
+    }
+
+
+def test_fatrop_is_picked_only_when_as_successful_and_faster_everywhere() -> None:
+    both = [_mission("a", (3, 0.2), (3, 0.1)), _mission("b", (3, 0.4), (3, 0.3))]
+    assert bench_solvers.winner(both)["pick"] == "fatrop"
+    slower_once = [_mission("a", (3, 0.2), (3, 0.1)), _mission("b", (3, 0.4), (3, 0.5))]
+    assert bench_solvers.winner(slower_once)["pick"] == "ipopt"
+    less_often = [_mission("a", (3, 0.2), (2, 0.1)), _mission("b", (3, 0.4), (3, 0.3))]
+    w = bench_solvers.winner(less_often)
+    assert w["pick"] == "ipopt" and not w["fatrop_equal_success"]
+    assert bench_solvers.winner([])["pick"] == "ipopt"
+
+
+def test_rows_and_target() -> None:
+    data = _data([_mission("a", (3, 0.2), (2, 0.9))])
+    lines = bench_solvers.render_lines(data)
+    assert "| a | 500 | 3/3 | 20 | 0.200 | 2/3 | 20 | 0.900 |" in lines
+    assert any("Default by the measurements: **ipopt**" in ln for ln in lines)
+    ((_, measured, ok),) = bench_solvers.targets(data)
+    assert ok is False and "fatrop 2/3" in measured and "a (fatrop 2/3)" in measured
+    assert bench_solvers.targets(None) == [] and bench_solvers.render_lines(None) == []
