@@ -11,10 +11,11 @@ median iterations and median optimise seconds (wall, ``OptimiseResult.seconds``:
 solving, coarse-to-fine included).
 
 Scenario 1 at tau = 0.1 (K = 600) and tau = 0.01 (K = 6000) adds the K rows (``--k-seeds``
-seeds; FATROP's set-up in CasADi grows with K², so K = 6000 takes it about a minute).
+seeds; FATROP's set-up in CasADi grows with K², so K = 6000 takes it about 3 minutes).
 
 Run: ``.venv/bin/python benchmarks/run.py --only solvers`` or this file directly
-(``--seeds 3 --k-seeds 1``); writes ``benchmarks/results/solvers.json``.
+(``--seeds 3 --k-seeds 1``; ``--k-only`` measures the K rows again and keeps the missions');
+writes ``benchmarks/results/solvers.json``.
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from bench_common import machine_info, median, mission_files, say, write_json
+from bench_common import machine_info, median, mission_files, read_json, say, write_json
 
 SOLVERS = ("ipopt", "fatrop")
 K_TAUS = {600: 0.1, 6000: 0.01}  # Scenario 1's horizon is 60 s
@@ -92,11 +93,24 @@ def one_robot_missions() -> list[Path]:
     return [p for p in mission_files() if not p.stem.startswith("infeasible-")]
 
 
-def run(seeds: int, k_seeds: int, only: list[str] | None = None) -> dict[str, Any]:
-    """Every one-robot mission x ``seeds``, then Scenario 1 at K = 600 and 6000."""
+def k_rows(k_seeds: int) -> list[dict[str, Any]]:
+    """Scenario 1 at K = 600 and K = 6000, ``k_seeds`` seeds each."""
     from bench_scaling import base_dict, with_tau
 
-    from stlctl.mission import load_mission, load_mission_file
+    from stlctl.mission import load_mission
+
+    ks = []
+    for K, tau in K_TAUS.items():
+        m = load_mission(with_tau(base_dict(), tau))
+        rows = [r for s in range(k_seeds) if (r := solve_both(m, s)) is not None]
+        say(f"solvers K = {K}: " + ", ".join(f"{n} {_summary(rows)[n]}" for n in SOLVERS))
+        ks.append({"K": K, "tau": tau, "rows": rows, **_summary(rows)})
+    return ks
+
+
+def run(seeds: int, k_seeds: int, only: list[str] | None = None) -> dict[str, Any]:
+    """Every one-robot mission x ``seeds``, then Scenario 1 at K = 600 and 6000."""
+    from stlctl.mission import load_mission_file
 
     missions = []
     for path in one_robot_missions():
@@ -107,12 +121,7 @@ def run(seeds: int, k_seeds: int, only: list[str] | None = None) -> dict[str, An
         say(f"solvers {path.stem}: " + ", ".join(f"{n} {_summary(rows)[n]}" for n in SOLVERS))
         missions.append({"mission": path.stem, "K": rows[0]["K"] if rows else None,
                          "rows": rows, **_summary(rows)})  # fmt: skip
-    ks = []
-    for K, tau in K_TAUS.items():
-        m = load_mission(with_tau(base_dict(), tau))
-        rows = [r for s in range(k_seeds) if (r := solve_both(m, s)) is not None]
-        say(f"solvers K = {K}: " + ", ".join(f"{n} {_summary(rows)[n]}" for n in SOLVERS))
-        ks.append({"K": K, "tau": tau, "rows": rows, **_summary(rows)})
+    ks = k_rows(k_seeds)
     return {
         "meta": machine_info(part="solvers", seeds=seeds, k_seeds=k_seeds),
         "missions": missions,
@@ -152,13 +161,26 @@ def render_lines(data: dict[str, Any] | None) -> list[str]:
               *_cell(k["fatrop"], k["runs"])] for k in data["k"]]  # fmt: skip
     meta = data["meta"]
     w = data["winner"]
+    when = f"{meta.get('date', '')}, load average {(meta.get('load_average') or ['?'])[0]}"
+    k_meta = meta.get("k_rows")
+    if k_meta:  # the K rows measured again on their own (--k-only)
+        dirty = (
+            ", with " + ", ".join(k_meta["git"]["dirty_files"])
+            if k_meta["git"].get("dirty_files")
+            else ""
+        )
+        when += (
+            f"; the K rows {k_meta.get('date', '')}, commit "
+            f"`{k_meta['git']['commit'][:10]}`{dirty}, load average "
+            f"{(k_meta.get('load_average') or ['?'])[0]}"
+        )
     lines = [
         "",
         f"**NLP solvers** (`optimizer.solver`, `benchmarks/bench_solvers.py`): the same "
         f"problem (22) per mission and seed (seeds 0..{meta.get('seeds', 1) - 1}; the K rows "
         f"{meta.get('k_seeds', 1)} seed), solved by each; medians of iterations and of "
-        "`optimise` seconds (build + solve). "
-        f"{meta.get('date', '')}, commit `{str(meta.get('git', {}).get('commit', ''))[:10]}`.",
+        "`optimise` seconds (build + solve; wall, on the shared 2-core machine). "
+        f"Commit `{str(meta.get('git', {}).get('commit', ''))[:10]}`, {when}.",
         "",
         "| " + " | ".join(head) + " |",
         "|" + "---|" * len(head),
@@ -199,8 +221,18 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--seeds", type=int, default=3)
     p.add_argument("--k-seeds", type=int, default=1)
     p.add_argument("--mission", action="append")
+    p.add_argument(
+        "--k-only", action="store_true", help="only the K rows; keep the missions' last results"
+    )
     a = p.parse_args(argv)
-    data = run(a.seeds, a.k_seeds, a.mission)
+    if a.k_only:
+        data = read_json("solvers")
+        if not data:
+            raise SystemExit("no results/solvers.json to keep the missions of")
+        data["k"] = k_rows(a.k_seeds)
+        data["meta"]["k_rows"] = machine_info(part="solvers K rows", k_seeds=a.k_seeds)
+    else:
+        data = run(a.seeds, a.k_seeds, a.mission)
     say(f"wrote {write_json('solvers', data)}")
     return 0
 

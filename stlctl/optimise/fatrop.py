@@ -294,6 +294,9 @@ def fatrop_options(problem: OptimiseProblem) -> dict[str, Any]:
         "print_level": 0,
         "max_iter": int(problem.max_iter),
         "tolerance": float(problem.tol),
+        # as IPOPT's: the states are re-simulated from the controls, so the dynamics' defects
+        # add up over K steps (at K = 6000 FATROP's default let them exceed the 1e-5 check)
+        "constr_viol_tol": 1e-9,
     }
     opts: dict[str, Any] = {"print_time": False, "error_on_fail": False}
     for key, value in problem.fatrop_options.items():
