@@ -294,8 +294,8 @@ def fatrop_options(problem: OptimiseProblem) -> dict[str, Any]:
         "print_level": 0,
         "max_iter": int(problem.max_iter),
         "tolerance": float(problem.tol),
-        # as IPOPT's: the states are re-simulated from the controls, so the dynamics' defects
-        # add up over K steps (at K = 6000 FATROP's default let them exceed the 1e-5 check)
+        # as IPOPT's: the driver checks eq. (23) and the rows to 1e-6 on the iterate and 1e-5 on
+        # the states re-simulated from the controls; FATROP's default failed that at K = 6000
         "constr_viol_tol": 1e-9,
     }
     opts: dict[str, Any] = {"print_time": False, "error_on_fail": False}
