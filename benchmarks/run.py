@@ -19,6 +19,8 @@ Parts (``--only`` picks some; the README section is rebuilt from whatever result
 - ``field``: the field's benchmark scenarios (stlpy, STLPlanning) in ``benchmarks/field/`` x
   ``--field-seeds`` whole processes, each ``solved`` checked in another process, beside the
   published STL-GCS and stlpy figures (bench_field.py).
+- ``solvers``: IPOPT and FATROP (``optimizer.solver``) on the same problem (22) of every
+  one-robot mission x ``--solver-seeds``, and at K = 600 and 6000 (bench_solvers.py).
 
 Not a part of ``make bench``: ``make bench-before`` (bench_before.py) installs an earlier
 version beside this one and times both on the missions it had; its row joins the README table.
@@ -53,6 +55,7 @@ PARTS = (
     "team",
     "complexity",
     "field",
+    "solvers",
 )
 
 
@@ -83,6 +86,7 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
         type=float,
         default=None,
         help="s per field scenario at most, then its other seeds are skipped (none; quick 120)",
+        "--solver-seeds", type=int, default=None, help="seeds per mission and solver (3; quick 1)"
     )
     p.add_argument("--quick", action="store_true", help="a few seeds, short sweeps (~2 min)")
     p.add_argument(
@@ -113,6 +117,7 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     a.maps_seeds = a.maps_seeds if a.maps_seeds is not None else (2 if a.quick else 5)
     a.team_seeds = a.team_seeds if a.team_seeds is not None else (5 if a.quick else 100)
     a.field_seeds = a.field_seeds if a.field_seeds is not None else (5 if a.quick else 100)
+    a.solver_seeds = a.solver_seeds if a.solver_seeds is not None else (1 if a.quick else 3)
     for name in (
         "seeds",
         "success_seeds",
@@ -124,6 +129,7 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
         "maps_seeds",
         "team_seeds",
         "field_seeds",
+        "solver_seeds",
     ):
         if getattr(a, name) < 1:
             p.error(f"--{name.replace('_', '-')} must be at least 1")
@@ -204,9 +210,17 @@ def main(argv: list[str] | None = None) -> int:
         data["meta"]["quick"] = args.quick
         common.say(f"wrote {common.write_json('field', data)}")
 
+    if "solvers" in parts:
+        import bench_solvers
+
+        data = bench_solvers.run(args.solver_seeds, 1, args.mission)
+        data["meta"]["quick"] = args.quick
+        common.say(f"wrote {common.write_json('solvers', data)}")
+
     res = {name: common.read_json(name) for name in PARTS}
     import bench_before
     import bench_field
+    import bench_solvers
     import bench_team
 
     bench_team_targets = bench_team.targets
@@ -218,6 +232,7 @@ def main(argv: list[str] | None = None) -> int:
         + bench_figures.targets(res["figures"])
         + bench_before.targets(common.read_json("before"))
         + bench_field.targets(res["field"])
+        + bench_solvers.targets(res["solvers"])
     )
     if res["scaling"]:
         common.say(f"wrote {report.plot_scaling(res['scaling'])}")
@@ -229,6 +244,7 @@ def main(argv: list[str] | None = None) -> int:
         random=res["random"],
         extra=extra,
         sections=bench_team.render_lines(res["team"]) + bench_field.render_lines(res["field"]),
+        sections=bench_team.render_lines(res["team"]) + bench_solvers.render_lines(res["solvers"]),
     )
     if not args.no_readme:
         if report.update_readme(text):

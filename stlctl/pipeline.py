@@ -42,7 +42,7 @@ while at 0.5 the slowed plans missed their windows and used up the time."""
 TURN_TIME_ALWAYS = True
 """Whether every plan leaves time to turn at corners (``PlanningSpace.turn_time``); else only
 a re-plan after IPOPT could not follow a plan.  Measured on the random give-ups of K ~ 1000:
-IPOPT said Infeasible_Problem_Detected after 150-200 iterations on plans that turn sharply
+IPOPT found them infeasible after 150-200 iterations on plans that turn sharply
 at full speed, and converged in ~30 iterations on the same missions with turn time; the paper
 scenarios take the same iterations either way."""
 SLOW_SAMPLE_SHARE = 0.5
@@ -481,9 +481,9 @@ def _one_plan(
     res = replace(res, optimiser=optimiser_info(ores))
     if ores.reason == Reason.TIME_LIMIT:
         return Outcome(run.out_of_time(res, f"reached in problem (22): {ores.message}"), "done")
-    run.say("optimise", f"IPOPT {ores.return_status} in {ores.iterations} iterations")
+    run.say("optimise", f"{ores.solver} {ores.status} in {ores.iterations} iterations")
     if not ores.success:
-        why = f"IPOPT: {ores.return_status}" + (f" ({ores.message})" if ores.message else "")
+        why = f"{ores.solver}: {ores.status}" + (f" ({ores.message})" if ores.message else "")
         return Outcome(res, "optimise", Reason.OPTIMISER_FAILED, why)
     from stlctl.hold import hold_to  # held to the spec's horizon (a strengthening's may be shorter)
 
@@ -522,7 +522,9 @@ def optimiser_info(ores: Any) -> dict[str, Any]:
     from stlctl.jsonnum import json_number
 
     info: dict[str, Any] = {
-        "return_status": ores.return_status,
+        "solver": ores.solver,
+        "status": str(ores.status),
+        "return_status": ores.return_status,  # the solver's own word
         "iterations": ores.iterations,
         "cost": json_number(ores.cost, 9),
         "build_seconds": round(ores.build_seconds, 6),
