@@ -86,6 +86,8 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
         type=float,
         default=None,
         help="s per field scenario at most, then its other seeds are skipped (none; quick 120)",
+    )
+    p.add_argument(
         "--solver-seeds", type=int, default=None, help="seeds per mission and solver (3; quick 1)"
     )
     p.add_argument("--quick", action="store_true", help="a few seeds, short sweeps (~2 min)")
@@ -243,8 +245,9 @@ def main(argv: list[str] | None = None) -> int:
         res["profile"],
         random=res["random"],
         extra=extra,
-        sections=bench_team.render_lines(res["team"]) + bench_field.render_lines(res["field"]),
-        sections=bench_team.render_lines(res["team"]) + bench_solvers.render_lines(res["solvers"]),
+        sections=bench_team.render_lines(res["team"])
+        + bench_field.render_lines(res["field"])
+        + bench_solvers.render_lines(res["solvers"]),
     )
     if not args.no_readme:
         if report.update_readme(text):
