@@ -5,7 +5,15 @@ from __future__ import annotations
 from stlctl.cli.app import app
 
 # each module registers its commands on `app`; missing ones are added as they are built
-for _mod in ("mission_cmds", "check_cmd", "decompose_cmd", "solve_cmd", "batch_cmd", "animate_cmd"):
+for _mod in (
+    "mission_cmds",
+    "check_cmd",
+    "decompose_cmd",
+    "solve_cmd",
+    "batch_cmd",
+    "animate_cmd",
+    "export_cmd",
+):
     try:
         __import__(f"stlctl.cli.{_mod}")
     except ModuleNotFoundError as _exc:  # pragma: no cover - only while a module is absent
