@@ -197,6 +197,29 @@ def check(
         typer.Option("--plot", metavar="PNG", help="draw the trajectory over the map here"),
     ] = None,
     as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
+    topic: Annotated[
+        list[str],
+        typer.Option(
+            "--topic",
+            metavar="TOPIC|ROBOT=TOPIC",
+            help="a ROS bag's pose topic (Odometry, PoseStamped, PoseWithCovarianceStamped, "
+            "tf); a team: ROBOT=TOPIC for each robot",
+        ),
+    ] = [],  # noqa: B006 - Typer's repeatable option
+    frame: Annotated[
+        list[str],
+        typer.Option(
+            "--frame",
+            metavar="FRAME|ROBOT=FRAME",
+            help="the robot's tf child frame for a tf topic (default base_link, ROBOT/base_link)",
+        ),
+    ] = [],  # noqa: B006 - Typer's repeatable option
+    t0: Annotated[
+        str | None,
+        typer.Option(
+            "--t0", metavar="first|SECONDS", help="the time that is t = 0 (a bag: default first)"
+        ),
+    ] = None,
 ) -> None:
     """Judge a trajectory: robustness per sub-task and when it fails, collisions, speed, inputs."""
     from stlctl.check import check_trajectory
@@ -205,7 +228,15 @@ def check(
 
     if mission is not None and str(mission) == "-" and str(traj) == "-":
         raise TrajectoryError("only one of the trajectory and --mission can be read from stdin")
-    if check_team_command(traj, mission, as_json):  # a team (format 2 / robot column): exits
+    from stlctl.ros import is_bag
+    from stlctl.ros.runs import bag_trajectory, check_team_bag, refuse_bag_options
+
+    bag = is_bag(traj)
+    if bag and check_team_bag(traj, mission, topic, frame, t0, as_json):  # a team's: exits
+        return
+    if not bag:
+        refuse_bag_options(traj, topic, frame)
+    if not bag and check_team_command(traj, mission, as_json):  # a team (format 2 / robot): exits
         return
     cols = parse_columns(columns) if columns is not None else None
     m = None
@@ -213,7 +244,10 @@ def check(
         from stlctl.cli.common import load_mission_arg
 
         m = load_mission_arg(mission)
-    tr = read_trajectory(traj, m, columns=cols)
+    if bag:
+        tr = bag_trajectory(traj, m, topic, frame, t0)
+    else:
+        tr = read_trajectory(traj, m, columns=cols)
     result = check_trajectory(*tr.loaded())
     fast = fast_steps(tr.mission, tr.raw_t, tr.raw_xy) if tr.controls is None else []
     times, spec_at = failure_times(tr, result)
