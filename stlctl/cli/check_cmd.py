@@ -258,9 +258,13 @@ def check(
     for note in (*tr.notes, *result.notes):
         warnings.warn(f"{tr.name}: {note}", StlctlWarning, stacklevel=2)
     if plot is not None:
-        from stlctl.plot import plot_trajectory
+        from stlctl.plot.marks import plot_check
 
-        plot_trajectory(tr.mission, tr.t, _heading_along_path(tr.states), plot)
+        failed = [
+            (s, at) for (s, _), at in zip(result.subtasks, times, strict=True) if at is not None
+        ]
+        states = _heading_along_path(tr.states)
+        plot_check(tr.mission, tr.t, states, plot, collisions=result.collisions, failures=failed)
     extra = {
         "satisfied": satisfied,
         "reasons": reasons,
