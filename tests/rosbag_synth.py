@@ -32,7 +32,7 @@ def recorded(
     dt = 1.0 / rate
     steps = dt * (1.0 + jitter * rng.uniform(-1.0, 1.0, int(end / dt * 1.5) + 10))
     ts = np.concatenate([[0.0], np.cumsum(steps)])
-    ts = ts[ts <= end + 1e-12]
+    ts = np.concatenate([ts[ts < end - 0.25 * dt], [end]])  # the last pose at the end
     th = np.unwrap(states[:, 2])
     out = np.column_stack(
         [np.interp(ts, t, states[:, 0]), np.interp(ts, t, states[:, 1]), np.interp(ts, t, th)]
@@ -130,7 +130,8 @@ def write_bag(
         from rosbags.rosbag2 import StoragePlugin, Writer
 
         plugin = StoragePlugin.MCAP if storage == "mcap" else StoragePlugin.SQLITE3
-        writer = Writer(path, version=8, storage_plugin=plugin)
+        folder = path.with_suffix("") if path.suffix in (".mcap", ".db3") else path
+        writer = Writer(folder, version=8, storage_plugin=plugin)
     ser = store.serialize_ros1 if ros1 else store.serialize_cdr
     with writer:
         items = []
@@ -149,4 +150,9 @@ def write_bag(
         items.sort(key=lambda x: x[0])
         for ns, conn, data in items:
             writer.write(conn, ns, data)
+    if not ros1 and folder != path:  # a single storage file, as `ros2 bag record` leaves one
+        import shutil
+
+        (folder / f"{folder.name}{path.suffix}").rename(path)
+        shutil.rmtree(folder)
     return path

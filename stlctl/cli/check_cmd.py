@@ -245,7 +245,7 @@ def check(
 
         m = load_mission_arg(mission)
     if bag:
-        tr = bag_trajectory(traj, m, topic, frame, t0)
+        tr = bag_trajectory(traj, m, topic, frame, t0, columns=columns)
     else:
         tr = read_trajectory(traj, m, columns=cols)
     result = check_trajectory(*tr.loaded())

@@ -54,7 +54,13 @@ def _need(mission: Any, traj: Path) -> None:
 
 
 def bag_trajectory(
-    traj: Path, mission: Any, topic: Sequence[str], frame: Sequence[str], t0: str | None
+    traj: Path,
+    mission: Any,
+    topic: Sequence[str],
+    frame: Sequence[str],
+    t0: str | None,
+    *,
+    columns: str | None = None,
 ) -> Any:
     """One robot's run in a bag as a :class:`~stlctl.trajio.TrajectoryFile`: shifted to
     ``t0``, resampled onto the mission's tau as CSV files are; speed judged over tau."""
@@ -65,6 +71,8 @@ def bag_trajectory(
     from stlctl.trajio.read import _timed
 
     _need(mission, traj)
+    if columns is not None:
+        raise TrajectoryError(f"{traj}: --columns names CSV columns; a ROS bag has topics")
     one, named = split_named(topic, "--topic")
     f_one, f_named = split_named(frame, "--frame")
     if named or f_named:
