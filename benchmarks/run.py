@@ -16,6 +16,7 @@ Parts (``--only`` picks some; the README section is rebuilt from whatever result
 - ``team``: every mission in ``missions/teams/``: whole processes and success over
   ``--team-seeds`` seeds, each result checked in another process (bench_team.py).
 - ``complexity``: cost growth of the parser and the decomposition (bench_complexity.py).
+- ``ros``: ``stlctl check`` of a 10-minute 50 Hz odometry bag, whole process (bench_ros.py).
 
 Not a part of ``make bench``: ``make bench-before`` (bench_before.py) installs an earlier
 version beside this one and times both on the missions it had; its row joins the README table.
@@ -49,6 +50,7 @@ PARTS = (
     "maps",
     "team",
     "complexity",
+    "ros",
 )
 
 
@@ -179,8 +181,14 @@ def main(argv: list[str] | None = None) -> int:
         data["meta"]["quick"] = args.quick
         common.say(f"wrote {common.write_json('complexity', data)}")
 
+    if "ros" in parts:
+        import bench_ros
+
+        bench_ros.main(["--runs", str(2 if args.quick else 5)])
+
     res = {name: common.read_json(name) for name in PARTS}
     import bench_before
+    import bench_ros
     import bench_team
 
     bench_team_targets = bench_team.targets
@@ -191,6 +199,7 @@ def main(argv: list[str] | None = None) -> int:
         + bench_parts.complexity_targets(res["complexity"])
         + bench_figures.targets(res["figures"])
         + bench_before.targets(common.read_json("before"))
+        + bench_ros.targets(res["ros"])
     )
     if res["scaling"]:
         common.say(f"wrote {report.plot_scaling(res['scaling'])}")

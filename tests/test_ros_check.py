@@ -361,3 +361,29 @@ def test_plot_marks_collisions_and_failures(plan):
     assert "!p4 U[0,30] p3 fails, t = 12.5 s" in texts
     plain = check_figure(m, t, s)
     assert not any("collision" in x.get_text() for x in plain.axes[0].texts)
+
+
+@pytest.mark.parametrize("kind", ["odom", "pose", "pose_cov"])
+def test_cdr_fast_path_reads_what_rosbags_reads(kind: str):
+    """The direct CDR read of a pose equals rosbags' deserialization, for frame names of every
+    length mod 8 (the alignment of the strings and the doubles)."""
+    from rosbags.typesys import Stores, get_typestore
+
+    from stlctl.ros.build import Messages
+    from stlctl.ros.reader import _cdr_pose, _poses_of
+
+    from .rosbag_synth import TYPES, message
+
+    store = get_typestore(Stores.ROS2_HUMBLE)
+    msg = Messages(store)
+    rng = np.random.default_rng(7)
+    for n in range(17):
+        row = rng.normal(0, 5, 3)
+        m = message(msg, kind, 1_700_000_000_123_456_789 + n, row, "b" * n)
+        m.header.frame_id = "f" * (16 - n)
+        raw = bytes(store.serialize_cdr(m, TYPES[kind]))
+        fast = _cdr_pose(raw, "odom" if kind == "odom" else "pose", 42)
+        slow = _poses_of(store.deserialize_cdr(raw, TYPES[kind]), TYPES[kind], None, 42)
+        assert fast == slow[0]
+    assert _cdr_pose(b"\x00\x00\x00\x00" + raw[4:], "pose", 0) is None  # big-endian: rosbags
+    assert _cdr_pose(raw[:30], "odom", 0) is None  # too short: rosbags says what is wrong

@@ -27,6 +27,7 @@ Decisions:
 from __future__ import annotations
 
 import contextlib
+import struct
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -149,14 +150,68 @@ def _read(
     rows: dict[str, list[tuple[int, int, float, float, float, float, float, float]]] = {
         k: [] for k in chosen
     }
+    fast = {id(c): _fast_kind(reader, c) for c in conns}
     try:
         for conn, logtime, raw in reader.messages(connections=conns):
+            kind = fast[id(conn)]
+            got = _cdr_pose(raw, kind, logtime) if kind is not None else None
+            if got is not None:
+                for key in by_conn[id(conn)]:
+                    rows[key].append(got)
+                continue
             msg = reader.deserialize(raw, conn.msgtype)
             for key in by_conn[id(conn)]:
                 rows[key].extend(_poses_of(msg, conn.msgtype, frames.get(key), logtime))
     except Exception as exc:  # a message the storage cannot give back (input, not a bug)
         raise _bag_error(name, exc) from None
     return {k: _poses(name, k, *chosen[k][:2], rows[k], frames.get(k)) for k in chosen}
+
+
+_STANDARD: dict[str, Any] = {}
+
+
+def _fast_kind(reader: Any, conn: Any) -> str | None:
+    """``"odom"`` or ``"pose"`` when a ROS 2 connection's type is the standard definition of
+    Odometry / PoseStamped / PoseWithCovarianceStamped (read by :func:`_cdr_pose`), else
+    ``None`` (deserialized by ``rosbags``: ROS 1, tf, another definition of the name)."""
+    if not reader.is2 or conn.msgtype not in POSE_TYPES or conn.msgtype in TF_TYPES:
+        return None
+    if not _STANDARD:
+        from stlctl.ros.build import typestore
+
+        _STANDARD["store"] = typestore()
+    std, own = _STANDARD["store"], reader.typestore
+    for typ in (conn.msgtype, "std_msgs/msg/Header", "geometry_msgs/msg/Pose"):
+        if typ not in own.fielddefs or own.fielddefs[typ] != std.fielddefs.get(typ):
+            return None
+    return "odom" if conn.msgtype == "nav_msgs/msg/Odometry" else "pose"
+
+
+def _cdr_pose(raw: bytes | memoryview, kind: str, logtime: int) -> tuple | None:
+    """The stamp and pose of a little-endian CDR Odometry (``kind`` ``"odom"``) or PoseStamped
+    / PoseWithCovarianceStamped (``"pose"``, the pose comes first in both) without building the
+    message: header (stamp, frame_id), for Odometry child_frame_id, then the Pose's seven
+    doubles (8-aligned from the payload's start).  ``None`` for big-endian data or a message
+    too short (then ``rosbags`` deserializes it and says what is wrong)."""
+    if len(raw) < 16 or raw[1] != 1:  # encapsulation CDR_LE
+        return None
+    try:
+        sec, nsec, n = _HEAD.unpack_from(raw, 4)
+        off = 16 + n  # payload offsets count from byte 4
+        if kind == "odom":
+            off += -(off - 4) % 4
+            (n2,) = _U32.unpack_from(raw, off)
+            off += 4 + n2
+        off += -(off - 4) % 8
+        x, y, _z, qx, qy, qz, qw = _POSE.unpack_from(raw, off)
+    except struct.error:
+        return None
+    return (sec * 1_000_000_000 + nsec, logtime, x, y, qx, qy, qz, qw)
+
+
+_HEAD = struct.Struct("<iII")
+_U32 = struct.Struct("<I")
+_POSE = struct.Struct("<7d")
 
 
 def _poses_of(msg: Any, msgtype: str, frame: str | None, logtime: int) -> list[tuple]:
