@@ -355,12 +355,16 @@ def test_plot_marks_collisions_and_failures(plan):
         ],
         failures=[("!p4 U[0,30] p3", 12.5)],
     )
-    texts = [x.get_text() for x in fig.axes[0].texts]
-    assert "collision t = 10 s (obstacle 2)" in texts
-    assert "collision t = 30 s (obstacle 4)" in texts
-    assert "!p4 U[0,30] p3 fails, t = 12.5 s" in texts
+    stamps = [x.get_text() for x in fig.axes[0].texts]
+    assert "10 s" in stamps and "30 s" in stamps and "10.1 s" not in stamps  # one per run
+    assert "1" in stamps  # the failure's number beside its mark
+    legend = [x.get_text() for x in fig.legends[0].get_texts()]
+    assert len(fig.legends) == 1
+    assert "collision (obstacle 2, 4), first time stamped" in legend
+    assert "1: !p4 U[0,30] p3 fails, t = 12.5 s" in legend
+    assert "trajectory" in legend  # Fig. 3c's own entries kept
     plain = check_figure(m, t, s)
-    assert not any("collision" in x.get_text() for x in plain.axes[0].texts)
+    assert not any("collision" in x.get_text() for x in plain.legends[0].get_texts())
 
 
 @pytest.mark.parametrize("kind", ["odom", "pose", "pose_cov"])

@@ -1,8 +1,9 @@
 """``stlctl check --plot``: the trajectory figure (Fig. 3c) with what went wrong marked on it:
-each collision (the segments that hit an obstacle, the first of each run labelled with its
-time and obstacle) and, for each violated top-level sub-task, the robot's position at the
-time the sub-task *fails at* (:func:`stlctl.stl.prefix.failure_sample`), labelled with the
-sub-task and that time.  A satisfied trajectory's figure is Fig. 3c unchanged."""
+each collision (the segments that hit an obstacle, thick red, the first of each run crossed
+and stamped with its time) and, for each violated top-level sub-task, the robot's position at
+the time the sub-task *fails at* (:func:`stlctl.stl.prefix.failure_sample`), a numbered
+diamond whose legend entry names the sub-task and that time.  A satisfied trajectory's figure
+is Fig. 3c unchanged."""
 
 from __future__ import annotations
 
@@ -14,7 +15,7 @@ import numpy as np
 
 from stlctl.mission import Mission
 from stlctl.plot.figures import trajectory_figure
-from stlctl.plot.layout import save
+from stlctl.plot.layout import _finish_map, save
 from stlctl.plot.options import DPI, drawing_style
 
 if TYPE_CHECKING:  # pragma: no cover - typing only
@@ -22,8 +23,8 @@ if TYPE_CHECKING:  # pragma: no cover - typing only
 
 _BAD = "#d62728"
 _FAIL = "#9400d3"
-_MAX_LABELS = 6  # labelled marks of each kind (the rest are marked without text)
-_LABEL_CHARS = 32
+_MAX_STAMPS = 6  # collision runs stamped with their time (the rest are drawn without)
+_LABEL_CHARS = 40
 
 
 def _runs(segments: Sequence[int]) -> list[list[int]]:
@@ -41,6 +42,11 @@ def _short(text: str) -> str:
     return text if len(text) <= _LABEL_CHARS else text[: _LABEL_CHARS - 1] + "…"
 
 
+def failure_label(i: int, spec: str, at: float) -> str:
+    """The legend entry of the ``i``-th failure mark (1-based)."""
+    return f"{i}: {_short(spec)} fails, t = {at:g} s"
+
+
 def check_figure(
     mission: Mission,
     t: np.ndarray,
@@ -51,12 +57,16 @@ def check_figure(
 ) -> Figure:
     """Fig. 3c of ``states`` with ``collisions`` (``{segment, t, obstacle}`` of
     :class:`~stlctl.check.CheckResult`) and ``failures`` (``(sub-task, fails at)`` of the
-    violated sub-tasks) marked."""
+    violated sub-tasks) marked, the legend extended and the figure laid out again."""
+    from matplotlib.lines import Line2D
+
     fig = trajectory_figure(mission, t, states)
-    ax = fig.axes[0]
+    if not collisions and not failures:
+        return fig
+    ax, cax = fig.axes[0], fig.axes[1]
     tt = np.asarray(t, dtype=float)
     xy = np.asarray(states, dtype=float)[:, :2]
-    box = {"boxstyle": "round,pad=0.2", "fc": "white", "alpha": 0.85, "lw": 0.6}
+    handles = _old_handles(fig)
     by_segment: dict[int, set[int]] = {}
     for c in collisions:
         by_segment.setdefault(int(c["segment"]), set()).add(int(c["obstacle"]))
@@ -64,33 +74,72 @@ def check_figure(
         pts = np.vstack([xy[run[0]], *(xy[min(k + 1, len(xy) - 1)] for k in run)])
         ax.plot(pts[:, 0], pts[:, 1], color=_BAD, linewidth=4.0, alpha=0.8, zorder=11)
         ax.plot(*xy[run[0]], marker="X", markersize=9, color=_BAD, mec="white", zorder=12)
-        if n < _MAX_LABELS:
-            obs = sorted(set().union(*(by_segment[k] for k in run)))
+        if n < _MAX_STAMPS:
             ax.annotate(
-                f"collision t = {tt[run[0]]:g} s (obstacle {', '.join(map(str, obs))})",
+                f"{tt[run[0]]:g} s",
                 xy[run[0]],
-                xytext=(8, 8),
+                xytext=(6, 6),
                 textcoords="offset points",
                 fontsize=7,
                 color=_BAD,
-                bbox={**box, "ec": _BAD},
                 zorder=13,
             )
-    for n, (spec, at) in enumerate(failures):
+    if by_segment:
+        obs = sorted(set().union(*by_segment.values()))
+        handles.append(
+            Line2D(
+                [],
+                [],
+                color=_BAD,
+                linewidth=3.0,
+                marker="X",
+                markersize=8,
+                mec="white",
+                label=f"collision (obstacle {', '.join(map(str, obs))}), first time stamped",
+            )
+        )
+    at_sample: dict[int, list[int]] = {}  # sample -> the failures marked there (numbers)
+    for i, (_, at) in enumerate(failures, start=1):
         k = int(np.clip(np.searchsorted(tt, at - 1e-9), 0, len(xy) - 1))
+        at_sample.setdefault(k, []).append(i)
+    for k, numbers in at_sample.items():
         ax.plot(*xy[k], marker="D", markersize=8, color=_FAIL, mec="white", zorder=12)
-        if n < _MAX_LABELS:
-            ax.annotate(
-                f"{_short(spec)} fails, t = {at:g} s",
-                xy[k],
-                xytext=(8, -14 - 12 * (n % 3)),
-                textcoords="offset points",
-                fontsize=7,
+        ax.annotate(
+            ", ".join(map(str, numbers)),
+            xy[k],
+            xytext=(5, -11),
+            textcoords="offset points",
+            fontsize=8,
+            fontweight="bold",
+            color=_FAIL,
+            zorder=13,
+        )
+    for i, (spec, at) in enumerate(failures, start=1):
+        handles.append(
+            Line2D(
+                [],
+                [],
                 color=_FAIL,
-                bbox={**box, "ec": _FAIL},
-                zorder=13,
+                linestyle="none",
+                marker="D",
+                markersize=6,
+                label=failure_label(i, spec, at),
             )
+        )
+    _finish_map(fig, ax, cax, mission, handles, ax.get_title() or None)
     return fig
+
+
+def _old_handles(fig: Any) -> list[Any]:
+    """The legend's handles with their labels (the legend itself removed, to be redrawn)."""
+    if not fig.legends:
+        return []
+    old = fig.legends[0]
+    handles = list(old.legend_handles)
+    for h, text in zip(handles, old.get_texts(), strict=True):
+        h.set_label(text.get_text())
+    old.remove()
+    return handles
 
 
 def plot_check(
@@ -105,11 +154,8 @@ def plot_check(
 ) -> None:
     """:func:`check_figure` written to ``path`` (format from the suffix)."""
     with drawing_style():
-        save(
-            check_figure(mission, t, states, collisions=collisions, failures=failures),
-            path,
-            dpi=dpi,
-        )
+        fig = check_figure(mission, t, states, collisions=collisions, failures=failures)
+        save(fig, path, dpi=dpi)
 
 
-__all__ = ["check_figure", "plot_check"]
+__all__ = ["check_figure", "failure_label", "plot_check"]
