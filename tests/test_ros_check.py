@@ -391,3 +391,35 @@ def test_cdr_fast_path_reads_what_rosbags_reads(kind: str):
         assert fast == slow[0]
     assert _cdr_pose(b"\x00\x00\x00\x00" + raw[4:], "pose", 0) is None  # big-endian: rosbags
     assert _cdr_pose(raw[:30], "odom", 0) is None  # too short: rosbags says what is wrong
+
+
+def test_recording_cut_off_mid_file_is_judged_on_what_it_holds(plan, tmp_path: Path):
+    """An MCAP file without its summary (the recorder killed): the complete chunks are read,
+    the run stops short of the horizon, and the notes say where the file was cut."""
+    path = write_bag(tmp_path / "full.mcap", {"/odom": recorded(*plan, rate=100.0, seed=6)})
+    raw = path.read_bytes()
+    assert len(raw) > 2 * 2**20  # several 1 MiB chunks
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(raw[: int(0.7 * len(raw))])
+    code, out, text = check(cut, "--topic", "/odom")
+    assert code in (0, 1), text
+    assert any("the MCAP file ends early" in n for n in out["notes"])
+    assert out["covers_horizon"] is False
+    assert 10.0 < out["duration"] < 50.0
+    _, whole, _ = check(path, "--topic", "/odom")
+    assert whole["covers_horizon"] is True
+    assert out["n_samples"] < whole["n_samples"]
+
+
+def test_salvage_reads_every_message_of_a_complete_file(plan, tmp_path: Path):
+    from rosbags.highlevel import AnyReader
+
+    from stlctl.ros.salvage import SalvagedMcap
+
+    path = write_bag(tmp_path / "full.mcap", {"/odom": recorded(*plan, rate=100.0, seed=6)})
+    got = SalvagedMcap(path)
+    with AnyReader([path]) as r:
+        want = [(c.topic, ns, bytes(raw)) for c, ns, raw in r.messages()]
+    mine = [(c.topic, ns, raw) for c, ns, raw in got.messages(list(got.channels.values()))]
+    assert mine == want
+    assert got.topics["/odom"].msgtype == "nav_msgs/msg/Odometry"

@@ -1,4 +1,4 @@
-"""Command line: ``stlctl solve|check|decompose|batch|validate|schema|animate|export`` (design §5)."""
+"""Command line: ``stlctl solve|check|decompose|batch|validate|schema|animate|export``."""
 
 from __future__ import annotations
 

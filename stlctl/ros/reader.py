@@ -29,7 +29,7 @@ from __future__ import annotations
 import contextlib
 import struct
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -68,6 +68,20 @@ def _bag_error(name: str, exc: BaseException) -> TrajectoryError:
     )
 
 
+def _salvage(path: Path) -> Any:
+    """An MCAP file that ends early, read up to its cut (:mod:`stlctl.ros.salvage`), or
+    ``None`` when it is not one (or nothing complete is left in it)."""
+    if path.suffix.lower() != ".mcap" or not path.is_file():
+        return None
+    from stlctl.ros.salvage import SalvagedMcap
+
+    try:
+        got = SalvagedMcap(path)
+    except Exception:  # not an MCAP file at all, or unreadable: the reader's own error stands
+        return None
+    return got if got.messages_ else None
+
+
 def _topic_list(reader: Any) -> str:
     rows = [
         f"{name} ({info.msgtype or 'mixed types'}, {info.msgcount} messages)"
@@ -86,16 +100,21 @@ def read_topics(
     name = str(path)
     if not path.exists():
         raise TrajectoryError(f"{name}: no such file or folder; expected a ROS bag")
+    notes: tuple[str, ...] = ()
     try:
-        reader = AnyReader([path])
+        reader: Any = AnyReader([path])
         reader.open()
     except FileNotFoundError as exc:
         raise TrajectoryError(f"{name}: {exc}") from None
     except Exception as exc:  # the library's errors for any broken storage (input, not a bug)
-        raise _bag_error(name, exc) from None
+        reader = _salvage(path)
+        if reader is None:
+            raise _bag_error(name, exc) from None
+        notes = (reader.note,)
     try:
         chosen = {k: _connections(reader, name, k, tp) for k, tp in topics.items()}
-        return _read(reader, name, chosen, frames)
+        got = _read(reader, name, chosen, frames)
+        return {k: replace(p, notes=(*notes, *p.notes)) for k, p in got.items()}
     finally:
         with contextlib.suppress(Exception):  # closing a broken file after its error
             reader.close()
