@@ -309,6 +309,8 @@ def test_bag_options_on_a_trajectory_file(tmp_path: Path):
     csv.write_text("t,x,y\n0,0.5,0.5\n0.1,0.5,0.5\n")
     code, _, text = check(csv, "--topic", "/odom")
     assert code == 2 and "--topic is for ROS bags" in text
+    code, _, text = check(csv, "--frame", "base_link")
+    assert code == 2 and "--frame is for ROS bags" in text
 
 
 def test_check_of_a_bag_without_rosbags(run_bag: Path, monkeypatch: pytest.MonkeyPatch):
@@ -423,3 +425,13 @@ def test_salvage_reads_every_message_of_a_complete_file(plan, tmp_path: Path):
     mine = [(c.topic, ns, raw) for c, ns, raw in got.messages(list(got.channels.values()))]
     assert mine == want
     assert got.topics["/odom"].msgtype == "nav_msgs/msg/Odometry"
+
+
+def test_folder_of_a_recording_cut_off_before_its_metadata(plan, tmp_path: Path):
+    """``ros2 bag record`` killed: the folder holds the storage file, no metadata.yaml."""
+    folder = tmp_path / "rosbag2_2026_01_01"
+    write_bag(folder, {"/odom": recorded(*plan, seed=8)})
+    (folder / "metadata.yaml").unlink()
+    code, out, text = check(folder, "--topic", "/odom")
+    assert code == 0, text
+    assert out["satisfied"] is True

@@ -235,7 +235,7 @@ def check(
     if bag and check_team_bag(traj, mission, topic, frame, t0, as_json):  # a team's: exits
         return
     if not bag:
-        refuse_bag_options(traj, topic, frame)
+        refuse_bag_options(traj, topic, frame, t0)
     if not bag and check_team_command(traj, mission, as_json):  # a team (format 2 / robot): exits
         return
     cols = parse_columns(columns) if columns is not None else None

@@ -21,16 +21,25 @@ BAG_SUFFIXES = (".mcap", ".db3", ".bag")
 
 def is_bag(path: str | Path) -> bool:
     """Whether ``check`` reads ``path`` as a bag: a ``.mcap``, ``.db3`` or ``.bag`` file, or
-    a rosbag2 folder (one with ``metadata.yaml``).  Never raises."""
+    a rosbag2 folder (one with ``metadata.yaml``, or one storage file and no metadata: a
+    recording cut off before ``ros2 bag record`` wrote it).  Never raises."""
     if str(path) == "-":
         return False
     p = Path(path)
     if p.suffix.lower() in BAG_SUFFIXES:
         return True
     try:
-        return p.is_dir() and (p / "metadata.yaml").is_file()
+        return p.is_dir() and ((p / "metadata.yaml").is_file() or lone_storage(p) is not None)
     except OSError:
         return False
 
 
-__all__ = ["BAG_SUFFIXES", "is_bag"]
+def lone_storage(folder: Path) -> Path | None:
+    """The one ``.mcap`` / ``.db3`` file of a folder without ``metadata.yaml`` (else None)."""
+    if (folder / "metadata.yaml").exists():
+        return None
+    found = [f for f in folder.iterdir() if f.suffix.lower() in (".mcap", ".db3") and f.is_file()]
+    return found[0] if len(found) == 1 else None
+
+
+__all__ = ["BAG_SUFFIXES", "is_bag", "lone_storage"]

@@ -100,6 +100,10 @@ def read_topics(
     name = str(path)
     if not path.exists():
         raise TrajectoryError(f"{name}: no such file or folder; expected a ROS bag")
+    from stlctl.ros import lone_storage
+
+    if path.is_dir() and (lone := lone_storage(path)) is not None:
+        path = lone  # a rosbag2 folder whose recording stopped before metadata.yaml
     notes: tuple[str, ...] = ()
     try:
         reader: Any = AnyReader([path])

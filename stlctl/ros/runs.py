@@ -38,10 +38,13 @@ def split_named(values: Sequence[str], option: str) -> tuple[str | None, dict[st
     return (plain[0] if plain else None), named
 
 
-def refuse_bag_options(traj: Path, topic: Sequence[str], frame: Sequence[str]) -> None:
-    """``--topic`` / ``--frame`` given for a trajectory file (not a bag): an error."""
-    if topic or frame:
-        opt = "--topic" if topic else "--frame"
+def refuse_bag_options(
+    traj: Path, topic: Sequence[str], frame: Sequence[str], t0: str | None = None
+) -> None:
+    """``--topic`` / ``--frame`` (and, until trajectory files take it, ``--t0``) given for a
+    trajectory file (not a bag): an error."""
+    if topic or frame or t0 is not None:
+        opt = "--topic" if topic else "--frame" if frame else "--t0"
         raise TrajectoryError(
             f"{traj}: {opt} is for ROS bags (.mcap, .db3, .bag or a rosbag2 folder); "
             "this is a trajectory file"
