@@ -102,8 +102,11 @@ def export_cmd(
     as_json: Annotated[bool, typer.Option("--json", help="Print a JSON summary.")] = False,
     quiet: Annotated[bool, typer.Option("-q", "--quiet", help="No summary line.")] = False,
 ) -> None:
-    """Write a solved mission as a ROS 2 bag: /plan, /pose, /cmd_vel, /tf, the mission's
-    markers, /stl/robustness (a team: /<robot>/... per robot)."""
+    """Write a solved mission as a ROS 2 bag (MCAP or SQLite 3), no ROS install needed.
+
+    Topics: /plan, /pose, /cmd_vel, /tf, /stl/regions, /stl/obstacles, /map (with --map),
+    /stl/robustness[/i]; a team gets /<robot>/... per robot.
+    """
     from stlctl.ros.deps import require_rosbags
 
     t0_ns = parse_t0(t0)
