@@ -21,6 +21,7 @@ Parts (``--only`` picks some; the README section is rebuilt from whatever result
   published STL-GCS and stlpy figures (bench_field.py).
 - ``solvers``: IPOPT and FATROP (``optimizer.solver``) on the same problem (22) of every
   one-robot mission x ``--solver-seeds``, and at K = 600 and 6000 (bench_solvers.py).
+- ``ros``: ``stlctl check`` of a 10-minute 50 Hz odometry bag, whole process (bench_ros.py).
 
 Not a part of ``make bench``: ``make bench-before`` (bench_before.py) installs an earlier
 version beside this one and times both on the missions it had; its row joins the README table.
@@ -56,6 +57,7 @@ PARTS = (
     "complexity",
     "field",
     "solvers",
+    "ros",
 )
 
 
@@ -219,9 +221,15 @@ def main(argv: list[str] | None = None) -> int:
         data["meta"]["quick"] = args.quick
         common.say(f"wrote {common.write_json('solvers', data)}")
 
+    if "ros" in parts:
+        import bench_ros
+
+        bench_ros.main(["--runs", str(2 if args.quick else 5)])
+
     res = {name: common.read_json(name) for name in PARTS}
     import bench_before
     import bench_field
+    import bench_ros
     import bench_solvers
     import bench_team
 
@@ -235,6 +243,7 @@ def main(argv: list[str] | None = None) -> int:
         + bench_before.targets(common.read_json("before"))
         + bench_field.targets(res["field"])
         + bench_solvers.targets(res["solvers"])
+        + bench_ros.targets(res["ros"])
     )
     if res["scaling"]:
         common.say(f"wrote {report.plot_scaling(res['scaling'])}")

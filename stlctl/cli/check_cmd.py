@@ -250,6 +250,23 @@ def check(
         typer.Option("--plot", metavar="PNG", help="draw the trajectory over the map here"),
     ] = None,
     as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
+    topic: Annotated[
+        list[str],
+        typer.Option(
+            "--topic",
+            metavar="TOPIC|ROBOT=TOPIC",
+            help="a ROS bag's pose topic (Odometry, PoseStamped, PoseWithCovarianceStamped, "
+            "tf); a team: ROBOT=TOPIC for each robot",
+        ),
+    ] = [],  # noqa: B006 - Typer's repeatable option
+    frame: Annotated[
+        list[str],
+        typer.Option(
+            "--frame",
+            metavar="FRAME|ROBOT=FRAME",
+            help="the robot's tf child frame for a tf topic (default base_link, ROBOT/base_link)",
+        ),
+    ] = [],  # noqa: B006 - Typer's repeatable option
 ) -> None:
     """Judge a trajectory: robustness per sub-task and when it fails, collisions, speed, inputs.
 
@@ -262,8 +279,16 @@ def check(
 
     if mission is not None and str(mission) == "-" and str(traj) == "-":
         raise TrajectoryError("only one of the trajectory and --mission can be read from stdin")
+    from stlctl.ros import is_bag
+    from stlctl.ros.runs import bag_trajectory, check_team_bag, refuse_bag_options
+
+    bag = is_bag(traj)
+    if bag and check_team_bag(traj, mission, topic, frame, t0, as_json):  # a team's: exits
+        return
+    if not bag:
+        refuse_bag_options(traj, topic, frame)
     shift = parse_t0(t0) if t0 is not None else None
-    if check_team_command(traj, mission, as_json, shift):  # a team (format 2 / robot column): exits
+    if not bag and check_team_command(traj, mission, as_json, shift):  # a team: exits
         return
     cols = parse_columns(columns) if columns is not None else None
     m = None
@@ -271,7 +296,10 @@ def check(
         from stlctl.cli.common import load_mission_arg
 
         m = load_mission_arg(mission)
-    tr = read_trajectory(traj, m, columns=cols, t0=shift)
+    if bag:
+        tr = bag_trajectory(traj, m, topic, frame, t0, columns=columns)
+    else:
+        tr = read_trajectory(traj, m, columns=cols, t0=shift)
     result = check_trajectory(*tr.loaded())
     fast = fast_steps(tr.mission, tr.raw_t, tr.raw_xy) if tr.controls is None else []
     times, spec_at = failure_times(tr, result)
@@ -283,9 +311,13 @@ def check(
     for note in (*tr.notes, *result.notes):
         warnings.warn(f"{tr.name}: {note}", StlctlWarning, stacklevel=2)
     if plot is not None:
-        from stlctl.plot import plot_trajectory
+        from stlctl.plot.marks import plot_check
 
-        plot_trajectory(tr.mission, tr.t, _heading_along_path(tr.states), plot)
+        failed = [
+            (s, at) for (s, _), at in zip(result.subtasks, times, strict=True) if at is not None
+        ]
+        states = _heading_along_path(tr.states)
+        plot_check(tr.mission, tr.t, states, plot, collisions=result.collisions, failures=failed)
     extra = {
         "verdict": verdict,
         "satisfied": satisfied,
