@@ -166,12 +166,11 @@ def test_detour_into_an_avoided_region_fails_when_it_enters(plan, tmp_path: Path
 
 def test_a_run_cut_short_does_not_cover_the_horizon(plan, tmp_path: Path):
     path = write_bag(tmp_path / "short.mcap", {"/odom": recorded(*plan, until=40.0)})
-    _, out, text = check(path)
+    code, out, text = check(path)
     assert out["covers_horizon"] is False, text
     assert out["duration"] == pytest.approx(40.0, abs=0.1)
     assert any("before the spec's horizon" in n for n in out["notes"])
-    if "verdict" in out:  # the three-valued verdict of the trust issue
-        assert out["verdict"] == "inconclusive"
+    assert out["verdict"] == "inconclusive" and code == 1, text
 
 
 def test_t0_seconds_skips_a_wait_before_the_run(plan, tmp_path: Path):
