@@ -31,10 +31,6 @@ class Deadline:
             return cls(math.inf, math.inf, clock)
         return cls(clock() + float(seconds), float(seconds), clock)
 
-    @classmethod
-    def never(cls) -> Deadline:
-        return cls(math.inf, math.inf)
-
     @property
     def unlimited(self) -> bool:
         return math.isinf(self.at)

@@ -48,9 +48,6 @@ class LocalTask:
     subtasks: tuple[SubTask, ...]
     fsets: tuple[int, ...] = ()
 
-    def last_piece_of(self, n: int, decomposition: Decomposition) -> SubTask:
-        return decomposition.fsets[n].pieces[-1]
-
 
 @dataclass(frozen=True)
 class Decomposition:

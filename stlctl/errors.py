@@ -133,7 +133,6 @@ class Status(StrEnum):
     INFEASIBLE = "infeasible"  # proved: report.json carries the certificate
     UNSOLVED = "unsolved"  # no trajectory found; ``reason`` says which budget or solver gave out
     ERROR = "error"
-    INTERRUPTED = "interrupted"
     STOPPED = "stopped"  # --stop-after: ended at the requested stage
 
 

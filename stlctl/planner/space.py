@@ -52,7 +52,6 @@ class PlanningSpace:
     speed_margin: float
     step: float  # Δh (m)
     dk: int  # δt in steps
-    lambda1_k: int
     goal_bias: float
     tree_budget: int
     attempts: int
@@ -217,7 +216,6 @@ def make_space(
         speed_margin=options.speed_margin,
         step=step,
         dk=max(1, round(dt / tau)),
-        lambda1_k=max(0, round(options.lambda1 / tau)),
         goal_bias=options.goal_bias,
         tree_budget=options.tree_budget,
         attempts=options.attempts,

@@ -104,10 +104,6 @@ class Painter:
     def __exit__(self, *exc: object) -> None:
         self.close()
 
-    @property
-    def alive(self) -> bool:
-        return self._proc is not None and self._done is None
-
     def submit(self, jobs: Iterable[FigureJob], options: FigureOptions) -> None:
         """Send the figures to draw (once); later calls and a dead process are ignored."""
         if self._proc is None or self._submitted:

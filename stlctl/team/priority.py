@@ -61,11 +61,10 @@ PlanOne = Callable[[str, str, tuple[TimedDisc, ...]], RobotPlan | None]
 
 @dataclass(frozen=True)
 class Attempt:
-    """One call of ``plan_one``: robot, order position, obstacles given, outcome."""
+    """One call of ``plan_one``: robot, order position, outcome."""
 
     robot: str
     order: tuple[str, ...]
-    avoided: tuple[str, ...]
     ok: bool
     why: str = ""
 
@@ -176,7 +175,7 @@ def _round(
                     )
                     plan = None
                     break
-        attempts.append(Attempt(r, ordering, tuple(plans), plan is not None, why))
+        attempts.append(Attempt(r, ordering, plan is not None, why))
         if plan is None:
             return plans, r, not plans
         plans[r] = plan
