@@ -1,7 +1,7 @@
 """stlctl: optimal planning and control under STL specifications (arXiv 2604.24107).
 
 ``stlctl.solve(mission, seed=...)`` runs the whole pipeline and returns a
-:class:`stlctl.pipeline.Result` (a :class:`stlctl.team.solve.TeamResult` for a team
+:class:`stlctl.result.Result` (a :class:`stlctl.team.solve.TeamResult` for a team
 mission, ``robots:``); ``stlctl.load_mission_file(path)`` loads a mission;
 ``stlctl.save(result, folder)`` writes the files of ``stlctl solve`` and
 ``stlctl.plot(result, folder)`` draws its figures (the figures module :mod:`stlctl.plot` is
@@ -17,13 +17,13 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:  # pragma: no cover - typing only
-    from stlctl.pipeline import Result
+    from stlctl.result import Result
 
-__version__ = "0.1.0"
+from stlctl._version import __version__
 
 _LAZY = {
     "solve": ("stlctl.team.solve", "solve_any"),
-    "Result": ("stlctl.pipeline", "Result"),
+    "Result": ("stlctl.result", "Result"),
     "load_mission": ("stlctl.mission", "load_mission"),
     "load_mission_file": ("stlctl.mission", "load_mission_file"),
     "check_trajectory": ("stlctl.check", "check_trajectory"),

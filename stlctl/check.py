@@ -609,18 +609,6 @@ def check_trajectory(
     return replace(result, satisfied=result.verdict == "satisfied")
 
 
-# --------------------------------------------------------------------------------------------
-# files: the readers live in stlctl.trajio (imported on first use: trajio imports this module)
-
-
-def __getattr__(name: str) -> object:
-    if name in ("Loaded", "load_trajectory"):
-        from stlctl import trajio
-
-        return getattr(trajio, name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
 __all__ = [
     "BOUND_TOL",
     "DYNAMICS_TOL",
@@ -633,7 +621,6 @@ __all__ = [
     "check_trajectory",
     "dynamics_residual",
     "first_step",
-    "load_trajectory",  # noqa: F822 - re-exported from stlctl.trajio by __getattr__
     "sample_period",
     "samples_needed",
     "spec_bounds",

@@ -24,8 +24,7 @@ from typing import Any
 import numpy as np
 
 from stlctl.errors import Status, StlctlError
-from stlctl.jsonnum import json_number
-from stlctl.pipeline import Result
+from stlctl.result import Result, report_dict
 
 TRAJECTORY_FORMAT = "stlctl.trajectory/1"
 
@@ -115,54 +114,6 @@ def files_for(
             files.update({f"{stem}.{f}": None for f in formats})
     files["report.json"] = _json(report_dict(result))
     return files
-
-
-def report_dict(result: Result) -> dict[str, Any]:
-    """``report.json`` (design §4); non-finite numbers spelt as :mod:`stlctl.jsonnum`
-    says.  ``path_length`` only when there is a trajectory."""
-    from stlctl.pipeline import versions
-
-    chk = result.check
-    rows = result.pair_rows
-    out: dict[str, Any] = {
-        "format": "stlctl.report/1",
-        "mission": result.mission.name,
-        "status": result.status.value,
-        "reason": result.reason.value,
-        "message": result.message,
-        "certificate": None if result.certificate is None else result.certificate.to_dict(),
-        "seed": result.seed,
-        "stopped_after": result.stopped_after,
-        "robustness": None if chk is None else json_number(chk.robustness, 9),
-        "subtasks": []
-        if chk is None
-        else [{"subtask": s, "robustness": json_number(r, 9)} for s, r in chk.subtasks],
-        "path_length": None
-        if result.states is None or result.path_length is None
-        else round(result.path_length, 6),
-        "seconds": {k: round(v, 6) for k, v in result.seconds.items()},
-        "attempts": dict(result.attempts),
-        "K": _steps(result),
-        "planned_K": None if result.decomposition is None else result.decomposition.K,
-        "tau": result.mission.tau,
-        "failed_local_task": result.failed_task,
-        "failed_subtasks": list(result.failed_subtasks),
-        "optimiser": dict(result.optimiser),
-        "pairs_without_margin": [] if rows is None else [int(rows.k[i]) for i in rows.relaxed],
-        "strengthening": dict(result.strengthening) or None,
-        "strengthenings_tried": [dict(t) for t in result.tried],
-        "versions": versions(),
-    }
-    if chk is not None:
-        out["check"] = chk.to_dict()
-    return out
-
-
-def _steps(result: Result) -> int | None:
-    """K of the trajectory written (the spec's horizon at least, design §4), else of the plan."""
-    if result.t is not None:
-        return len(result.t) - 1
-    return None if result.decomposition is None else result.decomposition.K
 
 
 def figure_stems(result: Result) -> list[str]:
@@ -496,6 +447,7 @@ __all__ = [
     "files_for",
     "plan_dict",
     "plan_fields",
+    "report_dict",
     "same_mission_trajectory",
     "trajectory_dict",
     "write_result",

@@ -25,6 +25,7 @@ from stlctl.deadline import Clock, Deadline
 from stlctl.decompose import Decomposition, decompose
 from stlctl.errors import MissionError, Reason, Status
 from stlctl.mission import Mission
+from stlctl.result import Result, versions
 from stlctl.stitch import GlobalPlan, stitch
 
 STAGES = ("parse", "decompose", "sample", "stitch", "corridor", "optimise", "check")
@@ -48,58 +49,6 @@ scenarios take the same iterations either way."""
 SLOW_SAMPLE_SHARE = 0.5
 """Share of the time left that sampling a slowed-down plan may use: a slow cap can make a
 feasible mission hard to sample, so that plan must leave time to go back to full speed."""
-"""Speed factor of the next plan when IPOPT could not follow one (time left to turn)."""
-
-
-@dataclass(frozen=True, eq=False)
-class Result:
-    """Everything one solve produced; arrays: ``t`` ``(K+1,)``, ``states`` ``(K+1, 3)``,
-    ``controls`` ``(K, 2)``.  ``seconds`` has one entry per stage run and ``total``."""
-
-    mission: Mission
-    status: Status
-    reason: Reason
-    message: str
-    seed: int
-    decomposition: Decomposition | None = None
-    plan: GlobalPlan | None = None
-    corridor: Any = None  # stlctl.corridor.Corridor
-    pair_rows: Any = None  # stlctl.corridor.PairConstraints
-    t: np.ndarray | None = None
-    states: np.ndarray | None = None
-    controls: np.ndarray | None = None
-    check: Any = None  # stlctl.check.CheckResult
-    seconds: Mapping[str, float] = field(default_factory=dict)
-    attempts: Mapping[str, Any] = field(default_factory=dict)
-    failed_task: int | None = None
-    failed_subtasks: tuple[str, ...] = ()
-    stopped_after: str | None = None
-    optimiser: Mapping[str, Any] = field(default_factory=dict)
-    strengthening: Mapping[str, Any] = field(default_factory=dict)  # the one planned
-    tried: tuple[Mapping[str, Any], ...] = ()  # every strengthening tried, in order
-    certificate: Any = None  # stlctl.planner.certify.Certificate of an ``infeasible`` result
-
-    @property
-    def solved(self) -> bool:
-        return self.status == Status.SOLVED
-
-    @property
-    def path_length(self) -> float | None:
-        """Length of the trajectory (of the plan when there is no trajectory), or ``None``."""
-        xy = (
-            self.states[:, :2]
-            if self.states is not None
-            else (self.plan.positions if self.plan is not None else None)
-        )
-        if xy is None:
-            return None
-        return float(np.hypot(*np.diff(xy, axis=0).T).sum())
-
-    def report(self) -> dict[str, Any]:
-        """``report.json`` (design §4); written by :func:`stlctl.outputs.report_dict`."""
-        from stlctl.outputs import report_dict
-
-        return report_dict(self)
 
 
 # ----------------------------------------------------------------------------- the policy
@@ -534,24 +483,6 @@ def optimiser_info(ores: Any) -> dict[str, Any]:
     if ores.runs > 1:
         info["history"] = list(ores.history)
     return info
-
-
-def versions() -> dict[str, str]:
-    """Versions of stlctl and the libraries that decide its results (``report.json``)."""
-    import platform
-
-    import casadi
-    import shapely
-
-    from stlctl import __version__
-
-    return {
-        "stlctl": __version__,
-        "python": platform.python_version(),
-        "numpy": np.__version__,
-        "shapely": shapely.__version__,
-        "casadi": casadi.__version__,
-    }
 
 
 __all__ = ["STAGES", "Outcome", "Result", "retry_policy", "solve", "versions"]

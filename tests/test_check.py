@@ -13,13 +13,13 @@ from stlctl.check import (
     CheckResult,
     check_trajectory,
     dynamics_residual,
-    load_trajectory,
     sample_period,
 )
 from stlctl.errors import StlctlError, StlctlWarning, TrajectoryError
 from stlctl.geometry import Shape
 from stlctl.mission import Mission, Robot
 from stlctl.stl.parser import parse
+from stlctl.trajio import load_trajectory
 
 GOAL = [(6.0, 0.0), (9.0, 0.0), (9.0, 2.0), (7.5, 3.0), (6.0, 2.0)]  # a convex pentagon
 SPEC = "F[0,3] goal & G[0,3] !hazard"

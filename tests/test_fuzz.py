@@ -373,8 +373,9 @@ def trajectory_texts(draw: st.DrawFn) -> tuple[str, str]:
 def test_random_trajectory_files_raise_only_named_errors(
     tmp_path_factory: pytest.TempPathFactory, file: tuple[str, str], with_mission: bool
 ) -> None:
-    from stlctl.check import check_trajectory, load_trajectory
+    from stlctl.check import check_trajectory
     from stlctl.mission import load_mission
+    from stlctl.trajio import load_trajectory
 
     name, text = file
     path = Path(tmp_path_factory.mktemp("traj")) / name

@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from stlctl import check, trajio
+from stlctl import check
 from stlctl.check import check_trajectory
 from stlctl.errors import Reason, Status, StlctlWarning, TrajectoryError
 from stlctl.geometry import Shape
@@ -56,14 +56,11 @@ def write(tmp_path: Path, name: str, text: str) -> Path:
     return p
 
 
-def test_check_re_exports_the_readers_and_both_import_orders_work() -> None:
-    assert check.load_trajectory is trajio.load_trajectory
-    assert check.Loaded is trajio.Loaded
-    from stlctl.check import load_trajectory as again
-
-    assert again is load_trajectory
+def test_the_readers_live_in_trajio_only_and_both_import_orders_work() -> None:
+    # check judges arrays; the files are read by trajio, which imports check (one way only)
+    assert not hasattr(check, "load_trajectory") and not hasattr(check, "Loaded")
     for first in ("stlctl.trajio", "stlctl.check"):
-        code = f"import {first}; from stlctl.check import load_trajectory, Loaded; print('ok')"
+        code = f"import {first}; from stlctl.trajio import load_trajectory, Loaded; print('ok')"
         out = subprocess.run(
             [sys.executable, "-c", code], capture_output=True, text=True, check=True
         )

@@ -177,7 +177,7 @@ def team_task_states(team: Any, states: dict[str, np.ndarray]) -> tuple[TaskStat
 
 def load_track(folder: Path | str) -> Track:
     """Read a ``solve`` output folder into a :class:`Track` (named errors when it is not one)."""
-    from stlctl.check import load_trajectory
+    from stlctl.trajio import load_trajectory
 
     folder = Path(folder)
     if not folder.is_dir():

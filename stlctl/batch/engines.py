@@ -15,9 +15,10 @@ from stlctl.batch.worker import error_result, run_one, worker_init
 from stlctl.errors import BatchError, Reason
 
 DASK_HINT = "pip install 'stlctl[dask]'"
-# imported once in the forkserver, so each worker starts warm (a fork of a one-thread server)
+# imported once in the forkserver, so each worker starts warm (a fork of a one-thread server);
+# stlctl.batch.worker brings its package, and naming a module below this one keeps one way
 _PRELOAD = [
-    "stlctl.batch",
+    "stlctl.batch.worker",
     "stlctl.pipeline",
     "stlctl.planner",
     "stlctl.corridor",

@@ -2,15 +2,17 @@
 
 from __future__ import annotations
 
-from stlctl.cli.app import app
+# each module registers its commands on `app` as it is imported, in the order of --help
+# isort: off
+from stlctl.cli import mission_cmds  # noqa: F401
+from stlctl.cli import check_cmd  # noqa: F401
+from stlctl.cli import decompose_cmd  # noqa: F401
+from stlctl.cli import solve_cmd  # noqa: F401
+from stlctl.cli import batch_cmd  # noqa: F401
+from stlctl.cli import animate_cmd  # noqa: F401
 
-# each module registers its commands on `app`; missing ones are added as they are built
-for _mod in ("mission_cmds", "check_cmd", "decompose_cmd", "solve_cmd", "batch_cmd", "animate_cmd"):
-    try:
-        __import__(f"stlctl.cli.{_mod}")
-    except ModuleNotFoundError as _exc:  # pragma: no cover - only while a module is absent
-        if _exc.name != f"stlctl.cli.{_mod}":
-            raise
+# isort: on
+from stlctl.cli.app import app
 
 
 def main() -> None:

@@ -69,7 +69,7 @@ INTERNAL_HINT = (
 
 def _version(value: bool) -> None:
     if value:
-        from stlctl import __version__
+        from stlctl._version import __version__
 
         typer.echo(f"stlctl {__version__}")
         raise typer.Exit(EXIT_OK)

@@ -15,7 +15,6 @@ never met.
 from __future__ import annotations
 
 import json
-import math
 import warnings
 from pathlib import Path
 from typing import Annotated, Any
@@ -23,6 +22,7 @@ from typing import Annotated, Any
 import typer
 
 from stlctl.cli.app import EXIT_FAIL, EXIT_OK, app, guarded, stdout
+from stlctl.cli.verdicts import final_line, fmt_bounds, verdict_mark
 from stlctl.errors import StlctlWarning, TrajectoryError
 
 T0_HELP = (
@@ -32,39 +32,6 @@ T0_HELP = (
 """``--t0``'s help (parsed by :func:`stlctl.trajio.shift.parse_t0`, applied by the readers)."""
 
 _SHOW = 5  # how many collisions / violations are listed by name
-
-
-def fmt_rho(x: float) -> str:
-    if math.isinf(x):
-        return "+inf" if x > 0 else "-inf"
-    return f"{x:.6g}"
-
-
-def verdict_mark(ok: bool | str) -> str:
-    """The table's word for a verdict: ``True``/``"satisfied"`` ok, ``"inconclusive"``,
-    else violated."""
-    if ok is True or ok == "satisfied":
-        return "[green]ok[/green]"
-    if ok == "inconclusive":
-        return "[bold yellow]inconclusive[/bold yellow]"
-    return "[bold red]violated[/bold red]"
-
-
-def fmt_bounds(rho: float, lo: float, hi: float) -> str:
-    """The robustness, or its interval ``[lo, hi]`` when the samples do not fix it."""
-    return fmt_rho(rho) if lo == hi else f"[{fmt_rho(lo)}, {fmt_rho(hi)}]"
-
-
-def final_line(verdict: str, reasons: list[str]) -> str:
-    """The last line of a check: ``satisfied``, ``inconclusive: ...`` or ``NOT satisfied: ...``."""
-    from rich.markup import escape
-
-    if verdict == "satisfied":
-        return "[bold green]satisfied[/bold green]"
-    why = escape("; ".join(reasons))
-    if verdict == "inconclusive":
-        return "[bold yellow]inconclusive[/bold yellow] (NOT satisfied): " + why
-    return "[bold red]NOT satisfied:[/bold red] " + why
 
 
 def _listing(items: list[dict[str, Any]], fmt: Any) -> str:

@@ -17,9 +17,9 @@ from rich.markup import escape
 from rich.table import Table
 from rich.text import Text
 
-from stlctl.cli.check_cmd import final_line, fmt_bounds
-from stlctl.cli.check_cmd import fmt_rho as _rho
-from stlctl.cli.check_cmd import verdict_mark as _verdict
+from stlctl.cli.verdicts import final_line, fmt_bounds
+from stlctl.cli.verdicts import fmt_rho as _rho
+from stlctl.cli.verdicts import verdict_mark as _verdict
 from stlctl.errors import StlctlWarning, TrajectoryError
 from stlctl.team.mission import TeamMission
 

@@ -9,56 +9,16 @@ import json
 import tempfile
 from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from stlctl.errors import Status
-from stlctl.jsonnum import json_number
-
-if TYPE_CHECKING:
-    from stlctl.team.solve import TeamResult
+from stlctl.team.result import TeamResult, team_report
 
 FIGURES = ("plan", "trajectory", "controls")
 
 
 def _json(obj: Any) -> str:
     return json.dumps(obj, allow_nan=False, separators=(",", ":")) + "\n"
-
-
-def team_report(res: TeamResult) -> dict[str, Any]:
-    """``report.json`` of a team: status, reason, message, per-robot robustness and optimiser,
-    every pair's closest approach, the assignment, seconds."""
-    from stlctl.pipeline import versions
-
-    chk = res.check
-    robots: dict[str, Any] = {}
-    for r, o in res.robots.items():
-        entry: dict[str, Any] = {"spec": o.spec, "optimiser": dict(o.optimiser)}
-        if chk is not None and r in chk.robots:
-            entry["robustness"] = json_number(chk.robots[r].robustness, 9)
-            entry["satisfied"] = chk.robots[r].satisfied
-        robots[r] = entry
-    return {
-        "format": "stlctl.report/1",
-        "team": True,
-        "mission": res.mission.name,
-        "status": res.status.value,
-        "reason": res.reason.value,
-        "message": res.message,
-        "certificate": None if res.certificate is None else res.certificate.to_dict(),
-        "seed": res.seed,
-        "stopped_after": res.stopped_after,
-        "robustness": None if chk is None else json_number(chk.robustness, 9),
-        "robots": robots,
-        "pairs": [] if chk is None else [p.to_dict() for p in chk.pairs],
-        "order": list(res.order),
-        "assignment": None if res.assignment is None else res.assignment.to_dict(),
-        "K": res.mission.K,
-        "tau": res.mission.tau,
-        "seconds": {k: round(v, 6) for k, v in res.seconds.items()},
-        "attempts": dict(res.attempts),
-        "check": None if chk is None else chk.to_dict(),
-        "versions": versions(),
-    }
 
 
 def plan_dict(res: TeamResult, robot: str) -> dict[str, Any]:

@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -34,10 +34,11 @@ import numpy as np
 from stlctl.deadline import Clock, Deadline
 from stlctl.errors import Reason, Status
 from stlctl.mission import Mission
-from stlctl.team.assign import Assignment, assign
-from stlctl.team.check import TeamCheckResult, check_team
+from stlctl.team.assign import assign
+from stlctl.team.check import check_team
 from stlctl.team.mission import TeamMission
 from stlctl.team.priority import RobotPlan, TimedDisc, plan_team
+from stlctl.team.result import RobotOutcome, TeamResult
 
 PLAN_MARGIN = 0.15
 """Extra distance (m) the planner keeps from other robots' plans beyond the required one,
@@ -53,65 +54,6 @@ planner failed, while time is left."""
 
 STAGES = ("parse", "decompose", "sample", "stitch", "corridor", "optimise", "check")
 Progress = Callable[[str, str], None]
-
-
-@dataclass(frozen=True, eq=False)
-class RobotOutcome:
-    """One robot of a team result: its one-robot spec and mission, the decomposition, the
-    plan (eq. 21), corridor and rows of problem (22), and the refined trajectory."""
-
-    robot: str
-    spec: str
-    mission: Mission
-    decomposition: Any = None
-    plan: Any = None  # stlctl.stitch.GlobalPlan
-    corridor: Any = None
-    pair_rows: Any = None
-    states: np.ndarray | None = None
-    controls: np.ndarray | None = None
-    optimiser: Mapping[str, Any] = field(default_factory=dict)
-
-
-@dataclass(frozen=True, eq=False)
-class TeamResult:
-    """Everything one team solve produced (``t`` shared by all robots)."""
-
-    mission: TeamMission
-    status: Status
-    reason: Reason
-    message: str
-    seed: int
-    assignment: Assignment | None = None
-    order: tuple[str, ...] = ()
-    robots: Mapping[str, RobotOutcome] = field(default_factory=dict)
-    t: np.ndarray | None = None
-    check: TeamCheckResult | None = None
-    seconds: dict[str, float] = field(default_factory=dict)
-    attempts: Mapping[str, Any] = field(default_factory=dict)
-    stopped_after: str | None = None
-    certificate: Any = None  # stlctl.planner.certify.Certificate of an ``infeasible`` result
-
-    @property
-    def solved(self) -> bool:
-        return self.status == Status.SOLVED
-
-    @property
-    def states(self) -> dict[str, np.ndarray] | None:
-        if self.t is None or any(o.states is None for o in self.robots.values()):
-            return None
-        return {r: o.states for r, o in self.robots.items()}  # type: ignore[misc]
-
-    @property
-    def controls(self) -> dict[str, np.ndarray] | None:
-        if self.t is None or any(o.controls is None for o in self.robots.values()):
-            return None
-        return {r: o.controls for r, o in self.robots.items()}  # type: ignore[misc]
-
-    def report(self) -> dict[str, Any]:
-        """``report.json`` of a team (:func:`stlctl.team.outputs.team_report`)."""
-        from stlctl.team.outputs import team_report
-
-        return team_report(self)
 
 
 @dataclass(frozen=True, eq=False)
