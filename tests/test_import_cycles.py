@@ -168,6 +168,13 @@ def test_no_import_cycle_in_stlctl() -> None:
     )
 
 
+def test_no_module_imports_the_package_roof() -> None:
+    # stlctl/__init__ (the Python API) imports lazily from every floor: an import of it from
+    # below would be a cycle through it
+    graph = import_graph(Path(stlctl.__file__).parent)
+    assert [m for m, edges in graph.items() if "stlctl" in edges] == []
+
+
 # ------------------------------------------------------------------ the finder finds them
 
 
