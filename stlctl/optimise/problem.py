@@ -13,7 +13,7 @@ import numpy as np
 
 from stlctl.corridor import Corridor, PairConstraints
 from stlctl.errors import Reason
-from stlctl.optimise.solver import SolveStatus
+from stlctl.optimise.status import SolveStatus
 from stlctl.robots import unicycle
 from stlctl.robots.unicycle import Unicycle
 

@@ -13,10 +13,11 @@ code outside an adapter branches on it.  The adapters are :mod:`~stlctl.optimise
 from __future__ import annotations
 
 from dataclasses import dataclass
-from enum import StrEnum
 from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
+
+from stlctl.optimise.status import SolveStatus
 
 if TYPE_CHECKING:
     from stlctl.deadline import Deadline
@@ -25,15 +26,6 @@ if TYPE_CHECKING:
 
 MIN_RUN_SECONDS = 0.05  # a run is never started with less time than this
 SOLVERS = ("ipopt", "fatrop")  # the values of optimizer.solver
-
-
-class SolveStatus(StrEnum):
-    """How a solver run ended, in no solver's words."""
-
-    CONVERGED = "converged"  # a (locally) optimal point to the solver's tolerance
-    INFEASIBLE = "infeasible"  # the solver found no point that meets the constraints
-    TIME_LIMIT = "time_limit"  # the time budget ran out first
-    FAILED = "failed"  # anything else: iteration limit, numerical trouble, an exception
 
 
 @dataclass(frozen=True, eq=False)
