@@ -250,6 +250,7 @@ def _stages(run: _Run) -> Result:
     """The certificate check on the original spec, then strengthenings of the spec in order
     (design §3), each decomposed and planned until one gives a trajectory that satisfies the
     *original* spec."""
+    from stlctl.planner.travel import TravelOrder
     from stlctl.stl.schedule import Unschedulable
     from stlctl.stl.strengthen import strengthenings
 
@@ -257,8 +258,9 @@ def _stages(run: _Run) -> Result:
     base = Result(mission, Status.STOPPED, Reason.STOPPED_EARLY, "", run.seed)
     if run.stops("parse"):
         return run.stopped(base, "parse")
-    try:
-        cands = run.timed("decompose", strengthenings, mission.formula, mission.tau)
+    try:  # a disjunction's branches by travel time through the free space (planner.travel)
+        prefer = TravelOrder(mission)
+        cands = run.timed("decompose", strengthenings, mission.formula, mission.tau, prefer)
     except Unschedulable as exc:
         proved = _certified(run, base)
         if proved is not None:

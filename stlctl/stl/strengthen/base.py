@@ -26,6 +26,11 @@ from stlctl.stl.lazy import Lazy, by_rank, diagonal
 
 T = TypeVar("T")
 
+Prefer = Callable[[Sequence[Formula]], float]
+"""An estimated cost (e.g. a lower bound on the travel time, s) of a disjunction's branch from
+the fragment sub-tasks of its first alternative; branches are tried cheapest first (ties in
+spec order).  Supplied by the caller that knows the map; the rules themselves know no geometry."""
+
 
 @dataclass(frozen=True)
 class Alt:
@@ -86,9 +91,12 @@ def state_groups(cs: Sequence[Formula]) -> list[Formula]:
 class RuleBase:
     """Times in integer steps of ``tau``, and the combinators the rules are written with."""
 
-    def __init__(self, tau: float, windows: Sequence[tuple[int, int]] = ()) -> None:
+    def __init__(
+        self, tau: float, windows: Sequence[tuple[int, int]] = (), prefer: Prefer | None = None
+    ) -> None:
         self.tau = tau
         self.windows = tuple(windows)  # the spec's top-level F windows: where splits may cut
+        self.prefer = prefer  # the order of a disjunction's branches (None: spec order)
 
     # -- helpers --------------------------------------------------------------------------
     def k(self, x: float) -> int:
@@ -115,9 +123,11 @@ class RuleBase:
             )
 
     def any_of(self, node: Formula, branches: Sequence[tuple[str, Stream]]) -> Iterator[Alt]:
-        """One branch at a time (round robin over branches' alternatives)."""
+        """One branch at a time (round robin over branches' alternatives), the branches in
+        order of :attr:`prefer` (cheapest first) when it is given, else in spec order."""
         ok: list[Stream] = []
         labels: list[str] = []
+        costs: list[float] = []
         errors: list[FragmentError] = []
         for label, s in branches:
             try:
@@ -128,10 +138,13 @@ class RuleBase:
             if first is not None:
                 ok.append(s)
                 labels.append(label)
+                costs.append(self.prefer(first.parts) if self.prefer is not None else 0.0)
         if not ok:
             if errors:
                 raise errors[0]
             raise no_rule(node)
+        order = sorted(range(len(ok)), key=lambda i: costs[i])  # stable: ties in spec order
+        ok, labels = [ok[i] for i in order], [labels[i] for i in order]
         tagged = [with_note(s, lab) for lab, s in zip(labels, ok, strict=True)]
         yield from by_rank(tagged)
 

@@ -12,7 +12,7 @@ from stlctl.stl.ast import And, Atom, Eventually, Formula, Not, format_formula
 from stlctl.stl.fragment import Kind, SubTask, conjuncts, nnf, steps, subtasks
 from stlctl.stl.lazy import Lazy, by_rank, diagonal
 from stlctl.stl.schedule import Schedule, Unschedulable, schedules
-from stlctl.stl.strengthen.base import Stream, iterate
+from stlctl.stl.strengthen.base import Prefer, Stream, iterate
 from stlctl.stl.strengthen.rules import Rules
 
 MAX_TRIES = 200
@@ -81,17 +81,21 @@ def contradiction(subs: Sequence[SubTask]) -> str | None:
     return None
 
 
-def strengthenings(formula: Formula, tau: float) -> Iterator[Candidate]:
+def strengthenings(
+    formula: Formula, tau: float, prefer: Prefer | None = None
+) -> Iterator[Candidate]:
     """Lazily, cheapest first, conjunctions in the fragment that imply ``formula`` (see the
-    module docstring for how to use them).  Raises at once :class:`FragmentError` naming the
-    sub-formula with no known strengthening, or :class:`Unschedulable`."""
+    module docstring for how to use them).  ``prefer`` orders a disjunction's branches (a
+    cost of each branch's sub-tasks, e.g. :func:`stlctl.planner.travel.branch_cost`; default
+    spec order).  Raises at once :class:`FragmentError` naming the sub-formula with no known
+    strengthening, or :class:`Unschedulable`."""
     user = conjuncts(formula)
     windows = [
         (steps(u.interval.a, tau), steps(u.interval.b, tau))
         for u in user
         if isinstance(u, Eventually) and u.interval.b > u.interval.a
     ]
-    b = Rules(tau, windows)
+    b = Rules(tau, windows, prefer)
     per = [b.stream(lambda u=u: b.at(0, u)) for u in user]
     sources = [format_formula(u) for u in user]
     try:  # in the fragment and Assumption 2 as written: that first, as subtasks() plans it
