@@ -242,8 +242,17 @@ def check_steps(mission: Mission, decomp: Decomposition) -> None:
         )
 
 
-CANDIDATE_SHARE = 0.5
-"""Share of the time left that a strengthening gets when more may follow it."""
+FAIR_PEEK = 2
+"""Untried strengthenings looked at ahead of the one planned, for its fair share of the time."""
+
+
+def candidate_share(untried: int) -> float:
+    """Share of the time left that a strengthening gets with ``untried`` more known to follow
+    (at most :data:`FAIR_PEEK`): an equal share with them, ``1 / (1 + untried)``; all of it for
+    the last.  So no branch of a disjunction, tried first and failing slowly, takes the budget
+    of the others: of three branches each gets a third of what is left when its turn comes,
+    and the last what the others left."""
+    return 1.0 / (1 + min(untried, FAIR_PEEK))
 
 
 def _stages(run: _Run) -> Result:
@@ -286,12 +295,19 @@ def _stages(run: _Run) -> Result:
         )
     res = base
     deadline = run.deadline
+    ahead: list[Any] = []  # untried candidates already pulled, in order
+    more = True
     while cand is not None:
-        try:
-            nxt = run.timed("decompose", next, plannable, None)
-        except Unschedulable:
-            nxt = None
-        run.deadline = deadline if nxt is None else deadline.share(CANDIDATE_SHARE)
+        while more and len(ahead) < FAIR_PEEK:
+            try:
+                nxt = run.timed("decompose", next, plannable, None)
+            except Unschedulable:
+                nxt = None
+            if nxt is None:
+                more = False
+            else:
+                ahead.append(nxt)
+        run.deadline = deadline.share(candidate_share(len(ahead)))
         try:
             res = _plan_candidate(run, base, cand)
         finally:
@@ -300,7 +316,7 @@ def _stages(run: _Run) -> Result:
         run.tried.append({**entry, "message": res.message})
         if res.status != Status.UNSOLVED or deadline.expired():
             break
-        cand = nxt
+        cand = ahead.pop(0) if ahead else None
     if res.status == Status.UNSOLVED:
         res = _unsolved(run, res, deadline)
     return res

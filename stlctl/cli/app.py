@@ -127,11 +127,13 @@ def fragment_check(mission: Any, file: Any) -> list[Any]:
     first strengthening (design §2).  A spec with no known strengthening is a
     :class:`FragmentError` with the file and key in front; one whose strengthenings cannot
     be scheduled at all gives a warning and no sub-tasks (``solve`` says ``unsolved``)."""
+    from stlctl.planner.travel import TravelOrder
     from stlctl.stl.schedule import Unschedulable
     from stlctl.stl.strengthen import strengthenings
 
     try:
-        return list(next(iter(strengthenings(mission.formula, mission.tau))).subtasks)
+        cands = strengthenings(mission.formula, mission.tau, TravelOrder(mission))
+        return list(next(iter(cands)).subtasks)
     except FragmentError as exc:
         raise FragmentError(f"{file} at 'spec': {exc}") from None
     except Unschedulable as exc:

@@ -19,11 +19,12 @@ def _strengthenings(mission: Any) -> list[dict[str, Any]]:
     """The first :data:`SHOWN` strengthenings ``solve`` would try, in order."""
     import itertools
 
+    from stlctl.planner.travel import TravelOrder
     from stlctl.stl.schedule import Unschedulable
     from stlctl.stl.strengthen import strengthenings
 
     try:
-        cands = strengthenings(mission.formula, mission.tau)
+        cands = strengthenings(mission.formula, mission.tau, TravelOrder(mission))
         return [c.to_dict() for c in itertools.islice(cands, SHOWN)]
     except Unschedulable as exc:
         return [{"unschedulable": exc.reason}]
