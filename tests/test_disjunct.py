@@ -138,6 +138,28 @@ def test_a_branch_late_even_at_v_max_costs_more_than_a_far_one_on_time() -> None
     assert order(_parts("G[0,5] !near")) == 0.0  # the start is in R(!near)
 
 
+def test_travel_is_from_where_the_previous_sub_task_ends() -> None:
+    """After F[0,20] home, the charger next to home is nearer than the one next to the start."""
+    raw = {
+        "workspace": {"box": [0, 0, 20, 4]},
+        "tau": 0.1,
+        "robot": {"start": [1, 2, 0], "v": [-1, 1], "omega": [-1, 1]},
+        "regions": {
+            "c1": {"box": [2, 1, 3, 3]},
+            "home": {"box": [15, 1, 16, 3]},
+            "c2": {"box": [17, 1, 18, 3]},
+        },
+        "spec": "F[0,20] home & F[20,60] (G[0,3] c1 | G[0,3] c2)",
+    }
+    m = load_mission(raw)
+    order = TravelOrder(m)
+    c1, c2 = (order(_parts(f"F[20,60] G[0,3] c{i}")) for i in (1, 2))
+    assert c2 < c1 and c1 >= 10.0  # ~12 m from home at 1 m/s
+    assert order.time_to(parse("c1", tau=0.1)) < 1.5  # from the start it is the near one
+    first = next(iter(strengthenings(m.formula, m.tau, order)))
+    assert "G[0,3] c2" in format_formula(first.formula), first.formula
+
+
 # ----------------------------------------------------------------------------- solve
 
 

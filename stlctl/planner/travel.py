@@ -3,25 +3,31 @@
 A branch of ``F_I (ψ1 | ψ2)`` is strengthened to fragment sub-tasks (``F_I G_J x``, ``F_I x``,
 ``G_I x``, ``G_I F_J x``); each asks the robot to be in ``R(x)`` by a time (``I.b + J.a``,
 ``I.b``, ``I.a``, ``I.a + J.b``).  :class:`TravelOrder` gives a branch the sum over its
-sub-tasks of a lower bound on the time to get there from the start, ``d / v_max`` with ``d``
-the free-path lower bound of :mod:`.geodesic` (a partition between the start and a region
-counts, the straight line does not), plus :data:`LATE_WEIGHT` times what that time exceeds
-the deadline by.  The strengthenings try branches cheapest first
-(:func:`stlctl.stl.strengthen.strengthenings`, ``prefer``); the rules know no geometry.
+sub-tasks of a lower bound on the time to get there, ``d / v_max`` with ``d`` the free-path
+lower bound of :mod:`.geodesic` (a partition between the start and a region counts, the
+straight line does not), plus :data:`LATE_WEIGHT` times what that time exceeds the deadline
+by.  "There" is from the start, or from where the previous sub-task ends: the region of the
+spec's top-level reach conjunct (``F_I x``, ``F_I G_J x``) with the latest deadline at or
+before the sub-task's window opens, with the time until that deadline taken off.  The
+strengthenings try branches cheapest first (:func:`stlctl.stl.strengthen.strengthenings`,
+``prefer``); the rules know no geometry.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 from shapely.geometry import Point
+from shapely.geometry.base import BaseGeometry
 
 from stlctl.mission import Mission
 from stlctl.planner.geodesic import DistanceField, distance_field
 from stlctl.regions import region_of
 from stlctl.stl.ast import Always, Eventually, Formula, is_state_formula
+from stlctl.stl.fragment import conjuncts
 
 LATE_WEIGHT = 10.0
 """Cost per second by which a branch's lower-bound arrival misses its deadline: a branch that
@@ -47,40 +53,77 @@ def target(f: Formula) -> tuple[Formula, float] | None:
     return None
 
 
+def opens(f: Formula) -> float:
+    """When a fragment sub-task's window opens (s): ``I.a`` of its outer operator."""
+    return f.interval.a if isinstance(f, Eventually | Always) else 0.0
+
+
 class TravelOrder:
-    """``prefer`` for :func:`~stlctl.stl.strengthen.strengthenings` on one mission's map (the
-    distance field from the start is computed on the first call, once)."""
+    """``prefer`` for :func:`~stlctl.stl.strengthen.strengthenings` on one mission's map
+    (distance fields computed on first use, once per source point)."""
 
     def __init__(self, mission: Mission) -> None:
         self.mission = mission
-        self._field: DistanceField | None = None
-        self._built = False
-        self._times: dict[str, float] = {}
+        self._space: Any = None
+        self._fields: dict[tuple[float, float], DistanceField | None] = {}
+        self._times: dict[tuple[str, tuple[float, float]], float] = {}
+        self._anchors: list[tuple[float, Formula]] | None = None
 
-    def _distances(self) -> DistanceField | None:
-        if not self._built:
+    def _free(self) -> BaseGeometry:
+        if self._space is None:
             from stlctl.planner.space import planning_space
 
-            space = planning_space(self.mission)
-            self._field = distance_field(space.reach_free, np.asarray(space.start[:2], float))
-            self._built = True
-        return self._field
+            self._space = planning_space(self.mission)
+        return self._space.reach_free
 
-    def time_to(self, phi: Formula) -> float:
-        """A lower bound (s) on the time from the start to ``R(phi)`` through the free space."""
-        key = repr(phi)
+    def _region(self, phi: Formula) -> BaseGeometry:
+        m = self.mission
+        return region_of(phi, dict(m.regions), m.workspace.geom)
+
+    def anchors(self) -> list[tuple[float, Formula]]:
+        """``(deadline, x)`` of the spec's top-level reach conjuncts ``F_I x``, ``F_I G_J x``."""
+        if self._anchors is None:
+            out = []
+            for c in conjuncts(self.mission.formula):
+                got = target(c) if isinstance(c, Eventually) else None
+                if got is not None and got[1] > 0.0:
+                    out.append((got[1], got[0]))
+            self._anchors = out
+        return self._anchors
+
+    def source(self, f: Formula, goal: Formula) -> tuple[tuple[float, float], float]:
+        """Where the robot may be when ``f``'s window opens (a point) and since when (s): the
+        start at 0, or a point of the region of the latest other reach conjunct due by then."""
+        before = [
+            (due, x) for due, x in self.anchors() if due <= opens(f) and repr(x) != repr(goal)
+        ]
+        x0, y0 = self.mission.robot.start[:2]
+        if before:
+            due, phi = max(before, key=lambda a: a[0])
+            region = self._region(phi).intersection(self._free())
+            if not region.is_empty:
+                p = region.representative_point()
+                return (round(p.x, 6), round(p.y, 6)), due
+        return (float(x0), float(y0)), 0.0
+
+    def time_to(self, phi: Formula, src: tuple[float, float] | None = None) -> float:
+        """A lower bound (s) on the time from ``src`` (default the start) to ``R(phi)``
+        through the free space."""
+        if src is None:
+            src = (float(self.mission.robot.start[0]), float(self.mission.robot.start[1]))
+        key = (repr(phi), src)
         if key not in self._times:
-            m = self.mission
-            region = region_of(phi, dict(m.regions), m.workspace.geom)
-            x, y = m.robot.start[:2]
+            region = self._region(phi)
             if region.is_empty:
                 t = UNREACHABLE
-            elif region.covers(Point(x, y)):
+            elif region.covers(Point(*src)):
                 t = 0.0
             else:
-                field = self._distances()
+                if src not in self._fields:
+                    self._fields[src] = distance_field(self._free(), np.asarray(src, float))
+                field = self._fields[src]
                 d = math.inf if field is None else field.to(region)
-                t = d / m.robot.v_max if math.isfinite(d) else UNREACHABLE
+                t = d / self.mission.robot.v_max if math.isfinite(d) else UNREACHABLE
             self._times[key] = t
         return self._times[key]
 
@@ -91,9 +134,10 @@ class TravelOrder:
             if got is None:
                 continue
             phi, due = got
-            t = self.time_to(phi)
-            cost += t + LATE_WEIGHT * max(0.0, t - due)
+            src, since = self.source(f, phi)
+            t = self.time_to(phi, src)
+            cost += t + LATE_WEIGHT * max(0.0, t - (due - since))
         return cost
 
 
-__all__ = ["LATE_WEIGHT", "UNREACHABLE", "TravelOrder", "target"]
+__all__ = ["LATE_WEIGHT", "UNREACHABLE", "TravelOrder", "opens", "target"]
