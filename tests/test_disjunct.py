@@ -160,6 +160,29 @@ def test_travel_is_from_where_the_previous_sub_task_ends() -> None:
     assert "G[0,3] c2" in format_formula(first.formula), first.formula
 
 
+def test_a_branch_on_the_way_to_the_next_reach_wins() -> None:
+    """F[0,15] (t1 | t2) & F[0,40] goal: t1 a little nearer the start, t2 on the way."""
+    raw = {
+        "workspace": {"box": [0, 0, 20, 8]},
+        "tau": 0.1,
+        "robot": {"start": [5, 4, 0], "v": [-1, 1], "omega": [-1, 1]},
+        "regions": {
+            "t1": {"box": [1, 3.5, 2, 4.5]},
+            "t2": {"box": [9, 3.5, 10, 4.5]},
+            "goal": {"box": [18, 3.5, 19, 4.5]},
+        },
+        "spec": "F[0,15] (G[0,2] t1 | G[0,2] t2) & F[0,40] goal",
+    }
+    m = load_mission(raw)
+    order = TravelOrder(m)
+    t1, t2 = (parse(f"t{i}", tau=0.1) for i in (1, 2))
+    assert order.time_to(t1) < order.time_to(t2)  # from the start t1 is nearer
+    c1, c2 = (order(_parts(f"F[0,15] G[0,2] t{i}")) for i in (1, 2))
+    assert c2 < c1  # but t2 is on the way to the goal
+    first = next(iter(strengthenings(m.formula, m.tau, order)))
+    assert "G[0,2] t2" in format_formula(first.formula), first.formula
+
+
 # ----------------------------------------------------------------------------- solve
 
 

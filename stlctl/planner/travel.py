@@ -8,7 +8,9 @@ lower bound of :mod:`.geodesic` (a partition between the start and a region coun
 straight line does not), plus :data:`LATE_WEIGHT` times what that time exceeds the deadline
 by.  "There" is from the start, or from where the previous sub-task ends: the region of the
 spec's top-level reach conjunct (``F_I x``, ``F_I G_J x``) with the latest deadline at or
-before the sub-task's window opens, with the time until that deadline taken off.  The
+before the sub-task's window opens, with the time until that deadline taken off.  For a
+reach (``F``) the way on from its region to the region of the earliest reach conjunct due
+after it is added, so that a branch on the way wins.  The
 strengthenings try branches cheapest first (:func:`stlctl.stl.strengthen.strengthenings`,
 ``prefer``); the rules know no geometry.
 """
@@ -91,6 +93,28 @@ class TravelOrder:
             self._anchors = out
         return self._anchors
 
+    def point_in(self, phi: Formula) -> tuple[float, float] | None:
+        """A point of ``R(phi)`` in the free space (``None``: there is none)."""
+        region = self._region(phi).intersection(self._free())
+        if region.is_empty:
+            return None
+        p = region.representative_point()
+        return round(p.x, 6), round(p.y, 6)
+
+    def onward(self, goal: Formula, due: float) -> float:
+        """A lower bound (s) on the way on from ``R(goal)`` to the region of the spec's
+        earliest other reach conjunct due after ``due`` (0 without one), plus
+        :data:`LATE_WEIGHT` times the lateness against that deadline."""
+        after = [(d, x) for d, x in self.anchors() if d > due and repr(x) != repr(goal)]
+        if not after:
+            return 0.0
+        nxt_due, nxt = min(after, key=lambda a: a[0])
+        src = self.point_in(goal)
+        if src is None:
+            return 0.0
+        t = self.time_to(nxt, src)
+        return t + LATE_WEIGHT * max(0.0, t - (nxt_due - due))
+
     def source(self, f: Formula, goal: Formula) -> tuple[tuple[float, float], float]:
         """Where the robot may be when ``f``'s window opens (a point) and since when (s): the
         start at 0, or a point of the region of the latest other reach conjunct due by then."""
@@ -100,10 +124,9 @@ class TravelOrder:
         x0, y0 = self.mission.robot.start[:2]
         if before:
             due, phi = max(before, key=lambda a: a[0])
-            region = self._region(phi).intersection(self._free())
-            if not region.is_empty:
-                p = region.representative_point()
-                return (round(p.x, 6), round(p.y, 6)), due
+            p = self.point_in(phi)
+            if p is not None:
+                return p, due
         return (float(x0), float(y0)), 0.0
 
     def time_to(self, phi: Formula, src: tuple[float, float] | None = None) -> float:
@@ -137,6 +160,8 @@ class TravelOrder:
             src, since = self.source(f, phi)
             t = self.time_to(phi, src)
             cost += t + LATE_WEIGHT * max(0.0, t - (due - since))
+            if isinstance(f, Eventually):
+                cost += self.onward(phi, due)
         return cost
 
 
