@@ -67,6 +67,20 @@ def test_branches_come_cheapest_first_with_a_cost() -> None:
     assert got == ["F[0,30] G[0,3] b", "F[0,30] G[0,3] a"]
 
 
+def test_a_cost_only_reorders_the_candidates() -> None:
+    """The same strengthenings (each implies the spec), in another order."""
+    spec = "F[0,20] (G[0,2] a | G[0,2] b | F[0,3] c) & G[0,25] !h"
+
+    def prefer(parts: Any) -> float:
+        text = " ".join(format_formula(p) for p in parts)
+        return -float(sum(ord(ch) for ch in text))  # any order at all
+
+    plain = _first_formulas(spec, None, 50)
+    ordered = _first_formulas(spec, prefer, 50)
+    assert sorted(plain) == sorted(ordered) and len(plain) >= 3
+    assert plain != ordered
+
+
 def test_a_nested_disjunction_is_ordered_too_and_ties_keep_spec_order() -> None:
     seen: list[str] = []
 
