@@ -9,7 +9,10 @@ trajectory at 0.5 v_max that ``check_trajectory`` accepts, so every give-up is a
 feasible mission; the witness is re-checked here to say so.
 
 ``python benchmarks/bench_random.py [--count N] [-j 2] [--time-limit S]`` writes
-``benchmarks/results/random.json`` and prints the summary line and the give-ups.
+``benchmarks/results/random.json`` and prints the summary line and the give-ups.  With
+``--wide`` the missions come from the widened generator (``random_case(seed, wide=True)``,
+issue 22: forward-only, slow and slow-turning robots, long horizons, exact-time windows,
+narrow doors, patrols at the witness's cycle time) and go to ``random-wide.json``.
 """
 
 from __future__ import annotations
@@ -58,10 +61,13 @@ def _check_process(traj: Path) -> dict[str, Any]:
     }
 
 
-def run_one(seed: int, time_limit: float, fragment_only: bool = True) -> dict[str, Any]:
+def run_one(
+    seed: int, time_limit: float, fragment_only: bool = True, wide: bool = False
+) -> dict[str, Any]:
     """Solve random mission ``seed`` and judge the result; a JSON-ready row.  With
     ``fragment_only=False`` the missions go beyond today's fragment; a spec ``solve`` refuses
-    (exit 2 on the command line) gets status ``refused``."""
+    (exit 2 on the command line) gets status ``refused``.  ``wide`` picks the widened
+    generator."""
     from stlctl.check import check_trajectory
     from stlctl.errors import StlctlError
     from stlctl.mission import load_mission
@@ -71,7 +77,7 @@ def run_one(seed: int, time_limit: float, fragment_only: bool = True) -> dict[st
     from tests.randmission import random_case
 
     try:
-        case = random_case(seed, fragment_only=fragment_only)
+        case = random_case(seed, fragment_only=fragment_only, wide=wide)
     except Exception as exc:  # a generator bug: say so, do not stop the benchmark
         return {
             "seed": seed,
@@ -92,6 +98,8 @@ def run_one(seed: int, time_limit: float, fragment_only: bool = True) -> dict[st
         "radius": m["robot"]["radius"],
         "tau": m["tau"],
         "v_max": m["robot"]["v"][1],
+        "v_min": m["robot"]["v"][0],
+        "omega_max": m["robot"]["omega"][1],
     }
     t0 = time.perf_counter()
     try:
@@ -153,9 +161,11 @@ def summarise(rows: list[dict[str, Any]]) -> dict[str, Any]:
     by_kind: dict[str, dict[str, int]] = {}
     for r in rows:
         for k in set(r["kinds"]):
-            d = by_kind.setdefault(k, {"missions": 0, "gave_up": 0})
+            d = by_kind.setdefault(k, {"missions": 0, "gave_up": 0, "errors": 0, "rejected": 0})
             d["missions"] += 1
             d["gave_up"] += r["status"] != "solved"
+            d["errors"] += r["status"] not in ("solved", "infeasible", "refused")
+            d["rejected"] += bool(r.get("rejected"))
     secs = [r["seconds"] for r in solved]
     line = (
         f"{len(solved)} solved, {len(rejected_indep)} rejected by the independent check, "
@@ -210,6 +220,7 @@ def run(
     time_limit: float = DEFAULT_TIME_LIMIT,
     checkpoint: Callable[[dict[str, Any]], Any] | None = None,
     fragment_only: bool = True,
+    wide: bool = False,
 ) -> dict[str, Any]:
     """Seeds ``0..count-1`` on ``jobs`` worker processes; stops cleanly on Ctrl-C or SIGTERM
     (what is done is kept); ``checkpoint`` gets the partial results every 100 missions."""
@@ -222,7 +233,7 @@ def run(
     pool = ProcessPoolExecutor(max_workers=jobs, mp_context=ctx)
     try:
         pending: set[Future[dict[str, Any]]] = {
-            pool.submit(run_one, s, time_limit, fragment_only) for s in range(count)
+            pool.submit(run_one, s, time_limit, fragment_only, wide) for s in range(count)
         }
         while pending:
             done, pending = wait(pending, return_when=FIRST_COMPLETED)
@@ -235,7 +246,7 @@ def run(
                 if len(rows) % 50 == 0:
                     say(f"random: {len(rows)}/{count} in {time.perf_counter() - t0:.0f} s")
                 if checkpoint is not None and len(rows) % 100 == 0:
-                    checkpoint(_result(rows, count, jobs, time_limit, t0, True, fragment_only))
+                    checkpoint(_result(rows, count, jobs, time_limit, t0, True, fragment_only, wide))
     except KeyboardInterrupt:
         interrupted = True
         say("random: interrupted; writing what is done")
@@ -243,7 +254,7 @@ def run(
         pool.shutdown(wait=True, cancel_futures=True)
         for sig, handler in old.items():
             signal.signal(sig, handler)
-    return _result(rows, count, jobs, time_limit, t0, interrupted, fragment_only)
+    return _result(rows, count, jobs, time_limit, t0, interrupted, fragment_only, wide)
 
 
 def _result(
@@ -254,10 +265,16 @@ def _result(
     t0: float,
     partial: bool,
     fragment_only: bool,
+    wide: bool = False,
 ) -> dict[str, Any]:
     rows = sorted(rows, key=lambda r: r["seed"])
     meta = machine_info(
-        part="random", count=count, jobs=jobs, time_limit=time_limit, fragment_only=fragment_only
+        part="random-wide" if wide else "random",
+        count=count,
+        jobs=jobs,
+        time_limit=time_limit,
+        fragment_only=fragment_only,
+        wide=wide,
     )
     return {
         "meta": meta,
@@ -325,6 +342,14 @@ _KINDS = {
     "U": "`φ1 U φ2`",
     "FG": "`F G φ` (reach and stay)",
     "GF": "`G F φ` (patrol)",
+    "G=": "`G[t,t] φ` (exact time)",
+    "FG=": "`F[t,t] G[c,d] φ` (stay from an exact time)",
+    "GF~": "`G F φ` with a period close to the witness's cycle time",
+    "forward-only": "robot: forward only (v ≥ 0)",
+    "slow": "robot: slow (v_max 0.2–0.5 m/s)",
+    "turn<=0.6": "robot: slow turns (ω_max 0.4–0.6 rad/s)",
+    "K>=2000": "horizon K ≥ 2000 steps",
+    "door": "a door of the robot's width + 10 cm on the witness's path",
 }
 
 
@@ -345,16 +370,24 @@ def main(argv: list[str] | None = None) -> int:
         help="missions beyond today's fragment (overlaps, disjunctions, door until, responses); "
         "results go to random-beyond.json",
     )
+    p.add_argument(
+        "--wide",
+        action="store_true",
+        help="the widened generator (issue 22: forward-only, slow, slow-turning robots, "
+        "K up to 5000, exact-time windows, narrow doors); results go to random-wide.json "
+        "(random-wide-beyond.json with --beyond-fragment)",
+    )
     a = p.parse_args(argv)
     if a.count < 1 or a.jobs < 1 or a.time_limit <= 0:
         p.error("--count and --jobs must be at least 1, --time-limit > 0")
-    name = "random-beyond" if a.beyond_fragment else "random"
+    name = "random" + ("-wide" if a.wide else "") + ("-beyond" if a.beyond_fragment else "")
     data = run(
         a.count,
         a.jobs,
         a.time_limit,
         checkpoint=lambda d: write_json(name, d),
         fragment_only=not a.beyond_fragment,
+        wide=a.wide,
     )
     say(f"wrote {write_json(name, data)}")
     s = data["summary"]

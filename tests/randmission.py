@@ -48,6 +48,10 @@ TURN = 0.8  # and turns in place at this fraction of omega_max
 MAX_OBSTACLES = 40
 MAX_HORIZON_S = 100.0
 MAX_K = 1200
+WIDE_MAX_HORIZON_S = 1000.0  # the widened generator (``wide=True``) plans up to this
+WIDE_MAX_K = 5000
+LONG_K = (2000, 5000)  # a long-horizon wide mission's K is drawn from this range
+DOOR_SLACK = 0.1  # a narrow door's gap is the robot's diameter plus this (m)
 
 _NAMES = (
     "dock",
@@ -101,7 +105,8 @@ class RandomCase:
     seed: int
     mission: dict[str, Any]
     witness: Witness
-    kinds: tuple[str, ...]  # one entry per sub-task: F, G, G!, U, FG, GF
+    kinds: tuple[str, ...]  # one entry per sub-task: F, G, G!, U, FG, GF (and, wide: G=, FG=,
+    # GF~) followed by the mission's wide features (forward-only, slow, turn<=0.6, K>=2000, door)
     workspace_kind: str  # box, L, U
 
 
@@ -414,33 +419,82 @@ class _Builder:
         return p
 
 
-def random_mission(seed: int, *, fragment_only: bool = True) -> dict[str, Any]:
+def random_mission(
+    seed: int, *, fragment_only: bool = True, wide: bool = False
+) -> dict[str, Any]:
     """A random mission mapping (DESIGN §1) for ``seed``; see :func:`random_case`."""
-    return random_case(seed, fragment_only=fragment_only).mission
+    return random_case(seed, fragment_only=fragment_only, wide=wide).mission
 
 
-def random_case(seed: int, *, fragment_only: bool = True) -> RandomCase:
+def random_case(seed: int, *, fragment_only: bool = True, wide: bool = False) -> RandomCase:
     """The random mission of ``seed`` with its witness trajectory.
 
     ``fragment_only`` (the default) keeps the spec in today's planning fragment (Assumption 2
     holds); with ``False``, nested sub-tasks may also overlap in time (the witness still
-    satisfies them).
+    satisfies them).  ``wide=True`` draws from the widened generator, a separate family of
+    seeds (the missions of ``wide=False`` are unchanged): see :func:`_wide_robot`.
     """
-    rng = random.Random(f"stlctl-random-mission-{seed}")
+    tag = "wide" if wide else "mission"
+    rng = random.Random(f"stlctl-random-{tag}-{seed}")
     for _ in range(200):
-        case = _attempt(rng, seed, fragment_only)
+        case = _attempt(rng, seed, fragment_only, wide)
         if case is not None:
             return case
     raise RuntimeError(f"no random mission for seed {seed}")  # pragma: no cover
 
 
-def _attempt(rng: random.Random, seed: int, fragment_only: bool) -> RandomCase | None:
+@dataclass(frozen=True)
+class _WideDraw:
+    """What a wide mission is made of, drawn once per mission."""
+
+    forward_only: bool  # v in [0, v_max]: the stop-and-turn witness never reverses
+    slow: bool  # v_max in [0.2, 0.5] m/s
+    low_turn: bool  # omega_max in [0.4, 0.6] rad/s
+    long: bool  # a late sub-task puts K in LONG_K
+    doors: int  # walls across the witness's path with a gap of 2 radius + DOOR_SLACK
+    exact: float  # chance that a stay (G, F G) gets an exact time: G[t,t] p, F[t,t] G[0,d] p
+    shuttle: float  # weight of the shuttle patrol (period close to the witness's cycle time)
+
+
+def _wide_robot(
+    rng: random.Random,
+) -> tuple[float, float, float, float, float, _WideDraw]:
+    """tau, v_min, v_max, omega_max, radius and the wide features of one mission (issue 22):
+    forward-only robots, slow robots, low turn rates, long horizons, narrow doors, exact-time
+    windows and patrols whose period is close to the witness's travel time."""
+    d = _WideDraw(
+        forward_only=rng.random() < 0.4,
+        slow=rng.random() < 0.4,
+        low_turn=rng.random() < 0.4,
+        long=rng.random() < 0.3,
+        doors=rng.choices([0, 1, 2], weights=[0.6, 0.3, 0.1])[0],
+        exact=0.4,
+        shuttle=0.2,
+    )
+    tau = rng.choice((0.05, 0.08, 0.1)) if d.long else rng.choice(TAUS)
+    v_max = _r(rng.uniform(0.2, 0.5), 2) if d.slow else _r(rng.uniform(0.5, 2.5), 2)
+    if d.forward_only:
+        v_min = 0.0
+    else:
+        v_min = -v_max if rng.random() < 0.7 else -_r(0.5 * v_max, 2)
+    w_max = _r(rng.uniform(0.4, 0.6), 3) if d.low_turn else _r(rng.uniform(0.6, 2.0), 3)
+    radius = 0.0 if rng.random() < 0.2 else _r(rng.uniform(0.05, 0.3), 2)
+    return tau, v_min, v_max, w_max, radius, d
+
+
+def _attempt(
+    rng: random.Random, seed: int, fragment_only: bool, wide: bool = False
+) -> RandomCase | None:
     ws = _workspace(rng)
-    tau = rng.choice(TAUS)
-    v_max = _r(rng.uniform(0.5, 2.5), 2)
-    v_min = -v_max if rng.random() < 0.7 else -_r(0.5 * v_max, 2)
-    w_max = _r(rng.uniform(0.6, 2.0), 3)
-    radius = 0.0 if rng.random() < 0.3 else _r(rng.uniform(0.05, 0.3), 2)
+    wd: _WideDraw | None = None
+    if wide:
+        tau, v_min, v_max, w_max, radius, wd = _wide_robot(rng)
+    else:
+        tau = rng.choice(TAUS)
+        v_max = _r(rng.uniform(0.5, 2.5), 2)
+        v_min = -v_max if rng.random() < 0.7 else -_r(0.5 * v_max, 2)
+        w_max = _r(rng.uniform(0.6, 2.0), 3)
+        radius = 0.0 if rng.random() < 0.3 else _r(rng.uniform(0.05, 0.3), 2)
     er = max(radius + OBSTACLE_CLEARANCE, TARGET_DEPTH + 0.15) + 0.05
     b = _Builder(rng, ws, tau, radius)
 
@@ -467,7 +521,15 @@ def _attempt(rng: random.Random, seed: int, fragment_only: bool) -> RandomCase |
         for q in ws.route((drv.x, drv.y), (cx, cy), er):
             drv.go(q)
         k_arr = drv.k
-        kind = rng.choices(["F", "U", "FG", "GF", "G"], weights=[0.33, 0.17, 0.22, 0.16, 0.12])[0]
+        if wd is None:
+            kind = rng.choices(
+                ["F", "U", "FG", "GF", "G"], weights=[0.33, 0.17, 0.22, 0.16, 0.12]
+            )[0]
+        else:
+            kind = rng.choices(
+                ["F", "U", "FG", "GF", "G", "GF~"],
+                weights=[0.33, 0.17, 0.22, 0.16, 0.12, wd.shuttle],
+            )[0]
         n_names = len(b.names)
         phi = b.target(cx, cy)
         visits.append(b.names[n_names])
@@ -493,6 +555,9 @@ def _attempt(rng: random.Random, seed: int, fragment_only: bool) -> RandomCase |
             a = max(lo - c0, 0) if rng.random() < 0.5 else max(lo - c0, 0, int(t_star * 0.5))
             a = min(a, t_star)
             bb = t_star + int(t_star * rng.uniform(0.1, 0.6)) + b.steps(rng.uniform(0.5, 2.0))
+            if wd is not None and rng.random() < wd.exact:  # F[t,t] G[c0,c0+d]: exact start
+                a = bb = t_star
+                kind = "FG="
             drv.wait(t_star + c0 + d)
             nested_end = bb + c0 + d
             subtasks.append(
@@ -512,12 +577,26 @@ def _attempt(rng: random.Random, seed: int, fragment_only: bool) -> RandomCase |
                 f"G[{_fmt(a, tau)},{_fmt(bb, tau)}] F[{_fmt(e1, tau)},{_fmt(e2, tau)}] "
                 + _paren(phi)
             )
+        elif kind == "GF~":
+            a = max(k_arr, lo)
+            drv.wait(a)
+            extra = _shuttle(rng, b, drv, ws, er, (cx, cy), reach, fragment_only)
+            if extra is None:
+                return None
+            patrol, nested_end, more = extra
+            subtasks.append(patrol.replace("{phi}", _paren(phi)))
+            for sub, kd in more:
+                subtasks.append(sub)
+                kinds.append(kd)
         else:  # a stay at given times
             a = k_arr + (0 if rng.random() < 0.5 else b.steps(rng.uniform(0.0, 2.0)))
             bb = a + b.steps(rng.uniform(0.5, 4.0))
+            if wd is not None and rng.random() < wd.exact:  # G[t,t] p: at p at one instant
+                bb = a
+                kind = "G="
             drv.wait(bb)
             subtasks.append(f"G[{_fmt(a, tau)},{_fmt(bb, tau)}] {_paren(phi)}")
-        if not fragment_only and kind != "U" and rng.random() < 0.25:
+        if not fragment_only and kind not in ("U", "GF~") and rng.random() < 0.25:
             # a disjunction of temporal formulas: the same sub-task on a decoy region
             decoy = b.add(_region_around(rng, ws, *ws.sample(rng, er)))
             alt = subtasks[-1][: -len(_paren(phi))] + decoy
@@ -527,11 +606,19 @@ def _attempt(rng: random.Random, seed: int, fragment_only: bool) -> RandomCase |
             kind += "|"
         kinds.append(kind)
 
+    if wd is not None and wd.long:  # a late sub-task: K in LONG_K
+        late = _late(rng, b, drv, ws, er, reach, nested_end)
+        if late is None:
+            return None
+        subtasks.append(late[0])
+        kinds.append(late[1])
+
     # the horizon: the largest end of any window
     K = max([_ends(s, tau) for s in subtasks if s] + [0])
     for f in until_phi1:
         K = max(K, _ends(f().replace("{phi1}", "x"), tau))
-    if K * tau > MAX_HORIZON_S or K > MAX_K or drv.k > K:
+    max_s, max_k = (MAX_HORIZON_S, MAX_K) if wd is None else (WIDE_MAX_HORIZON_S, WIDE_MAX_K)
+    if K * tau > max_s or K > max_k or drv.k > K:
         return None
     drv.wait(K)
 
@@ -582,6 +669,24 @@ def _attempt(rng: random.Random, seed: int, fragment_only: bool) -> RandomCase |
         s = _random_shape(rng, ox, oy, size, (0.4, 0.3, 0.3))
         if _inside_workspace(s, ws) and _distance(s, path) >= radius + OBSTACLE_CLEARANCE:
             obstacles.append(s)
+    n_doors = 0
+    for _ in range(wd.doors if wd is not None else 0):
+        wall = _door_wall(rng, ws, drv.path, radius)
+        if wall is not None:
+            obstacles += wall
+            n_doors += 1
+    if wd is not None:
+        kinds += [
+            f
+            for f, on in (
+                ("forward-only", wd.forward_only),
+                ("slow", wd.slow),
+                ("turn<=0.6", wd.low_turn),
+                ("K>=2000", K >= LONG_K[0]),
+                ("door", n_doors > 0),
+            )
+            if on
+        ]
 
     rng.shuffle(subtasks)
     spec = " & ".join(subtasks)
@@ -624,6 +729,139 @@ def _attempt(rng: random.Random, seed: int, fragment_only: bool) -> RandomCase |
     }
     t = np.round(np.arange(K + 1) * tau, 12)
     return RandomCase(seed, mission, Witness(t, X, u), tuple(kinds), ws.kind)
+
+
+def _shuttle(
+    rng: random.Random,
+    b: _Builder,
+    drv: _Driver,
+    ws: _Workspace,
+    er: float,
+    home: tuple[float, float],
+    reach: float,
+    fragment_only: bool,
+) -> tuple[str, int, list[tuple[str, str]]] | None:
+    """A patrol whose period is close to the witness's cycle time: the witness (at ``home``,
+    a target) shuttles 2-4 times to a second target B and back; the patrol
+    ``G[a,g] F[0,e] {phi}`` gets e = the longest cycle times 1.0-1.25.  B is asked for by
+    reaches around each visit (in the fragment) or by a patrol of its own (beyond it, the two
+    patrols' ATIs overlap).  Returns the patrol (``{phi}`` to fill in), its ATI's last step and
+    the sub-tasks for B with their kinds."""
+    a = drv.k
+    cands = [ws.sample(rng, er) for _ in range(8)]
+    far = [c for c in cands if math.dist(c, home) >= 1.0]
+    if not far:
+        return None
+    near = [c for c in far if math.dist(c, home) <= max(reach, 1.5)]
+    bx, by = rng.choice(near) if near else min(far, key=lambda c: math.dist(c, home))
+    phi_b = _paren(b.target(bx, by))
+    at_home, at_b = [a], []
+    for _ in range(rng.randint(2, 4)):
+        for q in ws.route((drv.x, drv.y), (bx, by), er):
+            drv.go(q)
+        at_b.append(drv.k)
+        for q in ws.route((drv.x, drv.y), home, er):
+            drv.go(q)
+        at_home.append(drv.k)
+    cycle = max(y - x for x, y in itertools.pairwise(at_home))
+    e = cycle + int(cycle * rng.uniform(0.0, 0.25))
+    g = max(a, at_home[-1] - int(cycle * rng.uniform(0.0, 0.5)))
+    tau = b.tau
+    patrol = f"G[{_fmt(a, tau)},{_fmt(g, tau)}] F[0,{_fmt(e, tau)}] {{phi}}"
+    more: list[tuple[str, str]] = []
+    if not fragment_only and rng.random() < 0.5:
+        cb = max([y - x for x, y in itertools.pairwise(at_b)] + [1])
+        eb = cb + int(cb * rng.uniform(0.0, 0.25))
+        more.append(
+            (f"G[{_fmt(at_b[0], tau)},{_fmt(at_b[-1], tau)}] F[0,{_fmt(eb, tau)}] {phi_b}", "GF~")
+        )
+    else:
+        w = max(1, int(cycle * rng.uniform(0.1, 0.4)))
+        more += [(f"F[{_fmt(max(0, k - w), tau)},{_fmt(k + w, tau)}] {phi_b}", "F") for k in at_b]
+    return patrol, g + e, more
+
+
+def _late(
+    rng: random.Random,
+    b: _Builder,
+    drv: _Driver,
+    ws: _Workspace,
+    er: float,
+    reach: float,
+    nested_end: int,
+) -> tuple[str, str] | None:
+    """A last target reached late, so that K falls in LONG_K: an exact-time stay
+    ``F[t,t] G[0,d] p`` or a reach ``F[a,t+d] p``; the witness drives there and waits."""
+    k_goal = rng.randint(*LONG_K)
+    cands = [ws.sample(rng, er) for _ in range(6)]
+    near = [c for c in cands if math.dist(c, (drv.x, drv.y)) <= reach]
+    cx, cy = rng.choice(near) if near else min(cands, key=lambda c: math.dist(c, (drv.x, drv.y)))
+    for q in ws.route((drv.x, drv.y), (cx, cy), er):
+        drv.go(q)
+    d = b.steps(rng.uniform(1.0, 5.0))
+    t = k_goal - d
+    if t < max(drv.k, nested_end + 1):
+        return None
+    drv.wait(k_goal)
+    phi = _paren(b.target(cx, cy))
+    tau = b.tau
+    if rng.random() < 0.5:
+        return f"F[{_fmt(t, tau)},{_fmt(t, tau)}] G[0,{_fmt(d, tau)}] {phi}", "FG="
+    a = max(0, t - b.steps(rng.uniform(2.0, 30.0)))
+    return f"F[{_fmt(a, tau)},{_fmt(k_goal, tau)}] {phi}", "F"
+
+
+def _door_wall(
+    rng: random.Random, ws: _Workspace, pts: list[tuple[float, float]], radius: float
+) -> list[Shape] | None:
+    """A wall across a straight leg of the witness's path, from the workspace's edge to the
+    edge, with a door of width ``2 radius + DOOR_SLACK`` where the path crosses it: two
+    polygon obstacles that keep ``radius + DOOR_SLACK / 2`` (less mm rounding) off the path."""
+    if len(pts) < 2:
+        return None
+    path = LineString(pts)
+    legs = [(p, q) for p, q in itertools.pairwise(pts) if math.dist(p, q) >= 1.2]
+    gap = 2 * radius + DOOR_SLACK
+    inner = ws.geom.buffer(-0.03, join_style="mitre")
+    for _ in range(20):
+        if not legs:
+            return None
+        p, q = rng.choice(legs)
+        L = math.dist(p, q)
+        dx, dy = (q[0] - p[0]) / L, (q[1] - p[1]) / L
+        nx, ny = -dy, dx
+        s = rng.uniform(0.5, L - 0.5)
+        cx, cy = p[0] + s * dx, p[1] + s * dy
+        half = rng.uniform(0.05, 0.15)  # half the wall's thickness
+        pieces: list[Shape] = []
+        for sgn in (1.0, -1.0):
+            a0, a1 = sgn * gap / 2, sgn * (gap / 2 + 100.0)
+            rect = Polygon(
+                [
+                    (cx + a0 * nx - half * dx, cy + a0 * ny - half * dy),
+                    (cx + a0 * nx + half * dx, cy + a0 * ny + half * dy),
+                    (cx + a1 * nx + half * dx, cy + a1 * ny + half * dy),
+                    (cx + a1 * nx - half * dx, cy + a1 * ny - half * dy),
+                ]
+            )
+            part = rect.intersection(inner)
+            comps = [g for g in getattr(part, "geoms", [part]) if isinstance(g, Polygon)]
+            comps = [g for g in comps if g.area > 1e-3]
+            if not comps:
+                break
+            g = min(comps, key=lambda g: g.distance(Point(cx, cy)))
+            if g.distance(Point(cx, cy)) > gap / 2 + 0.01:  # the wall does not reach the door
+                break
+            coords = list(g.simplify(0.002).exterior.coords)[:-1]
+            shape: Shape = ("polygon", tuple(_r(v) for xy in coords for v in xy))
+            if not _inside_workspace(shape, ws):
+                break
+            if _distance(shape, path) < radius + DOOR_SLACK / 2 - 0.005:
+                break
+            pieces.append(shape)
+        if len(pieces) == 2:
+            return pieces
+    return None
 
 
 def _polyline(P: np.ndarray) -> Any:
