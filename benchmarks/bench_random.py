@@ -246,7 +246,8 @@ def run(
                 if len(rows) % 50 == 0:
                     say(f"random: {len(rows)}/{count} in {time.perf_counter() - t0:.0f} s")
                 if checkpoint is not None and len(rows) % 100 == 0:
-                    checkpoint(_result(rows, count, jobs, time_limit, t0, True, fragment_only, wide))
+                    part = _result(rows, count, jobs, time_limit, t0, True, fragment_only, wide)
+                    checkpoint(part)
     except KeyboardInterrupt:
         interrupted = True
         say("random: interrupted; writing what is done")

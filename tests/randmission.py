@@ -419,9 +419,7 @@ class _Builder:
         return p
 
 
-def random_mission(
-    seed: int, *, fragment_only: bool = True, wide: bool = False
-) -> dict[str, Any]:
+def random_mission(seed: int, *, fragment_only: bool = True, wide: bool = False) -> dict[str, Any]:
     """A random mission mapping (DESIGN §1) for ``seed``; see :func:`random_case`."""
     return random_case(seed, fragment_only=fragment_only, wide=wide).mission
 
@@ -473,10 +471,7 @@ def _wide_robot(
     )
     tau = rng.choice((0.05, 0.08, 0.1)) if d.long else rng.choice(TAUS)
     v_max = _r(rng.uniform(0.2, 0.5), 2) if d.slow else _r(rng.uniform(0.5, 2.5), 2)
-    if d.forward_only:
-        v_min = 0.0
-    else:
-        v_min = -v_max if rng.random() < 0.7 else -_r(0.5 * v_max, 2)
+    v_min = 0.0 if d.forward_only else -v_max if rng.random() < 0.7 else -_r(0.5 * v_max, 2)
     w_max = _r(rng.uniform(0.4, 0.6), 3) if d.low_turn else _r(rng.uniform(0.6, 2.0), 3)
     radius = 0.0 if rng.random() < 0.2 else _r(rng.uniform(0.05, 0.3), 2)
     return tau, v_min, v_max, w_max, radius, d
@@ -522,9 +517,9 @@ def _attempt(
             drv.go(q)
         k_arr = drv.k
         if wd is None:
-            kind = rng.choices(
-                ["F", "U", "FG", "GF", "G"], weights=[0.33, 0.17, 0.22, 0.16, 0.12]
-            )[0]
+            kind = rng.choices(["F", "U", "FG", "GF", "G"], weights=[0.33, 0.17, 0.22, 0.16, 0.12])[
+                0
+            ]
         else:
             kind = rng.choices(
                 ["F", "U", "FG", "GF", "G", "GF~"],
@@ -617,8 +612,8 @@ def _attempt(
     K = max([_ends(s, tau) for s in subtasks if s] + [0])
     for f in until_phi1:
         K = max(K, _ends(f().replace("{phi1}", "x"), tau))
-    max_s, max_k = (MAX_HORIZON_S, MAX_K) if wd is None else (WIDE_MAX_HORIZON_S, WIDE_MAX_K)
-    if K * tau > max_s or K > max_k or drv.k > K:
+    limit_s, limit_k = (MAX_HORIZON_S, MAX_K) if wd is None else (WIDE_MAX_HORIZON_S, WIDE_MAX_K)
+    if K * tau > limit_s or limit_k < K or drv.k > K:
         return None
     drv.wait(K)
 
@@ -682,7 +677,7 @@ def _attempt(
                 ("forward-only", wd.forward_only),
                 ("slow", wd.slow),
                 ("turn<=0.6", wd.low_turn),
-                ("K>=2000", K >= LONG_K[0]),
+                ("K>=2000", K >= 2000),
                 ("door", n_doors > 0),
             )
             if on
