@@ -329,11 +329,83 @@ def render_lines(data: dict[str, Any] | None) -> list[str]:
         for k, d in sorted(s["by_kind"].items())
     ]
     lines += ["| sub-task kind | missions with one | gave up |", "|---|---|---|", *rows, ""]
-    if s["give_ups"]:
-        shown = ", ".join(str(g["seed"]) for g in s["give_ups"][:20])
-        more = f", … ({len(s['give_ups'])})" if len(s["give_ups"]) > 20 else ""
-        lines += [f"Give-ups (seeds; specs and reasons in `random.json`): {shown}{more}.", ""]
+    lines += _give_up_seeds(s, "random.json")
     return lines
+
+
+def _give_up_seeds(s: dict[str, Any], name: str) -> list[str]:
+    if not s["give_ups"]:
+        return []
+    shown = ", ".join(str(g["seed"]) for g in s["give_ups"][:20])
+    more = f", … ({len(s['give_ups'])})" if len(s["give_ups"]) > 20 else ""
+    return [f"Give-ups (seeds; specs and reasons in `{name}`): {shown}{more}.", ""]
+
+
+WIDE_GIVE_UP = 0.005
+"""Issue 22: at most 0.5 % of the widened generator's missions give up, none rejected."""
+
+
+def _wide_gave_up(s: dict[str, Any]) -> int:
+    return int(s["infeasible_with_witness"] + s["errors"])
+
+
+def wide_targets(data: dict[str, Any] | None) -> list[tuple[str, str, bool | None]]:
+    """Issue 22's "the widened random generator: <= 0.5 % give-ups over 1000 missions, 0
+    rejected", as a row of the targets table (``None``: fewer than 1000 missions measured)."""
+    if not data or not data.get("summary"):
+        return []
+    s = data["summary"]
+    n = s["missions"]
+    if not n:
+        return []
+    g = _wide_gave_up(s)
+    ok = g / n <= WIDE_GIVE_UP and s["rejected"] == 0
+    return [
+        (
+            f"wide random missions (forward-only, slow, slow-turning robots, K ≤ 5000, "
+            f"exact-time windows, narrow doors): ≤ {WIDE_GIVE_UP:.1%} give up over 1000, "
+            "0 rejected",
+            f"{g}/{n} = {g / n:.1%} gave up, {s['rejected']} of {s['solved']} solved rejected"
+            + ("" if n >= 1000 else f" (only {n} missions)"),
+            ok if n >= 1000 or not ok else None,
+        )
+    ]
+
+
+def render_wide_lines(data: dict[str, Any] | None) -> list[str]:
+    """The README's paragraph and kind table on the widened generator (issue 22)."""
+    if not data or not data.get("summary"):
+        return []
+    s = data["summary"]
+    meta = data["meta"]
+    rows = [
+        f"| {_KINDS.get(k, k)} | {d['missions']} | {d['gave_up']} "
+        f"({d['gave_up'] / max(1, d['missions']):.1%}) | {d.get('rejected', 0)} |"
+        for k, d in sorted(s["by_kind"].items())
+    ]
+    return [
+        f"**Wide random missions** (`benchmarks/bench_random.py --wide`, seeds "
+        f"0..{s['missions'] - 1} of `random_case(seed, wide=True)` in tests/randmission.py, "
+        "a seed family of its own: besides every kind above, forward-only robots (v ≥ 0), "
+        "slow robots (0.2–0.5 m/s), turn rates 0.4–0.6 rad/s, horizons of 2000–5000 steps, "
+        "exact-time windows `G[t,t] p` and `F[t,t] G[0,d] p`, walls with a door of the "
+        "robot's diameter + 10 cm on the witness's path, patrols whose period is close to "
+        f"the witness's cycle; in-process solve with a {meta['time_limit']:g} s limit, "
+        f"{meta.get('jobs', 2)} workers on a shared machine; judged as above; every mission "
+        "has a witness that `check` accepts):",
+        "",
+        f"> {s['line']}",
+        "",
+        f"{_wide_gave_up(s)} give-ups on feasible missions, {s['rejected']} solved runs "
+        f"rejected; solve seconds median {_fmt(s['solve_seconds_median'])}, p90 "
+        f"{_fmt(s['solve_seconds_p90'])}.",
+        "",
+        "| kind (sub-task or mission) | missions with one | gave up | rejected |",
+        "|---|---|---|---|",
+        *rows,
+        "",
+        *_give_up_seeds(s, "random-wide.json"),
+    ]
 
 
 _KINDS = {

@@ -207,6 +207,7 @@ def main(argv: list[str] | None = None) -> int:
     res = {name: common.read_json(name) for name in PARTS}
     import bench_before
     import bench_field
+    import bench_random
     import bench_team
 
     bench_team_targets = bench_team.targets
@@ -218,6 +219,7 @@ def main(argv: list[str] | None = None) -> int:
         + bench_figures.targets(res["figures"])
         + bench_before.targets(common.read_json("before"))
         + bench_field.targets(res["field"])
+        + bench_random.wide_targets(common.read_json("random-wide"))
     )
     if res["scaling"]:
         common.say(f"wrote {report.plot_scaling(res['scaling'])}")
@@ -228,7 +230,9 @@ def main(argv: list[str] | None = None) -> int:
         res["profile"],
         random=res["random"],
         extra=extra,
-        sections=bench_team.render_lines(res["team"]) + bench_field.render_lines(res["field"]),
+        sections=bench_team.render_lines(res["team"])
+        + bench_field.render_lines(res["field"])
+        + bench_random.render_wide_lines(common.read_json("random-wide")),
     )
     if not args.no_readme:
         if report.update_readme(text):

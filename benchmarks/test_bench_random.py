@@ -46,8 +46,8 @@ def test_summary_line_counts_and_lists() -> None:
     assert [r["seed"] for r in s["rejections"]] == [1]
     assert [g["seed"] for g in s["give_ups"]] == [2, 3]
     assert s["infeasible_with_witness"] == 1
-    assert s["by_kind"]["F"] == {"missions": 3, "gave_up": 1}
-    assert s["by_kind"]["FG"] == {"missions": 1, "gave_up": 1}
+    assert s["by_kind"]["F"] == {"missions": 3, "gave_up": 1, "errors": 0, "rejected": 1}
+    assert s["by_kind"]["FG"] == {"missions": 1, "gave_up": 1, "errors": 1, "rejected": 0}
 
 
 def test_report_shows_the_line_and_the_target() -> None:
@@ -81,3 +81,26 @@ def test_one_seed_end_to_end() -> None:
         assert not row["rejected"], row
     else:
         assert row["witness_ok"]
+
+
+def test_wide_row_and_table_count_the_new_kinds() -> None:
+    rows = [
+        _row(0, "solved", kinds=["F", "G=", "forward-only"]),
+        _row(1, "infeasible", kinds=["FG=", "door", "slow"]),
+        *[_row(s, "solved", kinds=["GF~", "K>=2000"]) for s in range(2, 1000)],
+    ]
+    data = {"meta": {"time_limit": 10.0, "jobs": 2}, "summary": bench_random.summarise(rows)}
+    ((target, measured, ok),) = bench_random.wide_targets(data)
+    assert "0.5%" in target and measured.startswith("1/1000 = 0.1% gave up, 0 of 999")
+    assert ok is True
+    text = "\n".join(bench_random.render_wide_lines(data))
+    assert "| `F[t,t] G[c,d] φ` (stay from an exact time) | 1 | 1 (100.0%) | 0 |" in text
+    assert "| a door of the robot's width + 10 cm on the witness's path | 1 | 1 (100.0%) |" in text
+    assert "| horizon K ≥ 2000 steps | 998 | 0 (0.0%) | 0 |" in text
+    assert "Give-ups (seeds; specs and reasons in `random-wide.json`): 1." in text
+    # too many give-ups, or any rejection, fails; fewer than 1000 missions cannot pass
+    data["summary"] = bench_random.summarise(rows[:2] + rows[2:5])
+    assert bench_random.wide_targets(data)[0][2] is False
+    data["summary"] = bench_random.summarise([_row(0, "solved")])
+    assert bench_random.wide_targets(data)[0][2] is None
+    assert bench_random.wide_targets(None) == [] and bench_random.render_wide_lines(None) == []

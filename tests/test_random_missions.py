@@ -107,6 +107,68 @@ def test_generator_covers_kinds_shapes_and_ranges() -> None:
     assert overlaps >= 20
 
 
+WIDE_SEEDS = range(20)  # witnesses judged twice (K up to 5000: the judges take a while)
+WIDE_SEEDS_KINDS = range(40)
+WIDE_KINDS = {"forward-only", "slow", "turn<=0.6", "K>=2000", "door", "G=", "FG=", "GF~"}
+
+
+def test_old_seeds_are_unchanged_by_the_wide_generator() -> None:
+    """``wide=False`` (the default) draws the missions it drew before issue 22, so results on
+    seeds 0..999 stay comparable; ``wide=True`` is a family of its own."""
+    import hashlib
+
+    blob = json.dumps([random_mission(s) for s in range(3)], sort_keys=True).encode()
+    assert hashlib.sha256(blob).hexdigest()[:16] == "cacc32399329ced9"
+    assert random_mission(3, wide=True) != random_mission(3)
+    assert random_mission(3, wide=True) == random_mission(3, wide=True)
+
+
+@pytest.mark.parametrize("fragment_only", [True, False])
+def test_wide_witnesses_pass_check_and_the_independent_evaluator(fragment_only: bool) -> None:
+    from stlctl.check import check_trajectory
+    from stlctl.stl.fragment import subtasks
+
+    for seed in WIDE_SEEDS:
+        case = random_case(seed, fragment_only=fragment_only, wide=True)
+        m = _load(case.mission)
+        if fragment_only:
+            subtasks(m.formula, m.tau)  # in the planning fragment (Assumption 2)
+        w = case.witness
+        assert len(w.t) == m.K + 1
+        res = check_trajectory(m, w.t, w.states, w.controls)
+        assert res.satisfied, (seed, case.mission["spec"], res.reasons)
+        v = evaluate(case.mission, w.t, w.states, w.controls)
+        assert v.ok, (seed, case.mission["spec"], v.reasons)
+
+
+def test_wide_generator_draws_each_new_kind_as_it_says() -> None:
+    from shapely.geometry import LineString
+
+    seen: collections.Counter[str] = collections.Counter()
+    for seed in WIDE_SEEDS_KINDS:
+        case = random_case(seed, wide=True)
+        m, w, kinds = case.mission, case.witness, set(case.kinds)
+        seen.update(kinds & WIDE_KINDS)
+        v_lo, v_hi = m["robot"]["v"]
+        w_hi = m["robot"]["omega"][1]
+        K = len(w.t) - 1
+        assert ("forward-only" in kinds) == (v_lo == 0.0)
+        if "forward-only" in kinds:
+            assert (w.controls[:, 0] >= 0.0).all()  # the witness never reverses
+        assert ("slow" in kinds) == (0.2 <= v_hi <= 0.5), v_hi
+        assert ("turn<=0.6" in kinds) == (0.4 <= w_hi <= 0.6), w_hi
+        assert ("K>=2000" in kinds) == (K >= 2000) and K <= 5000
+        n_exact = len(re.findall(r"G\[([\d.]+),\1\] ", m["spec"]))
+        n_exact += len(re.findall(r"F\[([\d.]+),\1\] G\[", m["spec"]))
+        assert n_exact == sum(k in ("G=", "FG=") for k in case.kinds), m["spec"]
+        if "door" in kinds:  # a wall whose door leaves radius + 5 cm to the witness's path
+            path = LineString(w.states[:, :2])
+            r = m["robot"]["radius"]
+            gaps = sorted(_geom(o).distance(path) - r for o in m["obstacles"])
+            assert 0.0 < gaps[0] < gaps[1] <= 0.051, gaps[:2]
+    assert set(seen) == WIDE_KINDS and min(seen.values()) >= 3, seen
+
+
 def _geom(body: dict[str, Any]) -> Any:
     from shapely.geometry import Point
 
