@@ -398,7 +398,10 @@ def render_wide_lines(data: dict[str, Any] | None) -> list[str]:
         "",
         f"{_wide_gave_up(s)} give-ups on feasible missions, {s['rejected']} solved runs "
         f"rejected; solve seconds median {_fmt(s['solve_seconds_median'])}, p90 "
-        f"{_fmt(s['solve_seconds_p90'])}.",
+        f"{_fmt(s['solve_seconds_p90'])}; run {meta.get('date', '?')}, commit "
+        f"`{(meta.get('git', {}).get('commit') or '?')[:10]}`"
+        + (f", load average at the end {la[0]:.1f}" if (la := meta.get("load_average")) else "")
+        + ".",
         "",
         "| kind (sub-task or mission) | missions with one | gave up | rejected |",
         "|---|---|---|---|",
