@@ -20,6 +20,16 @@ sub-tasks (``F[a,b] p | F[a,b] decoy``), a true until whose φ1 region (a door) 
 witness's path after it reached φ2, and responses ``G[a,b] (!p | F[0,e] q)`` and
 ``G[a,b] (q | F[0,e] q)`` with e the longest wait the witness needs.
 
+With ``wide=True`` (issue 22; a seed family of its own, so ``wide=False`` draws the missions
+it always drew) each mission also draws: a forward-only robot (``v: [0, v_max]``; the witness
+never reverses, it turns in place), a slow one (v_max 0.2-0.5 m/s), slow turns (omega_max
+0.4-0.6 rad/s), a long horizon (a late last target puts K in 2000-5000), exact-time windows
+(``G[t,t] p``, ``F[t,t] G[c,c+d] p``), shuttle patrols ``G[a,g] F[0,e] p`` whose period e is
+1.0-1.25 times the witness's cycle to a second target and back, and walls across the witness's
+path with a door of ``2 radius + 10 cm`` (the witness passes it ``radius + 5 cm`` from both
+sides).  Each appears in ``RandomCase.kinds`` (``G=``, ``FG=``, ``GF~``, ``forward-only``,
+``slow``, ``turn<=0.6``, ``K>=2000``, ``door``).
+
 Coordinates are built in a canonical frame (the L's corner and the U's base at the bottom
 left) and mapped to the final one by one of the eight symmetries of the square and a shift.
 The module imports nothing from ``stlctl``.
