@@ -9,7 +9,10 @@ trajectory at 0.5 v_max that ``check_trajectory`` accepts, so every give-up is a
 feasible mission; the witness is re-checked here to say so.
 
 ``python benchmarks/bench_random.py [--count N] [-j 2] [--time-limit S]`` writes
-``benchmarks/results/random.json`` and prints the summary line and the give-ups.
+``benchmarks/results/random.json`` and prints the summary line and the give-ups.  With
+``--wide`` the missions come from the widened generator (``random_case(seed, wide=True)``,
+issue 22: forward-only, slow and slow-turning robots, long horizons, exact-time windows,
+narrow doors, patrols at the witness's cycle time) and go to ``random-wide.json``.
 """
 
 from __future__ import annotations
@@ -58,10 +61,13 @@ def _check_process(traj: Path) -> dict[str, Any]:
     }
 
 
-def run_one(seed: int, time_limit: float, fragment_only: bool = True) -> dict[str, Any]:
+def run_one(
+    seed: int, time_limit: float, fragment_only: bool = True, wide: bool = False
+) -> dict[str, Any]:
     """Solve random mission ``seed`` and judge the result; a JSON-ready row.  With
     ``fragment_only=False`` the missions go beyond today's fragment; a spec ``solve`` refuses
-    (exit 2 on the command line) gets status ``refused``."""
+    (exit 2 on the command line) gets status ``refused``.  ``wide`` picks the widened
+    generator."""
     from stlctl.check import check_trajectory
     from stlctl.errors import StlctlError
     from stlctl.mission import load_mission
@@ -71,7 +77,7 @@ def run_one(seed: int, time_limit: float, fragment_only: bool = True) -> dict[st
     from tests.randmission import random_case
 
     try:
-        case = random_case(seed, fragment_only=fragment_only)
+        case = random_case(seed, fragment_only=fragment_only, wide=wide)
     except Exception as exc:  # a generator bug: say so, do not stop the benchmark
         return {
             "seed": seed,
@@ -92,6 +98,8 @@ def run_one(seed: int, time_limit: float, fragment_only: bool = True) -> dict[st
         "radius": m["robot"]["radius"],
         "tau": m["tau"],
         "v_max": m["robot"]["v"][1],
+        "v_min": m["robot"]["v"][0],
+        "omega_max": m["robot"]["omega"][1],
     }
     t0 = time.perf_counter()
     try:
@@ -155,9 +163,11 @@ def summarise(rows: list[dict[str, Any]]) -> dict[str, Any]:
     by_kind: dict[str, dict[str, int]] = {}
     for r in rows:
         for k in set(r["kinds"]):
-            d = by_kind.setdefault(k, {"missions": 0, "gave_up": 0})
+            d = by_kind.setdefault(k, {"missions": 0, "gave_up": 0, "errors": 0, "rejected": 0})
             d["missions"] += 1
             d["gave_up"] += r["status"] != "solved"
+            d["errors"] += r["status"] not in ended
+            d["rejected"] += bool(r.get("rejected"))
     secs = [r["seconds"] for r in solved]
     line = (
         f"{len(solved)} solved, {len(rejected_indep)} rejected by the independent check, "
@@ -216,6 +226,7 @@ def run(
     time_limit: float = DEFAULT_TIME_LIMIT,
     checkpoint: Callable[[dict[str, Any]], Any] | None = None,
     fragment_only: bool = True,
+    wide: bool = False,
 ) -> dict[str, Any]:
     """Seeds ``0..count-1`` on ``jobs`` worker processes; stops cleanly on Ctrl-C or SIGTERM
     (what is done is kept); ``checkpoint`` gets the partial results every 100 missions."""
@@ -228,7 +239,7 @@ def run(
     pool = ProcessPoolExecutor(max_workers=jobs, mp_context=ctx)
     try:
         pending: set[Future[dict[str, Any]]] = {
-            pool.submit(run_one, s, time_limit, fragment_only) for s in range(count)
+            pool.submit(run_one, s, time_limit, fragment_only, wide) for s in range(count)
         }
         while pending:
             done, pending = wait(pending, return_when=FIRST_COMPLETED)
@@ -241,7 +252,8 @@ def run(
                 if len(rows) % 50 == 0:
                     say(f"random: {len(rows)}/{count} in {time.perf_counter() - t0:.0f} s")
                 if checkpoint is not None and len(rows) % 100 == 0:
-                    checkpoint(_result(rows, count, jobs, time_limit, t0, True, fragment_only))
+                    part = _result(rows, count, jobs, time_limit, t0, True, fragment_only, wide)
+                    checkpoint(part)
     except KeyboardInterrupt:
         interrupted = True
         say("random: interrupted; writing what is done")
@@ -249,7 +261,7 @@ def run(
         pool.shutdown(wait=True, cancel_futures=True)
         for sig, handler in old.items():
             signal.signal(sig, handler)
-    return _result(rows, count, jobs, time_limit, t0, interrupted, fragment_only)
+    return _result(rows, count, jobs, time_limit, t0, interrupted, fragment_only, wide)
 
 
 def _result(
@@ -260,10 +272,16 @@ def _result(
     t0: float,
     partial: bool,
     fragment_only: bool,
+    wide: bool = False,
 ) -> dict[str, Any]:
     rows = sorted(rows, key=lambda r: r["seed"])
     meta = machine_info(
-        part="random", count=count, jobs=jobs, time_limit=time_limit, fragment_only=fragment_only
+        part="random-wide" if wide else "random",
+        count=count,
+        jobs=jobs,
+        time_limit=time_limit,
+        fragment_only=fragment_only,
+        wide=wide,
     )
     return {
         "meta": meta,
@@ -304,8 +322,9 @@ def render_lines(data: dict[str, Any] | None) -> list[str]:
         f"> {s['line']}",
         "",
         f"Every random mission has a witness (a stop-and-turn trajectory at 0.5 v_max that "
-        f"`check` accepts), so all {s['gave_up']} give-ups are on feasible missions "
-        f"({s['gave_up_with_witness']} witnesses re-checked; "
+        f"`check` accepts), so all {s.get('gave_up', s['infeasible'])} give-ups are on "
+        f"feasible missions ({s.get('gave_up_with_witness', s['infeasible_with_witness'])} "
+        "witnesses re-checked; "
         f"{s['infeasible_with_witness']} said infeasible, which must be 0); "
         f"{s['rejected_by_stlctl_check']} solved runs rejected by `stlctl check`; solve "
         f"seconds median {_fmt(s['solve_seconds_median'])}, p90 "
@@ -318,11 +337,101 @@ def render_lines(data: dict[str, Any] | None) -> list[str]:
         for k, d in sorted(s["by_kind"].items())
     ]
     lines += ["| sub-task kind | missions with one | gave up |", "|---|---|---|", *rows, ""]
-    if s["give_ups"]:
-        shown = ", ".join(str(g["seed"]) for g in s["give_ups"][:20])
-        more = f", … ({len(s['give_ups'])})" if len(s["give_ups"]) > 20 else ""
-        lines += [f"Give-ups (seeds; specs and reasons in `random.json`): {shown}{more}.", ""]
+    lines += _give_up_seeds(s, "random.json")
     return lines
+
+
+def _give_up_seeds(s: dict[str, Any], name: str) -> list[str]:
+    if not s["give_ups"]:
+        return []
+    shown = ", ".join(str(g["seed"]) for g in s["give_ups"][:20])
+    more = f", … ({len(s['give_ups'])})" if len(s["give_ups"]) > 20 else ""
+    return [f"Give-ups (seeds; specs and reasons in `{name}`): {shown}{more}.", ""]
+
+
+WIDE_GIVE_UP = 0.005
+"""Issue 22: at most 0.5 % of the widened generator's missions give up, none rejected."""
+
+
+def _wide_gave_up(s: dict[str, Any]) -> int:
+    return int(s["infeasible_with_witness"] + s["errors"])
+
+
+def wide_targets(data: dict[str, Any] | None) -> list[tuple[str, str, bool | None]]:
+    """Issue 22's "the widened random generator: <= 0.5 % give-ups over 1000 missions, 0
+    rejected", as a row of the targets table (``None``: fewer than 1000 missions measured)."""
+    if not data or not data.get("summary"):
+        return []
+    s = data["summary"]
+    n = s["missions"]
+    if not n:
+        return []
+    g = _wide_gave_up(s)
+    ok = g / n <= WIDE_GIVE_UP and s["rejected"] == 0
+    return [
+        (
+            f"wide random missions (forward-only, slow, slow-turning robots, K ≤ 5000, "
+            f"exact-time windows, narrow doors): ≤ {WIDE_GIVE_UP:.1%} give up over 1000, "
+            "0 rejected",
+            f"{g}/{n} = {g / n:.1%} gave up, {s['rejected']} of {s['solved']} solved rejected"
+            + ("" if n >= 1000 else f" (only {n} missions)"),
+            ok if n >= 1000 or not ok else None,
+        )
+    ]
+
+
+def render_wide_lines(data: dict[str, Any] | None) -> list[str]:
+    """The README's paragraph and kind table on the widened generator (issue 22)."""
+    if not data or not data.get("summary"):
+        return []
+    s = data["summary"]
+    meta = data["meta"]
+    rows = [
+        f"| {_KINDS.get(k, k)} | {d['missions']} | {d['gave_up']} "
+        f"({d['gave_up'] / max(1, d['missions']):.1%}) | {d.get('rejected', 0)} |"
+        for k, d in sorted(s["by_kind"].items())
+    ]
+    return [
+        f"**Wide random missions** (`benchmarks/bench_random.py --wide`, seeds "
+        f"0..{s['missions'] - 1} of `random_case(seed, wide=True)` in tests/randmission.py, "
+        "a seed family of its own: besides every kind above, forward-only robots (v ≥ 0), "
+        "slow robots (0.2–0.5 m/s), turn rates 0.4–0.6 rad/s, horizons of 2000–5000 steps, "
+        "exact-time windows `G[t,t] p` and `F[t,t] G[0,d] p`, walls with a door of the "
+        "robot's diameter + 10 cm on the witness's path, patrols whose period is close to "
+        f"the witness's cycle; in-process solve with a {meta['time_limit']:g} s limit, "
+        f"{meta.get('jobs', 2)} workers on a shared machine; judged as above; every mission "
+        "has a witness that `check` accepts):",
+        "",
+        f"> {s['line']}",
+        "",
+        *_before_the_split(s),
+        f"{_wide_gave_up(s)} give-ups on feasible missions, {s['rejected']} solved runs "
+        f"rejected; solve seconds median {_fmt(s['solve_seconds_median'])}, p90 "
+        f"{_fmt(s['solve_seconds_p90'])}; run {meta.get('date', '?')}, commit "
+        f"`{(meta.get('git', {}).get('commit') or '?')[:10]}`"
+        + (f", load average at the end {la[0]:.1f}" if (la := meta.get("load_average")) else "")
+        + ".",
+        "",
+        "| kind (sub-task or mission) | missions with one | gave up | rejected |",
+        "|---|---|---|---|",
+        *rows,
+        "",
+        *_give_up_seeds(s, "random-wide.json"),
+    ]
+
+
+def _before_the_split(s: dict[str, Any]) -> list[str]:
+    """A note for results measured before ``unsolved`` existed: their ``infeasible`` are
+    give-ups on feasible missions, not proofs (issue 20)."""
+    st = s.get("statuses", {})
+    if "unsolved" in st or not st.get("infeasible") or not s.get("infeasible_with_witness", 1):
+        return []
+    return [
+        "Measured before `solve` told `unsolved` from `infeasible` (issue 20): the "
+        f"{st['infeasible']} `infeasible` above are give-ups on missions with a witness, "
+        "today's `unsolved`, not proofs.",
+        "",
+    ]
 
 
 _KINDS = {
@@ -332,6 +441,14 @@ _KINDS = {
     "U": "`φ1 U φ2`",
     "FG": "`F G φ` (reach and stay)",
     "GF": "`G F φ` (patrol)",
+    "G=": "`G[t,t] φ` (exact time)",
+    "FG=": "`F[t,t] G[c,d] φ` (stay from an exact time)",
+    "GF~": "`G F φ` with a period close to the witness's cycle time",
+    "forward-only": "robot: forward only (v ≥ 0)",
+    "slow": "robot: slow (v_max 0.2–0.5 m/s)",
+    "turn<=0.6": "robot: slow turns (ω_max 0.4–0.6 rad/s)",
+    "K>=2000": "horizon K ≥ 2000 steps",
+    "door": "a door of the robot's width + 10 cm on the witness's path",
 }
 
 
@@ -352,16 +469,24 @@ def main(argv: list[str] | None = None) -> int:
         help="missions beyond today's fragment (overlaps, disjunctions, door until, responses); "
         "results go to random-beyond.json",
     )
+    p.add_argument(
+        "--wide",
+        action="store_true",
+        help="the widened generator (issue 22: forward-only, slow, slow-turning robots, "
+        "K up to 5000, exact-time windows, narrow doors); results go to random-wide.json "
+        "(random-wide-beyond.json with --beyond-fragment)",
+    )
     a = p.parse_args(argv)
     if a.count < 1 or a.jobs < 1 or a.time_limit <= 0:
         p.error("--count and --jobs must be at least 1, --time-limit > 0")
-    name = "random-beyond" if a.beyond_fragment else "random"
+    name = "random" + ("-wide" if a.wide else "") + ("-beyond" if a.beyond_fragment else "")
     data = run(
         a.count,
         a.jobs,
         a.time_limit,
         checkpoint=lambda d: write_json(name, d),
         fragment_only=not a.beyond_fragment,
+        wide=a.wide,
     )
     say(f"wrote {write_json(name, data)}")
     s = data["summary"]

@@ -229,6 +229,7 @@ def main(argv: list[str] | None = None) -> int:
     res = {name: common.read_json(name) for name in PARTS}
     import bench_before
     import bench_field
+    import bench_random
     import bench_ros
     import bench_solvers
     import bench_team
@@ -244,6 +245,7 @@ def main(argv: list[str] | None = None) -> int:
         + bench_field.targets(res["field"])
         + bench_solvers.targets(res["solvers"])
         + bench_ros.targets(res["ros"])
+        + bench_random.wide_targets(common.read_json("random-wide"))
     )
     if res["scaling"]:
         common.say(f"wrote {report.plot_scaling(res['scaling'])}")
@@ -256,7 +258,8 @@ def main(argv: list[str] | None = None) -> int:
         extra=extra,
         sections=bench_team.render_lines(res["team"])
         + bench_field.render_lines(res["field"])
-        + bench_solvers.render_lines(res["solvers"]),
+        + bench_solvers.render_lines(res["solvers"])
+        + bench_random.render_wide_lines(common.read_json("random-wide")),
     )
     if not args.no_readme:
         if report.update_readme(text):
