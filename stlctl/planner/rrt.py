@@ -139,9 +139,13 @@ def gen_tree(
     budget = space.tree_budget // 4 if best_effort else space.tree_budget
     tree = _Tree(p_start, k_start, budget + 1)
     best_d, best_i = (target.distance(p_start), 0) if best_effort else (np.inf, -1)
+    heading = space.root_heading(p_start, came_from)
 
-    def finish(j: int, hold_to: int) -> Path:
+    def finish(j: int, hold_to: int) -> Path | None:
         out = shortcut(space, (p_start, k_start), tree.path_to(j), cons)
+        if space.steer_turns:  # re-timed with a turn in place before every edge, or None
+            return turned(space, (p_start, k_start), out, cons, heading, k_early, k_late,
+                          best_effort)  # fmt: skip
         fast = retime(space, (p_start, k_start), out, cons, came_from)
         p_end, arrive = fast[-1]
         new_hold = k_late if best_effort else max(arrive, k_early)
@@ -163,7 +167,9 @@ def gen_tree(
         if target.contains(p_new)[0]:
             hold_to = max(k_new, k_early)
             if hold_to <= k_late and edge_ok(space, cons, p_new, k_new, p_new, hold_to):
-                return finish(new, hold_to)
+                found = finish(new, hold_to)
+                if found is not None:
+                    return found
         elif best_effort:
             d = target.distance(p_new)
             if d < best_d and edge_ok(space, cons, p_new, k_new, p_new, k_late):
@@ -251,6 +257,59 @@ def shortcut(
     return out
 
 
+def turned(
+    space: PlanningSpace,
+    root: tuple[np.ndarray, int],
+    path: Path,
+    cons: Sequence[Constraint],
+    heading: float,
+    k_early: int,
+    k_late: int,
+    best_effort: bool = False,
+) -> Path | None:
+    """``path`` re-timed for a robot that must turn towards each edge before it drives it
+    (:attr:`PlanningSpace.steer_turns`): at each vertex it holds while turning in place at
+    ω_max from the heading it arrived with (``heading`` at the root, NaN: none needed), then
+    drives the edge at the cap; a vertex where that breaks a constraint is left when the
+    tree's path left it, if that is later.  Then it holds to ``k_early`` (``k_late`` with
+    ``best_effort``).  None when the path arrives after ``k_late`` or no timing holds: the
+    tree's own edges may turn faster than the robot can."""
+    out: Path = []
+    pa, ka = root
+    h = heading
+    k_prev = ka  # the tree's time of the vertex before
+    for pb, kb in path:
+        d = math.dist(pa, pb)
+        if d == 0.0:  # a wait of the tree's path (teams): to its time, at least one step
+            k = max(kb, ka + 1)
+            if not edge_ok(space, cons, pa, ka, pb, k):
+                return None
+        else:
+            move = max(1, math.ceil(d / (space.v_cap * space.tau) - 1e-9))
+            turn = space.corner_steps(h, pb - pa)
+            for s in dict.fromkeys((ka + turn, max(ka + turn, k_prev, kb - move))):
+                if (s == ka or edge_ok(space, cons, pa, ka, pa, s)) and edge_ok(
+                    space, cons, pa, s, pb, s + move
+                ):
+                    break
+            else:
+                return None
+            if s > ka:
+                out.append((pa.copy(), s))
+            k = s + move
+            h = math.atan2(pb[1] - pa[1], pb[0] - pa[0])
+        out.append((pb, k))
+        pa, ka, k_prev = pb, k, kb
+    if ka > k_late:
+        return None
+    hold_to = k_late if best_effort else max(ka, k_early)
+    if hold_to > ka:
+        if not edge_ok(space, cons, pa, ka, pa, hold_to):
+            return None
+        out.append((pa.copy(), hold_to))
+    return out
+
+
 def retime(
     space: PlanningSpace,
     root: tuple[np.ndarray, int],
@@ -290,4 +349,13 @@ def retime(
     return out
 
 
-__all__ = ["Constraint", "Path", "edge_ok", "gen_tree", "points_ok", "retime", "shortcut"]
+__all__ = [
+    "Constraint",
+    "Path",
+    "edge_ok",
+    "gen_tree",
+    "points_ok",
+    "retime",
+    "shortcut",
+    "turned",
+]

@@ -129,13 +129,43 @@ class PlanningSpace:
     def turn_steps(self, came_from: np.ndarray | None, p0: np.ndarray, p1: np.ndarray) -> int:
         """Steps to turn in place at ``p0`` from the heading of ``came_from -> p0`` to that of
         ``p0 -> p1`` at ω_max (reversing may be slower than the edge); 0 without ``turn_time``."""
-        if not self.turn_time or came_from is None:
+        if came_from is None:
             return 0
-        a, b = np.asarray(p0) - np.asarray(came_from), np.asarray(p1) - np.asarray(p0)
-        if not (a.any() and b.any()):
+        a = np.asarray(p0) - np.asarray(came_from)
+        if not a.any():
             return 0
-        ang = abs(math.atan2(a[0] * b[1] - a[1] * b[0], float(a @ b)))
+        return self.corner_steps(math.atan2(a[1], a[0]), np.asarray(p1) - np.asarray(p0))
+
+    def corner_steps(self, heading: float, direction: np.ndarray) -> int:
+        """Steps to turn in place from ``heading`` to ``direction`` at ω_max (the whole angle:
+        reversing may be slower than the edge); 0 without ``turn_time``, for an unknown
+        heading (NaN) or a zero ``direction``."""
+        if not self.turn_time or math.isnan(heading) or not (direction[0] or direction[1]):
+            return 0
+        ang = abs(math.remainder(math.atan2(direction[1], direction[0]) - heading, 2 * math.pi))
         return math.ceil(ang / (self.omega_max * self.tau) - 1e-9)
+
+    @property
+    def steer_turns(self) -> bool:
+        """Whether every RRT edge leaves time to turn in place at its start, from the heading
+        the robot arrives with (the start heading at the root): a robot that cannot reverse
+        must turn towards every edge, and a plan whose edges do not leave that time is one
+        IPOPT cannot follow.  Only with ``turn_time``."""
+        return self.turn_time and not self.reverse
+
+    def root_heading(self, p: np.ndarray, came_from: np.ndarray | None = None) -> float:
+        """The heading the robot has at a tree's root ``p``: that of ``came_from -> p``,
+        the start heading at the start position when nothing came before, else unknown
+        (NaN).  Unknown as well when edges do not steer turns (:attr:`steer_turns`)."""
+        if not self.steer_turns:
+            return math.nan
+        if came_from is not None:
+            d = np.asarray(p) - np.asarray(came_from)
+            if d.any():
+                return math.atan2(d[1], d[0])
+        if p[0] == self.start[0] and p[1] == self.start[1]:
+            return self.start[2]
+        return math.nan
 
     def with_others(self, others: Iterable[MovingDisc]) -> PlanningSpace:
         """The same space with other robots' timed plans as moving obstacles (teams)."""
