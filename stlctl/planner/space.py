@@ -24,6 +24,11 @@ from stlctl.stl.ast import Formula, format_formula
 from stlctl.stl.fragment import SubTask
 
 EXTRA_CLEARANCE = 0.02  # m, planner obstacles are grown a little more than the corridor's
+SLOW_TURN_RATE = 1.0
+"""rad/s: a robot whose ω_max is below this and that cannot reverse at the planner's speed
+cap turns in place before every edge of a plan (:attr:`PlanningSpace.steer_turns`), as one
+that cannot reverse at all does.  A TurtleBot (1.5 rad/s, reversing at 0.26 m/s) follows
+plain corners; at 0.4 rad/s and 0.2 m/s reverse, IPOPT could not follow 2 of 3 such plans."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -67,6 +72,7 @@ class PlanningSpace:
     radius: float = 0.0
     omega_max: float = 1.0
     reverse: bool = True  # the robot may drive backwards (v_min < 0)
+    v_reverse: float = math.inf  # -v_min, the fastest it reverses
     others: tuple[MovingDisc, ...] = ()  # other robots' timed plans (teams), empty for one
     turn_time: bool = False  # re-timed edges leave time to turn at corners (re-plans)
 
@@ -150,8 +156,12 @@ class PlanningSpace:
         """Whether every RRT edge leaves time to turn in place at its start, from the heading
         the robot arrives with (the start heading at the root): a robot that cannot reverse
         must turn towards every edge, and a plan whose edges do not leave that time is one
-        IPOPT cannot follow.  Only with ``turn_time``."""
-        return self.turn_time and not self.reverse
+        IPOPT cannot follow.  The same for a robot slow to turn (:data:`SLOW_TURN_RATE`)
+        that cannot reverse at the cap.  Only with ``turn_time``."""
+        if not self.turn_time:
+            return False
+        slow = self.omega_max < SLOW_TURN_RATE and self.v_reverse < self.v_cap
+        return not self.reverse or slow
 
     def root_heading(self, p: np.ndarray, came_from: np.ndarray | None = None) -> float:
         """The heading the robot has at a tree's root ``p``: that of ``came_from -> p``,
@@ -262,6 +272,7 @@ def make_space(
         radius=robot.radius,
         omega_max=max(abs(robot.omega[0]), abs(robot.omega[1])),
         reverse=robot.v[0] < 0,
+        v_reverse=-robot.v[0],
     )
 
 
@@ -280,6 +291,7 @@ def planning_space(mission: Mission) -> PlanningSpace:
 
 __all__ = [
     "EXTRA_CLEARANCE",
+    "SLOW_TURN_RATE",
     "MovingDisc",
     "PlanningSpace",
     "RegionTable",

@@ -208,12 +208,13 @@ def warm_start(
 ) -> tuple[np.ndarray, np.ndarray]:
     """States ``(K+1, 3)`` and controls ``(K, 2)`` guessed from positions ``(K+1, 2)``.
 
-    The heading of step k follows segment k (kept over zero-length steps, ``theta_0`` is the
-    start's), unwrapped; speeds are the segment lengths over tau projected on the heading,
-    turn rates the heading changes over tau, both clipped to the bounds.  With ``reverse``
-    (and a negative speed bound) headings are unwrapped modulo pi instead: a turn sharper
-    than 90 degrees becomes driving backwards, as a unicycle may.  ``tau`` may be one
-    duration per step (a coarse grid).
+        The heading of step k follows segment k (kept over zero-length steps, ``theta_0`` is the
+        start's), unwrapped; speeds are the segment lengths over tau projected on the heading,
+        turn rates the heading changes over tau, both clipped to the bounds.  With ``reverse``
+        (and a negative speed bound) headings are unwrapped modulo pi instead: a turn sharper
+        than 90 degrees becomes driving backwards, as a unicycle may, when no segment is faster
+    than the robot reverses (``-v_min``).  ``tau`` may be one
+        duration per step (a coarse grid).
     """
     P = np.asarray(positions, dtype=float)
     K = len(P) - 1
@@ -225,7 +226,10 @@ def warm_start(
     th[0] = x0[2]
     for k in range(1, K + 1):  # heading of x_k is the direction of segment k
         th[k] = ang[k] if k < K and L[k] > 1e-12 else th[k - 1]
-    period = math.pi if reverse and robot.can_reverse else 2 * math.pi
+    # backwards only where every segment can be driven backwards within v_min (a plan at a
+    # speed the robot cannot reverse at turns in place at its corners: forward headings)
+    back = robot.can_reverse and bool(np.all(L <= -robot.v[0] * np.asarray(tau) * (1 + 1e-9)))
+    period = math.pi if reverse and back else 2 * math.pi
     th = np.unwrap(th, period=period)  # keeps th[0], removes jumps after it
     X = np.c_[P, th]
     X[0] = x0
