@@ -228,7 +228,8 @@ def warm_start(
         th[k] = ang[k] if k < K and L[k] > 1e-12 else th[k - 1]
     # backwards only where every segment can be driven backwards within v_min (a plan at a
     # speed the robot cannot reverse at turns in place at its corners: forward headings)
-    back = robot.can_reverse and bool(np.all(L <= -robot.v[0] * np.asarray(tau) * (1 + 1e-9)))
+    reach = -robot.v[0] * np.asarray(tau) * (1 + 1e-9)  # farthest a step reverses
+    back = robot.can_reverse and bool(np.all(reach >= L))
     period = math.pi if reverse and back else 2 * math.pi
     th = np.unwrap(th, period=period)  # keeps th[0], removes jumps after it
     X = np.c_[P, th]
