@@ -83,7 +83,8 @@ def test_new_missions_are_feasible_for_a_forward_only_witness(stem: str) -> None
 def test_which_robots_turn_in_place_before_every_edge() -> None:
     m = load_mission_file(MISSIONS / "forward-only-30.yaml")
     space = planning_space(m)
-    assert space.steer_turns  # v_min = 0
+    assert space.steer_turns  # v_min = 0, 0.5 rad/s
+    assert not planning_space(replace_robot(m, omega=(-1.9, 1.9))).steer_turns  # turns fast
     slow = planning_space(load_mission_file(MISSIONS / "slow-turning-30.yaml"))
     assert slow.steer_turns  # 0.4 rad/s, reverses at 0.2 < the cap 0.3 m/s
     turtle = planning_space(replace_robot(m, v=(-0.26, 0.5), omega=(-1.5, 1.5)))

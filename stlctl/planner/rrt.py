@@ -132,7 +132,9 @@ def gen_tree(
     Returns the path's vertices after the root, or None when the budget or the deadline runs
     out.  With ``best_effort`` the budget is a quarter and, when no vertex reaches the target,
     the path to the vertex closest to it that can hold until ``k_late`` is returned instead.
-    ``came_from``: the point before ``p_start`` (for the turn there, :func:`retime`).
+    ``came_from``: the point before ``p_start`` (for the turn there, :func:`retime`).  When
+    edges steer turns (:attr:`PlanningSpace.steer_turns`) a path is :func:`turned`; one that
+    then misses the window is kept only as the answer when no other reaches the target.
     """
     if k_late <= k_start or target.sampler is None:
         return None
@@ -141,9 +143,11 @@ def gen_tree(
     best_d, best_i = (target.distance(p_start), 0) if best_effort else (np.inf, -1)
     heading = space.root_heading(p_start, came_from)
 
-    def finish(j: int, hold_to: int) -> Path | None:
+    fallback: Path | None = None  # a path that turns faster than the robot, if no other
+
+    def finish(j: int, hold_to: int, turns: bool = True) -> Path | None:
         out = shortcut(space, (p_start, k_start), tree.path_to(j), cons)
-        if space.steer_turns:  # re-timed with a turn in place before every edge, or None
+        if turns and space.steer_turns:  # re-timed with a turn before every edge, or None
             return turned(space, (p_start, k_start), out, cons, heading, k_early, k_late,
                           best_effort)  # fmt: skip
         fast = retime(space, (p_start, k_start), out, cons, came_from)
@@ -170,11 +174,15 @@ def gen_tree(
                 found = finish(new, hold_to)
                 if found is not None:
                     return found
+                if fallback is None:  # kept in case no path leaves time to turn
+                    fallback = finish(new, hold_to, turns=False)
         elif best_effort:
             d = target.distance(p_new)
             if d < best_d and edge_ok(space, cons, p_new, k_new, p_new, k_late):
                 best_d, best_i = d, new
-    return finish(best_i, k_late) if best_i > 0 else None
+    if best_i > 0:
+        return finish(best_i, k_late) or finish(best_i, k_late, turns=False)
+    return fallback
 
 
 def _extend(

@@ -26,9 +26,10 @@ from stlctl.stl.fragment import SubTask
 EXTRA_CLEARANCE = 0.02  # m, planner obstacles are grown a little more than the corridor's
 SLOW_TURN_RATE = 1.0
 """rad/s: a robot whose ω_max is below this and that cannot reverse at the planner's speed
-cap turns in place before every edge of a plan (:attr:`PlanningSpace.steer_turns`), as one
-that cannot reverse at all does.  A TurtleBot (1.5 rad/s, reversing at 0.26 m/s) follows
-plain corners; at 0.4 rad/s and 0.2 m/s reverse, IPOPT could not follow 2 of 3 such plans."""
+cap turns in place before every edge of a plan (:attr:`PlanningSpace.steer_turns`).  Faster
+turners follow plain corners while driving: a TurtleBot (1.5 rad/s, reversing at 0.26 m/s),
+and forward-only random missions at 1.2-1.9 rad/s, which turn-in-place timing left without a
+plan in their windows (4 of 84); at 0.4-0.66 rad/s IPOPT could not follow plain plans."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -154,14 +155,11 @@ class PlanningSpace:
     @property
     def steer_turns(self) -> bool:
         """Whether every RRT edge leaves time to turn in place at its start, from the heading
-        the robot arrives with (the start heading at the root): a robot that cannot reverse
-        must turn towards every edge, and a plan whose edges do not leave that time is one
-        IPOPT cannot follow.  The same for a robot slow to turn (:data:`SLOW_TURN_RATE`)
-        that cannot reverse at the cap.  Only with ``turn_time``."""
-        if not self.turn_time:
-            return False
-        slow = self.omega_max < SLOW_TURN_RATE and self.v_reverse < self.v_cap
-        return not self.reverse or slow
+        the robot arrives with (the start heading at the root): a robot slow to turn
+        (:data:`SLOW_TURN_RATE`) that cannot reverse at the cap (or at all) must turn towards
+        every edge, and a plan whose edges do not leave that time is one IPOPT cannot follow.
+        Only with ``turn_time``."""
+        return self.turn_time and self.omega_max < SLOW_TURN_RATE and self.v_reverse < self.v_cap
 
     def root_heading(self, p: np.ndarray, came_from: np.ndarray | None = None) -> float:
         """The heading the robot has at a tree's root ``p``: that of ``came_from -> p``,
