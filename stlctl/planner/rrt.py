@@ -37,6 +37,10 @@ SPACE_TIME_SHARE = 0.5
 (space + v_cap * gap): a vertex that waited aside is then chosen over an earlier, blocked one
 nearer in space; never used for one robot."""
 
+FALLBACK_SEARCH = 0.5
+"""Iterations (times the tree budget) a tree goes on looking for a path that leaves time to
+turn (:func:`turned`) after its first one that does not, before it returns that one."""
+
 CREEP = 0.1
 """Share of a blocked edge a waiting vertex still moves (teams): ties in space would make
 Nearest pick the earlier, blocked vertex."""
@@ -159,8 +163,9 @@ def gen_tree(
             out.append((out[-1][0].copy(), hold_to))
         return out
 
+    stop_at = budget * 4
     for it in range(budget * 4):
-        if tree.n >= tree.cap:
+        if tree.n >= tree.cap or it >= stop_at:
             break
         if it % 64 == 0 and deadline.expired():
             break
@@ -174,8 +179,9 @@ def gen_tree(
                 found = finish(new, hold_to)
                 if found is not None:
                     return found
-                if fallback is None:  # kept in case no path leaves time to turn
-                    fallback = finish(new, hold_to, turns=False)
+                if fallback is None:  # kept in case no path leaves time to turn, which
+                    fallback = finish(new, hold_to, turns=False)  # is looked for a while more
+                    stop_at = it + FALLBACK_SEARCH * budget
         elif best_effort:
             d = target.distance(p_new)
             if d < best_d and edge_ok(space, cons, p_new, k_new, p_new, k_late):
