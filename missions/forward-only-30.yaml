@@ -16,11 +16,9 @@ robot:
   omega: [-0.5, 0.5]
   radius: 0.18
 obstacles:
-  - {box: [9.61, 3.23, 9.91, 3.8]}
   - {box: [0.42, 4.08, 0.95, 4.51]}
   - {circle: {center: [5.13, 0.61], radius: 0.24}}
   - {circle: {center: [8.37, 7.14], radius: 0.32}}
-  - {circle: {center: [8.27, 5.26], radius: 0.24}}
   - {circle: {center: [6.44, 6.59], radius: 0.25}}
   - {circle: {center: [11.07, 4.56], radius: 0.2}}
   - {box: [3.94, 3.99, 4.61, 4.56]}
@@ -29,23 +27,25 @@ obstacles:
   - {circle: {center: [6.31, 1.61], radius: 0.29}}
   - {circle: {center: [9.55, 0.55], radius: 0.18}}
   - {box: [2.57, 7.21, 3.18, 7.64]}
-  - {box: [7.42, 2.9, 7.91, 3.58]}
+  - {box: [0.65, 2.31, 1.47, 2.79]}
   - {box: [3.07, 0.07, 3.39, 0.86]}
+  - {circle: {center: [11.18, 4.51], radius: 0.32}}
   - {circle: {center: [2.7, 5.25], radius: 0.19}}
-  - {circle: {center: [1.57, 5.19], radius: 0.25}}
-  - {box: [3.82, 7.29, 4.32, 7.72]}
-  - {circle: {center: [1.92, 4.37], radius: 0.16}}
-  - {circle: {center: [11.47, 3.43], radius: 0.18}}
+  - {circle: {center: [2.91, 0.99], radius: 0.33}}
+  - {box: [4.4, 7.16, 4.87, 7.61]}
   - {box: [11.12, 2.28, 11.69, 2.77]}
+  - {box: [3.82, 4.09, 4.47, 4.54]}
+  - {circle: {center: [0.63, 2.16], radius: 0.26}}
   - {circle: {center: [11.43, 6.32], radius: 0.17}}
-  - {circle: {center: [1.1, 2.96], radius: 0.18}}
-  - {circle: {center: [3.48, 5.05], radius: 0.16}}
+  - {box: [10.88, 5.81, 11.5, 6.62]}
+  - {circle: {center: [6.13, 6.72], radius: 0.3}}
+  - {circle: {center: [11.15, 4.51], radius: 0.2}}
   - {box: [0.52, 7.23, 1.19, 7.7]}
-  - {box: [10.98, 1.14, 11.63, 1.63]}
   - {circle: {center: [7.34, 4.22], radius: 0.15}}
-  - {box: [5.04, 6.75, 5.7, 7.2]}
+  - {box: [0.26, 3.78, 0.98, 4.32]}
   - {circle: {center: [7.85, 0.81], radius: 0.18}}
-  - {box: [6.94, 7.32, 7.56, 7.82]}
+  - {box: [11.15, 0.5, 11.71, 0.88]}
+  - {box: [6.16, 6.66, 6.64, 7.05]}
 regions:
   dock_a: {box: [9.5, 1.0, 10.5, 2.0]}
   dock_b: {box: [9.5, 6.0, 10.5, 7.0]}

@@ -25,26 +25,26 @@ obstacles:
   - {circle: {center: [2.37, 2.07], radius: 0.25}}
   - {circle: {center: [7.32, 5.27], radius: 0.33}}
   - {box: [0.49, 6.47, 0.88, 6.92]}
-  - {circle: {center: [4.29, 3.02], radius: 0.32}}
-  - {circle: {center: [1.54, 2.87], radius: 0.32}}
-  - {box: [1.9, 0.37, 2.52, 0.76]}
   - {circle: {center: [8.2, 2.28], radius: 0.18}}
-  - {box: [9.1, 7.1, 9.88, 7.89]}
+  - {box: [10.67, 3.18, 11.56, 4.06]}
+  - {box: [4.69, 7.03, 5.1, 7.41]}
   - {box: [1.9, 6.52, 2.29, 7.31]}
-  - {circle: {center: [11.38, 5.13], radius: 0.26}}
-  - {box: [0.8, 5.02, 1.64, 5.42]}
+  - {box: [10.46, 3.31, 11.25, 3.74]}
+  - {box: [3.94, 3.42, 4.78, 3.97]}
   - {circle: {center: [11.49, 6.39], radius: 0.24}}
-  - {circle: {center: [6.59, 7.07], radius: 0.18}}
-  - {circle: {center: [0.6, 2.2], radius: 0.3}}
-  - {box: [3.9, 6.12, 4.58, 6.66]}
-  - {box: [3.03, 7.1, 3.66, 7.55]}
-  - {circle: {center: [11.22, 2.63], radius: 0.15}}
-  - {circle: {center: [6.19, 3.75], radius: 0.17}}
-  - {circle: {center: [10.55, 7.57], radius: 0.18}}
-  - {circle: {center: [8.99, 0.69], radius: 0.16}}
-  - {circle: {center: [7.34, 1.97], radius: 0.18}}
+  - {circle: {center: [9.23, 7.4], radius: 0.2}}
+  - {box: [4.9, 6.77, 5.36, 7.16]}
+  - {box: [4.46, 3.52, 4.88, 4.12]}
+  - {box: [0.7, 0.7, 1.18, 1.56]}
+  - {box: [6.94, 4.9, 7.75, 5.6]}
+  - {box: [4.62, 7.15, 5.06, 7.94]}
+  - {circle: {center: [7.72, 7.53], radius: 0.24}}
   - {circle: {center: [4.55, 4.03], radius: 0.21}}
-  - {circle: {center: [3.9, 0.41], radius: 0.18}}
+  - {circle: {center: [9.41, 7.36], radius: 0.18}}
+  - {box: [10.44, 2.8, 11.11, 3.59]}
+  - {circle: {center: [2.18, 6.86], radius: 0.31}}
+  - {circle: {center: [4.38, 1.17], radius: 0.19}}
+  - {box: [0.18, 6.11, 0.76, 6.85]}
 regions:
   bay_a: {box: [10.0, 0.8, 11.0, 1.8]}
   bay_b: {box: [10.0, 6.2, 11.0, 7.2]}
