@@ -1,12 +1,14 @@
 # A forward-only robot (v in [0, 0.5] m/s: it cannot reverse) that turns slowly (omega in
 # [-0.5, 0.5] rad/s, a turning radius v/omega of 1 m at full speed) in a 12 x 8 m room with
-# 30 obstacles: visit three docks in turn and never enter the hazard in the middle.
+# 30 obstacles: first the desk behind it, then three docks in turn, never entering the hazard
+# in the middle.
 #   - Tests that the planner's edges leave time to turn in place towards each new heading,
-#     from the start heading on (the robot starts facing the west wall), so that IPOPT can
-#     follow the plan (issue 22: such robots gave up after 4 plans).
+#     from the start heading on (the robot starts facing the west wall, the desk is east of
+#     it: a half-turn, 6.3 s, before it can move), so that IPOPT can follow the plan (issue 22:
+#     such robots gave up after 4 plans; before the fix 2 of 6 seeds here needed a re-plan).
 #   - Feasible: a stop-and-turn witness (tests/test_planner_forward.py: it turns in place at
-#     0.8 omega_max and drives at 0.5 v_max) is in dock_a at 49 s, in dock_b at 81 s and in
-#     dock_c at 121 s, and stays there.
+#     0.8 omega_max and drives at 0.5 v_max) is at the desk at 12 s, in dock_a at 55 s, in
+#     dock_b at 88 s and in dock_c at 128 s, and stays there.
 name: forward-only-30
 workspace: {box: [0, 0, 12, 8]}
 tau: 0.2
@@ -47,8 +49,9 @@ obstacles:
   - {box: [11.15, 0.5, 11.71, 0.88]}
   - {box: [6.16, 6.66, 6.64, 7.05]}
 regions:
+  desk: {box: [1.4, 0.3, 2.2, 1.3]}
   dock_a: {box: [9.5, 1.0, 10.5, 2.0]}
   dock_b: {box: [9.5, 6.0, 10.5, 7.0]}
   dock_c: {box: [1.5, 6.0, 2.5, 7.0]}
   hazard: {box: [5.2, 3.2, 6.8, 4.8]}
-spec: "F[0,60] dock_a & F[40,100] dock_b & F[80,140] dock_c & G[0,140] !hazard"
+spec: "F[0,14] desk & F[0,60] dock_a & F[40,100] dock_b & F[80,140] dock_c & G[0,140] !hazard"

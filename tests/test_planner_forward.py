@@ -23,7 +23,7 @@ MISSIONS = Path(__file__).resolve().parents[1] / "missions"
 
 # the witness's waypoints (stop-and-turn, forward only) for each new mission
 WITNESSES = {
-    "forward-only-30": [(3.0, 2.5), (7.0, 2.5), (10.0, 1.5), (8.5, 4.0), (10.0, 6.5),
+    "forward-only-30": [(1.8, 0.8), (3.0, 2.5), (7.0, 2.5), (10.0, 1.5), (8.5, 4.0), (10.0, 6.5),
                         (6.0, 5.5), (2.0, 6.5)],
     "slow-turning-30": [(3.5, 5.5), (7.5, 4.0), (10.5, 1.3), (9.0, 4.5), (10.5, 6.7),
                         (5.5, 6.0), (3.0, 4.0), (1.0, 4.0)],
