@@ -24,6 +24,12 @@ from stlctl.stl.ast import Formula, format_formula
 from stlctl.stl.fragment import SubTask
 
 EXTRA_CLEARANCE = 0.02  # m, planner obstacles are grown a little more than the corridor's
+SLOW_TURN_RATE = 1.0
+"""rad/s: a robot whose ω_max is below this and that cannot reverse at the planner's speed
+cap turns in place before every edge of a plan (:attr:`PlanningSpace.steer_turns`).  Faster
+turners follow plain corners while driving: a TurtleBot (1.5 rad/s, reversing at 0.26 m/s),
+and forward-only random missions at 1.2-1.9 rad/s, which turn-in-place timing left without a
+plan in their windows (4 of 84); at 0.4-0.66 rad/s IPOPT could not follow plain plans."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -66,6 +72,7 @@ class PlanningSpace:
     radius: float = 0.0
     omega_max: float = 1.0
     reverse: bool = True  # the robot may drive backwards (v_min < 0)
+    v_reverse: float = math.inf  # -v_min, the fastest it reverses
     others: tuple[MovingDisc, ...] = ()  # other robots' timed plans (teams), empty for one
     turn_time: bool = False  # re-timed edges leave time to turn at corners (re-plans)
 
@@ -128,13 +135,44 @@ class PlanningSpace:
     def turn_steps(self, came_from: np.ndarray | None, p0: np.ndarray, p1: np.ndarray) -> int:
         """Steps to turn in place at ``p0`` from the heading of ``came_from -> p0`` to that of
         ``p0 -> p1`` at ω_max (reversing may be slower than the edge); 0 without ``turn_time``."""
-        if not self.turn_time or came_from is None:
+        if came_from is None:
             return 0
-        a, b = np.asarray(p0) - np.asarray(came_from), np.asarray(p1) - np.asarray(p0)
-        if not (a.any() and b.any()):
+        a = np.asarray(p0) - np.asarray(came_from)
+        if not a.any():
             return 0
-        ang = abs(math.atan2(a[0] * b[1] - a[1] * b[0], float(a @ b)))
+        return self.corner_steps(math.atan2(a[1], a[0]), np.asarray(p1) - np.asarray(p0))
+
+    def corner_steps(self, heading: float, direction: np.ndarray) -> int:
+        """Steps to turn in place from ``heading`` to ``direction`` at ω_max (the whole angle:
+        reversing may be slower than the edge); 0 without ``turn_time``, for an unknown
+        heading (NaN) or a zero ``direction``."""
+        if not self.turn_time or math.isnan(heading) or not (direction[0] or direction[1]):
+            return 0
+        ang = abs(math.remainder(math.atan2(direction[1], direction[0]) - heading, 2 * math.pi))
         return math.ceil(ang / (self.omega_max * self.tau) - 1e-9)
+
+    @property
+    def steer_turns(self) -> bool:
+        """Whether every RRT edge leaves time to turn in place at its start, from the heading
+        the robot arrives with (the start heading at the root): a robot slow to turn
+        (:data:`SLOW_TURN_RATE`) that cannot reverse at the cap (or at all) must turn towards
+        every edge, and a plan whose edges do not leave that time is one IPOPT cannot follow.
+        Only with ``turn_time``."""
+        return self.turn_time and self.omega_max < SLOW_TURN_RATE and self.v_reverse < self.v_cap
+
+    def root_heading(self, p: np.ndarray, came_from: np.ndarray | None = None) -> float:
+        """The heading the robot has at a tree's root ``p``: that of ``came_from -> p``,
+        the start heading at the start position when nothing came before, else unknown
+        (NaN).  Unknown as well when edges do not steer turns (:attr:`steer_turns`)."""
+        if not self.steer_turns:
+            return math.nan
+        if came_from is not None:
+            d = np.asarray(p) - np.asarray(came_from)
+            if d.any():
+                return math.atan2(d[1], d[0])
+        if p[0] == self.start[0] and p[1] == self.start[1]:
+            return self.start[2]
+        return math.nan
 
     def with_others(self, others: Iterable[MovingDisc]) -> PlanningSpace:
         """The same space with other robots' timed plans as moving obstacles (teams)."""
@@ -230,6 +268,7 @@ def make_space(
         radius=robot.radius,
         omega_max=max(abs(robot.omega[0]), abs(robot.omega[1])),
         reverse=robot.v[0] < 0,
+        v_reverse=-robot.v[0],
     )
 
 
@@ -248,6 +287,7 @@ def planning_space(mission: Mission) -> PlanningSpace:
 
 __all__ = [
     "EXTRA_CLEARANCE",
+    "SLOW_TURN_RATE",
     "MovingDisc",
     "PlanningSpace",
     "RegionTable",
