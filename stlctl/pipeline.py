@@ -428,7 +428,8 @@ def _one_plan(
     """sample -> stitch -> corridor -> optimise -> check for one plan; sampling may use
     ``share`` of the time left."""
     # long: the five stages of one plan in order, each with its own early exit
-    from stlctl.corridor import build_corridor, pair_constraints
+    from stlctl.corridor import build_corridor
+    from stlctl.optimise.robust import pair_rows
     from stlctl.planner import sample
 
     mission = run.mission
@@ -454,6 +455,13 @@ def _one_plan(
     start = np.asarray(mission.robot.start[:2], dtype=float)
     local = [(lr.points, lr.pairs) for lr in sres.local]
     plan = run.timed("stitch", stitch, start, mission.tau, local)
+    if mission.optimizer.objective == "time":  # every pair as early as its window allows
+        from stlctl.optimise.retime import retime, time_cap
+
+        cap = time_cap(space.v_cap, space.nominal_cap, space.v_max)
+        plan = run.timed("stitch", retime, plan, decomp.subtasks, tau=mission.tau,
+                         v_cap=cap, omega_max=space.omega_max,
+                         heading=float(mission.robot.start[2]))  # fmt: skip
     run.say("stitch", f"{plan.K + 1} global waypoints, {len(plan.pairs)} satisfaction pairs")
     res = replace(res, plan=plan, failed_task=None, failed_subtasks=())
     if run.stop_after in ("sample", "stitch"):
@@ -461,9 +469,7 @@ def _one_plan(
 
     t0 = time.perf_counter()
     corridor = build_corridor(plan.positions, *cspace)
-    rows = pair_constraints(
-        plan.pairs, plan.positions, mission.workspace.geom, mission.optimizer.margin
-    )
+    rows = pair_rows(mission, plan.pairs, plan.positions)  # optimizer.margin, or robust's
     run.seconds["corridor"] = run.seconds.get("corridor", 0.0) + time.perf_counter() - t0
     run.say("corridor", f"{corridor.M} cells, {len(rows.rows_k)} pair rows")
     res = replace(res, corridor=corridor, pair_rows=rows)

@@ -75,6 +75,8 @@ class OptimizerOptions:
     ipopt: dict[str, Any] = field(default_factory=dict)
     solver: str = _O["solver"].default  # the NLP solver: "ipopt" or "fatrop"
     fatrop: dict[str, Any] = field(default_factory=dict)
+    objective: str = _O["objective"].default  # "smooth" (eq. 22a), "time" or "robust"
+    robustness: float | None = _O["robustness"].default  # m, for "robust" (None: up to a cap)
     _replans: int = field(default=_P["replans"].default, compare=False, repr=False)
 
     @property

@@ -191,6 +191,14 @@ OPTIMIZER = _obj(
                  default=(10.0, 10.0, 0.1), names=("x", "y", "theta"), positive=2),
         "margin": Key("number", "robustness margin in metres (design decision 5)",
                       default=0.05, ge=0),
+        "objective": Key("string", "what problem (22) optimises: 'smooth' (eq. 22a), 'time' "
+                         "(each sub-task as early as its window allows) or 'robust' (pairs "
+                         "deeper in their regions)", default="smooth",
+                         pattern="smooth|time|robust",
+                         expected="'smooth', 'time' or 'robust'"),
+        "robustness": Key("number", "for objective 'robust': the robustness in metres the pairs "
+                          "should reach (null: as deep as the regions allow, up to a cap)",
+                          default=None, ge=0, nullable=True),
         "max_iter": Key("int", "the NLP solver's iteration limit", default=500, ge=1),
         "tol": Key("number", "the NLP solver's convergence tolerance", default=1e-6, gt=0),
         "solver": Key("string", "the NLP solver of problem (22): 'ipopt' or 'fatrop'",
