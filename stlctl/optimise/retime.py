@@ -29,13 +29,15 @@ from stlctl.pairs import SatisfactionPair
 from stlctl.stitch import GlobalPlan
 from stlctl.stl.fragment import Kind, SubTask
 
-
-TIME_SPEED = 0.8
+TIME_SPEED = 0.9
 """Share of ``v_max`` a re-timed stretch may use: the planner's cap ``speed_margin * v_max``
 leaves room the sampler needs, not the robot; a plan slowed by re-plans is re-timed slower in
 proportion (:func:`time_cap`)."""
 
 
+SLOW_SHARE = 0.0
+"""Exponent of a re-plan's slow-down applied to the re-timed speed (0: none; the re-plan's
+new tree, not a slower drive, is what lets IPOPT follow it, measured on deliveries.yaml)."""
 GENTLE = 0.5
 """Largest corner angle (rad) a re-timed stretch turns through while driving on."""
 
@@ -44,7 +46,7 @@ def time_cap(v_cap: float, nominal_cap: float, v_max: float) -> float:
     """The speed of a re-timed stretch: ``TIME_SPEED * v_max``, scaled by ``v_cap /
     nominal_cap`` (a re-plan's slow-down), never below ``v_cap``."""
     scale = v_cap / nominal_cap if nominal_cap > 0 else 1.0
-    return max(v_cap, TIME_SPEED * v_max * min(scale, 1.0))
+    return max(v_cap, TIME_SPEED * v_max * min(scale**SLOW_SHARE, 1.0))
 
 
 def _lower_bounds(pairs: tuple[SatisfactionPair, ...], subtasks: Iterable[SubTask]) -> np.ndarray:
