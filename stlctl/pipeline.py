@@ -429,7 +429,7 @@ def _one_plan(
     ``share`` of the time left."""
     # long: the five stages of one plan in order, each with its own early exit
     from stlctl.corridor import build_corridor
-    from stlctl.optimise.robust import pair_rows
+    from stlctl.optimise.robust import objective_info, pair_rows
     from stlctl.planner import sample
 
     mission = run.mission
@@ -484,7 +484,7 @@ def _one_plan(
         return Outcome(res, "corridor", Reason.PLANNER_BUDGET, why)
 
     ores = _optimise(run, plan, corridor, rows)
-    res = replace(res, optimiser=optimiser_info(ores))
+    res = replace(res, optimiser={**optimiser_info(ores), **objective_info(mission, plan, rows)})
     if ores.reason == Reason.TIME_LIMIT:
         return Outcome(run.out_of_time(res, f"reached in problem (22): {ores.message}"), "done")
     run.say("optimise", f"{ores.solver} {ores.status} in {ores.iterations} iterations")

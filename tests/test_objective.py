@@ -3,6 +3,7 @@ robust (deeper pair rows), each verified by ``stlctl check`` in another process.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import subprocess
 import sys
@@ -12,10 +13,11 @@ import numpy as np
 import pytest
 from shapely.geometry import box
 
+from stlctl.corridor import pair_constraints
 from stlctl.errors import MissionError
 from stlctl.mission import load_mission, load_mission_file
 from stlctl.optimise.retime import retime
-from stlctl.optimise.robust import depth, pair_margins
+from stlctl.optimise.robust import depth, objective_info, pair_margins, pair_rows
 from stlctl.pairs import SatisfactionPair
 from stlctl.stitch import GlobalPlan
 from stlctl.stl.ast import horizon
@@ -64,6 +66,39 @@ def test_retime_leaves_time_to_turn_and_never_moves_later() -> None:
     assert out.pairs[0].k == 2 + int(np.ceil(np.pi))  # 1 m, the turn, 1 m
     slow = retime(plan, [f], tau=1.0, v_cap=0.01, omega_max=0.5, heading=0.0)
     assert slow.pairs[0].k == 20
+
+
+def test_retime_moves_a_stay_as_one_block_not_before_its_window() -> None:
+    """``F[10,30] G[0,2] p``: the three pairs of the stay move together, to start at 10."""
+    xs = np.r_[np.linspace(0.0, 2.0, 21), np.full(10, 2.0)]
+    phi = parse("p")
+    reg = box(1.9, -1, 2.1, 1)
+    fg = SubTask(Kind.FG, (10, 30), phi, 1.0, I2=(0, 2))
+    pairs = [SatisfactionPair(k, phi, reg) for k in (24, 25, 26)]
+    out = retime(_plan(xs, pairs), [fg], tau=1.0, v_cap=1.0, omega_max=1.0, heading=0.0)
+    assert [p.k for p in out.pairs] == [10, 11, 12]
+
+
+def test_smooth_and_time_keep_todays_pair_rows() -> None:
+    """``smooth`` (and ``time``) build the pair rows exactly as before: optimizer.margin."""
+    m = load_mission_file(DELIVERIES)
+    phi = parse("charger")
+    reg = m.regions["charger"].geom
+    pairs = (SatisfactionPair(0, phi, reg), SatisfactionPair(1, phi, reg))
+    P = np.array([[0.65, 4.0], [1.1, 4.0]])  # the charger is [0.6, 1.6] x [3.6, 4.4]
+    want = pair_constraints(pairs, P, m.workspace.geom, m.optimizer.margin)
+    for objective in ("smooth", "time"):
+        mm = dataclasses.replace(m, optimizer=dataclasses.replace(m.optimizer, objective=objective))
+        got = pair_rows(mm, pairs, P)
+        assert np.array_equal(got.rows_b, want.rows_b) and got.relaxed == want.relaxed
+    robust = dataclasses.replace(
+        m, optimizer=dataclasses.replace(m.optimizer, objective="robust", robustness=0.2)
+    )
+    got = pair_rows(robust, pairs, P)  # Γ(0) is 0.05 from the edge: rows of R shrunk by 0.2
+    assert got.relaxed == () and got.violation(np.array([[0.8, 4.0], [1.1, 4.0]])) < 1e-9
+    assert got.violation(P) > 0.1  # the plan's own point (0.05 inside) is not deep enough
+    info = objective_info(robust, _plan(np.zeros(2), list(pairs)), got)
+    assert info["pair_margins"] == {"charger": 0.2} and info["robustness_target"] == 0.2
 
 
 def test_objective_keys_are_checked() -> None:

@@ -13,7 +13,7 @@ rows there; problem (22) decides, and the monitor checks the result as always).
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import shapely
@@ -23,6 +23,7 @@ from shapely.geometry.base import BaseGeometry
 from stlctl.corridor import PairConstraints, pair_constraints
 from stlctl.geometry import shrink_polygon
 from stlctl.pairs import SatisfactionPair
+from stlctl.stitch import GlobalPlan
 
 if TYPE_CHECKING:
     from stlctl.mission import Mission
@@ -136,11 +137,32 @@ def pair_rows(
     return _merge(parts)
 
 
+def objective_info(mission: Mission, plan: GlobalPlan, rows: PairConstraints) -> dict[str, Any]:
+    """``report.json``'s ``optimiser.objective``; for ``time`` the plan's last pair time (s);
+    for ``robust`` the robustness asked for and the margin of each region's pair rows (the
+    pairs that had to fall back to margin 0 are in ``pairs_without_margin`` as always)."""
+    objective = getattr(mission.optimizer, "objective", "smooth")
+    out: dict[str, Any] = {"objective": objective}
+    if objective == "time" and plan.pairs:
+        out["last_pair_time"] = round(max(p.k for p in plan.pairs) * mission.tau, 9)
+    if objective == "robust":
+        margin = float(mission.optimizer.margin)
+        target = max(margin, robust_target(mission))
+        out["robustness_target"] = target
+        by_key = pair_margins(plan.pairs, margin, target)
+        out["pair_margins"] = {
+            p.label: round(by_key[shapely.to_wkb(shapely.normalize(p.region))], 6)
+            for p in plan.pairs
+        }
+    return out
+
+
 __all__ = [
     "DEPTH_SHARE",
     "OBJECTIVES",
     "ROBUST_CAP",
     "depth",
+    "objective_info",
     "pair_margins",
     "pair_rows",
     "robust_target",
