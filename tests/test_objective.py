@@ -123,6 +123,7 @@ def test_robust_margin_is_capped_by_the_region_depth() -> None:
 def _solve(tmp: Path, name: str, *sets: str, seed: int = 1) -> Path:
     out = tmp / name
     args = ["solve", str(DELIVERIES), "-o", str(out), "--no-plots", "--seed", str(seed)]
+    args += ["--time-limit", "0"]  # the same plans and iterations on a loaded machine
     for s in sets:
         args += ["--set", s]
     r = subprocess.run([str(STLCTL), *args], capture_output=True, text=True, timeout=300)

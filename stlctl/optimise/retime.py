@@ -31,22 +31,24 @@ from stlctl.stl.fragment import Kind, SubTask
 
 TIME_SPEED = 0.9
 """Share of ``v_max`` a re-timed stretch may use: the planner's cap ``speed_margin * v_max``
-leaves room the sampler needs, not the robot; a plan slowed by re-plans is re-timed slower in
-proportion (:func:`time_cap`)."""
+leaves room the sampler needs, not the robot (:func:`time_cap`)."""
 
 
-SLOW_SHARE = 0.0
-"""Exponent of a re-plan's slow-down applied to the re-timed speed (0: none; the re-plan's
-new tree, not a slower drive, is what lets IPOPT follow it, measured on deliveries.yaml)."""
+LAST_RESORT = 0.6
+"""Below this slow-down of a re-plan (``v_cap / nominal_cap``; the fourth plan with the
+default ``planner.replans``), a re-timed stretch drives at the planner's own ``v_cap``: full
+speed on the first plans (with a slow-down in proportion, seeds 2 and 5 of
+``missions/deliveries.yaml`` finished no earlier than ``smooth``), the planner's speed last,
+so that ``time`` gives up no more often than ``smooth``."""
 GENTLE = 0.5
 """Largest corner angle (rad) a re-timed stretch turns through while driving on."""
 
 
 def time_cap(v_cap: float, nominal_cap: float, v_max: float) -> float:
-    """The speed of a re-timed stretch: ``TIME_SPEED * v_max``, scaled by ``v_cap /
-    nominal_cap`` (a re-plan's slow-down), never below ``v_cap``."""
+    """The speed of a re-timed stretch: ``TIME_SPEED * v_max`` (never below ``v_cap``), or
+    ``v_cap`` itself once re-plans slowed the plan below :data:`LAST_RESORT`."""
     scale = v_cap / nominal_cap if nominal_cap > 0 else 1.0
-    return max(v_cap, TIME_SPEED * v_max * min(scale**SLOW_SHARE, 1.0))
+    return v_cap if scale < LAST_RESORT else max(v_cap, TIME_SPEED * v_max)
 
 
 def _lower_bounds(pairs: tuple[SatisfactionPair, ...], subtasks: Iterable[SubTask]) -> np.ndarray:
@@ -179,4 +181,4 @@ def retime(
     return GlobalPlan(np.c_[t, xy], tuple(moved))
 
 
-__all__ = ["TIME_SPEED", "retime", "time_cap"]
+__all__ = ["LAST_RESORT", "TIME_SPEED", "retime", "time_cap"]
