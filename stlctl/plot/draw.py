@@ -19,9 +19,9 @@ from stlctl.plot.options import (
     _OBSTACLE_EDGE,
     _OBSTACLE_FACE,
     _PAIR_COLOURS,
-    _REGION_COLOURS,
     MAX_CELLS,
     MAX_PAIR_RINGS,
+    REGION_COLOURS,
     ordinal,
 )
 
@@ -30,9 +30,7 @@ if TYPE_CHECKING:  # pragma: no cover - typing only
 
 
 def _region_colours(mission: Mission) -> dict[str, str]:
-    return {
-        name: _REGION_COLOURS[i % len(_REGION_COLOURS)] for i, name in enumerate(mission.regions)
-    }
+    return {name: REGION_COLOURS[i % len(REGION_COLOURS)] for i, name in enumerate(mission.regions)}
 
 
 def _pair_colours(mission: Mission, labels: Sequence[str]) -> dict[str, str]:

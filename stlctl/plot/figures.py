@@ -38,12 +38,12 @@ from stlctl.plot.layout import (
 from stlctl.plot.options import (
     _LEGEND_FONT,
     _PAIR_COLOURS,
-    _REGION_COLOURS,
     _V_COLOUR,
     _W_COLOUR,
     CMAP,
     DPI,
     RASTER_ABOVE,
+    REGION_COLOURS,
     FigureOptions,
     drawing_style,
 )
@@ -322,8 +322,8 @@ def robustness_figure(
     for i, (name, rho) in enumerate(signals):
         colour = (
             _PAIR_COLOURS[i % len(_PAIR_COLOURS)]
-            if i >= len(_REGION_COLOURS)
-            else (_REGION_COLOURS[i])
+            if i >= len(REGION_COLOURS)
+            else (REGION_COLOURS[i])
         )
         y = np.where(np.isfinite(rho), rho, np.nan)
         finite_all.append(rho[np.isfinite(rho)])

@@ -18,7 +18,7 @@ MAX_TIME_STAMPS = 12  # "t = 12.3 s" labels per map at most
 RASTER_ABOVE = 2000  # collections with more items are rasterised in PDF / SVG
 CMAP = "viridis"
 # Region fills (tab10 without grey) and pair-marker colours for compound labels (Dark2).
-_REGION_COLOURS = (
+REGION_COLOURS = (
     "#1f77b4",
     "#ff7f0e",
     "#2ca02c",

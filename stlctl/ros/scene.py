@@ -17,20 +17,10 @@ import numpy as np
 import shapely
 
 from stlctl.geometry import Shape
+from stlctl.plot.options import REGION_COLOURS  # the figures' colours (no matplotlib)
 from stlctl.ros.build import Messages
 
 FRAME = "map"
-_REGION_RGB = (
-    "#1f77b4",
-    "#ff7f0e",
-    "#2ca02c",
-    "#d62728",
-    "#9467bd",
-    "#8c564b",
-    "#e377c2",
-    "#bcbd22",
-    "#17becf",
-)  # the figures' region colours (stlctl.plot.options), without importing the plot package
 _OBSTACLE_RGBA = (0.45, 0.45, 0.45, 0.85)
 _WORKSPACE_RGBA = (0.1, 0.1, 0.1, 1.0)
 _LINE_WIDTH = 0.03  # m
@@ -137,7 +127,7 @@ def region_markers(msg: Messages, regions: Mapping[str, Shape], stamp: int) -> A
     """``/stl/regions``: each region filled in its figure colour, outlined and named."""
     markers: list[Any] = []
     for i, (name, shape) in enumerate(regions.items()):
-        colour = _REGION_RGB[i % len(_REGION_RGB)]
+        colour = REGION_COLOURS[i % len(REGION_COLOURS)]
         markers += shape_markers(msg, shape, "regions", 3 * i, _rgb(colour, 0.35), stamp)
         c = shape.geom.centroid if shape.center is None else shapely.Point(shape.center)
         text_pose = msg.pose(c.x, c.y, 0.0)
