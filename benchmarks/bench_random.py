@@ -354,7 +354,9 @@ WIDE_GIVE_UP = 0.005
 
 
 def _wide_gave_up(s: dict[str, Any]) -> int:
-    return int(s["infeasible_with_witness"] + s["errors"])
+    """Give-ups on missions with a witness (``unsolved`` and ``infeasible``; results from
+    before ``unsolved`` existed counted them all as ``infeasible``), plus errors."""
+    return int(s.get("gave_up_with_witness", s["infeasible_with_witness"]) + s["errors"])
 
 
 def wide_targets(data: dict[str, Any] | None) -> list[tuple[str, str, bool | None]]:

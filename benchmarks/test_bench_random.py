@@ -107,4 +107,7 @@ def test_wide_row_and_table_count_the_new_kinds() -> None:
     assert bench_random.wide_targets(data)[0][2] is False
     data["summary"] = bench_random.summarise([_row(0, "solved")])
     assert bench_random.wide_targets(data)[0][2] is None
+    # an unsolved run on a feasible mission is a give-up too (issue 20's status)
+    data["summary"] = bench_random.summarise([_row(0, "solved"), _row(1, "unsolved")])
+    assert bench_random.wide_targets(data)[0][1].startswith("1/2 = 50.0% gave up")
     assert bench_random.wide_targets(None) == [] and bench_random.render_wide_lines(None) == []
