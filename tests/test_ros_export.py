@@ -211,7 +211,8 @@ def test_export_t0_default_is_now_and_iso(solved: Path, tmp_path: Path):
     assert res.exit_code == 0, res.output
     _, msgs = read_all(tmp_path / "a.mcap")
     first = msgs["/pose"][0][0]
-    assert before <= first <= time.time_ns()
+    after = time.time_ns()
+    assert before <= first <= after  # stamped "now": between the clock read before and after
     res = runner.invoke(
         app,
         ["export", str(solved), "-o", str(tmp_path / "b.mcap"), "--t0", "2026-01-01T00:00:00Z"],
