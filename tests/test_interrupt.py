@@ -121,10 +121,37 @@ class Run:
         try:
             code = self.proc.wait(timeout=60)
         except subprocess.TimeoutExpired:
+            stacks = self.stacks()
             self.kill()
-            pytest.fail("still running 60 s after SIGINT")
+            pytest.fail(
+                "still running 60 s after SIGINT; where each process of the run was:\n"
+                f"{stacks}\noutput:\n{''.join(self.lines)[-3000:]}"
+            )
         self.close()
         return code
+
+    def stacks(self) -> str:
+        """The Python stacks of every process in the run's group (py-spy where installed,
+        else only the process list), to say where a run that ignored SIGINT was stuck."""
+        ps = subprocess.run(
+            ["ps", "-o", "pid=,stat=,etime=,args=", "-g", str(self.proc.pid)],
+            capture_output=True,
+            text=True,
+        ).stdout
+        spy = shutil.which("py-spy") or str(Path(sys.executable).with_name("py-spy"))
+        if not Path(spy).exists():
+            return ps
+        dumps = [ps]
+        for line in ps.splitlines():
+            pid = line.split()[0]
+            try:
+                r = subprocess.run(
+                    [spy, "dump", "--pid", pid], capture_output=True, text=True, timeout=20
+                )
+                dumps.append(f"--- {pid}\n{r.stdout}{r.stderr}")
+            except subprocess.TimeoutExpired:
+                dumps.append(f"--- {pid}: py-spy timed out")
+        return "\n".join(dumps)
 
     def kill(self) -> None:
         with contextlib.suppress(ProcessLookupError):
