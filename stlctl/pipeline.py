@@ -294,9 +294,11 @@ def run_solve(
     (every stage's and ``total``)."""
     if stop_after is not None and stop_after not in STAGES:
         raise ValueError(f"unknown stage {stop_after!r}")
-    run = Run(seed, Deadline.after(time_limit, clock), stop_after, progress or ignore)
     t0 = time.perf_counter()
-    res = stage_loop(run, steps)
+    # Ctrl-C raises at once; should a C extension swallow it, the flag ends the deadline
+    with catch_sigint(raise_at_once=True) as hit:
+        run = Run(seed, Deadline.after(time_limit, clock, hit), stop_after, progress or ignore)
+        res = stage_loop(run, steps)
     seconds = dict(run.seconds)
     seconds["total"] = time.perf_counter() - t0
     return steps.finish(run, replace(res, seconds=seconds))

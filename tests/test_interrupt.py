@@ -139,11 +139,14 @@ class Run:
             text=True,
         ).stdout
         spy = shutil.which("py-spy") or str(Path(sys.executable).with_name("py-spy"))
-        if not Path(spy).exists():
-            return ps
         dumps = [ps]
         for line in ps.splitlines():
             pid = line.split()[0]
+            with contextlib.suppress(OSError):  # SigIgn / SigCgt: is SIGINT (bit 2) caught?
+                status = Path(f"/proc/{pid}/status").read_text().splitlines()
+                dumps.append(" ".join(ln for ln in status if ln.startswith(("SigIgn", "SigCgt"))))
+            if not Path(spy).exists():
+                continue
             try:
                 r = subprocess.run(
                     [spy, "dump", "--pid", pid], capture_output=True, text=True, timeout=20
@@ -398,6 +401,32 @@ def test_swallowed_interrupt_still_ends_with_130(
     assert calls == ["optimise"]  # no retry
     assert snapshot(out) == before and leftovers(tmp_path) == []
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # handler restored
+
+
+@pytest.mark.usefixtures("sigint_default")
+def test_interrupt_swallowed_while_planning_still_stops_the_solve(tmp_path: Path) -> None:
+    """A Ctrl-C that something inside the planner swallows (a C extension that checks
+    signals, then clears the error; seen once in ~12 interrupted runs under load) still ends
+    the solve: the flag ends the deadline, the planner stops at its next check, and the
+    solve raises ``KeyboardInterrupt`` instead of sampling on to its 60 s limit."""
+    from stlctl.pipeline import solve
+    from stlctl.progress import Decomposed, Event
+
+    text = sampling_mission().replace("time_limit: 600", "time_limit: 60")
+    mission = load_mission(yaml.safe_load(text))
+    swallowed: list[str] = []
+
+    def progress(event: Event) -> None:
+        if not swallowed and isinstance(event, Decomposed):
+            try:
+                signal.raise_signal(signal.SIGINT)
+            except KeyboardInterrupt:
+                swallowed.append(type(event).__name__)
+
+    with pytest.raises(KeyboardInterrupt):  # (without the flag: "unsolved" after 60 s)
+        solve(mission, progress=progress)
+    assert swallowed == ["Decomposed"]
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
 
 
 def test_python_api_solve_reraises_ctrl_c_during_ipopt(work: Path) -> None:
