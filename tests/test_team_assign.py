@@ -336,3 +336,46 @@ def test_a_branch_per_robot_is_strengthened_to_one_branch_spread_over_the_team()
     assert sum("strengthened to its branch" in n for n in a.notes) == 3
     for f in a.formulas().values():
         subtasks(parse(f), 0.5)  # each in the planning fragment
+
+
+def _allocations(spec: str, starts: dict[str, list[float]], **extra: Any) -> TeamMission:
+    data: dict[str, Any] = {
+        "workspace": {"box": [-2, -2, 14, 6]},
+        "tau": 0.5,
+        "robots": {r: {"start": s, "v": [-1, 1], "omega": [-1, 1]} for r, s in starts.items()},
+        "regions": {"s1": {"box": [3.5, -0.5, 4.5, 0.5]}, "s2": {"box": [0.5, -0.5, 1.5, 0.5]}},
+        "spec": spec,
+    }
+    data.update(extra)
+    return load_team_mission(data)
+
+
+def test_allocations_by_minimum_cost_assignment_not_greedy() -> None:
+    # greedy by deadline gives s1 to r1 (3.5 m vs 5.5 m) and then s2 to r1 again (it is
+    # free at 3.5 s plus 2 m: 5.5 s, r2 needs 8.5 s): the sum of arrivals is 9 s.  The
+    # assignment gives s1 to r2 (5.5 s) and s2 to r1 (0.5 s): 6 s.
+    m = _allocations(
+        "F[0,20] (r1.s1 | r2.s1) & F[0,25] (r1.s2 | r2.s2)",
+        {"r1": [0, 0, 0], "r2": [10, 0, 0]},
+    )
+    a = assign(m)
+    assert a.allocated() == {
+        "F[0,20] (r1.s1 | r2.s1)": "r2",
+        "F[0,25] (r1.s2 | r2.s2)": "r1",
+    }
+    # the other robot stays each allocation's next option
+    assert [[o.robot for o in al.options] for al in a.allocations] == [["r2", "r1"], ["r1", "r2"]]
+    assert a.allocations[0].options[0].arrival == pytest.approx(5.5)
+
+
+def test_allocation_costs_are_travel_around_obstacles() -> None:
+    # r1 is 1.5 m from s2 in a straight line, but a wall (open at its ends 4 m away) lies
+    # between; r2 is 3 m away in the open and gets s2.
+    wall = {"box": [-2, 0.9, 4.0, 1.5]}
+    starts = {"r1": [1, 2, 0], "r2": [4, -1, 0]}
+    spec = "F[0,30] (r1.s2 | r2.s2)"
+    assert assign(_allocations(spec, starts)).allocated()[spec] == "r1"  # no wall
+    a = assign(_allocations(spec, starts, obstacles=[wall]))
+    assert a.allocated()[spec] == "r2"
+    r1 = next(o for o in a.allocations[0].options if o.robot == "r1")
+    assert r1.cost > 5.0  # around the wall's end at x = 4, not 1.5 m through it

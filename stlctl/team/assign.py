@@ -8,12 +8,16 @@ atoms name:
   Assumption 2 per robot).
 - **allocation**: an eq.-(4) sub-task whose state formula is a disjunction across robots,
   ``F[0,60] (r1.s1 | r2.s1 | r3.s1)``.  One robot's branch implies the disjunction, so giving
-  the whole sub-task to one robot is a strengthening (sound).  Robots are ordered by a cheap
-  cost: straight-line travel time ``|p - R(phi_r)| / v_max`` from where the robot last is
-  (its start, or the point of its last earlier target); options are ordered reachable by
-  the deadline first, then by arrival time (when the robot is free plus the travel, which
-  spreads the work over the team), then by travel time.  The planner takes the first and
-  tries the next when one fails.  Sub-tasks are taken in order of their deadlines.
+  the whole sub-task to one robot is a strengthening (sound).  A robot's cost is its travel
+  time at v_max from where it last is (its start, or the point of its last earlier target)
+  through the free space: the straight line where that is free, else the map's octile
+  distance field (:mod:`stlctl.planner.geodesic`, once per source point).  Allocations due
+  one after another (no other task between, in deadline order) are given by a minimum-cost
+  assignment (:mod:`stlctl.team.hungarian`) of the sum of arrival times (when the robot is
+  free plus the travel), a missed deadline costing :data:`UNREACHABLE` more; each robot takes
+  at most one per round of as many allocations as robots.  The assigned robot is the first
+  option, the others follow reachable by the deadline first, then by arrival, then by
+  travel; the planner tries the next when one fails.
 - **split**: ``G_I (r1.a & r2.b)`` is exactly ``G_I r1.a & G_I r2.b`` (G distributes over &).
 - **joint task**: ``F_I (r1.hall & r2.hall)`` or ``F_I1 G_I2 (...)``: the robots must be in
   their regions *at a common time*.  The current approximation fixes that time: a common
@@ -41,13 +45,15 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
+import numpy as np
 import shapely
-from shapely.geometry import Point
+from shapely.geometry import LineString, Point
 from shapely.geometry.base import BaseGeometry
 from shapely.ops import nearest_points
 
 from stlctl.errors import FragmentError
 from stlctl.geometry import Shape
+from stlctl.planner.geodesic import Fields
 from stlctl.regions import region_of
 from stlctl.stl.ast import (
     Always,
@@ -63,6 +69,7 @@ from stlctl.stl.ast import (
 )
 from stlctl.stl.fragment import Kind, SubTask, conjuncts, subtasks
 from stlctl.team.atoms import robots_of, strip_robot
+from stlctl.team.hungarian import assignment
 from stlctl.team.tasks import Allocation, Assignment, JointTask, Option, conjoin, round_time
 
 if TYPE_CHECKING:
@@ -150,25 +157,50 @@ class _Where:
     p: tuple[float, float]
 
 
+UNREACHABLE = 1.0e6
+"""Seconds added to the cost of an option whose arrival misses its deadline (assignment)."""
+
+NOT_AN_OPTION = 1.0e9
+"""The cost of a robot an allocation does not name (the assignment never picks it)."""
+
+
 @dataclass
 class _Costs:
-    """Straight-line travel at v_max from where each robot last is (the cheap cost)."""
+    """Travel at v_max from where each robot last is: the free-space geodesic (octile
+    distance field of :mod:`stlctl.planner.geodesic`, computed once per source point and
+    shared by all robots) when ``free`` is given, else the straight line."""
 
     where: dict[str, _Where]
     regions: Mapping[str, Shape]
     ws: BaseGeometry
     v_max: Mapping[str, float]
+    free: BaseGeometry | None = None
+    _fields: Fields | None = None
+
+    def distance(self, p: tuple[float, float], geom: BaseGeometry) -> float:
+        """Metres from ``p`` to ``geom`` through the free space (``inf``: not reachable)."""
+        straight = float(shapely.distance(geom, Point(p)))
+        if self.free is None or straight == 0.0:
+            return straight
+        q = nearest_points(geom, Point(p))[0]
+        if self.free.covers(LineString([p, (q.x, q.y)])):
+            return straight  # in the open: the straight line is the geodesic
+        if self._fields is None:
+            self._fields = Fields(self.free)
+        field_ = self._fields.source(np.asarray(p, dtype=float))
+        if field_ is None:
+            return straight
+        return max(straight, field_.to(geom, lower=False))
 
     def travel(self, robot: str, phi: Formula) -> tuple[float, tuple[float, float]]:
-        """Seconds from where ``robot`` last is to R(phi) (bare names; ``inf`` when empty),
-        and the nearest point of R(phi)."""
+        """Seconds from where ``robot`` last is to R(phi) (bare names; ``inf`` when empty or
+        cut off), and the nearest point of R(phi)."""
         geom = region_of(phi, dict(self.regions), self.ws)
         p = self.where[robot].p
         if geom.is_empty:
             return math.inf, p
         q = nearest_points(geom, Point(p))[0]
-        d = float(shapely.distance(geom, Point(p)))
-        return d / self.v_max[robot], (float(q.x), float(q.y))
+        return self.distance(p, geom) / self.v_max[robot], (float(q.x), float(q.y))
 
     def move(self, robot: str, sub: SubTask, phi: Formula) -> None:
         """Advance a robot's cost position to the target of a reach/stay/patrol sub-task."""
@@ -178,8 +210,11 @@ class _Costs:
         w = self.where[robot]
         w.t, w.p = max(w.t + secs, _secs(sub.ati[0], sub.tau)), q
 
-    def allocate(self, src: str, sub: SubTask, branches: Mapping[str, Formula]) -> Allocation:
-        """The options of an allocation, best first; the best robot's position advances."""
+    def _options(
+        self, sub: SubTask, branches: Mapping[str, Formula]
+    ) -> list[tuple[Option, tuple[float, float]]]:
+        """Every robot's option for an allocation (with the point it reaches), best first by
+        (reachable, arrival, travel, team order)."""
         deadline = _secs(sub.ati[1], sub.tau)
         rank = {r: i for i, r in enumerate(self.where)}
         opts: list[tuple[Option, tuple[float, float]]] = []
@@ -191,11 +226,44 @@ class _Costs:
             formula = format_formula(_with_phi(sub, bare))
             opts.append((Option(r, formula, cost, arrival, reachable), q))
         opts.sort(key=lambda o: (not o[0].reachable, o[0].arrival, o[0].cost, rank[o[0].robot]))
-        best, q = opts[0]
-        if sub.kind != Kind.G and math.isfinite(best.cost):
-            w = self.where[best.robot]
-            w.t, w.p = best.arrival, q
+        return opts
+
+    def _take(self, opt: Option, q: tuple[float, float], kind: Kind) -> None:
+        if kind != Kind.G and math.isfinite(opt.cost):
+            w = self.where[opt.robot]
+            w.t, w.p = opt.arrival, q
+
+    def allocate(self, src: str, sub: SubTask, branches: Mapping[str, Formula]) -> Allocation:
+        """The options of one allocation, best first; the best robot's position advances."""
+        opts = self._options(sub, branches)
+        self._take(*opts[0], sub.kind)
         return Allocation(src, sub.kind, tuple(o for o, _ in opts))
+
+    def allocate_batch(
+        self, batch: Sequence[tuple[str, SubTask, Mapping[str, Formula]]]
+    ) -> list[Allocation]:
+        """Allocations due one after the other with no other task between, given by a
+        minimum-cost assignment (:func:`~stlctl.team.hungarian.assignment`) of the sum of
+        arrival times, a missed deadline costing :data:`UNREACHABLE` more: each robot takes
+        at most one of them per round of ``len(robots)`` allocations.  The assigned robot is
+        each allocation's first option, the others follow best first; positions advance."""
+        out: list[Allocation] = []
+        robots = list(self.where)
+        for lo in range(0, len(batch), len(robots)):
+            chunk = batch[lo : lo + len(robots)]
+            ranked = [self._options(sub, branches) for _, sub, branches in chunk]
+            cost = [[NOT_AN_OPTION] * len(robots) for _ in chunk]
+            for i, opts in enumerate(ranked):
+                for o, _ in opts:
+                    arrival = o.arrival if math.isfinite(o.arrival) else NOT_AN_OPTION / 2
+                    cost[i][robots.index(o.robot)] = arrival + (0.0 if o.reachable else UNREACHABLE)
+            cols = assignment(cost)
+            for (src, sub, _), opts, j in zip(chunk, ranked, cols, strict=True):
+                first = next((k for k, (o, _) in enumerate(opts) if o.robot == robots[j]), 0)
+                opts.insert(0, opts.pop(first))
+                self._take(*opts[0], sub.kind)
+                out.append(Allocation(src, sub.kind, tuple(o for o, _ in opts)))
+        return out
 
     def joint(self, src: str, sub: SubTask, parts: Mapping[str, Formula]) -> JointTask:
         """A joint task with its candidate common times (module doc); positions advance."""
@@ -249,10 +317,14 @@ def decompose_team(
     v_max: Mapping[str, float],
     regions: Mapping[str, Shape],
     workspace: BaseGeometry,
+    obstacles: Sequence[Shape] = (),
 ) -> Assignment:
     """Split a team formula (atoms ``robot.region``) for planning; see the module doc.
 
-    ``starts`` and ``v_max`` per robot (in team order) feed the cost.  Raises
+    ``starts`` and ``v_max`` per robot (in team order) feed the cost: travel through the
+    free space (``workspace`` less ``obstacles``: the straight line where it is free, else
+    the octile distance field's estimate) when the spec has an allocation or a
+    joint task, whose choices it ranks.  Raises
     :class:`FragmentError` naming the sub-task for a cross-robot sub-task outside what is
     supported (a mixed branch, ``G F`` rendezvous, an ``U`` across robots, no robot named).
     """
@@ -262,18 +334,25 @@ def decompose_team(
         _classify(raw, order, tau, split)
     _park(split, horizon(formula), tau)
     where = {r: _Where(0.0, (float(starts[r][0]), float(starts[r][1]))) for r in names}
-    costs = _Costs(where, regions, workspace, v_max)
+    ranked = any(what != "own" for *_, what, _ in split.items)
+    free = _free_space(workspace, obstacles) if ranked else None
+    costs = _Costs(where, regions, workspace, v_max, free)
     allocations: list[Allocation] = []
     joints: list[JointTask] = []
+    batch: list[tuple[str, SubTask, Mapping[str, Formula]]] = []
     for _, _, _, what, payload in sorted(split.items, key=lambda it: it[:3]):
+        if what == "alloc":
+            batch.append(payload)
+            continue
+        allocations.extend(costs.allocate_batch(batch))
+        batch = []
         if what == "own":
             r, s = payload
             if s.kind != Kind.G:
                 costs.move(r, s, strip_robot(s.phi))
-        elif what == "alloc":
-            allocations.append(costs.allocate(*payload))
         else:
             joints.append(costs.joint(*payload))
+    allocations.extend(costs.allocate_batch(batch))
     return Assignment(
         robots=names,
         own={r: tuple(v) for r, v in split.own.items()},
@@ -283,6 +362,15 @@ def decompose_team(
         joint_choice=tuple(0 for _ in joints),
         notes=tuple(split.notes),
     )
+
+
+def _free_space(workspace: BaseGeometry, obstacles: Sequence[Shape]) -> BaseGeometry:
+    """The workspace less the obstacles (the robots' radii left out: a cost, not a bound)."""
+    free = workspace
+    if obstacles:
+        free = workspace.difference(shapely.union_all([o.geom for o in obstacles]))
+    shapely.prepare(free)
+    return free
 
 
 def _reach_only(split: _Split, robot: str) -> list[SubTask] | None:
@@ -427,6 +515,7 @@ def assign(team: TeamMission) -> Assignment:
         v_max={r: rb.v_max for r, rb in team.robots.items()},
         regions=team.regions,
         workspace=team.workspace.geom,
+        obstacles=team.obstacles,
     )
 
 
