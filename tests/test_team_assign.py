@@ -182,9 +182,9 @@ def _centre(m: TeamMission, phi: Any) -> tuple[float, float]:
 @pytest.mark.parametrize(
     ("spec", "pattern"),
     [
-        ("G[0,20] F[0,5] (r1.hall & r2.hall)", "repeated rendezvous"),
         ("F[0,20] ((r1.hall & r2.hall) | r3.n)", "mixes robots inside one branch"),
-        ("r1.w U[0,10] r2.e", "'U' across robots"),
+        ("(r1.w | r2.w) U[0,10] r2.e", "not a conjunction of one part per robot"),
+        ("r1.w U[0,10] (r2.e | r3.n)", "not a conjunction of one part per robot"),
         ("F[0,10] (r1.w | r2.e) | F[0,10] r3.n", "must be in the planning fragment"),
         ("F[0,10] true", "names no robot"),
     ],
@@ -379,3 +379,85 @@ def test_allocation_costs_are_travel_around_obstacles() -> None:
     assert a.allocated()[spec] == "r2"
     r1 = next(o for o in a.allocations[0].options if o.robot == "r1")
     assert r1.cost > 5.0  # around the wall's end at x = 4, not 1.5 m through it
+
+
+def _sat(m: TeamMission, spec: str, xy: dict[str, np.ndarray]) -> float:
+    """Robustness of a team formula ``spec`` on positions ``xy`` (robot -> (K+1, 2))."""
+    n = len(next(iter(xy.values())))
+    return robustness(parse(spec), team_atoms(m.regions, xy), n, m.tau)
+
+
+def test_repeated_rendezvous_is_a_schedule_of_meetings() -> None:
+    src = "G[10,60] F[0,20] (r1.hall & r2.hall)"
+    a = assign(mission(src))
+    assert [j.times for j in a.joints] == [(30.0,), (50.0,), (70.0,)]
+    assert all(j.source == src and j.robots == ("r1", "r2") for j in a.joints)
+    assert a.formulas()["r1"] == "G[30,30] hall & G[50,50] hall & G[70,70] hall"
+    assert any("meetings at fixed times" in n for n in a.notes)
+    # G[a,b] F[c,c] is G[a+c,b+c]: split exactly
+    b = assign(mission("G[10,60] F[5,5] (r1.hall & r2.n)"))
+    assert not b.joints and b.formulas() == {
+        "r1": "G[15,65] hall",
+        "r2": "G[15,65] n",
+        "r3": "true",
+    }
+
+
+@pytest.mark.parametrize(
+    ("a", "b", "c", "d"), [(10, 60, 0, 20), (0, 7, 2, 5), (3, 3, 0, 4), (0, 9, 1, 2)]
+)
+def test_meeting_schedule_implies_the_repeated_rendezvous(a: int, b: int, c: int, d: int) -> None:
+    """Both robots in the hall exactly at the scheduled meetings (and nowhere near it
+    otherwise) satisfy the G F: the schedule is a sound strengthening; one meeting fewer
+    would not."""
+    src = f"G[{a},{b}] F[{c},{d}] (r1.hall & r2.hall)"
+    m = mission(src)
+    asg = assign(m)
+    meets = [round(j.times[0] / m.tau) for j in asg.joints]
+    K = round((b + d) / m.tau)
+    inside, out = np.array([10.0, 3.0]), np.array([1.0, 9.0])
+
+    def xy(ks: list[int]) -> dict[str, np.ndarray]:
+        p = np.tile(out, (K + 1, 1))
+        p[[k for k in ks if k <= K]] = inside
+        return {"r1": p, "r2": p.copy(), "r3": np.tile(out, (K + 1, 1))}
+
+    assert _sat(m, src, xy(meets)) > 0
+    if len(meets) > 1:
+        assert _sat(m, src, xy(meets[1:])) < 0
+
+
+def test_until_across_robots_fixes_a_witness_time() -> None:
+    src = "!r1.h U[0,40] r2.e"
+    a = assign(mission(src))
+    (j,) = a.joints
+    t1 = j.times[0]
+    # r2 needs 3 s to e; t1 is that plus a quarter of the slack, on the 0.5 s grid
+    assert t1 == pytest.approx(12.5) and j.times[1:] == (21.5, 3.0, 31.0, 40.0)
+    assert a.formulas() == {"r1": "G[0,12.5] !h", "r2": "F[0,12.5] e", "r3": "true"}
+    assert any("until's time fixed" in n for n in a.notes)
+    # several robots on the right: all there at t1; a conjunction on the left: split
+    b = assign(mission("(!r1.h & !r3.hall) U[5,40] (r2.e & r3.n)"))
+    assert b.formulas() == {
+        "r1": f"G[0,{b.joints[0].times[0]:g}] !h",
+        "r2": f"G[{b.joints[0].times[0]:g},{b.joints[0].times[0]:g}] e",
+        "r3": f"G[0,{b.joints[0].times[0]:g}] !hall & "
+        f"G[{b.joints[0].times[0]:g},{b.joints[0].times[0]:g}] n",
+    }
+
+
+def test_until_parts_imply_the_until() -> None:
+    """r1 out of h on [0, t1] and r2 in e at some step by t1 satisfy the until; r1 entering
+    h before r2 arrives does not."""
+    src = "!r1.h U[0,40] r2.e"
+    m = mission(src)
+    t1 = round(assign(m).joints[0].times[0] / m.tau)
+    K = round(40 / m.tau)
+    r1 = np.tile([1.0, 9.0], (K + 1, 1))
+    r2 = np.tile([19.0, 1.0], (K + 1, 1))
+    r2[t1 - 3 :] = [18.0, 5.0]  # in e from 3 steps before t1
+    r3 = np.tile([10.0, 9.0], (K + 1, 1))
+    r1[t1 + 1 :] = [5.5, 5.0]  # into h just after
+    assert _sat(m, src, {"r1": r1, "r2": r2, "r3": r3}) > 0
+    r1[t1 - 5 :] = [5.5, 5.0]  # into h before r2 is in e
+    assert _sat(m, src, {"r1": r1, "r2": r2, "r3": r3}) < 0

@@ -18,7 +18,15 @@ from stlctl.team.outputs import write_team_result
 from stlctl.team.steps import TeamResult, solve_team
 
 MISSIONS = Path(__file__).resolve().parents[1] / "missions" / "teams"
-FAST = ("door-swap", "room-cross-4", "cover-sites-3", "patrol-meet", "pillar-swap-8")
+FAST = (
+    "door-swap",
+    "room-cross-4",
+    "cover-sites-3",
+    "patrol-meet",
+    "pillar-swap-8",
+    "handover-rendezvous",
+    "door-until",
+)
 
 
 @pytest.fixture(scope="module")
@@ -113,6 +121,38 @@ def test_joint_task_puts_both_robots_in_the_hall_at_the_common_time(
     for r in ("r1", "r2"):
         d = team.regions["hall"].signed_distance(states[r][k0 : k1 + 1, :2])
         assert (d > 0).all(), r
+
+
+def test_repeated_rendezvous_meets_at_the_dock_at_least_every_20_s(
+    results: dict[str, TeamResult],
+) -> None:
+    """``G[10,50] F[0,20] (r1.dock & r2.dock)``: for every t in [10, 50] both robots are in
+    the dock together at some step in [t, t + 20] (judged on the refined trajectory)."""
+    res = results["handover-rendezvous"]
+    team, states = res.mission, res.states
+    assert states is not None
+    dock = team.regions["dock"]
+    both = (dock.signed_distance(states["r1"][:, :2]) >= 0) & (
+        dock.signed_distance(states["r2"][:, :2]) >= 0
+    )
+    k = lambda s: round(s / team.tau)  # noqa: E731
+    for t in range(k(10), k(50) + 1):
+        assert both[t : t + k(20) + 1].any(), t * team.tau
+    assert not both[: k(5)].any()  # not trivially: they start in their rooms
+
+
+def test_until_across_robots_keeps_r1_out_of_the_door_until_r2_is_west(
+    results: dict[str, TeamResult],
+) -> None:
+    res = results["door-until"]
+    team, states = res.mission, res.states
+    assert states is not None
+    west = team.regions["west"].signed_distance(states["r2"][:, :2]) >= 0
+    door = team.regions["door"].signed_distance(states["r1"][:, :2]) >= 0
+    first = int(np.argmax(west))
+    assert west.any() and first <= round(40 / team.tau)
+    assert not door[: first + 1].any()
+    assert door.any()  # r1 does go through the door afterwards, to the east room
 
 
 def test_a_robot_with_nothing_to_do_stays_and_the_other_goes_round_it() -> None:

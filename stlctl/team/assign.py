@@ -87,6 +87,10 @@ PARK_LEAD = 3.0
 SLACK_FRACTIONS = (0.5, 0.25, 0.75, 0.0, 1.0)
 """Where the common time of a joint task goes in the slack ``[earliest, end]``, in order."""
 
+UNTIL_FRACTIONS = (0.25, 0.5, 0.0, 0.75, 1.0)
+"""Where the witness time of an until across robots goes in its slack, in order: early, so
+the robots held by φ1 are free soon, with room for the robot reaching φ2 to be late."""
+
 
 def _secs(k: int, tau: float) -> float:
     return round_time(k * tau)
@@ -290,6 +294,66 @@ class _Costs:
         return JointTask(src, sub.kind, tuple(parts), tuple(phis), (a, b), (c, d),
                          tuple(times), reachable)  # fmt: skip
 
+    def meetings(self, src: str, sub: SubTask, parts: Mapping[str, Formula]) -> list[JointTask]:
+        """A repeated rendezvous ``G[a,b] F[c,d] (r1.x & r2.x)`` as a schedule of meetings:
+        all robots in their regions at ``m_1 = a + d`` and every ``d - c`` after, up to the
+        first ``m_n >= b + c``.  Each ``t`` in ``[a, b]`` then has a meeting in ``[t + c,
+        t + d]``, so the meetings imply the sub-task (a strengthening, sound); each is a joint
+        task at its one common time."""
+        assert sub.I2 is not None
+        (a, b), (c, d) = sub.I, sub.I2
+        tau = sub.tau
+        steps = [a + d]
+        while steps[-1] - c < b:
+            steps.append(steps[-1] + (d - c))
+        phis = tuple((r, format_formula(strip_robot(p))) for r, p in parts.items())
+        arrive = {r: self.travel(r, strip_robot(p)) for r, p in parts.items()}
+        first = _secs(steps[0], tau)
+        reachable = all(self.where[r].t + s <= first + 1e-9 for r, (s, _) in arrive.items())
+        out = [
+            JointTask(src, sub.kind, tuple(parts), phis, (_secs(k, tau), _secs(k, tau)),
+                      (0.0, 0.0), (_secs(k, tau),), reachable)
+            for k in steps
+        ]  # fmt: skip
+        for r, (_, q) in arrive.items():
+            self.where[r].t, self.where[r].p = _secs(steps[-1], tau), q
+        return out
+
+    def until(
+        self,
+        src: str,
+        sub: SubTask,
+        before: Mapping[str, Formula],
+        reach: Mapping[str, Formula],
+    ) -> JointTask:
+        """An until across robots ``phi1 U[a,b] phi2`` with a fixed witness time ``t1``: the
+        robots of φ1 keep their parts on ``[0, t1]`` (``G[0,t1]``), the robot of φ2 reaches
+        it by ``t1`` (``F[a,t1]``; several robots: all at ``t1``, ``G[t1,t1]``).  φ1 holds up
+        to the moment φ2 does, so the parts imply the until (a strengthening, sound).
+        ``t1`` is the earliest arrival of φ2's robots plus part of the slack to ``b``
+        (:data:`UNTIL_FRACTIONS`)."""
+        assert sub.I2 is not None
+        tau = sub.tau
+        a, b = _secs(sub.I2[0], tau), _secs(sub.I2[1], tau)
+        arrive = {r: self.travel(r, strip_robot(p)) for r, p in reach.items()}
+        earliest = max([a] + [self.where[r].t + s for r, (s, _) in arrive.items()])
+        reachable = earliest <= b + 1e-9
+        times: list[float] = []
+        for f in UNTIL_FRACTIONS if reachable else ():
+            k = min(math.ceil((earliest + f * (b - earliest)) / tau - 1e-9), sub.I2[1])
+            if _secs(k, tau) not in times:
+                times.append(_secs(k, tau))
+        times = times or [b]
+        shape = "reach" if len(reach) == 1 else "at"
+        shapes = tuple((r, "before", format_formula(strip_robot(p))) for r, p in before.items())
+        shapes += tuple((r, shape, format_formula(strip_robot(p))) for r, p in reach.items())
+        robots = tuple(dict.fromkeys([*before, *reach]))
+        phis = tuple((r, text) for r, _, text in shapes)
+        for r, (_, q) in arrive.items():
+            self.where[r].t, self.where[r].p = times[0], q
+        return JointTask(src, sub.kind, robots, phis, (a, b), (0.0, 0.0), tuple(times),
+                         reachable, shapes)  # fmt: skip
+
 
 # --------------------------------------------------------------------------------------------
 # the split
@@ -350,8 +414,12 @@ def decompose_team(
             r, s = payload
             if s.kind != Kind.G:
                 costs.move(r, s, strip_robot(s.phi))
-        else:
+        elif what == "joint":
             joints.append(costs.joint(*payload))
+        elif what == "meet":
+            joints.extend(costs.meetings(*payload))
+        else:
+            joints.append(costs.until(*payload))
     allocations.extend(costs.allocate_batch(batch))
     return Assignment(
         robots=names,
@@ -481,12 +549,16 @@ def _classify(raw: Formula, order: int, tau: float, split: _Split) -> None:
             f"sub-task {src!r} names robots {', '.join(sorted(rs))}: a sub-task across "
             f"robots must be in the planning fragment ({exc})"
         ) from None
-    if len(subs) != 1 or subs[0].kind == Kind.U:
-        raise FragmentError(
-            f"sub-task {src!r}: 'U' across robots is not supported yet; write each "
-            "robot's part as its own sub-task"
-        )
+    if len(subs) != 1:  # pragma: no cover - one top-level conjunct is one sub-task
+        raise FragmentError(f"sub-task {src!r} cannot be split by robot")
     sub = subs[0]
+    if sub.kind == Kind.U:
+        split.add(sub, order, "until", (src, sub, *_until_parts(sub, src)))
+        split.notes.append(
+            f"{src!r}: the until's time fixed (its left side held by its robots up to it, "
+            "its right side reached by then; a strengthening)"
+        )
+        return
     if isinstance(sub.phi, Or):
         split.add(sub, order, "alloc", (src, sub, _group(sub.phi.children, src, "disjunction")))
         return
@@ -498,12 +570,45 @@ def _classify(raw: Formula, order: int, tau: float, split: _Split) -> None:
             split.own[r].append(format_formula(strip_robot(_with_phi(sub, p))))
         split.notes.append(f"{src!r} split exactly into one G per robot")
     elif sub.kind == Kind.GF:
-        raise FragmentError(
-            f"sub-task {src!r}: a repeated rendezvous (G F over several robots) is "
-            "not supported yet; write it as separate F[a,b] (r1.p & r2.p) meetings"
-        )
+        assert sub.I2 is not None
+        if sub.I2[0] == sub.I2[1]:  # G[a,b] F[c,c] is G[a+c,b+c]: exactly one G per robot
+            lo, hi = sub.ati
+            for r, p in parts.items():
+                split.own[r].append(format_formula(Always(_iv(lo, hi, tau), strip_robot(p))))
+            split.notes.append(f"{src!r} split exactly into one G per robot")
+        else:
+            split.add(sub, order, "meet", (src, sub, parts))
+            first, every = _secs(sub.I[0] + sub.I2[1], tau), _secs(sub.I2[1] - sub.I2[0], tau)
+            split.notes.append(
+                f"{src!r}: meetings at fixed times, the first at {first:g} s and every "
+                f"{every:g} s after (a strengthening)"
+            )
     else:
         split.add(sub, order, "joint", (src, sub, parts))
+
+
+def _per_robot(f: Formula, src: str, what: str) -> dict[str, Formula]:
+    """A state formula of an until split by robot: one robot's, or a conjunction of parts
+    naming one robot each (``{}`` for a formula naming none, such as ``true``)."""
+    rs = robots_of(f)
+    if len(rs) <= 1:
+        return {next(iter(rs)): f} if rs else {}
+    if not isinstance(f, And):
+        raise FragmentError(
+            f"sub-task {src!r}: the until's {what} names robots {', '.join(sorted(rs))} "
+            "but is not a conjunction of one part per robot; not supported yet"
+        )
+    return _group(f.children, src, "conjunction")
+
+
+def _until_parts(sub: SubTask, src: str) -> tuple[dict[str, Formula], dict[str, Formula]]:
+    """The until's φ1 (held before) and φ2 (reached) split by robot (module doc)."""
+    assert sub.phi1 is not None
+    before = _per_robot(sub.phi1, src, "left side")
+    reach = _per_robot(sub.phi, src, "right side")
+    if not reach:
+        raise FragmentError(f"sub-task {src!r}: the until's right side names no robot")
+    return before, reach
 
 
 def assign(team: TeamMission) -> Assignment:

@@ -14,6 +14,7 @@ from stlctl.stl.ast import (
     Atom,
     Const,
     Eventually,
+    Formula,
     Interval,
     Not,
     Until,
@@ -52,7 +53,12 @@ class JointTask:
     ``window`` (s) is where the common time ``t0`` may lie (``I``, or ``I1`` for ``F G``);
     ``hold`` the offsets ``(c, d)`` around ``t0`` during which all stay (``(0, 0)`` for
     ``F``); ``phis`` each robot's state formula with bare names; ``times`` the candidate
-    ``t0`` best first; ``reachable`` whether the first is reachable by straight-line travel.
+    ``t0`` best first; ``reachable`` whether the first is reachable by the cost model.
+
+    ``shapes`` (an until across robots, issue 23) replaces the one shape per robot: each
+    ``(robot, shape, phi)`` gives the robot ``G[0, t0] phi`` (``"before"``: φ1 of the until),
+    ``F[window[0], t0] phi`` (``"reach"``: φ2 by one robot) or ``G[t0, t0] phi`` (``"at"``: φ2
+    by several robots at the common time).
     """
 
     source: str
@@ -63,11 +69,29 @@ class JointTask:
     hold: tuple[float, float]
     times: tuple[float, ...]
     reachable: bool
+    shapes: tuple[tuple[str, str, str], ...] = ()
 
     def formula_for(self, robot: str, t0: float) -> str:
-        """Robot ``robot``'s one-robot sub-task for common time ``t0``: ``G[t0+c, t0+d] phi``."""
+        """Robot ``robot``'s one-robot sub-task for common time ``t0``: ``G[t0+c, t0+d] phi``
+        (for an until, its parts by ``shapes``, joined with ``&``)."""
         from stlctl.stl.parser import parse
 
+        t = round_time(t0)
+        if self.shapes:
+            parts: list[str] = []
+            for r, shape, text in self.shapes:
+                if r != robot:
+                    continue
+                phi = parse(text)
+                f: Formula
+                if shape == "before":
+                    f = Always(Interval(0.0, t), phi)
+                elif shape == "reach":
+                    f = Eventually(Interval(round_time(self.window[0]), t), phi)
+                else:
+                    f = Always(Interval(t, t), phi)
+                parts.append(format_formula(f))
+            return conjoin(parts)
         phi = parse(dict(self.phis)[robot])
         return format_formula(
             Always(Interval(round_time(t0 + self.hold[0]), round_time(t0 + self.hold[1])), phi)
