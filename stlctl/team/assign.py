@@ -26,7 +26,10 @@ atoms name:
   the joint task (sound).  ``t0`` is the earliest time all robots can be there by
   straight-line travel at v_max, plus half the slack left to the window's end; alternatives
   (a quarter, three quarters, none, all of the slack) are listed to try next.
-  ``G F`` over several robots (repeated rendezvous) is not supported yet and is refused.
+- **repeated rendezvous**: ``G[a,b] F[c,d] (r1.x & r2.x)`` becomes joint tasks at fixed
+  times (:meth:`_Costs.meetings`): every window ``[t+c, t+d]`` holds one (sound).
+- **until across robots**: ``phi1 U[a,b] phi2`` with a fixed witness time ``t1``
+  (:meth:`_Costs.until`): ``G[0,t1]`` of each robot's part of φ1 and ``F[a,t1]`` of φ2 (sound).
 - **parking** (issue 23): when :data:`PARK_CROWD` or more robots each have own reach tasks
   in one region, a robot whose own tasks are all reach tasks would otherwise hold in
   its last goal to the end and block it for the robots after it (32 robots cannot all end in
@@ -390,7 +393,8 @@ def decompose_team(
     the octile distance field's estimate) when the spec has an allocation or a
     joint task, whose choices it ranks.  Raises
     :class:`FragmentError` naming the sub-task for a cross-robot sub-task outside what is
-    supported (a mixed branch, ``G F`` rendezvous, an ``U`` across robots, no robot named).
+    supported (a mixed branch, an until side that is a disjunction across robots, no
+    robot named).
     """
     names = tuple(starts)
     split = _Split({r: [] for r in names})
