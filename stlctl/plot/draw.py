@@ -4,7 +4,7 @@ corridor cells (Alg. 3), the satisfaction pairs (Definition 3.4), start and head
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -102,17 +102,22 @@ def _draw_map(
     *,
     avoid: np.ndarray | None = None,
     taken: Sequence[tuple[float, float, float, float]] = (),
+    colours: Mapping[str, str] | None = None,
+    edge_style: str = "-",
 ) -> list[Any]:
     """Workspace outline, obstacles (and grown outlines), labelled regions, moving obstacles
     (:mod:`stlctl.plot.moving`); legend handles.
 
     Region names sit where the path and the start are not (:func:`label_position`), drawn
-    under the path, so they never hide it.
+    under the path, so they never hide it.  ``colours`` (region -> colour) and
+    ``edge_style`` replace the regions' own colours and solid outlines (a team's figures
+    keep the robots' colours for the robots).
     """
     ws = _shape_patch(mission.workspace, facecolor="none", edgecolor="black", linewidth=1.3)
     if ws is not None:
         ax.add_patch(ws)
-    _draw_regions(ax, mission, np.zeros((0, 2)) if avoid is None else avoid, list(taken))
+    _draw_regions(ax, mission, np.zeros((0, 2)) if avoid is None else avoid, list(taken),
+                  colours, edge_style)  # fmt: skip
     return [*_draw_obstacles(ax, mission), *draw_moving(ax, mission)]
 
 
@@ -121,14 +126,17 @@ def _draw_regions(
     mission: Mission,
     avoid: np.ndarray,
     taken: list[tuple[float, float, float, float]],
+    colours: Mapping[str, str] | None = None,
+    edge_style: str = "-",
 ) -> None:
     """Each region filled and outlined in its colour, its name placed by
     :func:`label_position` (``taken`` grows by each name's box)."""
-    colours = _region_colours(mission)
+    colours = _region_colours(mission) if colours is None else colours
     for name, shape in mission.regions.items():
         colour = colours[name]
         fill = _shape_patch(shape, facecolor=colour, edgecolor=colour, alpha=0.22, zorder=1)
-        edge = _shape_patch(shape, facecolor="none", edgecolor=colour, linewidth=1.1, zorder=2)
+        edge = _shape_patch(shape, facecolor="none", edgecolor=colour, linewidth=1.1, zorder=2,
+                            linestyle=edge_style)  # fmt: skip
         for p in (fill, edge):
             if p is not None:
                 ax.add_patch(p)

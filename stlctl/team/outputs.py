@@ -27,7 +27,7 @@ if TYPE_CHECKING:
 plot = deferred("stlctl.plot")  # the figures (and their drawing process) only when drawn
 team_plot = deferred("stlctl.team.plot")
 
-FIGURES = ("plan", "trajectory", "controls")
+FIGURES = ("plan", "trajectory", "controls", "robustness")
 
 
 def _json(obj: Any) -> str:
@@ -44,7 +44,7 @@ def plan_dict(res: TeamResult, robot: str) -> dict[str, Any]:
 def figure_stems(res: TeamResult) -> list[str]:
     stems = ["plan"] if all(o.plan is not None for o in res.robots.values()) and res.robots else []
     if res.states is not None and res.controls is not None:
-        stems += ["trajectory", "controls"]
+        stems += ["trajectory", "controls", "robustness"]
     return stems
 
 
@@ -58,6 +58,9 @@ def figure_job(res: TeamResult, stem: str) -> FigureJob:
     if stem == "trajectory":
         build = team_plot.trajectory_figure
         return plot.FigureJob(stem, (res.mission, res.states), {}, build=build)
+    if stem == "robustness":
+        build = team_plot.robustness_figure
+        return plot.FigureJob(stem, (res.mission, res.t, res.states), {}, build=build)
     build = team_plot.controls_figure
     return plot.FigureJob(stem, (res.mission, res.t, res.controls), {}, build=build)
 
