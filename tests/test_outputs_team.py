@@ -29,7 +29,7 @@ def test_team_figures_from_the_painter_equal_those_drawn_here(team_result) -> No
         assert p._done == dict.fromkeys(figure_stems(team_result))  # it drew every one
     figures = {n for n in here if n.endswith((".png", ".svg"))}
     assert figures == {
-        f"{s}.{f}" for s in ("plan", "trajectory", "controls") for f in ("png", "svg")
+        f"{s}.{f}" for s in ("plan", "trajectory", "controls", "robustness") for f in ("png", "svg")
     }
     assert {n: there[n] for n in figures} == {n: here[n] for n in figures}
 
@@ -44,14 +44,14 @@ def test_write_team_result_takes_the_early_painter(team_result, tmp_path: Path) 
     write_team_result(team_result, tmp_path / "out")
     assert P._EARLY is None and early._proc is None  # taken, used and closed
     names = {p.name for p in (tmp_path / "out").iterdir()}
-    assert {"plan.png", "trajectory.png", "controls.png", "report.json"} <= names
+    assert {"plan.png", "trajectory.png", "controls.png", "robustness.png", "report.json"} <= names
 
 
 def test_team_figures_honour_no_title(team_result) -> None:
     from stlctl.plot import FigureOptions
     from stlctl.team.outputs import figure_job
 
-    for stem in ("plan", "trajectory", "controls"):
+    for stem in ("plan", "trajectory", "controls", "robustness"):
         job = figure_job(team_result, stem)
         titled = job.figure(FigureOptions())
         bare = job.figure(FigureOptions(title=False))

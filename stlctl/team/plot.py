@@ -312,7 +312,8 @@ def robustness_figure(
     atom = team_atoms(team.regions, {r: p[:n] for r, p in xy.items()})
     subs = [(format_formula(c), c) for c in conjuncts(team.formula)]
     few = len(subs) <= 8
-    legend_h = (0.17 * len(subs) if few else 0.2) + 0.1
+    cols = 2 if few and len(subs) > 4 else 1
+    legend_h = (0.17 * math.ceil(len(subs) / cols) if few else 0.2) + 0.1
     bottom = 0.6 + legend_h
     W, H = 8.0, bottom + 2.05 + 2.6 + (0.45 if title else 0.15)
     fig = plot.new_figure(W, H)
@@ -364,7 +365,7 @@ def robustness_figure(
             Line2D([], [], color="black", linestyle="--", linewidth=1.2,
                    label="a sub-task across robots"),
         ]  # fmt: skip
-    fig.legend(handles=handles, loc="lower center", ncol=1 if few else 2, frameon=False,
+    fig.legend(handles=handles, loc="lower center", ncol=cols if few else 2, frameon=False,
                fontsize=7.5, bbox_to_anchor=(0.5, 0.01))  # fmt: skip
     if title:
         ax_r.set_title(f"{team.name}: robustness of the sub-tasks")
