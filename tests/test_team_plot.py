@@ -116,4 +116,5 @@ def test_thirty_two_robots_get_a_legend_below_the_map_in_rows() -> None:
     map_box = fig.axes[0].get_window_extent()
     assert leg_box.y1 < map_box.y0  # below the map, not over the paths
     named = [t.get_text() for t in fig.axes[0].texts if t.get_text()]
-    assert sorted(named) == sorted(m.regions)  # no time labels at 32 robots: dots only
+    # each robot named at its start, the regions by name; no time labels (dots only)
+    assert sorted(named) == sorted([*m.names, *m.regions])

@@ -113,6 +113,9 @@ def _starts(ax: Any, team: TeamMission) -> None:
         ax.annotate("", xy=(x + L * math.cos(th), y + L * math.sin(th)), xytext=(x, y),
                     arrowprops={"arrowstyle": "->", "color": c,
                                 "linewidth": 1.0 if many else 1.5})  # fmt: skip
+        if many:  # more robots than colours one can tell apart: each named at its start
+            ax.annotate(r, (x, y), xytext=(-3, -3), textcoords="offset points", ha="right",
+                        va="top", fontsize=6, color=c, zorder=7)  # fmt: skip
 
 
 def _stack(paths: Mapping[str, np.ndarray]) -> np.ndarray:
@@ -179,13 +182,14 @@ def trajectory_figure(
     for r, s in states.items():
         s = np.asarray(s)
         c = colour(team, r)
-        ax.plot(s[:, 0], s[:, 1], "-", linewidth=1.0 if many else 1.6, color=c, zorder=5)
+        ax.plot(s[:, 0], s[:, 1], "-", linewidth=0.8 if many else 1.6, color=c, zorder=5,
+                alpha=0.85 if many else 1.0)  # fmt: skip
         ks = time_ticks(len(s), team.tau, T)
         if len(team.names) <= LABEL_ROBOTS:
             _tick_labels(ax, s[:, :2], ks, team.tau, c)
         scat = ax.scatter(s[ks, 0], s[ks, 1], c=ks * team.tau, cmap=TIME_CMAP, norm=norm,
-                          s=9 if many else 16, edgecolors=c, linewidths=0.6 if many else 0.9,
-                          zorder=6)  # fmt: skip
+                          s=7 if many else 16, edgecolors="none" if many else c,
+                          linewidths=0.9, zorder=6)  # fmt: skip
         rad = team.robots[r].radius
         ax.add_patch(Circle((s[-1, 0], s[-1, 1]), rad, facecolor=c, alpha=0.35, edgecolor=c,
                             zorder=4))  # fmt: skip
@@ -222,7 +226,7 @@ def controls_figure(
     from stlctl import plot
     from stlctl.plot.figures import symbol
 
-    legend_h = 0.22 * _legend_rows(len(team.names)) + 0.15
+    legend_h = 0.22 * _legend_rows(len(team.names) + 1) + 0.15  # the robots and the bounds
     W, H = 8.0, 5.6 + legend_h
     fig = plot.new_figure(W, H)
     bottom = 0.5 + legend_h
@@ -339,7 +343,7 @@ def robustness_figure(
         ax_r.plot([tt[0]], [worst[0]], "o", color=worst[2], markersize=5, zorder=5)
         ax_r.text(0.99, 0.03, f"worst at t = 0: {worst[1]}  ρ(0) = {worst[0]:+.3g}",
                   transform=ax_r.transAxes, ha="right", va="bottom", fontsize=7.5,
-                  color=worst[2], bbox={"fc": "white", "ec": "none", "alpha": 0.8})  # fmt: skip
+                  color="0.1", bbox={"fc": "white", "ec": "none", "alpha": 0.8})  # fmt: skip
     ax_r.set_ylabel("robustness ρ (m)")
     ax_r.tick_params(labelbottom=False, direction="in", top=True, right=True)
     ax_r.grid(True, color="0.92", linewidth=0.6)
