@@ -193,7 +193,8 @@ def print_team_summary(m: object) -> None:
         others = ", ".join(o.robot for o in alloc.options[i + 1 :]) or "none"
         rows.append(("allocate", f"{alloc.source} -> {alloc.options[i].robot} (then {others})"))
     for joint, i in zip(a.joints, a.joint_choice, strict=True):
-        rows.append(("joint", f"{joint.source}: common time {joint.times[i]:g} s"))
+        what = "until time" if joint.kind.value == "U" else "common time"
+        rows.append(("joint", f"{joint.source}: {what} {joint.times[i]:g} s"))
     for key, value in rows:
         stdout.print(Text.assemble((f"  {key:<10} ", "bold"), value))
 
