@@ -104,6 +104,7 @@ def _draw_map(
     taken: Sequence[tuple[float, float, float, float]] = (),
     colours: Mapping[str, str] | None = None,
     edge_style: str = "-",
+    fontsize: float = 10.0,
 ) -> list[Any]:
     """Workspace outline, obstacles (and grown outlines), labelled regions, moving obstacles
     (:mod:`stlctl.plot.moving`); legend handles.
@@ -111,13 +112,13 @@ def _draw_map(
     Region names sit where the path and the start are not (:func:`label_position`), drawn
     under the path, so they never hide it.  ``colours`` (region -> colour) and
     ``edge_style`` replace the regions' own colours and solid outlines (a team's figures
-    keep the robots' colours for the robots).
+    keep the robots' colours for the robots); ``fontsize`` the names' type size.
     """
     ws = _shape_patch(mission.workspace, facecolor="none", edgecolor="black", linewidth=1.3)
     if ws is not None:
         ax.add_patch(ws)
     _draw_regions(ax, mission, np.zeros((0, 2)) if avoid is None else avoid, list(taken),
-                  colours, edge_style)  # fmt: skip
+                  colours, edge_style, fontsize)  # fmt: skip
     return [*_draw_obstacles(ax, mission), *draw_moving(ax, mission)]
 
 
@@ -128,6 +129,7 @@ def _draw_regions(
     taken: list[tuple[float, float, float, float]],
     colours: Mapping[str, str] | None = None,
     edge_style: str = "-",
+    fontsize: float = 10.0,
 ) -> None:
     """Each region filled and outlined in its colour, its name placed by
     :func:`label_position` (``taken`` grows by each name's box)."""
@@ -140,12 +142,12 @@ def _draw_regions(
         for p in (fill, edge):
             if p is not None:
                 ax.add_patch(p)
-        fontsize = 10.0
-        size = _text_size(mission, name, fontsize)
+        fs = fontsize
+        size = _text_size(mission, name, fs)
         room = 0.9 * (mission.workspace.geom.bounds[2] - mission.workspace.geom.bounds[0])
         if size[0] > room:  # a name wider than the map: smaller type
-            fontsize = max(4.0, fontsize * room / size[0])
-            size = _text_size(mission, name, fontsize)
+            fs = max(4.0, fs * room / size[0])
+            size = _text_size(mission, name, fs)
         lx, ly = label_position(shape, avoid, taken, size, mission.workspace.geom.bounds)
         taken.append((lx, ly, *size))
         ax.text(
@@ -154,7 +156,7 @@ def _draw_regions(
             name,
             ha="center",
             va="center",
-            fontsize=fontsize,
+            fontsize=fs,
             fontweight="bold",
             color=colour,
             zorder=4.5,

@@ -78,7 +78,9 @@ def _map(
     ax = fig.add_axes((0.75 / W, bottom / H, map_w / W, map_h / H))
     ax.set_aspect("equal", adjustable="box")
     first = team.robot_mission(team.names[0])  # the shared map, as one robot's mission
-    plot.draw_map(ax, first, avoid=avoid, colours=region_colours(team), edge_style="--")
+    size = 10.0 if len(team.regions) <= 10 else 7.0  # many goals: smaller names
+    plot.draw_map(ax, first, avoid=avoid, colours=region_colours(team), edge_style="--",
+                  fontsize=size)  # fmt: skip
     plot.frame_map(ax, first, title)
     cax = None
     if colourbar:
