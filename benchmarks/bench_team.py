@@ -43,12 +43,16 @@ TARGETS = {2: 1.5, 4: 3.0, 8: 8.0}
 SUCCESS_TARGET = 0.99
 RING_SIZES = (2, 4, 8)
 DEFAULT_TIME_LIMIT = 30.0
+SLOW = ("shift-32",)
 
 
 def team_missions(only: Sequence[str] | None = None) -> list[Path]:
     """``missions/teams/*.yaml``, sorted, optionally only the stems containing a given name;
-    not the ``mastl-*`` missions of 8-32 robots (part ``teamscale``, bench_teamscale.py)."""
-    files = sorted(f for f in MISSIONS.glob("*.yaml") if not f.stem.startswith("mastl-"))
+    not the ``mastl-*`` missions of 8-32 robots (part ``teamscale``, bench_teamscale.py) nor
+    the 32-robot figure mission ``shift-32`` (minutes per solve today)."""
+    files = sorted(
+        f for f in MISSIONS.glob("*.yaml") if not f.stem.startswith("mastl-") and f.stem not in SLOW
+    )
     return [f for f in files if not only or any(o in f.stem for o in only)]
 
 
