@@ -154,13 +154,13 @@ def time_ticks(n: int, tau: float, T: float) -> np.ndarray:
 
 
 def _tick_labels(ax: Any, xy: np.ndarray, ks: np.ndarray, tau: float, c: str) -> None:
-    """The time of each tick dot next to it (``12 s``), skipped where the robot has not moved
-    :data:`LABEL_GAP` m since the last label (a robot waiting)."""
-    last: np.ndarray | None = None
+    """The time of each tick dot next to it (``12 s``), skipped within :data:`LABEL_GAP` m of
+    one of the robot's labels already placed (a robot waiting, or coming back)."""
+    placed: list[np.ndarray] = []
     for k in ks:
-        if last is not None and float(np.hypot(*(xy[k] - last))) < LABEL_GAP:
+        if any(float(np.hypot(*(xy[k] - p))) < LABEL_GAP for p in placed):
             continue
-        last = xy[k]
+        placed.append(xy[k])
         ax.annotate(f"{k * tau:g}", (xy[k, 0], xy[k, 1]), xytext=(3, 3), textcoords="offset points",
                     fontsize=6.5, color=c, zorder=7)  # fmt: skip
 
@@ -354,8 +354,10 @@ def robustness_figure(
         ax_p.plot(tt[: len(margin)], margin, color="0.15", linewidth=1.1)
         ax_p.axhline(0.0, color="#d62728", linestyle="--", linewidth=0.9)
         ax_p.plot([tt[k]], [margin[k]], "o", color="#d62728", markersize=4)
+        late = tt[k] > tt[0] + 0.6 * (tt[-1] - tt[0])  # the text to the left, inside the axes
         ax_p.annotate(f"closest: {pair[0]}-{pair[1]} at t = {tt[k]:.3g} s, {margin[k]:+.3g} m",
-                      (tt[k], margin[k]), xytext=(6, 6), textcoords="offset points",
+                      (tt[k], margin[k]), xytext=(-6 if late else 6, 6),
+                      textcoords="offset points", ha="right" if late else "left",
                       fontsize=7.5)  # fmt: skip
         ax_p.set_ylim(min(-0.05, float(margin.min()) - 0.05), float(np.nanmax(margin)) * 1.1)
     ax_p.set_ylabel("closest pair\nbeyond required (m)")
