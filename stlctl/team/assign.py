@@ -8,12 +8,16 @@ atoms name:
   Assumption 2 per robot).
 - **allocation**: an eq.-(4) sub-task whose state formula is a disjunction across robots,
   ``F[0,60] (r1.s1 | r2.s1 | r3.s1)``.  One robot's branch implies the disjunction, so giving
-  the whole sub-task to one robot is a strengthening (sound).  Robots are ordered by a cheap
-  cost: straight-line travel time ``|p - R(phi_r)| / v_max`` from where the robot last is
-  (its start, or the point of its last earlier target); options are ordered reachable by
-  the deadline first, then by arrival time (when the robot is free plus the travel, which
-  spreads the work over the team), then by travel time.  The planner takes the first and
-  tries the next when one fails.  Sub-tasks are taken in order of their deadlines.
+  the whole sub-task to one robot is a strengthening (sound).  A robot's cost is its travel
+  time at v_max from where it last is (its start, or the point of its last earlier target)
+  through the free space: the straight line where that is free, else the map's octile
+  distance field (:mod:`stlctl.planner.geodesic`, once per source point).  Allocations due
+  one after another (no other task between, in deadline order) are given by a minimum-cost
+  assignment (:mod:`stlctl.team.hungarian`) of the sum of arrival times (when the robot is
+  free plus the travel), a missed deadline costing :data:`UNREACHABLE` more; each robot takes
+  at most one per round of as many allocations as robots.  The assigned robot is the first
+  option, the others follow reachable by the deadline first, then by arrival, then by
+  travel; the planner tries the next when one fails.
 - **split**: ``G_I (r1.a & r2.b)`` is exactly ``G_I r1.a & G_I r2.b`` (G distributes over &).
 - **joint task**: ``F_I (r1.hall & r2.hall)`` or ``F_I1 G_I2 (...)``: the robots must be in
   their regions *at a common time*.  The current approximation fixes that time: a common
@@ -22,7 +26,10 @@ atoms name:
   the joint task (sound).  ``t0`` is the earliest time all robots can be there by
   straight-line travel at v_max, plus half the slack left to the window's end; alternatives
   (a quarter, three quarters, none, all of the slack) are listed to try next.
-  ``G F`` over several robots (repeated rendezvous) is not supported yet and is refused.
+- **repeated rendezvous**: ``G[a,b] F[c,d] (r1.x & r2.x)`` becomes joint tasks at fixed
+  times (:meth:`_Costs.meetings`): every window ``[t+c, t+d]`` holds one (sound).
+- **until across robots**: ``phi1 U[a,b] phi2`` with a fixed witness time ``t1``
+  (:meth:`_Costs.until`): ``G[0,t1]`` of each robot's part of φ1 and ``F[a,t1]`` of φ2 (sound).
 - **parking** (issue 23): when :data:`PARK_CROWD` or more robots each have own reach tasks
   in one region, a robot whose own tasks are all reach tasks would otherwise hold in
   its last goal to the end and block it for the robots after it (32 robots cannot all end in
@@ -41,13 +48,15 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
+import numpy as np
 import shapely
-from shapely.geometry import Point
+from shapely.geometry import LineString, Point
 from shapely.geometry.base import BaseGeometry
 from shapely.ops import nearest_points
 
 from stlctl.errors import FragmentError
 from stlctl.geometry import Shape
+from stlctl.planner.geodesic import Fields
 from stlctl.regions import region_of
 from stlctl.stl.ast import (
     Always,
@@ -63,6 +72,7 @@ from stlctl.stl.ast import (
 )
 from stlctl.stl.fragment import Kind, SubTask, conjuncts, subtasks
 from stlctl.team.atoms import robots_of, strip_robot
+from stlctl.team.hungarian import assignment
 from stlctl.team.tasks import Allocation, Assignment, JointTask, Option, conjoin, round_time
 
 if TYPE_CHECKING:
@@ -79,6 +89,10 @@ PARK_LEAD = 3.0
 
 SLACK_FRACTIONS = (0.5, 0.25, 0.75, 0.0, 1.0)
 """Where the common time of a joint task goes in the slack ``[earliest, end]``, in order."""
+
+UNTIL_FRACTIONS = (0.25, 0.5, 0.0, 0.75, 1.0)
+"""Where the witness time of an until across robots goes in its slack, in order: early, so
+the robots held by φ1 are free soon, with room for the robot reaching φ2 to be late."""
 
 
 def _secs(k: int, tau: float) -> float:
@@ -150,25 +164,50 @@ class _Where:
     p: tuple[float, float]
 
 
+UNREACHABLE = 1.0e6
+"""Seconds added to the cost of an option whose arrival misses its deadline (assignment)."""
+
+NOT_AN_OPTION = 1.0e9
+"""The cost of a robot an allocation does not name (the assignment never picks it)."""
+
+
 @dataclass
 class _Costs:
-    """Straight-line travel at v_max from where each robot last is (the cheap cost)."""
+    """Travel at v_max from where each robot last is: the free-space geodesic (octile
+    distance field of :mod:`stlctl.planner.geodesic`, computed once per source point and
+    shared by all robots) when ``free`` is given, else the straight line."""
 
     where: dict[str, _Where]
     regions: Mapping[str, Shape]
     ws: BaseGeometry
     v_max: Mapping[str, float]
+    free: BaseGeometry | None = None
+    _fields: Fields | None = None
+
+    def distance(self, p: tuple[float, float], geom: BaseGeometry) -> float:
+        """Metres from ``p`` to ``geom`` through the free space (``inf``: not reachable)."""
+        straight = float(shapely.distance(geom, Point(p)))
+        if self.free is None or straight == 0.0:
+            return straight
+        q = nearest_points(geom, Point(p))[0]
+        if self.free.covers(LineString([p, (q.x, q.y)])):
+            return straight  # in the open: the straight line is the geodesic
+        if self._fields is None:
+            self._fields = Fields(self.free)
+        field_ = self._fields.source(np.asarray(p, dtype=float))
+        if field_ is None:
+            return straight
+        return max(straight, field_.to(geom, lower=False))
 
     def travel(self, robot: str, phi: Formula) -> tuple[float, tuple[float, float]]:
-        """Seconds from where ``robot`` last is to R(phi) (bare names; ``inf`` when empty),
-        and the nearest point of R(phi)."""
+        """Seconds from where ``robot`` last is to R(phi) (bare names; ``inf`` when empty or
+        cut off), and the nearest point of R(phi)."""
         geom = region_of(phi, dict(self.regions), self.ws)
         p = self.where[robot].p
         if geom.is_empty:
             return math.inf, p
         q = nearest_points(geom, Point(p))[0]
-        d = float(shapely.distance(geom, Point(p)))
-        return d / self.v_max[robot], (float(q.x), float(q.y))
+        return self.distance(p, geom) / self.v_max[robot], (float(q.x), float(q.y))
 
     def move(self, robot: str, sub: SubTask, phi: Formula) -> None:
         """Advance a robot's cost position to the target of a reach/stay/patrol sub-task."""
@@ -178,8 +217,11 @@ class _Costs:
         w = self.where[robot]
         w.t, w.p = max(w.t + secs, _secs(sub.ati[0], sub.tau)), q
 
-    def allocate(self, src: str, sub: SubTask, branches: Mapping[str, Formula]) -> Allocation:
-        """The options of an allocation, best first; the best robot's position advances."""
+    def _options(
+        self, sub: SubTask, branches: Mapping[str, Formula]
+    ) -> list[tuple[Option, tuple[float, float]]]:
+        """Every robot's option for an allocation (with the point it reaches), best first by
+        (reachable, arrival, travel, team order)."""
         deadline = _secs(sub.ati[1], sub.tau)
         rank = {r: i for i, r in enumerate(self.where)}
         opts: list[tuple[Option, tuple[float, float]]] = []
@@ -191,11 +233,44 @@ class _Costs:
             formula = format_formula(_with_phi(sub, bare))
             opts.append((Option(r, formula, cost, arrival, reachable), q))
         opts.sort(key=lambda o: (not o[0].reachable, o[0].arrival, o[0].cost, rank[o[0].robot]))
-        best, q = opts[0]
-        if sub.kind != Kind.G and math.isfinite(best.cost):
-            w = self.where[best.robot]
-            w.t, w.p = best.arrival, q
+        return opts
+
+    def _take(self, opt: Option, q: tuple[float, float], kind: Kind) -> None:
+        if kind != Kind.G and math.isfinite(opt.cost):
+            w = self.where[opt.robot]
+            w.t, w.p = opt.arrival, q
+
+    def allocate(self, src: str, sub: SubTask, branches: Mapping[str, Formula]) -> Allocation:
+        """The options of one allocation, best first; the best robot's position advances."""
+        opts = self._options(sub, branches)
+        self._take(*opts[0], sub.kind)
         return Allocation(src, sub.kind, tuple(o for o, _ in opts))
+
+    def allocate_batch(
+        self, batch: Sequence[tuple[str, SubTask, Mapping[str, Formula]]]
+    ) -> list[Allocation]:
+        """Allocations due one after the other with no other task between, given by a
+        minimum-cost assignment (:func:`~stlctl.team.hungarian.assignment`) of the sum of
+        arrival times, a missed deadline costing :data:`UNREACHABLE` more: each robot takes
+        at most one of them per round of ``len(robots)`` allocations.  The assigned robot is
+        each allocation's first option, the others follow best first; positions advance."""
+        out: list[Allocation] = []
+        robots = list(self.where)
+        for lo in range(0, len(batch), len(robots)):
+            chunk = batch[lo : lo + len(robots)]
+            ranked = [self._options(sub, branches) for _, sub, branches in chunk]
+            cost = [[NOT_AN_OPTION] * len(robots) for _ in chunk]
+            for i, opts in enumerate(ranked):
+                for o, _ in opts:
+                    arrival = o.arrival if math.isfinite(o.arrival) else NOT_AN_OPTION / 2
+                    cost[i][robots.index(o.robot)] = arrival + (0.0 if o.reachable else UNREACHABLE)
+            cols = assignment(cost)
+            for (src, sub, _), opts, j in zip(chunk, ranked, cols, strict=True):
+                first = next((k for k, (o, _) in enumerate(opts) if o.robot == robots[j]), 0)
+                opts.insert(0, opts.pop(first))
+                self._take(*opts[0], sub.kind)
+                out.append(Allocation(src, sub.kind, tuple(o for o, _ in opts)))
+        return out
 
     def joint(self, src: str, sub: SubTask, parts: Mapping[str, Formula]) -> JointTask:
         """A joint task with its candidate common times (module doc); positions advance."""
@@ -221,6 +296,66 @@ class _Costs:
             self.where[r].t, self.where[r].p = times[0] + d, q
         return JointTask(src, sub.kind, tuple(parts), tuple(phis), (a, b), (c, d),
                          tuple(times), reachable)  # fmt: skip
+
+    def meetings(self, src: str, sub: SubTask, parts: Mapping[str, Formula]) -> list[JointTask]:
+        """A repeated rendezvous ``G[a,b] F[c,d] (r1.x & r2.x)`` as a schedule of meetings:
+        all robots in their regions at ``m_1 = a + d`` and every ``d - c`` after, up to the
+        first ``m_n >= b + c``.  Each ``t`` in ``[a, b]`` then has a meeting in ``[t + c,
+        t + d]``, so the meetings imply the sub-task (a strengthening, sound); each is a joint
+        task at its one common time."""
+        assert sub.I2 is not None
+        (a, b), (c, d) = sub.I, sub.I2
+        tau = sub.tau
+        steps = [a + d]
+        while steps[-1] - c < b:
+            steps.append(steps[-1] + (d - c))
+        phis = tuple((r, format_formula(strip_robot(p))) for r, p in parts.items())
+        arrive = {r: self.travel(r, strip_robot(p)) for r, p in parts.items()}
+        first = _secs(steps[0], tau)
+        reachable = all(self.where[r].t + s <= first + 1e-9 for r, (s, _) in arrive.items())
+        out = [
+            JointTask(src, sub.kind, tuple(parts), phis, (_secs(k, tau), _secs(k, tau)),
+                      (0.0, 0.0), (_secs(k, tau),), reachable)
+            for k in steps
+        ]  # fmt: skip
+        for r, (_, q) in arrive.items():
+            self.where[r].t, self.where[r].p = _secs(steps[-1], tau), q
+        return out
+
+    def until(
+        self,
+        src: str,
+        sub: SubTask,
+        before: Mapping[str, Formula],
+        reach: Mapping[str, Formula],
+    ) -> JointTask:
+        """An until across robots ``phi1 U[a,b] phi2`` with a fixed witness time ``t1``: the
+        robots of φ1 keep their parts on ``[0, t1]`` (``G[0,t1]``), the robot of φ2 reaches
+        it by ``t1`` (``F[a,t1]``; several robots: all at ``t1``, ``G[t1,t1]``).  φ1 holds up
+        to the moment φ2 does, so the parts imply the until (a strengthening, sound).
+        ``t1`` is the earliest arrival of φ2's robots plus part of the slack to ``b``
+        (:data:`UNTIL_FRACTIONS`)."""
+        assert sub.I2 is not None
+        tau = sub.tau
+        a, b = _secs(sub.I2[0], tau), _secs(sub.I2[1], tau)
+        arrive = {r: self.travel(r, strip_robot(p)) for r, p in reach.items()}
+        earliest = max([a] + [self.where[r].t + s for r, (s, _) in arrive.items()])
+        reachable = earliest <= b + 1e-9
+        times: list[float] = []
+        for f in UNTIL_FRACTIONS if reachable else ():
+            k = min(math.ceil((earliest + f * (b - earliest)) / tau - 1e-9), sub.I2[1])
+            if _secs(k, tau) not in times:
+                times.append(_secs(k, tau))
+        times = times or [b]
+        shape = "reach" if len(reach) == 1 else "at"
+        shapes = tuple((r, "before", format_formula(strip_robot(p))) for r, p in before.items())
+        shapes += tuple((r, shape, format_formula(strip_robot(p))) for r, p in reach.items())
+        robots = tuple(dict.fromkeys([*before, *reach]))
+        phis = tuple((r, text) for r, _, text in shapes)
+        for r, (_, q) in arrive.items():
+            self.where[r].t, self.where[r].p = times[0], q
+        return JointTask(src, sub.kind, robots, phis, (a, b), (0.0, 0.0), tuple(times),
+                         reachable, shapes)  # fmt: skip
 
 
 # --------------------------------------------------------------------------------------------
@@ -249,12 +384,17 @@ def decompose_team(
     v_max: Mapping[str, float],
     regions: Mapping[str, Shape],
     workspace: BaseGeometry,
+    obstacles: Sequence[Shape] = (),
 ) -> Assignment:
     """Split a team formula (atoms ``robot.region``) for planning; see the module doc.
 
-    ``starts`` and ``v_max`` per robot (in team order) feed the cost.  Raises
+    ``starts`` and ``v_max`` per robot (in team order) feed the cost: travel through the
+    free space (``workspace`` less ``obstacles``: the straight line where it is free, else
+    the octile distance field's estimate) when the spec has an allocation or a
+    joint task, whose choices it ranks.  Raises
     :class:`FragmentError` naming the sub-task for a cross-robot sub-task outside what is
-    supported (a mixed branch, ``G F`` rendezvous, an ``U`` across robots, no robot named).
+    supported (a mixed branch, an until side that is a disjunction across robots, no
+    robot named).
     """
     names = tuple(starts)
     split = _Split({r: [] for r in names})
@@ -262,18 +402,29 @@ def decompose_team(
         _classify(raw, order, tau, split)
     _park(split, horizon(formula), tau)
     where = {r: _Where(0.0, (float(starts[r][0]), float(starts[r][1]))) for r in names}
-    costs = _Costs(where, regions, workspace, v_max)
+    ranked = any(what != "own" for *_, what, _ in split.items)
+    free = _free_space(workspace, obstacles) if ranked else None
+    costs = _Costs(where, regions, workspace, v_max, free)
     allocations: list[Allocation] = []
     joints: list[JointTask] = []
+    batch: list[tuple[str, SubTask, Mapping[str, Formula]]] = []
     for _, _, _, what, payload in sorted(split.items, key=lambda it: it[:3]):
+        if what == "alloc":
+            batch.append(payload)
+            continue
+        allocations.extend(costs.allocate_batch(batch))
+        batch = []
         if what == "own":
             r, s = payload
             if s.kind != Kind.G:
                 costs.move(r, s, strip_robot(s.phi))
-        elif what == "alloc":
-            allocations.append(costs.allocate(*payload))
-        else:
+        elif what == "joint":
             joints.append(costs.joint(*payload))
+        elif what == "meet":
+            joints.extend(costs.meetings(*payload))
+        else:
+            joints.append(costs.until(*payload))
+    allocations.extend(costs.allocate_batch(batch))
     return Assignment(
         robots=names,
         own={r: tuple(v) for r, v in split.own.items()},
@@ -283,6 +434,15 @@ def decompose_team(
         joint_choice=tuple(0 for _ in joints),
         notes=tuple(split.notes),
     )
+
+
+def _free_space(workspace: BaseGeometry, obstacles: Sequence[Shape]) -> BaseGeometry:
+    """The workspace less the obstacles (the robots' radii left out: a cost, not a bound)."""
+    free = workspace
+    if obstacles:
+        free = workspace.difference(shapely.union_all([o.geom for o in obstacles]))
+    shapely.prepare(free)
+    return free
 
 
 def _reach_only(split: _Split, robot: str) -> list[SubTask] | None:
@@ -393,12 +553,16 @@ def _classify(raw: Formula, order: int, tau: float, split: _Split) -> None:
             f"sub-task {src!r} names robots {', '.join(sorted(rs))}: a sub-task across "
             f"robots must be in the planning fragment ({exc})"
         ) from None
-    if len(subs) != 1 or subs[0].kind == Kind.U:
-        raise FragmentError(
-            f"sub-task {src!r}: 'U' across robots is not supported yet; write each "
-            "robot's part as its own sub-task"
-        )
+    if len(subs) != 1:  # pragma: no cover - one top-level conjunct is one sub-task
+        raise FragmentError(f"sub-task {src!r} cannot be split by robot")
     sub = subs[0]
+    if sub.kind == Kind.U:
+        split.add(sub, order, "until", (src, sub, *_until_parts(sub, src)))
+        split.notes.append(
+            f"{src!r}: the until's time fixed (its left side held by its robots up to it, "
+            "its right side reached by then; a strengthening)"
+        )
+        return
     if isinstance(sub.phi, Or):
         split.add(sub, order, "alloc", (src, sub, _group(sub.phi.children, src, "disjunction")))
         return
@@ -410,12 +574,45 @@ def _classify(raw: Formula, order: int, tau: float, split: _Split) -> None:
             split.own[r].append(format_formula(strip_robot(_with_phi(sub, p))))
         split.notes.append(f"{src!r} split exactly into one G per robot")
     elif sub.kind == Kind.GF:
-        raise FragmentError(
-            f"sub-task {src!r}: a repeated rendezvous (G F over several robots) is "
-            "not supported yet; write it as separate F[a,b] (r1.p & r2.p) meetings"
-        )
+        assert sub.I2 is not None
+        if sub.I2[0] == sub.I2[1]:  # G[a,b] F[c,c] is G[a+c,b+c]: exactly one G per robot
+            lo, hi = sub.ati
+            for r, p in parts.items():
+                split.own[r].append(format_formula(Always(_iv(lo, hi, tau), strip_robot(p))))
+            split.notes.append(f"{src!r} split exactly into one G per robot")
+        else:
+            split.add(sub, order, "meet", (src, sub, parts))
+            first, every = _secs(sub.I[0] + sub.I2[1], tau), _secs(sub.I2[1] - sub.I2[0], tau)
+            split.notes.append(
+                f"{src!r}: meetings at fixed times, the first at {first:g} s and every "
+                f"{every:g} s after (a strengthening)"
+            )
     else:
         split.add(sub, order, "joint", (src, sub, parts))
+
+
+def _per_robot(f: Formula, src: str, what: str) -> dict[str, Formula]:
+    """A state formula of an until split by robot: one robot's, or a conjunction of parts
+    naming one robot each (``{}`` for a formula naming none, such as ``true``)."""
+    rs = robots_of(f)
+    if len(rs) <= 1:
+        return {next(iter(rs)): f} if rs else {}
+    if not isinstance(f, And):
+        raise FragmentError(
+            f"sub-task {src!r}: the until's {what} names robots {', '.join(sorted(rs))} "
+            "but is not a conjunction of one part per robot; not supported yet"
+        )
+    return _group(f.children, src, "conjunction")
+
+
+def _until_parts(sub: SubTask, src: str) -> tuple[dict[str, Formula], dict[str, Formula]]:
+    """The until's φ1 (held before) and φ2 (reached) split by robot (module doc)."""
+    assert sub.phi1 is not None
+    before = _per_robot(sub.phi1, src, "left side")
+    reach = _per_robot(sub.phi, src, "right side")
+    if not reach:
+        raise FragmentError(f"sub-task {src!r}: the until's right side names no robot")
+    return before, reach
 
 
 def assign(team: TeamMission) -> Assignment:
@@ -427,6 +624,7 @@ def assign(team: TeamMission) -> Assignment:
         v_max={r: rb.v_max for r, rb in team.robots.items()},
         regions=team.regions,
         workspace=team.workspace.geom,
+        obstacles=team.obstacles,
     )
 
 
