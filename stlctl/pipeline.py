@@ -440,7 +440,7 @@ def one_plan(
 
     with run.stage("check"):
         chk = steps.check(run, res, legs)
-    res = replace(res, check=chk)
+    res = replace(steps.with_legs(res, legs), check=chk)  # a team's check may repair legs
     run.say(Checked(chk.robustness, chk.satisfied))
     if chk.satisfied:
         solved = replace(res, status=Status.SOLVED, reason=Reason.NONE, message="solved")

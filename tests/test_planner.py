@@ -282,3 +282,79 @@ def test_a_gap_only_the_optimiser_fits_through_is_no_infinite_speed():
     assert "inf" not in res.message and "nan" not in res.message, res.message
     assert "from (1.00, 4.00) no way through the planner's free space" in res.message
     assert "cannot pass a gap narrower than 0.04 m" in res.message
+
+
+def _open_space():
+    from stlctl.mission import load_mission
+
+    m = load_mission(
+        {
+            "name": "open",
+            "workspace": {"box": [0, 0, 6, 4]},
+            "tau": 0.1,
+            "robot": {"start": [1, 2, 0], "v": [-1, 1], "omega": [-1.5, 1.5], "radius": 0.1},
+            "regions": {"b": {"box": [4, 1.5, 5, 2.5]}},
+            "spec": "F[0,30] b",
+        }
+    )
+    return planning_space(m)
+
+
+def _counting(monkeypatch: pytest.MonkeyPatch, module: object, name: str) -> list[int]:
+    calls = [0]
+    orig = getattr(module, name)
+
+    def counted(*a: object, **kw: object) -> object:
+        calls[0] += 1
+        return orig(*a, **kw)
+
+    monkeypatch.setattr(module, name, counted)
+    return calls
+
+
+def test_a_tree_from_where_other_robots_run_the_robot_down_is_not_grown(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """Issue 23: a root no move keeps clear of the others for a few steps gives no tree at
+    all (before, the whole budget of edges was checked: 4 x 3000 iterations)."""
+    from stlctl.deadline import Deadline
+    from stlctl.planner import reserve, rrt
+    from stlctl.planner.space import MovingDisc
+
+    space = _open_space()
+    p = np.array([1.0, 2.0])
+    ang = np.linspace(0, 2 * np.pi, 12, endpoint=False)
+    ring = [p + np.outer(np.linspace(1.0, 0.0, 8), [np.cos(a), np.sin(a)]) for a in ang]
+    space = space.with_others([MovingDisc(r, 0.45) for r in ring])
+    calls = _counting(monkeypatch, reserve.SpaceTimeIndex, "clear")
+    target = space.plan_region(parse("b"))
+    rng = np.random.default_rng(0)
+    got = rrt.gen_tree(space, p, 0, target, 0, 300, (), rng, Deadline.after(60))
+    assert got is None
+    assert calls[0] <= 2
+
+
+def test_a_boxed_in_tree_gives_up_early(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Issue 23: among other robots' plans a tree that hardly grows (every extension blocked,
+    as for a robot boxed in by others passing) stops after STALL_AFTER iterations, not the
+    budget's 4x; a lone robot's tree keeps its whole budget."""
+    from stlctl.deadline import Deadline
+    from stlctl.planner import rrt
+    from stlctl.planner.space import MovingDisc
+
+    lone = _open_space()
+    far = np.tile([5.5, 0.5], (400, 1))
+    team = lone.with_others([MovingDisc(far, 0.3)])
+    p = np.array([1.0, 2.0])
+    target = lone.plan_region(parse("b"))
+    calls = [0]
+
+    def blocked(*a: object, **kw: object) -> None:
+        calls[0] += 1
+
+    monkeypatch.setattr(rrt, "_extend", blocked)
+    for space, most in ((team, rrt.STALL_AFTER + 1), (lone, 4 * lone.tree_budget)):
+        calls[0] = 0
+        rng = np.random.default_rng(0)
+        assert rrt.gen_tree(space, p, 0, target, 0, 300, (), rng, Deadline.after(60)) is None
+        assert calls[0] == most

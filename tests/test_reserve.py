@@ -180,3 +180,50 @@ def test_a_nan_position_is_a_disc_absent_at_that_step() -> None:
     assert index.clear(p, 5, p, 60)  # absent from step 5 on, for good
     assert index.clear(p, 30, p, 30)
     assert index.clear(np.array([3.0, 0.0]), 0, np.array([3.0, 1.0]), 4)
+
+
+def test_one_step_moves_agree_with_the_edge_check() -> None:
+    rng = np.random.default_rng(3)
+    plans = [rng.uniform(0, 3, size=(20, 2)) for _ in range(4)]
+    index = SpaceTimeIndex(plans, [0.4, 0.3, 0.5, 0.2])
+    p0 = rng.uniform(0, 3, size=(200, 2))
+    p1 = p0 + rng.uniform(-0.1, 0.1, size=(200, 2))
+    k = 7
+    got = index.clear_steps(p0, p1, k)
+    want = [index.clear(a, k, b, k + 1) for a, b in zip(p0, p1, strict=True)]
+    assert got.tolist() == want
+
+
+def test_a_robot_run_down_from_all_sides_cannot_escape() -> None:
+    """Issue 23: twelve robots closing in on the spot leave no way on (a tree from there is
+    wasted); one passing by leaves one."""
+    ang = np.linspace(0, 2 * np.pi, 12, endpoint=False)
+    ring = [
+        np.outer(np.linspace(1.0, 0.0, 8), [np.cos(a), np.sin(a)]) for a in ang
+    ]  # from 1 m onto the origin in 7 steps
+    closing = SpaceTimeIndex(ring, [0.45] * 12)
+    origin = np.zeros(2)
+    assert closing.clear(origin, 0, origin, 0)  # clear now
+    assert not closing.escapes(origin, 0, 0.1)
+    passing = SpaceTimeIndex([np.c_[np.linspace(-2, 2, 20), np.full(20, 0.3)]], [0.4])
+    assert passing.escapes(origin, 0, 0.1)
+    assert SpaceTimeIndex([], []).escapes(origin, 0, 0.1)
+
+
+def test_parking_outside_the_goals_is_away_from_them_not_in_them() -> None:
+    """Issue 23: the spot for ``G !(a | b)`` (parking) lies outside both goals and ``stage``
+    clear of them; before, the waiting band of that region lay deep inside the goals, so
+    parked robots filled the goals the others still had to reach."""
+    from stlctl.planner import planning_space
+    from stlctl.planner.reserve import staging_region
+    from stlctl.stl.parser import parse
+
+    space = planning_space(_two_goal_mission())
+    park = space.plan_region(parse("!a & !b"))
+    body = space.radius + space.margin
+    spot = staging_region(park, np.array([1.5, 2.0]), 0.8, body, space.margin, space.free)
+    assert spot is not None
+    pts = spot.sampler.sample(np.random.default_rng(0), 300)
+    goals = shapely.union(space.plan_region(parse("a")).exact, space.plan_region(parse("b")).exact)
+    d = shapely.distance(goals, shapely.points(pts))
+    assert (d >= 0.8 - 1e-9).all()

@@ -116,3 +116,32 @@ def test_team_rows_for_prioritised_planning() -> None:
     assert (
         rows["r2"].violation(plans["r2"] - np.array([0, 0.31])) > 0
     )  # r1 fixed: r2 keeps 0.5 away
+
+
+def test_lines_at_given_steps_only() -> None:
+    pa = np.c_[np.linspace(0, 4, 41), np.zeros(41)]
+    pb = np.c_[np.linspace(0, 4, 41), np.full(41, 3.0)]  # 3 m apart: no line by `near`
+    assert len(separating_lines(pa, pb, 0.1, 0.1, 0.05).steps) == 0
+    lines = separating_lines(pa, pb, 0.1, 0.1, 0.05, steps=np.array([5, 3, 5]))
+    assert lines.steps.tolist() == [3, 5]
+    assert np.allclose(lines.normals, [[0.0, -1.0], [0.0, -1.0]])  # from b towards a
+    with pytest.raises(ValueError, match="steps must lie"):
+        separating_lines(pa, pb, 0.1, 0.1, steps=np.array([40]))
+
+
+def test_conflicts_are_the_steps_where_paths_come_near_grown_by_the_window() -> None:
+    from stlctl.team.separation import conflicts
+
+    n = 30
+    a = np.c_[np.linspace(0, 3, n), np.zeros(n)]
+    b = np.c_[np.linspace(3, 0, n), np.full(n, 0.2)]  # cross at the middle, 0.2 m apart
+    c = np.c_[np.zeros(n), np.full(n, 5.0)]  # far from both
+    paths = {"a": a, "b": b, "c": c}
+    dist, _ = segment_approach(a, b)
+    near = set(np.flatnonzero(dist < 0.25).tolist())
+    found = conflicts(paths, lambda x, y: 0.25)
+    assert set(found) == {("a", "b")}
+    assert set(found[("a", "b")].tolist()) == near
+    grown = conflicts(paths, lambda x, y: 0.25, window=2)[("a", "b")]
+    assert set(grown.tolist()) == {k + j for k in near for j in range(-2, 3) if 0 <= k + j < n - 1}
+    assert conflicts(paths, lambda x, y: 0.1) == {}

@@ -233,3 +233,38 @@ def test_an_unreachable_task_is_infeasible_not_solved() -> None:
     assert res.certificate is not None and res.certificate.kind == "too_far"
     assert res.report()["certificate"]["subtask"] == "F[0,2] (a.far | b.far)"
     assert res.assignment is not None and len(res.assignment.allocations[0].options) == 2
+
+
+def test_a_repair_adds_lines_where_refined_paths_come_near_and_only_there() -> None:
+    """Issue 23 (lazy separating rows): refined paths of r1 and r2 that cross where their
+    plans are 1 m apart get lines at the crossing's steps (and the window), on both robots,
+    from the plans; asked again, nothing new."""
+    from stlctl.pipeline import Leg
+    from stlctl.stitch import GlobalPlan
+    from stlctl.team.separation import stack
+    from stlctl.team.steps import REPAIR_WINDOW, TeamSteps
+
+    team = load_any(MISSIONS / "door-swap.yaml")
+    a, b = team.names[:2]
+    n = 41
+    t = np.arange(n) * team.tau
+    x = np.linspace(0, 4, n)
+    plan_a, plan_b = np.c_[x, np.zeros(n)], np.c_[x, np.ones(n)]
+    path_a = np.c_[x, np.zeros(n), np.zeros(n)]
+    path_b = np.c_[x[::-1], np.full(n, 0.05), np.zeros(n)]  # meets a at x = 2 (step 20)
+    legs = [
+        Leg(r, None, None, GlobalPlan(np.c_[t, p], ()), None, pair_rows=stack([]), states=s)  # type: ignore[arg-type]
+        for r, p, s in ((a, plan_a, path_a), (b, plan_b, path_b))
+    ]
+    steps = TeamSteps(team)
+    lined: dict[tuple[str, str], set[int]] = {}
+    assert steps._add_lines(legs, lined) == {a, b}
+    ks = sorted(lined[(a, b)])
+    assert 20 - REPAIR_WINDOW in ks and 19 + REPAIR_WINDOW in ks
+    assert 0 not in ks and n - 2 not in ks  # far apart there
+    for leg, plan in zip(legs, (plan_a, plan_b), strict=True):
+        rows = leg.pair_rows
+        assert rows is not None and len(rows.rows_k) == 2 * len(ks)
+        lhs = np.einsum("ij,ij->i", rows.rows_A, plan[rows.rows_k])
+        assert (lhs <= rows.rows_b + 1e-9).all()  # the plans keep their lines
+    assert steps._add_lines(legs, lined) == set()

@@ -31,6 +31,16 @@ from stlctl.regions import PlanRegion, plan_region
 SLICE = 4
 """Steps per time slice of the index (a slice's box covers the disc's motion in it)."""
 
+ESCAPE_STEPS = 5
+"""Steps :meth:`SpaceTimeIndex.escapes` looks ahead: a robot that cannot keep clear of the
+discs for this long from where it is has no way on, and a tree grown from there is wasted."""
+
+ESCAPE_HEADINGS = 12
+"""Directions of the moves :meth:`SpaceTimeIndex.escapes` tries each step (and a hold)."""
+
+ESCAPE_KEEP = 48
+"""Positions :meth:`SpaceTimeIndex.escapes` keeps per step (the spread-out first ones)."""
+
 
 class SpaceTimeIndex:
     """Moving discs (positions per step, keep-out radius) indexed by time slice."""
@@ -74,6 +84,52 @@ class SpaceTimeIndex:
         meet = (lo[..., 0] <= ehi[0]) & (hi[..., 0] >= elo[0])
         meet &= (lo[..., 1] <= ehi[1]) & (hi[..., 1] >= elo[1])
         return np.flatnonzero(meet.any(axis=1))
+
+    def clear_steps(self, p0: np.ndarray, p1: np.ndarray, k: int) -> np.ndarray:
+        """For ``n`` one-step moves ``p0[i] -> p1[i]`` over the step ``k -> k + 1`` (``(n, 2)``
+        each), whether each keeps every disc's radius at and between the two steps."""
+        p0 = np.asarray(p0, dtype=float).reshape(-1, 2)
+        p1 = np.asarray(p1, dtype=float).reshape(-1, 2)
+        if self.m == 0:
+            return np.ones(len(p0), dtype=bool)
+        last = self.n - 1
+        o0 = self.P[:, min(max(k, 0), last)]  # (m, 2)
+        o1 = self.P[:, min(max(k + 1, 0), last)]
+        d0 = p0[:, None, :] - o0[None]  # (n, m, 2)
+        d1 = p1[:, None, :] - o1[None]
+        d1 = np.where(np.isnan(d1), d0, d1)
+        d0 = np.where(np.isnan(d0), d1, d0)
+        w = d1 - d0
+        ww = (w * w).sum(axis=2)
+        dw = (d0 * w).sum(axis=2)
+        t = np.clip(np.where(ww > 0, -dw / np.where(ww > 0, ww, 1.0), 0.0), 0.0, 1.0)
+        c = d0 + t[..., None] * w
+        near = (c * c).sum(axis=2) < self.r[None] ** 2  # NaN (absent): False
+        return ~near.any(axis=1)
+
+    def escapes(self, p: np.ndarray, k: int, step: float, steps: int = ESCAPE_STEPS) -> bool:
+        """Whether a robot at ``p`` at step ``k``, moving at most ``step`` m per step, can keep
+        clear of the discs for ``steps`` steps: a beam search over holds and moves in
+        :data:`ESCAPE_HEADINGS` directions at full and half ``step`` (free space is not
+        looked at).  A necessary condition for any way on from ``(p, k)``; ``False`` means a
+        disc runs the robot down whatever it does, up to the lattice's resolution."""
+        if self.m == 0 or k >= self.n - 1 + steps:
+            return bool(self.m == 0 or self.clear(p, k, p, k))
+        ang = np.linspace(0.0, 2 * np.pi, ESCAPE_HEADINGS, endpoint=False)
+        unit = np.c_[np.cos(ang), np.sin(ang)]
+        moves = np.r_[np.zeros((1, 2)), step * unit, 0.5 * step * unit]  # (1 + 2H, 2)
+        pos = np.asarray(p, dtype=float).reshape(1, 2)
+        for j in range(steps):
+            nxt = (pos[:, None, :] + moves[None]).reshape(-1, 2)
+            src = np.repeat(pos, len(moves), axis=0)
+            ok = self.clear_steps(src, nxt, k + j)
+            if not ok.any():
+                return False
+            nxt = nxt[ok]
+            cell = np.round(nxt / max(0.5 * step, 1e-9)).astype(np.int64)  # one per cell
+            _, first = np.unique(cell, axis=0, return_index=True)
+            pos = nxt[np.sort(first)[:ESCAPE_KEEP]]
+        return True
 
     def clear(self, p0: np.ndarray, k0: int, p1: np.ndarray, k1: int) -> bool:
         """Whether the edge (linear over the steps ``k0..k1``, a hold when ``p0 == p1``) keeps
@@ -137,10 +193,20 @@ def staging_region(
     """Free space (``free``) within ``stage`` m of ``goal`` but more than ``body`` (the robot's
     radius plus the margin) outside it, on the side facing ``p`` (within ``2 * stage`` of the
     goal's point nearest ``p``), shrunk by ``margin``; ``None`` when that is empty.  Only where
-    a robot waits changes: its target is still met inside ``goal`` in the target's window."""
+    a robot waits changes: its target is still met inside ``goal`` in the target's window.
+
+    A ``goal`` of most of the free space (a team's parking outside its goals, ``G !(g0 |
+    g1)``) is no crowded goal: the spot is inside it, ``stage`` m clear of the rest (the goals),
+    so that parked robots do not ring a goal others still have to reach."""
     exact = goal.exact
     if exact.is_empty or stage <= 0:
         return None
+    if exact.area > 0.5 * free.area:  # most of the space (parking outside the goals): wait
+        away = exact.intersection(free).difference(free.difference(exact).buffer(stage))
+        if away.is_empty or away.area <= 1e-6:  # well inside it, out of the goals' way
+            return None
+        out = plan_region(f"{goal.label} (parking)", away, margin, free)
+        return out if out.sampler is not None else None
     near = shapely.ops.nearest_points(exact, Point(float(p[0]), float(p[1])))[0]
     band = exact.buffer(stage).difference(exact.buffer(body))
     band = band.intersection(near.buffer(2 * stage)).intersection(free)
@@ -162,4 +228,12 @@ def room_region(p: np.ndarray, stage: float, free: BaseGeometry) -> PlanRegion |
     return out if out.sampler is not None else None
 
 
-__all__ = ["SLICE", "SpaceTimeIndex", "room_region", "staging_region"]
+__all__ = [
+    "ESCAPE_HEADINGS",
+    "ESCAPE_KEEP",
+    "ESCAPE_STEPS",
+    "SLICE",
+    "SpaceTimeIndex",
+    "room_region",
+    "staging_region",
+]

@@ -46,6 +46,14 @@ CREEP = 0.1
 Nearest pick the earlier, blocked vertex."""
 
 
+STALL_AFTER = 400
+"""Iterations after which a tree among other robots' plans (teams) that grew fewer than one
+vertex per :data:`STALL_RATIO` iterations gives up: the robot is boxed in, and the budget
+is better spent on a new attempt (a tree that grows normally adds one most iterations)."""
+
+STALL_RATIO = 20
+
+
 @dataclass(frozen=True)
 class Constraint:
     """Positions at steps ``lo..hi`` must lie in ``region`` (an active G, or an until's φ1)."""
@@ -142,6 +150,8 @@ def gen_tree(
     """
     if k_late <= k_start or target.sampler is None:
         return None
+    if not space.can_leave(p_start, k_start):  # teams: another robot runs it down here
+        return None
     budget = space.tree_budget // 4 if best_effort else space.tree_budget
     tree = _Tree(p_start, k_start, budget + 1)
     best_d, best_i = (target.distance(p_start), 0) if best_effort else (np.inf, -1)
@@ -171,11 +181,17 @@ def gen_tree(
             break
         new = _extend(space, tree, target, k_start, k_late, cons, rng)
         if new is None:
+            if space.others and it >= STALL_AFTER and tree.n * STALL_RATIO < it:
+                break  # teams: boxed in by other robots, the tree hardly grows
             continue
         p_new, k_new = tree.P[new], int(tree.Kt[new])
         if target.contains(p_new)[0]:
             hold_to = max(k_new, k_early)
-            if hold_to <= k_late and edge_ok(space, cons, p_new, k_new, p_new, hold_to):
+            if (
+                hold_to <= k_late
+                and edge_ok(space, cons, p_new, k_new, p_new, hold_to)
+                and space.can_leave(p_new, hold_to)  # teams: no dead end for the next tree
+            ):
                 found = finish(new, hold_to)
                 if found is not None:
                     return found

@@ -126,6 +126,13 @@ class PlanningSpace:
             return True
         return self._others_index.clear(p0, k0, p1, k1)
 
+    def can_leave(self, p: np.ndarray, k: int) -> bool:
+        """Whether a robot at ``p`` at step ``k`` can keep clear of the moving discs for a few
+        steps (:meth:`~stlctl.planner.reserve.SpaceTimeIndex.escapes`); always for none."""
+        if not self.others:
+            return True
+        return self._others_index.escapes(p, k, self.v_cap * self.tau)
+
     @cached_property
     def _others_index(self) -> SpaceTimeIndex:
         """The discs of ``others`` indexed by time slice (built on first use)."""

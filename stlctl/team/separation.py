@@ -21,7 +21,7 @@ per-robot problem (22) can stack them with its pairs.
 from __future__ import annotations
 
 import itertools
-from collections.abc import Collection, Mapping, Sequence
+from collections.abc import Callable, Collection, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -63,9 +63,11 @@ def separating_lines(
     near: float = NEAR,
     share_a: float = 0.5,
     names: tuple[str, str] = ("a", "b"),
+    steps: np.ndarray | None = None,
 ) -> SeparatingLines:
     """The separating line of every step where the plans come closer than ``required + near``
-    (``required = radius_a + radius_b + separation``).
+    (``required = radius_a + radius_b + separation``), or of exactly the steps ``steps``
+    (``0..K-1``) when given (a repair's, :func:`conflicts`).
 
     ``plan_a``, ``plan_b``: ``(K+1, 2)`` planned positions.  ``share_a`` is the fraction of
     the plan's slack (``gap - required``) left to robot ``a`` (0.5 balanced; 1 when ``b`` is
@@ -78,7 +80,12 @@ def separating_lines(
     shrink_a, shrink_b = radius_a + 0.5 * separation, radius_b + 0.5 * separation
     required = shrink_a + shrink_b
     dist, s = segment_approach(pa, pb)
-    steps = np.flatnonzero(dist < required + near)
+    if steps is None:
+        steps = np.flatnonzero(dist < required + near)
+    else:
+        steps = np.unique(np.asarray(steps, dtype=int))
+        if len(steps) and (steps[0] < 0 or steps[-1] >= len(dist)):
+            raise ValueError(f"steps must lie in 0..{len(dist) - 1}")
     d = pa - pb
     rel = d[steps] + s[steps, None] * (d[steps + 1] - d[steps])
     norm = np.hypot(rel[:, 0], rel[:, 1])
@@ -187,4 +194,37 @@ def team_rows(
     return {r: stack(ps) for r, ps in per.items() if r not in fixed}
 
 
-__all__ = ["NEAR", "SeparatingLines", "rows_for", "separating_lines", "stack", "team_rows"]
+def conflicts(
+    paths: Mapping[str, np.ndarray],
+    required: Callable[[str, str], float],
+    near: float = 0.0,
+    window: int = 0,
+) -> dict[tuple[str, str], np.ndarray]:
+    """Per pair ``(a, b)`` (in the order of ``paths``) whose refined paths come closer than
+    ``required(a, b) + near`` over some step (at or between samples, as
+    :func:`stlctl.team.check.pair_approaches` measures), those steps ``k`` (of ``k -> k+1``)
+    grown by ``window`` steps either side: where a repair adds separating lines."""
+    names = list(paths)
+    pos = {r: np.asarray(paths[r], dtype=float)[:, :2] for r in names}
+    out: dict[tuple[str, str], np.ndarray] = {}
+    for a, b in itertools.combinations(names, 2):
+        dist, _ = segment_approach(pos[a], pos[b])
+        hit = np.flatnonzero(dist < required(a, b) + near)
+        if not len(hit):
+            continue
+        if window > 0:
+            hit = (hit[:, None] + np.arange(-window, window + 1)[None]).reshape(-1)
+            hit = hit[(hit >= 0) & (hit < len(dist))]
+        out[(a, b)] = np.unique(hit)
+    return out
+
+
+__all__ = [
+    "NEAR",
+    "SeparatingLines",
+    "conflicts",
+    "rows_for",
+    "separating_lines",
+    "stack",
+    "team_rows",
+]

@@ -10,10 +10,15 @@ The loop runs a team as it runs a lone robot; :class:`TeamSteps` adds what only 
    (:class:`~stlctl.planner.space.MovingDisc`, radius ``r_i + r_j + separation`` plus
    :data:`PLAN_MARGIN`).  Every robot plans over the team's horizon: its last local task
    is stretched to the team's K, so its final stay is checked against the others too.
-3. The separating rows (:func:`~stlctl.team.separation.team_rows`) from *all* the plans join
-   each robot's satisfaction-pair rows in its problem (22): each robot keeps to its side of
-   every line, so any pair of refined trajectories stays apart at and between samples.
-4. :func:`~stlctl.team.check.check_team` judges the whole team, and the result is a
+3. The separating rows (:func:`~stlctl.team.separation.team_rows`) from the plans join each
+   robot's satisfaction-pair rows in its problem (22), lazily: first only at the steps where
+   two plans come within :data:`FIRST_NEAR` of the required distance; then, while the refined
+   trajectories of some pairs come near (:func:`~stlctl.team.separation.conflicts`), those
+   pairs get lines at those steps (and :data:`REPAIR_WINDOW` around) and only their robots
+   are solved again (:meth:`TeamSteps.check`).  Each robot keeps to its side of every line,
+   so a pair with lines stays apart at and between samples there.
+4. :func:`~stlctl.team.check.check_team` judges the whole team (every pair, every step: the
+   verdict never rests on the lines), and the result is a
    :class:`~stlctl.team.result.TeamResult` with one :class:`RobotOutcome` per robot.
 """
 
@@ -33,11 +38,14 @@ from stlctl.corridor.moving import with_moving_rows
 from stlctl.deadline import Clock, Deadline
 from stlctl.decompose import Decomposition, decompose
 from stlctl.errors import Reason, Status
+from stlctl.geometry import segment_approach
+from stlctl.hold import hold_to
 from stlctl.horizon import check_steps
+from stlctl.interrupt import catch_sigint
 from stlctl.mission import Mission
 from stlctl.moving import known
-from stlctl.optimise import OptimiseResult
-from stlctl.pipeline import CorridorSpace, Leg, Outcome, Run, optimiser_info
+from stlctl.optimise import OptimiseResult, optimise
+from stlctl.pipeline import CorridorSpace, Leg, Outcome, Run, optimise_problem, optimiser_info
 from stlctl.planner import planning_space, sample
 from stlctl.planner.certify import Certificate, certify_formula, mission_geometry
 from stlctl.planner.plan import plan_headings
@@ -52,7 +60,7 @@ from stlctl.team.check import TeamCheckResult, check_team
 from stlctl.team.mission import TeamMission, is_team_file, is_team_mapping, load_any
 from stlctl.team.priority import RobotPlan, TimedDisc, plan_team
 from stlctl.team.result import RobotOutcome, TeamResult
-from stlctl.team.separation import stack, team_rows
+from stlctl.team.separation import conflicts, rows_for, separating_lines, stack, team_rows
 
 PLAN_MARGIN = 0.15
 """Extra distance (m) the planner keeps from other robots' plans beyond the required one,
@@ -74,6 +82,23 @@ BEHIND_BACKTRACKS = 1
 """Backtracks (Alg. 1) for a robot planned behind others: a robot failing behind many others
 fails fast (each backtrack re-runs a local task's attempts), and the priority raising of
 :func:`~stlctl.team.priority.plan_team` plans it first in the next round."""
+
+FIRST_NEAR = 0.2
+"""Extra distance (m) beyond the required one within which two plans get separating lines
+before the first refinement (:func:`~stlctl.team.separation.team_rows`); the steps where
+the refined trajectories then come near get theirs in a repair (:meth:`TeamSteps.check`)."""
+
+REPAIR_ROUNDS = 4
+"""Repairs of one plan's refinement: lines for the pairs that came near, those robots
+re-solved, the team checked again (lazy separating rows)."""
+
+REPAIR_NEAR = 0.05
+"""Extra distance (m) beyond the required one under which refined trajectories count as a
+conflict to repair (a little room, so that a repaired pair does not end on the bound)."""
+
+REPAIR_WINDOW = 10
+"""Steps either side of a conflicting step that get lines too (the robot's motion there
+is what the line changes)."""
 
 SAMPLE_ROUNDS = 8
 """New rounds of prioritised planning (fresh random plans for every robot) after the
@@ -283,9 +308,10 @@ class TeamSteps:
         return RobotPlan(plan.positions, payload=(prep, plan))
 
     def extra_rows(self, legs: list[Leg]) -> Mapping[str, PairConstraints]:
-        """The separating rows of every robot from all the plans."""
+        """The first separating rows of every robot: where two plans come within
+        :data:`FIRST_NEAR` of the required distance (the rest lazily, :meth:`check`)."""
         plans = {leg.robot: leg.plan.positions for leg in legs}
-        return team_rows(plans, self.radii, self.team.separation)
+        return team_rows(plans, self.radii, self.team.separation, near=FIRST_NEAR)
 
     def rows(self, leg: Leg, extra: Mapping[str, PairConstraints]) -> PairConstraints:
         """The robot's satisfaction-pair rows (22d) with its separating rows."""
@@ -314,8 +340,64 @@ class TeamSteps:
         )  # fmt: skip
 
     def check(self, run: Run, res: TeamResult, legs: list[Leg]) -> TeamCheckResult:
+        """The team judged (:func:`check_team`); while it fails and pairs of refined
+        trajectories come near, those pairs get separating lines at those steps from their
+        plans and their robots are solved again (up to :data:`REPAIR_ROUNDS`; the legs are
+        updated in place, the verdict is always the full check's)."""
+        chk = self._judge(res)
+        lined: dict[tuple[str, str], set[int]] = {}
+        for _ in range(REPAIR_ROUNDS):
+            if chk.satisfied or run.deadline.expired():
+                break
+            touched = self._add_lines(legs, lined)
+            if not touched or not self._resolve(run, legs, touched):
+                break
+            chk = self._judge(self.with_legs(res, legs))
+        return chk
+
+    def _judge(self, res: TeamResult) -> TeamCheckResult:
         assert res.t is not None and res.states is not None and res.controls is not None
         return check_team(self.team, res.t, res.states, res.controls, revealed=False)
+
+    def _add_lines(self, legs: list[Leg], lined: dict[tuple[str, str], set[int]]) -> set[str]:
+        """Separating rows for the conflicts of the refined trajectories at the steps that
+        have none yet, added to both robots' rows; the robots that got some."""
+        by = {leg.robot: leg for leg in legs}
+        paths = {leg.robot: leg.states for leg in legs if leg.states is not None}
+        found = conflicts(paths, self.team.required_distance, REPAIR_NEAR, REPAIR_WINDOW)
+        add: dict[str, list[PairConstraints]] = {}
+        for (a, b), ks in found.items():
+            pa, pb = by[a].plan.positions, by[b].plan.positions
+            need = self.team.required_distance(a, b)
+            first = set(np.flatnonzero(segment_approach(pa, pb)[0] < need + FIRST_NEAR).tolist())
+            done = lined.setdefault((a, b), first)
+            new = np.array(sorted(set(ks.tolist()) - done), dtype=int)
+            if not len(new):
+                continue
+            done.update(new.tolist())
+            lines = separating_lines(pa, pb, self.radii[a], self.radii[b],
+                                     self.team.separation, names=(a, b), steps=new)  # fmt: skip
+            add.setdefault(a, []).append(rows_for(lines, a))
+            add.setdefault(b, []).append(rows_for(lines, b))
+        for r, parts in add.items():
+            rows = by[r].pair_rows
+            assert rows is not None
+            by[r].pair_rows = replace(stack([rows, *parts]), problems=rows.problems)
+        return set(add)
+
+    def _resolve(self, run: Run, legs: list[Leg], robots: set[str]) -> bool:
+        """Problem (22) solved again for ``robots`` (their legs updated); False when one
+        fails (its leg keeps the last result; the check then says what is wrong)."""
+        for leg in legs:
+            if leg.robot not in robots:
+                continue
+            with catch_sigint(raise_at_once=True), run.stage("optimise"):
+                ores = optimise(optimise_problem(leg), run.deadline)
+            if not ores.success:
+                return False
+            leg.optimiser = self.optimiser_info(leg, ores)
+            leg.t, leg.states, leg.controls = hold_to(ores.states, ores.controls, self.K, self.tau)
+        return True
 
     # -- bookkeeping
 
