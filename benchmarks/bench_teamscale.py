@@ -18,6 +18,7 @@ writes ``benchmarks/results/teamscale.json``; :func:`run` is the entry of ``benc
 from __future__ import annotations
 
 import argparse
+import resource
 import subprocess
 import sys
 import tempfile
@@ -49,6 +50,12 @@ PUBLISHED_SOURCE = (
 )
 
 
+def _children_cpu() -> float:
+    """User + system seconds of this process's finished children so far."""
+    ru = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return ru.ru_utime + ru.ru_stime
+
+
 def one_run(path: Path, seed: int, time_limit: float) -> dict[str, Any]:
     """A whole ``stlctl solve`` process, then ``stlctl check`` of its trajectory in another."""
     with tempfile.TemporaryDirectory() as tmp:
@@ -56,10 +63,14 @@ def one_run(path: Path, seed: int, time_limit: float) -> dict[str, Any]:
         cmd = [sys.executable, "-m", "stlctl", "solve", str(path), "--no-plots", "-q",
                "--seed", str(seed), "-o", str(out),
                "--set", f"planner.time_limit={time_limit:g}"]  # fmt: skip
+        c0 = _children_cpu()
         t0 = time.perf_counter()
         proc = subprocess.run(cmd, capture_output=True, text=True, check=False, env=child_env())
         secs = time.perf_counter() - t0
+        cpu = _children_cpu() - c0
         row: dict[str, Any] = {"seed": seed, "seconds": round(secs, 3), "exit": proc.returncode}
+        row["cpu_seconds"] = round(cpu, 3)  # user + sys of the solve process: on a loaded
+        # machine the wall time is several times this
         row["solved"] = proc.returncode == 0
         if not row["solved"]:
             row["message"] = (proc.stdout + proc.stderr).strip()[-300:]
@@ -88,6 +99,7 @@ def measure(family: str, n: int, seeds: int, time_limit: float) -> dict[str, Any
         "rejected": sum(1 for r in rows if r["solved"] and not r.get("accepted")),
         "median_seconds": med,
         "median_seconds_solved": median(r["seconds"] for r in ok),
+        "median_cpu_seconds": median(r["cpu_seconds"] for r in rows),
         "seconds_per_robot": None if med is None else round(med / n, 3),
         "target_seconds": TARGETS.get(n),
         "time_limit": time_limit,
@@ -95,7 +107,8 @@ def measure(family: str, n: int, seeds: int, time_limit: float) -> dict[str, Any
     }
     say(
         f"teamscale {path.stem}: {len(ok)}/{seeds} solved and accepted, whole-process median "
-        f"{med:.2f} s ({out['seconds_per_robot']:.3f} s per robot; target {TARGETS.get(n)} s)"
+        f"{med:.2f} s ({out['seconds_per_robot']:.3f} s per robot; target {TARGETS.get(n)} s), "
+        f"CPU user+sys median {out['median_cpu_seconds']:.2f} s"
     )
     return out
 
@@ -127,23 +140,26 @@ def render_lines(data: dict[str, Any] | None) -> list[str]:
     lines = [
         "",
         "| spec | robots | stlctl solved+checked | stlctl median s (whole process) | s/robot "
-        "| target s | STLPY MILP s | STLPY success |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- |",
+        "| CPU user+sys s | target s | STLPY MILP s | STLPY success |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for r in data["results"]:
         pub = PUBLISHED.get(r["family"], {}).get(r["robots"])
         med = r["median_seconds"]
+        cpu = r.get("median_cpu_seconds")
         lines.append(
             f"| {r['family']} | {r['robots']} | {r['solved_and_accepted']}/{r['seeds']} | "
             f"{'-' if med is None else f'{med:.2f}'} | "
             f"{'-' if r['seconds_per_robot'] is None else r['seconds_per_robot']} | "
-            f"{r['target_seconds']} | {'-' if pub is None else pub[0]} | "
+            f"{'-' if cpu is None else f'{cpu:.2f}'} | {r['target_seconds']} | "
+            f"{'-' if pub is None else pub[0]} | "
             f"{'-' if pub is None else f'{pub[1]:g} %'} |"
         )
     lines.append("")
     lines.append(
         f"stlctl: `--time-limit {data['meta'].get('time_limit')}` s per solve, "
-        f"{data['meta'].get('seeds')} seeds, {data['meta'].get('cpu_count')} cores; "
+        f"{data['meta'].get('seeds')} seeds, {data['meta'].get('cpu_count')} cores (load "
+        f"average {data['meta'].get('load_average')}); "
         f"MILP rows: {PUBLISHED_SOURCE}."
     )
     return lines

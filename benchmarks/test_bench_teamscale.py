@@ -38,6 +38,11 @@ def test_render_lines_puts_the_published_milp_row_beside_each_measurement() -> N
     }  # fmt: skip
     data = {"meta": {"time_limit": 30, "seeds": 3, "cpu_count": 2}, "results": [row]}
     lines = bench_teamscale.render_lines(data)
-    assert any("| cover | 16 | 2/3 | 4.50 | 0.281 | 5.0 | 20.14 | 76.25 % |" in x for x in lines)
+    assert any(
+        "| cover | 16 | 2/3 | 4.50 | 0.281 | - | 5.0 | 20.14 | 76.25 % |" in x for x in lines
+    )
     assert "Table 1" in lines[-1]
+    row["median_cpu_seconds"] = 1.25  # user + sys, beside the wall time of a loaded machine
+    lines = bench_teamscale.render_lines(data)
+    assert any("| 0.281 | 1.25 | 5.0 |" in x for x in lines)
     assert bench_teamscale.render_lines(None) == []

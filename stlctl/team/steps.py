@@ -83,7 +83,7 @@ BEHIND_BACKTRACKS = 1
 fails fast (each backtrack re-runs a local task's attempts), and the priority raising of
 :func:`~stlctl.team.priority.plan_team` plans it first in the next round."""
 
-FIRST_NEAR = 0.2
+FIRST_NEAR = 0.4
 """Extra distance (m) beyond the required one within which two plans get separating lines
 before the first refinement (:func:`~stlctl.team.separation.team_rows`); the steps where
 the refined trajectories then come near get theirs in a repair (:meth:`TeamSteps.check`)."""
@@ -92,11 +92,11 @@ REPAIR_ROUNDS = 4
 """Repairs of one plan's refinement: lines for the pairs that came near, those robots
 re-solved, the team checked again (lazy separating rows)."""
 
-REPAIR_NEAR = 0.05
+REPAIR_NEAR = 0.1
 """Extra distance (m) beyond the required one under which refined trajectories count as a
 conflict to repair (a little room, so that a repaired pair does not end on the bound)."""
 
-REPAIR_WINDOW = 10
+REPAIR_WINDOW = 20
 """Steps either side of a conflicting step that get lines too (the robot's motion there
 is what the line changes)."""
 
