@@ -246,12 +246,13 @@ def test_a_repair_adds_lines_where_refined_paths_come_near_and_only_there() -> N
 
     team = load_any(MISSIONS / "door-swap.yaml")
     a, b = team.names[:2]
-    n = 41
+    n = 4 * REPAIR_WINDOW + 1
+    mid = (n - 1) // 2
     t = np.arange(n) * team.tau
     x = np.linspace(0, 4, n)
     plan_a, plan_b = np.c_[x, np.zeros(n)], np.c_[x, np.ones(n)]
     path_a = np.c_[x, np.zeros(n), np.zeros(n)]
-    path_b = np.c_[x[::-1], np.full(n, 0.05), np.zeros(n)]  # meets a at x = 2 (step 20)
+    path_b = np.c_[x[::-1], np.full(n, 0.05), np.zeros(n)]  # meets a at x = 2 (step mid)
     legs = [
         Leg(r, None, None, GlobalPlan(np.c_[t, p], ()), None, pair_rows=stack([]), states=s)  # type: ignore[arg-type]
         for r, p, s in ((a, plan_a, path_a), (b, plan_b, path_b))
@@ -260,7 +261,7 @@ def test_a_repair_adds_lines_where_refined_paths_come_near_and_only_there() -> N
     lined: dict[tuple[str, str], set[int]] = {}
     assert steps._add_lines(legs, lined) == {a, b}
     ks = sorted(lined[(a, b)])
-    assert 20 - REPAIR_WINDOW in ks and 19 + REPAIR_WINDOW in ks
+    assert mid - REPAIR_WINDOW in ks and mid - 1 + REPAIR_WINDOW in ks
     assert 0 not in ks and n - 2 not in ks  # far apart there
     for leg, plan in zip(legs, (plan_a, plan_b), strict=True):
         rows = leg.pair_rows
