@@ -346,6 +346,7 @@ class TeamSteps:
         updated in place, the verdict is always the full check's)."""
         chk = self._judge(res)
         lined: dict[tuple[str, str], set[int]] = {}
+        before = run.seconds.get("optimise", 0.0)
         for _ in range(REPAIR_ROUNDS):
             if chk.satisfied or run.deadline.expired():
                 break
@@ -353,6 +354,10 @@ class TeamSteps:
             if not touched or not self._resolve(run, legs, touched):
                 break
             chk = self._judge(self.with_legs(res, legs))
+        # the repairs' solves count as "optimise" only, not also as the enclosing "check"
+        run.seconds["check"] = run.seconds.get("check", 0.0) - (
+            run.seconds.get("optimise", 0.0) - before
+        )
         return chk
 
     def _judge(self, res: TeamResult) -> TeamCheckResult:
