@@ -219,7 +219,7 @@ def test_a_remaining_task_the_planner_refuses_is_an_unsolved_replan(mission: Mis
             raise FragmentError("not in the fragment")
         return solve(m, **kw)
 
-    rp = Replanner(mission, seed=0, solve=flaky)
+    rp = Replanner(mission, seed=0, solve=flaky, incremental=False)
     x = np.asarray(mission.robot.dynamics.x0, dtype=float)
     rp.step(0.0, x)
     first = rp.plan

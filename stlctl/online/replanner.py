@@ -13,12 +13,17 @@ time only when it is:
   the robot's footprint to the plan ahead, at or between samples
   (:func:`stlctl.moving.clearance`).
 
+A replan is incremental first (:mod:`stlctl.online.incremental`): the plan held is
+repaired from the measured state on its own corridor and pair rows, shifted in time (no
+decomposition, no RRT, no corridor build), warm-started from the plan and with a capped
+IPOPT run over a window that rejoins the plan's tail.  Only when the repair fails (or
+``incremental`` is off) is the remaining mission solved whole (the RRT re-plans the path),
+with its own seed and the replan's time budget less what the repair spent.
+
 A replan that fails keeps the old plan (if any) and says so: its status is the pipeline's
 verdict (``infeasible`` only with a certificate, ``unsolved`` otherwise) in
 :attr:`Replanner.replans` and :attr:`Replanner.verdict`; an ``unsolved`` one is tried again at
-the next tick.  There is no warm start: the stage loop (:mod:`stlctl.pipeline`) builds
-problem (22)'s initial guess from the new RRT plan and takes none from outside; each replan
-is a whole solve of the remaining mission with its own seed and time budget.
+the next tick.
 """
 
 from __future__ import annotations
@@ -33,6 +38,7 @@ import numpy as np
 from stlctl.errors import Reason, Status, StlctlError
 from stlctl.mission import Mission
 from stlctl.moving import MovingObstacle, clearance
+from stlctl.online.incremental import WALL, Repair, repair, shifted_corridor, shifted_pairs
 from stlctl.online.remaining import remaining_formula, remaining_mission
 from stlctl.online.tracking import TRACKING, feedback_control
 from stlctl.result import Result
@@ -89,6 +95,9 @@ class Replan:
     stages: dict[str, float]
     spec: str
     seed: int
+    how: str = "solve"  # "repair" (incremental), "solve" (whole), "progress" (decided)
+    cpu_seconds: float = 0.0
+    repair: str = ""  # what the repair said when it failed before a whole solve
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -102,6 +111,9 @@ class Replan:
             "stages": {k: round(v, 6) for k, v in self.stages.items()},
             "spec": self.spec,
             "seed": self.seed,
+            "how": self.how,
+            "cpu_seconds": round(self.cpu_seconds, 6),
+            "repair": self.repair,
         }
 
 
@@ -116,7 +128,8 @@ class Replanner:
     ``"plan"`` (open loop) or ``"feedback"`` (unicycle, :mod:`stlctl.online.tracking`).
     ``margin`` (m) replaces ``optimizer.margin`` in what is solved (room for noise; the
     executed trajectory is still judged on the mission as given).  ``solve`` is
-    :func:`stlctl.pipeline.solve` unless given (a team's later).
+    :func:`stlctl.pipeline.solve` unless given (a team's later).  ``incremental`` repairs
+    the plan held before solving the remaining task whole (module doc).
     """
 
     def __init__(
@@ -131,6 +144,7 @@ class Replanner:
         seed: int = 0,
         margin: float | None = None,
         solve: Solver | None = None,
+        incremental: bool = True,
     ) -> None:
         if tracking not in TRACKING:
             raise ValueError(f"tracking must be one of {', '.join(TRACKING)}, not {tracking!r}")
@@ -154,6 +168,7 @@ class Replanner:
         self.rate, self.budget, self.tracking = float(rate), float(budget), tracking
         self.tolerance, self.heading_tolerance = float(tolerance), float(heading_tolerance)
         self.seed = int(seed)
+        self.incremental = bool(incremental)
         self.period = max(1, round(1.0 / (self.rate * self.tau)))  # samples between checks
         self._solve = solve
         self._dyn = dyn
@@ -186,7 +201,7 @@ class Replanner:
         if not (self.done or self.lost):
             why = self.broken(k, x) if (new or k % self.period == 0) else None
             if why is not None:
-                self._replan(k, x, why)
+                self.replan(k, x, why)
         self.executed.append(x)
         return self.control(k, x)
 
@@ -264,8 +279,10 @@ class Replanner:
             return formula
         return remaining_mission(self.planned, formula, x, k, tuple(self._known.values()))
 
-    def _replan(self, k: int, x: np.ndarray, why: str) -> None:
-        t0 = time.perf_counter()
+    def replan(self, k: int, x: np.ndarray, why: str) -> Replan:
+        """(Re)plan at sample ``k`` from ``x`` (the executed samples ``0..k-1`` are
+        :attr:`executed`): the repair of the plan held, else a whole solve (module doc)."""
+        t0, c0 = time.perf_counter(), time.process_time()
         left = self.remaining(k, x) if k > 0 else None
         seed = self.seed + len(self.replans)
         if isinstance(left, Const):
@@ -278,26 +295,39 @@ class Replanner:
             )
             rec = Replan(k, k * self.tau, why, status,
                          Reason.NONE if left.value else Reason.SELF_CHECK_FAILED, msg,
-                         time.perf_counter() - t0, {}, format_formula(left), seed)  # fmt: skip
+                         time.perf_counter() - t0, {}, format_formula(left), seed,
+                         "progress", time.process_time() - c0)  # fmt: skip
             self.replans.append(rec)
             self.plan = None
             self.verdict = None if left.value else rec
-            return
+            return rec
         mission = (
             left
             if left is not None
             else replace(self.planned, moving_obstacles=tuple(self._known.values()))
         )
-        limit = self.budget if k > 0 else None
-        try:
-            res = self._solve(mission, seed=seed, time_limit=limit)
-        except StlctlError as exc:  # a remaining task the planner cannot take: not bad input
-            if k == 0:
-                raise
-            res = Result(mission, Status.UNSOLVED, Reason.UNSCHEDULABLE,
-                         f"the remaining task cannot be planned: {exc}", seed)  # fmt: skip
+        fixed = self._repair(k, mission, seed) if left is not None else None
+        said = ""
+        if fixed is not None and fixed.result is not None:
+            res, how = fixed.result, "repair"
+        else:
+            said = "" if fixed is None else fixed.message
+            spent = time.perf_counter() - t0
+            limit = max(self.budget - spent, 0.2) if k > 0 else None
+            how = "solve"
+            try:
+                res = self._solve(mission, seed=seed, time_limit=limit)
+            except StlctlError as exc:  # a remaining task the planner cannot take
+                if k == 0:
+                    raise
+                res = Result(mission, Status.UNSOLVED, Reason.UNSCHEDULABLE,
+                             f"the remaining task cannot be planned: {exc}", seed)  # fmt: skip
+        stages = dict(res.seconds)
+        if fixed is not None and how == "solve":
+            stages["repair"] = fixed.seconds
         rec = Replan(k, k * self.tau, why, res.status, res.reason, res.message,
-                     time.perf_counter() - t0, dict(res.seconds), mission.spec, seed)  # fmt: skip
+                     time.perf_counter() - t0, stages, mission.spec, seed, how,
+                     time.process_time() - c0, said)  # fmt: skip
         self.replans.append(rec)
         if res.status == Status.SOLVED and res.states is not None:
             self.plan = Plan(k, res, frozenset(self._known))
@@ -305,6 +335,29 @@ class Replanner:
             self.verdict = None
         else:
             self.verdict, self.last_failure = rec, res
+        return rec
+
+    def _repair(self, k: int, left: Mission, seed: int) -> Repair | None:
+        """The incremental replan of the plan held (None when there is none to repair)."""
+        plan = self.plan
+        if not self.incremental or plan is None or plan.result.corridor is None:
+            return None
+        rows = plan.result.pair_rows
+        j = k - plan.k0
+        if rows is None or j >= len(plan.controls):
+            return None
+        dt = k * self.tau
+        new = tuple(m.shifted(dt) for name, m in self._known.items() if name not in plan.known)
+        return repair(
+            left,
+            plan.states[j:],
+            plan.controls[j:],
+            shifted_corridor(plan.result.corridor, j),
+            shifted_pairs(rows, j),
+            new,
+            seed=seed,
+            wall=min(WALL, self.budget / 2),
+        )
 
 
 __all__ = ["BUDGET", "HEADING_TOLERANCE", "TOLERANCE", "Plan", "Replan", "Replanner"]

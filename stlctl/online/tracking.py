@@ -6,9 +6,14 @@
   planned states and controls.  With the error ``(e_x, e_y)`` of the planned position in the
   robot's frame and ``e_θ`` the heading error (wrapped),
 
-      v = v_r cos e_θ + k_x e_x,      ω = ω_r + v_r (k_y e_y + k_θ sin e_θ),
+      v = v_r cos e_θ + k_x e_x,      ω = ω_r + v_r k_y e_y + |v_r| k_θ sin e_θ,
 
-  clipped to the robot's bounds.  The gains (:data:`GAINS`) suit ``tau = 0.1`` s.
+  clipped to the robot's bounds.  The heading term takes ``|v_r|`` (Kanayama's ``v_r``
+  assumes driving forward): with the Lyapunov function
+  ``V = (e_x² + e_y²)/2 + (1 - cos e_θ)/k_y`` it gives
+  ``dV/dt = -k_x e_x² - |v_r| k_θ sin² e_θ / k_y`` when reversing too (``v_r < 0``), where
+  ``v_r k_θ sin e_θ`` turned the heading away from the plan.  The gains (:data:`GAINS`)
+  suit ``tau = 0.1`` s.
 """
 
 from __future__ import annotations
@@ -39,7 +44,7 @@ def feedback_control(
     ey = -s * (xr - x) + c * (yr - y)
     et = float(wrap_angle(np.asarray(thr - th)))
     v = vr * np.cos(et) + kx * ex
-    w = wr + vr * (ky * ey + kt * np.sin(et))
+    w = wr + vr * ky * ey + abs(vr) * kt * np.sin(et)
     return dyn.clip(np.array([[v, w]]))[0]
 
 
