@@ -202,81 +202,90 @@ def crossing_mission(name: str) -> Path:
     return out
 
 
-def crossings(seeds: int, first_seed: int = 0, build: bool = True) -> dict[str, Any]:
-    """Every crossing mission run for ``seeds`` seeds as ``stlctl simulate`` runs it."""
-    from stlctl.mission import load_mission_file
+def _run_one(mission: Any, s: int) -> dict[str, Any]:
+    """One closed loop of a crossing mission, as ``stlctl simulate`` runs it."""
     from stlctl.moving import clearance
     from stlctl.online import simulate
 
-    before = _load()
-    per: list[dict[str, Any]] = []
-    for name in SCENARIOS:
-        path = crossing_mission(name) if build else CROSSINGS / f"{name}-crossing.yaml"
-        mission = load_mission_file(path)
-        runs: list[dict[str, Any]] = []
-        for s in range(first_seed, first_seed + seeds):
-            t0, c0 = time.perf_counter(), time.process_time()
-            sim = simulate(mission, noise=NOISE, rate=RATE, seed=s, tracking="feedback")
-            wall, cpu = time.perf_counter() - t0, time.process_time() - c0
-            plans = sim.replanner.plans
-            crossed = False
-            if plans:
-                p = plans[0]
-                for m in mission.moving_obstacles:
-                    gap, _ = clearance(m, p.t, p.states[:, :2], mission.robot.radius)
-                    crossed = crossed or bool(len(gap) and float(gap.min()) < 0)
-            reps = sim.replans
-            runs.append(
-                {
-                    "seed": s,
-                    "status": sim.result.status.value,
-                    "reason": sim.result.reason.value,
-                    "accepted": sim.accepted,
-                    "first_plan_crossed": crossed,
-                    "moving_clearance": sim.moving_clearance,
-                    "plans": len(plans),
-                    "replans": len(reps),
-                    "how": {
-                        h: sum(r.how == h for r in reps) for h in sorted({r.how for r in reps})
-                    },
-                    "why": {
-                        w: sum(r.why == w for r in reps) for w in sorted({r.why for r in reps})
-                    },
-                    "replan_median_s": median(r.seconds for r in reps[1:]),
-                    "seconds": round(wall, 3),
-                    "cpu_seconds": round(cpu, 3),
-                    "message": sim.result.message,
-                }
-            )
-            say(f"{name} seed {s}: {runs[-1]['status']} ({len(reps)} plans, {wall:.1f} s)")
-        per.append(
-            {
-                "mission": str(path.relative_to(ROOT)),
-                "runs": runs,
-                "accepted": sum(r["accepted"] for r in runs),
-                "crossed": sum(r["first_plan_crossed"] for r in runs),
-                "n": len(runs),
-            }
-        )
+    t0, c0 = time.perf_counter(), time.process_time()
+    sim = simulate(mission, noise=NOISE, rate=RATE, seed=s, tracking="feedback")
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    plans = sim.replanner.plans
+    crossed = False
+    if plans:
+        p = plans[0]
+        for m in mission.moving_obstacles:
+            gap, _ = clearance(m, p.t, p.states[:, :2], mission.robot.radius)
+            crossed = crossed or bool(len(gap) and float(gap.min()) < 0)
+    reps = sim.replans
     return {
-        "meta": machine_info(
-            seeds=seeds,
-            first_seed=first_seed,
-            noise=NOISE,
-            rate=RATE,
-            tracking="feedback",
-            budget=2.0,
-            disc_radius=DISC_RADIUS,
-            disc_speed=DISC_SPEED,
-            sensing=SENSING,
-            cross_at=list(CROSS_AT),
-            load_before=before,
-            load_after=_load(),
-        ),
-        "scenarios": per,
-        "accepted": sum(p["accepted"] for p in per),
-        "n": sum(p["n"] for p in per),
+        "seed": s,
+        "status": sim.result.status.value,
+        "reason": sim.result.reason.value,
+        "accepted": sim.accepted,
+        "first_plan_crossed": crossed,
+        "moving_clearance": sim.moving_clearance,
+        "plans": len(plans),
+        "replans": len(reps),
+        "how": {h: sum(r.how == h for r in reps) for h in sorted({r.how for r in reps})},
+        "why": {w: sum(r.why == w for r in reps) for w in sorted({r.why for r in reps})},
+        "replan_median_s": median(r.seconds for r in reps[1:]),
+        "repair_median_s": median(r.seconds for r in reps if r.how == "repair"),
+        "seconds": round(wall, 3),
+        "cpu_seconds": round(cpu, 3),
+        "message": sim.result.message,
     }
+
+
+def crossings(
+    seeds: int, first_seed: int = 0, build: bool = True, name: str = "online-crossings"
+) -> dict[str, Any]:
+    """Every crossing mission run for ``seeds`` seeds as ``stlctl simulate`` runs it, seed by
+    seed across the scenarios; ``benchmarks/results/<name>.json`` is rewritten whole after
+    every run (a stopped run keeps what it measured; ``complete`` says whether it ended)."""
+    from stlctl.mission import load_mission_file
+
+    before = _load()
+    paths = [crossing_mission(n) if build else CROSSINGS / f"{n}-crossing.yaml" for n in SCENARIOS]
+    missions = [load_mission_file(p) for p in paths]
+    per: list[dict[str, Any]] = [
+        {"mission": str(p.relative_to(ROOT)), "runs": [], "accepted": 0, "crossed": 0, "n": 0}
+        for p in paths
+    ]
+    data: dict[str, Any] = {}
+    for s in range(first_seed, first_seed + seeds):
+        for entry, mission in zip(per, missions, strict=True):
+            row = _run_one(mission, s)
+            entry["runs"].append(row)
+            entry["n"] += 1
+            entry["accepted"] += row["accepted"]
+            entry["crossed"] += row["first_plan_crossed"]
+            say(f"{mission.name} seed {s}: {row['status']} ({row['replans']} plans, "
+                f"{row['seconds']:.1f} s)")  # fmt: skip
+            data = {
+                "meta": machine_info(
+                    seeds=seeds,
+                    first_seed=first_seed,
+                    noise=NOISE,
+                    rate=RATE,
+                    tracking="feedback",
+                    budget=2.0,
+                    disc_radius=DISC_RADIUS,
+                    disc_speed=DISC_SPEED,
+                    sensing=SENSING,
+                    cross_at=list(CROSS_AT),
+                    load_before=before,
+                    load_now=_load(),
+                ),
+                "complete": False,
+                "scenarios": per,
+                "accepted": sum(p["accepted"] for p in per),
+                "n": sum(p["n"] for p in per),
+            }
+            write_json(name, data)
+    data["complete"] = True
+    write_json(name, data)
+    return data
 
 
 def crossings_line(data: dict[str, Any]) -> str:
@@ -302,9 +311,9 @@ def main(argv: list[str] | None = None) -> int:
         say(f"wrote {write_json('online-whole' if a.whole else 'online', data)}")
         say(line(data))
     if a.crossings > 0:
-        cdata = crossings(a.crossings, a.first_seed, build=not a.no_build)
         tag = "" if a.first_seed == 0 else f"-from-{a.first_seed}"
-        say(f"wrote {write_json('online-crossings' + tag, cdata)}")
+        cdata = crossings(a.crossings, a.first_seed, not a.no_build, "online-crossings" + tag)
+        say(f"wrote benchmarks/results/online-crossings{tag}.json")
         say(crossings_line(cdata))
     return 0
 

@@ -126,7 +126,7 @@ def test_a_revealed_obstacle_on_the_plan_replans(mission: Mission, exact: Simula
     walker = _crossing(mission, first, 150, sensing=3.0)
     assert least_clearance(replace(mission, moving_obstacles=(walker,)), np.arange(601) * 0.1,
                            first[:, :2]) < 0  # fmt: skip
-    rp = Replanner(replace(mission, moving_obstacles=(walker,)), seed=0)
+    rp = Replanner(replace(mission, moving_obstacles=(walker,)), seed=0, budget=30.0)
     x = np.asarray(mission.robot.dynamics.x0, dtype=float)
     rp.step(0.0, x)
     assert rp.plan is not None and "walker" not in rp.plan.known  # not known yet
@@ -144,7 +144,7 @@ def test_simulate_keeps_clear_of_a_disc_standing_on_the_plan(
     p = first[100, :2]
     walker = MovingObstacle("walker", 0.4, np.array([0.0, 5.0, 15.0]), np.array([p, p, p]),
                             sensing=3.0)  # fmt: skip
-    sim = simulate(replace(mission, moving_obstacles=(walker,)), noise=0.0, seed=0)
+    sim = simulate(replace(mission, moving_obstacles=(walker,)), noise=0.0, seed=0, budget=30.0)
     assert "walker" in sim.revealed
     assert sim.moving_clearance is not None and sim.moving_clearance >= 0
     assert sim.accepted

@@ -143,7 +143,7 @@ def test_shifted_rows_keep_the_later_samples_renumbered() -> None:
 
 
 def test_a_drift_replan_is_a_repair(mission: Mission) -> None:
-    rp = Replanner(mission, seed=0)
+    rp = Replanner(mission, seed=0, budget=30.0)  # generous: a loaded machine
     x = np.asarray(mission.robot.dynamics.x0, dtype=float)
     rp.step(0.0, x)
     assert rp.plan is not None

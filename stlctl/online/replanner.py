@@ -38,7 +38,7 @@ import numpy as np
 from stlctl.errors import Reason, Status, StlctlError
 from stlctl.mission import Mission
 from stlctl.moving import MovingObstacle, clearance
-from stlctl.online.incremental import WALL, Repair, repair, shifted_corridor, shifted_pairs
+from stlctl.online.incremental import Repair, repair, shifted_corridor, shifted_pairs
 from stlctl.online.remaining import remaining_formula, remaining_mission
 from stlctl.online.tracking import TRACKING, feedback_control
 from stlctl.result import Result
@@ -53,6 +53,9 @@ HEADING_TOLERANCE = 0.5
 """Default heading tolerance (rad) before a replan."""
 BUDGET = 2.0
 """Default seconds one replan may take (the solve's ``time_limit``)."""
+REPAIR_SHARE = 0.25
+"""The share of ``budget`` IPOPT may take in a repair (0.5 s of the default 2 s); the whole
+solve after a failed repair gets the rest."""
 
 
 @dataclass(frozen=True)
@@ -356,8 +359,16 @@ class Replanner:
             shifted_pairs(rows, j),
             new,
             seed=seed,
-            wall=min(WALL, self.budget / 2),
+            wall=self.budget * REPAIR_SHARE,
         )
 
 
-__all__ = ["BUDGET", "HEADING_TOLERANCE", "TOLERANCE", "Plan", "Replan", "Replanner"]
+__all__ = [
+    "BUDGET",
+    "HEADING_TOLERANCE",
+    "REPAIR_SHARE",
+    "TOLERANCE",
+    "Plan",
+    "Replan",
+    "Replanner",
+]
