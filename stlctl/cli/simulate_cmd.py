@@ -126,7 +126,8 @@ def simulate_cmd(
         res = sim.result
         if not quiet or not sim.accepted:
             stderr.print(
-                f"seed {s}: {res.status.value} ({len(sim.replans)} plans): {res.message} -> {d}/",
+                f"seed {s}: {res.status.value} ({len(sim.replans)} plans, "
+                f"{sum(r.how == 'repair' for r in sim.replans)} repaired): {res.message} -> {d}/",
                 markup=False,
                 highlight=False,
             )
