@@ -238,7 +238,11 @@ def _run_one(mission: Any, s: int) -> dict[str, Any]:
 
 
 def crossings(
-    seeds: int, first_seed: int = 0, build: bool = True, name: str = "online-crossings"
+    seeds: int,
+    first_seed: int = 0,
+    build: bool = True,
+    name: str = "online-crossings",
+    only: tuple[str, ...] = SCENARIOS,
 ) -> dict[str, Any]:
     """Every crossing mission run for ``seeds`` seeds as ``stlctl simulate`` runs it, seed by
     seed across the scenarios; ``benchmarks/results/<name>.json`` is rewritten whole after
@@ -246,7 +250,7 @@ def crossings(
     from stlctl.mission import load_mission_file
 
     before = _load()
-    paths = [crossing_mission(n) if build else CROSSINGS / f"{n}-crossing.yaml" for n in SCENARIOS]
+    paths = [crossing_mission(n) if build else CROSSINGS / f"{n}-crossing.yaml" for n in only]
     missions = [load_mission_file(p) for p in paths]
     per: list[dict[str, Any]] = [
         {"mission": str(p.relative_to(ROOT)), "runs": [], "accepted": 0, "crossed": 0, "n": 0}
@@ -305,14 +309,17 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--crossings", type=int, default=0, help="seeds per crossing mission")
     p.add_argument("--first-seed", type=int, default=0)
     p.add_argument("--no-build", action="store_true", help="run benchmarks/online/ as it is")
+    p.add_argument("--scenario", action="append", choices=SCENARIOS, help="only these (repeat)")
+    p.add_argument("--tag", default="", help="results file: online-crossings<tag>.json")
     a = p.parse_args(argv)
     if a.replans > 0:
         data = run(a.replans, a.budget, incremental=not a.whole)
         say(f"wrote {write_json('online-whole' if a.whole else 'online', data)}")
         say(line(data))
     if a.crossings > 0:
-        tag = "" if a.first_seed == 0 else f"-from-{a.first_seed}"
-        cdata = crossings(a.crossings, a.first_seed, not a.no_build, "online-crossings" + tag)
+        tag = a.tag or ("" if a.first_seed == 0 else f"-from-{a.first_seed}")
+        only = tuple(a.scenario) if a.scenario else SCENARIOS
+        cdata = crossings(a.crossings, a.first_seed, not a.no_build, "online-crossings" + tag, only)
         say(f"wrote benchmarks/results/online-crossings{tag}.json")
         say(crossings_line(cdata))
     return 0

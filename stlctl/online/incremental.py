@@ -58,9 +58,11 @@ MU_INIT = 1e-4
 """IPOPT's first barrier parameter from the shifted plan (near a solution: small)."""
 WALL = 0.5
 """Default seconds of IPOPT one repair may take."""
-RELAX = 10
+RELAX = 20
 """Segments over which a start outside its corridor cell is led back in
-(:func:`relaxed_start`)."""
+(:func:`relaxed_start`).  Measured on Scenario 1 with two crossing discs at σ = 0.02: with 10,
+6 of 100 seeds grazed an obstacle after a repair failed with the robot reversing at ~3 m/s
+0.11 m outside its cell (no way back in within 1 s); 20 saved 4 of those 6."""
 
 
 @dataclass(frozen=True, eq=False)
