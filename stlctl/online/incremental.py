@@ -58,11 +58,10 @@ MU_INIT = 1e-4
 """IPOPT's first barrier parameter from the shifted plan (near a solution: small)."""
 WALL = 0.5
 """Default seconds of IPOPT one repair may take."""
-RELAX = 20
+RELAX = 10
 """Segments over which a start outside its corridor cell is led back in
-(:func:`relaxed_start`).  Measured on Scenario 1 with two crossing discs at σ = 0.02: with 10,
-6 of 100 seeds grazed an obstacle after a repair failed with the robot reversing at ~3 m/s
-0.11 m outside its cell (no way back in within 1 s); 20 saved 4 of those 6."""
+(:func:`relaxed_start`).  20 was tried on Scenario 1 with two crossing discs at σ = 0.02 and
+was no better: 64 of 70 seeds accepted, against 94 of 100 with 10."""
 
 
 @dataclass(frozen=True, eq=False)
