@@ -19,7 +19,8 @@ from typing import Any
 import numpy as np
 
 from stlctl.deadline import Deadline
-from stlctl.optimise import coarse, fatrop, ipopt
+from stlctl.deferred import deferred
+from stlctl.optimise import coarse, ipopt
 from stlctl.optimise.problem import (
     BUILD_SECONDS_PER_STEP,
     FEAS_TOL,
@@ -40,13 +41,16 @@ from stlctl.optimise.solver import (
     Start,
 )
 
+fatrop = deferred("stlctl.optimise.fatrop")  # imported for `optimizer.solver: fatrop` only
+
 
 def solver_for(name: str) -> NLPSolver:
     """The adapter of ``optimizer.solver`` ``name`` (one of :data:`SOLVERS`)."""
-    adapters: dict[str, NLPSolver] = {"ipopt": ipopt.IPOPT, "fatrop": fatrop.FATROP}
-    if name not in adapters:
-        raise ValueError(f"unknown NLP solver {name!r} (expected one of: {', '.join(SOLVERS)})")
-    return adapters[name]
+    if name == "ipopt":
+        return ipopt.IPOPT
+    if name == "fatrop":
+        return fatrop.FATROP  # type: ignore[no-any-return]
+    raise ValueError(f"unknown NLP solver {name!r} (expected one of: {', '.join(SOLVERS)})")
 
 
 def solver_deadline(problem: OptimiseProblem, deadline: Deadline | None) -> Deadline:

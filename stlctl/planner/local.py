@@ -22,7 +22,7 @@ from shapely.geometry.base import BaseGeometry
 
 from stlctl.deadline import Deadline
 from stlctl.decompose import LocalTask
-from stlctl.planner.car import car_tree
+from stlctl.deferred import deferred
 from stlctl.planner.reach import component
 from stlctl.planner.reserve import room_region, staging_region
 from stlctl.planner.rrt import Constraint, Path, edge_ok, gen_tree
@@ -30,6 +30,8 @@ from stlctl.planner.space import PlanningSpace, RegionTable
 from stlctl.planner.tour import Visit, nearest_point, tour, travel_steps
 from stlctl.regions import GapSampler, PlanRegion, PointSampler
 from stlctl.stl.fragment import Kind, SubTask
+
+car = deferred("stlctl.planner.car")  # the car's tree (and its curves) for a car only
 
 LOOKAHEAD_MIN = 100  # vertices of a best-effort lookahead tree at least (a quarter budget at most)
 LOOKAHEAD_PER_EDGE = 40  # ... and per edge (dk steps) the time to the local task's end leaves
@@ -449,7 +451,7 @@ class Attempt:
                 s, self.pos, self.now, target, early, late, self.cons, self.rng, self.deadline,
                 best_effort=best_effort, came_from=self.before,
             )  # fmt: skip
-        found = car_tree(
+        found = car.car_tree(
             s, self.pos, self.now, self.heading, self.gear, target, early, late, self.cons,
             self.rng, self.deadline, best_effort=best_effort,
         )  # fmt: skip

@@ -17,13 +17,10 @@ from typing import Any
 
 import numpy as np
 
-_UNARY: dict[str, Callable[[Any], Any]] = {
-    "OP_ASSIGN": lambda a: a,
+_UNARY: dict[str, Callable[..., Any]] = {
     "OP_NEG": np.negative,
     "OP_SQ": np.square,
-    "OP_TWICE": lambda a: 2.0 * a,
     "OP_SQRT": np.sqrt,
-    "OP_INV": lambda a: 1.0 / a,
     "OP_SIN": np.sin,
     "OP_COS": np.cos,
     "OP_TAN": np.tan,
@@ -38,7 +35,7 @@ _UNARY: dict[str, Callable[[Any], Any]] = {
     "OP_FABS": np.abs,
     "OP_SIGN": np.sign,
 }
-_BINARY: dict[str, Callable[[Any, Any], Any]] = {
+_BINARY: dict[str, Callable[..., Any]] = {
     "OP_ADD": np.add,
     "OP_SUB": np.subtract,
     "OP_MUL": np.multiply,
@@ -49,12 +46,25 @@ _BINARY: dict[str, Callable[[Any, Any], Any]] = {
     "OP_FMAX": np.maximum,
     "OP_ATAN2": np.arctan2,
 }
+# unary operations written as a binary ufunc with a constant first operand
+_SCALED: dict[str, tuple[Callable[..., Any], float]] = {
+    "OP_TWICE": (np.multiply, 2.0),
+    "OP_INV": (np.divide, 1.0),
+}
+
+# instruction kinds, in the order of how often they run
+_BIN, _UN, _INPUT, _OUTPUT, _CONST, _COPY = range(6)
 
 
 class NumpyAlgorithm:
     """``fn``'s algorithm as numpy: :meth:`__call__` takes each input as an array ``(nnz_i,
     K)`` and returns each output as ``(nnz_o, K)``.  Raises ``NotImplementedError`` at
-    construction for an operation it does not know (the caller may then map ``fn``)."""
+    construction for an operation it does not know (the caller may then map ``fn``).
+
+    Every work register owns a ``(K,)`` buffer that its operations write into (ufuncs with
+    ``out=``, kept per K between calls), so a call allocates only its outputs; an input
+    register holds a view of the input, which no operation writes to (an operation writes
+    its own register's buffer; an assignment copies)."""
 
     def __init__(self, fn: Any) -> None:
         import casadi as ca
@@ -67,35 +77,58 @@ class NumpyAlgorithm:
             op = names.get(fn.instruction_id(k), str(fn.instruction_id(k)))
             ins, outs = list(fn.instruction_input(k)), list(fn.instruction_output(k))
             if op == "OP_CONST":
-                prog.append(("const", outs[0], float(fn.instruction_constant(k))))
+                prog.append((_CONST, outs[0], float(fn.instruction_constant(k)), 0))
             elif op == "OP_INPUT":
-                prog.append(("input", outs[0], ins[0], ins[1]))
+                prog.append((_INPUT, outs[0], ins[0], ins[1]))
             elif op == "OP_OUTPUT":
-                prog.append(("output", ins[0], outs[0], outs[1]))
+                prog.append((_OUTPUT, ins[0], outs[0], outs[1]))
+            elif op == "OP_ASSIGN":
+                prog.append((_COPY, outs[0], ins[0], 0))
             elif op in _UNARY:
-                prog.append(("op", outs[0], _UNARY[op], ins[0]))
+                prog.append((_UN, outs[0], _UNARY[op], ins[0], 0))
+            elif op in _SCALED:
+                ufunc, c = _SCALED[op]
+                prog.append((_BIN, outs[0], ufunc, c, ins[0], True))
             elif op in _BINARY:
-                prog.append(("op", outs[0], _BINARY[op], ins[0], ins[1]))
+                prog.append((_BIN, outs[0], _BINARY[op], ins[0], ins[1], False))
             else:
                 raise NotImplementedError(f"no numpy replay of CasADi's {op}")
         self.prog = tuple(prog)
+        self._work: dict[int, np.ndarray] = {}
+
+    def _registers(self, K: int) -> np.ndarray:
+        """The work registers' buffers ``(n_work, K)``, made once per K."""
+        got = self._work.get(K)
+        if got is None:
+            if len(self._work) > 4:  # a few grids (fine, coarse) at most stay
+                self._work.clear()
+            got = self._work[K] = np.empty((self.n_work, K))
+        return got
 
     def __call__(self, *inputs: Sequence[np.ndarray]) -> list[np.ndarray]:
         """Each input as its nonzeros' rows (an ``(nnz_i, K)`` array or a list of ``(K,)``
         arrays); each output ``(nnz_o, K)``."""
         K = max((np.shape(a[0])[-1] for a in inputs if len(a)), default=1)
+        buf = self._registers(K)
         w: list[Any] = [0.0] * self.n_work
         outs = [np.empty((n, K)) for n in self.n_out]
         for ins in self.prog:
             kind = ins[0]
-            if kind == "op":
-                w[ins[1]] = ins[2](*(w[i] for i in ins[3:]))
-            elif kind == "input":
+            if kind == _BIN:
+                _, r, f, a, b, const_a = ins
+                w[r] = f(a if const_a else w[a], w[b], out=buf[r])
+            elif kind == _UN:
+                w[ins[1]] = ins[2](w[ins[3]], out=buf[ins[1]])
+            elif kind == _INPUT:
                 w[ins[1]] = inputs[ins[2]][ins[3]]
-            elif kind == "output":
+            elif kind == _OUTPUT:
                 outs[ins[2]][ins[3]] = w[ins[1]]
-            else:
+            elif kind == _CONST:
                 w[ins[1]] = ins[2]
+            else:  # an assignment: a copy, so that no register aliases another's buffer
+                r = ins[1]
+                buf[r] = w[ins[2]]
+                w[r] = buf[r]
         return outs
 
 
