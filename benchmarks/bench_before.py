@@ -5,7 +5,14 @@ then) and this checkout has too is solved by both, ``stlctl solve MISSION --no-p
 --seed s`` for s = 1..``seeds`` after one warm-up round, the two run by run in turn, so that
 a busier moment of the machine costs both alike.  Each uses its own ``.venv`` and its own
 ``PYTHONPYCACHEPREFIX``.  Recorded per mission and version: median wall and CPU time, how
-many solved, median path length, the IPOPT iterations per seed.
+many solved, median path length, the IPOPT iterations per seed.  The ratio (now / before) is
+of the CPU medians (user + system): on a machine other work shares, wall time measures the
+neighbours too.  ``--mission NAME`` (repeatable) measures only those missions.
+
+Each seed's plan may differ between the versions (their planners draw differently), so a
+seed's solve may take another number of IPOPT iterations: a few seeds make a noisy median
+(mixed-shapes' seed 1 takes 63 iterations now and 22 before; over seeds 1-20 the mean is 25.1
+iterations in both); the default 20 seeds average that out.
 
 The earlier version is ``--checkout PATH`` (a checkout with a ``.venv`` holding its
 ``stlctl``), or ``--ref REF`` (default: ``aa0c940``, version 1): a ``git worktree`` of that
@@ -34,7 +41,7 @@ from bench_common import PYCACHE, ROOT, TIME_TOOL, machine_info, median, say, wr
 from bench_whole import read_usage
 
 DEFAULT_REF = "aa0c940"  # version 1: the paper's pipeline, before version 2's work
-RATIO_TARGET = 1.0  # now / before, whole-process median: "the same speed or better"
+RATIO_TARGET = 1.05  # now / before, whole-process CPU median: issue 21, "not slower than 5 %"
 
 
 def _venv_stlctl(tree: Path) -> Path:
@@ -57,10 +64,18 @@ def prepare(ref: str) -> Path:
     return tree
 
 
-def missions_of(before: Path) -> list[str]:
-    """File names of ``missions/*.yaml`` in both checkouts."""
+def missions_of(before: Path, only: list[str] | None = None) -> list[str]:
+    """File names of ``missions/*.yaml`` in both checkouts (only the stems in ``only``, when
+    given; a name that is not in both is an error)."""
     old = {p.name for p in (before / "missions").glob("*.yaml")}
-    return sorted(n for n in old if (ROOT / "missions" / n).exists())
+    both = sorted(n for n in old if (ROOT / "missions" / n).exists())
+    if not only:
+        return both
+    names = [Path(m).name if m.endswith(".yaml") else f"{Path(m).name}.yaml" for m in only]
+    missing = [n for n in names if n not in both]
+    if missing:
+        raise ValueError(f"not a mission of both checkouts: {', '.join(missing)}")
+    return names
 
 
 def run_one(tree: Path, mission: Path, seed: int, cache: str) -> dict[str, Any]:
@@ -95,9 +110,9 @@ def _med(xs: list[float | None]) -> float | None:
     return None if m is None else round(m, 3)
 
 
-def run(before: Path, ref: str, seeds: int) -> dict[str, Any]:
+def run(before: Path, ref: str, seeds: int, only: list[str] | None = None) -> dict[str, Any]:
     """The interleaved runs and their summary (see the module docstring)."""
-    names = missions_of(before)
+    names = missions_of(before, only)
     trees = {"before": before, "now": ROOT}
     runs: dict[str, dict[str, list[dict[str, Any]]]] = {n: {t: [] for t in trees} for n in names}
     for rep in range(seeds + 1):  # round 0 warms the caches and is not kept
@@ -123,8 +138,10 @@ def run(before: Path, ref: str, seeds: int) -> dict[str, Any]:
                 "path_length_median_m": _med([r["path_length"] for r in rs]),
                 "iterations": [r["iterations"] for r in rs],
             }
-        b, n = row["before"]["wall_median_s"], row["now"]["wall_median_s"]
+        b, n = row["before"]["cpu_median_s"], row["now"]["cpu_median_s"]
         row["ratio"] = round(n / b, 3) if b and n else None
+        bw, nw = row["before"]["wall_median_s"], row["now"]["wall_median_s"]
+        row["wall_ratio"] = round(nw / bw, 3) if bw and nw else None
         table[name.removesuffix(".yaml")] = row
     meta = machine_info(part="before")
     meta["before"] = {"ref": ref, "checkout": str(before), "commit": _commit(before)}
@@ -134,7 +151,8 @@ def run(before: Path, ref: str, seeds: int) -> dict[str, Any]:
             f"whole `stlctl solve MISSION --no-plots -q --seed s` processes, s = 1..{seeds} "
             "after one warm-up round, the two checkouts interleaved run by run, each with its "
             "own .venv and PYTHONPYCACHEPREFIX; the earlier version solves its own copy of "
-            "each mission file"
+            "each mission file; ratio = now / before of the CPU (user + system) medians, "
+            "wall_ratio the same of the wall medians"
         ),
         "missions": table,
     }
@@ -150,15 +168,16 @@ def _commit(tree: Path) -> str | None:
 
 
 def targets(data: dict[str, Any] | None) -> list[tuple[str, str, bool | None]]:
-    """One README target row: every mission at least as fast as the earlier version."""
+    """One README target row: every mission within :data:`RATIO_TARGET` of the earlier
+    version's CPU time, and as often solved."""
     if not data or not data.get("missions"):
         return []
     rows = data["missions"]
     ref = (data.get("meta") or {}).get("before", {}).get("ref", "?")
     worst = max(rows, key=lambda k: rows[k]["ratio"] or 0.0)
     parts = ", ".join(
-        f"{k.replace('paper-scenario-', 'S')} {v['before']['wall_median_s']:.2f}→"
-        f"{v['now']['wall_median_s']:.2f} s"
+        f"{k.replace('paper-scenario-', 'S')} {v['before']['cpu_median_s']:.2f}→"
+        f"{v['now']['cpu_median_s']:.2f} s"
         for k, v in rows.items()
     )
     ok = all(
@@ -167,8 +186,8 @@ def targets(data: dict[str, Any] | None) -> list[tuple[str, str, bool | None]]:
     )
     return [
         (
-            f"every mission {ref} solves: whole `solve` as fast or faster than {ref}, as many "
-            "solved",
+            f"every mission {ref} solves: whole `solve` CPU time at most "
+            f"{100 * (RATIO_TARGET - 1):.0f} % above {ref}'s, as many solved",
             f"{parts} (worst ratio {rows[worst]['ratio']:.2f}, {worst})",
             ok,
         )
@@ -182,13 +201,23 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--ref", default=DEFAULT_REF, help=f"earlier commit (default {DEFAULT_REF})")
     p.add_argument("--checkout", type=Path, help="an existing checkout of it, with its .venv")
     p.add_argument("--seeds", type=int, default=20, help="seeds per mission (20)")
+    p.add_argument(
+        "--mission",
+        action="append",
+        metavar="NAME",
+        help="only this mission (its stem, e.g. office-map; repeatable; default: all)",
+    )
     a = p.parse_args(argv)
     if a.seeds < 1:
         p.error("--seeds must be at least 1")
     before = a.checkout.resolve() if a.checkout else prepare(a.ref)
     if not _venv_stlctl(before).exists():
         p.error(f"{before} has no .venv/bin/stlctl")
-    data = run(before, a.ref, a.seeds)
+    try:
+        missions_of(before, a.mission)
+    except ValueError as exc:
+        p.error(str(exc))
+    data = run(before, a.ref, a.seeds, a.mission)
     say(f"wrote {write_json('before', data)}")
     for row in targets(data):
         say(" | ".join(str(x) for x in row))
