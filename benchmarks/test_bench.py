@@ -294,7 +294,7 @@ def test_before_targets_pass_only_when_every_mission_is_as_fast_and_as_often_sol
     import bench_before
 
     def row(b: float, n: float, solved: tuple[int, int] = (20, 20)) -> dict:
-        side = lambda w, s: {"wall_median_s": w, "solved": s}  # noqa: E731
+        side = lambda c, s: {"cpu_median_s": c, "wall_median_s": 2 * c, "solved": s}  # noqa: E731
         return {"before": side(b, solved[0]), "now": side(n, solved[1]), "ratio": round(n / b, 3)}
 
     data = {
@@ -303,6 +303,8 @@ def test_before_targets_pass_only_when_every_mission_is_as_fast_and_as_often_sol
     }
     [(target, measured, ok)] = bench_before.targets(data)
     assert ok and "v1" in target and "S1 0.50→0.44 s" in measured and "mixed-shapes" in measured
+    data["missions"]["mixed-shapes"] = row(0.6, 0.62)  # CPU 3 % more: within the 5 %
+    assert bench_before.targets(data)[0][2] is True
     data["missions"]["mixed-shapes"] = row(0.6, 0.66)
     assert bench_before.targets(data)[0][2] is False
     data["missions"]["mixed-shapes"] = row(0.6, 0.5, solved=(20, 19))
