@@ -65,10 +65,11 @@ def _moves(
 
 
 def distance_field(
-    free: BaseGeometry, source: np.ndarray, cells: int = CELLS
+    free: BaseGeometry, source: np.ndarray, cells: int = CELLS, *, strict: bool = False
 ) -> DistanceField | None:
     """Octile distances over the possibly-free cells from ``source`` (None: empty space);
-    ``cells`` along the longer side."""
+    ``cells`` along the longer side.  ``strict``: over the cells whose centre is free (no
+    longer a lower bound; a chain of such cells is a way, :mod:`stlctl.planner.direct`)."""
     if free.is_empty:
         return None
     shapely.prepare(free)  # often a fresh intersection: prepared, dwithin is several times faster
@@ -77,7 +78,10 @@ def distance_field(
     nx, ny = math.ceil((x1 - x0) / h) + 1, math.ceil((y1 - y0) / h) + 1
     X, Y = np.meshgrid(x0 + h * np.arange(nx), y0 + h * np.arange(ny))
     centres = shapely.points(X.ravel(), Y.ravel())
-    ok = shapely.dwithin(free, centres, h * 0.7072).reshape(X.shape)
+    if strict:
+        ok = shapely.intersects_xy(free, X.ravel(), Y.ravel()).reshape(X.shape)
+    else:
+        ok = shapely.dwithin(free, centres, h * 0.7072).reshape(X.shape)
     dist = np.full(X.shape, np.inf)
     i = int(np.clip(round((source[1] - y0) / h), 0, ny - 1))
     j = int(np.clip(round((source[0] - x0) / h), 0, nx - 1))

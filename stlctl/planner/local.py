@@ -23,6 +23,7 @@ from shapely.geometry.base import BaseGeometry
 from stlctl.deadline import Deadline
 from stlctl.decompose import LocalTask
 from stlctl.planner.car import car_tree
+from stlctl.planner.direct import direct_way
 from stlctl.planner.reach import component
 from stlctl.planner.reserve import room_region, staging_region
 from stlctl.planner.rrt import Constraint, Path, edge_ok, gen_tree
@@ -128,9 +129,12 @@ class Attempt:
         pulled: frozenset[str] = frozenset(),
         came_from: np.ndarray | None = None,
         heading: float = math.nan,
+        direct: bool = False,
     ) -> None:
         self.space, self.table, self.task = space, table, task
         self.use_tour = tour  # else least laxity first (the v1 order), for variety
+        self.direct = direct  # visits try the free space's shortest way before a tree
+        self.out_of_reach = False  # a visit failed because the cap cannot reach its target
         self.rng, self.deadline = rng, deadline
         self.reqs = requests(subs, table)
         for st in early:  # earlier pieces of split Fs: met here if they can be (Alg. 2, D_n)
@@ -307,6 +311,7 @@ class Attempt:
         if target.distance(self.pos) > reach:
             target = r.region  # the tour's piece is out of reach: any piece will do
         if r.region.distance(self.pos) > reach:
+            self.out_of_reach = True
             return False  # out of reach at the planner's speed: no tree can help
         if self.inside(r.region) and (
             r.st.kind in (Kind.G, Kind.FG) or early == self.now or self.hold(early)
@@ -319,7 +324,18 @@ class Attempt:
         budget = max(s.tree_budget // 4, VISIT_PER_EDGE * edges)  # attempt sooner
         if budget < s.tree_budget:
             s = replace(s, tree_budget=budget)
-        seg = self.grow(target, max(early, self.now), late, space=s)
+        # the free space's shortest way: the path on direct attempts; on every attempt, the
+        # test whether the cap (not the tree) keeps the target out of reach
+        seg, slow = direct_way(
+            s, self.pos, self.now, target, max(early, self.now), late, self.cons, self.before
+        )
+        if slow and target is r.region:  # the shortest way is too long at the cap
+            self.out_of_reach = True
+            return False
+        if not self.direct:
+            seg = None
+        if seg is None:
+            seg = self.grow(target, max(early, self.now), late, space=s)
         if seg is None:
             return False
         self.path.extend(seg)

@@ -55,6 +55,7 @@ class SampleResult:
     backtracks: int = 0
     message: str = ""
     v_cap: float = 0.0
+    cap_bound: bool = False  # attempts kept ending out of reach at the cap (raise it)
 
 
 Walls = dict[tuple[str, ...], BaseGeometry]
@@ -103,16 +104,21 @@ def plan_local(
     moved = np.flatnonzero(np.any(gamma != gamma[-1], axis=1))
     came_from = gamma[moved[-1]] if len(moved) else None
     fallback: LocalResult | None = None  # met its own sub-tasks, but ended far from `ahead`
+    short = 0  # attempts that ended with a target out of straight-line reach at the cap
+    below_max = space.v_cap < space.v_max * (1 - 1e-9)
     for attempt in range(1, space.attempts + 1):
         if deadline.expired():
             return fallback, attempt - 1, "" if fallback else "time limit"
         some = early if attempt % 3 else ()  # early pieces are optional: some attempts skip them
         run = Attempt(
             space, table, task, subs, gamma[-1], rng, deadline, walls, attempt % 2 == 1, some,
-            pull_until, came_from, heading,
+            pull_until, came_from, heading, attempt % 4 in (1, 2),
         )  # fmt: skip
         q, why = run.run(next_subs, ahead)
         if q is None:
+            short += run.out_of_reach
+            if below_max and short >= SHORT_TRIES and fallback is None:
+                return None, attempt, CAP_BOUND + why  # the chain needs more than the cap
             continue
         pairs = list(pre_pairs)
         for st in subs:
@@ -189,6 +195,12 @@ def _until_to_pull(decomp: Decomposition, task: LocalTask, failed: Sequence[str]
 
 
 AHEAD = "ending within reach of "
+CAP_BOUND = "out of reach at the speed cap: "
+SHORT_TRIES = 4
+"""Attempts of a local task that end with a target out of straight-line reach at the cap
+(the visits before it took the time: a tour or a stay then a reach) before the search stops
+and :func:`sample` raises the cap, instead of spending every attempt on the same shortfall
+(Sun et al.'s stlcg-2: a 5-s stay, then 2.4 m in 3.4 s at a cap of 0.6 m/s)."""
 AHEAD_TRIES = 6  # attempts that end out of reach of a later target before the task gives up
 
 
@@ -243,9 +255,21 @@ def _search(
             done.append(res)
             i += 1
             continue
+        cap_bound = why.startswith(CAP_BOUND)
+        why = why.removeprefix(CAP_BOUND)
         named = {str(s) for s in task.subtasks}
         failed = (why,) if why in named else tuple(str(s) for s in task.subtasks)
         where = f"local task {i + 1} {decomp.describe_interval(task.interval)}"
+        if cap_bound:  # no backtracking helps: the same chain is too slow at this cap
+            msg = (
+                f"{where}: {why} kept ending out of reach at the speed cap "
+                f"{space.v_cap:.2f} m/s after {tries[i]} attempts"
+            )
+            out = SampleResult(
+                False, tuple(done), Reason.PLANNER_BUDGET, i + 1, failed, tuple(tries),
+                cap_bound=True,
+            )  # fmt: skip
+            return _with(out, backtracks, msg, space), gamma[-1]
         if deadline.expired():
             msg = f"time limit reached while planning {where}; failing: {', '.join(failed)}"
             out = SampleResult(False, tuple(done), Reason.TIME_LIMIT, i + 1, failed, tuple(tries))
@@ -444,9 +468,14 @@ def sample(
         if st is not None and v > space.v_max:
             hint = f" ({st} needs about {v:.2f} m/s, more than v_max = {space.v_max:g} m/s)"
             break
-        if st is None or 2.0 * v <= caps[-1] or caps[-1] >= space.v_max * (1 - 1e-9):
+        if caps[-1] >= space.v_max * (1 - 1e-9):
             break
-        caps.append(min(space.v_max, max(caps[-1] * 1.25, v * SLACK * 1.1)))
+        if res.cap_bound:  # a chain of visits, not one target, is too slow at the cap
+            caps.append(min(space.v_max, max(caps[-1] * 1.25, v * SLACK * 1.1)))
+        elif st is None or 2.0 * v <= caps[-1]:
+            break
+        else:
+            caps.append(min(space.v_max, max(caps[-1] * 1.25, v * SLACK * 1.1)))
         res, p_fail = _search(space.with_cap(caps[-1]), table, decomp, rng, dl, progress)
     if res.ok:
         return res

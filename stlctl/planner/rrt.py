@@ -213,7 +213,8 @@ def _extend(
         return None
     pn, kn = tree.P[i], int(tree.Kt[i])
     k_new = kn + min(space.dk, ks - kn)
-    reach = min(space.step, space.v_cap * (k_new - kn) * space.tau)
+    # an edge of one step may cover what the cap allows in it, even where Δh is shorter
+    reach = min(max(space.step, space.v_cap * space.tau), space.v_cap * (k_new - kn) * space.tau)
     reach = min(reach, space.start_reach(pn, ps - pn, k_new))
     if reach <= 0.0:
         return None

@@ -1,0 +1,175 @@
+"""The direct way to a target: the free space's shortest path, timed at the cap (GenTree's
+first try).
+
+A goal-biased RRT finds *a* path; a tight window needs a short one.  Where the planner's cap
+leaves little slack (a reach 9 m away in 10 s at 1 m/s), the tree's detours and the time each
+edge rounds up to whole steps make most trees arrive too late, and a solve spends seconds on
+attempts (issue 22's field set: stlpy's reach-avoid).  :func:`direct_path` is what a
+perfect tree would return: the octile chain of cells from the root to the nearest cell of the
+target on the distance field (:mod:`stlctl.planner.geodesic`), pulled tight (each vertex joined
+to the furthest later one its segment reaches through the free space), each segment driven at
+the cap after the turn from the start heading (:meth:`PlanningSpace.start_reach`) and, with
+``turn_time``, the turn at each corner.  Every segment is checked as a tree edge is (free
+space, the constraints at its grid samples, other robots' plans); None when one fails or the
+way arrives after the window: the tree then grows as before.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Sequence
+
+import numpy as np
+import shapely
+
+from stlctl.planner.geodesic import distance_field
+from stlctl.planner.rrt import Constraint, Path, edge_ok, turned
+from stlctl.planner.space import PlanningSpace
+from stlctl.regions import PlanRegion
+
+_NEIGHBOURS = [(di, dj) for di in (-1, 0, 1) for dj in (-1, 0, 1) if di or dj]
+
+
+def cell_chain(space: PlanningSpace, p0: np.ndarray, target: PlanRegion) -> list[np.ndarray] | None:
+    """Points from ``p0`` to a point of ``target`` inside the free space, along the cells of
+    the octile distance field (None: no reached cell lies in the target)."""
+    goal = target.sampler.geom if target.sampler is not None else target.shrunk
+    field = distance_field(space.free, p0, strict=True)
+    if field is None or goal.is_empty:
+        return None
+    ny, nx = field.dist.shape
+    flat = field.dist.ravel()
+    reached = np.flatnonzero(np.isfinite(flat))
+    xs = field.x0 + field.h * (reached % nx)
+    ys = field.y0 + field.h * (reached // nx)
+    inside = shapely.intersects_xy(goal, xs, ys)
+    if not inside.any():
+        return None
+    best = reached[inside][np.argmin(flat[reached[inside]])]
+    i, j = divmod(int(best), nx)
+    chain = [(i, j)]
+    while field.dist[i, j] > 0.0:  # down the field to the source cell
+        step = min(
+            (
+                (field.dist[i + di, j + dj] + field.h * math.hypot(di, dj), i + di, j + dj)
+                for di, dj in _NEIGHBOURS
+                if 0 <= i + di < ny and 0 <= j + dj < nx
+            ),
+            default=None,
+        )
+        if step is None or not step[0] < field.dist[i, j] + 1e-9 or len(chain) > nx * ny:
+            return None
+        _, i, j = step
+        chain.append((i, j))
+    chain.reverse()  # source cell ... goal cell
+    pts = [np.array([field.x0 + field.h * b, field.y0 + field.h * a]) for a, b in chain[1:]]
+    return [np.asarray(p0, dtype=float), *pts]
+
+
+def pulled(space: PlanningSpace, pts: Sequence[np.ndarray]) -> list[np.ndarray] | None:
+    """``pts`` pulled tight: from each kept point to the furthest later point its segment
+    reaches through the free space (None: two consecutive points are not joined)."""
+    out = [pts[0]]
+    i = 0
+    while i < len(pts) - 1:
+        j = len(pts) - 1
+        while j > i and not space.edge_free(pts[i], pts[j]):
+            j -= 1
+        if j == i:
+            return None
+        out.append(pts[j])
+        i = j
+    return out
+
+
+def direct_path(
+    space: PlanningSpace,
+    p_start: np.ndarray,
+    k_start: int,
+    target: PlanRegion,
+    k_early: int,
+    k_late: int,
+    cons: Sequence[Constraint],
+    came_from: np.ndarray | None = None,
+) -> Path | None:
+    """The shortest way from ``(p_start, k_start)`` into ``target`` timed at the cap and held
+    to ``k_early``, as :func:`~stlctl.planner.rrt.gen_tree` returns paths; None when it breaks
+    a constraint, leaves the free space or arrives after ``k_late``."""
+    return direct_way(space, p_start, k_start, target, k_early, k_late, cons, came_from)[0]
+
+
+def direct_way(
+    space: PlanningSpace,
+    p_start: np.ndarray,
+    k_start: int,
+    target: PlanRegion,
+    k_early: int,
+    k_late: int,
+    cons: Sequence[Constraint],
+    came_from: np.ndarray | None = None,
+) -> tuple[Path | None, bool]:
+    """:func:`direct_path`, and whether the way (pulled tight, driven at the cap) is too long
+    for the time to ``k_late`` (an estimate: the speed cap, not the geometry, is short)."""
+    if space.turn_radius > 0.0 or k_late <= k_start:
+        return None, False
+    chain = cell_chain(space, p_start, target)
+    if chain is None:
+        return None, False
+    way = pulled(space, chain)
+    if way is None or len(way) < 2:
+        return None, False
+    vk = space.v_cap * space.tau
+    length = sum(math.dist(a, b) for a, b in itertools.pairwise(way))
+    if length > vk * (k_late - k_start):
+        return None, True
+    if space.steer_turns:  # turn in place before every edge (slow, forward-only robots)
+        rough: Path = [(p, k_late) for p in way[1:]]
+        heading = space.root_heading(p_start, came_from)
+        return turned(space, (p_start, k_start), rough, cons, heading, k_early, k_late), False
+    return _timed(space, way, k_start, k_early, k_late, cons, came_from)
+
+
+def _timed(
+    space: PlanningSpace,
+    way: Sequence[np.ndarray],
+    k_start: int,
+    k_early: int,
+    k_late: int,
+    cons: Sequence[Constraint],
+    came_from: np.ndarray | None,
+) -> tuple[Path | None, bool]:
+    """``way`` driven at the cap (turning from the start heading, and at the corners with
+    ``turn_time``), held to ``k_early``; None past ``k_late`` (then True) or against a
+    constraint."""
+    vk = space.v_cap * space.tau
+    out: Path = []
+    pa, ka, prev = way[0], k_start, came_from
+    for pb in way[1:]:
+        d = math.dist(pa, pb)
+        hold = space.turn_steps(prev, pa, pb)
+        if hold:
+            if not edge_ok(space, cons, pa, ka, pa, ka + hold):
+                return None, False
+            out.append((pa.copy(), ka + hold))
+            ka += hold
+        k = ka + max(1, math.ceil(d / vk - 1e-9))
+        while d > space.start_reach(pa, pb - pa, k):  # the turn from the start heading
+            k += 1
+            if k > k_late:
+                return None, True
+        if k > k_late:
+            return None, True
+        if not edge_ok(space, cons, pa, ka, pb, k):
+            return None, False
+        out.append((pb, k))
+        pa, ka, prev = pb, k, pa
+    hold_to = max(ka, k_early)
+    if hold_to > ka:
+        if not edge_ok(space, cons, pa, ka, pa, hold_to):
+            return None, False
+        out.append((pa.copy(), hold_to))
+    return out, False
+
+
+__all__ = ["cell_chain", "direct_path", "direct_way", "pulled"]

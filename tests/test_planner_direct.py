@@ -1,0 +1,99 @@
+"""The direct way (stlctl/planner/direct.py), the cap raised for a chain of visits, and edges
+of one step as long as the cap allows (issue 22's field set)."""
+
+from __future__ import annotations
+
+import itertools
+import math
+import time
+
+import numpy as np
+import pytest
+
+from stlctl.decompose import decompose
+from stlctl.mission import load_mission_file
+from stlctl.planner import planning_space, sample
+from stlctl.planner.direct import direct_path, direct_way
+from stlctl.planner.rrt import Constraint, _extend, _Tree, points_ok
+from stlctl.stl.parser import parse
+from stlctl.stl.strengthen import strengthenings
+
+from .conftest import ROOT
+
+FIELD = ROOT / "benchmarks" / "field"
+
+
+def _space(name: str, cap: float | None = None):
+    m = load_mission_file(FIELD / f"{name}.yaml")
+    sp = planning_space(m)
+    return m, (sp if cap is None else sp.with_cap(cap))
+
+
+def test_the_direct_way_passes_the_obstacle_corner_within_the_window() -> None:
+    """stlpy's reach-avoid at the cap v_max = 1: the shortest way (~9.1 m) fits in 10 s, a
+    path the tree rarely finds; every edge is free and no faster than the cap."""
+    _, sp = _space("stlpy-reach-avoid", 1.0)
+    goal = sp.plan_region(parse("goal"))
+    path = direct_path(sp, sp.start_xy, 0, goal, 0, 100, [])
+    assert path is not None
+    pts = [sp.start_xy, *(p for p, _ in path)]
+    ks = [0, *(k for _, k in path)]
+    assert goal.contains(pts[-1])[0] and ks[-1] <= 100
+    length = sum(math.dist(a, b) for a, b in itertools.pairwise(pts))
+    assert length < 9.3  # the tree paths it replaces ran 10 m and more
+    for (a, ka), (b, kb) in itertools.pairwise(zip(pts, ks, strict=True)):
+        assert kb > ka and sp.edge_free(a, b)
+        assert math.dist(a, b) <= sp.v_cap * sp.tau * (kb - ka) + 1e-9
+
+
+def test_the_direct_way_says_when_the_cap_is_too_slow_and_keeps_constraints() -> None:
+    _, sp = _space("stlpy-reach-avoid", 0.6)
+    goal = sp.plan_region(parse("goal"))
+    path, slow = direct_way(sp, sp.start_xy, 0, goal, 0, 100, [])
+    assert path is None and slow  # 0.6 m/s x 10 s = 6 m < ~9.1 m
+    _, sp = _space("stlpy-reach-avoid", 1.0)
+    stay = sp.plan_region(parse("!goal"))  # G !goal over the window: the goal is walled off
+    cons = [Constraint(0, 100, stay)]
+    path, slow = direct_way(sp, sp.start_xy, 0, goal, 0, 100, cons)
+    assert path is None and not slow
+    ok = direct_path(sp, sp.start_xy, 0, goal, 0, 100, [Constraint(0, 30, stay)])
+    assert ok is not None
+    pts = [sp.start_xy, *(p for p, _ in ok)]
+    ks = [0, *(k for _, k in ok)]
+    cons = [Constraint(0, 30, stay)]
+    assert all(
+        points_ok(cons, a, ka, b, kb)
+        for (a, ka), (b, kb) in itertools.pairwise(zip(pts, ks, strict=True))
+    )
+
+
+def test_an_edge_of_one_step_covers_what_the_cap_allows() -> None:
+    """stlpy's nonlinear reach-avoid: Δh = 0.57 m but 10 m/s x 0.1 s = 1 m per step; edges
+    capped at Δh made 8.4 m in 1.5 s impossible at any cap."""
+    _, sp = _space("stlpy-nonlinear-reach-avoid", 9.0)
+    assert sp.dk == 1 and sp.step < sp.v_cap * sp.tau
+    rng = np.random.default_rng(0)
+    goal = sp.plan_region(parse("goal"))
+    p0 = np.array([1.0, 2.0])
+    tree = _Tree(p0, 5, 400)  # not at the start position: no turn from the start heading
+    longest = 0.0
+    for _ in range(300):
+        i = _extend(sp, tree, goal, 5, 15, [], rng)
+        if i is not None:
+            j = int(tree.parent[i])
+            d = math.dist(tree.P[i], tree.P[j])
+            assert d <= sp.v_cap * sp.tau * (tree.Kt[i] - tree.Kt[j]) + 1e-9
+            longest = max(longest, d)
+    assert longest > sp.step + 0.1
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_a_stay_then_a_reach_raises_the_cap(seed: int) -> None:
+    """Sun et al.'s stlcg-2: 5 s in b1, then ~2.4 m to the goal by 10 s; each target alone is
+    near at the cap 0.6 m/s, the chain is not: the planner raises the cap and plans it."""
+    m, sp = _space("sun-stlcg-2")
+    cand = next(iter(strengthenings(m.formula, m.tau)))
+    decomp = decompose(cand.subtasks)
+    res = sample(sp, decomp, np.random.default_rng(seed), deadline=time.monotonic() + 60.0)
+    assert res.ok, res.message
+    assert res.v_cap > sp.v_cap
