@@ -281,3 +281,19 @@ def test_random_formulas_candidates_imply_the_spec(spec: str, seed: int) -> None
         assert str(exc)
         return
     implication_holds(f, cs, seed, reps=3)
+
+
+def test_eventually_branches_of_one_window_merge_into_a_union() -> None:
+    """``F_I a | F_I b`` is ``F_I (a | b)`` (an equivalence): one candidate whose tour picks
+    the piece, not one candidate per combination of branches (stlpy's multitarget)."""
+    spec = "(F[0,25] a | F[0,25] b) & (F[0,25] c | F[0,25] d | F[0,9] e)"
+    cs = check_candidates(spec, 4)
+    first = cs[0]
+    assert str(first.formula) == "F[0,25] (a | b) & (F[0,25] (c | d) | F[0,9] e)" or any(
+        str(s) == "F[0,25] (a | b)" for s in first.subtasks
+    )
+    assert [str(s) for s in first.subtasks][:1] == ["F[0,25] (a | b)"]
+    assert any("F[0,25] (c | d)" in str(c.formula) for c in cs)
+    assert any("F[0,9] e" in str(c.formula) for c in cs)
+    nested = check_candidates("F[0,5] (F[0,10] a | F[0,10] b)", 2)
+    assert str(nested[0].formula) == "F[0,15] (a | b)"

@@ -15,6 +15,7 @@ from stlctl.stl.ast import (
     Eventually,
     Formula,
     Implies,
+    Interval,
     Not,
     Or,
     Until,
@@ -33,6 +34,31 @@ from stlctl.stl.strengthen.base import (
 )
 
 
+def merged_eventually(f: Or) -> Formula:
+    """``F_I a | F_I b | ψ`` as ``F_I (a | b) | ψ`` (an equivalence: some time of ``I`` is in
+    ``a`` or some time is in ``b`` iff some time is in ``a | b``), for state formulas ``a``,
+    ``b`` under the same window; ``f`` itself when no two branches merge.  The planner then
+    visits whichever piece of the union its tour reaches best, instead of trying the
+    combinations of branches one strengthening at a time (stlpy's multitarget: five groups
+    of two targets, 32 combinations)."""
+    groups: dict[Interval, list[Formula]] = {}
+    for c in f.children:
+        if isinstance(c, Eventually) and is_state_formula(c.child):
+            groups.setdefault(c.interval, []).append(c.child)
+    if all(len(g) < 2 for g in groups.values()):
+        return f
+    out: list[Formula] = []
+    done: set[Interval] = set()
+    for c in f.children:
+        if isinstance(c, Eventually) and is_state_formula(c.child) and len(groups[c.interval]) > 1:
+            if c.interval not in done:
+                done.add(c.interval)
+                out.append(Eventually(c.interval, Or(tuple(groups[c.interval]), c.pos), c.pos))
+        else:
+            out.append(c)
+    return out[0] if len(out) == 1 else Or(tuple(out), f.pos)
+
+
 class Rules(RuleBase):
     """The rules, with times in integer steps of ``tau``."""
 
@@ -49,6 +75,9 @@ class Rules(RuleBase):
                 return
             case And(children=cs):
                 yield from self.all_of([self.stream(lambda c=c: self.at(t, c)) for c in cs])
+                return
+            case Or(children=cs) if (m := merged_eventually(f)) is not f:
+                yield from self.at(t, m)
                 return
             case Or(children=cs):
                 yield from self.any_of(f, self.branches(f, cs, lambda c: self.at(t, c)))
@@ -90,6 +119,9 @@ class Rules(RuleBase):
                 return
             case Eventually(interval=j, child=x):
                 yield from self.ev(lo + self.k(j.a), hi + self.k(j.b), x, node)
+                return
+            case Or(children=cs) if (m := merged_eventually(c)) is not c:
+                yield from self.ev(lo, hi, m, node)
                 return
             case Or(children=cs):
                 yield from self.any_of(c, self.branches(c, cs, lambda x: self.ev(lo, hi, x, node)))
