@@ -97,3 +97,18 @@ def test_a_stay_then_a_reach_raises_the_cap(seed: int) -> None:
     res = sample(sp, decomp, np.random.default_rng(seed), deadline=time.monotonic() + 60.0)
     assert res.ok, res.message
     assert res.v_cap > sp.v_cap
+
+
+def test_a_robot_that_reverses_at_the_cap_turns_the_nearer_way_at_corners() -> None:
+    """A U-turn is no turn for a robot that backs up as fast as it drives (Sun et al.'s door
+    puzzle 1: every key behind a door is a way in and back, 1 s of turning each at 3 rad/s)."""
+    from dataclasses import replace
+
+    _, sp = _space("stlpy-reach-avoid")  # v in [-1, 1], omega in [-3, 3]
+    sp = sp.with_cap(1.0, turn_time=True)
+    back, side = np.array([-1.0, 0.0]), np.array([0.0, 1.0])
+    assert sp.corner_steps(0.0, back) == 0
+    assert sp.corner_steps(0.0, side) == math.ceil(math.pi / 2 / (3.0 * 0.1))
+    slow_back = replace(sp, v_reverse=0.5)  # reverses slower than the cap: the whole turn
+    assert slow_back.corner_steps(0.0, back) == math.ceil(math.pi / (3.0 * 0.1) - 1e-9)
+    assert replace(sp, reverse=False, v_reverse=0.0).corner_steps(0.0, back) > 0

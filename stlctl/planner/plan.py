@@ -104,7 +104,7 @@ def plan_local(
     moved = np.flatnonzero(np.any(gamma != gamma[-1], axis=1))
     came_from = gamma[moved[-1]] if len(moved) else None
     fallback: LocalResult | None = None  # met its own sub-tasks, but ended far from `ahead`
-    short = 0  # attempts that ended with a target out of straight-line reach at the cap
+    short = 0  # attempts that ended with a target out of reach at the cap
     below_max = space.v_cap < space.v_max * (1 - 1e-9)
     for attempt in range(1, space.attempts + 1):
         if deadline.expired():
@@ -195,10 +195,12 @@ def _until_to_pull(decomp: Decomposition, task: LocalTask, failed: Sequence[str]
 
 
 AHEAD = "ending within reach of "
+CHAIN_RAISE = 1.5  # the cap's factor when a chain of visits kept ending out of reach
 CAP_BOUND = "out of reach at the speed cap: "
-SHORT_TRIES = 4
-"""Attempts of a local task that end with a target out of straight-line reach at the cap
-(the visits before it took the time: a tour or a stay then a reach) before the search stops
+SHORT_TRIES = 2
+"""Attempts of a local task that end with a target out of reach at the cap, straight or by
+the free space's shortest way (the visits before it took the time: a tour, a stay then a
+reach, a chain of keys and doors) before the search stops
 and :func:`sample` raises the cap, instead of spending every attempt on the same shortfall
 (Sun et al.'s stlcg-2: a 5-s stay, then 2.4 m in 3.4 s at a cap of 0.6 m/s)."""
 AHEAD_TRIES = 6  # attempts that end out of reach of a later target before the task gives up
@@ -471,7 +473,7 @@ def sample(
         if caps[-1] >= space.v_max * (1 - 1e-9):
             break
         if res.cap_bound:  # a chain of visits, not one target, is too slow at the cap
-            caps.append(min(space.v_max, max(caps[-1] * 1.25, v * SLACK * 1.1)))
+            caps.append(min(space.v_max, max(caps[-1] * CHAIN_RAISE, v * SLACK * 1.1)))
         elif st is None or 2.0 * v <= caps[-1]:
             break
         else:

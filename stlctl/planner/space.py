@@ -153,12 +153,15 @@ class PlanningSpace:
         return self.corner_steps(math.atan2(a[1], a[0]), np.asarray(p1) - np.asarray(p0))
 
     def corner_steps(self, heading: float, direction: np.ndarray) -> int:
-        """Steps to turn in place from ``heading`` to ``direction`` at ω_max (the whole angle:
-        reversing may be slower than the edge); 0 without ``turn_time``, for an unknown
-        heading (NaN) or a zero ``direction``."""
+        """Steps to turn in place from ``heading`` to ``direction`` at ω_max (the whole angle
+        where reversing is slower than the cap; a robot that reverses at the cap turns to the
+        nearer of the two ways along the edge, as from the start, :meth:`start_reach`); 0
+        without ``turn_time``, for an unknown heading (NaN) or a zero ``direction``."""
         if not self.turn_time or math.isnan(heading) or not (direction[0] or direction[1]):
             return 0
         ang = abs(math.remainder(math.atan2(direction[1], direction[0]) - heading, 2 * math.pi))
+        if self.reverse and self.v_reverse >= self.v_cap:
+            ang = min(ang, math.pi - ang)
         return math.ceil(ang / (self.omega_max * self.tau) - 1e-9)
 
     @property
