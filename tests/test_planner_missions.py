@@ -3,6 +3,7 @@ until, tours, the adaptive speed cap, and infeasibility seen before any tree gro
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import math
 import time
@@ -228,7 +229,11 @@ def test_turn_steps_count_the_corner_at_omega_max() -> None:
     quarter = math.ceil(math.pi / 2 / (space.omega_max * space.tau) - 1e-9)
     assert turn.turn_steps(a, b, np.array([1.0, 1.0])) == quarter
     assert turn.turn_steps(a, b, np.array([1.0, -3.0])) == quarter  # either side
-    assert turn.turn_steps(a, b, np.array([0.0, 0.0])) > quarter  # a U-turn: no reversing
+    # a U-turn: the robot backs up at the cap (v_reverse 1 >= 0.6), no turn; one that reverses
+    # slower than the cap turns round (issue 22, Sun et al.'s door puzzle 1)
+    assert turn.v_reverse >= turn.v_cap and turn.turn_steps(a, b, np.array([0.0, 0.0])) == 0
+    slow_back = dataclasses.replace(turn, v_reverse=0.5 * turn.v_cap)
+    assert slow_back.turn_steps(a, b, np.array([0.0, 0.0])) > quarter
 
 
 def test_retime_with_turn_time_holds_at_the_corner_then_drives_at_the_cap() -> None:
