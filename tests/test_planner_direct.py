@@ -112,3 +112,27 @@ def test_a_robot_that_reverses_at_the_cap_turns_the_nearer_way_at_corners() -> N
     slow_back = replace(sp, v_reverse=0.5)  # reverses slower than the cap: the whole turn
     assert slow_back.corner_steps(0.0, back) == math.ceil(math.pi / (3.0 * 0.1) - 1e-9)
     assert replace(sp, reverse=False, v_reverse=0.0).corner_steps(0.0, back) > 0
+
+
+def test_a_first_task_that_ends_out_of_reach_of_the_next_gives_way_to_a_higher_cap(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """Sun et al.'s stlcg-1: after 5 s in b2, b3 is ~2 m away with 2.5 s left, out of reach
+    at the cap 0.6 m/s from anywhere in b2.  The first local task stops looking for an end
+    nearer b3 after a few attempts (it used all 30 before), and the raised cap plans it."""
+    import stlctl.planner.local as local
+
+    runs = []
+    run = local.Attempt.run
+
+    def counted(self, *a, **k):
+        runs.append(self.space.v_cap)
+        return run(self, *a, **k)
+
+    monkeypatch.setattr(local.Attempt, "run", counted)
+    m, sp = _space("sun-stlcg-1")
+    decomp = decompose(next(iter(strengthenings(m.formula, m.tau))).subtasks)
+    res = sample(sp, decomp, np.random.default_rng(0), deadline=time.monotonic() + 60.0)
+    assert res.ok, res.message
+    assert res.v_cap > sp.v_cap
+    assert sum(1 for c in runs if c == sp.v_cap) <= 10

@@ -143,6 +143,8 @@ def plan_local(
             why, far, fallback = f"{AHEAD}{st}", far + 1, fallback or res
             if far >= AHEAD_TRIES and task.index > 0:  # the earlier task should end nearer
                 return None, attempt, why
+            if far >= AHEAD_TRIES and below_max:  # the first: the cap, raised, may reach it
+                return fallback, attempt, ""
     return fallback, space.attempts, "" if fallback else why
 
 
