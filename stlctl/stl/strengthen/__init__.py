@@ -24,6 +24,7 @@ strengthenings exist but none can be scheduled.
 The rules, all of them implications (``⇐``) or equivalences:
 
 - ``φ -> ψ`` = ``!φ | ψ``; ``!`` pushed through ``F``, ``G``, ``&``, ``|``, ``->``;
+- ``F_I a | F_I b`` = ``F_I (a | b)`` for state formulas under one window (merged first);
 - a disjunction at any depth: one branch (``F (a | b)`` = ``F a | F b``, ``G`` distributes
   over ``&``, ``F F`` and ``G G`` merge, windows add up);
 - ``F_I ψ`` with ψ temporal: at one time of ``I`` (``ψ`` shifted); ``F_I (s & G_J x)``
