@@ -136,3 +136,24 @@ def test_a_first_task_that_ends_out_of_reach_of_the_next_gives_way_to_a_higher_c
     assert res.ok, res.message
     assert res.v_cap > sp.v_cap
     assert sum(1 for c in runs if c == sp.v_cap) <= 10
+
+
+def test_a_field_aimed_at_a_goal_stops_early_with_the_same_way() -> None:
+    """The direct way's field stops relaxing once the goal's nearest cell is final: the
+    distances below it (the chain's cells) are those of the whole field."""
+    from stlctl.planner.geodesic import distance_field
+
+    _, sp = _space("stlpy-reach-avoid", 1.0)
+    near = sp.plan_region(parse("goal")).shrunk.buffer(-0.2)  # any set works as a goal
+    p0 = np.array([6.0, 6.5])  # near the goal: few relaxations
+    full = distance_field(sp.free, p0, strict=True)
+    part = distance_field(sp.free, p0, strict=True, goal=near)
+    assert full is not None and part is not None
+    best = min(
+        full.dist.ravel()[i]
+        for i in np.flatnonzero(np.isfinite(full.dist.ravel()))
+        if near.contains(full.centres[i])
+    )
+    below = full.dist <= best
+    assert np.array_equal(part.dist[below], full.dist[below])
+    assert np.isinf(part.dist).sum() > np.isinf(full.dist).sum()  # it stopped before the end

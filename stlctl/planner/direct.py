@@ -35,7 +35,7 @@ def cell_chain(space: PlanningSpace, p0: np.ndarray, target: PlanRegion) -> list
     """Points from ``p0`` to a point of ``target`` inside the free space, along the cells of
     the octile distance field (None: no reached cell lies in the target)."""
     goal = target.sampler.geom if target.sampler is not None else target.shrunk
-    field = distance_field(space.free, p0, strict=True)
+    field = distance_field(space.free, p0, strict=True, goal=goal)
     if field is None or goal.is_empty:
         return None
     ny, nx = field.dist.shape

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import shapely
@@ -30,7 +31,13 @@ class DistanceField:
     y0: float
     h: float
     dist: np.ndarray
-    centres: np.ndarray  # shapely points of the cells, row-major like ``dist``
+
+    @cached_property
+    def centres(self) -> np.ndarray:
+        """Shapely points of the cells, row-major like ``dist`` (made on first use)."""
+        ny, nx = self.dist.shape
+        X, Y = np.meshgrid(self.x0 + self.h * np.arange(nx), self.y0 + self.h * np.arange(ny))
+        return shapely.points(X.ravel(), Y.ravel())
 
     def to(self, region: BaseGeometry, *, lower: bool = True) -> float:
         """A lower bound on the free-path length from the source to ``region`` (inf: none);
@@ -65,11 +72,18 @@ def _moves(
 
 
 def distance_field(
-    free: BaseGeometry, source: np.ndarray, cells: int = CELLS, *, strict: bool = False
+    free: BaseGeometry,
+    source: np.ndarray,
+    cells: int = CELLS,
+    *,
+    strict: bool = False,
+    goal: BaseGeometry | None = None,
 ) -> DistanceField | None:
     """Octile distances over the possibly-free cells from ``source`` (None: empty space);
     ``cells`` along the longer side.  ``strict``: over the cells whose centre is free (no
-    longer a lower bound; a chain of such cells is a way, :mod:`stlctl.planner.direct`)."""
+    longer a lower bound; a chain of such cells is a way, :mod:`stlctl.planner.direct`).
+    ``goal``: relaxing stops once the nearest cell whose centre lies in it is final (every
+    cell that changed is no nearer), so only the distances below that one are exact."""
     if free.is_empty:
         return None
     shapely.prepare(free)  # often a fresh intersection: prepared, dwithin is several times faster
@@ -77,11 +91,15 @@ def distance_field(
     h = max(MIN_CELL, max(x1 - x0, y1 - y0) / cells)
     nx, ny = math.ceil((x1 - x0) / h) + 1, math.ceil((y1 - y0) / h) + 1
     X, Y = np.meshgrid(x0 + h * np.arange(nx), y0 + h * np.arange(ny))
-    centres = shapely.points(X.ravel(), Y.ravel())
     if strict:
         ok = shapely.intersects_xy(free, X.ravel(), Y.ravel()).reshape(X.shape)
     else:
+        centres = shapely.points(X.ravel(), Y.ravel())
         ok = shapely.dwithin(free, centres, h * 0.7072).reshape(X.shape)
+    aim = None
+    if goal is not None and not goal.is_empty:
+        aim = shapely.intersects_xy(goal, X.ravel(), Y.ravel()).reshape(X.shape) & ok
+        aim = aim if aim.any() else None
     dist = np.full(X.shape, np.inf)
     i = int(np.clip(round((source[1] - y0) / h), 0, ny - 1))
     j = int(np.clip(round((source[0] - x0) / h), 0, nx - 1))
@@ -93,9 +111,15 @@ def distance_field(
         before = dist.copy()
         for dst, src, c in moves:
             np.minimum(dist[dst], dist[src] + (wall[dst] + c), out=dist[dst])
-        if np.array_equal(before, dist):
+        changed = before != dist
+        if not changed.any():
             break
-    return DistanceField(x0, y0, h, dist, centres)
+        if aim is not None and dist[changed].min() >= dist[aim].min():
+            break  # the goal's nearest cell is final: nothing nearer changes any more
+    out = DistanceField(x0, y0, h, dist)
+    if not strict:
+        out.__dict__["centres"] = centres  # made already (cached_property's slot)
+    return out
 
 
 __all__ = ["DistanceField", "distance_field"]
