@@ -329,9 +329,9 @@ class Attempt:
         seg, slow = direct_way(
             s, self.pos, self.now, target, max(early, self.now), late, self.cons, self.before
         )
-        if slow and target is r.region:  # the shortest way is too long at the cap
-            self.out_of_reach = True
-            return False
+        if slow and target is r.region and s.v_cap < s.v_max * (1 - 1e-9):
+            self.out_of_reach = True  # the shortest way is too long at the cap: raise it
+            return False  # (an estimate, never the last word at v_max: the tree tries)
         if not self.direct:
             seg = None
         if seg is None:
