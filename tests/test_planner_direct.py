@@ -157,3 +157,17 @@ def test_a_field_aimed_at_a_goal_stops_early_with_the_same_way() -> None:
     below = full.dist <= best
     assert np.array_equal(part.dist[below], full.dist[below])
     assert np.isinf(part.dist).sum() > np.isinf(full.dist).sum()  # it stopped before the end
+
+
+def test_corner_holds_give_way_when_the_window_is_short() -> None:
+    """tests/data/batch/reach.yaml (omega 1.05 rad/s, F[0,4] goal around an obstacle): at
+    the cap 1.8 m/s the way fits in 4 s, but not with a turn held at every corner; as a
+    tree's re-timing, the way then drops the holds (it was called too slow, and the cap rose
+    to v_max, where IPOPT could not follow the plan at that turn rate)."""
+    m = load_mission_file(ROOT / "tests" / "data" / "batch" / "reach.yaml")
+    sp = planning_space(m).with_cap(1.8, turn_time=True)
+    goal = sp.plan_region(parse("goal"))
+    path, slow = direct_way(sp, sp.start_xy, 0, goal, 0, 20, [])
+    assert path is not None and not slow and path[-1][1] <= 20
+    _, slow = direct_way(sp.with_cap(1.0), sp.start_xy, 0, goal, 0, 20, [])
+    assert slow  # 1 m/s x 4 s = 4 m: shorter than the way

@@ -127,7 +127,10 @@ def direct_way(
         rough: Path = [(p, k_late) for p in way[1:]]
         heading = space.root_heading(p_start, came_from)
         return turned(space, (p_start, k_start), rough, cons, heading, k_early, k_late), False
-    return _timed(space, way, k_start, k_early, k_late, cons, came_from)
+    path, late = _timed(space, way, k_start, k_early, k_late, cons, came_from)
+    if late and space.turn_time:  # as a tree's re-timing does: no corner holds when short
+        path, late = _timed(space, way, k_start, k_early, k_late, cons, came_from, holds=False)
+    return path, late
 
 
 def _timed(
@@ -138,16 +141,17 @@ def _timed(
     k_late: int,
     cons: Sequence[Constraint],
     came_from: np.ndarray | None,
+    holds: bool = True,
 ) -> tuple[Path | None, bool]:
     """``way`` driven at the cap (turning from the start heading, and at the corners with
-    ``turn_time``), held to ``k_early``; None past ``k_late`` (then True) or against a
-    constraint."""
+    ``turn_time`` and ``holds``), held to ``k_early``; None past ``k_late`` (then True) or
+    against a constraint."""
     vk = space.v_cap * space.tau
     out: Path = []
     pa, ka, prev = way[0], k_start, came_from
     for pb in way[1:]:
         d = math.dist(pa, pb)
-        hold = space.turn_steps(prev, pa, pb)
+        hold = space.turn_steps(prev, pa, pb) if holds else 0
         if hold:
             if not edge_ok(space, cons, pa, ka, pa, ka + hold):
                 return None, False
