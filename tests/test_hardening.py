@@ -403,7 +403,13 @@ def test_time_limit_is_status_time_limit(tmp_path: Path, limit: str) -> None:
     assert "time limit" in rep["message"]
 
 
-def test_rrt_budget_is_status_planner_budget(tmp_path: Path) -> None:
+def test_rrt_budget_is_status_planner_budget(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import stlctl.planner.local as local
+
+    # the trees alone (the direct way, planner/direct.py, needs no tree and plans this one)
+    monkeypatch.setattr(local, "direct_way", lambda *a, **k: (None, False))
     m = tmp_path / "m.yaml"
     m.write_text(BASE + "planner: {tree_budget: 1, attempts: 2, backtracks: 0}\n")
     code, rep, out = _solve(m, tmp_path / "out")
