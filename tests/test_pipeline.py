@@ -227,7 +227,11 @@ def test_stop_after_each_stage_sets_total(stage: str) -> None:
     assert res.status in (Status.STOPPED, Status.SOLVED)
 
 
-def test_planner_failure_sets_total_and_names_the_task() -> None:
+def test_planner_failure_sets_total_and_names_the_task(monkeypatch: pytest.MonkeyPatch) -> None:
+    import stlctl.planner.local as local
+
+    # the trees alone (the direct way, planner/direct.py, needs no tree and plans this one)
+    monkeypatch.setattr(local, "direct_way", lambda *a, **k: (None, False))
     res = solve(_mission(planner={"tree_budget": 1, "attempts": 1, "backtracks": 0}))
     assert res.status == Status.UNSOLVED and res.reason == Reason.PLANNER_BUDGET
     assert res.failed_task == 1 and res.failed_subtasks == ("F[0,10] p1",)
