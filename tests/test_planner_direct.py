@@ -1,0 +1,173 @@
+"""The direct way (stlctl/planner/direct.py), the cap raised for a chain of visits, and edges
+of one step as long as the cap allows (issue 22's field set)."""
+
+from __future__ import annotations
+
+import itertools
+import math
+import time
+
+import numpy as np
+import pytest
+
+from stlctl.decompose import decompose
+from stlctl.mission import load_mission_file
+from stlctl.planner import planning_space, sample
+from stlctl.planner.direct import direct_path, direct_way
+from stlctl.planner.rrt import Constraint, _extend, _Tree, points_ok
+from stlctl.stl.parser import parse
+from stlctl.stl.strengthen import strengthenings
+
+from .conftest import ROOT
+
+FIELD = ROOT / "benchmarks" / "field"
+
+
+def _space(name: str, cap: float | None = None):
+    m = load_mission_file(FIELD / f"{name}.yaml")
+    sp = planning_space(m)
+    return m, (sp if cap is None else sp.with_cap(cap))
+
+
+def test_the_direct_way_passes_the_obstacle_corner_within_the_window() -> None:
+    """stlpy's reach-avoid at the cap v_max = 1: the shortest way (~9.1 m) fits in 10 s, a
+    path the tree rarely finds; every edge is free and no faster than the cap."""
+    _, sp = _space("stlpy-reach-avoid", 1.0)
+    goal = sp.plan_region(parse("goal"))
+    path = direct_path(sp, sp.start_xy, 0, goal, 0, 100, [])
+    assert path is not None
+    pts = [sp.start_xy, *(p for p, _ in path)]
+    ks = [0, *(k for _, k in path)]
+    assert goal.contains(pts[-1])[0] and ks[-1] <= 100
+    length = sum(math.dist(a, b) for a, b in itertools.pairwise(pts))
+    assert length < 9.3  # the tree paths it replaces ran 10 m and more
+    for (a, ka), (b, kb) in itertools.pairwise(zip(pts, ks, strict=True)):
+        assert kb > ka and sp.edge_free(a, b)
+        assert math.dist(a, b) <= sp.v_cap * sp.tau * (kb - ka) + 1e-9
+
+
+def test_the_direct_way_says_when_the_cap_is_too_slow_and_keeps_constraints() -> None:
+    _, sp = _space("stlpy-reach-avoid", 0.6)
+    goal = sp.plan_region(parse("goal"))
+    path, slow = direct_way(sp, sp.start_xy, 0, goal, 0, 100, [])
+    assert path is None and slow  # 0.6 m/s x 10 s = 6 m < ~9.1 m
+    _, sp = _space("stlpy-reach-avoid", 1.0)
+    stay = sp.plan_region(parse("!goal"))  # G !goal over the window: the goal is walled off
+    cons = [Constraint(0, 100, stay)]
+    path, slow = direct_way(sp, sp.start_xy, 0, goal, 0, 100, cons)
+    assert path is None and not slow
+    ok = direct_path(sp, sp.start_xy, 0, goal, 0, 100, [Constraint(0, 30, stay)])
+    assert ok is not None
+    pts = [sp.start_xy, *(p for p, _ in ok)]
+    ks = [0, *(k for _, k in ok)]
+    cons = [Constraint(0, 30, stay)]
+    assert all(
+        points_ok(cons, a, ka, b, kb)
+        for (a, ka), (b, kb) in itertools.pairwise(zip(pts, ks, strict=True))
+    )
+
+
+def test_an_edge_of_one_step_covers_what_the_cap_allows() -> None:
+    """stlpy's nonlinear reach-avoid: Δh = 0.57 m but 10 m/s x 0.1 s = 1 m per step; edges
+    capped at Δh made 8.4 m in 1.5 s impossible at any cap."""
+    _, sp = _space("stlpy-nonlinear-reach-avoid", 9.0)
+    assert sp.dk == 1 and sp.step < sp.v_cap * sp.tau
+    rng = np.random.default_rng(0)
+    goal = sp.plan_region(parse("goal"))
+    p0 = np.array([1.0, 2.0])
+    tree = _Tree(p0, 5, 400)  # not at the start position: no turn from the start heading
+    longest = 0.0
+    for _ in range(300):
+        i = _extend(sp, tree, goal, 5, 15, [], rng)
+        if i is not None:
+            j = int(tree.parent[i])
+            d = math.dist(tree.P[i], tree.P[j])
+            assert d <= sp.v_cap * sp.tau * (tree.Kt[i] - tree.Kt[j]) + 1e-9
+            longest = max(longest, d)
+    assert longest > sp.step + 0.1
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_a_stay_then_a_reach_raises_the_cap(seed: int) -> None:
+    """Sun et al.'s stlcg-2: 5 s in b1, then ~2.4 m to the goal by 10 s; each target alone is
+    near at the cap 0.6 m/s, the chain is not: the planner raises the cap and plans it."""
+    m, sp = _space("sun-stlcg-2")
+    cand = next(iter(strengthenings(m.formula, m.tau)))
+    decomp = decompose(cand.subtasks)
+    res = sample(sp, decomp, np.random.default_rng(seed), deadline=time.monotonic() + 60.0)
+    assert res.ok, res.message
+    assert res.v_cap > sp.v_cap
+
+
+def test_a_robot_that_reverses_at_the_cap_turns_the_nearer_way_at_corners() -> None:
+    """A U-turn is no turn for a robot that backs up as fast as it drives (Sun et al.'s door
+    puzzle 1: every key behind a door is a way in and back, 1 s of turning each at 3 rad/s)."""
+    from dataclasses import replace
+
+    _, sp = _space("stlpy-reach-avoid")  # v in [-1, 1], omega in [-3, 3]
+    sp = sp.with_cap(1.0, turn_time=True)
+    back, side = np.array([-1.0, 0.0]), np.array([0.0, 1.0])
+    assert sp.corner_steps(0.0, back) == 0
+    assert sp.corner_steps(0.0, side) == math.ceil(math.pi / 2 / (3.0 * 0.1))
+    slow_back = replace(sp, v_reverse=0.5)  # reverses slower than the cap: the whole turn
+    assert slow_back.corner_steps(0.0, back) == math.ceil(math.pi / (3.0 * 0.1) - 1e-9)
+    assert replace(sp, reverse=False, v_reverse=0.0).corner_steps(0.0, back) > 0
+
+
+def test_a_first_task_that_ends_out_of_reach_of_the_next_gives_way_to_a_higher_cap(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """Sun et al.'s stlcg-1: after 5 s in b2, b3 is ~2 m away with 2.5 s left, out of reach
+    at the cap 0.6 m/s from anywhere in b2.  The first local task stops looking for an end
+    nearer b3 after a few attempts (it used all 30 before), and the raised cap plans it."""
+    import stlctl.planner.local as local
+
+    runs = []
+    run = local.Attempt.run
+
+    def counted(self, *a, **k):
+        runs.append(self.space.v_cap)
+        return run(self, *a, **k)
+
+    monkeypatch.setattr(local.Attempt, "run", counted)
+    m, sp = _space("sun-stlcg-1")
+    decomp = decompose(next(iter(strengthenings(m.formula, m.tau))).subtasks)
+    res = sample(sp, decomp, np.random.default_rng(0), deadline=time.monotonic() + 60.0)
+    assert res.ok, res.message
+    assert res.v_cap > sp.v_cap
+    assert sum(1 for c in runs if c == sp.v_cap) <= 10
+
+
+def test_a_field_aimed_at_a_goal_stops_early_with_the_same_way() -> None:
+    """The direct way's field stops relaxing once the goal's nearest cell is final: the
+    distances below it (the chain's cells) are those of the whole field."""
+    from stlctl.planner.geodesic import distance_field
+
+    _, sp = _space("stlpy-reach-avoid", 1.0)
+    near = sp.plan_region(parse("goal")).shrunk.buffer(-0.2)  # any set works as a goal
+    p0 = np.array([6.0, 6.5])  # near the goal: few relaxations
+    full = distance_field(sp.free, p0, strict=True)
+    part = distance_field(sp.free, p0, strict=True, goal=near)
+    assert full is not None and part is not None
+    best = min(
+        full.dist.ravel()[i]
+        for i in np.flatnonzero(np.isfinite(full.dist.ravel()))
+        if near.contains(full.centres[i])
+    )
+    below = full.dist <= best
+    assert np.array_equal(part.dist[below], full.dist[below])
+    assert np.isinf(part.dist).sum() > np.isinf(full.dist).sum()  # it stopped before the end
+
+
+def test_corner_holds_give_way_when_the_window_is_short() -> None:
+    """tests/data/batch/reach.yaml (omega 1.05 rad/s, F[0,4] goal around an obstacle): at
+    the cap 1.8 m/s the way fits in 4 s, but not with a turn held at every corner; as a
+    tree's re-timing, the way then drops the holds (it was called too slow, and the cap rose
+    to v_max, where IPOPT could not follow the plan at that turn rate)."""
+    m = load_mission_file(ROOT / "tests" / "data" / "batch" / "reach.yaml")
+    sp = planning_space(m).with_cap(1.8, turn_time=True)
+    goal = sp.plan_region(parse("goal"))
+    path, slow = direct_way(sp, sp.start_xy, 0, goal, 0, 20, [])
+    assert path is not None and not slow and path[-1][1] <= 20
+    _, slow = direct_way(sp.with_cap(1.0), sp.start_xy, 0, goal, 0, 20, [])
+    assert slow  # 1 m/s x 4 s = 4 m: shorter than the way
