@@ -77,6 +77,14 @@ class Req:
             return self.st.ati[1] - (self.st.I2[1] - self.st.I2[0])
         return 0
 
+    def period(self) -> int:
+        """A patrol's ``e`` (``G F[0,e]``): the robot may leave its region and be back within
+        it (0 for every other kind)."""
+        if self.st.kind == Kind.GF:
+            assert self.st.I2 is not None
+            return self.st.I2[1] - self.st.I2[0]
+        return 0
+
     @property
     def optional(self) -> bool:
         """An until piece before the last: φ2 may be reached in it, else φ1 holds through; or
@@ -289,6 +297,7 @@ class Attempt:
                     r.stay(),
                     r.until(),
                     r.stay_from(),
+                    r.period(),
                 )
                 for r in cand
             ]

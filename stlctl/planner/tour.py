@@ -27,7 +27,10 @@ MAX_2OPT = 12  # visits beyond which 2-opt is skipped (nearest neighbour only)
 class Visit:
     """A target to reach in ``[early, late]``, then ``stay`` steps spent there from step
     ``stay_from`` at the earliest (an ``F[a,b] G[c,d]`` stays from ``a + c``), and not left for
-    good before step ``until`` (a patrol's last window)."""
+    good before step ``until`` (a held ``G``'s end, a patrol's last window).  A patrol
+    (``period`` > 0, ``G F[0,e]`` with e = ``period``) may be left before ``until``: the robot
+    comes back within ``period`` steps of each visit, so the visits after it are timed from
+    when it leaves and each must leave time to return."""
 
     early: int
     late: int
@@ -35,15 +38,20 @@ class Visit:
     stay: int = 0
     until: int = 0
     stay_from: int = 0
+    period: int = 0
 
 
 def travel_steps(space: PlanningSpace, d: float) -> int:
-    """Estimated steps to cover straight-line distance ``d`` at the planner's cap."""
+    """Estimated steps to cover straight-line distance ``d`` at the planner's cap; for a robot
+    whose edges turn in place first (:attr:`~PlanningSpace.steer_turns`: slow to turn, not
+    reversing at the cap) plus a half turn at ω_max, since it may face away from the target
+    (a forward-only robot at 0.5 rad/s needs 6 s to turn round)."""
     if d <= 0.0:
         return 0
     if not math.isfinite(d):
         return 10**9
-    return math.ceil(TRAVEL_FACTOR * d / (space.v_cap * space.tau)) + space.dk
+    turn = math.ceil(math.pi / (space.omega_max * space.tau)) if space.steer_turns else 0
+    return math.ceil(TRAVEL_FACTOR * d / (space.v_cap * space.tau)) + space.dk + turn
 
 
 def _nearest(piece: PlanRegion, p: np.ndarray) -> tuple[float, np.ndarray]:
@@ -69,8 +77,12 @@ def _walk(
     of visiting ``order`` from ``(p, now)``.
 
     Each union is entered at the piece minimising the way in plus the way on to the next
-    visit's nearest piece."""
+    visit's nearest piece.  After a patrol (``period`` > 0) each later visit, up to the
+    patrol's ``until``, is late by as much as getting back to the patrol misses ``period``
+    after its visit, unless a round trip from the patrol to it fits in ``period`` (the robot
+    can go back in between: the patrol is visited again, by Alg. 2, until ``until``)."""
     length, t, late, chosen = 0.0, now, 0, []
+    patrols: list[tuple[int, PlanRegion, int, int]] = []  # (back by, piece, until, period)
     for j, v in enumerate(order):
         nxt = visits[order[j + 1]] if j + 1 < len(order) else None
         best = (math.inf, visits[v].pieces[0])
@@ -83,7 +95,17 @@ def _walk(
         length += d
         t = max(t + travel_steps(space, d), visits[v].early)
         late = max(late, t - visits[v].late)
-        t = max(max(t, visits[v].stay_from) + visits[v].stay, visits[v].until)
+        arrived = t
+        t = max(t, visits[v].stay_from) + visits[v].stay
+        for back_by, piece, until, period in patrols:
+            if t < until:  # still patrolling: back in time for its next window, or it could
+                back = travel_steps(space, _nearest(piece, q)[0])  # go back in between
+                trip = 2 * back + visits[v].stay - period  # (a round trip fits a period)
+                late = max(late, min(t + back - back_by, trip))
+        if visits[v].period > 0:
+            patrols.append((arrived + visits[v].period, best[1], visits[v].until, visits[v].period))
+        else:
+            t = max(t, visits[v].until)
         p = q
         chosen.append(best[1])
     return length, late, chosen

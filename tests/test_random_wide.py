@@ -1,0 +1,82 @@
+"""Give-ups of the widened random generator (issue 22, ``bench_random.py --wide``) and the
+planner fixes they led to; the missions themselves are kept under tests/data/regressions
+(``giveup-seed-w*.yaml`` with their witnesses, solved by test_planner_missions.py)."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+import shapely
+import yaml
+
+from stlctl.mission import load_mission
+from stlctl.pipeline import solve
+from stlctl.planner import planning_space
+from stlctl.planner.tour import Visit, tour, travel_steps
+from stlctl.regions import plan_region
+
+from .conftest import ROOT
+
+REGRESSIONS = ROOT / "tests" / "data" / "regressions"
+
+
+def _box(label: str, x: float, y: float) -> Any:
+    return plan_region(label, shapely.box(x - 0.3, y - 0.3, x + 0.3, y + 0.3), 0.0)
+
+
+def _tight_window(**robot: Any) -> Any:
+    m = yaml.safe_load((ROOT / "missions" / "tight-window.yaml").read_text())
+    m["robot"].update(robot)
+    return load_mission(m)
+
+
+def test_tour_leaves_a_patrol_for_a_later_window_and_comes_back() -> None:
+    """A patrol ``G F[0,e]`` may be left before its last window: the robot at cove, whose
+    next window opens at step 700, visits the patrol's mill (due by step 300) first.  Held
+    to the patrol's last window (step 2000), the tour went the other way: it waited at cove
+    for step 700 and missed the patrol (wide seed 48)."""
+    space = planning_space(_tight_window())  # v_cap 0.6 m/s, tau 0.1
+    patrol = Visit(0, 300, (_box("mill", 3.0, 1.5),), until=2000, period=600)
+    later = Visit(700, 900, (_box("cove", 6.0, 1.5),))
+    order = tour(space, np.array([6.0, 1.5]), 0, [later, patrol])
+    assert [i for i, _ in order] == [1, 0]
+
+
+def test_tour_counts_a_patrol_left_too_long() -> None:
+    """Leaving a patrol for a visit whose round trip exceeds its period is late: with a
+    period of 50 steps (3 m each way take ~70) the patrol goes after the visit."""
+    space = planning_space(_tight_window())
+    patrol = Visit(0, 300, (_box("mill", 3.0, 1.5),), until=2000, period=50)
+    later = Visit(0, 900, (_box("cove", 6.0, 1.5),))
+    order = tour(space, np.array([4.5, 1.5]), 0, [patrol, later])
+    assert [i for i, _ in order] == [1, 0]
+
+
+def test_travel_estimate_of_a_slow_forward_only_robot_leaves_a_half_turn() -> None:
+    """A robot whose edges turn in place first (forward-only, 0.5 rad/s) may face away from
+    its next target: the estimate adds π / ω_max (6.3 s, 63 steps at tau 0.1)."""
+    fast = planning_space(_tight_window()).with_cap(0.6, turn_time=True)
+    slow = planning_space(_tight_window(v=[0.0, 1.0], omega=[-0.5, 0.5]))
+    slow = slow.with_cap(0.6, turn_time=True)
+    assert slow.steer_turns and not fast.steer_turns
+    assert travel_steps(slow, 3.0) - travel_steps(fast, 3.0) == math.ceil(math.pi / 0.05)
+    assert travel_steps(slow, 0.0) == 0
+
+
+def test_wide_seed_48_solves_and_its_witness_proves_it_feasible() -> None:
+    """Forward-only at 0.52 rad/s, a patrol of mill and three windows at cove (K = 4277)."""
+    from stlctl.check import check_trajectory
+
+    from .independent_eval import evaluate
+
+    body = yaml.safe_load((REGRESSIONS / "giveup-seed-w48.yaml").read_text())
+    mission = load_mission(body)
+    res = solve(mission, seed=0)
+    assert res.solved, res.message
+    assert evaluate(body, res.t, res.states, res.controls).ok
+    import json
+
+    w = json.loads((REGRESSIONS / "giveup-seed-w48.witness.json").read_text())
+    assert check_trajectory(mission, w["t"], w["states"], w["controls"]).satisfied
