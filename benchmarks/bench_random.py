@@ -192,6 +192,9 @@ def summarise(rows: list[dict[str, Any]]) -> dict[str, Any]:
         "solve_seconds_median": median(secs),
         "solve_seconds_p90": percentile(secs, 90),
         "by_kind": by_kind,
+        "gave_up_by_reason": dict(
+            collections.Counter(r.get("reason", "") for r in gave_up + errors)
+        ),
         "rejections": [
             {
                 "seed": r["seed"],
@@ -407,8 +410,8 @@ def render_wide_lines(data: dict[str, Any] | None) -> list[str]:
         f"> {s['line']}",
         "",
         *_before_the_split(s),
-        f"{_wide_gave_up(s)} give-ups on feasible missions, {s['rejected']} solved runs "
-        f"rejected; solve seconds median {_fmt(s['solve_seconds_median'])}, p90 "
+        f"{_wide_gave_up(s)} give-ups on feasible missions{_by_reason(s)}, {s['rejected']} "
+        f"solved runs rejected; solve seconds median {_fmt(s['solve_seconds_median'])}, p90 "
         f"{_fmt(s['solve_seconds_p90'])}; run {meta.get('date', '?')}, commit "
         f"`{(meta.get('git', {}).get('commit') or '?')[:10]}`"
         + (f", load average at the end {la[0]:.1f}" if (la := meta.get("load_average")) else "")
@@ -420,6 +423,17 @@ def render_wide_lines(data: dict[str, Any] | None) -> list[str]:
         "",
         *_give_up_seeds(s, "random-wide.json"),
     ]
+
+
+def _by_reason(s: dict[str, Any]) -> str:
+    """How many give-ups ended at the time limit (wall clock: inflated on a loaded machine)
+    and for which other reasons, as a parenthesis (nothing for results without the count)."""
+    by = s.get("gave_up_by_reason")
+    if not by:
+        return ""
+    n = by.get("time_limit", 0)
+    rest = ", ".join(f"{v} {k}" for k, v in sorted(by.items()) if k != "time_limit")
+    return f" ({n} at the time limit, a wall-clock limit{'; ' + rest if rest else ''})"
 
 
 def _before_the_split(s: dict[str, Any]) -> list[str]:

@@ -102,6 +102,7 @@ def test_wide_row_and_table_count_the_new_kinds() -> None:
     assert "| a door of the robot's width + 10 cm on the witness's path | 1 | 1 (100.0%) |" in text
     assert "| horizon K ≥ 2000 steps | 998 | 0 (0.0%) | 0 |" in text
     assert "Give-ups (seeds; specs and reasons in `random-wide.json`): 1." in text
+    assert "1 give-ups on feasible missions (0 at the time limit, a wall-clock limit; 1 " in text
     # too many give-ups, or any rejection, fails; fewer than 1000 missions cannot pass
     data["summary"] = bench_random.summarise(rows[:2] + rows[2:5])
     assert bench_random.wide_targets(data)[0][2] is False
@@ -110,4 +111,11 @@ def test_wide_row_and_table_count_the_new_kinds() -> None:
     # an unsolved run on a feasible mission is a give-up too (issue 20's status)
     data["summary"] = bench_random.summarise([_row(0, "solved"), _row(1, "unsolved")])
     assert bench_random.wide_targets(data)[0][1].startswith("1/2 = 50.0% gave up")
+    timed = _row(2, "unsolved")
+    timed["reason"] = "time_limit"
+    data["summary"] = bench_random.summarise([_row(0, "solved"), _row(1, "unsolved"), timed])
+    assert data["summary"]["gave_up_by_reason"]["time_limit"] == 1
+    assert "(1 at the time limit, a wall-clock limit; 1 " in "\n".join(
+        bench_random.render_wide_lines(data)
+    )
     assert bench_random.wide_targets(None) == [] and bench_random.render_wide_lines(None) == []
