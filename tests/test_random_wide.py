@@ -4,7 +4,6 @@ planner fixes they led to; the missions themselves are kept under tests/data/reg
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
@@ -14,7 +13,7 @@ import yaml
 from stlctl.mission import load_mission
 from stlctl.pipeline import solve
 from stlctl.planner import planning_space
-from stlctl.planner.tour import Visit, tour, travel_steps
+from stlctl.planner.tour import Visit, tour
 from stlctl.regions import plan_region
 
 from .conftest import ROOT
@@ -52,17 +51,6 @@ def test_tour_counts_a_patrol_left_too_long() -> None:
     later = Visit(0, 900, (_box("cove", 6.0, 1.5),))
     order = tour(space, np.array([4.5, 1.5]), 0, [patrol, later])
     assert [i for i, _ in order] == [1, 0]
-
-
-def test_travel_estimate_of_a_slow_forward_only_robot_leaves_a_half_turn() -> None:
-    """A robot whose edges turn in place first (forward-only, 0.5 rad/s) may face away from
-    its next target: the estimate adds π / ω_max (6.3 s, 63 steps at tau 0.1)."""
-    fast = planning_space(_tight_window()).with_cap(0.6, turn_time=True)
-    slow = planning_space(_tight_window(v=[0.0, 1.0], omega=[-0.5, 0.5]))
-    slow = slow.with_cap(0.6, turn_time=True)
-    assert slow.steer_turns and not fast.steer_turns
-    assert travel_steps(slow, 3.0) - travel_steps(fast, 3.0) == math.ceil(math.pi / 0.05)
-    assert travel_steps(slow, 0.0) == 0
 
 
 def test_wide_seed_48_solves_and_its_witness_proves_it_feasible() -> None:

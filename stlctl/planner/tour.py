@@ -42,16 +42,12 @@ class Visit:
 
 
 def travel_steps(space: PlanningSpace, d: float) -> int:
-    """Estimated steps to cover straight-line distance ``d`` at the planner's cap; for a robot
-    whose edges turn in place first (:attr:`~PlanningSpace.steer_turns`: slow to turn, not
-    reversing at the cap) plus a half turn at ω_max, since it may face away from the target
-    (a forward-only robot at 0.5 rad/s needs 6 s to turn round)."""
+    """Estimated steps to cover straight-line distance ``d`` at the planner's cap."""
     if d <= 0.0:
         return 0
     if not math.isfinite(d):
         return 10**9
-    turn = math.ceil(math.pi / (space.omega_max * space.tau)) if space.steer_turns else 0
-    return math.ceil(TRAVEL_FACTOR * d / (space.v_cap * space.tau)) + space.dk + turn
+    return math.ceil(TRAVEL_FACTOR * d / (space.v_cap * space.tau)) + space.dk
 
 
 def _nearest(piece: PlanRegion, p: np.ndarray) -> tuple[float, np.ndarray]:

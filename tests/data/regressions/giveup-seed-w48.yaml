@@ -3,8 +3,7 @@
 # witness is accepted by `stlctl check`), but `solve` gave up after 30 attempts.
 # A forward-only robot at 0.52 rad/s patrols mill (G[8.05,153.75] F[0,60.1]) and must be at
 # cove in three windows.  The tour held the patrol to its last window (so it visited cove's
-# later window first and waited there past the patrol's deadline), and the travel estimate
-# left no time for the half turn (6 s) before the drive back to cove.
+# later window first and waited there past the patrol's deadline).
 # tests/test_random_wide.py and tests/test_planner_missions.py solve it.
 name: random-48
 workspace:
