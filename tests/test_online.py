@@ -1,5 +1,9 @@
 """Online replanning (issue 25): the remaining mission, when the replanner replans, and
-``stlctl simulate`` end to end (a folder ``check`` accepts, bad options exit 2)."""
+``stlctl simulate`` end to end (a folder ``check`` accepts, bad options exit 2).
+
+No outcome here depends on how fast the machine runs (a shared CI machine under load): the
+missions solve with ``planner.time_limit = 0`` and every replanner runs with ``budget=None``
+(iteration caps only, no wall-time limit)."""
 
 from __future__ import annotations
 
@@ -27,15 +31,20 @@ runner = CliRunner()
 SCENARIO = ROOT / "missions" / "paper-scenario-1.yaml"
 
 
+def unlimited(mission: Mission) -> Mission:
+    """``mission`` with no wall-time limit on its solves (iteration caps only)."""
+    return replace(mission, planner=replace(mission.planner, time_limit=0.0))
+
+
 @pytest.fixture(scope="module")
 def mission() -> Mission:
-    return load_mission_file(SCENARIO)
+    return unlimited(load_mission_file(SCENARIO))
 
 
 @pytest.fixture(scope="module")
 def exact(mission: Mission) -> Simulation:
     """The closed loop without noise (one plan, followed exactly)."""
-    return simulate(mission, noise=0.0, seed=0)
+    return simulate(mission, noise=0.0, seed=0, budget=None)
 
 
 def test_the_continuation_meets_the_remaining_task(mission: Mission, exact: Simulation) -> None:
@@ -86,7 +95,7 @@ def test_no_replan_while_tracking_without_noise(exact: Simulation) -> None:
 
 
 def test_a_drift_past_the_tolerance_replans(mission: Mission) -> None:
-    rp = Replanner(mission, rate=5.0, tolerance=0.1, seed=0)
+    rp = Replanner(mission, rate=5.0, tolerance=0.1, seed=0, budget=None)
     x = np.asarray(mission.robot.dynamics.x0, dtype=float)
     u = rp.step(0.0, x)
     assert len(rp.replans) == 1 and rp.plan is not None
@@ -101,7 +110,7 @@ def test_a_drift_past_the_tolerance_replans(mission: Mission) -> None:
 
 
 def test_within_tolerance_no_replan(mission: Mission) -> None:
-    rp = Replanner(mission, tolerance=0.1, seed=0)
+    rp = Replanner(mission, tolerance=0.1, seed=0, budget=None)
     x = np.asarray(mission.robot.dynamics.x0, dtype=float)
     rp.step(0.0, x)
     assert rp.plan is not None
@@ -126,7 +135,7 @@ def test_a_revealed_obstacle_on_the_plan_replans(mission: Mission, exact: Simula
     walker = _crossing(mission, first, 150, sensing=3.0)
     assert least_clearance(replace(mission, moving_obstacles=(walker,)), np.arange(601) * 0.1,
                            first[:, :2]) < 0  # fmt: skip
-    rp = Replanner(replace(mission, moving_obstacles=(walker,)), seed=0, budget=30.0)
+    rp = Replanner(replace(mission, moving_obstacles=(walker,)), seed=0, budget=None)
     x = np.asarray(mission.robot.dynamics.x0, dtype=float)
     rp.step(0.0, x)
     assert rp.plan is not None and "walker" not in rp.plan.known  # not known yet
@@ -144,7 +153,7 @@ def test_simulate_keeps_clear_of_a_disc_standing_on_the_plan(
     p = first[100, :2]
     walker = MovingObstacle("walker", 0.4, np.array([0.0, 5.0, 15.0]), np.array([p, p, p]),
                             sensing=3.0)  # fmt: skip
-    sim = simulate(replace(mission, moving_obstacles=(walker,)), noise=0.0, seed=0, budget=30.0)
+    sim = simulate(replace(mission, moving_obstacles=(walker,)), noise=0.0, seed=0, budget=None)
     assert "walker" in sim.revealed
     assert sim.moving_clearance is not None and sim.moving_clearance >= 0
     assert sim.accepted
@@ -153,8 +162,10 @@ def test_simulate_keeps_clear_of_a_disc_standing_on_the_plan(
 def test_simulate_writes_a_folder_check_accepts(tmp_path: Path) -> None:
     out = tmp_path / "sim"
     r = runner.invoke(
-        app, ["simulate", str(SCENARIO), "-o", str(out), "--noise", "0.01", "--no-plots"]
-    )
+        app,
+        ["simulate", str(SCENARIO), "-o", str(out), "--noise", "0.01", "--no-plots",
+         "--budget", "0", "--set", "planner.time_limit=0"],
+    )  # fmt: skip
     assert r.exit_code == 0, r.output
     assert {"trajectory.json", "replans.json", "report.json", "mission.yaml"} <= {
         p.name for p in out.iterdir()
@@ -219,7 +230,7 @@ def test_a_remaining_task_the_planner_refuses_is_an_unsolved_replan(mission: Mis
             raise FragmentError("not in the fragment")
         return solve(m, **kw)
 
-    rp = Replanner(mission, seed=0, solve=flaky, incremental=False)
+    rp = Replanner(mission, seed=0, solve=flaky, incremental=False, budget=None)
     x = np.asarray(mission.robot.dynamics.x0, dtype=float)
     rp.step(0.0, x)
     first = rp.plan
@@ -259,3 +270,37 @@ def test_noise_keeps_a_speed_reserve(mission: Mission) -> None:
     reserve = 3.0 * 2**0.5 * 0.01 / mission.tau
     assert slow.robot.v == pytest.approx((min(lo + reserve, lo / 2), max(hi - reserve, hi / 2)))
     assert slow.robot.dynamics.v_max < mission.robot.dynamics.v_max
+
+
+def test_no_budget_sets_no_wall_time_limit(
+    mission: Mission, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """``budget=None``: the repair runs without a wall-time cap and the whole solve without a
+    time limit (0), so that a replan's outcome depends on iteration caps only."""
+    from stlctl.online import replanner as replanner_module
+    from stlctl.online.incremental import Repair
+    from stlctl.pipeline import solve
+
+    walls: list[Any] = []
+    limits: list[Any] = []
+
+    def no_repair(*a: Any, **kw: Any) -> Repair:
+        walls.append(kw["wall"])
+        return Repair(None, "no room", 40, 598, 3, "Infeasible_Problem_Detected", 0.0)
+
+    def recorded(m: Mission, **kw: Any) -> Result:
+        limits.append(kw["time_limit"])
+        return solve(m, **kw)
+
+    monkeypatch.setattr(replanner_module, "repair", no_repair)
+    rp = Replanner(mission, seed=0, solve=recorded, budget=None)
+    x = np.asarray(mission.robot.dynamics.x0, dtype=float)
+    rp.step(0.0, x)
+    assert rp.plan is not None
+    rp.step(mission.tau, rp.plan.states[1])
+    off = rp.plan.states[2].copy()
+    off[:2] += [0.0, 0.15]
+    rp.step(2 * mission.tau, off)
+    assert walls == [None] and limits == [None, 0.0]  # first: the mission's own (here 0)
+    with pytest.raises(ValueError, match="budget"):
+        Replanner(mission, budget=0.0)

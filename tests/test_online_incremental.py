@@ -1,6 +1,9 @@
 """Incremental replanning (issue 25): the repair of the plan held on its shifted corridor and
 pair rows, the start led back into its cell, the fallback to a whole solve, and the feedback
-law when reversing."""
+law when reversing.
+
+No outcome here depends on the machine's speed: solves without a wall-time limit, repairs
+capped by iterations only (``wall=None``, ``budget=None``)."""
 
 from __future__ import annotations
 
@@ -32,7 +35,8 @@ from .conftest import ROOT
 
 @pytest.fixture(scope="module")
 def mission() -> Mission:
-    return load_mission_file(ROOT / "missions" / "paper-scenario-1.yaml")
+    m = load_mission_file(ROOT / "missions" / "paper-scenario-1.yaml")
+    return replace(m, planner=replace(m.planner, time_limit=0.0))
 
 
 @pytest.fixture(scope="module")
@@ -62,7 +66,7 @@ def test_a_drift_is_repaired_in_a_window_that_rejoins_the_plan(
     left = _left(mission, first, k, x)
     rep = repair(left, first.states[k:], first.controls[k:],
                  shifted_corridor(first.corridor, k), shifted_pairs(first.pair_rows, k),
-                 wall=30.0)  # fmt: skip
+                 wall=None)  # fmt: skip
     assert rep.result is not None, rep.message
     assert rep.window < rep.horizon == mission.K - k
     res = rep.result
@@ -80,19 +84,19 @@ def test_a_new_disc_on_the_plan_is_repaired_around(mission: Mission, first: Resu
     plan keeps clear of it at and between samples."""
     assert first.states is not None and first.controls is not None and first.t is not None
     assert first.corridor is not None and first.pair_rows is not None
-    k, at = 140, 180
+    k, at = 220, 260  # the plan's slow walk from p3 down to p5 (x ~ 8.6)
     xy = first.states[:, :2]
     d = (xy[at + 1] - xy[at - 1]) / np.hypot(*(xy[at + 1] - xy[at - 1]))
     v = 0.5 * np.array([d[1], -d[0]])  # from the plan's left
     disc = MovingObstacle.constant_velocity("walker", 0.3, tuple(xy[at] - v * at * 0.1), tuple(v))
     left = replace(
-        _left(mission, first, k, first.states[k]), moving_obstacles=(disc.shifted(14.0),)
+        _left(mission, first, k, first.states[k]), moving_obstacles=(disc.shifted(k * 0.1),)
     )
-    gap, _ = clearance(left.moving_obstacles[0], first.t[k:] - 14.0, first.states[k:, :2], 0.0)
+    gap, _ = clearance(left.moving_obstacles[0], first.t[k:] - k * 0.1, first.states[k:, :2], 0.0)
     assert gap.min() < 0  # the plan walks into it
     rep = repair(left, first.states[k:], first.controls[k:],
                  shifted_corridor(first.corridor, k), shifted_pairs(first.pair_rows, k),
-                 left.moving_obstacles, wall=30.0)  # fmt: skip
+                 left.moving_obstacles, wall=None)  # fmt: skip
     assert rep.result is not None, rep.message
     assert rep.window >= at - k  # its rows lie ~40 steps ahead
     res = rep.result
@@ -143,7 +147,7 @@ def test_shifted_rows_keep_the_later_samples_renumbered() -> None:
 
 
 def test_a_drift_replan_is_a_repair(mission: Mission) -> None:
-    rp = Replanner(mission, seed=0, budget=30.0)  # generous: a loaded machine
+    rp = Replanner(mission, seed=0, budget=None)  # iteration caps only
     x = np.asarray(mission.robot.dynamics.x0, dtype=float)
     rp.step(0.0, x)
     assert rp.plan is not None
@@ -170,7 +174,7 @@ def test_a_failed_repair_falls_back_to_a_whole_solve(
         return Repair(None, "no room", 40, 598, 3, "Infeasible_Problem_Detected", 0.01)
 
     monkeypatch.setattr(replanner_module, "repair", broken)
-    rp = Replanner(mission, seed=0, solve=counted)
+    rp = Replanner(mission, seed=0, solve=counted, budget=None)
     x = np.asarray(mission.robot.dynamics.x0, dtype=float)
     rp.step(0.0, x)
     assert rp.plan is not None

@@ -79,7 +79,12 @@ def simulate_cmd(
     ] = 0.0,
     delay: Annotated[int, typer.Option("--delay", min=0, help="Actuation delay in steps.")] = 0,
     rate: Annotated[float, typer.Option("--rate", help="Replanning rate (Hz, > 0).")] = 5.0,
-    budget: Annotated[float, typer.Option("--budget", help="Seconds per replan (> 0).")] = 2.0,
+    budget: Annotated[
+        float,
+        typer.Option(
+            "--budget", help="Seconds per replan (0: no wall-time limit, iteration caps only)."
+        ),
+    ] = 2.0,
     seed: Annotated[int, typer.Option("--seed", min=0, help="First random seed.")] = 0,
     seeds: Annotated[int, typer.Option("--seeds", min=1, help="Number of seeds to run.")] = 1,
     tracking: Annotated[
@@ -95,9 +100,10 @@ def simulate_cmd(
     quiet: Annotated[bool, typer.Option("-q", "--quiet", help="Only failures.")] = False,
 ) -> None:
     """Run the closed loop with replanning; write the executed trajectory (issue 25)."""
-    for opt, value in (("--rate", rate), ("--budget", budget)):
-        if not value > 0:  # also NaN
-            raise StlctlError(f"{opt}: expected a number > 0, got {value:g}")
+    if not rate > 0:  # also NaN
+        raise StlctlError(f"--rate: expected a number > 0, got {rate:g}")
+    if not budget >= 0:
+        raise StlctlError(f"--budget: expected a number >= 0 (0: no limit), got {budget:g}")
     team = str(mission_file) != "-" and Path(mission_file).is_file()
     if team and team_mission.names_robots(mission_file):
         raise StlctlError(
@@ -119,7 +125,8 @@ def simulate_cmd(
         outputs.check_out_dir(d)  # refuse before the work, not after
     accepted = 0
     for d, s in zip(dirs, range(seed, seed + seeds), strict=True):
-        sim = online.simulate(mission, noise=noise, delay=delay, rate=rate, budget=budget,
+        sim = online.simulate(mission, noise=noise, delay=delay, rate=rate,
+                              budget=budget if budget > 0 else None,
                               seed=s, tracking=tracking, margin=margin)  # fmt: skip
         _write(sim, d, plots=not no_plots)
         accepted += sim.accepted

@@ -150,12 +150,13 @@ def repair(
     seed: int = 0,
     window: int = WINDOW,
     max_iter: int = MAX_ITER,
-    wall: float = WALL,
+    wall: float | None = WALL,
 ) -> Repair:
     """Repair a plan for the remaining mission ``left`` (robot at its start, the clock at
     0): ``states`` ``(n+1, NS)``/``controls`` ``(n, NC)`` the plan from now on, ``corridor``
     and ``pair_rows`` already shifted to now, ``new`` the moving obstacles (shifted to now)
-    the plan did not know (module doc)."""
+    the plan did not know (module doc).  ``wall`` caps IPOPT's seconds (``None``: only
+    ``max_iter``, an outcome that does not depend on the machine's speed)."""
     t0 = time.perf_counter()
     K = len(controls)
     x = np.asarray(left.robot.start, dtype=float)
@@ -190,10 +191,9 @@ def repair(
     split = split_rows(linear_rows(problem), n)
     if np.any(split.lo > split.hi + 1e-12):
         return fail("the plan's corridor and pair rows leave no room", n)
-    over = {
-        "ipopt.max_iter": int(max_iter),
-        "ipopt.max_wall_time": max(ipopt.MIN_WALL_TIME, float(wall)),
-    }
+    over: dict[str, float | int] = {"ipopt.max_iter": int(max_iter)}
+    if wall is not None:
+        over["ipopt.max_wall_time"] = max(ipopt.MIN_WALL_TIME, float(wall))
     if not ipopt.sets_option(problem, "mu_init"):
         over["ipopt.mu_init"] = MU_INIT
     solver = ipopt.build_solver(problem, split, overrides=over)

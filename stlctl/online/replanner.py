@@ -52,7 +52,9 @@ TOLERANCE = 0.1
 HEADING_TOLERANCE = 0.5
 """Default heading tolerance (rad) before a replan."""
 BUDGET = 2.0
-"""Default seconds one replan may take (the solve's ``time_limit``)."""
+"""Default seconds one replan may take (the solve's ``time_limit``); ``budget=None`` sets no
+wall-time limit at all, only the iteration caps (the repair's :data:`MAX_ITER`, the solve's
+own), so that a replan's outcome does not depend on how fast the machine runs (tests)."""
 REPAIR_SHARE = 0.25
 """The share of ``budget`` IPOPT may take in a repair (0.5 s of the default 2 s); the whole
 solve after a failed repair gets the rest."""
@@ -140,7 +142,7 @@ class Replanner:
         mission: Mission,
         *,
         rate: float = 5.0,
-        budget: float = BUDGET,
+        budget: float | None = BUDGET,
         tracking: str = "plan",
         tolerance: float = TOLERANCE,
         heading_tolerance: float = HEADING_TOLERANCE,
@@ -154,8 +156,10 @@ class Replanner:
         dyn = mission.robot.dynamics
         if tracking == "feedback" and dyn.name != "unicycle":
             raise ValueError(f"feedback tracking is for the unicycle, not the {dyn.name}")
-        if not rate > 0 or not budget > 0 or not tolerance > 0 or not heading_tolerance > 0:
-            raise ValueError("rate, budget and the tolerances must be > 0")
+        if budget is not None and not budget > 0:
+            raise ValueError("budget must be > 0 (or None: no wall-time limit)")
+        if not rate > 0 or not tolerance > 0 or not heading_tolerance > 0:
+            raise ValueError("rate and the tolerances must be > 0")
         if solve is None:
             from stlctl.pipeline import solve as pipeline_solve
 
@@ -168,7 +172,8 @@ class Replanner:
         )
         self.tau = mission.tau
         self.K = mission.K
-        self.rate, self.budget, self.tracking = float(rate), float(budget), tracking
+        self.rate, self.tracking = float(rate), tracking
+        self.budget = None if budget is None else float(budget)
         self.tolerance, self.heading_tolerance = float(tolerance), float(heading_tolerance)
         self.seed = int(seed)
         self.incremental = bool(incremental)
@@ -316,7 +321,9 @@ class Replanner:
         else:
             said = "" if fixed is None else fixed.message
             spent = time.perf_counter() - t0
-            limit = max(self.budget - spent, 0.2) if k > 0 else None
+            limit: float | None = None  # the first plan: the mission's own time_limit
+            if k > 0:  # 0: no limit (budget None)
+                limit = 0.0 if self.budget is None else max(self.budget - spent, 0.2)
             how = "solve"
             try:
                 res = self._solve(mission, seed=seed, time_limit=limit)
@@ -359,7 +366,7 @@ class Replanner:
             shifted_pairs(rows, j),
             new,
             seed=seed,
-            wall=self.budget * REPAIR_SHARE,
+            wall=None if self.budget is None else self.budget * REPAIR_SHARE,
         )
 
 

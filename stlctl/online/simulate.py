@@ -135,7 +135,7 @@ def simulate(
     noise: float = 0.0,
     delay: int = 0,
     rate: float = 5.0,
-    budget: float = BUDGET,
+    budget: float | None = BUDGET,
     seed: int = 0,
     tracking: str = "plan",
     tolerance: float = TOLERANCE,
