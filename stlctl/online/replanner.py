@@ -20,6 +20,12 @@ IPOPT run over a window that rejoins the plan's tail.  Only when the repair fail
 ``incremental`` is off) is the remaining mission solved whole (the RRT re-plans the path),
 with its own seed and the replan's time budget less what the repair spent.
 
+Between replans the control tracks the plan held, held back by a :class:`~stlctl.online.
+tracking.Guard` (``guard`` m from the static obstacles and walls, down to an honest stop):
+when the drift is such that neither the repair nor the whole solve finds a way, the robot
+stops rather than follow the old plan into an obstacle, and the next tick tries again from
+where it stands.
+
 A replan that fails keeps the old plan (if any) and says so: its status is the pipeline's
 verdict (``infeasible`` only with a certificate, ``unsolved`` otherwise) in
 :attr:`Replanner.replans` and :attr:`Replanner.verdict`; an ``unsolved`` one is tried again at
@@ -40,7 +46,7 @@ from stlctl.mission import Mission
 from stlctl.moving import MovingObstacle, clearance
 from stlctl.online.incremental import Repair, repair, shifted_corridor, shifted_pairs
 from stlctl.online.remaining import remaining_formula, remaining_mission
-from stlctl.online.tracking import TRACKING, feedback_control
+from stlctl.online.tracking import TRACKING, Guard, feedback_control
 from stlctl.result import Result
 from stlctl.robots.base import wrap_angle
 from stlctl.stl.ast import Const, format_formula
@@ -134,7 +140,10 @@ class Replanner:
     ``margin`` (m) replaces ``optimizer.margin`` in what is solved (room for noise; the
     executed trajectory is still judged on the mission as given).  ``solve`` is
     :func:`stlctl.pipeline.solve` unless given (a team's later).  ``incremental`` repairs
-    the plan held before solving the remaining task whole (module doc).
+    the plan held before solving the remaining task whole (module doc).  ``guard`` (m)
+    is the distance the step's segment keeps from the static obstacles and walls
+    (:class:`~stlctl.online.tracking.Guard`; ``None``: no guard); the samples where it held
+    the control back are in :attr:`guarded` (sample, scaling).
     """
 
     def __init__(
@@ -150,6 +159,7 @@ class Replanner:
         margin: float | None = None,
         solve: Solver | None = None,
         incremental: bool = True,
+        guard: float | None = 0.0,
     ) -> None:
         if tracking not in TRACKING:
             raise ValueError(f"tracking must be one of {', '.join(TRACKING)}, not {tracking!r}")
@@ -160,6 +170,8 @@ class Replanner:
             raise ValueError("budget must be > 0 (or None: no wall-time limit)")
         if not rate > 0 or not tolerance > 0 or not heading_tolerance > 0:
             raise ValueError("rate and the tolerances must be > 0")
+        if guard is not None and not guard >= 0:
+            raise ValueError("guard must be >= 0 (or None: no guard)")
         if solve is None:
             from stlctl.pipeline import solve as pipeline_solve
 
@@ -188,6 +200,19 @@ class Replanner:
         self.last_failure: Result | None = None  # its result (an infeasible one's certificate)
         self.done = False  # the remaining task is decided true: nothing left to plan
         self.lost = False  # the remaining task is decided false
+        self.guard = (
+            None
+            if guard is None
+            else Guard(
+                dyn,
+                mission.tau,
+                mission.obstacles,
+                mission.workspace.geom,
+                mission.robot.radius,
+                guard,
+            )
+        )
+        self.guarded: list[tuple[int, float]] = []
         self._known: dict[str, MovingObstacle] = {
             m.name: m for m in mission.moving_obstacles if m.sensing is None
         }
@@ -266,7 +291,18 @@ class Replanner:
         return None
 
     def control(self, k: int, x: np.ndarray) -> np.ndarray:
-        """The tracking control at sample ``k`` (zero once the plan or the task has ended)."""
+        """The tracking control at sample ``k`` (zero once the plan or the task has ended),
+        held back by the guard."""
+        u = self.tracked(k, x)
+        if self.guard is None or not np.any(u):
+            return u
+        held, alpha = self.guard(x, u)
+        if alpha < 1.0:
+            self.guarded.append((k, alpha))
+        return held
+
+    def tracked(self, k: int, x: np.ndarray) -> np.ndarray:
+        """The tracking law's control at sample ``k`` (zero without a plan ahead)."""
         plan = self.plan
         zero = np.zeros(self._dyn.n_control)
         if plan is None:

@@ -5,7 +5,9 @@ range of the robot's centre are revealed (and stay known); the :class:`Replanner
 control for the measured state ``x_k``; the robot applies the control commanded ``delay``
 samples earlier (zero before the first) and moves by the model's step
 (``Dynamics.step``) plus Gaussian process noise of ``noise`` (m, rad) on its position and
-heading states.  Simulated time stands still while a replan runs (its wall seconds are in
+heading states.  The replanner's guard (:class:`~stlctl.online.tracking.Guard`) keeps each
+step's segment :data:`NOISE_GUARD_SIGMAS` σ from the static obstacles and walls, down to a
+stop.  Simulated time stands still while a replan runs (its wall seconds are in
 :attr:`Simulation.replans`).
 
 The executed trajectory becomes a :class:`~stlctl.result.Result` of the original mission,
@@ -71,6 +73,7 @@ class Simulation:
             "moving_clearance": None
             if self.moving_clearance is None
             else round(self.moving_clearance, 9),
+            "guarded": [[k, a] for k, a in self.replanner.guarded],
             "applied_controls": np.round(self.controls, 9).tolist(),
         }
 
@@ -129,6 +132,11 @@ def speed_reserved(mission: Mission, noise: float) -> Mission:
     return replace(mission, robot=replace(mission.robot, v=(lo2, hi2)))
 
 
+NOISE_GUARD_SIGMAS = 4.0
+"""The guard's distance under noise, in σ of one step's noise: the executed segment lies
+within the noise's displacement ``|n|`` of the nominal one, and ``P(|n| > 4σ) = e^-8``."""
+
+
 def simulate(
     mission: Mission,
     *,
@@ -140,19 +148,23 @@ def simulate(
     tracking: str = "plan",
     tolerance: float = TOLERANCE,
     margin: float | None = None,
+    guard: float | None = None,
 ) -> Simulation:
-    """Run the closed loop of ``mission`` for its ``K`` samples (module doc)."""
+    """Run the closed loop of ``mission`` for its ``K`` samples (module doc); ``guard`` (m)
+    defaults to :data:`NOISE_GUARD_SIGMAS` σ of the noise."""
     if noise < 0 or delay < 0:
         raise ValueError("noise and delay must be >= 0")
     dyn = mission.robot.dynamics
     tau, K = mission.tau, mission.K
     if margin is None and noise > 0:
         margin = noise_margin(mission, noise, tolerance)
+    if guard is None:
+        guard = NOISE_GUARD_SIGMAS * noise
     rng = np.random.default_rng(seed)
     mask = _noise_mask(mission)
     planner = Replanner(speed_reserved(mission, noise), rate=rate, budget=budget,
                         tracking=tracking, seed=seed, tolerance=tolerance,
-                        margin=margin)  # fmt: skip
+                        margin=margin, guard=guard)  # fmt: skip
     X = np.empty((K + 1, dyn.n_state))
     U = np.zeros((K, dyn.n_control))
     X[0] = np.asarray(dyn.x0, dtype=float)
@@ -194,11 +206,12 @@ def simulate(
         seconds={"replan": sum(r.seconds for r in planner.replans)}, certificate=cert,
     )  # fmt: skip
     options = {"noise": noise, "delay": delay, "rate": rate, "budget": budget}
-    options.update(tracking=tracking, tolerance=tolerance, margin=margin)
+    options.update(tracking=tracking, tolerance=tolerance, margin=margin, guard=guard)
     return Simulation(mission, seed, noise, delay, T, X, U, planner, revealed, gap, result, options)
 
 
 __all__ = [
+    "NOISE_GUARD_SIGMAS",
     "NOISE_MARGINS",
     "NOISE_SPEED_SIGMAS",
     "Simulation",

@@ -14,12 +14,28 @@
   ``dV/dt = -k_x e_x² - |v_r| k_θ sin² e_θ / k_y`` when reversing too (``v_r < 0``), where
   ``v_r k_θ sin e_θ`` turned the heading away from the plan.  The gains (:data:`GAINS`)
   suit ``tau = 0.1`` s.
+
+Whichever law tracks, a :class:`Guard` may hold the control back from the static obstacles
+and the workspace's walls (what ``check`` judges the executed segments against): the
+straight segment from the measured position to the model's next position under the control
+must keep ``distance`` (m) from them, or from where the robot already is when that is
+nearer.  Otherwise the control is scaled down, ``α u`` with the largest ``α`` of
+:data:`GUARD_STEPS` that keeps it (a unicycle then follows the same arc, shorter), down to
+``α = 0``: an honest stop, which holds the position of a model whose zero control stands
+still (the unicycle, the bicycle).  With process noise ``n`` added after the step the
+executed segment lies within ``|n|`` of the nominal one, so ``distance`` of a few noise σ
+keeps the executed run clear with that probability, whatever plan (or none) is tracked.
 """
 
 from __future__ import annotations
 
-import numpy as np
+from collections.abc import Sequence
 
+import numpy as np
+import shapely
+from shapely.geometry import box
+
+from stlctl.geometry import Shape, shrink_polygon
 from stlctl.robots.base import Dynamics, wrap_angle
 
 TRACKING = ("plan", "feedback")
@@ -48,4 +64,61 @@ def feedback_control(
     return dyn.clip(np.array([[v, w]]))[0]
 
 
-__all__ = ["GAINS", "TRACKING", "feedback_control"]
+GUARD_STEPS = (1.0, 0.75, 0.5, 0.25, 0.0)
+"""The scalings ``α`` of the control the :class:`Guard` tries, in order."""
+
+
+class Guard:
+    """Holds a control back from the static obstacles and the walls (module doc)."""
+
+    def __init__(
+        self,
+        dyn: Dynamics,
+        tau: float,
+        obstacles: Sequence[Shape],
+        workspace: shapely.Geometry,
+        radius: float,
+        distance: float,
+    ) -> None:
+        self.dyn, self.tau, self.distance = dyn, float(tau), float(distance)
+        x0, y0, x1, y1 = workspace.bounds
+        pad = 10.0 + float(radius)
+        frame = box(x0 - pad, y0 - pad, x1 + pad, y1 + pad)
+        walls = frame.difference(shrink_polygon(workspace, float(radius)))
+        self.blocked = shapely.union_all([o.outer(float(radius)) for o in obstacles] + [walls])
+        shapely.prepare(self.blocked)
+
+    def clearance(self, a: np.ndarray, b: np.ndarray | None = None) -> float:
+        """The distance from the point ``a`` (or the segment ``a -> b``) to what is blocked
+        (0 on contact or inside)."""
+        pa = np.asarray(a, dtype=float)[:2]
+        if b is None or np.allclose(pa, np.asarray(b, dtype=float)[:2], rtol=0.0, atol=1e-12):
+            geom: shapely.Geometry = shapely.points(pa)
+        else:
+            geom = shapely.linestrings([pa, np.asarray(b, dtype=float)[:2]])
+        return float(shapely.distance(self.blocked, geom))
+
+    def holds(self, x: np.ndarray) -> bool:
+        """Whether the zero control holds the position at ``x`` (a stop is possible)."""
+        z = np.zeros(self.dyn.n_control)
+        nxt = self.dyn.step(np.asarray(x, dtype=float), z, self.tau)[0]
+        return bool(np.allclose(nxt[:2], np.asarray(x, dtype=float)[:2], atol=1e-12))
+
+    def __call__(self, x: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, float]:
+        """The control to apply at ``x`` for the wanted ``u``, and its scaling ``α``."""
+        x = np.asarray(x, dtype=float)
+        u = np.asarray(u, dtype=float)
+        if not self.holds(x):
+            return u, 1.0  # no stop to fall back on: the control as it is
+        need = min(self.distance, self.clearance(x))
+        for alpha in GUARD_STEPS:
+            v = alpha * u
+            if alpha == 0.0:
+                return v, 0.0
+            nxt = self.dyn.step(x, self.dyn.clip(v[None])[0], self.tau)[0]
+            if self.clearance(x, nxt) >= need:
+                return self.dyn.clip(v[None])[0], alpha
+        return np.zeros_like(u), 0.0
+
+
+__all__ = ["GAINS", "GUARD_STEPS", "TRACKING", "Guard", "feedback_control"]

@@ -1,0 +1,81 @@
+"""The tracking guard (issue 25): a step's segment keeps its distance from the static
+obstacles and the walls, down to an honest stop, whatever plan (or none) is tracked."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from typing import Any
+
+import numpy as np
+import pytest
+
+from stlctl.errors import Reason, Status
+from stlctl.mission import Mission, load_mission_file
+from stlctl.online import Replanner
+from stlctl.online.tracking import Guard
+from stlctl.result import Result
+from stlctl.robots import from_robot
+
+from .conftest import ROOT
+
+
+@pytest.fixture(scope="module")
+def mission() -> Mission:
+    m = load_mission_file(ROOT / "missions" / "paper-scenario-1.yaml")
+    return replace(m, planner=replace(m.planner, time_limit=0.0))
+
+
+def _guard(mission: Mission, distance: float) -> Guard:
+    dyn = from_robot(mission.robot)
+    return Guard(dyn, mission.tau, mission.obstacles, mission.workspace.geom, 0.0, distance)
+
+
+def test_the_guard_shortens_a_step_into_an_obstacle(mission: Mission) -> None:
+    """0.2 m left of the box [1.2, 1.4, 2.6, 2.6], heading at it at 4 m/s (0.4 m a step):
+    a quarter of the step keeps 0.1 m >= 0.08 m; driving away is left alone."""
+    g = _guard(mission, 0.08)
+    x = np.array([1.0, 2.0, 0.0])
+    u, alpha = g(x, np.array([4.0, 0.5]))
+    assert alpha == 0.25
+    np.testing.assert_allclose(u, [1.0, 0.125])
+    away, alpha = g(x, np.array([-4.0, 0.0]))
+    assert alpha == 1.0 and away[0] == -4.0
+
+
+def test_the_guard_stops_where_no_step_keeps_the_distance(mission: Mission) -> None:
+    """0.05 m from the box (nearer than the 0.08 m asked): any step toward it is refused,
+    the robot stops (zero inputs), and a wall is judged as an obstacle is."""
+    g = _guard(mission, 0.08)
+    u, alpha = g(np.array([1.15, 2.0, 0.0]), np.array([0.5, 0.0]))
+    assert alpha == 0.0 and not np.any(u)
+    u, alpha = g(np.array([9.9, 0.5, 0.0]), np.array([2.0, 0.0]))  # the wall x = 10
+    assert alpha == 0.0
+    assert g.clearance(np.array([1.15, 2.0])) == pytest.approx(0.05)
+
+
+def test_a_replanner_with_no_way_left_stops_short_of_the_obstacle(mission: Mission) -> None:
+    """A held plan that drives into an obstacle (as the old plan did when drift left the
+    robot outside its cell and neither the repair nor the whole solve found a way): the
+    guarded replanner stops, the unguarded one drives in."""
+    dyn = from_robot(mission.robot)
+    K = mission.K
+    U = np.zeros((K, 2))
+    U[:10, 0] = 2.0  # straight along +x from (0.5, 2.0): into the box at x = 1.2
+    x0 = np.array([0.5, 2.0, 0.0])
+    X = dyn.simulate(x0, U, mission.tau)
+
+    def into(m: Mission, **kw: Any) -> Result:
+        return Result(m, Status.SOLVED, Reason.NONE, "straight on", kw["seed"],
+                      t=mission.tau * np.arange(K + 1), states=X, controls=U)  # fmt: skip
+
+    def run(guard: float | None) -> np.ndarray:
+        rp = Replanner(mission, solve=into, budget=None, incremental=False, guard=guard,
+                       tolerance=10.0, heading_tolerance=3.0)  # fmt: skip
+        x = x0.copy()
+        for k in range(10):
+            x = dyn.step(x, rp.step(k * mission.tau, x), mission.tau)[0]
+        return x
+
+    assert run(None)[0] > 1.2  # into the box
+    held = run(0.05)
+    assert 1.2 - 0.05 - 1e-9 <= held[0] < 1.2
