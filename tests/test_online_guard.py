@@ -43,13 +43,13 @@ def test_the_guard_shortens_a_step_into_an_obstacle(mission: Mission) -> None:
 
 
 def test_the_guard_stops_where_no_step_keeps_the_distance(mission: Mission) -> None:
-    """0.05 m from the box (nearer than the 0.08 m asked): any step toward it is refused,
-    the robot stops (zero inputs), and a wall is judged as an obstacle is."""
+    """0.09 m from the box, heading at it at 4 m/s: even a quarter step (0.1 m) would touch
+    it, so the robot stops (zero inputs); a wall is judged as an obstacle is."""
     g = _guard(mission, 0.08)
-    u, alpha = g(np.array([1.15, 2.0, 0.0]), np.array([0.5, 0.0]))
+    u, alpha = g(np.array([1.11, 2.0, 0.0]), np.array([4.0, 0.3]))
     assert alpha == 0.0 and not np.any(u)
     u, alpha = g(np.array([9.9, 0.5, 0.0]), np.array([2.0, 0.0]))  # the wall x = 10
-    assert alpha == 0.0
+    assert alpha == 0.0 and not np.any(u)
     assert g.clearance(np.array([1.15, 2.0])) == pytest.approx(0.05)
 
 
@@ -79,3 +79,19 @@ def test_a_replanner_with_no_way_left_stops_short_of_the_obstacle(mission: Missi
     assert run(None)[0] > 1.2  # into the box
     held = run(0.05)
     assert 1.2 - 0.05 - 1e-9 <= held[0] < 1.2
+
+
+def test_a_robot_pushed_nearer_escapes_rather_than_stands(mission: Mission) -> None:
+    """0.05 m from the box's left side, heading away from it (theta = pi) but asked to back
+    into it: standing still would leave noise to walk it in; the guard drives forward, away,
+    the slowest escape that ends 0.08 m clear (Scenario 1, seed 5 before the fix: stopped at
+    0.09 m, walked in by noise within 8 steps)."""
+    g = _guard(mission, 0.08)
+    x = np.array([1.15, 2.0, np.pi])
+    u, alpha = g(x, np.array([-2.0, 0.3]))
+    assert alpha < 0 and u[0] > 0  # forward along theta = pi: away from the box
+    nxt = g.next(x, u)
+    assert g.clearance(nxt) >= 0.08 and g.clearance(x, nxt) >= g.clearance(x) - 1e-9
+    # heading along the side (theta = pi/2): no escape gains, a stop
+    u, alpha = g(np.array([1.15, 2.0, np.pi / 2]), np.array([0.0, 0.0]) + [0.5, 0.0])
+    assert g.clearance(g.next(np.array([1.15, 2.0, np.pi / 2]), u)) >= 0.05 - 1e-9

@@ -22,9 +22,14 @@ must keep ``distance`` (m) from them, or from where the robot already is when th
 nearer.  Otherwise the control is scaled down, ``α u`` with the largest ``α`` of
 :data:`GUARD_STEPS` that keeps it (a unicycle then follows the same arc, shorter), down to
 ``α = 0``: an honest stop, which holds the position of a model whose zero control stands
-still (the unicycle, the bicycle).  With process noise ``n`` added after the step the
-executed segment lies within ``|n|`` of the nominal one, so ``distance`` of a few noise σ
-keeps the executed run clear with that probability, whatever plan (or none) is tracked.
+still (the unicycle, the bicycle).  A robot that noise has already pushed nearer than
+``distance`` does not stay there (noise would walk it in): it *escapes*, with the control of
+:data:`ESCAPES` (forward or back along its heading, slowest first) whose segment comes no
+nearer and ends ``distance`` away (else farthest), and stops only when none gains.
+
+With process noise ``n`` added after the step the executed segment lies within ``|n|`` of
+the nominal one, so ``distance`` of a few noise σ keeps the executed run clear with that
+probability, whatever plan (or none) is tracked.
 """
 
 from __future__ import annotations
@@ -66,6 +71,11 @@ def feedback_control(
 
 GUARD_STEPS = (1.0, 0.75, 0.5, 0.25, 0.0)
 """The scalings ``α`` of the control the :class:`Guard` tries, in order."""
+ESCAPES = tuple((s * f, turn) for f in (0.25, 0.5, 1.0) for s in (1.0, -1.0) for turn in (0.0, 1.0))
+"""``(speed, turn)`` of an escape: the speed as a share of the bound (forward, negative:
+back), the turn as a share of the wanted one."""
+CLEAR_TOL = 1e-9
+"""Clearances this close count as equal (a segment starting at ``x`` is never farther)."""
 
 
 class Guard:
@@ -105,20 +115,48 @@ class Guard:
         return bool(np.allclose(nxt[:2], np.asarray(x, dtype=float)[:2], atol=1e-12))
 
     def __call__(self, x: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, float]:
-        """The control to apply at ``x`` for the wanted ``u``, and its scaling ``α``."""
+        """The control to apply at ``x`` for the wanted ``u``, and its scaling ``α``
+        (negative: an escape, module doc)."""
         x = np.asarray(x, dtype=float)
         u = np.asarray(u, dtype=float)
         if not self.holds(x):
             return u, 1.0  # no stop to fall back on: the control as it is
-        need = min(self.distance, self.clearance(x))
-        for alpha in GUARD_STEPS:
-            v = alpha * u
-            if alpha == 0.0:
-                return v, 0.0
-            nxt = self.dyn.step(x, self.dyn.clip(v[None])[0], self.tau)[0]
-            if self.clearance(x, nxt) >= need:
-                return self.dyn.clip(v[None])[0], alpha
-        return np.zeros_like(u), 0.0
+        c = self.clearance(x)
+        need = min(self.distance, c) - CLEAR_TOL
+        for alpha in GUARD_STEPS[:-1]:
+            v = self.dyn.clip((alpha * u)[None])[0]
+            if self.clearance(x, self.next(x, v)) >= need:
+                return v, alpha
+        if c >= self.distance:
+            return np.zeros_like(u), 0.0  # a stop keeps the distance
+        return self.escape(x, u, c)
+
+    def next(self, x: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """The model's next state from ``x`` under ``u``."""
+        return self.dyn.step(x, u, self.tau)[0]
+
+    def escape(self, x: np.ndarray, u: np.ndarray, c: float) -> tuple[np.ndarray, float]:
+        """Nearer than the distance already (noise pushed the robot in): the control of
+        :data:`ESCAPES` (forward or back along the heading, the wanted turn or none) whose
+        segment comes no nearer: the first that ends ``distance`` away, else the one that
+        ends farthest, else a stop.  The first control is the speed (unicycle, bicycle); the
+        scaling returned is ``-speed`` (a share of the bound)."""
+        lo, hi = self.dyn.control_bounds()
+        best, gain, tag = np.zeros_like(u), c, 0.0
+        for speed, turn in ESCAPES:
+            v = np.zeros_like(u)
+            v[0] = speed * (hi[0] if speed > 0 else -lo[0])
+            v[1:] = turn * u[1:]
+            v = self.dyn.clip(v[None])[0]
+            nxt = self.next(x, v)
+            if self.clearance(x, nxt) < c - CLEAR_TOL:
+                continue
+            end = self.clearance(nxt)
+            if end >= self.distance:  # the least escape that is clear again
+                return v, -abs(speed)
+            if end > gain + CLEAR_TOL:
+                best, gain, tag = v, end, -abs(speed)
+        return best, tag
 
 
-__all__ = ["GAINS", "GUARD_STEPS", "TRACKING", "Guard", "feedback_control"]
+__all__ = ["CLEAR_TOL", "ESCAPES", "GAINS", "GUARD_STEPS", "TRACKING", "Guard", "feedback_control"]
