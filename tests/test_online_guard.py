@@ -93,5 +93,6 @@ def test_a_robot_pushed_nearer_escapes_rather_than_stands(mission: Mission) -> N
     nxt = g.next(x, u)
     assert g.clearance(nxt) >= 0.08 and g.clearance(x, nxt) >= g.clearance(x) - 1e-9
     # heading along the side (theta = pi/2): no escape gains, a stop
-    u, alpha = g(np.array([1.15, 2.0, np.pi / 2]), np.array([0.0, 0.0]) + [0.5, 0.0])
-    assert g.clearance(g.next(np.array([1.15, 2.0, np.pi / 2]), u)) >= 0.05 - 1e-9
+    side = np.array([1.15, 2.0, np.pi / 2])
+    u, alpha = g(side, np.array([0.5, 0.0]))
+    assert g.clearance(g.next(side, u)) >= 0.05 - 1e-9
