@@ -173,6 +173,7 @@ def test_simulate_writes_a_folder_check_accepts(tmp_path: Path) -> None:
     rep = json.loads((out / "replans.json").read_text())
     assert rep["replans"][0]["why"] == "start" and rep["replans"][0]["status"] == "solved"
     assert len(rep["applied_controls"]) == 600
+    assert rep["options"]["guard"] == pytest.approx(0.04) and isinstance(rep["guarded"], list)
     traj = json.loads((out / "trajectory.json").read_text())
     assert traj["controls"] is None and len(traj["states"]) == 601
     c = runner.invoke(app, ["check", str(out / "trajectory.json"), "--json"])
@@ -187,6 +188,7 @@ def test_simulate_writes_a_folder_check_accepts(tmp_path: Path) -> None:
         ["--budget", "-1"],
         ["--noise", "-0.1"],
         ["--delay", "-1"],
+        ["--guard", "-0.1"],
         ["--tracking", "pid"],
         ["--seeds", "0"],
     ],

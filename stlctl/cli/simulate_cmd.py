@@ -95,6 +95,15 @@ def simulate_cmd(
         float | None,
         typer.Option("--margin", min=0.0, help="Planning margin (m; default: room for noise)."),
     ] = None,
+    guard: Annotated[
+        float | None,
+        typer.Option(
+            "--guard",
+            min=0.0,
+            help="Distance (m) each step keeps from the static "
+            "obstacles and walls, down to a stop (default: 4σ).",
+        ),
+    ] = None,
     sets: Sets = None,
     no_plots: Annotated[bool, typer.Option("--no-plots", help="Do not draw figures.")] = False,
     quiet: Annotated[bool, typer.Option("-q", "--quiet", help="Only failures.")] = False,
@@ -127,7 +136,8 @@ def simulate_cmd(
     for d, s in zip(dirs, range(seed, seed + seeds), strict=True):
         sim = online.simulate(mission, noise=noise, delay=delay, rate=rate,
                               budget=budget if budget > 0 else None,
-                              seed=s, tracking=tracking, margin=margin)  # fmt: skip
+                              seed=s, tracking=tracking, margin=margin,
+                              guard=guard)  # fmt: skip
         _write(sim, d, plots=not no_plots)
         accepted += sim.accepted
         res = sim.result
