@@ -159,7 +159,7 @@ class Replanner:
         margin: float | None = None,
         solve: Solver | None = None,
         incremental: bool = True,
-        guard: float | None = 0.0,
+        guard: float | None = None,
     ) -> None:
         if tracking not in TRACKING:
             raise ValueError(f"tracking must be one of {', '.join(TRACKING)}, not {tracking!r}")

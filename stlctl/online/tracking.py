@@ -19,7 +19,8 @@ Whichever law tracks, a :class:`Guard` may hold the control back from the static
 and the workspace's walls (what ``check`` judges the executed segments against): the
 straight segment from the measured position to the model's next position under the control
 must keep ``distance`` (m) from them, or from where the robot already is when that is
-nearer.  Otherwise the control is scaled down, ``α u`` with the largest ``α`` of
+nearer, and never newly touch them (so that ``distance = 0`` still refuses a step into an
+obstacle).  Otherwise the control is scaled down, ``α u`` with the largest ``α`` of
 :data:`GUARD_STEPS` that keeps it (a unicycle then follows the same arc, shorter), down to
 ``α = 0``: an honest stop, which holds the position of a model whose zero control stands
 still (the unicycle, the bicycle).  A robot that noise has already pushed nearer than
@@ -125,7 +126,8 @@ class Guard:
         need = min(self.distance, c) - CLEAR_TOL
         for alpha in GUARD_STEPS[:-1]:
             v = self.dyn.clip((alpha * u)[None])[0]
-            if self.clearance(x, self.next(x, v)) >= need:
+            gap = self.clearance(x, self.next(x, v))
+            if gap >= need and (gap > 0.0 or c == 0.0):  # never newly onto an obstacle
                 return v, alpha
         if c >= self.distance:
             return np.zeros_like(u), 0.0  # a stop keeps the distance
