@@ -99,10 +99,10 @@ def test_a_robot_pushed_nearer_escapes_rather_than_stands(mission: Mission) -> N
 
 
 def test_a_guard_of_zero_still_refuses_a_step_into_an_obstacle(mission: Mission) -> None:
+    """Distance 0: a full step (0.4 m) from 0.2 m would enter the box; a quarter is taken."""
     g = _guard(mission, 0.0)
-    u, alpha = g(np.array([1.0, 2.0, 0.0]), np.array([4.0, 0.0]))  # 0.4 m: into the box
-    assert (
-        alpha == 0.25 and g.clearance(np.array([1.0, 2.0]), g.next(np.array([1.0, 2.0, 0]), u)) > 0
-    )
-    free, alpha = g(np.array([0.5, 0.5, 0.0]), np.array([1.0, 0.0]))
+    x = np.array([1.0, 2.0, 0.0])
+    u, alpha = g(x, np.array([4.0, 0.0]))
+    assert alpha == 0.25 and g.clearance(x, g.next(x, u)) > 0
+    _, alpha = g(np.array([0.5, 0.5, 0.0]), np.array([1.0, 0.0]))
     assert alpha == 1.0
