@@ -7,6 +7,9 @@ collector, the process's exit or when the drawing process starts:
 
 - :func:`_pause_collector` / :func:`_freeze_collector`: no garbage collection while the
   command line imports, and its objects frozen out of the collector's generations after;
+- :func:`_cache_dataclass_code`: the methods :mod:`dataclasses` writes as text for every
+  class (``__init__``, ``__eq__``, a frozen class's ``__setattr__``...) compiled once and
+  kept beside the bytecode cache, not compiled again at every start;
 - :func:`_start_painter`: the drawing process (:class:`stlctl.plot.Painter`) starts before
   the command line imports, for a ``solve`` with figures;
 - :func:`_leave`: the process ends with ``os._exit`` once stdout, stderr and the atexit
@@ -16,11 +19,18 @@ collector, the process's exit or when the drawing process starts:
 from __future__ import annotations
 
 import atexit
+import builtins
+import dataclasses
 import gc
+import importlib.util
+import marshal
 import os
 import sys
 import threading
+from collections.abc import Callable
 from pathlib import Path
+from types import CodeType
+from typing import Any
 
 
 def main() -> None:
@@ -29,6 +39,7 @@ def main() -> None:
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     _pause_collector()
     try:
+        _cache_dataclass_code()
         _start_painter()
         from stlctl.cli import app
 
@@ -65,6 +76,80 @@ def _freeze_collector() -> None:
     on: cycles made later are collected as usual."""
     gc.freeze()
     gc.enable()
+
+
+DATACLASS_CODE_MAX = 4096
+"""At most this many compiled methods are kept in the dataclass code cache (a solve uses
+about 700): those of this run first, then older ones."""
+
+
+def _dataclass_code_file() -> Path | None:
+    """Where :func:`_cache_dataclass_code` keeps its code: beside ``entry.py``'s own bytecode
+    (``__pycache__``, or under ``PYTHONPYCACHEPREFIX``), per interpreter and ``-O`` level."""
+    try:
+        pyc = Path(importlib.util.cache_from_source(__file__))
+    except (NotImplementedError, ValueError):  # no bytecode cache for this interpreter
+        return None
+    return pyc.with_name(f"{pyc.stem}.dataclasses-opt{sys.flags.optimize}.marshal")
+
+
+def _cache_dataclass_code() -> None:
+    """Compile the text :mod:`dataclasses` generates once, not at every start.
+
+        For every class it decorates, ``dataclasses`` writes its methods as source text and
+        ``exec``s it: each compile costs more than the rest of the class (a frozen class of three
+        fields, ~3.4 million instructions; a solve makes ~150 of them, stlctl's and its
+        libraries').  The ``exec`` the module calls is replaced by one that looks the text up in
+        a table of code objects, compiled exactly as ``exec`` would (no inherited ``__future__``
+        flags, the interpreter's ``-O``), read from :func:`_dataclass_code_file` and written
+        back (whole, by a rename) at exit when this run compiled new text.  Nothing is written
+        where Python writes no bytecode (``PYTHONDONTWRITEBYTECODE``); an unreadable file is an
+        empty table.  The classes are the same: only the compile is skipped.  Only in the
+    ``stlctl`` process itself (not when ``main`` is called from Python).
+    """
+    where = _dataclass_code_file() if _is_script() else None
+    if where is not None and getattr(dataclasses, "exec", None) is None:  # once, in stlctl
+        atexit.register(_install_dataclass_code(where))
+
+
+def _install_dataclass_code(where: Path) -> Callable[[], None]:
+    """Install the table of :func:`_cache_dataclass_code` read from ``where``; returns the
+    function that writes it back."""
+    table: dict[str, CodeType] = {}
+    try:
+        loaded = marshal.loads(where.read_bytes())
+        if isinstance(loaded, dict):
+            table = loaded
+    except (OSError, EOFError, ValueError, TypeError):
+        pass
+    used: dict[str, CodeType] = {}
+    run = builtins.exec
+
+    def exec_cached(source: Any, globals: Any = None, locals: Any = None, /) -> None:
+        if isinstance(source, str):
+            code = table.get(source)
+            if code is None:
+                code = compile(source, "<string>", "exec", dont_inherit=True)
+            used[source] = code
+            source = code
+        run(source, globals, locals)
+
+    dataclasses.exec = exec_cached  # type: ignore[attr-defined]  # the module's global
+
+    def save() -> None:
+        if sys.dont_write_bytecode or all(s in table for s in used):
+            return
+        keep = {**used, **{s: c for s, c in table.items() if s not in used}}
+        keep = dict(list(keep.items())[:DATACLASS_CODE_MAX])
+        tmp = where.with_name(f"{where.name}.{os.getpid()}.tmp")
+        try:
+            where.parent.mkdir(parents=True, exist_ok=True)
+            tmp.write_bytes(marshal.dumps(keep))
+            os.replace(tmp, where)
+        except OSError:  # a read-only install: compile again next time
+            tmp.unlink(missing_ok=True)
+
+    return save
 
 
 def _start_painter() -> None:

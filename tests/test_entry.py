@@ -86,3 +86,66 @@ def test_the_cli_needs_no_click_of_its_own(tmp_path: Path) -> None:
     assert r.returncode == 0 and "ok paper-scenario-3" in r.stdout, r.stderr
     r = run("solve", "--bogus")
     assert r.returncode == 2 and "No such option" in r.stderr
+
+
+def test_dataclass_code_cache_builds_the_same_classes(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The cached ``exec`` of :mod:`dataclasses` gives the code ``exec`` compiles (same
+    bytecode and constants, annotations not turned into strings by entry.py's ``__future__``),
+    writes its table once, reads it back, and treats a broken file as empty."""
+    import dataclasses
+
+    def make() -> type:
+        @dataclasses.dataclass(frozen=True)
+        class Point:
+            x: int
+            y: float = 0.5
+
+        return Point
+
+    plain = make()
+    where = tmp_path / "cache" / "dc.marshal"
+    monkeypatch.setattr(dataclasses, "exec", None, raising=False)
+    monkeypatch.setattr(sys, "dont_write_bytecode", False)
+    for round_ in range(3):
+        save = entry._install_dataclass_code(where)
+        cached = make()
+        for name in ("__init__", "__eq__", "__setattr__", "__repr__", "__hash__"):
+            a, b = getattr(plain, name), getattr(cached, name)
+            if hasattr(a, "__wrapped__"):  # __repr__ behind reprlib's recursion guard
+                a, b = a.__wrapped__, b.__wrapped__
+            assert a.__code__.co_code == b.__code__.co_code, name
+            assert a.__code__.co_consts == b.__code__.co_consts, name
+        assert cached.__init__.__annotations__ == plain.__init__.__annotations__
+        assert cached(1) == cached(1, 0.5) and hash(cached(1)) == hash(cached(1, 0.5))
+        with pytest.raises(dataclasses.FrozenInstanceError):
+            cached(1).x = 2  # type: ignore[misc]
+        before = where.stat().st_mtime_ns if where.exists() else None
+        save()
+        assert where.exists()
+        if round_ == 1:  # nothing new compiled: the file is not rewritten
+            assert where.stat().st_mtime_ns == before
+        if round_ == 1:
+            where.write_bytes(b"not marshal")  # a broken file: an empty table, rewritten
+
+
+def test_dataclass_code_cache_is_kept_beside_the_bytecode_of_a_script_run(
+    tmp_path: Path,
+) -> None:
+    """A whole ``stlctl`` process writes the table under ``PYTHONPYCACHEPREFIX`` and uses
+    it the next time (not rewritten); with ``PYTHONDONTWRITEBYTECODE`` it writes nothing."""
+    import os
+
+    env = dict(os.environ, PYTHONPYCACHEPREFIX=str(tmp_path / "pyc"))
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    r = _stlctl("validate", str(SCENARIO), env=env)
+    assert r.returncode == 0, r.stderr
+    files = list((tmp_path / "pyc").rglob("entry.*.dataclasses-opt0.marshal"))
+    assert len(files) == 1
+    stamp = files[0].stat().st_mtime_ns
+    r = _stlctl("validate", str(SCENARIO), env=env)
+    assert r.returncode == 0 and files[0].stat().st_mtime_ns == stamp, r.stderr
+    env = dict(env, PYTHONDONTWRITEBYTECODE="1", PYTHONPYCACHEPREFIX=str(tmp_path / "none"))
+    r = _stlctl("validate", str(SCENARIO), env=env)
+    assert r.returncode == 0 and not (tmp_path / "none").exists(), r.stderr
