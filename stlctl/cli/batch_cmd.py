@@ -16,8 +16,6 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
 
 import typer
-from rich.table import Table
-from rich.text import Text
 
 from stlctl.cli.app import EXIT_FAIL, EXIT_INTERNAL, EXIT_OK, app, guarded, stderr, stdout
 from stlctl.cli.common import Sets, TimeLimit, override_runs, parse_overrides
@@ -25,11 +23,16 @@ from stlctl.deferred import deferred
 from stlctl.errors import Status
 
 if TYPE_CHECKING:  # pragma: no cover - typing only
+    from rich.table import Table
+    from rich.text import Text
+
     from stlctl.batch import Batch, Outcome, Run
 
 batches = deferred("stlctl.batch")
 batch_report = deferred("stlctl.batch.report")
 rich_live = deferred("rich.live")
+rich_table = deferred("rich.table")  # rich's table only for a batch's display
+rich_text = deferred("rich.text")
 
 LIVE_ROWS = 20  # rows of the live table (running runs first, then the latest finished)
 SUMMARY_ROWS = 50  # a final table longer than this lists only the runs that did not solve
@@ -56,7 +59,7 @@ def _status_text(o: Outcome) -> Text:
     if expected(o) != Status.SOLVED:
         label += " (expected)" if passed(o) else f" (expected {expected(o).value})"
     style = "green" if passed(o) else _STYLE.get(o.status, "")
-    return Text(label, style=style)
+    return rich_text.Text(label, style=style)
 
 
 def _note(o: Outcome, *, whole: bool = False) -> str:
@@ -74,7 +77,9 @@ def _passed(o: Outcome) -> bool:
 
 
 def _table(rows: list[tuple[int, Outcome | None]], batch: Batch, running: set[int]) -> Table:
-    table = Table(box=None, pad_edge=False, show_edge=False, header_style="bold", expand=True)
+    table = rich_table.Table(
+        box=None, pad_edge=False, show_edge=False, header_style="bold", expand=True
+    )
     table.add_column("mission", no_wrap=True)
     for col in ("seed", "status", "time", "length", "robustness"):
         table.add_column(col, justify="left" if col == "status" else "right", no_wrap=True)
@@ -83,7 +88,11 @@ def _table(rows: list[tuple[int, Outcome | None]], batch: Batch, running: set[in
         run = batch.runs[i]
         seed = "-" if run.seed is None else str(run.seed)
         if o is None:
-            state = Text("running", style="cyan") if i in running else Text("queued", style="dim")
+            state = (
+                rich_text.Text("running", style="cyan")
+                if i in running
+                else rich_text.Text("queued", style="dim")
+            )
             table.add_row(run.name, seed, state, "", "", "", "")
             continue
         table.add_row(
@@ -93,7 +102,7 @@ def _table(rows: list[tuple[int, Outcome | None]], batch: Batch, running: set[in
             _num(o.seconds, ".2f") + (" s" if o.seconds is not None else ""),
             _num(o.length, ".2f"),
             _num(o.robustness, "+.4f"),
-            Text(_note(o), style="dim" if o.solved else ""),
+            rich_text.Text(_note(o), style="dim" if o.solved else ""),
         )
     return table
 
@@ -136,16 +145,18 @@ class _Board:
         show = pending[: LIVE_ROWS // 2]
         latest = self.finished[-(LIVE_ROWS - len(show)) :]
         rows = [(i, b.outcomes[i]) for i in latest] + [(i, None) for i in show]
-        grid = Table.grid()
+        grid = rich_table.Table.grid()
         grid.add_row(
-            Text.from_markup(
+            rich_text.Text.from_markup(
                 f"[bold]batch[/bold] {len(outs)}/{len(b.runs)} done on {self.engine}: "
                 f"{_counts(outs)}  [dim]{b.seconds:.1f} s[/dim]"
             )
         )
         grid.add_row(_table(rows, b, running))
         if len(pending) > len(show):
-            grid.add_row(Text(f"... and {len(pending) - len(show)} more to run", style="dim"))
+            grid.add_row(
+                rich_text.Text(f"... and {len(pending) - len(show)} more to run", style="dim")
+            )
         return grid
 
 

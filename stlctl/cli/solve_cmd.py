@@ -11,12 +11,9 @@ from __future__ import annotations
 import contextlib
 import time
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
-from rich.console import Console
-from rich.markup import escape
-from rich.text import Text
 
 from stlctl.cli.app import EXIT_FAIL, EXIT_OK, app, fragment_check, guarded, stderr, stdout
 from stlctl.cli.common import STAGES, Sets, TimeLimit, load_mission_arg, parse_overrides
@@ -34,12 +31,18 @@ from stlctl.progress import (
     StageStarted,
 )
 
+if TYPE_CHECKING:  # pragma: no cover - typing only
+    from rich.console import Console
+    from rich.text import Text
+
 ms = deferred("stlctl.mission")
 outputs = deferred("stlctl.outputs")
 pipeline = deferred("stlctl.pipeline")
 plot = deferred("stlctl.plot")
 team_cli = deferred("stlctl.team.cli")
 team_mission = deferred("stlctl.team.mission")
+rich_markup = deferred("rich.markup")  # rich only for what is shown: none in a quiet solve
+rich_text = deferred("rich.text")
 
 # The stage that runs after the pipeline reported one (it reports a stage when it ends).
 _AFTER = {
@@ -125,7 +128,7 @@ class Progress:
             )
         if self.stage == "sample" and self.attempt:
             parts.append(f"attempt {self.attempt}")
-        text = Text(f"{self.elapsed:6.2f}s ", style="dim")
+        text = rich_text.Text(f"{self.elapsed:6.2f}s ", style="dim")
         text.append(parts[0], style="cyan")
         if len(parts) > 1:
             text.append("  " + " · ".join(parts[1:]))
@@ -136,8 +139,9 @@ class Progress:
 
     def _log(self, stage: str, msg: str) -> None:
         if self.show:
+            said = rich_markup.escape(msg)
             self.console.print(
-                f"[dim]{self.elapsed:6.2f}s[/dim] [cyan]{stage:<9}[/cyan] {escape(msg)}",
+                f"[dim]{self.elapsed:6.2f}s[/dim] [cyan]{stage:<9}[/cyan] {said}",
                 markup=True,
                 highlight=False,
             )
@@ -282,9 +286,9 @@ def _say(result: Any, name: str, out_dir: Path, where: Path | str, elapsed: floa
     """The last line(s) on stderr: solved (robustness, length, time), stopped, or why not."""
     if result.status == Status.SOLVED:
         stderr.print(
-            f"[bold green]solved[/bold green] {escape(name)}: robustness "
+            f"[bold green]solved[/bold green] {rich_markup.escape(name)}: robustness "
             f"{result.check.robustness:+.4f}, path {result.path_length:.2f} m, "
-            f"{elapsed:.2f} s -> {escape(str(out_dir))}/",
+            f"{elapsed:.2f} s -> {rich_markup.escape(str(out_dir))}/",
             markup=True,
             highlight=False,
         )
