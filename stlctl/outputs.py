@@ -360,11 +360,12 @@ def write_result(
     """
 
     out_dir = check_out_dir(out_dir)
-    options = figures if figures is not None else plot.FigureOptions()
     say = progress or (lambda stage, msg: None)
     t0 = time.perf_counter()
     stems = figure_stems(result) if plots else []
-    names = [f"{s}.{f}" for s in stems for f in options.formats]
+    # the figures package only when figures are drawn (a --no-plots solve loads none of it)
+    options = figures if figures is not None or not stems else plot.FigureOptions()
+    names = [f"{s}.{f}" for s in stems for f in options.formats] if options else []
     say("write", "")
     if painter is not None and stems:
         painter.submit([figure_job(result, s) for s in stems], options)
@@ -372,7 +373,7 @@ def write_result(
     files: dict[str, Content] = dict.fromkeys(names, b"")
     files.update(files_for(result, plots=False))  # the text files (report rewritten below)
     t_text = time.perf_counter() - t_submit
-    token = _DRAWING.set(_Drawing(options, painter))
+    token = _DRAWING.set(_Drawing(options, painter) if options else None)
     drawn = Path(tempfile.mkdtemp(prefix="stlctl-drawn-")) if names else None
     try:
         if names:

@@ -71,7 +71,7 @@ class Progress:
     def __init__(self, console: Console, *, show: bool, live: bool | None = None) -> None:
         self.console = console
         self.show = show
-        self.live = console.is_terminal if live is None else live
+        self._live = live
         self.t0 = time.perf_counter()
         self.stage = "decompose"
         self.plan = 1
@@ -112,6 +112,11 @@ class Progress:
         if msg:
             self._log(stage, msg)
         self._refresh()
+
+    @property
+    def live(self) -> bool:
+        """On a terminal; the console is asked only when shown (a quiet solve makes none)."""
+        return bool(self.console.is_terminal) if self._live is None else self._live
 
     @property
     def elapsed(self) -> float:
@@ -209,13 +214,15 @@ def solve_cmd(
     quiet: Quiet = False,
 ) -> None:
     """Plan, optimise and verify a trajectory for a mission (paper §3, design §3)."""
-    figures = plot.FigureOptions(dpi=dpi, formats=plot.parse_formats(formats), title=not no_title)
+    # the figures package only for figures (or a --format to check): none for --no-plots
+    plots = not no_plots and stop_after not in ("parse", "decompose")
+    figures = _figure_options(formats, dpi, no_title) if plots or formats != "png" else None
     if _is_team_file(mission_file, sets):  # a team mission (robots:): stlctl.team
         raise typer.Exit(team_cli.solve_team_command(
             mission_file, out=out, seed=seed, time_limit=time_limit, stop_after=stop_after,
-            plots=not no_plots, formats=figures.formats, dpi=dpi, as_json=as_json, quiet=quiet,
+            plots=not no_plots, formats=_figure_options(formats, dpi, no_title).formats,
+            dpi=dpi, as_json=as_json, quiet=quiet,
         ))  # fmt: skip
-    plots = not no_plots and stop_after not in ("parse", "decompose")
     # started first: Python and matplotlib load in it while the mission loads and solves
     painter = plot.Painter.take() if plots else contextlib.nullcontext(None)
     with painter as p:
@@ -223,8 +230,8 @@ def solve_cmd(
         if not isinstance(mission, ms.Mission):  # a team from stdin or after --set
             raise typer.Exit(team_cli.solve_team_command(
                 mission, out=out, seed=seed, time_limit=time_limit, stop_after=stop_after,
-                plots=not no_plots, formats=figures.formats, dpi=dpi, as_json=as_json,
-                quiet=quiet,
+                plots=not no_plots, formats=_figure_options(formats, dpi, no_title).formats,
+                dpi=dpi, as_json=as_json, quiet=quiet,
             ))  # fmt: skip
         if stop_after != "parse":
             fragment_check(mission, mission_file)
@@ -242,6 +249,12 @@ def solve_cmd(
     elif not quiet or not done:
         _say(result, mission.name, out_dir, where, progress.elapsed)
     raise typer.Exit(EXIT_OK if done else EXIT_FAIL)
+
+
+def _figure_options(formats: str, dpi: int, no_title: bool) -> Any:
+    """The :class:`stlctl.plot.FigureOptions` of ``--format``, ``--dpi`` and ``--no-title``
+    (a bad format is an error)."""
+    return plot.FigureOptions(dpi=dpi, formats=plot.parse_formats(formats), title=not no_title)
 
 
 def _is_team_file(mission_file: Path, sets: list[str] | None) -> bool:

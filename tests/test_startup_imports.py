@@ -1,0 +1,70 @@
+"""What a one-robot ``stlctl solve`` loads (issue 21: start-up is most of a small mission's
+CPU): none of the code of features the mission does not use, checked in a whole process."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+CHARGER = ROOT / "missions" / "charger.yaml"
+
+NEVER = (
+    "stlctl.online",  # replanning (simulate)
+    "stlctl.ros",  # bags (export, check --ros)
+    "stlctl.batch",  # batch
+    "stlctl.animate",  # animate
+    "stlctl.team.steps",  # a team's plug-in of the stage loop
+    "stlctl.team.cli",
+    "stlctl.team.assign",
+    "stlctl.team.priority",
+    "stlctl.team.separation",
+    "stlctl.optimise.fatrop",  # optimizer.solver: fatrop
+    "stlctl.planner.car",  # a car's tree (bicycle)
+    "stlctl.planner.curves",
+    "matplotlib",
+    "hypothesis",
+    "dask",
+)
+"""Modules a one-robot unicycle solve never loads."""
+
+NO_PLOTS = ("stlctl.plot", "PIL")
+"""... nor with ``--no-plots``: the figures package."""
+
+QUIET = ("rich",)
+"""... nor with ``-q`` and success: nothing is shown, so no rich."""
+
+
+def _loaded(tmp_path: Path, *args: str) -> set[str]:
+    """The modules of a whole ``stlctl solve`` process when it ends (``os._exit`` included:
+    the atexit handlers run before it)."""
+    dump = tmp_path / "modules.txt"
+    code = (
+        "import atexit, sys\n"
+        f"sys.argv = ['stlctl', *{list(args)!r}]\n"
+        f"atexit.register(lambda: open({str(dump)!r}, 'w').write('\\n'.join(sys.modules)))\n"
+        "from stlctl.entry import main\n"
+        "main()\n"
+    )
+    r = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, timeout=600, cwd=ROOT
+    )
+    assert r.returncode == 0, r.stderr
+    return set(dump.read_text().split("\n"))
+
+
+def _under(mods: set[str], names: tuple[str, ...]) -> list[str]:
+    return sorted(m for m in mods if any(m == n or m.startswith(n + ".") for n in names))
+
+
+def test_a_quiet_one_robot_solve_without_figures_loads_only_what_it_uses(tmp_path: Path) -> None:
+    mods = _loaded(tmp_path, "solve", str(CHARGER), "--no-plots", "-q", "-o", str(tmp_path / "o"))
+    assert "stlctl.pipeline" in mods and "casadi" in mods  # it did solve
+    assert _under(mods, NEVER + NO_PLOTS + QUIET) == []
+
+
+def test_a_shown_solve_loads_rich_but_still_no_figures(tmp_path: Path) -> None:
+    mods = _loaded(tmp_path, "solve", str(CHARGER), "--no-plots", "-o", str(tmp_path / "o"))
+    assert "rich.console" in mods
+    assert _under(mods, NEVER + NO_PLOTS) == []
