@@ -2,7 +2,8 @@
 
 Runs the whole ``stlctl solve missions/paper-scenario-1.yaml`` process, ``--no-plots`` and
 with figures, with every trick (``all``) and with one trick turned off at a time, the variants
-interleaved round by round so that a busy machine slows them alike.  A trick is turned off by
+interleaved round by round so that a busy machine slows them alike, with a bytecode cache
+(``bench_common.child_env``) as an installed tool has.  A trick is turned off by
 replacing its function in :mod:`stlctl.entry` (or the painter with one that draws nothing, so
 the figures are drawn in the process) before ``main`` runs.  Prints the median wall and CPU
 seconds (user + system, children included) of each, and the difference to ``all``::
@@ -23,7 +24,7 @@ import tempfile
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+from bench_common import ROOT, child_env
 
 OFF = {
     "all": "",
@@ -31,6 +32,7 @@ OFF = {
         "entry._pause_collector = entry._no_trick; entry._freeze_collector = entry._no_trick"
     ),
     "no os._exit": "entry._leave = lambda code: None",
+    "no dataclass cache": "entry._cache_dataclass_code = entry._no_trick",
     "no early painter": "entry._start_painter = entry._no_trick",
     "no painter": (
         "import stlctl.plot.painter as pp; pp.Painter.start = classmethod(lambda cls: cls(None))"
@@ -57,6 +59,7 @@ def one(off: str, args: list[str]) -> tuple[float, float]:
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
         cwd=ROOT,
+        env=child_env(),  # a bytecode cache (and the dataclass code beside it), as installed
     )
     wall = time.perf_counter() - t0
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
