@@ -14,7 +14,8 @@ Scenario 1 at tau = 0.1 (K = 600) and tau = 0.01 (K = 6000) adds the K rows (``-
 seeds; FATROP's set-up in CasADi grows with K², so K = 6000 takes it about 3 minutes).
 
 Run: ``.venv/bin/python benchmarks/run.py --only solvers`` or this file directly
-(``--seeds 3 --k-seeds 1``; ``--k-only`` measures the K rows again and keeps the missions');
+(``--seeds 3 --k-seeds 1``; ``--k-only`` measures the K rows again and keeps the missions',
+``--keep-k`` the missions again and keeps the K rows);
 writes ``benchmarks/results/solvers.json``.
 """
 
@@ -224,8 +225,17 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument(
         "--k-only", action="store_true", help="only the K rows; keep the missions' last results"
     )
+    p.add_argument("--keep-k", action="store_true", help="only the missions; keep the last K rows")
     a = p.parse_args(argv)
-    if a.k_only:
+    if a.keep_k:
+        old = read_json("solvers")
+        if not old or not old.get("k"):
+            raise SystemExit("no results/solvers.json to keep the K rows of")
+        data = run(a.seeds, 0, a.mission)
+        data["k"] = old["k"]
+        data["meta"]["k_seeds"] = old["meta"].get("k_seeds", 1)
+        data["meta"]["k_rows"] = old["meta"].get("k_rows", old["meta"])
+    elif a.k_only:
         data = read_json("solvers")
         if not data:
             raise SystemExit("no results/solvers.json to keep the missions of")
