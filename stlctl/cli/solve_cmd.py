@@ -11,12 +11,9 @@ from __future__ import annotations
 import contextlib
 import time
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
-from rich.console import Console
-from rich.markup import escape
-from rich.text import Text
 
 from stlctl.cli.app import EXIT_FAIL, EXIT_OK, app, fragment_check, guarded, stderr, stdout
 from stlctl.cli.common import STAGES, Sets, TimeLimit, load_mission_arg, parse_overrides
@@ -34,12 +31,18 @@ from stlctl.progress import (
     StageStarted,
 )
 
+if TYPE_CHECKING:  # pragma: no cover - typing only
+    from rich.console import Console
+    from rich.text import Text
+
 ms = deferred("stlctl.mission")
 outputs = deferred("stlctl.outputs")
 pipeline = deferred("stlctl.pipeline")
 plot = deferred("stlctl.plot")
 team_cli = deferred("stlctl.team.cli")
 team_mission = deferred("stlctl.team.mission")
+rich_markup = deferred("rich.markup")  # rich only for what is shown: none in a quiet solve
+rich_text = deferred("rich.text")
 
 # The stage that runs after the pipeline reported one (it reports a stage when it ends).
 _AFTER = {
@@ -68,7 +71,7 @@ class Progress:
     def __init__(self, console: Console, *, show: bool, live: bool | None = None) -> None:
         self.console = console
         self.show = show
-        self.live = console.is_terminal if live is None else live
+        self._live = live
         self.t0 = time.perf_counter()
         self.stage = "decompose"
         self.plan = 1
@@ -111,6 +114,11 @@ class Progress:
         self._refresh()
 
     @property
+    def live(self) -> bool:
+        """On a terminal; the console is asked only when shown (a quiet solve makes none)."""
+        return bool(self.console.is_terminal) if self._live is None else self._live
+
+    @property
     def elapsed(self) -> float:
         return time.perf_counter() - self.t0
 
@@ -125,7 +133,7 @@ class Progress:
             )
         if self.stage == "sample" and self.attempt:
             parts.append(f"attempt {self.attempt}")
-        text = Text(f"{self.elapsed:6.2f}s ", style="dim")
+        text = rich_text.Text(f"{self.elapsed:6.2f}s ", style="dim")
         text.append(parts[0], style="cyan")
         if len(parts) > 1:
             text.append("  " + " · ".join(parts[1:]))
@@ -136,8 +144,9 @@ class Progress:
 
     def _log(self, stage: str, msg: str) -> None:
         if self.show:
+            said = rich_markup.escape(msg)
             self.console.print(
-                f"[dim]{self.elapsed:6.2f}s[/dim] [cyan]{stage:<9}[/cyan] {escape(msg)}",
+                f"[dim]{self.elapsed:6.2f}s[/dim] [cyan]{stage:<9}[/cyan] {said}",
                 markup=True,
                 highlight=False,
             )
@@ -205,13 +214,15 @@ def solve_cmd(
     quiet: Quiet = False,
 ) -> None:
     """Plan, optimise and verify a trajectory for a mission (paper §3, design §3)."""
-    figures = plot.FigureOptions(dpi=dpi, formats=plot.parse_formats(formats), title=not no_title)
+    # the figures package only for figures (or a --format to check): none for --no-plots
+    plots = not no_plots and stop_after not in ("parse", "decompose")
+    figures = _figure_options(formats, dpi, no_title) if plots or formats != "png" else None
     if _is_team_file(mission_file, sets):  # a team mission (robots:): stlctl.team
         raise typer.Exit(team_cli.solve_team_command(
             mission_file, out=out, seed=seed, time_limit=time_limit, stop_after=stop_after,
-            plots=not no_plots, formats=figures.formats, dpi=dpi, as_json=as_json, quiet=quiet,
+            plots=not no_plots, formats=_figure_options(formats, dpi, no_title).formats,
+            dpi=dpi, as_json=as_json, quiet=quiet,
         ))  # fmt: skip
-    plots = not no_plots and stop_after not in ("parse", "decompose")
     # started first: Python and matplotlib load in it while the mission loads and solves
     painter = plot.Painter.take() if plots else contextlib.nullcontext(None)
     with painter as p:
@@ -219,8 +230,8 @@ def solve_cmd(
         if not isinstance(mission, ms.Mission):  # a team from stdin or after --set
             raise typer.Exit(team_cli.solve_team_command(
                 mission, out=out, seed=seed, time_limit=time_limit, stop_after=stop_after,
-                plots=not no_plots, formats=figures.formats, dpi=dpi, as_json=as_json,
-                quiet=quiet,
+                plots=not no_plots, formats=_figure_options(formats, dpi, no_title).formats,
+                dpi=dpi, as_json=as_json, quiet=quiet,
             ))  # fmt: skip
         if stop_after != "parse":
             fragment_check(mission, mission_file)
@@ -238,6 +249,12 @@ def solve_cmd(
     elif not quiet or not done:
         _say(result, mission.name, out_dir, where, progress.elapsed)
     raise typer.Exit(EXIT_OK if done else EXIT_FAIL)
+
+
+def _figure_options(formats: str, dpi: int, no_title: bool) -> Any:
+    """The :class:`stlctl.plot.FigureOptions` of ``--format``, ``--dpi`` and ``--no-title``
+    (a bad format is an error)."""
+    return plot.FigureOptions(dpi=dpi, formats=plot.parse_formats(formats), title=not no_title)
 
 
 def _is_team_file(mission_file: Path, sets: list[str] | None) -> bool:
@@ -282,9 +299,9 @@ def _say(result: Any, name: str, out_dir: Path, where: Path | str, elapsed: floa
     """The last line(s) on stderr: solved (robustness, length, time), stopped, or why not."""
     if result.status == Status.SOLVED:
         stderr.print(
-            f"[bold green]solved[/bold green] {escape(name)}: robustness "
+            f"[bold green]solved[/bold green] {rich_markup.escape(name)}: robustness "
             f"{result.check.robustness:+.4f}, path {result.path_length:.2f} m, "
-            f"{elapsed:.2f} s -> {escape(str(out_dir))}/",
+            f"{elapsed:.2f} s -> {rich_markup.escape(str(out_dir))}/",
             markup=True,
             highlight=False,
         )
