@@ -9,11 +9,12 @@ import time
 
 import numpy as np
 import pytest
+import shapely
 
 from stlctl.decompose import decompose
 from stlctl.mission import load_mission_file
 from stlctl.planner import planning_space, sample
-from stlctl.planner.direct import direct_path, direct_way
+from stlctl.planner.direct import ROOM, direct_path, direct_way, roomy_free
 from stlctl.planner.rrt import Constraint, _extend, _Tree, points_ok
 from stlctl.stl.parser import parse
 from stlctl.stl.strengthen import strengthenings
@@ -171,3 +172,44 @@ def test_corner_holds_give_way_when_the_window_is_short() -> None:
     assert path is not None and not slow and path[-1][1] <= 20
     _, slow = direct_way(sp.with_cap(1.0), sp.start_xy, 0, goal, 0, 20, [])
     assert slow  # 1 m/s x 4 s = 4 m: shorter than the way
+
+
+def _corner_clearance(sp, pts: list[np.ndarray]) -> float:
+    """The least distance from a way's corners (not its ends) to the planner's free space's
+    boundary, inside it."""
+    edge = sp.free.boundary
+    return min(float(shapely.distance(edge, shapely.points(p))) for p in pts[1:-1])
+
+
+def test_the_direct_way_keeps_room_at_its_corners_through_a_door() -> None:
+    """issue 22's response through a door: pulled tight in the planner's free space the way
+    zig-zagged along the door's walls with its corners ~0.02-0.03 m from them (IPOPT then
+    took ~100 iterations to follow it); sought first with ROOM more, its corners keep it."""
+    m = load_mission_file(ROOT / "missions" / "response-doorway.yaml")
+    sp = planning_space(m)
+    desk = sp.plan_region(parse("desk"))
+    p0 = np.array([4.2, 2.0])  # south-west of the door, the wall's corner in between
+    path = direct_path(sp, p0, 0, desk, 0, 600, [])
+    assert path is not None
+    pts = [p0, *(p for p, _ in path)]
+    pts = [p for i, p in enumerate(pts) if i == 0 or not np.array_equal(p, pts[i - 1])]
+    assert len(pts) >= 3  # it bends at the door
+    assert _corner_clearance(sp, pts) >= ROOM - 0.01
+    for a, b in itertools.pairwise(pts):
+        assert sp.edge_free(a, b)
+
+
+def test_a_door_without_the_room_still_gets_the_tight_way() -> None:
+    """A door 2r + 10 cm wide leaves no room ROOM wide: the tight way is returned."""
+    m = load_mission_file(ROOT / "tests" / "data" / "issue22" / "narrow-door.yaml")
+    sp = planning_space(m)
+    lab = sp.plan_region(parse("lab"))
+    roomy = roomy_free(sp)
+    gap = shapely.points(4.0, 2.5)
+    assert roomy is None or not shapely.intersects(roomy, gap.buffer(0.05))
+    path = direct_path(sp, sp.start_xy, 0, lab, 0, 400, [])
+    assert path is not None
+    pts = [sp.start_xy, *(p for p, _ in path)]
+    assert lab.contains(pts[-1])[0]
+    for a, b in itertools.pairwise(pts):
+        assert sp.edge_free(a, b)

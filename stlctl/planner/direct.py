@@ -12,13 +12,23 @@ the cap after the turn from the start heading (:meth:`PlanningSpace.start_reach`
 ``turn_time``, the turn at each corner.  Every segment is checked as a tree edge is (free
 space, the constraints at its grid samples, other robots' plans); None when one fails or the
 way arrives after the window: the tree then grows as before.
+
+A shortest way bends at the obstacles' corners, so pulled tight in the planner's free space
+its corners keep only :data:`~stlctl.planner.space.EXTRA_CLEARANCE` from them, and through a
+door it zig-zags along the cells next to the walls.  IPOPT then follows a plan whose every
+corner has its corridor row active from the start (issue 22's response through a door: ~100
+iterations on that way, ~20-40 on a tree's).  The way is first sought in the free space eroded
+by :data:`ROOM` (its corners that much further from the obstacles; a door narrower than that
+is left to the tight way, tried next).
 """
 
 from __future__ import annotations
 
 import itertools
 import math
+import weakref
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 import shapely
@@ -28,14 +38,39 @@ from stlctl.planner.rrt import Constraint, Path, edge_ok, turned
 from stlctl.planner.space import PlanningSpace
 from stlctl.regions import PlanRegion
 
+if TYPE_CHECKING:
+    from shapely.geometry.base import BaseGeometry
+
+ROOM = 0.1  # m: the way is first sought this much further from the obstacles than it must
+_ROOMY: weakref.WeakKeyDictionary[PlanningSpace, BaseGeometry | None] = weakref.WeakKeyDictionary()
+
 _NEIGHBOURS = [(di, dj) for di in (-1, 0, 1) for dj in (-1, 0, 1) if di or dj]
 
 
-def cell_chain(space: PlanningSpace, p0: np.ndarray, target: PlanRegion) -> list[np.ndarray] | None:
-    """Points from ``p0`` to a point of ``target`` inside the free space, along the cells of
-    the octile distance field (None: no reached cell lies in the target)."""
+def roomy_free(space: PlanningSpace) -> BaseGeometry | None:
+    """``space.free`` eroded by :data:`ROOM` (prepared; None when nothing is left), once per
+    space."""
+    if space not in _ROOMY:
+        free = shapely.buffer(space.free, -ROOM)
+        if free.is_empty:
+            _ROOMY[space] = None
+        else:
+            shapely.prepare(free)
+            _ROOMY[space] = free
+    return _ROOMY[space]
+
+
+def cell_chain(
+    space: PlanningSpace,
+    p0: np.ndarray,
+    target: PlanRegion,
+    free: BaseGeometry | None = None,
+) -> list[np.ndarray] | None:
+    """Points from ``p0`` to a point of ``target`` inside ``free`` (default the free space),
+    along the cells of the octile distance field (None: no reached cell lies in the target)."""
+    free = space.free if free is None else free
     goal = target.sampler.geom if target.sampler is not None else target.shrunk
-    field = distance_field(space.free, p0, strict=True, goal=goal)
+    field = distance_field(free, p0, strict=True, goal=goal)
     if field is None or goal.is_empty:
         return None
     ny, nx = field.dist.shape
@@ -67,14 +102,24 @@ def cell_chain(space: PlanningSpace, p0: np.ndarray, target: PlanRegion) -> list
     return [np.asarray(p0, dtype=float), *pts]
 
 
-def pulled(space: PlanningSpace, pts: Sequence[np.ndarray]) -> list[np.ndarray] | None:
+def pulled(
+    space: PlanningSpace, pts: Sequence[np.ndarray], free: BaseGeometry | None = None
+) -> list[np.ndarray] | None:
     """``pts`` pulled tight: from each kept point to the furthest later point its segment
-    reaches through the free space (None: two consecutive points are not joined)."""
+    reaches through ``free`` (default the free space; the first segment, from a start that
+    may lie outside it, through the free space) (None: two consecutive points are not
+    joined)."""
+
+    def joined(i: int, j: int) -> bool:
+        if free is None or i == 0:
+            return space.edge_free(pts[i], pts[j])
+        return bool(shapely.covers(free, shapely.linestrings([pts[i], pts[j]])))
+
     out = [pts[0]]
     i = 0
     while i < len(pts) - 1:
         j = len(pts) - 1
-        while j > i and not space.edge_free(pts[i], pts[j]):
+        while j > i and not joined(i, j):
             j -= 1
         if j == i:
             return None
@@ -113,10 +158,30 @@ def direct_way(
     for the time to ``k_late`` (an estimate: the speed cap, not the geometry, is short)."""
     if space.turn_radius > 0.0 or k_late <= k_start:
         return None, False
-    chain = cell_chain(space, p_start, target)
+    roomy = roomy_free(space)
+    if roomy is not None:  # first with room between the way's corners and the obstacles
+        path, slow = _way(space, p_start, k_start, target, k_early, k_late, cons, came_from, roomy)
+        if path is not None:
+            return path, slow
+    return _way(space, p_start, k_start, target, k_early, k_late, cons, came_from)
+
+
+def _way(
+    space: PlanningSpace,
+    p_start: np.ndarray,
+    k_start: int,
+    target: PlanRegion,
+    k_early: int,
+    k_late: int,
+    cons: Sequence[Constraint],
+    came_from: np.ndarray | None,
+    free: BaseGeometry | None = None,
+) -> tuple[Path | None, bool]:
+    """:func:`direct_way` through ``free`` (default the free space)."""
+    chain = cell_chain(space, p_start, target, free)
     if chain is None:
         return None, False
-    way = pulled(space, chain)
+    way = pulled(space, chain, free)
     if way is None or len(way) < 2:
         return None, False
     vk = space.v_cap * space.tau
@@ -176,4 +241,4 @@ def _timed(
     return out, False
 
 
-__all__ = ["cell_chain", "direct_path", "direct_way", "pulled"]
+__all__ = ["ROOM", "cell_chain", "direct_path", "direct_way", "pulled", "roomy_free"]
