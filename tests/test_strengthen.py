@@ -11,6 +11,7 @@ from __future__ import annotations
 import itertools
 import math
 import random
+from collections.abc import Callable
 
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -22,7 +23,7 @@ from stlctl.stl.ast import Formula, atoms, horizon
 from stlctl.stl.fragment import Kind, assumption_2_clash, subtasks
 from stlctl.stl.parser import parse
 from stlctl.stl.schedule import Unschedulable
-from stlctl.stl.strengthen import Candidate, contradiction, strengthenings
+from stlctl.stl.strengthen import Candidate, contradiction, disjoint_clash, strengthenings
 from tests.stl.witness import monitor, random_trace, witness
 
 TAU = 1.0
@@ -207,6 +208,52 @@ def test_contradictions_are_skipped_but_not_the_spec_itself() -> None:
         assert contradiction(c.subtasks) is None
     with pytest.raises(Unschedulable):
         cands("F[0,5] (p & !p & G[0,1] q) & G[0,10] !q")
+
+
+def _apart_meets(*pairs: tuple[str, str]) -> Callable[[Formula], bool]:
+    """``meets`` of a map where the named pairs of regions do not meet (all else does)."""
+    apart = {frozenset(p) for p in pairs}
+
+    def meets(phi: Formula) -> bool:
+        names = sorted(atoms(phi))
+        return not any(frozenset(p) in apart for p in itertools.combinations(names, 2))
+
+    return meets
+
+
+def test_disjoint_clash_needs_regions_apart_over_the_whole_window() -> None:
+    meets = _apart_meets(("c", "o"), ("c", "d"))
+
+    def clash(spec: str) -> str | None:
+        return disjoint_clash(subtasks(parse(spec, tau=TAU), TAU), meets)
+
+    assert clash("G[0,30] c & F[0,30] o") is not None  # always in the charger, visit o
+    assert clash("G[0,10] c & G[10,30] c & F[0,30] o") is not None  # two G cover the window
+    assert clash("G[0,10] c & G[12,30] c & F[0,30] o") is None  # o in (10, 12)
+    assert clash("G[0,20] c & F[0,30] o") is None
+    assert clash("G[0,30] c & F[0,30] q") is None  # q meets c
+    assert clash("G[0,5] c & G[5,9] d") is not None  # both at t = 5
+    assert clash("G[0,5] c & G[6,9] d") is None
+    assert clash("G[0,30] c & G[0,20] F[0,5] o") is not None  # the patrol's first visit
+    assert clash("G[0,16] c & G[10,30] F[0,5] o") is not None  # its first visit, [10,15]
+    assert clash("G[14,21] c & G[10,30] F[0,5] o") is not None  # a later one, [15,20]
+    assert clash("G[0,14] c & G[10,30] F[0,5] o") is None
+    assert clash("G[0,9] c & G[10,30] F[0,5] o") is None
+    assert clash("G[0,30] c & F[0,30] G[0,2] o") is not None  # a stay
+
+
+def test_candidates_whose_regions_clash_on_the_map_are_dropped() -> None:
+    spec = "G[0,30] (c | F[0,10] c) & F[0,30] o"
+    plain = cands(spec, 6)
+    assert any("G[0,30] c" in [str(s) for s in c.subtasks] for c in plain)
+    meets = _apart_meets(("c", "o"))
+    got = list(itertools.islice(strengthenings(parse(spec, tau=TAU), TAU, meets=meets), 6))
+    assert got and all(disjoint_clash(c.subtasks, meets) is None for c in got)
+    assert not any("G[0,30] c" in [str(s) for s in c.subtasks] for c in got)
+    # the same through ``prefer.meets``, as the pipeline's TravelOrder gives it
+    order = type("Order", (), {"__call__": lambda self, parts: 0.0, "meets": staticmethod(meets)})
+    via = list(itertools.islice(strengthenings(parse(spec, tau=TAU), TAU, order()), 6))
+    assert [c.formula for c in via] == [c.formula for c in got]
 
 
 # -- the key property ------------------------------------------------------------------------

@@ -82,6 +82,10 @@ class TravelOrder:
         m = self.mission
         return region_of(phi, dict(m.regions), m.workspace.geom)
 
+    def meets(self, phi: Formula) -> bool:
+        """Whether ``R(phi)`` is non-empty (for the strengthenings' contradiction test)."""
+        return not self._region(phi).is_empty
+
     def anchors(self) -> list[tuple[float, Formula]]:
         """``(deadline, x)`` of the spec's top-level reach conjuncts ``F_I x``, ``F_I G_J x``."""
         if self._anchors is None:

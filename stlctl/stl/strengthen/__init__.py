@@ -33,12 +33,22 @@ The rules, all of them implications (``⇐``) or equivalences:
   patrol), or the window split in two or three pieces that take turns;
 - ``G_I F_J G_K x`` ⇐ ``G[I.a+J.a+K.a, I.b+J.a+K.b] x``; ``G_I (φ1 U_J φ2)`` ⇐
   ``G[I.a, I.b+J.b] φ1 & G_I F_J φ2``; ``φ1 U_J φ2`` at ``t > 0`` ⇐ ``G φ1 & F φ2``;
-- then :func:`stlctl.stl.schedule.schedules` for overlapping nested sub-tasks.
+- then :func:`stlctl.stl.schedule.schedules` for overlapping nested sub-tasks;
+- candidates with an obvious contradiction are dropped: ``G_I !p`` with ``F_J p`` (no map
+  needed, :func:`contradiction`), and, given ``meets`` (the map's "is ``R(φ)`` non-empty"),
+  ``G`` sub-tasks whose regions miss a visit's region over its whole window, or two ``G`` of
+  regions apart at one time (:func:`disjoint_clash`).
 
 Modules: ``base`` (alternatives and their combinators), ``rules`` (the rules above),
 ``search`` (candidates, :func:`strengthenings`); the order is :mod:`stlctl.stl.lazy`.
 """
 
-from stlctl.stl.strengthen.search import MAX_TRIES, Candidate, contradiction, strengthenings
+from stlctl.stl.strengthen.search import (
+    MAX_TRIES,
+    Candidate,
+    contradiction,
+    disjoint_clash,
+    strengthenings,
+)
 
-__all__ = ["MAX_TRIES", "Candidate", "contradiction", "strengthenings"]
+__all__ = ["MAX_TRIES", "Candidate", "contradiction", "disjoint_clash", "strengthenings"]

@@ -4,7 +4,7 @@
 from __future__ import annotations
 
 import itertools
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, replace
 
 from stlctl.errors import FragmentError
@@ -81,14 +81,89 @@ def contradiction(subs: Sequence[SubTask]) -> str | None:
     return None
 
 
+def _visits(s: SubTask) -> list[tuple[Formula, int, int]]:
+    """Windows ``(ψ, a, b)`` (steps) in each of which ``s`` needs the robot in ``R(ψ)`` at
+    least once: ``F_I ψ`` in ``I``; ``F_I G_J ψ`` in ``I ⊕ J.a``; ``G_I F_J ψ`` once in each
+    of the disjoint windows ``[t + J.a, t + J.b]``, ``t = I.a, I.a + |J|, ...`` (each ``t`` of
+    ``I`` needs a visit in its own); an until's φ2 in its window."""
+    a, b = s.I
+    match s.kind:
+        case Kind.F:
+            return [(s.phi, a, b)]
+        case Kind.FG if s.I2 is not None:
+            return [(s.phi, a + s.I2[0], b + s.I2[0])]
+        case Kind.GF if s.I2 is not None:
+            c, d = s.I2
+            width = max(d - c, 1)
+            return [(s.phi, t + c, t + d) for t in range(a, b + 1, width)]
+        case Kind.U if s.I2 is not None:
+            return [(s.phi, max(a, s.I2[0]), s.I2[1])]
+    return []
+
+
+def _holds(s: SubTask) -> list[tuple[Formula, int, int]]:
+    """Windows ``(φ, a, b)`` throughout which ``s`` needs the robot in ``R(φ)``."""
+    if s.kind == Kind.G:
+        return [(s.phi, *s.I)]
+    if s.kind == Kind.U and s.phi1 is not None:
+        return [(s.phi1, s.I[0], s.I[0])]
+    return []
+
+
+def _covered(lo: int, hi: int, spans: Sequence[tuple[int, int]]) -> bool:
+    """Whether the closed intervals ``spans`` cover ``[lo, hi]`` (as real intervals)."""
+    at = lo
+    for c, d in sorted(spans):
+        if c > at:
+            return False
+        at = max(at, d)
+        if at >= hi:
+            return True
+    return at >= hi
+
+
+def disjoint_clash(subs: Sequence[SubTask], meets: Callable[[Formula], bool]) -> str | None:
+    """A clash that needs the map, else ``None``: two ``G`` at one time whose regions do not
+    meet, or a window in which a sub-task needs a visit of ``R(ψ)`` that ``G`` sub-tasks of
+    regions disjoint from ``R(ψ)`` cover entirely (e.g. ``G[0,30] charger`` and ``F[0,30]
+    spot`` with the spot outside the charger).  Sound: no trajectory (continuous or
+    sampled) satisfies such a conjunction.  ``meets(φ)`` says whether ``R(φ)`` is non-empty."""
+    seen: dict[str, bool] = {}
+
+    def apart(x: Formula, y: Formula) -> bool:
+        key = format_formula(And((x, y)))
+        if key not in seen:
+            seen[key] = not meets(And((x, y)))
+        return seen[key]
+
+    holds = [(g, h) for g in subs for h in _holds(g)]
+    for i, (g, (x, a, b)) in enumerate(holds):
+        for g2, (y, c, d) in holds[i + 1 :]:
+            if max(a, c) <= min(b, d) and apart(x, y):
+                return f"both {g} and {g2}, whose regions do not meet"
+    for s in subs:
+        for y, lo, hi in _visits(s):
+            spans = [(a, b) for g, (x, a, b) in holds if g is not s and apart(x, y)]
+            if spans and _covered(lo, hi, spans):
+                return f"{s} while sub-tasks of regions apart from it hold throughout its window"
+    return None
+
+
 def strengthenings(
-    formula: Formula, tau: float, prefer: Prefer | None = None
+    formula: Formula,
+    tau: float,
+    prefer: Prefer | None = None,
+    meets: Callable[[Formula], bool] | None = None,
 ) -> Iterator[Candidate]:
     """Lazily, cheapest first, conjunctions in the fragment that imply ``formula`` (see the
     module docstring for how to use them).  ``prefer`` orders a disjunction's branches (a
     cost of each branch's sub-tasks, e.g. :func:`stlctl.planner.travel.branch_cost`; default
-    spec order).  Raises at once :class:`FragmentError` naming the sub-formula with no known
-    strengthening, or :class:`Unschedulable`."""
+    spec order).  ``meets(φ)`` says whether ``R(φ)`` is non-empty on the map (default
+    ``prefer.meets`` when ``prefer`` has one): candidates whose sub-tasks clash there
+    (:func:`disjoint_clash`) are dropped.  Raises at once :class:`FragmentError` naming the
+    sub-formula with no known strengthening, or :class:`Unschedulable`."""
+    if meets is None:
+        meets = getattr(prefer, "meets", None)
     user = conjuncts(formula)
     windows = [
         (steps(u.interval.a, tau), steps(u.interval.b, tau))
@@ -103,10 +178,10 @@ def strengthenings(
     except FragmentError:
         pass
     else:
-        return _after_exact(exact, _candidates(b, formula, user, sources, per))
+        return _after_exact(exact, _candidates(b, formula, user, sources, per, meets))
     for s in per:
         s.get(0)  # FragmentError naming the sub-formula
-    gen = _candidates(b, formula, user, sources, per)
+    gen = _candidates(b, formula, user, sources, per, meets)
     first: Candidate | None = None
     failures: list[Exception] = []
     for item in itertools.islice(gen, MAX_TRIES):
@@ -147,6 +222,7 @@ def _candidates(
     user: list[Formula],
     sources: list[str],
     per: list[Stream],
+    meets: Callable[[Formula], bool] | None = None,
 ) -> Iterator[Candidate | Exception]:
     """Candidates, or the reason (an exception) for each alternative that gave none."""
     seen: set[str] = set()
@@ -168,6 +244,8 @@ def _candidates(
                 continue
             seen.add(key)
             clash = None if item.exact else contradiction(item.subtasks)
+            if clash is None and meets is not None and not item.exact:
+                clash = disjoint_clash(item.subtasks, meets)
             if clash is not None:
                 yield Unschedulable(f"it would need {clash} (an obvious contradiction)")
                 continue
