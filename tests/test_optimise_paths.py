@@ -438,30 +438,3 @@ def test_ctrl_c_in_each_run_raises_keyboard_interrupt(
     assert names[-1] == target and armed == [target]
     assert evaluations == [3]  # no evaluation after the one that caught the signal
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
-
-
-@pytest.mark.usefixtures("coarse_on")
-def test_long_runs_take_the_adaptive_barrier_strategy(
-    monkeypatch: pytest.MonkeyPatch, detour: OptimiseProblem
-) -> None:
-    """From ADAPTIVE_MU_FROM_K steps on (lowered here to 100: the fine grid's 300 steps, not
-    the coarse grid's 30) a run from Γ takes mu_strategy adaptive, unless the mission says;
-    the run from the coarse solution stays monotone."""
-    monkeypatch.setattr(ipopt, "ADAPTIVE_MU_FROM_K", 100)
-    with pytest.MonkeyPatch.context() as mp:
-        calls = script(mp, coarse=status("Infeasible_Problem_Detected"))
-        assert_valid(optimise(detour), detour)
-    assert [(k, n, o.get("ipopt.mu_strategy")) for k, n, o in calls] == [
-        (K_COARSE, "coarse", None),
-        (K_FINE, "plan", "adaptive"),
-    ]
-    calls = script(monkeypatch)  # the coarse run converges: the fine run starts from it
-    optimise(detour)
-    assert [(n, o.get("ipopt.mu_strategy")) for _, n, o in calls] == [
-        ("coarse", None),
-        ("fine", None),
-    ]
-    own = dataclasses.replace(detour, ipopt_options={"mu_strategy": "monotone"})
-    calls.clear()
-    optimise(own)
-    assert all("ipopt.mu_strategy" not in o for _, _, o in calls)

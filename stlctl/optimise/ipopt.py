@@ -40,15 +40,6 @@ random missions the iterations were the same with it as without.  Below it (the 
 K = 500-600) a run costs little either way and Scenario 1 took 51 iterations with it, 42
 without."""
 
-ADAPTIVE_MU_FROM_K = 2000
-"""From this many steps a run from Γ uses IPOPT's ``mu_strategy: adaptive`` (below it, and
-from a coarse solution, ``monotone``, which took fewer linear solves on the paper's K =
-500-600).  Measured in CPU seconds on door puzzle 2 (K = 10,000, its coarse grid infeasible):
-from Γ 38 iterations and 5.7 s instead of 72 and 10.3 s.  From a coarse solution (with
-``mu_init`` 1e-5) the evidence is mixed: a wide random mission of K = 3261 took 59 iterations
-instead of 103, door puzzle 2 on a stride-5 grid 84 instead of 30, so that run stays
-``monotone``."""
-
 STATUS: dict[str, SolveStatus] = {
     "Solve_Succeeded": SolveStatus.CONVERGED,
     "Solved_To_Acceptable_Level": SolveStatus.CONVERGED,
@@ -256,9 +247,8 @@ def wall_time(deadline: Deadline) -> dict[str, Any]:
 
 class Ipopt:
     """IPOPT behind the seam: today's options, its time budget as ``max_wall_time``, a small
-    first barrier parameter from a coarse solution, the adaptive barrier strategy from Γ at
-    :data:`ADAPTIVE_MU_FROM_K` steps and more, ``expect_infeasible_problem`` on long or doubtful
-    plans, and coarse-to-fine from :data:`COARSE_MIN_K` steps."""
+    first barrier parameter from a coarse solution, ``expect_infeasible_problem`` on long or
+    doubtful plans, and coarse-to-fine from :data:`COARSE_MIN_K` steps."""
 
     name = "ipopt"
     label = "IPOPT"
@@ -279,8 +269,6 @@ class Ipopt:
             over["ipopt.mu_init"] = FINE_MU_INIT
         expect = start.doubtful or problem.K >= EXPECT_INFEASIBLE_FROM_K
         plan = start.origin == "plan" and program.steps is None
-        if plan and program.K >= ADAPTIVE_MU_FROM_K and not sets_option(problem, "mu_strategy"):
-            over["ipopt.mu_strategy"] = "adaptive"
         if plan and expect and not sets_option(problem, "expect_"):
             # measured: IPOPT's infeasibility heuristics then give up on an infeasible plan in
             # ~40 % fewer iterations, and cost a feasible one (the coarse grid misled) nothing
@@ -301,7 +289,6 @@ IPOPT = Ipopt()
 
 
 __all__ = [
-    "ADAPTIVE_MU_FROM_K",
     "COARSE_MIN_K",
     "EXPECT_INFEASIBLE_FROM_K",
     "FINE_MU_INIT",
