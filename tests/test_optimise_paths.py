@@ -80,7 +80,7 @@ Outcome = Callable[[IpoptRun, tuple[np.ndarray, np.ndarray]], IpoptRun | None]
 
 def run_name(prob: OptimiseProblem, kw: dict[str, Any]) -> str:
     """``coarse`` (the coarse grid), ``fine`` (from the coarse solution) or ``plan`` (Γ)."""
-    if prob.K == K_COARSE:
+    if prob.K in (K_COARSE, K_FINE // 5):
         return "coarse"
     return "fine" if kw.get("start") == "coarse" else "plan"
 
@@ -438,3 +438,35 @@ def test_ctrl_c_in_each_run_raises_keyboard_interrupt(
     assert names[-1] == target and armed == [target]
     assert evaluations == [3]  # no evaluation after the one that caught the signal
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+
+
+def test_the_coarse_stride_keeps_a_coarse_step_short() -> None:
+    """At most COARSE_STEP_M (1.5 m) of travel at full speed per coarse step, 2-10 steps."""
+    from types import SimpleNamespace
+    from typing import cast
+
+    import stlctl.optimise.coarse as coarse
+
+    def stride(v: float, tau: float) -> int:
+        fake = SimpleNamespace(tau=tau, robot=SimpleNamespace(speed_max=v))
+        return coarse.coarse_stride(cast(OptimiseProblem, fake))
+
+    assert stride(1.0, 0.1) == 10  # the paper's robots: 1 m per 10 steps
+    assert stride(3.0, 0.1) == 5  # door puzzle 2: 1.5 m, not 3 m per coarse step
+    assert stride(2.25, 0.08) == 8
+    assert stride(30.0, 0.1) == 2
+    assert stride(0.0, 0.1) == 10
+
+
+@pytest.mark.usefixtures("coarse_on")
+def test_the_coarse_run_uses_the_cut_stride(
+    monkeypatch: pytest.MonkeyPatch, detour: OptimiseProblem
+) -> None:
+    import stlctl.optimise.coarse as coarse
+
+    step = detour.tau * detour.robot.speed_max
+    monkeypatch.setattr(coarse, "COARSE_STEP_M", 5 * step)  # every 5th step, not every 10th
+    calls = script(monkeypatch, coarse=status("Infeasible_Problem_Detected"))
+    res = optimise(detour)
+    assert [k for k, _, _ in calls] == [K_FINE // 5, K_FINE]
+    assert res.coarse["steps"] == K_FINE // 5

@@ -1,8 +1,9 @@
 """The coarse-to-fine start of problem (22): a warm start from the problem on a coarser grid.
 
 From the solver's ``coarse_min_k`` steps on (IPOPT: 2000), problem (22) is first solved on
-every :data:`COARSE_STRIDE`-th step (:func:`~stlctl.optimise.rows.coarse_rows`), the solution
-interpolated onto all steps (:func:`refine`), and the fine problem started from there (a
+every :func:`coarse_stride`-th step (10, fewer for a fast robot;
+:func:`~stlctl.optimise.rows.coarse_rows`), the solution interpolated onto all steps
+(:func:`refine`), and the fine problem started from there (a
 :class:`~stlctl.optimise.solver.Start` of origin ``"coarse"``: IPOPT then takes a small
 barrier parameter).  With IPOPT that takes about a third of the fine iterations a start from
 Γ takes (benchmarks/README.md).  Only the fine problem's warm start comes from the coarse
@@ -11,6 +12,7 @@ grid, never the answer.  Any :class:`~stlctl.optimise.solver.NLPSolver` runs bot
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any
 
@@ -24,7 +26,26 @@ if TYPE_CHECKING:
     from stlctl.deadline import Deadline
     from stlctl.optimise.problem import OptimiseProblem
 
-COARSE_STRIDE = 10  # fine steps per coarse step
+COARSE_STRIDE = 10  # fine steps per coarse step (at most; see coarse_stride)
+COARSE_STEP_M = 1.5
+"""The longest coarse step (m) at ``v_max``: the stride is cut so that ``stride x tau x v_max``
+stays within it.  On door puzzle 2 (v_max = 3 m/s, tau = 0.1 s) every 10th step is 3 m
+through 1 m doorways and around 0.5 m keys: IPOPT called that coarse problem infeasible (34
+iterations) and the fine run then started from Γ (72 iterations, 10.7 s CPU in all); on
+every 5th step (1.5 m) the coarse run converged and the fine run from it took 30 iterations
+(4.6 s CPU in all; smooth cost 49.9 against 45.2, another local optimum).  A wide random
+mission of K = 3261 (2.25 m/s, tau = 0.08): every 8th step instead of every 10th, 76 + 23
+iterations and 1.2 s CPU instead of 62 + 103 and 5.7 s.  The paper's robots (~1 m/s) at
+tau <= 0.1 keep the stride of 10."""
+
+
+def coarse_stride(problem: OptimiseProblem) -> int:
+    """Fine steps per coarse step: :data:`COARSE_STRIDE`, cut to :data:`COARSE_STEP_M` of
+    travel at ``v_max`` (never below 2)."""
+    step = problem.tau * float(problem.robot.speed_max)
+    if not step > 0.0:
+        return COARSE_STRIDE
+    return int(max(2, min(COARSE_STRIDE, math.floor(COARSE_STEP_M / step + 1e-9))))
 
 
 def use_coarse(problem: OptimiseProblem, solver: NLPSolver) -> bool:
@@ -95,7 +116,7 @@ def coarse_to_fine(
 ) -> CoarseStart | None:
     """The coarse run (at most half of the time to ``deadline``), then, if it converged, the
     fine run from its refined solution; None when the coarse rows clash (no run at all)."""
-    first = coarse_run(problem, COARSE_STRIDE, rows, solver, deadline.share(0.5))
+    first = coarse_run(problem, coarse_stride(problem), rows, solver, deadline.share(0.5))
     if first is None:
         return None
     crun, grid = first
@@ -108,9 +129,11 @@ def coarse_to_fine(
 
 
 __all__ = [
+    "COARSE_STEP_M",
     "COARSE_STRIDE",
     "CoarseStart",
     "coarse_run",
+    "coarse_stride",
     "coarse_to_fine",
     "refine",
     "use_coarse",
