@@ -127,7 +127,10 @@ def disjoint_clash(subs: Sequence[SubTask], meets: Callable[[Formula], bool]) ->
     meet, or a window in which a sub-task needs a visit of ``R(ψ)`` that ``G`` sub-tasks of
     regions disjoint from ``R(ψ)`` cover entirely (e.g. ``G[0,30] charger`` and ``F[0,30]
     spot`` with the spot outside the charger).  Sound: no trajectory (continuous or
-    sampled) satisfies such a conjunction.  ``meets(φ)`` says whether ``R(φ)`` is non-empty."""
+    sampled) satisfies such a conjunction with positive robustness.  ``meets(φ)`` says
+    whether ``R(φ)`` is non-empty; with the map's :func:`~stlctl.regions.region_of` (as for
+    ``requires``) regions that share only an edge or a point count as apart, which the
+    planner's margin inside regions could not use anyway."""
     seen: dict[str, bool] = {}
 
     def apart(x: Formula, y: Formula) -> bool:
