@@ -60,8 +60,10 @@ def detour() -> OptimiseProblem:
 
 @pytest.fixture
 def coarse_on(monkeypatch: pytest.MonkeyPatch) -> None:
-    """The coarse-to-fine start from 100 steps on (the detour has 300)."""
+    """The coarse-to-fine start from 100 steps on (the detour has 300), on every 10th step
+    (the detour's 4 m/s would cut the stride to 9: 1.5 m of travel)."""
     monkeypatch.setattr("stlctl.optimise.ipopt.COARSE_MIN_K", 100)
+    monkeypatch.setattr("stlctl.optimise.coarse.COARSE_STEP_M", 1e9)
 
 
 class FakeClock:
@@ -407,6 +409,7 @@ def test_ctrl_c_in_each_run_raises_keyboard_interrupt(
     raises KeyboardInterrupt, and Python's handler is back."""
     if coarse:
         monkeypatch.setattr("stlctl.optimise.ipopt.COARSE_MIN_K", 100)
+        monkeypatch.setattr("stlctl.optimise.coarse.COARSE_STEP_M", 1e9)
     armed: list[str] = []
     evaluations = [0]  # of the cost while the run under test is armed
     real_f = NLPOracle.f
