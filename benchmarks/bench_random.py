@@ -102,6 +102,7 @@ def run_one(
         "omega_max": m["robot"]["omega"][1],
     }
     t0 = time.perf_counter()
+    c0 = time.process_time()
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
@@ -130,6 +131,7 @@ def run_one(
         reason=res.reason.value,
         message=res.message[:500],
         seconds=round(time.perf_counter() - t0, 3),
+        cpu_seconds=round(time.process_time() - c0, 3),
     )
     if res.solved:
         with tempfile.TemporaryDirectory(prefix="stlctl-random-") as tmp:
@@ -230,8 +232,9 @@ def run(
     checkpoint: Callable[[dict[str, Any]], Any] | None = None,
     fragment_only: bool = True,
     wide: bool = False,
+    first: int = 0,
 ) -> dict[str, Any]:
-    """Seeds ``0..count-1`` on ``jobs`` worker processes; stops cleanly on Ctrl-C or SIGTERM
+    """Seeds ``first..first+count-1`` on ``jobs`` worker processes; stops cleanly on Ctrl-C or SIGTERM
     (what is done is kept); ``checkpoint`` gets the partial results every 100 missions."""
     rows: list[dict[str, Any]] = []
     # a shell starts background jobs with SIGINT ignored: make Ctrl-C / kill -INT work anyway
@@ -242,7 +245,8 @@ def run(
     pool = ProcessPoolExecutor(max_workers=jobs, mp_context=ctx)
     try:
         pending: set[Future[dict[str, Any]]] = {
-            pool.submit(run_one, s, time_limit, fragment_only, wide) for s in range(count)
+            pool.submit(run_one, s, time_limit, fragment_only, wide)
+            for s in range(first, first + count)
         }
         while pending:
             done, pending = wait(pending, return_when=FIRST_COMPLETED)
@@ -255,7 +259,9 @@ def run(
                 if len(rows) % 50 == 0:
                     say(f"random: {len(rows)}/{count} in {time.perf_counter() - t0:.0f} s")
                 if checkpoint is not None and len(rows) % 100 == 0:
-                    part = _result(rows, count, jobs, time_limit, t0, True, fragment_only, wide)
+                    part = _result(
+                        rows, count, jobs, time_limit, t0, True, fragment_only, wide, first
+                    )
                     checkpoint(part)
     except KeyboardInterrupt:
         interrupted = True
@@ -264,7 +270,9 @@ def run(
         pool.shutdown(wait=True, cancel_futures=True)
         for sig, handler in old.items():
             signal.signal(sig, handler)
-    return _result(rows, count, jobs, time_limit, t0, interrupted, fragment_only, wide)
+    return _result(
+        rows, count, jobs, time_limit, t0, interrupted, fragment_only, wide, first
+    )
 
 
 def _result(
@@ -276,11 +284,13 @@ def _result(
     partial: bool,
     fragment_only: bool,
     wide: bool = False,
+    first: int = 0,
 ) -> dict[str, Any]:
     rows = sorted(rows, key=lambda r: r["seed"])
     meta = machine_info(
         part="random-wide" if wide else "random",
         count=count,
+        first_seed=first,
         jobs=jobs,
         time_limit=time_limit,
         fragment_only=fragment_only,
@@ -398,7 +408,7 @@ def render_wide_lines(data: dict[str, Any] | None) -> list[str]:
     ]
     return [
         f"**Wide random missions** (`benchmarks/bench_random.py --wide`, seeds "
-        f"0..{s['missions'] - 1} of `random_case(seed, wide=True)` in tests/randmission.py, "
+        f"{(f0 := meta.get('first_seed', 0))}..{f0 + s['missions'] - 1} of `random_case(seed, wide=True)` in tests/randmission.py, "
         "a seed family of its own: besides every kind above, forward-only robots (v ≥ 0), "
         "slow robots (0.2–0.5 m/s), turn rates 0.4–0.6 rad/s, horizons of 2000–5000 steps, "
         "exact-time windows `G[t,t] p` and `F[t,t] G[0,d] p`, walls with a door of the "
@@ -475,6 +485,9 @@ def _fmt(x: float | None) -> str:
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="benchmarks/bench_random.py", description=__doc__)
     p.add_argument("--count", type=int, default=DEFAULT_COUNT, help="seeds 0..N-1 (1000)")
+    p.add_argument(
+        "--first", type=int, default=0, help="the first seed (0): seeds FIRST..FIRST+N-1"
+    )
     p.add_argument("-j", "--jobs", type=int, default=2, help="worker processes (2)")
     p.add_argument(
         "--time-limit", type=float, default=DEFAULT_TIME_LIMIT, help="seconds per solve (10)"
@@ -493,8 +506,8 @@ def main(argv: list[str] | None = None) -> int:
         "(random-wide-beyond.json with --beyond-fragment)",
     )
     a = p.parse_args(argv)
-    if a.count < 1 or a.jobs < 1 or a.time_limit <= 0:
-        p.error("--count and --jobs must be at least 1, --time-limit > 0")
+    if a.count < 1 or a.jobs < 1 or a.time_limit <= 0 or a.first < 0:
+        p.error("--count and --jobs must be at least 1, --time-limit > 0, --first >= 0")
     name = "random" + ("-wide" if a.wide else "") + ("-beyond" if a.beyond_fragment else "")
     data = run(
         a.count,
@@ -503,6 +516,7 @@ def main(argv: list[str] | None = None) -> int:
         checkpoint=lambda d: write_json(name, d),
         fragment_only=not a.beyond_fragment,
         wide=a.wide,
+        first=a.first,
     )
     say(f"wrote {write_json(name, data)}")
     s = data["summary"]

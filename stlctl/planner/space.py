@@ -34,6 +34,9 @@ from stlctl.stl.ast import Formula, format_formula
 from stlctl.stl.fragment import SubTask
 
 EXTRA_CLEARANCE = 0.02  # m, planner obstacles are grown a little more than the corridor's
+START_EXIT = 0.05
+"""m: a start closer to an obstacle than the planner's clearance gets a way out, the disc
+around it that reaches this far into the free space (:func:`start_exit`)."""
 SLOW_TURN_RATE = 1.0
 """rad/s: a robot whose ω_max is below this and that cannot reverse at the planner's speed
 cap turns in place before every edge of a plan (:attr:`PlanningSpace.steer_turns`).  Faster
@@ -248,6 +251,38 @@ def free_space(
     return free
 
 
+def start_exit(
+    free: BaseGeometry,
+    workspace: BaseGeometry,
+    obstacles: Iterable[Shape],
+    start: tuple[float, float],
+    radius: float,
+) -> BaseGeometry | None:
+    """The way out for a start that ``free`` (eroded by radius + margin + clearance) leaves
+    out but ``check`` allows (a disc of the robot's radius clear): the disc around the start
+    that reaches :data:`START_EXIT` into ``free``, within the space of that radius (its piece
+    holding the start); None when the start is in ``free`` or not even in that space.  Without
+    it no RRT edge leaves the start (wide random seeds 100 and 191: 2 mm and 1 cm short)."""
+    x, y = start
+    if free.is_empty or shapely.intersects_xy(free, x, y):
+        return None
+    legal = free_space(workspace, obstacles, radius)
+    if not shapely.intersects_xy(legal, x, y):
+        return None
+    pt = shapely.Point(x, y)
+    disc = pt.buffer(free.distance(pt) + START_EXIT).intersection(legal)
+    parts = [g for g in shapely.get_parts(disc) if g.intersects(pt)]
+    return parts[0] if parts else None
+
+
+def _joined(space: BaseGeometry, extra: BaseGeometry | None) -> BaseGeometry:
+    if extra is None:
+        return space
+    out = space.union(extra)
+    shapely.prepare(out)
+    return out
+
+
 def make_space(
     *,
     workspace: BaseGeometry,
@@ -278,7 +313,8 @@ def make_space(
         tight + EXTRA_CLEARANCE / 2,
     )
     reach = free_space(workspace, obstacles, base)
-    free = gaps.free
+    exit_ = start_exit(gaps.free, workspace, obstacles, dyn.planner_start[:2], robot.radius)
+    free = _joined(gaps.free, exit_)
     return PlanningSpace(
         tau=tau,
         v_cap=v_cap,
@@ -291,7 +327,7 @@ def make_space(
         attempts=options.attempts,
         backtracks=options.backtracks,
         free=free,
-        reach_free=gap_free(workspace, obstacles, reach, base, tight).free,
+        reach_free=_joined(gap_free(workspace, obstacles, reach, base, tight).free, exit_),
         free_sampler=GapSampler(free, gaps.cores) if gaps.has_gaps else PointSampler.of(free),
         margin=margin,
         workspace=workspace,
@@ -338,6 +374,7 @@ def planning_space(mission: Mission, steps: int | None = None) -> PlanningSpace:
 __all__ = [
     "EXTRA_CLEARANCE",
     "SLOW_TURN_RATE",
+    "START_EXIT",
     "MovingDisc",
     "PlanningSpace",
     "RegionTable",
@@ -346,4 +383,5 @@ __all__ = [
     "moving_discs",
     "planning_space",
     "region_table",
+    "start_exit",
 ]
