@@ -234,8 +234,8 @@ def run(
     wide: bool = False,
     first: int = 0,
 ) -> dict[str, Any]:
-    """Seeds ``first..first+count-1`` on ``jobs`` worker processes; stops cleanly on Ctrl-C or SIGTERM
-    (what is done is kept); ``checkpoint`` gets the partial results every 100 missions."""
+    """Seeds ``first..first+count-1`` on ``jobs`` worker processes; stops cleanly on Ctrl-C or
+    SIGTERM (what is done is kept); ``checkpoint`` gets the partial results every 100 missions."""
     rows: list[dict[str, Any]] = []
     # a shell starts background jobs with SIGINT ignored: make Ctrl-C / kill -INT work anyway
     old = {sig: signal.signal(sig, _raise_interrupt) for sig in (signal.SIGINT, signal.SIGTERM)}
@@ -270,9 +270,7 @@ def run(
         pool.shutdown(wait=True, cancel_futures=True)
         for sig, handler in old.items():
             signal.signal(sig, handler)
-    return _result(
-        rows, count, jobs, time_limit, t0, interrupted, fragment_only, wide, first
-    )
+    return _result(rows, count, jobs, time_limit, t0, interrupted, fragment_only, wide, first)
 
 
 def _result(
@@ -408,7 +406,8 @@ def render_wide_lines(data: dict[str, Any] | None) -> list[str]:
     ]
     return [
         f"**Wide random missions** (`benchmarks/bench_random.py --wide`, seeds "
-        f"{(f0 := meta.get('first_seed', 0))}..{f0 + s['missions'] - 1} of `random_case(seed, wide=True)` in tests/randmission.py, "
+        f"{(f0 := meta.get('first_seed', 0))}..{f0 + s['missions'] - 1} of "
+        "`random_case(seed, wide=True)` in tests/randmission.py, "
         "a seed family of its own: besides every kind above, forward-only robots (v ≥ 0), "
         "slow robots (0.2–0.5 m/s), turn rates 0.4–0.6 rad/s, horizons of 2000–5000 steps, "
         "exact-time windows `G[t,t] p` and `F[t,t] G[0,d] p`, walls with a door of the "

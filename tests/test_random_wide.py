@@ -68,3 +68,36 @@ def test_wide_seed_48_solves_and_its_witness_proves_it_feasible() -> None:
 
     w = json.loads((REGRESSIONS / "giveup-seed-w48.witness.json").read_text())
     assert check_trajectory(mission, w["t"], w["states"], w["controls"]).satisfied
+
+
+def test_a_start_closer_than_the_planners_clearance_gets_a_way_out() -> None:
+    """Wide seeds 100 and 191 start 2 mm and 1 cm closer to an obstacle than the planner's
+    free space (radius + margin + 2 cm) allows, where ``check`` accepts them: no RRT edge left
+    the start and the planner gave up after 30 attempts.  The start's way out joins it to the
+    free space, within the space ``check`` allows, and both plan; a start already free gets
+    none."""
+    import time
+
+    from stlctl.decompose import decompose
+    from stlctl.planner import sample
+    from stlctl.planner.space import START_EXIT, start_exit
+    from stlctl.stl.fragment import subtasks
+
+    for name in ("giveup-seed-w100", "hard-seed-w191"):
+        mission = load_mission(yaml.safe_load((REGRESSIONS / f"{name}.yaml").read_text()))
+        space = planning_space(mission)
+        x, y = space.start[:2]
+        assert shapely.intersects_xy(space.free, x, y), name
+        legal = shapely.buffer(shapely.Point(x, y), START_EXIT + 0.05)
+        way = space.free.intersection(legal)
+        # the way out keeps the robot's radius from every obstacle
+        assert all(
+            o.outer(0.0).distance(way) >= mission.robot.radius - 1e-6 for o in mission.obstacles
+        )
+        d = decompose(subtasks(mission.formula, mission.tau))
+        res = sample(space, d, np.random.default_rng(0), deadline=time.monotonic() + 60)
+        assert res.ok, (name, res.message)
+    free = planning_space(_tight_window()).free
+    ws = _tight_window().workspace.geom
+    assert shapely.intersects_xy(free, 6.0, 1.5)
+    assert start_exit(free, ws, (), (6.0, 1.5), 0.2) is None  # free already
