@@ -154,8 +154,11 @@ class PlanningSpace:
 
     def turn_steps(self, came_from: np.ndarray | None, p0: np.ndarray, p1: np.ndarray) -> int:
         """Steps to turn in place at ``p0`` from the heading of ``came_from -> p0`` to that of
-        ``p0 -> p1`` at ω_max (reversing may be slower than the edge); 0 without ``turn_time``."""
+        ``p0 -> p1`` at ω_max (reversing may be slower than the edge); from the start heading
+        at the start position when nothing came before; 0 without ``turn_time``."""
         if came_from is None:
+            if p0[0] == self.start[0] and p0[1] == self.start[1]:
+                return self.corner_steps(self.start[2], np.asarray(p1) - np.asarray(p0))
             return 0
         a = np.asarray(p0) - np.asarray(came_from)
         if not a.any():
