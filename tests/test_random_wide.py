@@ -4,6 +4,7 @@ planner fixes they led to; the missions themselves are kept under tests/data/reg
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -101,3 +102,46 @@ def test_a_start_closer_than_the_planners_clearance_gets_a_way_out() -> None:
     ws = _tight_window().workspace.geom
     assert shapely.intersects_xy(free, 6.0, 1.5)
     assert start_exit(free, ws, (), (6.0, 1.5), 0.2) is None  # free already
+
+
+def test_an_edge_from_the_start_holds_to_turn_from_the_start_heading() -> None:
+    """With turn time, the first edge of a plan holds at the start while the robot turns from
+    its start heading, as every later corner does: before, only ``came_from`` gave a turn, so
+    a forward-only robot at 1.26 rad/s facing north had to leave south-east at once and IPOPT
+    found all 4 plans infeasible at step 14 (wide seed 131)."""
+    from stlctl.planner.rrt import retime
+
+    space = planning_space(_tight_window(v=[0.0, 1.0])).with_cap(0.5, turn_time=True)
+    start = np.array(space.start[:2])  # (1, 1.5), heading east (0 rad)
+    north = [(start + np.array([0.0, 1.0]), 200)]  # 1 m north, slowly
+    quarter = space.turn_steps(None, start, north[0][0])
+    assert quarter == math.ceil(math.pi / 2 / (space.omega_max * space.tau) - 1e-9)
+    out = retime(space, (start, 0), north, [])
+    assert [k for _, k in out] == [quarter, quarter + 20]  # 1 m at 0.05 m a step
+    assert np.array_equal(out[0][0], start)
+    assert space.turn_steps(None, start + 0.5, north[0][0]) == 0  # not the start: unknown
+    east = [(start + np.array([1.0, 0.0]), 200)]
+    assert [k for _, k in retime(space, (start, 0), east, [])] == [20]  # straight on
+
+
+def test_wide_seed_131_plans_a_turn_at_the_start() -> None:
+    """Forward-only at 1.26 rad/s, facing north, its first target south-east: the plan holds
+    at the start for the turn (about 1.8 s) before it drives."""
+    import time
+
+    from stlctl.decompose import decompose
+    from stlctl.planner import sample
+    from stlctl.stitch import stitch
+    from stlctl.stl.fragment import subtasks
+
+    mission = load_mission(yaml.safe_load((REGRESSIONS / "giveup-seed-w131.yaml").read_text()))
+    space = planning_space(mission).with_cap(planning_space(mission).v_cap, turn_time=True)
+    d = decompose(subtasks(mission.formula, mission.tau))
+    res = sample(space, d, np.random.default_rng(0), deadline=time.monotonic() + 60)
+    assert res.ok, res.message
+    start = np.asarray(mission.robot.start[:2])
+    plan = stitch(start, mission.tau, [(lr.points, lr.pairs) for lr in res.local])
+    moved = np.flatnonzero(np.linalg.norm(plan.positions - start, axis=1) > 1e-9)
+    first = plan.positions[moved[0]] - start
+    turn = space.corner_steps(float(mission.robot.start[2]), first)
+    assert turn > 10 and moved[0] > turn  # it holds for the turn, then moves
