@@ -193,6 +193,8 @@ def summarise(rows: list[dict[str, Any]]) -> dict[str, Any]:
         "statuses": dict(st),
         "solve_seconds_median": median(secs),
         "solve_seconds_p90": percentile(secs, 90),
+        "solve_cpu_seconds_median": median(cpu) if (cpu := _cpu(solved)) else None,
+        "solve_cpu_seconds_p90": percentile(cpu, 90) if cpu else None,
         "by_kind": by_kind,
         "gave_up_by_reason": dict(
             collections.Counter(r.get("reason", "") for r in gave_up + errors)
@@ -219,6 +221,11 @@ def summarise(rows: list[dict[str, Any]]) -> dict[str, Any]:
             if r["status"] not in ("solved", "refused")
         ],
     }
+
+
+def _cpu(rows: list[dict[str, Any]]) -> list[float]:
+    """The CPU seconds of the rows that have them (runs from before they were kept have not)."""
+    return [r["cpu_seconds"] for r in rows if "cpu_seconds" in r]
 
 
 def _raise_interrupt(signum: int, frame: Any) -> None:
@@ -421,7 +428,13 @@ def render_wide_lines(data: dict[str, Any] | None) -> list[str]:
         *_before_the_split(s),
         f"{_wide_gave_up(s)} give-ups on feasible missions{_by_reason(s)}, {s['rejected']} "
         f"solved runs rejected; solve seconds median {_fmt(s['solve_seconds_median'])}, p90 "
-        f"{_fmt(s['solve_seconds_p90'])}; run {meta.get('date', '?')}, commit "
+        f"{_fmt(s['solve_seconds_p90'])}"
+        + (
+            f" (CPU seconds median {_fmt(c)}, p90 {_fmt(s.get('solve_cpu_seconds_p90'))})"
+            if (c := s.get("solve_cpu_seconds_median")) is not None
+            else ""
+        )
+        + f"; run {meta.get('date', '?')}, commit "
         f"`{(meta.get('git', {}).get('commit') or '?')[:10]}`"
         + (f", load average at the end {la[0]:.1f}" if (la := meta.get("load_average")) else "")
         + ".",

@@ -119,3 +119,21 @@ def test_wide_row_and_table_count_the_new_kinds() -> None:
         bench_random.render_wide_lines(data)
     )
     assert bench_random.wide_targets(None) == [] and bench_random.render_wide_lines(None) == []
+
+
+def test_wide_paragraph_names_the_seeds_and_the_cpu_seconds() -> None:
+    """A run from ``--first 200`` says seeds 200..; CPU seconds (a loaded machine's wall
+    clock overstates solve times) are shown when the rows have them, not otherwise."""
+    rows = [_row(200, "solved"), _row(201, "solved")]
+    rows[0]["cpu_seconds"], rows[1]["cpu_seconds"] = 0.5, 1.5
+    data = {
+        "meta": {"time_limit": 120.0, "jobs": 2, "first_seed": 200},
+        "summary": bench_random.summarise(rows),
+    }
+    assert data["summary"]["solve_cpu_seconds_median"] == 1.0
+    text = "\n".join(bench_random.render_wide_lines(data))
+    assert "seeds 200..201 of" in text and "(CPU seconds median 1.00, p90 " in text
+    del rows[0]["cpu_seconds"], rows[1]["cpu_seconds"]
+    data = {"meta": {"time_limit": 10.0}, "summary": bench_random.summarise(rows)}
+    text = "\n".join(bench_random.render_wide_lines(data))
+    assert "seeds 0..1 of" in text and "CPU seconds" not in text
