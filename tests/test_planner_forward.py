@@ -90,11 +90,7 @@ def test_which_robots_turn_in_place_before_every_edge() -> None:
     turtle = planning_space(replace_robot(m, v=(-0.26, 0.5), omega=(-1.5, 1.5)))
     assert not turtle.steer_turns  # turns fast enough to round corners
     fast_back = planning_space(replace_robot(m, v=(-0.5, 0.5), omega=(-0.4, 0.4)))
-    assert fast_back.steer_turns  # reverses at the cap: still a quarter turn at a corner
-    a, b = np.array([0.0, 0.0]), np.array([1.0, 0.0])
-    quarter = math.ceil(math.pi / 2 / (fast_back.omega_max * fast_back.tau) - 1e-9)
-    assert fast_back.turn_steps(a, b, np.array([1.0, 1.0])) == quarter
-    assert fast_back.turn_steps(a, b, np.array([0.0, 0.0])) == 0  # a U-turn: backwards
+    assert not fast_back.steer_turns  # reverses at the cap: a half-turn is driving backwards
     assert not space.with_cap(space.v_cap, turn_time=False).steer_turns
 
 

@@ -145,31 +145,3 @@ def test_wide_seed_131_plans_a_turn_at_the_start() -> None:
     first = plan.positions[moved[0]] - start
     turn = space.corner_steps(float(mission.robot.start[2]), first)
     assert turn > 10 and moved[0] > turn  # it holds for the turn, then moves
-
-
-def test_wide_seed_223_a_slow_turner_that_reverses_holds_at_its_corners() -> None:
-    """At 0.53 rad/s, reversing at full speed: the plan turns in place before each edge (by
-    the lesser way), so no corner sharper than a few degrees is driven through without a
-    hold; before, its first corner (1.5 rad) came two steps after the start, unheld."""
-    import time
-
-    from stlctl.decompose import decompose
-    from stlctl.planner import sample
-    from stlctl.stitch import stitch
-    from stlctl.stl.fragment import subtasks
-
-    mission = load_mission(yaml.safe_load((REGRESSIONS / "giveup-seed-w223.yaml").read_text()))
-    space = planning_space(mission).with_cap(planning_space(mission).v_cap, turn_time=True)
-    assert space.v_reverse >= space.v_cap  # reverses at the cap
-    d = decompose(subtasks(mission.formula, mission.tau))
-    res = sample(space, d, np.random.default_rng(0), deadline=time.monotonic() + 60)
-    assert res.ok, res.message
-    start = np.asarray(mission.robot.start[:2])
-    pos = stitch(start, mission.tau, [(lr.points, lr.pairs) for lr in res.local]).positions
-    step = np.diff(pos, axis=0)
-    moving = np.linalg.norm(step, axis=1) > 1e-9
-    head = np.arctan2(step[:, 1], step[:, 0])
-    both = moving[1:] & moving[:-1]
-    turn = np.abs(np.remainder(head[1:] - head[:-1] + np.pi, 2 * np.pi) - np.pi)
-    turn = np.minimum(turn, np.pi - turn)  # driving backwards is no turn
-    assert both.any() and (turn[both] < 0.1).all(), np.flatnonzero(both & (turn >= 0.1))

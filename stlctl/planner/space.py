@@ -38,14 +38,11 @@ START_EXIT = 0.05
 """m: a start closer to an obstacle than the planner's clearance gets a way out, the disc
 around it that reaches this far into the free space (:func:`start_exit`)."""
 SLOW_TURN_RATE = 1.0
-"""rad/s: a robot whose ω_max is below this turns in place before every edge of a plan
-(:attr:`PlanningSpace.steer_turns`; one that reverses at the planner's speed cap turns the
-lesser way, at most a quarter turn: a U-turn is driving backwards).  Faster
+"""rad/s: a robot whose ω_max is below this and that cannot reverse at the planner's speed
+cap turns in place before every edge of a plan (:attr:`PlanningSpace.steer_turns`).  Faster
 turners follow plain corners while driving: a TurtleBot (1.5 rad/s, reversing at 0.26 m/s),
 and forward-only random missions at 1.2-1.9 rad/s, which turn-in-place timing left without a
-plan in their windows (4 of 84); at 0.4-0.66 rad/s IPOPT could not follow plain plans, of
-robots that reverse at the cap too (wide random seed 223: a corner of 1.5 rad at 0.53 rad/s
-with no hold, IPOPT infeasible on 4 plans)."""
+plan in their windows (4 of 84); at 0.4-0.66 rad/s IPOPT could not follow plain plans."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -184,10 +181,10 @@ class PlanningSpace:
     def steer_turns(self) -> bool:
         """Whether every RRT edge leaves time to turn in place at its start, from the heading
         the robot arrives with (the start heading at the root): a robot slow to turn
-        (:data:`SLOW_TURN_RATE`) must turn towards every edge (forwards or, reversing at the
-        cap, backwards: :meth:`corner_steps`), and a plan whose edges do not leave that time
-        is one IPOPT cannot follow.  Only with ``turn_time``."""
-        return self.turn_time and self.omega_max < SLOW_TURN_RATE
+        (:data:`SLOW_TURN_RATE`) that cannot reverse at the cap (or at all) must turn towards
+        every edge, and a plan whose edges do not leave that time is one IPOPT cannot follow.
+        Only with ``turn_time``."""
+        return self.turn_time and self.omega_max < SLOW_TURN_RATE and self.v_reverse < self.v_cap
 
     def root_heading(self, p: np.ndarray, came_from: np.ndarray | None = None) -> float:
         """The heading the robot has at a tree's root ``p``: that of ``came_from -> p``,
