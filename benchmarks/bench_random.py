@@ -102,6 +102,7 @@ def run_one(
         "omega_max": m["robot"]["omega"][1],
     }
     t0 = time.perf_counter()
+    c0 = time.process_time()
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
@@ -130,6 +131,7 @@ def run_one(
         reason=res.reason.value,
         message=res.message[:500],
         seconds=round(time.perf_counter() - t0, 3),
+        cpu_seconds=round(time.process_time() - c0, 3),
     )
     if res.solved:
         with tempfile.TemporaryDirectory(prefix="stlctl-random-") as tmp:
@@ -191,6 +193,8 @@ def summarise(rows: list[dict[str, Any]]) -> dict[str, Any]:
         "statuses": dict(st),
         "solve_seconds_median": median(secs),
         "solve_seconds_p90": percentile(secs, 90),
+        "solve_cpu_seconds_median": median(cpu) if (cpu := _cpu(solved)) else None,
+        "solve_cpu_seconds_p90": percentile(cpu, 90) if cpu else None,
         "by_kind": by_kind,
         "gave_up_by_reason": dict(
             collections.Counter(r.get("reason", "") for r in gave_up + errors)
@@ -219,6 +223,11 @@ def summarise(rows: list[dict[str, Any]]) -> dict[str, Any]:
     }
 
 
+def _cpu(rows: list[dict[str, Any]]) -> list[float]:
+    """The CPU seconds of the rows that have them (runs from before they were kept have not)."""
+    return [r["cpu_seconds"] for r in rows if "cpu_seconds" in r]
+
+
 def _raise_interrupt(signum: int, frame: Any) -> None:
     raise KeyboardInterrupt
 
@@ -230,9 +239,10 @@ def run(
     checkpoint: Callable[[dict[str, Any]], Any] | None = None,
     fragment_only: bool = True,
     wide: bool = False,
+    first: int = 0,
 ) -> dict[str, Any]:
-    """Seeds ``0..count-1`` on ``jobs`` worker processes; stops cleanly on Ctrl-C or SIGTERM
-    (what is done is kept); ``checkpoint`` gets the partial results every 100 missions."""
+    """Seeds ``first..first+count-1`` on ``jobs`` worker processes; stops cleanly on Ctrl-C or
+    SIGTERM (what is done is kept); ``checkpoint`` gets the partial results every 100 missions."""
     rows: list[dict[str, Any]] = []
     # a shell starts background jobs with SIGINT ignored: make Ctrl-C / kill -INT work anyway
     old = {sig: signal.signal(sig, _raise_interrupt) for sig in (signal.SIGINT, signal.SIGTERM)}
@@ -242,7 +252,8 @@ def run(
     pool = ProcessPoolExecutor(max_workers=jobs, mp_context=ctx)
     try:
         pending: set[Future[dict[str, Any]]] = {
-            pool.submit(run_one, s, time_limit, fragment_only, wide) for s in range(count)
+            pool.submit(run_one, s, time_limit, fragment_only, wide)
+            for s in range(first, first + count)
         }
         while pending:
             done, pending = wait(pending, return_when=FIRST_COMPLETED)
@@ -255,7 +266,9 @@ def run(
                 if len(rows) % 50 == 0:
                     say(f"random: {len(rows)}/{count} in {time.perf_counter() - t0:.0f} s")
                 if checkpoint is not None and len(rows) % 100 == 0:
-                    part = _result(rows, count, jobs, time_limit, t0, True, fragment_only, wide)
+                    part = _result(
+                        rows, count, jobs, time_limit, t0, True, fragment_only, wide, first
+                    )
                     checkpoint(part)
     except KeyboardInterrupt:
         interrupted = True
@@ -264,7 +277,7 @@ def run(
         pool.shutdown(wait=True, cancel_futures=True)
         for sig, handler in old.items():
             signal.signal(sig, handler)
-    return _result(rows, count, jobs, time_limit, t0, interrupted, fragment_only, wide)
+    return _result(rows, count, jobs, time_limit, t0, interrupted, fragment_only, wide, first)
 
 
 def _result(
@@ -276,11 +289,13 @@ def _result(
     partial: bool,
     fragment_only: bool,
     wide: bool = False,
+    first: int = 0,
 ) -> dict[str, Any]:
     rows = sorted(rows, key=lambda r: r["seed"])
     meta = machine_info(
         part="random-wide" if wide else "random",
         count=count,
+        first_seed=first,
         jobs=jobs,
         time_limit=time_limit,
         fragment_only=fragment_only,
@@ -398,7 +413,8 @@ def render_wide_lines(data: dict[str, Any] | None) -> list[str]:
     ]
     return [
         f"**Wide random missions** (`benchmarks/bench_random.py --wide`, seeds "
-        f"0..{s['missions'] - 1} of `random_case(seed, wide=True)` in tests/randmission.py, "
+        f"{(f0 := meta.get('first_seed', 0))}..{f0 + s['missions'] - 1} of "
+        "`random_case(seed, wide=True)` in tests/randmission.py, "
         "a seed family of its own: besides every kind above, forward-only robots (v ≥ 0), "
         "slow robots (0.2–0.5 m/s), turn rates 0.4–0.6 rad/s, horizons of 2000–5000 steps, "
         "exact-time windows `G[t,t] p` and `F[t,t] G[0,d] p`, walls with a door of the "
@@ -412,7 +428,13 @@ def render_wide_lines(data: dict[str, Any] | None) -> list[str]:
         *_before_the_split(s),
         f"{_wide_gave_up(s)} give-ups on feasible missions{_by_reason(s)}, {s['rejected']} "
         f"solved runs rejected; solve seconds median {_fmt(s['solve_seconds_median'])}, p90 "
-        f"{_fmt(s['solve_seconds_p90'])}; run {meta.get('date', '?')}, commit "
+        f"{_fmt(s['solve_seconds_p90'])}"
+        + (
+            f" (CPU seconds median {_fmt(c)}, p90 {_fmt(s.get('solve_cpu_seconds_p90'))})"
+            if (c := s.get("solve_cpu_seconds_median")) is not None
+            else ""
+        )
+        + f"; run {meta.get('date', '?')}, commit "
         f"`{(meta.get('git', {}).get('commit') or '?')[:10]}`"
         + (f", load average at the end {la[0]:.1f}" if (la := meta.get("load_average")) else "")
         + ".",
@@ -475,6 +497,9 @@ def _fmt(x: float | None) -> str:
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="benchmarks/bench_random.py", description=__doc__)
     p.add_argument("--count", type=int, default=DEFAULT_COUNT, help="seeds 0..N-1 (1000)")
+    p.add_argument(
+        "--first", type=int, default=0, help="the first seed (0): seeds FIRST..FIRST+N-1"
+    )
     p.add_argument("-j", "--jobs", type=int, default=2, help="worker processes (2)")
     p.add_argument(
         "--time-limit", type=float, default=DEFAULT_TIME_LIMIT, help="seconds per solve (10)"
@@ -493,8 +518,8 @@ def main(argv: list[str] | None = None) -> int:
         "(random-wide-beyond.json with --beyond-fragment)",
     )
     a = p.parse_args(argv)
-    if a.count < 1 or a.jobs < 1 or a.time_limit <= 0:
-        p.error("--count and --jobs must be at least 1, --time-limit > 0")
+    if a.count < 1 or a.jobs < 1 or a.time_limit <= 0 or a.first < 0:
+        p.error("--count and --jobs must be at least 1, --time-limit > 0, --first >= 0")
     name = "random" + ("-wide" if a.wide else "") + ("-beyond" if a.beyond_fragment else "")
     data = run(
         a.count,
@@ -503,6 +528,7 @@ def main(argv: list[str] | None = None) -> int:
         checkpoint=lambda d: write_json(name, d),
         fragment_only=not a.beyond_fragment,
         wide=a.wide,
+        first=a.first,
     )
     say(f"wrote {write_json(name, data)}")
     s = data["summary"]
