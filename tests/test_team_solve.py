@@ -309,3 +309,43 @@ def test_a_repair_adds_lines_where_refined_paths_come_near_and_only_there() -> N
         lhs = np.einsum("ij,ij->i", rows.rows_A, plan[rows.rows_k])
         assert (lhs <= rows.rows_b + 1e-9).all()  # the plans keep their lines
     assert steps._add_lines(legs, lined) == set()
+
+
+def test_a_repair_solves_the_later_robot_of_each_pair_against_the_others_fixed() -> None:
+    """Issue 23 (repair with the others fixed): of each conflicting pair the robot planned
+    later is the one solved again, once per round; its lines keep it off the fixed robot's
+    refined path (plus the pad) at the near steps and the window around, and nowhere else."""
+    from stlctl.pipeline import Leg
+    from stlctl.stitch import GlobalPlan
+    from stlctl.team.separation import stack
+    from stlctl.team.steps import FIX_NEAR, FIX_WINDOW, REPAIR_PAD, TeamSteps
+
+    team = load_any(MISSIONS / "door-swap.yaml")
+    a, b = team.names[:2]
+    steps = TeamSteps(team)
+    steps.order = (b, a)  # b planned first: a is the later robot of the pair
+    assert steps.repair_choice({(a, b): np.array([3])}) == [a]
+    assert steps.repair_choice({(b, a): np.array([3])}) == [a]
+    n = 4 * FIX_WINDOW + 1
+    mid = (n - 1) // 2
+    t = np.arange(n) * team.tau
+    x = np.linspace(0, 4, n)
+    path_a = np.c_[x, np.zeros(n), np.zeros(n)]
+    path_b = np.c_[x[::-1], np.full(n, 0.05), np.zeros(n)]  # meets a at x = 2 (step mid)
+    legs = [
+        Leg(r, None, None, GlobalPlan(np.c_[t, s[:, :2]], ()), None, pair_rows=stack([]), states=s)  # type: ignore[arg-type]
+        for r, s in ((a, path_a), (b, path_b))
+    ]
+    base = {leg.robot: leg.pair_rows for leg in legs}
+    rows = steps.fixed_rows(a, legs, base)
+    need = team.required_distance(a, b)
+    near = np.flatnonzero(segment_approach(path_a[:, :2], path_b[:, :2])[0] < need + FIX_NEAR)
+    lined = set(rows.rows_k.tolist())
+    assert mid in lined and int(near.min()) - FIX_WINDOW in lined
+    assert 0 not in lined and n - 1 not in lined  # far apart there: no lines
+    lhs = np.einsum("ij,ij->i", rows.rows_A, path_a[rows.rows_k, :2])
+    assert (lhs > rows.rows_b + 1e-9).any()  # a's path breaks them where it meets b
+    # b's fixed positions lie the required distance and both pads beyond each of a's lines
+    gap = np.einsum("ij,ij->i", rows.rows_A, path_b[rows.rows_k, :2]) - rows.rows_b
+    assert np.allclose(np.hypot(*rows.rows_A.T), 1.0)
+    assert (gap >= need + 2 * REPAIR_PAD - 1e-9).all()

@@ -44,7 +44,7 @@ from stlctl.horizon import check_steps
 from stlctl.interrupt import catch_sigint
 from stlctl.mission import Mission
 from stlctl.moving import known
-from stlctl.optimise import OptimiseResult, optimise
+from stlctl.optimise import OptimiseProblem, OptimiseResult, optimise
 from stlctl.pipeline import CorridorSpace, Leg, Outcome, Run, optimise_problem, optimiser_info
 from stlctl.planner import planning_space, sample
 from stlctl.planner.certify import Certificate, certify_formula, mission_geometry
@@ -99,6 +99,17 @@ conflict to repair (a little room, so that a repaired pair does not end on the b
 REPAIR_WINDOW = 20
 """Steps either side of a conflicting step that get lines too (the robot's motion there
 is what the line changes)."""
+
+FIX_NEAR = 0.15
+"""Extra distance (m) beyond the required one within which a robot solved again against the
+others' fixed refined trajectories (:meth:`TeamSteps.fixed_rows`) gets lines against them."""
+
+FIX_WINDOW = 10
+"""Steps either side of such a near step that get lines against the fixed trajectory too."""
+
+REPAIR_PAD = 0.005
+"""Distance (m) a line against a fixed trajectory keeps beyond the required one on each side
+(the re-simulated states may differ from the solver's by its tolerances)."""
 
 SAMPLE_ROUNDS = 8
 """New rounds of prioritised planning (fresh random plans for every robot) after the
@@ -158,6 +169,7 @@ class TeamSteps:
         self.rounds: list[dict[str, Any]] = []
         self.decomposed: TeamResult | None = None
         self.run: Run | None = None
+        self.order: tuple[str, ...] = ()
 
     # -- before the plans
 
@@ -267,6 +279,7 @@ class TeamSteps:
         for r in self.team.names:
             prep, plan = tp.plans[r].payload
             legs.append(Leg(r, prep.mission, prep.decomposition, plan, prep.cspace))
+        self.order = tuple(tp.order)
         res = replace(res, assignment=tp.assignment, order=tp.order)
         res = self.with_legs(res, legs)
         run.say(TeamPlanned(tuple(tp.order)))
@@ -340,25 +353,96 @@ class TeamSteps:
         )  # fmt: skip
 
     def check(self, run: Run, res: TeamResult, legs: list[Leg]) -> TeamCheckResult:
-        """The team judged (:func:`check_team`); while it fails and pairs of refined
-        trajectories come near, those pairs get separating lines at those steps from their
-        plans and their robots are solved again (up to :data:`REPAIR_ROUNDS`; the legs are
-        updated in place, the verdict is always the full check's)."""
+        """The team judged (:func:`check_team`); while it fails and refined trajectories of
+        some pairs come too near, one robot of each such pair is solved again with the
+        others held fixed (:meth:`_repair_fixed`); when that finds nothing to do, both robots
+        of the pairs that come near get lines from their plans (:meth:`_add_lines`) and are
+        solved again.  Up to :data:`REPAIR_ROUNDS`; the legs are updated in place, the verdict
+        is always the full check's."""
         chk = self._judge(res)
         lined: dict[tuple[str, str], set[int]] = {}
+        base = {leg.robot: leg.pair_rows for leg in legs}
         before = run.seconds.get("optimise", 0.0)
         for _ in range(REPAIR_ROUNDS):
             if chk.satisfied or run.deadline.expired():
                 break
-            touched = self._add_lines(legs, lined)
-            if not touched or not self._resolve(run, legs, touched):
-                break
+            if not self._repair_fixed(run, legs, base):
+                touched = self._add_lines(legs, lined)
+                if not touched or not self._resolve(run, legs, touched):
+                    break
+                base = {leg.robot: leg.pair_rows for leg in legs}
             chk = self._judge(self.with_legs(res, legs))
         # the repairs' solves count as "optimise" only, not also as the enclosing "check"
         run.seconds["check"] = run.seconds.get("check", 0.0) - (
             run.seconds.get("optimise", 0.0) - before
         )
         return chk
+
+    def repair_choice(self, found: Mapping[tuple[str, str], np.ndarray]) -> list[str]:
+        """The robots to solve again for the conflicting pairs ``found``: of each pair the
+        one planned later (:attr:`order`), so that one solve per pair at most repairs it,
+        in the planning order."""
+        rank = {r: i for i, r in enumerate(self.order or self.team.names)}
+        pick = {max(pair, key=lambda r: rank.get(r, -1)) for pair in found}
+        return sorted(pick, key=lambda r: rank.get(r, -1))
+
+    def fixed_rows(
+        self, robot: str, legs: list[Leg], base: Mapping[str, PairConstraints | None]
+    ) -> PairConstraints:
+        """``robot``'s rows for a solve against the others' refined trajectories held fixed:
+        its rows of the first solve (``base``) and a separating line against each other
+        robot at every step its refined trajectory comes within :data:`FIX_NEAR` of theirs
+        (and :data:`FIX_WINDOW` around), each line on the other's bound plus
+        :data:`REPAIR_PAD` (the other does not move: all the slack is ``robot``'s)."""
+        by = {leg.robot: leg for leg in legs}
+        own = by[robot].states
+        rows0 = base[robot]
+        assert own is not None and rows0 is not None
+        parts = [rows0]
+        for o, leg in by.items():
+            if o == robot or leg.states is None:
+                continue
+            need = self.team.required_distance(robot, o)
+            near = np.flatnonzero(
+                segment_approach(own[:, :2], leg.states[:, :2])[0] < need + FIX_NEAR
+            )
+            if not len(near):
+                continue
+            ks = (near[:, None] + np.arange(-FIX_WINDOW, FIX_WINDOW + 1)[None]).reshape(-1)
+            ks = np.unique(ks[(ks >= 0) & (ks < len(own) - 1)])
+            lines = separating_lines(own[:, :2], leg.states[:, :2], self.radii[robot],
+                                     self.radii[o], self.team.separation + 2 * REPAIR_PAD,
+                                     share_a=1.0, names=(robot, o), steps=ks)  # fmt: skip
+            parts.append(rows_for(lines, robot))
+        return replace(stack(parts), problems=rows0.problems)
+
+    def _repair_fixed(
+        self, run: Run, legs: list[Leg], base: Mapping[str, PairConstraints | None]
+    ) -> bool:
+        """One round of repair with the others fixed: the robots of :meth:`repair_choice`
+        for the pairs whose refined trajectories come closer than required, each solved
+        again in turn with :meth:`fixed_rows` against the others' current trajectories,
+        warm-started from its own (a robot whose solve fails keeps its trajectory); False
+        when there was nothing to repair so or no solve succeeded."""
+        paths = {leg.robot: leg.states for leg in legs if leg.states is not None}
+        found = conflicts(paths, self.team.required_distance)
+        if not found:
+            return False
+        by = {leg.robot: leg for leg in legs}
+        fixed_any = False
+        for r in self.repair_choice(found):
+            leg = by[r]
+            kept = leg.pair_rows
+            leg.pair_rows = self.fixed_rows(r, legs, base)
+            with catch_sigint(raise_at_once=True), run.stage("optimise"):
+                ores = optimise(resolve_problem(leg), run.deadline)
+            if not ores.success:
+                leg.pair_rows = kept
+                continue
+            fixed_any = True
+            leg.optimiser = self.optimiser_info(leg, ores)
+            leg.t, leg.states, leg.controls = hold_to(ores.states, ores.controls, self.K, self.tau)
+        return fixed_any
 
     def _judge(self, res: TeamResult) -> TeamCheckResult:
         assert res.t is not None and res.states is not None and res.controls is not None
@@ -416,6 +500,16 @@ class TeamSteps:
 
     def finish(self, run: Run, res: TeamResult) -> TeamResult:
         return replace(res, attempts={"rounds": list(self.rounds)}) if self.rounds else res
+
+
+def resolve_problem(leg: Leg) -> OptimiseProblem:
+    """Problem (22) of a leg solved before, warm-started from its refined positions rather
+    than from its plan Γ (only the warm start changes; a model with planned headings, a car,
+    keeps Γ's)."""
+    problem = optimise_problem(leg)
+    if leg.states is None or problem.headings is not None:
+        return problem
+    return replace(problem, waypoints=np.asarray(leg.states, dtype=float)[: problem.K + 1, :2])
 
 
 def certify_team(team: TeamMission) -> Certificate | None:
