@@ -47,6 +47,53 @@ def test_index_agrees_with_the_per_disc_check(seed: int) -> None:
         assert index.clear(p0, k0, p1, k1) == brute_clear(plans, radii, p0, k0, p1, k1)
 
 
+def _samples_clear(
+    plans: list[np.ndarray], radii: list[float], p0: np.ndarray, k0: int, p1: np.ndarray, k1: int
+) -> bool:
+    """Every disc present at a step of the edge is far enough at that step (the per-disc
+    loop skips a step whose other end is absent, NaN)."""
+    ks = np.arange(k0, max(k0, k1) + 1)
+    s = (ks - k0) / (k1 - k0) if k1 > k0 else np.zeros(len(ks))
+    pts = p0 + s[:, None] * (p1 - p0)
+    for pos, r in zip(plans, radii, strict=True):
+        d = np.hypot(*(pts - pos[np.minimum(ks, len(pos) - 1)]).T)
+        if (d < r).any():  # NaN: absent
+            return False
+    return True
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(0, 2**31 - 1))
+def test_long_edges_cut_to_the_discs_near_them_agree_with_the_per_disc_check(seed: int) -> None:
+    """Edges long enough (many discs times many steps, over ``DENSE_MAX``) that the index
+    first keeps the discs whose slice boxes meet them, and discs absent (NaN) at some steps:
+    the same verdict as measuring every disc at every step."""
+    import stlctl.planner.reserve as reserve
+
+    rng = np.random.default_rng(seed)
+    m = int(rng.integers(1, 12))
+    plans = [_walk(rng, int(rng.integers(1, 60))) for _ in range(m)]
+    for p in plans:
+        if rng.random() < 0.3:
+            p[int(rng.integers(0, len(p))) :] = np.nan  # absent from some step on
+    radii = [float(rng.uniform(0.1, 0.6)) for _ in range(m)]
+    index = SpaceTimeIndex(plans, radii)
+    for dense_max in (0, reserve.DENSE_MAX):
+        old, reserve.DENSE_MAX = reserve.DENSE_MAX, dense_max
+        try:
+            for _ in range(30):
+                k0 = int(rng.integers(0, 70))
+                k1 = k0 + int(rng.integers(0, 12 * SLICE))
+                p0 = rng.uniform(0, 4, 2)
+                p1 = p0 if rng.random() < 0.3 else rng.uniform(0, 4, 2)
+                want = brute_clear(plans, radii, p0, k0, p1, k1)
+                assert index.clear(p0, k0, p1, k1) == (
+                    want and _samples_clear(plans, radii, p0, k0, p1, k1)
+                )
+        finally:
+            reserve.DENSE_MAX = old
+
+
 def test_a_disc_far_away_in_space_or_time_is_not_a_candidate() -> None:
     near = np.zeros((5 * SLICE, 2))
     far = np.full((5 * SLICE, 2), 10.0)

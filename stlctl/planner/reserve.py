@@ -38,6 +38,10 @@ discs for this long from where it is has no way on, and a tree grown from there 
 ESCAPE_HEADINGS = 12
 """Directions of the moves :meth:`SpaceTimeIndex.escapes` tries each step (and a hold)."""
 
+DENSE_MAX = 4096
+"""Disc-steps an edge's check measures all at once; a longer one (a long hold among many
+robots) first keeps only the discs whose slice boxes meet it (:meth:`SpaceTimeIndex.clear`)."""
+
 ESCAPE_KEEP = 48
 """Positions :meth:`SpaceTimeIndex.escapes` keeps per step (the spread-out first ones)."""
 
@@ -68,6 +72,9 @@ class SpaceTimeIndex:
         g = self.r[:, None, None]
         self.lo, self.hi = lo - g, hi + g
         self.nb = nb
+        self.Px = np.ascontiguousarray(P[..., 0])  # (m, n) each: the dense check's operands
+        self.Py = np.ascontiguousarray(P[..., 1])
+        self.r2 = self.r**2
 
     def _slice(self, k: int) -> int:
         return min(max(k, 0) // SLICE, self.nb - 1)
@@ -93,19 +100,12 @@ class SpaceTimeIndex:
         if self.m == 0:
             return np.ones(len(p0), dtype=bool)
         last = self.n - 1
-        o0 = self.P[:, min(max(k, 0), last)]  # (m, 2)
-        o1 = self.P[:, min(max(k + 1, 0), last)]
-        d0 = p0[:, None, :] - o0[None]  # (n, m, 2)
-        d1 = p1[:, None, :] - o1[None]
-        d1 = np.where(np.isnan(d1), d0, d1)
-        d0 = np.where(np.isnan(d0), d1, d0)
-        w = d1 - d0
-        ww = (w * w).sum(axis=2)
-        dw = (d0 * w).sum(axis=2)
-        t = np.clip(np.where(ww > 0, -dw / np.where(ww > 0, ww, 1.0), 0.0), 0.0, 1.0)
-        c = d0 + t[..., None] * w
-        near = (c * c).sum(axis=2) < self.r[None] ** 2  # NaN (absent): False
-        return ~near.any(axis=1)
+        ka, kb = min(max(k, 0), last), min(max(k + 1, 0), last)
+        ax = p0[:, :1] - self.Px[None, :, ka]  # (n, m)
+        ay = p0[:, 1:] - self.Py[None, :, ka]
+        bx = p1[:, :1] - self.Px[None, :, kb]
+        by = p1[:, 1:] - self.Py[None, :, kb]
+        return ~_near(ax, ay, bx, by, self.r2[None]).any(axis=1)
 
     def escapes(self, p: np.ndarray, k: int, step: float, steps: int = ESCAPE_STEPS) -> bool:
         """Whether a robot at ``p`` at step ``k``, moving at most ``step`` m per step, can keep
@@ -135,19 +135,52 @@ class SpaceTimeIndex:
         """Whether the edge (linear over the steps ``k0..k1``, a hold when ``p0 == p1``) keeps
         each disc's radius from its robot at every step and between steps.
 
-        Per slice the edge's own box over the slice's steps is met with each disc's box, and
-        only the steps of the (disc, slice) pairs that meet are measured: a long hold is
-        measured only where some robot comes near it."""
+        Every disc is measured at every step of the edge at once (:func:`_near`); only for
+        an edge long enough that this is more than :data:`DENSE_MAX` measurements are the
+        discs first cut to those whose slice boxes meet the edge's own box in some slice
+        of its steps (a long hold is measured only against the robots that come near it)."""
         if self.m == 0:
             return True
+        x0, y0, x1, y1 = float(p0[0]), float(p0[1]), float(p1[0]), float(p1[1])
+        last = self.n - 1
+        if k1 <= k0:  # a point at one step
+            k = min(max(k0, 0), last)
+            dx, dy = x0 - self.Px[:, k], y0 - self.Py[:, k]
+            return not bool((dx * dx + dy * dy < self.r2).any())
+        a = max(k0, 0)
+        rows = None if self.m * (k1 - a + 1) <= DENSE_MAX else self._meeting(p0, k0, p1, k1)
+        if rows is not None and len(rows) == 0:
+            return True
+        Px = self.Px if rows is None else self.Px[rows]
+        Py = self.Py if rows is None else self.Py[rows]
+        r2 = self.r2 if rows is None else self.r2[rows]
+        if k1 <= last:
+            ox, oy = Px[:, a : k1 + 1], Py[:, a : k1 + 1]
+        else:  # after its plan a disc stays at its last position
+            ks = np.minimum(np.arange(a, k1 + 1), last)
+            ox, oy = Px[:, ks], Py[:, ks]
+        s = np.arange(a - k0, k1 - k0 + 1) / float(k1 - k0)
+        dx = (x0 + s * (x1 - x0)) - ox  # (m, steps + 1)
+        dy = (y0 + s * (y1 - y0)) - oy
+        d2 = dx * dx + dy * dy
+        r2 = r2[:, None]
+        if (d2 < r2).any():  # at a step (most blocked edges end here)
+            return False
+        ax, ay, da = dx[:, :-1], dy[:, :-1], d2[:, :-1]
+        wx, wy = dx[:, 1:] - ax, dy[:, 1:] - ay
+        ww = wx * wx + wy * wy
+        dw = ax * wx + ay * wy
+        inner = (dw < 0.0) & (-dw < ww)  # closest strictly inside the step (NaN: never)
+        if not inner.any():
+            return True
+        low = da - np.where(inner, dw * dw / np.where(inner, ww, 1.0), 0.0)
+        return not bool((inner & (low < r2)).any())
+
+    def _meeting(self, p0: np.ndarray, k0: int, p1: np.ndarray, k1: int) -> np.ndarray:
+        """The discs whose slice box meets the edge's own box over that slice's steps in
+        some slice of ``k0..k1``."""
         p0 = np.asarray(p0, dtype=float)
         p1 = np.asarray(p1, dtype=float)
-        if k1 <= k0:  # a point at one step
-            idx = self.candidates(p0, k0, p0, k0)
-            if len(idx) == 0:
-                return True
-            o = self.P[idx, min(max(k0, 0), self.n - 1)]
-            return not bool((np.hypot(p0[0] - o[:, 0], p0[1] - o[:, 1]) < self.r[idx]).any())
         b0, b1 = self._slice(k0), self._slice(k1)
         bs = np.arange(b0, b1 + 1)
         ka = np.maximum(k0, bs * SLICE)
@@ -160,31 +193,27 @@ class SpaceTimeIndex:
         lo, hi = self.lo[:, b0 : b1 + 1], self.hi[:, b0 : b1 + 1]  # (m, B, 2)
         meet = (lo[..., 0] <= ehi[:, 0]) & (hi[..., 0] >= elo[:, 0])
         meet &= (lo[..., 1] <= ehi[:, 1]) & (hi[..., 1] >= elo[:, 1])
-        ii, jj = np.nonzero(meet)
-        if len(ii) == 0:
-            return True
-        counts = kb[jj] - ka[jj]  # the steps k -> k + 1 of each pair's slice
-        total = int(counts.sum())
-        if total == 0:
-            return True
-        first = np.repeat(ka[jj], counts)
-        offs = np.repeat(np.cumsum(counts) - counts, counts)
-        ks = first + (np.arange(total) - offs)
-        disc = np.repeat(ii, counts)
-        sa = ((ks - k0) / span)[:, None]
-        sb = ((ks + 1 - k0) / span)[:, None]
-        last = self.n - 1
-        d0 = p0 + sa * (p1 - p0) - self.P[disc, np.minimum(ks, last)]
-        d1 = p0 + sb * (p1 - p0) - self.P[disc, np.minimum(ks + 1, last)]
-        d1 = np.where(np.isnan(d1), d0, d1)  # a disc there at one end only: that end
-        d0 = np.where(np.isnan(d0), d1, d0)
-        w = d1 - d0
-        ww = (w * w).sum(axis=1)
-        dw = (d0 * w).sum(axis=1)
-        t = np.clip(np.where(ww > 0, -dw / np.where(ww > 0, ww, 1.0), 0.0), 0.0, 1.0)
-        c = d0 + t[:, None] * w
-        r = self.r[disc]
-        return not bool(((c * c).sum(axis=1) < r * r).any())  # NaN (absent): clear
+        return np.flatnonzero(meet.any(axis=1))
+
+
+def _near(
+    ax: np.ndarray, ay: np.ndarray, bx: np.ndarray, by: np.ndarray, r2: np.ndarray
+) -> np.ndarray:
+    """Per step, whether two points moving linearly over it, their difference going from
+    ``(ax, ay)`` to ``(bx, by)``, come closer than ``sqrt(r2)`` at either end or between (the
+    closest approach of :func:`stlctl.geometry.segment_approach`).  A difference that is NaN
+    at one end (a disc absent there) is measured at the other end only; NaN at both: apart."""
+    da = ax * ax + ay * ay
+    db = bx * bx + by * by
+    near = (da < r2) | (db < r2)
+    wx, wy = bx - ax, by - ay
+    ww = wx * wx + wy * wy
+    dw = ax * wx + ay * wy
+    inner = (dw < 0.0) & (-dw < ww)  # the closest approach lies strictly inside the step
+    if inner.any():
+        low = da - np.where(inner, dw * dw / np.where(inner, ww, 1.0), 0.0)
+        near |= inner & (low < r2)
+    return near
 
 
 def staging_region(
@@ -229,6 +258,7 @@ def room_region(p: np.ndarray, stage: float, free: BaseGeometry) -> PlanRegion |
 
 
 __all__ = [
+    "DENSE_MAX",
     "ESCAPE_HEADINGS",
     "ESCAPE_KEEP",
     "ESCAPE_STEPS",
