@@ -171,3 +171,28 @@ def test_corner_holds_give_way_when_the_window_is_short() -> None:
     assert path is not None and not slow and path[-1][1] <= 20
     _, slow = direct_way(sp.with_cap(1.0), sp.start_xy, 0, goal, 0, 20, [])
     assert slow  # 1 m/s x 4 s = 4 m: shorter than the way
+
+
+def test_the_goal_field_is_shared_and_its_descent_is_as_short_as_the_source_field() -> None:
+    """Issue 23 (geodesics shared): the field to a goal is computed once per map and goal,
+    also for an equal free space built anew (another robot's), and the chain down it from
+    a point is as long (octile) as the way the point's own field finds to the goal."""
+    from stlctl.planner.geodesic import descent, distance_field, goal_field
+
+    _, sp = _space("stlpy-reach-avoid", 1.0)
+    _, other = _space("stlpy-reach-avoid", 1.0)  # loaded again: equal, not the same object
+    assert other.free is not sp.free
+    goal = sp.plan_region(parse("goal")).sampler.geom
+    field = goal_field(sp.free, goal)
+    assert field is not None and goal_field(other.free, goal) is field
+    for p0 in (sp.start_xy, np.array([1.0, 8.0]), np.array([6.0, 2.0])):
+        chain = descent(field, p0)
+        assert chain is not None and field.dist[chain[-1]] == 0.0
+        steps = sum(
+            field.h * math.hypot(a - c, b - d) for (a, b), (c, d) in itertools.pairwise(chain)
+        )
+        own = distance_field(sp.free, p0, strict=True)
+        assert own is not None
+        reached = np.flatnonzero(np.isfinite(own.dist.ravel()))
+        inside = [i for i in reached if goal.intersects(own.centres[i])]
+        assert steps == pytest.approx(min(own.dist.ravel()[inside]), abs=1e-9)

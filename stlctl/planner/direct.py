@@ -21,48 +21,22 @@ import math
 from collections.abc import Sequence
 
 import numpy as np
-import shapely
 
-from stlctl.planner.geodesic import distance_field
+from stlctl.planner.geodesic import descent, goal_field
 from stlctl.planner.rrt import Constraint, Path, edge_ok, turned
 from stlctl.planner.space import PlanningSpace
 from stlctl.regions import PlanRegion
 
-_NEIGHBOURS = [(di, dj) for di in (-1, 0, 1) for dj in (-1, 0, 1) if di or dj]
-
 
 def cell_chain(space: PlanningSpace, p0: np.ndarray, target: PlanRegion) -> list[np.ndarray] | None:
     """Points from ``p0`` to a point of ``target`` inside the free space, along the cells of
-    the octile distance field (None: no reached cell lies in the target)."""
+    the octile distance field to the target (None: no reached cell lies in the target); the
+    field is the map's and the target's, shared by every robot (:func:`goal_field`)."""
     goal = target.sampler.geom if target.sampler is not None else target.shrunk
-    field = distance_field(space.free, p0, strict=True, goal=goal)
-    if field is None or goal.is_empty:
+    field = goal_field(space.free, goal)
+    chain = None if field is None else descent(field, p0)
+    if field is None or chain is None:
         return None
-    ny, nx = field.dist.shape
-    flat = field.dist.ravel()
-    reached = np.flatnonzero(np.isfinite(flat))
-    xs = field.x0 + field.h * (reached % nx)
-    ys = field.y0 + field.h * (reached // nx)
-    inside = shapely.intersects_xy(goal, xs, ys)
-    if not inside.any():
-        return None
-    best = reached[inside][np.argmin(flat[reached[inside]])]
-    i, j = divmod(int(best), nx)
-    chain = [(i, j)]
-    while field.dist[i, j] > 0.0:  # down the field to the source cell
-        step = min(
-            (
-                (field.dist[i + di, j + dj] + field.h * math.hypot(di, dj), i + di, j + dj)
-                for di, dj in _NEIGHBOURS
-                if 0 <= i + di < ny and 0 <= j + dj < nx
-            ),
-            default=None,
-        )
-        if step is None or not step[0] < field.dist[i, j] + 1e-9 or len(chain) > nx * ny:
-            return None
-        _, i, j = step
-        chain.append((i, j))
-    chain.reverse()  # source cell ... goal cell
     pts = [np.array([field.x0 + field.h * b, field.y0 + field.h * a]) for a, b in chain[1:]]
     return [np.asarray(p0, dtype=float), *pts]
 

@@ -11,6 +11,7 @@ up to a cell or two at the ends, so ``octile / 1.0824 - 3 h`` is a lower bound o
 from __future__ import annotations
 
 import math
+from collections import OrderedDict
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -122,7 +123,89 @@ def distance_field(
     return out
 
 
-__all__ = ["DistanceField", "distance_field"]
+def _grid(free: BaseGeometry, cells: int) -> tuple[float, float, float, int, int]:
+    x0, y0, x1, y1 = free.bounds
+    h = max(MIN_CELL, max(x1 - x0, y1 - y0) / cells)
+    return x0, y0, h, math.ceil((x1 - x0) / h) + 1, math.ceil((y1 - y0) / h) + 1
+
+
+GOAL_FIELDS = 64
+"""Goal fields kept (:func:`goal_field`), the least recently used dropped first."""
+
+_goal_fields: OrderedDict[tuple[bytes, bytes, int], DistanceField | None] = OrderedDict()
+
+
+def goal_field(free: BaseGeometry, goal: BaseGeometry, cells: int = CELLS) -> DistanceField | None:
+    """Octile distances to ``goal`` over the cells whose centre is free (``strict`` as in
+    :func:`distance_field`): 0 on every free cell whose centre lies in ``goal``, relaxed over
+    the 8 neighbours; None for an empty space or a goal on no free cell centre.
+
+    Computed once per map and goal and shared (issue 23: a team's robots head for the same
+    goals over the same free space): the cache is keyed by the geometries' WKB, so equal
+    spaces built for different robots share their fields."""
+    if free.is_empty or goal.is_empty:
+        return None
+    key = (shapely.to_wkb(free), shapely.to_wkb(goal), int(cells))
+    if key in _goal_fields:
+        _goal_fields.move_to_end(key)
+        return _goal_fields[key]
+    x0, y0, h, nx, ny = _grid(free, cells)
+    X, Y = np.meshgrid(x0 + h * np.arange(nx), y0 + h * np.arange(ny))
+    shapely.prepare(free)
+    ok = shapely.intersects_xy(free, X.ravel(), Y.ravel()).reshape(X.shape)
+    aim = shapely.intersects_xy(goal, X.ravel(), Y.ravel()).reshape(X.shape) & ok
+    out: DistanceField | None = None
+    if aim.any():
+        dist = np.where(aim, 0.0, np.inf)
+        wall = np.where(ok, 0.0, np.inf)
+        moves = _moves(ny, nx, h)
+        while True:
+            before = dist.copy()
+            for dst, src, c in moves:
+                np.minimum(dist[dst], dist[src] + (wall[dst] + c), out=dist[dst])
+            if (before == dist).all():
+                break
+        out = DistanceField(x0, y0, h, dist)
+    _goal_fields[key] = out
+    while len(_goal_fields) > GOAL_FIELDS:
+        _goal_fields.popitem(last=False)
+    return out
+
+
+_NEIGHBOURS = [(di, dj) for di in (-1, 0, 1) for dj in (-1, 0, 1) if di or dj]
+
+
+def descent(field: DistanceField, p: np.ndarray) -> list[tuple[int, int]] | None:
+    """The cells ``(row, column)`` from ``p``'s cell down ``field`` (a :func:`goal_field`)
+    to a cell of distance 0, each the next on a shortest octile chain; ``p``'s own cell
+    first even when its centre is not free (then the chain leaves it for the best free
+    neighbour).  None when ``p``'s cell reaches no goal cell."""
+    dist, h = field.dist, field.h
+    ny, nx = dist.shape
+    i = int(np.clip(round((p[1] - field.y0) / h), 0, ny - 1))
+    j = int(np.clip(round((p[0] - field.x0) / h), 0, nx - 1))
+    chain = [(i, j)]
+    here = float(dist[i, j])
+    while here > 0.0:
+        best = min(
+            (
+                (float(dist[i + di, j + dj]) + h * math.hypot(di, dj), i + di, j + dj)
+                for di, dj in _NEIGHBOURS
+                if 0 <= i + di < ny and 0 <= j + dj < nx
+            ),
+            default=None,
+        )
+        if best is None or not math.isfinite(best[0]) or len(chain) > nx * ny:
+            return None
+        if math.isfinite(here) and not best[0] <= here + 1e-9:
+            return None
+        _, i, j = best
+        here = float(dist[i, j])
+        chain.append((i, j))
+    return chain
+
+
+__all__ = ["GOAL_FIELDS", "DistanceField", "descent", "distance_field", "goal_field"]
 
 
 class Fields:
