@@ -240,9 +240,9 @@ class Steps(Protocol[R]):
     ``base`` is the result before any stage; ``begin`` the certificate check and the
     candidates to plan (or a final result); ``decompose`` readies one candidate (the result
     the loop stops at after ``decompose``); ``plan`` samples and stitches one plan into
-    :class:`Leg` s; ``extra_rows`` and ``rows`` give each leg's rows of problem (22);
-    ``with_legs`` folds the legs into the result; ``check`` judges it; ``after_plan``,
-    ``unsolved`` and ``finish`` keep the kind's own bookkeeping.
+    :class:`Leg` s; ``extra_rows`` and ``rows`` give each leg's rows of problem (22) and
+    ``optimise`` solves it; ``with_legs`` folds the legs into the result; ``check`` judges
+    it; ``after_plan``, ``unsolved`` and ``finish`` keep the kind's own bookkeeping.
     """
 
     K: int
@@ -266,6 +266,8 @@ class Steps(Protocol[R]):
     def rows(self, leg: Leg, extra: Mapping[str, PairConstraints]) -> PairConstraints: ...
 
     def optimiser_info(self, leg: Leg, ores: OptimiseResult) -> dict[str, Any]: ...
+
+    def optimise(self, problem: OptimiseProblem, deadline: Deadline) -> OptimiseResult: ...
 
     def with_legs(self, res: R, legs: list[Leg]) -> R: ...
 
@@ -422,7 +424,7 @@ def one_plan(
     for leg in legs:
         problem = optimise_problem(leg)
         with catch_sigint(raise_at_once=True), run.stage("optimise"):
-            ores = optimise(problem, run.deadline)
+            ores = steps.optimise(problem, run.deadline)
         leg.optimiser = steps.optimiser_info(leg, ores)
         res = steps.with_legs(res, legs)
         if ores.reason == Reason.TIME_LIMIT:
@@ -645,6 +647,10 @@ class RobotSteps:
     def optimiser_info(self, leg: Leg, ores: OptimiseResult) -> dict[str, Any]:
         assert leg.pair_rows is not None
         return {**optimiser_info(ores), **objective_info(leg.mission, leg.plan, leg.pair_rows)}
+
+    def optimise(self, problem: OptimiseProblem, deadline: Deadline) -> OptimiseResult:
+        """Problem (22) over the whole horizon (:func:`stlctl.optimise.optimise`)."""
+        return optimise(problem, deadline)
 
     def with_legs(self, res: Result, legs: list[Leg]) -> Result:
         """The leg's corridor and rows; its optimiser run and trajectory once it has them

@@ -44,7 +44,8 @@ from stlctl.horizon import check_steps
 from stlctl.interrupt import catch_sigint
 from stlctl.mission import Mission
 from stlctl.moving import known
-from stlctl.optimise import OptimiseProblem, OptimiseResult, optimise
+from stlctl.optimise import OptimiseProblem, OptimiseResult
+from stlctl.optimise.pieces import optimise_pieces
 from stlctl.pipeline import CorridorSpace, Leg, Outcome, Run, optimise_problem, optimiser_info
 from stlctl.planner import planning_space, sample
 from stlctl.planner.certify import Certificate, certify_formula, mission_geometry
@@ -339,6 +340,12 @@ class TeamSteps:
     def optimiser_info(self, leg: Leg, ores: OptimiseResult) -> dict[str, Any]:
         return optimiser_info(ores)
 
+    def optimise(self, problem: OptimiseProblem, deadline: Deadline) -> OptimiseResult:
+        """Problem (22) of one robot in pieces between its plan's long holds
+        (:func:`~stlctl.optimise.pieces.optimise_pieces`; the whole problem when there are
+        none or the pieces fail)."""
+        return optimise_pieces(problem, deadline)
+
     def with_legs(self, res: TeamResult, legs: list[Leg]) -> TeamResult:
         robots = {leg.robot: self._outcome(leg) for leg in legs}
         t = res.t
@@ -435,7 +442,7 @@ class TeamSteps:
             kept = leg.pair_rows
             leg.pair_rows = self.fixed_rows(r, legs, base)
             with catch_sigint(raise_at_once=True), run.stage("optimise"):
-                ores = optimise(resolve_problem(leg), run.deadline)
+                ores = self.optimise(resolve_problem(leg), run.deadline)
             if not ores.success:
                 leg.pair_rows = kept
                 continue
@@ -481,7 +488,7 @@ class TeamSteps:
             if leg.robot not in robots:
                 continue
             with catch_sigint(raise_at_once=True), run.stage("optimise"):
-                ores = optimise(optimise_problem(leg), run.deadline)
+                ores = self.optimise(optimise_problem(leg), run.deadline)
             if not ores.success:
                 return False
             leg.optimiser = self.optimiser_info(leg, ores)
