@@ -1,0 +1,135 @@
+"""Tests for stlctl.optimise.pieces: problem (22) piece by piece between a plan's long holds."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+from shapely.geometry import box
+
+from stlctl.corridor import PairConstraints
+from stlctl.optimise import OptimiseProblem, optimise
+from stlctl.optimise.pieces import (
+    HOLD_BOX,
+    MIN_HOLD,
+    holds,
+    margin_steps,
+    optimise_pieces,
+    piece_problem,
+    rests,
+)
+from stlctl.robots.double_integrator import DoubleIntegrator
+from stlctl.robots.unicycle import Unicycle
+from stlctl.team.separation import stack
+
+from .test_optimise import assert_valid, polyline, problem
+
+WS = box(0, 0, 6, 2)
+
+
+def waits(drive: int = 30, hold: int = 100, end: int = 60) -> np.ndarray:
+    """(1, 1) -> (3, 1) in ``drive`` steps, held ``hold`` steps, -> (5, 1), held ``end``."""
+    a = polyline([(1, 1), (3, 1)], drive)
+    b = polyline([(3, 1), (5, 1)], drive)
+    return np.vstack([a, np.repeat(a[-1:], hold, axis=0), b[1:], np.repeat(b[-1:], end, axis=0)])
+
+
+def rows_at(k: int, A: tuple[float, float], b: float) -> PairConstraints:
+    """One extra row ``A @ p_k <= b``."""
+    return PairConstraints(
+        k=np.array([k]),
+        labels=("extra",),
+        rows_k=np.array([k]),
+        rows_A=np.array([A], dtype=float),
+        rows_b=np.array([b], dtype=float),
+        rows_pair=np.array([0]),
+    )
+
+
+def test_holds_are_long_runs_of_equal_waypoints_less_the_margins() -> None:
+    P = waits()
+    K = len(P) - 1
+    m = 10
+    # the first hold is steps 30..130, the last 160..K
+    assert holds(P, m) == [(30 + m, 130 - m), (160 + m, K)]
+    assert MIN_HOLD == 20
+    assert holds(P, 38) == [(68, 92), (198, K)]
+    assert holds(P, 42) == []  # 16 and 18 steps held: not worth a cut
+    assert holds(polyline([(1, 1), (5, 1)], 80), m) == []
+
+
+def test_rests_and_margins() -> None:
+    uni = Unicycle((1.0, 1.0, 0.0), (-1.0, 1.0), (-1.5, 1.5))
+    assert rests(uni)
+    assert not rests(Unicycle((1.0, 1.0, 0.0), (0.1, 1.0), (-1.5, 1.5)))  # cannot stop
+    assert not rests(DoubleIntegrator((1.0, 1.0, 0.0, 0.0)))  # zero input keeps it moving
+    # a quarter-turn at 1.5 rad/s plus a second, at tau = 0.1
+    assert margin_steps(uni, 0.1) == math.ceil((0.5 * math.pi / 1.5 + 1.0) / 0.1)
+    fwd = Unicycle((1.0, 1.0, 0.0), (0.0, 1.0), (-1.5, 1.5))
+    assert margin_steps(fwd, 0.1) == math.ceil((math.pi / 1.5 + 1.0) / 0.1)
+
+
+def test_a_piece_carries_the_held_steps_rows_on_its_last_point() -> None:
+    P = waits()
+    prob = problem(P, None, WS)
+    prob = dataclasses.replace(prob, pairs=stack([prob.pairs, rows_at(100, (1.0, 0.0), 2.995)]))
+    sub = piece_problem(prob, 0, 50, prob.start, (50, 110))
+    assert sub.K == 50 and np.array_equal(sub.start, prob.start)
+    last = sub.pairs.rows_k == 50
+    A, b = sub.pairs.rows_A[last], sub.pairs.rows_b[last]
+    assert any(np.allclose(a, (1.0, 0.0)) and bb == 2.995 for a, bb in zip(A, b, strict=True))
+    # the box round the hold point (3, 1)
+    assert np.isclose(b[np.all(A == (1.0, 0.0), axis=1)].min(), 2.995)
+    assert np.isclose(b[np.all(A == (-1.0, 0.0), axis=1)].min(), -3.0 + HOLD_BOX)
+
+
+def test_pieces_solve_a_plan_with_waits_and_hold_still() -> None:
+    P = waits()
+    prob = problem(P, None, WS, start_heading=0.0)
+    prob = dataclasses.replace(prob, pairs=stack([prob.pairs, rows_at(100, (1.0, 0.0), 2.995)]))
+    res = optimise_pieces(prob)
+    assert_valid(res, prob)
+    assert res.runs == 2  # two pieces (the second ends held to K), no run of the whole
+    m = margin_steps(prob.robot, prob.tau)
+    (a, b), _ = holds(P, m)
+    X = res.states
+    assert np.all(X[a : b + 1] == X[a]) and np.all(res.controls[a:b] == 0.0)
+    assert X[100, 0] <= 2.995 + 1e-9 and abs(X[a, 0] - 3.0) <= HOLD_BOX + 1e-9
+    whole = optimise(prob)
+    assert whole.success and whole.iterations > 0
+
+
+def test_a_piece_that_fails_leaves_the_whole_problem() -> None:
+    """A row at a held step the hold's box cannot keep: the piece is infeasible, the whole
+    problem (the robot may leave the spot for that step) is solved instead."""
+    P = waits()
+    prob = problem(P, None, WS)
+    prob = dataclasses.replace(prob, pairs=stack([prob.pairs, rows_at(80, (1.0, 0.0), 2.9)]))
+    res = optimise_pieces(prob)
+    assert_valid(res, prob)
+    assert res.states[80, 0] <= 2.9 + 1e-6
+    (a, b), _ = holds(P, margin_steps(prob.robot, prob.tau))
+    assert a < 80 < b and np.ptp(res.states[a : b + 1, 0]) > HOLD_BOX  # not held: whole
+
+
+def test_without_holds_or_rest_it_is_the_whole_problem() -> None:
+    P = polyline([(1, 1), (5, 1)], 80)
+    prob = problem(P, None, WS)
+    res = optimise_pieces(prob)
+    assert_valid(res, prob)
+    assert res.runs == 1
+    model = DoubleIntegrator((1.0, 1.0, 0.0, 0.0))
+    held = problem(waits(), None, WS)
+    di = OptimiseProblem(
+        robot=model,
+        tau=0.1,
+        waypoints=waits(),
+        corridor=held.corridor,
+        pairs=held.pairs,
+        Q=model.default_Q,
+        R=model.default_R,
+    )
+    assert not rests(di.robot)
+    out = optimise_pieces(di)
+    assert out.success and out.runs == 1
