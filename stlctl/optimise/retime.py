@@ -29,26 +29,35 @@ from stlctl.pairs import SatisfactionPair
 from stlctl.stitch import GlobalPlan
 from stlctl.stl.fragment import Kind, SubTask
 
+FIRST_SPEED = 1.0
+"""Share of ``v_max`` a re-timed stretch uses on the first plan: the robot's own limit.  The
+planner's cap ``speed_margin * v_max`` leaves room the sampler needs, not the robot; the
+corridor lets the optimiser cut the plan's corners, which is the slack it needs (every
+one-robot mission in ``missions/`` solved with ``time`` on its first plan at 1.0 as at 0.9;
+``missions/deliveries.yaml`` ends 36 % earlier than ``smooth`` instead of 30 %)."""
 TIME_SPEED = 0.9
-"""Share of ``v_max`` a re-timed stretch may use: the planner's cap ``speed_margin * v_max``
-leaves room the sampler needs, not the robot (:func:`time_cap`)."""
+"""Share of ``v_max`` on a re-plan after the optimiser could not follow (:func:`time_cap`)."""
 
 
 LAST_RESORT = 0.6
 """Below this slow-down of a re-plan (``v_cap / nominal_cap``; the fourth plan with the
 default ``planner.replans``), a re-timed stretch drives at the planner's own ``v_cap``: full
-speed on the first plans (with a slow-down in proportion, seeds 2 and 5 of
-``missions/deliveries.yaml`` finished no earlier than ``smooth``), the planner's speed last,
-so that ``time`` gives up no more often than ``smooth``."""
+speed on the first plan, a little less on the next ones (with a slow-down in proportion,
+seeds 2 and 5 of ``missions/deliveries.yaml`` finished no earlier than ``smooth``), the
+planner's speed last, so that ``time`` gives up no more often than ``smooth``."""
 GENTLE = 0.5
 """Largest corner angle (rad) a re-timed stretch turns through while driving on."""
 
 
 def time_cap(v_cap: float, nominal_cap: float, v_max: float) -> float:
-    """The speed of a re-timed stretch: ``TIME_SPEED * v_max`` (never below ``v_cap``), or
-    ``v_cap`` itself once re-plans slowed the plan below :data:`LAST_RESORT`."""
+    """The speed of a re-timed stretch: ``FIRST_SPEED * v_max`` on the first plan (at the
+    nominal cap), ``TIME_SPEED * v_max`` on a re-plan (never below ``v_cap``), or ``v_cap``
+    itself once re-plans slowed the plan below :data:`LAST_RESORT`."""
     scale = v_cap / nominal_cap if nominal_cap > 0 else 1.0
-    return v_cap if scale < LAST_RESORT else max(v_cap, TIME_SPEED * v_max)
+    if scale < LAST_RESORT:
+        return v_cap
+    share = FIRST_SPEED if scale >= 1.0 - 1e-9 else TIME_SPEED
+    return max(v_cap, share * v_max)
 
 
 def _lower_bounds(pairs: tuple[SatisfactionPair, ...], subtasks: Iterable[SubTask]) -> np.ndarray:
@@ -181,4 +190,4 @@ def retime(
     return GlobalPlan(np.c_[t, xy], tuple(moved))
 
 
-__all__ = ["LAST_RESORT", "TIME_SPEED", "retime", "time_cap"]
+__all__ = ["FIRST_SPEED", "LAST_RESORT", "TIME_SPEED", "retime", "time_cap"]

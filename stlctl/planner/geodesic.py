@@ -22,6 +22,7 @@ from shapely.geometry.base import BaseGeometry
 OCTILE = 1.0824  # max octile / Euclidean ratio (at 22.5 degrees)
 CELLS = 120  # cells along the longer side of the bounds
 MIN_CELL = 0.03  # m
+EPS = 1e-12  # m, a change the relaxation counts (not a rounding of the same chain)
 
 
 @dataclass(frozen=True, eq=False)
@@ -55,21 +56,58 @@ class DistanceField:
         return max(0.0, float(d.min()) / OCTILE - 3.0 * self.h)
 
 
-def _moves(
-    ny: int, nx: int, h: float
-) -> list[tuple[tuple[slice, slice], tuple[slice, slice], float]]:
-    """(destination, source, cost) slices of the 8 neighbour moves on an ``ny x nx`` grid."""
+def _runs(
+    ok: np.ndarray, h: float
+) -> list[tuple[tuple[slice, slice], tuple[slice, slice], np.ndarray]]:
+    """The relaxation's moves: for each of the 8 directions and each ``s = 1, 2, 4, ...``, a
+    straight run of ``s`` neighbour moves, as (destination, source, added cost) with the cost
+    ``s h |d|`` where the ``s`` cells the run enters are all ``ok`` and inf elsewhere.
 
-    def cut(d: int, n: int) -> tuple[slice, slice]:
-        return slice(max(d, 0), n + min(d, 0)), slice(max(-d, 0), n + min(-d, 0))
-
+    Applied in place in that order, one sweep carries a distance along a straight run of up
+    to ``2 s_max - 1`` cells (not one), so the sweeps needed are about the turns of the
+    longest shortest chain rather than its length in cells; the fixed point is the same
+    (every run is a chain of single moves through ``ok`` cells, and single moves are runs)."""
+    ny, nx = ok.shape
     out = []
     for di in (-1, 0, 1):
         for dj in (-1, 0, 1):
-            if di or dj:
-                (a, b), (c, d) = cut(di, ny), cut(dj, nx)
-                out.append(((a, c), (b, d), h * math.hypot(di, dj)))
+            if not (di or dj):
+                continue
+            run = ok.copy()  # run[p]: the s cells p, p - d, ..., p - (s-1) d are all ok
+            s = 1
+            while s < max(nx, ny):
+                (a, b), (c, d) = _cut(di * s, ny), _cut(dj * s, nx)
+                if a.start >= a.stop or c.start >= c.stop:
+                    break
+                cost = np.where(run[a, c], s * h * math.hypot(di, dj), np.inf)
+                out.append(((a, c), (b, d), cost))
+                nxt = np.zeros_like(run)  # run of 2s: this run, and the run of s before it
+                nxt[a, c] = run[a, c] & run[b, d]
+                run, s = nxt, 2 * s
     return out
+
+
+def _cut(d: int, n: int) -> tuple[slice, slice]:
+    return slice(max(d, 0), n + min(d, 0)), slice(max(-d, 0), n + min(-d, 0))
+
+
+def _relax(dist: np.ndarray, ok: np.ndarray, h: float, aim: np.ndarray | None = None) -> int:
+    """Octile distances over the ``ok`` cells, relaxed in place from ``dist`` until nothing
+    changes (:func:`_runs`); with ``aim``, until the nearest ``aim`` cell is final.  Returns
+    the sweeps made."""
+    runs = _runs(ok, h)
+    sweeps = 0
+    while True:
+        sweeps += 1
+        before = dist.copy()
+        for dst, src, cost in runs:
+            np.minimum(dist[dst], dist[src] + cost, out=dist[dst])
+        changed = dist < before - EPS  # runs and chains of single moves differ in rounding
+        if not changed.any():
+            break
+        if aim is not None and dist[changed].min() >= dist[aim].min():
+            break  # the goal's nearest cell is final: nothing nearer changes any more
+    return sweeps
 
 
 def distance_field(
@@ -106,17 +144,7 @@ def distance_field(
     j = int(np.clip(round((source[0] - x0) / h), 0, nx - 1))
     dist[i, j] = 0.0
     ok[i, j] = True
-    wall = np.where(ok, 0.0, np.inf)  # no move ends in a blocked cell
-    moves = _moves(ny, nx, h)
-    while True:  # relax in place over the 8 neighbours until nothing changes
-        before = dist.copy()
-        for dst, src, c in moves:
-            np.minimum(dist[dst], dist[src] + (wall[dst] + c), out=dist[dst])
-        changed = before != dist
-        if not changed.any():
-            break
-        if aim is not None and dist[changed].min() >= dist[aim].min():
-            break  # the goal's nearest cell is final: nothing nearer changes any more
+    _relax(dist, ok, h, aim)  # no move ends in a blocked cell
     out = DistanceField(x0, y0, h, dist)
     if not strict:
         out.__dict__["centres"] = centres  # made already (cached_property's slot)
@@ -157,14 +185,7 @@ def goal_field(free: BaseGeometry, goal: BaseGeometry, cells: int = CELLS) -> Di
     out: DistanceField | None = None
     if aim.any():
         dist = np.where(aim, 0.0, np.inf)
-        wall = np.where(ok, 0.0, np.inf)
-        moves = _moves(ny, nx, h)
-        while True:
-            before = dist.copy()
-            for dst, src, c in moves:
-                np.minimum(dist[dst], dist[src] + (wall[dst] + c), out=dist[dst])
-            if (before == dist).all():
-                break
+        _relax(dist, ok, h)
         out = DistanceField(x0, y0, h, dist)
     _goal_fields[key] = out
     while len(_goal_fields) > GOAL_FIELDS:

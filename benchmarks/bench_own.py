@@ -1,0 +1,266 @@
+"""Part ``own`` (issue 22): our own missions for each failure of issue 22, and the objectives.
+
+Missions (``missions/``): ``patrol-hazard`` (a 0.5 m/s robot, two patrols of different
+periods and a hazard), ``response-doorway`` (a response through a door), ``either-or-walled``
+(an either-or whose near option is behind a partition), ``forward-only-30`` (a forward-only
+robot at 0.5 rad/s among 30 obstacles).  Each has a witness ``stlctl check`` accepts in
+``tests/`` (``tests/data/issue22/``, ``tests/data/walled/``).
+
+Per mission and seed ``0..seeds-1``, one at a time: one whole ``stlctl solve M --no-plots -q
+--seed s`` process (``bench_whole.run_one``: CPU user+sys of the process by ``/usr/bin/time``,
+its report) and ``stlctl check --json`` of its trajectory in another process.  A seed counts
+only when solved *and* accepted by that check.  Targets (issue 22): >= 95 of 100 seeds,
+whole-process median <= 2 s (CPU user+sys: the machine is shared, wall time is load).
+
+Objectives (``missions/deliveries.yaml``, seeds ``0..objective_seeds-1``, ``--time-limit 0``
+so that a loaded machine changes nothing): ``smooth``, ``time`` and ``robust`` with
+``optimizer.robustness: 0.2``, each verified by ``stlctl check`` in another process.  For
+each run: when the last top-level sub-task is first met (its ``F`` child's robustness >= 0
+from that step, plus the child's horizon) and every sub-task's robustness.  Targets: ``time``
+ends >= 30 % earlier than ``smooth`` on the same seed; ``robust`` docks with robustness
+>= 0.2 (the charger is 0.8 m deep, so it allows 0.4).
+
+``python benchmarks/bench_own.py [--seeds N] [--objective-seeds N] [--only STEM]...
+[--no-objective] [--no-missions]`` writes ``benchmarks/results/own.json``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+from typing import Any
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from bench_common import (
+    MISSIONS,
+    child_env,
+    machine_info,
+    median,
+    percentile,
+    read_json,
+    say,
+    stlctl_exe,
+    write_json,
+)
+
+STEMS = ("patrol-hazard", "response-doorway", "either-or-walled", "forward-only-30")
+SUCCESS_TARGET = 0.95
+CPU_TARGET_S = 2.0
+DELIVERIES = MISSIONS / "deliveries.yaml"
+EARLIER_TARGET = 0.30
+ROBUSTNESS = 0.2
+DOCK = "F[0,150] G[0,8] charger"
+
+
+def summarise(stem: str, rows: list[dict[str, Any]]) -> dict[str, Any]:
+    """Counts, CPU median / p90 and the failed seeds of one mission."""
+    ok = [r for r in rows if r["status"] == "solved" and r["check_satisfied"]]
+    cpu = [r["cpu_s"] for r in rows if r["cpu_s"] is not None]
+    failed = [r for r in rows if r not in ok]
+    return {
+        "mission": stem,
+        "seeds": len(rows),
+        "verified": len(ok),
+        "solved_rejected": sum(r["status"] == "solved" and not r["check_satisfied"] for r in rows),
+        "cpu_median_s": median(cpu),
+        "cpu_p90_s": percentile(cpu, 90),
+        "cpu_max_s": max(cpu) if cpu else None,
+        "wall_median_s": median(r["wall_s"] for r in rows),
+        "load1_median": median(r["load1"] for r in rows),
+        "plans_over_1": sum((r.get("plans") or 1) > 1 for r in rows),
+        "failed": [
+            {"seed": r["seed"], "status": r["status"], "reason": r["reason"]} for r in failed
+        ],
+    }
+
+
+def run_missions(seeds: int, stems: tuple[str, ...] = STEMS, out_name: str = "own") -> list[Any]:
+    """Every mission x ``range(seeds)``, one process at a time; ``results/own.json`` is
+    rewritten after each mission (the objective rows it holds are kept)."""
+    import bench_whole
+
+    lines: list[dict[str, Any]] = []
+    prev = read_json(out_name) or {}
+    with tempfile.TemporaryDirectory(prefix="stlctl-own-") as tmp:
+        for stem in stems:
+            rows = [
+                bench_whole.run_one(MISSIONS / f"{stem}.yaml", s, Path(tmp)) for s in range(seeds)
+            ]
+            line = summarise(stem, rows)
+            line["rows"] = [
+                {k: r[k] for k in ("seed", "status", "reason", "cpu_s", "wall_s", "load1", "plans",
+                                   "check_satisfied", "K")}
+                for r in rows
+            ]  # fmt: skip
+            lines.append(line)
+            say(
+                f"own {stem}: {line['verified']}/{seeds} verified, CPU median "
+                f"{line['cpu_median_s']:.2f} s, p90 {line['cpu_p90_s']:.2f} s "
+                f"(load {line['load1_median']})"
+            )
+            data = {
+                "meta": machine_info(part="own", seeds=seeds),
+                "missions": [*lines, *[m for m in prev.get("missions", []) if m["mission"] not in
+                                       {ln["mission"] for ln in lines}]],
+                "objective": prev.get("objective"),
+            }  # fmt: skip
+            write_json(out_name, data)
+    return lines
+
+
+def _solve(out: Path, seed: int, sets: list[str]) -> dict[str, Any]:
+    """One whole solve of the deliveries with ``--set``s, and ``check`` in another process."""
+    args = [str(stlctl_exe()), "solve", str(DELIVERIES), "-o", str(out), "--no-plots", "-q"]
+    args += ["--seed", str(seed), "--time-limit", "0"]
+    for s in sets:
+        args += ["--set", s]
+    r = subprocess.run(args, capture_output=True, text=True, env=child_env(), timeout=600)
+    traj = out / "trajectory.json"
+    if r.returncode != 0 or not traj.exists():
+        return {"status": "unsolved", "exit": r.returncode}
+    chk = subprocess.run(
+        [str(stlctl_exe()), "check", str(out / "trajectory.csv"), "-m", str(DELIVERIES), "--json"],
+        capture_output=True, text=True, env=child_env(), timeout=600,
+    )  # fmt: skip
+    ok = chk.returncode == 0 and json.loads(chk.stdout)["satisfied"] is True
+    end, rho = met(traj)
+    return {"status": "solved", "verified": ok, "end_s": end, "robustness": rho}
+
+
+def met(traj: Path) -> tuple[float, dict[str, float]]:
+    """When the last top-level ``F`` sub-task of the deliveries is met (the first step its
+    child's robustness is >= 0, plus the child's horizon), and each sub-task's robustness."""
+    import numpy as np
+
+    from stlctl.mission import load_mission_file
+    from stlctl.stl.ast import horizon
+    from stlctl.stl.robustness import atom_signals_from_regions, robustness_signal
+
+    m = load_mission_file(DELIVERIES)
+    xy = np.asarray(json.loads(traj.read_text())["states"])[:, :2]
+    atom = atom_signals_from_regions(m.regions, xy)
+    ends, rho = [], {}
+    for f in m.formula.children:  # F[a,b] psi
+        sig = robustness_signal(f.child, atom, len(xy), m.tau)
+        ends.append(int(np.argmax(sig >= 0)) * m.tau + horizon(f.child))
+        rho[str(f)] = float(sig.max())
+    return max(ends), rho
+
+
+def run_objective(seeds: int, out_name: str = "own") -> dict[str, Any]:
+    """``smooth``, ``time`` and ``robust`` (0.2) on the deliveries over ``range(seeds)``."""
+    kinds = {
+        "smooth": [],
+        "time": ["optimizer.objective=time"],
+        "robust": ["optimizer.objective=robust", f"optimizer.robustness={ROBUSTNESS:g}"],
+    }
+    rows = []
+    with tempfile.TemporaryDirectory(prefix="stlctl-objective-") as tmp:
+        for seed in range(seeds):
+            row: dict[str, Any] = {"seed": seed}
+            for name, sets in kinds.items():
+                row[name] = _solve(Path(tmp) / f"{name}-{seed}", seed, sets)
+            s, t = row["smooth"].get("end_s"), row["time"].get("end_s")
+            row["earlier"] = None if s is None or t is None else 1.0 - t / s
+            dock = row["robust"].get("robustness", {}).get(DOCK)
+            row["robust_dock"] = dock
+            say(f"objective seed {seed}: smooth {s}, time {t}, earlier {row['earlier']}, "
+                f"robust dock {dock}")  # fmt: skip
+            rows.append(row)
+    earlier = [r["earlier"] for r in rows if r["earlier"] is not None]
+    docks = [r["robust_dock"] for r in rows if r["robust_dock"] is not None]
+    every = [min(r["robust"]["robustness"].values()) for r in rows if r["robust"].get("robustness")]
+    summary = {
+        "seeds": seeds,
+        "all_verified": all(r[k].get("verified") for r in rows for k in kinds),
+        "unsolved": {k: [r["seed"] for r in rows if r[k]["status"] != "solved"] for k in kinds},
+        "earlier_min": min(earlier) if earlier else None,
+        "earlier_median": median(earlier),
+        "earlier_ok": sum(e >= EARLIER_TARGET for e in earlier),
+        "robust_dock_min": min(docks) if docks else None,
+        "robust_dock_ok": sum(d >= ROBUSTNESS - 1e-6 for d in docks),
+        "robust_every_min": min(every) if every else None,
+        "smooth_dock_median": median(
+            r["smooth"]["robustness"][DOCK] for r in rows if r["smooth"].get("robustness")
+        ),
+    }
+    prev = read_json(out_name) or {}
+    data = {
+        "meta": prev.get("meta") or machine_info(part="own"),
+        "missions": prev.get("missions", []),
+        "objective": {"meta": machine_info(part="own-objective", seeds=seeds), "summary": summary,
+                      "rows": rows},
+    }  # fmt: skip
+    write_json(out_name, data)
+    return summary
+
+
+def _mission_ok(line: dict[str, Any]) -> bool:
+    return line["verified"] >= SUCCESS_TARGET * line["seeds"] and (
+        line["cpu_median_s"] is not None and line["cpu_median_s"] <= CPU_TARGET_S
+    )
+
+
+def targets(data: dict[str, Any] | None) -> list[tuple[str, str, bool | None]]:
+    """The README's target rows of this part: the four missions, and the objectives."""
+    if not data:
+        return []
+    out: list[tuple[str, str, bool | None]] = []
+    lines = data.get("missions") or []
+    if lines:
+        cells = "; ".join(
+            f"{ln['mission']} {ln['verified']}/{ln['seeds']}, {ln['cpu_median_s']:.2f} s "
+            f"(p90 {ln['cpu_p90_s']:.2f} s, load {ln['load1_median']:g})"
+            for ln in lines
+        )
+        out.append(
+            (
+                "issue 22's own missions (patrol-hazard, response-doorway, either-or-walled, "
+                "forward-only-30): each >= 95 % of 100 seeds solved and accepted by `stlctl "
+                "check` (another process), whole-process CPU user+sys median <= 2 s",
+                cells,
+                all(_mission_ok(ln) for ln in lines) and len(lines) == len(STEMS),
+            )
+        )
+    obj = (data.get("objective") or {}).get("summary")
+    if obj:
+        n = obj["seeds"]
+        out.append(
+            (
+                "deliveries: `optimizer.objective: time` ends >= 30 % earlier than `smooth` on "
+                "the same plan (every seed); `robust` with `optimizer.robustness: 0.2` docks "
+                "with robustness >= 0.2",
+                f"time: {obj['earlier_ok']}/{n} seeds >= 30 % (min {100 * obj['earlier_min']:.1f} "
+                f"%, median {100 * obj['earlier_median']:.1f} %); robust: dock >= 0.2 on "
+                f"{obj['robust_dock_ok']}/{n} (min {obj['robust_dock_min']:.3f}, smooth's median "
+                f"{obj['smooth_dock_median']:.3f}); all verified: {obj['all_verified']}",
+                obj["earlier_ok"] == n and obj["robust_dock_ok"] == n and obj["all_verified"],
+            )
+        )
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="benchmarks/bench_own.py", description=__doc__.split("\n")[0])
+    p.add_argument("--seeds", type=int, default=100)
+    p.add_argument("--objective-seeds", type=int, default=20)
+    p.add_argument("--only", action="append", choices=STEMS)
+    p.add_argument("--no-objective", action="store_true")
+    p.add_argument("--no-missions", action="store_true")
+    a = p.parse_args(argv)
+    if not a.no_missions:
+        run_missions(a.seeds, tuple(a.only) if a.only else STEMS)
+    if not a.no_objective:
+        say(json.dumps(run_objective(a.objective_seeds)))
+    for row in targets(read_json("own")):
+        say(" | ".join(str(c) for c in row))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

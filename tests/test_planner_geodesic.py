@@ -1,0 +1,93 @@
+"""The distance fields of ``stlctl/planner/geodesic.py``: the relaxation by straight runs of
+moves gives the octile shortest paths over the free cells (Dijkstra on the same 8-neighbour
+graph), for a source field, an early-stopped one and a goal field."""
+
+from __future__ import annotations
+
+import heapq
+import math
+
+import numpy as np
+import pytest
+import shapely
+from shapely.geometry import Point, box
+
+from stlctl.planner.geodesic import _relax, distance_field, goal_field
+
+
+def _dijkstra(ok: np.ndarray, sources: list[tuple[int, int]], h: float) -> np.ndarray:
+    ny, nx = ok.shape
+    dist = np.full(ok.shape, np.inf)
+    heap = [(0.0, i, j) for i, j in sources]
+    for _, i, j in heap:
+        dist[i, j] = 0.0
+    while heap:
+        d, i, j = heapq.heappop(heap)
+        if d > dist[i, j]:
+            continue
+        for di in (-1, 0, 1):
+            for dj in (-1, 0, 1):
+                a, b = i + di, j + dj
+                if (di or dj) and 0 <= a < ny and 0 <= b < nx and ok[a, b]:
+                    nd = d + h * math.hypot(di, dj)
+                    if nd < dist[a, b]:
+                        dist[a, b] = nd
+                        heapq.heappush(heap, (nd, a, b))
+    return dist
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_relaxation_is_dijkstra_on_random_mazes(seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    ok = rng.random((23, 31)) > 0.35  # many turns, dead ends and islands
+    src = (int(rng.integers(23)), int(rng.integers(31)))
+    ok[src] = True
+    dist = np.full(ok.shape, np.inf)
+    dist[src] = 0.0
+    got = dist.copy()
+    sweeps = _relax(got, ok, 0.1)
+    assert sweeps < 0.5 * ok.shape[1]  # straight runs: far fewer sweeps than cells
+    want = _dijkstra(ok, [src], 0.1)
+    assert (np.isfinite(got) == np.isfinite(want)).all()
+    fin = np.isfinite(want)
+    assert np.abs(got[fin] - want[fin]).max() < 1e-9
+
+
+def test_a_partition_makes_the_way_around_it() -> None:
+    free = box(0, 0, 10, 7).difference(box(0, 3, 8.4, 3.3))  # either-or-walled's partition
+    f = distance_field(free, np.array([2.0, 1.0]))
+    assert f is not None
+    d = f.to(Point(2.0, 4.4).buffer(0.3), lower=False)
+    assert 13.0 < d < 14.5  # around x = 8.4, not the 3.4 m straight through the wall
+
+
+def test_goal_field_and_early_stop_agree_with_the_full_field() -> None:
+    free = box(0, 0, 6, 4).difference(box(2, 0.5, 2.3, 4)).difference(box(4, 0, 4.3, 3.5))
+    goal = box(5, 3, 5.8, 3.8)
+    g = goal_field(free, goal)
+    assert g is not None
+    full = distance_field(free, np.array([0.5, 0.5]), strict=True)
+    early = distance_field(free, np.array([0.5, 0.5]), strict=True, goal=goal)
+    assert full is not None and early is not None
+    X, Y = np.meshgrid(full.x0 + full.h * np.arange(full.dist.shape[1]),
+                       full.y0 + full.h * np.arange(full.dist.shape[0]))  # fmt: skip
+    aim = shapely.intersects_xy(goal, X, Y) & np.isfinite(full.dist)
+    assert full.dist[aim].min() == pytest.approx(early.dist[aim].min(), abs=1e-9)
+    i = round((0.5 - g.y0) / g.h)
+    j = round((0.5 - g.x0) / g.h)
+    assert g.dist[i, j] == pytest.approx(full.dist[aim].min(), abs=1e-9)  # symmetric graph
+
+
+def test_relaxation_stops_once_the_aim_is_final() -> None:
+    rng = np.random.default_rng(7)
+    ok = rng.random((40, 60)) > 0.3
+    ok[0, 0] = ok[1, 1] = True
+    start = np.full(ok.shape, np.inf)
+    start[0, 0] = 0.0
+    aim = np.zeros(ok.shape, dtype=bool)
+    aim[1, 1] = True
+    full, part = start.copy(), start.copy()
+    n_full, n_part = _relax(full, ok, 0.1), _relax(part, ok, 0.1, aim)
+    assert n_part < n_full
+    below = full <= full[1, 1]
+    assert np.allclose(part[below], full[below], rtol=0.0, atol=1e-9)
