@@ -108,9 +108,113 @@ def run_missions(seeds: int, stems: tuple[str, ...] = STEMS, out_name: str = "ow
                 "missions": [*lines, *[m for m in prev.get("missions", []) if m["mission"] not in
                                        {ln["mission"] for ln in lines}]],
                 "objective": prev.get("objective"),
+                "success": prev.get("success", []),
             }  # fmt: skip
             write_json(out_name, data)
     return lines
+
+
+CHECKER = """
+import json, sys
+from typer.testing import CliRunner
+from stlctl.cli import app
+runner = CliRunner()
+for path in sys.argv[1:]:
+    r = runner.invoke(app, ["check", path, "--json"])
+    try:
+        ok = r.exit_code == 0 and json.loads(r.stdout)["satisfied"] is True
+    except (ValueError, KeyError):
+        ok = False
+    print(json.dumps({"path": path, "exit": r.exit_code, "satisfied": ok}), flush=True)
+"""
+"""``stlctl check --json`` of each trajectory named, in one process of its own (the command's
+own code through its CLI, so that 100 checks do not pay 100 interpreter start-ups)."""
+
+
+def check_many(paths: list[Path]) -> dict[str, bool]:
+    """Path -> accepted by ``stlctl check`` (exit 0, satisfied), judged in another process."""
+    if not paths:
+        return {}
+    proc = subprocess.run(
+        [sys.executable, "-c", CHECKER, *map(str, paths)],
+        capture_output=True, text=True, env=child_env(), timeout=3600,
+    )  # fmt: skip
+    out = {str(p): False for p in paths}
+    for line in proc.stdout.splitlines():
+        row = json.loads(line)
+        out[row["path"]] = bool(row["satisfied"])
+    return out
+
+
+def success(stem: str, seeds: int, work: Path) -> list[dict[str, Any]]:
+    """In-process solves of one mission over ``range(seeds)`` (the default time limit), each
+    trajectory written and then judged by :func:`check_many` in another process."""
+    import time
+    import warnings
+
+    from stlctl.mission import load_mission_file
+    from stlctl.outputs import write_result
+    from stlctl.pipeline import solve
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        m = load_mission_file(MISSIONS / f"{stem}.yaml")
+    rows, trajs = [], []
+    for seed in range(seeds):
+        t0, c0 = time.perf_counter(), time.process_time()
+        res = solve(m, seed=seed)
+        row: dict[str, Any] = {
+            "seed": seed,
+            "status": res.status.value,
+            "reason": res.reason.value,
+            "solve_cpu_s": round(time.process_time() - c0, 3),
+            "solve_wall_s": round(time.perf_counter() - t0, 3),
+            "plans": res.attempts.get("plans"),
+            "self_check": bool(res.check is not None and res.check.satisfied),
+        }
+        if res.solved:
+            out = work / f"{stem}-{seed}"
+            write_result(res, out, plots=False)
+            row["trajectory"] = str(out / "trajectory.json")
+            trajs.append(out / "trajectory.json")
+        rows.append(row)
+    verdict = check_many(trajs)
+    for row in rows:
+        row["check_satisfied"] = verdict.get(row.pop("trajectory", ""), False)
+    return rows
+
+
+def run_success(seeds: int, stems: tuple[str, ...] = STEMS, out_name: str = "own") -> None:
+    """:func:`success` for each mission; ``results/own.json``'s ``success`` rows, rewritten
+    after each mission."""
+    with tempfile.TemporaryDirectory(prefix="stlctl-own-ok-") as tmp:
+        for stem in stems:
+            rows = success(stem, seeds, Path(tmp))
+            ok = [r for r in rows if r["status"] == "solved" and r["check_satisfied"]]
+            line = {
+                "mission": stem,
+                "seeds": len(rows),
+                "verified": len(ok),
+                "solved_rejected": sum(
+                    r["status"] == "solved" and not r["check_satisfied"] for r in rows
+                ),
+                "solve_cpu_median_s": median(r["solve_cpu_s"] for r in rows),
+                "solve_cpu_p90_s": percentile([r["solve_cpu_s"] for r in rows], 90),
+                "plans_over_1": sum((r.get("plans") or 1) > 1 for r in rows),
+                "failed": [
+                    {k: r[k] for k in ("seed", "status", "reason")} for r in rows if r not in ok
+                ],
+                "meta": machine_info(part="own-success", seeds=seeds),
+                "rows": rows,
+            }
+            say(
+                f"own success {stem}: {line['verified']}/{seeds} solved and accepted by check, "
+                f"in-process CPU median {line['solve_cpu_median_s']:.2f} s"
+            )
+            data = read_json(out_name) or {"meta": machine_info(part="own")}
+            keep = [x for x in data.get("success", []) if x["mission"] != stem]
+            data["success"] = [*keep, line]
+            write_json(out_name, data)
 
 
 def _solve(out: Path, seed: int, sets: list[str]) -> dict[str, Any]:
@@ -193,6 +297,7 @@ def run_objective(seeds: int, out_name: str = "own") -> dict[str, Any]:
     data = {
         "meta": prev.get("meta") or machine_info(part="own"),
         "missions": prev.get("missions", []),
+        "success": prev.get("success", []),
         "objective": {"meta": machine_info(part="own-objective", seeds=seeds), "summary": summary,
                       "rows": rows},
     }  # fmt: skip
@@ -250,11 +355,15 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--seeds", type=int, default=100)
     p.add_argument("--objective-seeds", type=int, default=20)
     p.add_argument("--only", action="append", choices=STEMS)
+    p.add_argument("--no-missions", action="store_true", help="no whole-process runs")
+    p.add_argument("--success-seeds", type=int, default=0, help="in-process seeds (0: none)")
     p.add_argument("--no-objective", action="store_true")
-    p.add_argument("--no-missions", action="store_true")
     a = p.parse_args(argv)
+    stems = tuple(a.only) if a.only else STEMS
+    if a.success_seeds:
+        run_success(a.success_seeds, stems)
     if not a.no_missions:
-        run_missions(a.seeds, tuple(a.only) if a.only else STEMS)
+        run_missions(a.seeds, stems)
     if not a.no_objective:
         say(json.dumps(run_objective(a.objective_seeds)))
     for row in targets(read_json("own")):
