@@ -169,3 +169,17 @@ def test_warm_start_reverses_only_where_the_robot_can_reverse_that_fast() -> Non
     fast = Unicycle((0.0, 0.0, 0.0), v=(-0.5, 0.5), omega=(-0.4, 0.4))
     X, U = warm_start(fast, P, 0.1, reverse=True)
     assert abs(X[3, 2]) < 1e-9 and U[2, 0] < 0
+
+
+def test_the_committed_witness_is_accepted_by_check() -> None:
+    """tests/data/issue22/forward-only-30.csv: ``stlctl check`` accepts it, and it never
+    drives backwards (each step's displacement is along the heading)."""
+    from tests.cli_checks import assert_witness_accepted
+    from tests.data.issue22.witness import HERE, forward_only_30
+
+    witness = HERE / "forward-only-30.csv"
+    assert_witness_accepted(witness, MISSIONS / "forward-only-30.yaml", forward_only_30())
+    rows = np.loadtxt(witness, delimiter=",", skiprows=1)
+    step = np.diff(rows[:, 1:3], axis=0)
+    along = step[:, 0] * np.cos(rows[:-1, 3]) + step[:, 1] * np.sin(rows[:-1, 3])
+    assert (along >= -1e-9).all()

@@ -1,5 +1,6 @@
 """Witnesses of the issue-22 missions (``tests/data/issue22/narrow-door.yaml``,
-``missions/patrol-hazard.yaml``, ``missions/response-doorway.yaml``): hand-written
+``missions/patrol-hazard.yaml``, ``missions/response-doorway.yaml``,
+``missions/forward-only-30.yaml``): hand-written
 stop-and-turn routes that ``stlctl check`` accepts, showing each mission is feasible.
 
 A route is a list of legs: a point to drive to in a straight line (after turning in place
@@ -96,10 +97,21 @@ def response_doorway() -> str:
     return csv_text(st, 0.1)
 
 
+def forward_only_30() -> str:
+    """missions/forward-only-30.yaml (never reversing, 0.5 rad/s): turn in place towards the
+    desk behind the start, then dock_a, dock_b and dock_c below and around the hazard, at half
+    the speed limit (tests/test_planner_forward.py's waypoints)."""
+    legs: list[Leg] = [(1.8, 0.8), (3.0, 2.5), (7.0, 2.5), (10.0, 1.5), (8.5, 4.0),
+                       (10.0, 6.5), (6.0, 5.5), (2.0, 6.5)]  # fmt: skip
+    st = drive((0.8, 0.8, 3.1416), legs, speed=0.25, omega=0.5, tau=0.2, end=140.0)
+    return csv_text(st, 0.2)
+
+
 WITNESSES = {
     "narrow-door": narrow_door,
     "patrol-hazard": patrol_hazard,
     "response-doorway": response_doorway,
+    "forward-only-30": forward_only_30,
 }
 
 
