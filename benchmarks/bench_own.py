@@ -119,8 +119,9 @@ import json, sys
 from typer.testing import CliRunner
 from stlctl.cli import app
 runner = CliRunner()
-for path in sys.argv[1:]:
-    r = runner.invoke(app, ["check", path, "--json"])
+extra = ["-m", sys.argv[1]] if sys.argv[1] else []
+for path in sys.argv[2:]:
+    r = runner.invoke(app, ["check", path, "--json", *extra])
     try:
         ok = r.exit_code == 0 and json.loads(r.stdout)["satisfied"] is True
     except (ValueError, KeyError):
@@ -131,12 +132,13 @@ for path in sys.argv[1:]:
 own code through its CLI, so that 100 checks do not pay 100 interpreter start-ups)."""
 
 
-def check_many(paths: list[Path]) -> dict[str, bool]:
-    """Path -> accepted by ``stlctl check`` (exit 0, satisfied), judged in another process."""
+def check_many(paths: list[Path], mission: Path | None = None) -> dict[str, bool]:
+    """Path -> accepted by ``stlctl check`` (exit 0, satisfied), judged in another process;
+    ``mission``: ``-m`` for every file (else each file's embedded mission)."""
     if not paths:
         return {}
     proc = subprocess.run(
-        [sys.executable, "-c", CHECKER, *map(str, paths)],
+        [sys.executable, "-c", CHECKER, str(mission or ""), *map(str, paths)],
         capture_output=True, text=True, env=child_env(), timeout=3600,
     )  # fmt: skip
     out = {str(p): False for p in paths}
@@ -305,10 +307,20 @@ def run_objective(seeds: int, out_name: str = "own") -> dict[str, Any]:
     return summary
 
 
-def _mission_ok(line: dict[str, Any]) -> bool:
-    return line["verified"] >= SUCCESS_TARGET * line["seeds"] and (
-        line["cpu_median_s"] is not None and line["cpu_median_s"] <= CPU_TARGET_S
-    )
+def _merged(data: dict[str, Any]) -> list[dict[str, Any]]:
+    """One line per mission: success (in-process, 100 seeds) and whole-process CPU (if run)."""
+    whole = {ln["mission"]: ln for ln in data.get("missions") or []}
+    out = []
+    for ln in data.get("success") or []:
+        w = whole.get(ln["mission"], {})
+        out.append({**ln, "cpu_median_s": w.get("cpu_median_s"), "cpu_p90_s": w.get("cpu_p90_s"),
+                    "whole_seeds": w.get("seeds"), "whole_verified": w.get("verified"),
+                    "load1_median": w.get("load1_median")})  # fmt: skip
+    return out
+
+
+def _cpu_ok(line: dict[str, Any]) -> bool:
+    return line["cpu_median_s"] is not None and line["cpu_median_s"] <= CPU_TARGET_S
 
 
 def targets(data: dict[str, Any] | None) -> list[tuple[str, str, bool | None]]:
@@ -316,22 +328,35 @@ def targets(data: dict[str, Any] | None) -> list[tuple[str, str, bool | None]]:
     if not data:
         return []
     out: list[tuple[str, str, bool | None]] = []
-    lines = data.get("missions") or []
+    lines = _merged(data)
     if lines:
-        cells = "; ".join(
-            f"{ln['mission']} {ln['verified']}/{ln['seeds']}, {ln['cpu_median_s']:.2f} s "
-            f"(p90 {ln['cpu_p90_s']:.2f} s, load {ln['load1_median']:g})"
-            for ln in lines
-        )
+        cells = "; ".join(f"{ln['mission']} {ln['verified']}/{ln['seeds']}" for ln in lines)
         out.append(
             (
                 "issue 22's own missions (patrol-hazard, response-doorway, either-or-walled, "
-                "forward-only-30): each >= 95 % of 100 seeds solved and accepted by `stlctl "
-                "check` (another process), whole-process CPU user+sys median <= 2 s",
+                "forward-only-30): each solved and accepted by `stlctl check` (another "
+                "process) on >= 95 of 100 seeds",
                 cells,
-                all(_mission_ok(ln) for ln in lines) and len(lines) == len(STEMS),
+                len(lines) == len(STEMS)
+                and all(ln["verified"] >= SUCCESS_TARGET * ln["seeds"] and ln["seeds"] >= 100
+                        for ln in lines),
             )
-        )
+        )  # fmt: skip
+        timed = [ln for ln in lines if ln["cpu_median_s"] is not None]
+        if timed:
+            cells = "; ".join(
+                f"{ln['mission']} {ln['cpu_median_s']:.2f} s (p90 {ln['cpu_p90_s']:.2f} s, "
+                f"{ln['whole_seeds']} seeds, load {ln['load1_median']:g})"
+                for ln in timed
+            )
+            out.append(
+                (
+                    "those missions: whole `stlctl solve --no-plots -q` process, CPU user+sys "
+                    "median <= 2 s",
+                    cells,
+                    len(timed) == len(STEMS) and all(_cpu_ok(ln) for ln in timed),
+                )
+            )
     obj = (data.get("objective") or {}).get("summary")
     if obj:
         n = obj["seeds"]
@@ -342,12 +367,62 @@ def targets(data: dict[str, Any] | None) -> list[tuple[str, str, bool | None]]:
                 "with robustness >= 0.2",
                 f"time: {obj['earlier_ok']}/{n} seeds >= 30 % (min {100 * obj['earlier_min']:.1f} "
                 f"%, median {100 * obj['earlier_median']:.1f} %); robust: dock >= 0.2 on "
-                f"{obj['robust_dock_ok']}/{n} (min {obj['robust_dock_min']:.3f}, smooth's median "
-                f"{obj['smooth_dock_median']:.3f}); all verified: {obj['all_verified']}",
+                f"{obj['robust_dock_ok']}/{n} (min {obj['robust_dock_min']:.3f}; smooth's median "
+                f"{obj['smooth_dock_median']:.3f}); every run verified by `check`: "
+                f"{'yes' if obj['all_verified'] else 'no'}",
                 obj["earlier_ok"] == n and obj["robust_dock_ok"] == n and obj["all_verified"],
             )
         )
     return out
+
+
+def render_lines(data: dict[str, Any] | None) -> list[str]:
+    """The README's paragraph and table of this part."""
+    if not data or not (data.get("success") or data.get("objective")):
+        return []
+    from bench_report import _meta_line
+
+    lines = _merged(data)
+    out = [
+        "**Issue 22's own missions** (`benchmarks/bench_own.py`; a TurtleBot-like robot, "
+        "radius 0.18 m, 0.5 m/s; witnesses that `stlctl check` accepts in `tests/data/`): "
+        "success over 100 seeds from in-process solves (default time limit), every trajectory "
+        "judged by `stlctl check --json` in another process; seconds: CPU user+sys of whole "
+        "`stlctl solve --no-plots -q` processes (wall time on this shared machine is load).",
+    ]
+    if lines:
+        meta = lines[0].get("meta") or data["meta"]
+        out += [
+            f"Measured {_meta_line(meta)}.",
+            "",
+            "| mission | solved + accepted by check | needed > 1 plan | in-process CPU median s "
+            "| whole-process CPU median s | p90 s | load (1 min) | not solved |",
+            "|---|---|---|---|---|---|---|---|",
+        ]
+        for ln in lines:
+            fails = ", ".join(f"{f['seed']} {f['status']} ({f['reason']})" for f in ln["failed"])
+            out.append(
+                f"| {ln['mission']} | {ln['verified']}/{ln['seeds']} | {ln['plans_over_1']} | "
+                f"{ln['solve_cpu_median_s']:.2f} | "
+                + ("–" if ln["cpu_median_s"] is None else f"{ln['cpu_median_s']:.2f}")
+                + " | "
+                + ("–" if ln["cpu_p90_s"] is None else f"{ln['cpu_p90_s']:.2f}")
+                + f" | {ln['load1_median'] if ln['load1_median'] is not None else '–'} | "
+                f"{fails or '–'} |"
+            )
+    obj = (data.get("objective") or {}).get("summary")
+    if obj:
+        out += [
+            "",
+            f"**Objectives** on `missions/deliveries.yaml`, seeds 0-{obj['seeds'] - 1} "
+            "(`--time-limit 0`; each run checked by `stlctl check` in another process): the "
+            f"last sub-task is met {100 * obj['earlier_median']:.1f} % earlier with `time` than "
+            f"with `smooth` (median; least {100 * obj['earlier_min']:.1f} %); `robust` with "
+            f"`optimizer.robustness: 0.2` docks at robustness {obj['robust_dock_min']:.3f} "
+            f"or more (`smooth`: {obj['smooth_dock_median']:.3f}), every sub-task at "
+            f"{obj['robust_every_min']:.3f} or more.",
+        ]
+    return [*out, ""]
 
 
 def main(argv: list[str] | None = None) -> int:

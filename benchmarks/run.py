@@ -22,6 +22,10 @@ Parts (``--only`` picks some; the README section is rebuilt from whatever result
 - ``solvers``: IPOPT and FATROP (``optimizer.solver``) on the same problem (22) of every
   one-robot mission x ``--solver-seeds``, and at K = 600 and 6000 (bench_solvers.py).
 - ``ros``: ``stlctl check`` of a 10-minute 50 Hz odometry bag, whole process (bench_ros.py).
+- ``own``: issue 22's own missions (patrol-hazard, response-doorway, either-or-walled,
+  forward-only-30) over ``--own-seeds`` in-process seeds, each trajectory judged by ``stlctl
+  check`` in another process, whole-process CPU over ``--seeds``, and the ``time`` and
+  ``robust`` objectives on the deliveries over 20 seeds (bench_own.py).
 - ``online``: replan latency in process at ~600 remaining steps on the paper's scenarios,
   median and p95 with the stage seconds (bench_online.py).
 - ``teamscale``: the mastl-gcbf Cover and Sequence missions at 8, 16 and 32 robots, whole
@@ -65,6 +69,7 @@ PARTS = (
     "ros",
     "teamscale",
     "online",
+    "own",
 )
 
 
@@ -99,6 +104,9 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument(
         "--solver-seeds", type=int, default=None, help="seeds per mission and solver (3; quick 1)"
     )
+    p.add_argument(
+        "--own-seeds", type=int, default=None, help="in-process seeds, part own (100; quick 5)"
+    )
     p.add_argument("--quick", action="store_true", help="a few seeds, short sweeps (~2 min)")
     p.add_argument(
         "--only",
@@ -128,6 +136,7 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     a.maps_seeds = a.maps_seeds if a.maps_seeds is not None else (2 if a.quick else 5)
     a.team_seeds = a.team_seeds if a.team_seeds is not None else (5 if a.quick else 100)
     a.field_seeds = a.field_seeds if a.field_seeds is not None else (5 if a.quick else 100)
+    a.own_seeds = a.own_seeds if a.own_seeds is not None else (5 if a.quick else 100)
     a.solver_seeds = a.solver_seeds if a.solver_seeds is not None else (1 if a.quick else 3)
     for name in (
         "seeds",
@@ -141,6 +150,7 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
         "team_seeds",
         "field_seeds",
         "solver_seeds",
+        "own_seeds",
     ):
         if getattr(a, name) < 1:
             p.error(f"--{name.replace('_', '-')} must be at least 1")
@@ -245,9 +255,17 @@ def main(argv: list[str] | None = None) -> int:
         data["meta"]["quick"] = args.quick
         common.say(f"wrote {common.write_json('teamscale', data)}")
 
+    if "own" in parts:
+        import bench_own
+
+        bench_own.run_success(args.own_seeds)
+        bench_own.run_missions(args.seeds)
+        bench_own.run_objective(3 if args.quick else 20)
+
     res = {name: common.read_json(name) for name in PARTS}
     import bench_before
     import bench_field
+    import bench_own
     import bench_random
     import bench_ros
     import bench_solvers
@@ -266,6 +284,7 @@ def main(argv: list[str] | None = None) -> int:
         + bench_solvers.targets(res["solvers"])
         + bench_ros.targets(res["ros"])
         + bench_random.wide_targets(common.read_json("random-wide"))
+        + bench_own.targets(res["own"])
     )
     if res["scaling"]:
         common.say(f"wrote {report.plot_scaling(res['scaling'])}")
@@ -280,7 +299,8 @@ def main(argv: list[str] | None = None) -> int:
         + bench_field.render_lines(res["field"])
         + bench_solvers.render_lines(res["solvers"])
         + bench_teamscale.render_lines(res["teamscale"])
-        + bench_random.render_wide_lines(common.read_json("random-wide")),
+        + bench_random.render_wide_lines(common.read_json("random-wide"))
+        + bench_own.render_lines(res["own"]),
     )
     if not args.no_readme:
         if report.update_readme(text):
