@@ -346,7 +346,7 @@ def targets(data: dict[str, Any] | None) -> list[tuple[str, str, bool | None]]:
         if timed:
             cells = "; ".join(
                 f"{ln['mission']} {ln['cpu_median_s']:.2f} s (p90 {ln['cpu_p90_s']:.2f} s, "
-                f"{ln['whole_seeds']} seeds, load {ln['load1_median']:g})"
+                f"{ln['whole_seeds']} seeds, load {ln['load1_median']:.1f})"
                 for ln in timed
             )
             out.append(
@@ -393,7 +393,8 @@ def render_lines(data: dict[str, Any] | None) -> list[str]:
     if lines:
         meta = lines[0].get("meta") or data["meta"]
         out += [
-            f"Measured {_meta_line(meta)}.",
+            f"Success measured {_meta_line(meta)}; whole processes over seeds "
+            f"0-{(lines[0]['whole_seeds'] or 1) - 1}, each also checked in another process.",
             "",
             "| mission | solved + accepted by check | needed > 1 plan | in-process CPU median s "
             "| whole-process CPU median s | p90 s | load (1 min) | not solved |",
@@ -407,7 +408,9 @@ def render_lines(data: dict[str, Any] | None) -> list[str]:
                 + ("–" if ln["cpu_median_s"] is None else f"{ln['cpu_median_s']:.2f}")
                 + " | "
                 + ("–" if ln["cpu_p90_s"] is None else f"{ln['cpu_p90_s']:.2f}")
-                + f" | {ln['load1_median'] if ln['load1_median'] is not None else '–'} | "
+                + " | "
+                + ("–" if ln["load1_median"] is None else f"{ln['load1_median']:.1f}")
+                + " | "
                 f"{fails or '–'} |"
             )
     obj = (data.get("objective") or {}).get("summary")
