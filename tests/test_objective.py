@@ -165,3 +165,17 @@ def test_robust_docks_with_the_robustness_asked_for(tmp_path: Path) -> None:
     _, rho = _met(out)
     assert rho["F[0,150] G[0,8] charger"] >= 0.2 - 1e-6
     assert min(rho.values()) >= 0.2 - 1e-6  # every region is deep enough for 0.2 here
+
+
+def test_time_cap_drives_the_first_plan_at_v_max_and_slows_on_re_plans() -> None:
+    """The re-timed stretches' speed (issue 22: at 0.9 v_max the deliveries ended only 29.9 %
+    earlier than smooth): v_max on the first plan, 0.9 v_max on re-plans after the optimiser
+    could not follow, the planner's own cap once re-plans slowed it below LAST_RESORT."""
+    from stlctl.optimise.retime import LAST_RESORT, TIME_SPEED, time_cap
+
+    nominal, v_max = 0.3, 0.5
+    assert time_cap(nominal, nominal, v_max) == pytest.approx(v_max)
+    assert time_cap(0.8 * nominal, nominal, v_max) == pytest.approx(TIME_SPEED * v_max)
+    slow = 0.99 * LAST_RESORT * nominal
+    assert time_cap(slow, nominal, v_max) == pytest.approx(slow)
+    assert time_cap(0.48, 0.3, 0.5) == pytest.approx(0.5)  # a raised cap: still v_max
