@@ -213,8 +213,9 @@ REGRESSIONS = sorted((ROOT / "tests" / "data" / "regressions").glob("giveup-seed
 def test_former_random_give_ups_solve(path):
     """Random missions the planner once gave up on (each has a witness): a split F whose last
     piece is short is met in an earlier piece, a standing G is waited out before a tree leaves
-    it."""
-    res = solve(load_mission_file(path), seed=0)
+    it.  No wall limit (``time_limit=0``): the iteration budgets decide, not the machine's
+    load (seed w48 takes ~18 s CPU)."""
+    res = solve(load_mission_file(path), seed=0, time_limit=0)
     assert res.solved, res.message
 
 
