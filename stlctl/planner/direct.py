@@ -77,25 +77,46 @@ def cell_chain(
     return [np.asarray(p0, dtype=float), *pts]
 
 
+PULL_CHUNK = 32
+"""Later points tested at once (one vectorised ``covers``) while pulling a chain tight."""
+
+
 def pulled(
     space: PlanningSpace, pts: Sequence[np.ndarray], free: BaseGeometry | None = None
 ) -> list[np.ndarray] | None:
     """``pts`` pulled tight: from each kept point to the furthest later point its segment
     reaches through ``free`` (default the free space; the first segment, from a start that
     may lie outside it, through the free space) (None: two consecutive points are not
-    joined)."""
+    joined).  The later points are tested furthest first, :data:`PULL_CHUNK` at a time in
+    one vectorised ``covers`` (the same points as one test each, far fewer calls)."""
+    arr = np.asarray(pts, dtype=float)
+    n = len(arr)
 
-    def joined(i: int, j: int) -> bool:
-        if free is None or i == 0:
-            return space.edge_free(pts[i], pts[j])
-        return bool(shapely.covers(free, shapely.linestrings([pts[i], pts[j]])))
+    def furthest(i: int) -> int:
+        geom = space.free if free is None or i == 0 else free
+        hi = n - 1
+        while hi > i:
+            lo = max(i + 1, hi - PULL_CHUNK + 1)
+            ends = arr[lo : hi + 1]
+            segs = np.empty((len(ends), 2, 2))
+            segs[:, 0] = arr[i]
+            segs[:, 1] = ends
+            same = (ends == arr[i]).all(axis=1)
+            ok = np.zeros(len(ends), dtype=bool)
+            if (~same).any():
+                ok[~same] = shapely.covers(geom, shapely.linestrings(segs[~same]))
+            if same.any():
+                ok[same] = shapely.intersects_xy(geom, ends[same, 0], ends[same, 1])
+            hit = np.flatnonzero(ok)
+            if len(hit):
+                return lo + int(hit[-1])
+            hi = lo - 1
+        return i
 
     out = [pts[0]]
     i = 0
-    while i < len(pts) - 1:
-        j = len(pts) - 1
-        while j > i and not joined(i, j):
-            j -= 1
+    while i < n - 1:
+        j = furthest(i)
         if j == i:
             return None
         out.append(pts[j])
@@ -216,4 +237,4 @@ def _timed(
     return out, False
 
 
-__all__ = ["ROOM", "cell_chain", "direct_path", "direct_way", "pulled", "roomy_free"]
+__all__ = ["PULL_CHUNK", "ROOM", "cell_chain", "direct_path", "direct_way", "pulled", "roomy_free"]

@@ -72,6 +72,103 @@ def _moves(
     return out
 
 
+class _Lines:
+    """The grid's straight lines (rows, columns, both diagonals) as padded flat indices, and
+    what a sweep along them needs: a line sweep carries a distance along a run of free cells
+    in one go (a segmented running minimum of ``d - s c``, ``s`` the position on the line, ``c``
+    its move's cost; the runs kept apart by offsets of ``big`` per blocked cell), where one
+    pass of the 8 neighbour moves carries it one cell.  The relaxation then takes about as
+    many rounds as a shortest chain has bends, not cells."""
+
+    def __init__(self, ok: np.ndarray, h: float) -> None:
+        ny, nx = ok.shape
+        n = ny * nx
+        idx = np.arange(n).reshape(ny, nx)
+        self.n = n
+        self.sets: list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]] = []
+        okx = np.append(ok.ravel(), False)  # index n: a blocked sentinel (the padding)
+        self.pos_max = 0.0
+        self.runs = 1
+        for lines, c in (
+            (idx, h),
+            (idx.T, h),
+            (_diagonals(idx, n), h * math.sqrt(2.0)),
+            (_diagonals(idx[:, ::-1], n), h * math.sqrt(2.0)),
+        ):
+            line_ok = okx[lines]
+            pos = c * np.arange(lines.shape[1])
+            fwd = np.cumsum(~line_ok, axis=1).astype(float)
+            bwd = np.cumsum(~line_ok[:, ::-1], axis=1)[:, ::-1].astype(float)
+            self.pos_max = max(self.pos_max, float(pos[-1]))
+            self.runs = max(self.runs, int(fwd.max()) + 1)
+            self.sets.append((lines, line_ok, pos, fwd, bwd))
+
+    def sweep(self, ext: np.ndarray, tol: float) -> float:
+        """Every line swept both ways, in place on ``ext`` (the distances, flat, then the
+        sentinel's ``inf``); improvements below the offsets' rounding (``tol``, at least)
+        are left out.  The tolerance used (the offsets' rounding bound) is returned."""
+        fin = ext[np.isfinite(ext)]
+        top = (float(fin.max()) if len(fin) else 0.0) + 2.0 * self.pos_max
+        big = 2.0 ** math.ceil(math.log2(2.0 * top + 1.0))  # runs apart by more than any d
+        tol = max(tol, 8.0 * big * self.runs * 2.0**-52)
+        half = big / 2.0
+        for lines, line_ok, pos, fwd, bwd in self.sets:
+            v = ext[lines]
+            a = v - pos - big * fwd
+            np.minimum.accumulate(a, axis=1, out=a)
+            a += pos + big * fwd
+            b = (v + pos - big * bwd)[:, ::-1]
+            np.minimum.accumulate(b, axis=1, out=b)
+            b = b[:, ::-1] - pos + big * bwd
+            best = np.minimum(a, b)
+            best[(best >= half) | ~line_ok] = np.inf  # from another run of free cells: none
+            better = best < v - tol
+            ext[lines[better]] = best[better]
+            ext[self.n] = np.inf
+        return tol
+
+
+def _diagonals(idx: np.ndarray, n: int) -> np.ndarray:
+    """The diagonals (``i - j`` constant) of a 2-D index array, padded with ``n``."""
+    ny, nx = idx.shape
+    out = np.full((ny + nx - 1, min(ny, nx)), n)
+    for k, off in enumerate(range(-(ny - 1), nx)):
+        d = np.diagonal(idx, offset=off)
+        out[k, : len(d)] = d
+    return out
+
+
+def _relax(dist: np.ndarray, ok: np.ndarray, h: float, aim: np.ndarray | None = None) -> np.ndarray:
+    """Octile distances over the cells ``ok`` from the finite cells of ``dist`` (the
+    fixed point of the 8 neighbour moves, no move ending in a blocked cell, to within
+    :data:`SLACK` of a cell): rounds of line sweeps (:class:`_Lines`) and one pass of the
+    neighbour moves, until a round improves no cell by more than the sweeps' rounding.
+    ``aim``: stop once every cell that changed is no nearer than ``aim``'s nearest (only the
+    distances below that one are exact then)."""
+    ny, nx = dist.shape
+    ext = np.append(dist.ravel(), np.inf)
+    d = ext[:-1].reshape(ny, nx)
+    lines = _Lines(ok, h)
+    wall = np.where(ok, 0.0, np.inf)  # no move ends in a blocked cell
+    moves = _moves(ny, nx, h)
+    tol = 1e-12
+    while True:
+        before = d.copy()
+        tol = lines.sweep(ext, tol)
+        for dst, src, c in moves:
+            np.minimum(d[dst], d[src] + (wall[dst] + c), out=d[dst])
+        changed = d < before - tol
+        if not changed.any():
+            break
+        if aim is not None and d[changed].min() >= d[aim].min():
+            break  # the goal's nearest cell is final: nothing nearer changes any more
+    return d.copy()
+
+
+SLACK = 1e-6
+"""A descent's step may rise by this much of a cell (the relaxation's rounding)."""
+
+
 def distance_field(
     free: BaseGeometry,
     source: np.ndarray,
@@ -106,18 +203,7 @@ def distance_field(
     j = int(np.clip(round((source[0] - x0) / h), 0, nx - 1))
     dist[i, j] = 0.0
     ok[i, j] = True
-    wall = np.where(ok, 0.0, np.inf)  # no move ends in a blocked cell
-    moves = _moves(ny, nx, h)
-    while True:  # relax in place over the 8 neighbours until nothing changes
-        before = dist.copy()
-        for dst, src, c in moves:
-            np.minimum(dist[dst], dist[src] + (wall[dst] + c), out=dist[dst])
-        changed = before != dist
-        if not changed.any():
-            break
-        if aim is not None and dist[changed].min() >= dist[aim].min():
-            break  # the goal's nearest cell is final: nothing nearer changes any more
-    out = DistanceField(x0, y0, h, dist)
+    out = DistanceField(x0, y0, h, _relax(dist, ok, h, aim))
     if not strict:
         out.__dict__["centres"] = centres  # made already (cached_property's slot)
     return out
@@ -156,16 +242,7 @@ def goal_field(free: BaseGeometry, goal: BaseGeometry, cells: int = CELLS) -> Di
     aim = shapely.intersects_xy(goal, X.ravel(), Y.ravel()).reshape(X.shape) & ok
     out: DistanceField | None = None
     if aim.any():
-        dist = np.where(aim, 0.0, np.inf)
-        wall = np.where(ok, 0.0, np.inf)
-        moves = _moves(ny, nx, h)
-        while True:
-            before = dist.copy()
-            for dst, src, c in moves:
-                np.minimum(dist[dst], dist[src] + (wall[dst] + c), out=dist[dst])
-            if (before == dist).all():
-                break
-        out = DistanceField(x0, y0, h, dist)
+        out = DistanceField(x0, y0, h, _relax(np.where(aim, 0.0, np.inf), ok, h))
     _goal_fields[key] = out
     while len(_goal_fields) > GOAL_FIELDS:
         _goal_fields.popitem(last=False)
@@ -197,7 +274,7 @@ def descent(field: DistanceField, p: np.ndarray) -> list[tuple[int, int]] | None
         )
         if best is None or not math.isfinite(best[0]) or len(chain) > nx * ny:
             return None
-        if math.isfinite(here) and not best[0] <= here + 1e-9:
+        if math.isfinite(here) and not best[0] <= here + SLACK * h:
             return None
         _, i, j = best
         here = float(dist[i, j])
