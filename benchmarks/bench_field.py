@@ -28,6 +28,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -36,6 +37,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
@@ -120,6 +123,7 @@ def run_seed(path: Path, seed: int, time_limit: float, work: Path) -> dict[str, 
         "--time-limit",
         f"{time_limit:g}",
     ]
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     try:
         proc = subprocess.run(
@@ -129,11 +133,14 @@ def run_seed(path: Path, seed: int, time_limit: float, work: Path) -> dict[str, 
     except subprocess.TimeoutExpired:
         code, err = -1, f"no exit {time_limit + 120:g} s after the start"
     wall = time.perf_counter() - t0
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)  # the solve process's user + sys
+    cpu = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
     rep = _read_report(out)
     row: dict[str, Any] = {
         "seed": seed,
         "exit": code,
         "wall_s": round(wall, 3),
+        "cpu_s": round(cpu, 3),
         "load1": round(os.getloadavg()[0], 2),
         "status": rep.get("status", "missing-report"),
         "reason": rep.get("reason"),
@@ -158,6 +165,44 @@ def run_seed(path: Path, seed: int, time_limit: float, work: Path) -> dict[str, 
     return row
 
 
+def run_seed_in_process(path: Path, seed: int, time_limit: float) -> dict[str, Any]:
+    """One solve in this process (``stlctl.pipeline.solve``; CPU by ``time.process_time``)
+    and, when solved, :func:`stlctl.check.check_trajectory` of its trajectory with its
+    controls (the independent judge; the whole-process runs re-judge in another process).
+    A JSON-ready row like :func:`run_seed`'s."""
+    import warnings
+
+    from stlctl.check import check_trajectory
+    from stlctl.mission import load_mission_file
+    from stlctl.pipeline import solve
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        m = load_mission_file(path)
+    c0, t0 = time.process_time(), time.perf_counter()
+    res = solve(m, seed=seed, time_limit=time_limit)
+    cpu, wall = time.process_time() - c0, time.perf_counter() - t0
+    row: dict[str, Any] = {
+        "seed": seed,
+        "in_process": True,
+        "wall_s": round(wall, 3),
+        "cpu_s": round(cpu, 3),
+        "load1": round(os.getloadavg()[0], 2),
+        "status": res.status.value,
+        "reason": res.reason.value if res.reason is not None else None,
+        "K": m.K,
+    }
+    if res.status.value != "solved" or res.states is None:
+        row["message"] = str(res.message)[:400]
+        row["verified"] = False
+        return row
+    t = m.tau * np.arange(len(res.states))
+    chk = check_trajectory(m, t, res.states, res.controls)
+    row["check"] = {"satisfied": bool(chk.satisfied), "robustness": float(chk.robustness)}
+    row["verified"] = bool(chk.satisfied)
+    return row
+
+
 def summarise(sc: Scenario, rows: list[dict[str, Any]], seeds: int) -> dict[str, Any]:
     """A scenario's line: counts, medians, failures (every seed that is not as expected)."""
     verified = [r for r in rows if r.get("verified")]
@@ -176,6 +221,8 @@ def summarise(sc: Scenario, rows: list[dict[str, Any]], seeds: int) -> dict[str,
         "infeasible": len(infeasible),
         "as_expected": len(as_expected),
         "median_s": median(r["wall_s"] for r in rows),
+        "median_cpu_s": median(r.get("cpu_s") for r in rows),
+        "in_process": any(r.get("in_process") for r in rows),
         "median_solved_s": median(r["wall_s"] for r in verified),
         "max_s": max((r["wall_s"] for r in rows), default=None),
         "target_s": sc.target_s,
@@ -195,8 +242,11 @@ def run(
     time_limit: float = DEFAULT_TIME_LIMIT,
     budget: float | None = None,
     only: Sequence[str] | None = None,
+    in_process: bool = False,
 ) -> dict[str, Any]:
-    """Every scenario x seeds, one whole process at a time.  The ``field.json`` contents."""
+    """Every scenario x seeds, one whole process at a time (``in_process``: one solve at a
+    time in this process, for success counts over many seeds).  The ``field.json``
+    (``field-success.json``) contents."""
     t0 = time.perf_counter()
     out = []
     with tempfile.TemporaryDirectory(prefix="stlctl-field-") as tmp:
@@ -213,7 +263,10 @@ def run(
             for s in range(seeds):
                 if budget is not None and spent >= budget:
                     break
-                row = run_seed(mission_path(sc.stem), s, time_limit, work)
+                if in_process:
+                    row = run_seed_in_process(mission_path(sc.stem), s, time_limit)
+                else:
+                    row = run_seed(mission_path(sc.stem), s, time_limit, work)
                 spent += row["wall_s"]
                 rows.append(row)
             line = summarise(sc, rows, seeds)
@@ -223,7 +276,9 @@ def run(
                 f"{'verified' if sc.expect == 'solved' else 'infeasible as expected'}"
                 f" ({seeds - line['seeds_run']} not run), median {line['median_s']:.2f} s"
             )
-    meta = machine_info(part="field", seeds=seeds, time_limit=time_limit, budget=budget)
+    meta = machine_info(
+        part="field", seeds=seeds, time_limit=time_limit, budget=budget, in_process=in_process
+    )
     return {"meta": meta, "bench_seconds": round(time.perf_counter() - t0, 1), "scenarios": out}
 
 
@@ -341,12 +396,18 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--time-limit", type=float, default=DEFAULT_TIME_LIMIT, help="s per solve")
     ap.add_argument("--budget", type=float, default=None, help="s per scenario at most")
     ap.add_argument("--only", action="append", help="only scenarios whose stem contains this")
-    ap.add_argument("--name", default="field", help="results/<name>.json (default field)")
+    ap.add_argument("--name", default=None, help="results/<name>.json (field, field-success)")
+    ap.add_argument(
+        "--in-process",
+        action="store_true",
+        help="solve in this process (success counts; results/field-success.json)",
+    )
     a = ap.parse_args(argv)
     if a.seeds < 1 or a.time_limit < 0:
         ap.error("--seeds must be at least 1 and --time-limit at least 0")
-    data = run(a.seeds, a.time_limit, a.budget, a.only)
-    say(f"wrote {write_json(a.name, data)}")
+    data = run(a.seeds, a.time_limit, a.budget, a.only, in_process=a.in_process)
+    name = a.name or ("field-success" if a.in_process else "field")
+    say(f"wrote {write_json(name, data)}")
     print_table(data)
     return 0
 

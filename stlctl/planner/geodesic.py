@@ -138,6 +138,22 @@ def _diagonals(idx: np.ndarray, n: int) -> np.ndarray:
     return out
 
 
+_LINES: OrderedDict[tuple[bytes, tuple[int, ...], float], _Lines] = OrderedDict()
+
+
+def _lines_of(ok: np.ndarray, h: float) -> _Lines:
+    """:class:`_Lines` of a grid, kept for the last few grids (every goal field of one map
+    has the same grid)."""
+    key = (ok.tobytes(), ok.shape, h)
+    if key in _LINES:
+        _LINES.move_to_end(key)
+        return _LINES[key]
+    out = _LINES[key] = _Lines(ok, h)
+    while len(_LINES) > 8:
+        _LINES.popitem(last=False)
+    return out
+
+
 def _relax(dist: np.ndarray, ok: np.ndarray, h: float, aim: np.ndarray | None = None) -> np.ndarray:
     """Octile distances over the cells ``ok`` from the finite cells of ``dist`` (the
     fixed point of the 8 neighbour moves, no move ending in a blocked cell, to within
@@ -148,7 +164,7 @@ def _relax(dist: np.ndarray, ok: np.ndarray, h: float, aim: np.ndarray | None = 
     ny, nx = dist.shape
     ext = np.append(dist.ravel(), np.inf)
     d = ext[:-1].reshape(ny, nx)
-    lines = _Lines(ok, h)
+    lines = _lines_of(ok, h)
     wall = np.where(ok, 0.0, np.inf)  # no move ends in a blocked cell
     moves = _moves(ny, nx, h)
     tol = 1e-12
