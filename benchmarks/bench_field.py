@@ -282,37 +282,66 @@ def run(
     return {"meta": meta, "bench_seconds": round(time.perf_counter() - t0, 1), "scenarios": out}
 
 
-def _ok(line: dict[str, Any]) -> bool:
+def _time(line: dict[str, Any]) -> float | None:
+    """The scenario's measured time against its target: the median CPU seconds (user + sys)
+    of the whole processes where they were recorded (the machine is shared: wall times
+    there follow the load), else the median wall time."""
+    cpu = line.get("median_cpu_s")
+    return cpu if cpu is not None else line["median_s"]
+
+
+def _success_lines(success: dict[str, Any] | None) -> dict[str, dict[str, Any]]:
+    return {ln["mission"]: ln for ln in (success or {}).get("scenarios", [])}
+
+
+def _read_success() -> dict[str, Any] | None:
+    from bench_common import read_json
+
+    return read_json("field-success")
+
+
+def _ok(line: dict[str, Any], many: dict[str, Any] | None = None) -> bool:
     """Issue 22's target for one scenario: >= 95 % of the seeds asked for as expected (seeds
-    not run count as misses), none rejected by check, no verified solution of a scenario
-    expected infeasible, median within the time target."""
-    med = line["median_s"]
+    not run count as misses; the in-process run over many seeds, ``many``, when there is
+    one, else the whole processes), none rejected by check, no verified solution of a
+    scenario expected infeasible, median whole-process time within the target."""
+    med = _time(line)
+    counted = many if many is not None else line
     return (
-        line["as_expected"] >= SUCCESS_TARGET * line["seeds"]
+        counted["as_expected"] >= SUCCESS_TARGET * counted["seeds"]
         and not line["rejected"]
+        and not counted["rejected"]
         and not (line["expect"] != "solved" and line["verified"])  # a solution where none is
         and med is not None
         and med <= line["target_s"]
     )
 
 
-def targets(data: dict[str, Any] | None) -> list[tuple[str, str, bool | None]]:
+def targets(
+    data: dict[str, Any] | None, success: dict[str, Any] | None = None
+) -> list[tuple[str, str, bool | None]]:
     """One row ``(target, measured, ok)`` of the README's targets table for this part: every
-    scenario as :func:`_ok` asks (the table below it has the numbers)."""
+    scenario as :func:`_ok` asks (the table below it has the numbers); ``success`` defaults
+    to ``results/field-success.json``."""
     if not data or not data["scenarios"]:
         return []
+    many = _success_lines(success if success is not None else _read_success())
     lines = data["scenarios"]
-    missed = [ln for ln in lines if not _ok(ln)]
-    cells = ", ".join(
-        f"{ln['mission']} {ln['as_expected']}/{ln['seeds']}"
-        + ("" if ln["median_s"] is None else f" {ln['median_s']:.2f} s")
-        for ln in missed
-    )
+    missed = [ln for ln in lines if not _ok(ln, many.get(ln["mission"]))]
+
+    def cell(ln: dict[str, Any]) -> str:
+        c = many.get(ln["mission"], ln)
+        t = _time(ln)
+        return f"{ln['mission']} {c['as_expected']}/{c['seeds']}" + (
+            "" if t is None else f" {t:.2f} s"
+        )
+
+    cells = ", ".join(cell(ln) for ln in missed)
     return [
         (
             f"field's benchmark set ({len(lines)} scenarios): each >= 95 % of the seeds solved "
             "and verified (stepping stones: reported infeasible), whole-process median <= 1 s "
-            "(door puzzle 2 <= 4 s)",
+            "CPU (door puzzle 2 <= 4 s)",
             f"{len(lines) - len(missed)} of {len(lines)} met"
             + (f"; missed: {cells}" if missed else ""),
             not missed,
@@ -332,27 +361,47 @@ def _fail_cell(line: dict[str, Any]) -> str:
     return ", ".join(f"{k}: {v}" for k, v in sorted(counts.items())) or "–"
 
 
-def render_lines(data: dict[str, Any] | None) -> list[str]:
-    """The README's paragraph on the field's scenarios: stlctl beside STL-GCS and stlpy."""
+def render_lines(data: dict[str, Any] | None, success: dict[str, Any] | None = None) -> list[str]:
+    """The README's paragraph on the field's scenarios: stlctl beside STL-GCS and stlpy
+    (``success``: the in-process run over many seeds, default ``results/field-success.json``)."""
     if not data:
         return []
     from bench_report import _meta_line
 
+    succ = success if success is not None else _read_success()
+    many = _success_lines(succ)
     meta = data["meta"]
     lines = [
         "**The field's benchmark set** (`benchmarks/bench_field.py`, missions in "
         "`benchmarks/field/`, each translated for a unicycle as its header says; whole "
         "`stlctl solve --no-plots -q` processes, every `solved` re-judged by `stlctl check "
         "--json` in another process).",
-        f"stlctl measured {_meta_line(meta)}; {meta['seeds']} seeds asked per scenario, "
-        f"`--time-limit {meta['time_limit']:g}`"
-        + (f", at most {meta['budget']:g} s per scenario" if meta.get("budget") else "")
-        + ". STL-GCS and stlpy MICP: the figures published for them (issue 22), on their "
-        "authors' hardware, not re-measured here.",
+        f"**Hardware.** stlctl: whole processes measured {_meta_line(meta)}; "
+        f"{meta['seeds']} seeds asked per scenario, `--time-limit {meta['time_limit']:g}`"
+        + (f", at most {meta['budget']:g} s (wall) per scenario" if meta.get("budget") else "")
+        + ". The machine is shared (about 6 engineers on 2 cores), so the time compared with "
+        "the target is the median CPU time (user + sys) of the whole process; the wall "
+        "median is shown beside it."
+        + (
+            f" Success over many seeds: in-process solves (`bench_field.py --in-process`, "
+            f"`stlctl.pipeline.solve`, then `check_trajectory` with the controls), "
+            f"{_meta_line(succ['meta'])}; {succ['meta']['seeds']} seeds asked"
+            + (
+                f", at most {succ['meta']['budget']:g} s (wall) per scenario"
+                if succ["meta"].get("budget")
+                else ""
+            )
+            + "."
+            if succ
+            else ""
+        )
+        + " STL-GCS and stlpy MICP: the figures published for them (issue 22), on their "
+        "authors' hardware (not stated there), not re-measured here.",
         "",
-        "| scenario | source | K | stlctl solved / seeds | stlctl median | target "
-        "| STL-GCS | stlpy MICP | not as expected |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| scenario | source | K | stlctl whole processes solved / seeds | stlctl CPU median "
+        "| wall median | target | stlctl in-process solved / seeds | STL-GCS | stlpy MICP "
+        "| not as expected |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for line in data["scenarios"]:
         got = f"{line['as_expected']}/{line['seeds_run']}"
@@ -360,10 +409,23 @@ def render_lines(data: dict[str, Any] | None) -> list[str]:
             got += " infeasible (expected)"
         if line["seeds_run"] < line["seeds"]:
             got += f" (of {line['seeds']})"
+        m = many.get(line["mission"])
+        if m is None:
+            inproc = "–"
+        else:
+            inproc = f"{m['as_expected']}/{m['seeds_run']}" + (
+                f" (of {m['seeds']})" if m["seeds_run"] < m["seeds"] else ""
+            )
+        fails = (
+            _fail_cell(line)
+            if m is None
+            else _fail_cell({"failures": line["failures"] + m["failures"]})
+        )
         lines.append(
             f"| {line['mission']} | {line['source']} | {line['K'] or '–'} | {got} "
-            f"| {_s(line['median_s'])} | <= {line['target_s']:g} s | {_s(line['stl_gcs_s'])} "
-            f"| {_s(line['stlpy_micp_s'])} | {_fail_cell(line)} |"
+            f"| {_s(line.get('median_cpu_s'))} | {_s(line['median_s'])} "
+            f"| <= {line['target_s']:g} s | {inproc} | {_s(line['stl_gcs_s'])} "
+            f"| {_s(line['stlpy_micp_s'])} | {fails} |"
         )
     lines += [
         "",

@@ -118,7 +118,7 @@ def test_an_expected_infeasible_scenario_counts_infeasible_answers() -> None:
         r["wall_s"] = 0.6
     line = bench_field.summarise(sc, rows, 100)
     assert line["as_expected"] == 100 and not line["failures"] and bench_field._ok(line)
-    [(_, measured, ok)] = bench_field.targets({"scenarios": [line]})
+    [(_, measured, ok)] = bench_field.targets({"scenarios": [line]}, success={})
     assert ok and measured == "1 of 1 met"
     assert not bench_field._ok(bench_field.summarise(sc, _rows(1, 99, 0.6), 100))
 
@@ -140,17 +140,21 @@ def test_table_shows_stlctl_beside_the_published_figures(capsys: pytest.CaptureF
         bench_field.summarise(bench_field.BY_STEM["sun-rover"], _rows(2, 0, 0.7), 5),
     ]
     data = {"meta": meta, "scenarios": lines}
-    text = "\n".join(bench_field.render_lines(data))
-    assert "2 × Test CPU" in text
+    text = "\n".join(bench_field.render_lines(data, success={}))
+    assert "2 × Test CPU" in text and "**Hardware.**" in text
     assert (
-        "| sun-door-puzzle-1 | STLPlanning | 300 | 3/5 | 0.80 s | <= 1 s | 4.50 s | 3020 s" in text
+        "| sun-door-puzzle-1 | STLPlanning | 300 | 3/5 | – | 0.80 s | <= 1 s | – | 4.50 s "
+        "| 3020 s" in text
     )
     assert "| time_limit: 2 |" in text
-    assert "| sun-rover | STLPlanning | 300 | 2/2 (of 5) | 0.70 s | <= 1 s | 3.86 s | 866 s" in text
+    assert (
+        "| sun-rover | STLPlanning | 300 | 2/2 (of 5) | – | 0.70 s | <= 1 s | – | 3.86 s | 866 s"
+        in text
+    )
     bench_field.print_table(data)
     out = capsys.readouterr().out
     assert "sun-door-puzzle-1 seed 3: infeasible (time_limit) after 60.0 s: m" in out
-    [(_, measured, ok)] = bench_field.targets(data)
+    [(_, measured, ok)] = bench_field.targets(data, success={})
     assert not ok and measured.startswith("0 of 2 met; missed: sun-door-puzzle-1 3/5 0.80 s")
     assert bench_field.targets(None) == [] and bench_field.render_lines(None) == []
 
@@ -223,3 +227,24 @@ def test_scenarios_stlctl_fails_on_are_feasible_as_translated(stem: str) -> None
     r = check_trajectory(m, m.tau * np.arange(m.K + 1), states, controls)
     assert r.satisfied, r.reasons
     assert r.robustness >= 0.09
+
+
+def test_cpu_medians_and_in_process_counts_decide_the_target() -> None:
+    """The whole processes' CPU median is what meets the time target (their wall median
+    follows the load); the success count is the in-process run's when there is one."""
+    sc = bench_field.BY_STEM["sun-door-puzzle-1"]
+    rows = _rows(10, 0, 3.0)  # wall 3 s under load ...
+    for r in rows:
+        r["cpu_s"] = 0.9  # ... but 0.9 s CPU
+    line = bench_field.summarise(sc, rows, 10)
+    assert line["median_cpu_s"] == 0.9 and bench_field._ok(line)
+    many = bench_field.summarise(sc, _rows(90, 10, 0.5), 100)
+    assert not bench_field._ok(line, many)  # 90 of 100 in process: missed
+    assert bench_field._ok(line, bench_field.summarise(sc, _rows(96, 4, 0.5), 100))
+    meta = {"date": "d", "cpu_count": 2, "cpu_model": "C", "python": "3.11",
+            "versions": {}, "git": {}, "seeds": 10, "time_limit": 60.0}  # fmt: skip
+    succ = {"meta": {**meta, "seeds": 100}, "scenarios": [many]}
+    text = "\n".join(bench_field.render_lines({"meta": meta, "scenarios": [line]}, succ))
+    assert "| 10/10 | 0.90 s | 3.00 s | <= 1 s | 90/100 |" in text and "in-process" in text
+    [(_, measured, ok)] = bench_field.targets({"scenarios": [line]}, succ)
+    assert not ok and "sun-door-puzzle-1 90/100 0.90 s" in measured

@@ -2,7 +2,9 @@
 
 A grid over the free space's bounds marks every cell whose centre is within ``h / sqrt 2`` of
 the free space ("possibly free": a superset of the cells any free path crosses); octile
-distances from the source cell are relaxed over the 8 neighbours until nothing changes.  The
+distances from the source cell are relaxed over the 8 neighbours until nothing changes (in
+rounds of line sweeps, :func:`_relax`: within 1e-9 m of that fixed point, far inside the
+``3 h`` below).  The
 octile length of a cell chain is at most ``1.0824`` times the length of the path it follows,
 up to a cell or two at the ends, so ``octile / 1.0824 - 3 h`` is a lower bound on any free path
 — never more than the true shortest path, which is what an infeasibility claim needs.
