@@ -28,6 +28,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -36,6 +37,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
@@ -120,6 +123,7 @@ def run_seed(path: Path, seed: int, time_limit: float, work: Path) -> dict[str, 
         "--time-limit",
         f"{time_limit:g}",
     ]
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     try:
         proc = subprocess.run(
@@ -129,11 +133,14 @@ def run_seed(path: Path, seed: int, time_limit: float, work: Path) -> dict[str, 
     except subprocess.TimeoutExpired:
         code, err = -1, f"no exit {time_limit + 120:g} s after the start"
     wall = time.perf_counter() - t0
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)  # the solve process's user + sys
+    cpu = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
     rep = _read_report(out)
     row: dict[str, Any] = {
         "seed": seed,
         "exit": code,
         "wall_s": round(wall, 3),
+        "cpu_s": round(cpu, 3),
         "load1": round(os.getloadavg()[0], 2),
         "status": rep.get("status", "missing-report"),
         "reason": rep.get("reason"),
@@ -158,6 +165,44 @@ def run_seed(path: Path, seed: int, time_limit: float, work: Path) -> dict[str, 
     return row
 
 
+def run_seed_in_process(path: Path, seed: int, time_limit: float) -> dict[str, Any]:
+    """One solve in this process (``stlctl.pipeline.solve``; CPU by ``time.process_time``)
+    and, when solved, :func:`stlctl.check.check_trajectory` of its trajectory with its
+    controls (the independent judge; the whole-process runs re-judge in another process).
+    A JSON-ready row like :func:`run_seed`'s."""
+    import warnings
+
+    from stlctl.check import check_trajectory
+    from stlctl.mission import load_mission_file
+    from stlctl.pipeline import solve
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        m = load_mission_file(path)
+    c0, t0 = time.process_time(), time.perf_counter()
+    res = solve(m, seed=seed, time_limit=time_limit)
+    cpu, wall = time.process_time() - c0, time.perf_counter() - t0
+    row: dict[str, Any] = {
+        "seed": seed,
+        "in_process": True,
+        "wall_s": round(wall, 3),
+        "cpu_s": round(cpu, 3),
+        "load1": round(os.getloadavg()[0], 2),
+        "status": res.status.value,
+        "reason": res.reason.value if res.reason is not None else None,
+        "K": m.K,
+    }
+    if res.status.value != "solved" or res.states is None:
+        row["message"] = str(res.message)[:400]
+        row["verified"] = False
+        return row
+    t = m.tau * np.arange(len(res.states))
+    chk = check_trajectory(m, t, res.states, res.controls)
+    row["check"] = {"satisfied": bool(chk.satisfied), "robustness": float(chk.robustness)}
+    row["verified"] = bool(chk.satisfied)
+    return row
+
+
 def summarise(sc: Scenario, rows: list[dict[str, Any]], seeds: int) -> dict[str, Any]:
     """A scenario's line: counts, medians, failures (every seed that is not as expected)."""
     verified = [r for r in rows if r.get("verified")]
@@ -176,6 +221,8 @@ def summarise(sc: Scenario, rows: list[dict[str, Any]], seeds: int) -> dict[str,
         "infeasible": len(infeasible),
         "as_expected": len(as_expected),
         "median_s": median(r["wall_s"] for r in rows),
+        "median_cpu_s": median(r.get("cpu_s") for r in rows),
+        "in_process": any(r.get("in_process") for r in rows),
         "median_solved_s": median(r["wall_s"] for r in verified),
         "max_s": max((r["wall_s"] for r in rows), default=None),
         "target_s": sc.target_s,
@@ -195,8 +242,11 @@ def run(
     time_limit: float = DEFAULT_TIME_LIMIT,
     budget: float | None = None,
     only: Sequence[str] | None = None,
+    in_process: bool = False,
 ) -> dict[str, Any]:
-    """Every scenario x seeds, one whole process at a time.  The ``field.json`` contents."""
+    """Every scenario x seeds, one whole process at a time (``in_process``: one solve at a
+    time in this process, for success counts over many seeds).  The ``field.json``
+    (``field-success.json``) contents."""
     t0 = time.perf_counter()
     out = []
     with tempfile.TemporaryDirectory(prefix="stlctl-field-") as tmp:
@@ -213,7 +263,10 @@ def run(
             for s in range(seeds):
                 if budget is not None and spent >= budget:
                     break
-                row = run_seed(mission_path(sc.stem), s, time_limit, work)
+                if in_process:
+                    row = run_seed_in_process(mission_path(sc.stem), s, time_limit)
+                else:
+                    row = run_seed(mission_path(sc.stem), s, time_limit, work)
                 spent += row["wall_s"]
                 rows.append(row)
             line = summarise(sc, rows, seeds)
@@ -223,41 +276,72 @@ def run(
                 f"{'verified' if sc.expect == 'solved' else 'infeasible as expected'}"
                 f" ({seeds - line['seeds_run']} not run), median {line['median_s']:.2f} s"
             )
-    meta = machine_info(part="field", seeds=seeds, time_limit=time_limit, budget=budget)
+    meta = machine_info(
+        part="field", seeds=seeds, time_limit=time_limit, budget=budget, in_process=in_process
+    )
     return {"meta": meta, "bench_seconds": round(time.perf_counter() - t0, 1), "scenarios": out}
 
 
-def _ok(line: dict[str, Any]) -> bool:
+def _time(line: dict[str, Any]) -> float | None:
+    """The scenario's measured time against its target: the median CPU seconds (user + sys)
+    of the whole processes where they were recorded (the machine is shared: wall times
+    there follow the load), else the median wall time."""
+    cpu = line.get("median_cpu_s")
+    return cpu if cpu is not None else line["median_s"]
+
+
+def _success_lines(success: dict[str, Any] | None) -> dict[str, dict[str, Any]]:
+    return {ln["mission"]: ln for ln in (success or {}).get("scenarios", [])}
+
+
+def _read_success() -> dict[str, Any] | None:
+    from bench_common import read_json
+
+    return read_json("field-success")
+
+
+def _ok(line: dict[str, Any], many: dict[str, Any] | None = None) -> bool:
     """Issue 22's target for one scenario: >= 95 % of the seeds asked for as expected (seeds
-    not run count as misses), none rejected by check, no verified solution of a scenario
-    expected infeasible, median within the time target."""
-    med = line["median_s"]
+    not run count as misses; the in-process run over many seeds, ``many``, when there is
+    one, else the whole processes), none rejected by check, no verified solution of a
+    scenario expected infeasible, median whole-process time within the target."""
+    med = _time(line)
+    counted = many if many is not None else line
     return (
-        line["as_expected"] >= SUCCESS_TARGET * line["seeds"]
+        counted["as_expected"] >= SUCCESS_TARGET * counted["seeds"]
         and not line["rejected"]
+        and not counted["rejected"]
         and not (line["expect"] != "solved" and line["verified"])  # a solution where none is
         and med is not None
         and med <= line["target_s"]
     )
 
 
-def targets(data: dict[str, Any] | None) -> list[tuple[str, str, bool | None]]:
+def targets(
+    data: dict[str, Any] | None, success: dict[str, Any] | None = None
+) -> list[tuple[str, str, bool | None]]:
     """One row ``(target, measured, ok)`` of the README's targets table for this part: every
-    scenario as :func:`_ok` asks (the table below it has the numbers)."""
+    scenario as :func:`_ok` asks (the table below it has the numbers); ``success`` defaults
+    to ``results/field-success.json``."""
     if not data or not data["scenarios"]:
         return []
+    many = _success_lines(success if success is not None else _read_success())
     lines = data["scenarios"]
-    missed = [ln for ln in lines if not _ok(ln)]
-    cells = ", ".join(
-        f"{ln['mission']} {ln['as_expected']}/{ln['seeds']}"
-        + ("" if ln["median_s"] is None else f" {ln['median_s']:.2f} s")
-        for ln in missed
-    )
+    missed = [ln for ln in lines if not _ok(ln, many.get(ln["mission"]))]
+
+    def cell(ln: dict[str, Any]) -> str:
+        c = many.get(ln["mission"], ln)
+        t = _time(ln)
+        return f"{ln['mission']} {c['as_expected']}/{c['seeds']}" + (
+            "" if t is None else f" {t:.2f} s"
+        )
+
+    cells = ", ".join(cell(ln) for ln in missed)
     return [
         (
             f"field's benchmark set ({len(lines)} scenarios): each >= 95 % of the seeds solved "
             "and verified (stepping stones: reported infeasible), whole-process median <= 1 s "
-            "(door puzzle 2 <= 4 s)",
+            "CPU (door puzzle 2 <= 4 s)",
             f"{len(lines) - len(missed)} of {len(lines)} met"
             + (f"; missed: {cells}" if missed else ""),
             not missed,
@@ -277,27 +361,47 @@ def _fail_cell(line: dict[str, Any]) -> str:
     return ", ".join(f"{k}: {v}" for k, v in sorted(counts.items())) or "–"
 
 
-def render_lines(data: dict[str, Any] | None) -> list[str]:
-    """The README's paragraph on the field's scenarios: stlctl beside STL-GCS and stlpy."""
+def render_lines(data: dict[str, Any] | None, success: dict[str, Any] | None = None) -> list[str]:
+    """The README's paragraph on the field's scenarios: stlctl beside STL-GCS and stlpy
+    (``success``: the in-process run over many seeds, default ``results/field-success.json``)."""
     if not data:
         return []
     from bench_report import _meta_line
 
+    succ = success if success is not None else _read_success()
+    many = _success_lines(succ)
     meta = data["meta"]
     lines = [
         "**The field's benchmark set** (`benchmarks/bench_field.py`, missions in "
         "`benchmarks/field/`, each translated for a unicycle as its header says; whole "
         "`stlctl solve --no-plots -q` processes, every `solved` re-judged by `stlctl check "
         "--json` in another process).",
-        f"stlctl measured {_meta_line(meta)}; {meta['seeds']} seeds asked per scenario, "
-        f"`--time-limit {meta['time_limit']:g}`"
-        + (f", at most {meta['budget']:g} s per scenario" if meta.get("budget") else "")
-        + ". STL-GCS and stlpy MICP: the figures published for them (issue 22), on their "
-        "authors' hardware, not re-measured here.",
+        f"**Hardware.** stlctl: whole processes measured {_meta_line(meta)}; "
+        f"{meta['seeds']} seeds asked per scenario, `--time-limit {meta['time_limit']:g}`"
+        + (f", at most {meta['budget']:g} s (wall) per scenario" if meta.get("budget") else "")
+        + ". The machine is shared (about 6 engineers on 2 cores), so the time compared with "
+        "the target is the median CPU time (user + sys) of the whole process; the wall "
+        "median is shown beside it."
+        + (
+            f" Success over many seeds: in-process solves (`bench_field.py --in-process`, "
+            f"`stlctl.pipeline.solve`, then `check_trajectory` with the controls), "
+            f"{_meta_line(succ['meta'])}; {succ['meta']['seeds']} seeds asked"
+            + (
+                f", at most {succ['meta']['budget']:g} s (wall) per scenario"
+                if succ["meta"].get("budget")
+                else ""
+            )
+            + "."
+            if succ
+            else ""
+        )
+        + " STL-GCS and stlpy MICP: the figures published for them (issue 22), on their "
+        "authors' hardware (not stated there), not re-measured here.",
         "",
-        "| scenario | source | K | stlctl solved / seeds | stlctl median | target "
-        "| STL-GCS | stlpy MICP | not as expected |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| scenario | source | K | stlctl whole processes solved / seeds | stlctl CPU median "
+        "| wall median | target | stlctl in-process solved / seeds | STL-GCS | stlpy MICP "
+        "| not as expected |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for line in data["scenarios"]:
         got = f"{line['as_expected']}/{line['seeds_run']}"
@@ -305,10 +409,23 @@ def render_lines(data: dict[str, Any] | None) -> list[str]:
             got += " infeasible (expected)"
         if line["seeds_run"] < line["seeds"]:
             got += f" (of {line['seeds']})"
+        m = many.get(line["mission"])
+        if m is None:
+            inproc = "–"
+        else:
+            inproc = f"{m['as_expected']}/{m['seeds_run']}" + (
+                f" (of {m['seeds']})" if m["seeds_run"] < m["seeds"] else ""
+            )
+        fails = (
+            _fail_cell(line)
+            if m is None
+            else _fail_cell({"failures": line["failures"] + m["failures"]})
+        )
         lines.append(
             f"| {line['mission']} | {line['source']} | {line['K'] or '–'} | {got} "
-            f"| {_s(line['median_s'])} | <= {line['target_s']:g} s | {_s(line['stl_gcs_s'])} "
-            f"| {_s(line['stlpy_micp_s'])} | {_fail_cell(line)} |"
+            f"| {_s(line.get('median_cpu_s'))} | {_s(line['median_s'])} "
+            f"| <= {line['target_s']:g} s | {inproc} | {_s(line['stl_gcs_s'])} "
+            f"| {_s(line['stlpy_micp_s'])} | {fails} |"
         )
     lines += [
         "",
@@ -341,12 +458,18 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--time-limit", type=float, default=DEFAULT_TIME_LIMIT, help="s per solve")
     ap.add_argument("--budget", type=float, default=None, help="s per scenario at most")
     ap.add_argument("--only", action="append", help="only scenarios whose stem contains this")
-    ap.add_argument("--name", default="field", help="results/<name>.json (default field)")
+    ap.add_argument("--name", default=None, help="results/<name>.json (field, field-success)")
+    ap.add_argument(
+        "--in-process",
+        action="store_true",
+        help="solve in this process (success counts; results/field-success.json)",
+    )
     a = ap.parse_args(argv)
     if a.seeds < 1 or a.time_limit < 0:
         ap.error("--seeds must be at least 1 and --time-limit at least 0")
-    data = run(a.seeds, a.time_limit, a.budget, a.only)
-    say(f"wrote {write_json(a.name, data)}")
+    data = run(a.seeds, a.time_limit, a.budget, a.only, in_process=a.in_process)
+    name = a.name or ("field-success" if a.in_process else "field")
+    say(f"wrote {write_json(name, data)}")
     print_table(data)
     return 0
 
