@@ -7,7 +7,9 @@ a busier moment of the machine costs both alike.  Each uses its own ``.venv`` an
 ``PYTHONPYCACHEPREFIX``.  Recorded per mission and version: median wall and CPU time, how
 many solved, median path length, the IPOPT iterations per seed.  The ratio (now / before) is
 of the CPU medians (user + system): on a machine other work shares, wall time measures the
-neighbours too.  ``--mission NAME`` (repeatable) measures only those missions.
+neighbours too.  ``--mission NAME`` (repeatable) measures only those missions.  The results
+are written after every round (``meta.rounds`` says how many of the planned ones are done),
+so a run stopped early keeps its complete rounds.
 
 Each seed's plan may differ between the versions (their planners draw differently), so a
 seed's solve may take another number of IPOPT iterations: a few seeds make a noisy median
@@ -32,6 +34,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -41,6 +44,7 @@ from bench_common import PYCACHE, ROOT, TIME_TOOL, machine_info, median, say, wr
 from bench_whole import read_usage
 
 DEFAULT_REF = "aa0c940"  # version 1: the paper's pipeline, before version 2's work
+REDESIGN_REF = "d9716ca"  # the last commit before issue 21's redesign (one core, two seams)
 RATIO_TARGET = 1.05  # now / before, whole-process CPU median: issue 21, "not slower than 5 %"
 
 
@@ -110,11 +114,21 @@ def _med(xs: list[float | None]) -> float | None:
     return None if m is None else round(m, 3)
 
 
-def run(before: Path, ref: str, seeds: int, only: list[str] | None = None) -> dict[str, Any]:
-    """The interleaved runs and their summary (see the module docstring)."""
+def run(
+    before: Path,
+    ref: str,
+    seeds: int,
+    only: list[str] | None = None,
+    after_round: Callable[[dict[str, Any]], None] | None = None,
+) -> dict[str, Any]:
+    """The interleaved runs and their summary (see the module docstring); ``after_round``
+    is handed the summary of the rounds done so far after every round (the results of a run
+    stopped early are those of its complete rounds)."""
     names = missions_of(before, only)
     trees = {"before": before, "now": ROOT}
     runs: dict[str, dict[str, list[dict[str, Any]]]] = {n: {t: [] for t in trees} for n in names}
+    data: dict[str, Any] = {}
+    loads: list[float] = []  # the 1-minute load average at the end of each round
     for rep in range(seeds + 1):  # round 0 warms the caches and is not kept
         for name in names:
             for label, tree in trees.items():
@@ -125,7 +139,20 @@ def run(before: Path, ref: str, seeds: int, only: list[str] | None = None) -> di
                 if rep:
                     runs[name][label].append(r)
         if rep:
-            say(f"before: round {rep}/{seeds}")
+            loads.append(round(os.getloadavg()[0], 2))
+            say(f"before: round {rep}/{seeds} (load average {loads[-1]})")
+            data = summary(runs, before, ref, rep, seeds)
+            data["meta"]["load_per_round"] = loads
+            if after_round is not None:
+                after_round(data)
+    return data
+
+
+def summary(
+    runs: dict[str, dict[str, list[dict[str, Any]]]], before: Path, ref: str, done: int,
+    seeds: int,
+) -> dict[str, Any]:  # fmt: skip
+    """Medians, success counts and ratios of the ``done`` rounds run so far (of ``seeds``)."""
     table: dict[str, Any] = {}
     for name, by in runs.items():
         row: dict[str, Any] = {}
@@ -137,6 +164,7 @@ def run(before: Path, ref: str, seeds: int, only: list[str] | None = None) -> di
                 "runs": len(rs),
                 "path_length_median_m": _med([r["path_length"] for r in rs]),
                 "iterations": [r["iterations"] for r in rs],
+                "cpu_s": [r["cpu_s"] for r in rs],
             }
         b, n = row["before"]["cpu_median_s"], row["now"]["cpu_median_s"]
         row["ratio"] = round(n / b, 3) if b and n else None
@@ -145,10 +173,11 @@ def run(before: Path, ref: str, seeds: int, only: list[str] | None = None) -> di
         table[name.removesuffix(".yaml")] = row
     meta = machine_info(part="before")
     meta["before"] = {"ref": ref, "checkout": str(before), "commit": _commit(before)}
+    meta["rounds"] = {"done": done, "planned": seeds}
     return {
         "meta": meta,
         "method": (
-            f"whole `stlctl solve MISSION --no-plots -q --seed s` processes, s = 1..{seeds} "
+            f"whole `stlctl solve MISSION --no-plots -q --seed s` processes, s = 1..{done} "
             "after one warm-up round, the two checkouts interleaved run by run, each with its "
             "own .venv and PYTHONPYCACHEPREFIX; the earlier version solves its own copy of "
             "each mission file; ratio = now / before of the CPU (user + system) medians, "
@@ -165,6 +194,11 @@ def _commit(tree: Path) -> str | None:
     except (OSError, subprocess.CalledProcessError):
         return None
     return out.stdout.strip()
+
+
+def result_name(ref: str) -> str:
+    """``before`` for :data:`DEFAULT_REF`, ``before-REF`` for any other earlier commit."""
+    return "before" if ref == DEFAULT_REF else f"before-{ref}"
 
 
 def targets(data: dict[str, Any] | None) -> list[tuple[str, str, bool | None]]:
@@ -217,8 +251,9 @@ def main(argv: list[str] | None = None) -> int:
         missions_of(before, a.mission)
     except ValueError as exc:
         p.error(str(exc))
-    data = run(before, a.ref, a.seeds, a.mission)
-    say(f"wrote {write_json('before', data)}")
+    name = result_name(a.ref)
+    data = run(before, a.ref, a.seeds, a.mission, lambda d: write_json(name, d))
+    say(f"wrote {write_json(name, data)}")
     for row in targets(data):
         say(" | ".join(str(x) for x in row))
     return 0

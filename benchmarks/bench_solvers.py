@@ -6,9 +6,14 @@ For every one-robot mission in ``missions/`` (the two ``infeasible-*`` ones asid
 :func:`stlctl.optimise.optimise` once with each ``optimizer.solver``.  Same Γ, same corridor,
 same pair rows: only the solver differs.  A solve counts as a success when ``optimise``
 accepted it (converged, every constraint holds on the re-simulated states) and
-:func:`stlctl.check.check_trajectory` says the spec holds.  Recorded per solver: successes,
-median iterations and median optimise seconds (wall, ``OptimiseResult.seconds``: building and
-solving, coarse-to-fine included).
+:func:`stlctl.check.self_check` (what ``solve`` calls solved: a moving obstacle revealed only
+within ``robot.sensing`` is unknown to a plan made without a sensor) says the spec holds.
+Recorded per solver: successes, median iterations, median optimise seconds (wall,
+``OptimiseResult.seconds``: building and solving, coarse-to-fine included) and median CPU
+seconds of the same call (``time.process_time``, every thread of the process: on a shared
+machine wall time measures the neighbours too).  The default is picked by the CPU seconds.
+The results are written after every mission (``meta.done`` lists the missions measured), so a
+run stopped early keeps them.
 
 Scenario 1 at tau = 0.1 (K = 600) and tau = 0.01 (K = 6000) adds the K rows (``--k-seeds``
 seeds; FATROP's set-up in CasADi grows with K², so K = 6000 takes it about 3 minutes).
@@ -24,6 +29,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -48,7 +54,7 @@ def solve_both(mission: Any, seed: int) -> dict[str, Any] | None:
     """One problem (22) solved by each solver: success, iterations, seconds, status."""
     import numpy as np
 
-    from stlctl.check import check_trajectory
+    from stlctl.check import self_check
     from stlctl.optimise import optimise
 
     problem = _problem(mission, seed)
@@ -56,13 +62,13 @@ def solve_both(mission: Any, seed: int) -> dict[str, Any] | None:
         return None
     out: dict[str, Any] = {"seed": seed, "K": problem.K}
     for name in SOLVERS:
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         r = optimise(dataclasses.replace(problem, solver=name))
-        wall = time.perf_counter() - t0
+        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
         ok = bool(r.success)
         if ok:
             t = np.round(np.arange(problem.K + 1) * mission.tau, 12)
-            ok = bool(check_trajectory(mission, t, r.states, r.controls).satisfied)
+            ok = bool(self_check(mission, t, r.states, r.controls).satisfied)
         out[name] = {
             "success": ok,
             "status": str(r.status),
@@ -71,6 +77,7 @@ def solve_both(mission: Any, seed: int) -> dict[str, Any] | None:
             "seconds": round(r.seconds, 4),
             "build_seconds": round(r.build_seconds, 4),
             "wall": round(wall, 4),
+            "cpu": round(cpu, 4),
             "cost": float(r.cost),
         }
     return out
@@ -85,6 +92,7 @@ def _summary(rows: list[dict[str, Any]]) -> dict[str, Any]:
             "iterations": median(m["iterations"] for m in mine),
             "seconds": median(m["seconds"] for m in mine),
             "build_seconds": median(m["build_seconds"] for m in mine),
+            "cpu": median(m["cpu"] for m in mine if "cpu" in m),
         }
     return s
 
@@ -109,11 +117,22 @@ def k_rows(k_seeds: int) -> list[dict[str, Any]]:
     return ks
 
 
-def run(seeds: int, k_seeds: int, only: list[str] | None = None) -> dict[str, Any]:
-    """Every one-robot mission x ``seeds``, then Scenario 1 at K = 600 and 6000."""
+def run(
+    seeds: int,
+    k_seeds: int,
+    only: list[str] | None = None,
+    after_mission: Callable[[dict[str, Any]], None] | None = None,
+) -> dict[str, Any]:
+    """Every one-robot mission x ``seeds``, then Scenario 1 at K = 600 and 6000;
+    ``after_mission`` is handed the results so far (no K rows yet) after every mission."""
     from stlctl.mission import load_mission_file
 
-    missions = []
+    def result(ks: list[dict[str, Any]]) -> dict[str, Any]:
+        meta = machine_info(part="solvers", seeds=seeds, k_seeds=k_seeds)
+        meta["done"] = [m["mission"] for m in missions]
+        return {"meta": meta, "missions": missions, "k": ks, "winner": winner(missions)}
+
+    missions: list[dict[str, Any]] = []
     for path in one_robot_missions():
         if only and path.stem not in only:
             continue
@@ -122,30 +141,33 @@ def run(seeds: int, k_seeds: int, only: list[str] | None = None) -> dict[str, An
         say(f"solvers {path.stem}: " + ", ".join(f"{n} {_summary(rows)[n]}" for n in SOLVERS))
         missions.append({"mission": path.stem, "K": rows[0]["K"] if rows else None,
                          "rows": rows, **_summary(rows)})  # fmt: skip
-    ks = k_rows(k_seeds)
-    return {
-        "meta": machine_info(part="solvers", seeds=seeds, k_seeds=k_seeds),
-        "missions": missions,
-        "k": ks,
-        "winner": winner(missions),
-    }
+        if after_mission is not None:
+            after_mission(result([]))
+    return result(k_rows(k_seeds) if k_seeds else [])
+
+
+def _cost(s: dict[str, Any]) -> float:
+    """A solver's median optimise CPU seconds on a mission (wall seconds in results from
+    before the CPU was recorded)."""
+    return s["cpu"] if s.get("cpu") is not None else s["seconds"]
 
 
 def winner(missions: list[dict[str, Any]]) -> dict[str, Any]:
     """The default the measurements pick: FATROP only if it solved as often as IPOPT on every
-    mission and was faster (median optimise seconds) on every one; else IPOPT."""
+    mission and was faster (median optimise CPU seconds) on every one; else IPOPT."""
     equal = all(m["fatrop"]["solved"] >= m["ipopt"]["solved"] for m in missions)
-    faster = [m["mission"] for m in missions if m["fatrop"]["seconds"] < m["ipopt"]["seconds"]]
+    faster = [m["mission"] for m in missions if _cost(m["fatrop"]) < _cost(m["ipopt"])]
     pick = "fatrop" if missions and equal and len(faster) == len(missions) else "ipopt"
     return {"pick": pick, "fatrop_equal_success": equal, "fatrop_faster_on": faster}
 
 
 def _cell(s: dict[str, Any], runs: int) -> list[str]:
-    it, sec = s["iterations"], s["seconds"]
+    it, sec, cpu = s["iterations"], s["seconds"], s.get("cpu")
     return [
         f"{s['solved']}/{runs}",
         "–" if it is None else f"{it:g}",
         "–" if sec is None else f"{sec:.3f}",
+        "–" if cpu is None else f"{cpu:.3f}",
     ]
 
 
@@ -155,7 +177,7 @@ def render_lines(data: dict[str, Any] | None) -> list[str]:
         return []
     head = ["mission", "K"]
     for n in SOLVERS:
-        head += [f"{n} solved", f"{n} iterations", f"{n} optimise s"]
+        head += [f"{n} solved", f"{n} iterations", f"{n} optimise s", f"{n} CPU s"]
     rows = [[m["mission"], str(m["K"]), *_cell(m["ipopt"], m["runs"]),
              *_cell(m["fatrop"], m["runs"])] for m in data["missions"]]  # fmt: skip
     rows += [[f"Scenario 1, tau = {k['tau']:g}", str(k["K"]), *_cell(k["ipopt"], k["runs"]),
@@ -180,7 +202,8 @@ def render_lines(data: dict[str, Any] | None) -> list[str]:
         f"**NLP solvers** (`optimizer.solver`, `benchmarks/bench_solvers.py`): the same "
         f"problem (22) per mission and seed (seeds 0..{meta.get('seeds', 1) - 1}; the K rows "
         f"{meta.get('k_seeds', 1)} seed), solved by each; medians of iterations and of "
-        "`optimise` seconds (build + solve; wall, on the shared 2-core machine). "
+        "`optimise` seconds (build + solve; wall, on the shared 2-core machine) and of its "
+        "CPU seconds (`time.process_time`; the default is picked by these). "
         f"Commit `{str(meta.get('git', {}).get('commit', ''))[:10]}`, {when}.",
         "",
         "| " + " | ".join(head) + " |",
@@ -189,7 +212,7 @@ def render_lines(data: dict[str, Any] | None) -> list[str]:
         "",
         f"Default by the measurements: **{w['pick']}** (FATROP as often solved on every "
         f"mission: {'yes' if w['fatrop_equal_success'] else 'no'}; faster on "
-        f"{len(w['fatrop_faster_on'])} of {len(data['missions'])} missions).",
+        f"{len(w['fatrop_faster_on'])} of {len(data['missions'])} missions, by CPU seconds).",
     ]
     return lines
 
@@ -231,10 +254,15 @@ def main(argv: list[str] | None = None) -> int:
         old = read_json("solvers")
         if not old or not old.get("k"):
             raise SystemExit("no results/solvers.json to keep the K rows of")
-        data = run(a.seeds, 0, a.mission)
-        data["k"] = old["k"]
-        data["meta"]["k_seeds"] = old["meta"].get("k_seeds", 1)
-        data["meta"]["k_rows"] = old["meta"].get("k_rows", old["meta"])
+
+        def keep(data: dict[str, Any]) -> None:
+            data["k"] = old["k"]
+            data["meta"]["k_seeds"] = old["meta"].get("k_seeds", 1)
+            data["meta"]["k_rows"] = old["meta"].get("k_rows", old["meta"])
+            write_json("solvers", data)
+
+        data = run(a.seeds, 0, a.mission, keep)
+        keep(data)
     elif a.k_only:
         data = read_json("solvers")
         if not data:
@@ -242,7 +270,7 @@ def main(argv: list[str] | None = None) -> int:
         data["k"] = k_rows(a.k_seeds)
         data["meta"]["k_rows"] = machine_info(part="solvers K rows", k_seeds=a.k_seeds)
     else:
-        data = run(a.seeds, a.k_seeds, a.mission)
+        data = run(a.seeds, a.k_seeds, a.mission, lambda d: write_json("solvers", d))
     say(f"wrote {write_json('solvers', data)}")
     return 0
 

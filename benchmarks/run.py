@@ -262,6 +262,7 @@ def main(argv: list[str] | None = None) -> int:
         + bench_parts.complexity_targets(res["complexity"])
         + bench_figures.targets(res["figures"])
         + bench_before.targets(common.read_json("before"))
+        + bench_before.targets(common.read_json(f"before-{bench_before.REDESIGN_REF}"))
         + bench_field.targets(res["field"])
         + bench_solvers.targets(res["solvers"])
         + bench_ros.targets(res["ros"])

@@ -38,10 +38,20 @@ def test_fatrop_is_picked_only_when_as_successful_and_faster_everywhere() -> Non
     assert bench_solvers.winner([])["pick"] == "ipopt"
 
 
+def test_cpu_seconds_decide_where_recorded() -> None:
+    a = _mission("a", (3, 0.2), (3, 0.1))  # FATROP faster by the wall...
+    a["ipopt"]["cpu"], a["fatrop"]["cpu"] = 0.15, 0.4  # ... slower by the CPU
+    assert bench_solvers.winner([a])["pick"] == "ipopt"
+    a["fatrop"]["cpu"] = 0.1
+    assert bench_solvers.winner([a])["pick"] == "fatrop"
+    lines = bench_solvers.render_lines(_data([a]))
+    assert "| a | 500 | 3/3 | 20 | 0.200 | 0.150 | 3/3 | 20 | 0.100 | 0.100 |" in lines
+
+
 def test_rows_and_target() -> None:
     data = _data([_mission("a", (3, 0.2), (2, 0.9))])
     lines = bench_solvers.render_lines(data)
-    assert "| a | 500 | 3/3 | 20 | 0.200 | 2/3 | 20 | 0.900 |" in lines
+    assert "| a | 500 | 3/3 | 20 | 0.200 | – | 2/3 | 20 | 0.900 | – |" in lines
     assert any("Default by the measurements: **ipopt**" in ln for ln in lines)
     ((_, measured, ok),) = bench_solvers.targets(data)
     assert ok is False and "fatrop 2/3" in measured and "a (fatrop 2/3)" in measured
