@@ -12,6 +12,15 @@ Recorded per solver: successes, median iterations, median optimise seconds (wall
 ``OptimiseResult.seconds``: building and solving, coarse-to-fine included) and median CPU
 seconds of the same call (``time.process_time``, every thread of the process: on a shared
 machine wall time measures the neighbours too).  The default is picked by the CPU seconds.
+
+The first plan's problem (22) is not always one either solver can solve (car-uturn: a
+three-point turn the first plan draws too tight, proved infeasible); ``stlctl solve`` then
+plans again.  So where a solver fails the first problem, the whole pipeline is run with
+``optimizer.solver`` set to it (same seed, no time limit: on a shared machine a wall-clock
+limit measures the neighbours); ``solve_solved`` counts the seeds that ``solve`` solves with
+that solver (the first problem's success, else the whole solve's), the count the target row
+reads.  Where the first problem is solved, ``solve`` with the same seed solves it the same way
+(same plan, same problem, same acceptance), so it is not run again.
 The results are written after every mission (``meta.done`` lists the missions measured), so a
 run stopped early keeps them.
 
@@ -69,6 +78,7 @@ def solve_both(mission: Any, seed: int) -> dict[str, Any] | None:
         if ok:
             t = np.round(np.arange(problem.K + 1) * mission.tau, 12)
             ok = bool(self_check(mission, t, r.states, r.controls).satisfied)
+        whole = None if ok else _whole_solve(mission, seed, name)
         out[name] = {
             "success": ok,
             "status": str(r.status),
@@ -79,8 +89,29 @@ def solve_both(mission: Any, seed: int) -> dict[str, Any] | None:
             "wall": round(wall, 4),
             "cpu": round(cpu, 4),
             "cost": float(r.cost),
+            "solve_solved": ok or bool(whole and whole["solved"]),
+            "whole_solve": whole,
         }
     return out
+
+
+def _whole_solve(mission: Any, seed: int, solver: str) -> dict[str, Any]:
+    """``stlctl solve``'s pipeline with ``optimizer.solver = solver``, no time limit."""
+    from stlctl.pipeline import solve
+
+    m = dataclasses.replace(
+        mission, optimizer=dataclasses.replace(mission.optimizer, solver=solver)
+    )
+    c0 = time.process_time()
+    res = solve(m, seed=seed, time_limit=0)
+    return {
+        "solved": res.solved,
+        "status": res.status.value,
+        "reason": res.reason.value,
+        "plans": res.attempts.get("plans"),
+        "iterations": res.optimiser.get("iterations"),
+        "cpu": round(time.process_time() - c0, 4),
+    }
 
 
 def _summary(rows: list[dict[str, Any]]) -> dict[str, Any]:
@@ -89,6 +120,7 @@ def _summary(rows: list[dict[str, Any]]) -> dict[str, Any]:
         mine = [r[name] for r in rows]
         s[name] = {
             "solved": sum(m["success"] for m in mine),
+            "solve_solved": sum(m.get("solve_solved", m["success"]) for m in mine),
             "iterations": median(m["iterations"] for m in mine),
             "seconds": median(m["seconds"] for m in mine),
             "build_seconds": median(m["build_seconds"] for m in mine),
@@ -221,18 +253,22 @@ def targets(data: dict[str, Any] | None) -> list[tuple[str, str, bool | None]]:
     """One row of the targets table: both solvers solve every one-robot mission."""
     if not data:
         return []
+
+    def solved(s: dict[str, Any]) -> int:
+        return s.get("solve_solved", s["solved"])
+
     bad = [
-        f"{m['mission']} ({n} {m[n]['solved']}/{m['runs']})"
+        f"{m['mission']} ({n} {solved(m[n])}/{m['runs']})"
         for m in data["missions"]
         for n in SOLVERS
-        if m[n]["solved"] < m["runs"]
+        if solved(m[n]) < m["runs"]
     ]
     total = sum(m["runs"] for m in data["missions"])
-    got = {n: sum(m[n]["solved"] for m in data["missions"]) for n in SOLVERS}
+    got = {n: sum(solved(m[n]) for m in data["missions"]) for n in SOLVERS}
     return [
         (
             "`optimizer.solver: ipopt` and `fatrop` both solve every one-robot mission",
-            f"ipopt {got['ipopt']}/{total}, fatrop {got['fatrop']}/{total}"
+            f"whole `solve`: ipopt {got['ipopt']}/{total}, fatrop {got['fatrop']}/{total}"
             + (f"; short: {', '.join(bad)}" if bad else "")
             + f"; default: {data['winner']['pick']}",
             not bad,

@@ -9,6 +9,10 @@ the figures are drawn in the process) before ``main`` runs.  Prints the median w
 seconds (user + system, children included) of each, and the difference to ``all``::
 
     .venv/bin/python benchmarks/bench_startup.py [--runs 9] [--mission M.yaml]
+        [--variant "no dataclass cache"] [--mode no-plots]
+
+``--variant`` (repeatable) measures only those variants against ``all``; ``--mode`` only
+``--no-plots`` or only with figures.
 """
 
 from __future__ import annotations
@@ -72,12 +76,18 @@ def main() -> None:
     ap.add_argument("--runs", type=int, default=9)
     ap.add_argument("--mission", default="missions/paper-scenario-1.yaml")
     ap.add_argument("--json", type=Path, default=None, help="also write the figures here")
+    ap.add_argument("--variant", action="append", choices=[v for v in OFF if v != "all"])
+    ap.add_argument("--mode", choices=("no-plots", "plots", "both"), default="both")
     opts = ap.parse_args()
     out: dict[str, dict[str, dict[str, float]]] = {}
     with tempfile.TemporaryDirectory() as tmp:
         for plots in (False, True):
             mode = "plots" if plots else "no-plots"
+            if opts.mode not in ("both", mode):
+                continue
             variants = [v for v in OFF if plots or "painter" not in v]
+            if opts.variant:
+                variants = [v for v in variants if v == "all" or v in opts.variant]
             times: dict[str, list[tuple[float, float]]] = {v: [] for v in variants}
             for i in range(opts.runs + 1):  # the first round warms the caches, not counted
                 for v in variants:

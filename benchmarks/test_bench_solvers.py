@@ -56,3 +56,13 @@ def test_rows_and_target() -> None:
     ((_, measured, ok),) = bench_solvers.targets(data)
     assert ok is False and "fatrop 2/3" in measured and "a (fatrop 2/3)" in measured
     assert bench_solvers.targets(None) == [] and bench_solvers.render_lines(None) == []
+
+
+def test_target_counts_what_whole_solve_solves() -> None:
+    m = _mission("u", (1, 0.2), (1, 0.3))  # the first plan's problem: 1 of 3 seeds
+    m["ipopt"]["solve_solved"], m["fatrop"]["solve_solved"] = 3, 2  # after replanning
+    ((_, measured, ok),) = bench_solvers.targets(_data([m]))
+    assert ok is False and "ipopt 3/3, fatrop 2/3" in measured and "u (fatrop 2/3)" in measured
+    m["fatrop"]["solve_solved"] = 3
+    ((_, measured, ok),) = bench_solvers.targets(_data([m]))
+    assert ok is True and "short" not in measured
