@@ -203,6 +203,30 @@ def _cell(s: dict[str, Any], runs: int) -> list[str]:
     ]
 
 
+def _replanned(missions: list[dict[str, Any]]) -> list[str]:
+    """A sentence on the missions whose first plan's problem a solver failed on some seed
+    (what the whole ``solve`` then did); none when every first problem was solved."""
+    parts = []
+    for m in missions:
+        short = [n for n in SOLVERS if m[n]["solved"] < m["runs"]]
+        if short:
+            parts.append(
+                f"{m['mission']}: "
+                + ", ".join(
+                    f"{n} {m[n]['solved']}/{m['runs']} first problems, whole `solve` "
+                    f"{m[n].get('solve_solved', m[n]['solved'])}/{m['runs']}"
+                    for n in short
+                )
+            )
+    if not parts:
+        return []
+    return [
+        "Where the first plan's problem failed, the whole `solve` with that solver (same "
+        "seed, planning again, no wall-clock limit): " + "; ".join(parts) + ".",
+        "",
+    ]
+
+
 def render_lines(data: dict[str, Any] | None) -> list[str]:
     """The README's table of both solvers (one row per mission, then the K rows)."""
     if not data:
@@ -242,6 +266,7 @@ def render_lines(data: dict[str, Any] | None) -> list[str]:
         "|" + "---|" * len(head),
         *("| " + " | ".join(r) + " |" for r in rows),
         "",
+        *_replanned(data["missions"]),
         f"Default by the measurements: **{w['pick']}** (FATROP as often solved on every "
         f"mission: {'yes' if w['fatrop_equal_success'] else 'no'}; faster on "
         f"{len(w['fatrop_faster_on'])} of {len(data['missions'])} missions, by CPU seconds).",

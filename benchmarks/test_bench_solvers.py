@@ -63,6 +63,8 @@ def test_target_counts_what_whole_solve_solves() -> None:
     m["ipopt"]["solve_solved"], m["fatrop"]["solve_solved"] = 3, 2  # after replanning
     ((_, measured, ok),) = bench_solvers.targets(_data([m]))
     assert ok is False and "ipopt 3/3, fatrop 2/3" in measured and "u (fatrop 2/3)" in measured
+    lines = bench_solvers.render_lines(_data([m]))
+    assert any("u: ipopt 1/3 first problems, whole `solve` 3/3, fatrop 1/3" in ln for ln in lines)
     m["fatrop"]["solve_solved"] = 3
     ((_, measured, ok),) = bench_solvers.targets(_data([m]))
     assert ok is True and "short" not in measured
