@@ -168,6 +168,23 @@ def _box(label: str, x: float, y: float):
     return plan_region(label, g, 0.0)
 
 
+def test_nearest_point_of_a_piece_inside_on_the_edge_and_outside():
+    from stlctl.planner.tour import _Near, _nearest
+
+    piece = _box("b", 2.0, 2.0)  # [1.7, 2.3]^2
+    inside, edge, out = np.array([2.1, 1.9]), np.array([2.3, 2.0]), np.array([3.3, 2.0])
+    d, q = _nearest(piece, inside)
+    assert d == 0.0 and q is inside
+    assert _nearest(piece, edge)[0] == 0.0
+    d, q = _nearest(piece, out)
+    assert d == pytest.approx(1.0) and q == pytest.approx([2.3, 2.0])
+    near = _Near()  # one tour's memo: the same answers, each pair computed once
+    for p in (inside, out, out.copy(), inside):
+        assert near(piece, p)[0] == _nearest(piece, p)[0]
+        assert np.array_equal(near(piece, p)[1], _nearest(piece, p)[1])
+    assert len(near._known) == 2
+
+
 def test_tour_visits_a_ring_in_order_and_enters_a_union_at_the_piece_on_the_way():
     m = load_mission_file(ROOT / "missions" / "many-targets.yaml")
     space = planning_space(m)
