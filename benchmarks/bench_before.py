@@ -13,8 +13,8 @@ so a run stopped early keeps its complete rounds.
 
 Each seed's plan may differ between the versions (their planners draw differently), so a
 seed's solve may take another number of IPOPT iterations: a few seeds make a noisy median
-(mixed-shapes' seed 1 takes 63 iterations now and 22 before; over seeds 1-20 the mean is 25.1
-iterations in both); the default 20 seeds average that out.
+(against d9716ca, mixed-shapes' plan now takes 31 iterations on every seed, 17-33 before);
+the default 20 seeds average that out.
 
 The earlier version is ``--checkout PATH`` (a checkout with a ``.venv`` holding its
 ``stlctl``), or ``--ref REF`` (default: ``aa0c940``, version 1): a ``git worktree`` of that
