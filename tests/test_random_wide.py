@@ -145,3 +145,70 @@ def test_wide_seed_131_plans_a_turn_at_the_start() -> None:
     first = plan.positions[moved[0]] - start
     turn = space.corner_steps(float(mission.robot.start[2]), first)
     assert turn > 10 and moved[0] > turn  # it holds for the turn, then moves
+
+
+def test_a_best_effort_path_that_turns_too_late_is_cut_not_left_unturned() -> None:
+    """A forward-only robot slow to turn (edges steer turns): a best-effort path whose turns
+    do not fit before ``k_late`` is cut after the last vertex reached in time and held there;
+    without ``best_effort`` it is None, as before (wide seed 179 kept unturned lookaheads)."""
+    from stlctl.planner.rrt import turned
+
+    space = planning_space(_tight_window(v=[0.0, 1.0], omega=[-0.5, 0.5]))
+    space = space.with_cap(0.5, turn_time=True)  # tau 0.1: 0.05 m a step, 0.05 rad a step
+    assert space.steer_turns
+    root = (np.array([1.0, 1.5]), 0)  # heading east
+    a, b = np.array([2.0, 1.5]), np.array([2.0, 2.5])  # 1 m east, then 1 m north
+    path = [(a, 20), (b, 40)]
+    quarter = space.corner_steps(0.0, b - a)
+    assert quarter == math.ceil(math.pi / 2 / 0.05 - 1e-9)  # 32 steps
+    full = turned(space, root, path, [], 0.0, 0, 200)
+    assert full is not None and [k for _, k in full] == [20, 20 + quarter, 40 + quarter]
+    late = 50  # the corner's turn leaves b out of reach by step 50
+    assert turned(space, root, path, [], 0.0, 0, late) is None
+    cut = turned(space, root, path, [], 0.0, 0, late, best_effort=True)
+    assert cut is not None and [k for _, k in cut] == [20, late]
+    assert all(np.array_equal(p, a) for p, _ in cut)
+    assert turned(space, root, [(b, 5)], [], 0.0, 0, 10, best_effort=True) is None  # no vertex
+
+
+def test_wide_seed_179_plans_no_corner_faster_than_the_robot_turns() -> None:
+    """Forward-only at 0.58 rad/s over four local tasks: every corner of the stitched plan
+    holds long enough to turn in place (the lookaheads' paths are cut, not left unturned)."""
+    mission = load_mission(yaml.safe_load((REGRESSIONS / "giveup-seed-w179.yaml").read_text()))
+    res = solve(mission, seed=0, stop_after="stitch")
+    assert res.plan is not None
+    pos, tau, om = res.plan.positions, mission.tau, mission.robot.omega[1]
+    heading, held = float(mission.robot.start[2]), 0
+    for d in np.diff(pos, axis=0):
+        if not d.any():
+            held += 1
+            continue
+        h = math.atan2(d[1], d[0])
+        turn = abs(math.remainder(h - heading, 2 * math.pi))
+        assert turn <= om * tau * (held + 1) + 1e-6  # the turn fits the hold and one step
+        heading, held = h, 0
+
+
+def test_a_patrol_hit_now_is_not_the_next_target_again() -> None:
+    """Wide seed 175: inside its patrol's region with another target's deadline (by the
+    estimate) passed, the patrol stays no longer and the tour, as late either way, chose it
+    again one step later, 670 times.  Now the visit after it goes next: local task 2 plans
+    with a few dozen selections."""
+    from stlctl.planner import local
+
+    mission = load_mission(yaml.safe_load((REGRESSIONS / "giveup-seed-w175.yaml").read_text()))
+    calls = 0
+    select = local.Attempt.select
+
+    def counted(self: Any, pending: Any) -> Any:
+        nonlocal calls
+        calls += 1
+        return select(self, pending)
+
+    local.Attempt.select = counted  # type: ignore[method-assign]
+    try:
+        res = solve(mission, seed=0, stop_after="sample")
+    finally:
+        local.Attempt.select = select  # type: ignore[method-assign]
+    assert res.plan is not None, res.message
+    assert calls < 60, calls

@@ -308,7 +308,13 @@ class Attempt:
                 for r in cand
             ]
             order = tour(self.space, self.pos, self.now, visits)
-            return cand[order[0][0]], order[0][1]
+            first = cand[order[0][0]]
+            if len(order) > 1 and first.period() > 0 and first.last_hit == self.now:
+                # a patrol hit now, its stay already as long as the others allow: the tour
+                # would visit it again one step later, and again (wide seed 175: 400 tours
+                # of one step each); go on to the visit after it instead
+                return cand[order[1][0]], order[1][1]
+            return first, order[0][1]
         r = min(cand, key=self.laxity)
         return r, r.region
 

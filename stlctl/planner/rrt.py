@@ -158,6 +158,12 @@ def gen_tree(
     heading = space.root_heading(p_start, came_from)
 
     fallback: Path | None = None  # a path that turns faster than the robot, if no other
+    # ... never for a best-effort tree whose edges steer turns: it only heads for the next
+    # target, and the prefix that leaves time to turn (:func:`turned`) is as good a start,
+    # where the unturned path was a plan IPOPT could not follow (wide seed 179: the three
+    # lookaheads of four local tasks cut 32-173 degree corners at 0.58 rad/s; two plans
+    # found infeasible, the third ran out of time)
+    unturned = best_effort and space.steer_turns
 
     def finish(j: int, hold_to: int, turns: bool = True) -> Path | None:
         out = shortcut(space, (p_start, k_start), tree.path_to(j), cons)
@@ -195,15 +201,16 @@ def gen_tree(
                 found = finish(new, hold_to)
                 if found is not None:
                     return found
-                if fallback is None:  # kept in case no path leaves time to turn, which
-                    fallback = finish(new, hold_to, turns=False)  # is looked for a while more
-                    stop_at = it + FALLBACK_SEARCH * budget
+                if fallback is None and not unturned:  # kept in case no path leaves time
+                    fallback = finish(new, hold_to, turns=False)  # to turn, which is looked
+                    stop_at = it + FALLBACK_SEARCH * budget  # for a while more
         elif best_effort:
             d = target.distance(p_new)
             if d < best_d and edge_ok(space, cons, p_new, k_new, p_new, k_late):
                 best_d, best_i = d, new
     if best_i > 0:
-        return finish(best_i, k_late) or finish(best_i, k_late, turns=False)
+        found = finish(best_i, k_late)
+        return found if found or unturned else finish(best_i, k_late, turns=False)
     return fallback
 
 
@@ -304,17 +311,20 @@ def turned(
     drives the edge at the cap; a vertex where that breaks a constraint is left when the
     tree's path left it, if that is later.  Then it holds to ``k_early`` (``k_late`` with
     ``best_effort``).  None when the path arrives after ``k_late`` or no timing holds: the
-    tree's own edges may turn faster than the robot can."""
+    tree's own edges may turn faster than the robot can.  With ``best_effort`` (a tree that
+    only heads for a target) the path is cut instead after the last vertex it reaches by
+    ``k_late`` that can hold there until then (None when that is the root)."""
     out: Path = []
     pa, ka = root
     h = heading
     k_prev = ka  # the tree's time of the vertex before
+    cuts: list[int] = []  # best effort: len(out) after each vertex reached by k_late
     for pb, kb in path:
         d = math.dist(pa, pb)
         if d == 0.0:  # a wait of the tree's path (teams): to its time, at least one step
             k = max(kb, ka + 1)
             if not edge_ok(space, cons, pa, ka, pb, k):
-                return None
+                return _cut(space, cons, out, cuts, k_late) if best_effort else None
         else:
             move = max(1, math.ceil(d / (space.v_cap * space.tau) - 1e-9))
             turn = space.corner_steps(h, pb - pa)
@@ -324,12 +334,15 @@ def turned(
                 ):
                     break
             else:
-                return None
+                return _cut(space, cons, out, cuts, k_late) if best_effort else None
             if s > ka:
                 out.append((pa.copy(), s))
             k = s + move
             h = math.atan2(pb[1] - pa[1], pb[0] - pa[0])
+        if best_effort and k > k_late:
+            return _cut(space, cons, out, cuts, k_late)
         out.append((pb, k))
+        cuts.append(len(out))
         pa, ka, k_prev = pb, k, kb
     if ka > k_late:
         return None
@@ -339,6 +352,18 @@ def turned(
             return None
         out.append((pa.copy(), hold_to))
     return out
+
+
+def _cut(
+    space: PlanningSpace, cons: Sequence[Constraint], out: Path, cuts: list[int], k_late: int
+) -> Path | None:
+    """The longest prefix ``out[:n]`` (``n`` in ``cuts``) whose last vertex can hold until
+    ``k_late``, held there; None when there is none."""
+    for n in reversed(cuts):
+        p, k = out[n - 1]
+        if k <= k_late and edge_ok(space, cons, p, k, p, k_late):
+            return out[:n] + ([(p.copy(), k_late)] if k_late > k else [])
+    return None
 
 
 def retime(

@@ -10,7 +10,7 @@ time estimates against windows), then on length.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -66,8 +66,33 @@ def nearest_point(piece: PlanRegion, p: np.ndarray) -> tuple[float, np.ndarray]:
     return _nearest(piece, p)
 
 
+Near = Callable[[PlanRegion, np.ndarray], tuple[float, np.ndarray]]
+
+
+def _memo() -> Near:
+    """:func:`_nearest` remembered by piece and point for one :func:`tour`: its walks start
+    from the same points and meet the same pieces again and again (a 2-opt pass over 9 visits
+    walks ~160 orders), and the geometry calls were most of the planner's time (wide seed 175:
+    39 tours, 147k calls, 6.7 of 7.3 s CPU)."""
+    seen: dict[tuple[int, float, float], tuple[float, np.ndarray]] = {}
+
+    def near(piece: PlanRegion, p: np.ndarray) -> tuple[float, np.ndarray]:
+        key = (id(piece), float(p[0]), float(p[1]))
+        got = seen.get(key)
+        if got is None:
+            got = seen[key] = _nearest(piece, p)
+        return got
+
+    return near
+
+
 def _walk(
-    space: PlanningSpace, p: np.ndarray, now: int, visits: Sequence[Visit], order: Sequence[int]
+    space: PlanningSpace,
+    p: np.ndarray,
+    now: int,
+    visits: Sequence[Visit],
+    order: Sequence[int],
+    near: Near = _nearest,
 ) -> tuple[float, int, list[PlanRegion]]:
     """Length, largest estimated lateness (steps past a deadline, 0 if none) and chosen pieces
     of visiting ``order`` from ``(p, now)``.
@@ -83,11 +108,11 @@ def _walk(
         nxt = visits[order[j + 1]] if j + 1 < len(order) else None
         best = (math.inf, visits[v].pieces[0])
         for piece in visits[v].pieces:
-            d, q = _nearest(piece, p)
-            on = 0.0 if nxt is None else min(_nearest(x, q)[0] for x in nxt.pieces)
+            d, q = near(piece, p)
+            on = 0.0 if nxt is None else min(near(x, q)[0] for x in nxt.pieces)
             if d + on < best[0]:
                 best = (d + on, piece)
-        d, q = _nearest(best[1], p)
+        d, q = near(best[1], p)
         length += d
         t = max(t + travel_steps(space, d), visits[v].early)
         late = max(late, t - visits[v].late)
@@ -95,7 +120,7 @@ def _walk(
         t = max(t, visits[v].stay_from) + visits[v].stay
         for back_by, piece, until, period in patrols:
             if t < until:  # still patrolling: back in time for its next window, or it could
-                back = travel_steps(space, _nearest(piece, q)[0])  # go back in between
+                back = travel_steps(space, near(piece, q)[0])  # go back in between
                 trip = 2 * back + visits[v].stay - period  # (a round trip fits a period)
                 late = max(late, min(t + back - back_by, trip))
         if visits[v].period > 0:
@@ -108,12 +133,17 @@ def _walk(
 
 
 def _two_opt(
-    space: PlanningSpace, p: np.ndarray, now: int, visits: Sequence[Visit], order: list[int]
+    space: PlanningSpace,
+    p: np.ndarray,
+    now: int,
+    visits: Sequence[Visit],
+    order: list[int],
+    near: Near = _nearest,
 ) -> list[int]:
     """2-opt (reverse a stretch) and or-opt (move one visit) until neither improves the walk:
     less estimated lateness first, then shorter; moving a union visit lets it change to the
     piece that fits."""
-    best = _walk(space, p, now, visits, order)[1::-1]
+    best = _walk(space, p, now, visits, order, near)[1::-1]
     improved = True
     while improved:
         improved = False
@@ -124,7 +154,7 @@ def _two_opt(
             rest = order[:i] + order[i + 1 :]
             moves.extend([*rest[:j], order[i], *rest[j:]] for j in range(n) if j != i)
         for cand in moves:
-            late, length = _walk(space, p, now, visits, cand)[1::-1]
+            late, length = _walk(space, p, now, visits, cand, near)[1::-1]
             c = (late, length)
             if c[0] < best[0] or (c[0] == best[0] and c[1] < best[1] - 1e-9):
                 order, best, improved = cand, c, True
@@ -141,25 +171,26 @@ def tour(
     the smallest estimated lateness wins, the shortest among those that meet every window."""
     if not visits:
         return []
+    near = _memo()
     left, order, q = set(range(len(visits))), [], p
     while left:  # nearest neighbour
-        v = min(left, key=lambda i: (min(_nearest(x, q)[0] for x in visits[i].pieces), i))
+        v = min(left, key=lambda i: (min(near(x, q)[0] for x in visits[i].pieces), i))
         order.append(v)
         left.discard(v)
-        q = min((_nearest(x, q) for x in visits[v].pieces), key=lambda r: r[0])[1]
+        q = min((near(x, q) for x in visits[v].pieces), key=lambda r: r[0])[1]
     if len(order) <= MAX_2OPT:
-        order = _two_opt(space, p, now, visits, order)
+        order = _two_opt(space, p, now, visits, order, near)
     pos = {v: i for i, v in enumerate(order)}
     edf = sorted(order, key=lambda i: (visits[i].late, pos[i]))
 
     def laxity(i: int) -> float:
-        d = min(_nearest(x, p)[0] for x in visits[i].pieces)
+        d = min(near(x, p)[0] for x in visits[i].pieces)
         return visits[i].late - travel_steps(space, d)
 
     llf = sorted(order, key=lambda i: (laxity(i), pos[i]))
     best: tuple[tuple[int, float], list[int], list[PlanRegion]] | None = None
     for cand in (order, edf, llf):
-        length, late, pieces = _walk(space, p, now, visits, cand)
+        length, late, pieces = _walk(space, p, now, visits, cand, near)
         if best is None or (late, length) < best[0]:
             best = ((late, length), cand, pieces)
     assert best is not None
