@@ -84,23 +84,13 @@ def test_which_robots_turn_in_place_before_every_edge() -> None:
     m = load_mission_file(MISSIONS / "forward-only-30.yaml")
     space = planning_space(m)
     assert space.steer_turns  # v_min = 0, 0.5 rad/s
-    east, north, back = np.array([1.0, 0.0]), np.array([0.0, 1.0]), np.array([-1.0, 0.1])
-    assert space.must_turn(0.0, np.array([1.0, 0.05]))  # every corner, however slight
-    fast = planning_space(replace_robot(m, omega=(-1.9, 1.9)))  # forward only, turns fast
-    assert fast.steer_turns and fast.v_cap / fast.omega_max < 0.2  # its arc: r < 0.2 m
-    assert not fast.must_turn(0.0, north)  # a quarter turn is driven round (cut < 0.1 m)
-    assert fast.must_turn(0.0, back)  # a U-turn is not (issue 22, wide seed 216)
-    assert not fast.must_turn(math.nan, back)  # no heading known
+    assert not planning_space(replace_robot(m, omega=(-1.9, 1.9))).steer_turns  # turns fast
     slow = planning_space(load_mission_file(MISSIONS / "slow-turning-30.yaml"))
     assert slow.steer_turns  # 0.4 rad/s, reverses at 0.2 < the cap 0.3 m/s
-    assert slow.must_turn(0.0, np.array([1.0, 0.05]))
     turtle = planning_space(replace_robot(m, v=(-0.26, 0.5), omega=(-1.5, 1.5)))
-    assert not turtle.steer_turns  # turns fast enough to round corners, and reverses
+    assert not turtle.steer_turns  # turns fast enough to round corners
     fast_back = planning_space(replace_robot(m, v=(-0.5, 0.5), omega=(-0.4, 0.4)))
-    assert fast_back.steer_turns  # reverses at the cap, slow to turn: its arc r = 0.75 m
-    assert not fast_back.must_turn(0.0, -east)  # a half-turn is driving backwards
-    assert not fast_back.must_turn(0.0, np.array([1.0, 0.2]))  # 11 degrees: cut 4 mm
-    assert fast_back.must_turn(0.0, north)  # a quarter turn: cut 0.31 m (wide seed 223)
+    assert not fast_back.steer_turns  # reverses at the cap: a half-turn is driving backwards
     assert not space.with_cap(space.v_cap, turn_time=False).steer_turns
 
 

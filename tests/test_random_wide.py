@@ -8,7 +8,6 @@ import math
 from typing import Any
 
 import numpy as np
-import pytest
 import shapely
 import yaml
 
@@ -172,15 +171,10 @@ def test_a_best_effort_path_that_turns_too_late_is_cut_not_left_unturned() -> No
     assert turned(space, root, [(b, 5)], [], 0.0, 0, 10, best_effort=True) is None  # no vertex
 
 
-@pytest.mark.parametrize("name", ["giveup-seed-w179", "giveup-seed-w216"])
-def test_forward_only_plans_hold_to_turn_at_the_corners_they_must(name: str) -> None:
-    """Forward-only robots: seed 179 at 0.58 rad/s turns in place at every corner (its
-    lookaheads' paths are cut, not left unturned); seed 216 at 1.99 rad/s at each corner it
-    cannot drive round at the cap (``must_turn``: its U-turns had no hold).  Every such corner
-    of the stitched plan holds long enough to turn in place at ω_max."""
-    mission = load_mission(yaml.safe_load((REGRESSIONS / f"{name}.yaml").read_text()))
-    space = planning_space(mission)
-    space = space.with_cap(space.v_cap, turn_time=True)
+def test_wide_seed_179_plans_no_corner_faster_than_the_robot_turns() -> None:
+    """Forward-only at 0.58 rad/s over four local tasks: every corner of the stitched plan
+    holds long enough to turn in place (the lookaheads' paths are cut, not left unturned)."""
+    mission = load_mission(yaml.safe_load((REGRESSIONS / "giveup-seed-w179.yaml").read_text()))
     res = solve(mission, seed=0, stop_after="stitch")
     assert res.plan is not None, res.message
     pos, tau, om = res.plan.positions, mission.tau, mission.robot.omega[1]
@@ -191,9 +185,8 @@ def test_forward_only_plans_hold_to_turn_at_the_corners_they_must(name: str) -> 
             continue
         h = math.atan2(d[1], d[0])
         turn = abs(math.remainder(h - heading, 2 * math.pi))
-        if space.must_turn(heading, d):
-            corners += turn > om * tau
-            assert turn <= om * tau * (held + 1) + 1e-6  # the turn fits the hold and one step
+        corners += turn > om * tau
+        assert turn <= om * tau * (held + 1) + 1e-6  # the turn fits the hold and one step
         heading, held = h, 0
     assert corners > 0
 

@@ -327,7 +327,7 @@ def turned(
                 return _cut(space, cons, out, cuts, k_late) if best_effort else None
         else:
             move = max(1, math.ceil(d / (space.v_cap * space.tau) - 1e-9))
-            turn = space.corner_steps(h, pb - pa) if space.must_turn(h, pb - pa) else 0
+            turn = space.corner_steps(h, pb - pa)
             for s in dict.fromkeys((ka + turn, max(ka + turn, k_prev, kb - move))):
                 if (s == ka or edge_ok(space, cons, pa, ka, pa, s)) and edge_ok(
                     space, cons, pa, s, pb, s + move

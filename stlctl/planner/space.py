@@ -42,16 +42,7 @@ SLOW_TURN_RATE = 1.0
 cap turns in place before every edge of a plan (:attr:`PlanningSpace.steer_turns`).  Faster
 turners follow plain corners while driving: a TurtleBot (1.5 rad/s, reversing at 0.26 m/s),
 and forward-only random missions at 1.2-1.9 rad/s, which turn-in-place timing left without a
-plan in their windows (4 of 84); at 0.4-0.66 rad/s IPOPT could not follow plain plans.
-Robots slow to turn that reverse at the cap, and forward-only ones that turn fast, turn in
-place only at the corners they cannot drive round (:meth:`PlanningSpace.must_turn`)."""
-CUT_TOLERANCE = 0.1
-"""m: a corner that a robot driving at the planner's cap would cut by more than this on its
-tightest arc (radius v_cap / ω_max) is turned in place, by the robots that steer turns only
-at such corners (:meth:`PlanningSpace.must_turn`): wide random seed 216, forward-only at
-1.99 rad/s, drove U-turns with no hold and IPOPT found 4 plans infeasible; seed 223, 0.53
-rad/s and reversing at full speed, a 1.5 rad corner right after the start (its arc at the
-cap has a radius of 2 m)."""
+plan in their windows (4 of 84); at 0.4-0.66 rad/s IPOPT could not follow plain plans."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -192,38 +183,8 @@ class PlanningSpace:
         the robot arrives with (the start heading at the root): a robot slow to turn
         (:data:`SLOW_TURN_RATE`) that cannot reverse at the cap (or at all) must turn towards
         every edge, and a plan whose edges do not leave that time is one IPOPT cannot follow.
-        Only with ``turn_time``.  Robots slow to turn that reverse at the cap, and forward-only
-        robots that turn fast, steer turns too, but only at corners they cannot drive round
-        (:meth:`must_turn`); cars never (their trees follow curves)."""
-        if not self.turn_time:
-            return False
-        if self._turns_everywhere:
-            return True
-        return self.turn_radius <= 0.0 and (self.omega_max < SLOW_TURN_RATE or not self.reverse)
-
-    @property
-    def _turns_everywhere(self) -> bool:
-        """Slow to turn and unable to reverse at the cap: a turn in place before every edge."""
-        return self.omega_max < SLOW_TURN_RATE and self.v_reverse < self.v_cap
-
-    def must_turn(self, heading: float, direction: np.ndarray) -> bool:
-        """Whether a plan whose edges steer turns (:attr:`steer_turns`) turns in place from
-        ``heading`` to ``direction`` before the edge: always for a robot slow to turn that
-        cannot reverse at the cap; for the others where driving round the corner at the cap,
-        on an arc of radius v_cap / ω_max, would cut it by more than :data:`CUT_TOLERANCE`
-        (the turn the lesser way for a robot that reverses at the cap, as
-        :meth:`corner_steps` counts it)."""
-        if self._turns_everywhere:
-            return True
-        if math.isnan(heading) or not (direction[0] or direction[1]):
-            return False
-        ang = abs(math.remainder(math.atan2(direction[1], direction[0]) - heading, 2 * math.pi))
-        if self.reverse and self.v_reverse >= self.v_cap:
-            ang = min(ang, math.pi - ang)
-        half = math.cos(ang / 2)
-        if half <= 1e-9:
-            return True
-        return self.v_cap / self.omega_max * (1.0 / half - 1.0) > CUT_TOLERANCE
+        Only with ``turn_time``."""
+        return self.turn_time and self.omega_max < SLOW_TURN_RATE and self.v_reverse < self.v_cap
 
     def root_heading(self, p: np.ndarray, came_from: np.ndarray | None = None) -> float:
         """The heading the robot has at a tree's root ``p``: that of ``came_from -> p``,

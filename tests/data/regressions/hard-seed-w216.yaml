@@ -1,12 +1,13 @@
 # Wide random mission seed 216 (tests/randmission.py: random_case(216, wide=True)), kept
 # from benchmarks/bench_random.py --wide (issue 22): feasible (the generator's stop-and-turn
-# witness is accepted by `stlctl check`), but `solve` gave up: IPOPT found all 4 plans
+# witness is accepted by `stlctl check`), but `solve` gives up: IPOPT finds all 4 plans
 # infeasible (Infeasible_Problem_Detected).  A forward-only robot that turns fast (1.99
-# rad/s): its plans followed corners while driving, U-turns of 178-180 degrees included,
-# with no hold (the tree's times left none), in a room with a door.  Now a forward-only
-# robot turns in place at the corners it cannot drive round at the cap (cut by more than
-# 0.1 m on an arc of radius v_cap / omega_max = 0.26 m: PlanningSpace.must_turn).
-# tests/test_planner_missions.py solves it.
+# rad/s): its plans follow corners while driving, U-turns of 178-180 degrees included, with
+# no hold (the tree's times leave none), in a room with a door.  Turning in place at the
+# corners a robot cannot drive round at the cap (cut by more than 0.1 m on an arc of radius
+# v_cap / omega_max) solved it and seed 223 in 1.5 s CPU, but made IPOPT 2-7x slower on
+# wide seeds 300, 331, 404 and 423: not adopted.  Not a giveup-seed-* file:
+# tests/test_random_missions.py judges it whenever it solves and checks its witness.
 name: random-216
 workspace:
   polygon:

@@ -1,13 +1,13 @@
 # Wide random mission seed 223 (tests/randmission.py: random_case(223, wide=True)), kept
 # from benchmarks/bench_random.py --wide (issue 22): feasible (the generator's stop-and-turn
-# witness is accepted by `stlctl check`), but `solve` gave up: IPOPT found all 4 plans
+# witness is accepted by `stlctl check`), but `solve` gives up: IPOPT finds all 4 plans
 # infeasible in the first steps.  The robot turns at 0.53 rad/s and reverses at its full
-# speed, so its plans had no holds at corners (only robots that cannot reverse at the cap
-# turned in place before each edge); its first corner, 1.5 rad, came right after the start.
-# Now such a robot turns in place at the corners it cannot drive round at the cap (cut by
-# more than 0.1 m on an arc of radius v_cap / omega_max = 2 m: PlanningSpace.must_turn).
-# Turning before every edge solved it too, but made IPOPT take 125 iterations instead of 15
-# on wide seed 158.  tests/test_planner_missions.py solves it.
+# speed, so its plans have no holds at corners (only robots that cannot reverse at the cap
+# turn in place before each edge); its first corner, 1.5 rad, comes right after the start.
+# Letting every robot slower than 1 rad/s turn before each edge (the lesser way) solves it,
+# but made IPOPT take 125 iterations instead of 15 on wide seed 158 (2 -> 12 s): not
+# adopted yet.  Not a giveup-seed-* file: tests/test_random_missions.py judges it whenever
+# it solves and checks its witness.
 name: random-223
 workspace:
   box:
