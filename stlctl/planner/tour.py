@@ -61,6 +61,9 @@ def _nearest(piece: PlanRegion, p: np.ndarray) -> tuple[float, np.ndarray]:
     return (0.0, p) if d == 0.0 else (d, q)
 
 
+Near = Callable[[PlanRegion, np.ndarray], tuple[float, np.ndarray]]
+
+
 class _Near:
     """:func:`_nearest` for one :func:`tour` call, each (piece, point) computed once: the
     2-opt walks of a tour ask the same few hundred pairs tens of thousands of times
@@ -89,7 +92,7 @@ def _walk(
     now: int,
     visits: Sequence[Visit],
     order: Sequence[int],
-    near: Callable[[PlanRegion, np.ndarray], tuple[float, np.ndarray]] = _nearest,
+    near: Near = _nearest,
 ) -> tuple[float, int, list[PlanRegion]]:
     """Length, largest estimated lateness (steps past a deadline, 0 if none) and chosen pieces
     of visiting ``order`` from ``(p, now)``.
@@ -135,7 +138,7 @@ def _two_opt(
     now: int,
     visits: Sequence[Visit],
     order: list[int],
-    near: Callable[[PlanRegion, np.ndarray], tuple[float, np.ndarray]] = _nearest,
+    near: Near = _nearest,
 ) -> list[int]:
     """2-opt (reverse a stretch) and or-opt (move one visit) until neither improves the walk:
     less estimated lateness first, then shorter; moving a union visit lets it change to the
