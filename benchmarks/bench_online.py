@@ -230,6 +230,7 @@ def _run_one(mission: Any, s: int) -> dict[str, Any]:
         "how": {h: sum(r.how == h for r in reps) for h in sorted({r.how for r in reps})},
         "why": {w: sum(r.why == w for r in reps) for w in sorted({r.why for r in reps})},
         "guarded": len(sim.replanner.guarded),  # samples the guard held back
+        "dodged": len(sim.replanner.dodged),  # samples the dodge changed the control
         "replan_median_s": median(r.seconds for r in reps[1:]),
         "repair_median_s": median(r.seconds for r in reps if r.how == "repair"),
         "seconds": round(wall, 3),

@@ -106,3 +106,49 @@ def test_a_guard_of_zero_still_refuses_a_step_into_an_obstacle(mission: Mission)
     assert alpha == 0.25 and g.clearance(x, g.next(x, u)) > 0
     _, alpha = g(np.array([0.5, 0.5, 0.0]), np.array([1.0, 0.0]))
     assert alpha == 1.0
+
+
+def test_a_disc_the_failing_replans_leave_on_the_plan_is_dodged(mission: Mission) -> None:
+    """Scenario 3 crossing, seed 9 (at load 17): a disc revealed on the plan ahead, every
+    replan after it unsolved, the old plan tracked into the disc (0.26 m deep).  Here: a plan
+    straight along y = 3 at 1 m/s, a disc crossing it at x = 4 from below at t = 3 s, every
+    replan unsolved.  Unguarded the robot drives into the disc; guarded it keeps clear of it
+    at and between samples, and the run's verdict stays the replans' ``unsolved``."""
+    from stlctl.moving import MovingObstacle, clearance
+
+    dyn = from_robot(mission.robot)
+    K = 60
+    U = np.zeros((K, 2))
+    U[:, 0] = 1.0
+    x0 = np.array([1.0, 3.0, 0.0])
+    X = dyn.simulate(x0, U, mission.tau)
+    disc = MovingObstacle.constant_velocity("disc", 0.3, (4.0, 1.5), (0.0, 0.5), sensing=3.0)
+    calls = {"n": 0}
+
+    def once(m: Mission, **kw: Any) -> Result:
+        calls["n"] += 1
+        if calls["n"] == 1:
+            return Result(m, Status.SOLVED, Reason.NONE, "straight on", kw["seed"],
+                          t=mission.tau * np.arange(K + 1), states=X, controls=U)  # fmt: skip
+        return Result(m, Status.UNSOLVED, Reason.PLANNER_BUDGET, "no way", kw["seed"])
+
+    def run(guard: float | None) -> tuple[np.ndarray, Replanner]:
+        calls["n"] = 0
+        rp = Replanner(mission, solve=once, budget=None, incremental=False, guard=guard,
+                       tolerance=10.0, heading_tolerance=3.0)  # fmt: skip
+        x = x0.copy()
+        out = [x]
+        for k in range(K):
+            seen = (disc,) if k >= 5 else ()  # revealed after the first plan
+            x = dyn.step(x, rp.step(k * mission.tau, x, seen), mission.tau)[0]
+            out.append(x)
+        return np.asarray(out), rp
+
+    T = mission.tau * np.arange(K + 1)
+    r = mission.robot.radius
+    free, _ = run(None)
+    assert float(clearance(disc, T, free[:, :2], r)[0].min()) < 0  # into the disc
+    held, rp = run(0.08)
+    assert float(clearance(disc, T, held[:, :2], r)[0].min()) >= 0.08 - 1e-9
+    assert rp.dodged and rp.verdict is not None and rp.verdict.status == Status.UNSOLVED
+    assert calls["n"] > 2  # the replans were tried again meanwhile

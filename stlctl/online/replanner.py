@@ -46,7 +46,7 @@ from stlctl.mission import Mission
 from stlctl.moving import MovingObstacle, clearance
 from stlctl.online.incremental import Repair, repair, shifted_corridor, shifted_pairs
 from stlctl.online.remaining import remaining_formula, remaining_mission
-from stlctl.online.tracking import TRACKING, Guard, feedback_control
+from stlctl.online.tracking import TRACKING, Dodge, Guard, feedback_control
 from stlctl.result import Result
 from stlctl.robots.base import wrap_angle
 from stlctl.stl.ast import Const, format_formula
@@ -213,6 +213,12 @@ class Replanner:
             )
         )
         self.guarded: list[tuple[int, float]] = []
+        self.dodge = (
+            None
+            if self.guard is None
+            else Dodge(dyn, mission.tau, mission.robot.radius, guard or 0.0, self.guard)
+        )
+        self.dodged: list[tuple[int, str]] = []  # samples the dodge changed the control
         self._known: dict[str, MovingObstacle] = {
             m.name: m for m in mission.moving_obstacles if m.sensing is None
         }
@@ -292,8 +298,19 @@ class Replanner:
 
     def control(self, k: int, x: np.ndarray) -> np.ndarray:
         """The tracking control at sample ``k`` (zero once the plan or the task has ended),
-        held back by the guard."""
+        kept off the moving obstacles the plan did not know (the dodge) and held back by
+        the guard."""
         u = self.tracked(k, x)
+        if self.dodge is not None:
+            plan = self.plan
+            discs = [m for n, m in self._known.items() if plan is None or n not in plan.known]
+            if discs:
+                ahead = None
+                if plan is not None and k - plan.k0 + 1 < len(plan.states):
+                    ahead = plan.states[k - plan.k0 + 1 :]
+                u, how = self.dodge(k * self.tau, x, u, discs, ahead)
+                if how != "track":
+                    self.dodged.append((k, how))
         if self.guard is None or not np.any(u):
             return u
         held, alpha = self.guard(x, u)

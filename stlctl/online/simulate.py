@@ -74,6 +74,7 @@ class Simulation:
             if self.moving_clearance is None
             else round(self.moving_clearance, 9),
             "guarded": [[k, a] for k, a in self.replanner.guarded],
+            "dodged": [[k, how] for k, how in self.replanner.dodged],
             "applied_controls": np.round(self.controls, 9).tolist(),
         }
 

@@ -42,6 +42,7 @@ import shapely
 from shapely.geometry import box
 
 from stlctl.geometry import Shape, shrink_polygon
+from stlctl.moving import MovingObstacle, clearance
 from stlctl.robots.base import Dynamics, wrap_angle
 
 TRACKING = ("plan", "feedback")
@@ -161,4 +162,121 @@ class Guard:
         return best, tag
 
 
-__all__ = ["CLEAR_TOL", "ESCAPES", "GAINS", "GUARD_STEPS", "TRACKING", "Guard", "feedback_control"]
+LOOKAHEAD = 2.0
+"""Seconds the :class:`Dodge` looks ahead (the discs' motion against the robot's)."""
+DODGE_SPEEDS = (0.25, 0.5, 1.0, -0.25, -0.5, -1.0)
+"""Speeds of a dodge, as a share of the bound (negative: back)."""
+DODGE_TURNS = (0.0, 1.0, -1.0)
+"""Turn rates of a dodge, as a share of the bound."""
+
+
+class Dodge:
+    """Keeps the robot's footprint off the moving obstacles its plan did not know.
+
+    A replan that fails (a disc revealed on the plan ahead leaves the repair and the whole
+    solve no way, or not within the budget) keeps the old plan, which runs into that disc.
+    Per step, given the discs the plan does not know (absolute time), the wanted control
+    ``u`` is kept when the step under ``u`` followed by the plan's own next ``n`` states
+    keeps ``distance`` from every such disc over :data:`LOOKAHEAD` s, at and between samples
+    (:func:`stlctl.moving.clearance`).  Else the first of ``α u`` (``α`` of
+    :data:`GUARD_STEPS`) followed by a stop that keeps it is taken, else the control of
+    :data:`DODGE_SPEEDS` x :data:`DODGE_TURNS` held for the look-ahead whose path keeps clear
+    of the static obstacles (``static``, the :class:`Guard`'s judge) and farthest from the
+    discs (ties: the nearer the wanted control, the stop).  Only the first step is applied;
+    the next step judges again (receding)."""
+
+    def __init__(self, dyn: Dynamics, tau: float, radius: float, distance: float, static: Guard):
+        self.dyn, self.tau, self.radius = dyn, float(tau), float(radius)
+        self.distance, self.static = float(distance), static
+        self.n = max(1, round(LOOKAHEAD / self.tau))
+
+    def _gap(self, discs: Sequence[MovingObstacle], t: np.ndarray, xy: np.ndarray) -> float:
+        return min(float(clearance(m, t, xy, self.radius)[0].min()) for m in discs)
+
+    def _rollout(self, x: np.ndarray, controls: Sequence[np.ndarray]) -> np.ndarray:
+        out = [np.asarray(x, dtype=float)]
+        for u in controls:
+            out.append(self.dyn.step(out[-1], u, self.tau)[0])
+        return np.asarray(out)
+
+    def _clear_static(self, X: np.ndarray) -> bool:
+        c0 = self.static.clearance(X[0])
+        need = min(c0, self.static.distance) - CLEAR_TOL
+        for i in range(len(X) - 1):
+            gap = self.static.clearance(X[i], X[i + 1])
+            if gap < need or (gap <= 0.0 and c0 > 0.0):
+                return False
+        return True
+
+    def near(self, discs: Sequence[MovingObstacle], t: float, x: np.ndarray) -> list:
+        """The discs that could come within ``distance`` of the robot over the look-ahead."""
+        lo, hi = self.dyn.control_bounds()
+        reach = float(max(abs(lo[0]), abs(hi[0]))) * (self.n + 1) * self.tau
+        T = t + self.tau * np.arange(self.n + 2)
+        xy = np.asarray(x, dtype=float)[:2]
+        out = []
+        for m in discs:
+            d = np.hypot(*(m.position(T) - xy).T)
+            if float(d.min()) - self.radius - m.radius - reach <= self.distance:
+                out.append(m)
+        return out
+
+    def __call__(
+        self,
+        t: float,
+        x: np.ndarray,
+        u: np.ndarray,
+        discs: Sequence[MovingObstacle],
+        ahead: np.ndarray | None,
+    ) -> tuple[np.ndarray, str]:
+        """The control at time ``t`` from ``x`` for the wanted ``u`` and how it was chosen
+        (``"track"``, ``"slow"``, ``"dodge"``); ``ahead``: the plan's next positions (its
+        states from the next sample on), None without a plan."""
+        x = np.asarray(x, dtype=float)
+        u = np.asarray(u, dtype=float)
+        discs = self.near(discs, t, x)
+        if not discs:
+            return u, "track"
+        n = self.n
+        T = t + self.tau * np.arange(n + 2)
+        first = self.dyn.step(x, u, self.tau)[0]
+        if ahead is not None and len(ahead) > 1:
+            path = np.vstack([x[:2], first[:2], np.asarray(ahead)[1 : n + 1, :2]])
+            if self._gap(discs, T[: len(path)], path) >= self.distance:
+                return u, "track"
+        zero = np.zeros_like(u)
+        for alpha in GUARD_STEPS:
+            v = self.dyn.clip((alpha * u)[None])[0]
+            X = self._rollout(x, [v] + [zero] * n)
+            if self._gap(discs, T, X[:, :2]) >= self.distance and self._clear_static(X[:2]):
+                return v, "slow"
+        lo, hi = self.dyn.control_bounds()
+        best, score = zero, -np.inf
+        for speed in DODGE_SPEEDS:
+            for turn in DODGE_TURNS:
+                v = zero.copy()
+                v[0] = speed * (hi[0] if speed > 0 else -lo[0])
+                v[1:] = turn * (hi[1:] if turn > 0 else -lo[1:])
+                v = self.dyn.clip(v[None])[0]
+                X = self._rollout(x, [v] * (n + 1))
+                if not self._clear_static(X):
+                    continue
+                gap = self._gap(discs, T, X[:, :2])
+                if gap > score + CLEAR_TOL:
+                    best, score = v, gap
+        return best, "dodge"
+
+
+__all__ = [
+    "CLEAR_TOL",
+    "DODGE_SPEEDS",
+    "DODGE_TURNS",
+    "ESCAPES",
+    "GAINS",
+    "GUARD_STEPS",
+    "LOOKAHEAD",
+    "TRACKING",
+    "Dodge",
+    "Guard",
+    "feedback_control",
+]
