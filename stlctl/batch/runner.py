@@ -35,12 +35,20 @@ def write_files(
     return write_folder(out_dir, files, solved=solved, mission=mission)
 
 
-def completed(out_dir: Path | str, mission: dict[str, Any], seed: int | None) -> dict | None:
+def completed(
+    out_dir: Path | str,
+    mission: dict[str, Any],
+    seed: int | None,
+    simulate: dict[str, Any] | None = None,
+) -> dict | None:
     """The ``report.json`` of a complete, verified result in ``out_dir``, else ``None``.
 
     Complete means: ``report.json`` says ``solved`` (with ``seed``), ``trajectory.json`` loads
     with its embedded mission, that mission is ``mission`` (normalised), and ``check`` finds
-    the trajectory satisfying (robustness >= 0, no collision, bounds, eq. (23)).
+    the trajectory satisfying (robustness >= 0, no collision, bounds, eq. (23)); and the run
+    was of the same kind: a closed loop with the same options (``report.json``'s
+    ``simulate``: ``simulate``, its tracking resolved for the mission's model) or a solve
+    (no ``simulate``).
     """
     folder = Path(out_dir)
     try:
@@ -51,6 +59,8 @@ def completed(out_dir: Path | str, mission: dict[str, Any], seed: int | None) ->
         return None
     if seed is not None and report.get("seed") != seed:
         return None
+    if report.get("simulate") != _asked(simulate, mission):
+        return None
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         try:
@@ -58,6 +68,19 @@ def completed(out_dir: Path | str, mission: dict[str, Any], seed: int | None) ->
         except (StlctlError, OSError, ValueError):
             return None
     return report if verdict else None
+
+
+def _asked(simulate: dict[str, Any] | None, mission: dict[str, Any]) -> dict[str, Any] | None:
+    """The closed loop's options as its ``report.json`` records them (tracking resolved)."""
+    if simulate is None:
+        return None
+    from stlctl.online.files import resolve_tracking
+
+    model = str((mission.get("robot") or {}).get("model", ""))
+    try:
+        return {**simulate, "tracking": resolve_tracking(str(simulate["tracking"]), model)}
+    except StlctlError:
+        return {**simulate}  # a tracking the model cannot take: never resumed (it errs)
 
 
 def _verdict(traj: Path, mission: dict[str, Any]) -> bool:
@@ -179,8 +202,10 @@ class Batch:
         time_limit: float | None = None,
         plots: bool = False,
         resume: bool = False,
+        simulate: dict[str, Any] | None = None,
     ) -> None:
         self.runs = list(runs)
+        self.simulate = simulate
         self.engine = engine
         self.time_limit = time_limit
         self.plots = plots
@@ -207,11 +232,15 @@ class Batch:
                     self._finish(_load_failed(run), done)
                     continue
                 if self.resume and run.out_dir is not None:
-                    report = completed(run.out_dir, run.mission, run.seed)
+                    report = completed(run.out_dir, run.mission, run.seed, self.simulate)
                     if report is not None:
                         self._finish(_resumed(run, report), done)
                         continue
-                jobs.append(make_job(run, time_limit=self.time_limit, plots=self.plots))
+                jobs.append(
+                    make_job(
+                        run, time_limit=self.time_limit, plots=self.plots, simulate=self.simulate
+                    )
+                )
                 self._job_runs.append(run.index)
             for j, res in self.engine.results(jobs):
                 run = self.runs[self._job_runs[j]]
@@ -241,9 +270,15 @@ def run_batch(
     plots: bool = False,
     resume: bool = False,
     on_done: Callable[[Outcome], None] | None = None,
+    simulate: dict[str, Any] | None = None,
 ) -> list[Outcome]:
-    """The Python API behind ``stlctl batch``: find, load, run and write; outcomes in run order."""
+    """The Python API behind ``stlctl batch``: find, load, run and write; outcomes in run order.
+    ``simulate``: run each as ``stlctl simulate`` does with these options
+    (:func:`stlctl.online.files.simulate_request`) instead of solving it."""
     out_dir = Path(out_dir)
     runs = plan_runs(find_missions(paths, exclude=out_dir), seeds, out_dir)
     engine: Engine = DaskEngine(scheduler) if scheduler else LocalEngine(jobs or default_jobs())
-    return Batch(runs, engine, time_limit=time_limit, plots=plots, resume=resume).run(on_done)
+    batch = Batch(
+        runs, engine, time_limit=time_limit, plots=plots, resume=resume, simulate=simulate
+    )
+    return batch.run(on_done)

@@ -175,8 +175,16 @@ def plan_runs(
     return runs
 
 
-def make_job(run: Run, *, time_limit: float | None = None, plots: bool = False) -> dict[str, Any]:
-    """The plain-data job :func:`run_one` takes (picklable, no stlctl objects)."""
+def make_job(
+    run: Run,
+    *,
+    time_limit: float | None = None,
+    plots: bool = False,
+    simulate: dict[str, Any] | None = None,
+) -> dict[str, Any]:
+    """The plain-data job :func:`run_one` takes (picklable, no stlctl objects); ``simulate``:
+    the closed loop's options (:func:`stlctl.online.files.simulate_request`) instead of a
+    solve."""
     if run.mission is None:
         raise ValueError("a run without a mission has no job")
     return {
@@ -186,4 +194,5 @@ def make_job(run: Run, *, time_limit: float | None = None, plots: bool = False) 
         "seed": run.seed,
         "time_limit": time_limit,
         "plots": bool(plots),
+        "simulate": None if simulate is None else dict(simulate),
     }

@@ -84,6 +84,13 @@ def _run_one(job: dict[str, Any]) -> dict[str, Any]:
         raise StlctlError(f"batch job: expected format {JOB_FORMAT!r}, got {job.get('format')!r}")
     from stlctl.team.mission import is_team_mapping
 
+    if job.get("simulate") is not None:
+        if is_team_mapping(job["mission"]):
+            raise StlctlError(
+                f"{job.get('source') or 'mission'}: --simulate takes a one-robot mission "
+                "(robot:), not a team"
+            )
+        return _run_simulate(job)
     if is_team_mapping(job["mission"]):
         return _run_team(job)
     with warnings.catch_warnings():
@@ -101,6 +108,52 @@ def _run_one(job: dict[str, Any]) -> dict[str, Any]:
         length=None if length is None else round(length, 6),
         failed_subtasks=list(result.failed_subtasks),
     )
+
+
+def _run_simulate(job: dict[str, Any]) -> dict[str, Any]:
+    """:func:`_run_one` for ``batch --simulate``: the closed loop of ``stlctl simulate``
+    (:func:`stlctl.online.simulate`) with the job's ``simulate`` options, its folder as
+    ``simulate`` writes it (:mod:`stlctl.online.files`); a ``time_limit`` is the first
+    plan's (``planner.time_limit``), each replan has the ``budget``."""
+    from dataclasses import replace
+
+    from stlctl.mission import load_mission
+    from stlctl.online import simulate
+    from stlctl.online.files import resolve_tracking, simulation_files
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", StlctlWarning)
+        mission = load_mission(job["mission"], source=job.get("source"))
+    if job.get("time_limit") is not None:
+        limit = float(job["time_limit"])
+        mission = replace(mission, planner=replace(mission.planner, time_limit=limit))
+    opts = dict(job["simulate"])
+    tracking = resolve_tracking(str(opts["tracking"]), mission.robot.dynamics.name)
+    request = {**opts, "tracking": tracking}
+    sim = simulate(mission, noise=float(opts["noise"]), delay=int(opts["delay"]),
+                   rate=float(opts["rate"]), budget=opts["budget"], seed=job.get("seed") or 0,
+                   tracking=tracking, margin=opts["margin"], guard=opts["guard"])  # fmt: skip
+    files: dict[str, Any] = dict(
+        simulation_files(sim, plots=bool(job.get("plots")), request=request)
+    )
+    for name, content in list(files.items()):
+        if callable(content):
+            files[name] = _draw_with(content, name)
+    result = sim.result
+    length = result.path_length
+    return _result_dict(
+        result,
+        files,
+        length=None if length is None else round(length, 6),
+        failed_subtasks=list(result.failed_subtasks),
+    )
+
+
+def _draw_with(draw: Any, name: str) -> bytes:
+    with tempfile.TemporaryDirectory(prefix="stlctl-plot-") as tmp:
+        path = Path(tmp) / name
+        draw(path)
+        return path.read_bytes()
 
 
 def _run_team(job: dict[str, Any]) -> dict[str, Any]:

@@ -231,6 +231,83 @@ Scheduler = Annotated[
     ),
 ]
 Quiet = Annotated[bool, typer.Option("-q", "--quiet", help="No table or summary.")]
+Simulate = Annotated[
+    bool,
+    typer.Option(
+        "--simulate",
+        help="Run each mission x seed as `stlctl simulate` does (the closed loop) "
+        "instead of solving it; the options below are simulate's.",
+    ),
+]
+SIM = "Closed loop (--simulate)"
+Noise = Annotated[
+    float | None,
+    typer.Option("--noise", min=0.0, help="Process noise σ per step (m and rad).",
+                 rich_help_panel=SIM),
+]  # fmt: skip
+Delay = Annotated[
+    int | None,
+    typer.Option("--delay", min=0, help="Actuation delay in steps.", rich_help_panel=SIM),
+]
+Rate = Annotated[
+    float | None,
+    typer.Option("--rate", help="Replanning rate (Hz, > 0; default 5).", rich_help_panel=SIM),
+]
+Budget = Annotated[
+    float | None,
+    typer.Option("--budget", help="Seconds per replan (default 2; 0: iteration caps only).",
+                 rich_help_panel=SIM),
+]  # fmt: skip
+Tracking = Annotated[
+    str | None,
+    typer.Option("--tracking", help="plan, feedback (unicycle) or auto (default).",
+                 rich_help_panel=SIM),
+]  # fmt: skip
+Margin = Annotated[
+    float | None,
+    typer.Option("--margin", min=0.0, help="Planning margin (m; default: room for noise).",
+                 rich_help_panel=SIM),
+]  # fmt: skip
+Guard = Annotated[
+    float | None,
+    typer.Option("--guard", min=0.0, help="Distance (m) each step keeps from the obstacles "
+                 "(default: 4σ).", rich_help_panel=SIM),
+]  # fmt: skip
+
+
+def simulate_options(
+    simulate: bool,
+    *,
+    noise: float | None,
+    delay: int | None,
+    rate: float | None,
+    budget: float | None,
+    tracking: str | None,
+    margin: float | None,
+    guard: float | None,
+) -> dict[str, object] | None:
+    """``--simulate``'s options (:func:`stlctl.online.files.simulate_request`), or None for a
+    solve; a closed-loop option without ``--simulate`` is a bad command line."""
+    from stlctl.online.files import simulate_request
+
+    given = {"--noise": noise, "--delay": delay, "--rate": rate, "--budget": budget,
+             "--tracking": tracking, "--margin": margin, "--guard": guard}  # fmt: skip
+    if not simulate:
+        stray = [k for k, v in given.items() if v is not None]
+        if stray:
+            raise batches.BatchError(f"{', '.join(stray)}: only with --simulate")
+        return None
+    if rate is not None and not rate > 0:
+        raise batches.BatchError(f"--rate: expected a number > 0, got {rate:g}")
+    if budget is not None and not budget >= 0:
+        raise batches.BatchError(f"--budget: expected a number >= 0 (0: no limit), got {budget:g}")
+    if tracking is not None and tracking not in ("plan", "feedback", "auto"):
+        raise batches.BatchError(f"--tracking: expected plan, feedback or auto, not {tracking!r}")
+    b = 2.0 if budget is None else budget
+    return simulate_request(
+        noise=noise or 0.0, delay=delay or 0, rate=5.0 if rate is None else rate,
+        budget=b if b > 0 else None, tracking=tracking or "auto", margin=margin, guard=guard,
+    )  # fmt: skip
 
 
 @app.command("batch")
@@ -248,8 +325,19 @@ def batch_cmd(
     plots: Plots = False,
     scheduler: Scheduler = None,
     quiet: Quiet = False,
+    simulate: Simulate = False,
+    noise: Noise = None,
+    delay: Delay = None,
+    rate: Rate = None,
+    budget: Budget = None,
+    tracking: Tracking = None,
+    margin: Margin = None,
+    guard: Guard = None,
 ) -> None:
-    """Solve many missions x seeds in parallel; summary table, JUnit XML, JSON (design §5)."""
+    """Solve (or --simulate) many missions x seeds in parallel; summary table, JUnit XML,
+    JSON (design §5)."""
+    sim = simulate_options(simulate, noise=noise, delay=delay, rate=rate, budget=budget,
+                           tracking=tracking, margin=margin, guard=guard)  # fmt: skip
     seed_list = batches.parse_seeds(seeds) if seeds is not None else None
     files = batches.find_missions(paths, exclude=out)
     if junit is not None and junit.is_dir():
@@ -259,7 +347,9 @@ def batch_cmd(
     workers = jobs or batches.default_jobs()
     engine = batches.DaskEngine(scheduler) if scheduler else batches.LocalEngine(workers)
     engine_label = f"Dask at {scheduler}" if scheduler else f"{workers} local workers"
-    batch = batches.Batch(runs, engine, time_limit=time_limit, plots=plots, resume=resume)
+    batch = batches.Batch(
+        runs, engine, time_limit=time_limit, plots=plots, resume=resume, simulate=sim
+    )
     live_mode = not quiet and stderr.is_terminal
     t0 = time.perf_counter()
     outcomes = _run(batch, _Board(batch, engine_label), out, show=not quiet, live=live_mode)

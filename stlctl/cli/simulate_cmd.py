@@ -23,45 +23,13 @@ ms = deferred("stlctl.mission")
 online = deferred("stlctl.online")
 team_mission = deferred("stlctl.team.mission")
 outputs = deferred("stlctl.outputs")
+online_files = deferred("stlctl.online.files")
 
-FIGURES = ("trajectory", "controls", "robustness")
 
-
-def _write(sim: Any, out_dir: Path, plots: bool) -> Path:
-    """The folder of one simulation, whole or not at all (:func:`stlctl.outputs.write_folder`)."""
-    import json
-
+def _write(sim: Any, out_dir: Path, plots: bool, request: dict[str, Any]) -> Path:
+    """The folder of one simulation, whole or not at all (:mod:`stlctl.online.files`)."""
+    files = online_files.simulation_files(sim, plots=plots, request=request)
     res = sim.result
-    files: dict[str, Any] = dict(outputs.files_for(res, plots=False))
-    if sim.noise > 0:  # noisy states do not follow the model's step: positions and states only
-        name = "trajectory.json" if res.solved else "rejected-trajectory.json"
-        traj = outputs.trajectory_dict(res)
-        traj["controls"] = None
-        files[name] = outputs._json(traj, compact=True)
-        files[name.replace(".json", ".csv")] = outputs.trajectory_csv(
-            res.t, res.states, None, res.mission.robot.dynamics
-        )
-    files["replans.json"] = json.dumps(sim.replans_dict(), indent=1, allow_nan=False) + "\n"
-    if plots:
-        from stlctl import plot
-        from stlctl.plot.online import online_figure
-
-        def figure(stem: str) -> Any:
-            def draw(path: Path) -> None:
-                outputs.draw_figure(res, f"{stem}.png", path)
-
-            return draw
-
-        for stem in FIGURES:
-            files[f"{stem}.png"] = figure(stem)
-        plans = [(p.k0, p.states) for p in sim.replanner.plans]
-
-        def draw_online(path: Path) -> None:
-            with plot.drawing_style():
-                plot.save(online_figure(res.mission, res.t, res.states, plans), path)
-
-        files["online.png"] = draw_online
-    files["report.json"] = outputs._json({**res.report(), "replans": len(sim.replans)})
     return outputs.write_folder(
         out_dir, files, solved=res.solved, mission=outputs._mission_dict(res)
     )
@@ -122,12 +90,7 @@ def simulate_cmd(
     if not isinstance(mission, ms.Mission):
         raise StlctlError(f"{mission_file}: simulate takes a one-robot mission (robot:)")
     fragment_check(mission, mission_file)
-    if tracking == "auto":
-        tracking = "feedback" if mission.robot.dynamics.name == "unicycle" else "plan"
-    if tracking not in ("plan", "feedback"):
-        raise StlctlError(f"--tracking: expected plan, feedback or auto, not {tracking!r}")
-    if tracking == "feedback" and mission.robot.dynamics.name != "unicycle":
-        raise StlctlError("--tracking feedback: the feedback law is for the unicycle only")
+    tracking = online_files.resolve_tracking(tracking, mission.robot.dynamics.name)
     out_dir = out if out is not None else Path("out") / f"{mission.name}-sim"
     dirs = [out_dir] if seeds == 1 else [out_dir / f"seed-{s}" for s in range(seed, seed + seeds)]
     for d in dirs:
@@ -138,7 +101,11 @@ def simulate_cmd(
                               budget=budget if budget > 0 else None,
                               seed=s, tracking=tracking, margin=margin,
                               guard=guard)  # fmt: skip
-        _write(sim, d, plots=not no_plots)
+        request = online_files.simulate_request(
+            noise=noise, delay=delay, rate=rate, budget=budget if budget > 0 else None,
+            tracking=tracking, margin=margin, guard=guard,
+        )  # fmt: skip
+        _write(sim, d, plots=not no_plots, request=request)
         accepted += sim.accepted
         res = sim.result
         if not quiet or not sim.accepted:
