@@ -303,6 +303,79 @@ def crossings_line(data: dict[str, Any]) -> str:
     return f"online crossings (noise 0.02, 5 Hz): {data['accepted']}/{data['n']} accepted; {per}"
 
 
+CROSSING_SEEDS, CROSSING_ACCEPTED = 100, 95
+
+
+def crossing_files() -> list[dict[str, Any]]:
+    """Every ``benchmarks/results/online-crossings*.json``."""
+    import json
+
+    from bench_common import RESULTS
+
+    return [json.loads(p.read_text()) for p in sorted(RESULTS.glob("online-crossings*.json"))]
+
+
+def crossing_runs(files: list[dict[str, Any]]) -> dict[str, dict[int, dict[str, Any]]]:
+    """Per crossing mission (its stem), seed -> run, each seed's run from the newest results
+    file that holds it (``meta.date``; seeds split over files, e.g. 0-49 and 50-99, add up)."""
+    out: dict[str, dict[int, dict[str, Any]]] = {}
+    for data in sorted(files, key=lambda d: str(d.get("meta", {}).get("date", ""))):
+        commit = str(data.get("meta", {}).get("git", {}).get("commit", ""))[:7]
+        for p in data.get("scenarios", []):
+            runs = out.setdefault(Path(p["mission"]).stem, {})
+            for r in p["runs"]:
+                runs[int(r["seed"])] = {**r, "commit": commit}
+    return out
+
+
+def honest(run: dict[str, Any]) -> bool:
+    """A run that was not accepted ended with a verdict: ``infeasible`` or ``unsolved`` with a
+    reason and a message (never ``solved`` for a rejected trajectory, never silent)."""
+    if run["accepted"]:
+        return run["status"] == "solved"
+    return run["status"] in ("infeasible", "unsolved") and bool(run.get("message"))
+
+
+def targets(
+    latency: dict[str, Any] | None, files: list[dict[str, Any]]
+) -> list[tuple[str, str, bool | None]]:
+    """Issue 25's rows: replan latency (median <= 100 ms, p95 <= 250 ms wall at ~600 steps
+    left), and per crossing mission >= 95 of 100 seeds accepted, every other run an honest
+    verdict."""
+    rows: list[tuple[str, str, bool | None]] = []
+    s = (latency or {}).get("summary")
+    if s:
+        load = latency["meta"].get("load_before", ["?"])[0]  # type: ignore[index]
+        commit = str(latency["meta"].get("git", {}).get("commit", ""))[:7]  # type: ignore[index]
+        rows.append(
+            (
+                f"online replan at ~600 steps left (`Replanner.replan`): median <= "
+                f"{MEDIAN_S * 1000:.0f} ms, p95 <= {P95_S * 1000:.0f} ms wall, 2 cores",
+                f"{s['median_s'] * 1000:.0f} ms median, {s['p95_s'] * 1000:.0f} ms p95 wall; "
+                f"CPU {s['median_cpu_s'] * 1000:.0f}/{s['p95_cpu_s'] * 1000:.0f} ms "
+                f"({s['n']} replans, load {load}, commit {commit})",
+                bool(latency["met"]),  # type: ignore[index]
+            )
+        )
+    for stem, runs in sorted(crossing_runs(files).items()):
+        n = len(runs)
+        ok = sum(bool(r["accepted"]) for r in runs.values())
+        bad = [k for k, r in sorted(runs.items()) if not honest(r)]
+        others = sorted(k for k, r in runs.items() if not r["accepted"])
+        commits = ", ".join(sorted({r["commit"] for r in runs.values()}))
+        said = ", ".join(f"seed {k}: {runs[k]['status']} ({runs[k]['reason']})" for k in others)
+        rows.append(
+            (
+                f"online {stem} (noise 0.02, 5 Hz, two crossing discs): >= {CROSSING_ACCEPTED} "
+                f"of {CROSSING_SEEDS} seeds accepted by `check`, the rest an honest verdict",
+                f"{ok}/{n} accepted" + (f"; {said}" if said else "")
+                + (f"; {len(bad)} without a verdict" if bad else "") + f" (commit {commits})",
+                n >= CROSSING_SEEDS and ok >= CROSSING_ACCEPTED and not bad,
+            )
+        )  # fmt: skip
+    return rows
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--replans", type=int, default=20)

@@ -248,6 +248,7 @@ def main(argv: list[str] | None = None) -> int:
     res = {name: common.read_json(name) for name in PARTS}
     import bench_before
     import bench_field
+    import bench_online
     import bench_random
     import bench_ros
     import bench_solvers
@@ -266,6 +267,7 @@ def main(argv: list[str] | None = None) -> int:
         + bench_solvers.targets(res["solvers"])
         + bench_ros.targets(res["ros"])
         + bench_random.wide_targets(common.read_json("random-wide"))
+        + bench_online.targets(common.read_json("online"), bench_online.crossing_files())
     )
     if res["scaling"]:
         common.say(f"wrote {report.plot_scaling(res['scaling'])}")

@@ -310,3 +310,33 @@ def test_before_targets_pass_only_when_every_mission_is_as_fast_and_as_often_sol
     data["missions"]["mixed-shapes"] = row(0.6, 0.5, solved=(20, 19))
     assert bench_before.targets(data)[0][2] is False
     assert bench_before.targets(None) == [] and bench_before.targets({"missions": {}}) == []
+
+
+def test_online_targets_need_95_of_100_seeds_and_a_verdict_for_the_rest() -> None:
+    import bench_online
+
+    def file(date: str, seeds: range, bad: dict[int, str]) -> dict:
+        runs = [
+            {"seed": s, "accepted": s not in bad, "status": bad.get(s, "solved"),
+             "reason": "none" if s not in bad else "planner_budget",
+             "message": "" if bad.get(s) == "solved" else "said"}
+            for s in seeds
+        ]  # fmt: skip
+        meta = {"date": date, "git": {"commit": "abcdef0"}}
+        return {"meta": meta, "scenarios": [{"mission": "x/s-crossing.yaml", "runs": runs}]}
+
+    # seeds over two files add up; the newer file's run of a seed replaces the older one's
+    files = [file("2", range(50, 100), {}), file("1", range(50), {9: "unsolved", 60: "x"})]
+    ((_, measured, ok),) = bench_online.targets(None, files)
+    assert ok is True and measured.startswith("99/100 accepted; seed 9: unsolved")
+    files.append(file("3", range(5), {1: "unsolved", 2: "unsolved", 3: "unsolved"}))
+    files.append(file("4", range(5, 8), {5: "unsolved", 6: "unsolved"}))
+    assert bench_online.targets(None, files)[0][2] is False  # 94/100
+    silent = [file("1", range(100), {4: "solved"})]  # rejected but said solved
+    assert "1 without a verdict" in bench_online.targets(None, silent)[0][1]
+    assert bench_online.targets(None, silent)[0][2] is False
+    assert bench_online.targets(None, [file("1", range(20), {})])[0][2] is False  # 20 seeds
+    lat = {"meta": {"load_before": [3.0], "git": {"commit": "abc"}}, "met": True}
+    lat["summary"] = {"median_s": 0.05, "p95_s": 0.1, "median_cpu_s": 0.02, "p95_cpu_s": 0.04}
+    lat["summary"]["n"] = 60
+    assert bench_online.targets(lat, [])[0][2] is True
