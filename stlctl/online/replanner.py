@@ -24,7 +24,9 @@ Between replans the control tracks the plan held, held back by a :class:`~stlctl
 tracking.Guard` (``guard`` m from the static obstacles and walls, down to an honest stop):
 when the drift is such that neither the repair nor the whole solve finds a way, the robot
 stops rather than follow the old plan into an obstacle, and the next tick tries again from
-where it stands.
+where it stands.  The same guard distance keeps the robot off the moving obstacles the plan
+held did not know (a :class:`~stlctl.online.tracking.Dodge`): a replan that fails after a disc
+was revealed on the plan ahead no longer lets the old plan carry the robot into the disc.
 
 A replan that fails keeps the old plan (if any) and says so: its status is the pipeline's
 verdict (``infeasible`` only with a certificate, ``unsolved`` otherwise) in
@@ -143,7 +145,9 @@ class Replanner:
     the plan held before solving the remaining task whole (module doc).  ``guard`` (m)
     is the distance the step's segment keeps from the static obstacles and walls
     (:class:`~stlctl.online.tracking.Guard`; ``None``: no guard); the samples where it held
-    the control back are in :attr:`guarded` (sample, scaling).
+    the control back are in :attr:`guarded` (sample, scaling); with the guard, the dodge keeps
+    the robot that distance off the moving obstacles the plan did not know, the samples where
+    it changed the control in :attr:`dodged` (sample, ``"slow"`` or ``"dodge"``).
     """
 
     def __init__(
@@ -218,7 +222,7 @@ class Replanner:
             if self.guard is None
             else Dodge(dyn, mission.tau, mission.robot.radius, guard or 0.0, self.guard)
         )
-        self.dodged: list[tuple[int, str]] = []  # samples the dodge changed the control
+        self.dodged: list[tuple[int, str]] = []  # samples where the dodge changed the control
         self._known: dict[str, MovingObstacle] = {
             m.name: m for m in mission.moving_obstacles if m.sensing is None
         }
@@ -308,9 +312,10 @@ class Replanner:
                 ahead = None
                 if plan is not None and k - plan.k0 + 1 < len(plan.states):
                     ahead = plan.states[k - plan.k0 + 1 :]
-                u, how = self.dodge(k * self.tau, x, u, discs, ahead)
-                if how != "track":
+                v, how = self.dodge(k * self.tau, x, u, discs, ahead)
+                if how != "track" and not np.array_equal(v, u):
                     self.dodged.append((k, how))
+                u = v
         if self.guard is None or not np.any(u):
             return u
         held, alpha = self.guard(x, u)
