@@ -30,7 +30,7 @@ import numpy as np
 
 from stlctl.check import CheckResult, Verdict, self_check
 from stlctl.corridor import build_corridor, corridor_space
-from stlctl.corridor.moving import with_moving_rows
+from stlctl.corridor.moving import SOLVE_NEAR, with_moving_rows
 from stlctl.deadline import Clock, Deadline
 from stlctl.decompose import Decomposition, decompose
 from stlctl.errors import Reason, Status
@@ -640,7 +640,7 @@ class RobotSteps:
         rows = pair_rows(m, leg.plan.pairs, leg.plan.positions)
         clearance = m.robot.radius + m.optimizer.margin
         moving = known(m.moving_obstacles)
-        return with_moving_rows(rows, leg.plan.positions, moving, m.tau, clearance)
+        return with_moving_rows(rows, leg.plan.positions, moving, m.tau, clearance, near=SOLVE_NEAR)
 
     def optimiser_info(self, leg: Leg, ores: OptimiseResult) -> dict[str, Any]:
         assert leg.pair_rows is not None

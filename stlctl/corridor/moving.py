@@ -31,6 +31,13 @@ from stlctl.moving import MovingObstacle
 NEAR = 1.0
 """Extra distance (m): a step gets a row when the plan comes closer to the disc than
 required + NEAR (as :data:`stlctl.team.separation.NEAR`)."""
+SOLVE_NEAR = 3.0
+""":data:`NEAR` of a whole solve (``pipeline``): problem (22) moves the trajectory away from
+the RRT's plan by more than 1 m within its corridor cells (retiming along the path at up to
+v_max), so a step whose plan passed 1-3 m from a disc got no row and the trajectory met the
+disc (the Scenario 3 crossing, seed 9: every whole solve of the remaining task failed its
+self-check, "the robot hits disc1 ... 0.28 m deep", after 4 plans and 1-6 s CPU; with 3 m, 5
+of 5 of those remaining tasks solved in 0.2-0.6 s CPU)."""
 
 
 def _empty() -> PairConstraints:
@@ -99,11 +106,13 @@ def with_moving_rows(
     obstacles: Sequence[MovingObstacle],
     tau: float,
     clearance: float,
+    *,
+    near: float = NEAR,
 ) -> PairConstraints:
     """``rows`` (a robot's pair rows, 22d) with every obstacle's :func:`obstacle_rows`
-    appended (pair indices renumbered; ``polygons``, ``relaxed`` and ``problems`` are the
-    pair rows' own)."""
-    parts = [obstacle_rows(plan, ob, tau, clearance) for ob in obstacles]
+    (within ``near``) appended (pair indices renumbered; ``polygons``, ``relaxed`` and
+    ``problems`` are the pair rows' own)."""
+    parts = [obstacle_rows(plan, ob, tau, clearance, near=near) for ob in obstacles]
     parts = [q for q in parts if q.P]
     if not parts:
         return rows
@@ -124,4 +133,4 @@ def with_moving_rows(
     )
 
 
-__all__ = ["NEAR", "obstacle_rows", "with_moving_rows"]
+__all__ = ["NEAR", "SOLVE_NEAR", "obstacle_rows", "with_moving_rows"]
