@@ -265,6 +265,7 @@ def main(argv: list[str] | None = None) -> int:
     res = {name: common.read_json(name) for name in PARTS}
     import bench_before
     import bench_field
+    import bench_online
     import bench_own
     import bench_random
     import bench_ros
@@ -286,6 +287,7 @@ def main(argv: list[str] | None = None) -> int:
         + bench_ros.targets(res["ros"])
         + bench_random.wide_targets(common.read_json("random-wide"))
         + bench_own.targets(res["own"])
+        + bench_online.targets(common.read_json("online"), bench_online.crossing_files())
     )
     if res["scaling"]:
         common.say(f"wrote {report.plot_scaling(res['scaling'])}")
