@@ -248,6 +248,7 @@ def test_a_failed_coarse_run_falls_back_to_the_plan(
     expect = calls[1][2].get("ipopt.expect_infeasible_problem")
     assert expect == ("yes" if coarse_status == "Infeasible_Problem_Detected" else None)
     assert "ipopt.mu_init" not in calls[1][2]
+    assert "ipopt.acceptable_tol" not in calls[1][2]  # the acceptable stop: fine runs only
 
 
 @pytest.mark.usefixtures("coarse_on")
@@ -329,6 +330,10 @@ def test_a_fine_run_that_breaks_a_constraint_falls_back(
     assert [h["start"] for h in res.history] == ["plan", "coarse", "plan"]
     assert [h["steps"] for h in res.history] == [30, 300, 300] and res.runs == 3
     assert calls[1][2]["ipopt.mu_init"] == 1e-5
+    # the fine run may stop at IPOPT's acceptable level (FINE_ACCEPTABLE); the runs from Γ not
+    assert calls[1][2]["ipopt.acceptable_tol"] == 1e-2
+    assert calls[1][2]["ipopt.acceptable_iter"] == 5
+    assert "ipopt.acceptable_tol" not in calls[0][2] and "ipopt.acceptable_tol" not in calls[2][2]
 
 
 @pytest.mark.usefixtures("coarse_on")

@@ -32,6 +32,13 @@ if TYPE_CHECKING:
 MIN_WALL_TIME = MIN_RUN_SECONDS  # s: IPOPT's max_wall_time is never set below this
 COARSE_MIN_K = 2000  # from here on the coarse-to-fine start pays with IPOPT (benchmarks/README)
 FINE_MU_INIT = 1e-5  # IPOPT's first barrier parameter when started from a coarse solution
+FINE_ACCEPTABLE: dict[str, Any] = {"acceptable_tol": 1e-2, "acceptable_iter": 5}
+"""IPOPT's acceptable-level stop for a fine run from a coarse solution (defaults 1e-6 and
+15; ``acceptable_constr_viol_tol`` stays 1e-7): at K >= 2000 such runs can crawl for 100+
+iterations with the dual infeasibility at 1e-3-1e-2 while the cost (22a) drops < 1 % (wide
+random seed 331, K = 3011: 217 fine iterations, the cost 3.415 -> 3.393 after iteration 35).
+The smooth cost is no requirement and every answer is verified by the monitor; measured in
+benchmarks/README.md ("Long horizons")."""
 EXPECT_INFEASIBLE_FROM_K = 800
 """From this many steps a run from Γ uses IPOPT's ``expect_infeasible_problem``: measured on
 random missions of K = 1016 and 1180 whose plans IPOPT cannot follow, the verdict came after
@@ -267,6 +274,10 @@ class Ipopt:
         over = wall_time(deadline)
         if start.origin == "coarse" and not sets_option(problem, "mu_init"):
             over["ipopt.mu_init"] = FINE_MU_INIT
+        if start.origin == "coarse":
+            for key, value in FINE_ACCEPTABLE.items():
+                if not sets_option(problem, key):
+                    over[f"ipopt.{key}"] = value
         expect = start.doubtful or problem.K >= EXPECT_INFEASIBLE_FROM_K
         plan = start.origin == "plan" and program.steps is None
         if plan and expect and not sets_option(problem, "expect_"):
@@ -291,6 +302,7 @@ IPOPT = Ipopt()
 __all__ = [
     "COARSE_MIN_K",
     "EXPECT_INFEASIBLE_FROM_K",
+    "FINE_ACCEPTABLE",
     "FINE_MU_INIT",
     "IPOPT",
     "MIN_WALL_TIME",
