@@ -5,8 +5,9 @@ every :func:`coarse_stride`-th step (10, fewer for a fast robot;
 :func:`~stlctl.optimise.rows.coarse_rows`), the solution interpolated onto all steps
 (:func:`refine`), and the fine problem started from there (a
 :class:`~stlctl.optimise.solver.Start` of origin ``"coarse"``: IPOPT then takes a small
-barrier parameter and may stop at its acceptable level, ``ipopt.FINE_ACCEPTABLE``).  With IPOPT that takes about a third of the fine iterations a start from
-Γ takes (benchmarks/README.md).  Only the fine problem's warm start comes from the coarse
+barrier parameter and may stop at its acceptable level, ``ipopt.FINE_ACCEPTABLE``).  With
+IPOPT that takes about a third of the fine iterations a start from Γ takes
+(benchmarks/README.md).  Only the fine problem's warm start comes from the coarse
 grid, never the answer.  Any :class:`~stlctl.optimise.solver.NLPSolver` runs both grids.
 """
 
