@@ -334,6 +334,9 @@ def test_a_fine_run_that_breaks_a_constraint_falls_back(
     assert calls[1][2]["ipopt.acceptable_tol"] == 1e-2
     assert calls[1][2]["ipopt.acceptable_iter"] == 5
     assert "ipopt.acceptable_tol" not in calls[0][2] and "ipopt.acceptable_tol" not in calls[2][2]
+    # the coarse run (a warm start only) is cut at COARSE_MAX_ITER iterations, the others not
+    assert calls[0][2]["ipopt.max_iter"] == min(detour.max_iter, ipopt.COARSE_MAX_ITER)
+    assert "ipopt.max_iter" not in calls[1][2] and "ipopt.max_iter" not in calls[2][2]
 
 
 @pytest.mark.usefixtures("coarse_on")

@@ -39,6 +39,11 @@ iterations with the dual infeasibility at 1e-3-1e-2 while the cost (22a) drops <
 random seed 331, K = 3011: 217 fine iterations, the cost 3.415 -> 3.393 after iteration 35).
 The smooth cost is no requirement and every answer is verified by the monitor; measured in
 benchmarks/README.md ("Long horizons")."""
+COARSE_MAX_ITER = 150
+"""IPOPT's ``max_iter`` on the coarse grid (at most the mission's): the coarse run is only a
+warm start, and one that needs more costs more than the fine run from Γ it replaces (wide
+seeds 342 and 398, K = 4565 and 3493: the coarse run hit 500 iterations after 9-10 s CPU,
+then the run from Γ solved in 26 and 44 iterations, 2-4 s; benchmarks/README.md)."""
 EXPECT_INFEASIBLE_FROM_K = 800
 """From this many steps a run from Γ uses IPOPT's ``expect_infeasible_problem``: measured on
 random missions of K = 1016 and 1180 whose plans IPOPT cannot follow, the verdict came after
@@ -274,6 +279,8 @@ class Ipopt:
         over = wall_time(deadline)
         if start.origin == "coarse" and not sets_option(problem, "mu_init"):
             over["ipopt.mu_init"] = FINE_MU_INIT
+        if program.steps is not None and not sets_option(problem, "max_iter"):
+            over["ipopt.max_iter"] = min(int(problem.max_iter), COARSE_MAX_ITER)
         if start.origin == "coarse":
             for key, value in FINE_ACCEPTABLE.items():
                 if not sets_option(problem, key):
@@ -300,6 +307,7 @@ IPOPT = Ipopt()
 
 
 __all__ = [
+    "COARSE_MAX_ITER",
     "COARSE_MIN_K",
     "EXPECT_INFEASIBLE_FROM_K",
     "FINE_ACCEPTABLE",
