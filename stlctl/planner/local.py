@@ -29,6 +29,7 @@ from stlctl.planner.reserve import room_region, staging_region
 from stlctl.planner.rrt import Constraint, Path, edge_ok, gen_tree
 from stlctl.planner.space import PlanningSpace, RegionTable
 from stlctl.planner.tour import Visit, nearest_point, tour, travel_steps
+from stlctl.planner.waiting import waiting_spot, waiting_way
 from stlctl.regions import GapSampler, PlanRegion, PointSampler
 from stlctl.stl.fragment import Kind, SubTask
 
@@ -345,6 +346,10 @@ class Attempt:
             return False  # (an estimate, never the last word at v_max: the tree tries)
         if not self.direct:
             seg = None
+        elif seg is None and s.others and not slow:  # blocked by another robot: wait for it
+            seg = waiting_way(
+                s, self.pos, self.now, target, max(early, self.now), late, self.cons, self.before
+            )
         if seg is None:
             seg = self.grow(target, max(early, self.now), late, space=s)
         if seg is None:
@@ -430,8 +435,12 @@ class Attempt:
             early = k1  # a spot the robot can wait at until k1, clear of the others
         elif self.inside(r.region):
             return
-        if self.space.stage > 0:  # the team's spot near the target, from k1
-            seg = self.grow(target, early, k1, best_effort=True)
+        if self.space.stage > 0:  # the team's spot near the target, from k1: a free point
+            seg = waiting_spot(  # of it reached directly (waiting for others), else a tree
+                self.space, self.pos, self.now, target, k1, self.cons, self.rng, self.before
+            )
+            if seg is None:
+                seg = self.grow(target, early, k1, best_effort=True)
         else:
             seg = None if self.space.turn_radius > 0.0 else self.straight_towards(target, k1)
         if seg is None and self.space.stage <= 0:  # a best-effort tree, its budget scaled
@@ -453,7 +462,11 @@ class Attempt:
         near = room_region(self.pos, self.space.stage, self.space.free)
         if near is None:
             return False
-        seg = self.grow(near, k1, k1)
+        seg = waiting_spot(
+            self.space, self.pos, self.now, near, k1, self.cons, self.rng, self.before
+        )
+        if seg is None:
+            seg = self.grow(near, k1, k1)
         if not seg:
             return False
         self.path.extend(seg)
