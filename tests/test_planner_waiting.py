@@ -139,3 +139,27 @@ def test_a_waiting_spot_is_free_of_the_others_for_the_whole_wait() -> None:
         mine = _steps(sp, other, sp.start_xy, 0)
         assert np.hypot(*(mine - q).T).min() >= 0.45 - 1e-9
         assert spot.contains(other[-1][0])[0]
+
+
+def test_lanes_step_aside_for_a_robot_coming_along_the_way() -> None:
+    """A robot driving the way head-on: on the way alone the robot is run down (no way),
+    with lanes either side it steps aside and lets it pass, clear at and between steps."""
+    from stlctl.planner.waiting import search_lanes
+
+    sp = _space()
+    goal = sp.plan_region(parse("goal"))
+    direct = direct_path(sp, sp.start_xy, 0, goal, 0, 200, [])
+    assert direct is not None
+    mine = _steps(sp, direct, sp.start_xy, 0)
+    oncoming = MovingDisc(mine[::-1][: len(mine) - 3].copy(), 0.25)  # from the goal to here
+    blocked = replace(sp, others=(oncoming,))
+    way = [sp.start_xy, *(p for p, _ in direct)]
+    P = way_points(blocked, way, 0, None)
+    assert search_lanes(blocked, P, 0, 0, 200, [], 0, goal) is None
+    path = search_lanes(blocked, P, 0, 0, 200, [], 8, goal)
+    assert path is not None
+    assert goal.contains(path[-1][0])[0]
+    steps = _steps(blocked, path, sp.start_xy, 0)
+    theirs = oncoming.positions[np.minimum(np.arange(len(steps)), len(oncoming.positions) - 1)]
+    dist, _ = segment_approach(steps, theirs)
+    assert dist.min() >= oncoming.radius - 1e-9

@@ -24,12 +24,14 @@ from __future__ import annotations
 
 import itertools
 import math
+import weakref
 from collections.abc import Sequence
 
 import numpy as np
 import shapely
 
 from stlctl.planner.direct import cell_chain, pulled, roomy_free
+from stlctl.planner.reserve import SpaceTimeIndex
 from stlctl.planner.rrt import Constraint, Path, edge_ok
 from stlctl.planner.space import PlanningSpace
 from stlctl.regions import PlanRegion
@@ -39,6 +41,40 @@ SPOT_DRAWS = 64
 
 SPOT_TRIES = 6
 """Of those free for the whole wait, how many (nearest first) it tries to reach."""
+
+LANES = 0
+"""Lanes either side of the way :func:`timed_with_waits` searches at most: none, the way
+alone with its holds (side steps on 12 lanes, measured on Sequence-8 seed 0, cost 14 s of
+CPU against 8 s: the lattice's moves, and plans IPOPT took longer on)."""
+
+WAIT_MAX = 5.0
+"""s: the search for a way that waits gives up on arrivals this long after the earliest
+step the way could end at (at the cap): a tree then."""
+
+ROOM_OTHERS = 0.05
+"""m: the waiting way keeps this much more than the required distance from the others'
+plans (the optimiser's trajectories leave their plans by up to a margin; a plan that passes
+right behind another robot makes the pair a repair)."""
+
+_ROOMY_INDEX: weakref.WeakKeyDictionary[PlanningSpace, SpaceTimeIndex | None] = (
+    weakref.WeakKeyDictionary()
+)
+
+
+def roomy_index(space: PlanningSpace) -> SpaceTimeIndex | None:
+    """The others' plans indexed with their radii grown by :data:`ROOM_OTHERS` (None for
+    none), once per space."""
+    if not space.others:
+        return None
+    if space not in _ROOMY_INDEX:
+        _ROOMY_INDEX[space] = SpaceTimeIndex(
+            [d.positions for d in space.others], [d.radius + ROOM_OTHERS for d in space.others]
+        )
+    return _ROOMY_INDEX[space]
+
+
+LANE_SPARE = 1.25
+"""Lanes reach this many times the widest other robot's keep-out radius (:func:`lane_reach`)."""
 
 
 def waiting_way(
@@ -63,7 +99,7 @@ def waiting_way(
         way = None if chain is None else pulled(space, chain, free)
         if way is None or len(way) < 2:
             continue
-        path = timed_with_waits(space, way, k_start, k_early, k_late, cons, came_from)
+        path = timed_with_waits(space, way, k_start, k_early, k_late, cons, came_from, target)
         if path is not None:
             return path
     return None
@@ -94,7 +130,7 @@ def waiting_spot(
     if not len(pts):
         return None
     d = np.hypot(pts[:, 0] - p_start[0], pts[:, 1] - p_start[1])
-    order = np.argsort(d)
+    order = range(len(pts))  # as drawn: spread over the region, as a tree's targets are
     chain: list[np.ndarray] | bool | None = False  # the way into ``spot``, once, when needed
     tried = 0
     for i in order:
@@ -102,7 +138,8 @@ def waiting_spot(
             break
         q = pts[i]
         k_there = min(k_hold, k_start + math.ceil(d[i] / vk - 1e-9))
-        if space.others and not space.clear_of_others(q, k_there, q, k_hold):
+        roomy = roomy_index(space)
+        if roomy is not None and not roomy.clear(q, k_there, q, k_hold):
             continue
         if not edge_ok(space, cons, q, k_hold, q, k_hold):
             continue
@@ -164,88 +201,195 @@ def timed_with_waits(
     k_late: int,
     cons: Sequence[Constraint],
     came_from: np.ndarray | None,
+    target: PlanRegion | None = None,
 ) -> Path | None:
-    """``way`` driven at the cap from ``k_start`` with holds wherever the others' plans
-    cross it, at its end at the first step of ``[k_early, k_late]`` it can be (held there
-    from its arrival); None when it cannot be by ``k_late`` or an edge breaks a constraint.
-
-    A time-expanded search over :func:`way_points`: ``R[k]`` the points reachable at
-    ``k_start + k``; a point stays reachable when holding there over the step keeps clear of
-    the others, the next one becomes reachable when the move does."""
+    """:func:`search_lanes` on the way with :data:`LANES` lanes either side."""
+    if k_late <= k_start:
+        return None
     P = way_points(space, way, k_start, came_from)
+    lanes = min(LANES, math.ceil(lane_reach(space) / (space.v_cap * space.tau)))
+    return search_lanes(space, P, k_start, k_early, k_late, cons, lanes, target)
+
+
+def search_lanes(
+    space: PlanningSpace,
+    P: np.ndarray,
+    k_start: int,
+    k_early: int,
+    k_late: int,
+    cons: Sequence[Constraint],
+    L: int,
+    target: PlanRegion | None = None,
+) -> Path | None:
+    """The way's points ``P`` (:func:`way_points`) driven at the cap from ``k_start``,
+    holding or stepping aside wherever the others' plans cross it, at its end (in
+    ``target``, when given, on a lane beside it) by ``k_late`` and held there to ``k_early``;
+    None when no such arrival is found by :data:`WAIT_MAX` after the earliest one, or an
+    edge breaks a constraint or leaves the free space.
+
+    A time-expanded search on a lattice of ``L`` lanes either side of the way (its points
+    offset across it by multiples of a step's reach): ``R[k]`` holds the lattice points
+    reachable at ``k_start + k``; each step, from every one of them, a hold, a move on along
+    the way, or a step across to the next lane, kept when it is no longer than the cap
+    allows, ends in free space and keeps clear of every other robot over the step
+    (:meth:`~stlctl.planner.reserve.SpaceTimeIndex.clear_steps`, all of a step's moves at
+    once)."""
     J = len(P) - 1
     if k_start + J > k_late:
         return None
-    if not space.others:  # nothing to wait for: the way as it is
-        R = None
-    else:
-        index = space._others_index
-        R = np.zeros((k_late - k_start + 1, J + 1), dtype=bool)
-        R[0, 0] = True
-        end = -1
-        for k in range(k_late - k_start):
-            now = R[k]
-            if not now.any():
-                return None
-            lo, hi = int(np.argmax(now)), J - int(np.argmax(now[::-1]))
-            idx = np.arange(lo, hi + 1)
-            nxt = np.zeros(J + 1, dtype=bool)
-            held = index.clear_steps(P[idx], P[idx], k_start + k)
-            nxt[idx] = now[idx] & held
-            mv = idx[idx < J]
-            if len(mv):
-                ok = index.clear_steps(P[mv], P[mv + 1], k_start + k)
-                nxt[mv + 1] |= now[mv] & ok
-            R[k + 1] = nxt
-            if nxt[J] and k_start + k + 1 >= k_early:
-                end = k + 1
-                break
-        if end < 0:
+    vk = space.v_cap * space.tau
+    w = vk
+    nl = 2 * L + 1
+    offs = (np.arange(nl) - L) * w
+    Q = P[:, None, :] + offs[None, :, None] * _normals(P)[:, None, :]  # (J + 1, nl, 2)
+    flat = Q.reshape(-1, 2)
+    free = shapely.intersects_xy(space.free, flat[:, 0], flat[:, 1]).reshape(J + 1, nl)
+    free[:, L] = True  # the way itself (pulled tight through the free space)
+    repeated = np.r_[np.all(P[1:] == P[:-1], axis=1), True]  # a turn in place: no side step
+    moves: list[tuple[int, int, np.ndarray]] = []
+    for dj in (0, 1):
+        for dl in (-1, 0, 1):
+            if dj == 0 and dl == 0:
+                continue
+            ok = np.zeros((J + 1, nl), dtype=bool)
+            j1 = J + 1 - dj
+            l0, l1 = max(0, -dl), nl - max(0, dl)
+            src = Q[:j1, l0:l1]
+            dst = Q[dj : j1 + dj, l0 + dl : l1 + dl]
+            d = dst - src
+            good = np.hypot(d[..., 0], d[..., 1]) <= vk * (1 + 1e-9)
+            good &= free[dj : j1 + dj, l0 + dl : l1 + dl] & free[:j1, l0:l1]
+            if dl:
+                good &= ~repeated[:j1, None]
+            ok[:j1, l0:l1] = good
+            moves.append((dj, dl, ok))
+    inside = np.zeros(nl, dtype=bool)
+    inside[L] = True
+    if target is not None:
+        inside |= np.asarray(target.contains(Q[J]), dtype=bool)
+    inside &= free[J]
+    index = roomy_index(space)
+    steps = min(k_late, k_start + J + math.ceil(WAIT_MAX / space.tau)) - k_start
+    R = np.zeros((steps + 1, J + 1, nl), dtype=bool)
+    R[0, 0, L] = True
+    left = J - np.arange(J + 1)  # steps each point still needs to the end at the cap
+    end, end_l, stay = -1, L, 0
+    for k in range(steps):
+        now = R[k]
+        js, ls = np.nonzero(now)
+        if not len(js):
             return None
-    if R is None:
-        js = list(range(J + 1))
-        stay = max(0, k_early - (k_start + J))
-        js += [J] * stay
-    else:
-        js = [J]
-        for k in range(end, 0, -1):  # back: hold when it was reachable, else the move
-            j = js[-1]
-            js.append(j if R[k - 1, j] else j - 1)
-        js.reverse()
-    return _path(space, P, js, k_start, cons)
+        sj, sl, tj, tl = [js], [ls], [js], [ls]  # the holds
+        for dj, dl, ok in moves:
+            sel = ok[js, ls]
+            if sel.any():
+                sj.append(js[sel])
+                sl.append(ls[sel])
+                tj.append(js[sel] + dj)
+                tl.append(ls[sel] + dl)
+        a_j, a_l = np.concatenate(sj), np.concatenate(sl)
+        b_j, b_l = np.concatenate(tj), np.concatenate(tl)
+        if index is None:
+            good = np.ones(len(a_j), dtype=bool)
+        else:
+            good = index.clear_steps(Q[a_j, a_l], Q[b_j, b_l], k_start + k)
+        nxt = np.zeros((J + 1, nl), dtype=bool)
+        nxt[b_j[good], b_l[good]] = True
+        nxt &= (left <= steps - k - 1)[:, None]  # it can still be at the end by k_late
+        R[k + 1] = nxt
+        kk = k_start + k + 1
+        for lane in np.flatnonzero(nxt[J] & inside & ~now[J]):  # arrived: held to k_early
+            q = Q[J, lane]
+            if kk >= k_early or edge_ok(space, cons, q, kk, q, k_early):
+                end, end_l, stay = k + 1, int(lane), max(0, k_early - kk)
+                break
+        if end >= 0:
+            break
+    if end < 0:
+        return None
+    states = [(J, end_l)]
+    for k in range(end, 0, -1):  # back to the start: a reachable predecessor, its move clear
+        j, lane = states[-1]
+        cand = [(j, lane)] + [
+            (j - dj, lane - dl)
+            for dj, dl, ok in moves
+            if j - dj >= 0 and 0 <= lane - dl < nl and ok[j - dj, lane - dl]
+        ]
+        cand = [c for c in cand if R[k - 1, c[0], c[1]]]
+        if index is not None and len(cand) > 1:
+            frm = np.array([Q[c] for c in cand])
+            to = np.repeat(Q[j, lane][None], len(cand), axis=0)
+            fine = index.clear_steps(frm, to, k_start + k - 1)
+            cand = [c for c, f in zip(cand, fine, strict=True) if f]
+        if not cand:
+            return None
+        states.append(cand[0])
+    states.reverse()
+    pts = np.array([Q[c] for c in states] + [Q[J, end_l]] * stay)
+    return _path(space, pts, k_start, cons)
+
+
+def lane_reach(space: PlanningSpace) -> float:
+    """How far either side of its way :func:`timed_with_waits` lets a robot step aside:
+    :data:`LANE_SPARE` times the widest keep-out radius of the others (out of the way of a
+    robot coming along it)."""
+    return LANE_SPARE * max((d.radius for d in space.others), default=0.0)
+
+
+def _normals(P: np.ndarray) -> np.ndarray:
+    """Unit normals of the way at its points (central differences; a point repeated for a
+    turn in place takes its neighbours')."""
+    n = len(P)
+    T = np.zeros_like(P)
+    for j in range(n):
+        a, b = max(j - 1, 0), min(j + 1, n - 1)
+        while a > 0 and np.all(P[a] == P[j]):
+            a -= 1
+        while b < n - 1 and np.all(P[b] == P[j]):
+            b += 1
+        T[j] = P[b] - P[a]
+    norm = np.hypot(T[:, 0], T[:, 1])
+    norm[norm == 0.0] = 1.0
+    T /= norm[:, None]
+    return np.c_[-T[:, 1], T[:, 0]]
 
 
 def _path(
-    space: PlanningSpace, P: np.ndarray, js: Sequence[int], k_start: int, cons: Sequence[Constraint]
+    space: PlanningSpace, pts: np.ndarray, k_start: int, cons: Sequence[Constraint]
 ) -> Path | None:
-    """The path of the way's point indices ``js`` per step from ``k_start``: runs of holds,
-    and runs of equal moves (one segment's steps), merged into edges, each checked as a tree
-    edge is; None when one is not."""
+    """The path of the positions ``pts`` at the steps from ``k_start``: runs of holds and of
+    equal moves merged into edges, each checked as a tree edge is (free space, constraints,
+    the others); None when one is not."""
     out: Path = []
-    pa, ka = P[js[0]], k_start
+    pa, ka = pts[0], k_start
     move = None  # the current edge's step: zero for a hold
-    for t in range(1, len(js)):
-        q, pc = P[js[t]], P[js[t - 1]]
+    for t in range(1, len(pts)):
+        q, pc = pts[t], pts[t - 1]
         d = q - pc
         if move is not None and np.abs(d - move).max() > 1e-9:
             kc = k_start + t - 1
-            if not edge_ok(space, cons, pa, ka, pc, kc):
+            if not (space.edge_free(pa, pc) and edge_ok(space, cons, pa, ka, pc, kc)):
                 return None
             out.append((pc.copy(), kc))
             pa, ka = pc, kc
         move = d
-    kc = k_start + len(js) - 1
+    kc = k_start + len(pts) - 1
     if kc > ka:
-        pc = P[js[-1]]
-        if not edge_ok(space, cons, pa, ka, pc, kc):
+        pc = pts[-1]
+        if not (space.edge_free(pa, pc) and edge_ok(space, cons, pa, ka, pc, kc)):
             return None
         out.append((pc.copy(), kc))
     return out
 
 
 __all__ = [
+    "LANES",
+    "LANE_SPARE",
     "SPOT_DRAWS",
     "SPOT_TRIES",
+    "WAIT_MAX",
+    "lane_reach",
+    "search_lanes",
     "timed_with_waits",
     "waiting_spot",
     "waiting_way",
