@@ -10,14 +10,17 @@ driven in (the pulled-tight chain, every segment cut into the steps it takes at 
 the turn at each corner as that many holds) are the states, and a time-expanded search over
 them keeps, per step, the set of points the robot can be at: from ``j`` at ``k`` it holds at
 ``j`` or moves on to ``j + 1`` at ``k + 1`` when that one-step motion keeps clear of every
-disc (:meth:`~stlctl.planner.reserve.SpaceTimeIndex.clear_steps`, all points of a step at
-once).  The earliest step in the window at which the way's end is reachable gives the path,
-held at the points where it waits; every edge of it is checked as a tree edge is
-(:func:`~stlctl.planner.rrt.edge_ok`) before it is returned.
+disc grown by :data:`ROOM_OTHERS` (:meth:`~stlctl.planner.reserve.SpaceTimeIndex.clear_steps`,
+all points of a step at once), for arrivals up to :data:`WAIT_MAX` past the earliest.  The
+first arrival that can hold to the window's start gives the path, held at the points where
+it waits; every edge of it is checked as a tree edge is (free space and
+:func:`~stlctl.planner.rrt.edge_ok`) before it is returned.  :func:`search_lanes` can also
+step aside onto lanes beside the way (:data:`LANES`, off).
 
 :func:`waiting_spot` is where a team robot waits for its next goal's window
-(:func:`~stlctl.planner.reserve.staging_region`): points of the region, nearest first, that are
-free of the others' reservations for the wait, each reached by the waiting way.
+(:func:`~stlctl.planner.reserve.staging_region`): points drawn in the region (spread over it,
+as a tree's targets are) that are free of the others' reservations for the wait (with
+:data:`ROOM_OTHERS` to spare), each reached by the waiting way.
 """
 
 from __future__ import annotations
@@ -40,7 +43,7 @@ SPOT_DRAWS = 64
 """Points of a waiting region :func:`waiting_spot` draws."""
 
 SPOT_TRIES = 6
-"""Of those free for the whole wait, how many (nearest first) it tries to reach."""
+"""Of those free for the whole wait, how many (in the order drawn) it tries to reach."""
 
 LANES = 0
 """Lanes either side of the way :func:`timed_with_waits` searches at most: none, the way
@@ -117,7 +120,7 @@ def waiting_spot(
 ) -> Path | None:
     """A way from ``(p_start, k_start)`` to a point of ``spot`` held there to ``k_hold``: of
     :data:`SPOT_DRAWS` points drawn in it, those that no other robot's plan comes near from
-    the earliest step the robot could be there to ``k_hold``, nearest first (at most
+    the earliest step the robot could be there to ``k_hold``, in the order drawn (at most
     :data:`SPOT_TRIES`), each reached straight or along the shortest way into ``spot`` and
     then straight, waiting for the others (:func:`timed_with_waits`); None when none is."""
     if space.turn_radius > 0.0 or space.steer_turns or spot.sampler is None:
