@@ -16,6 +16,7 @@ from stlctl.mission import load_mission_file
 from stlctl.planner import planning_space, sample
 from stlctl.planner.direct import ROOM, direct_path, direct_way, roomy_free
 from stlctl.planner.rrt import Constraint, _extend, _Tree, points_ok
+from stlctl.regions import PlanRegion
 from stlctl.stl.parser import parse
 from stlctl.stl.strengthen import strengthenings
 
@@ -279,3 +280,24 @@ def test_the_runs_relaxation_gives_the_neighbour_relaxations_distances() -> None
         assert (np.isfinite(got) == np.isfinite(ref)).all()
         fin = np.isfinite(ref)
         assert np.abs(got[fin] - ref[fin]).max() < 1e-9
+
+
+def test_the_direct_way_ends_room_inside_the_target_and_at_its_edge_when_thin() -> None:
+    """mixed-shapes' well: aimed at the target's nearest cell the way ended on its edge (the
+    well shrunk by the margin, 0.065 m in) and the 3 s stay held there started IPOPT with the
+    well's row active (31 iterations); it now ends ROOM inside the shrunk well.  A target
+    thinner than 2 ROOM has no such part: the way still reaches its edge."""
+    m = load_mission_file(ROOT / "missions" / "mixed-shapes.yaml")
+    sp = planning_space(m)
+    well = sp.plan_region(parse("well"))
+    path = direct_path(sp, sp.start_xy, 0, well, 0, 150, [])
+    assert path is not None
+    end = path[-1][0]
+    assert well.contains(end)[0]
+    inside = float(shapely.distance(well.shrunk.boundary, shapely.points(end)))
+    assert inside >= ROOM - 1e-9
+    radius = well.shrunk.length / (2 * math.pi)
+    thin = PlanRegion("well", well.exact, shapely.buffer(well.shrunk, -(radius - 0.05)))
+    assert shapely.buffer(thin.shrunk, -ROOM).is_empty
+    path = direct_path(sp, sp.start_xy, 0, thin, 0, 300, [])
+    assert path is not None and thin.contains(path[-1][0])[0]

@@ -20,6 +20,11 @@ corner has its corridor row active from the start (issue 22's response through a
 iterations on that way, ~20-40 on a tree's).  The way is first sought in the free space eroded
 by :data:`ROOM` (its corners that much further from the obstacles; a door narrower than that
 is left to the tight way, tried next).
+
+Likewise the target's nearest cell lies on its edge (the target shrunk by the margin), and a
+stay held there starts IPOPT with the target's row active at every held step: each way first
+aims :data:`ROOM` inside the target, then (none there, or that way fails) at its edge
+(mixed-shapes: 31 IPOPT iterations on the edge, 19 aimed inside).
 """
 
 from __future__ import annotations
@@ -41,7 +46,7 @@ from stlctl.regions import PlanRegion
 if TYPE_CHECKING:
     from shapely.geometry.base import BaseGeometry
 
-ROOM = 0.1  # m: the way is first sought this much further from the obstacles than it must
+ROOM = 0.1  # m: the way first keeps this much further from obstacles and target edges
 _ROOMY: weakref.WeakKeyDictionary[PlanningSpace, BaseGeometry | None] = weakref.WeakKeyDictionary()
 
 
@@ -63,12 +68,18 @@ def cell_chain(
     p0: np.ndarray,
     target: PlanRegion,
     free: BaseGeometry | None = None,
+    depth: float = 0.0,
 ) -> list[np.ndarray] | None:
     """Points from ``p0`` to a point of ``target`` inside ``free`` (default the free space),
-    along the cells of the octile distance field to the target, shared by every robot
-    (:func:`goal_field`; None: no reached cell lies in the target)."""
+    ``depth`` or more inside the target, along the cells of the octile distance field to the
+    target, shared by every robot (:func:`goal_field`; None: no reached cell lies in the
+    target)."""
     free = space.free if free is None else free
     goal = target.sampler.geom if target.sampler is not None else target.shrunk
+    if depth > 0.0:
+        goal = shapely.buffer(goal, -depth)
+        if goal.is_empty:
+            return None
     field = goal_field(free, goal)  # the map's and the target's, shared by every robot
     chain = None if field is None else descent(field, p0)
     if field is None or chain is None:
@@ -173,8 +184,31 @@ def _way(
     came_from: np.ndarray | None,
     free: BaseGeometry | None = None,
 ) -> tuple[Path | None, bool]:
-    """:func:`direct_way` through ``free`` (default the free space)."""
-    chain = cell_chain(space, p_start, target, free)
+    """:func:`direct_way` through ``free`` (default the free space): :data:`ROOM` inside
+    the target, else to its edge."""
+    path, slow = None, False
+    for depth in (ROOM, 0.0):
+        path, slow = _way_to(space, p_start, k_start, target, k_early, k_late, cons, came_from,
+                             free, depth)  # fmt: skip
+        if path is not None:
+            break
+    return path, slow
+
+
+def _way_to(
+    space: PlanningSpace,
+    p_start: np.ndarray,
+    k_start: int,
+    target: PlanRegion,
+    k_early: int,
+    k_late: int,
+    cons: Sequence[Constraint],
+    came_from: np.ndarray | None,
+    free: BaseGeometry | None,
+    depth: float,
+) -> tuple[Path | None, bool]:
+    """:func:`_way` to the part of ``target`` ``depth`` inside it."""
+    chain = cell_chain(space, p_start, target, free, depth)
     if chain is None:
         return None, False
     way = pulled(space, chain, free)
