@@ -13,7 +13,8 @@ so a run stopped early keeps its complete rounds.
 
 Each seed's plan may differ between the versions (their planners draw differently), so a
 seed's solve may take another number of IPOPT iterations: a few seeds make a noisy median
-(against d9716ca, mixed-shapes' plan now takes 31 iterations on every seed, 17-33 before);
+(against d9716ca, mixed-shapes' direct way now takes 19 iterations on every seed, 17-33
+before; 31 while the direct way ended on the targets' edges);
 the default 20 seeds average that out.
 
 The earlier version is ``--checkout PATH`` (a checkout with a ``.venv`` holding its
