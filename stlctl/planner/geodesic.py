@@ -231,17 +231,64 @@ __all__ = ["GOAL_FIELDS", "DistanceField", "descent", "distance_field", "goal_fi
 
 
 class Fields:
-    """Distance fields over one free space, computed once per source point."""
+    """Distance fields over one free space, computed once per source point, and once per
+    target region (:meth:`way`)."""
 
     def __init__(self, free: BaseGeometry) -> None:
         self.free = free
         self._by: dict[tuple[float, float], DistanceField | None] = {}
+        self._to: dict[bytes, tuple[DistanceField, np.ndarray] | None] = {}
 
     def source(self, p: np.ndarray) -> DistanceField | None:
         key = (round(float(p[0]), 6), round(float(p[1]), 6))
         if key not in self._by:
             self._by[key] = distance_field(self.free, p)
         return self._by[key]
+
+    def way(self, p: np.ndarray, region: BaseGeometry) -> float:
+        """``source(p).to(region, lower=False)`` (the octile estimate of the shortest free way
+        from ``p`` to ``region``; inf: none), read off one field per region instead of one
+        per point: the possibly-free cells' graph is undirected, so the octile distance from
+        ``p``'s cell to the cells near ``region`` is the distance from those cells to ``p``'s
+        cell.  Falls back to :meth:`source` where ``p``'s cell is not possibly free (the
+        source field counts it as free).  A plan's ends are many, its targets few.  0 for an
+        empty free space (nothing to measure in)."""
+        if self.free.is_empty:
+            return 0.0
+        if region.is_empty:
+            return math.inf
+        key = shapely.to_wkb(region)
+        if key not in self._to:
+            self._to[key] = self._region_field(region)
+        made = self._to[key]
+        if made is None:
+            return math.inf
+        field, ok = made
+        ny, nx = field.dist.shape
+        i = int(np.clip(round((p[1] - field.y0) / field.h), 0, ny - 1))
+        j = int(np.clip(round((p[0] - field.x0) / field.h), 0, nx - 1))
+        if not ok[i, j]:
+            src = self.source(p)
+            return math.inf if src is None else src.to(region, lower=False)
+        return float(field.dist[i, j])
+
+    def _region_field(self, region: BaseGeometry) -> tuple[DistanceField, np.ndarray] | None:
+        """Octile distances over the possibly-free cells (as :func:`distance_field`) to the
+        possibly-free cells within ``h / sqrt 2`` of ``region`` (as :meth:`DistanceField.to`),
+        and the possibly-free mask."""
+        shapely.prepare(self.free)
+        x0, y0, h, nx, ny = _grid(self.free, CELLS)
+        X, Y = np.meshgrid(x0 + h * np.arange(nx), y0 + h * np.arange(ny))
+        centres = shapely.points(X.ravel(), Y.ravel())
+        ok = shapely.dwithin(self.free, centres, h * 0.7072).reshape(X.shape)
+        aim = shapely.dwithin(region, centres, h * 0.7072).reshape(X.shape) & ok
+        if not aim.any():
+            return None
+        dist = np.where(aim, 0.0, np.inf)
+        _relax(dist, ok, h)
+        out = DistanceField(x0, y0, h, dist)
+        out.__dict__["centres"] = centres
+        return out, ok
 
 
 __all__ += ["Fields"]

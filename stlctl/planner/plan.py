@@ -361,9 +361,7 @@ def needed_speed(
         if T <= 0 or not np.isfinite(d):
             continue
         if fields is not None and d > GEODESIC_FROM * space.v_cap * T:
-            field = fields.source(p0)
-            if field is not None:
-                d = max(d, field.to(region.shrunk, lower=False))
+            d = max(d, fields.way(p0, region.shrunk))
         if d / T > best[0]:
             best = (d / T, st)
     return best
