@@ -27,6 +27,7 @@ from stlctl.optimise import (
     split_rows,
     warm_start,
 )
+from stlctl.optimise.problem import MIN_WAIT, spread_waits
 from stlctl.robots.unicycle import Unicycle, residual
 from stlctl.stitch import SatisfactionPair
 from stlctl.stl.ast import Atom
@@ -191,6 +192,41 @@ def test_warm_start_headings_and_speeds() -> None:
     assert np.all(np.diff(X[1:, 2]) >= -1e-12)
     assert U[:, 0].min() >= 0.0 and U[:, 0].max() <= 1.0
     assert np.abs(U[:, 1]).max() <= 2.0
+
+
+def _wait_then_drive(wait_steps: int) -> np.ndarray:
+    """East at 0.3 m/s for 10 steps, a stand of ``wait_steps``, east again for 20 steps."""
+    go = [np.array([1.0 + 0.03 * i, 1.0]) for i in range(11)]
+    stand = [go[-1]] * wait_steps
+    on = [go[-1] + [0.03 * i, 0.0] for i in range(1, 21)]
+    return np.array(go + stand + on)
+
+
+def test_spread_waits_drives_slowly_through_a_wait() -> None:
+    n = int(MIN_WAIT / 0.1) + 10
+    P = _wait_then_drive(n)
+    prob = problem(P, None, box(0, 0, 6, 2))
+    S = spread_waits(prob)
+    a, c = 10, 10 + n + 20  # the stand's first step and the drive's last
+    assert np.array_equal(S[: a + 1], P[: a + 1]) and np.array_equal(S[c:], P[c:])
+    steps = np.hypot(*np.diff(S[a : c + 1], axis=0).T)
+    assert steps == pytest.approx(np.full(n + 20, 0.6 / (n + 20)))  # one slow speed
+    assert np.abs(S[:, 1] - 1.0).max() == 0.0  # along the same polyline
+    X, _ = warm_start(prob)
+    assert np.array_equal(X[1:, :2], S[1:])
+    res = optimise(prob)
+    assert_valid(res, prob)
+
+
+def test_spread_waits_keeps_short_stands_and_the_waits_rows_need() -> None:
+    ws = box(0, 0, 6, 2)
+    short = _wait_then_drive(int(MIN_WAIT / 0.1) - 2)  # a turn in place, not a wait
+    assert np.array_equal(spread_waits(problem(short, None, ws)), short)
+    n = int(MIN_WAIT / 0.1) + 10
+    P = _wait_then_drive(n)
+    stay = box(1.2, 0.8, 1.4, 1.2)  # a G stay over the stand: its pairs pin the wait
+    pairs = [SatisfactionPair(k, Atom("stay"), stay) for k in range(11, 11 + n)]
+    assert np.array_equal(spread_waits(problem(P, None, ws, pairs)), P)
 
 
 def test_split_rows_turns_boxes_into_bounds() -> None:
