@@ -51,7 +51,17 @@ from bench_common import (
 STEMS = ("patrol-hazard", "response-doorway", "either-or-walled", "forward-only-30")
 SUCCESS_TARGET = 0.95
 CPU_TARGET_S = 2.0
+P90_TARGET_S = 10.0  # issue 22: no realistic mission in missions/ over 10 s at the 90th percentile
 DELIVERIES = MISSIONS / "deliveries.yaml"
+
+
+def realistic() -> tuple[str, ...]:
+    """Every one-robot mission in ``missions/`` but the infeasible ones (``infeasible-*``)."""
+    return tuple(
+        sorted(m.stem for m in MISSIONS.glob("*.yaml") if not m.stem.startswith("infeasible-"))
+    )
+
+
 EARLIER_TARGET = 0.30
 ROBUSTNESS = 0.2
 DOCK = "F[0,150] G[0,8] charger"
@@ -436,7 +446,20 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--no-missions", action="store_true", help="no whole-process runs")
     p.add_argument("--success-seeds", type=int, default=0, help="in-process seeds (0: none)")
     p.add_argument("--no-objective", action="store_true")
+    p.add_argument(
+        "--all-missions",
+        type=int,
+        default=0,
+        metavar="N",
+        help="whole processes of every one-robot mission in missions/ (but infeasible-*) over "
+        "N seeds, to results/own-missions.json (0: none)",
+    )
     a = p.parse_args(argv)
+    if a.all_missions:
+        run_missions(a.all_missions, realistic(), out_name="own-missions")
+        data = read_json("own-missions") or {}
+        worst = max(data.get("missions", []), key=lambda ln: ln["cpu_p90_s"] or 0.0)
+        say(f"worst p90 {worst['mission']} {worst['cpu_p90_s']:.2f} s (target <= {P90_TARGET_S:g})")
     stems = tuple(a.only) if a.only else STEMS
     if a.success_seeds:
         run_success(a.success_seeds, stems)

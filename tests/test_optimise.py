@@ -194,11 +194,13 @@ def test_warm_start_headings_and_speeds() -> None:
     assert np.abs(U[:, 1]).max() <= 2.0
 
 
-def _wait_then_drive(wait_steps: int) -> np.ndarray:
-    """East at 0.3 m/s for 10 steps, a stand of ``wait_steps``, east again for 20 steps."""
+def _wait_then_drive(wait_steps: int, back: bool = True) -> np.ndarray:
+    """East at 0.3 m/s for 10 steps, a stand of ``wait_steps``, then 20 steps back west
+    (``back``) or on east."""
     go = [np.array([1.0 + 0.03 * i, 1.0]) for i in range(11)]
     stand = [go[-1]] * wait_steps
-    on = [go[-1] + [0.03 * i, 0.0] for i in range(1, 21)]
+    sign = -1.0 if back else 1.0
+    on = [go[-1] + [sign * 0.03 * i, 0.0] for i in range(1, 21)]
     return np.array(go + stand + on)
 
 
@@ -218,11 +220,13 @@ def test_spread_waits_drives_slowly_through_a_wait() -> None:
     assert_valid(res, prob)
 
 
-def test_spread_waits_keeps_short_stands_and_the_waits_rows_need() -> None:
+def test_spread_waits_keeps_short_stands_straight_drives_and_the_rows_needs() -> None:
     ws = box(0, 0, 6, 2)
     short = _wait_then_drive(int(MIN_WAIT / 0.1) - 2)  # a turn in place, not a wait
     assert np.array_equal(spread_waits(problem(short, None, ws)), short)
     n = int(MIN_WAIT / 0.1) + 10
+    on = _wait_then_drive(n, back=False)  # a wait before driving straight on
+    assert np.array_equal(spread_waits(problem(on, None, ws)), on)
     P = _wait_then_drive(n)
     stay = box(1.2, 0.8, 1.4, 1.2)  # a G stay over the stand: its pairs pin the wait
     pairs = [SatisfactionPair(k, Atom("stay"), stay) for k in range(11, 11 + n)]

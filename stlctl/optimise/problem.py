@@ -7,6 +7,7 @@ norms (docs/design.md, decision 6), ``R`` per state and ``Q`` per control of the
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Protocol
 
@@ -211,9 +212,22 @@ MIN_WAIT = 2.0
 are the planner's turns in place at corners)."""
 
 
+MIN_TURN = math.pi / 2
+"""Radians the drive after a wait turns from the drive before it, more than which
+:func:`spread_waits` spreads the wait (a wait before a drive straight on is left: measured on
+``missions/paper-scenario-2.yaml``, spreading those took 29-34 iterations to 46-55 on two
+seeds of five, to a dearer optimum)."""
+
+
+def _turn(d0: np.ndarray, d1: np.ndarray) -> float:
+    """The angle (rad, 0..pi) between two directions."""
+    return abs(math.atan2(d0[0] * d1[1] - d0[1] * d1[0], d0[0] * d1[0] + d0[1] * d1[1]))
+
+
 def spread_waits(problem: OptimiseProblem, min_wait: float = MIN_WAIT) -> np.ndarray:
     """Γ's positions ``(K+1, 2)`` with each wait spread into the drive after it: a stand of
-    ``min_wait`` s or more (steps ``a..b-1`` that do not move) and the moving steps
+    ``min_wait`` s or more (steps ``a..b-1`` that do not move) whose next drive turns back
+    by more than ``MIN_TURN`` from the last (or that starts the plan) and the moving steps
     ``b..c-1`` after it become one drive along the same polyline at one speed over steps
     ``a..c`` — where every row of (22c)-(22d) at those steps still holds (else that stretch
     is kept).
@@ -247,6 +261,9 @@ def spread_waits(problem: OptimiseProblem, min_wait: float = MIN_WAIT) -> np.nda
         c = k
         while c < K and not still[c]:
             c += 1
+        if a > 0 and _turn(W[a] - W[a - 1], W[k + 1] - W[k]) <= MIN_TURN:
+            k = c
+            continue
         seg = W[k : c + 1]
         d = np.concatenate([[0.0], np.cumsum(L[k:c])])
         at = np.linspace(0.0, d[-1], c - a + 1)
