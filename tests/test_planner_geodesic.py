@@ -12,7 +12,7 @@ import pytest
 import shapely
 from shapely.geometry import Point, box
 
-from stlctl.planner.geodesic import _relax, distance_field, goal_field
+from stlctl.planner.geodesic import Fields, _relax, distance_field, goal_field
 
 
 def _dijkstra(ok: np.ndarray, sources: list[tuple[int, int]], h: float) -> np.ndarray:
@@ -59,6 +59,29 @@ def test_a_partition_makes_the_way_around_it() -> None:
     assert f is not None
     d = f.to(Point(2.0, 4.4).buffer(0.3), lower=False)
     assert 13.0 < d < 14.5  # around x = 8.4, not the 3.4 m straight through the wall
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_fields_way_is_the_source_fields_estimate(seed: int) -> None:
+    """One field per region gives what one field per point gave (the graph is undirected)."""
+    rng = np.random.default_rng(seed)
+    free = box(0, 0, 12, 8)
+    for _ in range(6):
+        x, y = rng.uniform(0, 11, 2)
+        free = free.difference(box(x, y, x + rng.uniform(0.2, 2), y + rng.uniform(0.2, 2)))
+    regions = [box(x, y, x + 0.8, y + 0.6) for x, y in rng.uniform(0, 11, (4, 2))]
+    fields, checked = Fields(free), 0
+    for p in rng.uniform((0, 0), (12, 8), (25, 2)):
+        if not free.contains(Point(p)):
+            continue
+        src = distance_field(free, p)
+        assert src is not None
+        for r in regions:
+            want, got = src.to(r, lower=False), fields.way(p, r)
+            assert got == pytest.approx(want, abs=1e-9) or (math.isinf(want) and math.isinf(got))
+            checked += 1
+    assert checked >= 20
+    assert len(fields._to) == len(regions)  # one field per region, not per point
 
 
 def test_goal_field_and_early_stop_agree_with_the_full_field() -> None:
