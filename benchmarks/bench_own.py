@@ -333,8 +333,11 @@ def _cpu_ok(line: dict[str, Any]) -> bool:
     return line["cpu_median_s"] is not None and line["cpu_median_s"] <= CPU_TARGET_S
 
 
-def targets(data: dict[str, Any] | None) -> list[tuple[str, str, bool | None]]:
-    """The README's target rows of this part: the four missions, and the objectives."""
+def targets(
+    data: dict[str, Any] | None, every: dict[str, Any] | None = None
+) -> list[tuple[str, str, bool | None]]:
+    """The README's target rows of this part: the four missions, every realistic mission's
+    p90 (``every``: ``results/own-missions.json``), and the objectives."""
     if not data:
         return []
     out: list[tuple[str, str, bool | None]] = []
@@ -367,6 +370,9 @@ def targets(data: dict[str, Any] | None) -> list[tuple[str, str, bool | None]]:
                     len(timed) == len(STEMS) and all(_cpu_ok(ln) for ln in timed),
                 )
             )
+    p90 = p90_line(every)
+    if p90 is not None:
+        out.append(p90)
     obj = (data.get("objective") or {}).get("summary")
     if obj:
         n = obj["seeds"]
@@ -386,8 +392,33 @@ def targets(data: dict[str, Any] | None) -> list[tuple[str, str, bool | None]]:
     return out
 
 
-def render_lines(data: dict[str, Any] | None) -> list[str]:
-    """The README's paragraph and table of this part."""
+def p90_line(every: dict[str, Any] | None) -> tuple[str, str, bool | None] | None:
+    """The target row "no realistic mission in missions/ over 10 s at the 90th percentile"
+    from ``results/own-missions.json`` (``--all-missions``); None before it was run."""
+    lines = (every or {}).get("missions") or []
+    if not lines:
+        return None
+    worst = sorted(lines, key=lambda ln: -(ln["cpu_p90_s"] or 0.0))
+    seeds = min(ln["seeds"] for ln in lines)
+    cells = (
+        f"{len(lines)} missions x {seeds}+ seeds; highest p90: "
+        + ", ".join(f"{ln['mission']} {ln['cpu_p90_s']:.2f} s" for ln in worst[:4])
+        + f"; verified {sum(ln['verified'] for ln in lines)}/{sum(ln['seeds'] for ln in lines)}"
+        f" (load {median(ln['load1_median'] for ln in lines):.1f})"
+    )
+    ok = len(lines) == len(realistic()) and all(
+        ln["cpu_p90_s"] is not None and ln["cpu_p90_s"] <= P90_TARGET_S for ln in lines
+    )
+    return (
+        "every one-robot mission in `missions/` but `infeasible-*`: whole-process CPU p90 "
+        "<= 10 s (`bench_own.py --all-missions`)",
+        cells,
+        ok,
+    )
+
+
+def render_lines(data: dict[str, Any] | None, every: dict[str, Any] | None = None) -> list[str]:
+    """The README's paragraph and table of this part (``every``: as in :func:`targets`)."""
     if not data or not (data.get("success") or data.get("objective")):
         return []
     from bench_report import _meta_line
@@ -423,6 +454,14 @@ def render_lines(data: dict[str, Any] | None) -> list[str]:
                 + " | "
                 f"{fails or '–'} |"
             )
+    p90 = p90_line(every)
+    if p90 is not None:
+        out += [
+            "",
+            "**Every realistic mission** (every one-robot mission in `missions/` but "
+            "`infeasible-*`; whole `stlctl solve --no-plots -q` processes, CPU user+sys, each "
+            f"checked in another process, `results/own-missions.json`): {p90[1]}.",
+        ]
     obj = (data.get("objective") or {}).get("summary")
     if obj:
         out += [
@@ -467,7 +506,7 @@ def main(argv: list[str] | None = None) -> int:
         run_missions(a.seeds, stems)
     if not a.no_objective:
         say(json.dumps(run_objective(a.objective_seeds)))
-    for row in targets(read_json("own")):
+    for row in targets(read_json("own"), read_json("own-missions")):
         say(" | ".join(str(c) for c in row))
     return 0
 

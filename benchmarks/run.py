@@ -284,7 +284,7 @@ def main(argv: list[str] | None = None) -> int:
         + bench_solvers.targets(res["solvers"])
         + bench_ros.targets(res["ros"])
         + bench_random.wide_targets(common.read_json("random-wide"))
-        + bench_own.targets(res["own"])
+        + bench_own.targets(res["own"], common.read_json("own-missions"))
     )
     if res["scaling"]:
         common.say(f"wrote {report.plot_scaling(res['scaling'])}")
@@ -300,7 +300,7 @@ def main(argv: list[str] | None = None) -> int:
         + bench_solvers.render_lines(res["solvers"])
         + bench_teamscale.render_lines(res["teamscale"])
         + bench_random.render_wide_lines(common.read_json("random-wide"))
-        + bench_own.render_lines(res["own"]),
+        + bench_own.render_lines(res["own"], common.read_json("own-missions")),
     )
     if not args.no_readme:
         if report.update_readme(text):

@@ -69,3 +69,17 @@ def test_the_table_names_the_failed_seeds() -> None:
     data["success"][0]["meta"] = machine_info(part="own-success")
     text = "\n".join(bench_own.render_lines(data))
     assert "| patrol-hazard | 99/100 | 0 | 1.00 | – | – | – | 3 unsolved (time_limit) |" in text
+
+
+def test_the_p90_row_needs_every_realistic_mission_at_10_s() -> None:
+    stems = bench_own.realistic()
+    assert "patrol-hazard" in stems and not any(s.startswith("infeasible-") for s in stems)
+    every = {"missions": [{"mission": s, "cpu_p90_s": 3.0, "seeds": 10, "verified": 10,
+                           "load1_median": 7.0} for s in stems]}  # fmt: skip
+    row = bench_own.p90_line(every)
+    assert row is not None and row[2] is True
+    every["missions"][0]["cpu_p90_s"] = 10.5
+    row = bench_own.p90_line(every)
+    assert row is not None and row[2] is False and f"{stems[0]} 10.50 s" in row[1]
+    assert bench_own.p90_line({"missions": every["missions"][1:]})[2] is False  # one missing
+    assert bench_own.p90_line(None) is None
