@@ -462,6 +462,13 @@ def render_lines(data: dict[str, Any] | None, every: dict[str, Any] | None = Non
             "`infeasible-*`; whole `stlctl solve --no-plots -q` processes, CPU user+sys, each "
             f"checked in another process, `results/own-missions.json`): {p90[1]}.",
         ]
+        rejected = [
+            f"{ln['mission']} {ln['solved_rejected']}/{ln['seeds']}"
+            for ln in (every or {}).get("missions", [])
+            if ln.get("solved_rejected")
+        ]
+        if rejected:
+            out[-1] += " Solved but rejected by that check: " + ", ".join(rejected) + "."
     obj = (data.get("objective") or {}).get("summary")
     if obj:
         out += [
