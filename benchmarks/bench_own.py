@@ -51,7 +51,17 @@ from bench_common import (
 STEMS = ("patrol-hazard", "response-doorway", "either-or-walled", "forward-only-30")
 SUCCESS_TARGET = 0.95
 CPU_TARGET_S = 2.0
+P90_TARGET_S = 10.0  # issue 22: no realistic mission in missions/ over 10 s at the 90th percentile
 DELIVERIES = MISSIONS / "deliveries.yaml"
+
+
+def realistic() -> tuple[str, ...]:
+    """Every one-robot mission in ``missions/`` but the infeasible ones (``infeasible-*``)."""
+    return tuple(
+        sorted(m.stem for m in MISSIONS.glob("*.yaml") if not m.stem.startswith("infeasible-"))
+    )
+
+
 EARLIER_TARGET = 0.30
 ROBUSTNESS = 0.2
 DOCK = "F[0,150] G[0,8] charger"
@@ -323,8 +333,11 @@ def _cpu_ok(line: dict[str, Any]) -> bool:
     return line["cpu_median_s"] is not None and line["cpu_median_s"] <= CPU_TARGET_S
 
 
-def targets(data: dict[str, Any] | None) -> list[tuple[str, str, bool | None]]:
-    """The README's target rows of this part: the four missions, and the objectives."""
+def targets(
+    data: dict[str, Any] | None, every: dict[str, Any] | None = None
+) -> list[tuple[str, str, bool | None]]:
+    """The README's target rows of this part: the four missions, every realistic mission's
+    p90 (``every``: ``results/own-missions.json``), and the objectives."""
     if not data:
         return []
     out: list[tuple[str, str, bool | None]] = []
@@ -357,6 +370,9 @@ def targets(data: dict[str, Any] | None) -> list[tuple[str, str, bool | None]]:
                     len(timed) == len(STEMS) and all(_cpu_ok(ln) for ln in timed),
                 )
             )
+    p90 = p90_line(every)
+    if p90 is not None:
+        out.append(p90)
     obj = (data.get("objective") or {}).get("summary")
     if obj:
         n = obj["seeds"]
@@ -376,8 +392,33 @@ def targets(data: dict[str, Any] | None) -> list[tuple[str, str, bool | None]]:
     return out
 
 
-def render_lines(data: dict[str, Any] | None) -> list[str]:
-    """The README's paragraph and table of this part."""
+def p90_line(every: dict[str, Any] | None) -> tuple[str, str, bool | None] | None:
+    """The target row "no realistic mission in missions/ over 10 s at the 90th percentile"
+    from ``results/own-missions.json`` (``--all-missions``); None before it was run."""
+    lines = (every or {}).get("missions") or []
+    if not lines:
+        return None
+    worst = sorted(lines, key=lambda ln: -(ln["cpu_p90_s"] or 0.0))
+    seeds = min(ln["seeds"] for ln in lines)
+    cells = (
+        f"{len(lines)} missions x {seeds}+ seeds; highest p90: "
+        + ", ".join(f"{ln['mission']} {ln['cpu_p90_s']:.2f} s" for ln in worst[:4])
+        + f"; verified {sum(ln['verified'] for ln in lines)}/{sum(ln['seeds'] for ln in lines)}"
+        f" (load {median(ln['load1_median'] for ln in lines):.1f})"
+    )
+    ok = len(lines) == len(realistic()) and all(
+        ln["cpu_p90_s"] is not None and ln["cpu_p90_s"] <= P90_TARGET_S for ln in lines
+    )
+    return (
+        "every one-robot mission in `missions/` but `infeasible-*`: whole-process CPU p90 "
+        "<= 10 s (`bench_own.py --all-missions`)",
+        cells,
+        ok,
+    )
+
+
+def render_lines(data: dict[str, Any] | None, every: dict[str, Any] | None = None) -> list[str]:
+    """The README's paragraph and table of this part (``every``: as in :func:`targets`)."""
     if not data or not (data.get("success") or data.get("objective")):
         return []
     from bench_report import _meta_line
@@ -413,6 +454,21 @@ def render_lines(data: dict[str, Any] | None) -> list[str]:
                 + " | "
                 f"{fails or '–'} |"
             )
+    p90 = p90_line(every)
+    if p90 is not None:
+        out += [
+            "",
+            "**Every realistic mission** (every one-robot mission in `missions/` but "
+            "`infeasible-*`; whole `stlctl solve --no-plots -q` processes, CPU user+sys, each "
+            f"checked in another process, `results/own-missions.json`): {p90[1]}.",
+        ]
+        rejected = [
+            f"{ln['mission']} {ln['solved_rejected']}/{ln['seeds']}"
+            for ln in (every or {}).get("missions", [])
+            if ln.get("solved_rejected")
+        ]
+        if rejected:
+            out[-1] += " Solved but rejected by that check: " + ", ".join(rejected) + "."
     obj = (data.get("objective") or {}).get("summary")
     if obj:
         out += [
@@ -436,7 +492,20 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--no-missions", action="store_true", help="no whole-process runs")
     p.add_argument("--success-seeds", type=int, default=0, help="in-process seeds (0: none)")
     p.add_argument("--no-objective", action="store_true")
+    p.add_argument(
+        "--all-missions",
+        type=int,
+        default=0,
+        metavar="N",
+        help="whole processes of every one-robot mission in missions/ (but infeasible-*) over "
+        "N seeds, to results/own-missions.json (0: none)",
+    )
     a = p.parse_args(argv)
+    if a.all_missions:
+        run_missions(a.all_missions, realistic(), out_name="own-missions")
+        data = read_json("own-missions") or {}
+        worst = max(data.get("missions", []), key=lambda ln: ln["cpu_p90_s"] or 0.0)
+        say(f"worst p90 {worst['mission']} {worst['cpu_p90_s']:.2f} s (target <= {P90_TARGET_S:g})")
     stems = tuple(a.only) if a.only else STEMS
     if a.success_seeds:
         run_success(a.success_seeds, stems)
@@ -444,7 +513,7 @@ def main(argv: list[str] | None = None) -> int:
         run_missions(a.seeds, stems)
     if not a.no_objective:
         say(json.dumps(run_objective(a.objective_seeds)))
-    for row in targets(read_json("own")):
+    for row in targets(read_json("own"), read_json("own-missions")):
         say(" | ".join(str(c) for c in row))
     return 0
 
