@@ -27,7 +27,7 @@ from stlctl.optimise import (
     split_rows,
     warm_start,
 )
-from stlctl.optimise.problem import MIN_WAIT, spread_waits
+from stlctl.optimise.warm import MIN_WAIT, spread_waits
 from stlctl.robots.unicycle import Unicycle, residual
 from stlctl.stitch import SatisfactionPair
 from stlctl.stl.ast import Atom

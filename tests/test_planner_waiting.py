@@ -61,10 +61,12 @@ def test_the_way_waits_for_a_robot_crossing_it_and_keeps_clear() -> None:
     disc = _crossing(sp, direct, 12, 0.45)
     blocked = replace(sp, others=(disc,))
     assert direct_path(blocked, sp.start_xy, 0, goal, 0, 200, []) is None  # it runs it down
+    free = waiting_way(sp, sp.start_xy, 0, goal, 0, 200, [])  # nothing in the way
+    assert free is not None
     path = waiting_way(blocked, sp.start_xy, 0, goal, 0, 200, [])
     assert path is not None
     assert goal.contains(path[-1][0])[0]
-    assert path[-1][1] > direct[-1][1]  # it waited
+    assert path[-1][1] > free[-1][1]  # it waited
     pts = [sp.start_xy, *(p for p, _ in path)]
     ks = [0, *(k for _, k in path)]
     for (a, ka), (b, kb) in itertools.pairwise(zip(pts, ks, strict=True)):
@@ -82,10 +84,12 @@ def test_no_way_when_the_robot_cannot_wait_or_arrive_in_time() -> None:
     goal = sp.plan_region(parse("goal"))
     direct = direct_path(sp, sp.start_xy, 0, goal, 0, 200, [])
     assert direct is not None
-    k_direct = direct[-1][1]
     disc = _crossing(sp, direct, 12, 0.45)
     blocked = replace(sp, others=(disc,))
-    assert waiting_way(blocked, sp.start_xy, 0, goal, 0, k_direct, []) is None  # no time
+    free = waiting_way(sp, sp.start_xy, 0, goal, 0, 200, [])  # nothing in the way
+    assert free is not None
+    k_free = free[-1][1]  # the earliest arrival: waiting leaves no time by then
+    assert waiting_way(blocked, sp.start_xy, 0, goal, 0, k_free, []) is None  # no time
     sitting = MovingDisc(np.repeat(sp.start_xy[None], 5, axis=0), 0.3)  # on its start
     assert waiting_way(replace(sp, others=(sitting,)), sp.start_xy, 0, goal, 0, 200, []) is None
     stay = sp.plan_region(parse("!goal"))  # the goal walled off for the window: None

@@ -39,10 +39,10 @@ from stlctl.optimise.problem import (
     OptimiseProblem,
     OptimiseResult,
     cost_22a,
-    warm_start,
 )
 from stlctl.optimise.rows import Split, coarse_grid, coarse_rows, linear_rows, split_rows
 from stlctl.optimise.solver import NLPSolver, Program, SolverRun, SolveStatus, Start
+from stlctl.optimise.warm import warm_start
 from stlctl.robots.unicycle import Unicycle, simulate
 
 __all__ = [

@@ -19,9 +19,9 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from stlctl.optimise.problem import warm_start
 from stlctl.optimise.rows import Rows, Split, coarse_grid, coarse_rows, split_rows
 from stlctl.optimise.solver import NLPSolver, Program, SolverRun, SolveStatus, Start
+from stlctl.optimise.warm import warm_start
 
 if TYPE_CHECKING:
     from stlctl.deadline import Deadline

@@ -28,7 +28,6 @@ from stlctl.optimise.problem import (
     OptimiseProblem,
     OptimiseResult,
     cost_22a,
-    warm_start,
 )
 from stlctl.optimise.rows import Rows, linear_rows, split_rows
 from stlctl.optimise.solver import (
@@ -40,6 +39,7 @@ from stlctl.optimise.solver import (
     SolveStatus,
     Start,
 )
+from stlctl.optimise.warm import warm_start
 
 fatrop = deferred("stlctl.optimise.fatrop")  # imported for `optimizer.solver: fatrop` only
 
