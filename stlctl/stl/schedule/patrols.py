@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Iterator, Sequence
+from dataclasses import dataclass
 from fractions import Fraction
 
 from stlctl.stl.ast import Always, Eventually, Formula, fmt_time, format_formula
@@ -136,15 +137,60 @@ def unroll(
     return repl, notes
 
 
+@dataclass(frozen=True)
+class Free:
+    """A plain visit ``F[A,B] φ`` of the spec (conjunct ``index``; steps), which a patrols'
+    cycle may spread (:func:`spread`)."""
+
+    index: int
+    phi: Formula
+    A: int
+    B: int
+
+
+def spread(
+    free: Sequence[Free], span: tuple[int, int], period: int, tau: float
+) -> tuple[dict[int, tuple[Formula, ...]], str] | None:
+    """The free visits whose window meets the patrols' ``span`` and is at least two cycles
+    long, in the spec's order, each given the next of ``n`` consecutive equal pieces of the
+    window the ``n`` visits of that window share: ``F[a_j, b_j] φ_j`` with ``[a_j, b_j] ⊆
+    [a, b]`` implies ``F[a,b] φ_j``.  The cycle's patrol visits then fall between them, and
+    local tasks plan each visit in its own piece instead of all of them in the last one
+    (the D_n rule of eq. 14).  ``None`` when no visit is spread (or a piece would be shorter
+    than one step)."""
+    groups: dict[tuple[int, int], list[Free]] = {}
+    for v in free:
+        if 2 * period <= v.B - v.A and overlap((v.A, v.B), span):
+            groups.setdefault((v.A, v.B), []).append(v)
+    repl: dict[int, tuple[Formula, ...]] = {}
+    notes: list[str] = []
+    for (a, b), vs in groups.items():
+        n = len(vs)
+        if n < 2 or (b - a) // n < 1:
+            continue
+        cuts = [a + round_half(Fraction(j * (b - a), n)) for j in range(n + 1)]
+        for v, lo, hi in zip(vs, cuts, cuts[1:], strict=False):
+            f = Eventually(iv(lo, hi, tau), v.phi)
+            repl[v.index] = (f,)
+            notes.append(format_formula(f))
+    if not repl:
+        return None
+    return repl, "free visits spread over the cycles: " + ", ".join(notes)
+
+
 def patrols_clash(patrols: Sequence[Item]) -> bool:
     return any(overlap(p.ati, q.ati) for p, q in itertools.combinations(patrols, 2))
 
 
-def unroll_options(items: Sequence[Item], tau: float) -> Iterator[Option]:
+def unroll_options(
+    items: Sequence[Item], tau: float, free: Sequence[Free] = ()
+) -> Iterator[Option]:
     """Patrols unrolled into interleaved visit chains, stays pinned with visits around them.
 
     Varied lazily: the order of the stays and the split of their windows, the width of the
     visit windows, and where in its window a stay inside a patrol goes (middle, start, end).
+    ``free``: the spec's plain visits ``F[a,b] φ`` (no patrol, no stay); on a shared cycle
+    those whose window spans several cycles are also spread over it (:func:`spread`).
     """
     stays = [it for it in items if it.stay]
     patrols = [it for it in items if not it.stay]
@@ -198,19 +244,35 @@ def unroll_options(items: Sequence[Item], tau: float) -> Iterator[Option]:
         return Option(repl, f"{what}: " + "; ".join(notes))
 
     def cycles() -> Iterator[Option]:
-        """Patrols of different periods on one cycle (a fraction of the shortest period)."""
-        if stays or len(patrols) < 2 or len({p.D for p in patrols}) < 2:
+        """Patrols on one cycle (a fraction of the shortest period): patrols of different
+        periods as they are, and (any periods) with the free visits spread over the cycles,
+        so that each cycle's round trip has room for its detour (with the cycle's windows
+        ``D - period`` wide, a visit there leaves ``period`` for the way to the next one)."""
+        if stays or len(patrols) < 2:
             return
         shortest = min(p.D for p in patrols)
-        for f in CYCLE_FRACTIONS:
+        fractions = sorted(CYCLE_FRACTIONS, reverse=True) if free else ()
+        spreads = (
+            (f, True) for f in fractions
+        )  # long cycles first: the most room between visits for the free ones
+        plain = ((f, False) for f in CYCLE_FRACTIONS if len({p.D for p in patrols}) > 1)
+        for f, with_free in itertools.chain(spreads, plain):
             period = round_half(f * shortest)
             if not 1 <= period < shortest:
                 continue
             unrolled = unroll(patrols, [], Fraction(1, 2), tau, period)
             if unrolled is None:
                 continue
+            repl, notes = unrolled
+            if with_free:
+                span = (min(p.A for p in patrols), max(p.B + p.D for p in patrols))
+                spread_out = spread(free, span, period, tau)
+                if spread_out is None:
+                    continue
+                repl = {**repl, **spread_out[0]}
+                notes = [*notes, spread_out[1]]
             cyc = fmt_time(sec(period, tau))
-            yield Option(unrolled[0], f"patrols on one {cyc} s cycle: " + "; ".join(unrolled[1]))
+            yield Option(repl, f"patrols on one {cyc} s cycle: " + "; ".join(notes))
 
     def gen() -> Iterator[Option]:
         seen: set[str] = set()

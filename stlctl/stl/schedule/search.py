@@ -7,7 +7,7 @@ import itertools
 from collections.abc import Callable, Iterator, Sequence
 
 from stlctl.stl.ast import Formula, fmt_time, format_formula
-from stlctl.stl.fragment import overlap
+from stlctl.stl.fragment import Kind, overlap
 from stlctl.stl.lazy import Lazy, diagonal
 from stlctl.stl.schedule.items import (
     Item,
@@ -19,15 +19,17 @@ from stlctl.stl.schedule.items import (
     ivs,
     sec,
 )
-from stlctl.stl.schedule.patrols import keep_one_options, unroll_options
+from stlctl.stl.schedule.patrols import Free, keep_one_options, unroll_options
 from stlctl.stl.schedule.pinned import pinned_options, pinned_together_options
 from stlctl.stl.schedule.sequence import merge_options, sequence_options
 
 
-def _cluster_options(items: Sequence[Item], tau: float) -> Iterator[Option]:
+def _cluster_options(
+    items: Sequence[Item], tau: float, free: Sequence[Free] = ()
+) -> Iterator[Option]:
     makers: tuple[Callable[[Sequence[Item], float], Iterator[Option]], ...] = (
         sequence_options,
-        unroll_options,
+        lambda its, t: unroll_options(its, t, free),
         keep_one_options,
         pinned_options,
         merge_options,
@@ -106,11 +108,32 @@ def schedules(
     clusters = _clusters(items)
     if not clusters:
         return iter([Schedule(conj, srcs, tau)])
-    options = [Lazy(_cluster_options(c, tau)) for c in clusters]
+    free = [
+        Free(i, subs[0].phi, *subs[0].I)
+        for i, subs in enumerate(per)
+        if len(subs) == 1 and subs[0].kind == Kind.F and subs[0].I[1] > subs[0].I[0]
+    ]
+    options = [Lazy(_cluster_options(c, tau, _first_cluster(free, c, clusters))) for c in clusters]
     for c, opts in zip(clusters, options, strict=True):
         if opts.get(0) is None:
             raise Unschedulable(_why_not(c, tau), tuple(it.source for it in c))
     return _combine(conj, srcs, tau, options)
+
+
+def _first_cluster(
+    free: Sequence[Free], cluster: Sequence[Item], clusters: Sequence[Sequence[Item]]
+) -> list[Free]:
+    """The free visits whose window first meets ``cluster``'s span (each visit goes to one
+    cluster only, so that two clusters' options never replace it both)."""
+
+    def span(c: Sequence[Item]) -> tuple[int, int]:
+        return min(it.ati[0] for it in c), max(it.ati[1] for it in c)
+
+    return [
+        v
+        for v in free
+        if next((c for c in clusters if overlap((v.A, v.B), span(c))), None) is cluster
+    ]
 
 
 def _combine(

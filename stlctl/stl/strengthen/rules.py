@@ -27,11 +27,28 @@ from stlctl.stl.strengthen.base import (
     Alt,
     RuleBase,
     Stream,
+    iterate,
     located,
     no_rule,
     state_groups,
     with_note,
 )
+
+
+def _absorbing(groups: Sequence[Formula]) -> Formula | None:
+    """The branch ``F[0,e] s`` of ``s | F[0,e] s | ...`` when those are all the branches
+    (``s`` implies ``F[0,e] s``, so the disjunction is that branch), else ``None``."""
+    if len(groups) != 2 or not is_state_formula(groups[0]):
+        return None
+    s, f = groups
+    if (
+        isinstance(f, Eventually)
+        and f.interval.a == 0
+        and is_state_formula(f.child)
+        and format_formula(f.child) == format_formula(s)
+    ):
+        return f
+    return None
 
 
 def merged_eventually(f: Or) -> Formula:
@@ -240,9 +257,17 @@ class Rules(RuleBase):
     def response(
         self, lo: int, hi: int, c: Formula, cs: Sequence[Formula], node: Formula
     ) -> Iterator[Alt]:
-        """``G[lo,hi] (s | ψ1 | ...)``: one branch throughout, or the window split in turns."""
-        br = self.branches(c, cs, lambda x: self.al(lo, hi, x, node))
+        """``G[lo,hi] (s | ψ1 | ...)``: one branch throughout, or the window split in turns.
+        ``G (s | F[0,e] s)`` is the patrol ``G F[0,e] s`` exactly (``s`` now is ``s`` within
+        ``[0, e]``): that alone."""
         groups = state_groups(cs)
+        absorbed = _absorbing(groups)
+        if absorbed is not None:
+            note = f"{located(node)}: response as a patrol: {format_formula(absorbed)} throughout"
+            patrol = self.stream(lambda: self.al(lo, hi, absorbed, node))
+            yield from iterate(with_note(patrol, note))
+            return
+        br = self.branches(c, cs, lambda x: self.al(lo, hi, x, node))
         whole = []
         for g, (_, s) in zip(groups, br, strict=True):
             if isinstance(g, Eventually) and is_state_formula(g.child):
