@@ -123,9 +123,9 @@ def test_three_stays_in_one_window() -> None:
 def test_charger_or_reach_one_soon() -> None:
     cs = check_candidates("G[0,40] ((c1 | c2) | F[0,10] (c1 | c2))")
     texts = [str(c.formula) for c in cs]
-    assert texts[:2] == ["G[0,40] (c1 | c2)", "G[0,40] F[0,10] (c1 | c2)"]
-    assert "G[0,20] (c1 | c2) & G[20,40] F[0,10] (c1 | c2)" in texts
-    assert "F[0,10] (c1 | c2) throughout" in cs[1].description
+    # s | F[0,e] s is F[0,e] s: the patrol is the spec itself, nothing stronger is tried
+    assert texts == ["G[0,40] F[0,10] (c1 | c2)"]
+    assert "F[0,10] (c1 | c2) throughout" in cs[0].description
 
 
 def test_response_with_implication() -> None:
@@ -243,7 +243,7 @@ def test_disjoint_clash_needs_regions_apart_over_the_whole_window() -> None:
 
 
 def test_candidates_whose_regions_clash_on_the_map_are_dropped() -> None:
-    spec = "G[0,30] (c | F[0,10] c) & F[0,30] o"
+    spec = "G[0,30] (c | F[0,10] d) & F[0,30] o"  # (c | F c would be the patrol alone)
     plain = cands(spec, 6)
     assert any("G[0,30] c" in [str(s) for s in c.subtasks] for c in plain)
     meets = _apart_meets(("c", "o"))

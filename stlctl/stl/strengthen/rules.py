@@ -259,7 +259,8 @@ class Rules(RuleBase):
     ) -> Iterator[Alt]:
         """``G[lo,hi] (s | ψ1 | ...)``: one branch throughout, or the window split in turns.
         ``G (s | F[0,e] s)`` is the patrol ``G F[0,e] s`` exactly (``s`` now is ``s`` within
-        ``[0, e]``): that alone."""
+        ``[0, e]``): that alone (``G s`` and the splits imply it; tried before it, they only
+        took the budget from the patrol's own chains, as on the rover)."""
         groups = state_groups(cs)
         absorbed = _absorbing(groups)
         if absorbed is not None:
