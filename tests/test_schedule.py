@@ -136,6 +136,9 @@ def nested_specs(draw: st.DrawFn) -> str:
             parts.append(f"F[{a},{b}] G[{c},{c + d}] {name}")
         else:
             parts.append(f"G[{a},{b}] F[{c},{c + d}] {name}")
+    for name in draw(st.lists(st.sampled_from("pq"), max_size=3)):  # free visits to spread
+        a = draw(st.integers(0, 6))
+        parts.append(f"F[{a},{a + draw(st.integers(0, 24))}] {name}")
     return " & ".join(parts)
 
 
@@ -167,6 +170,27 @@ def _subs(c):
     from stlctl.stl.fragment import subtasks
 
     return subtasks(c, TAU)
+
+
+def test_free_visits_spread_over_the_patrols_cycle() -> None:
+    """Two patrols of one period and four visits in one window: a long shared cycle first, each
+    visit in its own quarter of the window (in the spec's order), the patrols as visit chains."""
+    spec = (
+        "G[0,30] F[0,10] c & G[0,30] F[0,10] t & F[0,30] o1 & F[0,30] o2 & F[0,30] o3 & F[0,30] o4"
+    )
+    first = scheds(spec, 1)[0]
+    assert "9 s cycle" in first.description and "free visits spread" in first.description
+    text = [str(c) for c in first.conjuncts]
+    assert [t for t in text if " o" in t] == [
+        "F[0,8] o1",
+        "F[8,15] o2",
+        "F[15,23] o3",
+        "F[23,30] o4",
+    ]  # fmt: skip (tau = 1 s: the cuts round to steps)
+    assert {s.kind for s in first.subtasks()} == {Kind.F}
+    # a visit window shorter than two cycles is left as it is
+    short = scheds("G[0,30] F[0,10] c & G[0,30] F[0,10] t & F[0,9] o1 & F[0,9] o2", 3)
+    assert all("free visits spread" not in s.description for s in short)
 
 
 def test_kinds_after_unrolling_are_visits() -> None:
