@@ -90,18 +90,18 @@ moving_obstacles:
 - name: disc1
   radius: 0.3
   start:
-  - 17.3823
-  - 6.2944
+  - 16.7373
+  - 0.3593
   velocity:
-  - -0.4858
-  - -0.1183
+  - -0.4477
+  - 0.2227
   revealed: true
 - name: disc2
   radius: 0.3
   start:
-  - 25.8522
-  - -3.8484
+  - -8.0044
+  - -4.9021
   velocity:
-  - -0.4754
-  - 0.1549
+  - 0.4649
+  - 0.184
   revealed: true

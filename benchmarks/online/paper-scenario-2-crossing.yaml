@@ -72,18 +72,18 @@ moving_obstacles:
 - name: disc1
   radius: 0.3
   start:
-  - 4.4953
-  - 12.3877
+  - 3.6276
+  - 11.9387
   velocity:
-  - 0.1983
-  - -0.459
+  - 0.2495
+  - -0.4333
   revealed: true
 - name: disc2
   radius: 0.3
   start:
   - -9.7581
-  - 1.5692
+  - 1.6574
   velocity:
-  - 0.4997
-  - 0.0173
+  - 0.4998
+  - 0.0147
   revealed: true

@@ -66,18 +66,18 @@ moving_obstacles:
 - name: disc1
   radius: 0.3
   start:
-  - 5.4521
-  - 12.2547
+  - 5.3753
+  - 12.2753
   velocity:
-  - 0.0386
-  - -0.4985
+  - 0.0525
+  - -0.4972
   revealed: true
 - name: disc2
   radius: 0.3
   start:
-  - 13.5276
-  - -9.019
+  - 19.4148
+  - -4.9951
   velocity:
-  - -0.1759
-  - 0.468
+  - -0.3722
+  - 0.3339
   revealed: true
