@@ -6,8 +6,8 @@ For every one-robot mission in ``missions/`` (the two ``infeasible-*`` ones asid
 :func:`stlctl.optimise.optimise` once with each ``optimizer.solver``.  Same Γ, same corridor,
 same pair rows: only the solver differs.  A solve counts as a success when ``optimise``
 accepted it (converged, every constraint holds on the re-simulated states) and
-:func:`stlctl.check.self_check` (what ``solve`` calls solved: a moving obstacle revealed only
-within ``robot.sensing`` is unknown to a plan made without a sensor) says the spec holds.
+:func:`stlctl.check.self_check` (what ``solve`` calls solved: the same judge as ``stlctl
+check``, every moving obstacle included) says the spec holds.
 Recorded per solver: successes, median iterations, median optimise seconds (wall,
 ``OptimiseResult.seconds``: building and solving, coarse-to-fine included) and median CPU
 seconds of the same call (``time.process_time``, every thread of the process: on a shared

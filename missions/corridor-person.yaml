@@ -1,11 +1,10 @@
 # The corridor of corridor-crossing.yaml with the person revealed only within the robot's
 # sensing range (3 m from the robot's centre to the person's edge): the mission of
-# `stlctl simulate`, which replans when the person comes into range.
+# `stlctl simulate`, which starts without the person and replans when they come into range.
 #
-# `stlctl solve` has no sensor: it plans as if the person were not there (its self-check
-# leaves a revealed obstacle out and says so in report.json's check notes), so its
-# open-loop plan may walk into the person; `stlctl check` judges every moving obstacle,
-# revealed or not, and then names the collision (which obstacle, when, how deep).
+# `stlctl solve` is offline: the file says where the person goes, so it plans around them
+# as for a known obstacle (revealed matters only to simulate), and `stlctl check` of its
+# output, which judges every moving obstacle, accepts it.
 name: corridor-person
 workspace: {box: [0, 0, 16, 6]}
 tau: 0.1

@@ -50,7 +50,7 @@ from stlctl.geometry import point_segment_distance, segment_inside, segments
 from stlctl.jsonnum import json_number
 from stlctl.mission import Mission
 from stlctl.moving import collisions as moving_hits
-from stlctl.moving import describe_collisions, known
+from stlctl.moving import describe_collisions
 from stlctl.robots import unicycle
 from stlctl.robots.base import Dynamics
 from stlctl.stl.ast import And, Formula, format_formula, horizon
@@ -676,20 +676,10 @@ def check_trajectory(
 def self_check(
     mission: Mission, t: np.ndarray, states: np.ndarray, controls: np.ndarray | None = None
 ) -> CheckResult:
-    """``solve``'s self-check (design decision 7): :func:`check_trajectory` against what
-    ``solve`` knows, the moving obstacles known from the start; a revealed one (seen only
-    within ``robot.sensing``) is unknown to a plan made without a sensor, so it is left out
-    and named in a note (``stlctl check`` judges it)."""
-    seen = known(mission.moving_obstacles)
-    if len(seen) == len(mission.moving_obstacles):
-        return check_trajectory(mission, t, states, controls)
-    result = check_trajectory(replace(mission, moving_obstacles=seen), t, states, controls)
-    names = ", ".join(o.name for o in mission.moving_obstacles if o.sensing is not None)
-    note = (
-        f"not judged by solve: moving obstacle(s) {names}, revealed within robot.sensing "
-        "(solve has no sensor and plans as if they were not there; stlctl check judges them)"
-    )
-    return replace(result, notes=(*result.notes, note))
+    """``solve``'s self-check (design decision 7): exactly :func:`check_trajectory` on the
+    same mission, so ``solve`` judges what ``stlctl check`` judges, every moving obstacle of
+    the mission included, known or revealed (``solve`` plans around them all, design §1)."""
+    return check_trajectory(mission, t, states, controls)
 
 
 __all__ = [

@@ -16,6 +16,7 @@ moving points is taken per piece (:func:`stlctl.geometry.segment_approach`).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -96,9 +97,13 @@ class MovingObstacle:
         )
 
 
-def known(obstacles: tuple[MovingObstacle, ...]) -> tuple[MovingObstacle, ...]:
-    """The obstacles known from the start (``sensing`` None): the ones ``solve`` plans
-    around (it has no sensor, so a revealed one is unknown to it)."""
+def known(obstacles: Sequence[MovingObstacle]) -> tuple[MovingObstacle, ...]:
+    """The obstacles known from the start (``sensing`` None): what the online
+    :class:`~stlctl.online.Replanner` knows before its sensor reveals any other.
+
+    ``solve`` and ``check`` do not use this: ``solve`` is offline and the mission file says
+    where every disc goes, so both take *all* of a mission's ``moving_obstacles`` (design
+    §1); the Replanner hands ``solve`` a mission holding only the discs it knows."""
     return tuple(o for o in obstacles if o.sensing is None)
 
 

@@ -39,7 +39,6 @@ from stlctl.horizon import MAX_STEPS, check_steps
 from stlctl.interrupt import catch_sigint
 from stlctl.jsonnum import json_number
 from stlctl.mission import Mission, load_mission, load_mission_file
-from stlctl.moving import known
 from stlctl.optimise import OptimiseProblem, OptimiseResult, optimise
 from stlctl.optimise.retime import retime, time_cap
 from stlctl.optimise.robust import objective_info, pair_rows
@@ -637,11 +636,12 @@ class RobotSteps:
 
     def rows(self, leg: Leg, extra: Mapping[str, PairConstraints]) -> PairConstraints:
         """``optimizer.margin``'s pair rows (22d), or the robust objective's, with the rows
-        that keep clear of the known moving obstacles (:mod:`stlctl.corridor.moving`)."""
+        that keep clear of every moving obstacle of the mission, known or revealed
+        (:mod:`stlctl.corridor.moving`; the same ones the self-check judges)."""
         m = leg.mission
         rows = pair_rows(m, leg.plan.pairs, leg.plan.positions)
         clearance = m.robot.radius + m.optimizer.margin
-        moving = known(m.moving_obstacles)
+        moving = m.moving_obstacles
         return with_moving_rows(rows, leg.plan.positions, moving, m.tau, clearance, near=SOLVE_NEAR)
 
     def optimiser_info(self, leg: Leg, ores: OptimiseResult) -> dict[str, Any]:

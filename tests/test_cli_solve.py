@@ -36,15 +36,8 @@ def test_solve_then_check(path, tmp_path):
     assert len(traj["t"]) == len(traj["states"]) == K + 1 and len(traj["controls"]) == K
     r = runner.invoke(app, ["check", str(out / "trajectory.json"), "--json"])
     verdict = json.loads(r.stdout)
-    revealed = {o.name for o in load_mission_file(path).moving_obstacles if o.sensing is not None}
-    if revealed and not verdict["satisfied"]:  # solve has no sensor; check judges them (README)
-        assert r.exit_code == 1, r.output
-        assert {c["obstacle"] for c in verdict["moving_collisions"]} <= revealed
-        assert all("moving obstacle" in why for why in verdict["reasons"]), verdict["reasons"]
-        assert any("not judged by solve" in n for n in report["check"]["notes"])
-    else:
-        assert r.exit_code == 0, r.output
-        assert verdict["satisfied"] is True and verdict["moving_collisions"] == []
+    assert r.exit_code == 0, r.output  # revealed moving obstacles too: solve plans around all
+    assert verdict["satisfied"] is True and verdict["moving_collisions"] == []
     assert verdict["collisions"] == []
     assert abs(verdict["robustness"] - report["robustness"]) < 1e-6
 

@@ -1,10 +1,13 @@
 """Moving obstacles in the mission (issue 25): the ``moving_obstacles`` key and
-``robot.sensing``, check's findings at and between samples, solve around known ones, teams."""
+``robot.sensing``, check's findings at and between samples, solve around every one (known or
+revealed: solve is offline), teams."""
 
 from __future__ import annotations
 
 import copy
 import json
+import subprocess
+import sys
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
@@ -208,14 +211,29 @@ def test_check_cli_names_it_in_json_table_and_plot(tmp_path: Path) -> None:
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def test_self_check_leaves_revealed_ones_out_with_a_note() -> None:
+def test_self_check_judges_revealed_ones_as_check_does() -> None:
+    """Decision 7: solve's self-check judges the obstacles ``stlctl check`` judges, a
+    revealed one included (it once left revealed ones out, so solve said ``solved`` for a
+    trajectory that check rejected)."""
     m, t, states = _through_between_samples()
     revealed = replace(m.moving_obstacles[0], sensing=3.0)
     m = replace(m, moving_obstacles=(revealed,))
-    assert check_trajectory(m, t, states).moving_collisions
+    judged = check_trajectory(m, t, states)
+    assert judged.moving_collisions and judged.verdict == "violated"
     own = self_check(m, t, states)
-    assert own.moving_collisions == () and own.verdict == "satisfied"
-    assert any("not judged by solve" in n and "p" in n for n in own.notes)
+    assert own.verdict == judged.verdict and own.moving_collisions == judged.moving_collisions
+
+
+def test_the_planner_keeps_clear_of_revealed_ones_too() -> None:
+    """solve is offline: its planning space has every moving disc of the mission."""
+    from stlctl.planner.space import moving_discs
+
+    m = load_mission(with_sensing(base()))
+    assert [o.sensing is None for o in m.moving_obstacles] == [True, False]
+    discs = moving_discs(m)
+    assert len(discs) == 2
+    for ob, disc in zip(m.moving_obstacles, discs, strict=True):
+        np.testing.assert_allclose(disc.positions, ob.steps(m.tau, m.K + 1))
 
 
 def test_team_check_names_the_robot_and_the_obstacle() -> None:
@@ -276,14 +294,25 @@ def test_solve_plans_around_a_crossing_person() -> None:
     assert check_trajectory(m, res.t, res.states, res.controls).satisfied
 
 
-def test_solve_ignores_a_revealed_person_and_says_so() -> None:
-    m = load_mission_file(PERSON)
-    res = solve(m, seed=0)
-    assert res.status.value == "solved", res.message
-    assert res.check is not None
-    assert any("not judged by solve" in n for n in res.check.notes)
-    judged = check_trajectory(m, res.t, res.states, res.controls)
-    assert judged.moving_collisions  # the open-loop plan walks into the unseen person
+@pytest.mark.parametrize("seed", [0, 3])
+def test_solve_plans_around_a_revealed_person_and_check_agrees(seed: int, tmp_path: Path) -> None:
+    """corridor-person: solve is offline, so it keeps clear of the revealed person too, and
+    ``stlctl check`` in another process accepts what it calls solved (it once rejected it
+    on every seed: 0.48 m into the person at t = 6 s)."""
+    out = tmp_path / "cp"
+    r = runner.invoke(app, ["solve", str(PERSON), "-o", str(out), "-q", "--no-plots",
+                            "--seed", str(seed)])  # fmt: skip
+    assert r.exit_code == 0, r.output
+    report = json.loads((out / "report.json").read_text())
+    assert report["status"] == "solved"
+    assert not any("not judged" in n for n in report["check"]["notes"])
+    done = subprocess.run(
+        [sys.executable, "-m", "stlctl", "check", str(out / "trajectory.json"), "--json"],
+        capture_output=True, text=True, check=False, timeout=300,
+    )  # fmt: skip
+    assert done.returncode == 0, done.stdout + done.stderr
+    verdict = json.loads(done.stdout)
+    assert verdict["verdict"] == "satisfied" and verdict["moving_collisions"] == []
 
 
 def test_the_team_plans_around_a_known_disc() -> None:
@@ -303,6 +332,32 @@ def test_the_team_plans_around_a_known_disc() -> None:
     person = load_mission_file(CROSSING).moving_obstacles[0]
     gap, _ = clearance(person, res.t, res.states["a"][:, :2], 0.2)
     assert gap.min() >= 0
+
+
+def test_the_team_plans_around_a_revealed_disc_too() -> None:
+    """Teams as one robot: solve keeps every robot clear of a revealed disc, and the team
+    check (the self-check's own judge) finds no collision."""
+    from stlctl.team.check import check_team
+    from stlctl.team.mission import load_any
+    from stlctl.team.steps import solve_team
+
+    d = copy.deepcopy(yaml.safe_load(PERSON.read_text()))
+    d.pop("robot")
+    d["version"] = 2
+    robot = {"v": [-2, 2], "omega": [-1.5, 1.5], "radius": 0.2, "sensing": 3.0}
+    d["robots"] = {
+        "a": {"start": [1.0, 3.0, 0.0], **robot},
+        "b": {"start": [1.0, 1.2, 0.0], **robot},
+    }
+    d["spec"] = "F[0,20] G[0,2] a.goal"
+    res = solve_team(d, seed=0, time_limit=60)
+    assert res.status.value == "solved", res.message
+    person = load_mission_file(PERSON).moving_obstacles[0]
+    assert person.sensing == 3.0
+    gap, _ = clearance(person, res.t, res.states["a"][:, :2], 0.2)
+    assert gap.min() >= 0
+    again = check_team(load_any(d), res.t, res.states, res.controls)
+    assert again.verdict == "satisfied", again.reasons
 
 
 # ------------------------------------------------------------------------------ figures

@@ -157,7 +157,7 @@ def test_global_waypoints_satisfy_the_spec(path):
         assert res.ok, res.message
         plan = stitch(np.array(m.robot.start[:2]), m.tau, [(r.points, r.pairs) for r in res.local])
         assert plan.K == d.K and plan.waypoints[0, 0] == 0
-        chk = self_check(m, plan.waypoints[:, 0], plan.positions)  # known moving obstacles
+        chk = self_check(m, plan.waypoints[:, 0], plan.positions)  # every moving obstacle
         assert chk.satisfied, (seed, chk.to_dict())
         speed = np.hypot(*np.diff(plan.positions, axis=0).T) / m.tau
         assert speed.max() <= m.robot.v_max

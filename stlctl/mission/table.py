@@ -253,9 +253,9 @@ MOVING = _obj(
         "waypoints": Key("list", "timed centres [[t, x, y], ...] with increasing t (instead of "
                          "'velocity')", item=WAYPOINT, min_items=1,
                          expected="a list of waypoints [[t, x, y], ...]"),
-        "revealed": Key("bool", "false: known from the start (solve plans around it); true: "
-                        "seen only within robot.sensing (solve, which has no sensor, ignores "
-                        "it; check still judges it)", default=False,
+        "revealed": Key("bool", "false: known from the start; true: seen only within "
+                        "robot.sensing, by simulate's replanner (solve, offline, plans around "
+                        "every moving obstacle; check judges every one)", default=False,
                         expected="true or false"),
     },
     expected="a mapping {radius, velocity + start | waypoints, name, revealed}",

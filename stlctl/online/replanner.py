@@ -45,7 +45,7 @@ import numpy as np
 
 from stlctl.errors import Reason, Status, StlctlError
 from stlctl.mission import Mission
-from stlctl.moving import MovingObstacle, clearance
+from stlctl.moving import MovingObstacle, clearance, known
 from stlctl.online.incremental import Repair, repair, shifted_corridor, shifted_pairs
 from stlctl.online.remaining import remaining_formula, remaining_mission
 from stlctl.online.tracking import TRACKING, Dodge, Guard, feedback_control
@@ -224,7 +224,7 @@ class Replanner:
         )
         self.dodged: list[tuple[int, str]] = []  # samples where the dodge changed the control
         self._known: dict[str, MovingObstacle] = {
-            m.name: m for m in mission.moving_obstacles if m.sensing is None
+            m.name: m for m in known(mission.moving_obstacles)
         }
 
     # ------------------------------------------------------------------ the loop

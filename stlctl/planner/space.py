@@ -345,20 +345,20 @@ def make_space(
 
 
 def moving_discs(mission: Mission, steps: int | None = None) -> tuple[MovingDisc, ...]:
-    """The mission's moving obstacles known from the start (``sensing`` None; revealed ones
-    are unknown to a plan) as discs at the steps ``0..K`` (or ``steps`` of them), each
-    keeping the obstacle's radius plus the robot's, the margin and :data:`EXTRA_CLEARANCE`
-    from the robot's centre."""
+    """Every one of the mission's moving obstacles, known or revealed (``solve`` is offline
+    and the mission says where each goes; the online replanner hands in only those it
+    knows), as discs at the steps ``0..K`` (or ``steps`` of them), each keeping the
+    obstacle's radius plus the robot's, the margin and :data:`EXTRA_CLEARANCE` from the
+    robot's centre."""
     grow = mission.robot.radius + mission.optimizer.margin + EXTRA_CLEARANCE
     return tuple(
         MovingDisc(ob.steps(mission.tau, steps or mission.K + 1), ob.radius + grow)
         for ob in mission.moving_obstacles
-        if ob.sensing is None
     )
 
 
 def planning_space(mission: Mission, steps: int | None = None) -> PlanningSpace:
-    """:func:`make_space` from a mission's values, its known moving obstacles as ``others``
+    """:func:`make_space` from a mission's values, its moving obstacles as ``others``
     (:func:`moving_discs`)."""
     space = make_space(
         workspace=mission.workspace.geom,

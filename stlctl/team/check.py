@@ -33,7 +33,6 @@ from stlctl.check import (
     Verdict,
     check_trajectory,
     sample_period,
-    self_check,
     spec_bounds,
     subtask_robustness,
 )
@@ -188,14 +187,11 @@ def check_team(
     t: np.ndarray,
     states: Mapping[str, np.ndarray],
     controls: Mapping[str, np.ndarray] | None = None,
-    *,
-    revealed: bool = True,
 ) -> TeamCheckResult:
     """Judge a team trajectory: ``t`` ``(N,)`` shared by all robots, ``states[r]`` ``(N, 2|3)``,
     ``controls[r]`` ``(N-1, 2)`` (or ``None``).  See the module doc for what is judged; each
-    robot keeps clear of the moving obstacles at and between samples, the revealed ones
-    too unless ``revealed`` is false (``solve``'s self-check, which has no sensor:
-    :func:`stlctl.check.self_check`)."""
+    robot keeps clear of every moving obstacle, known or revealed, at and between samples
+    (``solve``'s self-check is this same function: it plans around them all)."""
     t = np.asarray(t, dtype=float)
     missing = [r for r in team.names if r not in states]
     if missing:
@@ -209,8 +205,7 @@ def check_team(
     for r in team.names:
         mission = team.robot_mission(r, robot_spec(team, r))
         u = None if controls is None else controls.get(r)
-        judge = check_trajectory if revealed else self_check
-        results[r] = judge(mission, t, states[r], u)
+        results[r] = check_trajectory(mission, t, states[r], u)
     n = len(t)
     dt = sample_period(t) or team.tau
     formula = _monitored(team, dt)

@@ -43,7 +43,6 @@ from stlctl.hold import hold_to
 from stlctl.horizon import check_steps
 from stlctl.interrupt import catch_sigint
 from stlctl.mission import Mission
-from stlctl.moving import known
 from stlctl.optimise import OptimiseProblem, OptimiseResult
 from stlctl.optimise.pieces import optimise_pieces
 from stlctl.pipeline import CorridorSpace, Leg, Outcome, Run, optimise_problem, optimiser_info
@@ -298,7 +297,7 @@ class TeamSteps:
             return None
         space = prep.space.with_cap(prep.space.v_cap * self.speed).with_others(
             [*prep.space.others, *(MovingDisc(d.positions, d.radius + PLAN_MARGIN) for d in avoid)]
-        )  # the mission's known moving obstacles, then the robots planned before
+        )  # the mission's moving obstacles, then the robots planned before
         space = replace(space, stage=WAIT_BAND)
         start = np.asarray(prep.mission.robot.start[:2], dtype=float)
         if prep.decomposition is None:  # nothing to do: stay, if the others let it
@@ -333,8 +332,8 @@ class TeamSteps:
         rows = pair_constraints(leg.plan.pairs, leg.plan.positions, m.workspace.geom,
                                 m.optimizer.margin)  # fmt: skip
         both = replace(stack([rows, extra[leg.robot]]), problems=rows.problems)
-        clearance = m.robot.radius + m.optimizer.margin  # and the known moving obstacles'
-        return with_moving_rows(both, leg.plan.positions, known(m.moving_obstacles), m.tau,
+        clearance = m.robot.radius + m.optimizer.margin  # and every moving obstacle's
+        return with_moving_rows(both, leg.plan.positions, m.moving_obstacles, m.tau,
                                 clearance)  # fmt: skip
 
     def optimiser_info(self, leg: Leg, ores: OptimiseResult) -> dict[str, Any]:
@@ -453,7 +452,7 @@ class TeamSteps:
 
     def _judge(self, res: TeamResult) -> TeamCheckResult:
         assert res.t is not None and res.states is not None and res.controls is not None
-        return check_team(self.team, res.t, res.states, res.controls, revealed=False)
+        return check_team(self.team, res.t, res.states, res.controls)
 
     def _add_lines(self, legs: list[Leg], lined: dict[tuple[str, str], set[int]]) -> set[str]:
         """Separating rows for the conflicts of the refined trajectories at the steps that
