@@ -235,6 +235,42 @@ def test_team_crossing_too_close_is_violated(team_plan, tmp_path: Path):
     assert out["pairs"][0]["distance"] < 0.01
 
 
+def test_team_check_plot_marks_what_went_wrong(
+    team_plan, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+):
+    """``--plot`` of a team's bag (and of a team trajectory file) draws the figure with the
+    pair too close and the violated sub-task's failure time; the table and ``--json`` say
+    when each violated sub-task fails."""
+    from stlctl.team import plot as team_plot
+
+    t = np.array(team_plan["t"])
+    r1 = recorded(t, np.array(team_plan["robots"]["r1"]["states"]), seed=1)
+    path = write_bag(tmp_path / "same.mcap", {"/a": r1, "/b": r1})
+    png = tmp_path / "same.png"
+    args = ("--topic", "r1=/a", "--topic", "r2=/b", "--plot", str(png))
+    code, out, text = check(path, *args, mission=DOOR)
+    assert code == 1, text
+    assert png.stat().st_size > 0 and out["plot"] == str(png)
+    failed = [x for x in out["subtasks"] if x["fails_at"] is not None]
+    assert [x["spec"] for x in failed] == ["F[10,35] G[0,5] r2.west"]
+    assert failed[0]["fails_at"] == pytest.approx(35.0)  # the last start of its window
+    assert out["fails_at"] == pytest.approx(35.0)
+    seen: dict[str, Any] = {}
+    monkeypatch.setattr(team_plot, "plot_check", lambda *a, **kw: seen.update(kw))
+    res = runner.invoke(app, ["check", str(path), "--mission", str(DOOR), *args])
+    assert res.exit_code == 1
+    assert "fails at" in res.stdout and "t = 35 s" in res.stdout
+    assert [(p.a, p.b, p.ok) for p in seen["pairs"]] == [("r1", "r2", False)]
+    assert seen["failures"] == [("F[10,35] G[0,5] r2.west", 35.0, ["r2"])]
+    # a team trajectory file takes --plot as well
+    seen.clear()
+    traj = tmp_path / "team.json"
+    traj.write_text(json.dumps(team_plan))
+    res = runner.invoke(app, ["check", str(traj), "--plot", str(tmp_path / "file.png")])
+    assert res.exit_code == 0, res.output
+    assert seen["failures"] == [] and not any(not p.ok for p in seen["pairs"])
+
+
 @pytest.fixture
 def run_bag(plan, tmp_path: Path) -> Path:
     return write_bag(

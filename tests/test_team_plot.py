@@ -118,3 +118,40 @@ def test_thirty_two_robots_get_a_legend_below_the_map_in_rows() -> None:
     named = [t.get_text() for t in fig.axes[0].texts if t.get_text()]
     # each robot named at its start, the regions by name; no time labels (dots only)
     assert sorted(named) == sorted([*m.names, *m.regions])
+
+
+def test_check_figure_marks_collisions_pairs_and_failures() -> None:
+    """``check --plot`` of a team: a robot's collision, a pair too close and a violated
+    sub-task are each marked and named in a legend of their own, below the robots'."""
+    from stlctl.team.check import Approach
+
+    m = team(2)
+    s = paths(m)
+    t = np.arange(41) * m.tau
+    bad = Approach("r0", "r1", 0.02, 5.0, 10, 0.0, 0.25, 3)
+    fig = tp.check_figure(
+        m,
+        t,
+        s,
+        collisions={"r0": [{"segment": 7, "t": 3.5, "obstacle": 0}], "r1": []},
+        pairs=[bad],
+        failures=[("F[0,20] r1.g0", 20.0, ["r1"])],
+    )
+    stamps = [x.get_text() for x in fig.axes[0].texts]
+    assert "r0 3.5 s" in stamps and "r0-r1 0.02 m, 5 s" in stamps and "1" in stamps
+    assert len(fig.legends) == 2
+    robots = [x.get_text() for x in fig.legends[0].get_texts()]
+    marks = [x.get_text() for x in fig.legends[1].get_texts()]
+    assert robots == ["r0", "r1"]
+    assert marks == [
+        "collision (r0), first time stamped",
+        "too close (the pair at its closest, stamped)",
+        "1: F[0,20] r1.g0 fails, t = 20 s",
+    ]
+    # the robots' legend sits above the marks' (both below the map)
+    fig.canvas.draw()
+    r_box = fig.legends[0].get_window_extent()
+    m_box = fig.legends[1].get_window_extent()
+    assert r_box.y0 >= m_box.y1 - 1 and fig.axes[0].get_window_extent().y0 >= r_box.y1 - 1
+    plain = tp.check_figure(m, t, s, pairs=[Approach("r0", "r1", 1.0, 5.0, 10, 0.0, 0.25)])
+    assert len(plain.legends) == 1  # nothing went wrong: the trajectory figure as it is

@@ -275,12 +275,12 @@ def check(
         raise TrajectoryError("only one of the trajectory and --mission can be read from stdin")
 
     bag = ros.is_bag(traj)
-    if bag and ros_runs.check_team_bag(traj, mission, topic, frame, t0, as_json):  # a team's: exits
+    if bag and ros_runs.check_team_bag(traj, mission, topic, frame, t0, as_json, plot):  # exits
         return
     if not bag:
         ros_runs.refuse_bag_options(traj, topic, frame)
     shift = trajio_shift.parse_t0(t0) if t0 is not None else None
-    if not bag and team_cli.check_team_command(traj, mission, as_json, shift):  # a team: exits
+    if not bag and team_cli.check_team_command(traj, mission, as_json, shift, plot):  # exits
         return
     cols = trajio.parse_columns(columns) if columns is not None else None
     m = None

@@ -162,15 +162,10 @@ def check_team_bag(
     frame: Sequence[str],
     t0: str | None,
     as_json: bool,
+    plot: Path | None = None,
 ) -> bool:
-    """Judge a team's bag and exit when ``--mission`` is a team mission; ``False`` else."""
-    import json
-    import warnings
-
-    import typer
-
-    from stlctl.errors import StlctlWarning
-
+    """Judge a team's bag and exit when ``--mission`` is a team mission; ``False`` else
+    (the same table, ``--json`` and ``--plot`` as a team trajectory file)."""
     if mission is None or str(mission) == "-":
         return False
     from stlctl.team.mission import TeamMission, is_team_file, load_any
@@ -179,21 +174,13 @@ def check_team_bag(
         return False
     team = load_any(mission)
     assert isinstance(team, TeamMission)
-    from stlctl.cli.app import EXIT_FAIL, EXIT_OK
     from stlctl.team.check import check_team
-    from stlctl.team.cli import _print
+    from stlctl.team.cli import report
 
     t, states, notes = team_bag(traj, team, topic, frame, t0)
     result = check_team(team, t, states, None)
-    for note in (*notes, *result.notes):
-        warnings.warn(f"{traj}: {note}", StlctlWarning, stacklevel=2)
-    if as_json:
-        d = result.to_dict()
-        d["notes"] = [*notes, *d["notes"]]
-        typer.echo(json.dumps({"file": str(traj), "mission": team.name, **d}, allow_nan=False))
-    else:
-        _print(result, str(traj))
-    raise typer.Exit(EXIT_OK if result.satisfied else EXIT_FAIL)
+    report(team, t, states, result, str(traj), notes, as_json=as_json, plot=plot)
+    return True  # pragma: no cover - report exits
 
 
 __all__ = ["bag_trajectory", "check_team_bag", "refuse_bag_options", "split_named", "team_bag"]

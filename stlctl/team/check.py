@@ -20,6 +20,7 @@
 from __future__ import annotations
 
 import itertools
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
 from typing import Any
@@ -267,6 +268,43 @@ def _team_crossings(
     return crossings(found, t, locate) if found else []
 
 
+def failure_times(
+    team: TeamMission, states: Mapping[str, np.ndarray], result: TeamCheckResult
+) -> tuple[list[float | None], float | None]:
+    """When each violated top-level sub-task of the team formula (and the whole spec) fails,
+    in seconds (``None``: not violated), as :func:`stlctl.cli.check_cmd.failure_times` for
+    one robot (:func:`stlctl.stl.prefix.failure_sample`; a run that stops short is judged
+    with the missing samples unknown).  A sub-task violated only by a crossing between
+    samples (``avoidance``) fails when it is entered."""
+    from stlctl.check import samples_needed
+    from stlctl.stl import prefix
+
+    n, dt = result.n_samples, result.tau
+    formula = _monitored(team, dt)
+    total = max(n, samples_needed(formula, dt))
+    positions = {r: np.asarray(states[r], dtype=float)[:, :2] for r in team.names}
+    atom = prefix.padded(team_atoms(team.regions, positions), n, total)
+    entered: dict[str, float] = {}
+    for c in result.avoidance:
+        entered[c["spec"]] = min(float(c["enters"]), entered.get(c["spec"], math.inf))
+    times: list[float | None] = []
+    for sub, (spec, _), bounds in zip(
+        conjuncts(formula), result.subtasks, result.subtask_intervals, strict=True
+    ):
+        k = (
+            prefix.failure_sample(sub, atom, total, dt, n)
+            if prefix.verdict_of(*bounds) == "violated"
+            else None
+        )
+        at = None if k is None else round(k * dt, 12)
+        if spec in entered:
+            at = entered[spec] if at is None else min(at, entered[spec])
+        times.append(at)
+    failed = [x for x in times if x is not None]
+    spec_failed = result.spec_verdict == "violated" or bool(result.avoidance)
+    return times, (min(failed) if failed and spec_failed else None)
+
+
 def _monitored(team: TeamMission, dt: float) -> Formula:
     if abs(dt - team.tau) <= UNIFORM_RTOL * team.tau:
         return team.formula
@@ -284,6 +322,7 @@ __all__ = [
     "Approach",
     "TeamCheckResult",
     "check_team",
+    "failure_times",
     "pair_approaches",
     "robot_spec",
     "segment_approach",

@@ -25,9 +25,11 @@ from stlctl.progress import Event, StageFinished, StageStarted
 from stlctl.team.mission import TeamMission
 
 
-def check_team_command(traj: Path, mission: Path | None, as_json: bool, t0: object = None) -> bool:
+def check_team_command(
+    traj: Path, mission: Path | None, as_json: bool, t0: object = None, plot: Path | None = None
+) -> bool:
     """Judge a team trajectory and exit, or return ``False`` for a one-robot one; ``t0`` is a
-    parsed ``--t0`` (:func:`stlctl.trajio.shift.parse_t0`)."""
+    parsed ``--t0`` (:func:`stlctl.trajio.shift.parse_t0`); ``plot`` a PNG to draw."""
     from stlctl.team.mission import is_team_file, load_any
     from stlctl.team.trajio import read_team_trajectory, sniff_team
 
@@ -49,22 +51,78 @@ def check_team_command(traj: Path, mission: Path | None, as_json: bool, t0: obje
             f"{traj}: {mission} is a team mission; expected a team trajectory "
             "(stlctl.trajectory/2, or CSV rows t, robot, x, y[, theta])"
         )
-    from stlctl.cli.app import EXIT_FAIL, EXIT_OK
     from stlctl.team.check import check_team
 
     (team, t, states, controls), read_notes = read_team_trajectory(traj, m, t0)  # type: ignore[arg-type]
     result = check_team(team, t, states, controls)
-    for note in (*read_notes, *result.notes):
-        warnings.warn(f"{traj}: {note}", StlctlWarning, stacklevel=2)
+    report(team, t, states, result, str(traj), list(read_notes), as_json=as_json, plot=plot)
+    return True  # pragma: no cover - report exits
+
+
+def report(
+    team: TeamMission,
+    t: object,
+    states: object,
+    result: object,
+    source: str,
+    notes: list[str],
+    *,
+    as_json: bool,
+    plot: Path | None,
+) -> None:
+    """Print a team's verdict (the table, or ``--json``), draw ``--plot`` and exit (0 when
+    satisfied, 1 otherwise): each violated sub-task with the time it fails at."""
+    from stlctl.cli.app import EXIT_FAIL, EXIT_OK, stdout
+    from stlctl.team.check import TeamCheckResult, failure_times
+
+    assert isinstance(result, TeamCheckResult)
+    assert isinstance(states, dict)
+    for note in (*notes, *result.notes):
+        warnings.warn(f"{source}: {note}", StlctlWarning, stacklevel=2)
+    times, spec_at = failure_times(team, states, result)
+    if plot is not None:
+        from stlctl.stl.fragment import conjuncts
+        from stlctl.team import plot as team_plot
+        from stlctl.team.atoms import robots_of
+
+        robots = [sorted(robots_of(f)) for f in conjuncts(team.formula)]
+        failed = [
+            (spec, at, who)
+            for (spec, _), at, who in zip(result.subtasks, times, robots, strict=True)
+            if at is not None
+        ]
+        team_plot.plot_check(
+            team,
+            t,  # type: ignore[arg-type]
+            states,
+            plot,
+            collisions={r: res.collisions for r, res in result.robots.items()},
+            pairs=result.pairs,
+            failures=failed,
+        )
     if as_json:
-        out = {"file": str(traj), "mission": team.name, **result.to_dict()}
+        d = result.to_dict()
+        for sub, at in zip(d["subtasks"], times, strict=True):
+            sub["fails_at"] = at
+        d["fails_at"] = spec_at
+        d["notes"] = [*notes, *d["notes"]]
+        out = {"file": source, "mission": team.name, **d}
+        if plot is not None:
+            out["plot"] = str(plot)
         typer.echo(json.dumps(out, allow_nan=False))
     else:
-        _print(result, str(traj))
+        _print(result, source, times, spec_at)
+        if plot is not None:
+            stdout.print(f"plot: {plot}", markup=False, highlight=False)
     raise typer.Exit(EXIT_OK if result.satisfied else EXIT_FAIL)
 
 
-def _print(result: object, source: str) -> None:
+def _print(
+    result: object,
+    source: str,
+    times: list[float | None] | None = None,
+    spec_at: float | None = None,
+) -> None:
     from stlctl.cli.app import stdout
     from stlctl.team.check import TeamCheckResult
 
@@ -73,18 +131,23 @@ def _print(result: object, source: str) -> None:
     table.add_column("sub-task", overflow="fold")
     table.add_column("robustness", justify="right")
     table.add_column("verdict")
+    table.add_column("fails at")
     from stlctl.stl.prefix import verdict_of
 
     crossed = {c["spec"] for c in result.avoidance}
-    for (spec, rho), (lo, hi) in zip(result.subtasks, result.subtask_intervals, strict=True):
+    at = times if times is not None else [None] * len(result.subtasks)
+    for (spec, rho), (lo, hi), when in zip(
+        result.subtasks, result.subtask_intervals, at, strict=True
+    ):
         word = "violated" if spec in crossed else verdict_of(lo, hi)
-        table.add_row(Text(spec), fmt_bounds(rho, lo, hi), _verdict(word))
+        table.add_row(Text(spec), fmt_bounds(rho, lo, hi), _verdict(word), _when(when))
     if len(result.subtasks) > 1:
         table.add_section()
         table.add_row(
             "[bold]whole spec (t = 0)[/bold]",
             fmt_bounds(result.robustness, *result.spec_bounds),
             _verdict("violated" if crossed else result.spec_verdict),
+            _when(spec_at),
         )
     stdout.print(table)
     robots = Table(title="robots", title_justify="left")
@@ -127,6 +190,10 @@ def _print(result: object, source: str) -> None:
             f"segment(s), first {escape(first['region'])} entered at t = {first['enters']:g} s"
         )
     stdout.print(final_line(result.verdict, result.reasons))
+
+
+def _when(t: float | None) -> str:
+    return "" if t is None else f"t = {t:g} s"
 
 
 # ------------------------------------------------------------------------------ validate

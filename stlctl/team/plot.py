@@ -62,16 +62,21 @@ def _legend_rows(n: int) -> int:
 
 
 def _map(
-    team: TeamMission, title: str | None, avoid: np.ndarray, *, colourbar: bool = False
+    team: TeamMission,
+    title: str | None,
+    avoid: np.ndarray,
+    *,
+    colourbar: bool = False,
+    extra_rows: int = 0,
 ) -> tuple[Any, Any, Any]:
     """Figure, map axes and (with ``colourbar``) a colourbar axes on its right; room below
-    the map for the robots' legend."""
+    the map for the robots' legend (and ``extra_rows`` more legend lines)."""
     from stlctl import plot
 
     W = 7.5
     map_w = 5.9 if colourbar else 6.4
     map_h = map_w * _aspect(team)
-    legend_h = 0.22 * _legend_rows(len(team.names)) + 0.15
+    legend_h = 0.22 * (_legend_rows(len(team.names)) + extra_rows) + 0.15
     top, bottom = (0.45 if title else 0.15), 0.55 + legend_h
     H = top + map_h + bottom
     fig = plot.new_figure(W, H)
@@ -166,17 +171,29 @@ def _tick_labels(ax: Any, xy: np.ndarray, ks: np.ndarray, tau: float, c: str) ->
 
 
 def trajectory_figure(
-    team: TeamMission, states: Mapping[str, np.ndarray], *, title: bool = True
+    team: TeamMission,
+    states: Mapping[str, np.ndarray],
+    *,
+    title: bool = True,
+    extra_rows: int = 0,
+    tau: float | None = None,
 ) -> Any:
     """Refined paths of every robot, with dots every :func:`tick_step` seconds coloured by
-    time (the colourbar; who passed where first), its disc at the end."""
+    time (the colourbar; who passed where first), its disc at the end; ``extra_rows``
+    legend lines left free below the robots' (:func:`check_figure`); ``tau`` the sample
+    period (default the mission's)."""
     from matplotlib.colors import Normalize
     from matplotlib.patches import Circle
 
+    dt = team.tau if tau is None else tau
     n = max((len(s) for s in states.values()), default=1)
-    T = (n - 1) * team.tau
+    T = (n - 1) * dt
     fig, ax, cax = _map(
-        team, f"{team.name}: trajectories" if title else None, _stack(states), colourbar=True
+        team,
+        f"{team.name}: trajectories" if title else None,
+        _stack(states),
+        colourbar=True,
+        extra_rows=extra_rows,
     )
     many = len(team.names) > 10
     norm = Normalize(0.0, max(T, 1e-9))
@@ -186,10 +203,10 @@ def trajectory_figure(
         c = colour(team, r)
         ax.plot(s[:, 0], s[:, 1], "-", linewidth=0.8 if many else 1.6, color=c, zorder=5,
                 alpha=0.85 if many else 1.0)  # fmt: skip
-        ks = time_ticks(len(s), team.tau, T)
+        ks = time_ticks(len(s), dt, T)
         if len(team.names) <= LABEL_ROBOTS:
-            _tick_labels(ax, s[:, :2], ks, team.tau, c)
-        scat = ax.scatter(s[ks, 0], s[ks, 1], c=ks * team.tau, cmap=TIME_CMAP, norm=norm,
+            _tick_labels(ax, s[:, :2], ks, dt, c)
+        scat = ax.scatter(s[ks, 0], s[ks, 1], c=ks * dt, cmap=TIME_CMAP, norm=norm,
                           s=7 if many else 16, edgecolors="none" if many else c,
                           linewidths=0.9, zorder=6)  # fmt: skip
         rad = team.robots[r].radius
@@ -201,6 +218,100 @@ def trajectory_figure(
         bar.set_label(f"t (s), a dot every {tick_step(T):g} s")
     _legend(fig, ax, team, _robot_handles(team))
     return fig
+
+
+_BAD = "#d62728"
+_FAIL = "#9400d3"
+
+
+def check_figure(
+    team: TeamMission,
+    t: np.ndarray,
+    states: Mapping[str, np.ndarray],
+    *,
+    collisions: Mapping[str, Any] | None = None,
+    pairs: Any = (),
+    failures: Any = (),
+) -> Any:
+    """``stlctl check --plot`` of a team run: :func:`trajectory_figure` with what went wrong
+    marked, as :func:`stlctl.plot.marks.check_figure` does for one robot: each robot's
+    ``collisions`` (``{segment, t, obstacle}``: the segments in thick red, the first of each
+    run crossed and stamped), each pair too close (``Approach``: both robots at that time,
+    joined in red and stamped) and, for each violated sub-task ``(spec, fails at)``, a
+    numbered diamond on every robot it names at that time (``failures``: ``(spec, fails at,
+    robots)``)."""
+    from matplotlib.lines import Line2D
+
+    from stlctl.plot.marks import _runs, failure_label
+
+    tt = np.asarray(t, dtype=float)
+    xy = {r: np.asarray(s, dtype=float)[:, :2] for r, s in states.items()}
+    bad_pairs = [p for p in pairs if not p.ok]
+    hit = {r: list(cs) for r, cs in (collisions or {}).items() if cs}
+    rows = len(failures) + (1 if hit else 0) + (1 if bad_pairs else 0)
+    dt = float(tt[1] - tt[0]) if len(tt) > 1 else team.tau
+    fig = trajectory_figure(team, states, extra_rows=rows, tau=dt)
+    if not rows:
+        return fig
+    ax = fig.axes[0]
+    marks: list[Any] = []
+
+    def at(r: str, when: float) -> np.ndarray:
+        return np.array([np.interp(when, tt, xy[r][:, 0]), np.interp(when, tt, xy[r][:, 1])])
+
+    for r, cs in hit.items():
+        p = xy[r]
+        for n, run in enumerate(_runs([int(c["segment"]) for c in cs])):
+            pts = np.vstack([p[run[0]], *(p[min(k + 1, len(p) - 1)] for k in run)])
+            ax.plot(pts[:, 0], pts[:, 1], color=_BAD, linewidth=4.0, alpha=0.8, zorder=11)
+            ax.plot(*p[run[0]], marker="X", markersize=9, color=_BAD, mec="white", zorder=12)
+            if n < 6:
+                ax.annotate(f"{r} {tt[run[0]]:g} s", p[run[0]], xytext=(6, 6),
+                            textcoords="offset points", fontsize=7, color=_BAD,
+                            zorder=13)  # fmt: skip
+    if hit:
+        label = f"collision ({', '.join(hit)}), first time stamped"
+        marks.append(Line2D([], [], color=_BAD, linewidth=3.0, marker="X", markersize=8,
+                            mec="white", label=label))  # fmt: skip
+    for p in bad_pairs:
+        a, b = at(p.a, p.t), at(p.b, p.t)
+        ax.plot([a[0], b[0]], [a[1], b[1]], color=_BAD, linewidth=2.0, linestyle=":", zorder=12)
+        for q in (a, b):
+            ax.plot(*q, marker="o", markersize=7, color=_BAD, mec="white", zorder=12)
+        ax.annotate(f"{p.a}-{p.b} {p.distance:.2g} m, {p.t:g} s", (a + b) / 2, xytext=(6, -12),
+                    textcoords="offset points", fontsize=7, color=_BAD, zorder=13)  # fmt: skip
+    if bad_pairs:
+        marks.append(Line2D([], [], color=_BAD, linestyle=":", marker="o", markersize=6,
+                            label="too close (the pair at its closest, stamped)"))  # fmt: skip
+    placed: dict[tuple[str, int], list[int]] = {}
+    for i, (spec, when, robots) in enumerate(failures, start=1):
+        named = [r for r in robots if r in xy] or list(xy)
+        k = int(np.clip(np.searchsorted(tt, when - 1e-9), 0, len(tt) - 1))
+        for r in named:
+            placed.setdefault((r, k), []).append(i)
+        marks.append(Line2D([], [], color=_FAIL, linestyle="none", marker="D", markersize=6,
+                            label=failure_label(i, spec, when)))  # fmt: skip
+    for (r, k), numbers in placed.items():
+        ax.plot(*xy[r][k], marker="D", markersize=8, color=_FAIL, mec="white", zorder=12)
+        ax.annotate(", ".join(map(str, numbers)), xy[r][k], xytext=(5, -11),
+                    textcoords="offset points", fontsize=8, fontweight="bold", color=_FAIL,
+                    zorder=13)  # fmt: skip
+    H = fig.get_size_inches()[1]
+    if fig.legends:
+        fig.legends[0].set_bbox_to_anchor((0.5, (0.01 * H + 0.22 * rows) / H))
+    fig.legend(handles=marks, loc="lower center", ncol=1, frameon=False, fontsize=8,
+               handlelength=1.6, bbox_to_anchor=(0.5, 0.01))  # fmt: skip
+    return fig
+
+
+def plot_check(team: TeamMission, t: np.ndarray, states: Mapping[str, np.ndarray],
+               path: Path, **marks: Any) -> None:  # fmt: skip
+    """:func:`check_figure` written to ``path`` (format from the suffix)."""
+    from stlctl.plot.layout import save
+    from stlctl.plot.options import drawing_style
+
+    with drawing_style():
+        save(check_figure(team, t, states, **marks), path)
 
 
 def _bounds(team: TeamMission) -> list[tuple[float, float] | None]:
@@ -390,9 +501,11 @@ def save(fig: Any, path: Path | str, dpi: int = 120, fmt: str | None = None) -> 
 __all__ = [
     "COLOURS",
     "REGION_COLOURS",
+    "check_figure",
     "colour",
     "controls_figure",
     "plan_figure",
+    "plot_check",
     "region_colours",
     "robustness_figure",
     "save",
