@@ -448,6 +448,49 @@ def test_recording_cut_off_mid_file_is_judged_on_what_it_holds(plan, tmp_path: P
     assert out["n_samples"] < whole["n_samples"]
 
 
+@pytest.mark.parametrize(("cut", "name"), [(0.7, "cut.bag"), (0.2, "rec.bag.active")])
+def test_ros1_recording_cut_off_is_judged_on_what_it_holds(
+    plan, tmp_path: Path, cut: float, name: str
+):
+    """A ROS 1 bag without its index (``rosbag record`` killed: the file cut short, or left
+    as ``NAME.bag.active``): the complete messages are read, those of the chunk being
+    recorded too (cut 0.2: inside the first 1 MiB chunk), and the run is inconclusive."""
+    path = write_bag(tmp_path / "full.bag", {"/odom": recorded(*plan, rate=100.0, seed=6)},
+                     storage="ros1")  # fmt: skip
+    raw = path.read_bytes()
+    assert len(raw) > 3 * 2**20  # several 1 MiB chunks
+    bad = tmp_path / name
+    bad.write_bytes(raw[: int(cut * len(raw))])
+    code, out, text = check(bad, "--topic", "/odom")
+    assert code == 1, text
+    assert out["verdict"] == "inconclusive"
+    assert any("the ROS 1 bag has no index" in n for n in out["notes"])
+    assert out["covers_horizon"] is False
+    _, whole, _ = check(path, "--topic", "/odom")
+    assert whole["covers_horizon"] is True and whole["satisfied"] is True
+    share = out["n_samples"] / whole["n_samples"]
+    assert cut - 0.1 < share < cut + 0.02  # the messages up to the cut, not fewer
+
+
+def test_salvage_ros1_reads_every_message_of_a_complete_bag(plan, tmp_path: Path):
+    from rosbags.highlevel import AnyReader
+
+    from stlctl.ros.salvage import SalvagedRos1
+
+    runs = {"/odom": recorded(*plan, seed=6), "/amcl": recorded(*plan, seed=7, until=9.0)}
+    path = write_bag(tmp_path / "full.bag", runs, storage="ros1")
+    got = SalvagedRos1(path)
+    with AnyReader([path]) as r:
+        want = [(c.topic, ns, bytes(raw)) for c, ns, raw in r.messages()]
+        first = r.deserialize(want[0][2], "nav_msgs/msg/Odometry")
+    mine = [(c.topic, ns, raw) for c, ns, raw in got.messages(list(got.channels.values()))]
+    assert sorted(mine) == sorted(want)
+    assert got.topics["/odom"].msgtype == "nav_msgs/msg/Odometry"
+    assert got.topics["/cmd_vel"].msgcount == 1
+    mine0 = got.deserialize(mine[0][2], "nav_msgs/msg/Odometry")
+    assert mine0.pose.pose.position.x == first.pose.pose.position.x  # type: ignore[attr-defined]
+
+
 def test_salvage_reads_every_message_of_a_complete_file(plan, tmp_path: Path):
     from rosbags.highlevel import AnyReader
 

@@ -20,12 +20,15 @@ BAG_SUFFIXES = (".mcap", ".db3", ".bag")
 
 
 def is_bag(path: str | Path) -> bool:
-    """Whether ``check`` reads ``path`` as a bag: a ``.mcap``, ``.db3`` or ``.bag`` file, or
-    a rosbag2 folder (one with ``metadata.yaml``, or one storage file and no metadata: a
-    recording cut off before ``ros2 bag record`` wrote it).  Never raises."""
+    """Whether ``check`` reads ``path`` as a bag: a ``.mcap``, ``.db3`` or ``.bag`` file (or
+    one still named ``.active``, a recording never closed), or a rosbag2 folder (one with
+    ``metadata.yaml``, or one storage file and no metadata: a recording cut off before
+    ``ros2 bag record`` wrote it).  Never raises."""
     if str(path) == "-":
         return False
     p = Path(path)
+    if p.suffix.lower() == ".active":  # a recording not closed: NAME.bag.active, NAME.mcap.active
+        p = p.with_suffix("")
     if p.suffix.lower() in BAG_SUFFIXES:
         return True
     try:

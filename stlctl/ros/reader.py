@@ -69,17 +69,29 @@ def _bag_error(name: str, exc: BaseException) -> TrajectoryError:
 
 
 def _salvage(path: Path) -> Any:
-    """An MCAP file that ends early, read up to its cut (:mod:`stlctl.ros.salvage`), or
-    ``None`` when it is not one (or nothing complete is left in it)."""
-    if path.suffix.lower() != ".mcap" or not path.is_file():
+    """An MCAP file or a ROS 1 bag that ends early, read up to its cut
+    (:mod:`stlctl.ros.salvage`), or ``None`` when it is not one (or nothing complete is left
+    in it)."""
+    if not path.is_file():
         return None
-    from stlctl.ros.salvage import SalvagedMcap
+    from stlctl.ros.salvage import SalvagedMcap, SalvagedRos1
 
+    kind = {".mcap": SalvagedMcap, ".bag": SalvagedRos1}.get(_storage_suffix(path))
+    if kind is None:
+        return None
     try:
-        got = SalvagedMcap(path)
-    except Exception:  # not an MCAP file at all, or unreadable: the reader's own error stands
+        got = kind(path)
+    except Exception:  # not such a file at all, or unreadable: the reader's own error stands
         return None
     return got if got.messages_ else None
+
+
+def _storage_suffix(path: Path) -> str:
+    """``.mcap``, ``.db3`` or ``.bag`` of a storage file; a recording still open (``ros2 bag``
+    and ``rosbag record`` write ``NAME.bag.active`` / ``NAME.mcap.active`` until they stop)
+    has the suffix before ``.active``."""
+    p = path.with_suffix("") if path.suffix.lower() == ".active" else path
+    return p.suffix.lower()
 
 
 def _topic_list(reader: Any) -> str:
@@ -106,6 +118,8 @@ def read_topics(
         path = lone  # a rosbag2 folder whose recording stopped before metadata.yaml
     notes: tuple[str, ...] = ()
     try:
+        if path.suffix.lower() == ".active":  # rosbags reads by suffix: a recording still open
+            raise ValueError("a recording that was not closed (.active)")
         reader: Any = AnyReader([path])
         reader.open()
     except FileNotFoundError as exc:

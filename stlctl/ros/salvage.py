@@ -1,6 +1,7 @@
-"""The complete records of an MCAP file that ends early: a recording cut off (power lost,
-recorder killed) before its summary and footer were written, which ``rosbags`` (like most
-readers) refuses.  The file is scanned from the start, record by record (MCAP: opcode u8,
+"""The complete records of an MCAP file or a ROS 1 bag that ends early: a recording cut off
+(power lost, recorder killed) before its summary and footer (MCAP) or its index (ROS 1: a
+``.bag.active`` file, or one cut short) were written, which ``rosbags`` (like most readers)
+refuses.  The file is scanned from the start, record by record (MCAP: opcode u8,
 length u64, body), into chunks (decompressed with ``rosbags``' own decompressors), keeping
 schemas, channels and messages up to the first incomplete record.  ``check`` then judges the
 messages it holds, and says where the file was cut.
@@ -191,4 +192,147 @@ class SalvagedMcap:
         )
 
 
-__all__ = ["SalvagedMcap"]
+_ROS1_MAGIC = b"#ROSBAG V2.0\n"
+
+
+def _ros1_header(buf: memoryview, pos: int) -> tuple[dict[str, bytes], int]:
+    """A ROS 1 record header (``u32`` length, then ``u32``-sized ``name=value`` fields) at
+    ``pos``, and the offset after it; :class:`_Cut` when it runs past the data."""
+    if pos + 4 > len(buf):
+        raise _Cut
+    (n,) = _U32.unpack_from(buf, pos)
+    end = pos + 4 + n
+    if end > len(buf):
+        raise _Cut
+    fields: dict[str, bytes] = {}
+    off = pos + 4
+    while off < end:
+        (size,) = _U32.unpack_from(buf, off)
+        if off + 4 + size > end:
+            raise ValueError("a header field runs past its header")
+        name, sep, value = bytes(buf[off + 4 : off + 4 + size]).partition(b"=")
+        if not sep:
+            raise ValueError("a header field without '='")
+        fields[name.decode("utf-8")] = value
+        off += 4 + size
+    return fields, end
+
+
+class SalvagedRos1:
+    """The connections and messages of a ROS 1 bag's complete records, read in file order
+    (record: header, ``u32`` data length, data; ``op`` 7 connection, 5 chunk of connections
+    and messages, 2 message), without its index.  An uncompressed chunk cut off (the one
+    being recorded) gives the complete messages before its cut."""
+
+    is2 = False
+
+    def __init__(self, path: Path) -> None:
+        self.path = path
+        self.channels: dict[int, Channel] = {}
+        self.messages_: list[tuple[int, int, bytes]] = []  # connection id, time, data
+        self.end = 0
+        self.size = 0
+        self.typestore: Any = None
+        with path.open("rb") as fh:
+            self.size = fh.seek(0, 2)
+            if self.size < len(_ROS1_MAGIC):
+                raise ValueError("shorter than the ROS 1 bag magic")
+            with mmap.mmap(fh.fileno(), 0, access=mmap.ACCESS_READ) as mm:
+                buf = memoryview(mm)
+                try:
+                    if bytes(buf[: len(_ROS1_MAGIC)]) != _ROS1_MAGIC:
+                        raise ValueError("not a ROS 1 bag (bad magic)")
+                    self.end = self._records(buf, len(_ROS1_MAGIC), top=True)
+                finally:
+                    buf.release()
+        self._types()
+
+    def _records(self, buf: memoryview, pos: int, *, top: bool) -> int:
+        """Parse records from ``pos``; the offset after the last complete one."""
+        while pos < len(buf):
+            try:
+                head, off = _ros1_header(buf, pos)
+                if off + 4 > len(buf):
+                    raise _Cut
+                (n,) = _U32.unpack_from(buf, off)
+                start, end = off + 4, off + 4 + n
+                op = head["op"][0]
+                if op == 0x05 and end > len(buf) and top:  # the chunk being recorded
+                    if head.get("compression", b"none") == b"none":
+                        self._records(buf[start:], 0, top=False)
+                    break
+                if end > len(buf):
+                    raise _Cut
+                self._record(op, head, buf[start:end])
+            except (_Cut, struct.error, KeyError, IndexError, ValueError, UnicodeDecodeError):
+                break  # a record spoilt in the cut: the ones before stand
+            pos = end
+        return pos
+
+    def _record(self, op: int, head: dict[str, bytes], data: memoryview) -> None:
+        if op == 0x07:  # connection
+            (cid,) = _U32.unpack_from(head["conn"], 0)
+            fields = self._fields(data)
+            from rosbags.typesys.msg import normalize_msgtype
+
+            typ = normalize_msgtype(fields["type"].decode("utf-8"))
+            topic = head["topic"].decode("utf-8")
+            msgdef = fields.get("message_definition", b"").decode("utf-8")
+            self.channels.setdefault(cid, Channel(cid, topic, typ, "ros1", msgdef, "msg"))
+        elif op == 0x02:  # message data
+            (cid,) = _U32.unpack_from(head["conn"], 0)
+            sec, nsec = struct.unpack_from("<II", head["time"], 0)
+            if cid in self.channels:
+                self.messages_.append((cid, sec * 1_000_000_000 + nsec, bytes(data)))
+                self.channels[cid].msgcount += 1
+        elif op == 0x05:  # chunk
+            compression = head.get("compression", b"none").decode("utf-8")
+            from rosbags.rosbag1.reader import decompressors
+
+            if compression not in decompressors:
+                raise ValueError(f"chunk compression {compression!r} is not known")
+            raw = memoryview(decompressors[compression](bytes(data)))
+            self._records(raw, 0, top=False)
+
+    @staticmethod
+    def _fields(data: memoryview) -> dict[str, bytes]:
+        """A connection record's data: ``name=value`` fields without a length in front."""
+        out: dict[str, bytes] = {}
+        off = 0
+        while off < len(data):
+            (size,) = _U32.unpack_from(data, off)
+            if off + 4 + size > len(data):
+                raise _Cut
+            name, _, value = bytes(data[off + 4 : off + 4 + size]).partition(b"=")
+            out[name.decode("utf-8")] = value
+            off += 4 + size
+        return out
+
+    def _types(self) -> None:
+        from rosbags.typesys import Stores, get_types_from_msg, get_typestore
+
+        typs: dict[str, Any] = {}
+        for ch in self.channels.values():
+            if ch.msgdef:
+                typs.update(get_types_from_msg(ch.msgdef, ch.msgtype))
+        store = get_typestore(Stores.EMPTY)
+        store.register(typs)
+        self.typestore = store
+
+    topics = SalvagedMcap.topics
+    messages = SalvagedMcap.messages
+    close = SalvagedMcap.close
+
+    def deserialize(self, raw: bytes, msgtype: str) -> object:
+        return self.typestore.deserialize_ros1(raw, msgtype)
+
+    @property
+    def note(self) -> str:
+        n = len(self.messages_)
+        return (
+            f"the ROS 1 bag has no index (a recording cut off?); judged on the {n} complete "
+            f"message(s) in its first {self.end:,} of {self.size:,} bytes"
+        )
+
+
+__all__ = ["SalvagedMcap", "SalvagedRos1"]
