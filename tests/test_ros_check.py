@@ -64,6 +64,8 @@ def bag_name(storage: str) -> str:
         ("dir", "pose_cov", "/amcl_pose", ()),
         ("mcap", "pose", "/pose", ()),
         ("mcap", "tf", "/tf", ("--frame", "base_footprint")),
+        ("ros1", "tf", "/tf", ("--frame", "base_footprint")),
+        ("ros1", "pose", "/slam_pose", ()),
     ],
 )
 def test_recorded_run_is_satisfied(
