@@ -107,6 +107,7 @@ def files_for(
     files: dict[str, str | bytes | None] = {
         "mission.yaml": dump_yaml(mission_to_dict(result.mission)),
     }
+    files.update(map_files(result.mission))
     if result.decomposition is not None:
         files["decomposition.json"] = _json(result.decomposition.to_dict())
     stems = figure_stems(result) if plots else []
@@ -127,6 +128,30 @@ def files_for(
             files.update({f"{stem}.{f}": None for f in formats})
     files["report.json"] = _json(report_dict(result))
     return files
+
+
+def map_files(mission: Any) -> dict[str, str | bytes]:
+    """The occupancy map(s) a mission's obstacles came from, copied into its result folder
+    (``map.yaml`` and its image ``map.pgm`` / ``.png``; more maps ``map-2.yaml``, ...), so
+    that ``stlctl export`` publishes ``/map`` without the mission file (``mission.yaml``
+    holds the map's polygons only).  A map file gone since the mission was loaded is
+    skipped."""
+    import yaml
+
+    out: dict[str, str | bytes] = {}
+    for i, name in enumerate(getattr(mission, "maps", ()), start=1):
+        stem = "map" if i == 1 else f"map-{i}"
+        try:
+            src = Path(name)
+            data = yaml.safe_load(src.read_text(encoding="utf-8"))
+            image = src.parent / str(data["image"])
+            pixels = image.read_bytes()
+        except (OSError, UnicodeDecodeError, yaml.YAMLError, KeyError, TypeError):
+            continue
+        data = {**data, "image": f"{stem}{image.suffix.lower()}"}
+        out[f"{stem}.yaml"] = yaml.safe_dump(data, sort_keys=False)
+        out[f"{stem}{image.suffix.lower()}"] = pixels
+    return out
 
 
 def figure_stems(result: Result) -> list[str]:

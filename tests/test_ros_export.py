@@ -203,6 +203,34 @@ def test_export_map(tmp_path: Path, solved: Path):
     assert set(np.unique(data)) <= {0, 100}
 
 
+def test_export_of_a_mission_on_an_occupancy_map_publishes_it(tmp_path: Path):
+    """``solve`` copies the mission's occupancy map into its folder (``map.yaml`` and its
+    image); ``export`` then publishes ``/map`` with no ``--map``, cell for cell the map."""
+    from stlctl.maps import read_map
+
+    out = tmp_path / "office"
+    mission = ROOT / "missions" / "office-map.yaml"
+    res = runner.invoke(app, ["solve", str(mission), "-o", str(out), "--no-plots", "-q"])
+    assert res.exit_code == 0, res.output
+    assert (out / "map.yaml").is_file() and (out / "map.pgm").is_file()
+    want = read_map(ROOT / "missions" / "maps" / "office.yml")
+    copied = read_map(out / "map.yaml")
+    np.testing.assert_array_equal(copied.obstacle, want.obstacle)
+    assert (copied.resolution, copied.origin) == (want.resolution, want.origin)
+    bag = tmp_path / "office.mcap"
+    res = export(out, bag, "--json")
+    assert res.exit_code == 0, res.output
+    assert json.loads(res.stdout)["map"] == str(out / "map.yaml")
+    types, msgs = read_all(bag)
+    assert types["/map"] == "nav_msgs/msg/OccupancyGrid"
+    grid = msgs["/map"][0][1]
+    h, w = want.obstacle.shape
+    assert (grid.info.width, grid.info.height) == (w, h)
+    np.testing.assert_array_equal(np.asarray(grid.data).reshape(h, w) == 100, want.obstacle[::-1])
+    # the mission loaded back from the folder holds the map's polygons, not the map
+    assert "occupancy" not in (out / "mission.yaml").read_text()
+
+
 def test_export_t0_default_is_now_and_iso(solved: Path, tmp_path: Path):
     import time
 

@@ -96,8 +96,9 @@ def export_cmd(
         typer.Option(
             "--map",
             metavar="MAP.yaml",
-            help="An occupancy map (map_server YAML) to publish on /map, e.g. the one the "
-            "mission's obstacles name.",
+            help="An occupancy map (map_server YAML) to publish on /map; default the "
+            "map.yaml that solve copied into the folder when the mission's obstacles come "
+            "from an occupancy map.",
         ),
     ] = None,
     force: Annotated[bool, typer.Option("--force", help="Replace an existing bag at -o.")] = False,
@@ -106,7 +107,7 @@ def export_cmd(
 ) -> None:
     """Write a solved mission as a ROS 2 bag (MCAP or SQLite 3), no ROS install needed.
 
-    Topics: /plan, /pose, /cmd_vel, /tf, /stl/regions, /stl/obstacles, /map (with --map),
+    Topics: /plan, /pose, /cmd_vel, /tf, /stl/regions, /stl/obstacles, /map (an occupancy map),
     /stl/robustness[/i]; a team gets /<robot>/... per robot.
     """
 

@@ -143,7 +143,19 @@ def _build(data: Any, ctx: _Context) -> Mission:
         source=ctx.source,
         expect=expect,
         moving_obstacles=moving,
+        maps=_map_files(top.get("obstacles", []), ctx),
     )
+
+
+def _map_files(raw: Any, ctx: _Context) -> tuple[str, ...]:
+    """The occupancy-map YAML files named in ``obstacles`` (already validated), resolved
+    against the mission file, so that a result folder can carry the map (``ros export``)."""
+    out = []
+    for o in raw if isinstance(raw, list | tuple) else ():
+        if isinstance(o, Mapping) and isinstance(o.get("occupancy"), str):
+            f = Path(o["occupancy"])
+            out.append(str(f if f.is_absolute() else (ctx.base_dir / f).resolve()))
+    return tuple(out)
 
 
 def _default(source: str | None) -> str:

@@ -131,6 +131,7 @@ class Scene:
     source: str | None = None
     expect: str | None = None  # the verdict batch expects: "solved" or "infeasible" (None: solved)
     moving_obstacles: tuple[MovingObstacle, ...] = ()  # discs in motion (stlctl.moving)
+    maps: tuple[str, ...] = field(default=(), compare=False)  # occupancy-map files it read
 
     @property
     def horizon(self) -> float:

@@ -11,7 +11,9 @@ Topics (frame ``map``; a team gets ``/<robot>/...`` for each robot's own, the mi
 - ``/tf`` ``tf2_msgs/TFMessage`` at every sample: ``map -> base_link`` (a team:
   ``map -> <robot>/base_link``, all robots in one message);
 - ``/stl/regions`` and ``/stl/obstacles`` ``visualization_msgs/MarkerArray`` once
-  (:mod:`stlctl.ros.scene`), ``/map`` ``nav_msgs/OccupancyGrid`` once when a map is given;
+  (:mod:`stlctl.ros.scene`), ``/map`` ``nav_msgs/OccupancyGrid`` once for a mission
+  on an occupancy map (the ``map.yaml`` that ``solve`` copies into the result folder, or
+  ``--map``);
 - ``/stl/robustness`` ``std_msgs/Float64`` at every sample: ``ρ(φ, x, t_k)`` of the whole spec;
   ``/stl/robustness/<i>`` the same for top-level sub-task ``i`` (0-based, the order of
   ``check``); ``/stl/subtasks`` ``std_msgs/String`` once, a line ``<i>: <sub-task>`` each.
@@ -407,6 +409,9 @@ def export(
     """Write the bag of result folder ``source`` to ``out``; a summary (topics and counts)."""
     run = load_run(source)
     grid = None
+    if map_file is None:  # the map `solve` copied beside the trajectory (outputs.map_files)
+        beside = trajectory_file(source).parent / "map.yaml"
+        map_file = beside if beside.is_file() else None
     if map_file is not None:
         from stlctl.maps import read_map
 
@@ -419,6 +424,7 @@ def export(
         "mission": run.name,
         "robots": [r for r in run.robots if r] or None,
         "t0_ns": int(t0_ns),
+        "map": None if map_file is None else str(map_file),
         "duration": float(run.t[-1] - run.t[0]) if len(run.t) else 0.0,
         "topics": {tp.name: {"type": tp.msgtype, "count": len(tp.messages)} for tp in items},
         "notes": notes,
