@@ -302,6 +302,80 @@ def test_export_without_rosbags_says_how_to_install(
     assert not (tmp_path / "x.mcap").exists()
 
 
+def _integrate(poses: list[Any], cmd: list[Any], dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """Each ``/cmd_vel`` held for a step from the ``/pose`` at its stamp, in ``base_link``
+    (REP 103: ``linear`` along the robot's x/y, ``angular.z`` its yaw rate), one Euler step:
+    ``(predicted, published)`` next poses ``(K, 3)``."""
+    p = np.array([[m.pose.position.x, m.pose.position.y, yaw(m.pose.orientation)] for m in poses])
+    c = np.array([[m.linear.x, m.linear.y, m.angular.z] for m in cmd])
+    th = p[:-1, 2]
+    step = np.column_stack(
+        [
+            dt * (c[:, 0] * np.cos(th) - c[:, 1] * np.sin(th)),
+            dt * (c[:, 0] * np.sin(th) + c[:, 1] * np.cos(th)),
+            dt * c[:, 2],
+        ]
+    )
+    return p[:-1] + step, p[1:]
+
+
+@pytest.mark.parametrize(
+    ("mission", "robots"),
+    [
+        ("di-scenario-1.yaml", [""]),
+        ("car-parking.yaml", [""]),
+        ("teams/di-patrol-meet.yaml", ["r1", "r2"]),
+        ("teams/car-swap-2.yaml", ["r1", "r2"]),
+    ],
+)
+def test_cmd_vel_of_every_model_drives_the_published_poses(
+    tmp_path: Path, mission: str, robots: list[str]
+):
+    """The double integrator and the car (one robot and a team): ``/cmd_vel`` is the
+    model's mapping of its inputs, and held from each ``/pose`` in ``base_link`` it gives
+    the next ``/pose`` (both models step by Euler, so exactly); the double integrator,
+    without a heading, is published with ``base_link`` aligned with ``map``."""
+    from stlctl.ros.controls import twist_rows
+    from stlctl.team.mission import load_any
+
+    out = tmp_path / "solved"
+    res = runner.invoke(
+        app, ["solve", str(ROOT / "missions" / mission), "-o", str(out), "--no-plots", "-q"]
+    )
+    assert res.exit_code == 0, res.output
+    bag = tmp_path / "run.mcap"
+    res = export(out, bag)
+    assert res.exit_code == 0, res.output
+    assert "note:" not in res.output  # no topic left out
+    d = json.loads((out / "trajectory.json").read_text())
+    m = load_any(ROOT / "missions" / mission)
+    _, msgs = read_all(bag)
+    for r in robots:
+        ns = f"/{r}" if r else ""
+        body = d["robots"][r] if r else d
+        dyn = m.robots[r].dynamics if r else m.robot.dynamics  # type: ignore[union-attr]
+        s, u = np.array(body["states"]), np.array(body["controls"])
+        cmd = [x for _, x in msgs[f"{ns}/cmd_vel"]]
+        poses = [x for _, x in msgs[f"{ns}/pose"]]
+        want = twist_rows(dyn, u, s)
+        assert want is not None
+        got = np.array(
+            [
+                [x.linear.x, x.linear.y, x.linear.z, x.angular.x, x.angular.y, x.angular.z]
+                for x in cmd
+            ]
+        )
+        np.testing.assert_allclose(got, want, atol=1e-12)
+        predicted, published = _integrate(poses, cmd, m.tau)
+        np.testing.assert_allclose(predicted[:, :2], published[:, :2], atol=1e-9)
+        np.testing.assert_allclose(wrap(predicted[:, 2] - published[:, 2]), 0.0, atol=1e-9)
+        if dyn.name == "double_integrator":
+            assert all(yaw(x.pose.orientation) == 0.0 for x in poses)
+            np.testing.assert_allclose(got[:, :2], s[:-1, 2:4], atol=1e-12)
+        else:
+            np.testing.assert_allclose(got[:, 0], u[:, 0], atol=1e-12)
+
+
 def test_twist_mapping_is_the_models():
     from stlctl.ros.controls import controls_of_twist, twist_rows
 

@@ -22,9 +22,11 @@ def twist_rows(
     - ``bicycle`` (``u = (v, delta)``, needs the model for its wheelbase ``L``): ``linear.x =
       v``, ``angular.z = v tan(delta) / L``, the yaw rate the car turns at.
     - ``double_integrator`` (``u = (ax, ay)``, needs the model and its ``states`` ``(K+1,
-      4)``): ``linear.x = vx``, ``linear.y = vy`` of the step's start state, the world-frame
-      velocity a holonomic base with a fixed orientation takes (its controls are
-      accelerations, not a velocity).
+      4)``): ``linear.x = vx``, ``linear.y = vy`` of the step's start state (its controls
+      are accelerations, not a velocity; ``p+ = p + tau v``, so this velocity held for the
+      step gives the next position exactly), the velocity a holonomic base takes; the bag
+      publishes such a robot with ``base_link`` aligned with ``map``
+      (:func:`stlctl.ros.writer.bag_poses`), so that this is its body-frame velocity.
     """
     name = model if isinstance(model, str) else model.name
     u = np.asarray(controls, dtype=float)

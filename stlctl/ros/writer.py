@@ -106,21 +106,24 @@ def load_run(source: Path) -> Run:
         from stlctl.team.check import team_atoms
 
         team, t, states, controls = load_team_trajectory(f)
-        robots = {
-            r: RobotRun(
-                _with_heading(states[r]),
+        robots = {}
+        for r in team.names:
+            dyn = team.robots[r].dynamics
+            st = np.asarray(states[r], dtype=float)
+            robots[r] = RobotRun(
+                bag_poses(dyn, st),
                 None if controls is None else controls.get(r),
                 team.robots[r].model,
+                dyn,
+                st,
             )
-            for r in team.names
-        }
         atom = team_atoms(team.regions, {r: states[r][:, :2] for r in team.names})
         formula, subs, tau = team.formula, tuple(conjuncts(team.formula)), team.tau
         geo: Any = team
     else:
         m, t, st, u = load_trajectory(f)
         dyn = m.robot.dynamics
-        robots = {"": RobotRun(dyn.poses(st), u, m.robot.model, dyn, st)}
+        robots = {"": RobotRun(bag_poses(dyn, st), u, m.robot.model, dyn, st)}
         atom = atom_signals_from_regions(m.regions, st[:, :2])
         formula, subs, tau = m.formula, top_level_subtasks(m.formula), m.tau
         geo = m
@@ -139,14 +142,15 @@ def load_run(source: Path) -> Run:
     )
 
 
-def _with_heading(states: np.ndarray) -> np.ndarray:
-    """``(N, 3)`` states: a file of positions only gets its heading along the path."""
+def bag_poses(dyn: Any, states: np.ndarray) -> np.ndarray:
+    """``(N, 3)`` poses published for a robot: its heading state; a model without one (the
+    double integrator, a holonomic base) keeps ``base_link`` aligned with ``map`` (yaw 0),
+    so that its ``/cmd_vel`` ``(vx, vy)`` is its velocity in ``base_link`` as REP 103 reads
+    a ``Twist`` (a direction-of-motion heading would flip at every reversal)."""
     s = np.asarray(states, dtype=float)
-    if s.shape[1] == 3:
-        return s
-    d = np.diff(s, axis=0)
-    th = np.arctan2(d[:, 1], d[:, 0]) if len(d) else np.zeros(0)
-    return np.column_stack([s, np.concatenate([th, th[-1:] if len(th) else [0.0]])])
+    if getattr(dyn, "heading", None) is None:
+        return np.column_stack([s.reshape(len(s), -1)[:, :2], np.zeros(len(s))])
+    return dyn.poses(s)
 
 
 # --------------------------------------------------------------------------------------------
