@@ -166,6 +166,38 @@ def test_detour_into_an_avoided_region_fails_when_it_enters(plan, tmp_path: Path
     assert abs(sub["fails_at"] - t[enter]) <= 0.1 + 1e-9
 
 
+def test_plot_of_a_recorded_run_marks_when_the_table_says(
+    plan, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+):
+    """``check --plot`` of a bag that enters p4 early (between samples, by the noise) and
+    cuts through an obstacle: the figure gets the collisions and each violated sub-task at
+    the time the table gives (the crossing's, when it comes before the sample's)."""
+    import shapely
+
+    from stlctl.mission import load_mission_file
+    from stlctl.plot import marks
+
+    m = load_mission_file(S1)
+    _, s = plan
+    p3, p4 = m.regions["p3"].geom, m.regions["p4"].geom
+    reach = next(i for i, p in enumerate(s[:, :2]) if p3.contains(shapely.Point(p)))
+    d4 = [p4.distance(shapely.Point(p)) for p in s[:reach, :2]]
+    k = int(np.argmin(d4[20:]) + 20)
+    truth = _bump(plan, k, np.asarray(p4.centroid.coords[0]), half=1.0)
+    path = write_bag(tmp_path / "detour.mcap", {"/odom": recorded(*truth, seed=3)})
+    seen: dict[str, Any] = {}
+    monkeypatch.setattr(marks, "plot_check", lambda *a, **kw: seen.update(kw))
+    code, out, text = check(path, "--plot", str(tmp_path / "x.png"))
+    assert code == 1, text
+    sub = "!p4 U[0,30] p3"
+    crossed = min(c["enters"] for c in out["avoidance"] if c["spec"] == sub)
+    fails = next(x["fails_at"] for x in out["subtasks"] if x["spec"] == sub)
+    want = min(crossed, fails)
+    assert dict(seen["failures"])[sub] == pytest.approx(want, abs=1e-9)
+    res = runner.invoke(app, ["check", str(path), "--mission", str(S1)])
+    assert f"t = {want:g} s" in res.stdout.replace("\n", " ").replace("│", " ")
+
+
 def test_a_run_cut_short_does_not_cover_the_horizon(plan, tmp_path: Path):
     path = write_bag(tmp_path / "short.mcap", {"/odom": recorded(*plan, until=40.0)})
     code, out, text = check(path)

@@ -301,8 +301,10 @@ def check(
     for note in (*tr.notes, *result.notes):
         warnings.warn(f"{tr.name}: {note}", StlctlWarning, stacklevel=2)
     if plot is not None:
-        failed = [
-            (s, at) for (s, _), at in zip(result.subtasks, times, strict=True) if at is not None
+        failed = [  # the time the table says: a crossing between samples when it comes first
+            (s, min(x for x in (at, result.crossed_at(s)) if x is not None))
+            for (s, _), at in zip(result.subtasks, times, strict=True)
+            if at is not None or result.crossed_at(s) is not None
         ]
         states = _heading_along_path(tr.states)
         marks.plot_check(
