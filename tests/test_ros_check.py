@@ -473,7 +473,7 @@ def test_recording_cut_off_mid_file_is_judged_on_what_it_holds(plan, tmp_path: P
     cut = tmp_path / "cut.mcap"
     cut.write_bytes(raw[: int(0.7 * len(raw))])
     code, out, text = check(cut, "--topic", "/odom")
-    assert code in (0, 1), text
+    assert code == 1 and out["verdict"] == "inconclusive", text  # judged on what it holds
     assert any("the MCAP file ends early" in n for n in out["notes"])
     assert out["covers_horizon"] is False
     assert 10.0 < out["duration"] < 50.0
