@@ -409,6 +409,33 @@ def test_exported_bag_checks_as_its_trajectory(tmp_path: Path, plan):
         )
 
 
+def test_exported_team_bag_checks_as_its_trajectory(tmp_path: Path, team_plan):
+    """A team's export checked back: each robot from its /<robot>/pose topic, or all from
+    the one /tf topic (child frames r1/base_link, r2/base_link), as its trajectory file."""
+    traj = tmp_path / "team.json"
+    traj.write_text(json.dumps(team_plan))
+    folder = tmp_path / "door"
+    folder.mkdir()
+    (folder / "trajectory.json").write_text(json.dumps(team_plan))
+    bag = tmp_path / "team.db3"
+    res = runner.invoke(app, ["export", str(folder), "-o", str(bag), "--t0", "7"])
+    assert res.exit_code == 0, res.output
+    code, direct, text = check(traj, mission=DOOR)
+    assert code == 0, text
+    tf = ("--topic", "r1=/tf", "--topic", "r2=/tf")
+    for args in (("--topic", "r1=/r1/pose", "--topic", "r2=/r2/pose"), tf):
+        code, got, text = check(bag, *args, mission=DOOR)
+        assert code == 0, text
+        assert got["robustness"] == pytest.approx(direct["robustness"], abs=1e-9)
+        assert got["pairs"][0]["distance"] == pytest.approx(
+            direct["pairs"][0]["distance"], abs=1e-9
+        )
+    code, _, text = check(bag, *tf, "--frame", "r2=r1/base_link", mission=DOOR)
+    assert code == 1, text  # r2 read from r1's frame: the pair never apart
+    code, _, text = check(bag, *tf, "--frame", "r2=r9/base_link", mission=DOOR)
+    assert code == 2 and "no transform with child frame 'r9/base_link'" in text
+
+
 def test_plot_marks_collisions_and_failures(plan):
     from stlctl.mission import load_mission_file
     from stlctl.plot.marks import check_figure
