@@ -64,6 +64,8 @@ def bag_name(storage: str) -> str:
         ("dir", "pose_cov", "/amcl_pose", ()),
         ("mcap", "pose", "/pose", ()),
         ("mcap", "tf", "/tf", ("--frame", "base_footprint")),
+        ("ros1", "tf", "/tf", ("--frame", "base_footprint")),
+        ("ros1", "pose", "/slam_pose", ()),
     ],
 )
 def test_recorded_run_is_satisfied(
@@ -164,6 +166,38 @@ def test_detour_into_an_avoided_region_fails_when_it_enters(plan, tmp_path: Path
     assert abs(sub["fails_at"] - t[enter]) <= 0.1 + 1e-9
 
 
+def test_plot_of_a_recorded_run_marks_when_the_table_says(
+    plan, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+):
+    """``check --plot`` of a bag that enters p4 early (between samples, by the noise) and
+    cuts through an obstacle: the figure gets the collisions and each violated sub-task at
+    the time the table gives (the crossing's, when it comes before the sample's)."""
+    import shapely
+
+    from stlctl.mission import load_mission_file
+    from stlctl.plot import marks
+
+    m = load_mission_file(S1)
+    _, s = plan
+    p3, p4 = m.regions["p3"].geom, m.regions["p4"].geom
+    reach = next(i for i, p in enumerate(s[:, :2]) if p3.contains(shapely.Point(p)))
+    d4 = [p4.distance(shapely.Point(p)) for p in s[:reach, :2]]
+    k = int(np.argmin(d4[20:]) + 20)
+    truth = _bump(plan, k, np.asarray(p4.centroid.coords[0]), half=1.0)
+    path = write_bag(tmp_path / "detour.mcap", {"/odom": recorded(*truth, seed=3)})
+    seen: dict[str, Any] = {}
+    monkeypatch.setattr(marks, "plot_check", lambda *a, **kw: seen.update(kw))
+    code, out, text = check(path, "--plot", str(tmp_path / "x.png"))
+    assert code == 1, text
+    sub = "!p4 U[0,30] p3"
+    crossed = min(c["enters"] for c in out["avoidance"] if c["spec"] == sub)
+    fails = next(x["fails_at"] for x in out["subtasks"] if x["spec"] == sub)
+    want = min(crossed, fails)
+    assert dict(seen["failures"])[sub] == pytest.approx(want, abs=1e-9)
+    res = runner.invoke(app, ["check", str(path), "--mission", str(S1)])
+    assert f"t = {want:g} s" in res.stdout.replace("\n", " ").replace("│", " ")
+
+
 def test_a_run_cut_short_does_not_cover_the_horizon(plan, tmp_path: Path):
     path = write_bag(tmp_path / "short.mcap", {"/odom": recorded(*plan, until=40.0)})
     code, out, text = check(path)
@@ -233,6 +267,42 @@ def test_team_crossing_too_close_is_violated(team_plan, tmp_path: Path):
     assert code == 1, text
     assert out["satisfied"] is False
     assert out["pairs"][0]["distance"] < 0.01
+
+
+def test_team_check_plot_marks_what_went_wrong(
+    team_plan, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+):
+    """``--plot`` of a team's bag (and of a team trajectory file) draws the figure with the
+    pair too close and the violated sub-task's failure time; the table and ``--json`` say
+    when each violated sub-task fails."""
+    from stlctl.team import plot as team_plot
+
+    t = np.array(team_plan["t"])
+    r1 = recorded(t, np.array(team_plan["robots"]["r1"]["states"]), seed=1)
+    path = write_bag(tmp_path / "same.mcap", {"/a": r1, "/b": r1})
+    png = tmp_path / "same.png"
+    args = ("--topic", "r1=/a", "--topic", "r2=/b", "--plot", str(png))
+    code, out, text = check(path, *args, mission=DOOR)
+    assert code == 1, text
+    assert png.stat().st_size > 0 and out["plot"] == str(png)
+    failed = [x for x in out["subtasks"] if x["fails_at"] is not None]
+    assert [x["spec"] for x in failed] == ["F[10,35] G[0,5] r2.west"]
+    assert failed[0]["fails_at"] == pytest.approx(35.0)  # the last start of its window
+    assert out["fails_at"] == pytest.approx(35.0)
+    seen: dict[str, Any] = {}
+    monkeypatch.setattr(team_plot, "plot_check", lambda *a, **kw: seen.update(kw))
+    res = runner.invoke(app, ["check", str(path), "--mission", str(DOOR), *args])
+    assert res.exit_code == 1
+    assert "fails at" in res.stdout and "t = 35 s" in res.stdout
+    assert [(p.a, p.b, p.ok) for p in seen["pairs"]] == [("r1", "r2", False)]
+    assert seen["failures"] == [("F[10,35] G[0,5] r2.west", 35.0, ["r2"])]
+    # a team trajectory file takes --plot as well
+    seen.clear()
+    traj = tmp_path / "team.json"
+    traj.write_text(json.dumps(team_plan))
+    res = runner.invoke(app, ["check", str(traj), "--plot", str(tmp_path / "file.png")])
+    assert res.exit_code == 0, res.output
+    assert seen["failures"] == [] and not any(not p.ok for p in seen["pairs"])
 
 
 @pytest.fixture
@@ -339,6 +409,33 @@ def test_exported_bag_checks_as_its_trajectory(tmp_path: Path, plan):
         )
 
 
+def test_exported_team_bag_checks_as_its_trajectory(tmp_path: Path, team_plan):
+    """A team's export checked back: each robot from its /<robot>/pose topic, or all from
+    the one /tf topic (child frames r1/base_link, r2/base_link), as its trajectory file."""
+    traj = tmp_path / "team.json"
+    traj.write_text(json.dumps(team_plan))
+    folder = tmp_path / "door"
+    folder.mkdir()
+    (folder / "trajectory.json").write_text(json.dumps(team_plan))
+    bag = tmp_path / "team.db3"
+    res = runner.invoke(app, ["export", str(folder), "-o", str(bag), "--t0", "7"])
+    assert res.exit_code == 0, res.output
+    code, direct, text = check(traj, mission=DOOR)
+    assert code == 0, text
+    tf = ("--topic", "r1=/tf", "--topic", "r2=/tf")
+    for args in (("--topic", "r1=/r1/pose", "--topic", "r2=/r2/pose"), tf):
+        code, got, text = check(bag, *args, mission=DOOR)
+        assert code == 0, text
+        assert got["robustness"] == pytest.approx(direct["robustness"], abs=1e-9)
+        assert got["pairs"][0]["distance"] == pytest.approx(
+            direct["pairs"][0]["distance"], abs=1e-9
+        )
+    code, _, text = check(bag, *tf, "--frame", "r2=r1/base_link", mission=DOOR)
+    assert code == 1, text  # r2 read from r1's frame: the pair never apart
+    code, _, text = check(bag, *tf, "--frame", "r2=r9/base_link", mission=DOOR)
+    assert code == 2 and "no transform with child frame 'r9/base_link'" in text
+
+
 def test_plot_marks_collisions_and_failures(plan):
     from stlctl.mission import load_mission_file
     from stlctl.plot.marks import check_figure
@@ -403,13 +500,56 @@ def test_recording_cut_off_mid_file_is_judged_on_what_it_holds(plan, tmp_path: P
     cut = tmp_path / "cut.mcap"
     cut.write_bytes(raw[: int(0.7 * len(raw))])
     code, out, text = check(cut, "--topic", "/odom")
-    assert code in (0, 1), text
+    assert code == 1 and out["verdict"] == "inconclusive", text  # judged on what it holds
     assert any("the MCAP file ends early" in n for n in out["notes"])
     assert out["covers_horizon"] is False
     assert 10.0 < out["duration"] < 50.0
     _, whole, _ = check(path, "--topic", "/odom")
     assert whole["covers_horizon"] is True
     assert out["n_samples"] < whole["n_samples"]
+
+
+@pytest.mark.parametrize(("cut", "name"), [(0.7, "cut.bag"), (0.2, "rec.bag.active")])
+def test_ros1_recording_cut_off_is_judged_on_what_it_holds(
+    plan, tmp_path: Path, cut: float, name: str
+):
+    """A ROS 1 bag without its index (``rosbag record`` killed: the file cut short, or left
+    as ``NAME.bag.active``): the complete messages are read, those of the chunk being
+    recorded too (cut 0.2: inside the first 1 MiB chunk), and the run is inconclusive."""
+    path = write_bag(tmp_path / "full.bag", {"/odom": recorded(*plan, rate=100.0, seed=6)},
+                     storage="ros1")  # fmt: skip
+    raw = path.read_bytes()
+    assert len(raw) > 3 * 2**20  # several 1 MiB chunks
+    bad = tmp_path / name
+    bad.write_bytes(raw[: int(cut * len(raw))])
+    code, out, text = check(bad, "--topic", "/odom")
+    assert code == 1, text
+    assert out["verdict"] == "inconclusive"
+    assert any("the ROS 1 bag has no index" in n for n in out["notes"])
+    assert out["covers_horizon"] is False
+    _, whole, _ = check(path, "--topic", "/odom")
+    assert whole["covers_horizon"] is True and whole["satisfied"] is True
+    share = out["n_samples"] / whole["n_samples"]
+    assert cut - 0.1 < share < cut + 0.02  # the messages up to the cut, not fewer
+
+
+def test_salvage_ros1_reads_every_message_of_a_complete_bag(plan, tmp_path: Path):
+    from rosbags.highlevel import AnyReader
+
+    from stlctl.ros.salvage import SalvagedRos1
+
+    runs = {"/odom": recorded(*plan, seed=6), "/amcl": recorded(*plan, seed=7, until=9.0)}
+    path = write_bag(tmp_path / "full.bag", runs, storage="ros1")
+    got = SalvagedRos1(path)
+    with AnyReader([path]) as r:
+        want = [(c.topic, ns, bytes(raw)) for c, ns, raw in r.messages()]
+        first = r.deserialize(want[0][2], "nav_msgs/msg/Odometry")
+    mine = [(c.topic, ns, raw) for c, ns, raw in got.messages(list(got.channels.values()))]
+    assert sorted(mine) == sorted(want)
+    assert got.topics["/odom"].msgtype == "nav_msgs/msg/Odometry"
+    assert got.topics["/cmd_vel"].msgcount == 1
+    mine0 = got.deserialize(mine[0][2], "nav_msgs/msg/Odometry")
+    assert mine0.pose.pose.position.x == first.pose.pose.position.x  # type: ignore[attr-defined]
 
 
 def test_salvage_reads_every_message_of_a_complete_file(plan, tmp_path: Path):
