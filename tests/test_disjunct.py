@@ -197,6 +197,39 @@ def test_a_branch_on_the_way_to_the_next_reach_wins() -> None:
     assert "G[0,2] t2" in format_formula(first.formula), first.formula
 
 
+def test_visit_order_goes_round_the_partition_not_in_written_order() -> None:
+    """Sun et al.'s rover: o1..o4 in the corners, a wall down the middle.  From the start
+    (upper left) the shortest open tour is o2, o1 (left side), then o3, o4 (right side, the
+    bottom passage between them), not o1, o2, o3, o4 as written (which crosses twice)."""
+    m = load_mission_file(ROOT / "benchmarks" / "field" / "sun-rover.yaml")
+    order = TravelOrder(m)
+    phis = [parse(f"o{i}", tau=0.1) for i in (1, 2, 3, 4)]
+    assert order.visit_order(phis, 0.0) == [1, 0, 2, 3]
+    assert order.visit_order(phis[:1], 0.0) == [0]
+    first = next(iter(strengthenings(m.formula, m.tau, order)))
+    assert "free visits spread" in first.description
+    text = format_formula(first.formula)
+    assert text.index("o1") < text.index("o2")  # the conjuncts keep spec order ...
+    assert "F[0,7.5] o2" in text and "F[7.5,15] o1" in text  # ... the pieces the tour's
+
+
+def test_visit_order_of_many_visits_follows_the_corridor() -> None:
+    """Nine stations along a corridor, written scrambled: beyond EXACT_TOUR the nearest
+    neighbour + or-opt tour still walks them left to right from the start at the left end."""
+    xs = [7, 2, 9, 4, 1, 8, 3, 6, 5]
+    raw = {
+        "workspace": {"box": [0, 0, 22, 4]},
+        "tau": 0.1,
+        "robot": {"start": [0.5, 2, 0], "v": [-1, 1], "omega": [-1, 1]},
+        "regions": {f"s{x}": {"box": [2 * x, 1.5, 2 * x + 0.5, 2.5]} for x in xs},
+        "spec": " & ".join(f"F[0,60] s{x}" for x in xs),
+    }
+    order = TravelOrder(load_mission(raw))
+    phis = [parse(f"s{x}", tau=0.1) for x in xs]
+    got = order.visit_order(phis, 0.0)
+    assert [xs[i] for i in got] == sorted(xs)
+
+
 # ----------------------------------------------------------------------------- solve
 
 

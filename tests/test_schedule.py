@@ -193,6 +193,31 @@ def test_free_visits_spread_over_the_patrols_cycle() -> None:
     assert all("free visits spread" not in s.description for s in short)
 
 
+def test_spread_visits_go_in_the_order_given() -> None:
+    """An ``order`` (the caller's geometry) decides which visit gets which piece; each visit
+    still lies in its own window's piece, so the schedule implies the spec whatever it says."""
+    spec = (
+        "G[0,30] F[0,10] c & G[0,30] F[0,10] t & F[0,30] o1 & F[0,30] o2 & F[0,30] o3 & F[0,30] o4"
+    )
+    asked: list[tuple[list[str], float]] = []
+
+    def order(phis, since):  # type: ignore[no-untyped-def]
+        asked.append(([str(p) for p in phis], since))
+        return [1, 0, 3, 2]
+
+    f = parse(spec, tau=TAU)
+    first = next(iter(schedules(conjuncts(f), TAU, order=order)))
+    assert asked[0] == (["o1", "o2", "o3", "o4"], 0.0)  # the visits, in spec order, and a
+    text = [str(c) for c in first.conjuncts]
+    assert [t for t in text if " o" in t] == [
+        "F[8,15] o1",
+        "F[0,8] o2",
+        "F[23,30] o3",
+        "F[15,23] o4",
+    ]  # fmt: skip (conjuncts stay in spec order; the pieces follow the order given)
+    assert {s.kind for s in first.subtasks()} == {Kind.F}
+
+
 def test_kinds_after_unrolling_are_visits() -> None:
     first = scheds("G[5,45] F[0,12] west & G[5,45] F[0,12] east", 1)[0]
     assert {s.kind for s in first.subtasks()} == {Kind.F}

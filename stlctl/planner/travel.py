@@ -13,10 +13,18 @@ reach (``F``) the way on from its region to the region of the earliest reach con
 after it is added, so that a branch on the way wins.  The
 strengthenings try branches cheapest first (:func:`stlctl.stl.strengthen.strengthenings`,
 ``prefer``); the rules know no geometry.
+
+:meth:`TravelOrder.visit_order` orders plain visits that share a window (the free visits a
+patrols' cycle spreads over its cycles, :func:`stlctl.stl.schedule.patrols.spread`): the open
+tour through their regions, from where the robot may be when the window opens, that is
+shortest by the same free-space lower bounds (every order for up to :data:`EXACT_TOUR`
+visits, else nearest neighbour then or-opt).  Written order, which the spread used before,
+sent Sun et al.'s rover from one corner of the room to the far side of a partition and back.
 """
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Sequence
 from typing import Any
@@ -36,6 +44,8 @@ LATE_WEIGHT = 10.0
 cannot be on time even at ``v_max`` goes after every branch that can."""
 UNREACHABLE = 1e9
 """The cost of a sub-task whose region the start's part of the free space does not reach."""
+EXACT_TOUR = 7
+"""Visits up to which :meth:`TravelOrder.visit_order` tries every order (7! = 5040 tours)."""
 
 
 def target(f: Formula) -> tuple[Formula, float] | None:
@@ -154,6 +164,56 @@ class TravelOrder:
             self._times[key] = t
         return self._times[key]
 
+    def _at(self, since: float, skip: Sequence[Formula]) -> tuple[float, float]:
+        """Where the robot may be at ``since`` (s): the start at 0, else a point of the region
+        of the latest reach conjunct due by then that is not one of ``skip``."""
+        names = {repr(x) for x in skip}
+        before = [(d, x) for d, x in self.anchors() if d <= since and repr(x) not in names]
+        if since > 0.0 and before:
+            p = self.point_in(max(before, key=lambda a: a[0])[1])
+            if p is not None:
+                return p
+        x0, y0 = self.mission.robot.start[:2]
+        return float(x0), float(y0)
+
+    def visit_order(self, phis: Sequence[Formula], since: float) -> list[int]:
+        """The order of visits to ``R(φ_j)`` from where the robot may be at ``since`` (s):
+        the open tour of least lower-bound travel time (:meth:`time_to` from the start point,
+        then from a point of each region to the next); ties and unreachable legs keep the
+        written order (the stable choice)."""
+        n = len(phis)
+        if n < 2:
+            return list(range(n))
+        start = self._at(since, phis)
+        points = [self.point_in(phi) for phi in phis]
+
+        def leg(i: int | None, j: int) -> float:
+            src = start if i is None else points[i]
+            return UNREACHABLE if src is None else self.time_to(phis[j], src)
+
+        def length(order: Sequence[int]) -> float:
+            return sum(leg(i, j) for i, j in zip([None, *order[:-1]], order, strict=True))
+
+        if n <= EXACT_TOUR:
+            return list(min(itertools.permutations(range(n)), key=length))
+        order: list[int] = []
+        left = list(range(n))
+        while left:  # nearest neighbour, then move single visits while that shortens
+            j = min(left, key=lambda k: leg(order[-1] if order else None, k))
+            order.append(j)
+            left.remove(j)
+        best, improved = length(order), True
+        while improved:
+            improved = False
+            for i, j in itertools.permutations(range(n), 2):
+                rest = order[:i] + order[i + 1 :]
+                cand = [*rest[:j], order[i], *rest[j:]]
+                c = length(cand)
+                if c < best - 1e-9:
+                    order, best, improved = cand, c, True
+                    break
+        return order
+
     def __call__(self, parts: Sequence[Formula]) -> float:
         cost = 0.0
         for f in parts:
@@ -169,4 +229,4 @@ class TravelOrder:
         return cost
 
 
-__all__ = ["LATE_WEIGHT", "UNREACHABLE", "TravelOrder", "opens", "target"]
+__all__ = ["EXACT_TOUR", "LATE_WEIGHT", "UNREACHABLE", "TravelOrder", "opens", "target"]

@@ -4,7 +4,7 @@ patrols interleaved), jumping the stays pinned inside them ("holes")."""
 from __future__ import annotations
 
 import itertools
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 
@@ -148,16 +148,26 @@ class Free:
     B: int
 
 
+VisitOrder = Callable[[Sequence[Formula], float], Sequence[int]]
+"""An order of visits ``F[a,b] φ_j`` that share a window: given the ``φ_j`` and ``a`` (s), a
+permutation of their indices (the way the robot goes, e.g. a short tour through the free
+space: :meth:`stlctl.planner.travel.TravelOrder.visit_order`).  The rules know no geometry."""
+
+
 def spread(
-    free: Sequence[Free], span: tuple[int, int], period: int, tau: float
+    free: Sequence[Free],
+    span: tuple[int, int],
+    period: int,
+    tau: float,
+    order: VisitOrder | None = None,
 ) -> tuple[dict[int, tuple[Formula, ...]], str] | None:
     """The free visits whose window meets the patrols' ``span`` and is at least two cycles
-    long, in the spec's order, each given the next of ``n`` consecutive equal pieces of the
-    window the ``n`` visits of that window share: ``F[a_j, b_j] φ_j`` with ``[a_j, b_j] ⊆
-    [a, b]`` implies ``F[a,b] φ_j``.  The cycle's patrol visits then fall between them, and
-    local tasks plan each visit in its own piece instead of all of them in the last one
-    (the D_n rule of eq. 14).  ``None`` when no visit is spread (or a piece would be shorter
-    than one step)."""
+    long, in the order ``order`` gives (default the spec's), each given the next of ``n``
+    consecutive equal pieces of the window the ``n`` visits of that window share:
+    ``F[a_j, b_j] φ_j`` with ``[a_j, b_j] ⊆ [a, b]`` implies ``F[a,b] φ_j`` (in any order).
+    The cycle's patrol visits then fall between them, and local tasks plan each visit in its
+    own piece instead of all of them in the last one (the D_n rule of eq. 14).  ``None`` when
+    no visit is spread (or a piece would be shorter than one step)."""
     groups: dict[tuple[int, int], list[Free]] = {}
     for v in free:
         if 2 * period <= v.B - v.A and overlap((v.A, v.B), span):
@@ -168,6 +178,10 @@ def spread(
         n = len(vs)
         if n < 2 or (b - a) // n < 1:
             continue
+        if order is not None:
+            perm = list(order([v.phi for v in vs], sec(a, tau)))
+            assert sorted(perm) == list(range(n)), perm
+            vs = [vs[i] for i in perm]
         cuts = [a + round_half(Fraction(j * (b - a), n)) for j in range(n + 1)]
         for v, lo, hi in zip(vs, cuts, cuts[1:], strict=False):
             f = Eventually(iv(lo, hi, tau), v.phi)
@@ -183,14 +197,18 @@ def patrols_clash(patrols: Sequence[Item]) -> bool:
 
 
 def unroll_options(
-    items: Sequence[Item], tau: float, free: Sequence[Free] = ()
+    items: Sequence[Item],
+    tau: float,
+    free: Sequence[Free] = (),
+    order: VisitOrder | None = None,
 ) -> Iterator[Option]:
     """Patrols unrolled into interleaved visit chains, stays pinned with visits around them.
 
     Varied lazily: the order of the stays and the split of their windows, the width of the
     visit windows, and where in its window a stay inside a patrol goes (middle, start, end).
     ``free``: the spec's plain visits ``F[a,b] φ`` (no patrol, no stay); on a shared cycle
-    those whose window spans several cycles are also spread over it (:func:`spread`).
+    those whose window spans several cycles are also spread over it (:func:`spread`), in
+    the order ``order`` gives.
     """
     stays = [it for it in items if it.stay]
     patrols = [it for it in items if not it.stay]
@@ -266,7 +284,7 @@ def unroll_options(
             repl, notes = unrolled
             if with_free:
                 span = (min(p.A for p in patrols), max(p.B + p.D for p in patrols))
-                spread_out = spread(free, span, period, tau)
+                spread_out = spread(free, span, period, tau, order)
                 if spread_out is None:
                     continue
                 repl = {**repl, **spread_out[0]}

@@ -19,17 +19,20 @@ from stlctl.stl.schedule.items import (
     ivs,
     sec,
 )
-from stlctl.stl.schedule.patrols import Free, keep_one_options, unroll_options
+from stlctl.stl.schedule.patrols import Free, VisitOrder, keep_one_options, unroll_options
 from stlctl.stl.schedule.pinned import pinned_options, pinned_together_options
 from stlctl.stl.schedule.sequence import merge_options, sequence_options
 
 
 def _cluster_options(
-    items: Sequence[Item], tau: float, free: Sequence[Free] = ()
+    items: Sequence[Item],
+    tau: float,
+    free: Sequence[Free] = (),
+    order: VisitOrder | None = None,
 ) -> Iterator[Option]:
     makers: tuple[Callable[[Sequence[Item], float], Iterator[Option]], ...] = (
         sequence_options,
-        lambda its, t: unroll_options(its, t, free),
+        lambda its, t: unroll_options(its, t, free, order),
         keep_one_options,
         pinned_options,
         merge_options,
@@ -87,12 +90,17 @@ def _clusters(items: list[Item]) -> list[list[Item]]:
 
 
 def schedules(
-    conjuncts: Sequence[Formula], tau: float, sources: Sequence[str] | None = None
+    conjuncts: Sequence[Formula],
+    tau: float,
+    sources: Sequence[str] | None = None,
+    order: VisitOrder | None = None,
 ) -> Iterator[Schedule]:
     """Lazily, cheapest first, conjunctions satisfying Assumption 2 that imply ``conjuncts``.
 
     ``conjuncts`` are sub-tasks in the fragment (eq. 4a-4b, one formula each); ``sources``
-    the user's text each came from (default: the conjunct itself).  When the spec already
+    the user's text each came from (default: the conjunct itself); ``order`` the order of
+    plain visits that share a window when a patrols' cycle spreads them (default the
+    spec's).  When the spec already
     satisfies Assumption 2 the only schedule is the spec, unchanged (``exact``).  Raises
     :class:`FragmentError` for a conjunct outside the fragment and :class:`Unschedulable`
     (eagerly, before the first schedule) when overlapping nested sub-tasks fit no schedule.
@@ -113,7 +121,9 @@ def schedules(
         for i, subs in enumerate(per)
         if len(subs) == 1 and subs[0].kind == Kind.F and subs[0].I[1] > subs[0].I[0]
     ]
-    options = [Lazy(_cluster_options(c, tau, _first_cluster(free, c, clusters))) for c in clusters]
+    options = [
+        Lazy(_cluster_options(c, tau, _first_cluster(free, c, clusters), order)) for c in clusters
+    ]
     for c, opts in zip(clusters, options, strict=True):
         if opts.get(0) is None:
             raise Unschedulable(_why_not(c, tau), tuple(it.source for it in c))

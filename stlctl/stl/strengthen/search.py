@@ -12,6 +12,7 @@ from stlctl.stl.ast import And, Atom, Eventually, Formula, Not, format_formula
 from stlctl.stl.fragment import Kind, SubTask, conjuncts, nnf, steps, subtasks
 from stlctl.stl.lazy import Lazy, by_rank, diagonal
 from stlctl.stl.schedule import Schedule, Unschedulable, schedules
+from stlctl.stl.schedule.patrols import VisitOrder
 from stlctl.stl.strengthen.base import Prefer, Stream, iterate
 from stlctl.stl.strengthen.rules import Rules
 
@@ -163,10 +164,12 @@ def strengthenings(
     cost of each branch's sub-tasks, e.g. :func:`stlctl.planner.travel.branch_cost`; default
     spec order).  ``meets(φ)`` says whether ``R(φ)`` is non-empty on the map (default
     ``prefer.meets`` when ``prefer`` has one): candidates whose sub-tasks clash there
-    (:func:`disjoint_clash`) are dropped.  Raises at once :class:`FragmentError` naming the
+    (:func:`disjoint_clash`) are dropped; ``prefer.visit_order``, when it has one, orders the
+    plain visits a patrols' cycle spreads (:func:`stlctl.stl.schedule.patrols.spread`).  Raises at once :class:`FragmentError` naming the
     sub-formula with no known strengthening, or :class:`Unschedulable`."""
     if meets is None:
         meets = getattr(prefer, "meets", None)
+    order = getattr(prefer, "visit_order", None)
     user = conjuncts(formula)
     windows = [
         (steps(u.interval.a, tau), steps(u.interval.b, tau))
@@ -181,10 +184,10 @@ def strengthenings(
     except FragmentError:
         pass
     else:
-        return _after_exact(exact, _candidates(b, formula, user, sources, per, meets))
+        return _after_exact(exact, _candidates(b, formula, user, sources, per, meets, order))
     for s in per:
         s.get(0)  # FragmentError naming the sub-formula
-    gen = _candidates(b, formula, user, sources, per, meets)
+    gen = _candidates(b, formula, user, sources, per, meets, order)
     first: Candidate | None = None
     failures: list[Exception] = []
     for item in itertools.islice(gen, MAX_TRIES):
@@ -226,6 +229,7 @@ def _candidates(
     sources: list[str],
     per: list[Stream],
     meets: Callable[[Formula], bool] | None = None,
+    order: VisitOrder | None = None,
 ) -> Iterator[Candidate | Exception]:
     """Candidates, or the reason (an exception) for each alternative that gave none."""
     seen: set[str] = set()
@@ -234,7 +238,7 @@ def _candidates(
     def scheduled(item: tuple[tuple[Formula, ...], ...]) -> Iterator[Candidate | Exception]:
         parts, srcs, notes = item
         try:
-            for sch in schedules(parts, b.tau, srcs):
+            for sch in schedules(parts, b.tau, srcs, order):
                 yield _candidate(sch, user, notes)
         except (Unschedulable, FragmentError) as exc:
             yield exc
