@@ -165,8 +165,9 @@ def strengthenings(
     spec order).  ``meets(φ)`` says whether ``R(φ)`` is non-empty on the map (default
     ``prefer.meets`` when ``prefer`` has one): candidates whose sub-tasks clash there
     (:func:`disjoint_clash`) are dropped; ``prefer.visit_order``, when it has one, orders the
-    plain visits a patrols' cycle spreads (:func:`stlctl.stl.schedule.patrols.spread`).  Raises at once :class:`FragmentError` naming the
-    sub-formula with no known strengthening, or :class:`Unschedulable`."""
+    plain visits a patrols' cycle spreads (:func:`stlctl.stl.schedule.patrols.spread`).
+    Raises at once :class:`FragmentError` naming the sub-formula with no known
+    strengthening, or :class:`Unschedulable`."""
     if meets is None:
         meets = getattr(prefer, "meets", None)
     order = getattr(prefer, "visit_order", None)
