@@ -478,6 +478,8 @@ def optimiser_info(ores: OptimiseResult) -> dict[str, Any]:
     }
     if ores.coarse:
         info["coarse"] = ores.coarse
+    if ores.held_from is not None:
+        info["held_from_step"] = ores.held_from
     if ores.runs > 1:
         info["history"] = list(ores.history)
     return info

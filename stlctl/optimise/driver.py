@@ -14,13 +14,14 @@ raise.
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
 
 from stlctl.deadline import Deadline
 from stlctl.deferred import deferred
-from stlctl.optimise import coarse, ipopt
+from stlctl.optimise import coarse, held, ipopt
 from stlctl.optimise.problem import (
     BUILD_SECONDS_PER_STEP,
     FEAS_TOL,
@@ -73,6 +74,12 @@ def optimise(problem: OptimiseProblem, deadline: Deadline | None = None) -> Opti
     """Solve problem (22) with the mission's solver, warm-started from Γ; never raises for a
     solver failure.
 
+    When Γ rests for :data:`~stlctl.optimise.held.HOLD_MIN_TAIL` steps or more at its end
+    (and the model holds still under zero inputs), the problem up to the rest is solved
+    first, the robot held after it (:mod:`stlctl.optimise.held`); its answer counts only
+    when the whole horizon, re-simulated, keeps every row of the full problem.  Otherwise,
+    time left, the full problem is solved as below.
+
     From the solver's ``coarse_min_k`` steps on, the warm start is first improved
     coarse-to-fine (:mod:`stlctl.optimise.coarse`).  Should that give no answer every check
     accepts, the fine problem is solved from Γ after all, unless the time is spent.
@@ -81,6 +88,54 @@ def optimise(problem: OptimiseProblem, deadline: Deadline | None = None) -> Opti
     Raises :class:`MissionError` only for options the solver or CasADi do not accept, and
     ``KeyboardInterrupt`` on Ctrl-C.
     """
+    short = held.held_problem(problem)
+    if short is None:
+        return _optimise(problem, deadline)
+    t0 = time.perf_counter()
+    first = _optimise(short, deadline)
+    res = _held_result(problem, short, first, t0)
+    if res.success:
+        return res
+    no_time = deadline is not None and (
+        deadline.expired() or solver_deadline(problem, deadline).remaining() < MIN_RUN_SECONDS
+    )
+    if first.status == SolveStatus.TIME_LIMIT or no_time:
+        return res
+    full = _optimise(problem, deadline)
+    return replace(full, seconds=time.perf_counter() - t0, runs=first.runs + full.runs,
+                   history=first.history + full.history)  # fmt: skip
+
+
+def _held_result(
+    problem: OptimiseProblem, short: OptimiseProblem, res: OptimiseResult, t0: float
+) -> OptimiseResult:
+    """The short problem's result on the whole horizon: its inputs, zero after its end,
+    re-simulated and checked against the full problem's rows (and the model's state
+    bounds); a failed one keeps its message."""
+    U = held.held_controls(problem, res.controls)
+    X = problem.robot.simulate(problem.start, U, problem.tau)
+    viol = max(problem.corridor.violation(X[:, :2]), problem.pairs.violation(X[:, :2]))
+    viol = max(viol, problem.robot.bound_violation(np.empty((0, U.shape[1])), X))
+    ok, message = res.success, res.message
+    if ok and viol > RESIM_TOL:
+        ok = False
+        message = f"held after step {short.K}, the trajectory breaks a constraint by {viol:.3g}"
+        message += _worst(problem, X, U, ": ")
+    return replace(
+        res,
+        success=ok,
+        states=X,
+        controls=U,
+        cost=cost_22a(X, U, problem.Q, problem.R),
+        seconds=time.perf_counter() - t0,
+        violation=viol,
+        message=message,
+        held_from=short.K,
+    )
+
+
+def _optimise(problem: OptimiseProblem, deadline: Deadline | None) -> OptimiseResult:
+    """:func:`optimise` on the problem as given (no held tail)."""
     t0 = time.perf_counter()
     K = problem.K
     solver = solver_for(problem.solver)

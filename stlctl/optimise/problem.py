@@ -140,7 +140,9 @@ class OptimiseResult:
     breach found); otherwise they are the last iterate and ``message`` says why (``reason``
     sorts it).
     ``status`` is the last run's neutral status (:class:`SolveStatus`), ``solver`` the
-    solver's name, ``return_status`` its own status text (for the report only).
+    solver's name, ``return_status`` its own status text (for the report only);
+    ``held_from`` the step from which the inputs are zero when problem (22) was solved up
+    to Γ's rest only (:mod:`stlctl.optimise.held`), else ``None``.
     """
 
     success: bool
@@ -159,6 +161,7 @@ class OptimiseResult:
     history: tuple[dict[str, Any], ...] = ()
     status: SolveStatus = SolveStatus.FAILED
     solver: str = "ipopt"
+    held_from: int | None = None  # the step from which the inputs were held at zero
 
     @property
     def reason(self) -> Reason:
