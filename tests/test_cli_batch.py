@@ -298,3 +298,34 @@ def test_batch_from_a_folder_holding_an_stlctl_folder(tmp_path: Path) -> None:
     assert proc.returncode == 0, proc.stderr
     runs = json.loads(proc.stdout)["runs"]
     assert [r["status"] for r in runs] == ["solved", "solved"], runs
+
+
+WORKER_PACKAGE = """
+from concurrent.futures import ProcessPoolExecutor
+
+from stlctl.batch.engines import _mp_context
+
+if __name__ == "__main__":
+    with ProcessPoolExecutor(1, mp_context=_mp_context()) as pool:
+        print(pool.submit(eval, "__import__('stlctl').__file__").result())
+"""
+
+
+def test_the_workers_import_the_package_not_a_folder_named_stlctl(tmp_path: Path) -> None:
+    """Below the CLI: a batch worker's ``stlctl`` is the package, not an ``stlctl/`` folder in
+    the current one (the forkserver runs ``python -c``, current folder first on its path; an
+    editable install's submodules still import then, so only the package's own names, such
+    as ``__version__``, went missing).  The parent is a script in another folder, as the
+    console script is, so the current folder reaches the workers only through the server."""
+    (tmp_path / "stlctl").mkdir()
+    script = tmp_path / "elsewhere" / "probe.py"
+    script.parent.mkdir()
+    script.write_text(WORKER_PACKAGE)
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONSAFEPATH"}
+    proc = subprocess.run(
+        [sys.executable, str(script)],
+        cwd=tmp_path, env=env, capture_output=True, text=True, timeout=300, check=False,
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    where = proc.stdout.strip().splitlines()[-1]
+    assert where.endswith("__init__.py") and not where.startswith(str(tmp_path)), where
