@@ -15,7 +15,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -156,6 +156,75 @@ def read_json(name: str) -> dict[str, Any] | None:
     if not path.exists():
         return None
     return json.loads(path.read_text())
+
+
+def certificate_kind(source: Any) -> str | None:
+    """The certificate kind of an ``infeasible`` verdict (issue 20: ``infeasible`` only with a
+    proof), from a ``report.json`` mapping or a result object; ``None`` when there is none."""
+    if isinstance(source, Mapping):
+        cert = source.get("certificate")
+    else:
+        cert = getattr(source, "certificate", None)
+    if cert is None:
+        return None
+    kind = cert.get("kind") if isinstance(cert, Mapping) else getattr(cert, "kind", None)
+    return str(kind) if kind else None
+
+
+def uncertified(data: Any, where: str = "") -> list[str]:
+    """Where in a results document a verdict row (a mapping with ``status`` and ``reason``)
+    says ``infeasible`` without a certificate kind (``certificate``: the kind, or report.json's
+    mapping with one): the key paths, none when every ``infeasible`` is certified."""
+    out: list[str] = []
+    if isinstance(data, Mapping):
+        if data.get("status") == "infeasible" and "reason" in data:
+            cert = data.get("certificate")
+            kind = cert.get("kind") if isinstance(cert, Mapping) else cert
+            if not kind:
+                out.append(where or ".")
+        for k, v in data.items():
+            out += uncertified(v, f"{where}.{k}")
+    elif isinstance(data, list):
+        for i, v in enumerate(data):
+            out += uncertified(v, f"{where}[{i}]")
+    return out
+
+
+def infeasible_verdicts(data: Any) -> int:
+    """How many verdict rows (mappings with ``status`` and ``reason``) say ``infeasible``."""
+    if isinstance(data, Mapping):
+        here = int(data.get("status") == "infeasible" and "reason" in data)
+        return here + sum(infeasible_verdicts(v) for v in data.values())
+    if isinstance(data, list):
+        return sum(infeasible_verdicts(v) for v in data)
+    return 0
+
+
+def merge_missions(previous: dict[str, Any] | None, data: dict[str, Any]) -> dict[str, Any]:
+    """``data`` (a run over some missions) laid over ``previous`` (the part's last results):
+    the ``summary`` and ``runs`` of the missions run now replace theirs, the other missions'
+    are kept with their meta under ``meta.earlier_missions_meta``; other top-level values that
+    the run did not measure (``None``) keep their earlier ones."""
+    if not previous or "summary" not in previous:
+        return data
+    here = list(data["summary"])
+    summary = {k: v for k, v in previous["summary"].items() if k not in here}
+    runs = {k: v for k, v in previous.get("runs", {}).items() if k not in here}
+    if not summary:
+        return data
+    summary.update(data["summary"])
+    runs.update(data["runs"])
+    meta = dict(data["meta"])
+    meta["missions_run_here"] = here
+    meta["earlier_missions_meta"] = previous.get("meta", {})  # nests the ones before it
+    kept = {k: v for k, v in previous.items() if data.get(k) is None}
+    return {
+        **data,
+        **kept,
+        "meta": meta,
+        "summary": dict(sorted(summary.items())),
+        "runs": dict(sorted(runs.items())),
+    }
 
 
 def say(msg: str) -> None:

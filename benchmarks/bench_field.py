@@ -42,7 +42,17 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from bench_common import ROOT, child_env, machine_info, median, say, stlctl_exe, write_json
+from bench_common import (
+    ROOT,
+    certificate_kind,
+    child_env,
+    machine_info,
+    median,
+    read_json,
+    say,
+    stlctl_exe,
+    write_json,
+)
 from bench_random import _check_process as check_process
 
 FIELD = ROOT / "benchmarks" / "field"
@@ -144,6 +154,7 @@ def run_seed(path: Path, seed: int, time_limit: float, work: Path) -> dict[str, 
         "load1": round(os.getloadavg()[0], 2),
         "status": rep.get("status", "missing-report"),
         "reason": rep.get("reason"),
+        "certificate": certificate_kind(rep),
         "K": rep.get("K"),
         "solve_s": (rep.get("seconds") or {}).get("total"),
         "stage_s": {
@@ -190,6 +201,7 @@ def run_seed_in_process(path: Path, seed: int, time_limit: float) -> dict[str, A
         "load1": round(os.getloadavg()[0], 2),
         "status": res.status.value,
         "reason": res.reason.value if res.reason is not None else None,
+        "certificate": certificate_kind(res),
         "K": m.K,
     }
     if res.status.value != "solved" or res.states is None:
@@ -203,12 +215,17 @@ def run_seed_in_process(path: Path, seed: int, time_limit: float) -> dict[str, A
     return row
 
 
+FAILURE_KEYS = ("seed", "status", "reason", "certificate", "wall_s", "message", "check")
+"""What a scenario's ``failures`` keep of each seed that is not as expected."""
+
+
 def summarise(sc: Scenario, rows: list[dict[str, Any]], seeds: int) -> dict[str, Any]:
     """A scenario's line: counts, medians, failures (every seed that is not as expected)."""
     verified = [r for r in rows if r.get("verified")]
     rejected = [r for r in rows if r["status"] == "solved" and not r.get("verified")]
     infeasible = [r for r in rows if r["status"] == "infeasible"]
-    as_expected = verified if sc.expect == "solved" else infeasible
+    certified = [r for r in infeasible if r.get("certificate")]  # proved (issue 20)
+    as_expected = verified if sc.expect == "solved" else certified
     return {
         "mission": sc.stem,
         "source": sc.source,
@@ -228,11 +245,7 @@ def summarise(sc: Scenario, rows: list[dict[str, Any]], seeds: int) -> dict[str,
         "target_s": sc.target_s,
         "stl_gcs_s": sc.stl_gcs,
         "stlpy_micp_s": sc.stlpy_micp,
-        "failures": [
-            {k: r.get(k) for k in ("seed", "status", "reason", "wall_s", "message", "check")}
-            for r in rows
-            if r not in as_expected
-        ],
+        "failures": [{k: r.get(k) for k in FAILURE_KEYS} for r in rows if r not in as_expected],
         "runs": rows,
     }
 
@@ -282,6 +295,19 @@ def run(
     return {"meta": meta, "bench_seconds": round(time.perf_counter() - t0, 1), "scenarios": out}
 
 
+def merge(previous: dict[str, Any] | None, data: dict[str, Any]) -> dict[str, Any]:
+    """``data`` (a run over some scenarios, ``--only``) laid over ``previous``: its scenario
+    lines replace theirs, the others are kept in their order, with the earlier meta under
+    ``meta.earlier_meta``."""
+    if not previous or not previous.get("scenarios"):
+        return data
+    here = {ln["mission"]: ln for ln in data["scenarios"]}
+    lines = [here.pop(ln["mission"], ln) for ln in previous["scenarios"]] + list(here.values())
+    meta = {**data["meta"], "scenarios_run_here": [ln["mission"] for ln in data["scenarios"]]}
+    meta["earlier_meta"] = previous.get("meta", {})
+    return {**data, "meta": meta, "scenarios": lines}
+
+
 def _time(line: dict[str, Any]) -> float | None:
     """The scenario's measured time against its target: the median CPU seconds (user + sys)
     of the whole processes where they were recorded (the machine is shared: wall times
@@ -295,8 +321,6 @@ def _success_lines(success: dict[str, Any] | None) -> dict[str, dict[str, Any]]:
 
 
 def _read_success() -> dict[str, Any] | None:
-    from bench_common import read_json
-
     return read_json("field-success")
 
 
@@ -469,6 +493,8 @@ def main(argv: list[str] | None = None) -> int:
         ap.error("--seeds must be at least 1 and --time-limit at least 0")
     data = run(a.seeds, a.time_limit, a.budget, a.only, in_process=a.in_process)
     name = a.name or ("field-success" if a.in_process else "field")
+    if a.only:  # only those scenarios: keep the others of the results file
+        data = merge(read_json(name), data)
     say(f"wrote {write_json(name, data)}")
     print_table(data)
     return 0

@@ -36,7 +36,7 @@ from typing import Any
 
 import numpy as np
 import yaml
-from bench_common import ROOT, machine_info, median, percentile, say, write_json
+from bench_common import ROOT, certificate_kind, machine_info, median, percentile, say, write_json
 
 SCENARIOS = ("paper-scenario-1", "paper-scenario-2", "paper-scenario-3")
 MEDIAN_S, P95_S = 0.100, 0.250
@@ -222,6 +222,7 @@ def _run_one(mission: Any, s: int) -> dict[str, Any]:
         "seed": s,
         "status": sim.result.status.value,
         "reason": sim.result.reason.value,
+        "certificate": certificate_kind(sim.result),
         "accepted": sim.accepted,
         "first_plan_crossed": crossed,
         "moving_clearance": sim.moving_clearance,

@@ -38,6 +38,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from bench_common import (
     MISSIONS,
+    certificate_kind,
     child_env,
     machine_info,
     median,
@@ -103,8 +104,8 @@ def run_missions(seeds: int, stems: tuple[str, ...] = STEMS, out_name: str = "ow
             ]
             line = summarise(stem, rows)
             line["rows"] = [
-                {k: r[k] for k in ("seed", "status", "reason", "cpu_s", "wall_s", "load1", "plans",
-                                   "check_satisfied", "K")}
+                {k: r[k] for k in ("seed", "status", "reason", "certificate", "cpu_s", "wall_s",
+                                   "load1", "plans", "check_satisfied", "K")}
                 for r in rows
             ]  # fmt: skip
             lines.append(line)
@@ -113,13 +114,19 @@ def run_missions(seeds: int, stems: tuple[str, ...] = STEMS, out_name: str = "ow
                 f"{line['cpu_median_s']:.2f} s, p90 {line['cpu_p90_s']:.2f} s "
                 f"(load {line['load1_median']})"
             )
+            kept = [m for m in prev.get("missions", [])
+                    if m["mission"] not in {ln["mission"] for ln in lines}]  # fmt: skip
+            meta = machine_info(part="own", seeds=seeds)
+            if kept:  # the other missions' rows keep the meta they were measured under
+                meta["missions_run_here"] = [ln["mission"] for ln in lines]
+                meta["earlier_meta"] = prev.get("meta", {})
             data = {
-                "meta": machine_info(part="own", seeds=seeds),
-                "missions": [*lines, *[m for m in prev.get("missions", []) if m["mission"] not in
-                                       {ln["mission"] for ln in lines}]],
+                **prev,
+                "meta": meta,
+                "missions": [*lines, *kept],
                 "objective": prev.get("objective"),
                 "success": prev.get("success", []),
-            }  # fmt: skip
+            }
             write_json(out_name, data)
     return lines
 
@@ -179,6 +186,7 @@ def success(stem: str, seeds: int, work: Path) -> list[dict[str, Any]]:
             "seed": seed,
             "status": res.status.value,
             "reason": res.reason.value,
+            "certificate": certificate_kind(res),
             "solve_cpu_s": round(time.process_time() - c0, 3),
             "solve_wall_s": round(time.perf_counter() - t0, 3),
             "plans": res.attempts.get("plans"),

@@ -10,6 +10,8 @@ from __future__ import annotations
 
 from typing import Any
 
+from bench_common import infeasible_verdicts, uncertified
+
 MAP_LOAD_S = 1.0
 MAP_SOLVE_S = 3.0
 RANDOM_GIVE_UP = 0.005
@@ -99,3 +101,18 @@ def random_give_up_target(data: dict[str, Any] | None) -> list[tuple[str, str, b
             gave_up / n <= RANDOM_GIVE_UP,
         )
     ]
+
+
+def certificate_targets(results: dict[str, Any]) -> list[tuple[str, str, bool | None]]:
+    """Issue 20: every ``infeasible`` verdict in the results (``name`` -> a results document)
+    carries a certificate kind; the documents without one are named with their count."""
+    docs = {name: data for name, data in results.items() if data}
+    if not docs:
+        return []
+    bad = {name: len(uncertified(data)) for name, data in docs.items()}
+    bad = {k: v for k, v in bad.items() if v}
+    total = sum(infeasible_verdicts(data) for data in docs.values())
+    measured = f"{total - sum(bad.values())}/{total} infeasible verdicts with a certificate kind"
+    if bad:
+        measured += "; without: " + ", ".join(f"{k} {v}" for k, v in sorted(bad.items()))
+    return [("every `infeasible` in make bench carries a certificate kind", measured, not bad)]

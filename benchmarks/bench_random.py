@@ -36,7 +36,7 @@ from typing import Any
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from bench_common import machine_info, median, percentile, say, write_json
+from bench_common import certificate_kind, machine_info, median, percentile, say, write_json
 
 DEFAULT_COUNT = 1000
 DEFAULT_TIME_LIMIT = 10.0
@@ -129,6 +129,7 @@ def run_one(
     row.update(
         status=res.status.value,
         reason=res.reason.value,
+        certificate=certificate_kind(res),
         message=res.message[:500],
         seconds=round(time.perf_counter() - t0, 3),
         cpu_seconds=round(time.process_time() - c0, 3),

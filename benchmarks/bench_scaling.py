@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 import yaml
-from bench_common import SCENARIO_1, machine_info, median, say
+from bench_common import SCENARIO_1, certificate_kind, machine_info, median, say
 
 _INTERVAL = re.compile(r"\[\s*([-+0-9.eE]+)\s*,\s*([-+0-9.eE]+)\s*\]")
 
@@ -160,6 +160,7 @@ def solve_point(d: dict[str, Any], seed: int, time_limit: float) -> dict[str, An
         "stages": {k: round(v, 4) for k, v in r.seconds.items()},
         "status": r.status.value,
         "reason": r.reason.value,
+        "certificate": certificate_kind(r),
         "verified": bool(r.solved and r.check is not None and r.check.satisfied),
         "plans": r.attempts.get("plans"),
         "iterations": r.optimiser.get("iterations"),

@@ -23,7 +23,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from bench_common import machine_info, median, say
+from bench_common import certificate_kind, machine_info, median, merge_missions, say
 
 _MISSIONS: dict[str, Any] = {}
 
@@ -45,7 +45,7 @@ def _infeasible_verdict(res: Any, seconds: float) -> dict[str, Any]:
         and seconds < INFEASIBLE_SECONDS
     )
     out = {"ok": bool(ok), "status": res.status.value, "reason": res.reason.value}
-    out["certificate"] = None if cert is None else cert.kind
+    out["certificate"] = certificate_kind(res)
     return out
 
 
@@ -101,6 +101,7 @@ def run_seed(path: str, seed: int, full: bool = True) -> dict[str, Any]:
         if full:
             row["status"] = res.status.value
             row["reason"] = res.reason.value
+            row["certificate"] = certificate_kind(res)
             row["check_satisfied"] = False
             row["full_ok"] = row["planner"]["ok"]
             row["plans"] = res.attempts.get("plans")
@@ -119,6 +120,7 @@ def run_seed(path: str, seed: int, full: bool = True) -> dict[str, Any]:
         row["solve_s"] = time.perf_counter() - t0
         row["status"] = res.status.value
         row["reason"] = res.reason.value
+        row["certificate"] = certificate_kind(res)
         row["check_satisfied"] = bool(res.check is not None and res.check.satisfied)
         row["full_ok"] = bool(res.solved and row["check_satisfied"])
         row["plans"] = res.attempts.get("plans")
@@ -202,24 +204,6 @@ def run(missions: list[Path], seeds: int, jobs: int, full: bool = True) -> dict[
 
 
 def merge(previous: dict[str, Any] | None, data: dict[str, Any]) -> dict[str, Any]:
-    """``data`` (a run over some missions) laid over ``previous`` (results/success.json): the
-    rows of the missions run now replace theirs, the other rows are kept with their meta under
-    ``meta.earlier_missions_meta``, so ``--mission`` updates only those rows."""
-    if not previous or "summary" not in previous:
-        return data
-    here = list(data["summary"])
-    summary = {k: v for k, v in previous["summary"].items() if k not in here}
-    runs = {k: v for k, v in previous.get("runs", {}).items() if k not in here}
-    if not summary:
-        return data
-    summary.update(data["summary"])
-    runs.update(data["runs"])
-    meta = dict(data["meta"])
-    meta["missions_run_here"] = here
-    meta["earlier_missions_meta"] = previous.get("meta", {})  # nests the ones before it
-    return {
-        **data,
-        "meta": meta,
-        "summary": dict(sorted(summary.items())),
-        "runs": dict(sorted(runs.items())),
-    }
+    """``data`` (a run over some missions) laid over ``previous`` (results/success.json), so
+    ``--mission`` updates only those rows (:func:`bench_common.merge_missions`)."""
+    return merge_missions(previous, data)

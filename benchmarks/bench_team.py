@@ -35,7 +35,7 @@ import yaml
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from bench_common import ROOT, child_env, machine_info, median, say, write_json
+from bench_common import ROOT, certificate_kind, child_env, machine_info, median, say, write_json
 from bench_random import _check_process as check_process
 
 MISSIONS = ROOT / "missions" / "teams"
@@ -105,6 +105,7 @@ def solve_seed(path: str, seed: int, time_limit: float) -> dict[str, Any]:
         "seed": seed,
         "status": res.status.value,
         "reason": res.reason.value,
+        "certificate": certificate_kind(res),
         "seconds": round(time.perf_counter() - t0, 3),
         "order": list(res.order),
     }

@@ -22,7 +22,16 @@ from collections import Counter
 from pathlib import Path
 from typing import Any
 
-from bench_common import TIME_TOOL, child_env, machine_info, median, percentile, say, stlctl_exe
+from bench_common import (
+    TIME_TOOL,
+    certificate_kind,
+    child_env,
+    machine_info,
+    median,
+    percentile,
+    say,
+    stlctl_exe,
+)
 
 # Runs the CLI in this process and writes "ru_maxrss(KiB) user_s sys_s" to the file in argv[1].
 _RSS_WRAPPER = """
@@ -100,6 +109,7 @@ def run_one(
         "peak_mb": peak_mb,
         "status": rep.get("status", "missing-report"),
         "reason": rep.get("reason"),
+        "certificate": certificate_kind(rep),
         "K": rep.get("K"),
         "path_length": rep.get("path_length"),
         "seconds": rep.get("seconds", {}),
@@ -136,6 +146,8 @@ def _failure(row: dict[str, Any]) -> str:
     """A short label for a run that did not end verified."""
     if row["status"] == "solved":
         return "solved but stlctl check failed" if row["exit"] == 0 else f"exit {row['exit']}"
+    if row["status"] == "infeasible" and not row.get("certificate"):
+        return "infeasible without a certificate"
     return f"{row['status']} ({row['reason']})" if row.get("reason") else str(row["status"])
 
 

@@ -115,7 +115,9 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
         help="run only this part (repeatable); others keep their last results",
     )
     p.add_argument(
-        "--mission", action="append", help="only this mission stem (repeatable; whole/success)"
+        "--mission",
+        action="append",
+        help="only this mission stem (repeatable; whole/success: the other rows are kept)",
     )
     p.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1, help="success workers")
     p.add_argument("--no-readme", action="store_true", help="do not rewrite README.md")
@@ -168,6 +170,8 @@ def main(argv: list[str] | None = None) -> int:
 
         data = bench_whole.run(missions, args.seeds)
         data["meta"]["quick"] = args.quick
+        if args.mission:  # only those rows: keep the others of results/whole.json
+            data = common.merge_missions(common.read_json("whole"), data)
         common.say(f"wrote {common.write_json('whole', data)}")
     if "success" in parts:
         import bench_success
@@ -288,6 +292,16 @@ def main(argv: list[str] | None = None) -> int:
         + bench_random.wide_targets(common.read_json("random-wide"))
         + bench_own.targets(res["own"], common.read_json("own-missions"))
         + bench_online.targets(common.read_json("online"), bench_online.crossing_files())
+        + bench_parts.certificate_targets(
+            {
+                **res,
+                **{n: common.read_json(n) for n in ("field-success", "own-missions")},
+                **{
+                    f.stem: common.read_json(f.stem)
+                    for f in sorted(common.RESULTS.glob("online-crossings*.json"))
+                },
+            }
+        )
     )
     if res["scaling"]:
         common.say(f"wrote {report.plot_scaling(res['scaling'])}")

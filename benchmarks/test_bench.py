@@ -13,6 +13,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import bench_common
 import bench_figures
+import bench_parts
 import bench_profile
 import bench_report
 import bench_scaling
@@ -340,3 +341,48 @@ def test_online_targets_need_95_of_100_seeds_and_a_verdict_for_the_rest() -> Non
     lat["summary"] = {"median_s": 0.05, "p95_s": 0.1, "median_cpu_s": 0.02, "p95_cpu_s": 0.04}
     lat["summary"]["n"] = 60
     assert bench_online.targets(lat, [])[0][2] is True
+
+
+def test_uncertified_finds_only_infeasible_verdicts_without_a_kind() -> None:
+    data = {
+        "runs": {
+            "a": [
+                {"status": "infeasible", "reason": "unreachable", "certificate": "too_far"},
+                {"status": "infeasible", "reason": "unreachable", "certificate": None},
+                {"status": "solved", "reason": "none"},
+            ],
+            "b": [{"status": "infeasible", "reason": "unreachable", "certificate": {"kind": ""}}],
+        },
+        "ipopt": {"status": "infeasible"},  # a solver's status, not a verdict: no reason
+        "report": {"status": "infeasible", "reason": "unreachable",
+                   "certificate": {"kind": "disconnected", "subtask": "F[0,5] g"}},
+    }  # fmt: skip
+    assert bench_common.uncertified(data) == [".runs.a[1]", ".runs.b[0]"]
+    rows = bench_parts.certificate_targets({"x": data, "y": None})
+    ((target, measured, ok),) = rows
+    assert "certificate kind" in target
+    assert ok is False and "2/4" in measured and "x 2" in measured
+    data["runs"]["a"][1]["certificate"] = "empty"
+    data["runs"]["b"][0]["certificate"] = {"kind": "start_outside"}
+    assert bench_parts.certificate_targets({"x": data})[0][2] is True
+    assert bench_common.certificate_kind({"certificate": {"kind": "too_far"}}) == "too_far"
+    assert bench_common.certificate_kind({"certificate": None}) is None
+
+
+def test_whole_process_row_carries_the_certificate_kind(tmp_path: Path) -> None:
+    row = bench_whole.run_one(bench_common.MISSIONS / "infeasible-too-far.yaml", 0, tmp_path)
+    assert row["status"] == "infeasible" and row["certificate"] == "too_far", row
+    assert bench_whole.summarise([row])["failures"] == {"infeasible (unreachable)": 1}
+    row["certificate"] = None
+    assert bench_whole.summarise([row])["failures"] == {"infeasible without a certificate": 1}
+
+
+def test_merge_missions_keeps_what_the_run_did_not_measure() -> None:
+    old = {"meta": {"git": "a"}, "baseline": {"s": 1}, "no_bytecode_cache": {"runs": 5},
+           "summary": {"m1": 1, "m2": 2}, "runs": {"m1": [1], "m2": [2]}}  # fmt: skip
+    new = {"meta": {"git": "b"}, "baseline": {"s": 2}, "no_bytecode_cache": None,
+           "summary": {"m1": 3}, "runs": {"m1": [3]}}  # fmt: skip
+    out = bench_common.merge_missions(old, new)
+    assert out["summary"] == {"m1": 3, "m2": 2} and out["baseline"] == {"s": 2}
+    assert out["no_bytecode_cache"] == {"runs": 5}
+    assert out["meta"]["earlier_missions_meta"] == {"git": "a"}

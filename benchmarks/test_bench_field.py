@@ -116,6 +116,10 @@ def test_an_expected_infeasible_scenario_counts_infeasible_answers() -> None:
     rows = _rows(0, 100, 0.0)
     for r in rows:
         r["wall_s"] = 0.6
+    line = bench_field.summarise(sc, rows, 100)  # no certificate: not a proof (issue 20)
+    assert line["as_expected"] == 0 and len(line["failures"]) == 100
+    for r in rows:
+        r["reason"], r["certificate"] = "unreachable", "disconnected"
     line = bench_field.summarise(sc, rows, 100)
     assert line["as_expected"] == 100 and not line["failures"] and bench_field._ok(line)
     [(_, measured, ok)] = bench_field.targets({"scenarios": [line]}, success={})
