@@ -231,6 +231,31 @@ def test_export_of_a_mission_on_an_occupancy_map_publishes_it(tmp_path: Path):
     assert "occupancy" not in (out / "mission.yaml").read_text()
 
 
+def test_export_of_a_team_on_an_occupancy_map_publishes_it(tmp_path: Path):
+    import shutil
+
+    for f in ("office.yml", "office.pgm"):
+        shutil.copy(ROOT / "missions" / "maps" / f, tmp_path / f)
+    mission = tmp_path / "team.yaml"
+    mission.write_text(
+        "version: 2\nworkspace: {box: [0.0, 0.0, 20.0, 12.0]}\ntau: 0.1\n"
+        "obstacles: [{occupancy: office.yml}]\nrobots:\n"
+        "  r1: {start: [1.0, 6.0, 0.0], v: [-1.5, 1.5], omega: [-1.0, 1.0], radius: 0.2}\n"
+        "  r2: {start: [1.0, 4.0, 0.0], v: [-1.5, 1.5], omega: [-1.0, 1.0], radius: 0.2}\n"
+        "regions: {a: {box: [2.5, 5.5, 3.5, 6.5]}, b: {box: [2.5, 3.5, 3.5, 4.5]}}\n"
+        'spec: "F[0,10] r1.a & F[0,10] r2.b"\n'
+    )
+    out = tmp_path / "solved"
+    res = runner.invoke(app, ["solve", str(mission), "-o", str(out), "--no-plots", "-q"])
+    assert res.exit_code == 0, res.output
+    assert (out / "map.yaml").is_file()
+    res = export(out, tmp_path / "team.mcap")
+    assert res.exit_code == 0, res.output
+    types, msgs = read_all(tmp_path / "team.mcap")
+    assert types["/map"] == "nav_msgs/msg/OccupancyGrid" and "/r2/pose" in types
+    assert msgs["/map"][0][1].info.width == 400
+
+
 def test_export_t0_default_is_now_and_iso(solved: Path, tmp_path: Path):
     import time
 

@@ -249,6 +249,7 @@ def _build(
         expect=first.expect,
         moving_obstacles=first.moving_obstacles,
         shared=shared_norm,
+        maps=first.maps,
     )
 
 

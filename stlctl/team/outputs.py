@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any
 from stlctl.deferred import deferred
 from stlctl.errors import Status
 from stlctl.mission import dump_yaml
-from stlctl.outputs import check_out_dir, plan_fields, write_folder
+from stlctl.outputs import check_out_dir, map_files, plan_fields, write_folder
 from stlctl.team.mission import team_mission_to_dict
 from stlctl.team.result import TeamResult, team_report
 from stlctl.team.trajio import team_trajectory_dict
@@ -87,6 +87,7 @@ def team_files(
     if painter is not None and jobs:
         painter.submit(jobs, plot.FigureOptions(dpi=dpi, formats=tuple(formats)))
     files: dict[str, str | bytes] = {"mission.yaml": dump_yaml(team_mission_to_dict(res.mission))}
+    files.update(map_files(res.mission))  # an occupancy map, for `stlctl export`'s /map
     for r, o in res.robots.items():
         if o.plan is not None or o.decomposition is not None:
             files[f"plan-{r}.json"] = _json(plan_dict(res, r))
