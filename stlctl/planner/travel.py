@@ -80,6 +80,7 @@ class TravelOrder:
         self._fields: dict[tuple[float, float], DistanceField | None] = {}
         self._times: dict[tuple[str, tuple[float, float]], float] = {}
         self._anchors: list[tuple[float, Formula]] | None = None
+        self._orders: dict[tuple[tuple[str, ...], float], list[int]] = {}
 
     def _free(self) -> BaseGeometry:
         if self._space is None:
@@ -184,22 +185,31 @@ class TravelOrder:
         n = len(phis)
         if n < 2:
             return list(range(n))
+        key = (tuple(repr(phi) for phi in phis), since)
+        if key not in self._orders:
+            self._orders[key] = self._tour(phis, since)
+        return list(self._orders[key])
+
+    def _tour(self, phis: Sequence[Formula], since: float) -> list[int]:
+        n = len(phis)
         start = self._at(since, phis)
         points = [self.point_in(phi) for phi in phis]
-
-        def leg(i: int | None, j: int) -> float:
-            src = start if i is None else points[i]
-            return UNREACHABLE if src is None else self.time_to(phis[j], src)
+        legs = np.array(  # row n: from the start; row i: from a point of R(φ_i)
+            [
+                [UNREACHABLE if src is None else self.time_to(phi, src) for phi in phis]
+                for src in [*points, start]
+            ]
+        )
 
         def length(order: Sequence[int]) -> float:
-            return sum(leg(i, j) for i, j in zip([None, *order[:-1]], order, strict=True))
+            return float(legs[[n, *order[:-1]], list(order)].sum())
 
         if n <= EXACT_TOUR:
             return list(min(itertools.permutations(range(n)), key=length))
         order: list[int] = []
         left = list(range(n))
         while left:  # nearest neighbour, then move single visits while that shortens
-            j = min(left, key=lambda k: leg(order[-1] if order else None, k))
+            j = min(left, key=lambda k: legs[order[-1] if order else n, k])
             order.append(j)
             left.remove(j)
         best, improved = length(order), True
