@@ -89,8 +89,11 @@ def test_which_robots_turn_in_place_before_every_edge() -> None:
     assert slow.steer_turns  # 0.4 rad/s, reverses at 0.2 < the cap 0.3 m/s
     turtle = planning_space(replace_robot(m, v=(-0.26, 0.5), omega=(-1.5, 1.5)))
     assert not turtle.steer_turns  # turns fast enough to round corners
-    fast_back = planning_space(replace_robot(m, v=(-0.5, 0.5), omega=(-0.4, 0.4)))
+    fast_back = planning_space(replace_robot(m, v=(-0.5, 0.5), omega=(-0.9, 0.9)))
     assert not fast_back.steer_turns  # reverses at the cap: a half-turn is driving backwards
+    # ... but below 0.7 rad/s even a quarter turn takes too long to round (wide seed 223)
+    slow_back = planning_space(replace_robot(m, v=(-0.5, 0.5), omega=(-0.4, 0.4)))
+    assert slow_back.steer_turns
     assert not space.with_cap(space.v_cap, turn_time=False).steer_turns
 
 

@@ -214,3 +214,31 @@ def test_a_patrol_hit_now_is_not_the_next_target_again() -> None:
         local.Attempt.select = select  # type: ignore[method-assign]
     assert res.plan is not None, res.message
     assert calls < 60, calls
+
+
+def test_a_slow_turner_turns_at_every_corner_even_where_it_reverses_at_the_cap() -> None:
+    """Below ``SLOW_TURN_REVERSING`` (0.7 rad/s) a robot turns in place before every edge
+    even when it backs up at the cap: reversing halves a corner at most, and at 0.53 rad/s the
+    trees' edges at the cap left no time to turn (wide seed 223).  A faster turner that
+    reverses at the cap keeps plain corners; a slow one that reverses slowly turned already."""
+    from stlctl.planner.space import SLOW_TURN_RATE, SLOW_TURN_REVERSING
+
+    assert SLOW_TURN_REVERSING < SLOW_TURN_RATE
+    slow = planning_space(_tight_window(v=[-0.6, 0.6], omega=[-0.5, 0.5]))
+    assert slow.v_reverse >= slow.v_cap
+    assert not slow.steer_turns  # only with turn time (every plan has it)
+    assert slow.with_cap(slow.v_cap, turn_time=True).steer_turns
+    fast = planning_space(_tight_window(v=[-0.6, 0.6], omega=[-0.8, 0.8]))
+    assert not fast.with_cap(fast.v_cap, turn_time=True).steer_turns
+    back_slowly = planning_space(_tight_window(v=[-0.1, 0.6], omega=[-0.8, 0.8]))
+    assert back_slowly.with_cap(back_slowly.v_cap, turn_time=True).steer_turns
+
+
+def test_wide_seed_223_solves_on_its_first_plan() -> None:
+    """0.53 rad/s, reversing at 1.74 m/s, a 1.5 rad corner right after the start inside an
+    until's φ1: with a turn before every edge the first plan is one IPOPT follows (before:
+    4 plans, each infeasible in the first steps, and a give-up)."""
+    mission = load_mission(yaml.safe_load((REGRESSIONS / "giveup-seed-w223.yaml").read_text()))
+    res = solve(mission, seed=0, time_limit=0)
+    assert res.solved, res.message
+    assert res.attempts["plans"] == 1

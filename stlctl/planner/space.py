@@ -43,6 +43,13 @@ cap turns in place before every edge of a plan (:attr:`PlanningSpace.steer_turns
 turners follow plain corners while driving: a TurtleBot (1.5 rad/s, reversing at 0.26 m/s),
 and forward-only random missions at 1.2-1.9 rad/s, which turn-in-place timing left without a
 plan in their windows (4 of 84); at 0.4-0.66 rad/s IPOPT could not follow plain plans."""
+SLOW_TURN_REVERSING = 0.7
+"""rad/s: a robot whose ω_max is below this turns in place before every edge even when it
+reverses at the cap (the turn then to the nearer of the edge's two ways).  Reversing halves a
+corner at most, and at 0.4-0.6 rad/s a 90-degree corner still takes 1.3-2 s: the trees'
+edges, driven at the cap, left no time for it and IPOPT called the plans infeasible (wide
+random seed 223, omega_max 0.528 rad/s, v in [-1.74, 1.74]: 4 of 4 plans, where a plan
+turned at its corners solves at once; seed 95, 0.408 rad/s: 3 plans to 2)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -183,8 +190,14 @@ class PlanningSpace:
         the robot arrives with (the start heading at the root): a robot slow to turn
         (:data:`SLOW_TURN_RATE`) that cannot reverse at the cap (or at all) must turn towards
         every edge, and a plan whose edges do not leave that time is one IPOPT cannot follow.
+        So does any robot that turns in place slower than :data:`SLOW_TURN_REVERSING`, reversing
+        or not.
         Only with ``turn_time``."""
-        return self.turn_time and self.omega_max < SLOW_TURN_RATE and self.v_reverse < self.v_cap
+        if not self.turn_time:
+            return False
+        if self.omega_max < SLOW_TURN_REVERSING and self.turn_radius <= 0.0:
+            return True
+        return self.omega_max < SLOW_TURN_RATE and self.v_reverse < self.v_cap
 
     def root_heading(self, p: np.ndarray, came_from: np.ndarray | None = None) -> float:
         """The heading the robot has at a tree's root ``p``: that of ``came_from -> p``,

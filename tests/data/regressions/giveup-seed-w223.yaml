@@ -1,13 +1,13 @@
 # Wide random mission seed 223 (tests/randmission.py: random_case(223, wide=True)), kept
 # from benchmarks/bench_random.py --wide (issue 22): feasible (the generator's stop-and-turn
-# witness is accepted by `stlctl check`), but `solve` gives up: IPOPT finds all 4 plans
+# witness is accepted by `stlctl check`), but `solve` gave up: IPOPT found all 4 plans
 # infeasible in the first steps.  The robot turns at 0.53 rad/s and reverses at its full
-# speed, so its plans have no holds at corners (only robots that cannot reverse at the cap
-# turn in place before each edge); its first corner, 1.5 rad, comes right after the start.
-# Letting every robot slower than 1 rad/s turn before each edge (the lesser way) solves it,
-# but made IPOPT take 125 iterations instead of 15 on wide seed 158 (2 -> 12 s): not
-# adopted yet.  Not a giveup-seed-* file: tests/test_random_missions.py judges it whenever
-# it solves and checks its witness.
+# speed, so its plans had no holds at corners (only robots that cannot reverse at the cap
+# turned in place before each edge); its first corner, 1.5 rad, comes right after the start.
+# Since every robot slower than SLOW_TURN_REVERSING (0.7 rad/s) turns before each edge (the
+# lesser way), the first plan solves (1.1 s CPU).  (1 rad/s was tried before and made wide
+# seed 158 take 125 IPOPT iterations instead of 15; at 0.7 rad/s seed 158 took 6.1 s CPU
+# against 3.5 s, and 46 of 46 wide missions with such robots solved, against 44.)
 name: random-223
 workspace:
   box:
