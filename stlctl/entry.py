@@ -10,6 +10,9 @@ collector, the process's exit or when the drawing process starts:
 - :func:`_cache_dataclass_code`: the methods :mod:`dataclasses` writes as text for every
   class (``__init__``, ``__eq__``, a frozen class's ``__setattr__``...) compiled once and
   kept beside the bytecode cache, not compiled again at every start;
+- :func:`_coerce_without_pydantic`: the command line's values of plain types (``str``,
+  ``int``, ``float``, ``bool``, ``Path``, lists of them) coerced without pydantic, which
+  Typer would import and build a ``TypeAdapter`` with for every parameter;
 - :func:`_start_painter`: the drawing process (:class:`stlctl.plot.Painter`) starts before
   the command line imports, for a ``solve`` with figures;
 - :func:`_leave`: the process ends with ``os._exit`` once stdout, stderr and the atexit
@@ -25,12 +28,13 @@ import gc
 import importlib.util
 import marshal
 import os
+import re
 import sys
 import threading
 from collections.abc import Callable
 from pathlib import Path
 from types import CodeType
-from typing import Any
+from typing import Any, get_args, get_origin
 
 
 def main() -> None:
@@ -40,6 +44,7 @@ def main() -> None:
     _pause_collector()
     try:
         _cache_dataclass_code()
+        _coerce_without_pydantic()
         _start_painter()
         from stlctl.cli import app
 
@@ -150,6 +155,104 @@ def _install_dataclass_code(where: Path) -> Callable[[], None]:
             tmp.unlink(missing_ok=True)
 
     return save
+
+
+def _coerce_without_pydantic() -> None:
+    """Coerce the command line's values of plain types without pydantic.
+
+    Typer (from 0.2x) coerces every parameter that is not a bare ``bool`` flag through a
+    pydantic ``TypeAdapter`` (``typer.core.build_runtime_param``): importing pydantic and
+    building the adapters costs ~0.15 s CPU of every command.  Here Typer's builder is
+    wrapped: a parameter annotated ``str``, ``int``, ``float``, ``bool`` or ``Path`` (or a
+    list of one), with no ``parser``, file type or ``clamp``, gets a :class:`_PlainCoercion`,
+    which returns the value only where it is sure of pydantic's answer (a value of that type,
+    a plain decimal literal, within ``min``/``max``; a ``Path`` then goes through Typer's own
+    path checks) and hands anything else — every value pydantic would reject, so every error
+    message — to the parameter Typer builds itself.  Every other parameter is Typer's own.
+    Nothing is done under a Typer without this builder (older ones use click's types, no
+    pydantic), nor when ``main`` is called from Python (not the ``stlctl`` process).
+    """
+    if not _is_script():
+        return
+    try:
+        from typer import _coercion, core
+    except ImportError:  # an older Typer
+        return
+    own = getattr(core, "build_runtime_param", None)
+    if own is None or own is not getattr(_coercion, "build_runtime_param", None):
+        return  # not the builder this wraps (or wrapped already)
+
+    def build(descriptor: Any) -> Any:
+        return _PlainCoercion.of(descriptor, own) or own(descriptor)
+
+    core.build_runtime_param = build
+
+
+_INT = re.compile(r"[+-]?[0-9]+", re.ASCII)
+_FLOAT = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?", re.ASCII)
+_NOT_SURE = object()
+
+
+class _PlainCoercion:
+    """The coercion of one parameter of a plain type (:func:`_coerce_without_pydantic`):
+    ``coerce(value, param, ctx)`` as Typer's own ``RuntimeParam``, which it builds (and
+    imports pydantic for) only for a value it is not sure of."""
+
+    def __init__(self, descriptor: Any, item: type, many: bool, own: Callable[[Any], Any]):
+        self._descriptor, self._item, self._many, self._own = descriptor, item, many, own
+        self._typer: Any = None
+
+    @classmethod
+    def of(cls, descriptor: Any, own: Callable[[Any], Any]) -> _PlainCoercion | None:
+        """The plain coercion of a parameter, or ``None`` when it is not of a plain type."""
+        info, ann = descriptor.parameter_info, descriptor.validation_annotation
+        if descriptor.file_annotation is not None or info.parser is not None or info.clamp:
+            return None
+        many = get_origin(ann) is list and len(get_args(ann)) == 1
+        item = get_args(ann)[0] if many else ann
+        if item not in (str, int, float, bool, Path) or info.path_type not in (None, Path):
+            return None
+        return cls(descriptor, item, many, own)
+
+    def coerce(self, value: Any, param: Any, ctx: Any) -> Any:
+        multi = param.multiple or param.nargs == -1
+        if value is None:  # as Typer's RuntimeParam.coerce
+            return () if multi else None
+        if not (multi and isinstance(value, str)):
+            if self._many:
+                items = value if isinstance(value, list | tuple) else [value]
+                done = [self._one(v, param, ctx) for v in items]
+                if all(d is not _NOT_SURE for d in done):
+                    return done
+            else:
+                done = self._one(value, param, ctx)
+                if done is not _NOT_SURE:
+                    return done
+        if self._typer is None:
+            self._typer = self._own(self._descriptor)
+        return self._typer.coerce(value, param=param, ctx=ctx)
+
+    def _one(self, value: Any, param: Any, ctx: Any) -> Any:
+        item, info = self._item, self._descriptor.parameter_info
+        if item is str or item is bool:  # a flag's default None is coerced too
+            return value if type(value) is item else _NOT_SURE
+        if item is Path:
+            if isinstance(value, str):
+                value = Path(value)  # what pydantic makes of a string
+            if not isinstance(value, Path):
+                return _NOT_SURE
+            from typer._param_types import coerce_cli_path
+
+            return coerce_cli_path(value, info, path_type=Path, param=param, ctx=ctx)
+        literal = isinstance(value, str) and (_INT if item is int else _FLOAT).fullmatch(value)
+        if not (literal or type(value) is int or (item is float and type(value) is float)):
+            return _NOT_SURE
+        number = item(value)
+        if (info.min is not None and not number >= info.min) or (
+            info.max is not None and not number <= info.max
+        ):
+            return _NOT_SURE  # pydantic's message says which bound
+        return number
 
 
 def _start_painter() -> None:

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import functools
 import os
+import sys
 import warnings
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Annotated, Any, TypeVar
@@ -55,11 +56,41 @@ class _LazyConsole:
     def __getattr__(self, name: str) -> Any:
         return getattr(self.real, name)
 
+    def labelled(self, label: str, style: str, message: str) -> None:
+        """``label message`` as one line, the label in ``style`` and the message as it is (no
+        markup, highlighting or emoji codes).  While no rich console of this stream is made and
+        the stream is not a terminal, it is written as plain text, the bytes rich would write
+        there (no colour, no wrapping, tabs expanded, its control codes dropped): a warning in
+        a quiet run, piped, then imports no rich (~40 ms CPU of a ``solve -q``)."""
+        stream = sys.stderr if self._kw.get("stderr") else sys.stdout
+        plain = self._console is None and not _terminal(stream)
+        if not plain:
+            self.real.print(f"[{style}]{label}[/{style}] ", end="", markup=True)
+            self.real.print(message, markup=False, highlight=False, emoji=False)
+            return
+        stream.write(f"{label} {message.translate(_RICH_DROPS).expandtabs(8)}\n")
+        stream.flush()
+
     def __enter__(self) -> Console:  # special methods are looked up on the type (rich.live)
         return self.real.__enter__()
 
     def __exit__(self, *exc: Any) -> None:
         self.real.__exit__(*exc)
+
+
+_RICH_DROPS = dict.fromkeys((7, 8, 11, 12, 13))
+"""The control codes rich drops from text (``rich.control.strip_control_codes``)."""
+
+
+def _terminal(stream: Any) -> bool:
+    """Whether rich would treat ``stream`` as a terminal (colour, width): a tty, or
+    ``FORCE_COLOR`` / ``TTY_COMPATIBLE=1`` set."""
+    if os.environ.get("FORCE_COLOR") or os.environ.get("TTY_COMPATIBLE") == "1":
+        return True
+    try:
+        return bool(stream.isatty())
+    except (AttributeError, ValueError):
+        return False
 
 
 stdout: Console = _LazyConsole(highlight=False, soft_wrap=True)  # type: ignore[assignment]
@@ -114,14 +145,12 @@ _PASS_THROUGH = _pass_through()
 
 
 def _show_warning(message: Warning | str, category: type[Warning], *args: Any, **kw: Any) -> None:
-    stderr.print("[yellow]warning:[/yellow] ", end="", markup=True)
-    stderr.print(str(message), markup=False, highlight=False)
+    stderr.labelled("warning:", "yellow", str(message))  # type: ignore[attr-defined]
 
 
 def error(message: str) -> None:
     """Print one error message on stderr (no markup interpretation of the message)."""
-    stderr.print("[bold red]error:[/bold red] ", end="", markup=True)
-    stderr.print(message, markup=False, highlight=False)
+    stderr.labelled("error:", "bold red", message)  # type: ignore[attr-defined]
 
 
 def fragment_check(mission: Any, file: Any) -> list[Any]:
