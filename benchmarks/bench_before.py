@@ -7,7 +7,10 @@ a busier moment of the machine costs both alike.  Each uses its own ``.venv`` an
 ``PYTHONPYCACHEPREFIX``.  Recorded per mission and version: median wall and CPU time, how
 many solved, median path length, the IPOPT iterations per seed.  The ratio (now / before) is
 of the CPU medians (user + system): on a machine other work shares, wall time measures the
-neighbours too.  ``--mission NAME`` (repeatable) measures only those missions.  The results
+neighbours too.  ``--mission NAME`` (repeatable) measures only those missions; ``--dir
+benchmarks/field`` takes the missions of that folder instead of ``missions/`` (the field's
+scenarios: ``--seeds 5 --dir benchmarks/field --name startup-field`` measured issue 22's
+start-up work, ``results/startup-field.json``).  The results
 are written after every round (``meta.rounds`` says how many of the planned ones are done),
 so a run stopped early keeps its complete rounds.
 
@@ -69,11 +72,11 @@ def prepare(ref: str) -> Path:
     return tree
 
 
-def missions_of(before: Path, only: list[str] | None = None) -> list[str]:
-    """File names of ``missions/*.yaml`` in both checkouts (only the stems in ``only``, when
+def missions_of(before: Path, only: list[str] | None = None, folder: str = "missions") -> list[str]:
+    """File names of ``FOLDER/*.yaml`` in both checkouts (only the stems in ``only``, when
     given; a name that is not in both is an error)."""
-    old = {p.name for p in (before / "missions").glob("*.yaml")}
-    both = sorted(n for n in old if (ROOT / "missions" / n).exists())
+    old = {p.name for p in (before / folder).glob("*.yaml")}
+    both = sorted(n for n in old if (ROOT / folder / n).exists())
     if not only:
         return both
     names = [Path(m).name if m.endswith(".yaml") else f"{Path(m).name}.yaml" for m in only]
@@ -121,11 +124,12 @@ def run(
     seeds: int,
     only: list[str] | None = None,
     after_round: Callable[[dict[str, Any]], None] | None = None,
+    folder: str = "missions",
 ) -> dict[str, Any]:
     """The interleaved runs and their summary (see the module docstring); ``after_round``
     is handed the summary of the rounds done so far after every round (the results of a run
     stopped early are those of its complete rounds)."""
-    names = missions_of(before, only)
+    names = missions_of(before, only, folder)
     trees = {"before": before, "now": ROOT}
     runs: dict[str, dict[str, list[dict[str, Any]]]] = {n: {t: [] for t in trees} for n in names}
     data: dict[str, Any] = {}
@@ -133,16 +137,14 @@ def run(
     for rep in range(seeds + 1):  # round 0 warms the caches and is not kept
         for name in names:
             for label, tree in trees.items():
-                mission = (
-                    tree / "missions" / name if label == "before" else ROOT / "missions" / name
-                )
+                mission = tree / folder / name if label == "before" else ROOT / folder / name
                 r = run_one(tree, mission, rep, label)
                 if rep:
                     runs[name][label].append(r)
         if rep:
             loads.append(round(os.getloadavg()[0], 2))
             say(f"before: round {rep}/{seeds} (load average {loads[-1]})")
-            data = summary(runs, before, ref, rep, seeds)
+            data = summary(runs, before, ref, rep, seeds, folder)
             data["meta"]["load_per_round"] = loads
             if after_round is not None:
                 after_round(data)
@@ -151,7 +153,7 @@ def run(
 
 def summary(
     runs: dict[str, dict[str, list[dict[str, Any]]]], before: Path, ref: str, done: int,
-    seeds: int,
+    seeds: int, folder: str = "missions",
 ) -> dict[str, Any]:  # fmt: skip
     """Medians, success counts and ratios of the ``done`` rounds run so far (of ``seeds``)."""
     table: dict[str, Any] = {}
@@ -175,6 +177,7 @@ def summary(
     meta = machine_info(part="before")
     meta["before"] = {"ref": ref, "checkout": str(before), "commit": _commit(before)}
     meta["rounds"] = {"done": done, "planned": seeds}
+    meta["missions_dir"] = folder
     return {
         "meta": meta,
         "method": (
@@ -242,6 +245,8 @@ def main(argv: list[str] | None = None) -> int:
         metavar="NAME",
         help="only this mission (its stem, e.g. office-map; repeatable; default: all)",
     )
+    p.add_argument("--dir", default="missions", help="the missions' folder (default missions)")
+    p.add_argument("--name", help="result file name (default before or before-REF)")
     a = p.parse_args(argv)
     if a.seeds < 1:
         p.error("--seeds must be at least 1")
@@ -249,11 +254,11 @@ def main(argv: list[str] | None = None) -> int:
     if not _venv_stlctl(before).exists():
         p.error(f"{before} has no .venv/bin/stlctl")
     try:
-        missions_of(before, a.mission)
+        missions_of(before, a.mission, a.dir)
     except ValueError as exc:
         p.error(str(exc))
-    name = result_name(a.ref)
-    data = run(before, a.ref, a.seeds, a.mission, lambda d: write_json(name, d))
+    name = a.name or result_name(a.ref)
+    data = run(before, a.ref, a.seeds, a.mission, lambda d: write_json(name, d), a.dir)
     say(f"wrote {write_json(name, data)}")
     for row in targets(data):
         say(" | ".join(str(x) for x in row))

@@ -447,3 +447,33 @@ def test_lazy_consoles_work_with_rich_live() -> None:
     with Live("working", console=stderr, refresh_per_second=4, transient=True) as live:
         live.update("still working", refresh=True)
     assert stderr.real is stderr.real
+
+
+@pytest.mark.parametrize(
+    "message",
+    ["m.yaml:3: region 'g' [bold]x[/bold] :smile: 100% \\", "tab\there\tand\nline\tb",
+     "cr\rbell\x07 esc\x1b[31m", "é 中文 " + "long " * 40, "", "  both ends  "],
+)  # fmt: skip
+def test_plain_lines_are_the_bytes_rich_writes(
+    message: str, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A warning or error on a piped stream before any rich console is made is written
+    plain: the same text as through rich (which a terminal, or a console in use, gets)."""
+    import io
+
+    from rich.console import Console
+
+    from stlctl.cli.app import _LazyConsole
+
+    monkeypatch.delenv("FORCE_COLOR", raising=False)
+    monkeypatch.delenv("TTY_COMPATIBLE", raising=False)
+    lazy = _LazyConsole(stderr=True, highlight=False, soft_wrap=True)
+    lazy.labelled("warning:", "yellow", message)
+    assert lazy._console is None  # no rich
+    plain = capsys.readouterr().err
+    buf = io.StringIO()
+    made = _LazyConsole(file=buf, highlight=False, soft_wrap=True)
+    made._console = Console(file=buf, highlight=False, soft_wrap=True)
+    made.labelled("warning:", "yellow", message)
+    assert plain == buf.getvalue()
+    assert plain.startswith("warning: ") and plain.endswith("\n")

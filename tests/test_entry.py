@@ -149,3 +149,98 @@ def test_dataclass_code_cache_is_kept_beside_the_bytecode_of_a_script_run(
     env = dict(env, PYTHONDONTWRITEBYTECODE="1", PYTHONPYCACHEPREFIX=str(tmp_path / "none"))
     r = _stlctl("validate", str(SCENARIO), env=env)
     assert r.returncode == 0 and not (tmp_path / "none").exists(), r.stderr
+
+
+# A value of every kind the command line may hand a parameter: plain literals (taken by
+# entry._PlainCoercion itself) and everything else (handed to Typer's own pydantic coercion).
+VALUES: tuple[object, ...] = (
+    "3", "-1", "+7", "0", "00012", "1201", "20", " 3", "3 ", "3.0", "3.5", "1e3", "-.5e-3",
+    "5.", ".5", "1_000", "0x10", "", " ", "abc", "inf", "-inf", "nan", "1e400", "\u0663",
+    "0.04", "60.5", "a/b.yaml", "-", "~/x", 3, 0, -2, 3.5, 10.0, float("nan"), True, False,
+    Path("m.yaml"), b"raw", ["a", "b"], ("1", "2"), [], ["x"], [3], None,
+)  # fmt: skip
+
+
+def _outcome(coercion: object, value: object, param: object, ctx: object) -> tuple[str, object]:
+    try:
+        got = coercion.coerce(value, param=param, ctx=ctx)  # type: ignore[attr-defined]
+    except Exception as exc:  # the message Typer shows (BadParameter, ...)
+        return "error", f"{type(exc).__name__}: {exc}"
+    return "value", (type(got), got if got == got else "nan")
+
+
+def test_plain_coercion_answers_as_typer_does_for_every_parameter() -> None:
+    """entry._coerce_without_pydantic: for every parameter of every command and each value,
+    the same value (and type) or the same error as Typer's own coercion."""
+    import typer.main
+    from typer import _coercion
+    from typer._click import Context
+
+    from stlctl.cli import app
+
+    own_builder = _coercion.build_runtime_param
+    root = typer.main.get_command(app)
+    commands = [root, *root.commands.values()]  # type: ignore[attr-defined]
+    compared = plain = 0
+    for cmd in commands:
+        ctx = Context(cmd)
+        for param in cmd.params:
+            desc = param.type_descriptor  # type: ignore[attr-defined]
+            fast = entry._PlainCoercion.of(desc, own_builder)
+            assert fast is not None, (cmd.name, param.name, desc.validation_annotation)
+            own = own_builder(desc)
+            for value in VALUES:
+                want = _outcome(own, value, param, ctx)
+                got = _outcome(fast, value, param, ctx)
+                assert got == want, (cmd.name, param.name, value, got, want)
+                compared += 1
+            plain += 1
+    assert plain > 40 and compared > 40 * len(VALUES)
+
+
+def test_plain_coercion_hands_on_what_it_is_not_sure_of() -> None:
+    """Only plain literals within the bounds are taken without Typer's own coercion."""
+    import typer.main
+    from typer import _coercion
+    from typer._click import Context
+
+    from stlctl.cli import app
+
+    solve = typer.main.get_command(app).commands["solve"]  # type: ignore[attr-defined]
+    seed = next(p for p in solve.params if p.name == "seed")
+    built: list[object] = []
+
+    def own(desc: object) -> object:
+        built.append(desc)
+        return _coercion.build_runtime_param(desc)  # type: ignore[arg-type]
+
+    fast = entry._PlainCoercion.of(seed.type_descriptor, own)  # type: ignore[attr-defined]
+    ctx = Context(solve)
+    assert fast is not None and fast.coerce("12", seed, ctx) == 12 and not built
+    assert fast.coerce("3.0", seed, ctx) == 3 and len(built) == 1  # pydantic's lax int
+    with pytest.raises(Exception, match="greater than or equal to 0"):
+        fast.coerce("-1", seed, ctx)
+
+
+def test_plain_coercion_is_only_for_the_stlctl_process(monkeypatch: pytest.MonkeyPatch) -> None:
+    from typer import _coercion, core
+
+    monkeypatch.setattr(sys, "argv", ["pytest"])
+    entry._coerce_without_pydantic()
+    assert core.build_runtime_param is _coercion.build_runtime_param
+    monkeypatch.setattr(sys, "argv", ["/x/.venv/bin/stlctl"])
+    monkeypatch.setattr(core, "build_runtime_param", core.build_runtime_param)
+    entry._coerce_without_pydantic()
+    wrapped = core.build_runtime_param
+    assert wrapped is not _coercion.build_runtime_param
+    entry._coerce_without_pydantic()  # once: not wrapped twice
+    assert core.build_runtime_param is wrapped
+
+
+def test_usage_errors_of_a_whole_process_are_typer_own(tmp_path: Path) -> None:
+    r = _stlctl("solve", str(SCENARIO), "--seed", "abc", "-o", str(tmp_path / "o"))
+    assert r.returncode == 2 and "Invalid value for '--seed'" in r.stderr
+    assert "valid integer" in r.stderr
+    r = _stlctl("solve", str(SCENARIO), "--dpi", "5", "-o", str(tmp_path / "o"))
+    assert r.returncode == 2 and "greater than or equal to 20" in r.stderr
+    assert not (tmp_path / "o").exists()

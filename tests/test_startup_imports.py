@@ -26,6 +26,7 @@ NEVER = (
     "matplotlib",
     "hypothesis",
     "dask",
+    "pydantic",  # Typer's coercion, not for plain values (entry._coerce_without_pydantic)
 )
 """Modules a one-robot unicycle solve never loads."""
 
@@ -36,7 +37,7 @@ QUIET = ("rich",)
 """... nor with ``-q`` and success: nothing is shown, so no rich."""
 
 
-def _loaded(tmp_path: Path, *args: str) -> set[str]:
+def _loaded(tmp_path: Path, *args: str, stderr: list[str] | None = None) -> set[str]:
     """The modules of a whole ``stlctl solve`` process when it ends (``os._exit`` included:
     the atexit handlers run before it)."""
     dump = tmp_path / "modules.txt"
@@ -51,6 +52,8 @@ def _loaded(tmp_path: Path, *args: str) -> set[str]:
         [sys.executable, "-c", code], capture_output=True, text=True, timeout=600, cwd=ROOT
     )
     assert r.returncode == 0, r.stderr
+    if stderr is not None:
+        stderr.append(r.stderr)
     return set(dump.read_text().split("\n"))
 
 
@@ -68,3 +71,13 @@ def test_a_shown_solve_loads_rich_but_still_no_figures(tmp_path: Path) -> None:
     mods = _loaded(tmp_path, "solve", str(CHARGER), "--no-plots", "-o", str(tmp_path / "o"))
     assert "rich.console" in mods
     assert _under(mods, NEVER + NO_PLOTS) == []
+
+
+def test_a_quiet_solve_that_warns_loads_no_rich(tmp_path: Path) -> None:
+    """Warnings on a piped stderr are plain lines (cli.app's ``labelled``), without rich."""
+    err: list[str] = []
+    outside = "obstacles=[{box: [4.4, -1.0, 5.0, 1.8]}]"
+    args = ("solve", str(CHARGER), "--no-plots", "-q", "-o", str(tmp_path / "o"), "--set", outside)
+    mods = _loaded(tmp_path, *args, stderr=err)
+    assert err == [f"warning: {CHARGER}: obstacle obstacles[0] lies partly outside the workspace\n"]
+    assert _under(mods, NEVER + NO_PLOTS + QUIET) == []

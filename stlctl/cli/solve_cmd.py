@@ -15,11 +15,11 @@ from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
-from stlctl.cli.app import EXIT_FAIL, EXIT_OK, app, fragment_check, guarded, stderr, stdout
+from stlctl.cli.app import EXIT_FAIL, EXIT_OK, app, guarded, stderr, stdout
 from stlctl.cli.common import STAGES, Sets, TimeLimit, load_mission_arg, parse_overrides
 from stlctl.cli.common import stage_option as _stage
 from stlctl.deferred import deferred
-from stlctl.errors import Reason, Status, StlctlError
+from stlctl.errors import FragmentError, Reason, Status, StlctlError
 from stlctl.progress import (
     Attempt,
     Checked,
@@ -233,13 +233,14 @@ def solve_cmd(
                 plots=not no_plots, formats=_figure_options(formats, dpi, no_title).formats,
                 dpi=dpi, as_json=as_json, quiet=quiet,
             ))  # fmt: skip
-        if stop_after != "parse":
-            fragment_check(mission, mission_file)
         out_dir = out if out is not None else Path("out") / mission.name
         outputs.check_out_dir(out_dir)  # refuse before the work, not after
         progress = Progress(stderr, show=not quiet and not as_json)
         with progress.running():
-            result = _solve(mission, out_dir, seed, time_limit, stop_after, progress)
+            try:  # the loop's strengthenings tell a spec with none (not fragment_check again)
+                result = _solve(mission, out_dir, seed, time_limit, stop_after, progress)
+            except FragmentError as exc:
+                raise FragmentError(f"{mission_file} at 'spec': {exc}") from None
             where = outputs.write_result(
                 result, out_dir, plots=plots, figures=figures, painter=p, progress=progress.begin
             )
