@@ -35,6 +35,8 @@ OFF = {
     "no gc.freeze": (
         "entry._pause_collector = entry._no_trick; entry._freeze_collector = entry._no_trick"
     ),
+    "no gc threshold": "entry._collect_less = entry._no_trick",
+    "no plain coercion": "entry._coerce_without_pydantic = entry._no_trick",
     "no os._exit": "entry._leave = lambda code: None",
     "no dataclass cache": "entry._cache_dataclass_code = entry._no_trick",
     "no early painter": "entry._start_painter = entry._no_trick",

@@ -244,3 +244,18 @@ def test_usage_errors_of_a_whole_process_are_typer_own(tmp_path: Path) -> None:
     r = _stlctl("solve", str(SCENARIO), "--dpi", "5", "-o", str(tmp_path / "o"))
     assert r.returncode == 2 and "greater than or equal to 20" in r.stderr
     assert not (tmp_path / "o").exists()
+
+
+def test_the_young_generation_is_larger_only_in_the_stlctl_process(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    before = gc.get_threshold()
+    try:
+        monkeypatch.setattr(sys, "argv", ["pytest"])
+        entry._collect_less()
+        assert gc.get_threshold() == before
+        monkeypatch.setattr(sys, "argv", ["/x/.venv/bin/stlctl"])
+        entry._collect_less()
+        assert gc.get_threshold() == (entry.YOUNG_OBJECTS, *before[1:])
+    finally:
+        gc.set_threshold(*before)
