@@ -37,6 +37,11 @@ OFF = {
     ),
     "no gc threshold": "entry._collect_less = entry._no_trick",
     "no plain coercion": "entry._coerce_without_pydantic = entry._no_trick",
+    "all commands": (  # every command's module, as before cli.app.Commands imported the one named
+        "import importlib; f = entry._freeze_collector; entry._freeze_collector = lambda: ("
+        "[importlib.import_module(m) for m in importlib.import_module('stlctl.cli.app')"
+        ".Commands.modules.values()], f())"
+    ),
     "no os._exit": "entry._leave = lambda code: None",
     "no dataclass cache": "entry._cache_dataclass_code = entry._no_trick",
     "no early painter": "entry._start_painter = entry._no_trick",

@@ -180,7 +180,8 @@ def test_plain_coercion_answers_as_typer_does_for_every_parameter() -> None:
 
     own_builder = _coercion.build_runtime_param
     root = typer.main.get_command(app)
-    commands = [root, *root.commands.values()]  # type: ignore[attr-defined]
+    ctx = Context(root)
+    commands = [root, *(root.get_command(ctx, n) for n in root.list_commands(ctx))]  # type: ignore[attr-defined]
     compared = plain = 0
     for cmd in commands:
         ctx = Context(cmd)
@@ -206,7 +207,8 @@ def test_plain_coercion_hands_on_what_it_is_not_sure_of() -> None:
 
     from stlctl.cli import app
 
-    solve = typer.main.get_command(app).commands["solve"]  # type: ignore[attr-defined]
+    root = typer.main.get_command(app)
+    solve = root.get_command(Context(root), "solve")  # type: ignore[attr-defined]
     seed = next(p for p in solve.params if p.name == "seed")
     built: list[object] = []
 

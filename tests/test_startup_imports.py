@@ -27,6 +27,9 @@ NEVER = (
     "hypothesis",
     "dask",
     "pydantic",  # Typer's coercion, not for plain values (entry._coerce_without_pydantic)
+    # the other commands (cli.app.Commands imports the one named)
+    *(f"stlctl.cli.{c}" for c in ("mission_cmds", "check_cmd", "decompose_cmd")),
+    *(f"stlctl.cli.{c}" for c in ("simulate_cmd", "batch_cmd", "animate_cmd", "export_cmd")),
 )
 """Modules a one-robot unicycle solve never loads."""
 

@@ -2,20 +2,22 @@
 
 from __future__ import annotations
 
-# each module registers its commands on `app` as it is imported, in the order of --help
-# isort: off
-from stlctl.cli import mission_cmds  # noqa: F401
-from stlctl.cli import check_cmd  # noqa: F401
-from stlctl.cli import decompose_cmd  # noqa: F401
-from stlctl.cli import solve_cmd  # noqa: F401
-from stlctl.cli import simulate_cmd  # noqa: F401
-from stlctl.cli import batch_cmd  # noqa: F401
-from stlctl.cli import animate_cmd  # noqa: F401
-from stlctl.cli import export_cmd  # noqa: F401
-
-# isort: on
-from stlctl.cli.app import app
+from stlctl.cli.app import Commands, app
 from stlctl.entry import main as entry_main
+
+# the module that registers each command, in the order of --help: imported when the command
+# is first named (cli.app.Commands), so that `stlctl solve` imports only cli/solve_cmd
+Commands.modules.update({
+    "validate": "stlctl.cli.mission_cmds",
+    "schema": "stlctl.cli.mission_cmds",
+    "check": "stlctl.cli.check_cmd",
+    "decompose": "stlctl.cli.decompose_cmd",
+    "solve": "stlctl.cli.solve_cmd",
+    "simulate": "stlctl.cli.simulate_cmd",
+    "batch": "stlctl.cli.batch_cmd",
+    "animate": "stlctl.cli.animate_cmd",
+    "export": "stlctl.cli.export_cmd",
+})  # fmt: skip
 
 
 def main() -> None:

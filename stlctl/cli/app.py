@@ -11,13 +11,16 @@ consoles are made on first use.
 from __future__ import annotations
 
 import functools
+import importlib
 import os
 import sys
 import warnings
 from collections.abc import Callable
-from typing import TYPE_CHECKING, Annotated, Any, TypeVar
+from typing import TYPE_CHECKING, Annotated, Any, ClassVar, TypeVar
 
 import typer
+import typer.core
+import typer.main
 
 from stlctl._version import __version__
 from stlctl.deferred import deferred
@@ -31,12 +34,45 @@ travel = deferred("stlctl.planner.travel")
 schedule = deferred("stlctl.stl.schedule")
 strengthen = deferred("stlctl.stl.strengthen")
 
+
+class Commands(typer.core.TyperGroup):
+    """The commands of :data:`app`, each module imported when its command is first named.
+
+    :data:`modules` maps every command to the module that registers it, in the order of
+    ``--help`` (filled by ``stlctl/cli/__init__.py``): ``stlctl solve`` imports only
+    ``cli/solve_cmd`` (the other eight commands' modules and Typer's building of their
+    parameters are ~35 ms CPU of every command); ``--help`` and a name that is no command
+    (for "did you mean") import them all."""
+
+    modules: ClassVar[dict[str, str]] = {}
+
+    def list_commands(self, ctx: Any) -> list[str]:
+        return list(self.modules) or super().list_commands(ctx)
+
+    def get_command(self, ctx: Any, cmd_name: str) -> Any:
+        if cmd_name not in self.commands:
+            known = cmd_name in self.modules
+            wanted = [self.modules[cmd_name]] if known else list(self.modules.values())
+            for module in dict.fromkeys(wanted):
+                importlib.import_module(module)
+            for info in app.registered_commands:  # what those modules registered
+                name = info.name or typer.main.get_command_name(info.callback.__name__)
+                if name not in self.commands:
+                    self.commands[name] = typer.main.get_command_from_info(
+                        info,
+                        pretty_exceptions_short=app.pretty_exceptions_short,
+                        rich_markup_mode=app.rich_markup_mode,
+                    )
+        return self.commands.get(cmd_name)
+
+
 app = typer.Typer(
     name="stlctl",
     help="Plan and control a unicycle robot under Signal Temporal Logic tasks.",
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
+    cls=Commands,
 )
 
 
