@@ -264,7 +264,10 @@ class _PlainCoercion:
         literal = isinstance(value, str) and (_INT if item is int else _FLOAT).fullmatch(value)
         if not (literal or type(value) is int or (item is float and type(value) is float)):
             return _NOT_SURE
-        number = item(value)
+        try:
+            number = item(value)
+        except ValueError:  # more digits than int() takes from a string
+            return _NOT_SURE
         if (info.min is not None and not number >= info.min) or (
             info.max is not None and not number <= info.max
         ):
