@@ -200,11 +200,17 @@ def infeasible_verdicts(data: Any) -> int:
     return 0
 
 
+KEEP_ON_MERGE = ("baseline", "bench_seconds")
+"""Top-level values of a results file that describe the run of most of its rows (the
+start-up floor, the whole run's seconds): a partial re-run keeps the earlier ones (its own go
+under ``meta.measured_here``)."""
+
+
 def merge_missions(previous: dict[str, Any] | None, data: dict[str, Any]) -> dict[str, Any]:
     """``data`` (a run over some missions) laid over ``previous`` (the part's last results):
     the ``summary`` and ``runs`` of the missions run now replace theirs, the other missions'
     are kept with their meta under ``meta.earlier_missions_meta``; other top-level values that
-    the run did not measure (``None``) keep their earlier ones."""
+    the run did not measure (``None``) and :data:`KEEP_ON_MERGE` keep their earlier ones."""
     if not previous or "summary" not in previous:
         return data
     here = list(data["summary"])
@@ -217,7 +223,9 @@ def merge_missions(previous: dict[str, Any] | None, data: dict[str, Any]) -> dic
     meta = dict(data["meta"])
     meta["missions_run_here"] = here
     meta["earlier_missions_meta"] = previous.get("meta", {})  # nests the ones before it
-    kept = {k: v for k, v in previous.items() if data.get(k) is None}
+    kept = {k: v for k, v in previous.items() if data.get(k) is None or k in KEEP_ON_MERGE}
+    if any(k in data and k in previous for k in KEEP_ON_MERGE):
+        meta["measured_here"] = {k: data[k] for k in KEEP_ON_MERGE if k in data}
     return {
         **data,
         **kept,

@@ -229,7 +229,7 @@ def render(
             rows.append(
                 [
                     name,
-                    str(s["K"]),
+                    "–" if s["K"] is None else str(s["K"]),  # proved infeasible: no plan, no K
                     f"{s['solved']}/{s['runs']}",
                     f"{s['check_passed']}/{s['runs']}",
                     _s(s["wall_median_s"]),

@@ -383,6 +383,7 @@ def test_merge_missions_keeps_what_the_run_did_not_measure() -> None:
     new = {"meta": {"git": "b"}, "baseline": {"s": 2}, "no_bytecode_cache": None,
            "summary": {"m1": 3}, "runs": {"m1": [3]}}  # fmt: skip
     out = bench_common.merge_missions(old, new)
-    assert out["summary"] == {"m1": 3, "m2": 2} and out["baseline"] == {"s": 2}
+    assert out["summary"] == {"m1": 3, "m2": 2} and out["baseline"] == {"s": 1}
     assert out["no_bytecode_cache"] == {"runs": 5}
+    assert out["meta"]["measured_here"] == {"baseline": {"s": 2}}
     assert out["meta"]["earlier_missions_meta"] == {"git": "a"}
