@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import warnings
+from collections.abc import Mapping
 from pathlib import Path
 
 import typer
@@ -76,7 +77,7 @@ def report(
     from stlctl.team.check import TeamCheckResult, failure_times
 
     assert isinstance(result, TeamCheckResult)
-    assert isinstance(states, dict)
+    assert isinstance(states, Mapping)
     for note in (*notes, *result.notes):
         warnings.warn(f"{source}: {note}", StlctlWarning, stacklevel=2)
     times, spec_at = failure_times(team, states, result)
