@@ -309,6 +309,9 @@ def test_a_repair_adds_lines_where_refined_paths_come_near_and_only_there() -> N
         lhs = np.einsum("ij,ij->i", rows.rows_A, plan[rows.rows_k])
         assert (lhs <= rows.rows_b + 1e-9).all()  # the plans keep their lines
     assert steps._add_lines(legs, lined) == set()
+    # paths that come near but keep the required distance get no lines (no conflict)
+    legs[1].states = np.c_[x[::-1], np.full(n, team.required_distance(a, b) + 0.02), np.zeros(n)]
+    assert steps._add_lines(legs, {}) == set()
 
 
 def test_a_repair_solves_the_later_robot_of_each_pair_against_the_others_fixed() -> None:
@@ -326,6 +329,9 @@ def test_a_repair_solves_the_later_robot_of_each_pair_against_the_others_fixed()
     steps.order = (b, a)  # b planned first: a is the later robot of the pair
     assert steps.repair_choice({(a, b): np.array([3])}) == [a]
     assert steps.repair_choice({(b, a): np.array([3])}) == [a]
+    # a's repair failed before: the earlier robot of the pair is tried; both failed: none
+    assert steps.repair_choice({(a, b): np.array([3])}, failed={a}) == [b]
+    assert steps.repair_choice({(a, b): np.array([3])}, failed={a, b}) == []
     n = 4 * FIX_WINDOW + 1
     mid = (n - 1) // 2
     t = np.arange(n) * team.tau

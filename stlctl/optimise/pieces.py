@@ -170,10 +170,14 @@ def piece_problem(
     )
 
 
-def optimise_pieces(problem: OptimiseProblem, deadline: Deadline | None = None) -> OptimiseResult:
+def optimise_pieces(
+    problem: OptimiseProblem, deadline: Deadline | None = None, *, whole: bool = True
+) -> OptimiseResult:
     """Problem (22) in pieces between Γ's long holds (module doc), else (no such hold, a
     model that zero input does not keep still, a piece that fails, a joined trajectory that
-    breaks a row) :func:`~stlctl.optimise.driver.optimise` of the whole problem."""
+    breaks a row) :func:`~stlctl.optimise.driver.optimise` of the whole problem; without
+    ``whole``, a failed piece (or joined trajectory) is the result (a repair that has other
+    ways to go)."""
     model = problem.robot
     if problem.K < 2 or not rests(model):
         return optimise(problem, deadline)
@@ -196,6 +200,8 @@ def optimise_pieces(problem: OptimiseProblem, deadline: Deadline | None = None) 
             res = optimise(piece_problem(problem, s, e, x, held), deadline)
             parts.append(res)
             if not res.success:
+                if not whole:
+                    return res
                 return _whole(problem, deadline, parts, res, U)
             U[s:e] = res.controls
             x = res.states[-1]
@@ -205,6 +211,8 @@ def optimise_pieces(problem: OptimiseProblem, deadline: Deadline | None = None) 
     X = model.simulate(model.x0, U, problem.tau)
     viol = max(problem.corridor.violation(X[:, :2]), problem.pairs.violation(X[:, :2]))
     if viol > RESIM_TOL or model.bound_violation(U, X[1:]) > RESIM_TOL:
+        if not whole:
+            return replace(parts[-1], success=False, status=SolveStatus.FAILED)
         return _whole(problem, deadline, parts, None, U)
     seconds = time.perf_counter() - t0
     build = sum(p.build_seconds for p in parts)

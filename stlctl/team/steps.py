@@ -25,7 +25,7 @@ The loop runs a team as it runs a lone robot; :class:`TeamSteps` adds what only 
 from __future__ import annotations
 
 import time
-from collections.abc import Iterator, Mapping
+from collections.abc import Collection, Iterator, Mapping
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -340,11 +340,13 @@ class TeamSteps:
     def optimiser_info(self, leg: Leg, ores: OptimiseResult) -> dict[str, Any]:
         return optimiser_info(ores)
 
-    def optimise(self, problem: OptimiseProblem, deadline: Deadline) -> OptimiseResult:
+    def optimise(
+        self, problem: OptimiseProblem, deadline: Deadline, *, whole: bool = True
+    ) -> OptimiseResult:
         """Problem (22) of one robot in pieces between its plan's long holds
         (:func:`~stlctl.optimise.pieces.optimise_pieces`; the whole problem when there are
-        none or the pieces fail)."""
-        return optimise_pieces(problem, deadline)
+        none, or, with ``whole``, when the pieces fail)."""
+        return optimise_pieces(problem, deadline, whole=whole)
 
     def with_legs(self, res: TeamResult, legs: list[Leg]) -> TeamResult:
         robots = {leg.robot: self._outcome(leg) for leg in legs}
@@ -369,11 +371,12 @@ class TeamSteps:
         chk = self._judge(res)
         lined: dict[tuple[str, str], set[int]] = {}
         base = {leg.robot: leg.pair_rows for leg in legs}
+        failed: set[str] = set()
         before = run.seconds.get("optimise", 0.0)
         for _ in range(REPAIR_ROUNDS):
             if chk.satisfied or run.deadline.expired():
                 break
-            if not self._repair_fixed(run, legs, base):
+            if not self._repair_fixed(run, legs, base, failed):
                 touched = self._add_lines(legs, lined)
                 if not touched or not self._resolve(run, legs, touched):
                     break
@@ -385,12 +388,18 @@ class TeamSteps:
         )
         return chk
 
-    def repair_choice(self, found: Mapping[tuple[str, str], np.ndarray]) -> list[str]:
+    def repair_choice(
+        self, found: Mapping[tuple[str, str], np.ndarray], failed: Collection[str] = ()
+    ) -> list[str]:
         """The robots to solve again for the conflicting pairs ``found``: of each pair the
         one planned later (:attr:`order`), so that one solve per pair at most repairs it,
-        in the planning order."""
+        or the earlier one when the later one's repair failed already (``failed``; a pair
+        whose two robots both failed gets none), in the planning order."""
         rank = {r: i for i, r in enumerate(self.order or self.team.names)}
-        pick = {max(pair, key=lambda r: rank.get(r, -1)) for pair in found}
+        pick: set[str] = set()
+        for pair in found:
+            later = sorted(pair, key=lambda r: rank.get(r, -1), reverse=True)
+            pick.update([r for r in later if r not in failed][:1])
         return sorted(pick, key=lambda r: rank.get(r, -1))
 
     def fixed_rows(
@@ -424,27 +433,36 @@ class TeamSteps:
         return replace(stack(parts), problems=rows0.problems)
 
     def _repair_fixed(
-        self, run: Run, legs: list[Leg], base: Mapping[str, PairConstraints | None]
+        self,
+        run: Run,
+        legs: list[Leg],
+        base: Mapping[str, PairConstraints | None],
+        failed: set[str] | None = None,
     ) -> bool:
         """One round of repair with the others fixed: the robots of :meth:`repair_choice`
         for the pairs whose refined trajectories come closer than required, each solved
         again in turn with :meth:`fixed_rows` against the others' current trajectories,
-        warm-started from its own (a robot whose solve fails keeps its trajectory); False
-        when there was nothing to repair so or no solve succeeded."""
+        warm-started from its own (a robot whose solve fails keeps its trajectory and joins
+        ``failed``: it is not tried so again, the other robot of its pair is); False when
+        there was nothing to repair so or no solve succeeded.  A piece that fails ends the
+        solve (no whole problem (22) after it: Sequence-16 seed 0, 4 of 4 such whole
+        problems failed too, ~2 s each)."""
+        failed = set() if failed is None else failed
         paths = {leg.robot: leg.states for leg in legs if leg.states is not None}
         found = conflicts(paths, self.team.required_distance)
         if not found:
             return False
         by = {leg.robot: leg for leg in legs}
         fixed_any = False
-        for r in self.repair_choice(found):
+        for r in self.repair_choice(found, failed):
             leg = by[r]
             kept = leg.pair_rows
             leg.pair_rows = self.fixed_rows(r, legs, base)
             with catch_sigint(raise_at_once=True), run.stage("optimise"):
-                ores = self.optimise(resolve_problem(leg), run.deadline)
+                ores = self.optimise(resolve_problem(leg), run.deadline, whole=False)
             if not ores.success:
                 leg.pair_rows = kept
+                failed.add(r)
                 continue
             fixed_any = True
             leg.optimiser = self.optimiser_info(leg, ores)
@@ -457,12 +475,19 @@ class TeamSteps:
 
     def _add_lines(self, legs: list[Leg], lined: dict[tuple[str, str], set[int]]) -> set[str]:
         """Separating rows for the conflicts of the refined trajectories at the steps that
-        have none yet, added to both robots' rows; the robots that got some."""
+        have none yet, added to both robots' rows; the robots that got some.  Only pairs
+        that come closer than required get lines (at the steps within :data:`REPAIR_NEAR`
+        of it, and the window): after repairs with the others fixed many pairs end within
+        that room of their bound (:data:`REPAIR_PAD`), and lines for all of them re-solved
+        every robot (Sequence-16 seed 0: 16 re-solves for 3 robots in conflict)."""
         by = {leg.robot: leg for leg in legs}
         paths = {leg.robot: leg.states for leg in legs if leg.states is not None}
+        hit = conflicts(paths, self.team.required_distance)
         found = conflicts(paths, self.team.required_distance, REPAIR_NEAR, REPAIR_WINDOW)
         add: dict[str, list[PairConstraints]] = {}
         for (a, b), ks in found.items():
+            if (a, b) not in hit:
+                continue
             pa, pb = by[a].plan.positions, by[b].plan.positions
             need = self.team.required_distance(a, b)
             first = set(np.flatnonzero(segment_approach(pa, pb)[0] < need + FIRST_NEAR).tolist())
