@@ -242,3 +242,48 @@ def test_wide_seed_223_solves_on_its_first_plan() -> None:
     res = solve(mission, seed=0, time_limit=0)
     assert res.solved, res.message
     assert res.attempts["plans"] == 1
+
+
+def test_a_forward_only_fast_turner_holds_before_sharp_corners_only() -> None:
+    """A robot that cannot reverse (v >= 0) but turns at 1 rad/s or faster rounds plain
+    corners while driving; before a corner sharper than ``SHARP_CORNER`` (a U-turn) its tree
+    paths hold as long as turning there takes, and from the start it turns as before (wide
+    seeds 216 and 280: U-turns driven at the cap, first plans IPOPT called infeasible)."""
+    from stlctl.planner.rrt import turned
+    from stlctl.planner.space import SHARP_CORNER
+
+    plain = planning_space(_tight_window(v=[0.0, 1.0], omega=[-1.5, 1.5]))
+    space = plain.with_cap(0.5, turn_time=True)
+    assert space.sharp_turns and not space.steer_turns and space.turned_paths
+    assert not plain.sharp_turns  # only with turn time
+    assert (
+        not planning_space(_tight_window(v=[-1.0, 1.0], omega=[-1.5, 1.5]))
+        .with_cap(0.5, turn_time=True)
+        .turned_paths
+    )  # reverses at the cap: a U-turn is backing up
+    east = 0.0
+    a = np.array([4.0, 1.5])
+    u_turn = space.path_corner_steps(east, np.array([-1.0, 0.1]), at_start=False)
+    assert u_turn == space.corner_steps(east, np.array([-1.0, 0.1])) > 0
+    assert space.path_corner_steps(east, np.array([0.0, 1.0]), at_start=False) == 0  # 90 deg
+    assert space.path_corner_steps(east, np.array([0.0, 1.0]), at_start=True) > 0
+    assert math.pi / 2 < SHARP_CORNER < math.pi
+    # a path east then back west holds at the corner; east then north does not
+    back = [(a + np.array([1.0, 0.0]), 400), (a + np.array([0.0, 0.05]), 400)]
+    out = turned(space, (a, 0), back, [], east, 0, 400)
+    assert out is not None
+    ks = [k for _, k in out]
+    assert np.array_equal(out[1][0], out[0][0]) and ks[1] - ks[0] == u_turn
+    north = [(a + np.array([1.0, 0.0]), 400), (a + np.array([1.0, 1.0]), 400)]
+    out = turned(space, (a, 0), north, [], east, 0, 400)
+    assert out is not None and not np.array_equal(out[1][0], out[0][0])
+
+
+def test_wide_seed_280_solves_on_its_first_plan() -> None:
+    """Forward-only at 1.44 rad/s facing east, its first way west inside an until's !hall
+    (K = 3239): with a hold before the U-turn the first plan is one IPOPT follows (before:
+    infeasible, 5.6 s CPU, then a slower plan; a give-up at the 60 s wall limit under load)."""
+    mission = load_mission(yaml.safe_load((REGRESSIONS / "giveup-seed-w280.yaml").read_text()))
+    res = solve(mission, seed=0, time_limit=0)
+    assert res.solved, res.message
+    assert res.attempts["plans"] == 1

@@ -218,7 +218,7 @@ def _way_to(
     length = sum(math.dist(a, b) for a, b in itertools.pairwise(way))
     if length > vk * (k_late - k_start):
         return None, True
-    if space.steer_turns:  # turn in place before every edge (slow, forward-only robots)
+    if space.turned_paths:  # turn in place before each edge (slow, forward-only robots)
         rough: Path = [(p, k_late) for p in way[1:]]
         heading = space.root_heading(p_start, came_from)
         return turned(space, (p_start, k_start), rough, cons, heading, k_early, k_late), False

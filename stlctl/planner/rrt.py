@@ -163,11 +163,11 @@ def gen_tree(
     # where the unturned path was a plan IPOPT could not follow (wide seed 179: the three
     # lookaheads of four local tasks cut 32-173 degree corners at 0.58 rad/s; two plans
     # found infeasible, the third ran out of time)
-    unturned = best_effort and space.steer_turns
+    unturned = best_effort and space.turned_paths
 
     def finish(j: int, hold_to: int, turns: bool = True) -> Path | None:
         out = shortcut(space, (p_start, k_start), tree.path_to(j), cons)
-        if turns and space.steer_turns:  # re-timed with a turn before every edge, or None
+        if turns and space.turned_paths:  # re-timed with a turn before each edge, or None
             return turned(space, (p_start, k_start), out, cons, heading, k_early, k_late,
                           best_effort)  # fmt: skip
         fast = retime(space, (p_start, k_start), out, cons, came_from)
@@ -327,7 +327,8 @@ def turned(
                 return _cut(space, cons, out, cuts, k_late) if best_effort else None
         else:
             move = max(1, math.ceil(d / (space.v_cap * space.tau) - 1e-9))
-            turn = space.corner_steps(h, pb - pa)
+            at_start = not out and pa[0] == space.start[0] and pa[1] == space.start[1]
+            turn = space.path_corner_steps(h, pb - pa, at_start)
             for s in dict.fromkeys((ka + turn, max(ka + turn, k_prev, kb - move))):
                 if (s == ka or edge_ok(space, cons, pa, ka, pa, s)) and edge_ok(
                     space, cons, pa, s, pb, s + move

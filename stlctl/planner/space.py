@@ -43,6 +43,13 @@ cap turns in place before every edge of a plan (:attr:`PlanningSpace.steer_turns
 turners follow plain corners while driving: a TurtleBot (1.5 rad/s, reversing at 0.26 m/s),
 and forward-only random missions at 1.2-1.9 rad/s, which turn-in-place timing left without a
 plan in their windows (4 of 84); at 0.4-0.66 rad/s IPOPT could not follow plain plans."""
+SHARP_CORNER = 2.0
+"""rad: a robot that cannot reverse (``v_min >= 0``) but turns at :data:`SLOW_TURN_RATE` or
+faster rounds plain corners while driving, but not a corner sharper than this (a U-turn):
+its tree paths hold before each such corner as long as turning there at ω_max takes
+(:attr:`PlanningSpace.sharp_turns`).  Wide random seeds 216 and 280 (forward-only, 1.99 and
+1.44 rad/s) had U-turns of 2.7-3.1 rad driven at the cap without a stop, and IPOPT called
+their first plans infeasible (7.5 and 5.6 s CPU)."""
 SLOW_TURN_REVERSING = 0.7
 """rad/s: a robot whose ω_max is below this turns in place before every edge even when it
 reverses at the cap (the turn then to the nearer of the edge's two ways).  Reversing halves a
@@ -199,11 +206,41 @@ class PlanningSpace:
             return True
         return self.omega_max < SLOW_TURN_RATE and self.v_reverse < self.v_cap
 
+    @property
+    def sharp_turns(self) -> bool:
+        """Whether tree paths hold before corners sharper than :data:`SHARP_CORNER` only (and
+        turn from the start heading): a robot turning in place at :data:`SLOW_TURN_RATE` or
+        faster that cannot reverse at all (one that backs up, if slowly, U-turns so).  Only
+        with ``turn_time``; never together with :attr:`steer_turns`."""
+        return (
+            self.turn_time
+            and self.turn_radius <= 0.0
+            and not self.reverse
+            and self.omega_max >= SLOW_TURN_RATE
+        )
+
+    @property
+    def turned_paths(self) -> bool:
+        """Whether tree and direct paths are re-timed with turns in place
+        (:func:`~stlctl.planner.rrt.turned`): :attr:`steer_turns` or :attr:`sharp_turns`."""
+        return self.steer_turns or self.sharp_turns
+
+    def path_corner_steps(self, heading: float, direction: np.ndarray, at_start: bool) -> int:
+        """:meth:`corner_steps` for :func:`~stlctl.planner.rrt.turned`: with
+        :attr:`sharp_turns`, 0 for a corner up to :data:`SHARP_CORNER` (the turn from the
+        start heading, ``at_start``, always counts)."""
+        steps = self.corner_steps(heading, direction)
+        if steps and not at_start and not self.steer_turns and self.sharp_turns:
+            ang = abs(math.remainder(math.atan2(direction[1], direction[0]) - heading, 2 * math.pi))
+            if ang <= SHARP_CORNER:
+                return 0
+        return steps
+
     def root_heading(self, p: np.ndarray, came_from: np.ndarray | None = None) -> float:
         """The heading the robot has at a tree's root ``p``: that of ``came_from -> p``,
         the start heading at the start position when nothing came before, else unknown
-        (NaN).  Unknown as well when edges do not steer turns (:attr:`steer_turns`)."""
-        if not self.steer_turns:
+        (NaN).  Unknown as well when paths are not turned (:attr:`turned_paths`)."""
+        if not self.turned_paths:
             return math.nan
         if came_from is not None:
             d = np.asarray(p) - np.asarray(came_from)
