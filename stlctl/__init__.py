@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:  # pragma: no cover - typing only
     from stlctl.result import Result
+    from stlctl.team.result import TeamResult
 
 from stlctl._version import __version__
 from stlctl.deferred import deferred
@@ -37,14 +38,23 @@ _LAZY = {
 }
 
 
-def save(result: Result, folder: Path | str, *, plots: bool = False) -> Path:
+def save(result: Result | TeamResult, folder: Path | str, *, plots: bool = False) -> Path:
     """Write ``result`` as ``stlctl solve`` does (design §4) into ``folder``, whole or not at
     all; figures only with ``plots`` (see :func:`plot_result`).  Returns the folder.
 
     A thin wrapper over :func:`stlctl.outputs.write_result` (it refuses to replace a folder
-    stlctl did not write).
+    stlctl did not write); a team's result (:class:`stlctl.team.result.TeamResult`, what
+    :func:`solve` returns for a team mission) over
+    :func:`stlctl.team.outputs.write_team_result`.
     """
-    _outputs.write_result(result, Path(folder), plots=plots)
+    from stlctl.team.result import TeamResult as _TeamResult
+
+    if isinstance(result, _TeamResult):
+        from stlctl.team.outputs import write_team_result
+
+        write_team_result(result, Path(folder), plots=plots)
+    else:
+        _outputs.write_result(result, Path(folder), plots=plots)
     return Path(folder)
 
 

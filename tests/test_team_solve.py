@@ -68,6 +68,18 @@ def test_each_team_mission_solves_and_passes_check_in_another_process(
     assert "satisfied" in proc.stdout
 
 
+def test_the_api_saves_a_team_result_as_solve_does(
+    results: dict[str, TeamResult], tmp_path: Path
+) -> None:
+    """``stlctl.save`` of what ``stlctl.solve`` returns for a team (it raised on a
+    TeamResult, reading a lone robot's mission fields)."""
+    import stlctl
+
+    out = stlctl.save(results["door-swap"], tmp_path / "t")
+    report = json.loads((out / "report.json").read_text())
+    assert report["status"] == "solved" and (out / "trajectory.json").is_file()
+
+
 @pytest.mark.parametrize("name", FAST)
 def test_separating_rows_keep_every_refined_pair_apart(
     name: str, results: dict[str, TeamResult]
