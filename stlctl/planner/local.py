@@ -446,18 +446,24 @@ class Attempt:
                 self.space, self.pos, self.now, target, k1, self.cons, self.rng, self.before
             )
             if seg is None:
-                seg = self.grow(target, early, k1, best_effort=True)
+                seg = self.grow(target, early, k1, best_effort=True, space=self.ahead_space(k1))
         else:
             seg = None if self.space.turn_radius > 0.0 else self.straight_towards(target, k1)
-        if seg is None and self.space.stage <= 0:  # a best-effort tree, its budget scaled
-            s = self.tree_space(k1)  # to the edges k1 leaves room for
-            edges = math.ceil((k1 - self.now) / s.dk)
-            budget = min(s.tree_budget, max(LOOKAHEAD_MIN, LOOKAHEAD_PER_EDGE * edges) * 4)
-            if budget < s.tree_budget:
-                s = replace(s, tree_budget=budget)
-            seg = self.grow(target, early, k1, best_effort=True, space=s)
+        if seg is None and self.space.stage <= 0:  # a best-effort tree
+            seg = self.grow(target, early, k1, best_effort=True, space=self.ahead_space(k1))
         if seg:
             self.path.extend(seg)
+
+    def ahead_space(self, k1: int) -> PlanningSpace:
+        """The space of a best-effort lookahead tree until ``k1``: its budget scaled to the
+        edges ``k1`` leaves room for (a quarter budget at most), for one robot and a team
+        robot alike (a team's tree that cannot reach the spot -- a hold still to keep -- spent
+        the whole quarter: patrol-meet 0.6 s CPU of 2 s per such tree); one robot's in the
+        :meth:`tree_space` of its standing constraints."""
+        s = self.tree_space(k1) if self.space.stage <= 0 else self.space
+        edges = math.ceil((k1 - self.now) / s.dk)
+        budget = min(s.tree_budget, max(LOOKAHEAD_MIN, LOOKAHEAD_PER_EDGE * edges) * 4)
+        return replace(s, tree_budget=budget) if budget < s.tree_budget else s
 
     def make_room(self, k1: int) -> bool:
         """A team robot (``space.stage > 0``) that cannot wait where it is until ``k1`` (another
