@@ -88,6 +88,30 @@ def _runs(
     return out
 
 
+RUNS_KEPT = 4
+"""Masks whose :func:`_runs` are kept (:func:`_cached_runs`), the least recently used dropped
+first (each holds about 56 cost arrays of the grid's size)."""
+
+_runs_kept: OrderedDict[tuple[bytes, tuple[int, ...], float], list] = OrderedDict()
+
+
+def _cached_runs(
+    ok: np.ndarray, h: float
+) -> list[tuple[tuple[slice, slice], tuple[slice, slice], np.ndarray]]:
+    """:func:`_runs` of ``ok`` and ``h``, made once per mask: the goal fields over one free
+    space (one per target and depth, :func:`goal_field`) share the mask, and building the runs
+    was a third of their relaxation (issue 22's door puzzle 1)."""
+    key = (np.ascontiguousarray(ok, dtype=bool).tobytes(), ok.shape, float(h))
+    if key in _runs_kept:
+        _runs_kept.move_to_end(key)
+        return _runs_kept[key]
+    runs = _runs(ok, h)
+    _runs_kept[key] = runs
+    while len(_runs_kept) > RUNS_KEPT:
+        _runs_kept.popitem(last=False)
+    return runs
+
+
 def _cut(d: int, n: int) -> tuple[slice, slice]:
     return slice(max(d, 0), n + min(d, 0)), slice(max(-d, 0), n + min(-d, 0))
 
@@ -96,7 +120,7 @@ def _relax(dist: np.ndarray, ok: np.ndarray, h: float, aim: np.ndarray | None = 
     """Octile distances over the ``ok`` cells, relaxed in place from ``dist`` until nothing
     changes (:func:`_runs`); with ``aim``, until the nearest ``aim`` cell is final.  Returns
     the sweeps made."""
-    runs = _runs(ok, h)
+    runs = _cached_runs(ok, h)
     sweeps = 0
     while True:
         sweeps += 1
@@ -178,10 +202,7 @@ def goal_field(free: BaseGeometry, goal: BaseGeometry, cells: int = CELLS) -> Di
     if key in _goal_fields:
         _goal_fields.move_to_end(key)
         return _goal_fields[key]
-    x0, y0, h, nx, ny = _grid(free, cells)
-    X, Y = np.meshgrid(x0 + h * np.arange(nx), y0 + h * np.arange(ny))
-    shapely.prepare(free)
-    ok = shapely.intersects_xy(free, X.ravel(), Y.ravel()).reshape(X.shape)
+    x0, y0, h, X, Y, ok = _strict_cells(free, key[0], int(cells))
     aim = shapely.intersects_xy(goal, X.ravel(), Y.ravel()).reshape(X.shape) & ok
     out: DistanceField | None = None
     if aim.any():
@@ -192,6 +213,32 @@ def goal_field(free: BaseGeometry, goal: BaseGeometry, cells: int = CELLS) -> Di
     while len(_goal_fields) > GOAL_FIELDS:
         _goal_fields.popitem(last=False)
     return out
+
+
+_strict_kept: OrderedDict[
+    tuple[bytes, int], tuple[float, float, float, np.ndarray, np.ndarray, np.ndarray]
+] = OrderedDict()
+
+
+def _strict_cells(
+    free: BaseGeometry, wkb: bytes, cells: int
+) -> tuple[float, float, float, np.ndarray, np.ndarray, np.ndarray]:
+    """The grid over ``free`` (WKB ``wkb``): origin, cell, centres' coordinates and the mask
+    of centres in ``free``; once per space, shared by its goal fields (read-only)."""
+    key = (wkb, cells)
+    if key in _strict_kept:
+        _strict_kept.move_to_end(key)
+        return _strict_kept[key]
+    x0, y0, h, nx, ny = _grid(free, cells)
+    X, Y = np.meshgrid(x0 + h * np.arange(nx), y0 + h * np.arange(ny))
+    shapely.prepare(free)
+    ok = shapely.intersects_xy(free, X.ravel(), Y.ravel()).reshape(X.shape)
+    for a in (X, Y, ok):
+        a.flags.writeable = False
+    _strict_kept[key] = made = (x0, y0, h, X, Y, ok)
+    while len(_strict_kept) > RUNS_KEPT:
+        _strict_kept.popitem(last=False)
+    return made
 
 
 _NEIGHBOURS = [(di, dj) for di in (-1, 0, 1) for dj in (-1, 0, 1) if di or dj]
