@@ -42,6 +42,24 @@ class DistanceField:
         X, Y = np.meshgrid(self.x0 + self.h * np.arange(nx), self.y0 + self.h * np.arange(ny))
         return shapely.points(X.ravel(), Y.ravel())
 
+    @cached_property
+    def steps(self) -> tuple[np.ndarray, np.ndarray]:
+        """Per cell, the least ``dist`` of a neighbour plus the move to it, and that neighbour
+        (its row-major index; the first in row-major order on a tie), as :func:`descent`
+        takes them, for all cells at once (flat arrays, made on first use)."""
+        ny, nx = self.dist.shape
+        padded = np.pad(self.dist, 1, constant_values=np.inf)
+        cand = np.stack(
+            [
+                padded[1 + di : 1 + di + ny, 1 + dj : 1 + dj + nx] + self.h * math.hypot(di, dj)
+                for di, dj in _NEIGHBOURS
+            ]
+        )
+        k = np.argmin(cand, axis=0)  # the first least: row-major order of the neighbours
+        best = np.take_along_axis(cand, k[None], axis=0)[0]
+        off = np.array([di * nx + dj for di, dj in _NEIGHBOURS])
+        return best.ravel(), off[k].ravel() + np.arange(ny * nx)
+
     def to(self, region: BaseGeometry, *, lower: bool = True) -> float:
         """A lower bound on the free-path length from the source to ``region`` (inf: none);
         with ``lower=False`` the octile length itself, an estimate of the shortest path."""
@@ -255,22 +273,19 @@ def descent(field: DistanceField, p: np.ndarray) -> list[tuple[int, int]] | None
     j = int(np.clip(round((p[0] - field.x0) / h), 0, nx - 1))
     chain = [(i, j)]
     here = float(dist[i, j])
+    if here <= 0.0:
+        return chain
+    best, nxt = field.steps
+    flat, c = dist.ravel(), i * nx + j
     while here > 0.0:
-        best = min(
-            (
-                (float(dist[i + di, j + dj]) + h * math.hypot(di, dj), i + di, j + dj)
-                for di, dj in _NEIGHBOURS
-                if 0 <= i + di < ny and 0 <= j + dj < nx
-            ),
-            default=None,
-        )
-        if best is None or not math.isfinite(best[0]) or len(chain) > nx * ny:
+        b = best.item(c)
+        if not math.isfinite(b) or len(chain) > nx * ny:
             return None
-        if math.isfinite(here) and not best[0] <= here + 1e-9:
+        if math.isfinite(here) and not b <= here + 1e-9:
             return None
-        _, i, j = best
-        here = float(dist[i, j])
-        chain.append((i, j))
+        c = nxt.item(c)
+        here = flat.item(c)
+        chain.append(divmod(c, nx))
     return chain
 
 
