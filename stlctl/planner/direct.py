@@ -105,19 +105,25 @@ def pulled(
 
     def furthest(i: int) -> int:
         geom = space.free if free is None or i == 0 else free
+        if i >= n - 1:
+            return i
+        later = arr[i + 1 :]
+        same = (later == arr[i]).all(axis=1)
+        segs = np.empty((len(later), 2, 2))
+        segs[:, 0] = arr[i]
+        segs[:, 1] = later
+        lines = np.empty(len(later), dtype=object)  # made at once: one call, not one a chunk
+        lines[~same] = shapely.linestrings(segs[~same])
         hi = n - 1
         while hi > i:
             lo = max(i + 1, hi - PULL_CHUNK + 1)
-            ends = arr[lo : hi + 1]
-            segs = np.empty((len(ends), 2, 2))
-            segs[:, 0] = arr[i]
-            segs[:, 1] = ends
-            same = (ends == arr[i]).all(axis=1)
+            part, ends = slice(lo - i - 1, hi - i), arr[lo : hi + 1]
+            sm = same[part]
             ok = np.zeros(len(ends), dtype=bool)
-            if (~same).any():
-                ok[~same] = shapely.covers(geom, shapely.linestrings(segs[~same]))
-            if same.any():
-                ok[same] = shapely.intersects_xy(geom, ends[same, 0], ends[same, 1])
+            if not sm.all():
+                ok[~sm] = shapely.covers(geom, lines[part][~sm])
+            if sm.any():
+                ok[sm] = shapely.intersects_xy(geom, ends[sm, 0], ends[sm, 1])
             hit = np.flatnonzero(ok)
             if len(hit):
                 return lo + int(hit[-1])
