@@ -226,6 +226,51 @@ def test_a_target_only_the_speed_cap_keeps_out_of_reach_is_planned_faster() -> N
     assert far.reason.value == "unreachable" and "speed_margin" not in far.message
 
 
+def test_unreachable_prints_the_distance_and_the_reach_apart() -> None:
+    """A goal 10.002 m away with 10 m of reach said "10.00 m ..., further than v_max x
+    20 s = 10.00 m": the planner's message must show the gap."""
+    from stlctl.mission import load_mission
+    from stlctl.stl.fragment import subtasks
+
+    m = load_mission(
+        {
+            "workspace": {"box": [0, 0, 12, 2]},
+            "tau": 0.1,
+            "robot": {"start": [0.5, 1.0, 0.0], "v": [-0.5, 0.5], "omega": [-1, 1]},
+            "regions": {"goal": {"box": [10.502, 0.5, 11.9, 1.5]}},
+            "spec": "F[0,20] goal",
+        }
+    )
+    d = decompose(subtasks(m.formula, m.tau))
+    res = sample(planning_space(m), d, np.random.default_rng(0), deadline=time.monotonic() + 30)
+    assert not res.ok and res.reason == Reason.UNREACHABLE
+    assert "is 10.002 m from the start, further than v_max x 20 s = 10.000 m" in res.message
+
+
+def test_a_speed_beyond_v_max_names_the_planners_margin() -> None:
+    """A goal 9.99 m away in 20 s at v_max = 0.5 m/s (0.4995 m/s needed) said "needs about
+    0.51 m/s, more than v_max = 0.5 m/s", as if the spec were infeasible: that speed is to the
+    planner's target, kept optimizer.margin inside the region."""
+    from stlctl.mission import load_mission
+    from stlctl.stl.fragment import subtasks
+
+    m = load_mission(
+        {
+            "workspace": {"box": [0, 0, 12, 2]},
+            "tau": 0.1,
+            "robot": {"start": [0.5, 1.0, 0.0], "v": [-0.5, 0.5], "omega": [-1, 1]},
+            "regions": {"goal": {"box": [10.49, 0.5, 11.9, 1.5]}},
+            "spec": "F[0,20] goal",
+        }
+    )
+    d = decompose(subtasks(m.formula, m.tau))
+    res = sample(planning_space(m), d, np.random.default_rng(0), deadline=time.monotonic() + 30)
+    assert not res.ok and res.reason == Reason.PLANNER_BUDGET
+    assert "more than v_max = 0.5 m/s" in res.message
+    assert "kept optimizer.margin = 0.05 m inside" in res.message
+    assert "may still be feasible" in res.message
+
+
 @pytest.mark.parametrize(
     ("spec", "words"),
     [

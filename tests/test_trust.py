@@ -118,6 +118,25 @@ def test_a_target_out_of_reach_in_time_is_too_far() -> None:
     assert certify(_mission("F[0,8] goal")) is None  # 7.0 m in 8 s is fine
 
 
+def test_too_far_prints_the_distance_and_the_reach_apart() -> None:
+    """A goal 10.02 m away with 10 m of reach said "it is 10 m ..., further than v_max x
+    20 s = 10 m" (3 significant digits each): the numbers must show the gap."""
+    cert = certify(
+        load_mission(
+            {
+                "workspace": {"box": [0, 0, 12, 2]},
+                "tau": 0.1,
+                "robot": {"start": [0.5, 1.0, 0.0], "v": [-0.5, 0.5], "omega": [-1, 1]},
+                "regions": {"goal": {"box": [10.52, 0.5, 11.9, 1.5]}},
+                "spec": "F[0,20] goal",
+            }
+        )
+    )
+    assert cert is not None and cert.kind == "too_far"
+    assert "it is 10.02 m from the start" in cert.message
+    assert "v_max x 20 s = 10 m" in cert.message
+
+
 def test_the_real_v_max_not_the_speed_margin() -> None:
     """7 m in 7.5 s needs 0.93 m/s: out of the planner's 0.6 v_max, but not of v_max."""
     m = _mission("F[0,7.5] goal", planner={"speed_margin": 0.6})

@@ -56,6 +56,7 @@ from shapely.geometry.base import BaseGeometry
 from stlctl.errors import StlNodeError
 from stlctl.geometry import Shape
 from stlctl.planner.geodesic import DistanceField, distance_field
+from stlctl.planner.wording import apart
 from stlctl.stl.ast import (
     Always,
     And,
@@ -390,9 +391,10 @@ class _Robot:
             return "start_outside", (
                 f"the robot must be in {what} from t = 0, but the start is {d:.3g} m from it"
             )
+        far, near = apart(d, self.geo.v_max * late, 3, "g")
         return "too_far", (
-            f"the robot must be in {what} {when}, but it is {d:.3g} m {way}, further than "
-            f"v_max x {fmt_time(late)} s = {self.geo.v_max * late:.3g} m"
+            f"the robot must be in {what} {when}, but it is {far} m {way}, further than "
+            f"v_max x {fmt_time(late)} s = {near} m"
         )
 
 

@@ -25,6 +25,7 @@ from stlctl.planner.local import Attempt, Req
 from stlctl.planner.reach import unreachable
 from stlctl.planner.space import PlanningSpace, RegionTable, region_table
 from stlctl.planner.stlsat import drops, pairs_of
+from stlctl.planner.wording import apart
 from stlctl.stl.fragment import Kind, SubTask
 
 
@@ -468,7 +469,12 @@ def sample(
             hint = _no_way(space, st, p_fail)
             break
         if st is not None and v > space.v_max:
-            hint = f" ({st} needs about {v:.2f} m/s, more than v_max = {space.v_max:g} m/s)"
+            need, most = apart(v, space.v_max, 3, "g")
+            hint = (
+                f" ({st} needs about {need} m/s, more than v_max = {most} m/s, to the planner's"
+                f" target, its region kept optimizer.margin = {space.margin:g} m inside; the spec"
+                " itself may still be feasible)"
+            )
             break
         if caps[-1] >= space.v_max * (1 - 1e-9):
             break

@@ -24,6 +24,7 @@ from shapely.geometry.base import BaseGeometry
 from stlctl.decompose import Decomposition
 from stlctl.planner.geodesic import DistanceField, distance_field
 from stlctl.planner.space import PlanningSpace, RegionTable
+from stlctl.planner.wording import apart
 from stlctl.regions import PlanRegion
 from stlctl.stl.fragment import Kind, SubTask
 
@@ -125,7 +126,8 @@ def unreachable(
             )
             return Unreachable(st, _task_of(decomp, late), why)
         if d > reach + 1e-9:
-            why = f"is {d:.2f} m {way}, further than v_max x {late * space.tau:g} s = {reach:.2f} m"
+            far, near = apart(d, reach)
+            why = f"is {far} m {way}, further than v_max x {late * space.tau:g} s = {near} m"
             if st.kind == Kind.G:
                 why += f" (the robot must be inside it from t = {late * space.tau:g} s on)"
             return Unreachable(st, _task_of(decomp, late), why)
