@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import mmap
 import struct
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -57,6 +57,29 @@ def _string(buf: memoryview, off: int) -> tuple[str, int]:
     return bytes(buf[off + 4 : end]).decode("utf-8"), end
 
 
+def _scan(
+    path: Path,
+    magic: bytes,
+    kind: str,
+    owner: str,
+    records: Callable[..., int],
+) -> tuple[int, int]:
+    """The file's size and the bytes read as complete records: the file mapped, its
+    ``magic`` checked, then ``records(buf, len(magic), top=True)`` over the rest."""
+    with path.open("rb") as fh:
+        size = fh.seek(0, 2)
+        if size < len(magic):
+            raise ValueError(f"shorter than {owner} magic")
+        with mmap.mmap(fh.fileno(), 0, access=mmap.ACCESS_READ) as mm:
+            buf = memoryview(mm)
+            try:
+                if bytes(buf[: len(magic)]) != magic:
+                    raise ValueError(f"not {kind} (bad magic)")
+                return size, records(buf, len(magic), top=True)
+            finally:
+                buf.release()
+
+
 class SalvagedMcap:
     """The schemas, channels and messages of an MCAP file's complete records."""
 
@@ -70,18 +93,7 @@ class SalvagedMcap:
         self.end = 0  # bytes of the file read as complete records
         self.size = 0
         self.typestore: Any = None
-        with path.open("rb") as fh:
-            self.size = fh.seek(0, 2)
-            if self.size < len(MAGIC):
-                raise ValueError("shorter than the MCAP magic")
-            with mmap.mmap(fh.fileno(), 0, access=mmap.ACCESS_READ) as mm:
-                buf = memoryview(mm)
-                try:
-                    if bytes(buf[:8]) != MAGIC:
-                        raise ValueError("not an MCAP file (bad magic)")
-                    self.end = self._records(buf, 8, top=True)
-                finally:
-                    buf.release()
+        self.size, self.end = _scan(path, MAGIC, "an MCAP file", "the MCAP", self._records)
         self._types()
 
     # ------------------------------------------------------------------ scanning
@@ -233,18 +245,9 @@ class SalvagedRos1:
         self.end = 0
         self.size = 0
         self.typestore: Any = None
-        with path.open("rb") as fh:
-            self.size = fh.seek(0, 2)
-            if self.size < len(_ROS1_MAGIC):
-                raise ValueError("shorter than the ROS 1 bag magic")
-            with mmap.mmap(fh.fileno(), 0, access=mmap.ACCESS_READ) as mm:
-                buf = memoryview(mm)
-                try:
-                    if bytes(buf[: len(_ROS1_MAGIC)]) != _ROS1_MAGIC:
-                        raise ValueError("not a ROS 1 bag (bad magic)")
-                    self.end = self._records(buf, len(_ROS1_MAGIC), top=True)
-                finally:
-                    buf.release()
+        self.size, self.end = _scan(
+            path, _ROS1_MAGIC, "a ROS 1 bag", "the ROS 1 bag", self._records
+        )
         self._types()
 
     def _records(self, buf: memoryview, pos: int, *, top: bool) -> int:
