@@ -287,3 +287,19 @@ def test_wide_seed_280_solves_on_its_first_plan() -> None:
     res = solve(mission, seed=0, time_limit=0)
     assert res.solved, res.message
     assert res.attempts["plans"] == 1
+
+
+def test_the_last_union_of_a_task_is_entered_at_the_piece_towards_what_follows() -> None:
+    """A union visited last in a local task is entered at the piece that also heads for the
+    targets after the task (``tour(..., then=...)``), not the one nearer as the crow flies:
+    wide seed 340 stayed in a pocket 1.4 m away instead of the piece next to its next
+    target, and the next local task ran out of time."""
+    space = planning_space(_tight_window())
+    near, on_the_way = _box("cliff", 6.0, 1.5), _box("well", 3.5, 1.5)
+    union = Visit(0, 400, (near, on_the_way), stay=20)
+    p = np.array([5.0, 1.5])
+    assert tour(space, p, 0, [union])[0][1] is near
+    after = (_box("bay", 2.5, 1.5),)
+    assert tour(space, p, 0, [union], then=[after])[0][1] is on_the_way
+    far_side = (_box("dock", 7.5, 1.5),)  # what follows lies beyond the near piece: it stays
+    assert tour(space, p, 0, [union], then=[far_side])[0][1] is near

@@ -162,6 +162,7 @@ class Attempt:
         self.heading, self.gear = self.heading0, 0
         self.heads: list[tuple[int, float]] = []
         self.spaces: dict[tuple[str, ...], PlanningSpace] = {}  # ... as trees' spaces
+        self.after: tuple[tuple[PlanRegion, ...], ...] = ()  # the targets after this task
 
     @property
     def pos(self) -> np.ndarray:
@@ -231,6 +232,7 @@ class Attempt:
     ) -> tuple[np.ndarray | None, str]:
         """Con of the attempt's path, or None and the sub-task that failed; ``ahead``: targets
         of the next local task to head for at the end (else its most urgent one)."""
+        self.after = self.targets_after(ahead or next_subs)
         while True:
             why = self.start_constraints()
             if why:
@@ -251,6 +253,17 @@ class Attempt:
         if not self.hold(self.task.interval[1]) and not self.make_room(self.task.interval[1]):
             return None, "hold until the local task's end"
         return self.con(), ""
+
+    def targets_after(self, subs: Sequence[SubTask]) -> tuple[tuple[PlanRegion, ...], ...]:
+        """The pieces of each target of ``subs`` (the next local task's, or those the task
+        must end within reach of) the tour's last union heads for: one a stay in the far
+        piece of a union leaves out of reach in time (wide seed 340: a stay in the cliff
+        pocket, then a stay in the bay next to the well and a deadline far left)."""
+        out = []
+        for r in requests(subs, self.table):
+            if not r.optional and r.region.sampler is not None:
+                out.append(self.table.pieces(r.st))
+        return tuple(out)
 
     def laxity(self, r: Req) -> float:
         _, late = r.window()
@@ -308,7 +321,7 @@ class Attempt:
                 )
                 for r in cand
             ]
-            order = tour(self.space, self.pos, self.now, visits)
+            order = tour(self.space, self.pos, self.now, visits, self.after)
             first = cand[order[0][0]]
             if len(order) > 1 and first.period() > 0 and first.last_hit == self.now:
                 # a patrol hit now, its stay already as long as the others allow: the tour

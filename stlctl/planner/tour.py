@@ -93,15 +93,18 @@ def _walk(
     visits: Sequence[Visit],
     order: Sequence[int],
     near: Near = _nearest,
+    then: Sequence[tuple[PlanRegion, ...]] = (),
 ) -> tuple[float, int, list[PlanRegion]]:
     """Length, largest estimated lateness (steps past a deadline, 0 if none) and chosen pieces
     of visiting ``order`` from ``(p, now)``.
 
     Each union is entered at the piece minimising the way in plus the way on to the next
-    visit's nearest piece.  After a patrol (``period`` > 0) each later visit, up to the
-    patrol's ``until``, is late by as much as getting back to the patrol misses ``period``
-    after its visit, unless a round trip from the patrol to it fits in ``period`` (the robot
-    can go back in between: the patrol is visited again, by Alg. 2, until ``until``)."""
+    visit's nearest piece; after the last visit, the way on to the furthest of ``then`` (the
+    targets that come after the local task, each a union of pieces).  After a patrol
+    (``period`` > 0) each later visit, up to the patrol's ``until``, is late by as much as
+    getting back to the patrol misses ``period`` after its visit, unless a round trip from
+    the patrol to it fits in ``period`` (the robot can go back in between: the patrol is
+    visited again, by Alg. 2, until ``until``)."""
     length, t, late, chosen = 0.0, now, 0, []
     patrols: list[tuple[int, PlanRegion, int, int]] = []  # (back by, piece, until, period)
     for j, v in enumerate(order):
@@ -109,7 +112,7 @@ def _walk(
         best = (math.inf, visits[v].pieces[0])
         for piece in visits[v].pieces:
             d, q = near(piece, p)
-            on = 0.0 if nxt is None else min(near(x, q)[0] for x in nxt.pieces)
+            on = _way_on(near, q, nxt.pieces if nxt is not None else None, then)
             if d + on < best[0]:
                 best = (d + on, piece)
         d, q = near(best[1], p)
@@ -132,6 +135,19 @@ def _walk(
     return length, late, chosen
 
 
+def _way_on(
+    near: Near,
+    q: np.ndarray,
+    nxt: tuple[PlanRegion, ...] | None,
+    then: Sequence[tuple[PlanRegion, ...]],
+) -> float:
+    """The straight way on from ``q``: to the next visit's nearest piece, or after the last
+    visit to the furthest target of ``then`` (each at its nearest piece; 0 for none)."""
+    if nxt is not None:
+        return min(near(x, q)[0] for x in nxt)
+    return max((min(near(x, q)[0] for x in pieces) for pieces in then), default=0.0)
+
+
 def _two_opt(
     space: PlanningSpace,
     p: np.ndarray,
@@ -139,11 +155,12 @@ def _two_opt(
     visits: Sequence[Visit],
     order: list[int],
     near: Near = _nearest,
+    then: Sequence[tuple[PlanRegion, ...]] = (),
 ) -> list[int]:
     """2-opt (reverse a stretch) and or-opt (move one visit) until neither improves the walk:
     less estimated lateness first, then shorter; moving a union visit lets it change to the
     piece that fits."""
-    best = _walk(space, p, now, visits, order, near)[1::-1]
+    best = _walk(space, p, now, visits, order, near, then)[1::-1]
     improved = True
     while improved:
         improved = False
@@ -154,7 +171,7 @@ def _two_opt(
             rest = order[:i] + order[i + 1 :]
             moves.extend([*rest[:j], order[i], *rest[j:]] for j in range(n) if j != i)
         for cand in moves:
-            late, length = _walk(space, p, now, visits, cand, near)[1::-1]
+            late, length = _walk(space, p, now, visits, cand, near, then)[1::-1]
             c = (late, length)
             if c[0] < best[0] or (c[0] == best[0] and c[1] < best[1] - 1e-9):
                 order, best, improved = cand, c, True
@@ -163,9 +180,14 @@ def _two_opt(
 
 
 def tour(
-    space: PlanningSpace, p: np.ndarray, now: int, visits: Sequence[Visit]
+    space: PlanningSpace,
+    p: np.ndarray,
+    now: int,
+    visits: Sequence[Visit],
+    then: Sequence[tuple[PlanRegion, ...]] = (),
 ) -> list[tuple[int, PlanRegion]]:
-    """A short order of ``visits`` from ``(p, now)`` as (visit index, piece) pairs.
+    """A short order of ``visits`` from ``(p, now)`` as (visit index, piece) pairs; ``then``:
+    the targets after them (the next local task's), which the last visit's piece heads for.
 
     Candidates: the 2-opt tour, earliest deadline first and least laxity first; the one with
     the smallest estimated lateness wins, the shortest among those that meet every window."""
@@ -179,7 +201,7 @@ def tour(
         left.discard(v)
         q = min((near(x, q) for x in visits[v].pieces), key=lambda r: r[0])[1]
     if len(order) <= MAX_2OPT:
-        order = _two_opt(space, p, now, visits, order, near)
+        order = _two_opt(space, p, now, visits, order, near, then)
     pos = {v: i for i, v in enumerate(order)}
     edf = sorted(order, key=lambda i: (visits[i].late, pos[i]))
 
@@ -190,7 +212,7 @@ def tour(
     llf = sorted(order, key=lambda i: (laxity(i), pos[i]))
     best: tuple[tuple[int, float], list[int], list[PlanRegion]] | None = None
     for cand in (order, edf, llf):
-        length, late, pieces = _walk(space, p, now, visits, cand, near)
+        length, late, pieces = _walk(space, p, now, visits, cand, near, then)
         if best is None or (late, length) < best[0]:
             best = ((late, length), cand, pieces)
     assert best is not None
