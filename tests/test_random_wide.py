@@ -303,3 +303,30 @@ def test_the_last_union_of_a_task_is_entered_at_the_piece_towards_what_follows()
     assert tour(space, p, 0, [union], then=[after])[0][1] is on_the_way
     far_side = (_box("dock", 7.5, 1.5),)  # what follows lies beyond the near piece: it stays
     assert tour(space, p, 0, [union], then=[far_side])[0][1] is near
+
+
+def test_a_best_effort_path_is_cut_on_the_edge_it_drives_when_time_runs_out() -> None:
+    """A slow turner's best-effort path of one long edge that its turn leaves no time to
+    finish drives the part of the edge that ``k_late`` leaves time for (after the turn, at
+    the cap) and holds there, instead of standing still (wide seed 562: 2.3 m in 10.5 s at
+    0.25 m/s after a 3.7-s turn, the lookahead never left the robot's spot)."""
+    from stlctl.planner.rrt import Constraint, turned
+
+    space = planning_space(_tight_window(v=[0.0, 1.0], omega=[-0.5, 0.5]))
+    space = space.with_cap(0.5, turn_time=True)  # tau 0.1: 0.05 m a step, 0.05 rad a step
+    root = (np.array([1.0, 1.5]), 0)  # heading east
+    east = [(np.array([3.0, 1.5]), 40)]  # 2 m: 40 steps at the cap, no turn
+    part = turned(space, root, east, [], 0.0, 0, 20, best_effort=True)
+    assert part is not None and [k for _, k in part] == [20]
+    assert np.allclose(part[0][0], [2.0, 1.5])
+    assert turned(space, root, east, [], 0.0, 0, 20) is None  # a whole path or none
+    north = [(np.array([1.0, 2.5]), 60)]  # a quarter turn (32 steps), then 20 steps
+    quarter = space.corner_steps(0.0, north[0][0] - root[0])
+    part = turned(space, root, north, [], 0.0, 0, quarter + 10, best_effort=True)
+    assert part is not None and [k for _, k in part] == [quarter, quarter + 10]
+    assert np.array_equal(part[0][0], root[0]) and np.allclose(part[1][0], [1.0, 2.0])
+    assert turned(space, root, north, [], 0.0, 0, quarter, best_effort=True) is None  # all turn
+    # a part that breaks a constraint is not driven: the cut falls back to the vertices
+    low = plan_region("low", shapely.box(0.0, 0.0, 12.0, 1.9), 0.0)
+    cons = [Constraint(0, 100, low)]
+    assert turned(space, root, north, cons, 0.0, 0, quarter + 10, best_effort=True) is None

@@ -312,7 +312,8 @@ def turned(
     tree's path left it, if that is later.  Then it holds to ``k_early`` (``k_late`` with
     ``best_effort``).  None when the path arrives after ``k_late`` or no timing holds: the
     tree's own edges may turn faster than the robot can.  With ``best_effort`` (a tree that
-    only heads for a target) the path is cut instead after the last vertex it reaches by
+    only heads for a target) the path is cut instead where ``k_late`` finds it: on the edge
+    it is driving then (:func:`_part_edge`), else after the last vertex it reaches by
     ``k_late`` that can hold there until then (None when that is the root)."""
     out: Path = []
     pa, ka = root
@@ -321,6 +322,7 @@ def turned(
     cuts: list[int] = []  # best effort: len(out) after each vertex reached by k_late
     for pb, kb in path:
         d = math.dist(pa, pb)
+        move_k = 0  # steps of driving the edge (after its turn)
         if d == 0.0:  # a wait of the tree's path (teams): to its time, at least one step
             k = max(kb, ka + 1)
             if not edge_ok(space, cons, pa, ka, pb, k):
@@ -336,12 +338,13 @@ def turned(
                     break
             else:
                 return _cut(space, cons, out, cuts, k_late) if best_effort else None
-            if s > ka:
+            if s > ka and not (best_effort and s + move > k_late):
                 out.append((pa.copy(), s))
-            k = s + move
+            k, move_k = s + move, move
             h = math.atan2(pb[1] - pa[1], pb[0] - pa[0])
         if best_effort and k > k_late:
-            return _cut(space, cons, out, cuts, k_late)
+            part = _part_edge(space, cons, pa, ka, pb, k - move_k, k, k_late)
+            return out + part if part else _cut(space, cons, out, cuts, k_late)
         out.append((pb, k))
         cuts.append(len(out))
         pa, ka, k_prev = pb, k, kb
@@ -353,6 +356,32 @@ def turned(
             return None
         out.append((pa.copy(), hold_to))
     return out
+
+
+def _part_edge(
+    space: PlanningSpace,
+    cons: Sequence[Constraint],
+    pa: np.ndarray,
+    ka: int,
+    pb: np.ndarray,
+    s: int,
+    k: int,
+    k_late: int,
+) -> Path | None:
+    """The part of the edge ``pa -> pb`` (held at ``pa`` from ``ka`` to ``s`` to turn, then
+    driven from ``s`` to ``k``) that ``k_late`` leaves time for, held there: the hold, then
+    the point the drive reaches at ``k_late`` (a part of a free segment is free); None when
+    the turn takes all the time, or the part breaks a constraint.  A best-effort path whose
+    one long edge misses its end by a turn otherwise stood still (wide seed 562: 2.3 m in
+    10.5 s at 0.25 m/s after a 3.7-s turn)."""
+    if s >= k_late or k <= k_late:
+        return None
+    pm = pa + (pb - pa) * ((k_late - s) / (k - s))
+    if s > ka and not edge_ok(space, cons, pa, ka, pa, s):
+        return None
+    if not edge_ok(space, cons, pa, s, pm, k_late):
+        return None
+    return ([(pa.copy(), s)] if s > ka else []) + [(pm, k_late)]
 
 
 def _cut(
