@@ -330,3 +330,25 @@ def test_a_best_effort_path_is_cut_on_the_edge_it_drives_when_time_runs_out() ->
     low = plan_region("low", shapely.box(0.0, 0.0, 12.0, 1.9), 0.0)
     cons = [Constraint(0, 100, low)]
     assert turned(space, root, north, cons, 0.0, 0, quarter + 10, best_effort=True) is None
+
+
+def test_a_split_until_is_met_earlier_before_the_cap_is_raised() -> None:
+    """Wide seed 687: an until's last piece shares local task 3 with a patrol whose window
+    leaves no time for both.  Meeting the until's φ2 in an earlier piece (Alg. 2's rule for
+    a split F / until) is tried before the speed cap is raised, whichever of the task's
+    targets failed: the plan keeps the nominal cap (before: raised to v_max, then failing
+    on the patrol, which pulled nothing, and a give-up)."""
+    import time
+
+    from stlctl.decompose import decompose
+    from stlctl.planner import sample
+    from stlctl.stl.fragment import subtasks
+
+    mission = load_mission(yaml.safe_load((REGRESSIONS / "giveup-seed-w687.yaml").read_text()))
+    space = planning_space(mission)
+    space = space.with_cap(space.v_cap, turn_time=True)
+    d = decompose(subtasks(mission.formula, mission.tau))
+    assert any(s.kind.value == "U" for s in d.local_tasks[2].subtasks)  # the until's last piece
+    res = sample(space, d, np.random.default_rng(0), deadline=time.monotonic() + 60)
+    assert res.ok, res.message
+    assert res.v_cap == space.v_cap  # not raised

@@ -265,6 +265,24 @@ def _search(
         named = {str(s) for s in task.subtasks}
         failed = (why,) if why in named else tuple(str(s) for s in task.subtasks)
         where = f"local task {i + 1} {decomp.describe_interval(task.interval)}"
+        if deadline.expired():
+            msg = f"time limit reached while planning {where}; failing: {', '.join(failed)}"
+            out = SampleResult(False, tuple(done), Reason.TIME_LIMIT, i + 1, failed, tuple(tries))
+            return _with(out, backtracks, msg, space), gamma[-1]
+        # the last piece of a split F / until in the failed task: meet it earlier, whether it
+        # failed itself or another target of the task did (its time went into the piece: wide
+        # seed 687, a patrol's window after an until's last piece), before the cap is raised
+        fresh = {n: j for n, j in _to_pull(decomp, task, named).items() if n not in pull}
+        fresh_u = {
+            u: j for u, j in _until_to_pull(decomp, task, named).items() if u not in pull_until
+        }
+        if fresh or fresh_u:
+            pull.update(fresh)
+            pull_until.update(fresh_u)
+            back = min([*fresh.values(), *fresh_u.values()])
+            del done[back:]
+            i = back
+            continue
         if cap_bound:  # no backtracking helps: the same chain is too slow at this cap
             msg = (
                 f"{where}: {why} kept ending out of reach at the speed cap "
@@ -275,21 +293,6 @@ def _search(
                 cap_bound=True,
             )  # fmt: skip
             return _with(out, backtracks, msg, space), gamma[-1]
-        if deadline.expired():
-            msg = f"time limit reached while planning {where}; failing: {', '.join(failed)}"
-            out = SampleResult(False, tuple(done), Reason.TIME_LIMIT, i + 1, failed, tuple(tries))
-            return _with(out, backtracks, msg, space), gamma[-1]
-        fresh = {n: j for n, j in _to_pull(decomp, task, failed).items() if n not in pull}
-        fresh_u = {
-            u: j for u, j in _until_to_pull(decomp, task, failed).items() if u not in pull_until
-        }
-        if fresh or fresh_u:  # the last piece of a split F / until failed: meet it earlier
-            pull.update(fresh)
-            pull_until.update(fresh_u)
-            back = min([*fresh.values(), *fresh_u.values()])
-            del done[back:]
-            i = back
-            continue
         later = _out_of_reach(task, why, used, ahead)
         earlier = must_reach.setdefault(i - 1, []) if i > 0 else []
         if later and i > 0 and not all(any(s is e for e in earlier) for s in later):
