@@ -352,3 +352,57 @@ def test_a_split_until_is_met_earlier_before_the_cap_is_raised() -> None:
     res = sample(space, d, np.random.default_rng(0), deadline=time.monotonic() + 60)
     assert res.ok, res.message
     assert res.v_cap == space.v_cap  # not raised
+
+
+def test_a_patrol_stays_only_as_long_as_the_way_round_a_wall_to_the_next_target_allows() -> None:
+    """A patrol's stay ends when the way to another pending target still fits its window:
+    that way measured through the free space (the distance fields), not as the crow flies.
+    Here b is 1.75 m from the patrol's a straight, 10 m round a wall; by the straight line
+    the robot stayed until step 255 of b's deadline 300 (wide seed 474: 12 m straight, 17 m
+    round a U-shaped room, every attempt late for the next window)."""
+    import time
+
+    from stlctl.deadline import Deadline
+    from stlctl.decompose import decompose
+    from stlctl.planner.geodesic import Fields
+    from stlctl.planner.local import Attempt
+    from stlctl.planner.space import region_table
+    from stlctl.planner.tour import travel_steps
+    from stlctl.stl.fragment import subtasks
+
+    mission = load_mission(
+        {
+            "name": "wall",
+            "workspace": {"box": [0, 0, 10, 6]},
+            "tau": 0.1,
+            "robot": {
+                "model": "unicycle",
+                "start": [4.0, 0.5, 0.0],
+                "v": [-1, 1],
+                "omega": [-2, 2],
+                "radius": 0.1,
+            },
+            "obstacles": [{"box": [4.9, 0.0, 5.1, 5.0]}],
+            "regions": {"a": {"box": [3.5, 0.2, 4.3, 0.8]}, "b": {"box": [5.7, 0.2, 6.5, 0.8]}},
+            "spec": "G[0,60] F[0,30] a & F[20,30] b",
+        }
+    )
+    space = planning_space(mission)
+    d = decompose(subtasks(mission.formula, mission.tau))
+    (task,) = d.local_tasks
+    table = region_table(space, d.subtasks)
+
+    def stay(fields: Fields | None) -> tuple[int, float]:
+        att = Attempt(space, table, task, task.subtasks, np.array([4.0, 0.5]),
+                      np.random.default_rng(0), Deadline.after(None, time.monotonic),
+                      fields=fields)  # fmt: skip
+        patrol, visit = att.reqs
+        assert patrol.period() > 0 and visit.window()[1] == 300
+        att.patrol(patrol, att.reqs)
+        return att.now, att.way_to(visit.region)
+
+    straight_until, straight = stay(None)
+    round_until, way = stay(Fields(space.free))
+    assert straight < 2.0 < 9.0 < way
+    assert straight_until == 300 - travel_steps(space, straight)
+    assert round_until == 300 - travel_steps(space, way) < straight_until

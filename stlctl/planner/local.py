@@ -24,6 +24,7 @@ from stlctl.deadline import Deadline
 from stlctl.decompose import LocalTask
 from stlctl.deferred import deferred
 from stlctl.planner.direct import direct_way
+from stlctl.planner.geodesic import Fields
 from stlctl.planner.reach import component
 from stlctl.planner.reserve import room_region, staging_region
 from stlctl.planner.rrt import Constraint, Path, edge_ok, gen_tree
@@ -141,8 +142,10 @@ class Attempt:
         came_from: np.ndarray | None = None,
         heading: float = math.nan,
         direct: bool = False,
+        fields: Fields | None = None,
     ) -> None:
         self.space, self.table, self.task = space, table, task
+        self.fields = fields  # distance fields of the free space (ways around obstacles)
         self.use_tour = tour  # else least laxity first (the v1 order), for variety
         self.direct = direct  # visits try the free space's shortest way before a tree
         self.out_of_reach = False  # a visit failed because the cap cannot reach its target
@@ -420,12 +423,22 @@ class Attempt:
         stay = min(hi - e, k + e + 1)
         for other in pending:
             if other is not r:
-                d = other.region.distance(self.pos)
+                d = self.way_to(other.region)
                 stay = min(stay, other.window()[1] - (travel_steps(self.space, d) or self.space.dk))
         if stay > k and self.hold(stay):
             r.last_hit = stay
         if r.last_hit >= hi - e:
             r.done = True
+
+    def way_to(self, region: PlanRegion) -> float:
+        """The length of the way from here to ``region``: the straight line, or the way
+        through the free space where the distance fields know it and it is longer (a patrol
+        left by the straight line for a target behind a wall came too late: wide seed 474,
+        12 m straight, 17 m round a U-shaped room)."""
+        d = region.distance(self.pos)
+        if self.fields is None or d <= 0.0 or not math.isfinite(d):
+            return d
+        return max(d, self.fields.way(self.pos, region.shrunk))
 
     def lookahead(self, next_subs: Sequence[SubTask]) -> None:
         """With every local sub-task met before the local task ends, head for the most urgent

@@ -113,7 +113,7 @@ def plan_local(
         some = early if attempt % 3 else ()  # early pieces are optional: some attempts skip them
         run = Attempt(
             space, table, task, subs, gamma[-1], rng, deadline, walls, attempt % 2 == 1, some,
-            pull_until, came_from, heading, attempt % 4 in (1, 2),
+            pull_until, came_from, heading, attempt % 4 in (1, 2), fields,
         )  # fmt: skip
         q, why = run.run(next_subs, ahead)
         if q is None:
