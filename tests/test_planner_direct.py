@@ -69,6 +69,39 @@ def test_the_direct_way_says_when_the_cap_is_too_slow_and_keeps_constraints() ->
     )
 
 
+def test_a_way_far_too_long_for_the_cap_is_measured_once(monkeypatch) -> None:
+    """At 0.3 m/s the goal (~9 m away) is 3 m of reach: once the first way is too long, the
+    free space's lower bound says every other is too, and no other is sought."""
+    from stlctl.planner import direct
+
+    _, sp = _space("stlpy-reach-avoid", 0.3)
+    goal = sp.plan_region(parse("goal"))
+    tried = []
+    way_to = direct._way_to
+    monkeypatch.setattr(direct, "_way_to", lambda *a: tried.append(a[-2:]) or way_to(*a))
+    assert direct_way(sp, sp.start_xy, 0, goal, 0, 100, []) == (None, True)
+    assert len(tried) == 1
+    _, sp = _space("stlpy-reach-avoid", 0.9)  # 9 m: every way (9.1-9.3 m) is too long, but
+    tried.clear()  # the bound (8.8 m) does not say so: all four are tried
+    assert direct_way(sp, sp.start_xy, 0, goal, 0, 100, []) == (None, True)
+    assert len(tried) == 4
+
+
+def test_the_pulled_way_is_kept_and_handed_out_fresh() -> None:
+    from stlctl.planner.direct import cell_chain, pulled, pulled_way
+
+    _, sp = _space("stlpy-reach-avoid")
+    target = sp.plan_region(parse("goal"))
+    p0 = sp.start_xy
+    want = pulled(sp, cell_chain(sp, p0, target, roomy_free(sp), ROOM), roomy_free(sp))
+    got = pulled_way(sp, p0, target, roomy_free(sp), ROOM)
+    assert want is not None and got is not None and len(got) == len(want)
+    assert all(np.array_equal(a, b) for a, b in zip(got, want, strict=True))
+    got[1][:] = -1.0  # a caller's change is its own
+    again = pulled_way(sp, p0, target, roomy_free(sp), ROOM)
+    assert again is not None and np.array_equal(again[1], want[1])
+
+
 def test_an_edge_of_one_step_covers_what_the_cap_allows() -> None:
     """stlpy's nonlinear reach-avoid: Δh = 0.57 m but 10 m/s x 0.1 s = 1 m per step; edges
     capped at Δh made 8.4 m in 1.5 s impossible at any cap."""

@@ -5,6 +5,7 @@ graph), for a source field, an early-stopped one and a goal field."""
 from __future__ import annotations
 
 import heapq
+import itertools
 import math
 
 import numpy as np
@@ -12,7 +13,7 @@ import pytest
 import shapely
 from shapely.geometry import Point, box
 
-from stlctl.planner.geodesic import Fields, _relax, distance_field, goal_field
+from stlctl.planner.geodesic import Fields, _relax, distance_field, goal_field, lower_bound
 
 
 def _dijkstra(ok: np.ndarray, sources: list[tuple[int, int]], h: float) -> np.ndarray:
@@ -59,6 +60,19 @@ def test_a_partition_makes_the_way_around_it() -> None:
     assert f is not None
     d = f.to(Point(2.0, 4.4).buffer(0.3), lower=False)
     assert 13.0 < d < 14.5  # around x = 8.4, not the 3.4 m straight through the wall
+
+
+def test_the_lower_bound_is_below_a_way_around_the_partition() -> None:
+    """Every path from below the partition to the region above it goes around x = 8.4: the
+    bound is well above the straight line (3.1 m) and below the way by the wall's corners."""
+    free = box(0, 0, 10, 7).difference(box(0, 3, 8.4, 3.3))
+    p, region = np.array([2.0, 1.0]), Point(2.0, 4.4).buffer(0.3)
+    way = [p, np.array([8.4, 3.0]), np.array([8.4, 3.3]), np.array([2.0, 4.1])]
+    around = sum(math.dist(a, b) for a, b in itertools.pairwise(way))
+    bound = lower_bound(free, p, region)
+    assert 10.0 < bound <= around
+    assert lower_bound(free, np.array([4.0, 3.15]), region) == 0.0  # in the wall: no bound
+    assert lower_bound(free, p, Point(20.0, 20.0).buffer(0.3)) == math.inf  # never near
 
 
 @pytest.mark.parametrize("seed", range(3))

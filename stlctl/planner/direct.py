@@ -32,13 +32,14 @@ from __future__ import annotations
 import itertools
 import math
 import weakref
+from collections import OrderedDict
 from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
 import shapely
 
-from stlctl.planner.geodesic import descent, goal_field
+from stlctl.planner.geodesic import descent, goal_field, lower_bound
 from stlctl.planner.rrt import Constraint, Path, edge_ok, turned
 from stlctl.planner.space import PlanningSpace
 from stlctl.regions import PlanRegion
@@ -63,6 +64,14 @@ def roomy_free(space: PlanningSpace) -> BaseGeometry | None:
     return _ROOMY[space]
 
 
+def _goal(target: PlanRegion, depth: float) -> BaseGeometry | None:
+    """The part of ``target`` a way aims at: ``depth`` or more inside it (None: nothing)."""
+    goal = target.sampler.geom if target.sampler is not None else target.shrunk
+    if depth > 0.0:
+        goal = shapely.buffer(goal, -depth)
+    return None if goal.is_empty else goal
+
+
 def cell_chain(
     space: PlanningSpace,
     p0: np.ndarray,
@@ -75,11 +84,9 @@ def cell_chain(
     target, shared by every robot (:func:`goal_field`; None: no reached cell lies in the
     target)."""
     free = space.free if free is None else free
-    goal = target.sampler.geom if target.sampler is not None else target.shrunk
-    if depth > 0.0:
-        goal = shapely.buffer(goal, -depth)
-        if goal.is_empty:
-            return None
+    goal = _goal(target, depth)
+    if goal is None:
+        return None
     field = goal_field(free, goal)  # the map's and the target's, shared by every robot
     chain = None if field is None else descent(field, p0)
     if field is None or chain is None:
@@ -141,6 +148,49 @@ def pulled(
     return out
 
 
+WAYS_KEPT = 256
+"""Pulled-tight ways kept (:func:`pulled_way`), the least recently used dropped first."""
+
+_ways: OrderedDict[tuple[bytes, bytes, bytes, float, bytes], tuple[np.ndarray, ...] | None] = (
+    OrderedDict()
+)
+
+
+def pulled_way(
+    space: PlanningSpace,
+    p0: np.ndarray,
+    target: PlanRegion,
+    free: BaseGeometry | None = None,
+    depth: float = 0.0,
+) -> list[np.ndarray] | None:
+    """``pulled(space, cell_chain(space, p0, target, free, depth), free)``, once per free
+    space, target part and start point (keyed by their WKB and bytes): the attempts of a
+    local task, and the plans again at a higher cap, head for the same targets from the same
+    points (issue 22's door puzzle 1: every way three times).  Fresh arrays each call."""
+    goal = _goal(target, depth)
+    if goal is None:
+        return None
+    p = np.asarray(p0, dtype=float)
+    key = (
+        shapely.to_wkb(space.free),
+        b"" if free is None else shapely.to_wkb(free),
+        shapely.to_wkb(goal),
+        float(depth),
+        p.tobytes(),
+    )
+    if key in _ways:
+        _ways.move_to_end(key)
+        made = _ways[key]
+    else:
+        chain = cell_chain(space, p, target, free, depth)
+        way = None if chain is None else pulled(space, chain, free)
+        made = None if way is None else tuple(np.array(q, dtype=float) for q in way)
+        _ways[key] = made
+        while len(_ways) > WAYS_KEPT:
+            _ways.popitem(last=False)
+    return None if made is None else [q.copy() for q in made]
+
+
 def direct_path(
     space: PlanningSpace,
     p_start: np.ndarray,
@@ -172,33 +222,33 @@ def direct_way(
     if space.turn_radius > 0.0 or k_late <= k_start:
         return None, False
     roomy = roomy_free(space)
-    if roomy is not None:  # first with room between the way's corners and the obstacles
-        path, slow = _way(space, p_start, k_start, target, k_early, k_late, cons, came_from, roomy)
-        if path is not None:
-            return path, slow
-    return _way(space, p_start, k_start, target, k_early, k_late, cons, came_from)
-
-
-def _way(
-    space: PlanningSpace,
-    p_start: np.ndarray,
-    k_start: int,
-    target: PlanRegion,
-    k_early: int,
-    k_late: int,
-    cons: Sequence[Constraint],
-    came_from: np.ndarray | None,
-    free: BaseGeometry | None = None,
-) -> tuple[Path | None, bool]:
-    """:func:`direct_way` through ``free`` (default the free space): :data:`ROOM` inside
-    the target, else to its edge."""
+    frees = (roomy, None) if roomy is not None else (None,)  # first with room at the corners
+    tries = [(free, depth) for free in frees for depth in (ROOM, 0.0)]  # then to the edge
     path, slow = None, False
-    for depth in (ROOM, 0.0):
+    for n, (free, depth) in enumerate(tries):
         path, slow = _way_to(space, p_start, k_start, target, k_early, k_late, cons, came_from,
                              free, depth)  # fmt: skip
         if path is not None:
             break
+        if slow and n < len(tries) - 1 and _too_far(space, p_start, target, k_start, k_late):
+            return None, True  # the ways left are too long as well
     return path, slow
+
+
+def _too_far(
+    space: PlanningSpace, p_start: np.ndarray, target: PlanRegion, k_start: int, k_late: int
+) -> bool:
+    """Whether every way from ``p_start`` (in the free space) to ``target`` through the free
+    space is longer than the cap covers by ``k_late``: a lower bound on their length
+    (:func:`~stlctl.planner.geodesic.lower_bound`) says so.  Every way :func:`direct_way`
+    tries lies in the free space and ends in ``target``'s goal (:func:`_goal` at depth 0), so
+    when one is too long and this holds, the others are too (issue 22's door puzzle 1: a
+    way 19 m long for 9 m at the cap, tried four times)."""
+    goal = _goal(target, 0.0)
+    if goal is None or not shapely.intersects_xy(space.free, p_start[0], p_start[1]):
+        return False
+    bound = lower_bound(space.free, p_start, goal)
+    return math.isfinite(bound) and bound > space.v_cap * space.tau * (k_late - k_start)
 
 
 def _way_to(
@@ -214,10 +264,7 @@ def _way_to(
     depth: float,
 ) -> tuple[Path | None, bool]:
     """:func:`_way` to the part of ``target`` ``depth`` inside it."""
-    chain = cell_chain(space, p_start, target, free, depth)
-    if chain is None:
-        return None, False
-    way = pulled(space, chain, free)
+    way = pulled_way(space, p_start, target, free, depth)
     if way is None or len(way) < 2:
         return None, False
     vk = space.v_cap * space.tau
@@ -277,4 +324,14 @@ def _timed(
     return out, False
 
 
-__all__ = ["PULL_CHUNK", "ROOM", "cell_chain", "direct_path", "direct_way", "pulled", "roomy_free"]
+__all__ = [
+    "PULL_CHUNK",
+    "ROOM",
+    "WAYS_KEPT",
+    "cell_chain",
+    "direct_path",
+    "direct_way",
+    "pulled",
+    "pulled_way",
+    "roomy_free",
+]

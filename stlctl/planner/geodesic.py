@@ -335,22 +335,67 @@ class Fields:
         return float(field.dist[i, j])
 
     def _region_field(self, region: BaseGeometry) -> tuple[DistanceField, np.ndarray] | None:
-        """Octile distances over the possibly-free cells (as :func:`distance_field`) to the
-        possibly-free cells within ``h / sqrt 2`` of ``region`` (as :meth:`DistanceField.to`),
-        and the possibly-free mask."""
-        shapely.prepare(self.free)
-        x0, y0, h, nx, ny = _grid(self.free, CELLS)
-        X, Y = np.meshgrid(x0 + h * np.arange(nx), y0 + h * np.arange(ny))
-        centres = shapely.points(X.ravel(), Y.ravel())
-        ok = shapely.dwithin(self.free, centres, h * 0.7072).reshape(X.shape)
-        aim = shapely.dwithin(region, centres, h * 0.7072).reshape(X.shape) & ok
-        if not aim.any():
-            return None
+        return region_field(self.free, region)
+
+
+REGION_FIELDS = 32
+"""Region fields kept (:func:`region_field`), the least recently used dropped first."""
+
+_region_fields: OrderedDict[tuple[bytes, bytes], tuple[DistanceField, np.ndarray] | None] = (
+    OrderedDict()
+)
+
+
+def region_field(
+    free: BaseGeometry, region: BaseGeometry
+) -> tuple[DistanceField, np.ndarray] | None:
+    """Octile distances over the possibly-free cells of ``free`` (as :func:`distance_field`)
+    to the possibly-free cells within ``h / sqrt 2`` of ``region`` (as
+    :meth:`DistanceField.to`), and the possibly-free mask; None when no such cell is.  Once
+    per space and region (keyed by their WKB), shared by every :class:`Fields` and
+    :func:`lower_bound`."""
+    key = (shapely.to_wkb(free), shapely.to_wkb(region))
+    if key in _region_fields:
+        _region_fields.move_to_end(key)
+        return _region_fields[key]
+    shapely.prepare(free)
+    x0, y0, h, nx, ny = _grid(free, CELLS)
+    X, Y = np.meshgrid(x0 + h * np.arange(nx), y0 + h * np.arange(ny))
+    centres = shapely.points(X.ravel(), Y.ravel())
+    ok = shapely.dwithin(free, centres, h * 0.7072).reshape(X.shape)
+    aim = shapely.dwithin(region, centres, h * 0.7072).reshape(X.shape) & ok
+    made: tuple[DistanceField, np.ndarray] | None = None
+    if aim.any():
         dist = np.where(aim, 0.0, np.inf)
         _relax(dist, ok, h)
         out = DistanceField(x0, y0, h, dist)
         out.__dict__["centres"] = centres
-        return out, ok
+        ok.flags.writeable = False
+        made = (out, ok)
+    _region_fields[key] = made
+    while len(_region_fields) > REGION_FIELDS:
+        _region_fields.popitem(last=False)
+    return made
 
 
-__all__ += ["Fields"]
+def lower_bound(free: BaseGeometry, p: np.ndarray, region: BaseGeometry) -> float:
+    """A lower bound (m) on the length of every path from ``p`` to ``region`` inside
+    ``free``: the octile distance from ``p``'s cell to the cells near ``region``
+    (:func:`region_field`) over ``OCTILE``, less ``3 h`` (the module's bound); 0 where
+    ``p``'s cell is not possibly free (no bound read there), inf where no possibly-free cell
+    is near ``region`` or none reaches ``p``'s."""
+    if free.is_empty or region.is_empty:
+        return math.inf
+    made = region_field(free, region)
+    if made is None:
+        return math.inf
+    field, ok = made
+    ny, nx = field.dist.shape
+    i = int(np.clip(round((p[1] - field.y0) / field.h), 0, ny - 1))
+    j = int(np.clip(round((p[0] - field.x0) / field.h), 0, nx - 1))
+    if not ok[i, j]:
+        return 0.0
+    return max(0.0, float(field.dist[i, j]) / OCTILE - 3.0 * field.h)
+
+
+__all__ += ["REGION_FIELDS", "Fields", "lower_bound", "region_field"]
