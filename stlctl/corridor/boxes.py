@@ -46,16 +46,42 @@ class Blocked:
 
     def hit_coords(self, poly: Polygon) -> np.ndarray:
         """Vertices of ``blocked ∩ poly`` (the extreme points of the part that blocks)."""
-        near = self.near(poly)
-        if len(near) == 0:
+        return _hit_coords(self.near(poly), poly)
+
+
+class _Near:
+    """The parts of a :class:`Blocked` that meet a region, tested without the tree: a box
+    growing inside that region tests ~20 strips, each against these few parts at once."""
+
+    def __init__(self, parts: np.ndarray) -> None:
+        self.parts = parts
+
+    def hits(self, poly: Polygon) -> bool:
+        return len(self.parts) > 0 and bool(shapely.intersects(self.parts, poly).any())
+
+    def hit_coords(self, poly: Polygon) -> np.ndarray:
+        if len(self.parts) == 0:
             return np.empty((0, 2))
-        return shapely.get_coordinates(shapely.intersection(near, poly))
+        return _hit_coords(self.parts[shapely.intersects(self.parts, poly)], poly)
+
+
+def _hit_coords(near: np.ndarray, poly: Polygon) -> np.ndarray:
+    if len(near) == 0:
+        return np.empty((0, 2))
+    return shapely.get_coordinates(shapely.intersection(near, poly))
 
 
 def rect(origin: np.ndarray, frame: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
     """World corners ``(4, 2)`` of the local box ``[lo, hi]`` (counter-clockwise)."""
     local = np.array([[lo[0], lo[1]], [hi[0], lo[1]], [hi[0], hi[1]], [lo[0], hi[1]]])
     return origin + local @ frame.T
+
+
+def _strip(origin: np.ndarray, frame: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> Polygon:
+    """The local box ``[lo, hi]`` as a polygon (a plain box for an axis-aligned frame)."""
+    if frame is IDENTITY and not origin.any():
+        return shapely.box(lo[0], lo[1], hi[0], hi[1])
+    return shapely.polygons(rect(origin, frame, lo, hi))
 
 
 def grow_box(
@@ -76,6 +102,10 @@ def grow_box(
     """
     lo = lo.astype(float).copy()
     hi = hi.astype(float).copy()
+    # every strip lies in the box spanning [lo, hi] and the limits: the parts that meet it,
+    # once, are all a strip can hit (the same tests as the tree's, on a few parts)
+    reach_lo, reach_hi = np.minimum(lo, limit_lo), np.maximum(hi, limit_hi)
+    near = _Near(blocked.near(_strip(origin, frame, reach_lo, reach_hi)))
     active = [True, True, True, True]  # +u, +n, -u, -n
     while any(active):
         for d in range(4):
@@ -93,8 +123,8 @@ def grow_box(
                 s_lo[axis], s_hi[axis] = cur, new
             else:
                 s_lo[axis], s_hi[axis] = new, cur
-            strip = shapely.polygons(rect(origin, frame, s_lo, s_hi))
-            if not blocked.hits(strip):
+            strip = _strip(origin, frame, s_lo, s_hi)
+            if not near.hits(strip):
                 if up:
                     hi[axis] = new
                 else:
@@ -102,7 +132,7 @@ def grow_box(
                 if new == lim:
                     active[d] = False
                 continue
-            coords = blocked.hit_coords(strip)
+            coords = near.hit_coords(strip)
             active[d] = False
             if len(coords) == 0:  # pragma: no cover - intersects and intersection disagree
                 continue
