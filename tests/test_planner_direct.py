@@ -82,7 +82,7 @@ def test_a_way_far_too_long_for_the_cap_is_measured_once(monkeypatch) -> None:
     assert direct_way(sp, sp.start_xy, 0, goal, 0, 100, []) == (None, True)
     assert len(tried) == 1
     _, sp = _space("stlpy-reach-avoid", 0.9)  # 9 m: every way (9.1-9.3 m) is too long, but
-    tried.clear()  # the bound (8.8 m) does not say so: all four are tried
+    tried.clear()  # the bound (8.3 m) does not say so: all four are tried
     assert direct_way(sp, sp.start_xy, 0, goal, 0, 100, []) == (None, True)
     assert len(tried) == 4
 

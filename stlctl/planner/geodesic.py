@@ -338,28 +338,33 @@ class Fields:
         return region_field(self.free, region)
 
 
+BOUND_CELLS = CELLS // 2
+"""Cells along the longer side of :func:`lower_bound`'s grid: a coarser grid's possibly-free
+cells are a superset too, so its bound holds, ``3 h`` weaker, at a quarter of the cells."""
+
+
 REGION_FIELDS = 32
 """Region fields kept (:func:`region_field`), the least recently used dropped first."""
 
-_region_fields: OrderedDict[tuple[bytes, bytes], tuple[DistanceField, np.ndarray] | None] = (
+_region_fields: OrderedDict[tuple[bytes, bytes, int], tuple[DistanceField, np.ndarray] | None] = (
     OrderedDict()
 )
 
 
 def region_field(
-    free: BaseGeometry, region: BaseGeometry
+    free: BaseGeometry, region: BaseGeometry, cells: int = CELLS
 ) -> tuple[DistanceField, np.ndarray] | None:
     """Octile distances over the possibly-free cells of ``free`` (as :func:`distance_field`)
     to the possibly-free cells within ``h / sqrt 2`` of ``region`` (as
     :meth:`DistanceField.to`), and the possibly-free mask; None when no such cell is.  Once
     per space and region (keyed by their WKB), shared by every :class:`Fields` and
     :func:`lower_bound`."""
-    key = (shapely.to_wkb(free), shapely.to_wkb(region))
+    key = (shapely.to_wkb(free), shapely.to_wkb(region), int(cells))
     if key in _region_fields:
         _region_fields.move_to_end(key)
         return _region_fields[key]
     shapely.prepare(free)
-    x0, y0, h, nx, ny = _grid(free, CELLS)
+    x0, y0, h, nx, ny = _grid(free, int(cells))
     X, Y = np.meshgrid(x0 + h * np.arange(nx), y0 + h * np.arange(ny))
     centres = shapely.points(X.ravel(), Y.ravel())
     ok = shapely.dwithin(free, centres, h * 0.7072).reshape(X.shape)
@@ -381,12 +386,12 @@ def region_field(
 def lower_bound(free: BaseGeometry, p: np.ndarray, region: BaseGeometry) -> float:
     """A lower bound (m) on the length of every path from ``p`` to ``region`` inside
     ``free``: the octile distance from ``p``'s cell to the cells near ``region``
-    (:func:`region_field`) over ``OCTILE``, less ``3 h`` (the module's bound); 0 where
-    ``p``'s cell is not possibly free (no bound read there), inf where no possibly-free cell
-    is near ``region`` or none reaches ``p``'s."""
+    (:func:`region_field` on a grid of :data:`BOUND_CELLS`) over ``OCTILE``, less ``3 h``
+    (the module's bound); 0 where ``p``'s cell is not possibly free (no bound read there),
+    inf where no possibly-free cell is near ``region`` or none reaches ``p``'s."""
     if free.is_empty or region.is_empty:
         return math.inf
-    made = region_field(free, region)
+    made = region_field(free, region, BOUND_CELLS)
     if made is None:
         return math.inf
     field, ok = made
@@ -398,4 +403,4 @@ def lower_bound(free: BaseGeometry, p: np.ndarray, region: BaseGeometry) -> floa
     return max(0.0, float(field.dist[i, j]) / OCTILE - 3.0 * field.h)
 
 
-__all__ += ["REGION_FIELDS", "Fields", "lower_bound", "region_field"]
+__all__ += ["BOUND_CELLS", "REGION_FIELDS", "Fields", "lower_bound", "region_field"]
