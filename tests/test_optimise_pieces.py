@@ -133,3 +133,13 @@ def test_without_holds_or_rest_it_is_the_whole_problem() -> None:
     assert not rests(di.robot)
     out = optimise_pieces(di)
     assert out.success and out.runs == 1
+
+
+def test_a_robot_that_reverses_slowly_turns_round_in_the_margin() -> None:
+    """Reversing slower than it drives forward, a robot facing away from the next drive must
+    turn round to keep Γ's speed (wide random seed 541: a quarter-turn's margin left a piece
+    IPOPT called infeasible): the margin is a half-turn's."""
+    slow_back = Unicycle((1.0, 1.0, 0.0), (-0.5, 1.0), (-0.6, 0.6))
+    assert margin_steps(slow_back, 0.1) == math.ceil((math.pi / 0.6 + 1.0) / 0.1)
+    full_back = Unicycle((1.0, 1.0, 0.0), (-1.0, 1.0), (-0.6, 0.6))
+    assert margin_steps(full_back, 0.1) == math.ceil((0.5 * math.pi / 0.6 + 1.0) / 0.1)

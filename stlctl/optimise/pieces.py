@@ -66,12 +66,18 @@ def rests(model: Dynamics) -> bool:
 
 def margin_steps(model: Dynamics, tau: float) -> int:
     """Steps a piece reaches into a hold at either end: time to turn on the spot to any
-    heading (a quarter-turn for a robot that reverses, else a half-turn) plus
-    :data:`TURN_SLACK`; a robot without a heading only the slack."""
+    heading (a quarter-turn for a robot that reverses at full speed, else a half-turn) plus
+    :data:`TURN_SLACK`; a robot without a heading only the slack.
+
+    A robot that reverses slower than Γ may drive must turn round to drive on at Γ's speed
+    (wide random seed 541, v in [-0.84, 1.69] at 0.567 rad/s: a piece that started facing
+    away from Γ's next drive, at 1.0 m/s, with 3.8 s to turn, IPOPT called infeasible; a
+    half-turn takes 5.5 s)."""
     turn = 0.0
     if model.heading is not None:
         w = max(model.omega_max, 1e-6)
-        turn = (0.5 if model.can_reverse else 1.0) * math.pi / w
+        quarter = model.can_reverse and model.v_reverse >= model.v_max
+        turn = (0.5 if quarter else 1.0) * math.pi / w
     return math.ceil((turn + TURN_SLACK) / tau)
 
 
