@@ -40,6 +40,7 @@ from stlctl.interrupt import catch_sigint
 from stlctl.jsonnum import json_number
 from stlctl.mission import Mission, load_mission, load_mission_file
 from stlctl.optimise import OptimiseProblem, OptimiseResult, optimise
+from stlctl.optimise.pieces import optimise_pieces
 from stlctl.optimise.retime import retime, time_cap
 from stlctl.optimise.robust import objective_info, pair_rows
 from stlctl.optimise.status import SolveStatus
@@ -89,6 +90,14 @@ a re-plan after IPOPT could not follow a plan.  Measured on the random give-ups 
 IPOPT found them infeasible after 150-200 iterations on plans that turn sharply
 at full speed, and converged in ~30 iterations on the same missions with turn time; the paper
 scenarios take the same iterations either way."""
+PIECES_MIN_K = 2000
+"""Steps from which one robot's problem (22) is solved in pieces between its plan's long
+holds (:mod:`stlctl.optimise.pieces`, as a team robot's always is) before the whole
+problem.  Long random plans wait most of their horizon (patrols at their period, windows
+not open yet): wide random seeds 845 and 919 (K = 3109 and 2684, 8-16 % of the steps
+moving) took 17-46 s CPU in IPOPT over the whole horizon, 0.9 and 1.5 s in pieces; seeds
+465 and 541 9 and 2.8 s, 0.5 and 1.4 s.  Below it (every mission in ``missions/``) the
+whole problem, as measured."""
 SLOW_SAMPLE_SHARE = 0.5
 """Share of the time left that sampling a slowed-down plan may use: a slow cap can make a
 feasible mission hard to sample, so that plan must leave time to go back to full speed."""
@@ -651,7 +660,12 @@ class RobotSteps:
         return {**optimiser_info(ores), **objective_info(leg.mission, leg.plan, leg.pair_rows)}
 
     def optimise(self, problem: OptimiseProblem, deadline: Deadline) -> OptimiseResult:
-        """Problem (22) over the whole horizon (:func:`stlctl.optimise.optimise`)."""
+        """Problem (22) over the whole horizon (:func:`stlctl.optimise.optimise`); from
+        :data:`PIECES_MIN_K` steps on in pieces between the plan's long holds first
+        (:func:`~stlctl.optimise.pieces.optimise_pieces`; the whole problem when there are
+        none or a piece fails)."""
+        if problem.K >= PIECES_MIN_K:
+            return optimise_pieces(problem, deadline)
         return optimise(problem, deadline)
 
     def with_legs(self, res: Result, legs: list[Leg]) -> Result:
@@ -751,6 +765,7 @@ def solve(
 
 __all__ = [
     "MAX_STEPS",
+    "PIECES_MIN_K",
     "STAGES",
     "Event",
     "Leg",

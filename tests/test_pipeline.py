@@ -13,6 +13,7 @@ import pytest
 
 from stlctl.errors import MissionError, Reason, Status
 from stlctl.mission import load_mission
+from stlctl.optimise.pieces import holds, margin_steps
 from stlctl.pipeline import STAGES, retry_policy, solve
 
 
@@ -79,6 +80,7 @@ def _fake(monkeypatch: pytest.MonkeyPatch, opt: FakeOptimiser) -> None:
     import stlctl.pipeline
 
     monkeypatch.setattr(stlctl.pipeline, "optimise", opt)  # the loop's optimise stage
+    monkeypatch.setattr(stlctl.pipeline, "optimise_pieces", opt)  # from PIECES_MIN_K steps
 
 
 # ----------------------------------------------------------------------------- the policy
@@ -303,3 +305,39 @@ def test_progress_events_are_values() -> None:
     for stage in ("decompose", "sample", "stitch", "corridor", "optimise", "check"):
         total = sum(e.seconds for e in finished if e.name == stage)
         assert total == pytest.approx(res.seconds[stage])
+
+
+def test_long_horizons_are_optimised_in_pieces_first(monkeypatch: pytest.MonkeyPatch) -> None:
+    """From PIECES_MIN_K steps one robot's problem (22) goes to optimise_pieces (the plan's
+    long waits cut out; the whole problem only when a piece fails), below it to optimise;
+    either answer is self-checked."""
+    import stlctl.pipeline
+
+    calls: list[tuple[str, int]] = []
+    real_pieces, real_whole = stlctl.pipeline.optimise_pieces, stlctl.pipeline.optimise
+
+    def pieces(problem: Any, deadline: Any = None) -> Any:
+        calls.append(("pieces", problem.K))
+        return real_pieces(problem, deadline)
+
+    def whole(problem: Any, deadline: Any = None) -> Any:
+        calls.append(("whole", problem.K))
+        return real_whole(problem, deadline)
+
+    monkeypatch.setattr(stlctl.pipeline, "optimise_pieces", pieces)
+    monkeypatch.setattr(stlctl.pipeline, "optimise", whole)
+    regions = {"p1": {"box": [1, 4, 2, 5]}, "p2": {"box": [7, 1, 8, 2]}}
+    m = _mission("F[0,10] p1 & F[40,45] p2 & F[60,70] p1", regions=regions)
+    monkeypatch.setattr(stlctl.pipeline, "PIECES_MIN_K", m.K)
+    res = solve(m, time_limit=60)
+    assert res.status == Status.SOLVED and res.check is not None and res.check.satisfied
+    assert calls and all(c == ("pieces", m.K) for c in calls)
+    assert res.optimiser["runs"] >= 2  # pieces: cut at the wait in p2 for its window
+    assert res.plan is not None and res.controls is not None
+    W = res.plan.positions[:, -2:]
+    (a, b), *_ = holds(W, margin_steps(m.robot.dynamics, m.tau))
+    assert np.all(res.controls[a:b] == 0.0)  # held still there
+    calls.clear()
+    monkeypatch.setattr(stlctl.pipeline, "PIECES_MIN_K", m.K + 1)
+    res = solve(m, time_limit=60)
+    assert res.status == Status.SOLVED and calls and all(c == ("whole", m.K) for c in calls)
