@@ -95,9 +95,10 @@ PIECES_MIN_K = 2000
 holds (:mod:`stlctl.optimise.pieces`, as a team robot's always is) before the whole
 problem.  Long random plans wait most of their horizon (patrols at their period, windows
 not open yet): wide random seeds 845 and 919 (K = 3109 and 2684, 8-16 % of the steps
-moving) took 17-46 s CPU in IPOPT over the whole horizon, 0.9 and 1.5 s in pieces; seeds
-465 and 541 9 and 2.8 s, 0.5 and 1.4 s.  Below it (every mission in ``missions/``) the
-whole problem, as measured."""
+moving) took about 15 and 45 s CPU in problem (22) over the whole horizon (919: three
+plans, two of them 500 IPOPT iterations each), 0.9 and 1.5 s in pieces (on the first
+plan); seeds 465 and 541 9.1 and 2.8 s, 0.5 and 1.4 s.  Below it (every mission in
+``missions/``) the whole problem, as measured."""
 SLOW_SAMPLE_SHARE = 0.5
 """Share of the time left that sampling a slowed-down plan may use: a slow cap can make a
 feasible mission hard to sample, so that plan must leave time to go back to full speed."""
