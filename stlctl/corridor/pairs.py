@@ -66,11 +66,17 @@ class PairConstraints:
         return float(max(r.max(), 0.0))
 
     def to_json(self) -> list[dict[str, Any]]:
-        """One entry per pair: ``k``, label and the convex set's corners."""
+        """One entry per pair: ``k``, label and the convex set's corners (read once per
+        polygon: the pairs of one region at consecutive steps share their box)."""
         out = []
+        corners_of: dict[int, list[list[float]]] = {}
         for i, (k, label) in enumerate(zip(self.k, self.labels, strict=True)):
             poly = self.polygons[i] if i < len(self.polygons) else None
-            corners = _corners(poly) if isinstance(poly, Polygon) else []
+            corners: list[list[float]] = []
+            if isinstance(poly, Polygon):
+                if id(poly) not in corners_of:
+                    corners_of[id(poly)] = _corners(poly)
+                corners = corners_of[id(poly)]
             out.append({"k": int(k), "label": label, "polygon": corners})
         return out
 
@@ -79,7 +85,7 @@ def _corners(poly: Polygon) -> list[list[float]]:
     """A polygon's corners ``[[x, y], ...]`` (the closing point left out)."""
     if poly.is_empty:
         return []
-    return [[float(x), float(y)] for x, y in list(poly.exterior.coords)[:-1]]
+    return shapely.get_coordinates(poly.exterior)[:-1].tolist()
 
 
 def _polygonal(geom: BaseGeometry) -> BaseGeometry:
