@@ -98,6 +98,11 @@ def cell_chain(
 PULL_CHUNK = 32
 """Later points tested at once (one vectorised ``covers``) while pulling a chain tight."""
 
+PULL_SAMPLES = np.arange(1, 5) / 5
+"""Where along a segment :func:`pulled` first looks for a point outside the free space (one
+vectorised point test for all later points): such a segment is not covered, and ``covers``
+is asked only of the others."""
+
 
 def pulled(
     space: PlanningSpace, pts: Sequence[np.ndarray], free: BaseGeometry | None = None
@@ -105,8 +110,9 @@ def pulled(
     """``pts`` pulled tight: from each kept point to the furthest later point its segment
     reaches through ``free`` (default the free space; the first segment, from a start that
     may lie outside it, through the free space) (None: two consecutive points are not
-    joined).  The later points are tested furthest first, :data:`PULL_CHUNK` at a time in
-    one vectorised ``covers`` (the same points as one test each, far fewer calls)."""
+    joined).  Segments with a point of :data:`PULL_SAMPLES` outside are out at once; the
+    others are tested furthest first, :data:`PULL_CHUNK` at a time in one vectorised
+    ``covers`` (the same answer as one test each, far fewer calls)."""
     arr = np.asarray(pts, dtype=float)
     n = len(arr)
 
@@ -116,25 +122,29 @@ def pulled(
             return i
         later = arr[i + 1 :]
         same = (later == arr[i]).all(axis=1)
-        segs = np.empty((len(later), 2, 2))
-        segs[:, 0] = arr[i]
-        segs[:, 1] = later
-        lines = np.empty(len(later), dtype=object)  # made at once: one call, not one a chunk
-        lines[~same] = shapely.linestrings(segs[~same])
-        hi = n - 1
-        while hi > i:
-            lo = max(i + 1, hi - PULL_CHUNK + 1)
-            part, ends = slice(lo - i - 1, hi - i), arr[lo : hi + 1]
+        d = later - arr[i]
+        xs = arr[i, 0] + d[:, :1] * PULL_SAMPLES
+        ys = arr[i, 1] + d[:, 1:] * PULL_SAMPLES
+        inside = shapely.intersects_xy(geom, xs.ravel(), ys.ravel()).reshape(xs.shape)
+        cand = np.flatnonzero(inside.all(axis=1) | same)  # the only ones that may be covered
+        hi = len(cand)
+        while hi > 0:
+            lo = max(0, hi - PULL_CHUNK)
+            part = cand[lo:hi]
             sm = same[part]
-            ok = np.zeros(len(ends), dtype=bool)
+            ok = np.zeros(len(part), dtype=bool)
             if not sm.all():
-                ok[~sm] = shapely.covers(geom, lines[part][~sm])
+                segs = np.empty((int((~sm).sum()), 2, 2))
+                segs[:, 0] = arr[i]
+                segs[:, 1] = later[part[~sm]]
+                ok[~sm] = shapely.covers(geom, shapely.linestrings(segs))
             if sm.any():
-                ok[sm] = shapely.intersects_xy(geom, ends[sm, 0], ends[sm, 1])
+                ends = later[part[sm]]
+                ok[sm] = shapely.intersects_xy(geom, ends[:, 0], ends[:, 1])
             hit = np.flatnonzero(ok)
             if len(hit):
-                return lo + int(hit[-1])
-            hi = lo - 1
+                return i + 1 + int(part[hit[-1]])
+            hi = lo
         return i
 
     out = [pts[0]]
@@ -326,6 +336,7 @@ def _timed(
 
 __all__ = [
     "PULL_CHUNK",
+    "PULL_SAMPLES",
     "ROOM",
     "WAYS_KEPT",
     "cell_chain",
