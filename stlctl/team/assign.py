@@ -30,6 +30,11 @@ atoms name:
   times (:meth:`_Costs.meetings`): every window ``[t+c, t+d]`` holds one (sound).
 - **until across robots**: ``phi1 U[a,b] phi2`` with a fixed witness time ``t1``
   (:meth:`_Costs.until`): ``G[0,t1]`` of each robot's part of φ1 and ``F[a,t1]`` of φ2 (sound).
+- **crowded patrols** (Loop, issue 23): when :data:`PARK_CROWD` or more robots each patrol
+  one region (``G[a,b] F[c,d] g0``), each such robot's patrols become chains of visits
+  ``F[l, l+W] φ`` with the robots' phases staggered over the cycle (:func:`_unroll_patrols`),
+  not the one-robot unrolling, which is the same for every robot (all 8 at g0 in one
+  window, then all at g1); a strengthening (sound), then parking applies.
 - **parking** (issue 23): when :data:`PARK_CROWD` or more robots each have own reach tasks
   in one region, a robot whose own tasks are all reach tasks would otherwise hold in
   its last goal to the end and block it for the robots after it (32 robots cannot all end in
@@ -86,6 +91,9 @@ PARK_HOLD = 2.0
 
 PARK_LEAD = 3.0
 """Seconds before the park window by which a parked robot's reach tasks must be done."""
+
+PATROL_WINDOW = 0.25
+"""A crowded patrol's visit windows, as a fraction of its period (:func:`_unroll_patrols`)."""
 
 SLACK_FRACTIONS = (0.5, 0.25, 0.75, 0.0, 1.0)
 """Where the common time of a joint task goes in the slack ``[earliest, end]``, in order."""
@@ -400,6 +408,7 @@ def decompose_team(
     split = _Split({r: [] for r in names})
     for order, raw in enumerate(conjuncts(formula)):
         _classify(raw, order, tau, split)
+    _unroll_patrols(split, tau)
     _park(split, horizon(formula), tau)
     where = {r: _Where(0.0, (float(starts[r][0]), float(starts[r][1]))) for r in names}
     ranked = any(what != "own" for *_, what, _ in split.items)
@@ -459,6 +468,92 @@ def _reach_only(split: _Split, robot: str) -> list[SubTask] | None:
             return None
         subs.extend(got)
     return subs or None
+
+
+def _patrol_of(text: str, tau: float) -> SubTask | None:
+    """The one patrol ``G[a,b] F[c,d] φ`` (``c < d``) a robot's own sub-task is, else ``None``."""
+    from stlctl.stl.parser import parse
+
+    try:
+        got = subtasks(parse(text), tau)
+    except FragmentError:
+        return None
+    if len(got) != 1 or got[0].kind != Kind.GF or got[0].I2 is None:
+        return None
+    return got[0] if got[0].I2[0] < got[0].I2[1] else None
+
+
+def _unroll_patrols(split: _Split, tau: float) -> None:
+    """Crowded patrols (Loop, issue 23) unrolled into visits, the team's phases staggered.
+
+    When :data:`PARK_CROWD` or more robots each patrol one region, ``G[a,b] F[c,d] φ`` of
+    each such robot becomes a chain of visits ``F[l, l+W] φ`` (:func:`_visit_chain`:
+    consecutive windows ``S = (d-c) - W`` apart, the first serving ``a``, the last ``b``;
+    every ``t`` in ``[a, b]`` has a window inside ``[t+c, t+d]``, so the visits imply the
+    patrol: a strengthening, sound), ``W`` = :data:`PATROL_WINDOW` of the period.
+    The robot's ``m`` patrols take turns on its cycle (phase ``i/m``) and the ``n`` robots'
+    cycles are shifted by ``j/n`` of ``S``: instead of every robot at the same goal in the
+    same window (the one-robot unrolling is the same for all), about ``n W / S`` are due at a
+    goal at a time.  Visits only, so parking (:func:`_park`) applies after."""
+    pats = {r: [_patrol_of(t, tau) for t in texts] for r, texts in split.own.items()}
+    crowd: dict[str, int] = {}
+    for ps in pats.values():
+        for key in {format_formula(p.phi) for p in ps if p is not None}:
+            crowd[key] = crowd.get(key, 0) + 1
+    robots = [
+        r
+        for r, ps in pats.items()
+        if any(p is not None and crowd[format_formula(p.phi)] >= PARK_CROWD for p in ps)
+    ]
+    n = len(robots)
+    for j, r in enumerate(robots):
+        mine = [i for i, p in enumerate(pats[r]) if p is not None]
+        texts = list(split.own[r])
+        done: list[str] = []
+        for i_m, i in enumerate(mine):
+            p = pats[r][i]
+            assert p is not None and p.I2 is not None
+            (a, b), (c, d) = p.I, p.I2
+            E = d - c
+            W = max(0, min(E - 1, round(PATROL_WINDOW * E)))
+            phase = (i_m / len(mine) + j / n) % 1.0
+            wins = _visit_chain(a + c, b + c, E, W, phase)
+            visits = [format_formula(Eventually(_iv(lo, hi, tau), p.phi)) for lo, hi in wins]
+            texts[i] = conjoin(visits)
+            done.append(f"{split.own[r][i]} as {len(visits)} visits {', '.join(visits)}")
+        if done:
+            split.own[r] = [t for text in texts for t in _conjuncts_text(text)]
+            split.notes.append(
+                f"robot {r}: " + "; ".join(done) + f" ({PARK_CROWD}+ robots patrol a goal: "
+                "the team's phases staggered, a strengthening)"
+            )
+
+
+def _visit_chain(A: int, B: int, E: int, W: int, phase: float) -> list[tuple[int, int]]:
+    """Visit windows ``[l_k, l_k + W]``, ``l_{k+1} = l_k + S`` (``S = E - W``) up to the first
+    ``l_n >= B``, for the patrol "φ within ``[t, t+E]`` for every t in ``[A, B]``" (steps).
+
+    A window ``[l, l+W]`` serves every ``t`` in ``[l + W - E, l]``, so windows ``S`` apart
+    leave no gap, ``A <= l_0 <= A + S`` serves ``A`` and ``l_n >= B`` serves ``B`` (sound).
+    ``l_0 = A + lo + phase (S - lo)`` with ``lo = B - A - S`` when that is in ``[0, S]``: then
+    two windows do whatever the phase (``l_1 >= B``), fewer visits than an early phase needs.
+    Unlike :func:`~stlctl.stl.schedule.patrols.chain` the last window is not pulled back to
+    ``B``: the phase is kept to the end, so robots of different phases stay apart there too."""
+    S = E - W
+    lo = B - A - S if 0 <= B - A - S <= S else 0
+    l = A + lo + round(phase * (S - lo))  # noqa: E741
+    out = [(l, l + W)]
+    while l < B:
+        l += S  # noqa: E741
+        out.append((l, l + W))
+    return out
+
+
+def _conjuncts_text(text: str) -> list[str]:
+    """A sub-task text's top-level conjuncts, each as text."""
+    from stlctl.stl.parser import parse
+
+    return [format_formula(c) for c in conjuncts(parse(text))]
 
 
 def _park(split: _Split, T: float, tau: float) -> None:
