@@ -461,3 +461,65 @@ def test_until_parts_imply_the_until() -> None:
     assert _sat(m, src, {"r1": r1, "r2": r2, "r3": r3}) > 0
     r1[t1 - 5 :] = [5.5, 5.0]  # into h before r2 is in e
     assert _sat(m, src, {"r1": r1, "r2": r2, "r3": r3}) < 0
+
+
+# ------------------------------------------------------------------ issue 23: Loop
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    st.integers(0, 40),
+    st.integers(0, 60),
+    st.integers(2, 50),
+    st.floats(0.05, 0.45),
+    st.floats(0.0, 0.999),
+)
+def test_a_visit_chain_serves_every_time_of_its_patrol(
+    A: int, span: int, E: int, w: float, phase: float
+) -> None:
+    from stlctl.team.assign import _visit_chain
+
+    B = A + span
+    W = max(0, min(E - 1, round(w * E)))
+    wins = _visit_chain(A, B, E, W, phase)
+    assert all(hi - lo == W and lo >= A and hi <= B + E for lo, hi in wins)
+    for t in range(A, B + 1):  # some window lies inside [t, t+E]: any visit in it serves t
+        assert any(t <= lo and hi <= t + E for lo, hi in wins), (t, wins)
+
+
+def _loop_spec(robots: tuple[str, ...]) -> str:
+    return " & ".join(f"G[0,20] F[0,12] {r}.w & G[0,20] F[0,12] {r}.n" for r in robots)
+
+
+def test_crowded_patrols_become_visits_staggered_over_the_team() -> None:
+    robots = ("r1", "r2", "r3")
+    a = assign(mission(_loop_spec(robots)))
+    firsts = set()
+    for r in robots:
+        own = a.own[r]
+        assert all(p.startswith("F[") or p.endswith("!(w | n)") for p in own), own  # visits
+        subs = subtasks(parse(a.formulas()[r]), 0.5)  # in the planning fragment
+        firsts.add(min(s.I[0] for s in subs if "w" in str(s.phi)))
+    assert len(firsts) == 3  # each robot's first visit of w opens at its own time
+    assert sum("phases staggered" in n for n in a.notes) == 3
+    two = assign(mission(_loop_spec(("r1", "r2"))))  # below PARK_CROWD: as written
+    assert two.own["r1"] == ("G[0,20] F[0,12] w", "G[0,20] F[0,12] n")
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.randoms(use_true_random=False))
+def test_any_visit_in_each_window_meets_the_patrol(rnd: Any) -> None:
+    """A signal in the region at one step of each visit window (anywhere in it) and nowhere
+    else meets the crowded patrol it came from: the unrolling is a strengthening."""
+    m = mission(_loop_spec(("r1", "r2", "r3")))
+    a = assign(m)
+    n, tau = m.K + 1, m.tau
+    for r in ("r1", "r2", "r3"):
+        for region in ("w", "n"):
+            sig = -np.ones(n)
+            for s in subtasks(parse(a.formulas()[r]), tau):
+                if str(s.phi) == region and s.kind.value == "F":
+                    sig[rnd.randint(s.I[0], s.I[1])] = 1.0
+            atom = {region: sig}.__getitem__
+            f = parse(f"G[0,20] F[0,12] {region}")
+            assert robustness(f, atom, n, tau) >= 0, (r, region, a.formulas()[r])
