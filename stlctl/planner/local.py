@@ -25,7 +25,7 @@ from stlctl.decompose import LocalTask
 from stlctl.deferred import deferred
 from stlctl.planner.direct import direct_way
 from stlctl.planner.reach import component
-from stlctl.planner.reserve import room_region, staging_region
+from stlctl.planner.reserve import in_a_passage, room_region, staging_region
 from stlctl.planner.rrt import Constraint, Path, edge_ok, gen_tree
 from stlctl.planner.space import PlanningSpace, RegionTable
 from stlctl.planner.tour import Visit, nearest_point, tour, travel_steps
@@ -432,10 +432,12 @@ class Attempt:
         target, early = r.region, self.now
         if self.space.stage > 0:  # a team: wait near the target, not in it (issue 23)
             s = self.space
-            target = (
-                staging_region(r.region, self.pos, s.stage, s.radius + s.margin, s.margin, s.free)
-                or r.region
-            )
+            body = s.radius + s.margin
+            spot = staging_region(r.region, self.pos, s.stage, body, s.margin, s.free)
+            passage = spot is not None and in_a_passage(spot, s.free, body)
+            if passage and self.hold(k1):  # the goal's band is a passage: wait here instead
+                return
+            target = spot or r.region
             if self.inside(target) and self.hold(k1):
                 return
             early = k1  # a spot the robot can wait at until k1, clear of the others

@@ -245,6 +245,17 @@ def staging_region(
     return out if out.sampler is not None else None
 
 
+def in_a_passage(region: PlanRegion, free: BaseGeometry, half: float) -> bool:
+    """Whether every point of ``region`` (a waiting band, :func:`staging_region`) lies in a
+    passage of the free space narrower than ``2 * half`` (no point of it is ``half`` clear of
+    the free space's edge): a robot waiting there blocks the way of any robot that has to pass
+    (the band of a goal inside a corridor is the corridor itself: corridor-3's meeting)."""
+    if half <= 0:
+        return False
+    core = shapely.buffer(free, -half)
+    return bool(core.is_empty or not shapely.intersects(core, region.exact))
+
+
 def room_region(p: np.ndarray, stage: float, free: BaseGeometry) -> PlanRegion | None:
     """Free space within ``stage`` m of ``p``: where a team robot that cannot wait at ``p``
     (another robot passes there) may wait instead; ``None`` when empty."""
