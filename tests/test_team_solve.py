@@ -26,6 +26,7 @@ FAST = (
     "pillar-swap-8",
     "handover-rendezvous",
     "door-until",
+    "corridor-3",
 )
 
 
