@@ -618,6 +618,27 @@ def test_yaml_syntax_error_has_line_and_column(tmp_path: Path) -> None:
     assert err.line is not None and "invalid YAML" in str(err)
 
 
+@pytest.mark.skipif(not hasattr(yaml, "CSafeLoader"), reason="PyYAML without libyaml")
+def test_libyaml_reads_every_mission_as_pyyaml_does() -> None:
+    """The same values and (line, column) marks from libyaml as from PyYAML's own loader, on
+    every YAML file of the repository (missions, field scenarios, maps, test fixtures)."""
+    from stlctl.mission.files import _parse
+
+    root = Path(__file__).resolve().parent.parent
+    files = [f for d in ("missions", "benchmarks", "tests") for f in (root / d).rglob("*.yaml")]
+    assert len(files) > 50
+    for f in files:
+        text = f.read_text(encoding="utf-8")
+        assert _parse(text, yaml.CSafeLoader) == _parse(text, yaml.SafeLoader), f
+
+
+def test_a_file_libyaml_refuses_gets_pyyamls_words(tmp_path: Path) -> None:
+    """libyaml says "control characters", PyYAML "special characters": the message is
+    PyYAML's, as before libyaml read the files."""
+    err = file_error(tmp_path, GOOD.replace("tau: 0.1", "tau: \x07"))
+    assert "special characters are not allowed" in str(err) and "invalid YAML" in str(err)
+
+
 def test_yaml_duplicate_key(tmp_path: Path) -> None:
     err = file_error(tmp_path, GOOD + "tau: 0.2\n")
     assert err.line == 9 and "duplicate key 'tau' (first given on line 2)" in str(err)

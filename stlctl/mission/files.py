@@ -48,7 +48,36 @@ def load_mission_file(path: str | Path) -> Mission:
 
 
 def parse_yaml(text: str, name: str) -> tuple[Any, dict[str, tuple[int, int]]]:
-    """``yaml.safe_load`` plus the (line, column) of every key path, both 1-based."""
+    """``yaml.safe_load`` plus the (line, column) of every key path, both 1-based.
+
+    Parsed by libyaml (``yaml.CSafeLoader``, the same nodes, marks and constructor as
+    PyYAML's, ~7x faster: a field mission's comment header alone cost ~20 ms in the Python
+    scanner) when PyYAML has it; a file it refuses, or anything else that goes wrong there, is
+    parsed again by PyYAML's own loader, whose words every message keeps."""
+    fast = getattr(yaml, "CSafeLoader", None)
+    if fast is not None:
+        try:
+            return _parse(text, fast)
+        except Exception:  # PyYAML's own loader below says what is wrong
+            pass
+    return _parse_or_explain(text, name)
+
+
+def _parse(text: str, loader_type: Any) -> tuple[Any, dict[str, tuple[int, int]]]:
+    loader = loader_type(text)
+    try:
+        node = loader.get_single_node()
+        marks: dict[str, tuple[int, int]] = {}
+        if node is not None:
+            _record_marks(node, "", marks, set())
+        data = loader.construct_document(node) if node is not None else None
+    finally:
+        loader.dispose()
+    return data, marks
+
+
+def _parse_or_explain(text: str, name: str) -> tuple[Any, dict[str, tuple[int, int]]]:
+    """PyYAML's pure loader, its errors as :class:`MissionError` naming the file."""
     loader: yaml.SafeLoader | None = None
     try:
         loader = yaml.SafeLoader(text)  # the reader checks for unprintable characters here
