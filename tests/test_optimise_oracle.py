@@ -69,6 +69,10 @@ def test_hand_derivatives_match_casadi_ad(uneven: bool) -> None:
     xm, lfm, lgm = ca.MX.sym("x", x.shape[0]), ca.MX.sym("lf"), ca.MX.sym("lg", g.shape[0])
     fm, gm = fn["fg"](xm)
     adj = ca.Function("adj", [xm, lfm, lgm], [ca.gradient(lfm * fm + ca.dot(lgm, gm), xm)])
+    # one output asked at a time, as IPOPT asks (the other reaches the callback as None)
+    only_f, only_g = ca.Function("f", [xm], [fm]), ca.Function("g", [xm], [gm])
+    _, gfm = fn["grad_f"](xm, ca.MX(0, 1))
+    only_grad = ca.Function("gf", [xm], [gfm])
     rng = np.random.default_rng(3)
     for _ in range(3):
         xv = rng.normal(size=x.shape[0])
@@ -88,6 +92,10 @@ def test_hand_derivatives_match_casadi_ad(uneven: bool) -> None:
         assert float(fv2) == pytest.approx(float(rf), rel=1e-12)
         assert np.allclose(np.array(gf), np.array(ref_gf(xv)), atol=1e-12)
         assert np.allclose(np.array(adj(xv, 0.8, lg)), np.array(ref_adj(xv, 0.8, lg)), atol=1e-11)
+        assert float(only_f(xv)) == pytest.approx(float(rf), rel=1e-12)
+        assert np.allclose(np.array(only_g(xv)), np.array(rg), atol=1e-12)
+        for _ in range(2):  # ∇f at the point asked before is the one kept, not stale
+            assert np.allclose(np.array(only_grad(xv)), np.array(ref_gf(xv)), atol=1e-12)
 
 
 @pytest.mark.parametrize("K", [1, 2, 9])

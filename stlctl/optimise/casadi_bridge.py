@@ -41,7 +41,10 @@ def callback_type() -> Any:
         and ``rev_jac_sp`` give the reverse derivative the same.  With both, CasADi takes
         gradients, Jacobians and the Lagrangian's Hessian from them (FATROP's nlpsol has no
         ``grad_f``/``jac_g``/``hess_lag`` options).  ``stop`` is anything true once
-        evaluations must fail (a Ctrl-C; with FATROP also a spent time budget).
+        evaluations must fail (a Ctrl-C; with FATROP also a spent time budget).  With
+        ``asked``, an output CasADi did not ask for reaches ``fn`` as ``None`` (``fn``
+        skips it) rather than as scratch space to fill: IPOPT asks ``fg`` for f and for g in
+        two calls, ``grad_f`` and ``jac_g`` for their derivative only.
         """
 
         def __init__(
@@ -56,8 +59,10 @@ def callback_type() -> Any:
             jac_sp: list[list[Any]] | None = None,
             rev_jac: Any = None,
             rev_jac_sp: list[list[Any]] | None = None,
+            asked: bool = False,
         ):
             ca.Callback.__init__(self)
+            self._asked = asked
             self._sp_in, self._sp_out, self._fn, self._rev = sp_in, sp_out, fn, rev
             self._jac, self._jac_sp = jac, jac_sp
             self._rev_jac, self._rev_jac_sp = rev_jac, rev_jac_sp
@@ -86,7 +91,9 @@ def callback_type() -> Any:
                 for a, sp in zip(arg, self._sp_in, strict=True)
             ]
             outs = [
-                np.frombuffer(r, dtype=np.float64) if r is not None else np.empty(sp.nnz())
+                np.frombuffer(r, dtype=np.float64)
+                if r is not None
+                else (None if self._asked else np.empty(sp.nnz()))
                 for r, sp in zip(res, self._sp_out, strict=True)
             ]
             if self._stop:
@@ -161,20 +168,32 @@ def nlp_functions(
     jac_sp = ca.Sparsity(o.n_g, o.n_w, colind(o.jac_cols[order], o.n_w), o.jac_rows[order].tolist())
     hess_sp = ca.Sparsity(o.n_w, o.n_w, colind(o.hess_cols, o.n_w), o.hess_rows.tolist())
 
-    def fg(i: list[np.ndarray], r: list[np.ndarray]) -> None:
-        r[0][0] = o.f(i[0])
-        o.g(i[0], r[1])
+    last: list[np.ndarray] = [np.empty(0), np.empty(0)]  # the point and ∇f there
+
+    def fg(i: list[Any], r: list[Any]) -> None:
+        if r[0] is not None:
+            r[0][0] = o.f(i[0])
+        if r[1] is not None:
+            o.g(i[0], r[1])
 
     def fg_rev(i: list[np.ndarray], r: list[np.ndarray]) -> None:
         o.vjp(i[0], float(i[3][0]), i[4], r[0])
 
-    def grad_f(i: list[np.ndarray], r: list[np.ndarray]) -> None:
-        r[0][0] = o.f(i[0])
-        o.grad_f(i[0], r[1])
+    def grad_f(i: list[Any], r: list[Any]) -> None:
+        if r[0] is not None:
+            r[0][0] = o.f(i[0])
+        if r[1] is not None:  # IPOPT asks twice an iteration at the same point
+            if not np.array_equal(last[0], i[0]):
+                last[0] = i[0].copy()
+                last[1] = np.empty(o.n_w)
+                o.grad_f(i[0], last[1])
+            r[1][:] = last[1]
 
-    def jac_g(i: list[np.ndarray], r: list[np.ndarray]) -> None:
-        o.g(i[0], r[0])
-        o.jac_g(i[0], r[1])
+    def jac_g(i: list[Any], r: list[Any]) -> None:
+        if r[0] is not None:
+            o.g(i[0], r[0])
+        if r[1] is not None:
+            o.jac_g(i[0], r[1])
 
     def hess_lag(i: list[np.ndarray], r: list[np.ndarray]) -> None:
         o.hess_lag(i[0], float(i[2][0]), i[3], r[0])
@@ -183,9 +202,9 @@ def nlp_functions(
     return {
         "oracle": o,
         "interrupted": stop,
-        "fg": cb("fg_22", [x_sp], [s_sp, g_sp], fg, fg_rev, stop=stop),
-        "grad_f": cb("grad_f", [x_sp, p_sp], [s_sp, x_sp], grad_f, stop=stop),
-        "jac_g": cb("jac_g", [x_sp, p_sp], [g_sp, jac_sp], jac_g, stop=stop),
+        "fg": cb("fg_22", [x_sp], [s_sp, g_sp], fg, fg_rev, stop=stop, asked=True),
+        "grad_f": cb("grad_f", [x_sp, p_sp], [s_sp, x_sp], grad_f, stop=stop, asked=True),
+        "jac_g": cb("jac_g", [x_sp, p_sp], [g_sp, jac_sp], jac_g, stop=stop, asked=True),
         "hess_lag": cb("hess_lag", [x_sp, p_sp, s_sp, g_sp], [hess_sp], hess_lag, stop=stop),
     }
 
