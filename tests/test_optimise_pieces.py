@@ -16,6 +16,7 @@ from stlctl.optimise.pieces import (
     holds,
     margin_steps,
     optimise_pieces,
+    optimise_window,
     piece_problem,
     rests,
 )
@@ -133,3 +134,35 @@ def test_without_holds_or_rest_it_is_the_whole_problem() -> None:
     assert not rests(di.robot)
     out = optimise_pieces(di)
     assert out.success and out.runs == 1
+
+
+def test_a_fixed_end_state_is_kept() -> None:
+    P = polyline([(1, 1), (5, 1)], 80)
+    prob = problem(P, None, WS, start_heading=0.0)
+    head = piece_problem(prob, 0, 60, prob.start, None)
+    end = np.array([4.0, 1.05, 0.3])
+    assert head.end is None
+    res = optimise(dataclasses.replace(head, end=end))
+    assert res.success
+    assert np.allclose(res.states[-1], end, atol=1e-6)
+
+
+def test_a_window_solved_again_keeps_the_rest_and_joins() -> None:
+    """A row added on a few steps of a solved trajectory: only the window around them is
+    solved again, from its state at the window's start to its state at the window's end."""
+    P = polyline([(1, 1), (5, 1)], 80)
+    prob = problem(P, None, WS, start_heading=0.0)
+    first = optimise(prob)
+    assert first.success
+    y = float(first.states[40, 1])
+    extra = dataclasses.replace(prob, pairs=stack([prob.pairs, rows_at(40, (0.0, 1.0), y - 0.1)]))
+    res = optimise_window(extra, first.states, first.controls, 25, 55)
+    assert_valid(res, extra)
+    assert res.states[40, 1] <= y - 0.1 + 1e-6
+    assert np.array_equal(res.controls[:25], first.controls[:25])
+    assert np.array_equal(res.controls[55:], first.controls[55:])
+    assert np.allclose(res.states[55:], first.states[55:], atol=1e-6)
+    # a row outside the window that the kept trajectory breaks: the window does not join
+    far = dataclasses.replace(prob, pairs=stack([prob.pairs, rows_at(70, (0.0, 1.0), 0.5)]))
+    bad = optimise_window(far, first.states, first.controls, 25, 55)
+    assert not bad.success and "does not join" in bad.message

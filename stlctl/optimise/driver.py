@@ -88,7 +88,7 @@ def optimise(problem: OptimiseProblem, deadline: Deadline | None = None) -> Opti
     Raises :class:`MissionError` only for options the solver or CasADi do not accept, and
     ``KeyboardInterrupt`` on Ctrl-C.
     """
-    short = held.held_problem(problem)
+    short = held.held_problem(problem) if problem.end is None else None
     if short is None:
         return _optimise(problem, deadline)
     t0 = time.perf_counter()
@@ -153,6 +153,9 @@ def _optimise(problem: OptimiseProblem, deadline: Deadline | None) -> OptimiseRe
     if len(clash):
         msg = f"the corridor and pair constraints at step {int(clash[0])} leave no room"
         return _failed(problem, X0, U0, SolveStatus.INFEASIBLE, msg, [], t0)
+    if problem.end is not None and problem.solver != "ipopt":
+        msg = f"a fixed end state needs IPOPT, not {problem.solver}"
+        return _failed(problem, X0, U0, SolveStatus.FAILED, msg, [], t0)
     budget = solver_deadline(problem, deadline)
     if budget.remaining() <= 0.0:
         msg = f"the time limit left no time to build and solve problem (22) with K = {K}"
@@ -161,7 +164,7 @@ def _optimise(problem: OptimiseProblem, deadline: Deadline | None) -> OptimiseRe
     info: dict[str, Any] = {}
     c2f = (
         coarse.coarse_to_fine(problem, split, rows, budget, solver)
-        if coarse.use_coarse(problem, solver)
+        if coarse.use_coarse(problem, solver) and problem.end is None
         else None
     )
     if c2f is not None:

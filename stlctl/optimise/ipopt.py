@@ -187,7 +187,8 @@ class IpoptRun:
 
 def _bounds(problem: OptimiseProblem, split: Split) -> dict[str, np.ndarray]:
     """``lbx``/``ubx`` (positions from the split rows, the model's other state bounds (free
-    headings, a double integrator's velocities), its input bounds, ``x_0`` fixed) and
+    headings, a double integrator's velocities), its input bounds, ``x_0`` fixed, and
+    ``x_K`` when the problem has an ``end``) and
     ``lbg``/``ubg`` (the step defects as equalities, general rows ``<= b``)."""
     K, model = problem.K, problem.robot
     NS = model.n_state
@@ -197,6 +198,8 @@ def _bounds(problem: OptimiseProblem, split: Split) -> dict[str, np.ndarray]:
     lbx = np.r_[np.c_[lo, np.tile(slo[2:], (K + 1, 1))].reshape(-1), np.tile(ulo, K)]
     ubx = np.r_[np.c_[hi, np.tile(shi[2:], (K + 1, 1))].reshape(-1), np.tile(uhi, K)]
     lbx[:NS] = ubx[:NS] = problem.start  # x_0 = start
+    if problem.end is not None:  # x_K = end
+        lbx[NS * K : NS * (K + 1)] = ubx[NS * K : NS * (K + 1)] = problem.end
     lbg = np.r_[np.zeros(NS * K), np.full(len(split.j), -np.inf)]
     ubg = np.r_[np.zeros(NS * K), split.b]
     return {"lbx": lbx, "ubx": ubx, "lbg": lbg, "ubg": ubg}

@@ -167,6 +167,7 @@ def piece_problem(
         corridor=corridor,
         pairs=pairs,
         headings=headings,
+        end=problem.end if e == problem.K else None,
     )
 
 
@@ -179,7 +180,7 @@ def optimise_pieces(
     ``whole``, a failed piece (or joined trajectory) is the result (a repair that has other
     ways to go)."""
     model = problem.robot
-    if problem.K < 2 or not rests(model):
+    if problem.K < 2 or not rests(model) or problem.end is not None:
         return optimise(problem, deadline)
     cut = holds(problem.waypoints, margin_steps(model, problem.tau))
     if not cut:
@@ -234,6 +235,56 @@ def optimise_pieces(
     )
 
 
+def optimise_window(
+    problem: OptimiseProblem,
+    states: np.ndarray,
+    controls: np.ndarray,
+    lo: int,
+    hi: int,
+    deadline: Deadline | None = None,
+) -> OptimiseResult:
+    """Problem (22) solved again on steps ``lo..hi`` only: from ``states[lo]`` to
+    ``states[hi]`` (fixed, unless ``hi`` is ``K``) with ``controls`` (a trajectory of the
+    same problem, ``(K+1, NS)`` and ``(K, NC)``) kept outside the window (a team repair whose
+    new rows are all on a few steps, :meth:`stlctl.team.steps.TeamSteps.check`).  The rows at
+    a fixed end are left out of the window's problem (the end does not move); the joined
+    controls are re-simulated from the start and every row of the whole problem checked
+    again, so a window that does not join is a failure.  IPOPT only."""
+    K = problem.K
+    lo, hi = max(0, int(lo)), min(K, int(hi))
+    X = np.asarray(states, dtype=float)[: K + 1]
+    U = np.array(controls, dtype=float)[:K]
+    t0 = time.perf_counter()
+    win = piece_problem(problem, lo, hi, X[lo], None)
+    if hi < K:
+        pr = win.pairs
+        keep = np.asarray(pr.rows_k) < hi - lo
+        pairs = replace(pr, rows_k=pr.rows_k[keep], rows_A=np.asarray(pr.rows_A)[keep],
+                        rows_b=np.asarray(pr.rows_b)[keep],
+                        rows_pair=np.asarray(pr.rows_pair)[keep])  # fmt: skip
+        win = replace(win, pairs=pairs, end=X[hi].copy())
+    res = optimise(win, deadline)
+    if not res.success:
+        return res
+    U[lo:hi] = res.controls
+    model = problem.robot
+    Xn = model.simulate(model.x0, U, problem.tau)
+    viol = max(problem.corridor.violation(Xn[:, :2]), problem.pairs.violation(Xn[:, :2]))
+    if viol > RESIM_TOL or model.bound_violation(U, Xn[1:]) > RESIM_TOL:
+        msg = f"the window {lo}..{hi} solved again does not join: a row is off by {viol:.3g}"
+        return replace(res, success=False, status=SolveStatus.FAILED, message=msg)
+    seconds = time.perf_counter() - t0
+    return replace(
+        res,
+        states=Xn,
+        controls=U,
+        cost=cost_22a(Xn, U, problem.Q, problem.R),
+        seconds=seconds,
+        solve_seconds=seconds - res.build_seconds,
+        violation=viol,
+    )
+
+
 def _whole(
     problem: OptimiseProblem,
     deadline: Deadline | None,
@@ -255,4 +306,12 @@ def _whole(
     )
 
 
-__all__ = ["MIN_HOLD", "holds", "margin_steps", "optimise_pieces", "piece_problem", "rests"]
+__all__ = [
+    "MIN_HOLD",
+    "holds",
+    "margin_steps",
+    "optimise_pieces",
+    "optimise_window",
+    "piece_problem",
+    "rests",
+]

@@ -49,7 +49,9 @@ class OptimiseProblem:
     ``fatrop_options`` are that solver's options (``"mu_strategy"``) or, prefixed
     ``"casadi."``, options of CasADi's ``nlpsol``; they override the adapter's defaults;
     ``headings`` ``(K+1,)`` the planner's heading at every step of Γ for a car (None for a
-    robot that turns in place), read by the warm start only.
+    robot that turns in place), read by the warm start only; ``end`` ``(NS,)``, when given,
+    fixes ``x_K`` as the start fixes ``x_0`` (a stretch of a trajectory solved again between
+    two of its states, :func:`stlctl.optimise.pieces.optimise_window`; IPOPT only).
     """
 
     robot: Dynamics
@@ -65,9 +67,12 @@ class OptimiseProblem:
     solver: str = "ipopt"
     fatrop_options: dict[str, Any] = field(default_factory=dict)
     headings: np.ndarray | None = None
+    end: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         ns, nc = self.robot.n_state, self.robot.n_control
+        if self.end is not None and np.shape(self.end) != (ns,):
+            raise ValueError(f"the end state has {np.size(self.end)} values, the model {ns}")
         if self.headings is not None and len(self.headings) != len(self.waypoints):
             raise ValueError(
                 f"{len(self.headings)} planned headings for {len(self.waypoints)} waypoints"
