@@ -75,6 +75,9 @@ class TeamMission(Scene):
     separation: float
     shared: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
     """The normalised shared keys (workspace, tau, obstacles, regions, options)."""
+    _missions: dict[tuple[str, str], Mission] = field(
+        default_factory=dict, init=False, repr=False, compare=False
+    )  # robot_mission's, per robot and spec (a replaced team starts with none)
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -86,14 +89,19 @@ class TeamMission(Scene):
 
     def robot_mission(self, robot: str, spec: str = "true") -> Mission:
         """The one-robot :class:`Mission` of ``robot`` with ``spec`` over bare region names,
-        loaded by :func:`stlctl.mission.load_mission` (all version-1 validation applies)."""
+        loaded by :func:`stlctl.mission.load_mission` (all version-1 validation applies),
+        once per robot and spec (the missions are frozen)."""
         if robot not in self.robots:
             raise KeyError(f"no robot {robot!r} in team mission {self.name!r}")
+        got = self._missions.get((robot, spec))
+        if got is not None:  # check_team asks for every robot's at every judgement
+            return got
         data = _one_robot_mapping(self.shared, _robot_dict(self.robots[robot]), spec)
         data["name"] = f"{self.name}.{robot}"
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", StlctlWarning)  # said once when the team loaded
-            return load_mission(data, source=self.source)
+            got = self._missions[(robot, spec)] = load_mission(data, source=self.source)
+        return got
 
 
 def _robot_dict(r: Robot) -> dict[str, Any]:
