@@ -11,6 +11,7 @@ from shapely.geometry import box
 from stlctl.corridor import PairConstraints
 from stlctl.optimise import OptimiseProblem, optimise
 from stlctl.optimise.pieces import (
+    BARRIER_TOL_FACTOR,
     HOLD_BOX,
     MIN_HOLD,
     holds,
@@ -19,6 +20,7 @@ from stlctl.optimise.pieces import (
     optimise_window,
     piece_problem,
     rests,
+    tuned,
 )
 from stlctl.robots.double_integrator import DoubleIntegrator
 from stlctl.robots.unicycle import Unicycle
@@ -166,3 +168,10 @@ def test_a_window_solved_again_keeps_the_rest_and_joins() -> None:
     far = dataclasses.replace(prob, pairs=stack([prob.pairs, rows_at(70, (0.0, 1.0), 0.5)]))
     bad = optimise_window(far, first.states, first.controls, 25, 55)
     assert not bad.success and "does not join" in bad.message
+
+
+def test_team_problems_get_a_looser_barrier_tolerance_unless_the_mission_sets_one() -> None:
+    prob = problem(polyline([(1, 1), (5, 1)], 80), None, WS)
+    assert tuned(prob).ipopt_options["barrier_tol_factor"] == BARRIER_TOL_FACTOR
+    own = dataclasses.replace(prob, ipopt_options={"ipopt.barrier_tol_factor": 5.0})
+    assert tuned(own).ipopt_options == {"ipopt.barrier_tol_factor": 5.0}

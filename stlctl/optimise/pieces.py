@@ -50,6 +50,23 @@ TURN_SLACK = 1.0
 """Seconds beyond a half-turn (a quarter-turn for a robot that reverses) in the margin."""
 
 
+BARRIER_TOL_FACTOR = 100.0
+"""IPOPT's ``barrier_tol_factor`` (its default 10) for the problems solved here, unless the
+mission sets it: a barrier problem is solved to 100 mu, not 10 mu, before mu falls (the
+final tolerances are the same).  Measured on the 113 problems (22) of 12 team solves (Cover-8
+seeds 1-3, Sequence-8 seeds 1 and 3, patrol-meet, pillar-swap-8, room-cross-4, door-swap,
+Branch-8, cover-sites-3, car-swap-2): 2321 -> 1931 IPOPT iterations, the same 111 solved."""
+
+
+def tuned(problem: OptimiseProblem) -> OptimiseProblem:
+    """``problem`` with :data:`BARRIER_TOL_FACTOR` among its IPOPT options (the mission's own
+    value first)."""
+    opts = problem.ipopt_options
+    if any(k.split(".")[-1] == "barrier_tol_factor" for k in opts):
+        return problem
+    return replace(problem, ipopt_options={"barrier_tol_factor": BARRIER_TOL_FACTOR, **opts})
+
+
 def rests(model: Dynamics) -> bool:
     """Whether zero input is allowed and keeps every state of ``model`` still (a unicycle's
     pose; not a double integrator's position, which its velocity moves)."""
@@ -179,6 +196,7 @@ def optimise_pieces(
     breaks a row) :func:`~stlctl.optimise.driver.optimise` of the whole problem; without
     ``whole``, a failed piece (or joined trajectory) is the result (a repair that has other
     ways to go)."""
+    problem = tuned(problem)
     model = problem.robot
     if problem.K < 2 or not rests(model) or problem.end is not None:
         return optimise(problem, deadline)
@@ -250,6 +268,7 @@ def optimise_window(
     a fixed end are left out of the window's problem (the end does not move); the joined
     controls are re-simulated from the start and every row of the whole problem checked
     again, so a window that does not join is a failure.  IPOPT only."""
+    problem = tuned(problem)
     K = problem.K
     lo, hi = max(0, int(lo)), min(K, int(hi))
     X = np.asarray(states, dtype=float)[: K + 1]
@@ -307,6 +326,7 @@ def _whole(
 
 
 __all__ = [
+    "BARRIER_TOL_FACTOR",
     "MIN_HOLD",
     "holds",
     "margin_steps",
@@ -314,4 +334,5 @@ __all__ = [
     "optimise_window",
     "piece_problem",
     "rests",
+    "tuned",
 ]
