@@ -50,6 +50,23 @@ TURN_SLACK = 1.0
 """Seconds beyond a half-turn (a quarter-turn for a robot that reverses) in the margin."""
 
 
+BARRIER_TOL_FACTOR = 100.0
+"""IPOPT's ``barrier_tol_factor`` (its default 10) for the problems solved here, unless the
+mission sets it: a barrier problem is solved to 100 mu, not 10 mu, before mu falls (the
+final tolerances are the same).  Measured on the 113 problems (22) of 12 team solves (Cover-8
+seeds 1-3, Sequence-8 seeds 1 and 3, patrol-meet, pillar-swap-8, room-cross-4, door-swap,
+Branch-8, cover-sites-3, car-swap-2): 2321 -> 1931 IPOPT iterations, the same 111 solved."""
+
+
+def tuned(problem: OptimiseProblem) -> OptimiseProblem:
+    """``problem`` with :data:`BARRIER_TOL_FACTOR` among its IPOPT options (the mission's own
+    value first)."""
+    opts = problem.ipopt_options
+    if any(k.split(".")[-1] == "barrier_tol_factor" for k in opts):
+        return problem
+    return replace(problem, ipopt_options={"barrier_tol_factor": BARRIER_TOL_FACTOR, **opts})
+
+
 def rests(model: Dynamics) -> bool:
     """Whether zero input is allowed and keeps every state of ``model`` still (a unicycle's
     pose; not a double integrator's position, which its velocity moves)."""
@@ -173,6 +190,7 @@ def piece_problem(
         corridor=corridor,
         pairs=pairs,
         headings=headings,
+        end=problem.end if e == problem.K else None,
     )
 
 
@@ -184,8 +202,9 @@ def optimise_pieces(
     breaks a row) :func:`~stlctl.optimise.driver.optimise` of the whole problem; without
     ``whole``, a failed piece (or joined trajectory) is the result (a repair that has other
     ways to go)."""
+    problem = tuned(problem)
     model = problem.robot
-    if problem.K < 2 or not rests(model):
+    if problem.K < 2 or not rests(model) or problem.end is not None:
         return optimise(problem, deadline)
     cut = holds(problem.waypoints, margin_steps(model, problem.tau))
     if not cut:
@@ -240,6 +259,57 @@ def optimise_pieces(
     )
 
 
+def optimise_window(
+    problem: OptimiseProblem,
+    states: np.ndarray,
+    controls: np.ndarray,
+    lo: int,
+    hi: int,
+    deadline: Deadline | None = None,
+) -> OptimiseResult:
+    """Problem (22) solved again on steps ``lo..hi`` only: from ``states[lo]`` to
+    ``states[hi]`` (fixed, unless ``hi`` is ``K``) with ``controls`` (a trajectory of the
+    same problem, ``(K+1, NS)`` and ``(K, NC)``) kept outside the window (a team repair whose
+    new rows are all on a few steps, :meth:`stlctl.team.steps.TeamSteps.check`).  The rows at
+    a fixed end are left out of the window's problem (the end does not move); the joined
+    controls are re-simulated from the start and every row of the whole problem checked
+    again, so a window that does not join is a failure.  IPOPT only."""
+    problem = tuned(problem)
+    K = problem.K
+    lo, hi = max(0, int(lo)), min(K, int(hi))
+    X = np.asarray(states, dtype=float)[: K + 1]
+    U = np.array(controls, dtype=float)[:K]
+    t0 = time.perf_counter()
+    win = piece_problem(problem, lo, hi, X[lo], None)
+    if hi < K:
+        pr = win.pairs
+        keep = np.asarray(pr.rows_k) < hi - lo
+        pairs = replace(pr, rows_k=pr.rows_k[keep], rows_A=np.asarray(pr.rows_A)[keep],
+                        rows_b=np.asarray(pr.rows_b)[keep],
+                        rows_pair=np.asarray(pr.rows_pair)[keep])  # fmt: skip
+        win = replace(win, pairs=pairs, end=X[hi].copy())
+    res = optimise(win, deadline)
+    if not res.success:
+        return res
+    U[lo:hi] = res.controls
+    model = problem.robot
+    Xn = model.simulate(model.x0, U, problem.tau)
+    viol = max(problem.corridor.violation(Xn[:, :2]), problem.pairs.violation(Xn[:, :2]))
+    if viol > RESIM_TOL or model.bound_violation(U, Xn[1:]) > RESIM_TOL:
+        msg = f"the window {lo}..{hi} solved again does not join: a row is off by {viol:.3g}"
+        return replace(res, success=False, status=SolveStatus.FAILED, message=msg)
+    seconds = time.perf_counter() - t0
+    return replace(
+        res,
+        states=Xn,
+        controls=U,
+        cost=cost_22a(Xn, U, problem.Q, problem.R),
+        seconds=seconds,
+        solve_seconds=seconds - res.build_seconds,
+        violation=viol,
+    )
+
+
 def _whole(
     problem: OptimiseProblem,
     deadline: Deadline | None,
@@ -261,4 +331,14 @@ def _whole(
     )
 
 
-__all__ = ["MIN_HOLD", "holds", "margin_steps", "optimise_pieces", "piece_problem", "rests"]
+__all__ = [
+    "BARRIER_TOL_FACTOR",
+    "MIN_HOLD",
+    "holds",
+    "margin_steps",
+    "optimise_pieces",
+    "optimise_window",
+    "piece_problem",
+    "rests",
+    "tuned",
+]
