@@ -24,6 +24,7 @@ The loop runs a team as it runs a lone robot; :class:`TeamSteps` adds what only 
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Collection, Iterator, Mapping
 from dataclasses import dataclass, replace
@@ -48,10 +49,12 @@ from stlctl.optimise.pieces import optimise_pieces
 from stlctl.pipeline import CorridorSpace, Leg, Outcome, Run, optimise_problem, optimiser_info
 from stlctl.planner import planning_space, sample
 from stlctl.planner.certify import Certificate, certify_formula, mission_geometry
+from stlctl.planner.geodesic import DistanceField, goal_field
 from stlctl.planner.plan import plan_headings
 from stlctl.planner.space import MovingDisc, PlanningSpace
 from stlctl.progress import Decomposed, Progress, RobotSampling, TeamPlanned
 from stlctl.stitch import GlobalPlan, stitch
+from stlctl.stl.fragment import Kind
 from stlctl.stl.schedule import Unschedulable
 from stlctl.stl.strengthen import strengthenings
 from stlctl.team.assign import Assignment, assign
@@ -138,6 +141,15 @@ def _stay(start: np.ndarray, tau: float, K: int) -> GlobalPlan:
     """The plan (eq. 21) of a robot with nothing to do: its start at every step."""
     t = np.round(np.arange(K + 1) * tau, 12)
     return GlobalPlan(np.c_[t, np.tile(start, (K + 1, 1))], ())
+
+
+def _field_at(field_: DistanceField, p: np.ndarray) -> float:
+    """The field's distance (m) at the free cell nearest ``p`` (within two cells; ``inf``
+    when none is reached)."""
+    j = round((float(p[0]) - field_.x0) / field_.h)
+    i = round((float(p[1]) - field_.y0) / field_.h)
+    win = field_.dist[max(0, i - 2) : max(0, i + 3), max(0, j - 2) : max(0, j + 3)]
+    return float(win.min()) if win.size else math.inf
 
 
 def _stretch(decomp: Decomposition, K: int) -> Decomposition:
@@ -261,8 +273,8 @@ class TeamSteps:
         self.fails.clear()
         starts = {r: np.asarray(rb.start[:2], dtype=float) for r, rb in self.team.robots.items()}
         tp = plan_team(res.assignment, self.plan_one, self.radii, self.team.separation,
-                       max_calls=40, starts=starts,
-                       hold_start=round(START_HOLD / self.tau))  # fmt: skip
+                       order=self.slack_order(run, res.assignment), max_calls=40,
+                       starts=starts, hold_start=round(START_HOLD / self.tau))  # fmt: skip
         if tp.status != Status.SOLVED:
             why = "; ".join(self.fails.values()) or tp.message
             if run.deadline.expired():
@@ -284,6 +296,36 @@ class TeamSteps:
         res = self.with_legs(res, legs)
         run.say(TeamPlanned(tuple(tp.order)))
         return res, legs
+
+    def slack_order(self, run: Run, assignment: Assignment) -> tuple[str, ...]:
+        """The planning order: the *tight* robots first, least slack first, then the others in
+        team order.  A robot's slack is the least, over the reach sub-tasks (``F``) of its
+        first local task, of the deadline less its travel time from its start at the
+        planning speed (the goal's octile distance field through the free space,
+        :func:`~stlctl.planner.geodesic.goal_field`, shared by all robots); it is tight when
+        the slack is under that travel time (it needs more than half its window to drive).
+        A tight robot is planned before the others fill its way (Sun et al.'s wall-1: r4,
+        farthest from the gap); among robots with room to spare the order hardly matters and
+        the team's is kept (corridor-3, the mastl-gcbf teams)."""
+        key: dict[str, tuple[int, float]] = {}
+        for i, (r, spec) in enumerate(assignment.formulas().items()):
+            key[r] = (1, float(i))
+            prep = self._prepare(run, r, spec)
+            if isinstance(prep, str) or prep.decomposition is None:
+                continue
+            space, start = prep.space, np.asarray(prep.mission.robot.start[:2], dtype=float)
+            v = space.v_cap * self.speed
+            for st in prep.decomposition.local_tasks[0].subtasks:
+                if st.kind != Kind.F or v <= 0:
+                    continue
+                region = space.plan_region(st.phi)
+                goal = region.sampler.geom if region.sampler is not None else region.shrunk
+                field_ = goal_field(space.free, goal)
+                travel = (_field_at(field_, start) if field_ is not None else math.inf) / v
+                slack = st.I[1] * self.tau - travel
+                if slack < travel and (0, slack) < key[r]:
+                    key[r] = (0, slack)
+        return tuple(sorted(key, key=lambda r: key[r]))
 
     def plan_one(self, robot: str, spec: str, avoid: tuple[TimedDisc, ...]) -> RobotPlan | None:
         """The one-robot planner (Algs. 1-2, eq. 21) for ``robot`` among moving discs
