@@ -9,6 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from stlctl.geometry import segment_approach
+from stlctl.mission import Mission
 from stlctl.planner.reserve import SLICE, SpaceTimeIndex
 
 
@@ -274,3 +275,61 @@ def test_parking_outside_the_goals_is_away_from_them_not_in_them() -> None:
     goals = shapely.union(space.plan_region(parse("a")).exact, space.plan_region(parse("b")).exact)
     d = shapely.distance(goals, shapely.points(pts))
     assert (d >= 0.8 - 1e-9).all()
+
+
+def _corridor_mission(spec: str) -> Mission:
+    from stlctl.mission import load_mission
+
+    return load_mission(
+        {
+            "name": "corridor",
+            "workspace": {"box": [0, 0, 14, 5]},
+            "tau": 0.1,
+            "robot": {
+                "start": [11.5, 2.5, 3.1416],
+                "v": [-1, 1],
+                "omega": [-1.5, 1.5],
+                "radius": 0.2,
+            },
+            "obstacles": [{"box": [5, 0, 9, 2.1]}, {"box": [5, 2.9, 9, 5]}],
+            "regions": {"east": {"box": [11, 1.5, 13, 3.5]}, "meet": {"box": [6.2, 2.1, 7.8, 2.9]}},
+            "spec": spec,
+        }
+    )
+
+
+def test_a_waiting_band_inside_a_corridor_is_a_passage() -> None:
+    """Issue 23 (corridor-3): the band next to a goal in a 0.8 m corridor is the corridor
+    itself, narrower than two bodies; the band of a goal in a room is not."""
+    from stlctl.planner import planning_space
+    from stlctl.planner.reserve import in_a_passage, staging_region
+    from stlctl.stl.parser import parse
+
+    space = planning_space(_corridor_mission("F[0,10] east"))
+    body = space.radius + space.margin
+    p = np.array([11.5, 2.5])
+    for name, narrow in (("meet", True), ("east", False)):
+        goal = space.plan_region(parse(name))
+        band = staging_region(goal, p, 0.8, body, space.margin, space.free)
+        assert band is not None
+        assert in_a_passage(band, space.free, body) is narrow
+        assert not in_a_passage(band, space.free, 0.0)  # no width asked: never
+
+
+def test_a_team_robot_waits_where_it_is_rather_than_in_a_passage() -> None:
+    """Its next goal inside the corridor, a team robot done early holds where it is until the
+    goal's window (before, it drove into the corridor at once and held there for 20 s)."""
+    from dataclasses import replace
+    from time import monotonic
+
+    from stlctl.decompose import decompose
+    from stlctl.planner import planning_space, sample
+    from stlctl.stl.fragment import subtasks
+
+    m = _corridor_mission("F[0,30] east & F[30,40] meet")
+    d = decompose(subtasks(m.formula, m.tau))
+    s = replace(planning_space(m), stage=0.8)
+    res = sample(s, d, np.random.default_rng(0), deadline=monotonic() + 30)
+    assert res.ok, res.message
+    first = res.local[0].points
+    assert (first[:, 0] >= 9.0).all()  # the first local task ([0, 30]) keeps out of it
