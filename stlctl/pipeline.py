@@ -487,6 +487,21 @@ def optimiser_info(ores: OptimiseResult) -> dict[str, Any]:
 # ----------------------------------------------------------------------------- a lone robot
 
 
+class LazyGenerator:
+    """``np.random.default_rng(seed)``, made on its first use: a plan whose every visit is a
+    direct way draws nothing, and ``numpy.random`` (~20 ms of a whole process's imports) is
+    then never imported.  The draws, when there are any, are the same: none came before."""
+
+    def __init__(self, seed: int) -> None:
+        self._seed = seed
+        self._made: np.random.Generator | None = None
+
+    def __getattr__(self, name: str) -> Any:
+        if self._made is None:
+            self._made = np.random.default_rng(self._seed)
+        return getattr(self._made, name)
+
+
 class RobotSteps:
     """The lone robot's plug-in: strengthenings of its spec as the candidates (each given
     its fair share of the time), Alg. 2 with a speed cap, eq. (21) retimed for the ``time``
@@ -598,7 +613,7 @@ class RobotSteps:
             self.cspace = corridor_space(
                 mission.obstacles, mission.workspace.geom, clearance, mission.robot.radius
             )
-        self.rng = np.random.default_rng(run.seed)
+        self.rng = LazyGenerator(run.seed)  # type: ignore[assignment]  # a Generator on use
         return res
 
     def plan(
@@ -753,6 +768,7 @@ __all__ = [
     "MAX_STEPS",
     "STAGES",
     "Event",
+    "LazyGenerator",
     "Leg",
     "Outcome",
     "Result",

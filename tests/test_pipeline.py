@@ -303,3 +303,14 @@ def test_progress_events_are_values() -> None:
     for stage in ("decompose", "sample", "stitch", "corridor", "optimise", "check"):
         total = sum(e.seconds for e in finished if e.name == stage)
         assert total == pytest.approx(res.seconds[stage])
+
+
+def test_the_lazy_generator_draws_what_default_rng_draws_once_used() -> None:
+    from stlctl.pipeline import LazyGenerator
+
+    lazy = LazyGenerator(7)
+    assert lazy._made is None  # nothing made (numpy.random not needed) until a draw
+    want = np.random.default_rng(7)
+    assert lazy.random() == want.random()
+    assert int(lazy.integers(3, 90)) == int(want.integers(3, 90))
+    assert np.array_equal(lazy.uniform(-1, 1, 5), want.uniform(-1, 1, 5))
