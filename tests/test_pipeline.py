@@ -341,3 +341,14 @@ def test_long_horizons_are_optimised_in_pieces_first(monkeypatch: pytest.MonkeyP
     monkeypatch.setattr(stlctl.pipeline, "PIECES_MIN_K", m.K + 1)
     res = solve(m, time_limit=60)
     assert res.status == Status.SOLVED and calls and all(c == ("whole", m.K) for c in calls)
+
+
+def test_the_lazy_generator_draws_what_default_rng_draws_once_used() -> None:
+    from stlctl.pipeline import LazyGenerator
+
+    lazy = LazyGenerator(7)
+    assert lazy._made is None  # nothing made (numpy.random not needed) until a draw
+    want = np.random.default_rng(7)
+    assert lazy.random() == want.random()
+    assert int(lazy.integers(3, 90)) == int(want.integers(3, 90))
+    assert np.array_equal(lazy.uniform(-1, 1, 5), want.uniform(-1, 1, 5))
