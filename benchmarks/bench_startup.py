@@ -45,6 +45,7 @@ OFF = {
     "no os._exit": "entry._leave = lambda code: None",
     "no dataclass cache": "entry._cache_dataclass_code = entry._no_trick",
     "no early painter": "entry._start_painter = entry._no_trick",
+    "no lazy yaml pattern": "entry._defer_yaml_printable = entry._no_trick",
     "no painter": (
         "import stlctl.plot.painter as pp; pp.Painter.start = classmethod(lambda cls: cls(None))"
     ),

@@ -16,6 +16,8 @@ collector, the process's exit or when the drawing process starts:
   Typer would import and build a ``TypeAdapter`` with for every parameter;
 - :func:`_start_painter`: the drawing process (:class:`stlctl.plot.Painter`) starts before
   the command line imports, for a ``solve`` with figures;
+- :func:`_defer_yaml_printable`: PyYAML's pattern of unprintable characters compiled when
+  its pure-Python reader first uses it, not when ``yaml`` is imported;
 - :func:`_leave`: the process ends with ``os._exit`` once stdout, stderr and the atexit
   handlers are done, without the interpreter's teardown.
 """
@@ -47,6 +49,7 @@ def main() -> None:
         _cache_dataclass_code()
         _coerce_without_pydantic()
         _start_painter()
+        _defer_yaml_printable()
         from stlctl.cli import app
 
         _freeze_collector()
@@ -70,6 +73,48 @@ def main() -> None:
 
 def _no_trick() -> None:
     """What a trick is replaced with to measure it (``benchmarks/bench_startup.py``)."""
+
+
+YAML_UNPRINTABLE = "[^\x09\x0a\x0d\x20-\x7e\x85"
+"""How ``yaml.reader.Reader.NON_PRINTABLE``'s pattern begins (PyYAML 5-6)."""
+
+
+class _PatternOnUse:
+    """A regular expression compiled on its first use (any attribute: ``search``, ...)."""
+
+    def __init__(self, compile_: Callable[..., Any], pattern: str, flags: int) -> None:
+        self._compile, self._pattern, self._flags = compile_, pattern, flags
+        self._made: Any = None
+
+    def __getattr__(self, name: str) -> Any:
+        if self._made is None:
+            self._made = self._compile(self._pattern, self._flags)
+        return getattr(self._made, name)
+
+
+def _defer_yaml_printable() -> None:
+    """Import ``yaml`` with its reader's pattern of unprintable characters (a class spanning
+    Unicode, ~10 ms to compile) made a :class:`_PatternOnUse`.  Only PyYAML's pure-Python
+    reader uses it, and stlctl reads YAML with libyaml (``mission/files.py``,
+    ``team/mission.py``), falling back to that reader only for a file libyaml refuses.
+    ``re.compile`` is itself again once ``yaml`` is imported; any other pattern compiles as
+    always.  Only in the ``stlctl`` process, and only if ``yaml`` is not imported yet."""
+    if not _is_script() or "yaml" in sys.modules:
+        return
+    compile_ = re.compile
+
+    def compile_on_use(pattern: Any, flags: int = 0) -> Any:
+        if isinstance(pattern, str) and pattern.startswith(YAML_UNPRINTABLE):
+            return _PatternOnUse(compile_, pattern, flags)
+        return compile_(pattern, flags)
+
+    re.compile = compile_on_use  # type: ignore[assignment]
+    try:
+        import yaml  # noqa: F401
+    except ImportError:  # pragma: no cover - a dependency
+        pass
+    finally:
+        re.compile = compile_
 
 
 def _pause_collector() -> None:

@@ -261,3 +261,22 @@ def test_the_young_generation_is_larger_only_in_the_stlctl_process(
         assert gc.get_threshold() == (entry.YOUNG_OBJECTS, *before[1:])
     finally:
         gc.set_threshold(*before)
+
+
+def test_the_yaml_reader_pattern_is_compiled_on_use_with_the_same_answers(tmp_path: Path) -> None:
+    """In the stlctl process PyYAML's unprintable-character pattern waits for its first use
+    (only PyYAML's own reader, for a file libyaml refuses, asks it); its answers and the
+    message of a file with a control character are the same."""
+    code = (
+        "import sys; sys.argv = ['stlctl']; import re, stlctl.entry as e; "
+        "e._defer_yaml_printable(); import yaml.reader as r; "
+        "p = r.Reader.NON_PRINTABLE; print(type(p).__name__, re.compile is e.re.compile, "
+        "p.search('ok\\x07').start(), p.search('plain text é') is None)"
+    )
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.split() == ["_PatternOnUse", "True", "2", "True"]
+    bad = tmp_path / "bell.yaml"
+    bad.write_text("workspace: {box: [0, 0, 1, 1]}\ntau: 0.1\nname: \x07\n")
+    r = _stlctl("validate", str(bad))
+    assert r.returncode == 2 and "special characters are not allowed" in r.stderr, r.stderr
