@@ -109,7 +109,8 @@ def known(obstacles: Sequence[MovingObstacle]) -> tuple[MovingObstacle, ...]:
 
 def _merged(t: np.ndarray, extra: np.ndarray) -> np.ndarray:
     inside = extra[(extra > t[0]) & (extra < t[-1])]
-    return np.unique(np.r_[t, inside])
+    m = np.sort(np.r_[t, inside])  # np.unique, without its numpy.ma import (~25 ms)
+    return m[np.r_[True, m[1:] != m[:-1]]]
 
 
 def approach(

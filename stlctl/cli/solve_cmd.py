@@ -220,7 +220,7 @@ def solve_cmd(
     if _is_team_file(mission_file, sets):  # a team mission (robots:): stlctl.team
         raise typer.Exit(team_cli.solve_team_command(
             mission_file, out=out, seed=seed, time_limit=time_limit, stop_after=stop_after,
-            plots=not no_plots, formats=_figure_options(formats, dpi, no_title).formats,
+            plots=not no_plots, formats=figures.formats if figures is not None else ("png",),
             dpi=dpi, as_json=as_json, quiet=quiet,
         ))  # fmt: skip
     # started first: Python and matplotlib load in it while the mission loads and solves
@@ -230,7 +230,7 @@ def solve_cmd(
         if not isinstance(mission, ms.Mission):  # a team from stdin or after --set
             raise typer.Exit(team_cli.solve_team_command(
                 mission, out=out, seed=seed, time_limit=time_limit, stop_after=stop_after,
-                plots=not no_plots, formats=_figure_options(formats, dpi, no_title).formats,
+                plots=not no_plots, formats=figures.formats if figures is not None else ("png",),
                 dpi=dpi, as_json=as_json, quiet=quiet,
             ))  # fmt: skip
         out_dir = out if out is not None else Path("out") / mission.name

@@ -24,6 +24,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from stlctl.optimise.rows import unique
+
 if TYPE_CHECKING:
     from stlctl.optimise.problem import OptimiseProblem
 
@@ -71,7 +73,7 @@ def held_problem(problem: OptimiseProblem) -> OptimiseProblem | None:
         return None
     cor, pr = problem.corridor, problem.pairs
     cells = np.asarray(cor.segment_cell, dtype=np.int64)
-    tail = np.unique(cells[end:])
+    tail = unique(cells[end:])
     tail = tail[tail != cells[end - 1]]  # the last kept segment's cell holds p_end already
     n_lab = len(pr.labels)
     labels = (

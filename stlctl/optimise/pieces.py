@@ -31,6 +31,7 @@ from stlctl.corridor import PairConstraints
 from stlctl.deadline import Deadline
 from stlctl.optimise.driver import optimise
 from stlctl.optimise.problem import RESIM_TOL, OptimiseProblem, OptimiseResult, cost_22a
+from stlctl.optimise.rows import unique, unique_rows
 from stlctl.optimise.status import SolveStatus
 from stlctl.robots.base import Dynamics
 
@@ -127,7 +128,7 @@ def _rows_at(problem: OptimiseProblem, lo: int, hi: int) -> tuple[np.ndarray, np
     rows), deduplicated: ``A (N, 2)``, ``b (N,)``."""
     cor, pr = problem.corridor, problem.pairs
     cells = np.asarray(cor.segment_cell, dtype=np.int64)[lo:hi]
-    cells = np.unique(cells) if len(cells) else cells
+    cells = unique(cells)
     A = [cor.A[cells].reshape(-1, 2)]
     b = [cor.b[cells].reshape(-1)]
     rk = np.asarray(pr.rows_k, dtype=np.int64)
@@ -136,7 +137,7 @@ def _rows_at(problem: OptimiseProblem, lo: int, hi: int) -> tuple[np.ndarray, np
     b.append(np.asarray(pr.rows_b, dtype=float)[on])
     M = np.c_[np.vstack(A), np.concatenate(b)]
     if len(M):
-        M = np.unique(np.round(M, 12), axis=0)
+        M = unique_rows(np.round(M, 12))
     return M[:, :2], M[:, 2]
 
 

@@ -26,6 +26,15 @@ def unique(a: np.ndarray) -> np.ndarray:
     return a[np.r_[True, a[1:] != a[:-1]]] if len(a) else a
 
 
+def unique_rows(m: np.ndarray) -> np.ndarray:
+    """The distinct rows of ``m (N, C)``, sorted lexicographically (``np.unique(m, axis=0)``
+    without its ``numpy.ma`` import)."""
+    if not len(m):
+        return m
+    m = m[np.lexsort(m.T[::-1])]
+    return m[np.r_[True, np.any(m[1:] != m[:-1], axis=1)]]
+
+
 def linear_rows(problem: OptimiseProblem) -> Rows:
     """All rows of (22c) and (22d) as ``(point index (N,), A (N, 2), b (N,))``.
 

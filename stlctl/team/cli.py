@@ -15,7 +15,6 @@ from pathlib import Path
 
 import typer
 from rich.markup import escape
-from rich.table import Table
 from rich.text import Text
 
 from stlctl.cli.verdicts import final_line, fmt_bounds
@@ -124,6 +123,8 @@ def _print(
     times: list[float | None] | None = None,
     spec_at: float | None = None,
 ) -> None:
+    from rich.table import Table  # here: a solve prints none (fractions, decimal: ~5 ms)
+
     from stlctl.cli.app import stdout
     from stlctl.team.check import TeamCheckResult
 

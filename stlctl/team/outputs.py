@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import json
 import shutil
+import sys
 import tempfile
 import time
 from collections.abc import Sequence
@@ -137,8 +138,11 @@ def write_team_result(
 
     out_dir = check_out_dir(out_dir)
     t0 = time.perf_counter()
-    with plot.Painter.take_early() or plot.Painter(None) as painter:  # stlctl.entry started it
-        files = team_files(res, plots=plots, formats=formats, dpi=dpi, painter=painter)
+    if not plots and "stlctl.plot.painter" not in sys.modules:  # no figures, none started:
+        files = team_files(res, plots=False, formats=formats, dpi=dpi)  # no stlctl.plot import
+    else:
+        with plot.Painter.take_early() or plot.Painter(None) as painter:  # stlctl.entry's
+            files = team_files(res, plots=plots, formats=formats, dpi=dpi, painter=painter)
     res.seconds["write"] = time.perf_counter() - t0
     files["report.json"] = _json(res.report())
 

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from stlctl.corridor import PairConstraints
+from stlctl.optimise.rows import unique
 from stlctl.team.check import segment_approach
 
 NEAR = 1.0
@@ -83,7 +84,7 @@ def separating_lines(
     if steps is None:
         steps = np.flatnonzero(dist < required + near)
     else:
-        steps = np.unique(np.asarray(steps, dtype=int))
+        steps = unique(np.asarray(steps, dtype=int))
         if len(steps) and (steps[0] < 0 or steps[-1] >= len(dist)):
             raise ValueError(f"steps must lie in 0..{len(dist) - 1}")
     d = pa - pb
@@ -215,7 +216,7 @@ def conflicts(
         if window > 0:
             hit = (hit[:, None] + np.arange(-window, window + 1)[None]).reshape(-1)
             hit = hit[(hit >= 0) & (hit < len(dist))]
-        out[(a, b)] = np.unique(hit)
+        out[(a, b)] = unique(hit)
     return out
 
 

@@ -46,6 +46,7 @@ from stlctl.interrupt import catch_sigint
 from stlctl.mission import Mission
 from stlctl.optimise import OptimiseProblem, OptimiseResult
 from stlctl.optimise.pieces import optimise_pieces, optimise_window
+from stlctl.optimise.rows import unique
 from stlctl.optimise.status import SolveStatus
 from stlctl.pipeline import CorridorSpace, Leg, Outcome, Run, optimise_problem, optimiser_info
 from stlctl.planner import planning_space, sample
@@ -475,7 +476,7 @@ class TeamSteps:
             if not len(near):
                 continue
             ks = (near[:, None] + np.arange(-FIX_WINDOW, FIX_WINDOW + 1)[None]).reshape(-1)
-            ks = np.unique(ks[(ks >= 0) & (ks < len(own) - 1)])
+            ks = unique(ks[(ks >= 0) & (ks < len(own) - 1)])
             lines = separating_lines(own[:, :2], leg.states[:, :2], self.radii[robot],
                                      self.radii[o], self.team.separation + 2 * REPAIR_PAD,
                                      share_a=1.0, names=(robot, o), steps=ks)  # fmt: skip
@@ -508,7 +509,7 @@ class TeamSteps:
             leg = by[r]
             kept = leg.pair_rows
             leg.pair_rows = self.fixed_rows(r, legs, base)
-            hit = np.unique(np.concatenate([ks for pair, ks in found.items() if r in pair]))
+            hit = unique(np.concatenate([ks for pair, ks in found.items() if r in pair]))
             with catch_sigint(raise_at_once=True), run.stage("optimise"):
                 ores = self._fixed_solve(leg, base[r], hit, run.deadline)
             if not ores.success:
