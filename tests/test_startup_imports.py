@@ -84,3 +84,15 @@ def test_a_quiet_solve_that_warns_loads_no_rich(tmp_path: Path) -> None:
     mods = _loaded(tmp_path, *args, stderr=err)
     assert err == [f"warning: {CHARGER}: obstacle obstacles[0] lies partly outside the workspace\n"]
     assert _under(mods, NEVER + NO_PLOTS + QUIET) == []
+
+
+def test_a_quiet_team_solve_without_figures_loads_no_figures_rich_or_numpy_ma(
+    tmp_path: Path,
+) -> None:
+    """A team solve, too: no figures package, no rich (nothing shown), and no ``numpy.ma``
+    (``np.unique`` imports it on its first call; :func:`stlctl.optimise.rows.unique`)."""
+    team = ROOT / "missions" / "teams" / "patrol-meet.yaml"
+    args = ("solve", str(team), "--no-plots", "-q", "--seed", "0", "-o", str(tmp_path / "o"))
+    mods = _loaded(tmp_path, *args)
+    assert "stlctl.team.steps" in mods and "casadi" in mods  # it did solve, as a team
+    assert _under(mods, NO_PLOTS + QUIET + ("numpy.ma", "matplotlib", "pydantic")) == []

@@ -14,15 +14,19 @@ from collections.abc import Mapping
 from pathlib import Path
 
 import typer
-from rich.markup import escape
-from rich.text import Text
 
 from stlctl.cli.verdicts import final_line, fmt_bounds
 from stlctl.cli.verdicts import fmt_rho as _rho
 from stlctl.cli.verdicts import verdict_mark as _verdict
+from stlctl.deferred import deferred
 from stlctl.errors import StlctlWarning, TrajectoryError
 from stlctl.progress import Event, StageFinished, StageStarted
 from stlctl.team.mission import TeamMission
+
+# rich only for what is shown: a quiet solve that succeeds prints nothing (no rich loaded)
+markup = deferred("rich.markup")
+rich_table = deferred("rich.table")
+rich_text = deferred("rich.text")
 
 
 def check_team_command(
@@ -123,13 +127,11 @@ def _print(
     times: list[float | None] | None = None,
     spec_at: float | None = None,
 ) -> None:
-    from rich.table import Table  # here: a solve prints none (fractions, decimal: ~5 ms)
-
     from stlctl.cli.app import stdout
     from stlctl.team.check import TeamCheckResult
 
     assert isinstance(result, TeamCheckResult)
-    table = Table(title=Text(f"check {source} (team)"), title_justify="left")
+    table = rich_table.Table(title=rich_text.Text(f"check {source} (team)"), title_justify="left")
     table.add_column("sub-task", overflow="fold")
     table.add_column("robustness", justify="right")
     table.add_column("verdict")
@@ -142,7 +144,7 @@ def _print(
         result.subtasks, result.subtask_intervals, at, strict=True
     ):
         word = "violated" if spec in crossed else verdict_of(lo, hi)
-        table.add_row(Text(spec), fmt_bounds(rho, lo, hi), _verdict(word), _when(when))
+        table.add_row(rich_text.Text(spec), fmt_bounds(rho, lo, hi), _verdict(word), _when(when))
     if len(result.subtasks) > 1:
         table.add_section()
         table.add_row(
@@ -152,7 +154,7 @@ def _print(
             _when(spec_at),
         )
     stdout.print(table)
-    robots = Table(title="robots", title_justify="left")
+    robots = rich_table.Table(title="robots", title_justify="left")
     for col in ("robot", "own spec", "collisions", "workspace", "inputs", "dynamics", "verdict"):
         robots.add_column(col)
     for name, res in result.robots.items():
@@ -167,7 +169,9 @@ def _print(
             _verdict(res.verdict),
         )
     stdout.print(robots)
-    pairs = Table(title="pairs (closest approach, at and between samples)", title_justify="left")
+    pairs = rich_table.Table(
+        title="pairs (closest approach, at and between samples)", title_justify="left"
+    )
     for col in ("pair", "distance", "required", "t", "verdict"):
         pairs.add_column(col)
     for p in result.pairs:
@@ -189,7 +193,8 @@ def _print(
         first = result.avoidance[0]
         stdout.print(
             f"[bold red]avoided regions (between samples):[/bold red] {len(result.avoidance)} "
-            f"segment(s), first {escape(first['region'])} entered at t = {first['enters']:g} s"
+            f"segment(s), first {markup.escape(first['region'])} entered at "
+            f"t = {first['enters']:g} s"
         )
     stdout.print(final_line(result.verdict, result.reasons))
 
@@ -233,7 +238,7 @@ def print_team_summary(m: object) -> None:
     from stlctl.team.assign import assign
 
     assert isinstance(m, TeamMission)
-    head = Text.assemble(("ok ", "bold green"), (m.name, "bold"), (" (team)", ""))
+    head = rich_text.Text.assemble(("ok ", "bold green"), (m.name, "bold"), (" (team)", ""))
     if m.source:
         head.append(f"  ({m.source})", style="dim")
     stdout.print(head)
@@ -265,7 +270,7 @@ def print_team_summary(m: object) -> None:
         what = "until time" if joint.kind.value == "U" else "common time"
         rows.append(("joint", f"{joint.source}: {what} {joint.times[i]:g} s"))
     for key, value in rows:
-        stdout.print(Text.assemble((f"  {key:<10} ", "bold"), value))
+        stdout.print(rich_text.Text.assemble((f"  {key:<10} ", "bold"), value))
 
 
 def solve_team_command(
@@ -304,7 +309,7 @@ def solve_team_command(
         if show and not isinstance(event, StageStarted | StageFinished):
             stderr.print(
                 f"[dim]{time.perf_counter() - t0:6.2f}s[/dim] [cyan]{event.stage:<9}[/cyan] "
-                f"{escape(event.text())}",
+                f"{markup.escape(event.text())}",
                 markup=True,
                 highlight=False,
             )
@@ -324,9 +329,10 @@ def solve_team_command(
             else (f", closest pair {closest.a}-{closest.b} {closest.distance:.3f} m")
         )
         stderr.print(
-            f"[bold green]solved[/bold green] {escape(team.name)} ({len(team.robots)} robots): "
+            f"[bold green]solved[/bold green] {markup.escape(team.name)} "
+            f"({len(team.robots)} robots): "
             f"robustness {res.check.robustness:+.4f}{gap}, "  # type: ignore[union-attr]
-            f"{time.perf_counter() - t0:.2f} s -> {escape(str(out_dir))}/",
+            f"{time.perf_counter() - t0:.2f} s -> {markup.escape(str(out_dir))}/",
             markup=True,
             highlight=False,
         )
