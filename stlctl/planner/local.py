@@ -449,6 +449,8 @@ class Attempt:
                 seg = self.grow(target, early, k1, best_effort=True, space=self.ahead_space(k1))
         else:
             seg = None if self.space.turn_radius > 0.0 else self.straight_towards(target, k1)
+            if seg is None and self.turn_outlasts(target, k1):  # as a tree's edge would:
+                seg = self.straight_towards(target, k1, turn=False)  # no time to turn
         if seg is None and self.space.stage <= 0:  # a best-effort tree
             seg = self.grow(target, early, k1, best_effort=True, space=self.ahead_space(k1))
         if seg:
@@ -523,18 +525,34 @@ class Attempt:
         idx = np.searchsorted(ks, grid, side="right") - 1
         return np.where(idx >= 0, hs[np.maximum(idx, 0)], self.heading0)
 
-    def straight_towards(self, region: PlanRegion, k1: int) -> Path | None:
+    def turn_outlasts(self, region: PlanRegion, k1: int) -> bool:
+        """Whether turning in place towards the nearest point of ``region`` (with
+        ``turn_time``) takes every step to ``k1``, so that :meth:`straight_towards` found no
+        time to drive.  A best-effort tree would then only fill its budget with edges of a
+        step or a few from the root, timed without that turn (Sun et al.'s rover: 12
+        lookahead trees of 100 vertices for 1-5 steps, a fifth of its sampling CPU); the
+        straight drive without the turn is what the best of them does.  Never for a car or
+        a robot whose edges steer turns."""
+        s, p = self.space, self.pos
+        if s.turn_radius > 0.0 or s.steer_turns or not s.turn_time:
+            return False
+        d, q = nearest_point(region, p)
+        if not 0.0 < d < np.inf:
+            return False
+        return self.now + s.turn_steps(self.before, p, q) >= k1
+
+    def straight_towards(self, region: PlanRegion, k1: int, turn: bool = True) -> Path | None:
         """A straight drive at the cap towards the nearest point of ``region`` for as far as
-        ``k1`` allows (after the turn there, with ``turn_time``), held to ``k1``, when it is
-        free and meets the constraints; else None (a best-effort tree then).  Not from the
-        start position (its heading) nor for robots whose edges steer turns."""
+        ``k1`` allows (after the turn there, with ``turn_time`` and ``turn``), held to ``k1``,
+        when it is free and meets the constraints; else None (a best-effort tree then).  Not
+        from the start position (its heading) nor for robots whose edges steer turns."""
         s, p = self.space, self.pos
         if s.steer_turns or (p[0] == s.start[0] and p[1] == s.start[1]):
             return None
         d, q = nearest_point(region, p)
         if not 0.0 < d < np.inf:
             return None
-        k0 = self.now + s.turn_steps(self.before, p, q)
+        k0 = self.now + (s.turn_steps(self.before, p, q) if turn else 0)
         reach = s.v_cap * s.tau * (k1 - k0)
         if reach <= 1e-9:
             return None
