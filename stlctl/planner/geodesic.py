@@ -75,9 +75,12 @@ class DistanceField:
         return max(0.0, float(d.min()) / OCTILE - 3.0 * self.h)
 
 
-def _runs(
-    ok: np.ndarray, h: float
-) -> list[tuple[tuple[slice, slice], tuple[slice, slice], np.ndarray]]:
+Run = tuple[int, int, int, np.ndarray]
+"""One move of the relaxation over the padded flat grid (:func:`_runs`): destinations
+``flat[lo:hi]``, sources ``flat[lo - off:hi - off]``, the added cost at each destination."""
+
+
+def _runs(ok: np.ndarray, h: float) -> list[Run]:
     """The relaxation's moves: for each of the 8 directions and each ``s = 1, 2, 4, ...``, a
     straight run of ``s`` neighbour moves, as (destination, source, added cost) with the cost
     ``s h |d|`` where the ``s`` cells the run enters are all ``ok`` and inf elsewhere.
@@ -85,37 +88,54 @@ def _runs(
     Applied in place in that order, one sweep carries a distance along a straight run of up
     to ``2 s_max - 1`` cells (not one), so the sweeps needed are about the turns of the
     longest shortest chain rather than its length in cells; the fixed point is the same
-    (every run is a chain of single moves through ``ok`` cells, and single moves are runs)."""
+    (every run is a chain of single moves through ``ok`` cells, and single moves are runs).
+
+    The moves are over the grid flattened row-major with one blocked column appended to each
+    row (:func:`_padded`), so each is two contiguous slices of one flat array: a run that
+    would leave the grid sideways enters that column and costs inf, and the slices' ends keep
+    the rows' range.  The same moves, costs and order as over the 2-D grid (the same
+    distances bit for bit), in a fraction of the time (strided 2-D slices were most of it)."""
     ny, nx = ok.shape
-    out = []
+    w = nx + 1
+    flat = _padded(ok, False)
+    n = flat.size
+    out: list[Run] = []
     for di in (-1, 0, 1):
         for dj in (-1, 0, 1):
             if not (di or dj):
                 continue
-            run = ok.copy()  # run[p]: the s cells p, p - d, ..., p - (s-1) d are all ok
+            o = di * w + dj
+            run = flat.copy()  # run[p]: the s cells p, p - o, ..., p - (s-1) o are all ok
             s = 1
             while s < max(nx, ny):
-                (a, b), (c, d) = _cut(di * s, ny), _cut(dj * s, nx)
-                if a.start >= a.stop or c.start >= c.stop:
+                if abs(di) * s >= ny or abs(dj) * s >= nx:
                     break
-                cost = np.where(run[a, c], s * h * math.hypot(di, dj), np.inf)
-                out.append(((a, c), (b, d), cost))
+                off = s * o
+                lo, hi = max(off, 0), n + min(off, 0)
+                cost = np.where(run[lo:hi], s * h * math.hypot(di, dj), np.inf)
+                out.append((lo, hi, off, cost))
                 nxt = np.zeros_like(run)  # run of 2s: this run, and the run of s before it
-                nxt[a, c] = run[a, c] & run[b, d]
+                nxt[lo:hi] = run[lo:hi] & run[lo - off : hi - off]
                 run, s = nxt, 2 * s
     return out
+
+
+def _padded(a: np.ndarray, fill: float | bool) -> np.ndarray:
+    """``a`` (ny, nx) as a flat array of rows of ``nx + 1``, the last of each row ``fill``."""
+    ny, nx = a.shape
+    out = np.full((ny, nx + 1), fill, dtype=a.dtype)
+    out[:, :nx] = a
+    return out.ravel()
 
 
 RUNS_KEPT = 4
 """Masks whose :func:`_runs` are kept (:func:`_cached_runs`), the least recently used dropped
 first (each holds about 56 cost arrays of the grid's size)."""
 
-_runs_kept: OrderedDict[tuple[bytes, tuple[int, ...], float], list] = OrderedDict()
+_runs_kept: OrderedDict[tuple[bytes, tuple[int, ...], float], list[Run]] = OrderedDict()
 
 
-def _cached_runs(
-    ok: np.ndarray, h: float
-) -> list[tuple[tuple[slice, slice], tuple[slice, slice], np.ndarray]]:
+def _cached_runs(ok: np.ndarray, h: float) -> list[Run]:
     """:func:`_runs` of ``ok`` and ``h``, made once per mask: the goal fields over one free
     space (one per target and depth, :func:`goal_field`) share the mask, and building the runs
     was a third of their relaxation (issue 22's door puzzle 1)."""
@@ -139,17 +159,24 @@ def _relax(dist: np.ndarray, ok: np.ndarray, h: float, aim: np.ndarray | None = 
     changes (:func:`_runs`); with ``aim``, until the nearest ``aim`` cell is final.  Returns
     the sweeps made."""
     runs = _cached_runs(ok, h)
+    ny, nx = dist.shape
+    flat = _padded(dist, np.inf)
+    goal = None if aim is None else _padded(aim, False)
+    tmp, before = np.empty_like(flat), np.empty_like(flat)
     sweeps = 0
     while True:
         sweeps += 1
-        before = dist.copy()
-        for dst, src, cost in runs:
-            np.minimum(dist[dst], dist[src] + cost, out=dist[dst])
-        changed = dist < before - EPS  # runs and chains of single moves differ in rounding
+        before[:] = flat
+        for lo, hi, off, cost in runs:
+            part = tmp[: hi - lo]
+            np.add(flat[lo - off : hi - off], cost, out=part)
+            np.minimum(flat[lo:hi], part, out=flat[lo:hi])
+        changed = flat < before - EPS  # runs and chains of single moves differ in rounding
         if not changed.any():
             break
-        if aim is not None and dist[changed].min() >= dist[aim].min():
+        if goal is not None and flat[changed].min() >= flat[goal].min():
             break  # the goal's nearest cell is final: nothing nearer changes any more
+    dist[...] = flat.reshape(ny, nx + 1)[:, :nx]
     return sweeps
 
 
@@ -168,16 +195,12 @@ def distance_field(
     cell that changed is no nearer), so only the distances below that one are exact."""
     if free.is_empty:
         return None
-    shapely.prepare(free)  # often a fresh intersection: prepared, dwithin is several times faster
-    x0, y0, x1, y1 = free.bounds
-    h = max(MIN_CELL, max(x1 - x0, y1 - y0) / cells)
-    nx, ny = math.ceil((x1 - x0) / h) + 1, math.ceil((y1 - y0) / h) + 1
-    X, Y = np.meshgrid(x0 + h * np.arange(nx), y0 + h * np.arange(ny))
     if strict:
-        ok = shapely.intersects_xy(free, X.ravel(), Y.ravel()).reshape(X.shape)
+        x0, y0, h, X, Y, ok = _strict_cells(free, shapely.to_wkb(free), int(cells))
     else:
-        centres = shapely.points(X.ravel(), Y.ravel())
-        ok = shapely.dwithin(free, centres, h * 0.7072).reshape(X.shape)
+        x0, y0, h, X, Y, ok, centres = _loose_cells(free, shapely.to_wkb(free), int(cells))
+    ny, nx = X.shape
+    ok = ok.copy()  # the source's own cell is made free below
     aim = None
     if goal is not None and not goal.is_empty:
         aim = shapely.intersects_xy(goal, X.ravel(), Y.ravel()).reshape(X.shape) & ok
@@ -259,6 +282,36 @@ def _strict_cells(
     return made
 
 
+_loose_kept: OrderedDict[
+    tuple[bytes, int],
+    tuple[float, float, float, np.ndarray, np.ndarray, np.ndarray, np.ndarray],
+] = OrderedDict()
+
+
+def _loose_cells(
+    free: BaseGeometry, wkb: bytes, cells: int
+) -> tuple[float, float, float, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The grid over ``free`` (WKB ``wkb``): origin, cell, centres' coordinates, the mask of
+    possibly-free cells (centre within ``h / sqrt 2`` of ``free``) and the centres as shapely
+    points; once per space (read-only), shared by its source and region fields (the points
+    and the mask were half of a field's time: Sun et al.'s rover made 16 over two spaces)."""
+    key = (wkb, cells)
+    if key in _loose_kept:
+        _loose_kept.move_to_end(key)
+        return _loose_kept[key]
+    x0, y0, h, nx, ny = _grid(free, cells)
+    X, Y = np.meshgrid(x0 + h * np.arange(nx), y0 + h * np.arange(ny))
+    shapely.prepare(free)  # often a fresh intersection: prepared, dwithin is several times faster
+    centres = shapely.points(X.ravel(), Y.ravel())
+    ok = shapely.dwithin(free, centres, h * 0.7072).reshape(X.shape)
+    for a in (X, Y, ok, centres):
+        a.flags.writeable = False
+    _loose_kept[key] = made = (x0, y0, h, X, Y, ok, centres)
+    while len(_loose_kept) > RUNS_KEPT:
+        _loose_kept.popitem(last=False)
+    return made
+
+
 _NEIGHBOURS = [(di, dj) for di in (-1, 0, 1) for dj in (-1, 0, 1) if di or dj]
 
 
@@ -300,6 +353,7 @@ class Fields:
         self.free = free
         self._by: dict[tuple[float, float], DistanceField | None] = {}
         self._to: dict[bytes, tuple[DistanceField, np.ndarray] | None] = {}
+        self._wkb = shapely.to_wkb(free)
 
     def source(self, p: np.ndarray) -> DistanceField | None:
         key = (round(float(p[0]), 6), round(float(p[1]), 6))
@@ -338,11 +392,7 @@ class Fields:
         """Octile distances over the possibly-free cells (as :func:`distance_field`) to the
         possibly-free cells within ``h / sqrt 2`` of ``region`` (as :meth:`DistanceField.to`),
         and the possibly-free mask."""
-        shapely.prepare(self.free)
-        x0, y0, h, nx, ny = _grid(self.free, CELLS)
-        X, Y = np.meshgrid(x0 + h * np.arange(nx), y0 + h * np.arange(ny))
-        centres = shapely.points(X.ravel(), Y.ravel())
-        ok = shapely.dwithin(self.free, centres, h * 0.7072).reshape(X.shape)
+        x0, y0, h, X, _, ok, centres = _loose_cells(self.free, self._wkb, CELLS)
         aim = shapely.dwithin(region, centres, h * 0.7072).reshape(X.shape) & ok
         if not aim.any():
             return None
