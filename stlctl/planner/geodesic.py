@@ -361,14 +361,14 @@ class Fields:
             self._by[key] = distance_field(self.free, p)
         return self._by[key]
 
-    def way(self, p: np.ndarray, region: BaseGeometry) -> float:
-        """``source(p).to(region, lower=False)`` (the octile estimate of the shortest free way
-        from ``p`` to ``region``; inf: none), read off one field per region instead of one
-        per point: the possibly-free cells' graph is undirected, so the octile distance from
-        ``p``'s cell to the cells near ``region`` is the distance from those cells to ``p``'s
-        cell.  Falls back to :meth:`source` where ``p``'s cell is not possibly free (the
-        source field counts it as free).  A plan's ends are many, its targets few.  0 for an
-        empty free space (nothing to measure in)."""
+    def way(self, p: np.ndarray, region: BaseGeometry, *, lower: bool = False) -> float:
+        """``source(p).to(region, lower=lower)`` (the octile estimate of the shortest free way
+        from ``p`` to ``region``, or with ``lower`` the lower bound on it; inf: none), read off
+        one field per region instead of one per point: the possibly-free cells' graph is
+        undirected, so the octile distance from ``p``'s cell to the cells near ``region`` is
+        the distance from those cells to ``p``'s cell.  Falls back to :meth:`source` where
+        ``p``'s cell is not possibly free (the source field counts it as free).  A plan's ends
+        are many, its targets few.  0 for an empty free space (nothing to measure in)."""
         if self.free.is_empty:
             return 0.0
         if region.is_empty:
@@ -385,8 +385,11 @@ class Fields:
         j = int(np.clip(round((p[0] - field.x0) / field.h), 0, nx - 1))
         if not ok[i, j]:
             src = self.source(p)
-            return math.inf if src is None else src.to(region, lower=False)
-        return float(field.dist[i, j])
+            return math.inf if src is None else src.to(region, lower=lower)
+        d = float(field.dist[i, j])
+        if not lower or not math.isfinite(d):
+            return d
+        return max(0.0, d / OCTILE - 3.0 * field.h)  # as DistanceField.to
 
     def _region_field(self, region: BaseGeometry) -> tuple[DistanceField, np.ndarray] | None:
         """Octile distances over the possibly-free cells (as :func:`distance_field`) to the

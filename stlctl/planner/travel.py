@@ -34,7 +34,7 @@ from shapely.geometry import Point
 from shapely.geometry.base import BaseGeometry
 
 from stlctl.mission import Mission
-from stlctl.planner.geodesic import DistanceField, distance_field
+from stlctl.planner.geodesic import Fields
 from stlctl.regions import region_of
 from stlctl.stl.ast import Always, Eventually, Formula, is_state_formula
 from stlctl.stl.fragment import conjuncts
@@ -72,12 +72,12 @@ def opens(f: Formula) -> float:
 
 class TravelOrder:
     """``prefer`` for :func:`~stlctl.stl.strengthen.strengthenings` on one mission's map
-    (distance fields computed on first use, once per source point)."""
+    (distance fields computed on first use, once per target region)."""
 
     def __init__(self, mission: Mission) -> None:
         self.mission = mission
         self._space: Any = None
-        self._fields: dict[tuple[float, float], DistanceField | None] = {}
+        self._fields: Fields | None = None
         self._times: dict[tuple[str, tuple[float, float]], float] = {}
         self._anchors: list[tuple[float, Formula]] | None = None
         self._orders: dict[tuple[tuple[str, ...], float], list[int]] = {}
@@ -88,6 +88,13 @@ class TravelOrder:
 
             self._space = planning_space(self.mission)
         return self._space.reach_free
+
+    def _ways(self) -> Fields:
+        """The free space's fields, one per target region (:meth:`Fields.way`: the sources
+        are many, the regions few)."""
+        if self._fields is None:
+            self._fields = Fields(self._free())
+        return self._fields
 
     def _region(self, phi: Formula) -> BaseGeometry:
         m = self.mission
@@ -156,11 +163,10 @@ class TravelOrder:
                 t = UNREACHABLE
             elif region.covers(Point(*src)):
                 t = 0.0
+            elif self._free().is_empty:
+                t = UNREACHABLE
             else:
-                if src not in self._fields:
-                    self._fields[src] = distance_field(self._free(), np.asarray(src, float))
-                field = self._fields[src]
-                d = math.inf if field is None else field.to(region)
+                d = self._ways().way(np.asarray(src, float), region, lower=True)
                 t = d / self.mission.robot.v_max if math.isfinite(d) else UNREACHABLE
             self._times[key] = t
         return self._times[key]
