@@ -23,7 +23,7 @@ from shapely.geometry.base import BaseGeometry
 from stlctl.deadline import Deadline
 from stlctl.decompose import LocalTask
 from stlctl.deferred import deferred
-from stlctl.planner.direct import direct_way
+from stlctl.planner.direct import ROOM, cell_chain, direct_way, pulled, roomy_free
 from stlctl.planner.reach import component
 from stlctl.planner.reserve import room_region, staging_region
 from stlctl.planner.rrt import Constraint, Path, edge_ok, gen_tree
@@ -451,6 +451,8 @@ class Attempt:
             seg = None if self.space.turn_radius > 0.0 else self.straight_towards(target, k1)
             if seg is None and self.turn_outlasts(target, k1):  # as a tree's edge would:
                 seg = self.straight_towards(target, k1, turn=False)  # no time to turn
+            if seg is None and self.space.turn_radius <= 0.0:  # blocked: the shortest way
+                seg = self.way_towards(target, k1)
         if seg is None and self.space.stage <= 0:  # a best-effort tree
             seg = self.grow(target, early, k1, best_effort=True, space=self.ahead_space(k1))
         if seg:
@@ -540,6 +542,62 @@ class Attempt:
         if not 0.0 < d < np.inf:
             return False
         return self.now + s.turn_steps(self.before, p, q) >= k1
+
+    def way_towards(self, region: PlanRegion, k1: int) -> Path | None:
+        """The free space's shortest way towards ``region`` (:func:`cell_chain` pulled tight,
+        first with :data:`ROOM` from the obstacles and inside the region, as a visit's direct
+        way tries it), driven at the cap from where the robot is for as far as ``k1`` allows
+        (turning at each corner with ``turn_time``), held to ``k1``; None when its first
+        edge breaks a constraint or the hold at its end does (a best-effort tree then), or for
+        robots whose paths are re-timed with turns, and among other robots' plans.  What a
+        best-effort tree approximates, without its budget (Sun et al.'s rover: lookahead
+        trees of 20-45 ms behind the partition)."""
+        s, p = self.tree_space(k1), self.pos
+        if s.turned_paths or s.others or s.turn_radius > 0.0:
+            return None
+        way = None
+        roomy = roomy_free(s)
+        for free, depth in ((roomy, ROOM), (None, 0.0)):
+            if free is None and depth > 0.0:
+                continue
+            chain = cell_chain(s, p, region, free, depth)
+            way = None if chain is None else pulled(s, chain, free)
+            if way is not None and len(way) >= 2:
+                break
+        if way is None or len(way) < 2:
+            return None
+        vk = s.v_cap * s.tau
+        out: Path = []
+        pa, ka, prev = p, self.now, self.before
+        for pb in way[1:]:
+            hold = s.turn_steps(prev, pa, pb)
+            if ka + hold >= k1:
+                break
+            if hold:
+                if not edge_ok(s, self.cons, pa, ka, pa, ka + hold):
+                    break
+                out.append((pa.copy(), ka + hold))
+                ka += hold
+            d = math.dist(pa, pb)
+            if d > vk * (k1 - ka):  # time runs out on this edge: as far along it as it allows
+                pb = pa + (pb - pa) * (vk * (k1 - ka) / d)
+                d = vk * (k1 - ka)
+            k = ka + max(1, math.ceil(d / vk - 1e-9))
+            while k <= k1 and d > s.start_reach(pa, pb - pa, k):  # the turn from the start
+                k += 1
+            if k > k1 or not edge_ok(s, self.cons, pa, ka, pb, k):
+                break
+            out.append((pb, k))
+            pa, ka, prev = pb, k, pa
+            if ka >= k1:
+                break
+        if not out:
+            return None
+        if ka < k1:
+            if not edge_ok(s, self.cons, pa, ka, pa, k1):
+                return None
+            out.append((pa.copy(), k1))
+        return out
 
     def straight_towards(self, region: PlanRegion, k1: int, turn: bool = True) -> Path | None:
         """A straight drive at the cap towards the nearest point of ``region`` for as far as
