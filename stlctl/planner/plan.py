@@ -80,6 +80,7 @@ def plan_local(
     pull_until: frozenset[str] = frozenset(),
     ahead: Sequence[SubTask] = (),
     heading: float = math.nan,
+    tried: int = 0,
 ) -> tuple[LocalResult | None, int, str]:
     """Algorithm 2 for one local task, from the last waypoint of ``gamma`` (steps ``0..k0``):
     attempts (lines 2-11), then STLSat on the points (lines 13-19).  No attempt is made when
@@ -89,7 +90,12 @@ def plan_local(
     ``pull_until``: sources of split untils whose φ2 is reached here when it can be;
     ``ahead``: sub-tasks of later local tasks that were out of reach from where an earlier
     plan of this one ended: an attempt must end within reach of them (at the cap);
-    ``heading``: a car's heading at the task's start (NaN: the start heading)."""
+    ``heading``: a car's heading at the task's start (NaN: the start heading);
+    ``tried``: attempts this task has had before (a re-plan after backtracking): the
+    attempts' kinds (tour or least laxity, direct ways or trees, with or without the early
+    pieces) go on from there instead of repeating the first ones, which, with direct ways and
+    no tree, end where the plan that led to the backtrack did (Sun et al.'s rover, seeds 6
+    and 32: the same end of one task ten times over, 60 s)."""
     k0, k1 = task.interval
     dropped, pre_pairs = drops(decomp, task, table, gamma)
     subs = tuple(s for s in task.subtasks if id(s) not in dropped)
@@ -110,10 +116,11 @@ def plan_local(
     for attempt in range(1, space.attempts + 1):
         if deadline.expired():
             return fallback, attempt - 1, "" if fallback else "time limit"
-        some = early if attempt % 3 else ()  # early pieces are optional: some attempts skip them
+        kind = tried + attempt  # the attempt's kind, counted over the task's re-plans
+        some = early if kind % 3 else ()  # early pieces are optional: some attempts skip them
         run = Attempt(
-            space, table, task, subs, gamma[-1], rng, deadline, walls, attempt % 2 == 1, some,
-            pull_until, came_from, heading, attempt % 4 in (1, 2),
+            space, table, task, subs, gamma[-1], rng, deadline, walls, kind % 2 == 1, some,
+            pull_until, came_from, heading, kind % 4 in (1, 2),
         )  # fmt: skip
         q, why = run.run(next_subs, ahead)
         if q is None:
@@ -253,7 +260,7 @@ def _search(
         ahead = tuple(must_reach.get(i, ()))
         res, used, why = plan_local(
             space, table, decomp, task, gamma, rng, deadline, nxt, walls, fields, frozenset(pull),
-            frozenset(pull_until), ahead, _last_heading(space, done),
+            frozenset(pull_until), ahead, _last_heading(space, done), tries[i],
         )  # fmt: skip
         tries[i] += used
         if res is not None:
