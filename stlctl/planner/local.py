@@ -449,10 +449,11 @@ class Attempt:
                 seg = self.grow(target, early, k1, best_effort=True, space=self.ahead_space(k1))
         else:
             seg = None if self.space.turn_radius > 0.0 else self.straight_towards(target, k1)
-            if seg is None and self.turn_outlasts(target, k1):  # as a tree's edge would:
-                seg = self.straight_towards(target, k1, turn=False)  # no time to turn
-            if seg is None and self.space.turn_radius <= 0.0:  # blocked: the shortest way
-                seg = self.way_towards(target, k1)
+            if seg is None and self.direct:  # a direct attempt: no tree where a drive will do
+                if self.turn_outlasts(target, k1):  # as a tree's one-step edge would:
+                    seg = self.straight_towards(target, k1, turn=False)  # no time to turn
+                if seg is None and self.space.turn_radius <= 0.0:  # blocked: the shortest way
+                    seg = self.way_towards(target, k1)
         if seg is None and self.space.stage <= 0:  # a best-effort tree
             seg = self.grow(target, early, k1, best_effort=True, space=self.ahead_space(k1))
         if seg:
