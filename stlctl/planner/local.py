@@ -23,7 +23,7 @@ from shapely.geometry.base import BaseGeometry
 from stlctl.deadline import Deadline
 from stlctl.decompose import LocalTask
 from stlctl.deferred import deferred
-from stlctl.planner.direct import ROOM, cell_chain, direct_way, pulled, roomy_free
+from stlctl.planner.direct import direct_way
 from stlctl.planner.reach import component
 from stlctl.planner.reserve import room_region, staging_region
 from stlctl.planner.rrt import Constraint, Path, edge_ok, gen_tree
@@ -37,6 +37,11 @@ car = deferred("stlctl.planner.car")  # the car's tree (and its curves) for a ca
 
 LOOKAHEAD_MIN = 100  # vertices of a best-effort lookahead tree at least (a quarter budget at most)
 LOOKAHEAD_PER_EDGE = 40  # ... and per edge (dk steps) the time to the local task's end leaves
+LOOKAHEAD_PER_STEP = 20
+"""Vertices of a best-effort lookahead tree at most per step left to the local task's end: a
+tree with a step or a few can only grow edges of that many steps from its root (Sun et al.'s
+rover: 12 lookahead trees of 100 vertices for 1-5 steps, a fifth of its sampling CPU); its
+random ends, which re-plans after backtracking need, stay."""
 VISIT_PER_EDGE = 100  # a visit's tree: this per edge its window leaves, a quarter budget at least
 
 
@@ -449,11 +454,6 @@ class Attempt:
                 seg = self.grow(target, early, k1, best_effort=True, space=self.ahead_space(k1))
         else:
             seg = None if self.space.turn_radius > 0.0 else self.straight_towards(target, k1)
-            if seg is None and self.direct:  # a direct attempt: no tree where a drive will do
-                if self.turn_outlasts(target, k1):  # as a tree's one-step edge would:
-                    seg = self.straight_towards(target, k1, turn=False)  # no time to turn
-                if seg is None and self.space.turn_radius <= 0.0:  # blocked: the shortest way
-                    seg = self.way_towards(target, k1)
         if seg is None and self.space.stage <= 0:  # a best-effort tree
             seg = self.grow(target, early, k1, best_effort=True, space=self.ahead_space(k1))
         if seg:
@@ -468,6 +468,7 @@ class Attempt:
         s = self.tree_space(k1) if self.space.stage <= 0 else self.space
         edges = math.ceil((k1 - self.now) / s.dk)
         budget = min(s.tree_budget, max(LOOKAHEAD_MIN, LOOKAHEAD_PER_EDGE * edges) * 4)
+        budget = max(4, min(budget, LOOKAHEAD_PER_STEP * 4 * (k1 - self.now)))  # gen_tree: / 4
         return replace(s, tree_budget=budget) if budget < s.tree_budget else s
 
     def make_room(self, k1: int) -> bool:
@@ -528,90 +529,18 @@ class Attempt:
         idx = np.searchsorted(ks, grid, side="right") - 1
         return np.where(idx >= 0, hs[np.maximum(idx, 0)], self.heading0)
 
-    def turn_outlasts(self, region: PlanRegion, k1: int) -> bool:
-        """Whether turning in place towards the nearest point of ``region`` (with
-        ``turn_time``) takes every step to ``k1``, so that :meth:`straight_towards` found no
-        time to drive.  A best-effort tree would then only fill its budget with edges of a
-        step or a few from the root, timed without that turn (Sun et al.'s rover: 12
-        lookahead trees of 100 vertices for 1-5 steps, a fifth of its sampling CPU); the
-        straight drive without the turn is what the best of them does.  Never for a car or
-        a robot whose edges steer turns."""
-        s, p = self.space, self.pos
-        if s.turn_radius > 0.0 or s.steer_turns or not s.turn_time:
-            return False
-        d, q = nearest_point(region, p)
-        if not 0.0 < d < np.inf:
-            return False
-        return self.now + s.turn_steps(self.before, p, q) >= k1
-
-    def way_towards(self, region: PlanRegion, k1: int) -> Path | None:
-        """The free space's shortest way towards ``region`` (:func:`cell_chain` pulled tight,
-        first with :data:`ROOM` from the obstacles and inside the region, as a visit's direct
-        way tries it), driven at the cap from where the robot is for as far as ``k1`` allows
-        (turning at each corner with ``turn_time``), held to ``k1``; None when its first
-        edge breaks a constraint or the hold at its end does (a best-effort tree then), or for
-        robots whose paths are re-timed with turns, and among other robots' plans.  What a
-        best-effort tree approximates, without its budget (Sun et al.'s rover: lookahead
-        trees of 20-45 ms behind the partition)."""
-        s, p = self.tree_space(k1), self.pos
-        if s.turned_paths or s.others or s.turn_radius > 0.0:
-            return None
-        way = None
-        roomy = roomy_free(s)
-        for free, depth in ((roomy, ROOM), (None, 0.0)):
-            if free is None and depth > 0.0:
-                continue
-            chain = cell_chain(s, p, region, free, depth)
-            way = None if chain is None else pulled(s, chain, free)
-            if way is not None and len(way) >= 2:
-                break
-        if way is None or len(way) < 2:
-            return None
-        vk = s.v_cap * s.tau
-        out: Path = []
-        pa, ka, prev = p, self.now, self.before
-        for pb in way[1:]:
-            hold = s.turn_steps(prev, pa, pb)
-            if ka + hold >= k1:
-                break
-            if hold:
-                if not edge_ok(s, self.cons, pa, ka, pa, ka + hold):
-                    break
-                out.append((pa.copy(), ka + hold))
-                ka += hold
-            d = math.dist(pa, pb)
-            if d > vk * (k1 - ka):  # time runs out on this edge: as far along it as it allows
-                pb = pa + (pb - pa) * (vk * (k1 - ka) / d)
-                d = vk * (k1 - ka)
-            k = ka + max(1, math.ceil(d / vk - 1e-9))
-            while k <= k1 and d > s.start_reach(pa, pb - pa, k):  # the turn from the start
-                k += 1
-            if k > k1 or not edge_ok(s, self.cons, pa, ka, pb, k):
-                break
-            out.append((pb, k))
-            pa, ka, prev = pb, k, pa
-            if ka >= k1:
-                break
-        if not out:
-            return None
-        if ka < k1:
-            if not edge_ok(s, self.cons, pa, ka, pa, k1):
-                return None
-            out.append((pa.copy(), k1))
-        return out
-
-    def straight_towards(self, region: PlanRegion, k1: int, turn: bool = True) -> Path | None:
+    def straight_towards(self, region: PlanRegion, k1: int) -> Path | None:
         """A straight drive at the cap towards the nearest point of ``region`` for as far as
-        ``k1`` allows (after the turn there, with ``turn_time`` and ``turn``), held to ``k1``,
-        when it is free and meets the constraints; else None (a best-effort tree then).  Not
-        from the start position (its heading) nor for robots whose edges steer turns."""
+        ``k1`` allows (after the turn there, with ``turn_time``), held to ``k1``, when it is
+        free and meets the constraints; else None (a best-effort tree then).  Not from the
+        start position (its heading) nor for robots whose edges steer turns."""
         s, p = self.space, self.pos
         if s.steer_turns or (p[0] == s.start[0] and p[1] == s.start[1]):
             return None
         d, q = nearest_point(region, p)
         if not 0.0 < d < np.inf:
             return None
-        k0 = self.now + (s.turn_steps(self.before, p, q) if turn else 0)
+        k0 = self.now + s.turn_steps(self.before, p, q)
         reach = s.v_cap * s.tau * (k1 - k0)
         if reach <= 1e-9:
             return None
