@@ -37,7 +37,7 @@ car = deferred("stlctl.planner.car")  # the car's tree (and its curves) for a ca
 
 LOOKAHEAD_MIN = 100  # vertices of a best-effort lookahead tree at least (a quarter budget at most)
 LOOKAHEAD_PER_EDGE = 40  # ... and per edge (dk steps) the time to the local task's end leaves
-LOOKAHEAD_PER_STEP = 20
+LOOKAHEAD_PER_STEP = 8
 """Vertices of a best-effort lookahead tree at most per step left to the local task's end: a
 tree with a step or a few can only grow edges of that many steps from its root (Sun et al.'s
 rover: 12 lookahead trees of 100 vertices for 1-5 steps, a fifth of its sampling CPU); its

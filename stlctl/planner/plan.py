@@ -20,7 +20,7 @@ from stlctl.deadline import Deadline
 from stlctl.decompose import Decomposition, LocalTask
 from stlctl.errors import Reason
 from stlctl.pairs import SatisfactionPair
-from stlctl.planner.geodesic import Fields
+from stlctl.planner.geodesic import Fields, estimate_cells
 from stlctl.planner.local import Attempt, Req
 from stlctl.planner.reach import unreachable
 from stlctl.planner.space import PlanningSpace, RegionTable, region_table
@@ -80,7 +80,6 @@ def plan_local(
     pull_until: frozenset[str] = frozenset(),
     ahead: Sequence[SubTask] = (),
     heading: float = math.nan,
-    tried: int = 0,
 ) -> tuple[LocalResult | None, int, str]:
     """Algorithm 2 for one local task, from the last waypoint of ``gamma`` (steps ``0..k0``):
     attempts (lines 2-11), then STLSat on the points (lines 13-19).  No attempt is made when
@@ -90,12 +89,7 @@ def plan_local(
     ``pull_until``: sources of split untils whose φ2 is reached here when it can be;
     ``ahead``: sub-tasks of later local tasks that were out of reach from where an earlier
     plan of this one ended: an attempt must end within reach of them (at the cap);
-    ``heading``: a car's heading at the task's start (NaN: the start heading);
-    ``tried``: attempts this task has had before (a re-plan after backtracking): the
-    attempts' kinds (tour or least laxity, direct ways or trees, with or without the early
-    pieces) go on from there instead of repeating the first ones, which, with direct ways and
-    no tree, end where the plan that led to the backtrack did (Sun et al.'s rover, seeds 6
-    and 32: the same end of one task ten times over, 60 s)."""
+    ``heading``: a car's heading at the task's start (NaN: the start heading)."""
     k0, k1 = task.interval
     dropped, pre_pairs = drops(decomp, task, table, gamma)
     subs = tuple(s for s in task.subtasks if id(s) not in dropped)
@@ -116,11 +110,10 @@ def plan_local(
     for attempt in range(1, space.attempts + 1):
         if deadline.expired():
             return fallback, attempt - 1, "" if fallback else "time limit"
-        kind = tried + attempt  # the attempt's kind, counted over the task's re-plans
-        some = early if kind % 3 else ()  # early pieces are optional: some attempts skip them
+        some = early if attempt % 3 else ()  # early pieces are optional: some attempts skip them
         run = Attempt(
-            space, table, task, subs, gamma[-1], rng, deadline, walls, kind % 2 == 1, some,
-            pull_until, came_from, heading, kind % 4 in (1, 2),
+            space, table, task, subs, gamma[-1], rng, deadline, walls, attempt % 2 == 1, some,
+            pull_until, came_from, heading, attempt % 4 in (1, 2),
         )  # fmt: skip
         q, why = run.run(next_subs, ahead)
         if q is None:
@@ -249,7 +242,7 @@ def _search(
     pull: set[int] = set()  # split Fs met in an earlier piece when they can be
     pull_until: set[str] = set()  # split untils whose φ2 is reached early when it can be
     must_reach: dict[int, list[SubTask]] = {}  # task -> later targets it must end near
-    fields = Fields(space.free)
+    fields = Fields(space.free, estimate_cells(space.free, space.radius))
     gamma = space.start_xy[None, :]
     while i < len(tasks):
         task = tasks[i]
@@ -260,7 +253,7 @@ def _search(
         ahead = tuple(must_reach.get(i, ()))
         res, used, why = plan_local(
             space, table, decomp, task, gamma, rng, deadline, nxt, walls, fields, frozenset(pull),
-            frozenset(pull_until), ahead, _last_heading(space, done), tries[i],
+            frozenset(pull_until), ahead, _last_heading(space, done),
         )  # fmt: skip
         tries[i] += used
         if res is not None:
@@ -466,7 +459,7 @@ def sample(
     res, p_fail = _search(space, table, decomp, rng, dl, progress)
     caps = [space.v_cap]
     hint = ""
-    fields = Fields(space.free)
+    fields = Fields(space.free, estimate_cells(space.free, space.radius))
     for _ in itertools.count():
         if res.ok or res.reason != Reason.PLANNER_BUDGET or res.failed_task is None:
             break
