@@ -79,6 +79,11 @@ def test_fields_way_is_the_source_fields_estimate(seed: int) -> None:
         for r in regions:
             want, got = src.to(r, lower=False), fields.way(p, r)
             assert got == pytest.approx(want, abs=1e-9) or (math.isinf(want) and math.isinf(got))
+            low, got_low = src.to(r), fields.way(p, r, lower=True)  # the travel order's bound
+            assert got_low == pytest.approx(low, abs=1e-9) or (
+                math.isinf(low) and math.isinf(got_low)
+            )
+            assert got_low <= got or math.isinf(got)
             checked += 1
     assert checked >= 20
     assert len(fields._to) == len(regions)  # one field per region, not per point

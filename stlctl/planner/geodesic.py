@@ -22,13 +22,6 @@ from shapely.geometry.base import BaseGeometry
 
 OCTILE = 1.0824  # max octile / Euclidean ratio (at 22.5 degrees)
 CELLS = 120  # cells along the longer side of the bounds
-ESTIMATE_COARSER = 2.0
-"""How much larger a cell of :func:`estimate_cells` may be than one of :data:`CELLS`."""
-WALL_CELL = 0.7
-"""A cell of :func:`estimate_cells` is at most this times the robot's radius: the free space
-is eroded by the radius at least, so an obstacle leaves a blocked band at least twice the
-radius wide, and a band wider than ``2 sqrt 2`` cells keeps a line of blocked centres that
-no octile move crosses (nor does one at the finest grid where the radius is smaller)."""
 MIN_CELL = 0.03  # m
 EPS = 1e-12  # m, a change the relaxation counts (not a rounding of the same chain)
 
@@ -224,21 +217,6 @@ def distance_field(
     return out
 
 
-def estimate_cells(free: BaseGeometry, radius: float) -> int:
-    """Cells along the longer side for fields that only estimate (the order of visits and
-    branches, the speed a target needs, :class:`Fields`): up to :data:`ESTIMATE_COARSER`
-    times coarser than :data:`CELLS` (a quarter of the cells to relax), but cells no larger
-    than :data:`WALL_CELL` times ``radius``, so no wall the finer grid keeps is lost.  The
-    exact ways (:func:`goal_field`) and the infeasibility proofs keep :data:`CELLS`."""
-    if free.is_empty:
-        return CELLS
-    x0, y0, x1, y1 = free.bounds
-    side = max(x1 - x0, y1 - y0)
-    fine = max(MIN_CELL, side / CELLS)
-    h = max(fine, min(ESTIMATE_COARSER * fine, WALL_CELL * radius))
-    return max(1, min(CELLS, math.ceil(side / h - 1e-9)))
-
-
 def _grid(free: BaseGeometry, cells: int) -> tuple[float, float, float, int, int]:
     x0, y0, x1, y1 = free.bounds
     h = max(MIN_CELL, max(x1 - x0, y1 - y0) / cells)
@@ -364,24 +342,15 @@ def descent(field: DistanceField, p: np.ndarray) -> list[tuple[int, int]] | None
     return chain
 
 
-__all__ = [
-    "GOAL_FIELDS",
-    "DistanceField",
-    "descent",
-    "distance_field",
-    "estimate_cells",
-    "goal_field",
-]
+__all__ = ["GOAL_FIELDS", "DistanceField", "descent", "distance_field", "goal_field"]
 
 
 class Fields:
     """Distance fields over one free space, computed once per source point, and once per
-    target region (:meth:`way`), on a grid of ``cells`` along the longer side
-    (:func:`estimate_cells` for the planner's estimates)."""
+    target region (:meth:`way`)."""
 
-    def __init__(self, free: BaseGeometry, cells: int = CELLS) -> None:
+    def __init__(self, free: BaseGeometry) -> None:
         self.free = free
-        self.cells = int(cells)
         self._by: dict[tuple[float, float], DistanceField | None] = {}
         self._to: dict[bytes, tuple[DistanceField, np.ndarray] | None] = {}
         self._wkb = shapely.to_wkb(free)
@@ -389,7 +358,7 @@ class Fields:
     def source(self, p: np.ndarray) -> DistanceField | None:
         key = (round(float(p[0]), 6), round(float(p[1]), 6))
         if key not in self._by:
-            self._by[key] = distance_field(self.free, p, self.cells)
+            self._by[key] = distance_field(self.free, p)
         return self._by[key]
 
     def way(self, p: np.ndarray, region: BaseGeometry, *, lower: bool = False) -> float:
@@ -426,7 +395,7 @@ class Fields:
         """Octile distances over the possibly-free cells (as :func:`distance_field`) to the
         possibly-free cells within ``h / sqrt 2`` of ``region`` (as :meth:`DistanceField.to`),
         and the possibly-free mask."""
-        x0, y0, h, X, _, ok, centres = _loose_cells(self.free, self._wkb, self.cells)
+        x0, y0, h, X, _, ok, centres = _loose_cells(self.free, self._wkb, CELLS)
         aim = shapely.dwithin(region, centres, h * 0.7072).reshape(X.shape) & ok
         if not aim.any():
             return None

@@ -37,11 +37,6 @@ car = deferred("stlctl.planner.car")  # the car's tree (and its curves) for a ca
 
 LOOKAHEAD_MIN = 100  # vertices of a best-effort lookahead tree at least (a quarter budget at most)
 LOOKAHEAD_PER_EDGE = 40  # ... and per edge (dk steps) the time to the local task's end leaves
-LOOKAHEAD_PER_STEP = 8
-"""Vertices of a best-effort lookahead tree at most per step left to the local task's end: a
-tree with a step or a few can only grow edges of that many steps from its root (Sun et al.'s
-rover: 12 lookahead trees of 100 vertices for 1-5 steps, a fifth of its sampling CPU); its
-random ends, which re-plans after backtracking need, stay."""
 VISIT_PER_EDGE = 100  # a visit's tree: this per edge its window leaves, a quarter budget at least
 
 
@@ -468,7 +463,6 @@ class Attempt:
         s = self.tree_space(k1) if self.space.stage <= 0 else self.space
         edges = math.ceil((k1 - self.now) / s.dk)
         budget = min(s.tree_budget, max(LOOKAHEAD_MIN, LOOKAHEAD_PER_EDGE * edges) * 4)
-        budget = max(4, min(budget, LOOKAHEAD_PER_STEP * 4 * (k1 - self.now)))  # gen_tree: / 4
         return replace(s, tree_budget=budget) if budget < s.tree_budget else s
 
     def make_room(self, k1: int) -> bool:

@@ -20,7 +20,7 @@ from stlctl.deadline import Deadline
 from stlctl.decompose import Decomposition, LocalTask
 from stlctl.errors import Reason
 from stlctl.pairs import SatisfactionPair
-from stlctl.planner.geodesic import Fields, estimate_cells
+from stlctl.planner.geodesic import Fields
 from stlctl.planner.local import Attempt, Req
 from stlctl.planner.reach import unreachable
 from stlctl.planner.space import PlanningSpace, RegionTable, region_table
@@ -242,7 +242,7 @@ def _search(
     pull: set[int] = set()  # split Fs met in an earlier piece when they can be
     pull_until: set[str] = set()  # split untils whose φ2 is reached early when it can be
     must_reach: dict[int, list[SubTask]] = {}  # task -> later targets it must end near
-    fields = Fields(space.free, estimate_cells(space.free, space.radius))
+    fields = Fields(space.free)
     gamma = space.start_xy[None, :]
     while i < len(tasks):
         task = tasks[i]
@@ -459,7 +459,7 @@ def sample(
     res, p_fail = _search(space, table, decomp, rng, dl, progress)
     caps = [space.v_cap]
     hint = ""
-    fields = Fields(space.free, estimate_cells(space.free, space.radius))
+    fields = Fields(space.free)
     for _ in itertools.count():
         if res.ok or res.reason != Reason.PLANNER_BUDGET or res.failed_task is None:
             break

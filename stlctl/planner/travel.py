@@ -34,7 +34,7 @@ from shapely.geometry import Point
 from shapely.geometry.base import BaseGeometry
 
 from stlctl.mission import Mission
-from stlctl.planner.geodesic import Fields, estimate_cells
+from stlctl.planner.geodesic import Fields
 from stlctl.regions import region_of
 from stlctl.stl.ast import Always, Eventually, Formula, is_state_formula
 from stlctl.stl.fragment import conjuncts
@@ -93,8 +93,7 @@ class TravelOrder:
         """The free space's fields, one per target region (:meth:`Fields.way`: the sources
         are many, the regions few)."""
         if self._fields is None:
-            free = self._free()
-            self._fields = Fields(free, estimate_cells(free, self.mission.robot.radius))
+            self._fields = Fields(self._free())
         return self._fields
 
     def _region(self, phi: Formula) -> BaseGeometry:
