@@ -663,10 +663,10 @@ class RobotSteps:
     def optimise(self, problem: OptimiseProblem, deadline: Deadline) -> OptimiseResult:
         """Problem (22) over the whole horizon (:func:`stlctl.optimise.optimise`); from
         :data:`PIECES_MIN_K` steps on in pieces between the plan's long holds first
-        (:func:`~stlctl.optimise.pieces.optimise_pieces`; the whole problem when there are
-        none or a piece fails)."""
+        (:func:`~stlctl.optimise.pieces.optimise_pieces`, each piece stopped once its cost
+        settles; the whole problem when there are none or a piece fails)."""
         if problem.K >= PIECES_MIN_K:
-            return optimise_pieces(problem, deadline)
+            return optimise_pieces(problem, deadline, settle=True)
         return optimise(problem, deadline)
 
     def with_legs(self, res: Result, legs: list[Leg]) -> Result:

@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from typing import Any
 
 import numpy as np
+import pytest
 from shapely.geometry import box
 
 from stlctl.corridor import PairConstraints
@@ -143,3 +145,38 @@ def test_a_robot_that_reverses_slowly_turns_round_in_the_margin() -> None:
     assert margin_steps(slow_back, 0.1) == math.ceil((math.pi / 0.6 + 1.0) / 0.1)
     full_back = Unicycle((1.0, 1.0, 0.0), (-1.0, 1.0), (-0.6, 0.6))
     assert margin_steps(full_back, 0.1) == math.ceil((0.5 * math.pi / 0.6 + 1.0) / 0.1)
+
+
+def test_settled_pieces_tell_the_solver_and_the_whole_problem_does_not(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """With ``settle`` every piece is a problem whose solver may stop once its cost settles
+    (IPOPT: SETTLE_ACCEPTABLE on its run from Γ); the joined answer is checked whole; the
+    whole problem and a plain call never settle."""
+    import stlctl.optimise.ipopt as ipopt_mod
+
+    seen: list[tuple[int, bool, dict[str, Any]]] = []
+    real = ipopt_mod.run_ipopt
+
+    def spy(problem: OptimiseProblem, *a: Any, **kw: Any) -> Any:
+        seen.append((problem.K, problem.settle, dict(kw.get("overrides") or {})))
+        return real(problem, *a, **kw)
+
+    monkeypatch.setattr(ipopt_mod, "run_ipopt", spy)
+    P = waits()
+    prob = problem(P, None, WS, start_heading=0.0)
+    res = optimise_pieces(prob, settle=True)
+    assert_valid(res, prob)
+    assert len(seen) == 2 and all(s for _, s, _ in seen)
+    for _, _, over in seen:
+        for key, value in ipopt_mod.SETTLE_ACCEPTABLE.items():
+            assert over[f"ipopt.{key}"] == value
+    seen.clear()
+    assert_valid(optimise_pieces(prob), prob)
+    assert seen and not any(s for _, s, _ in seen)
+    assert all("ipopt.acceptable_obj_change_tol" not in over for _, _, over in seen)
+    # the user's own acceptable options win
+    mine = dataclasses.replace(prob, ipopt_options={"acceptable_iter": 7})
+    seen.clear()
+    optimise_pieces(mine, settle=True)
+    assert all(over.get("ipopt.acceptable_iter") is None for _, _, over in seen)

@@ -51,7 +51,7 @@ class FakeOptimiser:
     advance: float = 0.0
     calls: list[dict[str, Any]] = field(default_factory=list)
 
-    def __call__(self, problem: Any, deadline: Any = None) -> Any:
+    def __call__(self, problem: Any, deadline: Any = None, **kw: Any) -> Any:
         from stlctl.optimise import OptimiseResult, SolveStatus, simulate, warm_start
 
         left = None if deadline is None or deadline.unlimited else deadline.remaining()
@@ -316,9 +316,10 @@ def test_long_horizons_are_optimised_in_pieces_first(monkeypatch: pytest.MonkeyP
     calls: list[tuple[str, int]] = []
     real_pieces, real_whole = stlctl.pipeline.optimise_pieces, stlctl.pipeline.optimise
 
-    def pieces(problem: Any, deadline: Any = None) -> Any:
+    def pieces(problem: Any, deadline: Any = None, **kw: Any) -> Any:
+        assert kw == {"settle": True}
         calls.append(("pieces", problem.K))
-        return real_pieces(problem, deadline)
+        return real_pieces(problem, deadline, **kw)
 
     def whole(problem: Any, deadline: Any = None) -> Any:
         calls.append(("whole", problem.K))

@@ -39,6 +39,21 @@ iterations with the dual infeasibility at 1e-3-1e-2 while the cost (22a) drops <
 random seed 331, K = 3011: 217 fine iterations, the cost 3.415 -> 3.393 after iteration 35).
 The smooth cost is no requirement and every answer is verified by the monitor; measured in
 benchmarks/README.md ("Long horizons")."""
+SETTLE_ACCEPTABLE: dict[str, Any] = {
+    "acceptable_tol": 1e6,
+    "acceptable_dual_inf_tol": 1e6,
+    "acceptable_obj_change_tol": 1e-4,
+    "acceptable_iter": 5,
+}
+"""IPOPT's acceptable-level stop for a piece of a longer problem (``OptimiseProblem.settle``,
+:mod:`stlctl.optimise.pieces` for one robot from ``pipeline.PIECES_MIN_K`` steps): five
+iterations in a row feasible to ``acceptable_constr_viol_tol`` (1e-7) with the cost (22a)
+changing by less than 1e-4 relative, whatever the dual infeasibility.  The joined pieces are
+re-simulated and checked against every row of the whole problem, then by the monitor.  Wide
+random seed 106 (K = 2801, 0.2 m/s, 0.47 rad/s): a piece of 609 steps crawled to the 500-
+iteration limit (cost 0.3602 at iteration 75, 0.3595 at 500, dual infeasibility 1e-2),
+17 s CPU before the whole problem solved in 23 iterations; with the stop 105 iterations,
+3.8 s, the pieces' answer kept.  Seed 919: a piece of 221 iterations took 45."""
 COARSE_MAX_ITER = 150
 """IPOPT's ``max_iter`` on the coarse grid (at most the mission's): the coarse run is only a
 warm start, and one that needs more costs more than the fine run from Γ it replaces (wide
@@ -281,6 +296,10 @@ class Ipopt:
             over["ipopt.mu_init"] = FINE_MU_INIT
         if program.steps is not None and not sets_option(problem, "max_iter"):
             over["ipopt.max_iter"] = min(int(problem.max_iter), COARSE_MAX_ITER)
+        if problem.settle and start.origin == "plan" and program.steps is None:
+            for key, value in SETTLE_ACCEPTABLE.items():
+                if not sets_option(problem, key):
+                    over[f"ipopt.{key}"] = value
         if start.origin == "coarse":
             for key, value in FINE_ACCEPTABLE.items():
                 if not sets_option(problem, key):
@@ -314,6 +333,7 @@ __all__ = [
     "FINE_MU_INIT",
     "IPOPT",
     "MIN_WALL_TIME",
+    "SETTLE_ACCEPTABLE",
     "STATUS",
     "Ipopt",
     "IpoptRun",

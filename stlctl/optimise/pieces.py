@@ -177,13 +177,18 @@ def piece_problem(
 
 
 def optimise_pieces(
-    problem: OptimiseProblem, deadline: Deadline | None = None, *, whole: bool = True
+    problem: OptimiseProblem,
+    deadline: Deadline | None = None,
+    *,
+    whole: bool = True,
+    settle: bool = False,
 ) -> OptimiseResult:
     """Problem (22) in pieces between Γ's long holds (module doc), else (no such hold, a
     model that zero input does not keep still, a piece that fails, a joined trajectory that
     breaks a row) :func:`~stlctl.optimise.driver.optimise` of the whole problem; without
     ``whole``, a failed piece (or joined trajectory) is the result (a repair that has other
-    ways to go)."""
+    ways to go).  With ``settle`` each piece may stop once its cost settles
+    (``OptimiseProblem.settle``; the joined answer is checked whole all the same)."""
     model = problem.robot
     if problem.K < 2 or not rests(model):
         return optimise(problem, deadline)
@@ -203,7 +208,8 @@ def optimise_pieces(
         else:
             e, last, held = K, K, None
         if e > s:
-            res = optimise(piece_problem(problem, s, e, x, held), deadline)
+            piece = piece_problem(problem, s, e, x, held)
+            res = optimise(replace(piece, settle=True) if settle else piece, deadline)
             parts.append(res)
             if not res.success:
                 if not whole:

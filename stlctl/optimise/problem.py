@@ -49,7 +49,9 @@ class OptimiseProblem:
     ``fatrop_options`` are that solver's options (``"mu_strategy"``) or, prefixed
     ``"casadi."``, options of CasADi's ``nlpsol``; they override the adapter's defaults;
     ``headings`` ``(K+1,)`` the planner's heading at every step of Γ for a car (None for a
-    robot that turns in place), read by the warm start only.
+    robot that turns in place), read by the warm start only; ``settle`` says that the answer
+    is one piece of a longer problem, joined and checked again whole, so that the solver
+    may stop once the cost (22a) settles (:data:`stlctl.optimise.ipopt.SETTLE_ACCEPTABLE`).
     """
 
     robot: Dynamics
@@ -65,6 +67,7 @@ class OptimiseProblem:
     solver: str = "ipopt"
     fatrop_options: dict[str, Any] = field(default_factory=dict)
     headings: np.ndarray | None = None
+    settle: bool = False
 
     def __post_init__(self) -> None:
         ns, nc = self.robot.n_state, self.robot.n_control
