@@ -43,17 +43,21 @@ SETTLE_ACCEPTABLE: dict[str, Any] = {
     "acceptable_tol": 1e6,
     "acceptable_dual_inf_tol": 1e6,
     "acceptable_obj_change_tol": 1e-4,
+    "acceptable_constr_viol_tol": 1e-6,
     "acceptable_iter": 5,
 }
 """IPOPT's acceptable-level stop for a piece of a longer problem (``OptimiseProblem.settle``,
 :mod:`stlctl.optimise.pieces` for one robot from ``pipeline.PIECES_MIN_K`` steps): five
-iterations in a row feasible to ``acceptable_constr_viol_tol`` (1e-7) with the cost (22a)
+iterations in a row feasible to 1e-6 (the driver's own ``FEAS_TOL``) with the cost (22a)
 changing by less than 1e-4 relative, whatever the dual infeasibility.  The joined pieces are
 re-simulated and checked against every row of the whole problem, then by the monitor.  Wide
 random seed 106 (K = 2801, 0.2 m/s, 0.47 rad/s): a piece of 609 steps crawled to the 500-
 iteration limit (cost 0.3602 at iteration 75, 0.3595 at 500, dual infeasibility 1e-2),
 17 s CPU before the whole problem solved in 23 iterations; with the stop 105 iterations,
-3.8 s, the pieces' answer kept.  Seed 919: a piece of 221 iterations took 45."""
+3.8 s, the pieces' answer kept.  Seed 919: a piece of 221 iterations took 45.  Seed 113
+(K = 3675): a piece of 378 steps took 453 iterations with the primal infeasibility between
+1e-7 and 2e-6 from iteration 30 on (cost 5.0262 -> 5.0251); 38 with the feasibility of
+1e-6 (which the re-simulation then checks to 1e-5)."""
 COARSE_MAX_ITER = 150
 """IPOPT's ``max_iter`` on the coarse grid (at most the mission's): the coarse run is only a
 warm start, and one that needs more costs more than the fine run from Γ it replaces (wide
