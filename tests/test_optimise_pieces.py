@@ -180,3 +180,31 @@ def test_settled_pieces_tell_the_solver_and_the_whole_problem_does_not(
     seen.clear()
     optimise_pieces(mine, settle=True)
     assert all(over.get("ipopt.acceptable_iter") is None for _, _, over in seen)
+
+
+def test_a_settled_piece_that_fails_is_solved_in_full_before_the_whole(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """A settled piece whose answer fails (wide random seed 77: its re-simulation broke a
+    row) is solved once more unsettled; the pieces' answer stands, no run of the whole."""
+    import stlctl.optimise.pieces as pieces_mod
+    from stlctl.optimise.status import SolveStatus
+
+    real = pieces_mod.optimise
+    seen: list[tuple[int, bool]] = []
+
+    def settled_fails(problem: OptimiseProblem, deadline: Any = None) -> Any:
+        seen.append((problem.K, problem.settle))
+        res = real(problem, deadline)
+        if problem.settle:
+            return dataclasses.replace(res, success=False, status=SolveStatus.FAILED)
+        return res
+
+    monkeypatch.setattr(pieces_mod, "optimise", settled_fails)
+    P = waits()
+    prob = problem(P, None, WS, start_heading=0.0)
+    res = optimise_pieces(prob, settle=True)
+    assert_valid(res, prob)
+    assert prob.K not in [k for k, _ in seen]  # never the whole problem
+    assert [s for _, s in seen] == [True, False, True, False]
+    assert res.runs == 4

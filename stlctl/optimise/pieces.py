@@ -188,7 +188,10 @@ def optimise_pieces(
     breaks a row) :func:`~stlctl.optimise.driver.optimise` of the whole problem; without
     ``whole``, a failed piece (or joined trajectory) is the result (a repair that has other
     ways to go).  With ``settle`` each piece may stop once its cost settles
-    (``OptimiseProblem.settle``; the joined answer is checked whole all the same)."""
+    (``OptimiseProblem.settle``; the joined answer is checked whole all the same), and a
+    settled piece that fails is solved once more in full before the pieces give up (wide
+    random seed 77, K = 2717: a settled piece of 1367 steps broke a row once re-simulated,
+    and the whole problem then took 15 s CPU)."""
     model = problem.robot
     if problem.K < 2 or not rests(model):
         return optimise(problem, deadline)
@@ -210,6 +213,9 @@ def optimise_pieces(
         if e > s:
             piece = piece_problem(problem, s, e, x, held)
             res = optimise(replace(piece, settle=True) if settle else piece, deadline)
+            if settle and not res.success and res.status != SolveStatus.TIME_LIMIT:
+                parts.append(res)  # settled too early (its re-simulation breaks a row): in full
+                res = optimise(piece, deadline)
             parts.append(res)
             if not res.success:
                 if not whole:
