@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from typing import Any
 
 import numpy as np
+import pytest
 from shapely.geometry import box
 
 from stlctl.corridor import PairConstraints
@@ -185,3 +187,66 @@ def test_team_problems_get_a_looser_barrier_tolerance_unless_the_mission_sets_on
     assert tuned(prob).ipopt_options["barrier_tol_factor"] == BARRIER_TOL_FACTOR
     own = dataclasses.replace(prob, ipopt_options={"ipopt.barrier_tol_factor": 5.0})
     assert tuned(own).ipopt_options == {"ipopt.barrier_tol_factor": 5.0}
+
+
+def test_settled_pieces_tell_the_solver_and_the_whole_problem_does_not(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """With ``settle`` every piece is a problem whose solver may stop once its cost settles
+    (IPOPT: SETTLE_ACCEPTABLE on its run from Γ); the joined answer is checked whole; the
+    whole problem and a plain call never settle."""
+    import stlctl.optimise.ipopt as ipopt_mod
+
+    seen: list[tuple[int, bool, dict[str, Any]]] = []
+    real = ipopt_mod.run_ipopt
+
+    def spy(problem: OptimiseProblem, *a: Any, **kw: Any) -> Any:
+        seen.append((problem.K, problem.settle, dict(kw.get("overrides") or {})))
+        return real(problem, *a, **kw)
+
+    monkeypatch.setattr(ipopt_mod, "run_ipopt", spy)
+    P = waits()
+    prob = problem(P, None, WS, start_heading=0.0)
+    res = optimise_pieces(prob, settle=True)
+    assert_valid(res, prob)
+    assert len(seen) == 2 and all(s for _, s, _ in seen)
+    for _, _, over in seen:
+        for key, value in ipopt_mod.SETTLE_ACCEPTABLE.items():
+            assert over[f"ipopt.{key}"] == value
+    seen.clear()
+    assert_valid(optimise_pieces(prob), prob)
+    assert seen and not any(s for _, s, _ in seen)
+    assert all("ipopt.acceptable_obj_change_tol" not in over for _, _, over in seen)
+    # the user's own acceptable options win
+    mine = dataclasses.replace(prob, ipopt_options={"acceptable_iter": 7})
+    seen.clear()
+    optimise_pieces(mine, settle=True)
+    assert all(over.get("ipopt.acceptable_iter") is None for _, _, over in seen)
+
+
+def test_a_settled_piece_that_fails_is_solved_in_full_before_the_whole(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """A settled piece whose answer fails (wide random seed 77: its re-simulation broke a
+    row) is solved once more unsettled; the pieces' answer stands, no run of the whole."""
+    import stlctl.optimise.pieces as pieces_mod
+    from stlctl.optimise.status import SolveStatus
+
+    real = pieces_mod.optimise
+    seen: list[tuple[int, bool]] = []
+
+    def settled_fails(problem: OptimiseProblem, deadline: Any = None) -> Any:
+        seen.append((problem.K, problem.settle))
+        res = real(problem, deadline)
+        if problem.settle:
+            return dataclasses.replace(res, success=False, status=SolveStatus.FAILED)
+        return res
+
+    monkeypatch.setattr(pieces_mod, "optimise", settled_fails)
+    P = waits()
+    prob = problem(P, None, WS, start_heading=0.0)
+    res = optimise_pieces(prob, settle=True)
+    assert_valid(res, prob)
+    assert prob.K not in [k for k, _ in seen]  # never the whole problem
+    assert [s for _, s in seen] == [True, False, True, False]
+    assert res.runs == 4

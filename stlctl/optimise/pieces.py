@@ -196,14 +196,24 @@ def piece_problem(
 
 
 def optimise_pieces(
-    problem: OptimiseProblem, deadline: Deadline | None = None, *, whole: bool = True
+    problem: OptimiseProblem,
+    deadline: Deadline | None = None,
+    *,
+    whole: bool = True,
+    settle: bool = False,
 ) -> OptimiseResult:
     """Problem (22) in pieces between Γ's long holds (module doc), else (no such hold, a
     model that zero input does not keep still, a piece that fails, a joined trajectory that
     breaks a row) :func:`~stlctl.optimise.driver.optimise` of the whole problem; without
     ``whole``, a failed piece (or joined trajectory) is the result (a repair that has other
-    ways to go)."""
-    problem = tuned(problem)
+    ways to go).  With ``settle`` each piece may stop once its cost settles
+    (``OptimiseProblem.settle``; the joined answer is checked whole all the same), and a
+    settled piece that fails is solved once more in full before the pieces give up (wide
+    random seed 77, K = 2717: a settled piece of 1367 steps broke a row once re-simulated,
+    and the whole problem then took 15 s CPU).  Without ``settle`` (a team's pieces) the
+    problem is :func:`tuned` first; one robot's settled pieces were measured without it."""
+    if not settle:
+        problem = tuned(problem)
     model = problem.robot
     if problem.K < 2 or not rests(model) or problem.end is not None:
         return optimise(problem, deadline)
@@ -223,7 +233,11 @@ def optimise_pieces(
         else:
             e, last, held = K, K, None
         if e > s:
-            res = optimise(piece_problem(problem, s, e, x, held), deadline)
+            piece = piece_problem(problem, s, e, x, held)
+            res = optimise(replace(piece, settle=True) if settle else piece, deadline)
+            if settle and not res.success and res.status != SolveStatus.TIME_LIMIT:
+                parts.append(res)  # settled too early (its re-simulation breaks a row): in full
+                res = optimise(piece, deadline)
             parts.append(res)
             if not res.success:
                 if not whole:

@@ -51,7 +51,9 @@ class OptimiseProblem:
     ``headings`` ``(K+1,)`` the planner's heading at every step of Γ for a car (None for a
     robot that turns in place), read by the warm start only; ``end`` ``(NS,)``, when given,
     fixes ``x_K`` as the start fixes ``x_0`` (a stretch of a trajectory solved again between
-    two of its states, :func:`stlctl.optimise.pieces.optimise_window`; IPOPT only).
+    two of its states, :func:`stlctl.optimise.pieces.optimise_window`; IPOPT only);
+    ``settle`` says that the answer is one piece of a longer problem, joined and checked
+    again whole, so that the solver may stop once the cost (22a) settles (:data:`stlctl.optimise.ipopt.SETTLE_ACCEPTABLE`).
     """
 
     robot: Dynamics
@@ -68,6 +70,7 @@ class OptimiseProblem:
     fatrop_options: dict[str, Any] = field(default_factory=dict)
     headings: np.ndarray | None = None
     end: np.ndarray | None = None
+    settle: bool = False
 
     def __post_init__(self) -> None:
         ns, nc = self.robot.n_state, self.robot.n_control
