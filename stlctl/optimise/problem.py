@@ -53,7 +53,8 @@ class OptimiseProblem:
     fixes ``x_K`` as the start fixes ``x_0`` (a stretch of a trajectory solved again between
     two of its states, :func:`stlctl.optimise.pieces.optimise_window`; IPOPT only);
     ``settle`` says that the answer is one piece of a longer problem, joined and checked
-    again whole, so that the solver may stop once the cost (22a) settles (:data:`stlctl.optimise.ipopt.SETTLE_ACCEPTABLE`).
+    again whole, so that the solver may stop once the cost (22a) settles
+    (:data:`stlctl.optimise.ipopt.SETTLE_ACCEPTABLE`).
     """
 
     robot: Dynamics
