@@ -20,15 +20,21 @@ collector, the process's exit or when the drawing process starts:
   its pure-Python reader first uses it, not when ``yaml`` is imported;
 - :func:`_leave`: the process ends with ``os._exit`` once stdout, stderr and the atexit
   handlers are done, without the interpreter's teardown.
+
+It also ends the process as a Unix tool killed by ``SIGPIPE`` when the reader of stdout or
+stderr is gone (``stlctl validate m.yaml | head -1``): exit :data:`EXIT_PIPE`, no message
+(:func:`_watch_pipes`).
 """
 
 from __future__ import annotations
 
 import atexit
 import builtins
+import contextlib
 import dataclasses
 import gc
 import importlib.util
+import io
 import marshal
 import os
 import re
@@ -45,6 +51,16 @@ def main() -> None:
     # one BLAS thread: the arrays here are small, and thread start-up costs more than it saves
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     _pause_collector()
+    _watch_pipes()
+    try:
+        _run()
+    except PipeClosed:  # the reader of stdout/stderr left: the command stopped there
+        _leave(EXIT_PIPE)
+        sys.exit(EXIT_PIPE)
+
+
+def _run() -> None:
+    """The command line, its exit status and its errors outside a command body."""
     try:
         _cache_dataclass_code()
         _coerce_without_pydantic()
@@ -57,6 +73,7 @@ def main() -> None:
         app()
     except SystemExit as done:  # how every command ends (Typer's standalone mode)
         _leave(done.code)
+        _end_if_pipe_closed()
         raise
     except KeyboardInterrupt:  # outside a command body (a body turns it into exit 130 itself)
         sys.exit(130)
@@ -69,6 +86,85 @@ def main() -> None:
         sys.exit(EXIT_INTERNAL)
     finally:
         gc.enable()
+
+
+EXIT_PIPE = 141
+"""The exit status when the reader of stdout or stderr is gone: 128 + ``SIGPIPE``, as the
+shell reports a tool the signal killed (``head`` closing a pipe early)."""
+
+
+class PipeClosed(BaseException):
+    """Raised by a write to stdout or stderr whose reader is gone (``EPIPE``), once: not an
+    ``Exception``, so that no command body takes it for a bug (exit 3) and Rich or Typer do
+    not make it an exit 1; it unwinds the command as a Ctrl-C does (the outputs' ``finally``
+    removes a half-written folder, files already written stay) up to :func:`main`."""
+
+
+class _PipeWriter(io.FileIO):
+    """A file descriptor (1 or 2, not closed with this object) whose first ``EPIPE`` raises
+    :class:`PipeClosed`; every write after it is dropped, as to ``/dev/null``, so that
+    cleanup code and the interpreter's last flush write nothing and fail nowhere."""
+
+    closed_pipe = False
+    """Whether a write to stdout or stderr met a closed pipe (the exit is then
+    :data:`EXIT_PIPE`, however the command ended)."""
+
+    def write(self, data: Any, /) -> int:
+        if _PipeWriter.closed_pipe:
+            return len(memoryview(data).cast("B"))
+        try:
+            return super().write(data)  # type: ignore[no-any-return]
+        except BrokenPipeError:
+            _PipeWriter.closed_pipe = True
+            raise PipeClosed from None
+
+
+def _watch_pipes() -> None:
+    """Rewrap ``sys.stdout`` and ``sys.stderr`` (same encoding, errors and buffering) over a
+    :class:`_PipeWriter` of their descriptor, so that every write, text or through
+    ``.buffer``, meets a closed pipe as :class:`PipeClosed`.  Python ignores ``SIGPIPE``
+    (so a write gets ``EPIPE``); left alone, Rich turns it into exit 1 (``unsolved``), a
+    command body into an internal error (exit 3), the interpreter's last flush into exit
+    120.  Only in the ``stlctl`` process, and only for a stream on a descriptor."""
+    if not _is_script():
+        return
+    for name in ("stdout", "stderr"):
+        stream = getattr(sys, name)
+        try:
+            fd = stream.fileno()
+            stream.flush()
+            raw = _PipeWriter(fd, "wb", closefd=False)
+            setattr(
+                sys,
+                name,
+                io.TextIOWrapper(
+                    io.BufferedWriter(raw),
+                    encoding=stream.encoding,
+                    errors=stream.errors,
+                    line_buffering=stream.line_buffering,
+                    write_through=stream.write_through,
+                ),
+            )
+        except (AttributeError, OSError, ValueError):  # not a file (a test's capture)
+            continue
+
+
+def _flush_std() -> None:
+    """Flush stdout and stderr; a closed pipe is only noted (:attr:`_PipeWriter.closed_pipe`)."""
+    for stream in (sys.stdout, sys.stderr):
+        with contextlib.suppress(PipeClosed):
+            stream.flush()
+
+
+def _end_if_pipe_closed() -> None:
+    """Exit :data:`EXIT_PIPE` if stdout or stderr met a closed pipe, now or at its last
+    flush (which the interpreter would otherwise do after ``main``, failing: exit 120)."""
+    try:
+        _flush_std()
+    except (OSError, ValueError):
+        return
+    if _PipeWriter.closed_pipe:
+        sys.exit(EXIT_PIPE)
 
 
 def _no_trick() -> None:
@@ -334,22 +430,19 @@ def _leave(code: object) -> None:
     flushed, the atexit handlers run, but not the interpreter's teardown of every module and
     object (CasADi, IPOPT, numpy, shapely loaded).  Returns, for the usual exit, when this is
     not the ``stlctl`` process itself (``main`` called from Python), another thread runs, the
-    code is not an exit status, or flushing fails (a closed pipe: Python's own exit reports
-    it)."""
+    code is not an exit status, or flushing fails otherwise than on a closed pipe.  A write
+    to stdout or stderr that met a closed pipe, before or here, makes the code
+    :data:`EXIT_PIPE`."""
     if not isinstance(code, int | None) or threading.active_count() != 1 or not _is_script():
         return
     try:
-        sys.stdout.flush()
-        sys.stderr.flush()
+        _flush_std()
     except (OSError, ValueError):
         return
     atexit._run_exitfuncs()  # the drawing process's cleanup, multiprocessing's joins
-    try:
-        sys.stdout.flush()
-        sys.stderr.flush()
-    except (OSError, ValueError):
-        pass
-    os._exit(code or 0)
+    with contextlib.suppress(OSError, ValueError):
+        _flush_std()
+    os._exit(EXIT_PIPE if _PipeWriter.closed_pipe else code or 0)
 
 
 def _is_script() -> bool:

@@ -71,6 +71,58 @@ def test_whole_process_exit_codes_and_output_survive_the_quick_exit(tmp_path: Pa
     assert r.returncode == 0 and json.loads(r.stdout)["satisfied"] is True
 
 
+def _stlctl_to_closed_pipe(
+    *args: str, read_first: bool = True, **kw: object
+) -> subprocess.CompletedProcess[str]:
+    """``stlctl ARGS | head -c1`` (``read_first``) or ``| true`` (the reader gone before the
+    first write): stdout a one-page pipe (Linux), closed after its first byte is read."""
+    import fcntl
+    import os
+
+    r, w = os.pipe()
+    if read_first and hasattr(fcntl, "F_SETPIPE_SZ"):
+        fcntl.fcntl(w, fcntl.F_SETPIPE_SZ, 4096)  # a larger output blocks until we close
+    with subprocess.Popen(
+        [sys.executable, "-m", "stlctl", *args], stdout=w, stderr=subprocess.PIPE, text=True, **kw
+    ) as proc:  # type: ignore[call-overload]
+        os.close(w)
+        if read_first:
+            assert len(os.read(r, 1)) == 1
+        os.close(r)
+        err = proc.stderr.read()
+        proc.wait(timeout=300)
+    return subprocess.CompletedProcess(proc.args, proc.returncode, "", err)
+
+
+def test_a_closed_stdout_pipe_ends_as_sigpipe_would_with_no_message(tmp_path: Path) -> None:
+    """Exit 141 (128 + SIGPIPE), nothing on stderr: not exit 1 (``unsolved``, what Rich
+    made of it), 3 (a bug) or 120 (Python's failed last flush)."""
+    for args, read_first in (
+        (("validate", str(SCENARIO)), False),  # Rich's console, the first line
+        (("schema",), True),  # one large typer.echo, after a byte was read
+        (("validate", str(SCENARIO), "--json"), False),  # typer.echo
+        (("check", "--help"), False),  # Typer's own help, outside a command body
+    ):
+        r = _stlctl_to_closed_pipe(*args, read_first=read_first)
+        assert (r.returncode, r.stderr) == (entry.EXIT_PIPE, ""), args
+    r = _stlctl_to_closed_pipe("validate", str(SCENARIO), read_first=True)
+    assert r.returncode in (0, entry.EXIT_PIPE) and r.stderr == ""  # 410 bytes: may all fit
+
+
+def test_a_closed_stdout_pipe_keeps_the_outputs_written(tmp_path: Path) -> None:
+    """``solve --json | true``: the folder is whole (report.json, trajectory.json), the
+    JSON report's write ends it with 141, and stderr has only the progress lines."""
+    out = tmp_path / "s3"
+    r = _stlctl_to_closed_pipe(
+        "solve", str(SCENARIO), "--no-plots", "--json", "-o", str(out), read_first=False
+    )
+    assert r.returncode == entry.EXIT_PIPE, r.stderr
+    assert "error" not in r.stderr and "Traceback" not in r.stderr, r.stderr
+    assert json.loads((out / "report.json").read_text())["status"] == "solved"
+    traj = json.loads((out / "trajectory.json").read_text())
+    assert len(traj["states"]) == len(traj["t"])
+
+
 def test_the_cli_needs_no_click_of_its_own(tmp_path: Path) -> None:
     """Typer >= 0.2x no longer installs click: stlctl must not import it (a bare
     ``pip install stlctl`` has none), and usage errors still exit 2."""
