@@ -28,6 +28,7 @@ from stlctl.planner.reach import component
 from stlctl.planner.reserve import room_region, staging_region
 from stlctl.planner.rrt import Constraint, Path, edge_ok, gen_tree
 from stlctl.planner.space import PlanningSpace, RegionTable
+from stlctl.planner.timegrid import grid_spot, grid_way
 from stlctl.planner.tour import Visit, nearest_point, tour, travel_steps
 from stlctl.planner.waiting import waiting_spot, waiting_way
 from stlctl.regions import GapSampler, PlanRegion, PointSampler
@@ -358,6 +359,8 @@ class Attempt:
             )
         if seg is None:
             seg = self.grow(target, max(early, self.now), late, space=s)
+        if seg is None and s.others and not slow:  # the tree failed among others: the grid
+            seg = grid_way(s, self.pos, self.now, target, max(early, self.now), late, self.cons)
         if seg is None:
             return False
         self.path.extend(seg)
@@ -477,6 +480,8 @@ class Attempt:
         seg = waiting_spot(
             self.space, self.pos, self.now, near, k1, self.cons, self.rng, self.before
         )
+        if seg is None:
+            seg = grid_spot(self.space, self.pos, self.now, near, k1, self.cons)
         if seg is None:
             seg = self.grow(near, k1, k1)
         if not seg:
