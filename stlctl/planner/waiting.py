@@ -50,6 +50,13 @@ LANES = 0
 alone with its holds (side steps on 12 lanes, measured on Sequence-8 seed 0, cost 14 s of
 CPU against 8 s: the lattice's moves, and plans IPOPT took longer on)."""
 
+SIDE_LANES = 12
+"""Lanes either side of the way :func:`waiting_way` searches when the way alone (with its
+holds, :data:`LANES`) finds no arrival: a robot meeting another head-on on the same way
+(Sun et al.'s wall-2, two pairs swapping through one gap) can only step aside, which a
+tree otherwise spends seconds of failed attempts finding (wall-2: 9-15 s of CPU -> 0.5-0.8 s,
+seeds 0-3).  Only tried before a tree, so a way that waiting alone finds is unchanged."""
+
 WAIT_MAX = 5.0
 """s: the search for a way that waits gives up on arrivals this long after the earliest
 step the way could end at (at the cap): a tree then."""
@@ -97,14 +104,19 @@ def waiting_way(
     if space.turn_radius > 0.0 or space.steer_turns or k_late <= k_start:
         return None
     roomy = roomy_free(space)
+    ways = []
     for free in (roomy, None) if roomy is not None else (None,):
         chain = cell_chain(space, p_start, target, free)
         way = None if chain is None else pulled(space, chain, free)
-        if way is None or len(way) < 2:
-            continue
-        path = timed_with_waits(space, way, k_start, k_early, k_late, cons, came_from, target)
-        if path is not None:
-            return path
+        if way is not None and len(way) >= 2:
+            ways.append(way)
+    for lanes in dict.fromkeys((LANES, SIDE_LANES)):  # holds alone first, then side steps
+        for way in ways:
+            path = timed_with_waits(
+                space, way, k_start, k_early, k_late, cons, came_from, target, lanes
+            )
+            if path is not None:
+                return path
     return None
 
 
@@ -205,12 +217,14 @@ def timed_with_waits(
     cons: Sequence[Constraint],
     came_from: np.ndarray | None,
     target: PlanRegion | None = None,
+    lanes: int = LANES,
 ) -> Path | None:
-    """:func:`search_lanes` on the way with :data:`LANES` lanes either side."""
+    """:func:`search_lanes` on the way with ``lanes`` lanes either side (at most as many as
+    :func:`lane_reach` spans)."""
     if k_late <= k_start:
         return None
     P = way_points(space, way, k_start, came_from)
-    lanes = min(LANES, math.ceil(lane_reach(space) / (space.v_cap * space.tau)))
+    lanes = min(lanes, math.ceil(lane_reach(space) / (space.v_cap * space.tau)))
     return search_lanes(space, P, k_start, k_early, k_late, cons, lanes, target)
 
 
