@@ -167,3 +167,23 @@ def test_lanes_step_aside_for_a_robot_coming_along_the_way() -> None:
     theirs = oncoming.positions[np.minimum(np.arange(len(steps)), len(oncoming.positions) - 1)]
     dist, _ = segment_approach(steps, theirs)
     assert dist.min() >= oncoming.radius - 1e-9
+
+
+def test_a_blocked_waiting_way_steps_aside_for_a_robot_coming_head_on() -> None:
+    """``waiting_way`` (holds alone find nothing: the oncoming robot runs it down wherever it
+    waits) falls back to side steps (``SIDE_LANES``): a way into the goal, clear at and
+    between steps (None before the fallback)."""
+    sp = _space()
+    goal = sp.plan_region(parse("goal"))
+    direct = direct_path(sp, sp.start_xy, 0, goal, 0, 200, [])
+    assert direct is not None
+    mine = _steps(sp, direct, sp.start_xy, 0)
+    oncoming = MovingDisc(mine[::-1][: len(mine) - 3].copy(), 0.25)
+    blocked = replace(sp, others=(oncoming,))
+    path = waiting_way(blocked, sp.start_xy, 0, goal, 0, 200, [])
+    assert path is not None
+    assert goal.contains(path[-1][0])[0]
+    steps = _steps(blocked, path, sp.start_xy, 0)
+    theirs = oncoming.positions[np.minimum(np.arange(len(steps)), len(oncoming.positions) - 1)]
+    dist, _ = segment_approach(steps, theirs)
+    assert dist.min() >= oncoming.radius - 1e-9
