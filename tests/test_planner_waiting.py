@@ -169,10 +169,12 @@ def test_lanes_step_aside_for_a_robot_coming_along_the_way() -> None:
     assert dist.min() >= oncoming.radius - 1e-9
 
 
-def test_a_blocked_waiting_way_steps_aside_for_a_robot_coming_head_on() -> None:
-    """``waiting_way`` (holds alone find nothing: the oncoming robot runs it down wherever it
-    waits) falls back to side steps (``SIDE_LANES``): a way into the goal, clear at and
-    between steps (None before the fallback)."""
+def test_timed_with_waits_steps_aside_only_with_side_lanes() -> None:
+    """The way ``waiting_way`` tries twice: with :data:`LANES` (holds alone) the robot coming
+    head-on along it runs it down (None); with :data:`SIDE_LANES` it steps aside, into the
+    goal, clear at and between steps."""
+    from stlctl.planner.waiting import LANES, SIDE_LANES, timed_with_waits
+
     sp = _space()
     goal = sp.plan_region(parse("goal"))
     direct = direct_path(sp, sp.start_xy, 0, goal, 0, 200, [])
@@ -180,7 +182,9 @@ def test_a_blocked_waiting_way_steps_aside_for_a_robot_coming_head_on() -> None:
     mine = _steps(sp, direct, sp.start_xy, 0)
     oncoming = MovingDisc(mine[::-1][: len(mine) - 3].copy(), 0.25)
     blocked = replace(sp, others=(oncoming,))
-    path = waiting_way(blocked, sp.start_xy, 0, goal, 0, 200, [])
+    way = [sp.start_xy, *(p for p, _ in direct)]
+    assert timed_with_waits(blocked, way, 0, 0, 200, [], None, goal, LANES) is None
+    path = timed_with_waits(blocked, way, 0, 0, 200, [], None, goal, SIDE_LANES)
     assert path is not None
     assert goal.contains(path[-1][0])[0]
     steps = _steps(blocked, path, sp.start_xy, 0)
