@@ -167,3 +167,27 @@ def test_lanes_step_aside_for_a_robot_coming_along_the_way() -> None:
     theirs = oncoming.positions[np.minimum(np.arange(len(steps)), len(oncoming.positions) - 1)]
     dist, _ = segment_approach(steps, theirs)
     assert dist.min() >= oncoming.radius - 1e-9
+
+
+def test_timed_with_waits_steps_aside_only_with_side_lanes() -> None:
+    """The way ``waiting_way`` tries twice: with :data:`LANES` (holds alone) the robot coming
+    head-on along it runs it down (None); with :data:`SIDE_LANES` it steps aside, into the
+    goal, clear at and between steps."""
+    from stlctl.planner.waiting import LANES, SIDE_LANES, timed_with_waits
+
+    sp = _space()
+    goal = sp.plan_region(parse("goal"))
+    direct = direct_path(sp, sp.start_xy, 0, goal, 0, 200, [])
+    assert direct is not None
+    mine = _steps(sp, direct, sp.start_xy, 0)
+    oncoming = MovingDisc(mine[::-1][: len(mine) - 3].copy(), 0.25)
+    blocked = replace(sp, others=(oncoming,))
+    way = [sp.start_xy, *(p for p, _ in direct)]
+    assert timed_with_waits(blocked, way, 0, 0, 200, [], None, goal, LANES) is None
+    path = timed_with_waits(blocked, way, 0, 0, 200, [], None, goal, SIDE_LANES)
+    assert path is not None
+    assert goal.contains(path[-1][0])[0]
+    steps = _steps(blocked, path, sp.start_xy, 0)
+    theirs = oncoming.positions[np.minimum(np.arange(len(steps)), len(oncoming.positions) - 1)]
+    dist, _ = segment_approach(steps, theirs)
+    assert dist.min() >= oncoming.radius - 1e-9
