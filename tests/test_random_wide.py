@@ -406,3 +406,61 @@ def test_a_patrol_stays_only_as_long_as_the_way_round_a_wall_to_the_next_target_
     assert straight < 2.0 < 9.0 < way
     assert straight_until == 300 - travel_steps(space, straight)
     assert round_until == 300 - travel_steps(space, way) < straight_until
+
+
+def test_a_slow_turner_leaves_a_patrol_in_time_for_the_chain_of_targets_after_it() -> None:
+    """A robot that turns in place before its edges leaves a patrol when the tour of the other
+    targets, each way after its turn, is still on time: here b (2 m north, by 25 s) and then
+    c (2 m south of the patrol, by 32 s), a U-turn at b.  By each target's own deadline the
+    stay lasted until b still fitted (step 203), and c's window then left no time for the
+    U-turn (wide seed 511: a forward-only robot at 0.55 rad/s, a 175-degree turn at the pier,
+    four plans IPOPT could not follow).  A robot that backs up at the cap needs no U-turn and
+    may stay longer than a forward-only one."""
+    import time
+
+    from stlctl.deadline import Deadline
+    from stlctl.decompose import decompose
+    from stlctl.planner.local import Attempt
+    from stlctl.planner.space import region_table
+    from stlctl.planner.tour import travel_steps
+    from stlctl.stl.fragment import subtasks
+
+    def stay(v_min: float) -> tuple[int, int]:
+        mission = load_mission(
+            {
+                "name": "chain",
+                "workspace": {"box": [0, 0, 10, 8]},
+                "tau": 0.1,
+                "robot": {
+                    "model": "unicycle",
+                    "start": [5.0, 3.0, math.pi / 2],
+                    "v": [v_min, 1],
+                    "omega": [-0.55, 0.55],
+                    "radius": 0.1,
+                },
+                "regions": {
+                    "a": {"box": [4.6, 2.6, 5.4, 3.4]},
+                    "b": {"box": [4.6, 5.2, 5.4, 6.0]},
+                    "c": {"box": [4.6, 0.0, 5.4, 0.8]},
+                },
+                "spec": "G[0,60] F[0,30] a & F[0,25] b & F[20,32] c",
+            }
+        )
+        space = planning_space(mission)
+        space = space.with_cap(space.v_cap, turn_time=True)
+        assert space.turned_paths
+        d = decompose(subtasks(mission.formula, mission.tau))
+        (task,) = d.local_tasks
+        att = Attempt(space, region_table(space, d.subtasks), task, task.subtasks,
+                      np.array([5.0, 3.0]), np.random.default_rng(0),
+                      Deadline.after(None, time.monotonic))  # fmt: skip
+        patrol, b, c = att.reqs
+        assert patrol.period() > 0 and b.window()[1] == 250 and c.window()[1] == 320
+        own = min(r.window()[1] - travel_steps(space, att.way_to(r.region)) for r in (b, c))
+        att.patrol(patrol, att.reqs)
+        return att.now, own
+
+    forward, own = stay(0.0)
+    backing, own_too = stay(-1.0)
+    assert own == own_too  # step 194
+    assert 0 < forward < backing < own

@@ -312,18 +312,7 @@ class Attempt:
         """The next target (the request and the piece of its region to aim at)."""
         cand = [r for r in pending if not self.walled_off(r, r.window()[1])] or pending
         if self.use_tour:  # a G pending is a visit by its start, held to its end
-            visits = [
-                Visit(
-                    r.window()[0],
-                    r.window()[1],
-                    self.table.pieces(r.st),
-                    r.stay(),
-                    r.until(),
-                    r.stay_from(),
-                    r.period(),
-                )
-                for r in cand
-            ]
+            visits = [self.as_visit(r) for r in cand]
             order = tour(self.space, self.pos, self.now, visits, self.after)
             first = cand[order[0][0]]
             if len(order) > 1 and first.period() > 0 and first.last_hit == self.now:
@@ -334,6 +323,12 @@ class Attempt:
             return first, order[0][1]
         r = min(cand, key=self.laxity)
         return r, r.region
+
+    def as_visit(self, r: Req) -> Visit:
+        """``r`` as a visit of the tour (a G pending is a visit by its start, held to its end)."""
+        lo, hi = r.window()
+        pieces = self.table.pieces(r.st)
+        return Visit(lo, hi, pieces, r.stay(), r.until(), r.stay_from(), r.period())
 
     def visit(self, r: Req, target: PlanRegion) -> bool:
         """Reach ``target`` within ``r``'s window (at once if already inside)."""
@@ -425,10 +420,55 @@ class Attempt:
             if other is not r:
                 d = self.way_to(other.region)
                 stay = min(stay, other.window()[1] - (travel_steps(self.space, d) or self.space.dk))
+        if stay > k and self.space.turned_paths:
+            stay = self.leave_in_time(r, pending, stay)
         if stay > k and self.hold(stay):
             r.last_hit = stay
         if r.last_hit >= hi - e:
             r.done = True
+
+    def leave_in_time(self, r: Req, pending: list[Req], stay: int) -> int:
+        """The latest step up to ``stay`` at which a robot that turns in place before its
+        edges (:attr:`PlanningSpace.turned_paths`) may leave patrol ``r``'s target so that the
+        tour of the other pending targets, each way driven after its turn in place
+        (:meth:`PlanningSpace.corner_steps` from the heading before), is no later than leaving
+        now.  Each other target's own deadline alone (:meth:`patrol`) misses a chain: wide
+        seed 511 stayed at the ramp until the way to the pier still fitted, and the pit's
+        window after the pier then left no time for the 175-degree turn there (a
+        forward-only robot at 0.55 rad/s; the tree's path that dropped the turn was a plan
+        IPOPT found infeasible, four times)."""
+        others = [o for o in pending if o is not r and not o.done]
+        if not others:
+            return stay
+        s, k = self.space, self.now
+        visits = [self.as_visit(o) for o in others]
+        order = tour(s, self.pos, k, visits, self.after)
+        heading0 = s.root_heading(self.pos, self.before)
+
+        def late(leave: int) -> int:
+            p, t, h, worst = self.pos, leave, heading0, -(10**9)
+            for i, piece in order:
+                v = visits[i]
+                d, q = nearest_point(piece, p)
+                if d > 0.0:
+                    t += travel_steps(s, d) + s.corner_steps(h, q - p)
+                    h = math.atan2(q[1] - p[1], q[0] - p[0])
+                t = max(t, v.early)
+                worst = max(worst, t - v.late)
+                t = max(t, v.stay_from) + v.stay
+                if v.period <= 0:
+                    t = max(t, v.until)
+                p = q
+            return worst
+
+        allowed = max(0, late(k))
+        if late(stay) <= allowed:
+            return stay
+        lo, hi = k, stay  # late(lo) <= allowed < late(hi); late grows with the step left
+        while hi - lo > 1:
+            mid = (lo + hi) // 2
+            lo, hi = (mid, hi) if late(mid) <= allowed else (lo, mid)
+        return lo
 
     def way_to(self, region: PlanRegion) -> float:
         """The length of the way from here to ``region``: the straight line, or the way
