@@ -60,6 +60,13 @@ class DistanceField:
         off = np.array([di * nx + dj for di, dj in _NEIGHBOURS])
         return best.ravel(), off[k].ravel() + np.arange(ny * nx)
 
+    def cell(self, p: np.ndarray) -> tuple[int, int]:
+        """The row and column of the cell nearest ``p`` (clipped to the grid)."""
+        ny, nx = self.dist.shape
+        i = int(np.clip(round((p[1] - self.y0) / self.h), 0, ny - 1))
+        j = int(np.clip(round((p[0] - self.x0) / self.h), 0, nx - 1))
+        return i, j
+
     def to(self, region: BaseGeometry, *, lower: bool = True) -> float:
         """A lower bound on the free-path length from the source to ``region`` (inf: none);
         with ``lower=False`` the octile length itself, an estimate of the shortest path."""
@@ -320,10 +327,9 @@ def descent(field: DistanceField, p: np.ndarray) -> list[tuple[int, int]] | None
     to a cell of distance 0, each the next on a shortest octile chain; ``p``'s own cell
     first even when its centre is not free (then the chain leaves it for the best free
     neighbour).  None when ``p``'s cell reaches no goal cell."""
-    dist, h = field.dist, field.h
+    dist = field.dist
     ny, nx = dist.shape
-    i = int(np.clip(round((p[1] - field.y0) / h), 0, ny - 1))
-    j = int(np.clip(round((p[0] - field.x0) / h), 0, nx - 1))
+    i, j = field.cell(p)
     chain = [(i, j)]
     here = float(dist[i, j])
     if here <= 0.0:
@@ -380,9 +386,7 @@ class Fields:
         if made is None:
             return math.inf
         field, ok = made
-        ny, nx = field.dist.shape
-        i = int(np.clip(round((p[1] - field.y0) / field.h), 0, ny - 1))
-        j = int(np.clip(round((p[0] - field.x0) / field.h), 0, nx - 1))
+        i, j = field.cell(p)
         if not ok[i, j]:
             src = self.source(p)
             return math.inf if src is None else src.to(region, lower=lower)
@@ -448,9 +452,7 @@ def lower_bound(free: BaseGeometry, p: np.ndarray, region: BaseGeometry) -> floa
     if made is None:
         return math.inf
     field, ok = made
-    ny, nx = field.dist.shape
-    i = int(np.clip(round((p[1] - field.y0) / field.h), 0, ny - 1))
-    j = int(np.clip(round((p[0] - field.x0) / field.h), 0, nx - 1))
+    i, j = field.cell(p)
     if not ok[i, j]:
         return 0.0
     return max(0.0, float(field.dist[i, j]) / OCTILE - 3.0 * field.h)
